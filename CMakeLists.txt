@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.25)
+project(vfix VERSION 0.1.0 DESCRIPTION "Haptic rendering engine for model-mediated telemanipulation"
+        LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(VFIX_BUILD_TESTS "Build the test suite" ON)
+option(VFIX_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(VFIX_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+set(VFIX_SANITIZE "" CACHE STRING "Sanitizers: '', 'address;undefined' or 'thread'")
+
+include(GNUInstallDirs)
+include(cmake/VfixWarnings.cmake)
+include(cmake/VfixSanitizers.cmake)
+
+# Layout of a build tree, mirrored by the install tree: bin/vfix finds its
+# bundled plugins in ../plugins (build) or ../lib/vfix/plugins (install).
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(VFIX_PLUGIN_OUTPUT_DIR ${PROJECT_BINARY_DIR}/plugins)
+set(VFIX_INSTALL_PLUGINDIR ${CMAKE_INSTALL_LIBDIR}/vfix/plugins)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+
+include(cmake/VfixPlugin.cmake)
+
+add_subdirectory(engine)
+add_subdirectory(plugins)
+
+if(VFIX_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+include(cmake/VfixInstall.cmake)

@@ -1,0 +1,26 @@
+# The public SDK: what a plugin author includes, and nothing else.
+add_library(vfix_sdk INTERFACE)
+add_library(vfix::sdk ALIAS vfix_sdk)
+target_include_directories(vfix_sdk INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(vfix_sdk INTERFACE Eigen3::Eigen)
+target_compile_features(vfix_sdk INTERFACE cxx_std_20)
+
+# libvfix: every room adds its sources with target_sources().
+add_library(vfix_engine SHARED)
+add_library(vfix::engine ALIAS vfix_engine)
+set_target_properties(vfix_engine PROPERTIES OUTPUT_NAME vfix
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+target_include_directories(vfix_engine PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/vfix/engine>)
+target_compile_definitions(vfix_engine PRIVATE VFIX_VERSION_STRING="${PROJECT_VERSION}")
+target_link_libraries(vfix_engine PUBLIC vfix_sdk Threads::Threads PRIVATE ${CMAKE_DL_LIBS})
+
+add_subdirectory(rtguard)
+add_subdirectory(core)
+add_subdirectory(plugin)
+add_subdirectory(render)
+add_subdirectory(loop)
+add_subdirectory(cli)

@@ -1,0 +1,311 @@
+/*
+ * vfix plugin ABI, version 1.
+ *
+ * The contract between the vfix engine and every plugin: a shared library
+ * exports one C function, `vfix_plugin_entry`, returning a static descriptor.
+ * Everything else (the per-kind function tables) is reached from that
+ * descriptor by a versioned string id, the way CLAP reaches its factories.
+ *
+ * Conventions (all of them, everywhere in this file):
+ *  - Units are SI: m, s, kg, N, N/m, N*s/m, rad. Millimetres exist only in
+ *    files and scripts, converted once by the engine before a plugin sees them.
+ *  - Rotations are 3x3 matrices stored row-major in 9 doubles.
+ *  - Names carry frames (Drake's monogram notation): `p_WT` is the position of
+ *    the tool frame T in the world/base frame W, `R_WT` its orientation,
+ *    `v_WT_W` the tool's linear velocity expressed in W, `f_T_W` a force acting
+ *    on the tool expressed in W. For a device, W is the device's base frame.
+ *  - Every function pointer is tagged with the thread it may be called on:
+ *      [main-thread]     the thread that created the instance; may allocate.
+ *      [haptic-thread]   the real-time loop: no allocation, no locks, no
+ *                        blocking I/O, no exceptions, bounded time.
+ *      [thread-safe]     any thread, concurrently with the others.
+ *    and, where it matters, the lifecycle state it may be called in.
+ *  - Structs that may grow begin with `struct_size`; a reader uses only the
+ *    fields that fit in the size the writer declared.
+ */
+#ifndef VFIX_ABI_H
+#define VFIX_ABI_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define VFIX_ABI_VERSION 1u
+#define VFIX_ENTRY_SYMBOL "vfix_plugin_entry"
+
+#if defined(_WIN32)
+#define VFIX_EXPORT __declspec(dllexport)
+#else
+#define VFIX_EXPORT __attribute__((visibility("default")))
+#endif
+
+/* ------------------------------------------------------------------------ */
+/* Parameter schemas                                                         */
+/* ------------------------------------------------------------------------ */
+
+typedef enum vfix_kind {
+  VFIX_KIND_FIXTURE = 1,
+  VFIX_KIND_BEHAVIOR = 2,
+  VFIX_KIND_DEVICE = 3
+} vfix_kind;
+
+typedef enum vfix_param_type {
+  VFIX_PARAM_REAL = 1,   /* double, with a unit */
+  VFIX_PARAM_INT = 2,    /* integer carried in `number` */
+  VFIX_PARAM_BOOL = 3,   /* 0 or 1 carried in `number` */
+  VFIX_PARAM_STRING = 4, /* text in `string`; no range */
+  VFIX_PARAM_VEC3 = 5,   /* three doubles in `vec`, one unit, range per component */
+  VFIX_PARAM_MODEL = 6,  /* a model bound by the scene (mesh); reserved for ABI 1.x */
+  VFIX_PARAM_CURVE = 7   /* a curve bound by the scene; reserved for ABI 1.x */
+} vfix_param_type;
+
+/* The parameter may be changed with set_param while the instance runs. */
+#define VFIX_PARAM_FLAG_RUNTIME 1u
+
+typedef struct vfix_param_desc {
+  const char *name;           /* snake_case, unique within the plugin */
+  uint32_t type;              /* vfix_param_type */
+  uint32_t flags;             /* VFIX_PARAM_FLAG_* */
+  const char *unit;           /* SI unit expression ("N/m", "N*s/m", "m"); "" = none */
+  double default_value;       /* REAL, INT, BOOL */
+  double default_vec[3];      /* VEC3 */
+  double min;                 /* inclusive; REAL, INT, VEC3 (per component) */
+  double max;                 /* inclusive */
+  const char *default_string; /* STRING */
+  const char *doc;            /* one sentence */
+} vfix_param_desc;
+
+/* One parameter's value. Which field is meaningful follows the type. */
+typedef struct vfix_param_value {
+  double number;
+  double vec[3];
+  const char *string; /* valid for the duration of the call only */
+} vfix_param_value;
+
+/* ------------------------------------------------------------------------ */
+/* Host services                                                             */
+/* ------------------------------------------------------------------------ */
+
+typedef enum vfix_log_level {
+  VFIX_LOG_DEBUG = 0,
+  VFIX_LOG_INFO = 1,
+  VFIX_LOG_WARN = 2,
+  VFIX_LOG_ERROR = 3
+} vfix_log_level;
+
+typedef struct vfix_host {
+  uint32_t struct_size;
+  uint32_t abi_version;
+  void *host_data;
+  /* [thread-safe, real-time safe] Queue one line for the engine's log; the
+   * text is copied (truncated at 255 bytes), and dropped, counted, when the
+   * queue is full. Never blocks. */
+  void (*log)(const struct vfix_host *host, int32_t level, const char *text);
+  /* [thread-safe] Monotonic engine clock in seconds. */
+  double (*now)(const struct vfix_host *host);
+} vfix_host;
+
+/* ------------------------------------------------------------------------ */
+/* The descriptor                                                            */
+/* ------------------------------------------------------------------------ */
+
+typedef struct vfix_plugin_descriptor {
+  uint32_t abi_version; /* VFIX_ABI_VERSION the plugin was built against */
+  uint32_t struct_size; /* sizeof(vfix_plugin_descriptor) as built */
+  uint32_t kind;        /* vfix_kind */
+  uint32_t param_count;
+  const char *name;        /* snake_case; unique per kind */
+  const char *version;     /* semantic version "MAJOR.MINOR.PATCH" */
+  const char *description; /* one sentence */
+  const vfix_param_desc *params;
+
+  /* [main-thread] Create an instance. `values` holds `param_count` values in
+   * schema order, already checked against the schema by the host. Returns
+   * NULL and writes a NUL-terminated reason into `error` on failure. */
+  void *(*create)(const vfix_host *host, const vfix_param_value *values,
+                  char *error, size_t error_size);
+  /* [main-thread] Destroy an instance (any lifecycle state). */
+  void (*destroy)(void *instance);
+  /* [thread-safe] The function table for `id` ("vfix.fixture/1",
+   * "vfix.device/1", ...), or NULL. The table is static. */
+  const void *(*get_interface)(const char *id);
+} vfix_plugin_descriptor;
+
+typedef const vfix_plugin_descriptor *(*vfix_plugin_entry_fn)(void);
+
+/* ------------------------------------------------------------------------ */
+/* Virtual-fixture elements (the paper's Algorithm 1)                        */
+/* ------------------------------------------------------------------------ */
+
+/* One virtual-fixture element: a compliance frame C = [R_WC, p_WC] and
+ * per-axis gains. The renderer computes, per axis i of C,
+ *   e = R_WC^T (p_WT - p_WC),  v = R_WC^T v_WT_W
+ *   e_i > 0 : e_i <- max(e_i - deadband_pos_i, 0),  g_i = a_pos_i - k_pos_i e_i - b_pos_i v_i
+ *   e_i <= 0: e_i <- min(e_i + deadband_neg_i, 0),  g_i = a_neg_i - k_neg_i e_i - b_neg_i v_i
+ *   f_T_W = R_WC g
+ * so vfix gains are positive to pull back (a spring k >= 0, a damper b >= 0).
+ * The dVRK's prmCartesianImpedance uses P = -k, D = -b, Bias = a. */
+typedef struct vfix_vf_element {
+  double R_WC[9]; /* row-major; columns are C's axes in W */
+  double p_WC[3]; /* m */
+  double k_pos[3], k_neg[3]; /* N/m */
+  double b_pos[3], b_neg[3]; /* N*s/m */
+  double a_pos[3], a_neg[3]; /* N */
+  double deadband_pos[3], deadband_neg[3]; /* m, >= 0 */
+} vfix_vf_element;
+
+/* ------------------------------------------------------------------------ */
+/* Fixtures: "vfix.fixture/1"                                                */
+/* ------------------------------------------------------------------------ */
+
+#define VFIX_FIXTURE_INTERFACE "vfix.fixture/1"
+
+/* What a fixture sees of the master's tool at one tick, in the scene's world
+ * frame W (the master, slave and model frames are registered to W). */
+typedef struct vfix_fixture_input {
+  uint32_t struct_size;
+  uint32_t reserved;
+  double t;          /* s, loop time of this tick */
+  double p_WT[3];    /* m */
+  double R_WT[9];    /* row-major */
+  double v_WT_W[3];  /* m/s */
+  double w_WT_W[3];  /* rad/s */
+} vfix_fixture_input;
+
+typedef struct vfix_fixture_info {
+  uint32_t struct_size;
+  uint32_t max_elements;  /* most elements one evaluate can return */
+  double max_stiffness;   /* N/m, the largest k in any element */
+  double max_force;       /* N, bound on |force| of one element at rest */
+} vfix_fixture_info;
+
+typedef struct vfix_fixture_api {
+  uint32_t struct_size;
+  uint32_t reserved;
+  /* [haptic-thread] Write at most `capacity` elements; return how many
+   * (0 = inactive this tick). No allocation, lock, block or exception. */
+  uint32_t (*evaluate)(void *instance, const vfix_fixture_input *in,
+                       vfix_vf_element *out, uint32_t capacity);
+  /* [main-thread] Change a VFIX_PARAM_FLAG_RUNTIME parameter; safe while
+   * evaluate runs. Returns 0, or non-zero with a reason in `error`. */
+  int32_t (*set_param)(void *instance, uint32_t index,
+                       const vfix_param_value *value, char *error,
+                       size_t error_size);
+  /* [thread-safe] Static facts the host and the conformance suite use. */
+  void (*get_info)(void *instance, vfix_fixture_info *out);
+} vfix_fixture_api;
+
+/* ------------------------------------------------------------------------ */
+/* Devices: "vfix.device/1" (CRTK names, ros2_control lifecycle)             */
+/* ------------------------------------------------------------------------ */
+
+#define VFIX_DEVICE_INTERFACE "vfix.device/1"
+
+typedef enum vfix_device_role {
+  VFIX_ROLE_MASTER = 1, /* impedance device under the operator's hand */
+  VFIX_ROLE_SLAVE = 2   /* admittance robot at the tissue */
+} vfix_device_role;
+
+/* CRTK operating_state */
+typedef enum vfix_operating_state {
+  VFIX_OPSTATE_DISABLED = 0,
+  VFIX_OPSTATE_ENABLED = 1,
+  VFIX_OPSTATE_PAUSED = 2,
+  VFIX_OPSTATE_FAULT = 3
+} vfix_operating_state;
+
+typedef enum vfix_rw_status {
+  VFIX_RW_OK = 0,
+  VFIX_RW_ERROR = 1,     /* this call failed; the loop counts it */
+  VFIX_RW_DEACTIVATE = 2 /* the device asks to leave the active state */
+} vfix_rw_status;
+
+#define VFIX_MEASURED_CP 1u /* pose valid */
+#define VFIX_MEASURED_CV 2u /* twist valid */
+#define VFIX_MEASURED_CF 4u /* wrench valid */
+
+typedef struct vfix_device_state {
+  uint32_t struct_size;
+  uint32_t valid;          /* VFIX_MEASURED_* bits */
+  double t_sample;         /* s, engine clock when the sample was taken;
+                              the engine's watchdog reads it */
+  double p_WT[3];          /* measured_cp, m */
+  double R_WT[9];          /* measured_cp, row-major */
+  double v_WT_W[3];        /* measured_cv, m/s */
+  double w_WT_W[3];        /* measured_cv, rad/s */
+  double f_T_W[3];         /* measured_cf: force on the tool, N, spatial */
+  double tau_T_W[3];       /* measured_cf: torque, N*m, spatial */
+  uint32_t buttons;        /* one bit per button or pedal, device-defined */
+  uint32_t operating_state;/* vfix_operating_state */
+  uint32_t is_homed;
+  uint32_t is_busy;
+} vfix_device_state;
+
+/* Command modes, a bit each in vfix_device_info.command_modes. */
+#define VFIX_CMD_NONE 0u       /* hold: zero wrench for a master, stop for a slave */
+#define VFIX_CMD_SERVO_CF 1u   /* spatial wrench f_T_W, tau_T_W */
+#define VFIX_CMD_SERVO_CP 2u   /* pose p_des_WT, R_des_WT */
+#define VFIX_CMD_SERVO_CI 4u   /* impedance elements rendered on the device */
+#define VFIX_CMD_ADMITTANCE 8u /* the paper's slave MLC inputs (Fig. 3) */
+
+#define VFIX_MAX_CI_ELEMENTS 4u
+
+typedef struct vfix_device_command {
+  uint32_t struct_size;
+  uint32_t mode;            /* one VFIX_CMD_* */
+  double f_T_W[3];          /* servo_cf, N, spatial */
+  double tau_T_W[3];        /* servo_cf, N*m, spatial */
+  double p_des_WT[3];       /* servo_cp / admittance x_des, m */
+  double R_des_WT[9];       /* servo_cp, row-major */
+  double v_des_WT_W[3];     /* feed-forward velocity, m/s */
+  double f_des;             /* admittance: desired force along n_d, N */
+  double n_d_W[3];          /* admittance: force-controlled direction (unit or 0) */
+  double admittance_gain;   /* admittance: m/(N*s), velocity per newton of force error */
+  uint32_t ci_count;        /* servo_ci */
+  uint32_t reserved;
+  vfix_vf_element ci[VFIX_MAX_CI_ELEMENTS];
+} vfix_device_command;
+
+typedef struct vfix_device_info {
+  uint32_t struct_size;
+  uint32_t role;           /* vfix_device_role */
+  uint32_t command_modes;  /* VFIX_CMD_* bits the device accepts */
+  uint32_t reserved;
+  double max_force;        /* N, the device's force limit; the renderer saturates to it */
+  double watchdog;         /* s, silence after which the engine zeroes the output */
+} vfix_device_info;
+
+/* Lifecycle (ros2_control): unconfigured -create-> unconfigured
+ *   -configure-> inactive (read allowed, no commands)
+ *   -activate-> active (read and write) -deactivate-> inactive
+ *   -destroy-> finalized (from any state).
+ * deactivate and destroy must leave the hardware with zero force. */
+typedef struct vfix_device_api {
+  uint32_t struct_size;
+  uint32_t reserved;
+  /* [main-thread & unconfigured] Open links, check the peer. */
+  int32_t (*configure)(void *instance, char *error, size_t error_size);
+  /* [main-thread & inactive] Enable: commands follow. */
+  int32_t (*activate)(void *instance, char *error, size_t error_size);
+  /* [main-thread & active] Send zero force, stop accepting commands. */
+  int32_t (*deactivate)(void *instance);
+  /* [haptic-thread & inactive|active] Fill the latest measured state. */
+  int32_t (*read)(void *instance, double t, vfix_device_state *state);
+  /* [haptic-thread & active] Apply a command. Returns vfix_rw_status. */
+  int32_t (*write)(void *instance, double t, const vfix_device_command *cmd);
+  /* [thread-safe] */
+  void (*get_info)(void *instance, vfix_device_info *out);
+  /* [main-thread] As for fixtures; may be NULL when nothing is runtime. */
+  int32_t (*set_param)(void *instance, uint32_t index,
+                       const vfix_param_value *value, char *error,
+                       size_t error_size);
+} vfix_device_api;
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* VFIX_ABI_H */

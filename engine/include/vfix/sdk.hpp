@@ -1,0 +1,454 @@
+// The vfix C++ plugin SDK: one class and one macro per plugin.
+//
+//   #include <vfix/sdk.hpp>
+//   class Wall final : public vfix::sdk::Fixture {
+//    public:
+//     static constexpr const char* kName = "wall";
+//     static constexpr const char* kVersion = "1.0.0";
+//     static constexpr const char* kDescription = "A plane the tool cannot enter.";
+//     static constexpr auto kParams = vfix::sdk::schema(
+//         vfix::sdk::real("stiffness", "N/m", 500, 0, 5000, "Spring into the wall."));
+//     static constexpr uint32_t kStiffness = vfix::sdk::index_of(kParams, "stiffness");
+//     using Fixture::Fixture;
+//     uint32_t evaluate(const vfix::sdk::FixtureInput&, vfix::sdk::Elements) override;
+//     vfix_fixture_info info() const override;
+//   };
+//   VFIX_FIXTURE_PLUGIN(Wall)
+//
+// The SDK is header-only: a plugin links nothing of the engine. It turns the
+// C ABI of <vfix/abi.h> into virtual calls, keeps parameters in atomics so
+// that set_param is safe while the haptic thread evaluates, tracks the device
+// lifecycle, and catches every exception at the ABI boundary.
+#pragma once
+
+#include <vfix/abi.h>
+#include <vfix/frames.hpp>
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <memory>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace vfix::sdk {
+
+// ---------------------------------------------------------------------------
+// Schema declaration
+// ---------------------------------------------------------------------------
+
+constexpr vfix_param_desc real(const char* name, const char* unit, double def, double min,
+                               double max, const char* doc,
+                               uint32_t flags = VFIX_PARAM_FLAG_RUNTIME) {
+  return vfix_param_desc{name, VFIX_PARAM_REAL, flags, unit, def, {0, 0, 0}, min, max, "", doc};
+}
+constexpr vfix_param_desc integer(const char* name, double def, double min, double max,
+                                  const char* doc, uint32_t flags = 0) {
+  return vfix_param_desc{name, VFIX_PARAM_INT, flags, "", def, {0, 0, 0}, min, max, "", doc};
+}
+constexpr vfix_param_desc boolean(const char* name, bool def, const char* doc,
+                                  uint32_t flags = VFIX_PARAM_FLAG_RUNTIME) {
+  return vfix_param_desc{name, VFIX_PARAM_BOOL, flags, "", def ? 1.0 : 0.0, {0, 0, 0}, 0, 1,
+                         "", doc};
+}
+constexpr vfix_param_desc text(const char* name, const char* def, const char* doc) {
+  return vfix_param_desc{name, VFIX_PARAM_STRING, 0, "", 0, {0, 0, 0}, 0, 0, def, doc};
+}
+constexpr vfix_param_desc vec3(const char* name, const char* unit, double x, double y, double z,
+                               double min, double max, const char* doc,
+                               uint32_t flags = VFIX_PARAM_FLAG_RUNTIME) {
+  return vfix_param_desc{name, VFIX_PARAM_VEC3, flags, unit, 0, {x, y, z}, min, max, "", doc};
+}
+
+template <class... D>
+constexpr std::array<vfix_param_desc, sizeof...(D)> schema(D... d) {
+  return {d...};
+}
+
+namespace detail {
+constexpr bool same(const char* a, const char* b) {
+  while (*a != 0 && *a == *b) {
+    ++a;
+    ++b;
+  }
+  return *a == *b;
+}
+}  // namespace detail
+
+// Compile-time index of a parameter; an unknown name does not compile.
+template <std::size_t N>
+consteval uint32_t index_of(const std::array<vfix_param_desc, N>& params, const char* name) {
+  for (std::size_t i = 0; i < N; ++i) {
+    if (detail::same(params[i].name, name)) return static_cast<uint32_t>(i);
+  }
+  throw "vfix::sdk::index_of: no parameter of that name";
+}
+
+// Thrown by a plugin's constructor or configure() to refuse with a reason.
+struct Error : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// ---------------------------------------------------------------------------
+// Parameters: written on the main thread, read lock-free on the haptic thread
+// ---------------------------------------------------------------------------
+
+class Params {
+ public:
+  Params(const vfix_param_desc* desc, uint32_t count, const vfix_param_value* values)
+      : desc_(desc), count_(count), numbers_(new std::atomic<double>[count * 4u]) {
+    strings_.resize(count);
+    for (uint32_t i = 0; i < count; ++i) {
+      numbers_[4 * i].store(values[i].number, std::memory_order_relaxed);
+      for (int c = 0; c < 3; ++c)
+        numbers_[4 * i + 1 + c].store(values[i].vec[c], std::memory_order_relaxed);
+      if (values[i].string != nullptr) strings_[i] = values[i].string;
+    }
+  }
+
+  // [thread-safe] A REAL, INT or BOOL parameter.
+  double number(uint32_t i) const noexcept {
+    return numbers_[4 * i].load(std::memory_order_relaxed);
+  }
+  bool flag(uint32_t i) const noexcept { return number(i) != 0.0; }
+  // [thread-safe] A VEC3; an update in flight may be seen per component.
+  Vec3 vector(uint32_t i) const noexcept {
+    return Vec3(numbers_[4 * i + 1].load(std::memory_order_relaxed),
+                numbers_[4 * i + 2].load(std::memory_order_relaxed),
+                numbers_[4 * i + 3].load(std::memory_order_relaxed));
+  }
+  // [main-thread] A STRING parameter (fixed at creation).
+  const std::string& string(uint32_t i) const noexcept { return strings_[i]; }
+
+  // [main-thread] Check and store a runtime update. Returns false with a reason.
+  bool set(uint32_t i, const vfix_param_value& v, char* error, std::size_t error_size) {
+    auto fail = [&](const char* why) {
+      if (error != nullptr && error_size > 0)
+        std::snprintf(error, error_size, "parameter '%s': %s", i < count_ ? desc_[i].name : "?",
+                      why);
+      return false;
+    };
+    if (i >= count_) return fail("index out of range");
+    const vfix_param_desc& d = desc_[i];
+    if ((d.flags & VFIX_PARAM_FLAG_RUNTIME) == 0) return fail("cannot change while running");
+    auto in_range = [&](double x) { return x == x && x >= d.min && x <= d.max; };
+    switch (d.type) {
+      case VFIX_PARAM_REAL:
+      case VFIX_PARAM_INT:
+      case VFIX_PARAM_BOOL:
+        if (!in_range(v.number)) return fail("value outside its range");
+        numbers_[4 * i].store(v.number, std::memory_order_relaxed);
+        return true;
+      case VFIX_PARAM_VEC3:
+        for (int c = 0; c < 3; ++c)
+          if (!in_range(v.vec[c])) return fail("component outside its range");
+        for (int c = 0; c < 3; ++c)
+          numbers_[4 * i + 1 + c].store(v.vec[c], std::memory_order_relaxed);
+        return true;
+      default:
+        return fail("type cannot change while running");
+    }
+  }
+
+ private:
+  const vfix_param_desc* desc_;
+  uint32_t count_;
+  std::unique_ptr<std::atomic<double>[]> numbers_;
+  std::vector<std::string> strings_;
+};
+
+// What a constructor receives.
+struct Context {
+  const vfix_host* host;
+  const vfix_param_desc* params;
+  uint32_t param_count;
+  const vfix_param_value* values;
+};
+
+// Real-time-safe logging through the host (copied into a lock-free queue).
+inline void log(const vfix_host* host, vfix_log_level level, const char* text) noexcept {
+  if (host != nullptr && host->log != nullptr) host->log(host, level, text);
+}
+
+class PluginBase {
+ public:
+  explicit PluginBase(const Context& ctx)
+      : host_(ctx.host), params_(ctx.params, ctx.param_count, ctx.values) {}
+  virtual ~PluginBase() = default;
+  PluginBase(const PluginBase&) = delete;
+  PluginBase& operator=(const PluginBase&) = delete;
+
+  Params& params() noexcept { return params_; }
+  const Params& params() const noexcept { return params_; }
+  const vfix_host* host() const noexcept { return host_; }
+
+ private:
+  const vfix_host* host_;
+  Params params_;
+};
+
+// ---------------------------------------------------------------------------
+// Fixtures
+// ---------------------------------------------------------------------------
+
+struct FixtureInput {
+  double t;
+  Vec3 p_WT;
+  Mat3 R_WT;
+  Vec3 v_WT_W;
+  Vec3 w_WT_W;
+};
+
+using Elements = std::span<vfix_vf_element>;
+
+// Fill an element: frame C and zero gains. Set gains on the result.
+inline vfix_vf_element make_element(const Mat3& R_WC, const Vec3& p_WC) noexcept {
+  vfix_vf_element e{};
+  store(R_WC, e.R_WC);
+  store(p_WC, e.p_WC);
+  return e;
+}
+
+class Fixture : public PluginBase {
+ public:
+  using PluginBase::PluginBase;
+  // [haptic-thread] Write elements into `out`; return how many. Must not
+  // allocate, lock or block. An exception is caught and counted as a fault.
+  virtual uint32_t evaluate(const FixtureInput& in, Elements out) = 0;
+  // [thread-safe]
+  virtual vfix_fixture_info info() const = 0;
+};
+
+// ---------------------------------------------------------------------------
+// Devices
+// ---------------------------------------------------------------------------
+
+enum class Lifecycle : uint32_t { kUnconfigured, kInactive, kActive };
+
+class Device : public PluginBase {
+ public:
+  using PluginBase::PluginBase;
+  // [main-thread] unconfigured -> inactive. Throw sdk::Error to refuse.
+  virtual void configure() {}
+  // [main-thread] inactive -> active. Throw sdk::Error to refuse.
+  virtual void activate() {}
+  // [main-thread] active -> inactive. Must leave the device at zero force.
+  virtual void deactivate() {}
+  // [haptic-thread & inactive|active]
+  virtual vfix_rw_status read(double t, vfix_device_state& state) = 0;
+  // [haptic-thread & active]
+  virtual vfix_rw_status write(double t, const vfix_device_command& cmd) = 0;
+  // [thread-safe]
+  virtual vfix_device_info info() const = 0;
+
+  Lifecycle lifecycle() const noexcept { return state_.load(std::memory_order_acquire); }
+
+ private:
+  template <class T>
+  friend struct DeviceGlue;
+  std::atomic<Lifecycle> state_{Lifecycle::kUnconfigured};
+};
+
+// ---------------------------------------------------------------------------
+// ABI glue (what the macros expand to)
+// ---------------------------------------------------------------------------
+
+namespace detail {
+
+inline void write_error(char* error, std::size_t size, const char* text) {
+  if (error != nullptr && size > 0) std::snprintf(error, size, "%s", text);
+}
+
+template <class T, class Base>
+void* create(const vfix_host* host, const vfix_param_value* values, char* error,
+             std::size_t error_size) {
+  try {
+    Context ctx{host, T::kParams.data(), static_cast<uint32_t>(T::kParams.size()), values};
+    Base* p = new T(ctx);
+    return p;
+  } catch (const std::exception& e) {
+    write_error(error, error_size, e.what());
+  } catch (...) {
+    write_error(error, error_size, "unknown exception in constructor");
+  }
+  return nullptr;
+}
+
+template <class Base>
+void destroy(void* instance) {
+  delete static_cast<Base*>(instance);
+}
+
+template <class T, class Base, uint32_t Kind, const void* (*GetInterface)(const char*)>
+const vfix_plugin_descriptor* descriptor() {
+  static const vfix_plugin_descriptor d{VFIX_ABI_VERSION,
+                                        static_cast<uint32_t>(sizeof(vfix_plugin_descriptor)),
+                                        Kind,
+                                        static_cast<uint32_t>(T::kParams.size()),
+                                        T::kName,
+                                        T::kVersion,
+                                        T::kDescription,
+                                        T::kParams.data(),
+                                        &create<T, Base>,
+                                        &destroy<Base>,
+                                        GetInterface};
+  return &d;
+}
+
+}  // namespace detail
+
+template <class T>
+struct FixtureGlue {
+  static uint32_t evaluate(void* self, const vfix_fixture_input* in, vfix_vf_element* out,
+                           uint32_t capacity) {
+    try {
+      FixtureInput fi{in->t, as_vec3(in->p_WT), as_mat3(in->R_WT), as_vec3(in->v_WT_W),
+                      as_vec3(in->w_WT_W)};
+      const uint32_t n = static_cast<Fixture*>(self)->evaluate(fi, Elements(out, capacity));
+      return n <= capacity ? n : capacity;
+    } catch (...) {
+      return 0;  // a fault: the conformance suite reports the throw itself
+    }
+  }
+  static int32_t set_param(void* self, uint32_t index, const vfix_param_value* v, char* error,
+                           std::size_t error_size) {
+    try {
+      return static_cast<Fixture*>(self)->params().set(index, *v, error, error_size) ? 0 : 1;
+    } catch (...) {
+      detail::write_error(error, error_size, "exception in set_param");
+      return 1;
+    }
+  }
+  static void get_info(void* self, vfix_fixture_info* out) {
+    try {
+      *out = static_cast<Fixture*>(self)->info();
+      out->struct_size = sizeof(vfix_fixture_info);
+    } catch (...) {
+      *out = vfix_fixture_info{sizeof(vfix_fixture_info), 0, 0, 0};
+    }
+  }
+  static const void* get_interface(const char* id) {
+    static const vfix_fixture_api api{sizeof(vfix_fixture_api), 0, &evaluate, &set_param,
+                                      &get_info};
+    return std::strcmp(id, VFIX_FIXTURE_INTERFACE) == 0 ? &api : nullptr;
+  }
+};
+
+template <class T>
+struct DeviceGlue {
+  static Device* dev(void* self) { return static_cast<Device*>(self); }
+  static int32_t configure(void* self, char* error, std::size_t size) {
+    Device* d = dev(self);
+    if (d->lifecycle() != Lifecycle::kUnconfigured) {
+      detail::write_error(error, size, "configure: device is not unconfigured");
+      return 1;
+    }
+    try {
+      d->configure();
+    } catch (const std::exception& e) {
+      detail::write_error(error, size, e.what());
+      return 1;
+    } catch (...) {
+      detail::write_error(error, size, "unknown exception in configure");
+      return 1;
+    }
+    d->state_.store(Lifecycle::kInactive, std::memory_order_release);
+    return 0;
+  }
+  static int32_t activate(void* self, char* error, std::size_t size) {
+    Device* d = dev(self);
+    if (d->lifecycle() != Lifecycle::kInactive) {
+      detail::write_error(error, size, "activate: device is not inactive");
+      return 1;
+    }
+    try {
+      d->activate();
+    } catch (const std::exception& e) {
+      detail::write_error(error, size, e.what());
+      return 1;
+    } catch (...) {
+      detail::write_error(error, size, "unknown exception in activate");
+      return 1;
+    }
+    d->state_.store(Lifecycle::kActive, std::memory_order_release);
+    return 0;
+  }
+  static int32_t deactivate(void* self) {
+    Device* d = dev(self);
+    if (d->lifecycle() != Lifecycle::kActive) return 1;
+    // Refuse commands first, so a write racing with us cannot re-arm a force.
+    d->state_.store(Lifecycle::kInactive, std::memory_order_release);
+    try {
+      d->deactivate();
+    } catch (...) {
+      return 1;
+    }
+    return 0;
+  }
+  static int32_t read(void* self, double t, vfix_device_state* s) {
+    Device* d = dev(self);
+    if (d->lifecycle() == Lifecycle::kUnconfigured) return VFIX_RW_ERROR;
+    try {
+      return d->read(t, *s);
+    } catch (...) {
+      return VFIX_RW_ERROR;
+    }
+  }
+  static int32_t write(void* self, double t, const vfix_device_command* c) {
+    Device* d = dev(self);
+    if (d->lifecycle() != Lifecycle::kActive) return VFIX_RW_ERROR;
+    try {
+      return d->write(t, *c);
+    } catch (...) {
+      return VFIX_RW_ERROR;
+    }
+  }
+  static void get_info(void* self, vfix_device_info* out) {
+    try {
+      *out = dev(self)->info();
+      out->struct_size = sizeof(vfix_device_info);
+    } catch (...) {
+      *out = vfix_device_info{sizeof(vfix_device_info), 0, 0, 0, 0, 0};
+    }
+  }
+  static int32_t set_param(void* self, uint32_t index, const vfix_param_value* v, char* error,
+                           std::size_t error_size) {
+    try {
+      return dev(self)->params().set(index, *v, error, error_size) ? 0 : 1;
+    } catch (...) {
+      detail::write_error(error, error_size, "exception in set_param");
+      return 1;
+    }
+  }
+  static const void* get_interface(const char* id) {
+    static const vfix_device_api api{sizeof(vfix_device_api), 0,     &configure, &activate,
+                                     &deactivate,             &read, &write,     &get_info,
+                                     &set_param};
+    return std::strcmp(id, VFIX_DEVICE_INTERFACE) == 0 ? &api : nullptr;
+  }
+};
+
+}  // namespace vfix::sdk
+
+#define VFIX_DEFINE_ENTRY_(DESCRIPTOR_EXPR)                                            \
+  extern "C" VFIX_EXPORT const vfix_plugin_descriptor* vfix_plugin_entry(void) {        \
+    return DESCRIPTOR_EXPR;                                                            \
+  }
+
+// One fixture class per shared library.
+#define VFIX_FIXTURE_PLUGIN(Class)                                                     \
+  VFIX_DEFINE_ENTRY_((::vfix::sdk::detail::descriptor<                                  \
+                      Class, ::vfix::sdk::Fixture, VFIX_KIND_FIXTURE,                  \
+                      &::vfix::sdk::FixtureGlue<Class>::get_interface>()))
+
+// One device class per shared library.
+#define VFIX_DEVICE_PLUGIN(Class)                                                      \
+  VFIX_DEFINE_ENTRY_((::vfix::sdk::detail::descriptor<                                  \
+                      Class, ::vfix::sdk::Device, VFIX_KIND_DEVICE,                    \
+                      &::vfix::sdk::DeviceGlue<Class>::get_interface>()))

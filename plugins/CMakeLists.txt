@@ -1,0 +1,2 @@
+add_subdirectory(fixtures)
+add_subdirectory(devices)

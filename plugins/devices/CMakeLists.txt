@@ -1,0 +1,1 @@
+# bundled devices plugins: one add_subdirectory per plugin

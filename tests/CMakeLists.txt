@@ -1,0 +1,25 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# vfix_add_test(<name> SOURCES <files...> [LIBRARIES <targets...>] [LABELS <labels...>])
+# One GoogleTest executable, its tests discovered into ctest.
+# Label "concurrency" marks tests that the TSan preset runs.
+function(vfix_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE vfix_engine GTest::gtest GTest::gtest_main ${ARG_LIBRARIES})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS "${ARG_LABELS}" ENVIRONMENT "VFIX_TEST_PLUGIN_DIR=${PROJECT_BINARY_DIR}/tests/plugins")
+endfunction()
+
+# Plugins that only tests load (deliberately broken ones among them).
+set(VFIX_TEST_PLUGIN_DIR ${PROJECT_BINARY_DIR}/tests/plugins)
+
+add_subdirectory(unit/concurrency)
+add_subdirectory(unit/loop)
+add_subdirectory(unit/plugin)
+add_subdirectory(unit/render)
+add_subdirectory(plugins)
+add_subdirectory(sim)
+add_subdirectory(integration)
