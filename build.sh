@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# vfix's one entry point for people and CI.
+#   ./build.sh demo   build (Release) and run the default simulated scene for 10 s
+#   ./build.sh test   build and run the whole test suite (Release, then the
+#                     ASan+UBSan preset, then the TSan preset on the concurrency tests)
+#   ./build.sh deps   only install the Debian packages that are missing
+# Every dependency is a Debian 12 package; missing ones are installed with apt-get.
+set -euo pipefail
+cd "$(dirname "$0")"
+
+PACKAGES=(
+  cmake ninja-build g++ clang pkg-config
+  libeigen3-dev libcgal-dev libembree-dev libnlopt-cxx-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+ensure_packages() {
+  local missing=()
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if [ ${#missing[@]} -eq 0 ]; then return 0; fi
+  echo "build.sh: installing missing Debian packages: ${missing[*]}"
+  local sudo=""
+  if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
+
+build() {  # build <preset> [targets...]
+  local preset=$1; shift
+  cmake --preset "$preset" >/dev/null
+  if [ $# -gt 0 ]; then
+    cmake --build --preset "$preset" --target "$@"
+  else
+    cmake --build --preset "$preset"
+  fi
+}
+
+cmd=${1:-demo}
+case "$cmd" in
+  deps)
+    ensure_packages
+    ;;
+  demo)
+    ensure_packages
+    build release
+    exec build/release/bin/vfix run --master sim_master --slave sim_slave --fixture wall --seconds 10
+    ;;
+  test)
+    ensure_packages
+    start=$(date +%s)
+    build release
+    ctest --preset release
+    build debug
+    ctest --preset debug
+    build tsan vfix_concurrency_tests
+    ctest --preset tsan
+    echo "build.sh: whole suite passed in $(( $(date +%s) - start )) s"
+    ;;
+  *)
+    echo "usage: ./build.sh demo | test | deps" >&2
+    exit 2
+    ;;
+esac
