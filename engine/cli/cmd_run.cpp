@@ -1,0 +1,232 @@
+// vfix run --master NAME --slave NAME --fixture NAME... --seconds S [--rate HZ] [--json]
+//
+// The foundation's way to run a scene until the DSL lands: name the device
+// and fixture plugins, set their parameters with --set plugin.param=value,
+// run the haptic loop, print the rate report.
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <memory>
+#include <thread>
+
+#include "cli/args.hpp"
+#include "cli/commands.hpp"
+#include "cli/plugin_env.hpp"
+#include "cli/scene_report.hpp"
+#include "core/json_writer.hpp"
+#include "loop/haptic_loop.hpp"
+#include "loop/report.hpp"
+#include "plugin/host.hpp"
+#include "plugin/instance.hpp"
+#include "plugin/params.hpp"
+#include "scene/teleop_scene.hpp"
+
+namespace vfix::cli {
+
+namespace {
+
+std::atomic<HapticLoop*> g_running_loop{nullptr};
+
+extern "C" void on_interrupt(int) {
+  // Async-signal-safe: a lock-free atomic load and a relaxed store inside.
+  if (HapticLoop* loop = g_running_loop.load()) loop->request_stop();
+}
+
+const char* kind_name(vfix_kind k) {
+  switch (k) {
+    case VFIX_KIND_FIXTURE: return "fixture";
+    case VFIX_KIND_BEHAVIOR: return "behavior";
+    case VFIX_KIND_DEVICE: return "device";
+  }
+  return "plugin";
+}
+
+// One plugin the command line names, with its parameters.
+struct Named {
+  std::string role;  // "master", "slave", "fixture"
+  const PluginEntry* entry = nullptr;
+  std::unique_ptr<ParamSet> params;
+};
+
+const PluginEntry* resolve(const Registry& reg, vfix_kind kind, const std::string& name,
+                           std::string* error) {
+  if (const PluginEntry* e = reg.find(kind, name)) return e;
+  *error = std::string("no ") + kind_name(kind) + " plugin named '" + name + "'";
+  const auto near = reg.suggest(kind, name);
+  if (!near.empty()) *error += " (did you mean '" + near.front() + "'?)";
+  return nullptr;
+}
+
+// --set applies to the plugin named by its prefix: a role (master, slave) or
+// a plugin name (wall, sim_master).
+bool apply_set(std::vector<Named>& named, const std::string& text, std::string* error) {
+  const auto dot = text.find('.');
+  const auto eq = text.find('=');
+  if (dot == std::string::npos || eq == std::string::npos || dot > eq) {
+    *error = "--set '" + text + "': expected plugin.param=value (e.g. wall.stiffness=800)";
+    return false;
+  }
+  const std::string target = text.substr(0, dot);
+  bool applied = false;
+  for (Named& n : named) {
+    if (n.role != target && n.entry->desc->name != target) continue;
+    if (!n.params->parse_assignment(text.substr(dot + 1), error)) return false;
+    applied = true;
+  }
+  if (!applied) {
+    *error = "--set '" + text + "': no plugin or role named '" + target + "' in this run";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+int cmd_run(int argc, char** argv) {
+  const std::vector<OptionSpec> specs = {
+      {"master", true, false, "master device plugin (default sim_master)"},
+      {"slave", true, false, "slave device plugin (default sim_slave; 'none' for no slave)"},
+      {"fixture", true, true, "fixture plugin rendered on the master (repeatable)"},
+      {"seconds", true, false, "run time in s (default 10)"},
+      {"rate", true, false, "loop rate in Hz, 100 to 20000 (default 1000)"},
+      {"free-run", false, false, "no sleeping: report the highest sustainable rate"},
+      {"set", true, true, "plugin.param=value, with a unit where the parameter has one"},
+      {"watchdog", true, false, "device silence in s after which force is zeroed"},
+      {"plugins", true, true, "also scan DIR for plugins"},
+      {"rt-fifo", false, false, "ask for SCHED_FIFO (reported if refused)"},
+      {"rt-mlock", false, false, "lock memory with mlockall (reported if refused)"},
+      {"rt-cpu", true, false, "pin the haptic thread to this CPU"},
+      {"json", false, false, "print the report as JSON"},
+      {"help", false, false, "show this help"},
+  };
+  std::string error;
+  auto args = Args::parse(argc, argv, 2, specs, &error);
+  auto fail_usage = [&](const std::string& why) {
+    std::fprintf(stderr, "vfix run: %s\n", why.c_str());
+    return 2;
+  };
+  if (!args) return fail_usage(error);
+  if (args->flag("help")) {
+    std::printf("%s", usage("run", "[options]", specs).c_str());
+    return 0;
+  }
+  if (!args->positional().empty())
+    return fail_usage("unexpected argument '" + args->positional().front() + "'");
+
+  LoopConfig config;
+  config.seconds = 10;
+  if (auto s = args->number("seconds", 0.001, 1e6, &error)) config.seconds = *s;
+  if (!error.empty()) return fail_usage(error);
+  if (auto r = args->number("rate", 100, 20000, &error)) config.rate_hz = *r;
+  if (!error.empty()) return fail_usage(error);
+  config.free_run = args->flag("free-run");
+  config.rt.fifo = args->flag("rt-fifo");
+  config.rt.lock_memory = args->flag("rt-mlock");
+  if (auto c = args->number("rt-cpu", 0, 1023, &error)) config.rt.cpu = static_cast<int>(*c);
+  if (!error.empty()) return fail_usage(error);
+  SceneOptions scene_options;
+  if (auto w = args->number("watchdog", 0.001, 10, &error)) scene_options.watchdog_s = *w;
+  if (!error.empty()) return fail_usage(error);
+
+  Registry registry;
+  load_plugins(registry, args->values("plugins"));
+  print_refusals(registry);
+
+  std::vector<Named> named;
+  auto add = [&](const std::string& role, vfix_kind kind, const std::string& name) {
+    const PluginEntry* e = resolve(registry, kind, name, &error);
+    if (e == nullptr) return false;
+    named.push_back(Named{role, e, std::make_unique<ParamSet>(*e->desc)});
+    return true;
+  };
+  if (!add("master", VFIX_KIND_DEVICE, args->value("master").value_or("sim_master")))
+    return fail_usage(error);
+  const std::string slave_name = args->value("slave").value_or("sim_slave");
+  if (slave_name != "none" && !add("slave", VFIX_KIND_DEVICE, slave_name)) return fail_usage(error);
+  for (const auto& f : args->values("fixture"))
+    if (!add("fixture", VFIX_KIND_FIXTURE, f)) return fail_usage(error);
+  for (const auto& s : args->values("set"))
+    if (!apply_set(named, s, &error)) return fail_usage(error);
+
+  Host host;
+  std::unique_ptr<DeviceInstance> master, slave;
+  std::vector<std::unique_ptr<FixtureInstance>> fixtures;
+  for (Named& n : named) {
+    if (n.role == "fixture") {
+      auto f = FixtureInstance::create(*n.entry, *n.params, host.get(), &error);
+      if (!f) return fail_usage(std::string(n.entry->desc->name) + ": " + error);
+      fixtures.push_back(std::move(f));
+      continue;
+    }
+    auto d = DeviceInstance::create(*n.entry, *n.params, host.get(), &error);
+    if (!d) return fail_usage(std::string(n.entry->desc->name) + ": " + error);
+    if (!d->configure(&error) || !d->activate(&error)) {
+      std::fprintf(stderr, "vfix run: %s %s: %s\n", n.role.c_str(), n.entry->desc->name,
+                   error.c_str());
+      return 1;
+    }
+    (n.role == "master" ? master : slave) = std::move(d);
+  }
+
+  std::vector<FixtureInstance*> fixture_ptrs;
+  for (auto& f : fixtures) fixture_ptrs.push_back(f.get());
+  TeleopScene scene(*master, slave.get(), fixture_ptrs, scene_options);
+
+  std::unique_ptr<HapticLoop> loop;
+  try {
+    loop = std::make_unique<HapticLoop>(config);
+  } catch (const std::exception& e) {
+    return fail_usage(e.what());
+  }
+
+  // The loop runs on its own thread; this one drains the plugins' log queue
+  // so that a plugin's message never makes the haptic thread wait.
+  g_running_loop.store(loop.get());
+  std::signal(SIGINT, on_interrupt);
+  std::signal(SIGTERM, on_interrupt);
+  LoopReport report;
+  std::atomic<bool> done{false};
+  std::thread runner([&] {
+    report = loop->run(scene);
+    done.store(true);
+  });
+  auto drain = [&] {
+    host.drain([](int level, std::string_view text) {
+      std::fprintf(stderr, "vfix: [%s] %.*s\n", level >= VFIX_LOG_ERROR ? "error"
+                                               : level >= VFIX_LOG_WARN ? "warn" : "info",
+                   static_cast<int>(text.size()), text.data());
+    });
+  };
+  while (!done.load()) {
+    drain();
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  runner.join();
+  g_running_loop.store(nullptr);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  master->deactivate();
+  if (slave) slave->deactivate();
+  drain();
+
+  std::vector<RunPlugin> plugins;
+  for (const Named& n : named)
+    plugins.push_back(RunPlugin{n.role, n.entry->desc->name, n.entry->desc->version});
+  if (args->flag("json")) {
+    JsonWriter w;
+    w.begin_object();
+    w.key("loop");
+    write_report_json(w, report);
+    w.key("scene");
+    write_scene_json(w, scene, plugins);
+    w.end_object();
+    std::printf("%s\n", w.str().c_str());
+  } else {
+    std::printf("%s", format_report_text(report).c_str());
+    std::printf("%s", format_scene_text(scene, plugins).c_str());
+  }
+  return 0;
+}
+
+}  // namespace vfix::cli

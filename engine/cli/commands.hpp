@@ -1,0 +1,10 @@
+// The `vfix` subcommands. Each returns the process exit code:
+// 0 success, 1 the work failed (a check or a run), 2 bad usage.
+#pragma once
+
+namespace vfix::cli {
+
+int cmd_run(int argc, char** argv);
+int cmd_plugins(int argc, char** argv);
+
+}  // namespace vfix::cli

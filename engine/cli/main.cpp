@@ -1,0 +1,43 @@
+// vfix: the command. One subcommand per file (cmd_*.cpp).
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "cli/commands.hpp"
+#include "core/version.hpp"
+
+namespace {
+
+void print_help() {
+  std::printf(
+      "vfix %s: haptic rendering engine for model-mediated telemanipulation\n"
+      "\n"
+      "usage: vfix <command> [options]\n"
+      "\n"
+      "commands:\n"
+      "  run       run a scene: devices, fixtures and the haptic loop, then print the rate report\n"
+      "  plugins   list the plugins found on the plugin path, with their parameters\n"
+      "  version   print the version\n"
+      "\n"
+      "`vfix <command> --help` describes a command's options.\n",
+      vfix::version());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || std::strcmp(argv[1], "help") == 0 || std::strcmp(argv[1], "--help") == 0 ||
+      std::strcmp(argv[1], "-h") == 0) {
+    print_help();
+    return argc < 2 ? 2 : 0;
+  }
+  const std::string cmd = argv[1];
+  if (cmd == "run") return vfix::cli::cmd_run(argc, argv);
+  if (cmd == "plugins") return vfix::cli::cmd_plugins(argc, argv);
+  if (cmd == "version" || cmd == "--version") {
+    std::printf("vfix %s\n", vfix::version());
+    return 0;
+  }
+  std::fprintf(stderr, "vfix: unknown command '%s'; try `vfix help`\n", cmd.c_str());
+  return 2;
+}

@@ -1,0 +1,94 @@
+#include "cli/scene_report.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace vfix::cli {
+
+namespace {
+
+double mean_force(const SceneStats& s) {
+  return s.ticks > 0 ? s.master_force_sum / static_cast<double>(s.ticks) : 0.0;
+}
+
+void write_vec(JsonWriter& w, const Vec3& v) {
+  w.begin_array();
+  for (int i = 0; i < 3; ++i) w.value(v[i]);
+  w.end_array();
+}
+
+}  // namespace
+
+std::string format_scene_text(const TeleopScene& scene, const std::vector<RunPlugin>& plugins) {
+  const SceneStats& s = scene.stats();
+  std::string out = "scene\n";
+  char buf[256];
+  for (const auto& p : plugins) {
+    std::snprintf(buf, sizeof buf, "  %-8s %s %s\n", p.role.c_str(), p.name.c_str(),
+                  p.version.c_str());
+    out += buf;
+  }
+  std::snprintf(buf, sizeof buf,
+                "  master force     max %.3f N, mean %.3f N, limit %.3f N, saturated %llu ticks\n",
+                s.master_force_max, mean_force(s), scene.master_force_limit(),
+                static_cast<unsigned long long>(s.saturated_ticks));
+  out += buf;
+  std::snprintf(buf, sizeof buf, "  fixture active   %llu of %llu ticks\n",
+                static_cast<unsigned long long>(s.active_element_ticks),
+                static_cast<unsigned long long>(s.ticks));
+  out += buf;
+  std::snprintf(buf, sizeof buf, "  slave force      max %.3f N (measured)\n", s.slave_force_max);
+  out += buf;
+  std::snprintf(buf, sizeof buf,
+                "  watchdog         %llu trips, %llu silent ticks (zero force sent)\n",
+                static_cast<unsigned long long>(s.watchdog_trips),
+                static_cast<unsigned long long>(s.watchdog_ticks));
+  out += buf;
+  std::snprintf(buf, sizeof buf,
+                "  device errors    master read %llu write %llu, slave read %llu write %llu\n",
+                static_cast<unsigned long long>(s.master_read_errors),
+                static_cast<unsigned long long>(s.master_write_errors),
+                static_cast<unsigned long long>(s.slave_read_errors),
+                static_cast<unsigned long long>(s.slave_write_errors));
+  out += buf;
+  std::snprintf(buf, sizeof buf,
+                "  master tool      final (%.2f, %.2f, %.2f) mm, lowest z %.3f mm\n",
+                1e3 * s.master_p_final.x(), 1e3 * s.master_p_final.y(),
+                1e3 * s.master_p_final.z(),
+                std::isfinite(s.master_p_min_z) ? 1e3 * s.master_p_min_z : 0.0);
+  out += buf;
+  return out;
+}
+
+void write_scene_json(JsonWriter& w, const TeleopScene& scene,
+                      const std::vector<RunPlugin>& plugins) {
+  const SceneStats& s = scene.stats();
+  w.begin_object();
+  w.key("plugins").begin_array();
+  for (const auto& p : plugins) {
+    w.begin_object().field("role", p.role).field("name", p.name).field("version", p.version);
+    w.end_object();
+  }
+  w.end_array();
+  w.field("ticks", s.ticks);
+  w.field("fixture_active_ticks", s.active_element_ticks);
+  w.field("saturated_ticks", s.saturated_ticks);
+  w.field("master_force_max_N", s.master_force_max);
+  w.field("master_force_mean_N", mean_force(s));
+  w.field("master_force_limit_N", scene.master_force_limit());
+  w.field("slave_force_max_N", s.slave_force_max);
+  w.field("watchdog_trips", s.watchdog_trips);
+  w.field("watchdog_silent_ticks", s.watchdog_ticks);
+  w.key("device_errors").begin_object();
+  w.field("master_read", s.master_read_errors).field("master_write", s.master_write_errors);
+  w.field("slave_read", s.slave_read_errors).field("slave_write", s.slave_write_errors);
+  w.end_object();
+  w.key("master_p_final_m");
+  write_vec(w, s.master_p_final);
+  w.key("slave_p_final_m");
+  write_vec(w, s.slave_p_final);
+  w.field("master_p_min_z_m", std::isfinite(s.master_p_min_z) ? s.master_p_min_z : 0.0);
+  w.end_object();
+}
+
+}  // namespace vfix::cli
