@@ -1,1 +1,30 @@
-# tests: integration
+# End-to-end: the `vfix` command, the scene with the bundled plugins, and an
+# out-of-tree plugin built against the installed SDK.
+vfix_add_test(vfix_cli_test SOURCES cli_test.cpp LABELS integration)
+target_compile_definitions(vfix_cli_test PRIVATE
+  VFIX_BINARY="$<TARGET_FILE:vfix>" VFIX_BUILD_PLUGIN_DIR="${VFIX_PLUGIN_OUTPUT_DIR}")
+add_dependencies(vfix_cli_test vfix)
+get_property(_bundled GLOBAL PROPERTY VFIX_BUNDLED_PLUGINS)
+if(_bundled)
+  add_dependencies(vfix_cli_test ${_bundled})
+endif()
+
+if(TARGET vfix_rtguard)
+  vfix_add_test(vfix_scene_alloc_test SOURCES scene_alloc_test.cpp
+    LIBRARIES "$<LINK_LIBRARY:WHOLE_ARCHIVE,vfix_rtguard>" LABELS integration)
+  target_compile_definitions(vfix_scene_alloc_test PRIVATE
+    VFIX_BUILD_PLUGIN_DIR="${VFIX_PLUGIN_OUTPUT_DIR}")
+  set_target_properties(vfix_scene_alloc_test PROPERTIES ENABLE_EXPORTS ON)
+  if(_bundled)
+    add_dependencies(vfix_scene_alloc_test ${_bundled})
+  endif()
+endif()
+
+# Installs into a temporary prefix: not under sanitizers, whose runtimes the
+# out-of-tree build would not link.
+if(NOT VFIX_SANITIZE)
+  add_test(NAME vfix_out_of_tree_plugin
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree_test.sh ${PROJECT_BINARY_DIR}
+            ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree)
+  set_tests_properties(vfix_out_of_tree_plugin PROPERTIES LABELS integration TIMEOUT 300)
+endif()
