@@ -1,0 +1,225 @@
+#include "loop/haptic_loop.hpp"
+
+#include <sys/mman.h>
+
+#include <cmath>
+#include <cstring>
+#include <exception>
+#include <memory>
+#include <stdexcept>
+#include <thread>
+
+#include "core/clock.hpp"
+#include "core/rt_guard.hpp"
+#include "loop/histogram.hpp"
+#include "loop/realtime.hpp"
+#include "loop/wait.hpp"
+
+namespace vfix {
+namespace {
+
+// Touched before timing so that no tick takes a page fault growing the stack.
+constexpr std::size_t kStackPrefaultBytes = 256 * 1024;
+
+[[gnu::noinline]] void prefault_stack() noexcept {
+  unsigned char block[kStackPrefaultBytes];
+  std::memset(block, 0, sizeof block);
+  // The compiler must believe the bytes are used, or it drops the stores.
+  asm volatile("" : : "r"(block) : "memory");
+}
+
+// Everything the haptic thread writes, preallocated on the main thread and
+// read there only after join() (which orders it).
+struct Recorder {
+  LatencyHistogram read, evaluate, write, compute, jitter;
+  uint64_t ticks = 0;
+  int64_t start_ns = 0;        // first deadline (fixed) or first tick start (free run)
+  int64_t end_ns = 0;          // end of the last tick
+  int64_t first_tick_ns = 0;   // start of tick 0
+  int64_t last_tick_ns = 0;    // start of the last tick
+  uint64_t deadline_misses = 0;
+  uint64_t skipped_deadlines = 0;
+  StopReason stop_reason = StopReason::tick_limit;
+  RealtimeApplied realtime;
+  rt::Counts counts;
+  rt::Features features;
+  std::exception_ptr error;
+};
+
+class Ticker {
+ public:
+  Ticker(const LoopConfig& c, const std::atomic<bool>& stop, TickHandler& h, Recorder& rec) noexcept
+      : c_(c), stop_(stop), h_(h), rec_(rec) {}
+
+  // One tick: the three phases, timed. Returns the end time.
+  int64_t tick(const TickContext& ctx, int64_t t0) noexcept {
+    h_.read(ctx);
+    const int64_t t1 = monotonic_ns();
+    h_.evaluate(ctx);
+    const int64_t t2 = monotonic_ns();
+    h_.write(ctx);
+    const int64_t t3 = monotonic_ns();
+    rec_.read.record(t1 - t0);
+    rec_.evaluate.record(t2 - t1);
+    rec_.write.record(t3 - t2);
+    rec_.compute.record(t3 - t0);
+    if (rec_.ticks == 0) rec_.first_tick_ns = t0;
+    rec_.last_tick_ns = t0;
+    rec_.end_ns = t3;
+    ++rec_.ticks;
+    return t3;
+  }
+
+  bool stop_before_tick() noexcept {
+    if (stop_.load(std::memory_order_relaxed)) {
+      rec_.stop_reason = StopReason::requested;
+      return true;
+    }
+    if (c_.max_ticks != 0 && rec_.ticks >= c_.max_ticks) {
+      rec_.stop_reason = StopReason::tick_limit;
+      return true;
+    }
+    return false;
+  }
+
+  void run_fixed() noexcept {
+    const double ns_per_slot = 1e9 / c_.rate_hz;
+    const double period_s = 1.0 / c_.rate_hz;
+    const auto spin_ns = static_cast<int64_t>(std::llround(c_.spin_s * 1e9));
+    // Slots whose scheduled time is before `seconds`; the tolerance keeps
+    // 0.05 s at 1 kHz at 50 slots despite rounding.
+    const uint64_t slot_limit =
+        c_.seconds > 0 ? static_cast<uint64_t>(std::ceil(c_.seconds * c_.rate_hz - 1e-6)) : UINT64_MAX;
+    // One period of lead, so that tick 0 is a real, on-time wake-up.
+    const int64_t start = monotonic_ns() + static_cast<int64_t>(std::llround(ns_per_slot));
+    auto deadline_of = [&](uint64_t slot) {
+      return start + static_cast<int64_t>(std::llround(static_cast<double>(slot) * ns_per_slot));
+    };
+    rec_.start_ns = start;
+    rec_.end_ns = start;
+    uint64_t slot = 0;
+    for (;;) {
+      if (stop_before_tick()) return;
+      if (slot >= slot_limit) {
+        rec_.stop_reason = StopReason::duration;
+        return;
+      }
+      const int64_t deadline = deadline_of(slot);
+      wait_until(deadline, spin_ns);
+      const int64_t t0 = monotonic_ns();
+      rec_.jitter.record(t0 - deadline);
+      const TickContext ctx{rec_.ticks, static_cast<double>(slot) * period_s, period_s};
+      const int64_t end = tick(ctx, t0);
+      if (end > deadline_of(slot + 1)) {
+        ++rec_.deadline_misses;
+        // First grid deadline strictly after `end`.
+        uint64_t next = static_cast<uint64_t>(static_cast<double>(end - start) / ns_per_slot) + 1;
+        while (deadline_of(next) <= end) ++next;
+        while (next > slot + 2 && deadline_of(next - 1) > end) --next;
+        rec_.skipped_deadlines += next - slot - 1;
+        slot = next;
+      } else {
+        ++slot;
+      }
+    }
+  }
+
+  void run_free() noexcept {
+    const auto limit_ns = static_cast<int64_t>(std::llround(c_.seconds * 1e9));
+    const int64_t start = monotonic_ns();
+    rec_.start_ns = start;
+    rec_.end_ns = start;
+    int64_t prev = start;
+    for (;;) {
+      if (stop_before_tick()) return;
+      const int64_t t0 = monotonic_ns();
+      if (limit_ns > 0 && t0 - start >= limit_ns) {
+        rec_.stop_reason = StopReason::duration;
+        return;
+      }
+      const double dt = rec_.ticks == 0 ? 1.0 / c_.rate_hz : static_cast<double>(t0 - prev) * 1e-9;
+      prev = t0;
+      tick(TickContext{rec_.ticks, static_cast<double>(t0 - start) * 1e-9, dt}, t0);
+    }
+  }
+
+ private:
+  const LoopConfig& c_;
+  const std::atomic<bool>& stop_;
+  TickHandler& h_;
+  Recorder& rec_;
+};
+
+void haptic_thread(const LoopConfig& c, const std::atomic<bool>& stop, TickHandler& handler,
+                   Recorder& rec) {
+  try {
+    rec.realtime = apply_realtime(c.rt);
+    prefault_stack();
+    handler.on_start();
+  } catch (...) {
+    rec.error = std::current_exception();
+    if (rec.realtime.memory_locked) munlockall();
+    return;
+  }
+  // Counting starts here: from now on the thread must not allocate, lock or
+  // throw, and the report says whether it did.
+  rt::reset();
+  rt::arm();
+  Ticker ticker(c, stop, handler, rec);
+  if (c.free_run) ticker.run_free();
+  else ticker.run_fixed();
+  rt::disarm();
+  rec.counts = rt::counts();
+  rec.features = rt::features();
+  if (rec.realtime.memory_locked) munlockall();
+}
+
+LoopReport make_report(const LoopConfig& c, const Recorder& rec) {
+  LoopReport r;
+  r.ticks = rec.ticks;
+  r.free_run = c.free_run;
+  r.target_rate_hz = c.free_run ? 0.0 : c.rate_hz;
+  r.elapsed_s = rec.ticks ? static_cast<double>(rec.end_ns - rec.start_ns) * 1e-9 : 0.0;
+  const int64_t span = rec.last_tick_ns - rec.first_tick_ns;
+  r.achieved_rate_hz =
+      rec.ticks >= 2 && span > 0 ? static_cast<double>(rec.ticks - 1) / (static_cast<double>(span) * 1e-9) : 0.0;
+  r.stop_reason = rec.stop_reason;
+  r.read = rec.read.stats();
+  r.evaluate = rec.evaluate.stats();
+  r.write = rec.write.stats();
+  r.compute = rec.compute.stats();
+  r.jitter = rec.jitter.stats();
+  r.deadline_misses = rec.deadline_misses;
+  r.skipped_deadlines = rec.skipped_deadlines;
+  r.compute_histogram = rec.compute.nonempty_buckets();
+  r.realtime_notes = rec.realtime.notes;
+  r.rt_guard.available = rec.features.allocations;
+  r.rt_guard.locks_counted = rec.features.locks;
+  r.rt_guard.throws_counted = rec.features.throws;
+  r.rt_guard.allocations = rec.counts.allocations;
+  r.rt_guard.frees = rec.counts.frees;
+  r.rt_guard.locks = rec.counts.locks;
+  r.rt_guard.throws = rec.counts.throws;
+  return r;
+}
+
+}  // namespace
+
+HapticLoop::HapticLoop(LoopConfig config) : config_(config) { validate(config_); }
+
+LoopReport HapticLoop::run(TickHandler& handler) {
+  if (running_.exchange(true)) throw std::logic_error("HapticLoop::run: this loop is already running");
+  struct Running {
+    std::atomic<bool>& flag;
+    ~Running() { flag.store(false); }
+  } running{running_};
+
+  // Allocated (and zero-filled, so faulted in) here, before the thread exists.
+  auto rec = std::make_unique<Recorder>();
+  std::thread haptic([&] { haptic_thread(config_, stop_, handler, *rec); });
+  haptic.join();
+  if (rec->error) std::rethrow_exception(rec->error);
+  return make_report(config_, *rec);
+}
+
+}  // namespace vfix

@@ -1,0 +1,55 @@
+#include "loop/realtime.hpp"
+
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
+
+#include <cerrno>
+#include <cstring>
+
+namespace vfix {
+namespace {
+
+std::string refused(const std::string& what, int err, const char* hint) {
+  std::string s = what + ": refused: " + std::strerror(err);
+  if (hint != nullptr && *hint != '\0') s += std::string(" (") + hint + ")";
+  return s;
+}
+
+}  // namespace
+
+RealtimeApplied apply_realtime(const RealtimeOptions& o) {
+  RealtimeApplied out;
+  if (o.cpu >= 0) {
+    const std::string what = "CPU affinity " + std::to_string(o.cpu);
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(o.cpu, &set);
+    const int err = pthread_setaffinity_np(pthread_self(), sizeof set, &set);
+    out.notes.push_back(err == 0 ? what + ": applied"
+                                 : refused(what, err, "no such CPU, or not allowed by the cpuset"));
+  }
+  if (o.lock_memory) {
+    const std::string what = "mlockall(MCL_CURRENT|MCL_FUTURE)";
+    if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
+      out.memory_locked = true;
+      out.notes.push_back(what + ": applied for the run");
+    } else {
+      const int err = errno;
+      out.notes.push_back(refused(what, err, "raise RLIMIT_MEMLOCK or grant CAP_IPC_LOCK"));
+    }
+  }
+  if (o.fifo) {
+    const std::string what = "SCHED_FIFO priority " + std::to_string(o.fifo_priority);
+    sched_param param{};
+    param.sched_priority = o.fifo_priority;
+    const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
+    out.notes.push_back(err == 0 ? what + ": applied"
+                                 : refused(what, err, "needs CAP_SYS_NICE or an rtprio limit"));
+  }
+  if (out.notes.empty())
+    out.notes.push_back("no real-time options requested: SCHED_OTHER, memory not locked, any CPU");
+  return out;
+}
+
+}  // namespace vfix

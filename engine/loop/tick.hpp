@@ -1,0 +1,32 @@
+// What the haptic loop calls, once per tick, on its own thread.
+#pragma once
+
+#include <cstdint>
+
+namespace vfix {
+
+struct TickContext {
+  uint64_t index = 0;  // ticks run before this one (0, 1, 2, ... with no gaps)
+  double t = 0;        // s since loop start: this tick's scheduled time (fixed
+                       // rate; jumps by whole periods after an overrun) or its
+                       // measured start (free run)
+  double dt = 0;       // s: the period (fixed rate) or the measured time since
+                       // the previous tick's start (free run; the nominal
+                       // period on the first tick)
+};
+
+// The three phases of a tick, in this order, on the haptic thread. They are
+// noexcept and must not allocate, lock, block or log synchronously: the loop
+// arms the rt guard around them and reports what they did.
+class TickHandler {
+ public:
+  virtual ~TickHandler();
+  virtual void read(const TickContext& tick) noexcept = 0;      // devices -> state
+  virtual void evaluate(const TickContext& tick) noexcept = 0;  // behaviour, fixtures, render
+  virtual void write(const TickContext& tick) noexcept = 0;     // commands -> devices
+  // [haptic-thread, before arming] Warm-up: touch caches and buffers, size
+  // workspaces. May allocate; may throw (run() rethrows it).
+  virtual void on_start() {}
+};
+
+}  // namespace vfix
