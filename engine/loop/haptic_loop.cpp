@@ -132,7 +132,8 @@ class Ticker {
     int64_t prev = start;
     for (;;) {
       if (stop_before_tick()) return;
-      const int64_t t0 = monotonic_ns();
+      // Tick 0 starts the clock, so its t is exactly 0.
+      const int64_t t0 = rec_.ticks == 0 ? start : monotonic_ns();
       if (limit_ns > 0 && t0 - start >= limit_ns) {
         rec_.stop_reason = StopReason::duration;
         return;

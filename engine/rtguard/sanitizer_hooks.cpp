@@ -1,7 +1,10 @@
 // Allocation counting under ASan/TSan, whose runtimes define malloc and
 // operator new themselves: their allocator calls these hooks on every
 // allocation and deallocation. A realloc shows up as an allocation plus a
-// free, as in malloc_shim.cpp.
+// free, as in malloc_shim.cpp. Blind spot: gcc 12's TSan runtime calls no
+// malloc hook for aligned_alloc/posix_memalign/memalign (their frees are
+// seen); operator new, aligned or not, is seen. Locks and throws are not
+// counted in these builds at all (see backend.cpp).
 #ifdef VFIX_RTGUARD_HOOKS
 
 #include <cstddef>

@@ -116,19 +116,23 @@ TEST(RtGuard, CountsTheMallocFamilyExactly) {
               std::free(p);
             }),
             allocs(1, 1));
+  // TSan's runtime (gcc 12) runs no malloc hook for these two, only the
+  // free hook: a known blind spot of the sanitizer build, checked here so
+  // that a change in either direction is noticed.
+  const rt::Counts aligned = vfix::test::kTsan ? allocs(0, 1) : allocs(1, 1);
   EXPECT_EQ(counted([] {
               void* p = std::aligned_alloc(64, 256);
               escape(p);
               std::free(p);
             }),
-            allocs(1, 1));
+            aligned);
   EXPECT_EQ(counted([] {
               void* p = nullptr;
               EXPECT_EQ(posix_memalign(&p, 64, 100), 0);
               escape(p);
               std::free(p);
             }),
-            allocs(1, 1));
+            aligned);
   // realloc(NULL) allocates; a growing realloc may move (counted as both);
   // realloc to the same block's free at the end.
   EXPECT_EQ(counted([] {
@@ -321,7 +325,10 @@ TEST(RtGuard, ProgramBehaviourIsUnchanged) {
   std::free(bytes);
 
   void* p = nullptr;
-  EXPECT_EQ(posix_memalign(&p, 3, 16), EINVAL);
+  // ASan treats a bad alignment as a bug report, not an EINVAL.
+  if (!vfix::test::kSanitized) {
+    EXPECT_EQ(posix_memalign(&p, 3, 16), EINVAL);
+  }
   EXPECT_EQ(posix_memalign(&p, 4096, 16), 0);
   EXPECT_EQ(reinterpret_cast<std::uintptr_t>(p) % 4096, 0u);
   std::free(p);
