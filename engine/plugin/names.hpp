@@ -1,0 +1,34 @@
+// The vocabulary of the plugin ABI as text: kind and type names, interface
+// ids, and the naming rules a descriptor must follow.
+#pragma once
+
+#include <vfix/abi.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+
+namespace vfix::plugin {
+
+// "fixture", "behavior", "device"; "unknown" for anything else.
+std::string_view kind_name(uint32_t kind);
+
+// "real", "int", "bool", "string", "vec3", "model", "curve"; "unknown" otherwise.
+std::string_view param_type_name(uint32_t type);
+
+// The interface a plugin of `kind` must provide ("vfix.fixture/1"), or an
+// empty view when this vfix hosts no such kind yet.
+std::string_view interface_id(uint32_t kind);
+
+// sizeof the ABI-1 table behind interface_id(kind); 0 when there is none.
+std::size_t interface_size(uint32_t kind);
+
+// Lowercase ASCII letters and digits in words joined by single underscores,
+// starting with a letter: "surface_following", "k2"; not "Wall", "a__b", "_x".
+bool is_snake_case(std::string_view s);
+
+// Semantic Versioning 2.0: MAJOR.MINOR.PATCH without leading zeros, with an
+// optional -prerelease and +build ("1.0.0", "0.3.1-rc.1+abc").
+bool is_semver(std::string_view s);
+
+}  // namespace vfix::plugin

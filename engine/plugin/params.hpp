@@ -1,0 +1,70 @@
+// The values of one plugin's parameters, checked against its schema, in the
+// form create() takes. Main thread: setting a value allocates messages.
+#pragma once
+
+#include <vfix/abi.h>
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace vfix::plugin {
+
+class ParamSet {
+ public:
+  // The schema's defaults. `desc` must have passed validate_descriptor() and
+  // outlive the set (a descriptor lives as long as its library).
+  explicit ParamSet(const vfix_plugin_descriptor& desc);
+
+  // Copies and moves keep data()'s string pointers on their own storage.
+  ParamSet(const ParamSet& other);
+  ParamSet(ParamSet&& other) noexcept;
+  ParamSet& operator=(const ParamSet& other);
+  ParamSet& operator=(ParamSet&& other) noexcept;
+  ~ParamSet() = default;
+
+  const vfix_plugin_descriptor& descriptor() const { return *desc_; }
+  uint32_t size() const { return desc_->param_count; }
+  std::optional<uint32_t> index_of(std::string_view name) const;
+  const vfix_param_desc& schema(uint32_t i) const { return desc_->params[i]; }
+  const vfix_param_value& value(uint32_t i) const { return values_[i]; }
+
+  // `param_count` values in schema order; strings point into this set.
+  const vfix_param_value* data() const { return values_.data(); }
+
+  // Each returns false with a message naming the plugin, the parameter, the
+  // expected type, unit and range and the value got
+  // ("wall.stiffness: 9000 N/m is outside [0, 5000] N/m"); an unknown name
+  // gets a did-you-mean. Values are in the schema's (SI) unit.
+  bool set(std::string_view name, double value, std::string* error);  // real, int, bool
+  bool set_int(std::string_view name, int64_t value, std::string* error);
+  bool set_bool(std::string_view name, bool value, std::string* error);
+  bool set_vec3(std::string_view name, const std::array<double, 3>& value, std::string* error);
+  bool set_string(std::string_view name, std::string_view value, std::string* error);
+
+  // "name=value[unit]", as a CLI `--set` or a script gives it, with an
+  // optional "<plugin>." prefix: "stiffness=800", "wall.stiffness=0.8 N/mm",
+  // "offset=(0, 0, 5) mm", "enabled=true", "label=\"left\"". A unit is
+  // converted to the schema's; a dimension mismatch is refused
+  // ("wall.stiffness: expected N/m, got a length (mm)").
+  bool parse_assignment(std::string_view assignment, std::string* error);
+
+  // The value part alone, for a parameter known by name.
+  bool assign(std::string_view name, std::string_view value_text, std::string* error);
+
+ private:
+  std::optional<uint32_t> lookup(std::string_view name, std::string* error) const;
+  std::string who(uint32_t i) const;
+  bool check_number(uint32_t i, double value, std::string* error) const;
+  bool assign_at(uint32_t i, std::string_view text, std::string* error);
+  void relink();
+
+  const vfix_plugin_descriptor* desc_;
+  std::vector<vfix_param_value> values_;
+  std::vector<std::string> strings_;  // per parameter; used by STRING ones
+};
+
+}  // namespace vfix::plugin
