@@ -243,21 +243,32 @@ bool ParamSet::set_string(std::string_view name, std::string_view value, std::st
   return true;
 }
 
-bool ParamSet::parse_assignment(std::string_view assignment, std::string* error) {
+std::optional<ParamSet::Assignment> ParamSet::split_assignment(std::string_view assignment,
+                                                               std::string* error) const {
   const std::size_t eq = assignment.find('=');
-  if (eq == std::string_view::npos)
-    return set_error(error, cat("expected name=value, got '", assignment, "'"));
+  if (eq == std::string_view::npos) {
+    set_error(error, cat("expected name=value, got '", assignment, "'"));
+    return std::nullopt;
+  }
   std::string_view name = trim(assignment.substr(0, eq));
   if (const std::size_t dot = name.find('.'); dot != std::string_view::npos) {
     const std::string_view plugin = name.substr(0, dot);
-    if (plugin != desc_->name)
-      return set_error(error, cat("'", name, "' names plugin '", plugin, "', not '", desc_->name,
-                                  "'"));
+    if (plugin != desc_->name) {
+      set_error(error, cat("'", name, "' names plugin '", plugin, "', not '", desc_->name, "'"));
+      return std::nullopt;
+    }
     name.remove_prefix(dot + 1);
   }
-  if (name.empty())
-    return set_error(error, cat("expected a parameter name before '=' in '", assignment, "'"));
-  return assign(name, assignment.substr(eq + 1), error);
+  if (name.empty()) {
+    set_error(error, cat("expected a parameter name before '=' in '", assignment, "'"));
+    return std::nullopt;
+  }
+  return Assignment{name, trim(assignment.substr(eq + 1))};
+}
+
+bool ParamSet::parse_assignment(std::string_view assignment, std::string* error) {
+  const std::optional<Assignment> a = split_assignment(assignment, error);
+  return a && assign(a->name, a->value, error);
 }
 
 bool ParamSet::assign(std::string_view name, std::string_view value_text, std::string* error) {

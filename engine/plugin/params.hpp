@@ -55,6 +55,15 @@ class ParamSet {
   // The value part alone, for a parameter known by name.
   bool assign(std::string_view name, std::string_view value_text, std::string* error);
 
+  // Splits "[plugin.]name=value" into name and value (both trimmed); the
+  // plugin prefix, if any, must be this set's plugin.
+  struct Assignment {
+    std::string_view name;
+    std::string_view value;
+  };
+  std::optional<Assignment> split_assignment(std::string_view assignment,
+                                             std::string* error) const;
+
  private:
   std::optional<uint32_t> lookup(std::string_view name, std::string* error) const;
   std::string who(uint32_t i) const;

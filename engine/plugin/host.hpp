@@ -1,0 +1,42 @@
+// The engine's side of vfix_host: what a plugin may call back into.
+#pragma once
+
+#include "plugin/log_queue.hpp"
+
+#include <vfix/abi.h>
+
+#include <chrono>
+#include <cstddef>
+
+namespace vfix::plugin {
+
+// One per engine. Must outlive every instance created with it (a plugin may
+// log from its destructor). Not movable: the C struct points back at it.
+class Host {
+ public:
+  explicit Host(std::size_t log_capacity = 1024);
+  Host(const Host&) = delete;
+  Host& operator=(const Host&) = delete;
+
+  // What create() receives.
+  const vfix_host* c_host() const noexcept { return &host_; }
+
+  // [main-thread] See LogQueue::drain.
+  std::size_t drain(const std::function<void(int32_t level, std::string_view text)>& sink) {
+    return log_.drain(sink);
+  }
+  LogQueue& log_queue() noexcept { return log_; }
+
+  // [thread-safe] Seconds since the host was created, monotonic.
+  double now() const noexcept;
+
+ private:
+  static void log_thunk(const vfix_host* host, int32_t level, const char* text);
+  static double now_thunk(const vfix_host* host);
+
+  vfix_host host_;
+  LogQueue log_;
+  std::chrono::steady_clock::time_point epoch_;
+};
+
+}  // namespace vfix::plugin

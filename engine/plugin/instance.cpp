@@ -1,0 +1,102 @@
+#include "plugin/instance.hpp"
+
+#include "plugin/names.hpp"
+#include "plugin/text.hpp"
+
+#include <array>
+#include <utility>
+
+namespace vfix::plugin {
+namespace {
+
+bool set_error(std::string* error, std::string message) {
+  if (error != nullptr) *error = std::move(message);
+  return false;
+}
+
+constexpr std::size_t kErrorBuffer = 512;
+
+}  // namespace
+
+Instance::Instance(std::shared_ptr<const Library> library, const vfix_plugin_descriptor* desc,
+                   void* instance, ParamSet params)
+    : library_(std::move(library)), desc_(desc), instance_(instance), params_(std::move(params)) {}
+
+std::optional<Instance> Instance::create(const PluginEntry& entry, vfix_kind kind,
+                                         const ParamSet& params, const Host& host,
+                                         std::string* error) {
+  const std::string_view name = entry.desc->name;
+  if (entry.kind != kind) {
+    set_error(error, cat("'", name, "' is a ", kind_name(entry.kind), " plugin, not a ",
+                         kind_name(kind)));
+    return std::nullopt;
+  }
+  if (&params.descriptor() != entry.desc) {
+    set_error(error, cat("parameters of '", params.descriptor().name, "' cannot create '", name,
+                         "'"));
+    return std::nullopt;
+  }
+  std::array<char, kErrorBuffer> why{};
+  void* instance = entry.desc->create(host.c_host(), params.data(), why.data(), why.size());
+  if (instance == nullptr) {
+    why.back() = '\0';  // whatever the plugin wrote, read no further
+    set_error(error, cat(kind_name(kind), " '", name, "' could not be created: ",
+                         why[0] != '\0' ? why.data() : "the plugin gave no reason"));
+    return std::nullopt;
+  }
+  return Instance(entry.library, entry.desc, instance, params);
+}
+
+Instance::Instance(Instance&& other) noexcept
+    : library_(std::move(other.library_)),
+      desc_(other.desc_),
+      instance_(std::exchange(other.instance_, nullptr)),
+      params_(std::move(other.params_)) {}
+
+Instance& Instance::operator=(Instance&& other) noexcept {
+  if (this != &other) {
+    if (instance_ != nullptr) desc_->destroy(instance_);
+    library_ = std::move(other.library_);
+    desc_ = other.desc_;
+    instance_ = std::exchange(other.instance_, nullptr);
+    params_ = std::move(other.params_);
+  }
+  return *this;
+}
+
+Instance::~Instance() {
+  if (instance_ != nullptr) desc_->destroy(instance_);
+}
+
+bool Instance::set_param(SetParamFn fn, std::string_view assignment, std::string* error) {
+  const std::optional<ParamSet::Assignment> a = params_.split_assignment(assignment, error);
+  if (!a) return false;
+  ParamSet candidate = params_;
+  if (!candidate.assign(a->name, a->value, error)) return false;
+  return commit(fn, a->name, std::move(candidate), error);
+}
+
+bool Instance::set_param(SetParamFn fn, std::string_view name, double value, std::string* error) {
+  ParamSet candidate = params_;
+  if (!candidate.set(name, value, error)) return false;
+  return commit(fn, name, std::move(candidate), error);
+}
+
+bool Instance::commit(SetParamFn fn, std::string_view name, ParamSet candidate,
+                      std::string* error) {
+  const uint32_t i = *candidate.index_of(name);  // the set above found it
+  const std::string who = cat(desc_->name, ".", name);
+  if ((candidate.schema(i).flags & VFIX_PARAM_FLAG_RUNTIME) == 0)
+    return set_error(error, cat(who, " cannot change while the plugin runs (it is not flagged runtime)"));
+  if (fn == nullptr) return set_error(error, cat(who, ": the plugin has no set_param"));
+  std::array<char, kErrorBuffer> why{};
+  if (fn(instance_, i, &candidate.data()[i], why.data(), why.size()) != 0) {
+    why.back() = '\0';
+    return set_error(error, cat(who, ": refused by the plugin: ",
+                                why[0] != '\0' ? why.data() : "no reason given"));
+  }
+  params_ = std::move(candidate);
+  return true;
+}
+
+}  // namespace vfix::plugin
