@@ -12,7 +12,9 @@ namespace {
 std::filesystem::path identity(const std::filesystem::path& p) {
   std::error_code ec;
   std::filesystem::path c = std::filesystem::weakly_canonical(p, ec);
-  return ec ? p.lexically_normal() : c;
+  if (ec) c = p.lexically_normal();
+  // "/a/" and "/a" are the same directory.
+  return c.has_filename() ? c : c.parent_path();
 }
 
 }  // namespace

@@ -1,0 +1,293 @@
+#include "plugin/schema.hpp"
+
+#include "handmade.hpp"  // tests/plugins/broken: a valid hand-built descriptor
+
+#include <vfix/sdk.hpp>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace vfix::plugin {
+namespace {
+
+using ::testing::ElementsAre;
+using Errors = std::vector<std::string>;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// A descriptor whose parameters the test replaces.
+struct WithParams {
+  std::vector<vfix_param_desc> params;
+  vfix_plugin_descriptor desc = handmade::fixture("wall");
+  Errors check() {
+    desc.params = params.data();
+    desc.param_count = static_cast<uint32_t>(params.size());
+    return validate_descriptor(desc);
+  }
+};
+
+vfix_param_desc real(const char* name, const char* unit, double def, double min, double max) {
+  return handmade::real(name, unit, def, min, max);
+}
+
+TEST(Schema, HandmadeFixtureIsValid) {
+  EXPECT_THAT(validate_descriptor(handmade::fixture("wall")), ElementsAre());
+}
+
+// The SDK's schema helpers must produce descriptors the loader accepts.
+class SdkFixture final : public sdk::Fixture {
+ public:
+  static constexpr const char* kName = "sdk_fixture";
+  static constexpr const char* kVersion = "0.1.0-dev+abc";
+  static constexpr const char* kDescription = "Every SDK parameter kind.";
+  static constexpr auto kParams = sdk::schema(
+      sdk::real("stiffness", "N/m", 500, 0, 5000, "A spring."),
+      sdk::real("damping", "N*s/m", 1, 0, 10, "A damper."),
+      sdk::integer("count", 3, 0, 10, "How many."), sdk::boolean("on", true, "A switch."),
+      sdk::text("label", "x", "A name."),
+      sdk::vec3("offset", "m", 0, 0, 0.1, -1, 1, "An offset."));
+  using Fixture::Fixture;
+  uint32_t evaluate(const sdk::FixtureInput&, sdk::Elements) override { return 0; }
+  vfix_fixture_info info() const override { return {}; }
+};
+
+class SdkDevice final : public sdk::Device {
+ public:
+  static constexpr const char* kName = "sdk_device";
+  static constexpr const char* kVersion = "2.0.0";
+  static constexpr const char* kDescription = "A device.";
+  static constexpr auto kParams = sdk::schema(sdk::real("max_force", "N", 5, 0, 10, "A limit."));
+  using Device::Device;
+  vfix_rw_status read(double, vfix_device_state&) override { return VFIX_RW_OK; }
+  vfix_rw_status write(double, const vfix_device_command&) override { return VFIX_RW_OK; }
+  vfix_device_info info() const override { return {}; }
+};
+
+TEST(Schema, SdkDescriptorsAreValid) {
+  const vfix_plugin_descriptor* f =
+      sdk::detail::descriptor<SdkFixture, sdk::Fixture, VFIX_KIND_FIXTURE,
+                              &sdk::FixtureGlue<SdkFixture>::get_interface>();
+  EXPECT_THAT(validate_descriptor(*f), ElementsAre());
+  const vfix_plugin_descriptor* d =
+      sdk::detail::descriptor<SdkDevice, sdk::Device, VFIX_KIND_DEVICE,
+                              &sdk::DeviceGlue<SdkDevice>::get_interface>();
+  EXPECT_THAT(validate_descriptor(*d), ElementsAre());
+}
+
+TEST(Schema, AbiAndSizeComeFirstAndAlone) {
+  vfix_plugin_descriptor d = handmade::fixture("");  // also a bad name: not reported
+  d.abi_version = 7;
+  EXPECT_THAT(validate_descriptor(d),
+              ElementsAre("ABI version 7 is not supported (this vfix speaks 1)"));
+  d.abi_version = VFIX_ABI_VERSION;
+  d.struct_size = 16;
+  EXPECT_THAT(validate_descriptor(d),
+              ElementsAre("descriptor struct_size 16 is smaller than ABI 1's " +
+                          std::to_string(sizeof(vfix_plugin_descriptor))));
+  d = handmade::fixture("wall");
+  d.struct_size = sizeof(vfix_plugin_descriptor) + 64;  // a newer 1.x descriptor
+  EXPECT_EQ(check_abi(d), std::nullopt);
+}
+
+TEST(Schema, PluginName) {
+  vfix_plugin_descriptor d = handmade::fixture(nullptr);
+  EXPECT_THAT(validate_descriptor(d), ElementsAre("name is null"));
+  d.name = "";
+  EXPECT_THAT(validate_descriptor(d), ElementsAre("name is empty"));
+  d.name = "Wall";
+  EXPECT_THAT(validate_descriptor(d),
+              ElementsAre("name 'Wall' is not snake_case (lowercase words joined by '_', "
+                          "starting with a letter)"));
+}
+
+TEST(Schema, VersionAndDescription) {
+  vfix_plugin_descriptor d = handmade::fixture("wall");
+  d.version = "1.0";
+  d.description = nullptr;
+  EXPECT_THAT(validate_descriptor(d),
+              ElementsAre("version '1.0' is not a semantic version (MAJOR.MINOR.PATCH)",
+                          "description is null"));
+  d.version = nullptr;
+  d.description = "";
+  EXPECT_THAT(validate_descriptor(d), ElementsAre("version is null", "description is empty"));
+}
+
+TEST(Schema, NullFunctions) {
+  vfix_plugin_descriptor d = handmade::fixture("wall");
+  d.create = nullptr;
+  d.destroy = nullptr;
+  d.get_interface = nullptr;
+  EXPECT_THAT(validate_descriptor(d),
+              ElementsAre("create is null", "destroy is null", "get_interface is null"));
+}
+
+TEST(Schema, Kinds) {
+  vfix_plugin_descriptor d = handmade::fixture("wall");
+  d.kind = VFIX_KIND_BEHAVIOR;
+  EXPECT_THAT(validate_descriptor(d),
+              ElementsAre("kind 'behavior' is not supported by this vfix (no "
+                          "\"vfix.behavior/1\" interface yet)"));
+  d.kind = 9;
+  EXPECT_THAT(validate_descriptor(d),
+              ElementsAre("kind 9 is unknown (expected 1 fixture or 3 device)"));
+  // A fixture's table asked for as a device's is missing.
+  d.kind = VFIX_KIND_DEVICE;
+  EXPECT_THAT(validate_descriptor(d),
+              ElementsAre("get_interface(\"vfix.device/1\") returned NULL: a device must "
+                          "provide it"));
+}
+
+TEST(Schema, InterfaceTable) {
+  vfix_plugin_descriptor d = handmade::fixture("wall");
+  d.get_interface = [](const char*) -> const void* {
+    static const vfix_fixture_api small{8, 0, nullptr, nullptr, nullptr};
+    return &small;
+  };
+  EXPECT_THAT(validate_descriptor(d),
+              ElementsAre("interface \"vfix.fixture/1\" struct_size 8 is smaller than ABI 1's " +
+                          std::to_string(sizeof(vfix_fixture_api))));
+  d.get_interface = [](const char*) -> const void* {
+    static const vfix_fixture_api holes{sizeof(vfix_fixture_api), 0, nullptr, nullptr, nullptr};
+    return &holes;
+  };
+  EXPECT_THAT(validate_descriptor(d),
+              ElementsAre("interface \"vfix.fixture/1\": evaluate is null",
+                          "interface \"vfix.fixture/1\": set_param is null",
+                          "interface \"vfix.fixture/1\": get_info is null"));
+}
+
+TEST(Schema, DeviceSetParamMayBeNullOnlyWithoutRuntimeParameters) {
+  const vfix_plugin_descriptor* sdk_device =
+      sdk::detail::descriptor<SdkDevice, sdk::Device, VFIX_KIND_DEVICE,
+                              &sdk::DeviceGlue<SdkDevice>::get_interface>();
+  vfix_plugin_descriptor d = *sdk_device;
+  d.get_interface = [](const char* id) -> const void* {
+    static vfix_device_api api = [] {
+      vfix_device_api a = *static_cast<const vfix_device_api*>(
+          sdk::DeviceGlue<SdkDevice>::get_interface(VFIX_DEVICE_INTERFACE));
+      a.set_param = nullptr;
+      return a;
+    }();
+    return std::string_view(id) == VFIX_DEVICE_INTERFACE ? &api : nullptr;
+  };
+  EXPECT_THAT(validate_descriptor(d),
+              ElementsAre("interface \"vfix.device/1\": set_param is null but a parameter is "
+                          "flagged VFIX_PARAM_FLAG_RUNTIME"));
+  vfix_param_desc fixed = SdkDevice::kParams[0];
+  fixed.flags = 0;
+  d.params = &fixed;
+  EXPECT_THAT(validate_descriptor(d), ElementsAre());
+}
+
+TEST(Schema, ParamsNullWithACount) {
+  vfix_plugin_descriptor d = handmade::fixture("wall");
+  d.param_count = 2;
+  EXPECT_THAT(validate_descriptor(d), ElementsAre("params is null but param_count is 2"));
+}
+
+TEST(Schema, ParameterNames) {
+  WithParams w;
+  w.params = {real(nullptr, "m", 0, 0, 1), real("", "m", 0, 0, 1), real("Height", "m", 0, 0, 1),
+              real("k", "N/m", 0, 0, 1), real("k", "N/m", 0, 0, 1)};
+  EXPECT_THAT(w.check(), ElementsAre("parameter #0: name is null", "parameter #1: name is empty",
+                                     "parameter 'Height': name is not snake_case",
+                                     "parameter 'k' is declared twice (#3 and #4)"));
+}
+
+TEST(Schema, ParameterTypesAndFlags) {
+  WithParams w;
+  w.params = {real("a", "", 0, 0, 1), real("b", "", 0, 0, 1), real("c", "", 0, 0, 1),
+              real("d", "", 0, 0, 1)};
+  w.params[0].type = 0;
+  w.params[1].type = VFIX_PARAM_MODEL;
+  w.params[2].type = VFIX_PARAM_CURVE;
+  w.params[3].flags = 0x6;
+  EXPECT_THAT(w.check(),
+              ElementsAre("parameter 'a': type 0 is unknown (expected real, int, bool, string "
+                          "or vec3)",
+                          "parameter 'b': type 'model' is reserved for a later ABI 1.x and not "
+                          "supported yet",
+                          "parameter 'c': type 'curve' is reserved for a later ABI 1.x and not "
+                          "supported yet",
+                          "parameter 'd': flags 0x6 has unknown bits"));
+}
+
+TEST(Schema, Units) {
+  WithParams w;
+  w.params = {real("x", "furlong", 1, 0, 10), real("k", "N/mm", 1, 0, 10),
+              real("v", "N/furlong", 1, 0, 10), real("bad", "N//m", 1, 0, 10),
+              real("a", "deg", 0, 0, 1), real("n", nullptr, 0, 0, 1),
+              real("fine", "N*s/m", 0, 0, 1), real("plain", "", 0, 0, 1)};
+  EXPECT_THAT(w.check(),
+              ElementsAre("unit 'furlong' of parameter 'x' is unknown",
+                          "unit 'N/mm' of parameter 'k' is not coherent SI: declare 'N/m' and "
+                          "let the host convert",
+                          "unit 'N/furlong' of parameter 'v' is unknown: 'furlong' is not a unit "
+                          "symbol",
+                          "unit 'N//m' of parameter 'bad' is malformed: expected a unit symbol, "
+                          "got '/'",
+                          "unit 'deg' of parameter 'a' is not coherent SI: declare 'rad' and let "
+                          "the host convert",
+                          "parameter 'n': unit is null (use \"\" for none)"));
+}
+
+TEST(Schema, UnitlessTypesHaveNoUnit) {
+  WithParams w;
+  vfix_param_desc flag = sdk::boolean("on", true, "A switch.");
+  flag.unit = "m";
+  vfix_param_desc label = sdk::text("label", "x", "A name.");
+  label.unit = "N";
+  w.params = {flag, label, sdk::integer("rate", 1000, 1, 10000, "A rate.")};
+  w.params[2].unit = "Hz";  // an integer may carry a unit
+  EXPECT_THAT(w.check(), ElementsAre("parameter 'on': a bool has no unit, got 'm'",
+                                     "parameter 'label': a string has no unit, got 'N'"));
+}
+
+TEST(Schema, RangesAndDefaults) {
+  WithParams w;
+  w.params = {real("stiffness", "N/m", 9000, 0, 5000), real("lo", "m", 0, 5, 1),
+              real("inf", "m", 0, -kInf, 1), real("nan_default", "m", std::nan(""), 0, 1),
+              real("edge", "m", 1, 0, 1)};
+  EXPECT_THAT(w.check(), ElementsAre("parameter 'stiffness': default 9000 is outside [0, 5000]",
+                                     "parameter 'lo': min 5 is greater than max 1",
+                                     "parameter 'inf': min is not finite",
+                                     "parameter 'nan_default': default is not finite"));
+}
+
+TEST(Schema, IntegerBoolStringAndVectorValues) {
+  WithParams w;
+  vfix_param_desc count = sdk::integer("count", 2.5, 0, 10.5, "How many.");
+  vfix_param_desc flag = sdk::boolean("on", true, "A switch.");
+  flag.default_value = 2;
+  vfix_param_desc label = sdk::text("label", nullptr, "A name.");
+  vfix_param_desc offset = sdk::vec3("offset", "m", 0, 3, 0, -1, 1, "An offset.");
+  w.params = {count, flag, label, offset};
+  EXPECT_THAT(w.check(), ElementsAre("parameter 'count': max 10.5 is not an integer",
+                                     "parameter 'count': default 2.5 is not an integer",
+                                     "parameter 'on': default 2 of a bool is neither 0 nor 1",
+                                     "parameter 'label': default_string is null",
+                                     "parameter 'offset': default[1] 3 is outside [-1, 1]"));
+}
+
+TEST(Schema, Docs) {
+  WithParams w;
+  w.params = {real("a", "", 0, 0, 1), real("b", "", 0, 0, 1)};
+  w.params[0].doc = nullptr;
+  w.params[1].doc = "";
+  EXPECT_THAT(w.check(), ElementsAre("parameter 'a': doc is null", "parameter 'b': doc is empty"));
+}
+
+TEST(Schema, EveryProblemIsReported) {
+  WithParams w;
+  w.desc.name = "Bad";
+  w.desc.version = "x";
+  w.params = {real("k", "furlong", 9, 0, 1)};
+  w.params[0].doc = nullptr;
+  EXPECT_EQ(w.check().size(), 5u);
+}
+
+}  // namespace
+}  // namespace vfix::plugin
