@@ -38,7 +38,9 @@ std::shared_ptr<const Library> Library::open(const std::filesystem::path& file,
                                              std::string* reason) {
   // dlopen searches the library path for a name without a slash; a plugin is
   // always the file it names.
-  const std::filesystem::path absolute = std::filesystem::absolute(file);
+  std::error_code ec;
+  std::filesystem::path absolute = std::filesystem::absolute(file, ec);
+  if (ec) absolute = file;
   dlerror();
   void* handle = dlopen(absolute.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (handle == nullptr) {
@@ -61,6 +63,8 @@ void* Library::symbol(const char* name) const {
 }
 
 std::optional<std::string> check_shared_library_file(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) return std::string("not a shared library (a directory)");
   std::ifstream in(file, std::ios::binary);
   if (!in) return cat("cannot read: ", std::strerror(errno));
   // e_ident (16 bytes) then e_type (2 bytes, in the file's byte order).

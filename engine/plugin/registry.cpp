@@ -23,8 +23,13 @@ void Registry::scan_directory(const std::filesystem::path& dir) {
   }
   std::vector<std::filesystem::path> files;
   for (const std::filesystem::directory_entry& e : it) {
-    std::error_code status_ec;
-    if (e.path().extension() == ".so" && e.is_regular_file(status_ec)) files.push_back(e.path());
+    if (e.path().extension() != ".so") continue;
+    // A dangling link is kept, to be refused as unreadable: a stale install
+    // should be visible. FIFOs and the like are skipped (opening one blocks).
+    std::error_code ec_regular, ec_link, ec_exists;
+    const bool regular = e.is_regular_file(ec_regular);
+    const bool dangling = e.is_symlink(ec_link) && !e.exists(ec_exists);
+    if (regular || dangling) files.push_back(e.path());
   }
   std::sort(files.begin(), files.end());
   for (const std::filesystem::path& f : files) load_file(f);

@@ -38,10 +38,14 @@ class Registry {
   Registry() = default;
   Registry(const Registry&) = delete;
   Registry& operator=(const Registry&) = delete;
+  // Entries live on the heap: their addresses survive a move.
+  Registry(Registry&&) noexcept = default;
+  Registry& operator=(Registry&&) noexcept = default;
 
-  // Loads every "*.so" regular file (or link to one) directly in `dir`, in
-  // name order so that which of two duplicates wins is reproducible. An
-  // unreadable directory is recorded as a refusal of the directory.
+  // Loads every "*.so" regular file (or link to one; a dangling link is
+  // refused) directly in `dir`, in name order so that which of two
+  // duplicates wins is reproducible. An unreadable directory is recorded as a
+  // refusal of the directory.
   void scan_directory(const std::filesystem::path& dir);
 
   // Loads one plugin; false (and one refusal) when refused. A refusal never

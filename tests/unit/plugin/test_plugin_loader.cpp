@@ -92,6 +92,10 @@ TEST(LoaderRefuses, AnElfFileThatIsNotASharedLibrary) {
             in(f, "not a shared library (the ELF file is a relocatable object)"));
 }
 
+TEST(LoaderRefuses, ADirectory) {
+  EXPECT_EQ(refusal_of(good_dir()), in(good_dir(), "not a shared library (a directory)"));
+}
+
 TEST(LoaderRefuses, AMissingFile) {
   const auto f = broken_dir() / "does_not_exist.so";
   EXPECT_EQ(refusal_of(f), in(f, "cannot read: No such file or directory"));
@@ -226,6 +230,7 @@ TEST(Loader, MixedDirectoryLoadsTheGoodOnesAndSkipsNonPlugins) {
   std::filesystem::create_directory(dir.path() / "sub.so");
   std::filesystem::create_directory(dir.path() / "nested");
   std::filesystem::create_symlink(good("testplugin_wall.so"), dir.path() / "nested" / "again.so");
+  std::filesystem::create_symlink(dir.path() / "gone", dir.path() / "dangling.so");
 
   Registry r;
   r.scan_directory(dir.path());
@@ -233,7 +238,17 @@ TEST(Loader, MixedDirectoryLoadsTheGoodOnesAndSkipsNonPlugins) {
   std::vector<std::string> refused;
   for (const Refusal& f : r.refusals()) refused.push_back(std::filesystem::path(f.file).filename());
   EXPECT_THAT(refused, ElementsAre("broken_abi_version.so", "broken_missing_dep.so",
-                                   "broken_no_entry.so", "not_a_library.so"));
+                                   "broken_no_entry.so", "dangling.so", "not_a_library.so"));
+  EXPECT_EQ(r.refusals()[3].line(),
+            in(dir.path() / "dangling.so", "cannot read: No such file or directory"));
+}
+
+TEST(Loader, ARegistryCanMove) {
+  Registry a;
+  a.scan_directory(good_dir());
+  const PluginEntry* wall = a.find(VFIX_KIND_FIXTURE, "test_wall");
+  Registry b = std::move(a);
+  EXPECT_EQ(b.find(VFIX_KIND_FIXTURE, "test_wall"), wall);
 }
 
 TEST(Loader, InstancesOutliveTheRegistry) {

@@ -51,6 +51,12 @@ TEST(Units, PrefixedScales) {
   EXPECT_DOUBLE_EQ(ok("kHz").scale, 1e3);
   EXPECT_DOUBLE_EQ(ok("kPa").scale, 1e3);
   EXPECT_DOUBLE_EQ(ok("deg").scale, std::numbers::pi / 180.0);
+  EXPECT_EQ(ok("\u00b0").scale, ok("deg").scale);
+  EXPECT_DOUBLE_EQ(ok("\u00b5s").scale, 1e-6);
+  EXPECT_DOUBLE_EQ(ok("\u03bcm").scale, 1e-6);
+  EXPECT_DOUBLE_EQ(ok("MPa").scale, 1e6);
+  EXPECT_DOUBLE_EQ(ok("km").scale, 1e3);
+  EXPECT_EQ(ok("W").dim, (Dimension{2, 1, -3, 0}));
   EXPECT_EQ(ok("deg").dim, (Dimension{0, 0, 0, 1}));
 }
 
