@@ -1,0 +1,14 @@
+#include "sim/hand.hpp"
+
+namespace vfix::simdev {
+
+TargetSample Hand::pose_at(const HandParams& p, double tau) const noexcept {
+  TargetSample s = target_at(p.trajectory, tau - p.delay);
+  Vec3 d, v;
+  tremor_.evaluate(tau, p.tremor_rms, p.tremor_frequency, d, v);
+  s.p_W += d;
+  s.v_W += v;
+  return s;
+}
+
+}  // namespace vfix::simdev
