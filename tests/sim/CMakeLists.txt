@@ -1,1 +1,24 @@
 # tests: sim
+# The simulated devices and the wall, through the C ABI (dlopen of the built
+# plugins) in closed loop with Algorithm 1, and their models directly.
+set(_vfix_sim_plugin_defs
+  VFIX_WALL_SO="$<TARGET_FILE:wall>"
+  VFIX_SIM_MASTER_SO="$<TARGET_FILE:sim_master>"
+  VFIX_SIM_SLAVE_SO="$<TARGET_FILE:sim_slave>")
+
+add_library(vfix_sim_test_harness STATIC plugin_harness.cpp)
+target_link_libraries(vfix_sim_test_harness PUBLIC vfix_sdk GTest::gtest ${CMAKE_DL_LIBS})
+target_include_directories(vfix_sim_test_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(vfix_sim_test_harness PRIVATE ${_vfix_sim_plugin_defs})
+add_dependencies(vfix_sim_test_harness wall sim_master sim_slave)
+
+vfix_add_test(vfix_sim_models_tests SOURCES models_test.cpp
+  LIBRARIES vfix_sim_models LABELS sim)
+vfix_add_test(vfix_sim_device_tests
+  SOURCES master_test.cpp slave_test.cpp stability_test.cpp determinism_test.cpp
+          lifecycle_test.cpp wall_test.cpp
+  LIBRARIES vfix_sim_test_harness LABELS sim)
+# Its own executable: it replaces the global operator new to count
+# allocations, which must not leak into the other tests.
+vfix_add_test(vfix_sim_noalloc_tests SOURCES noalloc_test.cpp
+  LIBRARIES vfix_sim_test_harness LABELS sim)

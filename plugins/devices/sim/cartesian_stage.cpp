@@ -23,13 +23,13 @@ void CartesianStage::step(double dt, const Vec3& v_cmd_W, const Vec3& f_ext_W, b
       f_motor_W_ = p.max_force > 0.0 ? Vec3(f_motor_W_ * (p.max_force / n)) : Vec3::Zero();
     }
   } else {
-    p_ref_W_ = p_WT_;
     f_motor_W_.setZero();
   }
   // The controller is explicit (a sampled servo at the substep rate); the
   // physical viscous friction is implicit, stable for any value.
   v_WT_W_ = (v_WT_W_ + (dt / p.mass) * (f_motor_W_ + f_ext_W)) / (1.0 + dt * p.damping / p.mass);
   p_WT_ += dt * v_WT_W_;
+  if (!motors_on) p_ref_W_ = p_WT_;
 }
 
 }  // namespace vfix::simdev
