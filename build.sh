@@ -54,7 +54,7 @@ case "$cmd" in
     ctest --preset release
     build debug
     ctest --preset debug
-    build tsan vfix_concurrency_tests
+    build tsan vfix_tsan_targets
     ctest --preset tsan
     echo "build.sh: whole suite passed in $(( $(date +%s) - start )) s"
     ;;

@@ -6,15 +6,16 @@ target_include_directories(vfix_sdk INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(vfix_sdk INTERFACE Eigen3::Eigen)
 target_compile_features(vfix_sdk INTERFACE cxx_std_20)
+set_target_properties(vfix_sdk PROPERTIES EXPORT_NAME sdk)
 
 # libvfix: every room adds its sources with target_sources().
 add_library(vfix_engine SHARED)
 add_library(vfix::engine ALIAS vfix_engine)
 set_target_properties(vfix_engine PROPERTIES OUTPUT_NAME vfix
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
-target_include_directories(vfix_engine PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/vfix/engine>)
+# The engine's internal headers are not installed: the SDK is the contract.
+target_include_directories(vfix_engine PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
+set_target_properties(vfix_engine PROPERTIES EXPORT_NAME engine)
 target_compile_definitions(vfix_engine PRIVATE VFIX_VERSION_STRING="${PROJECT_VERSION}")
 target_link_libraries(vfix_engine PUBLIC vfix_sdk Threads::Threads PRIVATE ${CMAKE_DL_LIBS})
 

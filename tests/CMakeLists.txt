@@ -1,11 +1,16 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# vfix_add_test(<name> SOURCES <files...> [LIBRARIES <targets...>] [LABELS <labels...>])
+# vfix_add_test(<name> SOURCES <files...> [LIBRARIES <targets...>] [LABELS <labels...>] [SERIAL])
 # One GoogleTest executable, its tests discovered into ctest.
-# Label "concurrency" marks tests that the TSan preset runs.
+# Label "concurrency" marks tests that the TSan preset runs. SERIAL runs the
+# tests alone (for the few that measure a real-time run end to end).
 function(vfix_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "SERIAL" "" "SOURCES;LIBRARIES;LABELS" ${ARGN})
+  set(_serial FALSE)
+  if(ARG_SERIAL)
+    set(_serial TRUE)
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE vfix_engine GTest::gtest GTest::gtest_main ${ARG_LIBRARIES})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
@@ -13,7 +18,7 @@ function(vfix_add_test name)
     set_property(GLOBAL APPEND PROPERTY VFIX_CONCURRENCY_TESTS ${name})
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES LABELS "${ARG_LABELS}" ENVIRONMENT "VFIX_TEST_PLUGIN_DIR=${PROJECT_BINARY_DIR}/tests/plugins")
+    PROPERTIES LABELS "${ARG_LABELS}" RUN_SERIAL ${_serial} ENVIRONMENT "VFIX_TEST_PLUGIN_DIR=${PROJECT_BINARY_DIR}/tests/plugins")
 endfunction()
 
 # Plugins that only tests load (deliberately broken ones among them).
@@ -29,7 +34,7 @@ add_subdirectory(integration)
 
 # What the TSan preset builds: only the tests labelled "concurrency".
 get_property(_vfix_concurrency GLOBAL PROPERTY VFIX_CONCURRENCY_TESTS)
-add_custom_target(vfix_concurrency_tests)
+add_custom_target(vfix_tsan_targets)
 if(_vfix_concurrency)
-  add_dependencies(vfix_concurrency_tests ${_vfix_concurrency})
+  add_dependencies(vfix_tsan_targets ${_vfix_concurrency})
 endif()

@@ -29,10 +29,10 @@ int cmd_plugins(int argc, char** argv) {
   load_plugins(registry, args->values("plugins"));
   if (args->flag("json")) {
     JsonWriter w;
-    write_plugins_json(w, registry);
+    plugin::write_plugins_json(w, registry);
     std::printf("%s\n", w.str().c_str());
   } else {
-    std::printf("%s", format_plugins_text(registry).c_str());
+    std::printf("%s", plugin::format_plugins_text(registry).c_str());
   }
   return 0;
 }

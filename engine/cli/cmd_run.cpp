@@ -8,6 +8,7 @@
 #include <csignal>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <thread>
 
 #include "cli/args.hpp"
@@ -18,13 +19,20 @@
 #include "loop/haptic_loop.hpp"
 #include "loop/report.hpp"
 #include "plugin/host.hpp"
-#include "plugin/instance.hpp"
+#include "plugin/device_instance.hpp"
+#include "plugin/fixture_instance.hpp"
 #include "plugin/params.hpp"
 #include "scene/teleop_scene.hpp"
 
 namespace vfix::cli {
 
 namespace {
+
+using plugin::DeviceInstance;
+using plugin::FixtureInstance;
+using plugin::Host;
+using plugin::ParamSet;
+using plugin::PluginEntry;
 
 std::atomic<HapticLoop*> g_running_loop{nullptr};
 
@@ -94,8 +102,7 @@ int cmd_run(int argc, char** argv) {
       {"set", true, true, "plugin.param=value, with a unit where the parameter has one"},
       {"watchdog", true, false, "device silence in s after which force is zeroed"},
       {"plugins", true, true, "also scan DIR for plugins"},
-      {"rt-fifo", false, false, "ask for SCHED_FIFO (reported if refused)"},
-      {"rt-mlock", false, false, "lock memory with mlockall (reported if refused)"},
+      {"no-rt", false, false, "do not ask for SCHED_FIFO and mlockall (asked by default)"},
       {"rt-cpu", true, false, "pin the haptic thread to this CPU"},
       {"json", false, false, "print the report as JSON"},
       {"help", false, false, "show this help"},
@@ -121,8 +128,10 @@ int cmd_run(int argc, char** argv) {
   if (auto r = args->number("rate", 100, 20000, &error)) config.rate_hz = *r;
   if (!error.empty()) return fail_usage(error);
   config.free_run = args->flag("free-run");
-  config.rt.fifo = args->flag("rt-fifo");
-  config.rt.lock_memory = args->flag("rt-mlock");
+  // Real-time scheduling and locked memory are used when permitted and
+  // reported when refused, never fatal: a haptic loop should ask for them.
+  config.rt.fifo = !args->flag("no-rt");
+  config.rt.lock_memory = !args->flag("no-rt");
   if (auto c = args->number("rt-cpu", 0, 1023, &error)) config.rt.cpu = static_cast<int>(*c);
   if (!error.empty()) return fail_usage(error);
   SceneOptions scene_options;
@@ -150,16 +159,16 @@ int cmd_run(int argc, char** argv) {
     if (!apply_set(named, s, &error)) return fail_usage(error);
 
   Host host;
-  std::unique_ptr<DeviceInstance> master, slave;
-  std::vector<std::unique_ptr<FixtureInstance>> fixtures;
+  std::optional<DeviceInstance> master, slave;
+  std::vector<FixtureInstance> fixtures;
   for (Named& n : named) {
     if (n.role == "fixture") {
-      auto f = FixtureInstance::create(*n.entry, *n.params, host.get(), &error);
+      auto f = FixtureInstance::create(*n.entry, *n.params, host, &error);
       if (!f) return fail_usage(std::string(n.entry->desc->name) + ": " + error);
-      fixtures.push_back(std::move(f));
+      fixtures.push_back(std::move(*f));
       continue;
     }
-    auto d = DeviceInstance::create(*n.entry, *n.params, host.get(), &error);
+    auto d = DeviceInstance::create(*n.entry, *n.params, host, &error);
     if (!d) return fail_usage(std::string(n.entry->desc->name) + ": " + error);
     if (!d->configure(&error) || !d->activate(&error)) {
       std::fprintf(stderr, "vfix run: %s %s: %s\n", n.role.c_str(), n.entry->desc->name,
@@ -170,8 +179,8 @@ int cmd_run(int argc, char** argv) {
   }
 
   std::vector<FixtureInstance*> fixture_ptrs;
-  for (auto& f : fixtures) fixture_ptrs.push_back(f.get());
-  TeleopScene scene(*master, slave.get(), fixture_ptrs, scene_options);
+  for (auto& f : fixtures) fixture_ptrs.push_back(&f);
+  TeleopScene scene(*master, slave ? &*slave : nullptr, fixture_ptrs, scene_options);
 
   std::unique_ptr<HapticLoop> loop;
   try {
@@ -206,8 +215,8 @@ int cmd_run(int argc, char** argv) {
   g_running_loop.store(nullptr);
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
-  master->deactivate();
-  if (slave) slave->deactivate();
+  master->deactivate(&error);
+  if (slave) slave->deactivate(&error);
   drain();
 
   std::vector<RunPlugin> plugins;

@@ -4,12 +4,14 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "plugin/search_path.hpp"
+
 namespace vfix::cli {
 
 void load_plugins(Registry& registry, const std::vector<std::string>& extra_dirs) {
   std::vector<std::filesystem::path> extra(extra_dirs.begin(), extra_dirs.end());
   for (const auto& dir :
-       plugin_search_path(executable_dir(), std::getenv("VFIX_PLUGIN_PATH"), extra)) {
+       plugin::plugin_search_path(plugin::executable_dir(), std::getenv("VFIX_PLUGIN_PATH"), extra)) {
     registry.scan_directory(dir);
   }
 }

@@ -9,6 +9,8 @@
 
 namespace vfix::cli {
 
+using plugin::Registry;
+
 // [main] Scan the search path into `registry`.
 void load_plugins(Registry& registry, const std::vector<std::string>& extra_dirs);
 

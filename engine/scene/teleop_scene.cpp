@@ -4,7 +4,8 @@
 #include <cmath>
 #include <span>
 
-#include "plugin/instance.hpp"
+#include "plugin/device_instance.hpp"
+#include "plugin/fixture_instance.hpp"
 #include "render/algorithm1.hpp"
 
 namespace vfix {

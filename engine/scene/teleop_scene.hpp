@@ -17,8 +17,12 @@
 
 namespace vfix {
 
+namespace plugin {
 class DeviceInstance;
 class FixtureInstance;
+}  // namespace plugin
+using plugin::DeviceInstance;
+using plugin::FixtureInstance;
 
 struct SceneOptions {
   // Elements one fixture may return per tick (the buffer is sized once).

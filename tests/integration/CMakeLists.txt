@@ -1,13 +1,12 @@
 # End-to-end: the `vfix` command, the scene with the bundled plugins, and an
 # out-of-tree plugin built against the installed SDK.
 vfix_add_test(vfix_cli_test SOURCES cli_test.cpp LABELS integration)
-target_compile_definitions(vfix_cli_test PRIVATE
-  VFIX_BINARY="$<TARGET_FILE:vfix>" VFIX_BUILD_PLUGIN_DIR="${VFIX_PLUGIN_OUTPUT_DIR}")
-add_dependencies(vfix_cli_test vfix)
+vfix_add_test(vfix_cli_rate_test SOURCES cli_rate_test.cpp LABELS integration SERIAL)
 get_property(_bundled GLOBAL PROPERTY VFIX_BUNDLED_PLUGINS)
-if(_bundled)
-  add_dependencies(vfix_cli_test ${_bundled})
-endif()
+foreach(t vfix_cli_test vfix_cli_rate_test)
+  target_compile_definitions(${t} PRIVATE VFIX_BINARY="$<TARGET_FILE:vfix>")
+  add_dependencies(${t} vfix ${_bundled})
+endforeach()
 
 if(TARGET vfix_rtguard)
   vfix_add_test(vfix_scene_alloc_test SOURCES scene_alloc_test.cpp

@@ -1,37 +1,15 @@
 // The `vfix` command as a user runs it: exit codes, messages, reports.
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
-#include <regex>
 #include <string>
-#include <sys/wait.h>
+
+#include "run_vfix.hpp"
 
 namespace {
 
-struct Result {
-  int code;
-  std::string out;  // stdout and stderr together
-};
-
-Result run(const std::string& args) {
-  const std::string cmd = std::string(VFIX_BINARY) + " " + args + " 2>&1";
-  Result r{-1, {}};
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), p) != nullptr) r.out += buf.data();
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-double json_number(const std::string& json, const std::string& key) {
-  const std::regex re("\"" + key + "\": (-?[0-9.eE+-]+)");
-  std::smatch m;
-  if (!std::regex_search(json, m, re)) return -1;
-  return std::stod(m[1]);
-}
+using vfix::test::json_number;
+using vfix::test::Result;
+using vfix::test::run;
 
 TEST(VfixCli, PluginsListsTheBundledPluginsWithParameters) {
   const Result r = run("plugins --json");
@@ -42,14 +20,6 @@ TEST(VfixCli, PluginsListsTheBundledPluginsWithParameters) {
   const Result t = run("plugins");
   ASSERT_EQ(t.code, 0) << t.out;
   EXPECT_NE(t.out.find("wall"), std::string::npos);
-}
-
-TEST(VfixCli, TenSecondsAtOneKilohertzReportsTicksPercentilesAndMisses) {
-  const Result r = run("run --master sim_master --slave sim_slave --fixture wall --seconds 10 --json");
-  ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_GE(json_number(r.out, "ticks"), 9990) << r.out;
-  for (const char* key : {"p50", "p99", "p999", "max", "deadline_misses", "jitter"})
-    EXPECT_NE(r.out.find(std::string("\"") + key), std::string::npos) << key << " in\n" << r.out;
 }
 
 TEST(VfixCli, TextReportNamesTheRateAndTheMisses) {

@@ -14,11 +14,11 @@ cmake --build "$work/plugin-build" >/dev/null
 test -f "$work/plugin-build/point_spring.so"
 vfix="$work/prefix/bin/vfix"
 # The installed command finds its bundled plugins with no flag.
-"$vfix" plugins | grep -q "sim_master"
-"$vfix" plugins | grep -q "wall"
+"$vfix" plugins | grep "sim_master" >/dev/null
+"$vfix" plugins | grep "wall" >/dev/null
 # And an author's plugin with --plugins.
-"$vfix" plugins --plugins "$work/plugin-build" --json | grep -q '"point_spring"'
+"$vfix" plugins --plugins "$work/plugin-build" --json | grep '"point_spring"' >/dev/null
 "$vfix" run --plugins "$work/plugin-build" --fixture point_spring --seconds 0.2 --json \
   --set point_spring.stiffness=200 > "$work/run.json"
-grep -q '"ticks"' "$work/run.json"
+grep '"ticks"' "$work/run.json" >/dev/null
 echo "out-of-tree plugin built against the installed vfix and ran"
