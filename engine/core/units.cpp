@@ -187,8 +187,12 @@ class Parser {
   std::optional<Unit> factor() {
     if (at_end()) return fail("expected a unit");
     if (eat("(")) {
+      // Bounded, so that hostile input (a fuzzer's, a script's) cannot
+      // exhaust the stack.
+      if (++depth_ > kMaxDepth) return fail("parentheses nested too deeply");
       skip_spaces();
       std::optional<Unit> inner = expr();
+      --depth_;
       if (!inner) return std::nullopt;
       const bool spaced = skip_spaces();
       if (!eat(")")) return at_end() ? fail("expected ')'") : fail_after_term(spaced);
@@ -254,9 +258,12 @@ class Parser {
   bool at_end() const { return pos_ >= text_.size(); }
   char peek() const { return at_end() ? '\0' : text_[pos_]; }
 
+  static constexpr int kMaxDepth = 16;
+
   std::string_view text_;
   ParseError& error_;
   std::size_t pos_ = 0;
+  int depth_ = 0;
 };
 
 void append_factor(std::string& out, std::string_view symbol, int exponent) {

@@ -2,19 +2,7 @@
 
 #include "plugin/text.hpp"
 
-#include <array>
-
 namespace vfix::plugin {
-namespace {
-
-constexpr std::size_t kErrorBuffer = 512;
-
-bool set_error(std::string* error, std::string message) {
-  if (error != nullptr) *error = std::move(message);
-  return false;
-}
-
-}  // namespace
 
 std::string_view device_state_name(DeviceState s) {
   switch (s) {
@@ -66,24 +54,18 @@ bool DeviceInstance::expect(DeviceState wanted, const char* step, std::string* e
 
 bool DeviceInstance::configure(std::string* error) {
   if (!expect(DeviceState::kUnconfigured, "configure", error)) return false;
-  std::array<char, kErrorBuffer> why{};
-  if (api_->configure(base_.get(), why.data(), why.size()) != 0) {
-    why.back() = '\0';
-    return set_error(error, cat("device '", name(), "': configure failed: ",
-                                why[0] != '\0' ? why.data() : "the plugin gave no reason"));
-  }
+  ErrorBuffer why;
+  if (api_->configure(base_.get(), why.data(), why.size()) != 0)
+    return set_error(error, cat("device '", name(), "': configure failed: ", why.reason()));
   shared_->state.store(DeviceState::kInactive, std::memory_order_release);
   return true;
 }
 
 bool DeviceInstance::activate(std::string* error) {
   if (!expect(DeviceState::kInactive, "activate", error)) return false;
-  std::array<char, kErrorBuffer> why{};
-  if (api_->activate(base_.get(), why.data(), why.size()) != 0) {
-    why.back() = '\0';
-    return set_error(error, cat("device '", name(), "': activate failed: ",
-                                why[0] != '\0' ? why.data() : "the plugin gave no reason"));
-  }
+  ErrorBuffer why;
+  if (api_->activate(base_.get(), why.data(), why.size()) != 0)
+    return set_error(error, cat("device '", name(), "': activate failed: ", why.reason()));
   shared_->deactivate_requested.store(false, std::memory_order_release);
   shared_->state.store(DeviceState::kActive, std::memory_order_release);
   return true;

@@ -3,20 +3,9 @@
 #include "plugin/names.hpp"
 #include "plugin/text.hpp"
 
-#include <array>
 #include <utility>
 
 namespace vfix::plugin {
-namespace {
-
-bool set_error(std::string* error, std::string message) {
-  if (error != nullptr) *error = std::move(message);
-  return false;
-}
-
-constexpr std::size_t kErrorBuffer = 512;
-
-}  // namespace
 
 Instance::Instance(std::shared_ptr<const Library> library, const vfix_plugin_descriptor* desc,
                    void* instance, ParamSet params)
@@ -36,12 +25,10 @@ std::optional<Instance> Instance::create(const PluginEntry& entry, vfix_kind kin
                          "'"));
     return std::nullopt;
   }
-  std::array<char, kErrorBuffer> why{};
+  ErrorBuffer why;
   void* instance = entry.desc->create(host.c_host(), params.data(), why.data(), why.size());
   if (instance == nullptr) {
-    why.back() = '\0';  // whatever the plugin wrote, read no further
-    set_error(error, cat(kind_name(kind), " '", name, "' could not be created: ",
-                         why[0] != '\0' ? why.data() : "the plugin gave no reason"));
+    set_error(error, cat(kind_name(kind), " '", name, "' could not be created: ", why.reason()));
     return std::nullopt;
   }
   return Instance(entry.library, entry.desc, instance, params);
@@ -87,14 +74,12 @@ bool Instance::commit(SetParamFn fn, std::string_view name, ParamSet candidate,
   const uint32_t i = *candidate.index_of(name);  // the set above found it
   const std::string who = cat(desc_->name, ".", name);
   if ((candidate.schema(i).flags & VFIX_PARAM_FLAG_RUNTIME) == 0)
-    return set_error(error, cat(who, " cannot change while the plugin runs (it is not flagged runtime)"));
+    return set_error(error,
+                     cat(who, " cannot change while the plugin runs (it is not flagged runtime)"));
   if (fn == nullptr) return set_error(error, cat(who, ": the plugin has no set_param"));
-  std::array<char, kErrorBuffer> why{};
-  if (fn(instance_, i, &candidate.data()[i], why.data(), why.size()) != 0) {
-    why.back() = '\0';
-    return set_error(error, cat(who, ": refused by the plugin: ",
-                                why[0] != '\0' ? why.data() : "no reason given"));
-  }
+  ErrorBuffer why;
+  if (fn(instance_, i, &candidate.data()[i], why.data(), why.size()) != 0)
+    return set_error(error, cat(who, ": refused by the plugin: ", why.reason()));
   params_ = std::move(candidate);
   return true;
 }

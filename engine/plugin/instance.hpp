@@ -7,12 +7,28 @@
 #include "plugin/params.hpp"
 #include "plugin/registry.hpp"
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
 
 namespace vfix::plugin {
+
+// Where a plugin writes the reason for a refusal (create, configure,
+// set_param ...): terminated by us whatever the plugin wrote.
+class ErrorBuffer {
+ public:
+  char* data() { return buf_.data(); }
+  std::size_t size() const { return buf_.size(); }
+  std::string reason() {
+    buf_.back() = '\0';
+    return buf_[0] != '\0' ? std::string(buf_.data()) : std::string("the plugin gave no reason");
+  }
+
+ private:
+  std::array<char, 512> buf_{};
+};
 
 class Instance {
  public:

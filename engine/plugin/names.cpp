@@ -1,5 +1,8 @@
 #include "plugin/names.hpp"
 
+#include "core/units.hpp"
+#include "plugin/text.hpp"
+
 namespace vfix::plugin {
 namespace {
 
@@ -74,6 +77,14 @@ std::size_t interface_size(uint32_t kind) {
     case VFIX_KIND_DEVICE: return sizeof(vfix_device_api);
     default: return 0;
   }
+}
+
+bool has_range(uint32_t type) {
+  return type == VFIX_PARAM_REAL || type == VFIX_PARAM_INT || type == VFIX_PARAM_VEC3;
+}
+
+std::string range_text(const vfix_param_desc& q) {
+  return cat("[", units::format_number(q.min), ", ", units::format_number(q.max), "]");
 }
 
 bool is_snake_case(std::string_view s) {

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <string_view>
 
 namespace vfix::plugin {
@@ -22,6 +23,12 @@ std::string_view interface_id(uint32_t kind);
 
 // sizeof the ABI-1 table behind interface_id(kind); 0 when there is none.
 std::size_t interface_size(uint32_t kind);
+
+// REAL, INT and VEC3 parameters carry a [min, max] range and may carry a unit.
+bool has_range(uint32_t type);
+
+// "[0, 5000]", without the unit.
+std::string range_text(const vfix_param_desc& q);
 
 // Lowercase ASCII letters and digits in words joined by single underscores,
 // starting with a letter: "surface_following", "k2"; not "Wall", "a__b", "_x".

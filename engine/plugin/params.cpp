@@ -1,6 +1,7 @@
 #include "plugin/params.hpp"
 
 #include "core/units.hpp"
+#include "plugin/names.hpp"
 #include "plugin/suggest.hpp"
 #include "plugin/text.hpp"
 
@@ -33,11 +34,6 @@ std::optional<double> take_number(std::string_view& s) {
   return x;
 }
 
-bool set_error(std::string* error, std::string message) {
-  if (error != nullptr) *error = std::move(message);
-  return false;
-}
-
 bool is_number_type(uint32_t type) {
   return type == VFIX_PARAM_REAL || type == VFIX_PARAM_INT || type == VFIX_PARAM_BOOL;
 }
@@ -59,9 +55,7 @@ std::string expectation(const vfix_param_desc& q) {
   }
 }
 
-std::string range_text(const vfix_param_desc& q) {
-  return with_unit(cat("[", format_number(q.min), ", ", format_number(q.max), "]"), q.unit);
-}
+std::string range_with_unit(const vfix_param_desc& q) { return with_unit(range_text(q), q.unit); }
 
 // "(1, 2, 3) mm", "[1,2,3]mm", "1, 2, 3 mm": three numbers, then the unit.
 std::optional<std::array<double, 3>> take_vec3(std::string_view& s) {
@@ -182,7 +176,7 @@ bool ParamSet::check_number(uint32_t i, double value, std::string* error) const 
     return set_error(error, cat(who(i), ": ", format_number(value), " is not an integer"));
   if (value < q.min || value > q.max)
     return set_error(error, cat(who(i), ": ", with_unit(format_number(value), q.unit),
-                                " is outside ", range_text(q)));
+                                " is outside ", range_with_unit(q)));
   return true;
 }
 
@@ -226,7 +220,7 @@ bool ParamSet::set_vec3(std::string_view name, const std::array<double, 3>& valu
     if (x < q.min || x > q.max)
       return set_error(error, cat(who(*i), ": component ", kAxis[c], " = ",
                                   with_unit(format_number(x), q.unit), " is outside ",
-                                  range_text(q)));
+                                  range_with_unit(q)));
   }
   for (std::size_t c = 0; c < 3; ++c) values_[*i].vec[c] = value[c];
   return true;

@@ -56,14 +56,6 @@ std::string default_text(const vfix_param_desc& q) {
   }
 }
 
-bool has_range(uint32_t type) {
-  return type == VFIX_PARAM_REAL || type == VFIX_PARAM_INT || type == VFIX_PARAM_VEC3;
-}
-
-std::string range_text(const vfix_param_desc& q) {
-  if (!has_range(q.type)) return "-";
-  return cat("[", format_number(q.min), ", ", format_number(q.max), "]");
-}
 
 void write_number(JsonWriter& json, uint32_t type, double x) {
   if (type == VFIX_PARAM_INT) {
@@ -130,7 +122,7 @@ std::string format_plugins_text(const Registry& registry) {
       std::string doc = q.doc;
       if ((q.flags & VFIX_PARAM_FLAG_RUNTIME) != 0) doc += " [runtime]";
       params.row({q.name, std::string(param_type_name(q.type)), *q.unit != '\0' ? q.unit : "-",
-                  default_text(q), range_text(q), std::move(doc)});
+                  default_text(q), has_range(q.type) ? range_text(q) : "-", std::move(doc)});
     }
     params.render(out, "  ");
   }

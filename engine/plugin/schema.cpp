@@ -15,37 +15,30 @@ using units::format_number;
 
 std::string quoted(const char* s) { return cat("'", s, "'"); }
 
-class Problems {
- public:
-  void add(std::string s) { list_.push_back(std::move(s)); }
-  std::vector<std::string> take() { return std::move(list_); }
-
- private:
-  std::vector<std::string> list_;
-};
+using Problems = std::vector<std::string>;
 
 void check_identity(const vfix_plugin_descriptor& d, Problems& p) {
   if (d.name == nullptr) {
-    p.add("name is null");
+    p.push_back("name is null");
   } else if (*d.name == '\0') {
-    p.add("name is empty");
+    p.push_back("name is empty");
   } else if (!is_snake_case(d.name)) {
-    p.add(cat("name ", quoted(d.name),
+    p.push_back(cat("name ", quoted(d.name),
               " is not snake_case (lowercase words joined by '_', starting with a letter)"));
   }
   if (d.version == nullptr) {
-    p.add("version is null");
+    p.push_back("version is null");
   } else if (!is_semver(d.version)) {
-    p.add(cat("version ", quoted(d.version), " is not a semantic version (MAJOR.MINOR.PATCH)"));
+    p.push_back(cat("version ", quoted(d.version), " is not a semantic version (MAJOR.MINOR.PATCH)"));
   }
   if (d.description == nullptr) {
-    p.add("description is null");
+    p.push_back("description is null");
   } else if (*d.description == '\0') {
-    p.add("description is empty");
+    p.push_back("description is empty");
   }
-  if (d.create == nullptr) p.add("create is null");
-  if (d.destroy == nullptr) p.add("destroy is null");
-  if (d.get_interface == nullptr) p.add("get_interface is null");
+  if (d.create == nullptr) p.push_back("create is null");
+  if (d.destroy == nullptr) p.push_back("destroy is null");
+  if (d.get_interface == nullptr) p.push_back("get_interface is null");
 }
 
 bool has_runtime_param(const vfix_plugin_descriptor& d) {
@@ -57,31 +50,31 @@ bool has_runtime_param(const vfix_plugin_descriptor& d) {
 
 void check_interface(const vfix_plugin_descriptor& d, Problems& p) {
   if (d.kind == VFIX_KIND_BEHAVIOR) {
-    p.add("kind 'behavior' is not supported by this vfix (no \"vfix.behavior/1\" interface yet)");
+    p.push_back("kind 'behavior' is not supported by this vfix (no \"vfix.behavior/1\" interface yet)");
     return;
   }
   const std::string_view id = interface_id(d.kind);
   if (id.empty()) {
-    p.add(cat("kind ", std::to_string(d.kind), " is unknown (expected 1 fixture or 3 device)"));
+    p.push_back(cat("kind ", std::to_string(d.kind), " is unknown (expected 1 fixture or 3 device)"));
     return;
   }
   if (d.get_interface == nullptr) return;  // already reported
   const std::string id_z(id);
   const void* table = d.get_interface(id_z.c_str());
   if (table == nullptr) {
-    p.add(cat("get_interface(\"", id, "\") returned NULL: a ", kind_name(d.kind),
+    p.push_back(cat("get_interface(\"", id, "\") returned NULL: a ", kind_name(d.kind),
               " must provide it"));
     return;
   }
   // Every table begins with its struct_size, like the descriptor.
   const uint32_t size = *static_cast<const uint32_t*>(table);
   if (size < interface_size(d.kind)) {
-    p.add(cat("interface \"", id, "\" struct_size ", std::to_string(size),
+    p.push_back(cat("interface \"", id, "\" struct_size ", std::to_string(size),
               " is smaller than ABI 1's ", std::to_string(interface_size(d.kind))));
     return;
   }
   auto need = [&](bool present, const char* field) {
-    if (!present) p.add(cat("interface \"", id, "\": ", field, " is null"));
+    if (!present) p.push_back(cat("interface \"", id, "\": ", field, " is null"));
   };
   if (d.kind == VFIX_KIND_FIXTURE) {
     const auto* api = static_cast<const vfix_fixture_api*>(table);
@@ -98,29 +91,19 @@ void check_interface(const vfix_plugin_descriptor& d, Problems& p) {
     need(api->get_info != nullptr, "get_info");
     // ABI: a device's set_param may be NULL only when nothing is runtime.
     if (api->set_param == nullptr && has_runtime_param(d))
-      p.add(cat("interface \"", id,
+      p.push_back(cat("interface \"", id,
                 "\": set_param is null but a parameter is flagged VFIX_PARAM_FLAG_RUNTIME"));
   }
 }
 
-bool has_range(uint32_t type) {
-  return type == VFIX_PARAM_REAL || type == VFIX_PARAM_INT || type == VFIX_PARAM_VEC3;
-}
-
-bool may_have_unit(uint32_t type) { return has_range(type); }
-
-std::string range_text(const vfix_param_desc& q) {
-  return cat("[", format_number(q.min), ", ", format_number(q.max), "]");
-}
-
 void check_unit(const vfix_param_desc& q, const std::string& who, Problems& p) {
   if (q.unit == nullptr) {
-    p.add(cat(who, ": unit is null (use \"\" for none)"));
+    p.push_back(cat(who, ": unit is null (use \"\" for none)"));
     return;
   }
-  if (!may_have_unit(q.type)) {
+  if (!has_range(q.type)) {
     if (*q.unit != '\0')
-      p.add(cat(who, ": a ", param_type_name(q.type), " has no unit, got ", quoted(q.unit)));
+      p.push_back(cat(who, ": a ", param_type_name(q.type), " has no unit, got ", quoted(q.unit)));
     return;
   }
   units::ParseError e;
@@ -129,11 +112,11 @@ void check_unit(const vfix_param_desc& q, const std::string& who, Problems& p) {
   if (!u && e.unknown_symbol) {
     std::string s = cat("unit ", quoted(q.unit), " of parameter '", name, "' is unknown");
     if (e.symbol != q.unit) s += cat(": ", e.message);
-    p.add(std::move(s));
+    p.push_back(std::move(s));
   } else if (!u) {
-    p.add(cat("unit ", quoted(q.unit), " of parameter '", name, "' is malformed: ", e.message));
+    p.push_back(cat("unit ", quoted(q.unit), " of parameter '", name, "' is malformed: ", e.message));
   } else if (!units::is_coherent_si(*u)) {
-    p.add(cat("unit ", quoted(q.unit), " of parameter '", name,
+    p.push_back(cat("unit ", quoted(q.unit), " of parameter '", name,
               "' is not coherent SI: declare '", units::si_name(u->dim),
               "' and let the host convert"));
   }
@@ -144,22 +127,22 @@ bool is_integer(double x) { return std::isfinite(x) && std::floor(x) == x; }
 void check_values(const vfix_param_desc& q, const std::string& who, Problems& p) {
   if (has_range(q.type)) {
     const bool finite = std::isfinite(q.min) && std::isfinite(q.max);
-    if (!std::isfinite(q.min)) p.add(cat(who, ": min is not finite"));
-    if (!std::isfinite(q.max)) p.add(cat(who, ": max is not finite"));
+    if (!std::isfinite(q.min)) p.push_back(cat(who, ": min is not finite"));
+    if (!std::isfinite(q.max)) p.push_back(cat(who, ": max is not finite"));
     if (finite && q.min > q.max)
-      p.add(cat(who, ": min ", format_number(q.min), " is greater than max ",
+      p.push_back(cat(who, ": min ", format_number(q.min), " is greater than max ",
                 format_number(q.max)));
     if (q.type == VFIX_PARAM_INT) {
       for (auto [field, x] : {std::pair{"min", q.min}, {"max", q.max}, {"default", q.default_value}})
         if (std::isfinite(x) && !is_integer(x))
-          p.add(cat(who, ": ", field, " ", format_number(x), " is not an integer"));
+          p.push_back(cat(who, ": ", field, " ", format_number(x), " is not an integer"));
     }
     const bool range_ok = finite && q.min <= q.max;
     auto check_default = [&](double x, const std::string& field) {
       if (!std::isfinite(x)) {
-        p.add(cat(who, ": ", field, " is not finite"));
+        p.push_back(cat(who, ": ", field, " is not finite"));
       } else if (range_ok && (x < q.min || x > q.max)) {
-        p.add(cat(who, ": ", field, " ", format_number(x), " is outside ", range_text(q)));
+        p.push_back(cat(who, ": ", field, " ", format_number(x), " is outside ", range_text(q)));
       }
     };
     if (q.type == VFIX_PARAM_VEC3) {
@@ -169,10 +152,10 @@ void check_values(const vfix_param_desc& q, const std::string& who, Problems& p)
     }
   } else if (q.type == VFIX_PARAM_BOOL) {
     if (q.default_value != 0.0 && q.default_value != 1.0)
-      p.add(cat(who, ": default ", format_number(q.default_value),
+      p.push_back(cat(who, ": default ", format_number(q.default_value),
                 " of a bool is neither 0 nor 1"));
   } else if (q.type == VFIX_PARAM_STRING) {
-    if (q.default_string == nullptr) p.add(cat(who, ": default_string is null"));
+    if (q.default_string == nullptr) p.push_back(cat(who, ": default_string is null"));
   }
 }
 
@@ -180,41 +163,41 @@ void check_param(const vfix_plugin_descriptor& d, uint32_t i, Problems& p) {
   const vfix_param_desc& q = d.params[i];
   std::string who = cat("parameter #", std::to_string(i));
   if (q.name == nullptr) {
-    p.add(cat(who, ": name is null"));
+    p.push_back(cat(who, ": name is null"));
   } else if (*q.name == '\0') {
-    p.add(cat(who, ": name is empty"));
+    p.push_back(cat(who, ": name is empty"));
   } else {
     who = cat("parameter ", quoted(q.name));
-    if (!is_snake_case(q.name)) p.add(cat(who, ": name is not snake_case"));
+    if (!is_snake_case(q.name)) p.push_back(cat(who, ": name is not snake_case"));
     for (uint32_t j = 0; j < i; ++j) {
       if (d.params[j].name != nullptr && std::string_view(d.params[j].name) == q.name) {
-        p.add(cat(who, " is declared twice (#", std::to_string(j), " and #", std::to_string(i),
+        p.push_back(cat(who, " is declared twice (#", std::to_string(j), " and #", std::to_string(i),
                   ")"));
         break;
       }
     }
   }
   if (q.type == VFIX_PARAM_MODEL || q.type == VFIX_PARAM_CURVE) {
-    p.add(cat(who, ": type '", param_type_name(q.type),
+    p.push_back(cat(who, ": type '", param_type_name(q.type),
               "' is reserved for a later ABI 1.x and not supported yet"));
     return;
   }
   if (q.type < VFIX_PARAM_REAL || q.type > VFIX_PARAM_VEC3) {
-    p.add(cat(who, ": type ", std::to_string(q.type),
+    p.push_back(cat(who, ": type ", std::to_string(q.type),
               " is unknown (expected real, int, bool, string or vec3)"));
     return;
   }
   if ((q.flags & ~VFIX_PARAM_FLAG_RUNTIME) != 0) {
     char hex[16];
     std::snprintf(hex, sizeof hex, "0x%x", static_cast<unsigned>(q.flags));
-    p.add(cat(who, ": flags ", hex, " has unknown bits"));
+    p.push_back(cat(who, ": flags ", hex, " has unknown bits"));
   }
   check_unit(q, who, p);
   check_values(q, who, p);
   if (q.doc == nullptr) {
-    p.add(cat(who, ": doc is null"));
+    p.push_back(cat(who, ": doc is null"));
   } else if (*q.doc == '\0') {
-    p.add(cat(who, ": doc is empty"));
+    p.push_back(cat(who, ": doc is empty"));
   }
 }
 
@@ -236,11 +219,11 @@ std::vector<std::string> validate_descriptor(const vfix_plugin_descriptor& d) {
   check_identity(d, p);
   check_interface(d, p);
   if (d.param_count > 0 && d.params == nullptr) {
-    p.add(cat("params is null but param_count is ", std::to_string(d.param_count)));
+    p.push_back(cat("params is null but param_count is ", std::to_string(d.param_count)));
   } else {
     for (uint32_t i = 0; i < d.param_count; ++i) check_param(d, i, p);
   }
-  return p.take();
+  return p;
 }
 
 }  // namespace vfix::plugin

@@ -15,4 +15,11 @@ std::string cat(const Parts&... parts) {
   return out;
 }
 
+// For functions that report failure as false plus a message: stores the
+// message when the caller asked for one.
+inline bool set_error(std::string* error, std::string message) {
+  if (error != nullptr) *error = std::move(message);
+  return false;
+}
+
 }  // namespace vfix::plugin

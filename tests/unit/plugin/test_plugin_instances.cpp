@@ -1,10 +1,13 @@
 #include "plugin/device_instance.hpp"
 #include "plugin/fixture_instance.hpp"
 
+#include "handmade.hpp"  // tests/plugins/broken: a valid hand-built descriptor
 #include "support.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <cstdio>
 
 namespace vfix::plugin {
 namespace {
@@ -296,6 +299,58 @@ TEST_F(InstanceTest, ReadAndWriteDoNotAllocate) {
     dev->write(0.0, cmd);
   }
   EXPECT_EQ(counter.count(), 0);
+}
+
+// In-process plugins written by hand, for what the SDK never does: refusing
+// a checked value, refusing without a reason, claiming too many elements.
+namespace rude {
+const vfix_param_desc kParams[] = {handmade::real("k", "N/m", 1, 0, 10)};
+int32_t refuse_busy(void*, uint32_t, const vfix_param_value*, char* error, size_t size) {
+  std::snprintf(error, size, "busy");
+  return 1;
+}
+int32_t refuse_silently(void*, uint32_t, const vfix_param_value*, char*, size_t) { return 1; }
+uint32_t too_many(void*, const vfix_fixture_input*, vfix_vf_element*, uint32_t capacity) {
+  return capacity + 5;
+}
+void* no_create(const vfix_host*, const vfix_param_value*, char*, size_t) { return nullptr; }
+
+struct Plugin {
+  vfix_fixture_api api{sizeof(vfix_fixture_api), 0, &too_many, &refuse_busy, &handmade::get_info};
+  vfix_plugin_descriptor desc = handmade::fixture("rude", kParams, 1);
+  PluginEntry entry() { return PluginEntry{"rude.so", &desc, VFIX_KIND_FIXTURE, &api, nullptr}; }
+};
+}  // namespace rude
+
+TEST(HandmadeInstance, PluginRefusalsAreReportedWithTheirReason) {
+  rude::Plugin p;
+  vfix_param_desc runtime = rude::kParams[0];
+  runtime.flags = VFIX_PARAM_FLAG_RUNTIME;
+  p.desc.params = &runtime;
+  Host host;
+  std::string error;
+  const PluginEntry entry = p.entry();
+  std::optional<FixtureInstance> f = FixtureInstance::create(entry, ParamSet(p.desc), host, &error);
+  ASSERT_TRUE(f) << error;
+  EXPECT_FALSE(f->set_param("k=2", &error));
+  EXPECT_EQ(error, "rude.k: refused by the plugin: busy");
+  EXPECT_EQ(f->params().value(0).number, 1);
+  p.api.set_param = &rude::refuse_silently;
+  EXPECT_FALSE(f->set_param("k", 2.0, &error));
+  EXPECT_EQ(error, "rude.k: refused by the plugin: the plugin gave no reason");
+
+  vfix_vf_element out[2];
+  EXPECT_EQ(f->evaluate(vfix_fixture_input{}, out, 2), 2u);  // clamped to the capacity
+}
+
+TEST(HandmadeInstance, CreateRefusedWithoutAReason) {
+  rude::Plugin p;
+  p.desc.create = &rude::no_create;
+  Host host;
+  std::string error;
+  const PluginEntry entry = p.entry();
+  EXPECT_FALSE(FixtureInstance::create(entry, ParamSet(p.desc), host, &error));
+  EXPECT_EQ(error, "fixture 'rude' could not be created: the plugin gave no reason");
 }
 
 TEST(DeviceState, Names) {

@@ -135,6 +135,10 @@ TEST(Units, SyntaxErrorsSaySomethingUseful) {
   EXPECT_EQ(bad("2"), "a number is not a unit (only '1' is allowed)");
   EXPECT_EQ(bad("m^1000"), "exponent out of range");
   EXPECT_EQ(bad("m-1"), "expected '*', '/', '^' or the end, got '-'");
+  EXPECT_EQ(bad("Nm"), "'Nm' is not a unit symbol");
+  EXPECT_EQ(bad("1m"), "expected '*', '/', '^' or the end, got 'm'");
+  EXPECT_EQ(bad(std::string(10000, '(')), "parentheses nested too deeply");
+  EXPECT_EQ(ok("((((m))))").dim, kLength);
 }
 
 TEST(Units, ErrorOffsetPointsAtTheProblem) {
