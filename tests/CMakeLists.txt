@@ -17,8 +17,15 @@ function(vfix_add_test name)
   if("concurrency" IN_LIST ARG_LABELS)
     set_property(GLOBAL APPEND PROPERTY VFIX_CONCURRENCY_TESTS ${name})
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES LABELS "${ARG_LABELS}" RUN_SERIAL ${_serial} ENVIRONMENT "VFIX_TEST_PLUGIN_DIR=${PROJECT_BINARY_DIR}/tests/plugins")
+  # A list value would split into PROPERTIES' key/value pairs: escape it,
+  # and leave LABELS out when there is none.
+  set(_props ENVIRONMENT "VFIX_TEST_PLUGIN_DIR=${PROJECT_BINARY_DIR}/tests/plugins"
+      RUN_SERIAL ${_serial})
+  if(ARG_LABELS)
+    string(REPLACE ";" "\\;" _labels "${ARG_LABELS}")
+    list(APPEND _props LABELS "${_labels}")
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${_props})
 endfunction()
 
 # Plugins that only tests load (deliberately broken ones among them).
