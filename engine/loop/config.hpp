@@ -13,6 +13,7 @@ struct RealtimeOptions {
   int fifo_priority = 80;  // 1..99
   bool lock_memory = false;  // mlockall(MCL_CURRENT | MCL_FUTURE) for the run
   int cpu = -1;              // pin the haptic thread to this CPU; -1 = any
+  // (Always, whatever these say: timer slack 1 ns, see realtime.cpp.)
 };
 
 struct LoopConfig {

@@ -3,6 +3,7 @@
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
+#include <sys/prctl.h>
 
 #include <cerrno>
 #include <cstring>
@@ -49,6 +50,13 @@ RealtimeApplied apply_realtime(const RealtimeOptions& o) {
   }
   if (out.notes.empty())
     out.notes.push_back("no real-time options requested: SCHED_OTHER, memory not locked, any CPU");
+  // Always: a SCHED_OTHER thread's timed sleeps may end up to its timer slack
+  // (50 us by default) late, which the pre-deadline spin would have to
+  // cover. SCHED_FIFO threads have no slack; for them this changes nothing.
+  if (prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL) == 0)
+    out.notes.push_back("timer slack 1 ns: applied");
+  else
+    out.notes.push_back(refused("timer slack 1 ns", errno, ""));
   return out;
 }
 

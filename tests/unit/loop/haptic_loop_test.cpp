@@ -310,7 +310,7 @@ TEST(HapticLoop, RealtimeRefusalsAreNotesNotErrors) {
   HapticLoop loop(c);
   const LoopReport r = loop.run(rec);
   EXPECT_EQ(r.ticks, 20u);
-  ASSERT_EQ(r.realtime_notes.size(), 3u);
+  ASSERT_EQ(r.realtime_notes.size(), 4u) << "three options and the timer slack";
   const auto has = [&](const char* what) {
     for (const auto& n : r.realtime_notes)
       if (n.find(what) != std::string::npos &&
@@ -321,6 +321,7 @@ TEST(HapticLoop, RealtimeRefusalsAreNotesNotErrors) {
   EXPECT_TRUE(has("SCHED_FIFO priority 80"));
   EXPECT_TRUE(has("mlockall"));
   EXPECT_TRUE(has("CPU affinity 0"));
+  EXPECT_TRUE(has("timer slack 1 ns"));
 }
 
 TEST(HapticLoop, ReportsCountingUnavailableWithoutTheInterposer) {
