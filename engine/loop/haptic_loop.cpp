@@ -2,6 +2,7 @@
 
 #include <sys/mman.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <exception>
@@ -116,7 +117,10 @@ class Ticker {
         uint64_t next = static_cast<uint64_t>(static_cast<double>(end - start) / ns_per_slot) + 1;
         while (deadline_of(next) <= end) ++next;
         while (next > slot + 2 && deadline_of(next - 1) > end) --next;
-        rec_.skipped_deadlines += next - slot - 1;
+        // Count only deadlines inside the run: none after a final tick, none
+        // past the duration's last slot.
+        const bool final_tick = c_.max_ticks != 0 && rec_.ticks >= c_.max_ticks;
+        if (!final_tick) rec_.skipped_deadlines += std::min(next, slot_limit) - slot - 1;
         slot = next;
       } else {
         ++slot;

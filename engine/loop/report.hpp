@@ -39,8 +39,12 @@ struct LoopReport {
   LatencyStats compute;  // read + evaluate + write of one tick
   LatencyStats jitter;   // tick start - its deadline; empty in free run
 
-  uint64_t deadline_misses = 0;    // ticks that ended after the next deadline
-  uint64_t skipped_deadlines = 0;  // deadlines given up by re-phasing after misses
+  // Ticks that ended after the next deadline (the last tick included).
+  uint64_t deadline_misses = 0;
+  // Grid deadlines inside the run that got no tick because of re-phasing:
+  // with a tick limit, the last tick's slot is ticks - 1 + skipped; with a
+  // duration, ticks + skipped is the number of slots in it.
+  uint64_t skipped_deadlines = 0;
 
   std::vector<HistogramBucket> compute_histogram;  // non-empty buckets, ascending
   std::vector<std::string> realtime_notes;         // what was applied or refused

@@ -144,13 +144,16 @@ TEST(SnapshotCell, StressWriterAndTwoReaders) {
   std::array<SnapshotCell<Model>::Reader, 2> readers{cell.reader(), cell.reader()};
   std::atomic<bool> done{false};
   std::atomic<uint64_t> published{0};
+  std::atomic<int> started{0};
   std::array<uint64_t, 2> bad{}, went_back{}, acquires{}, held_across{};
 
   auto read_loop = [&](int id) {
     auto& r = readers[static_cast<std::size_t>(id)];
     uint64_t last_seq = 0;
     uint64_t n = 0;
-    while (!done.load(std::memory_order_relaxed)) {
+    ++started;
+    // do-while: at least one acquire even if the writer is already done.
+    do {
       const Model* m = r.acquire();
       if (!m->intact()) ++bad[static_cast<std::size_t>(id)];
       if (m->seq < last_seq) ++went_back[static_cast<std::size_t>(id)];
@@ -164,11 +167,13 @@ TEST(SnapshotCell, StressWriterAndTwoReaders) {
         ++held_across[static_cast<std::size_t>(id)];
       }
       r.release();
-    }
+    } while (!done.load(std::memory_order_relaxed));
     acquires[static_cast<std::size_t>(id)] = n;
   };
   std::thread t0(read_loop, 0), t1(read_loop, 1);
 
+  // Publish only once both readers run, so that they overlap the writer.
+  while (started.load() < 2) std::this_thread::yield();
   std::size_t max_retired = 0;
   for (uint64_t s = 1; s <= publishes; ++s) {
     cell.publish(std::make_unique<const Model>(s));

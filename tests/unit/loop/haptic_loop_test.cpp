@@ -93,7 +93,7 @@ void expect_well_formed(const Recording& rec, const LoopReport& r, uint64_t tick
   EXPECT_EQ(rec[0].t, 0.0) << "the first tick is at t = 0";
   // Misses skip grid slots; the last tick's slot accounts for all of them.
   EXPECT_NEAR(prev_t * rate, double(ticks - 1 + r.skipped_deadlines), 1e-6);
-  EXPECT_LE(r.deadline_misses, r.skipped_deadlines);
+  EXPECT_LE(r.deadline_misses, r.skipped_deadlines + 1) << "each miss but the last skips a deadline";
   EXPECT_EQ(r.read.count, ticks);
   EXPECT_EQ(r.evaluate.count, ticks);
   EXPECT_EQ(r.write.count, ticks);
@@ -136,8 +136,7 @@ TEST(HapticLoop, StopsAfterTheConfiguredDuration) {
   HapticLoop loop(c);
   const LoopReport r = loop.run(rec);
   EXPECT_EQ(r.stop_reason, StopReason::duration);
-  EXPECT_LE(r.ticks, 50u) << "slots at t < 50 ms only";
-  EXPECT_GE(r.ticks + r.skipped_deadlines, 50u) << "every slot was run or skipped";
+  EXPECT_EQ(r.ticks + r.skipped_deadlines, 50u) << "every slot at t < 50 ms was run or skipped";
   EXPECT_GE(r.ticks, 1u);
 }
 
@@ -196,20 +195,27 @@ TEST(HapticLoop, FreeRunStopsAfterDuration) {
 }
 
 TEST(HapticLoop, RequestStopFromAnotherThread) {
-  Recording rec(100'000);
+  // The stopper waits for ticks it has seen, not for a time: on a loaded
+  // machine (or under TSan) the haptic thread may take long to start.
+  struct Counting : vfix::TickHandler {
+    void read(const TickContext&) noexcept override { reads.fetch_add(1, std::memory_order_relaxed); }
+    void evaluate(const TickContext&) noexcept override {}
+    void write(const TickContext&) noexcept override { writes.fetch_add(1, std::memory_order_relaxed); }
+    std::atomic<uint64_t> reads{0}, writes{0};
+  } counting;
   LoopConfig c;
   c.rate_hz = 1000;  // no tick or time limit: only request_stop ends it
   HapticLoop loop(c);
   std::thread stopper([&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(30));
+    while (counting.writes.load() < 10) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     loop.request_stop();
   });
-  const LoopReport r = loop.run(rec);
+  const LoopReport r = loop.run(counting);
   stopper.join();
   EXPECT_EQ(r.stop_reason, StopReason::requested);
-  EXPECT_GE(r.ticks, 1u);
-  EXPECT_LT(r.ticks, 100'000u);
-  EXPECT_EQ(rec.size(), r.ticks * 3) << "the stop lands between ticks, never mid-tick";
+  EXPECT_GE(r.ticks, 10u);
+  EXPECT_EQ(counting.reads.load(), r.ticks);
+  EXPECT_EQ(counting.writes.load(), r.ticks) << "the stop lands between ticks, never mid-tick";
   EXPECT_TRUE(loop.stop_requested());
 }
 
@@ -264,6 +270,49 @@ TEST(HapticLoop, OverrunsAreCountedAndRephased) {
   EXPECT_GE(r.skipped_deadlines, 3u * 4u) << "each skipped at least 3 grid slots";
   for (int k = 5; k < 40; k += 10)
     EXPECT_GE(slow.t[k + 1] - slow.t[k], 4e-3 - 1e-9) << "tick " << k + 1 << " re-phased past the overrun";
+}
+
+// Busy-waits 3.5 ms, once: in tick number `index`, or (index < 0) in the
+// first tick scheduled at or after slot `slot` (noise may skip that slot).
+struct OverrunOnce : vfix::TickHandler {
+  OverrunOnce(long index, long slot) : at_index(index), at_slot(slot) {}
+  void read(const TickContext&) noexcept override {}
+  void evaluate(const TickContext& c) noexcept override {
+    const bool due = at_index >= 0 ? long(c.index) == at_index : std::lround(c.t * 1000) >= at_slot;
+    if (due && !done) {
+      done = true;
+      const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(3500);
+      while (std::chrono::steady_clock::now() < until) {
+      }
+    }
+  }
+  void write(const TickContext& c) noexcept override { last_t = c.t; }
+  long at_index, at_slot;
+  bool done = false;
+  double last_t = -1;
+};
+
+TEST(HapticLoop, OverrunOfTheFinalTickSkipsNothingAfterTheRun) {
+  OverrunOnce h(9, -1);  // the last tick
+  HapticLoop loop(fixed(1000, 10));
+  const LoopReport r = loop.run(h);
+  EXPECT_EQ(r.ticks, 10u);
+  EXPECT_GE(r.deadline_misses, 1u);
+  EXPECT_NEAR(h.last_t * 1000, double(9 + r.skipped_deadlines), 1e-6);
+}
+
+TEST(HapticLoop, OverrunAtTheEndOfADurationSkipsOnlySlotsInsideIt) {
+  OverrunOnce h(-1, 8);  // 10 slots; slot 8 (or later) overruns past the end
+  LoopConfig c;
+  c.rate_hz = 1000;
+  c.seconds = 0.01;
+  HapticLoop loop(c);
+  const LoopReport r = loop.run(h);
+  EXPECT_EQ(r.stop_reason, StopReason::duration);
+  // If noise already overran past the end, slot 8 never ran: that overrun
+  // tests the same clipping.
+  EXPECT_GE(r.deadline_misses, 1u);
+  EXPECT_EQ(r.ticks + r.skipped_deadlines, 10u);
 }
 
 TEST(HapticLoop, RejectsBadConfigWithAClearMessage) {

@@ -115,13 +115,17 @@ TEST(LoopRtGuard, TenThousandTicksOfRealWorkAllocateNothing) {
       }
     }
   });
-  uint64_t published = 0;
+  std::atomic<uint64_t> published{0};
   std::thread modeler([&] {  // publishes new models while the loop runs
-    while (!done.load()) {
-      cell.publish(make_model(++published));
+    do {
+      cell.publish(make_model(published.load() + 1));
+      published.fetch_add(1);
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    }
+    } while (!done.load());
   });
+  // At least one model is out before the loop starts, so the haptic thread
+  // surely meets a published one; the rest arrive while it runs.
+  while (published.load() == 0) std::this_thread::yield();
 
   LoopConfig c;
   c.rate_hz = 10000;
@@ -135,7 +139,7 @@ TEST(LoopRtGuard, TenThousandTicksOfRealWorkAllocateNothing) {
   EXPECT_EQ(r.ticks, 10000u);
   EXPECT_TRUE(in_order);
   EXPECT_EQ(drained + renderer.dropped(), 10000u) << "every sample was delivered or counted as dropped";
-  EXPECT_GT(published, 0u);
+  EXPECT_GT(published.load(), 0u);
   EXPECT_GT(renderer.last_version(), 0u) << "the haptic thread saw published models";
 
   ASSERT_TRUE(r.rt_guard.available);
