@@ -36,10 +36,15 @@ bool finite_state(const vfix_device_state& s) {
 // |measured_cf| / k_h when the hand damping term is small; the exact
 // stretch is not reported, so the force is used as its proxy: energy-like
 // |f|^2 / (2 k_h)).
-EnergyTrace master_on_wall(double rate, double wall_k, double wall_b, double seconds) {
+// A 1 s lap (126 mm/s on the 2 cm circle): the descent ends at 1.15 s, the
+// z transient has decayed (e^-15/s) by 2 s, and [2, 4) and [4, 6) hold two
+// whole laps each (the tremor's lines, 0.5 Hz apart, repeat every 2 s).
+constexpr double kPeriod = 1.0, kSeconds = 6.0;
+
+EnergyTrace master_on_wall(double rate, double wall_k, double wall_b) {
   Library mlib(sim_master_path()), wlib(wall_path());
   Values mv(mlib.descriptor());
-  mv.set("trajectory", std::string("press"));
+  mv.set("trajectory", std::string("press")).set("period", kPeriod);
   Values wv(wlib.descriptor());
   wv.set("stiffness", wall_k).set("damping", wall_b);
   Device master(mlib, mv);
@@ -48,7 +53,7 @@ EnergyTrace master_on_wall(double rate, double wall_k, double wall_b, double sec
   const double m = mv.value("mass").number, kh = mv.value("hand_stiffness").number;
   EnergyTrace tr;
   bool in_contact = false;
-  run_master_loop(master, &wall, rate, 0, ticks(seconds, rate), [&](const TickSample& s) {
+  run_master_loop(master, &wall, rate, 0, ticks(kSeconds, rate), [&](const TickSample& s) {
     tr.finite = tr.finite && finite_state(s.state) && s.render.f_T_W.allFinite();
     const double pen = std::max(0.0, -s.state.p_WT[2]);
     const Vec3 v = as_vec3(s.state.v_WT_W);
@@ -58,7 +63,7 @@ EnergyTrace master_on_wall(double rate, double wall_k, double wall_b, double sec
     tr.energy.push_back(e);
     tr.p.push_back(as_vec3(s.state.p_WT));
     const bool touching = pen > 0.0;
-    if (s.t > 6.0 && in_contact && !touching) ++tr.contact_losses;
+    if (s.t > 2.0 && in_contact && !touching) ++tr.contact_losses;
     in_contact = touching;
   });
   return tr;
@@ -71,20 +76,20 @@ TEST_P(MasterOnWallAtRate, StaysInContactWithBoundedNonGrowingEnergy) {
   // 500 N/m with 2 N*s/m: Colgate's passivity condition for a sampled wall,
   // b_physical > K T / 2 + |B|, holds even at 100 Hz: the arm and hand
   // damp 5.5 N*s/m against 2.5 + 2 = 4.5.
-  const EnergyTrace tr = master_on_wall(rate, 500.0, 2.0, 20.0);
+  const EnergyTrace tr = master_on_wall(rate, 500.0, 2.0);
   ASSERT_TRUE(tr.finite);
   EXPECT_EQ(tr.contact_losses, 0);
   // Bounded: the hand pushes with about 0.94 N into 500 N/m, the stored
-  // energy ~ 0.94^2 / 2 (1/500 + 1/300) ~ 2.4 mJ; the circle's motion
-  // adds a little kinetic energy. 10 mJ is a generous ceiling.
-  const double e_max = tr.max_in_window(0.0, 20.0);
+  // energy ~ 0.94^2 / 2 (1/500 + 1/300) ~ 2.4 mJ; the circle's 126 mm/s
+  // adds 2 mJ of kinetic energy. 10 mJ is a generous ceiling.
+  const double e_max = tr.max_in_window(0.0, kSeconds);
   record("energy_max_J", e_max);
-  record("energy_max_6_11s_J", tr.max_in_window(6.0, 11.0));
-  record("energy_max_15_20s_J", tr.max_in_window(15.0, 20.0));
+  record("energy_max_2_4s_J", tr.max_in_window(2.0, 4.0));
+  record("energy_max_4_6s_J", tr.max_in_window(4.0, 6.0));
   EXPECT_LT(e_max, 0.010);
-  // Not growing: the last 5 s hold no more energy than the 5 s after the
-  // descent (an unstable loop grows by orders of magnitude).
-  EXPECT_LT(tr.max_in_window(15.0, 20.0), 1.2 * tr.max_in_window(6.0, 11.0));
+  // Not growing: the last two laps hold no more energy than the two
+  // before (an unstable loop grows by orders of magnitude).
+  EXPECT_LT(tr.max_in_window(4.0, 6.0), 1.2 * tr.max_in_window(2.0, 4.0));
 }
 
 INSTANTIATE_TEST_SUITE_P(Rates, MasterOnWallAtRate, ::testing::Values(100.0, 1000.0, 20000.0),
@@ -96,12 +101,12 @@ TEST(MasterOnWall, ActiveWallAt100HzIsCaughtByTheSameChecks) {
   // The negative control: 5000 N/m at 100 Hz needs b > K T / 2 = 25 N*s/m
   // and the arm has 5.5. The sampled wall injects energy; the checks above
   // must see it, or they could not fail.
-  const EnergyTrace tr = master_on_wall(100.0, 5000.0, 0.0, 20.0);
+  const EnergyTrace tr = master_on_wall(100.0, 5000.0, 0.0);
   ASSERT_TRUE(tr.finite);
   record("contact_losses", static_cast<double>(tr.contact_losses));
-  record("energy_max_J", tr.max_in_window(0.0, 20.0));
-  const bool caught = tr.contact_losses > 0 || tr.max_in_window(0.0, 20.0) >= 0.010 ||
-                      tr.max_in_window(15.0, 20.0) >= 1.2 * tr.max_in_window(6.0, 11.0);
+  record("energy_max_J", tr.max_in_window(0.0, kSeconds));
+  const bool caught = tr.contact_losses > 0 || tr.max_in_window(0.0, kSeconds) >= 0.010 ||
+                      tr.max_in_window(4.0, 6.0) >= 1.2 * tr.max_in_window(2.0, 4.0);
   EXPECT_TRUE(caught);
   EXPECT_GT(tr.contact_losses, 0) << "an active wall chatters";
 }
@@ -160,7 +165,7 @@ TEST_P(SlaveAtRate, CircleWhilePressingIsStableAndRateIndependent) {
   bool finite = true;
   double f_max = 0.0, e_early = 0.0, e_late = 0.0;
   std::vector<double> fz_late;
-  for (long k = 0; k < ticks(12.0, rate); ++k) {
+  for (long k = 0; k < ticks(8.0, rate); ++k) {
     const double t = static_cast<double>(k) / rate;
     ASSERT_EQ(slave.read(t, s), VFIX_RW_OK);
     finite = finite && finite_state(s);
@@ -170,22 +175,23 @@ TEST_P(SlaveAtRate, CircleWhilePressingIsStableAndRateIndependent) {
     // Kinetic + contact spring + the motor's spring at its force.
     const double e = 0.5 * m * as_vec3(s.v_WT_W).squaredNorm() + 0.5 * K * pen * pen +
                      0.5 * f * f / kp;
-    if (t >= 3.0 && t < 7.0) e_early = std::max(e_early, e);
-    if (t >= 8.0) {
+    if (t >= 2.0 && t < 5.0) e_early = std::max(e_early, e);
+    if (t >= 5.0) {
       e_late = std::max(e_late, e);
       fz_late.push_back(s.f_T_W[2]);
     }
-    // A 2 cm circle in 4 s (31 mm/s) 1 mm into the surface: frictionless,
-    // so the normal force stays K * 1 mm = 10 N while it slides.
-    const double w = 2.0 * M_PI / 4.0;
+    // A 2 cm circle in 3 s (42 mm/s) 1 mm into the surface: frictionless,
+    // so the normal force stays K * 1 mm = 10 N while it slides. The
+    // windows [2, 5) and [5, 8) are a lap each.
+    const double w = 2.0 * M_PI / 3.0;
     const Vec3 target(0.02 * std::cos(w * t), 0.02 * std::sin(w * t), r - 0.001);
     const Vec3 vel(-0.02 * w * std::sin(w * t), 0.02 * w * std::cos(w * t), 0.0);
     ASSERT_EQ(slave.write(t, servo_cp(target, vel)), VFIX_RW_OK);
   }
   ASSERT_TRUE(finite);
   record("force_max_N", f_max);
-  record("energy_3_7s_J", e_early);
-  record("energy_8_12s_J", e_late);
+  record("energy_2_5s_J", e_early);
+  record("energy_5_8s_J", e_late);
   // The contact can never hold more than the motors push plus the inertia
   // of a start from 7 mm above at the 50 mm/s limit (K x^2 / 2 = m v^2 / 2
   // -> 0.7 N at most): 1.5 x max_force is a hard ceiling.

@@ -8,7 +8,8 @@ namespace vfix::simdev {
 
 void MasterArm::start(const MasterArmParams& p) noexcept {
   tau_ = 0.0;
-  p_WT_ = hand_.pose_at(p.hand, 0.0).p_W;
+  hand_now_ = hand_.pose_at(p.hand, 0.0);
+  p_WT_ = hand_now_.p_W;
   v_WT_W_.setZero();
 }
 
@@ -33,15 +34,16 @@ void MasterArm::advance_to(double tau_end, const Vec3& f_cmd_T_W,
   const double c = p.damping + p.hand.damping;
   for (int i = 0; i < plan.count; ++i) {
     tau_ = (i + 1 == plan.count) ? tau_end : tau_first + (i + 1) * plan.dt;
-    const TargetSample h = hand_.pose_at(p.hand, tau_);
-    const Vec3 f_explicit = p.hand.stiffness * (h.p_W - p_WT_) + p.hand.damping * h.v_W + f_act;
+    hand_now_ = hand_.pose_at(p.hand, tau_);
+    const Vec3 f_explicit =
+        p.hand.stiffness * (hand_now_.p_W - p_WT_) + p.hand.damping * hand_now_.v_W + f_act;
     v_WT_W_ = (v_WT_W_ + (plan.dt / m) * f_explicit) / (1.0 + plan.dt * c / m);
     p_WT_ += plan.dt * v_WT_W_;
   }
 }
 
 Vec3 MasterArm::hand_force_W(const MasterArmParams& p) const noexcept {
-  return Hand::force_on_handle(p.hand, hand_.pose_at(p.hand, tau_), p_WT_, v_WT_W_);
+  return Hand::force_on_handle(p.hand, hand_now_, p_WT_, v_WT_W_);
 }
 
 }  // namespace vfix::simdev

@@ -39,16 +39,15 @@ class MasterArm {
   const Vec3& v_WT_W() const noexcept { return v_WT_W_; }
   // Force the hand exerts on the handle now (what measured_cf reports).
   Vec3 hand_force_W(const MasterArmParams& p) const noexcept;
-  // Where the hand is now.
-  TargetSample hand_pose(const MasterArmParams& p) const noexcept {
-    return hand_.pose_at(p.hand, tau_);
-  }
+  // Where the hand is now (as of the last start or advance).
+  const TargetSample& hand_pose() const noexcept { return hand_now_; }
 
  private:
   Hand hand_;
   double tau_ = 0.0;
   Vec3 p_WT_ = Vec3::Zero();
   Vec3 v_WT_W_ = Vec3::Zero();
+  TargetSample hand_now_{Vec3::Zero(), Vec3::Zero()};  // at tau_, kept to not evaluate twice
 };
 
 }  // namespace vfix::simdev
