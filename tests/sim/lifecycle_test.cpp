@@ -5,11 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <cstddef>
+#include <limits>
 #include <cstring>
 #include <string>
 
 namespace vfix::simtest {
 namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 TEST(SimDevices, InfoDeclaresRolesModesAndLimits) {
   Library ml(sim_master_path()), sl(sim_slave_path());
@@ -104,7 +107,7 @@ TEST(SimMaster, RefusedCommandsHoldZeroForce) {
   vfix_device_state s = push(d, 0.0, 1.0, Vec3(0, 1.0, 0), true);
   ASSERT_NEAR(s.f_T_W[1], -1.0, 1e-5);
 
-  vfix_device_command nan_cmd = servo_cf(Vec3(NAN, 0, 0));
+  vfix_device_command nan_cmd = servo_cf(Vec3(kNaN, 0, 0));
   vfix_device_command ci = servo_cf(Vec3(0, 1.0, 0));
   ci.mode = VFIX_CMD_SERVO_CI;  // not supported by this device
   vfix_device_command short_cmd = servo_cf(Vec3(0, 1.0, 0));
@@ -131,7 +134,7 @@ TEST(SimDevices, TimeRunningBackwardsIsAnErrorAndMovesNothing) {
   EXPECT_EQ(d.read(1.2, s2), VFIX_RW_ERROR);
   EXPECT_EQ(s2.t_sample, 1.5);
   EXPECT_EQ(std::memcmp(s.p_WT, s2.p_WT, sizeof s.p_WT), 0);
-  EXPECT_EQ(d.read(NAN, s2), VFIX_RW_ERROR);
+  EXPECT_EQ(d.read(kNaN, s2), VFIX_RW_ERROR);
 }
 
 TEST(SimDevices, OlderHostsSmallerStateIsNotOverrun) {
@@ -191,7 +194,7 @@ TEST(SimSlave, RefusesBadAdmittanceCommands) {
   c.admittance_gain = -1.0;
   EXPECT_EQ(d.write(0.0, c), VFIX_RW_ERROR);
   c.admittance_gain = 0.001;
-  c.f_des = NAN;
+  c.f_des = kNaN;
   EXPECT_EQ(d.write(0.0, c), VFIX_RW_ERROR);
   c.f_des = 1.0;
   EXPECT_EQ(d.write(0.0, c), VFIX_RW_OK);

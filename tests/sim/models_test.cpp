@@ -14,10 +14,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace vfix::simdev {
 namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // ---------------------------------------------------------------------------
 // Random numbers
@@ -84,7 +88,9 @@ TEST(Substeps, LongGapsAreBoundedAndNothingIsNothing) {
   const SubstepPlan p = plan_substeps(2.0);
   EXPECT_EQ(p.count, 1000);
   EXPECT_NEAR(p.skipped, 1.9, 1e-12);
-  for (double bad : {0.0, -1e-3, double(NAN), double(INFINITY)}) EXPECT_EQ(plan_substeps(bad).count, 0) << bad;
+  for (double bad : {0.0, -1e-3, kNaN, kInf}) {
+    EXPECT_EQ(plan_substeps(bad).count, 0) << bad;
+  }
 }
 
 // ---------------------------------------------------------------------------
@@ -259,7 +265,7 @@ TEST(MasterArm, UndampedHandSpringOscillatesWithoutDriftingEnergy) {
 
 TEST(MasterArm, DeliveredForceIsSaturatedInNormAndNaNIsZero) {
   EXPECT_LT((MasterArm::delivered_force(Vec3(3, 4, 0), 2.0) - Vec3(1.2, 1.6, 0)).norm(), 1e-15);
-  EXPECT_EQ(MasterArm::delivered_force(Vec3(NAN, 0, 0), 2.0).norm(), 0.0);
+  EXPECT_EQ(MasterArm::delivered_force(Vec3(kNaN, 0, 0), 2.0).norm(), 0.0);
   EXPECT_EQ(MasterArm::delivered_force(Vec3(1, 0, 0), 0.0).norm(), 0.0);
   EXPECT_EQ(MasterArm::delivered_force(Vec3(1, 0, 0), 2.0), Vec3(1, 0, 0));
 }

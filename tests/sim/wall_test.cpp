@@ -11,6 +11,9 @@
 namespace vfix::simtest {
 namespace {
 
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
 vfix_device_state at(const Vec3& p, const Vec3& v = Vec3::Zero()) {
   vfix_device_state s = blank_state();
   store(p, s.p_WT);
@@ -76,7 +79,7 @@ TEST(Wall, ZeroNormalOrNoRoomOrNaNToolMakesItInactive) {
   EXPECT_EQ(off.evaluate(at(Vec3(0, 0, -0.01)), 0.0, el.data(), 1), 0u);
   Fixture on(lib, Values(lib.descriptor()));
   EXPECT_EQ(on.evaluate(at(Vec3(0, 0, -0.01)), 0.0, el.data(), 0), 0u);
-  EXPECT_EQ(on.evaluate(at(Vec3(NAN, 0, -0.01)), 0.0, el.data(), 1), 0u);
+  EXPECT_EQ(on.evaluate(at(Vec3(kNaN, 0, -0.01)), 0.0, el.data(), 1), 0u);
   EXPECT_EQ(on.evaluate(at(Vec3(0, 0, -0.01)), 0.0, el.data(), 1), 1u);
 }
 
@@ -101,7 +104,7 @@ TEST(Wall, InfoMatchesTheSchema) {
   EXPECT_EQ(info.max_elements, 1u);
   const Values v(lib.descriptor());
   EXPECT_EQ(info.max_stiffness, lib.descriptor().params[v.index("stiffness")].max);
-  EXPECT_EQ(info.max_force, std::numeric_limits<double>::infinity());
+  EXPECT_EQ(info.max_force, kInf);
   EXPECT_EQ(std::string(lib.descriptor().params[v.index("stiffness")].unit), "N/m");
   EXPECT_EQ(std::string(lib.descriptor().params[v.index("damping")].unit), "N*s/m");
   EXPECT_EQ(std::string(lib.descriptor().params[v.index("point")].unit), "m");
