@@ -22,3 +22,5 @@ vfix_add_test(vfix_sim_device_tests
 # allocations, which must not leak into the other tests.
 vfix_add_test(vfix_sim_noalloc_tests SOURCES noalloc_test.cpp
   LIBRARIES vfix_sim_test_harness LABELS sim)
+vfix_add_test(vfix_sim_concurrency_tests SOURCES concurrency_test.cpp
+  LIBRARIES vfix_sim_test_harness Threads::Threads LABELS sim concurrency)

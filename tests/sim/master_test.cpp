@@ -128,6 +128,36 @@ TEST(SimMasterHold, CommandedForceIsSaturatedToMaxForce) {
   EXPECT_NEAR(s.f_T_W[2], -2.0, 1e-7);
 }
 
+TEST(SimMasterScript, ReactionDelayShiftsTheWholeResponseInTime) {
+  // The arm's dynamics do not depend on time, so an operator who reacts
+  // 0.2 s later produces the same motion 0.2 s later (tremor off: it is
+  // the hand's own, not delayed). 0.2 s is a whole number of substeps, so
+  // the two runs integrate the same steps and agree to round-off.
+  auto run = [](double delay) {
+    Library lib(sim_master_path());
+    Values v(lib.descriptor());
+    v.set("trajectory", std::string("line")).set("delay", delay).set("tremor_amplitude", 0.0)
+        .set("period", 1.5);
+    Device master(lib, v);
+    master.start();
+    std::vector<Vec3> p;
+    run_master_loop(master, nullptr, kRate, 0, ticks(3.0, kRate),
+                    [&](const TickSample& s) { p.push_back(p_of(s.state)); });
+    return p;
+  };
+  const std::vector<Vec3> early = run(0.1), late = run(0.3);
+  const long shift = ticks(0.2, kRate);
+  double max_diff = 0.0, travel = 0.0;
+  for (size_t k = static_cast<size_t>(shift); k < late.size(); ++k) {
+    max_diff = std::max(max_diff, (late[k] - early[k - static_cast<size_t>(shift)]).norm());
+    travel = std::max(travel, (early[k] - early[0]).norm());
+  }
+  EXPECT_LT(max_diff, 1e-12);
+  EXPECT_GT(travel, 0.039);  // it went from point_a to point_b (4 cm)
+  // Before its reaction the hand waits: the late arm has not moved at 0.3 s.
+  EXPECT_LT((late[static_cast<size_t>(ticks(0.3, kRate))] - late[0]).norm(), 1e-15);
+}
+
 // ---------------------------------------------------------------------------
 // (b) press into the wall
 // ---------------------------------------------------------------------------

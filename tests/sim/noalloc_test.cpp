@@ -68,8 +68,6 @@ TEST(NoAlloc, MasterWallRenderLoop) {
   master.start();
   vfix_device_state s = blank_state();
   ASSERT_EQ(master.read(0.0, s), VFIX_RW_OK);  // first read outside, as the engine does
-  std::vector<TickSample> keep;  // allocated before arming
-  keep.reserve(1);
   long n = 0;
   {
     Armed guard;
