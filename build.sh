@@ -45,7 +45,11 @@ case "$cmd" in
   demo)
     ensure_packages
     build release
-    exec build/release/bin/vfix run --master sim_master --slave sim_slave --fixture wall --seconds 10
+    # The operator presses a circle into a wall at z = 0; the slave follows
+    # onto a soft plane placed where its 3 mm ball touches as the master does.
+    exec build/release/bin/vfix run --master sim_master --slave sim_slave --fixture wall \
+      --seconds 10 --set sim_master.trajectory=press \
+      --set "sim_slave.plane_point=0,0,-3mm" --set sim_slave.contact_stiffness=1000N/m
     ;;
   test)
     ensure_packages
