@@ -29,6 +29,8 @@ set(VFIX_INSTALL_PLUGINDIR ${CMAKE_INSTALL_LIBDIR}/vfix/plugins)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(CGAL REQUIRED)
 
 include(cmake/VfixPlugin.cmake)
 

@@ -17,11 +17,13 @@ set_target_properties(vfix_engine PROPERTIES OUTPUT_NAME vfix
 target_include_directories(vfix_engine PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 set_target_properties(vfix_engine PROPERTIES EXPORT_NAME engine)
 target_compile_definitions(vfix_engine PRIVATE VFIX_VERSION_STRING="${PROJECT_VERSION}")
-target_link_libraries(vfix_engine PUBLIC vfix_sdk Threads::Threads PRIVATE ${CMAKE_DL_LIBS})
+target_link_libraries(vfix_engine PUBLIC vfix_sdk Threads::Threads
+  PRIVATE ${CMAKE_DL_LIBS} embree CGAL::CGAL)
 
 add_subdirectory(rtguard)
 add_subdirectory(core)
 add_subdirectory(plugin)
+add_subdirectory(geometry)
 add_subdirectory(render)
 add_subdirectory(loop)
 add_subdirectory(scene)
