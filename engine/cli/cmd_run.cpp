@@ -130,7 +130,9 @@ int cmd_run(int argc, char** argv) {
   config.free_run = args->flag("free-run");
   // Real-time scheduling and locked memory are used when permitted and
   // reported when refused, never fatal: a haptic loop should ask for them.
-  config.rt.fifo = !args->flag("no-rt");
+  // Not in free run: a thread that never sleeps exhausts the kernel's RT
+  // bandwidth (sched_rt_runtime_us) and is throttled for tens of ms a second.
+  config.rt.fifo = !args->flag("no-rt") && !config.free_run;
   config.rt.lock_memory = !args->flag("no-rt");
   if (auto c = args->number("rt-cpu", 0, 1023, &error)) config.rt.cpu = static_cast<int>(*c);
   if (!error.empty()) return fail_usage(error);
