@@ -10,7 +10,7 @@ std::string line_at(std::size_t line) { return "line " + std::to_string(line); }
 std::string byte_at(std::size_t offset) { return "byte " + std::to_string(offset); }
 
 std::string quoted(std::string_view token) {
-  constexpr std::size_t kMax = 24;
+  constexpr std::size_t kMax = 40;
   std::string r = "'";
   const std::size_t n = token.size() < kMax ? token.size() : kMax;
   for (std::size_t i = 0; i < n; ++i) {

@@ -42,7 +42,7 @@ struct Failure {
 std::string line_at(std::size_t line);
 std::string byte_at(std::size_t offset);
 
-// A token as it may be shown in a message: at most 24 characters, with
+// A token as it may be shown in a message: at most 40 characters, with
 // non-printable bytes as \xNN, in single quotes.
 std::string quoted(std::string_view token);
 

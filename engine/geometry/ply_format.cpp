@@ -136,9 +136,9 @@ bool read_header(std::string_view b, Header& h, Failure& fail) {
         tk.next(it);
         const auto c = type_named(ct);
         const auto i = type_named(it);
-        if (!c || !is_integer(*c) || !i || !is_integer(*i)) {
-          fail = {line_at(ln), "expected 'property list COUNT_TYPE INDEX_TYPE NAME' with integer "
-                               "types (uchar, int, uint, ...), found " + quoted(line)};
+        if (!c || !is_integer(*c) || !i) {
+          fail = {line_at(ln), "expected 'property list COUNT_TYPE ITEM_TYPE NAME' with an integer "
+                               "count type (uchar, int, ...), found " + quoted(line)};
           return false;
         }
         p.list = true;
@@ -203,6 +203,11 @@ bool find_roles(Header& h, Failure& fail) {
       for (std::size_t p = 0; p < el.props.size(); ++p) {
         const Property& pr = el.props[p];
         if (pr.list && (pr.name == "vertex_indices" || pr.name == "vertex_index")) {
+          if (!is_integer(pr.type)) {
+            fail = {line_at(pr.line), "the face indices are declared as floating point "
+                                      "(expected an integer type: int, uint, ...)"};
+            return false;
+          }
           el.indices = static_cast<int>(p);
           break;
         }
@@ -320,9 +325,11 @@ bool read_ascii_body(std::string_view b, const Header& h, RawMesh& out, Failure&
         for (long long k = 0; k < n; ++k) {
           if (!ts.next(t)) return missing();
           long long v = 0;
-          if (!parse_int(t, v)) {
-            fail = {here(), "expected an integer in list '" + std::string(pr.name) +
-                                "', found " + quoted(t)};
+          double x = 0;
+          if (role == 3 ? !parse_int(t, v) : !parse_double(t, x)) {
+            fail = {here(), std::string(role == 3 ? "expected a vertex index (an integer)"
+                                                  : "expected a number") +
+                                " in list '" + std::string(pr.name) + "', found " + quoted(t)};
             return false;
           }
           if (role == 3 && !c.corner(v, here(), fail)) return false;
