@@ -1,1 +1,2 @@
 # tests: unit/geometry
+include(mesh_tests.cmake)
