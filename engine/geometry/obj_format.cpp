@@ -138,7 +138,7 @@ bool read_obj(std::string_view b, RawMesh& out, Failure& fail) {
     fail = {line_at(max_index_line),
             "vertex index " + std::to_string(max_index) + " out of range: the file defines " +
                 std::to_string(out.vertices.size()) + " vertices (expected 1.." +
-                std::to_string(out.vertices.size()) + ", or -1.. counting back)"};
+                std::to_string(out.vertices.size()) + ")"};
     return false;
   }
   if (out.triangles.empty()) {

@@ -177,7 +177,7 @@ bool find_roles(Header& h, Failure& fail) {
       for (std::size_t p = 0; p < el.props.size(); ++p) {
         const Property& pr = el.props[p];
         for (int k = 0; k < 3; ++k) {
-          if (pr.name == std::string_view("xyz" + k, 1) && el.xyz[static_cast<std::size_t>(k)] < 0) {
+          if (pr.name == std::string_view(&"xyz"[k], 1) && el.xyz[static_cast<std::size_t>(k)] < 0) {
             if (pr.list) {
               fail = {line_at(pr.line), "vertex property " + quoted(pr.name) + " is a list (expected a number)"};
               return false;
@@ -286,6 +286,8 @@ bool read_ascii_body(std::string_view b, const Header& h, RawMesh& out, Failure&
   for (std::size_t e = 0; e < h.elements.size(); ++e) {
     const Element& el = h.elements[e];
     const bool is_vertex = static_cast<int>(e) == h.vertex, is_face = static_cast<int>(e) == h.face;
+    // An element without properties occupies no text, however many it counts.
+    if (el.props.empty()) continue;
     if (is_vertex) out.vertices.reserve(capacity_for(remaining, 6, el.count));
     if (is_face) out.triangles.reserve(capacity_for(remaining, 8, el.count));
     for (uint64_t i = 0; i < el.count; ++i) {
@@ -364,6 +366,7 @@ class BinaryBody {
 
  private:
   bool element(std::size_t e, const Element& el) {
+    if (el.props.empty()) return true;  // no bytes, however many it counts
     const bool is_vertex = static_cast<int>(e) == h_.vertex, is_face = static_cast<int>(e) == h_.face;
     // Elements without lists have a fixed record size: check the whole
     // element fits before reserving or reading any of it.

@@ -2,7 +2,8 @@
 #   cmake -S . -B build/fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang \
 #         -DVFIX_BUILD_FUZZERS=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
 #   cmake --build build/fuzz --target fuzz_mesh
-#   build/fuzz/tests/fuzz_mesh -max_total_time=60 tests/fuzz/corpus/mesh   (add a scratch dir first to keep new inputs out of git)
+#   build/fuzz/tests/fuzz_mesh -dict=tests/fuzz/mesh.dict -max_total_time=60 SCRATCH tests/fuzz/corpus/mesh
+#   (SCRATCH first: new inputs go there, not into git)
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "VFIX_BUILD_FUZZERS needs clang: configure with -DCMAKE_CXX_COMPILER=clang++")
 endif()

@@ -56,11 +56,18 @@ void round_trip(const LoadedMesh& m) {
   }
 }
 
+// FUZZ_MESH_FORMAT=ply (stl, obj, off) spends a run on one reader only.
+const char* only_format() {
+  static const char* f = std::getenv("FUZZ_MESH_FORMAT");
+  return f;
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string_view bytes(reinterpret_cast<const char*>(data), size);
   for (const char* fmt : {"stl", "obj", "ply", "off", ""}) {
+    if (only_format() != nullptr && std::string_view(only_format()) != fmt) continue;
     vfix::geometry::MeshLoadError error;
     const auto m = vfix::geometry::load_mesh_from_memory(bytes, "fuzz", fmt, {}, &error);
     if (!m) {

@@ -296,4 +296,23 @@ TEST(MeshLoad, ObjForwardReferencesAndUnknownStatements) {
   EXPECT_EQ(m->report.warnings[0], "1 unknown statement(s) ignored, the first 'foo' at line 4");
 }
 
+TEST(MeshLoad, AnElementWithoutPropertiesCostsNothingHoweverManyItCounts) {
+  // Four billion records of zero bytes: must not loop over them.
+  const std::string header =
+      "element nothing 4000000000\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const std::string ascii = "ply\nformat ascii 1.0\n" + header + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  std::string binary = "ply\nformat binary_little_endian 1.0\n" + header;
+  for (float f : {0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f})
+    binary.append(reinterpret_cast<const char*>(&f), 4);
+  binary += '\3';
+  for (int32_t i : {0, 1, 2}) binary.append(reinterpret_cast<const char*>(&i), 4);
+  for (const std::string& bytes : {ascii, binary}) {
+    MeshLoadError err;
+    const auto m = load_mesh_from_memory(bytes, "nothing.ply", "ply", {}, &err);
+    ASSERT_TRUE(m) << err.text();
+    EXPECT_EQ(m->report.triangles, 1u);
+  }
+}
+
 }  // namespace
