@@ -1,1 +1,2 @@
 # tests: unit/geometry
+include(curve_tests.cmake)

@@ -1,0 +1,155 @@
+// Curves carried onto a mesh through ClosestPointQuery. Until the real
+// backends merge, a brute-force query (point-triangle closest point over
+// every triangle) stands in for them here.
+#include "geometry/curve_projection.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "geometry/phantom_generator.hpp"
+
+namespace {
+
+using namespace vfix::geometry;
+
+// Ericson, Real-Time Collision Detection, 5.1.5: the closest point of
+// triangle abc to p, by Voronoi region.
+Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
+  const Vec3 cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
+  const double denom = 1 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+class BruteForceQuery final : public ClosestPointQuery {
+ public:
+  explicit BruteForceQuery(const TriangleMesh& m) : m_(m) {}
+  using ClosestPointQuery::closest;  // the coherent overload, by default the same answer
+  ClosestPoint closest(const Vec3& p) const noexcept override {
+    ClosestPoint best;
+    if (!p.allFinite()) return best;
+    best.distance = std::numeric_limits<double>::infinity();
+    for (std::size_t t = 0; t < m_.triangles.size(); ++t) {
+      const Triangle& tri = m_.triangles[t];
+      const Vec3 q = closest_on_triangle(p, m_.vertices[tri[0]], m_.vertices[tri[1]], m_.vertices[tri[2]]);
+      const double d = (p - q).norm();
+      if (d < best.distance) {
+        best.distance = d;
+        best.point = q;
+        best.triangle = static_cast<uint32_t>(t);
+      }
+    }
+    return best;
+  }
+  const char* name() const noexcept override { return "brute-force"; }
+
+ private:
+  const TriangleMesh& m_;
+};
+
+PhantomParams coarse() {
+  PhantomParams p;
+  p.cells_x = p.cells_y = 30;
+  return p;
+}
+
+TEST(CurveProjection, TheBruteForceStandInIsRight) {
+  TriangleMesh tri;
+  tri.vertices = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)};
+  tri.triangles = {{0, 1, 2}};
+  const BruteForceQuery q(tri);
+  EXPECT_LT((q.closest(Vec3(0.2, 0.3, 5)).point - Vec3(0.2, 0.3, 0)).norm(), 1e-16);  // face
+  EXPECT_EQ(q.closest(Vec3(-1, -2, 1)).point, Vec3(0, 0, 0));            // vertex
+  EXPECT_LT((q.closest(Vec3(1, 1, 0)).point - Vec3(0.5, 0.5, 0)).norm(), 1e-15);  // edge
+  EXPECT_EQ(q.closest(Vec3(0.5, -1, 0)).point, Vec3(0.5, 0, 0));
+  EXPECT_FALSE(q.closest(Vec3(NAN, 0, 0)).valid());
+}
+
+TEST(CurveProjection, ALiftedPathLandsOnThePhantomTop) {
+  const PhantomParams params = coarse();
+  const TriangleMesh mesh = make_phantom(params);
+  const BruteForceQuery query(mesh);
+  PhantomPath path;
+  path.points = 60;
+  std::vector<Vec3> lifted = make_phantom_curve(params, path);
+  for (Vec3& p : lifted) p.z() += 0.002;
+  const Curve source = Curve::from_polyline(lifted);
+
+  CurveProjectionOptions o;
+  o.spacing = 1e-3;
+  const ProjectedCurve out = project_curve_onto_mesh(source, query, o);
+  ASSERT_GT(out.points.size(), 50u);
+  EXPECT_EQ(out.curve.vertices(), out.points);
+  for (const Vec3& p : out.points) {
+    // On the top surface, exactly (to rounding), wherever it landed.
+    EXPECT_NEAR(p.z(), phantom_mesh_height(params, p.x(), p.y()), 1e-15);
+    EXPECT_LT(query.closest(p).distance, 1e-15);
+  }
+  // Straight down would be 2 mm at the vertices (a little more between
+  // them, where the lifted chords cut under a convex top); on a slope the
+  // surface is nearer.
+  EXPECT_LE(out.max_offset, 0.0021);
+  EXPECT_GT(out.rms_offset, 0.0015);
+  EXPECT_NEAR(out.curve.length(), source.length(), 0.05 * source.length());
+  // The polyline between samples stays close to the surface.
+  double worst = 0;
+  for (std::size_t k = 0; k + 1 < out.points.size(); ++k) {
+    worst = std::max(worst, query.closest(0.5 * (out.points[k] + out.points[k + 1])).distance);
+  }
+  std::printf("[ measure  ] projection: %zu samples, offset max %.3f mm rms %.3f mm, midpoints within %.2f um of the mesh\n",
+              out.points.size(), out.max_offset * 1e3, out.rms_offset * 1e3, worst * 1e6);
+  EXPECT_LT(worst, 50e-6);  // 1 mm chords over 2 mm cells: sag and creases
+}
+
+TEST(CurveProjection, APathOnTheMeshStaysWhereItIs) {
+  const PhantomParams params = coarse();
+  const TriangleMesh mesh = make_phantom(params);
+  const BruteForceQuery query(mesh);
+  PhantomPath path;
+  path.points = 40;
+  path.on_mesh = true;
+  const std::vector<Vec3> on = make_phantom_curve(params, path);
+  const std::vector<Vec3> projected = project_points_onto_mesh(on, query);
+  for (std::size_t i = 0; i < on.size(); ++i) EXPECT_LT((projected[i] - on[i]).norm(), 1e-15) << i;
+}
+
+TEST(CurveProjection, FailuresAreReported) {
+  const TriangleMesh empty;
+  const BruteForceQuery query(empty);
+  const Curve c = Curve::from_polyline(std::vector<Vec3>{Vec3::Zero(), Vec3::UnitX()});
+  try {
+    project_curve_onto_mesh(c, query);
+    ADD_FAILURE();
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "project onto mesh (brute-force): no closest point for sample 0 (empty mesh?)");
+  }
+  EXPECT_THROW(project_curve_onto_mesh(Curve(), query), std::invalid_argument);
+  CurveProjectionOptions bad;
+  bad.spacing = 0;
+  EXPECT_THROW(project_curve_onto_mesh(c, query, bad), std::invalid_argument);
+  // Everything onto one point: a single-triangle mesh far below a short curve
+  // still projects to distinct points; a single vertex does not.
+  TriangleMesh point;
+  point.vertices = {Vec3(0, 0, -1), Vec3(0, 0, -1), Vec3(0, 0, -1)};
+  point.triangles = {{0, 1, 2}};
+  const BruteForceQuery degenerate(point);
+  EXPECT_THROW(project_curve_onto_mesh(c, degenerate), std::runtime_error);
+}
+
+}  // namespace
