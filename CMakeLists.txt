@@ -36,6 +36,7 @@ include(cmake/VfixPlugin.cmake)
 
 add_subdirectory(engine)
 add_subdirectory(plugins)
+add_subdirectory(assets)
 
 if(VFIX_BUILD_TESTS)
   enable_testing()
