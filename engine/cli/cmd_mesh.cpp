@@ -1,8 +1,11 @@
-// vfix mesh info FILE [--units U] [--json] [--no-clean]
+// vfix mesh info FILE [--units U] [--weld-tolerance L] [--json] [--no-clean]
 //
 // Loads a mesh as the engine would (converted to metres, cleaned) and prints
 // what it is, or the error that refuses it.
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <optional>
 #include <string>
 
 #include "cli/args.hpp"
@@ -26,6 +29,26 @@ constexpr const char* kUnitsHelp =
     "with warnings); 1 the file was refused (the message names the file and the\n"
     "line or byte offset); 2 bad usage.\n";
 
+// "0.01 mm", "1e-6" (metres): a non-negative length.
+std::optional<double> parse_length(const std::string& text, std::string* why) {
+  char* end = nullptr;
+  const double x = std::strtod(text.c_str(), &end);
+  if (end == text.c_str() || !std::isfinite(x) || x < 0) {
+    *why = "expected a non-negative length such as '0.01 mm'";
+    return std::nullopt;
+  }
+  std::string unit(end);
+  unit.erase(0, unit.find_first_not_of(' '));
+  if (unit.empty()) return x;
+  const auto u = units::parse(unit, why);
+  if (!u) return std::nullopt;
+  if (u->dim != units::Dimension{1, 0, 0, 0}) {
+    *why = "'" + unit + "' is " + units::describe(u->dim) + " (expected a length)";
+    return std::nullopt;
+  }
+  return x * u->scale;
+}
+
 int mesh_info(const Args& args) {
   if (args.positional().size() != 2) {
     std::fprintf(stderr, "vfix mesh info: expected one FILE (got %zu)\n", args.positional().size() - 1);
@@ -48,6 +71,15 @@ int mesh_info(const Args& args) {
     options.metres_per_unit = unit->scale;
     options.units_name = *u;
     options.units_given = true;
+  }
+  if (auto t = args.value("weld-tolerance")) {
+    std::string why;
+    const auto metres = parse_length(*t, &why);
+    if (!metres) {
+      std::fprintf(stderr, "vfix mesh info: --weld-tolerance '%s': %s\n", t->c_str(), why.c_str());
+      return 2;
+    }
+    options.weld_tolerance = *metres;
   }
   options.clean = !args.flag("no-clean");
   const bool json = args.flag("json");
@@ -81,6 +113,7 @@ int cmd_mesh(int argc, char** argv) {
   const std::vector<OptionSpec> specs = {
       {"units", true, false, "the file's length unit (m, cm, mm, ...); default m, see below"},
       {"json", false, false, "print the report (or the error) as JSON"},
+      {"weld-tolerance", true, false, "also weld vertices this close ('0.001 mm'; default: exact only)"},
       {"no-clean", false, false, "report the mesh as read: no welding, dropping or orienting"},
       {"help", false, false, "show this help"},
   };

@@ -58,6 +58,45 @@ std::size_t weld(TriangleMesh& m) {
   return merged;
 }
 
+// Merges vertices within `tol` of each other (and chains of them), after
+// the exact weld: a sweep along x, each vertex compared with those at most
+// `tol` further on. Returns the number merged; `complete` false when the
+// comparison budget ran out (a tolerance far above the vertex spacing).
+std::size_t weld_near(TriangleMesh& m, double tol, bool& complete) {
+  const std::size_t n = m.vertices.size();
+  std::vector<uint32_t> order(n), parent(n);
+  std::iota(order.begin(), order.end(), 0u);
+  std::iota(parent.begin(), parent.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+    return m.vertices[a].x() != m.vertices[b].x() ? m.vertices[a].x() < m.vertices[b].x() : a < b;
+  });
+  const auto find = [&](uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  constexpr std::size_t kBudget = 200'000'000;
+  std::size_t compared = 0;
+  complete = true;
+  const double tol2 = tol * tol;
+  for (std::size_t i = 0; i < n && complete; ++i) {
+    const Vec3& p = m.vertices[order[i]];
+    for (std::size_t j = i + 1; j < n && m.vertices[order[j]].x() - p.x() <= tol; ++j) {
+      if (++compared > kBudget) {
+        complete = false;
+        break;
+      }
+      if ((m.vertices[order[j]] - p).squaredNorm() > tol2) continue;
+      const uint32_t a = find(order[i]), b = find(order[j]);
+      if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    }
+  }
+  std::size_t merged = 0;
+  for (std::size_t v = 0; v < n; ++v) merged += find(static_cast<uint32_t>(v)) != v;
+  for (Triangle& t : m.triangles)
+    for (uint32_t& i : t) i = find(i);
+  return merged;
+}
+
 template <class Keep>
 void filter_triangles(TriangleMesh& m, Keep keep) {
   const bool annotated = m.triangle_stiffness.size() == m.triangles.size();
@@ -315,10 +354,24 @@ void clean(TriangleMesh& mesh, MeshReport& r, const CleanOptions& o) {
   const bool finite = std::all_of(mesh.vertices.begin(), mesh.vertices.end(),
                                   [](const Vec3& v) { return v.allFinite(); });
   if (!finite) r.warnings.push_back("non-finite coordinates: vertices not welded, not oriented");
-  if (o.weld && finite) r.welded_vertices = weld(mesh);
+  std::size_t dropped = 0;  // vertices removed, welded ones included
+  if (o.weld && finite) {
+    r.welded_vertices = weld(mesh);
+    if (o.weld_tolerance > 0 && std::isfinite(o.weld_tolerance)) {
+      r.weld_tolerance = o.weld_tolerance;
+      // Vertices merged exactly are unused now; only the others can merge.
+      dropped += drop_unused(mesh);
+      bool complete = true;
+      r.welded_vertices += weld_near(mesh, o.weld_tolerance, complete);
+      if (!complete)
+        r.warnings.push_back("welding within the tolerance stopped early: too many vertices "
+                             "within it of each other (is the tolerance far above the spacing?)");
+    }
+  }
   if (o.drop_degenerate && finite) r.degenerate_triangles = drop_degenerate(mesh);
   if (o.drop_duplicates) r.duplicate_triangles = drop_duplicates(mesh);
-  if (o.drop_unused) r.unused_vertices = drop_unused(mesh) - r.welded_vertices;
+  if (o.drop_unused || dropped > 0) dropped += drop_unused(mesh);
+  r.unused_vertices = dropped - r.welded_vertices;
   if (o.orient && finite && !mesh.triangles.empty()) {
     bool orientable = true;
     r.flipped_triangles = Orienter(mesh).run(orientable);

@@ -9,7 +9,10 @@
 // fine features, make the result depend on the unit and the tolerance, and
 // is not transitive (a~b, b~c, a!~c), so which vertices merge would depend
 // on their order. A mesh that needs snapping is broken in a way a loader
-// should show (boundary edges in the report), not hide.
+// should show (boundary edges in the report), not hide. For files known to
+// be written with rounding (a ring of near-equal vertices at a pole), an
+// explicit `weld_tolerance` also merges vertices within that distance, by
+// transitive closure (so the result does not depend on the order).
 #pragma once
 
 #include "geometry/mesh.hpp"
@@ -19,6 +22,7 @@ namespace vfix::geometry {
 
 struct CleanOptions {
   bool weld = true;
+  double weld_tolerance = 0;    // m; 0: exact equality only
   bool drop_degenerate = true;  // a repeated corner, or three collinear corners (exact test)
   bool drop_duplicates = true;  // the same three vertices as an earlier triangle, either way round
   bool drop_unused = true;      // vertices no triangle uses

@@ -109,7 +109,9 @@ std::optional<LoadedMesh> load_mesh_from_memory(std::string_view bytes, std::str
   r.triangles_in = lm.mesh.triangles.size();
   r.polygons_triangulated = raw.polygons;
   r.warnings = std::move(raw.warnings);
-  if (options.clean) clean(lm.mesh, r);
+  CleanOptions co;
+  co.weld_tolerance = options.weld_tolerance;
+  if (options.clean) clean(lm.mesh, r, co);
   else analyse(lm.mesh, r);
   if (lm.mesh.triangles.empty())
     return refuse(error, name, "", "all " + std::to_string(r.triangles_in) +

@@ -25,6 +25,7 @@ struct LoadOptions {
   std::string units_name = "m";  // for the report only
   bool units_given = false;      // false: the report says the unit was assumed
   bool clean = true;             // weld, drop degenerate/duplicate faces, orient
+  double weld_tolerance = 0;     // m; 0 welds exactly equal vertices only (mesh_clean.hpp)
 };
 
 struct MeshLoadError {

@@ -213,7 +213,9 @@ std::string format_report_text(const MeshReport& r) {
     read += " (" + count(r.polygons_triangulated, "polygon", "polygons") + " fan-triangulated)";
   line("read", read);
   if (r.cleaned) {
-    line("cleaned", std::to_string(r.welded_vertices) + " welded, " +
+    const std::string within =
+        r.weld_tolerance > 0 ? " (within " + num(r.weld_tolerance) + " m)" : std::string();
+    line("cleaned", std::to_string(r.welded_vertices) + " welded" + within + ", " +
                         std::to_string(r.unused_vertices) + " unused vertices dropped; " +
                         std::to_string(r.degenerate_triangles) + " degenerate, " +
                         std::to_string(r.duplicate_triangles) + " duplicate triangles dropped; " +
@@ -253,6 +255,7 @@ void write_report_json(JsonWriter& w, const MeshReport& r) {
   w.end_object();
   w.key("cleaning").begin_object();
   w.field("cleaned", r.cleaned).field("welded_vertices", n(r.welded_vertices));
+  w.field("weld_tolerance_m", r.weld_tolerance);
   w.field("unused_vertices", n(r.unused_vertices));
   w.field("degenerate_triangles", n(r.degenerate_triangles));
   w.field("duplicate_triangles", n(r.duplicate_triangles));

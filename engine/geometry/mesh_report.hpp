@@ -31,7 +31,8 @@ struct MeshReport {
 
   // What clean() did.
   bool cleaned = false;
-  std::size_t welded_vertices = 0;       // merged into an identical one
+  std::size_t welded_vertices = 0;       // merged into an identical (or near) one
+  double weld_tolerance = 0;             // m; 0: exact equality
   std::size_t unused_vertices = 0;       // referenced by no triangle, dropped
   std::size_t degenerate_triangles = 0;  // repeated corner or zero area, dropped
   std::size_t duplicate_triangles = 0;   // same corners as an earlier one, dropped

@@ -94,6 +94,37 @@ TEST(MeshClean, WeldingIsExactButTreatsMinusZeroAsZero) {
   EXPECT_EQ(r.triangles, 2u);
 }
 
+TEST(MeshClean, ExactWeldingLeavesARoundedVertexApartAToleranceMergesIt) {
+  TriangleMesh m = soup(cube());
+  m.vertices[0].x() += 1e-12;  // one corner written with rounding
+  MeshReport exact;
+  TriangleMesh a = m;
+  clean(a, exact);
+  EXPECT_FALSE(exact.closed);
+  EXPECT_GT(exact.boundary_edges, 0u);
+  vfix::geometry::CleanOptions o;
+  o.weld_tolerance = 1e-9;
+  MeshReport near;
+  clean(m, near, o);
+  EXPECT_EQ(near.welded_vertices, 28u);
+  EXPECT_EQ(near.unused_vertices, 0u);
+  EXPECT_TRUE(near.closed);
+  EXPECT_EQ(near.weld_tolerance, 1e-9);
+}
+
+TEST(MeshClean, ToleranceWeldingIsTransitive) {
+  // a~b and b~c within the tolerance, a and c not: all three merge, in any order.
+  TriangleMesh m;
+  m.vertices = {{1.2e-9, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.6e-9, 0, 0}, {0, 0, 1}, {0, 0, 0}, {0, 1, 1}};
+  m.triangles = {{0, 1, 2}, {3, 1, 4}, {5, 2, 6}};
+  vfix::geometry::CleanOptions o;
+  o.weld_tolerance = 1e-9;
+  MeshReport r;
+  clean(m, r, o);
+  EXPECT_EQ(r.welded_vertices, 2u);
+  EXPECT_EQ(r.vertices, 5u);
+}
+
 TEST(MeshClean, DropsDegenerateTrianglesAndTheVerticesOnlyTheyUsed) {
   TriangleMesh m = cube();
   m.vertices.push_back({0.5, 0, 0});  // on the edge 0-1: collinear, exactly

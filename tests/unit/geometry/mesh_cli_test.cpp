@@ -31,6 +31,15 @@ TEST(VfixMeshCli, UnitsAndJson) {
   EXPECT_NE(r.out.find("\"warnings\": []"), std::string::npos) << r.out;
 }
 
+TEST(VfixMeshCli, WeldToleranceTakesALength) {
+  const Result r = run("mesh info " + kData + "/cube_30mm_binary.stl --units mm --weld-tolerance '0.001 mm' --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NEAR(json_number(r.out, "weld_tolerance_m"), 1e-6, 1e-18) << r.out;
+  const Result bad = run("mesh info x.stl --weld-tolerance '1 s'");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("'s' is a time (expected a length)"), std::string::npos) << bad.out;
+}
+
 TEST(VfixMeshCli, AnOpenMeshLoadsWithAWarning) {
   const Result r = run("mesh info " + kData + "/cube_open.off");
   ASSERT_EQ(r.code, 0) << r.out;
