@@ -35,7 +35,9 @@ void check(const LoadedMesh& m) {
   if (m.report.closed != m.report.volume.has_value()) fail("volume without closedness or back");
 }
 
-void round_trip(const LoadedMesh& m) {
+// `exact`: the mesh was cleaned, so reading it back (which cleans) must not
+// change it. An uncleaned one may lose its degenerate faces on the way.
+void round_trip(const LoadedMesh& m, bool exact) {
   for (const char* fmt : {"stl", "ply", "obj", "off"}) {
     std::string why;
     const auto bytes = vfix::geometry::encode_mesh(m.mesh, fmt, 1.0, &why);
@@ -44,7 +46,7 @@ void round_trip(const LoadedMesh& m) {
     const auto back = vfix::geometry::load_mesh_from_memory(*bytes, "round-trip", fmt, {}, &e);
     // float32 STL may merge or flatten what doubles kept apart; the others
     // write every double exactly and must give the same mesh back.
-    if (std::string_view(fmt) == "stl") {
+    if (std::string_view(fmt) == "stl" || !exact) {
       if (back) check(*back);
       continue;
     }
@@ -68,14 +70,20 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string_view bytes(reinterpret_cast<const char*>(data), size);
   for (const char* fmt : {"stl", "obj", "ply", "off", ""}) {
     if (only_format() != nullptr && std::string_view(only_format()) != fmt) continue;
+    // Options vary with the input, deterministically: the sniffing pass
+    // analyses the mesh as read (degenerate faces and all), and every third
+    // input also welds within a tolerance.
+    vfix::geometry::LoadOptions options;
+    options.clean = *fmt != '\0';
+    options.weld_tolerance = size % 3 == 0 ? 1e-3 : 0.0;
     vfix::geometry::MeshLoadError error;
-    const auto m = vfix::geometry::load_mesh_from_memory(bytes, "fuzz", fmt, {}, &error);
+    const auto m = vfix::geometry::load_mesh_from_memory(bytes, "fuzz", fmt, options, &error);
     if (!m) {
       if (error.message.empty() || error.file != "fuzz") fail("refusal without a message");
       continue;
     }
     check(*m);
-    round_trip(*m);
+    round_trip(*m, options.clean);
   }
   return 0;
 }
