@@ -81,6 +81,9 @@ std::optional<LoadedMesh> load_mesh_from_memory(std::string_view bytes, std::str
   if (!known(fmt))
     return refuse(error, name, "", "unknown mesh format '" + fmt + "' (expected stl, obj, ply or off)");
 
+  // A UTF-8 byte-order mark before a text format (editors on Windows add
+  // one); positions stay right, lines are counted from the text.
+  if ((fmt == "obj" || fmt == "off") && bytes.substr(0, 3) == "\xEF\xBB\xBF") bytes.remove_prefix(3);
   d::RawMesh raw;
   d::Failure f;
   if (!parse(fmt, bytes, raw, f)) return refuse(error, name, std::move(f.where), std::move(f.message));

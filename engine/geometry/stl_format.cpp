@@ -15,7 +15,10 @@ namespace {
 constexpr std::size_t kHeader = 84;
 constexpr std::size_t kRecord = 50;
 
+constexpr std::string_view kBom = "\xEF\xBB\xBF";  // UTF-8 byte-order mark
+
 bool begins_with_solid(std::string_view b) {
+  if (b.substr(0, 3) == kBom) b.remove_prefix(3);
   std::size_t i = 0;
   while (i < b.size() && (b[i] == ' ' || b[i] == '\t' || b[i] == '\r' || b[i] == '\n')) ++i;
   return b.size() - i >= 5 && iequals(b.substr(i, 5), "solid");
@@ -173,7 +176,7 @@ bool read_stl(std::string_view b, RawMesh& out, Failure& fail) {
     if (b.size() == kHeader + uint64_t{kRecord} * n) return read_binary(b, out, fail);
   }
   if (begins_with_solid(b) && first_binary_byte(b, 1024) == std::string_view::npos)
-    return AsciiStl(b, out, fail).run();
+    return AsciiStl(b.substr(0, 3) == kBom ? b.substr(3) : b, out, fail).run();
   if (b.size() < kHeader) {
     fail = {"", "not an STL file: " + std::to_string(b.size()) +
                     " bytes are too few for a binary STL (84-byte header and count) and it does "

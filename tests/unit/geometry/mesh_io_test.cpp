@@ -315,4 +315,19 @@ TEST(MeshLoad, AnElementWithoutPropertiesCostsNothingHoweverManyItCounts) {
   }
 }
 
+TEST(MeshLoad, AUtf8ByteOrderMarkBeforeTextIsSkipped) {
+  const std::string bom = "\xEF\xBB\xBF";
+  const std::string obj = bom + "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  const std::string off = bom + "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  const std::string stl = bom +
+      "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\n"
+      "endloop\nendfacet\nendsolid t\n";
+  for (const auto& [bytes, fmt] : {std::pair{obj, "obj"}, std::pair{off, "off"}, std::pair{stl, "stl"}}) {
+    MeshLoadError err;
+    const auto m = load_mesh_from_memory(bytes, "bom", fmt, {}, &err);
+    ASSERT_TRUE(m) << fmt << ": " << err.text();
+    EXPECT_EQ(m->report.triangles, 1u);
+  }
+}
+
 }  // namespace
