@@ -81,6 +81,9 @@ std::optional<LoadedMesh> load_mesh_from_memory(std::string_view bytes, std::str
   if (!known(fmt))
     return refuse(error, name, "", "unknown mesh format '" + fmt + "' (expected stl, obj, ply or off)");
 
+  // A UTF-8 byte-order mark before a text format (editors on Windows add
+  // one); positions stay right, lines are counted from the text.
+  if ((fmt == "obj" || fmt == "off") && bytes.substr(0, 3) == "\xEF\xBB\xBF") bytes.remove_prefix(3);
   d::RawMesh raw;
   d::Failure f;
   if (!parse(fmt, bytes, raw, f)) return refuse(error, name, std::move(f.where), std::move(f.message));
@@ -109,7 +112,9 @@ std::optional<LoadedMesh> load_mesh_from_memory(std::string_view bytes, std::str
   r.triangles_in = lm.mesh.triangles.size();
   r.polygons_triangulated = raw.polygons;
   r.warnings = std::move(raw.warnings);
-  if (options.clean) clean(lm.mesh, r);
+  CleanOptions co;
+  co.weld_tolerance = options.weld_tolerance;
+  if (options.clean) clean(lm.mesh, r, co);
   else analyse(lm.mesh, r);
   if (lm.mesh.triangles.empty())
     return refuse(error, name, "", "all " + std::to_string(r.triangles_in) +
