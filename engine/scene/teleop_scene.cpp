@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <span>
 
 #include "plugin/device_instance.hpp"
@@ -47,7 +48,7 @@ TeleopScene::TeleopScene(DeviceInstance& master, DeviceInstance* slave,
   init_state(slave_state_);
   init_command(master_cmd_);
   init_command(slave_cmd_);
-  stats_.master_p_min_z = INFINITY;
+  stats_.master_p_min_z = std::numeric_limits<double>::infinity();
 }
 
 void TeleopScene::on_start() {
