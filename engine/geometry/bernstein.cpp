@@ -12,13 +12,18 @@
 namespace vfix::geometry {
 namespace {
 
-// de Casteljau on the first `count` points of q, in place.
-Vec3 casteljau(Vec3* q, int count, double u) noexcept {
+// de Casteljau on the first `count` points of q, in place. Plain doubles,
+// not Eigen expressions: this is the inner loop of every query refinement,
+// and unoptimised (sanitizer) builds run Eigen's templates ~50x slower.
+using Row = double[3];
+Vec3 casteljau(Row* q, int count, double u) noexcept {
   const double v = 1.0 - u;
   for (int r = count - 1; r > 0; --r) {
-    for (int j = 0; j < r; ++j) q[j] = v * q[j] + u * q[j + 1];
+    for (int j = 0; j < r; ++j) {
+      for (int c = 0; c < 3; ++c) q[j][c] = v * q[j][c] + u * q[j + 1][c];
+    }
   }
-  return q[0];
+  return {q[0][0], q[0][1], q[0][2]};
 }
 
 double clamp_u(double u) noexcept { return std::isnan(u) ? 0.0 : std::clamp(u, 0.0, 1.0); }
@@ -33,27 +38,32 @@ BernsteinCurve::BernsteinCurve(std::vector<Vec3> control) : control_(std::move(c
 }
 
 Vec3 BernsteinCurve::point(double u) const noexcept {
-  Vec3 q[kMaxDegree + 1];
+  Row q[kMaxDegree + 1];
   const int n = degree();
-  for (int j = 0; j <= n; ++j) q[j] = control_[static_cast<std::size_t>(j)];
+  for (int j = 0; j <= n; ++j) {
+    for (int c = 0; c < 3; ++c) q[j][c] = control_[static_cast<std::size_t>(j)][c];
+  }
   return casteljau(q, n + 1, clamp_u(u));
 }
 
 // The hodograph: c' = n sum_j (P_(j+1) - P_j) B_j,n-1.
 Vec3 BernsteinCurve::derivative(double u) const noexcept {
-  Vec3 q[kMaxDegree + 1];
+  Row q[kMaxDegree + 1];
   const int n = degree();
-  for (int j = 0; j < n; ++j) q[j] = n * (control_[static_cast<std::size_t>(j) + 1] - control_[static_cast<std::size_t>(j)]);
+  for (int j = 0; j < n; ++j) {
+    const auto k = static_cast<std::size_t>(j);
+    for (int c = 0; c < 3; ++c) q[j][c] = n * (control_[k + 1][c] - control_[k][c]);
+  }
   return casteljau(q, n, clamp_u(u));
 }
 
 Vec3 BernsteinCurve::second_derivative(double u) const noexcept {
   const int n = degree();
   if (n < 2) return Vec3::Zero();
-  Vec3 q[kMaxDegree + 1];
+  Row q[kMaxDegree + 1];
   for (int j = 0; j + 1 < n; ++j) {
     const auto k = static_cast<std::size_t>(j);
-    q[j] = (n * (n - 1)) * (control_[k + 2] - 2 * control_[k + 1] + control_[k]);
+    for (int c = 0; c < 3; ++c) q[j][c] = (n * (n - 1)) * (control_[k + 2][c] - 2 * control_[k + 1][c] + control_[k][c]);
   }
   return casteljau(q, n - 1, clamp_u(u));
 }

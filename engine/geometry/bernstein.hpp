@@ -61,10 +61,11 @@ inline std::size_t bernstein_min_points(int degree) { return static_cast<std::si
 
 // Least squares over the normalised chord-length parameter u_i = t_i / t_(n-1)
 // (made robust as Parametrisation describes; each correction moves u_i to
-// the normalised arc length of the point's foot on the previous fit).
+// the parameter of the point's foot on the previous fit).
 // Throws std::invalid_argument for a degree outside [1, kMaxDegree], fewer
 // than degree + 1 points, or coinciding consecutive points.
-BernsteinFit fit_bernstein(std::span<const Vec3> points, int degree, const Parametrisation& parametrisation = {},
+BernsteinFit fit_bernstein(std::span<const Vec3> points, int degree,
+                           const Parametrisation& parametrisation = Parametrisation::corrected(),
                            const CurveOptions& curve_options = {});
 // The same with the parameters given (each in [0, 1]); a rank-deficient
 // design (fewer than degree + 1 distinct parameters) is an error.

@@ -5,16 +5,19 @@
 // the noise (a hand-held digitiser, the paper's Faro arm): each chord is
 // then mostly noise, the parameter jitters, and a fit either follows the
 // jitter (GCV picks near-interpolation) or is biased by it (a polynomial
-// cannot follow a jittering parameter). Two standard remedies, both on by
-// default:
+// cannot follow a jittering parameter). Two standard remedies:
 //  - the chord length is taken of a centred moving average of the points,
-//    which keeps the parameter's scale but not the noise;
+//    which keeps the parameter's scale but not the noise (on by default);
 //  - foot-point correction (Hoschek 1988): after a fit, each point's
 //    parameter moves to that of its closest point on the fit, and the fit is
-//    repeated. The spline takes the foot's arc length (its parameter stays a
-//    chord length, now of the denoised curve); the polynomial takes the
-//    foot's own parameter u, with which the previous fit is still a
-//    candidate of the next, so the error cannot grow.
+//    repeated. The polynomial takes the foot's own parameter u, with which
+//    the previous fit is still a candidate of the next, so the error cannot
+//    grow: on by default there. Not for the smoothing spline: its freedom
+//    is chosen afresh each pass, and the foot points, which carry the last
+//    fit's wiggles, talk GCV into more of them (measured on dense noisy
+//    data: dof 40, 155, 320, 890 over four passes). Off by default there;
+//    when asked for, the spline takes the foot's arc length, so that its
+//    parameter stays a chord length. docs/curves.md has the numbers.
 // Parametrisation::chord_length() gives the textbook chord length, once.
 #pragma once
 
@@ -31,9 +34,10 @@ struct Parametrisation {
   // themselves; 0: automatic, about n / 25.
   std::size_t window = 0;
   // Foot-point corrections after the first fit.
-  int corrections = 2;
+  int corrections = 0;
 
   static Parametrisation chord_length() { return {1, 0}; }
+  static Parametrisation corrected(int passes = 4) { return {0, passes}; }
 };
 
 std::size_t parametrisation_window(std::size_t points, const Parametrisation& p) noexcept;

@@ -53,17 +53,23 @@ double Curve::fit_parameter(double s) const noexcept {
   return u_[k] + t * (u_[k + 1] - u_[k]);
 }
 
+// In scalars rather than Eigen expressions: this and the node bound are the
+// whole inner loop, and unoptimised (sanitizer) builds run Eigen's templates
+// an order of magnitude slower. The arithmetic is the same either way.
 void Curve::test_segment(const Vec3& p, uint32_t k, CurveClosest& best) const noexcept {
-  const Vec3& a = vertices_[k];
-  const Vec3& b = vertices_[k + 1];
-  const Vec3 d = b - a;
-  const double dd = d.squaredNorm();
-  const double t = dd > 0 ? std::clamp((p - a).dot(d) / dd, 0.0, 1.0) : 0.0;
-  const Vec3 q = t >= 1.0 ? b : Vec3(a + t * d);
-  const double dist = (p - q).norm();
+  const double* a = vertices_[k].data();
+  const double* b = vertices_[k + 1].data();
+  const double d[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+  const double dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+  const double ap = (p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1] + (p[2] - a[2]) * d[2];
+  const double t = dd > 0 ? std::clamp(ap / dd, 0.0, 1.0) : 0.0;
+  double q[3];
+  for (int c = 0; c < 3; ++c) q[c] = t >= 1.0 ? b[c] : a[c] + t * d[c];
+  const double e[3] = {p[0] - q[0], p[1] - q[1], p[2] - q[2]};
+  const double dist = std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
   if (dist < best.distance) {
     best.distance = dist;
-    best.point = q;
+    best.point = Vec3(q[0], q[1], q[2]);
     best.segment = k;
     best.t = t;
   }
@@ -90,7 +96,11 @@ void Curve::descend(const Vec3& p, CurveClosest& best, uint64_t& nodes, uint64_t
   // Each level pushes at most two entries and pops one before descending.
   Entry stack[2 * kMaxDepth + 2];
   int top = 0;
-  auto bound = [&](const Node& n) { return (p - n.center).norm() * (1.0 - kNormSlack) - n.radius; };
+  auto bound = [&](const Node& n) {
+    const double* c = n.center.data();
+    const double e[3] = {p[0] - c[0], p[1] - c[1], p[2] - c[2]};
+    return std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]) * (1.0 - kNormSlack) - n.radius;
+  };
   stack[top++] = Entry{0, bound(nodes_[0])};
   while (top > 0) {
     const Entry e = stack[--top];
@@ -183,7 +193,7 @@ CurveClosest Curve::refine_on_fit(const Vec3& p, const CurveClosest& near) const
     if (!(h > 0)) h = d1.squaredNorm();  // not convex here: a Gauss-Newton step
     if (!(h > 0)) break;
     double step = -g / h;
-    bool moved = false;
+    bool moved = false, converged = false;
     for (int halve = 0; halve < 8; ++halve, step *= 0.5) {
       const double un = std::clamp(u + step, lo, hi);
       if (un == u) break;
@@ -192,6 +202,7 @@ CurveClosest Curve::refine_on_fit(const Vec3& p, const CurveClosest& near) const
       const double gn = (cn - p).dot(f.derivative(un));
       if (dn < d2 || (dn <= d2 * (1 + 1e-13) && std::abs(gn) < std::abs(g))) {
         moved = true;
+        converged = std::abs(un - u) <= 1e-12 * (hi - lo);  // quadratic: the next step is below rounding
         u = un;
         c = cn;
         d2 = std::min(d2, dn);
@@ -199,7 +210,7 @@ CurveClosest Curve::refine_on_fit(const Vec3& p, const CurveClosest& near) const
         break;
       }
     }
-    if (!moved) break;
+    if (!moved || converged) break;
   }
   CurveClosest out;
   out.point = c;

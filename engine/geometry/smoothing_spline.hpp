@@ -72,8 +72,9 @@ struct SmoothingSplineFit {
 };
 
 // Points in their order along the curve (consecutive duplicates already
-// dropped: they are an error here). The parameter is the chord length, made
-// robust as Parametrisation describes; the rule is applied at each pass.
+// dropped: they are an error here). The parameter is the chord length of
+// their moving average (Parametrisation); corrections, if asked for, use
+// the feet's arc length and apply the rule afresh at each pass.
 // O(n) per lambda tried; GCV and the target rule search lambda.
 SmoothingSplineFit fit_smoothing_spline(std::span<const Vec3> points,
                                         const SmoothingRule& rule = SmoothingRule::cross_validation(),

@@ -17,6 +17,7 @@ namespace {
 
 using namespace vfix::geometry;
 using vfix::geometry::test::Arc;
+using vfix::geometry::test::kLighten;
 using vfix::geometry::test::Rng;
 using vfix::geometry::test::Trefoil;
 
@@ -88,7 +89,7 @@ TEST(CurveQuery, GlobalAndCoherentEqualBruteForceOnRandomQueries) {
   ASSERT_GT(c.segment_count(), 2000u);
   Rng rng(5);
   CurveQueryState state;
-  for (int i = 0; i < 4000; ++i) {
+  for (int i = 0; i < 4000 / kLighten; ++i) {
     const Vec3 p = rng.in_box(Vec3::Constant(-0.04), Vec3::Constant(0.04));
     const CurveClosest ref = c.closest_brute_force(p);
     expect_same(c.closest(p), ref, "global", i);
@@ -105,7 +106,7 @@ TEST(CurveQuery, CoherentEqualsBruteForceAlongTrajectoriesAndAfterJumps) {
   // every 500 ticks teleported anywhere (a re-registration, a lost device).
   Vec3 offset = Vec3::Zero();
   double s = 0;
-  for (int i = 0; i < 6000; ++i) {
+  for (int i = 0; i < 6000 / kLighten; ++i) {
     if (i % 500 == 499) {
       s = rng.uniform(0, c.length());
       offset = rng.in_box(Vec3::Constant(-0.01), Vec3::Constant(0.01));
@@ -125,7 +126,7 @@ TEST(CurveQuery, CoherentEqualsBruteForceAlongTrajectoriesAndAfterJumps) {
 TEST(CurveQuery, TangentIsUnitAndPointsAlongIncreasingS) {
   const Curve c = trefoil();
   Rng rng(7);
-  for (int i = 0; i < 2000; ++i) {
+  for (int i = 0; i < 2000 / kLighten; ++i) {
     const CurveClosest q = c.closest(rng.in_box(Vec3::Constant(-0.04), Vec3::Constant(0.04)));
     EXPECT_NEAR(q.tangent.norm(), 1.0, 1e-14);
     const Vec3 ahead = c.point(std::min(q.s + 1e-5, c.length())) - c.point(std::max(q.s - 1e-5, 0.0));
@@ -194,6 +195,7 @@ TEST(CurveQuery, BadOptionsAndTooFineTolerancesAreRefused) {
 
 TEST(CurveQuery, QueryTimeIsSmallAndBounded) {
   // Not a benchmark, a sanity bound: the haptic thread gets ~1 ms a tick.
+  if (kLighten > 1) GTEST_SKIP() << "timing means nothing in an unoptimised build";
   const Curve c = trefoil();
   Rng rng(8);
   std::vector<Vec3> trajectory, jumps;
@@ -218,7 +220,7 @@ TEST(CurveQuery, QueryTimeIsSmallAndBounded) {
   std::printf("[ measure  ] %zu segments: coherent trajectory %.2f us/query, random global %.2f us/query, worst jump %.1f us\n",
               c.segment_count(), coherent_us, global_us, worst_us);
   EXPECT_GT(sink, 0);
-  EXPECT_LT(coherent_us, 100.0);  // generous: sanitizer builds are ~10x slower
+  EXPECT_LT(coherent_us, 20.0);  // generous: a loaded 2-core machine
 }
 
 TEST(CurveQuery, WorksOnASmoothingSplineFit) {
@@ -230,7 +232,7 @@ TEST(CurveQuery, WorksOnASmoothingSplineFit) {
   }
   const SmoothingSplineFit fit = fit_smoothing_spline(pts);
   CurveQueryState state;
-  for (int i = 0; i < 2000; ++i) {
+  for (int i = 0; i < 2000 / kLighten; ++i) {
     const Vec3 p = rng.in_box(Vec3(-0.03, -0.03, -0.01), Vec3(0.03, 0.03, 0.02));
     expect_same(fit.curve.closest(p, state), fit.curve.closest_brute_force(p), "spline", i);
   }

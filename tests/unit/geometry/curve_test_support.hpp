@@ -11,6 +11,13 @@
 
 namespace vfix::geometry::test {
 
+// Unoptimised (sanitizer) builds run the same checks on fewer samples.
+#if defined(__OPTIMIZE__)
+inline constexpr int kLighten = 1;
+#else
+inline constexpr int kLighten = 8;
+#endif
+
 // An arc of radius r about the origin in the z = 0 plane, from angle 0 to
 // `angle`, parametrised by the angle.
 class Arc final : public ParametricCurve {
