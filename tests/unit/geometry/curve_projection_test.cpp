@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "geometry/phantom_generator.hpp"
 
@@ -78,7 +79,7 @@ TEST(CurveProjection, TheBruteForceStandInIsRight) {
   EXPECT_EQ(q.closest(Vec3(-1, -2, 1)).point, Vec3(0, 0, 0));            // vertex
   EXPECT_LT((q.closest(Vec3(1, 1, 0)).point - Vec3(0.5, 0.5, 0)).norm(), 1e-15);  // edge
   EXPECT_EQ(q.closest(Vec3(0.5, -1, 0)).point, Vec3(0.5, 0, 0));
-  EXPECT_FALSE(q.closest(Vec3(NAN, 0, 0)).valid());
+  EXPECT_FALSE(q.closest(Vec3(std::numeric_limits<double>::quiet_NaN(), 0, 0)).valid());
 }
 
 TEST(CurveProjection, ALiftedPathLandsOnThePhantomTop) {
