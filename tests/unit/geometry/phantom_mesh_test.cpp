@@ -86,7 +86,7 @@ TEST(PhantomMesh, OutwardVolumeConvergesToTheHeightFieldIntegral) {
     const double v = signed_volume(make_phantom(p));
     const double error = std::abs(v - exact) / exact;
     EXPECT_GT(v, 0) << "outward";
-    EXPECT_LT(error, 2e-3) << cells;
+    EXPECT_LT(error, 1e-4) << cells;  // 1.2e-5 at 1 mm cells
     EXPECT_LT(error, previous_error / 3) << "second order in the cell size";
     previous_error = error;
   }
