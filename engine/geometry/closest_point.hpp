@@ -1,11 +1,25 @@
 // Closest point on a triangle mesh: the engine's hottest query. One
-// interface, several backends (brute force, CGAL AABB tree, Embree, Embree
-// coherent), which the tests hold to the same exact answer.
+// interface, several backends (brute force, CGAL AABB tree, Embree, vfix
+// coherent), which the tests hold to the same exact answer: every backend
+// ends in the same double-precision point-triangle routine
+// (point_triangle.hpp) and the same pseudonormals (closest_mesh.hpp).
 //
-// Threads: a backend is immutable after construction and may be queried from
-// any number of threads at once [thread-safe]. A coherent query carries its
-// own state (QueryState), one per caller; the haptic thread keeps its state
-// across ticks. No query allocates, locks or throws.
+// Threads. A backend is built on the main or modeler thread [main/modeler]
+// and is immutable afterwards: closest(p) may be called from any number of
+// threads at once [thread-safe]. closest(p, state) is [one thread per state]:
+// the haptic thread owns its QueryState and keeps it across ticks. Except
+// where a backend says otherwise (CGAL's hint search allocates), no query
+// allocates, locks or throws.
+//
+// Ties. When two triangles are equally close (the closest point on a shared
+// edge or vertex), backends may report different triangles, but the point,
+// distance, feature's pseudonormal and sign agree: edge and vertex points are
+// computed from the shared vertices in a canonical order. On the medial axis
+// (two distinct points equally near, as on the bisector plane of two faces)
+// the point may differ too; the distance and the side do not.
+//
+// Exactness is that of double: distances agree to rounding, ~1e-16 of
+// |p - point|, so two candidates closer in distance than that are ties.
 #pragma once
 
 #include <cstdint>
@@ -17,6 +31,10 @@ namespace vfix::geometry {
 // Which feature of the triangle the closest point lies on.
 enum class Feature : uint8_t { kNone = 0, kFace, kEdge, kVertex };
 
+// Queries with a coordinate beyond this (m) are refused (invalid result):
+// squared distances must stay finite in double.
+inline constexpr double kMaxQueryCoordinate = 1e100;
+
 struct ClosestPoint {
   Vec3 point = Vec3::Zero();     // m, on the mesh
   double distance = 0;           // m, >= 0
@@ -27,32 +45,61 @@ struct ClosestPoint {
   // Angle-weighted pseudonormal at the feature (Baerentzen & Aanaes 2005):
   // outward, unit. On a closed, consistently oriented mesh
   // sign((query - point) . normal) is the side: + outside, - inside.
+  // Open and non-manifold meshes: see pseudonormals.hpp.
   Vec3 normal = Vec3::Zero();
-  double signed_distance = 0;    // m, distance with that sign
+  double signed_distance = 0;    // m, distance with that sign (0 counts as outside)
   bool valid() const noexcept { return triangle != UINT32_MAX; }
 };
 
-// What a coherent query remembers between calls (the previous answer).
+// What a coherent query remembers between calls: the previous answer, and
+// which query object it belongs to (a state handed to another backend or
+// mesh starts afresh instead of reading a foreign triangle index).
 struct QueryState {
   Vec3 last_query = Vec3::Zero();
   ClosestPoint last;
+  const void* owner = nullptr;
   bool primed = false;
-  uint64_t calls = 0, fallbacks = 0;  // diagnostics
+  // Diagnostics, cumulative.
+  uint64_t calls = 0;
+  uint64_t fallbacks = 0;   // queries answered by a search from scratch
+  uint64_t walk_steps = 0;  // triangles moved to by the adjacency walk
+  uint64_t corrections = 0; // queries where the certifying search beat the walk
+
+  void reset() noexcept {
+    owner = nullptr;
+    primed = false;
+    last = ClosestPoint{};
+  }
 };
 
 class ClosestPointQuery {
  public:
   virtual ~ClosestPointQuery() = default;
   // [thread-safe] Exact closest point to p; invalid only for an empty mesh or
-  // a non-finite p.
-  virtual ClosestPoint closest(const Vec3& p) const noexcept = 0;
+  // a non-finite (or beyond kMaxQueryCoordinate) p.
+  ClosestPoint closest(const Vec3& p) const noexcept { return find(p); }
   // [one thread per state] Same answer as closest(), using and updating
-  // `state`. The default ignores the state.
-  virtual ClosestPoint closest(const Vec3& p, QueryState& state) const noexcept {
-    (void)state;
-    return closest(p);
-  }
+  // `state`. An invalid query leaves the state as it was.
+  ClosestPoint closest(const Vec3& p, QueryState& state) const noexcept { return find_coherent(p, state); }
+  // [thread-safe]
   virtual const char* name() const noexcept = 0;
+
+ protected:
+  // What a backend implements (distinct names: no hidden overloads). The
+  // stateful one defaults to ignoring the state.
+  virtual ClosestPoint find(const Vec3& p) const noexcept = 0;
+  virtual ClosestPoint find_coherent(const Vec3& p, QueryState& state) const noexcept {
+    (void)state;
+    return find(p);
+  }
 };
+
+// [thread-safe] The query is one a backend can answer.
+inline bool query_in_range(const Vec3& p) noexcept {
+  // Written so that NaN fails every comparison.
+  return p.x() >= -kMaxQueryCoordinate && p.x() <= kMaxQueryCoordinate &&
+         p.y() >= -kMaxQueryCoordinate && p.y() <= kMaxQueryCoordinate &&
+         p.z() >= -kMaxQueryCoordinate && p.z() <= kMaxQueryCoordinate;
+}
 
 }  // namespace vfix::geometry

@@ -1,1 +1,2 @@
 # tests: unit/geometry
+include(closest_tests.cmake)
