@@ -30,9 +30,9 @@ std::shared_ptr<const ClosestMesh> ClosestMesh::build(const TriangleMesh& mesh) 
   }
   m->vertices_ = mesh.vertices;
   m->triangles_ = mesh.triangles;
-  m->corners_.resize(mesh.triangles.size());
-  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
-    for (int i = 0; i < 3; ++i) m->corners_[t].v[i] = mesh.vertices[mesh.triangles[t][i]];
+  m->corners_.reserve(mesh.triangles.size());
+  for (const Triangle& t : mesh.triangles) {
+    m->corners_.push_back(make_triangle_record(mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]));
   }
   m->topology_ = build_topology(m->vertices_.size(), m->triangles_);
   m->normals_ = compute_pseudonormals(m->vertices_, m->triangles_, m->topology_);

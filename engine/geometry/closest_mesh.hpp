@@ -1,7 +1,7 @@
 // The immutable mesh every closest-point backend queries: vertices in
-// double, each triangle's corners stored together (one cache line pair per
-// test instead of three scattered vertex loads), the topology and the
-// pseudonormals. A backend finds which triangle is nearest; this turns that
+// double, each triangle's corners and Gram matrix stored together (two
+// cache lines per test instead of three scattered vertex loads), the
+// topology and the pseudonormals. A backend finds which triangle is nearest; this turns that
 // triangle into the full answer, identically for every backend.
 // [main/modeler] to build; then [thread-safe] and shared (shared_ptr) by
 // the backends built from it.
@@ -19,9 +19,7 @@ namespace vfix::geometry {
 
 class ClosestMesh {
  public:
-  struct Corners {
-    Vec3 v[3];
-  };
+  using Corners = TriangleRecord;
 
   // [main/modeler] Throws std::invalid_argument for a vertex index out of
   // range or a non-finite vertex, naming the triangle or vertex.
@@ -39,8 +37,7 @@ class ClosestMesh {
 
   // [thread-safe, real-time safe] The exact closest point of triangle t.
   PointTriangleResult test(uint32_t t, const Vec3& p) const noexcept {
-    const Corners& c = corners_[t];
-    return closest_on_triangle(p, c.v[0], c.v[1], c.v[2]);
+    return closest_on_triangle(p, corners_[t]);
   }
   const Corners& corners(uint32_t t) const noexcept { return corners_[t]; }
 

@@ -12,6 +12,7 @@
 // nor locks, and the callback is noexcept.
 #pragma once
 
+#include <cmath>
 #include <memory>
 
 #include "geometry/closest_mesh.hpp"
@@ -42,6 +43,12 @@ class EmbreeScene {
   // +inf means "nothing yet". Returns the number of triangles tested.
   uint32_t nearest(const Vec3& p, double radius, uint32_t& best_t,
                    PointTriangleResult& best) const noexcept;
+
+  // [thread-safe, real-time safe] nearest() bounded by the candidate
+  // best_t already holds (the coherent queries' certifying search).
+  uint32_t search_from(const Vec3& p, uint32_t& best_t, PointTriangleResult& best) const noexcept {
+    return nearest(p, std::sqrt(best.dist2), best_t, best);
+  }
 
   // [thread-safe] The float radius Embree must search so that every
   // triangle within exact distance r of p is visited. Why it is enough:

@@ -15,7 +15,9 @@
 // region; the point and distance are continuous across those boundaries, so
 // the answer moves by rounding only.
 //
-// Header-only and inline: it is the inner loop of every backend.
+// Header-only and inline: it is the inner loop of every backend, which all
+// query the same precomputed TriangleRecords (ClosestMesh), so they compute
+// bit for bit the same thing.
 // [thread-safe, real-time safe] pure functions.
 #pragma once
 
@@ -126,27 +128,45 @@ inline PointTriangleResult sliver_closest(const Vec3& p, const Vec3& a, const Ve
 
 }  // namespace detail
 
-inline PointTriangleResult closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b,
-                                               const Vec3& c) noexcept {
+// A triangle with what every query of it would recompute: the Gram matrix
+// of its edges ab, ac and its shape (sliver or not). Queries then need two
+// dot products instead of six, and no area test.
+struct TriangleRecord {
+  Vec3 v[3];                  // a, b, c
+  double d00, d01, d11;       // ab.ab, ab.ac, ac.ac
+  double inv_area2;           // 1 / (d00 d11 - d01^2); 0 for a sliver
+};
+
+inline TriangleRecord make_triangle_record(const Vec3& a, const Vec3& b, const Vec3& c) noexcept {
+  TriangleRecord t{{a, b, c}, 0, 0, 0, 0};
+  const Vec3 ab = b - a, ac = c - a;
+  t.d00 = ab.squaredNorm();
+  t.d01 = ab.dot(ac);
+  t.d11 = ac.squaredNorm();
+  // Shape against the two longest edges: sin^2 of the smallest angle.
+  const double bc2 = (c - b).squaredNorm();
+  const double area2 = t.d00 * t.d11 - t.d01 * t.d01;
+  const double lmax = std::max({t.d00, t.d11, bc2});
+  const double lmid = t.d00 + t.d11 + bc2 - lmax - std::min({t.d00, t.d11, bc2});
+  t.inv_area2 = area2 > kSliverSin2 * lmax * lmid ? 1 / area2 : 0;
+  return t;
+}
+
+inline PointTriangleResult closest_on_triangle(const Vec3& p, const TriangleRecord& t) noexcept {
+  const Vec3& a = t.v[0];
+  const Vec3& b = t.v[1];
+  const Vec3& c = t.v[2];
   const Vec3 ab = b - a, ac = c - a, ap = p - a;
   const double d1 = ab.dot(ap), d2 = ac.dot(ap);
   if (d1 <= 0 && d2 <= 0) return detail::vertex_result(p, a, 0);
-  const Vec3 bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  // With bp = ap - ab and cp = ap - ac, the other four dot products follow
+  // from the Gram matrix.
+  const double d3 = d1 - t.d00, d4 = d2 - t.d01;
   if (d3 >= 0 && d4 <= d3) return detail::vertex_result(p, b, 1);
-  // Only now, when a vertex did not settle it, is the shape worth checking:
-  // |ab x ac|^2 = |ab|^2 |ac|^2 - (ab.ac)^2, against the two longest edges.
-  const double aa = ab.squaredNorm(), cc = ac.squaredNorm(), bc2 = (c - b).squaredNorm();
-  const double abac = ab.dot(ac);
-  const double area2 = aa * cc - abac * abac;
-  const double lmax = std::max({aa, cc, bc2});
-  const double lmid = aa + cc + bc2 - lmax - std::min({aa, cc, bc2});
-  if (!(area2 > kSliverSin2 * lmax * lmid)) return detail::sliver_closest(p, a, b, c);
-
+  if (t.inv_area2 == 0) return detail::sliver_closest(p, a, b, c);
   const double vc = d1 * d4 - d3 * d2;
   if (vc <= 0 && d1 >= 0 && d3 <= 0) return detail::edge_result(p, a, b, d1 / (d1 - d3), 0);
-  const Vec3 cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  const double d5 = d1 - t.d01, d6 = d2 - t.d11;
   if (d6 >= 0 && d5 <= d6) return detail::vertex_result(p, c, 2);
   const double vb = d5 * d2 - d1 * d6;
   // Edge 2 runs from c to a: parameter 1 - w.
@@ -155,9 +175,8 @@ inline PointTriangleResult closest_on_triangle(const Vec3& p, const Vec3& a, con
   if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
     return detail::edge_result(p, b, c, (d4 - d3) / ((d4 - d3) + (d5 - d6)), 1);
   }
-  const double inv = 1 / (va + vb + vc);
   PointTriangleResult r;
-  const double v = vb * inv, w = vc * inv;
+  const double v = vb * t.inv_area2, w = vc * t.inv_area2;
   r.bary[0] = 1 - v - w;
   r.bary[1] = v;
   r.bary[2] = w;
@@ -166,6 +185,11 @@ inline PointTriangleResult closest_on_triangle(const Vec3& p, const Vec3& a, con
   r.feature = Feature::kFace;
   r.index = 0;
   return r;
+}
+
+inline PointTriangleResult closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b,
+                                               const Vec3& c) noexcept {
+  return closest_on_triangle(p, make_triangle_record(a, b, c));
 }
 
 }  // namespace vfix::geometry

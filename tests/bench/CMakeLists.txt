@@ -1,1 +1,9 @@
-# tests: bench
+# tests: bench (built when VFIX_BUILD_BENCHMARKS)
+find_package(benchmark REQUIRED)
+
+# Closest point per query: CGAL AABB vs plain Embree vs the vfix coherent
+# query, 10k..4M triangles, random and trajectory workloads. See
+# docs/benchmarks.md for how to run it and what it measured.
+add_executable(vfix_geometry_bench geometry_bench.cpp bench_timer.cpp)
+target_link_libraries(vfix_geometry_bench PRIVATE vfix_engine benchmark::benchmark)
+set_target_properties(vfix_geometry_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)

@@ -1,10 +1,12 @@
 // Linked with vfix_rtguard: the haptic thread's closest-point queries
-// (coherent with a state, plain Embree, invalid queries among them) make no
+// (coherent with a state and without, the Embree-certified coherent design,
+// plain Embree, invalid queries among them) make no
 // allocation, lock or throw over thousands of queries; and the guard does
 // see the CGAL backend's allocations (so a zero here means something).
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <string>
 
 #include "../concurrency/sanitizer_build.hpp"
 #include "closest_test_support.hpp"
@@ -24,7 +26,12 @@ TEST(ClosestRtGuard, CoherentAndEmbreeQueriesAllocateNothing) {
   spec.jump_every = 200;
   const std::vector<Vec3> path = surface_trajectory(*b.mesh, *b.embree, spec);
   std::vector<ClosestPoint> out(path.size());  // preallocated, as the haptic thread's buffers are
-  QueryState state;
+  QueryState state, embree_state;
+  const ClosestPointQuery* embree_coherent = nullptr;
+  for (const auto& q : b.all) {
+    if (std::string(q->name()) == "embree-coherent") embree_coherent = q.get();
+  }
+  ASSERT_NE(embree_coherent, nullptr);
   const Vec3 nan(std::numeric_limits<double>::quiet_NaN(), 0, 0);
   double checksum = 0;
 
@@ -34,6 +41,8 @@ TEST(ClosestRtGuard, CoherentAndEmbreeQueriesAllocateNothing) {
     for (size_t k = 0; k < path.size(); ++k) {
       out[k] = b.coherent->closest(path[k], state);
       if (k % 10 == 0) checksum += b.embree->closest(path[k]).distance;
+      if (k % 10 == 5) checksum += b.coherent->closest(path[k]).distance;  // stateless: a full tree search
+      checksum += embree_coherent->closest(path[k], embree_state).distance;
       if (k % 100 == 0) checksum += b.coherent->closest(nan, state).valid() ? 1 : 0;
     }
   }

@@ -13,6 +13,7 @@
 #include "geometry/closest_mesh.hpp"
 #include "geometry/coherent_closest.hpp"
 #include "geometry/embree_closest.hpp"
+#include "geometry/embree_coherent_closest.hpp"
 
 #include <memory>
 #include <vector>
@@ -60,7 +61,7 @@ inline double winding_number(const ClosestMesh& m, const Vec3& q) {
 // Every backend over one mesh; `with_brute` off for large meshes.
 struct Backends {
   std::shared_ptr<const ClosestMesh> mesh;
-  std::shared_ptr<const EmbreeScene> scene;  // MEDIUM, shared by embree and coherent
+  std::shared_ptr<const EmbreeScene> scene;  // MEDIUM
   std::vector<std::unique_ptr<ClosestPointQuery>> all;
   const ClosestPointQuery* brute = nullptr;
   const ClosestPointQuery* embree = nullptr;
@@ -71,13 +72,14 @@ struct Backends {
       : mesh(ClosestMesh::build(m)), scene(std::make_shared<EmbreeScene>(mesh, EmbreeQuality::kMedium)) {
     if (with_brute) brute = add(std::make_unique<BruteForceClosest>(mesh));
     embree = add(std::make_unique<EmbreeClosest>(scene));
-    coherent = add(std::make_unique<CoherentClosest>(scene));
+    coherent = add(std::make_unique<CoherentClosest>(mesh));
     cgal = add(std::make_unique<CgalAabbClosest>(mesh));
+    add(std::make_unique<EmbreeCoherentClosest>(scene));
     if (all_qualities) {
       for (EmbreeQuality q : {EmbreeQuality::kLow, EmbreeQuality::kHigh}) {
         auto s = std::make_shared<EmbreeScene>(mesh, q);
         add(std::make_unique<EmbreeClosest>(s));
-        add(std::make_unique<CoherentClosest>(s));
+        add(std::make_unique<EmbreeCoherentClosest>(s));
       }
     }
   }

@@ -1,0 +1,275 @@
+#include "geometry/obb_tree.hpp"
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+namespace vfix::geometry {
+
+namespace {
+
+constexpr uint32_t kStackSize = 128;  // > depth + 1 of any tree we build (median splits: log2(n))
+constexpr uint32_t kRoot = UINT32_MAX;
+
+}  // namespace
+
+ObbTree::ObbTree(std::shared_ptr<const ClosestMesh> mesh) : mesh_(std::move(mesh)) {
+  const auto n = static_cast<uint32_t>(mesh_->triangle_count());
+  if (n == 0) return;
+  std::vector<Vec3> centroids(n);
+  std::vector<uint32_t> perm(n);
+  for (uint32_t t = 0; t < n; ++t) {
+    const auto& c = mesh_->corners(t);
+    centroids[t] = (c.v[0] + c.v[1] + c.v[2]) / 3;
+    perm[t] = t;
+  }
+  pairs_.reserve(n / kLeafSize + 1);
+  leaf_corners_.reserve(n);
+  leaf_ids_.reserve(n);
+  leaf_pair_.assign(n, kRoot);
+  leaf_lane_.assign(n, 0);
+  depth_ = build(kRoot, 0, 0, n, perm, centroids, 1);
+  // Median splits: depth = ceil(log2(n / kLeafSize)) + 1 <= 32 for 32-bit
+  // counts. A query's stack holds at most depth + 1 entries.
+  if (depth_ + 1 > kStackSize) throw std::length_error("ObbTree: deeper than the query stack");
+}
+
+ObbTree::Box ObbTree::fit(const uint32_t* tris, uint32_t count) const {
+  // Principal axes of the vertices: for a patch of surface the least axis
+  // is its normal, which is what makes the box thin where it matters.
+  Vec3 mean = Vec3::Zero();
+  for (uint32_t i = 0; i < count; ++i) {
+    for (const Vec3& v : mesh_->corners(tris[i]).v) mean += v;
+  }
+  mean /= 3.0 * count;
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (uint32_t i = 0; i < count; ++i) {
+    for (const Vec3& v : mesh_->corners(tris[i]).v) cov += (v - mean) * (v - mean).transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(cov);
+  // Any orthonormal frame bounds correctly (extents are measured in it);
+  // re-orthonormalise so that rounding in the solver cannot skew it.
+  Vec3 a0 = eig.eigenvectors().col(0).normalized();
+  Vec3 a1 = eig.eigenvectors().col(1);
+  a1 = (a1 - a1.dot(a0) * a0).normalized();
+  if (!a0.allFinite() || !a1.allFinite()) {
+    a0 = Vec3::UnitX();
+    a1 = Vec3::UnitY();
+  }
+  auto measure = [&](const Vec3& x, const Vec3& y, const Vec3& z) {
+    Box b{{x, y, z}, {0, 0, 0}, {0, 0, 0}};
+    for (int k = 0; k < 3; ++k) {
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (uint32_t i = 0; i < count; ++i) {
+        for (const Vec3& v : mesh_->corners(tris[i]).v) {
+          // The same expression the query evaluates (x . a_k), so the box
+          // holds every vertex as the query computes it, up to rounding.
+          const double s = v.dot(b.axis[k]);
+          lo = std::min(lo, s);
+          hi = std::max(hi, s);
+        }
+      }
+      b.c[k] = 0.5 * (lo + hi);
+      b.h[k] = 0.5 * (hi - lo);
+    }
+    return b;
+  };
+  const Box oriented = measure(a0, a1, a0.cross(a1));
+  const Box aligned = measure(Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ());
+  // The smaller box (by surface area) bounds tighter; high in the tree,
+  // where patches curve, the axis-aligned one can win.
+  auto area = [](const Box& b) { return b.h[0] * b.h[1] + b.h[1] * b.h[2] + b.h[2] * b.h[0]; };
+  return area(aligned) <= area(oriented) ? aligned : oriented;
+}
+
+void ObbTree::set_lane(NodePair& n, int j, const Box& b) const {
+  for (int k = 0; k < 3; ++k) {
+    n.ax[k][j] = b.axis[k].x();
+    n.ay[k][j] = b.axis[k].y();
+    n.az[k][j] = b.axis[k].z();
+    n.c[k][j] = b.c[k];
+    n.h[k][j] = b.h[k];
+  }
+}
+
+// Builds the node for perm[begin, end) into lane `lane` of pair `pair`
+// (kRoot: the root). Returns the subtree's depth.
+uint32_t ObbTree::build(uint32_t pair, int lane, uint32_t begin, uint32_t end, std::vector<uint32_t>& perm,
+                        const std::vector<Vec3>& centroids, uint32_t level) {
+  const Box box = fit(perm.data() + begin, end - begin);
+  uint32_t first = 0, count = 0, d = level;
+  if (end - begin <= kLeafSize) {
+    first = static_cast<uint32_t>(leaf_ids_.size());
+    count = end - begin;
+    for (uint32_t i = begin; i < end; ++i) {
+      leaf_pair_[perm[i]] = pair;
+      leaf_lane_[perm[i]] = static_cast<uint8_t>(lane);
+      leaf_ids_.push_back(perm[i]);
+      leaf_corners_.push_back(mesh_->corners(perm[i]));
+    }
+  } else {
+    // Median split along the longest extent of the centroids.
+    Vec3 lo = centroids[perm[begin]], hi = lo;
+    for (uint32_t i = begin + 1; i < end; ++i) {
+      lo = lo.cwiseMin(centroids[perm[i]]);
+      hi = hi.cwiseMax(centroids[perm[i]]);
+    }
+    int axis = 0;
+    (hi - lo).maxCoeff(&axis);
+    const uint32_t mid = begin + (end - begin) / 2;
+    std::nth_element(perm.begin() + begin, perm.begin() + mid, perm.begin() + end,
+                     [&](uint32_t a, uint32_t b) { return centroids[a][axis] < centroids[b][axis]; });
+    first = static_cast<uint32_t>(pairs_.size());
+    pairs_.emplace_back();
+    pairs_[first].parent = pair;
+    pairs_[first].parent_lane = static_cast<uint8_t>(lane);
+    d = std::max(build(first, 0, begin, mid, perm, centroids, level + 1),
+                 build(first, 1, mid, end, perm, centroids, level + 1));
+  }
+  if (pair == kRoot) {
+    root_box_ = box;
+    root_first_ = first;
+    root_count_ = count;
+  } else {
+    NodePair& n = pairs_[pair];  // after the recursion: pairs_ may have grown
+    set_lane(n, lane, box);
+    n.first[lane] = first;
+    n.count[lane] = count;
+  }
+  return d;
+}
+
+struct ObbTree::Query {
+  const Vec3& p;
+  double radius;
+  double eps;
+  uint32_t& best_t;
+  PointTriangleResult& best;
+  double limit2 = 0;
+  uint32_t tested = 0;
+
+  Query(const ObbTree& tree, const Vec3& q, double r, uint32_t& bt, PointTriangleResult& b)
+      : p(q), radius(r),
+        // Rounding allowance of the box tests (see the header).
+        eps(1e-14 * (tree.mesh_->max_abs_coordinate() + q.cwiseAbs().maxCoeff()) + 1e-300),
+        best_t(bt), best(b) {
+    update_limit();
+  }
+  void update_limit() noexcept {
+    const double d = std::min(radius, std::sqrt(best.dist2));
+    limit2 = d < std::numeric_limits<double>::max() ? (d + eps) * (d + eps) : std::numeric_limits<double>::infinity();
+  }
+};
+
+inline void ObbTree::bounds(const NodePair& n, const Vec3& p, double b2[2]) const noexcept {
+#if defined(__SSE2__)
+  // Both lanes in one register (SSE2 is part of x86-64).
+  const __m128d px = _mm_set1_pd(p.x()), py = _mm_set1_pd(p.y()), pz = _mm_set1_pd(p.z());
+  const __m128d sign = _mm_set1_pd(-0.0), zero = _mm_setzero_pd();
+  __m128d s = zero;
+  for (int k = 0; k < 3; ++k) {
+    __m128d t = _mm_mul_pd(px, _mm_load_pd(n.ax[k]));
+    t = _mm_add_pd(t, _mm_mul_pd(py, _mm_load_pd(n.ay[k])));
+    t = _mm_add_pd(t, _mm_mul_pd(pz, _mm_load_pd(n.az[k])));
+    t = _mm_sub_pd(t, _mm_load_pd(n.c[k]));
+    const __m128d e = _mm_max_pd(_mm_sub_pd(_mm_andnot_pd(sign, t), _mm_load_pd(n.h[k])), zero);
+    s = _mm_add_pd(s, _mm_mul_pd(e, e));
+  }
+  _mm_storeu_pd(b2, s);
+#else
+  for (int j = 0; j < 2; ++j) {
+    double s = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double t = p.x() * n.ax[k][j] + p.y() * n.ay[k][j] + p.z() * n.az[k][j] - n.c[k][j];
+      const double e = std::max(std::abs(t) - n.h[k][j], 0.0);
+      s += e * e;
+    }
+    b2[j] = s;
+  }
+#endif
+}
+
+void ObbTree::test_leaf(uint32_t first, uint32_t count, Query& q) const noexcept {
+  for (uint32_t i = first; i < first + count; ++i) {
+    const uint32_t id = leaf_ids_[i];
+    if (id == q.best_t) continue;  // already the candidate
+    const PointTriangleResult r = closest_on_triangle(q.p, leaf_corners_[i]);
+    ++q.tested;
+    if (r.dist2 < q.best.dist2) {
+      q.best = r;
+      q.best_t = id;
+      q.update_limit();
+    }
+  }
+}
+
+// Searches the subtree (first, count) whose box is b2 away, nearest first.
+void ObbTree::descend(uint32_t first, uint32_t count, double b2, Query& q) const noexcept {
+  struct Entry {
+    uint32_t first, count;
+    double b2;
+  };
+  Entry stack[kStackSize];
+  uint32_t sp = 0;
+  stack[sp++] = {first, count, b2};
+  while (sp > 0) {
+    const Entry e = stack[--sp];
+    if (e.b2 > q.limit2) continue;
+    if (e.count > 0) {
+      test_leaf(e.first, e.count, q);
+      continue;
+    }
+    const NodePair& n = pairs_[e.first];
+    double b[2];
+    bounds(n, q.p, b);
+    const int near = b[0] <= b[1] ? 0 : 1, far = 1 - near;
+    // Far below near: the nearer child is searched first and shrinks the limit.
+    if (b[far] <= q.limit2) stack[sp++] = {n.first[far], n.count[far], b[far]};
+    if (b[near] <= q.limit2) stack[sp++] = {n.first[near], n.count[near], b[near]};
+  }
+}
+
+uint32_t ObbTree::nearest(const Vec3& p, double radius, uint32_t& best_t, PointTriangleResult& best) const noexcept {
+  if (leaf_ids_.empty()) return 0;
+  Query q(*this, p, radius, best_t, best);
+  double s = 0;
+  for (int k = 0; k < 3; ++k) {
+    const double e = std::max(std::abs(p.dot(root_box_.axis[k]) - root_box_.c[k]) - root_box_.h[k], 0.0);
+    s += e * e;
+  }
+  if (s <= q.limit2) descend(root_first_, root_count_, s, q);
+  return q.tested;
+}
+
+uint32_t ObbTree::search_from(const Vec3& p, uint32_t& best_t, PointTriangleResult& best) const noexcept {
+  if (leaf_ids_.empty()) return 0;
+  if (best_t >= leaf_pair_.size()) return nearest(p, std::numeric_limits<double>::infinity(), best_t, best);
+  Query q(*this, p, std::numeric_limits<double>::infinity(), best_t, best);
+  uint32_t pair = leaf_pair_[best_t];
+  int lane = leaf_lane_[best_t];
+  if (pair == kRoot) {  // the whole tree is one leaf
+    test_leaf(root_first_, root_count_, q);
+    return q.tested;
+  }
+  test_leaf(pairs_[pair].first[lane], pairs_[pair].count[lane], q);
+  while (pair != kRoot) {
+    const NodePair& n = pairs_[pair];
+    double b[2];
+    bounds(n, p, b);
+    const int sibling = 1 - lane;
+    if (b[sibling] <= q.limit2) descend(n.first[sibling], n.count[sibling], b[sibling], q);
+    lane = n.parent_lane;
+    pair = n.parent;
+  }
+  return q.tested;
+}
+
+}  // namespace vfix::geometry
