@@ -1,8 +1,8 @@
 // What the coherent queries share: the walk over the adjacency from the
 // previous answer, and the query skeleton around it (state handling, when
 // to walk, the certifying search). The certifying search is the caller's
-// tree: anything with nearest(p, radius, best_t, best) that searches every
-// triangle within the radius exactly (ObbTree, EmbreeScene).
+// tree: anything with search_from(p, best_t, best) that searches every
+// triangle nearer than best exactly, and test(t, p) (ObbTree, EmbreeScene).
 // [one thread per state, real-time safe].
 #pragma once
 
@@ -17,8 +17,41 @@ namespace vfix::geometry {
 // (the other faces of an edge, the faces around a vertex) while there is
 // one, at most max_steps times. Strict decrease over a finite set ends;
 // the cap bounds the time on pathological meshes. Returns the steps taken.
-int walk_to_local_minimum(const ClosestMesh& m, const Vec3& p, uint32_t& t, PointTriangleResult& r,
-                          int max_steps) noexcept;
+// `test(f, p)` is the exact point-triangle test of face f (ClosestMesh's,
+// or the tree's copy of the same records).
+template <class Test>
+int walk_to_local_minimum(const ClosestMesh& m, const Test& test, const Vec3& p, uint32_t& t,
+                          PointTriangleResult& r, int max_steps) noexcept {
+  const MeshTopology& topo = m.topology();
+  int steps = 0;
+  while (steps < max_steps) {
+    uint32_t best_t = t;
+    PointTriangleResult best = r;
+    auto consider = [&](uint32_t f) {
+      if (f == t) return;
+      const PointTriangleResult c = test(f, p);
+      if (c.dist2 < best.dist2) {
+        best = c;
+        best_t = f;
+      }
+    };
+    if (r.feature == Feature::kEdge) {
+      const uint32_t n = topo.neighbors[t][r.index];
+      if (n != kNoNeighbor) {
+        consider(n);
+      } else {
+        for (uint32_t f : topo.faces_of_edge(topo.triangle_edges[t][r.index])) consider(f);
+      }
+    } else if (r.feature == Feature::kVertex) {
+      for (uint32_t f : topo.faces_of_vertex(m.triangles()[t][r.index])) consider(f);
+    }
+    if (best_t == t) break;
+    t = best_t;
+    r = best;
+    ++steps;
+  }
+  return steps;
+}
 
 // Mean edge length of a mesh (m): the walk's unit of progress.
 double mean_edge_length(const ClosestMesh& m) noexcept;
@@ -38,9 +71,10 @@ ClosestPoint coherent_closest(const Tree& tree, const ClosestMesh& m, const void
   r.dist2 = std::numeric_limits<double>::infinity();
   if (state.primed && state.owner == owner && state.last.triangle < m.triangle_count()) {
     t = state.last.triangle;
-    r = m.test(t, p);
+    auto test = [&tree](uint32_t f, const Vec3& q) { return tree.test(f, q); };
+    r = test(t, p);
     if ((p - state.last_query).squaredNorm() <= walk_reach * walk_reach) {
-      state.walk_steps += static_cast<uint64_t>(walk_to_local_minimum(m, p, t, r, max_steps));
+      state.walk_steps += static_cast<uint64_t>(walk_to_local_minimum(m, test, p, t, r, max_steps));
     }
     const uint32_t walked = t;
     tree.search_from(p, t, r);

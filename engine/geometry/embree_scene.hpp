@@ -50,6 +50,9 @@ class EmbreeScene {
     return nearest(p, std::sqrt(best.dist2), best_t, best);
   }
 
+  // [thread-safe, real-time safe]
+  PointTriangleResult test(uint32_t t, const Vec3& p) const noexcept { return mesh_->test(t, p); }
+
   // [thread-safe] The float radius Embree must search so that every
   // triangle within exact distance r of p is visited. Why it is enough:
   // - each float vertex is within u*M of its double vertex per coordinate

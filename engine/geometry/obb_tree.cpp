@@ -34,6 +34,7 @@ ObbTree::ObbTree(std::shared_ptr<const ClosestMesh> mesh) : mesh_(std::move(mesh
   leaf_corners_.reserve(n);
   leaf_ids_.reserve(n);
   leaf_pair_.assign(n, kRoot);
+  slot_of_.assign(n, 0);
   leaf_lane_.assign(n, 0);
   depth_ = build(kRoot, 0, 0, n, perm, centroids, 1);
   // Median splits: depth = ceil(log2(n / kLeafSize)) + 1 <= 32 for 32-bit
@@ -112,6 +113,7 @@ uint32_t ObbTree::build(uint32_t pair, int lane, uint32_t begin, uint32_t end, s
     for (uint32_t i = begin; i < end; ++i) {
       leaf_pair_[perm[i]] = pair;
       leaf_lane_[perm[i]] = static_cast<uint8_t>(lane);
+      slot_of_[perm[i]] = static_cast<uint32_t>(leaf_ids_.size());
       leaf_ids_.push_back(perm[i]);
       leaf_corners_.push_back(mesh_->corners(perm[i]));
     }

@@ -56,6 +56,13 @@ class ObbTree {
   // descent from the root tests two.
   uint32_t search_from(const Vec3& p, uint32_t& best_t, PointTriangleResult& best) const noexcept;
 
+  // [thread-safe, real-time safe] ClosestMesh::test from the tree's own
+  // leaf-ordered copy: a walk next to the tree's search reads the same
+  // cache lines instead of a second copy of the triangles.
+  PointTriangleResult test(uint32_t t, const Vec3& p) const noexcept {
+    return closest_on_triangle(p, leaf_corners_[slot_of_[t]]);
+  }
+
  private:
   // Box k-th axis a_k: the box is |x . a_k - c_k| <= h_k for k = 0, 1, 2.
   struct Box {
@@ -87,6 +94,7 @@ class ObbTree {
   std::vector<NodePair> pairs_;
   std::vector<ClosestMesh::Corners> leaf_corners_;  // triangles in leaf order, for locality
   std::vector<uint32_t> leaf_ids_;
+  std::vector<uint32_t> slot_of_;    // per triangle: its slot in the leaf arrays
   std::vector<uint32_t> leaf_pair_;  // per triangle: the pair and lane of its leaf
   std::vector<uint8_t> leaf_lane_;   // (a root leaf: pair UINT32_MAX)
   uint32_t depth_ = 0;
