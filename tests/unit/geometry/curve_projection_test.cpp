@@ -1,6 +1,8 @@
 // Curves carried onto a mesh through ClosestPointQuery. Until the real
 // backends merge, a brute-force query (point-triangle closest point over
 // every triangle) stands in for them here.
+#include "geometry/brute_force_closest.hpp"
+#include "geometry/closest_mesh.hpp"
 #include "geometry/curve_projection.hpp"
 
 #include <gtest/gtest.h>
@@ -16,65 +18,17 @@ namespace {
 
 using namespace vfix::geometry;
 
-// Ericson, Real-Time Collision Detection, 5.1.5: the closest point of
-// triangle abc to p, by Voronoi region.
-Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return a;
-  const Vec3 bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return b;
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
-  const Vec3 cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return c;
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
-  const double denom = 1 / (va + vb + vc);
-  return a + ab * (vb * denom) + ac * (vc * denom);
-}
-
-class BruteForceQuery final : public ClosestPointQuery {
- public:
-  explicit BruteForceQuery(const TriangleMesh& m) : m_(m) {}
-  using ClosestPointQuery::closest;  // the coherent overload, by default the same answer
-  ClosestPoint closest(const Vec3& p) const noexcept override {
-    ClosestPoint best;
-    if (!p.allFinite()) return best;
-    best.distance = std::numeric_limits<double>::infinity();
-    for (std::size_t t = 0; t < m_.triangles.size(); ++t) {
-      const Triangle& tri = m_.triangles[t];
-      const Vec3 q = closest_on_triangle(p, m_.vertices[tri[0]], m_.vertices[tri[1]], m_.vertices[tri[2]]);
-      const double d = (p - q).norm();
-      if (d < best.distance) {
-        best.distance = d;
-        best.point = q;
-        best.triangle = static_cast<uint32_t>(t);
-      }
-    }
-    return best;
-  }
-  const char* name() const noexcept override { return "brute-force"; }
-
- private:
-  const TriangleMesh& m_;
-};
-
 PhantomParams coarse() {
   PhantomParams p;
   p.cells_x = p.cells_y = 30;
   return p;
 }
 
-TEST(CurveProjection, TheBruteForceStandInIsRight) {
+TEST(CurveProjection, TheBruteForceReferenceIsRight) {
   TriangleMesh tri;
   tri.vertices = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)};
   tri.triangles = {{0, 1, 2}};
-  const BruteForceQuery q(tri);
+  const BruteForceClosest q(ClosestMesh::build(tri));
   EXPECT_LT((q.closest(Vec3(0.2, 0.3, 5)).point - Vec3(0.2, 0.3, 0)).norm(), 1e-16);  // face
   EXPECT_EQ(q.closest(Vec3(-1, -2, 1)).point, Vec3(0, 0, 0));            // vertex
   EXPECT_LT((q.closest(Vec3(1, 1, 0)).point - Vec3(0.5, 0.5, 0)).norm(), 1e-15);  // edge
@@ -85,7 +39,7 @@ TEST(CurveProjection, TheBruteForceStandInIsRight) {
 TEST(CurveProjection, ALiftedPathLandsOnThePhantomTop) {
   const PhantomParams params = coarse();
   const TriangleMesh mesh = make_phantom(params);
-  const BruteForceQuery query(mesh);
+  const BruteForceClosest query(ClosestMesh::build(mesh));
   PhantomPath path;
   path.points = 60;
   std::vector<Vec3> lifted = make_phantom_curve(params, path);
@@ -121,7 +75,7 @@ TEST(CurveProjection, ALiftedPathLandsOnThePhantomTop) {
 TEST(CurveProjection, APathOnTheMeshStaysWhereItIs) {
   const PhantomParams params = coarse();
   const TriangleMesh mesh = make_phantom(params);
-  const BruteForceQuery query(mesh);
+  const BruteForceClosest query(ClosestMesh::build(mesh));
   PhantomPath path;
   path.points = 40;
   path.on_mesh = true;
@@ -132,7 +86,7 @@ TEST(CurveProjection, APathOnTheMeshStaysWhereItIs) {
 
 TEST(CurveProjection, FailuresAreReported) {
   const TriangleMesh empty;
-  const BruteForceQuery query(empty);
+  const BruteForceClosest query(ClosestMesh::build(empty));
   const Curve c = Curve::from_polyline(std::vector<Vec3>{Vec3::Zero(), Vec3::UnitX()});
   try {
     project_curve_onto_mesh(c, query);
@@ -149,7 +103,7 @@ TEST(CurveProjection, FailuresAreReported) {
   TriangleMesh point;
   point.vertices = {Vec3(0, 0, -1), Vec3(0, 0, -1), Vec3(0, 0, -1)};
   point.triangles = {{0, 1, 2}};
-  const BruteForceQuery degenerate(point);
+  const BruteForceClosest degenerate(ClosestMesh::build(point));
   EXPECT_THROW(project_curve_onto_mesh(c, degenerate), std::runtime_error);
 }
 
