@@ -19,7 +19,8 @@ namespace {
 
 TEST(ClosestRtGuard, CoherentAndEmbreeQueriesAllocateNothing) {
   ASSERT_TRUE(rt::available()) << "vfix_rtguard is linked into this test";
-  test::Backends b(make_large_mesh({.target_triangles = 20000, .kind = SurfaceKind::kBumpy}),
+  test::Backends b(make_large_mesh({.target_triangles = vfix::test::kSanitized ? 5000 : 20000,
+                                    .kind = SurfaceKind::kBumpy}),
                    /*with_brute=*/false, /*all_qualities=*/false);
   TrajectorySpec spec;
   spec.count = 5000;

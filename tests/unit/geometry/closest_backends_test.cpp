@@ -4,6 +4,7 @@
 // invalid meshes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
 #include <random>
 
@@ -20,12 +21,14 @@ using test::Backends;
 using test::same_answer;
 
 void agree_on(const TriangleMesh& shape, size_t n, uint64_t seed) {
+  if (vfix::test::kSanitized) n = std::min<size_t>(n, 100);
   Backends b(shape);
   std::vector<Vec3> q = random_points_near_surface(*b.mesh, n, 0.010, seed);
   // Far away, and exactly on vertices and on the surface.
   q.emplace_back(1, 2, 3);
   q.emplace_back(-5, 0.001, 0);
-  for (size_t v = 0; v < b.mesh->vertex_count(); v += 7) q.push_back(b.mesh->vertices()[v]);
+  const size_t every = vfix::test::kSanitized ? 97 : 7;
+  for (size_t v = 0; v < b.mesh->vertex_count(); v += every) q.push_back(b.mesh->vertices()[v]);
   for (const Vec3& p : random_points_near_surface(*b.mesh, 50, 0.0, seed + 1)) q.push_back(p);
   QueryState state;
   for (const Vec3& p : q) {
@@ -43,13 +46,13 @@ TEST(ClosestBackends, AgreeWithBruteForceOnAnIcosphere) { agree_on(make_icospher
 TEST(ClosestBackends, AgreeWithBruteForceOnATorus) { agree_on(make_torus(0.02, 0.008, 40, 20), 400, 3); }
 TEST(ClosestBackends, AgreeWithBruteForceOnABumpySphere) {
   agree_on(make_large_mesh({.target_triangles = 10000, .kind = SurfaceKind::kBumpy}),
-           vfix::test::kSanitized ? 200 : 1500, 4);
+           vfix::test::kSanitized ? 40 : 1500, 4);
 }
 
 TEST(ClosestBackends, TrajectoryWithJumpsAgreesAndExercisesTheFallback) {
   Backends b(make_large_mesh({.target_triangles = 10000, .kind = SurfaceKind::kBumpy}));
   TrajectorySpec spec;
-  spec.count = vfix::test::kSanitized ? 400 : 3000;
+  spec.count = vfix::test::kSanitized ? 300 : 3000;
   spec.jump_every = 50;
   const std::vector<Vec3> path = surface_trajectory(*b.mesh, *b.embree, spec);
   ASSERT_EQ(path.size(), spec.count);

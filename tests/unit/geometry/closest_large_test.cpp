@@ -1,4 +1,5 @@
-// 100k triangles: Embree (three build qualities), coherent and CGAL agree on
+// 100k triangles (20k under sanitizers, where -O0 CGAL alone takes minutes
+// at 100k): Embree (three build qualities), coherent and CGAL agree on
 // random and trajectory queries (with jumps), brute force on a sample.
 #include <gtest/gtest.h>
 
@@ -16,8 +17,9 @@ using test::same_answer;
 class ClosestLarge : public ::testing::TestWithParam<SurfaceKind> {};
 
 TEST_P(ClosestLarge, HundredThousandTrianglesAllBackendsAgree) {
-  const TriangleMesh m = make_large_mesh({.target_triangles = 100000, .kind = GetParam()});
-  ASSERT_GT(m.triangles.size(), 99000u);
+  const size_t target = vfix::test::kSanitized ? 20000 : 100000;
+  const TriangleMesh m = make_large_mesh({.target_triangles = target, .kind = GetParam()});
+  ASSERT_GT(m.triangles.size(), target * 99 / 100);
   Backends b(m, /*with_brute=*/false);
   BruteForceClosest brute(b.mesh);
   const size_t n = vfix::test::kSanitized ? 150 : 2000;

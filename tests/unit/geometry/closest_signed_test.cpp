@@ -5,10 +5,12 @@
 // non-manifold meshes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
 
+#include "../concurrency/sanitizer_build.hpp"
 #include "closest_test_support.hpp"
 #include "geometry/shape_generators.hpp"
 
@@ -44,6 +46,7 @@ struct SideCount {
 };
 
 SideCount check_sides(const TriangleMesh& shape, double size, uint64_t seed, int per_feature = 6) {
+  if (vfix::test::kSanitized) per_feature = std::max(2, per_feature / 4);
   Backends b(shape);
   SideCount n;
   for (const Vec3& q : feature_probes(*b.mesh, size, seed, per_feature)) {
