@@ -1,5 +1,7 @@
 #include "geometry/coherent_closest.hpp"
 
+#include <limits>
+
 #include "geometry/coherent_walk.hpp"
 
 namespace vfix::geometry {
@@ -16,7 +18,31 @@ ClosestPoint CoherentClosest::find(const Vec3& p) const noexcept {
 }
 
 ClosestPoint CoherentClosest::find_coherent(const Vec3& p, QueryState& state) const noexcept {
-  return coherent_closest(*tree_, tree_->mesh(), this, walk_reach_, kMaxWalkSteps, p, state);
+  const ClosestMesh& m = tree_->mesh();
+  if (m.empty() || !query_in_range(p)) return {};
+  ++state.calls;
+  uint32_t t = UINT32_MAX;
+  PointTriangleResult r{};
+  r.dist2 = std::numeric_limits<double>::infinity();
+  if (state.primed && state.owner == this && state.last.triangle < m.triangle_count()) {
+    // A query that moved further than the walk's reach skips the walk: it
+    // would be long and end no nearer than the tree's own descent.
+    const bool near = (p - state.last_query).squaredNorm() <= walk_reach_ * walk_reach_;
+    t = state.last.triangle;
+    const ObbTree::Refined how = tree_->refine(p, t, r, near ? kMaxWalkSteps : 0);
+    state.walk_steps += static_cast<uint64_t>(how.walk_steps);
+    state.corrections += how.corrected ? 1 : 0;
+  } else {
+    ++state.fallbacks;
+    tree_->nearest(p, std::numeric_limits<double>::infinity(), t, r);
+  }
+  if (t == UINT32_MAX) return {};
+  const ClosestPoint out = m.finish(p, t, r);
+  state.last = out;
+  state.last_query = p;
+  state.owner = this;
+  state.primed = true;
+  return out;
 }
 
 }  // namespace vfix::geometry

@@ -17,6 +17,10 @@ namespace {
 
 constexpr uint32_t kStackSize = 128;  // > depth + 1 of any tree we build (median splits: log2(n))
 constexpr uint32_t kRoot = UINT32_MAX;
+constexpr uint32_t kNone = UINT32_MAX;
+constexpr int kMaxRing = 64;
+constexpr bool kPolish = true;
+constexpr bool kClimb = false;  // faces visited around one vertex by the walk
 
 }  // namespace
 
@@ -31,14 +35,22 @@ ObbTree::ObbTree(std::shared_ptr<const ClosestMesh> mesh) : mesh_(std::move(mesh
     perm[t] = t;
   }
   pairs_.reserve(n / kLeafSize + 1);
-  leaf_corners_.reserve(n);
+  slots_.reserve(n);
   leaf_ids_.reserve(n);
-  leaf_pair_.assign(n, kRoot);
+  slot_leaf_.reserve(n);
   slot_of_.assign(n, 0);
-  leaf_lane_.assign(n, 0);
   depth_ = build(kRoot, 0, 0, n, perm, centroids, 1);
+  const MeshTopology& topo = mesh_->topology();
+  for (Slot& s : slots_) {
+    const uint32_t t = leaf_ids_[static_cast<size_t>(&s - slots_.data())];
+    for (int i = 0; i < 3; ++i) {
+      const uint32_t nb = topo.neighbors[t][i];
+      s.nb[i] = nb == kNoNeighbor ? kNone : slot_of_[nb];
+    }
+  }
   // Median splits: depth = ceil(log2(n / kLeafSize)) + 1 <= 32 for 32-bit
   // counts. A query's stack holds at most depth + 1 entries.
+  if (n >= (1u << kCountShift)) throw std::length_error("ObbTree: more than 2^29 triangles");
   if (depth_ + 1 > kStackSize) throw std::length_error("ObbTree: deeper than the query stack");
 }
 
@@ -83,7 +95,10 @@ ObbTree::Box ObbTree::fit(const uint32_t* tris, uint32_t count) const {
     }
     return b;
   };
-  const Box oriented = measure(a0, a1, a0.cross(a1));
+  // Round the axes to what a NodePair stores; extents are measured
+  // against exactly those.
+  auto f = [](const Vec3& v) { return Vec3(v.cast<float>().cast<double>()); };
+  const Box oriented = measure(f(a0), f(a1), f(a0.cross(a1)));
   const Box aligned = measure(Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ());
   // The smaller box (by surface area) bounds tighter; high in the tree,
   // where patches curve, the axis-aligned one can win.
@@ -93,11 +108,16 @@ ObbTree::Box ObbTree::fit(const uint32_t* tris, uint32_t count) const {
 
 void ObbTree::set_lane(NodePair& n, int j, const Box& b) const {
   for (int k = 0; k < 3; ++k) {
-    n.ax[k][j] = b.axis[k].x();
-    n.ay[k][j] = b.axis[k].y();
-    n.az[k][j] = b.axis[k].z();
-    n.c[k][j] = b.c[k];
-    n.h[k][j] = b.h[k];
+    n.ax[k][j] = static_cast<float>(b.axis[k].x());  // exact: fit() rounded them
+    n.ay[k][j] = static_cast<float>(b.axis[k].y());
+    n.az[k][j] = static_cast<float>(b.axis[k].z());
+    // Outward: the float interval [c - h, c + h] must hold the double one.
+    const float c = static_cast<float>(b.c[k]);
+    const double need = b.h[k] + std::abs(b.c[k] - static_cast<double>(c));
+    float h = static_cast<float>(need);
+    while (static_cast<double>(h) < need) h = std::nextafter(h, std::numeric_limits<float>::infinity());
+    n.c[k][j] = c;
+    n.h[k][j] = h;
   }
 }
 
@@ -111,11 +131,10 @@ uint32_t ObbTree::build(uint32_t pair, int lane, uint32_t begin, uint32_t end, s
     first = static_cast<uint32_t>(leaf_ids_.size());
     count = end - begin;
     for (uint32_t i = begin; i < end; ++i) {
-      leaf_pair_[perm[i]] = pair;
-      leaf_lane_[perm[i]] = static_cast<uint8_t>(lane);
       slot_of_[perm[i]] = static_cast<uint32_t>(leaf_ids_.size());
+      slot_leaf_.push_back(pair == kRoot ? kRoot : 2 * pair + static_cast<uint32_t>(lane));
       leaf_ids_.push_back(perm[i]);
-      leaf_corners_.push_back(mesh_->corners(perm[i]));
+      slots_.push_back(Slot{mesh_->corners(perm[i]), {kNone, kNone, kNone}});
     }
   } else {
     // Median split along the longest extent of the centroids.
@@ -131,8 +150,7 @@ uint32_t ObbTree::build(uint32_t pair, int lane, uint32_t begin, uint32_t end, s
                      [&](uint32_t a, uint32_t b) { return centroids[a][axis] < centroids[b][axis]; });
     first = static_cast<uint32_t>(pairs_.size());
     pairs_.emplace_back();
-    pairs_[first].parent = pair;
-    pairs_[first].parent_lane = static_cast<uint8_t>(lane);
+    parent_.push_back(pair == kRoot ? kRoot : 2 * pair + static_cast<uint32_t>(lane));
     d = std::max(build(first, 0, begin, mid, perm, centroids, level + 1),
                  build(first, 1, mid, end, perm, centroids, level + 1));
   }
@@ -143,46 +161,49 @@ uint32_t ObbTree::build(uint32_t pair, int lane, uint32_t begin, uint32_t end, s
   } else {
     NodePair& n = pairs_[pair];  // after the recursion: pairs_ may have grown
     set_lane(n, lane, box);
-    n.first[lane] = first;
-    n.count[lane] = count;
+    n.child[lane] = first | (count << kCountShift);
   }
   return d;
 }
 
 struct ObbTree::Query {
   const Vec3& p;
-  double radius;
   double eps;
-  uint32_t& best_t;
+  double radius;
+  uint32_t best_slot;  // kNone: nothing yet
   PointTriangleResult& best;
   double limit2 = 0;
   uint32_t tested = 0;
 
-  Query(const ObbTree& tree, const Vec3& q, double r, uint32_t& bt, PointTriangleResult& b)
-      : p(q), radius(r),
+  Query(const ObbTree& tree, const Vec3& q, double r, uint32_t slot, PointTriangleResult& b)
+      : p(q),
         // Rounding allowance of the box tests (see the header).
         eps(1e-14 * (tree.mesh_->max_abs_coordinate() + q.cwiseAbs().maxCoeff()) + 1e-300),
-        best_t(bt), best(b) {
+        radius(r), best_slot(slot), best(b) {
     update_limit();
   }
   void update_limit() noexcept {
     const double d = std::min(radius, std::sqrt(best.dist2));
-    limit2 = d < std::numeric_limits<double>::max() ? (d + eps) * (d + eps) : std::numeric_limits<double>::infinity();
+    limit2 = d < std::numeric_limits<double>::max() ? (1 + 1e-6) * (d + eps) * (d + eps)
+                                                     : std::numeric_limits<double>::infinity();
   }
 };
 
 inline void ObbTree::bounds(const NodePair& n, const Vec3& p, double b2[2]) const noexcept {
 #if defined(__SSE2__)
   // Both lanes in one register (SSE2 is part of x86-64).
+  auto load = [](const float (&two)[2]) {
+    return _mm_cvtps_pd(_mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(two))));
+  };
   const __m128d px = _mm_set1_pd(p.x()), py = _mm_set1_pd(p.y()), pz = _mm_set1_pd(p.z());
   const __m128d sign = _mm_set1_pd(-0.0), zero = _mm_setzero_pd();
   __m128d s = zero;
   for (int k = 0; k < 3; ++k) {
-    __m128d t = _mm_mul_pd(px, _mm_load_pd(n.ax[k]));
-    t = _mm_add_pd(t, _mm_mul_pd(py, _mm_load_pd(n.ay[k])));
-    t = _mm_add_pd(t, _mm_mul_pd(pz, _mm_load_pd(n.az[k])));
-    t = _mm_sub_pd(t, _mm_load_pd(n.c[k]));
-    const __m128d e = _mm_max_pd(_mm_sub_pd(_mm_andnot_pd(sign, t), _mm_load_pd(n.h[k])), zero);
+    __m128d t = _mm_mul_pd(px, load(n.ax[k]));
+    t = _mm_add_pd(t, _mm_mul_pd(py, load(n.ay[k])));
+    t = _mm_add_pd(t, _mm_mul_pd(pz, load(n.az[k])));
+    t = _mm_sub_pd(t, load(n.c[k]));
+    const __m128d e = _mm_max_pd(_mm_sub_pd(_mm_andnot_pd(sign, t), load(n.h[k])), zero);
     s = _mm_add_pd(s, _mm_mul_pd(e, e));
   }
   _mm_storeu_pd(b2, s);
@@ -190,8 +211,9 @@ inline void ObbTree::bounds(const NodePair& n, const Vec3& p, double b2[2]) cons
   for (int j = 0; j < 2; ++j) {
     double s = 0;
     for (int k = 0; k < 3; ++k) {
-      const double t = p.x() * n.ax[k][j] + p.y() * n.ay[k][j] + p.z() * n.az[k][j] - n.c[k][j];
-      const double e = std::max(std::abs(t) - n.h[k][j], 0.0);
+      const double t = p.x() * double(n.ax[k][j]) + p.y() * double(n.ay[k][j]) + p.z() * double(n.az[k][j]) -
+                       double(n.c[k][j]);
+      const double e = std::max(std::abs(t) - double(n.h[k][j]), 0.0);
       s += e * e;
     }
     b2[j] = s;
@@ -201,13 +223,12 @@ inline void ObbTree::bounds(const NodePair& n, const Vec3& p, double b2[2]) cons
 
 void ObbTree::test_leaf(uint32_t first, uint32_t count, Query& q) const noexcept {
   for (uint32_t i = first; i < first + count; ++i) {
-    const uint32_t id = leaf_ids_[i];
-    if (id == q.best_t) continue;  // already the candidate
-    const PointTriangleResult r = closest_on_triangle(q.p, leaf_corners_[i]);
+    if (i == q.best_slot) continue;  // already the candidate
+    const PointTriangleResult r = closest_on_triangle(q.p, slots_[i].rec);
     ++q.tested;
     if (r.dist2 < q.best.dist2) {
       q.best = r;
-      q.best_t = id;
+      q.best_slot = i;
       q.update_limit();
     }
   }
@@ -234,44 +255,101 @@ void ObbTree::descend(uint32_t first, uint32_t count, double b2, Query& q) const
     bounds(n, q.p, b);
     const int near = b[0] <= b[1] ? 0 : 1, far = 1 - near;
     // Far below near: the nearer child is searched first and shrinks the limit.
-    if (b[far] <= q.limit2) stack[sp++] = {n.first[far], n.count[far], b[far]};
-    if (b[near] <= q.limit2) stack[sp++] = {n.first[near], n.count[near], b[near]};
+    if (b[far] <= q.limit2) stack[sp++] = {child_first(n.child[far]), child_count(n.child[far]), b[far]};
+    if (b[near] <= q.limit2) stack[sp++] = {child_first(n.child[near]), child_count(n.child[near]), b[near]};
   }
 }
 
 uint32_t ObbTree::nearest(const Vec3& p, double radius, uint32_t& best_t, PointTriangleResult& best) const noexcept {
-  if (leaf_ids_.empty()) return 0;
-  Query q(*this, p, radius, best_t, best);
+  if (slots_.empty()) return 0;
+  Query q(*this, p, radius, best_t < slot_of_.size() ? slot_of_[best_t] : kNone, best);
   double s = 0;
   for (int k = 0; k < 3; ++k) {
     const double e = std::max(std::abs(p.dot(root_box_.axis[k]) - root_box_.c[k]) - root_box_.h[k], 0.0);
     s += e * e;
   }
   if (s <= q.limit2) descend(root_first_, root_count_, s, q);
+  if (q.best_slot != kNone) best_t = leaf_ids_[q.best_slot];
   return q.tested;
 }
 
-uint32_t ObbTree::search_from(const Vec3& p, uint32_t& best_t, PointTriangleResult& best) const noexcept {
-  if (leaf_ids_.empty()) return 0;
-  if (best_t >= leaf_pair_.size()) return nearest(p, std::numeric_limits<double>::infinity(), best_t, best);
-  Query q(*this, p, std::numeric_limits<double>::infinity(), best_t, best);
-  uint32_t pair = leaf_pair_[best_t];
-  int lane = leaf_lane_[best_t];
-  if (pair == kRoot) {  // the whole tree is one leaf
+// Every triangle is in slot s's leaf or below a sibling of one of the
+// leaf's ancestors: test the leaf, then each sibling on the way up.
+void ObbTree::climb(uint32_t s, Query& q) const noexcept {
+  const uint32_t leaf = slot_leaf_[s];
+  if (leaf == kRoot) {  // the whole tree is one leaf
     test_leaf(root_first_, root_count_, q);
-    return q.tested;
+    return;
   }
-  test_leaf(pairs_[pair].first[lane], pairs_[pair].count[lane], q);
-  while (pair != kRoot) {
+  uint32_t pair = leaf / 2;
+  int lane = static_cast<int>(leaf % 2);
+  test_leaf(child_first(pairs_[pair].child[lane]), child_count(pairs_[pair].child[lane]), q);
+  while (true) {
     const NodePair& n = pairs_[pair];
     double b[2];
-    bounds(n, p, b);
+    bounds(n, q.p, b);
     const int sibling = 1 - lane;
-    if (b[sibling] <= q.limit2) descend(n.first[sibling], n.count[sibling], b[sibling], q);
-    lane = n.parent_lane;
-    pair = n.parent;
+    const uint32_t c = n.child[sibling];
+    if (b[sibling] <= q.limit2) descend(child_first(c), child_count(c), b[sibling], q);
+    const uint32_t up = parent_[pair];
+    if (up == kRoot) break;
+    pair = up / 2;
+    lane = static_cast<int>(up % 2);
   }
+}
+
+uint32_t ObbTree::search_from(const Vec3& p, uint32_t& best_t, PointTriangleResult& best) const noexcept {
+  if (slots_.empty()) return 0;
+  if (best_t >= slot_of_.size()) return nearest(p, std::numeric_limits<double>::infinity(), best_t, best);
+  Query q(*this, p, std::numeric_limits<double>::infinity(), slot_of_[best_t], best);
+  climb(q.best_slot, q);
+  best_t = leaf_ids_[q.best_slot];
   return q.tested;
+}
+
+// Point location by walking: step across the edge on whose far side the
+// query's projection onto the current triangle's plane lies (the most
+// negative barycentric), until the projection is inside. One neighbour
+// load and two dot products per step; no exact tests on the way.
+int ObbTree::locate(const Vec3& p, uint32_t& s, int max_steps) const noexcept {
+  int steps = 0;
+  uint32_t prev = kNone;
+  while (steps < max_steps) {
+    const Slot& cur = slots_[s];
+    const TriangleRecord& t = cur.rec;
+    if (t.inv_area2 == 0) break;  // sliver: no reliable plane
+    const Vec3 ap = p - t.v[0];
+    const double d1 = (t.v[1] - t.v[0]).dot(ap), d2 = (t.v[2] - t.v[0]).dot(ap);
+    const double v = (t.d11 * d1 - t.d01 * d2) * t.inv_area2;
+    const double w = (t.d00 * d2 - t.d01 * d1) * t.inv_area2;
+    const double u = 1 - v - w;
+    // Edge opposite the most negative coordinate: a -> edge 1, b -> 2, c -> 0.
+    int e;
+    if (u <= v && u <= w) e = u < 0 ? 1 : -1;
+    else if (v <= w) e = v < 0 ? 2 : -1;
+    else e = w < 0 ? 0 : -1;
+    if (e < 0) break;
+    const uint32_t n = cur.nb[e];
+    if (n == kNone || n == prev) break;  // boundary, or oscillating across one edge
+    prev = s;
+    s = n;
+    ++steps;
+  }
+  return steps;
+}
+
+ObbTree::Refined ObbTree::refine(const Vec3& p, uint32_t& t, PointTriangleResult& r,
+                                 int max_walk_steps) const noexcept {
+  Refined out;
+  if (slots_.empty() || t >= slot_of_.size()) return out;
+  uint32_t s = slot_of_[t];
+  out.walk_steps = locate(p, s, max_walk_steps);
+  r = closest_on_triangle(p, slots_[s].rec);
+  Query q(*this, p, std::numeric_limits<double>::infinity(), s, r);
+  climb(s, q);
+  out.corrected = q.best_slot != s;
+  t = leaf_ids_[q.best_slot];
+  return out;
 }
 
 }  // namespace vfix::geometry

@@ -12,14 +12,19 @@
 // foot survive: a few per level.
 //
 // Layout: the two children of a node are stored side by side in one
-// NodePair (structure of arrays), so one pass of two-lane arithmetic tests
-// both, and a coherent query's climb finds each sibling in the pair it is
-// already reading.
+// NodePair (structure of arrays, float, two cache lines), so one pass of
+// two-lane arithmetic tests both, and a coherent query's climb finds each
+// sibling in the pair it is already reading. Near the surface the queries
+// are bound by cache misses on new parts of the tree, so bytes per node
+// count more than instructions.
 //
-// Exact: boxes are fitted and tested in double, and the pruning test
-// allows 1e-14 (M + |p|) of rounding (M = max |vertex coordinate|), orders
-// above the error of the dot products involved; the exact point-triangle
-// routine decides among the survivors.
+// Exact: each box's axes are rounded to float first and its extents then
+// measured in double against those float axes, then rounded outward to
+// float, so the stored box holds its triangles. The test runs in double and
+// prunes only beyond (1 + 1e-6) (d + 1e-14 (M + |p|))^2 (M = max |vertex
+// coordinate|): the relative term covers the float axes' departure from
+// orthonormal (~1e-7), the absolute one the rounding of the dot products.
+// The exact point-triangle routine decides among the survivors.
 // [main/modeler] to build; queries [thread-safe, real-time safe]: a
 // fixed-size stack, no allocation, no lock, no throw.
 #pragma once
@@ -56,12 +61,26 @@ class ObbTree {
   // descent from the root tests two.
   uint32_t search_from(const Vec3& p, uint32_t& best_t, PointTriangleResult& best) const noexcept;
 
-  // [thread-safe, real-time safe] ClosestMesh::test from the tree's own
-  // leaf-ordered copy: a walk next to the tree's search reads the same
-  // cache lines instead of a second copy of the triangles.
+  // [thread-safe, real-time safe] ClosestMesh::test, from the tree's copy.
   PointTriangleResult test(uint32_t t, const Vec3& p) const noexcept {
-    return closest_on_triangle(p, leaf_corners_[slot_of_[t]]);
+    return closest_on_triangle(p, slots_[slot_of_[t]].rec);
   }
+
+  // [thread-safe, real-time safe] The coherent query's core
+  // (coherent_closest.hpp): from candidate t, walk up to max_walk_steps
+  // triangles towards the query's foot (point location by walking: across
+  // the edge beyond which the query projects onto the current triangle's
+  // plane), then search_from() there. Sets t and r (= test(t, p)) to the
+  // exact nearest triangle; returns what the walk and the search did.
+  // Works in the tree's slot order throughout: the walk's triangles, their
+  // adjacency and the leaves the search reads are the same few cache lines.
+  // The walk follows manifold edges only and stops at a boundary, a sliver
+  // or the foot; the search does not depend on where it stopped.
+  struct Refined {
+    int walk_steps = 0;
+    bool corrected = false;  // the search found a nearer triangle than the walk
+  };
+  Refined refine(const Vec3& p, uint32_t& t, PointTriangleResult& r, int max_walk_steps) const noexcept;
 
  private:
   // Box k-th axis a_k: the box is |x . a_k - c_k| <= h_k for k = 0, 1, 2.
@@ -69,19 +88,32 @@ class ObbTree {
     Vec3 axis[3];
     double c[3], h[3];
   };
-  // A node's two children, lane 0 and lane 1.
+  // A node's two children, lane 0 and lane 1, in two cache lines. Boxes
+  // are stored in float, rounded outward (set_lane), and tested in double.
   struct alignas(64) NodePair {
-    double ax[3][2], ay[3][2], az[3][2];  // axis k of lane j: (ax[k][j], ay[k][j], az[k][j])
-    double c[3][2], h[3][2];
-    uint32_t first[2];   // leaf: first slot in the leaf arrays; inner: its children's pair
-    uint32_t count[2];   // leaf: triangles (> 0); inner: 0
-    uint32_t parent;     // pair holding this pair's parent node (UINT32_MAX: the root's children)
-    uint8_t parent_lane;
+    float ax[3][2], ay[3][2], az[3][2];  // axis k of lane j: (ax[k][j], ay[k][j], az[k][j])
+    float c[3][2], h[3][2];
+    // Per lane: leaf: first slot | count << kCountShift (count > 0);
+    // inner: its children's pair (count 0).
+    uint32_t child[2];
   };
+  static_assert(sizeof(NodePair) == 128);
+  static constexpr uint32_t kCountShift = 29;
+  static uint32_t child_first(uint32_t c) noexcept { return c & ((1u << kCountShift) - 1); }
+  static uint32_t child_count(uint32_t c) noexcept { return c >> kCountShift; }
+  // One triangle in the tree's order: its record and its neighbours as
+  // slots, two cache lines.
+  struct alignas(64) Slot {
+    TriangleRecord rec;
+    uint32_t nb[3];  // slot across edge i (manifold edges), else kNone
+  };
+  static_assert(sizeof(Slot) == 128);
   struct Query;
 
   void bounds(const NodePair& n, const Vec3& p, double b2[2]) const noexcept;
   void test_leaf(uint32_t first, uint32_t count, Query& q) const noexcept;
+  int locate(const Vec3& p, uint32_t& s, int max_steps) const noexcept;
+  void climb(uint32_t s, Query& q) const noexcept;
   void descend(uint32_t first, uint32_t count, double b2, Query& q) const noexcept;
   Box fit(const uint32_t* tris, uint32_t count) const;
   uint32_t build(uint32_t pair, int lane, uint32_t begin, uint32_t end, std::vector<uint32_t>& perm,
@@ -92,11 +124,11 @@ class ObbTree {
   Box root_box_{};
   uint32_t root_first_ = 0, root_count_ = 0;
   std::vector<NodePair> pairs_;
-  std::vector<ClosestMesh::Corners> leaf_corners_;  // triangles in leaf order, for locality
-  std::vector<uint32_t> leaf_ids_;
-  std::vector<uint32_t> slot_of_;    // per triangle: its slot in the leaf arrays
-  std::vector<uint32_t> leaf_pair_;  // per triangle: the pair and lane of its leaf
-  std::vector<uint8_t> leaf_lane_;   // (a root leaf: pair UINT32_MAX)
+  std::vector<uint32_t> parent_;     // per pair: 2 * pair + lane of its parent node (kRoot: the root's children)
+  std::vector<Slot> slots_;          // triangles in leaf order (a leaf's are consecutive)
+  std::vector<uint32_t> leaf_ids_;   // per slot: the mesh's triangle id
+  std::vector<uint32_t> slot_leaf_;  // per slot: 2 * pair + lane of its leaf (kRoot: the root is a leaf)
+  std::vector<uint32_t> slot_of_;    // per triangle id: its slot
   uint32_t depth_ = 0;
 };
 
