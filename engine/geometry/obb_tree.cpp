@@ -242,6 +242,15 @@ void ObbTree::descend(uint32_t first, uint32_t count, double b2, Query& q) const
   };
   Entry stack[kStackSize];
   uint32_t sp = 0;
+  // Misses on new parts of the tree dominate near the surface: ask for a
+  // child's data as soon as it is pushed, so the far child's lines arrive
+  // while the near one is searched.
+  auto prefetch = [this](const Entry& e) {
+    const char* a = e.count > 0 ? reinterpret_cast<const char*>(&slots_[e.first])
+                                : reinterpret_cast<const char*>(&pairs_[e.first]);
+    const size_t bytes = e.count > 0 ? e.count * sizeof(Slot) : sizeof(NodePair);
+    for (size_t o = 0; o < bytes; o += 64) __builtin_prefetch(a + o);
+  };
   stack[sp++] = {first, count, b2};
   while (sp > 0) {
     const Entry e = stack[--sp];
@@ -255,8 +264,14 @@ void ObbTree::descend(uint32_t first, uint32_t count, double b2, Query& q) const
     bounds(n, q.p, b);
     const int near = b[0] <= b[1] ? 0 : 1, far = 1 - near;
     // Far below near: the nearer child is searched first and shrinks the limit.
-    if (b[far] <= q.limit2) stack[sp++] = {child_first(n.child[far]), child_count(n.child[far]), b[far]};
-    if (b[near] <= q.limit2) stack[sp++] = {child_first(n.child[near]), child_count(n.child[near]), b[near]};
+    if (b[far] <= q.limit2) {
+      stack[sp++] = {child_first(n.child[far]), child_count(n.child[far]), b[far]};
+      prefetch(stack[sp - 1]);
+    }
+    if (b[near] <= q.limit2) {
+      stack[sp++] = {child_first(n.child[near]), child_count(n.child[near]), b[near]};
+      prefetch(stack[sp - 1]);
+    }
   }
 }
 
