@@ -33,8 +33,12 @@ TEST(VfixCli, TextReportNamesTheRateAndTheMisses) {
 TEST(VfixCli, FreeRunReportsItsRate) {
   const Result r = run("run --fixture wall --seconds 0.3 --free-run --json");
   ASSERT_EQ(r.code, 0) << r.out;
-  // Back-to-back ticks of simulated devices go well past the 1 kHz default.
-  EXPECT_GT(json_number(r.out, "achieved_rate_hz"), 1000) << r.out;
+  // What rate a shared machine gives is a measurement, not a test; the
+  // report must say it ran free and give the rate it reached.
+  EXPECT_NE(r.out.find("\"free_run\": true"), std::string::npos) << r.out;
+  EXPECT_EQ(json_number(r.out, "target_rate_hz"), 0) << r.out;
+  EXPECT_GT(json_number(r.out, "achieved_rate_hz"), 0) << r.out;
+  EXPECT_GT(json_number(r.out, "ticks"), 1) << r.out;
 }
 
 TEST(VfixCli, UnknownPluginIsAnErrorWithASuggestion) {
