@@ -25,13 +25,20 @@ ClosestPoint CoherentClosest::find_coherent(const Vec3& p, QueryState& state) co
   PointTriangleResult r{};
   r.dist2 = std::numeric_limits<double>::infinity();
   if (state.primed && state.owner == this && state.last.triangle < m.triangle_count()) {
-    // A query that moved further than the walk's reach skips the walk: it
-    // would be long and end no nearer than the tree's own descent.
-    const bool near = (p - state.last_query).squaredNorm() <= walk_reach_ * walk_reach_;
     t = state.last.triangle;
-    const ObbTree::Refined how = tree_->refine(p, t, r, near ? kMaxWalkSteps : 0);
-    state.walk_steps += static_cast<uint64_t>(how.walk_steps);
-    state.corrections += how.corrected ? 1 : 0;
+    if ((p - state.last_query).squaredNorm() <= walk_reach_ * walk_reach_) {
+      const ObbTree::Refined how = tree_->refine(p, t, r, kMaxWalkSteps);
+      state.walk_steps += static_cast<uint64_t>(how.walk_steps);
+      state.corrections += how.corrected ? 1 : 0;
+    } else {
+      // A jump: the walk would be long, and a climb from the old place
+      // would search its surroundings first. The tree's nearest-first
+      // descent, bounded by the old triangle's distance, finds it faster.
+      r = tree_->test(t, p);
+      const uint32_t before = t;
+      tree_->nearest(p, std::numeric_limits<double>::infinity(), t, r);
+      state.corrections += t != before ? 1 : 0;
+    }
   } else {
     ++state.fallbacks;
     tree_->nearest(p, std::numeric_limits<double>::infinity(), t, r);
