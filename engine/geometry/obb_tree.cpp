@@ -18,9 +18,6 @@ namespace {
 constexpr uint32_t kStackSize = 128;  // > depth + 1 of any tree we build (median splits: log2(n))
 constexpr uint32_t kRoot = UINT32_MAX;
 constexpr uint32_t kNone = UINT32_MAX;
-constexpr int kMaxRing = 64;
-constexpr bool kPolish = true;
-constexpr bool kClimb = false;  // faces visited around one vertex by the walk
 
 }  // namespace
 

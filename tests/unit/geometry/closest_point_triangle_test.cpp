@@ -53,7 +53,7 @@ TEST(ClosestPointTriangle, ClassifiesEveryRegionOfARightTriangle) {
 __extension__ typedef __float128 quad;
 struct Q {
   quad x, y, z;
-  explicit Q(const Vec3& v) : x(v.x()), y(v.y()), z(v.z()) {}
+  explicit Q(const Vec3& v) : x(static_cast<quad>(v.x())), y(static_cast<quad>(v.y())), z(static_cast<quad>(v.z())) {}
   Q(quad a, quad b, quad c) : x(a), y(b), z(c) {}
   Q operator-(const Q& o) const { return {x - o.x, y - o.y, z - o.z}; }
   Q operator+(const Q& o) const { return {x + o.x, y + o.y, z + o.z}; }
