@@ -39,7 +39,8 @@ class EmbreeScene {
 
   // [thread-safe, real-time safe] Improves (best_t, best) to the nearest
   // triangle to p, searching every triangle whose exact distance to p is at
-  // most min(radius, current best). best_t == UINT32_MAX with best.dist2 =
+  // most min(radius, current best) (and any nearer-than-best one it happens
+  // to meet beyond the radius). best_t == UINT32_MAX with best.dist2 =
   // +inf means "nothing yet". Returns the number of triangles tested.
   uint32_t nearest(const Vec3& p, double radius, uint32_t& best_t,
                    PointTriangleResult& best) const noexcept;

@@ -48,7 +48,9 @@ class ObbTree {
   uint32_t depth() const noexcept { return depth_; }
 
   // [thread-safe, real-time safe] Improves (best_t, best) to the nearest
-  // triangle to p among those within min(radius, current best) of p.
+  // triangle to p among those within min(radius, current best) of p (a
+  // nearer-than-best triangle beyond the radius that the search happens to
+  // meet is taken too).
   // best_t == UINT32_MAX with best.dist2 = +inf means "nothing yet".
   // Returns the number of triangles tested.
   uint32_t nearest(const Vec3& p, double radius, uint32_t& best_t, PointTriangleResult& best) const noexcept;

@@ -6,6 +6,7 @@ vfix_add_test(vfix_closest_tests
     closest_signed_test.cpp
     closest_backends_test.cpp
     closest_large_test.cpp
+    closest_obb_tree_test.cpp
   LABELS geometry)
 
 if(TARGET vfix_rtguard)
