@@ -6,7 +6,7 @@
 //
 //   vfix_geometry_bench [--sizes=10k,100k,1M,4M] [--qualities=medium]
 //                       [--surface=bumpy|smooth] [--queries=20000]
-//                       [--no-cgal] [google benchmark flags]
+//                       [--step-mm=1] [--no-cgal] [google benchmark flags]
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -35,6 +35,7 @@ struct Options {
   std::vector<EmbreeQuality> qualities = {EmbreeQuality::kMedium};
   SurfaceKind kind = SurfaceKind::kBumpy;
   size_t queries = 20000;
+  double step = 0.001;  // m per trajectory query
   bool cgal = true;
 };
 Options g_opt;
@@ -82,6 +83,7 @@ World& world(size_t target) {
   EmbreeClosest guide(w->scenes.begin()->second);
   TrajectorySpec spec;
   spec.count = g_opt.queries;
+  spec.step = g_opt.step;
   spec.seed = 43;
   w->trajectory = surface_trajectory(*w->mesh, guide, spec);
   std::fprintf(stderr, "# %zu triangles: mesh+topology+normals %.2f s", w->mesh->triangle_count(), w->mesh_build_s);
@@ -199,6 +201,8 @@ void parse_options(int& argc, char** argv) {
       g_opt.kind = std::string(v3) == "smooth" ? SurfaceKind::kSmooth : SurfaceKind::kBumpy;
     } else if (const char* v4 = value("--queries=")) {
       g_opt.queries = std::stoul(v4);
+    } else if (const char* v5 = value("--step-mm=")) {
+      g_opt.step = 1e-3 * std::stod(v5);
     } else if (a == "--no-cgal") {
       g_opt.cgal = false;
     } else {
@@ -216,8 +220,10 @@ const Row* find(size_t tri, Workload wl, const std::string& method) {
 }
 
 void print_summary() {
-  std::printf("\nClosest point per query (us), %s surface, %zu queries x iterations, timer overhead %.3f us included\n",
-              g_opt.kind == SurfaceKind::kBumpy ? "bumpy" : "smooth", g_opt.queries, vb::timer_overhead_seconds() * 1e6);
+  std::printf("\nClosest point per query (us), %s surface, %zu queries x iterations, trajectory %.3g mm/query, "
+              "timer overhead %.3f us included\n",
+              g_opt.kind == SurfaceKind::kBumpy ? "bumpy" : "smooth", g_opt.queries, g_opt.step * 1e3,
+              vb::timer_overhead_seconds() * 1e6);
   std::printf("| triangles | workload | method | median | p90 | p99 | mean | walk steps | corrections |\n");
   std::printf("|---:|---|---|---:|---:|---:|---:|---:|---:|\n");
   for (const Row& r : g_rows) {
