@@ -1,8 +1,13 @@
 // Closest point on a triangle mesh: the engine's hottest query. One
-// interface, several backends (brute force, CGAL AABB tree, Embree, vfix
-// coherent), which the tests hold to the same exact answer: every backend
-// ends in the same double-precision point-triangle routine
-// (point_triangle.hpp) and the same pseudonormals (closest_mesh.hpp).
+// interface, several backends, which the tests hold to the same exact
+// answer: every backend ends in the same double-precision point-triangle
+// routine (point_triangle.hpp) and the same pseudonormals (closest_mesh.hpp).
+//   BruteForceClosest      the definition (tests, small meshes)
+//   CgalAabbClosest        CGAL's AABB tree (reference; allocates)
+//   EmbreeClosest          plain rtcPointQuery (embree_scene.hpp)
+//   EmbreeCoherentClosest  walk + bounded rtcPointQuery (kept for comparison)
+//   CoherentClosest        the haptic thread's: walk + vfix's OBB tree
+// Measured side by side in docs/benchmarks.md.
 //
 // Threads. A backend is built on the main or modeler thread [main/modeler]
 // and is immutable afterwards: closest(p) may be called from any number of
@@ -53,7 +58,8 @@ struct ClosestPoint {
 
 // What a coherent query remembers between calls: the previous answer, and
 // which query object it belongs to (a state handed to another backend or
-// mesh starts afresh instead of reading a foreign triangle index).
+// mesh starts afresh instead of reading a foreign triangle index). Plain
+// data, no allocation: the haptic thread keeps one per query it makes.
 struct QueryState {
   Vec3 last_query = Vec3::Zero();
   ClosestPoint last;

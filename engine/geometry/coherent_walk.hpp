@@ -1,8 +1,10 @@
-// What the coherent queries share: the walk over the adjacency from the
-// previous answer, and the query skeleton around it (state handling, when
-// to walk, the certifying search). The certifying search is the caller's
-// tree: anything with search_from(p, best_t, best) that searches every
-// triangle nearer than best exactly, and test(t, p) (ObbTree, EmbreeScene).
+// A coherent query over the mesh's own adjacency: the walk from the
+// previous answer across closest features, and the query skeleton around
+// it (state handling, when to walk, the certifying search), for a tree with
+// search_from(p, best_t, best) (every triangle nearer than best, exactly)
+// and test(t, p). EmbreeCoherentClosest is built on it; CoherentClosest
+// does the same steps inside the OBB tree's own order (ObbTree::refine),
+// where a walk through the mesh-ordered topology cost cache misses.
 // [one thread per state, real-time safe].
 #pragma once
 
