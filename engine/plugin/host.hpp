@@ -11,6 +11,10 @@
 #include <functional>
 #include <string_view>
 
+namespace vfix::model {
+class ModelLibrary;
+}
+
 namespace vfix::plugin {
 
 // One per engine. Must outlive every instance created with it (a plugin may
@@ -33,13 +37,21 @@ class Host {
   // [thread-safe] Seconds since the host was created, monotonic.
   double now() const noexcept;
 
+  // [main-thread, before plugins are created] The models find_model
+  // resolves (MODEL and CURVE parameters); null: none. The library must
+  // outlive every instance created with this host.
+  void set_models(const model::ModelLibrary* models) noexcept { models_ = models; }
+  const model::ModelLibrary* models() const noexcept { return models_; }
+
  private:
   static void log_thunk(const vfix_host* host, int32_t level, const char* text);
   static double now_thunk(const vfix_host* host);
+  static const vfix_model* find_model_thunk(const vfix_host* host, const char* name);
 
   vfix_host host_;
   LogQueue log_;
   std::chrono::steady_clock::time_point epoch_;
+  const model::ModelLibrary* models_ = nullptr;
 };
 
 }  // namespace vfix::plugin

@@ -50,6 +50,8 @@ std::string expectation(const vfix_param_desc& q) {
     case VFIX_PARAM_INT: return cat("an integer", in_unit);
     case VFIX_PARAM_BOOL: return "true or false";
     case VFIX_PARAM_STRING: return "a string";
+    case VFIX_PARAM_MODEL: return "the name of a surface model";
+    case VFIX_PARAM_CURVE: return "the name of a curve model";
     case VFIX_PARAM_VEC3: return cat("three numbers 'x, y, z'", in_unit);
     default: return "a value of a type this vfix does not support";
   }
@@ -100,7 +102,7 @@ ParamSet::ParamSet(const vfix_plugin_descriptor& desc)
     const vfix_param_desc& q = desc.params[i];
     values_[i].number = q.default_value;
     for (int c = 0; c < 3; ++c) values_[i].vec[c] = q.default_vec[c];
-    if (q.type == VFIX_PARAM_STRING && q.default_string != nullptr) strings_[i] = q.default_string;
+    if (is_text(q.type) && q.default_string != nullptr) strings_[i] = q.default_string;
   }
   relink();
 }
@@ -135,7 +137,7 @@ ParamSet& ParamSet::operator=(ParamSet&& other) noexcept {
 
 void ParamSet::relink() {
   for (std::size_t i = 0; i < values_.size(); ++i)
-    values_[i].string = desc_->params[i].type == VFIX_PARAM_STRING ? strings_[i].c_str() : nullptr;
+    values_[i].string = is_text(desc_->params[i].type) ? strings_[i].c_str() : nullptr;
 }
 
 std::optional<uint32_t> ParamSet::index_of(std::string_view name) const {
@@ -229,7 +231,7 @@ bool ParamSet::set_vec3(std::string_view name, const std::array<double, 3>& valu
 bool ParamSet::set_string(std::string_view name, std::string_view value, std::string* error) {
   const std::optional<uint32_t> i = lookup(name, error);
   if (!i) return false;
-  if (schema(*i).type != VFIX_PARAM_STRING)
+  if (!is_text(schema(*i).type))
     return set_error(error, cat(who(*i), ": expected ", expectation(schema(*i)), ", got '",
                                 value, "'"));
   strings_[*i] = std::string(value);
@@ -285,7 +287,9 @@ bool ParamSet::assign_at(uint32_t i, std::string_view text, std::string* error) 
       const std::optional<bool> b = parse_bool(text);
       return b ? set_bool(name, *b, error) : malformed();
     }
-    case VFIX_PARAM_STRING: {
+    case VFIX_PARAM_STRING:
+    case VFIX_PARAM_MODEL:
+    case VFIX_PARAM_CURVE: {
       if (text.size() >= 2 && text.front() == '"' && text.back() == '"')
         text = text.substr(1, text.size() - 2);
       return set_string(name, text, error);

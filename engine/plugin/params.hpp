@@ -13,6 +13,11 @@
 
 namespace vfix::plugin {
 
+// Parameters whose value is text: STRING, and the names of MODEL and CURVE.
+constexpr bool is_text(uint32_t type) noexcept {
+  return type == VFIX_PARAM_STRING || type == VFIX_PARAM_MODEL || type == VFIX_PARAM_CURVE;
+}
+
 class ParamSet {
  public:
   // The schema's defaults. `desc` must have passed validate_descriptor() and
@@ -73,7 +78,7 @@ class ParamSet {
 
   const vfix_plugin_descriptor* desc_;
   std::vector<vfix_param_value> values_;
-  std::vector<std::string> strings_;  // per parameter; used by STRING ones
+  std::vector<std::string> strings_;  // per parameter; used by the text ones
 };
 
 }  // namespace vfix::plugin

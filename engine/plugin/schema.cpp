@@ -178,13 +178,18 @@ void check_param(const vfix_plugin_descriptor& d, uint32_t i, Problems& p) {
     }
   }
   if (q.type == VFIX_PARAM_MODEL || q.type == VFIX_PARAM_CURVE) {
-    p.push_back(cat(who, ": type '", param_type_name(q.type),
-              "' is reserved for a later ABI 1.x and not supported yet"));
+    // The scene binds these once, before create: never runtime.
+    if (q.flags != 0)
+      p.push_back(cat(who, ": a ", param_type_name(q.type), " parameter takes no flags"));
+    if (q.default_string == nullptr || q.default_string[0] == '\0')
+      p.push_back(cat(who, ": a ", param_type_name(q.type),
+                      " parameter needs a default model name in default_string"));
+    if (q.doc == nullptr || q.doc[0] == '\0') p.push_back(cat(who, ": has no doc sentence"));
     return;
   }
   if (q.type < VFIX_PARAM_REAL || q.type > VFIX_PARAM_VEC3) {
     p.push_back(cat(who, ": type ", std::to_string(q.type),
-              " is unknown (expected real, int, bool, string or vec3)"));
+              " is unknown (expected real, int, bool, string, vec3, model or curve)"));
     return;
   }
   if ((q.flags & ~VFIX_PARAM_FLAG_RUNTIME) != 0) {

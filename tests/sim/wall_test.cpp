@@ -100,11 +100,22 @@ TEST(Wall, InfoMatchesTheSchema) {
   Library lib(wall_path());
   Fixture wall(lib, Values(lib.descriptor()));
   vfix_fixture_info info{};
+  info.struct_size = sizeof info;
   wall.api().get_info(wall.get(), &info);
+  EXPECT_EQ(info.struct_size, sizeof info);
   EXPECT_EQ(info.max_elements, 1u);
   const Values v(lib.descriptor());
   EXPECT_EQ(info.max_stiffness, lib.descriptor().params[v.index("stiffness")].max);
-  EXPECT_EQ(info.max_force, kInf);
+  EXPECT_EQ(info.max_damping, lib.descriptor().params[v.index("damping")].max);
+  // No bias: the wall pushes nothing on a tool at rest on its plane.
+  EXPECT_EQ(info.max_force, 0.0);
+  // A host that leaves struct_size 0 gets the ABI 1.0 fields only.
+  vfix_fixture_info old{};
+  old.max_damping = -1;
+  wall.api().get_info(wall.get(), &old);
+  EXPECT_EQ(old.struct_size, offsetof(vfix_fixture_info, flags));
+  EXPECT_EQ(old.max_elements, 1u);
+  EXPECT_EQ(old.max_damping, -1);
   EXPECT_EQ(std::string(lib.descriptor().params[v.index("stiffness")].unit), "N/m");
   EXPECT_EQ(std::string(lib.descriptor().params[v.index("damping")].unit), "N*s/m");
   EXPECT_EQ(std::string(lib.descriptor().params[v.index("point")].unit), "m");

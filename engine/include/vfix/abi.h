@@ -34,6 +34,8 @@ extern "C" {
 #endif
 
 #define VFIX_ABI_VERSION 1u
+/* Minor revisions only append fields to struct_size-guarded structs. */
+#define VFIX_ABI_MINOR 1u
 #define VFIX_ENTRY_SYMBOL "vfix_plugin_entry"
 
 #if defined(_WIN32)
@@ -58,12 +60,14 @@ typedef enum vfix_param_type {
   VFIX_PARAM_BOOL = 3,   /* 0 or 1 carried in `number` */
   VFIX_PARAM_STRING = 4, /* text in `string`; no range */
   VFIX_PARAM_VEC3 = 5,   /* three doubles in `vec`, one unit, range per component */
-  VFIX_PARAM_MODEL = 6,  /* a model bound by the scene (mesh); reserved for ABI 1.x */
-  VFIX_PARAM_CURVE = 7   /* a curve bound by the scene; reserved for ABI 1.x */
+  VFIX_PARAM_MODEL = 6,  /* ABI 1.1: the name of a surface model of the scene */
+  VFIX_PARAM_CURVE = 7   /* ABI 1.1: the name of a curve model of the scene */
 } vfix_param_type;
 
 /* The parameter may be changed with set_param while the instance runs. */
 #define VFIX_PARAM_FLAG_RUNTIME 1u
+/* MODEL and CURVE parameters (ABI 1.1) carry the name of a scene model in
+ * `string`, defaulting to `default_string`; they are never runtime. */
 
 typedef struct vfix_param_desc {
   const char *name;           /* snake_case, unique within the plugin */
@@ -96,6 +100,9 @@ typedef enum vfix_log_level {
   VFIX_LOG_ERROR = 3
 } vfix_log_level;
 
+struct vfix_model;
+struct vfix_model_api;
+
 typedef struct vfix_host {
   uint32_t struct_size;
   uint32_t abi_version;
@@ -106,6 +113,13 @@ typedef struct vfix_host {
   void (*log)(const struct vfix_host *host, int32_t level, const char *text);
   /* [thread-safe] Monotonic engine clock in seconds. */
   double (*now)(const struct vfix_host *host);
+  /* ABI 1.1 (present when struct_size covers them; vfix::sdk checks). */
+  /* [main-thread] The scene's model bound to a MODEL or CURVE parameter,
+   * by the name the parameter holds, or NULL when there is none. The
+   * handle lives as long as the host. */
+  const struct vfix_model *(*find_model)(const struct vfix_host *host, const char *name);
+  /* The model queries; static, never NULL when find_model is present. */
+  const struct vfix_model_api *model_api;
 } vfix_host;
 
 /* ------------------------------------------------------------------------ */
@@ -158,6 +172,82 @@ typedef struct vfix_vf_element {
 } vfix_vf_element;
 
 /* ------------------------------------------------------------------------ */
+/* Models: "vfix.model/1" (ABI 1.1), what fixtures query at each tick        */
+/* ------------------------------------------------------------------------ */
+
+/* A model is a surface (a triangle mesh) or a curve, owned by the engine and
+ * registered to the world frame W. The engine may replace its geometry while
+ * the loop runs (registration updates the model live): every query reads the
+ * snapshot current at that call, and `generation` counts the replacements.
+ * A fixture names its models with MODEL (surface) and CURVE parameters,
+ * whose value is the model's name in the scene, and resolves them once with
+ * vfix_host.find_model on the main thread. */
+typedef struct vfix_model vfix_model;
+
+typedef enum vfix_model_kind {
+  VFIX_MODEL_SURFACE = 1,
+  VFIX_MODEL_CURVE = 2
+} vfix_model_kind;
+
+/* What a coherent query remembers between calls (the previous answer),
+ * owned by the caller: one per model and per thread that queries it. Opaque;
+ * zero-initialise it, or zero it to forget. Any content is safe: the engine
+ * checks it and starts afresh from a foreign, stale or corrupt cache. */
+typedef struct vfix_query_cache {
+  uint64_t words[32];
+} vfix_query_cache;
+
+typedef enum vfix_feature {
+  VFIX_FEATURE_NONE = 0,
+  VFIX_FEATURE_FACE = 1,
+  VFIX_FEATURE_EDGE = 2,
+  VFIX_FEATURE_VERTEX = 3
+} vfix_feature;
+
+typedef struct vfix_surface_point {
+  uint32_t struct_size;
+  uint32_t triangle;       /* index in the current snapshot */
+  uint32_t feature;        /* vfix_feature the point lies on */
+  uint32_t reserved;
+  double p_W[3];           /* m, the closest point on the surface */
+  double n_W[3];           /* unit, outward angle-weighted pseudonormal there */
+  double signed_distance;  /* m, + outside, - inside (closed meshes) */
+  double bary[3];          /* barycentric coordinates in `triangle` */
+  double stiffness;        /* N/m, the triangle's annotation; NaN when the model has none */
+} vfix_surface_point;
+
+typedef struct vfix_curve_point {
+  uint32_t struct_size;
+  uint32_t segment;        /* polyline segment of the current snapshot */
+  double p_W[3];           /* m, the closest point on the curve */
+  double tangent_W[3];     /* unit, towards increasing s */
+  double n_W[3];           /* unit normal of the surface the curve lies on,
+                              or zero when the curve has no surface */
+  double s;                /* m, arc length of p_W from the start */
+  double length;           /* m, the curve's length */
+  double distance;         /* m, from the query to p_W */
+} vfix_curve_point;
+
+typedef struct vfix_model_api {
+  uint32_t struct_size;
+  uint32_t reserved;
+  /* [haptic-thread, one thread per cache] The exact closest point on the
+   * surface model, coherent from `cache` (which may be NULL: a search from
+   * scratch). Returns 0 and fills `out`; non-zero, leaving `out` untouched,
+   * for a non-finite query, an empty model or a curve model. No allocation,
+   * lock or exception; time bounded by the model's size. */
+  int32_t (*closest_surface)(const vfix_model *model, const double p_W[3],
+                             vfix_query_cache *cache, vfix_surface_point *out);
+  /* [haptic-thread, one thread per cache] Likewise on a curve model. */
+  int32_t (*closest_curve)(const vfix_model *model, const double p_W[3],
+                           vfix_query_cache *cache, vfix_curve_point *out);
+  /* [thread-safe] vfix_model_kind */
+  uint32_t (*kind)(const vfix_model *model);
+  /* [thread-safe] How many times the geometry was replaced (0 at first). */
+  uint64_t (*generation)(const vfix_model *model);
+} vfix_model_api;
+
+/* ------------------------------------------------------------------------ */
 /* Fixtures: "vfix.fixture/1"                                                */
 /* ------------------------------------------------------------------------ */
 
@@ -175,11 +265,24 @@ typedef struct vfix_fixture_input {
   double w_WT_W[3];  /* rad/s */
 } vfix_fixture_input;
 
+/* vfix_fixture_info.flags */
+/* The force may jump when the fixture engages or disengages (the number of
+ * elements it returns changes): curve following's capture radius. The
+ * conformance suite's continuity check allows a jump exactly there. */
+#define VFIX_FIXTURE_FLAG_ENGAGES 1u
+
 typedef struct vfix_fixture_info {
   uint32_t struct_size;
   uint32_t max_elements;  /* most elements one evaluate can return */
-  double max_stiffness;   /* N/m, the largest k in any element */
-  double max_force;       /* N, bound on |force| of one element at rest */
+  double max_stiffness;   /* N/m, bound on every k of every element */
+  double max_force;       /* N, bound on every |a| (bias) of every element:
+                             the force of an element on a tool at rest at its
+                             frame's origin. Springs add at most
+                             max_stiffness * |e| on top. */
+  /* ABI 1.1 (present when struct_size covers them) */
+  uint32_t flags;         /* VFIX_FIXTURE_FLAG_* */
+  uint32_t reserved;
+  double max_damping;     /* N*s/m, bound on every b of every element */
 } vfix_fixture_info;
 
 typedef struct vfix_fixture_api {

@@ -39,4 +39,19 @@ inline Mat3 frame_from_z(const Vec3& z) noexcept {
   return R;
 }
 
+// A rotation with z = `z` (unit) and x the part of `x_hint` orthogonal to
+// it, y = z x x: the compliance frame of a curve on a surface (x the
+// tangent, z the normal). Falls back to frame_from_z when x_hint is
+// (nearly) parallel to z.
+inline Mat3 frame_from_zx(const Vec3& z, const Vec3& x_hint) noexcept {
+  const Vec3 x = x_hint - z * z.dot(x_hint);
+  const double n = x.norm();
+  if (!(n > 1e-9)) return frame_from_z(z);
+  Mat3 R;
+  R.col(0) = x / n;
+  R.col(1) = z.cross(R.col(0));
+  R.col(2) = z;
+  return R;
+}
+
 }  // namespace vfix

@@ -26,6 +26,7 @@
 
 #include <array>
 #include <atomic>
+#include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -66,6 +67,15 @@ constexpr vfix_param_desc vec3(const char* name, const char* unit, double x, dou
   return vfix_param_desc{name, VFIX_PARAM_VEC3, flags, unit, 0, {x, y, z}, min, max, "", doc};
 }
 
+// A surface model (MODEL) or curve model (CURVE) of the scene, by name.
+// Bound once at creation (SurfaceModel::bind); never runtime.
+constexpr vfix_param_desc model(const char* name, const char* default_model, const char* doc) {
+  return vfix_param_desc{name, VFIX_PARAM_MODEL, 0, "", 0, {0, 0, 0}, 0, 0, default_model, doc};
+}
+constexpr vfix_param_desc curve(const char* name, const char* default_curve, const char* doc) {
+  return vfix_param_desc{name, VFIX_PARAM_CURVE, 0, "", 0, {0, 0, 0}, 0, 0, default_curve, doc};
+}
+
 template <class... D>
 constexpr std::array<vfix_param_desc, sizeof...(D)> schema(D... d) {
   return {d...};
@@ -102,36 +112,47 @@ struct Error : std::runtime_error {
 class Params {
  public:
   Params(const vfix_param_desc* desc, uint32_t count, const vfix_param_value* values)
-      : desc_(desc), count_(count), numbers_(new std::atomic<double>[count * 4u]) {
+      : desc_(desc), count_(count), slots_(new Slot[count]) {
     strings_.resize(count);
     for (uint32_t i = 0; i < count; ++i) {
-      numbers_[4 * i].store(values[i].number, std::memory_order_relaxed);
-      for (int c = 0; c < 3; ++c)
-        numbers_[4 * i + 1 + c].store(values[i].vec[c], std::memory_order_relaxed);
+      slots_[i].number.store(values[i].number, std::memory_order_relaxed);
+      for (auto& copy : slots_[i].copies)
+        for (int c = 0; c < 3; ++c) copy.v[c].store(values[i].vec[c], std::memory_order_relaxed);
       if (values[i].string != nullptr) strings_[i] = values[i].string;
     }
   }
 
-  // [thread-safe] A REAL, INT or BOOL parameter.
+  // [thread-safe, real-time safe] A REAL, INT or BOOL parameter.
   double number(uint32_t i) const noexcept {
-    return numbers_[4 * i].load(std::memory_order_relaxed);
+    return slots_[i].number.load(std::memory_order_relaxed);
   }
   bool flag(uint32_t i) const noexcept { return number(i) != 0.0; }
-  // [thread-safe] A VEC3; an update in flight may be seen per component.
+  // [thread-safe, real-time safe] A VEC3, never torn: all three components
+  // come from one set() (a seqlock over two copies, so the reader finds a
+  // stable copy even while the writer is preempted half-way through one).
   Vec3 vector(uint32_t i) const noexcept {
-    return Vec3(numbers_[4 * i + 1].load(std::memory_order_relaxed),
-                numbers_[4 * i + 2].load(std::memory_order_relaxed),
-                numbers_[4 * i + 3].load(std::memory_order_relaxed));
+    Vec3 out = Vec3::Zero();
+    for (int attempt = 0; attempt < kReadAttempts; ++attempt) {
+      if (read_copy(slots_[i].copies[attempt & 1], out)) return out;
+    }
+    return out;  // unreachable unless set() runs back to back for the whole loop
   }
-  // [main-thread] A STRING parameter (fixed at creation).
+  // [main-thread] A STRING, MODEL or CURVE parameter (fixed at creation).
   const std::string& string(uint32_t i) const noexcept { return strings_[i]; }
 
-  // [main-thread] Check and store a runtime update. Returns false with a reason.
+  // [main-thread, one writer] Check and store a runtime update. Returns
+  // false with a reason naming the parameter and the expected range.
   bool set(uint32_t i, const vfix_param_value& v, char* error, std::size_t error_size) {
     auto fail = [&](const char* why) {
-      if (error != nullptr && error_size > 0)
-        std::snprintf(error, error_size, "parameter '%s': %s", i < count_ ? desc_[i].name : "?",
-                      why);
+      if (error != nullptr && error_size > 0) {
+        if (i < count_ && desc_[i].type != VFIX_PARAM_STRING)
+          std::snprintf(error, error_size, "parameter '%s': %s (expected %g to %g%s%s)",
+                        desc_[i].name, why, desc_[i].min, desc_[i].max,
+                        desc_[i].unit[0] != 0 ? " " : "", desc_[i].unit);
+        else
+          std::snprintf(error, error_size, "parameter '%s': %s",
+                        i < count_ ? desc_[i].name : "?", why);
+      }
       return false;
     };
     if (i >= count_) return fail("index out of range");
@@ -143,13 +164,14 @@ class Params {
       case VFIX_PARAM_INT:
       case VFIX_PARAM_BOOL:
         if (!in_range(v.number)) return fail("value outside its range");
-        numbers_[4 * i].store(v.number, std::memory_order_relaxed);
+        if (d.type != VFIX_PARAM_REAL && v.number != static_cast<double>(static_cast<int64_t>(v.number)))
+          return fail("value is not a whole number");
+        slots_[i].number.store(v.number, std::memory_order_relaxed);
         return true;
       case VFIX_PARAM_VEC3:
         for (int c = 0; c < 3; ++c)
           if (!in_range(v.vec[c])) return fail("component outside its range");
-        for (int c = 0; c < 3; ++c)
-          numbers_[4 * i + 1 + c].store(v.vec[c], std::memory_order_relaxed);
+        for (auto& copy : slots_[i].copies) write_copy(copy, v.vec);
         return true;
       default:
         return fail("type cannot change while running");
@@ -157,9 +179,33 @@ class Params {
   }
 
  private:
+  static constexpr int kReadAttempts = 64;
+  struct Copy {
+    std::atomic<uint32_t> seq{0};  // odd while being written
+    std::atomic<double> v[3];
+  };
+  struct Slot {
+    std::atomic<double> number{0};
+    Copy copies[2];
+  };
+  static bool read_copy(const Copy& c, Vec3& out) noexcept {
+    const uint32_t s1 = c.seq.load(std::memory_order_acquire);
+    if ((s1 & 1u) != 0) return false;
+    for (int k = 0; k < 3; ++k) out[k] = c.v[k].load(std::memory_order_relaxed);
+    std::atomic_thread_fence(std::memory_order_acquire);
+    return c.seq.load(std::memory_order_relaxed) == s1;
+  }
+  static void write_copy(Copy& c, const double* v) noexcept {
+    const uint32_t s = c.seq.load(std::memory_order_relaxed);
+    c.seq.store(s + 1, std::memory_order_relaxed);
+    std::atomic_thread_fence(std::memory_order_release);
+    for (int k = 0; k < 3; ++k) c.v[k].store(v[k], std::memory_order_relaxed);
+    c.seq.store(s + 2, std::memory_order_release);
+  }
+
   const vfix_param_desc* desc_;
   uint32_t count_;
-  std::unique_ptr<std::atomic<double>[]> numbers_;
+  std::unique_ptr<Slot[]> slots_;
   std::vector<std::string> strings_;
 };
 
@@ -175,6 +221,108 @@ struct Context {
 inline void log(const vfix_host* host, vfix_log_level level, const char* text) noexcept {
   if (host != nullptr && host->log != nullptr) host->log(host, level, text);
 }
+
+// ---------------------------------------------------------------------------
+// Models: the scene's surfaces and curves, queried at each tick
+// ---------------------------------------------------------------------------
+
+struct SurfacePoint {
+  Vec3 p_W = Vec3::Zero();   // m, closest point on the surface
+  Vec3 n_W = Vec3::Zero();   // unit outward pseudonormal there
+  double signed_distance = 0;  // m, + outside
+  double stiffness = 0;      // N/m, the triangle's annotation; NaN when none
+  uint32_t triangle = 0;
+  vfix_feature feature = VFIX_FEATURE_NONE;
+};
+
+struct CurvePoint {
+  Vec3 p_W = Vec3::Zero();        // m, closest point on the curve
+  Vec3 tangent_W = Vec3::Zero();  // unit, towards increasing s
+  Vec3 n_W = Vec3::Zero();        // unit surface normal there, or zero
+  double s = 0;                   // m, arc length
+  double length = 0;              // m
+  double distance = 0;            // m
+};
+
+namespace detail {
+inline const vfix_model* find_model(const vfix_host* host, const std::string& name,
+                                    vfix_model_kind kind) {
+  if (host == nullptr || host->struct_size < offsetof(vfix_host, model_api) + sizeof(void*) ||
+      host->find_model == nullptr || host->model_api == nullptr)
+    throw Error("this engine offers no models (it predates ABI 1.1)");
+  const vfix_model* m = host->find_model(host, name.c_str());
+  const char* what = kind == VFIX_MODEL_SURFACE ? "surface" : "curve";
+  if (m == nullptr) throw Error("no " + std::string(what) + " model named '" + name + "' in the scene");
+  if (host->model_api->kind(m) != static_cast<uint32_t>(kind))
+    throw Error("model '" + name + "' is not a " + what);
+  return m;
+}
+}  // namespace detail
+
+// A surface model. Bind on the main thread (constructor), query on the
+// haptic thread with a cache the fixture owns.
+class SurfaceModel {
+ public:
+  SurfaceModel() = default;  // unbound: every query fails
+  // [main-thread] Throws sdk::Error naming the model when the scene has no
+  // surface of that name.
+  SurfaceModel(const vfix_host* host, const std::string& name)
+      : model_(detail::find_model(host, name, VFIX_MODEL_SURFACE)), api_(host->model_api) {}
+
+  bool bound() const noexcept { return model_ != nullptr; }
+  // [haptic-thread, one thread per cache] False for a non-finite query (out
+  // untouched).
+  bool closest(const Vec3& p_W, vfix_query_cache& cache, SurfacePoint& out) const noexcept {
+    if (model_ == nullptr) return false;
+    vfix_surface_point sp{};
+    sp.struct_size = sizeof sp;
+    const double q[3] = {p_W.x(), p_W.y(), p_W.z()};
+    if (api_->closest_surface(model_, q, &cache, &sp) != 0) return false;
+    out.p_W = as_vec3(sp.p_W);
+    out.n_W = as_vec3(sp.n_W);
+    out.signed_distance = sp.signed_distance;
+    out.stiffness = sp.stiffness;
+    out.triangle = sp.triangle;
+    out.feature = static_cast<vfix_feature>(sp.feature);
+    return true;
+  }
+  // [thread-safe] Replacements of the geometry so far.
+  uint64_t generation() const noexcept { return model_ != nullptr ? api_->generation(model_) : 0; }
+
+ private:
+  const vfix_model* model_ = nullptr;
+  const vfix_model_api* api_ = nullptr;
+};
+
+class CurveModel {
+ public:
+  CurveModel() = default;
+  // [main-thread] Throws sdk::Error naming the curve when the scene has none.
+  CurveModel(const vfix_host* host, const std::string& name)
+      : model_(detail::find_model(host, name, VFIX_MODEL_CURVE)), api_(host->model_api) {}
+
+  bool bound() const noexcept { return model_ != nullptr; }
+  // [haptic-thread, one thread per cache]
+  bool closest(const Vec3& p_W, vfix_query_cache& cache, CurvePoint& out) const noexcept {
+    if (model_ == nullptr) return false;
+    vfix_curve_point cp{};
+    cp.struct_size = sizeof cp;
+    const double q[3] = {p_W.x(), p_W.y(), p_W.z()};
+    if (api_->closest_curve(model_, q, &cache, &cp) != 0) return false;
+    out.p_W = as_vec3(cp.p_W);
+    out.tangent_W = as_vec3(cp.tangent_W);
+    out.n_W = as_vec3(cp.n_W);
+    out.s = cp.s;
+    out.length = cp.length;
+    out.distance = cp.distance;
+    return true;
+  }
+  uint64_t generation() const noexcept { return model_ != nullptr ? api_->generation(model_) : 0; }
+
+ private:
+  const vfix_model* model_ = nullptr;
+  const vfix_model_api* api_ = nullptr;
+};
 
 class PluginBase {
  public:
@@ -213,6 +361,21 @@ inline vfix_vf_element make_element(const Mat3& R_WC, const Vec3& p_WC) noexcept
   store(R_WC, e.R_WC);
   store(p_WC, e.p_WC);
   return e;
+}
+
+// What info() returns: the bounds the renderer and the conformance suite
+// hold the fixture to (see vfix_fixture_info in <vfix/abi.h>).
+constexpr vfix_fixture_info fixture_info(uint32_t max_elements, double max_stiffness,
+                                         double max_damping, double max_force,
+                                         uint32_t flags = 0) noexcept {
+  vfix_fixture_info i{};
+  i.struct_size = sizeof(vfix_fixture_info);
+  i.max_elements = max_elements;
+  i.max_stiffness = max_stiffness;
+  i.max_damping = max_damping;
+  i.max_force = max_force;
+  i.flags = flags;
+  return i;
 }
 
 class Fixture : public PluginBase {
@@ -326,12 +489,19 @@ struct FixtureGlue {
     }
   }
   static void get_info(void* self, vfix_fixture_info* out) {
+    // The host says how much room it has in struct_size; a host that leaves
+    // it 0 predates the field and gets the ABI 1.0 fields.
+    constexpr std::size_t kV10 = offsetof(vfix_fixture_info, flags);
+    const std::size_t asked = out->struct_size == 0 ? kV10 : out->struct_size;
+    const std::size_t room = asked < sizeof(vfix_fixture_info) ? asked : sizeof(vfix_fixture_info);
+    vfix_fixture_info i{};
     try {
-      *out = static_cast<Fixture*>(self)->info();
-      out->struct_size = sizeof(vfix_fixture_info);
+      i = static_cast<Fixture*>(self)->info();
     } catch (...) {
-      *out = vfix_fixture_info{sizeof(vfix_fixture_info), 0, 0, 0};
+      i = vfix_fixture_info{};
     }
+    i.struct_size = static_cast<uint32_t>(room);
+    std::memcpy(out, &i, room);
   }
   static const void* get_interface(const char* id) {
     static const vfix_fixture_api api{sizeof(vfix_fixture_api), 0, &evaluate, &set_param,

@@ -27,7 +27,7 @@ class PointSpring final : public vfix::sdk::Fixture {
   }
 
   vfix_fixture_info info() const override {
-    return vfix_fixture_info{sizeof(vfix_fixture_info), 1, 1000, 0};
+    return vfix::sdk::fixture_info(1, 1000, 0, 0);
   }
 };
 

@@ -18,7 +18,8 @@ inline uint32_t evaluate(void*, const vfix_fixture_input*, vfix_vf_element*, uin
 }
 inline int32_t set_param(void*, uint32_t, const vfix_param_value*, char*, size_t) { return 0; }
 inline void get_info(void*, vfix_fixture_info* out) {
-  *out = vfix_fixture_info{sizeof(vfix_fixture_info), 0, 0, 0};
+  *out = vfix_fixture_info{};
+  out->struct_size = sizeof(vfix_fixture_info);
 }
 inline const void* get_interface(const char* id) {
   static const vfix_fixture_api api{sizeof(vfix_fixture_api), 0, &evaluate, &set_param, &get_info};

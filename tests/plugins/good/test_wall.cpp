@@ -45,7 +45,7 @@ class TestWall final : public vfix::sdk::Fixture {
   }
 
   vfix_fixture_info info() const override {
-    return vfix_fixture_info{sizeof(vfix_fixture_info), 1, params().number(kStiffness), 0.0};
+    return vfix::sdk::fixture_info(1, params().number(kStiffness), 0.0, 0.0);
   }
 
  private:

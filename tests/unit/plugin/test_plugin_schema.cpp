@@ -206,12 +206,12 @@ TEST(Schema, ParameterTypesAndFlags) {
   w.params[2].type = VFIX_PARAM_CURVE;
   w.params[3].flags = 0x6;
   EXPECT_THAT(w.check(),
-              ElementsAre("parameter 'a': type 0 is unknown (expected real, int, bool, string "
-                          "or vec3)",
-                          "parameter 'b': type 'model' is reserved for a later ABI 1.x and not "
-                          "supported yet",
-                          "parameter 'c': type 'curve' is reserved for a later ABI 1.x and not "
-                          "supported yet",
+              ElementsAre("parameter 'a': type 0 is unknown (expected real, int, bool, string, "
+                          "vec3, model or curve)",
+                          "parameter 'b': a model parameter needs a default model name in "
+                          "default_string",
+                          "parameter 'c': a curve parameter needs a default model name in "
+                          "default_string",
                           "parameter 'd': flags 0x6 has unknown bits"));
 }
 
