@@ -5,3 +5,12 @@
 add_executable(vfix_make_assets generators/make_assets.cpp)
 target_link_libraries(vfix_make_assets PRIVATE vfix_engine)
 set_target_properties(vfix_make_assets PROPERTIES BUILD_RPATH "${PROJECT_BINARY_DIR}/lib")
+
+# The reference model and curve (the conformance suite's, the default
+# scene's) sit where the installed layout puts them, in the build tree too:
+# <prefix>/share/vfix/assets, found from the executable (asset_dir()).
+set(VFIX_REFERENCE_ASSETS phantom.stl ablation-path.csv ablation-path-digitised.csv)
+foreach(_asset ${VFIX_REFERENCE_ASSETS})
+  configure_file(${_asset} ${PROJECT_BINARY_DIR}/share/vfix/assets/${_asset} COPYONLY)
+  install(FILES ${_asset} DESTINATION ${CMAKE_INSTALL_DATADIR}/vfix/assets)
+endforeach()

@@ -1,5 +1,7 @@
 #include "plugin/search_path.hpp"
 
+#include <cstdlib>
+
 #include <string_view>
 
 #ifndef VFIX_INSTALL_PLUGINDIR
@@ -63,6 +65,12 @@ std::filesystem::path executable_dir() {
   std::error_code ec;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   return ec ? std::filesystem::path() : exe.parent_path();
+}
+
+std::filesystem::path asset_dir() {
+  if (const char* env = std::getenv("VFIX_ASSET_DIR"); env != nullptr && env[0] != '\0')
+    return std::filesystem::path(env);
+  return executable_dir().parent_path() / "share" / "vfix" / "assets";
 }
 
 }  // namespace vfix::plugin

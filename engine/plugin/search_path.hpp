@@ -19,4 +19,9 @@ std::vector<std::filesystem::path> plugin_search_path(
 // The directory of the running executable (/proc/self/exe); empty if unknown.
 std::filesystem::path executable_dir();
 
+// The shipped assets (the reference phantom and its curve):
+// exe_dir/../share/vfix/assets, in a build tree and installed alike; the
+// VFIX_ASSET_DIR environment variable, when set and non-empty, wins.
+std::filesystem::path asset_dir();
+
 }  // namespace vfix::plugin
