@@ -26,15 +26,37 @@ void init_command(vfix_device_command& c) {
   store_identity(c.R_des_WT);
 }
 
+// A fixture instance as a composition leaf.
+uint32_t evaluate_fixture(void* self, const vfix_fixture_input& in, vfix_vf_element* out,
+                          uint32_t capacity) noexcept {
+  return static_cast<FixtureInstance*>(self)->evaluate(in, out, capacity);
+}
+
 }  // namespace
 
 TeleopScene::TeleopScene(DeviceInstance& master, DeviceInstance* slave,
                          std::vector<FixtureInstance*> fixtures, SceneOptions options)
-    : master_(master),
-      slave_(slave),
-      fixtures_(std::move(fixtures)),
-      per_fixture_(std::max<uint32_t>(1, options.max_elements_per_fixture)) {
-  elements_.resize(fixtures_.size() * per_fixture_);
+    : master_(master), slave_(slave), owned_(std::make_unique<render::Composition>()) {
+  std::vector<render::Composition::NodeId> leaves;
+  for (FixtureInstance* f : fixtures) {
+    leaves.push_back(owned_->leaf(render::ElementSource{f, &evaluate_fixture},
+                                  std::string(f->name())));
+  }
+  owned_->sum(std::move(leaves));
+  fixtures_ = owned_.get();
+  const uint32_t per = std::max<uint32_t>(1, options.max_elements_per_fixture);
+  options.max_elements = std::max<uint32_t>(1, per * static_cast<uint32_t>(fixtures.size()));
+  init(options);
+}
+
+TeleopScene::TeleopScene(DeviceInstance& master, DeviceInstance* slave,
+                         render::Composition& fixtures, SceneOptions options)
+    : master_(master), slave_(slave), fixtures_(&fixtures) {
+  init(options);
+}
+
+void TeleopScene::init(const SceneOptions& options) {
+  elements_.resize(std::max<uint32_t>(1, options.max_elements));
   const vfix_device_info mi = master_.info();
   master_max_force_ = mi.max_force > 0 ? mi.max_force : 0;
   master_watchdog_ = options.watchdog_s > 0 ? options.watchdog_s : mi.watchdog;
@@ -91,11 +113,7 @@ void TeleopScene::evaluate(const TickContext& ctx) noexcept {
   std::copy_n(master_state_.v_WT_W, 3, in.v_WT_W);
   std::copy_n(master_state_.w_WT_W, 3, in.w_WT_W);
 
-  element_count_ = 0;
-  for (FixtureInstance* f : fixtures_) {
-    const uint32_t n = f->evaluate(in, elements_.data() + element_count_, per_fixture_);
-    element_count_ += std::min(n, per_fixture_);
-  }
+  element_count_ = fixtures_->evaluate(in, elements_);
   if (element_count_ > 0) ++stats_.active_element_ticks;
 
   const render::RenderResult r = render::render(

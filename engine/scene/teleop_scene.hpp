@@ -11,9 +11,11 @@
 #include <vfix/frames.hpp>
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "loop/haptic_loop.hpp"
+#include "render/composition.hpp"
 
 namespace vfix {
 
@@ -27,6 +29,8 @@ using plugin::FixtureInstance;
 struct SceneOptions {
   // Elements one fixture may return per tick (the buffer is sized once).
   uint32_t max_elements_per_fixture = 8;
+  // Elements a composition may return per tick in all.
+  uint32_t max_elements = 64;
   // Silence after which a device is treated as lost; 0 = use the device's own.
   double watchdog_s = 0;
 };
@@ -52,8 +56,13 @@ struct SceneStats {
 class TeleopScene final : public TickHandler {
  public:
   // [main] The instances must outlive the scene; devices must be active.
+  // The fixtures are summed.
   TeleopScene(DeviceInstance& master, DeviceInstance* slave,
               std::vector<FixtureInstance*> fixtures, SceneOptions options = {});
+  // [main] Any composition of fixtures (render/composition.hpp); it must
+  // outlive the scene.
+  TeleopScene(DeviceInstance& master, DeviceInstance* slave, render::Composition& fixtures,
+              SceneOptions options = {});
 
   void on_start() override;
   void read(const TickContext& ctx) noexcept override;
@@ -67,11 +76,13 @@ class TeleopScene final : public TickHandler {
  private:
   bool silent(const vfix_device_state& s, double t, double watchdog) const noexcept;
 
+  void init(const SceneOptions& options);
+
   DeviceInstance& master_;
   DeviceInstance* slave_;
-  std::vector<FixtureInstance*> fixtures_;
-  std::vector<vfix_vf_element> elements_;  // preallocated: fixtures x max_elements
-  uint32_t per_fixture_;
+  std::unique_ptr<render::Composition> owned_;  // the sum, for the vector form
+  render::Composition* fixtures_;
+  std::vector<vfix_vf_element> elements_;  // preallocated
   uint32_t element_count_ = 0;
 
   double master_max_force_ = 0;

@@ -1,0 +1,164 @@
+#include "render/composition.hpp"
+
+#include <cmath>
+
+namespace vfix::render {
+
+namespace {
+
+// Children are made before parents, so a tree is at most as deep as it has
+// nodes; this bound only guards evaluate() against a corrupted id.
+constexpr int kMaxDepth = 64;
+
+bool distance_ok(double d) { return std::isfinite(d) && d > 0; }
+bool factor_ok(double f) { return std::isfinite(f) && f >= 0 && f <= 10; }
+
+}  // namespace
+
+Composition::NodeId Composition::add(std::unique_ptr<Node> node) {
+  nodes_.push_back(std::move(node));
+  root_ = static_cast<NodeId>(nodes_.size() - 1);
+  return root_;
+}
+
+void Composition::check_child(NodeId child) const {
+  if (child >= nodes_.size())
+    throw std::invalid_argument("composition: child node " + std::to_string(child) +
+                                " does not exist");
+}
+
+Composition::NodeId Composition::leaf(ElementSource source, std::string label) {
+  if (source.evaluate == nullptr) throw std::invalid_argument("composition: a leaf needs a source");
+  auto n = std::make_unique<Node>();
+  n->op = Op::kLeaf;
+  n->source = source;
+  n->label = std::move(label);
+  return add(std::move(n));
+}
+
+Composition::NodeId Composition::sum(std::vector<NodeId> children) {
+  for (NodeId c : children) check_child(c);
+  auto n = std::make_unique<Node>();
+  n->op = Op::kSum;
+  n->children = std::move(children);
+  return add(std::move(n));
+}
+
+Composition::NodeId Composition::priority(std::vector<NodeId> children) {
+  for (NodeId c : children) check_child(c);
+  auto n = std::make_unique<Node>();
+  n->op = Op::kPriority;
+  n->children = std::move(children);
+  return add(std::move(n));
+}
+
+Composition::NodeId Composition::gate(NodeId child, double distance_m, double hysteresis_m) {
+  check_child(child);
+  if (!distance_ok(distance_m))
+    throw std::invalid_argument("composition: gate distance must be a positive length in m");
+  if (!std::isfinite(hysteresis_m) || hysteresis_m < 0)
+    throw std::invalid_argument("composition: gate hysteresis must be >= 0 m");
+  auto n = std::make_unique<Node>();
+  n->op = Op::kGate;
+  n->children = {child};
+  n->value.store(distance_m);
+  n->hysteresis = hysteresis_m;
+  return add(std::move(n));
+}
+
+Composition::NodeId Composition::scale(NodeId child, double factor) {
+  check_child(child);
+  if (!factor_ok(factor)) throw std::invalid_argument("composition: scale factor must be in [0, 10]");
+  auto n = std::make_unique<Node>();
+  n->op = Op::kScale;
+  n->children = {child};
+  n->value.store(factor);
+  return add(std::move(n));
+}
+
+void Composition::set_root(NodeId root) {
+  check_child(root);
+  root_ = root;
+}
+
+bool Composition::set_factor(NodeId id, double factor) noexcept {
+  if (id >= nodes_.size() || nodes_[id]->op != Op::kScale || !factor_ok(factor)) return false;
+  nodes_[id]->value.store(factor, std::memory_order_relaxed);
+  return true;
+}
+
+bool Composition::set_distance(NodeId id, double distance_m) noexcept {
+  if (id >= nodes_.size() || nodes_[id]->op != Op::kGate || !distance_ok(distance_m)) return false;
+  nodes_[id]->value.store(distance_m, std::memory_order_relaxed);
+  return true;
+}
+
+bool Composition::gate_engaged(NodeId id) const noexcept {
+  return id < nodes_.size() && nodes_[id]->op == Op::kGate && nodes_[id]->engaged;
+}
+
+uint32_t Composition::evaluate(const vfix_fixture_input& in, std::span<vfix_vf_element> out) noexcept {
+  if (nodes_.empty() || out.empty()) return 0;
+  const uint32_t cap = out.size() > UINT32_MAX ? UINT32_MAX : static_cast<uint32_t>(out.size());
+  return eval(root_, in, out.data(), cap, 0);
+}
+
+uint32_t Composition::eval(NodeId id, const vfix_fixture_input& in, vfix_vf_element* out,
+                           uint32_t capacity, int depth) noexcept {
+  if (id >= nodes_.size() || depth > kMaxDepth || capacity == 0) return 0;
+  Node& n = *nodes_[id];
+  switch (n.op) {
+    case Op::kLeaf: {
+      const uint32_t k = n.source.evaluate(n.source.self, in, out, capacity);
+      return k < capacity ? k : capacity;
+    }
+    case Op::kSum: {
+      uint32_t used = 0;
+      for (NodeId c : n.children) used += eval(c, in, out + used, capacity - used, depth + 1);
+      return used;
+    }
+    case Op::kPriority: {
+      for (NodeId c : n.children) {
+        const uint32_t k = eval(c, in, out, capacity, depth + 1);
+        if (k > 0) return k;
+      }
+      return 0;
+    }
+    case Op::kGate: {
+      const uint32_t k = eval(n.children[0], in, out, capacity, depth + 1);
+      // The nearest frame origin: a surface fixture's is the surface point,
+      // so this is the tool's distance to what the child renders.
+      double nearest = INFINITY;
+      for (uint32_t i = 0; i < k; ++i) {
+        const double dx = in.p_WT[0] - out[i].p_WC[0];
+        const double dy = in.p_WT[1] - out[i].p_WC[1];
+        const double dz = in.p_WT[2] - out[i].p_WC[2];
+        const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
+        if (d < nearest) nearest = d;  // NaN never is
+      }
+      const double enter = n.value.load(std::memory_order_relaxed);
+      const double leave = enter + n.hysteresis;
+      n.engaged = n.engaged ? nearest <= leave : nearest <= enter;
+      return n.engaged ? k : 0;
+    }
+    case Op::kScale: {
+      const uint32_t k = eval(n.children[0], in, out, capacity, depth + 1);
+      const double f = n.value.load(std::memory_order_relaxed);
+      for (uint32_t i = 0; i < k; ++i) {
+        vfix_vf_element& e = out[i];
+        for (int a = 0; a < 3; ++a) {
+          e.k_pos[a] *= f;
+          e.k_neg[a] *= f;
+          e.b_pos[a] *= f;
+          e.b_neg[a] *= f;
+          e.a_pos[a] *= f;
+          e.a_neg[a] *= f;
+        }
+      }
+      return k;
+    }
+  }
+  return 0;
+}
+
+}  // namespace vfix::render

@@ -1,0 +1,189 @@
+// Composition of fixtures: each operator against hand-worked element lists,
+// rendered through Algorithm 1 where the force is the point.
+#include "render/composition.hpp"
+
+#include "core/rt_guard.hpp"
+#include "render/algorithm1.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+namespace vfix::render {
+namespace {
+
+// A source that returns `count` elements at `origin`, a z spring of `k`
+// each, or nothing when count is 0. Tagged by its p_WC.x to tell them apart.
+struct Fake {
+  uint32_t count = 1;
+  double x = 0;  // frame origin x (the tag)
+  double k = 100;
+  int calls = 0;
+  static uint32_t eval(void* self, const vfix_fixture_input&, vfix_vf_element* out,
+                       uint32_t capacity) noexcept {
+    auto* f = static_cast<Fake*>(self);
+    ++f->calls;
+    uint32_t n = 0;
+    for (; n < f->count && n < capacity; ++n) {
+      vfix_vf_element e{};
+      for (int i = 0; i < 9; i += 4) e.R_WC[i] = 1;
+      e.p_WC[0] = f->x;
+      e.k_pos[2] = e.k_neg[2] = f->k;
+      e.b_neg[2] = 2;
+      e.a_pos[2] = e.a_neg[2] = -0.5;
+      out[n] = e;
+    }
+    return n;
+  }
+  ElementSource source() { return ElementSource{this, &Fake::eval}; }
+};
+
+vfix_fixture_input at(double x, double y, double z) {
+  vfix_fixture_input in{};
+  in.struct_size = sizeof in;
+  in.p_WT[0] = x;
+  in.p_WT[1] = y;
+  in.p_WT[2] = z;
+  for (int i = 0; i < 9; i += 4) in.R_WT[i] = 1;
+  return in;
+}
+
+TEST(Composition, EmptyReturnsNothing) {
+  Composition c;
+  std::vector<vfix_vf_element> out(4);
+  EXPECT_EQ(c.evaluate(at(0, 0, 0), out), 0u);
+}
+
+TEST(Composition, SumConcatenatesEveryChildInOrder) {
+  Fake a{2, 1.0}, b{0, 2.0}, d{1, 3.0};
+  Composition c;
+  c.sum({c.leaf(a.source()), c.leaf(b.source()), c.leaf(d.source())});
+  std::vector<vfix_vf_element> out(8);
+  ASSERT_EQ(c.evaluate(at(0, 0, 0), out), 3u);
+  EXPECT_EQ(out[0].p_WC[0], 1.0);
+  EXPECT_EQ(out[1].p_WC[0], 1.0);
+  EXPECT_EQ(out[2].p_WC[0], 3.0);
+}
+
+TEST(Composition, SumTruncatesAtTheCapacity) {
+  Fake a{3, 1.0}, b{3, 2.0};
+  Composition c;
+  c.sum({c.leaf(a.source()), c.leaf(b.source())});
+  std::vector<vfix_vf_element> out(4);
+  ASSERT_EQ(c.evaluate(at(0, 0, 0), out), 4u);
+  EXPECT_EQ(out[3].p_WC[0], 2.0);
+  // b got the room that was left: one element.
+}
+
+TEST(Composition, PriorityTakesTheFirstChildWithElements) {
+  Fake a{0, 1.0}, b{1, 2.0}, d{1, 3.0};
+  Composition c;
+  c.priority({c.leaf(a.source()), c.leaf(b.source()), c.leaf(d.source())});
+  std::vector<vfix_vf_element> out(4);
+  ASSERT_EQ(c.evaluate(at(0, 0, 0), out), 1u);
+  EXPECT_EQ(out[0].p_WC[0], 2.0);
+  EXPECT_EQ(d.calls, 0) << "later children are not evaluated once one wins";
+  a.count = 1;
+  ASSERT_EQ(c.evaluate(at(0, 0, 0), out), 1u);
+  EXPECT_EQ(out[0].p_WC[0], 1.0);
+  a.count = b.count = d.count = 0;
+  EXPECT_EQ(c.evaluate(at(0, 0, 0), out), 0u);
+}
+
+TEST(Composition, GateEngagesWithinTheDistanceAndReleasesBeyondTheHysteresis) {
+  Fake a{1, 0.0};  // frame at the origin
+  Composition c;
+  const auto g = c.gate(c.leaf(a.source()), 0.010, 0.002);
+  std::vector<vfix_vf_element> out(2);
+  EXPECT_EQ(c.evaluate(at(0, 0, 0.011), out), 0u) << "outside: not engaged";
+  EXPECT_FALSE(c.gate_engaged(g));
+  EXPECT_EQ(c.evaluate(at(0, 0, 0.010), out), 1u) << "at the distance: engaged";
+  EXPECT_EQ(c.evaluate(at(0, 0, 0.0115), out), 1u) << "in the hysteresis band: held";
+  EXPECT_EQ(c.evaluate(at(0, 0.0121, 0), out), 0u) << "beyond distance + hysteresis: released";
+  EXPECT_EQ(c.evaluate(at(0, 0, 0.0115), out), 0u) << "in the band again, from outside: off";
+  // Runtime change of the distance.
+  EXPECT_TRUE(c.set_distance(g, 0.02));
+  EXPECT_EQ(c.evaluate(at(0, 0, 0.0115), out), 1u);
+  EXPECT_FALSE(c.set_distance(g, -1));
+  EXPECT_FALSE(c.set_distance(g, NAN));
+}
+
+TEST(Composition, GateIgnoresANonFiniteTool) {
+  Fake a{1, 0.0};
+  Composition c;
+  c.gate(c.leaf(a.source()), 0.010, 0.0);
+  std::vector<vfix_vf_element> out(2);
+  EXPECT_EQ(c.evaluate(at(NAN, 0, 0), out), 0u);
+}
+
+TEST(Composition, ScaleScalesTheRenderedForceExactly) {
+  Fake a{1, 0.0, 400};
+  Composition plain, half;
+  plain.leaf(a.source());
+  const auto s = half.scale(half.leaf(a.source()), 0.5);
+  std::vector<vfix_vf_element> o1(1), o2(1);
+  const Eigen::Vector3d p(0, 0, -0.003), v(0, 0, -0.01);
+  ASSERT_EQ(plain.evaluate(at(p.x(), p.y(), p.z()), o1), 1u);
+  ASSERT_EQ(half.evaluate(at(p.x(), p.y(), p.z()), o2), 1u);
+  const Eigen::Vector3d f1 = render(o1, p, v, 100).f_T_W;
+  const Eigen::Vector3d f2 = render(o2, p, v, 100).f_T_W;
+  // By hand: g_z = a - k e - b v = -0.5 + 400 * 0.003 + 2 * 0.01 = 0.72 N.
+  EXPECT_NEAR(f1.z(), 0.72, 1e-12);
+  EXPECT_NEAR(f2.z(), 0.36, 1e-12);
+  EXPECT_TRUE(half.set_factor(s, 0.0));
+  ASSERT_EQ(half.evaluate(at(p.x(), p.y(), p.z()), o2), 1u);
+  EXPECT_EQ(render(o2, p, v, 100).f_T_W.norm(), 0.0);
+  EXPECT_FALSE(half.set_factor(s, 11));
+  EXPECT_FALSE(half.set_factor(s, -0.1));
+  EXPECT_FALSE(half.set_distance(s, 1.0)) << "a scale node is not a gate";
+}
+
+TEST(Composition, NestsPriorityOfGatedSums) {
+  // Curve following, gated close to the curve, wins over plain surface
+  // following: the DSL's typical tree.
+  Fake curve{1, 0.0}, surface{1, 5.0};
+  Composition c;
+  const auto near_curve = c.gate(c.leaf(curve.source()), 0.004, 0.001);
+  c.priority({near_curve, c.leaf(surface.source())});
+  std::vector<vfix_vf_element> out(4);
+  ASSERT_EQ(c.evaluate(at(0.002, 0, 0), out), 1u);
+  EXPECT_EQ(out[0].p_WC[0], 0.0);
+  ASSERT_EQ(c.evaluate(at(0.010, 0, 0), out), 1u);
+  EXPECT_EQ(out[0].p_WC[0], 5.0);
+}
+
+TEST(Composition, RefusesBadTrees) {
+  Composition c;
+  EXPECT_THROW(c.leaf(ElementSource{}), std::invalid_argument);
+  EXPECT_THROW(c.sum({3}), std::invalid_argument);
+  Fake a;
+  const auto l = c.leaf(a.source());
+  EXPECT_THROW(c.gate(l, 0, 0), std::invalid_argument);
+  EXPECT_THROW(c.gate(l, 0.01, -1), std::invalid_argument);
+  EXPECT_THROW(c.scale(l, NAN), std::invalid_argument);
+  EXPECT_THROW(c.set_root(9), std::invalid_argument);
+}
+
+TEST(Composition, EvaluateAllocatesNothing) {
+  Fake a{2, 0.0}, b{1, 1.0};
+  Composition c;
+  const auto g = c.gate(c.leaf(a.source()), 0.01, 0.001);
+  c.scale(c.priority({g, c.sum({c.leaf(b.source())})}), 0.7);
+  std::vector<vfix_vf_element> out(8);
+  ASSERT_TRUE(rt::available());
+  rt::reset();
+  uint32_t total = 0;
+  {
+    rt::ScopedArm arm;
+    for (int i = 0; i < 1000; ++i) total += c.evaluate(at(0.0001 * i, 0, 0), out);
+  }
+  EXPECT_GT(total, 0u);
+  EXPECT_EQ(rt::counts().allocations, 0u);
+  if (rt::features().locks) {
+    EXPECT_EQ(rt::counts().locks, 0u);
+  }
+}
+
+}  // namespace
+}  // namespace vfix::render
