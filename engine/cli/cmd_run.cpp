@@ -1,4 +1,5 @@
-// vfix run --master NAME --slave NAME --fixture NAME... --seconds S [--rate HZ] [--json]
+// vfix run --master NAME --slave NAME --fixture NAME... --model NAME=FILE...
+//          --curve NAME=FILE... --seconds S [--rate HZ] [--json]
 //
 // The foundation's way to run a scene until the DSL lands: name the device
 // and fixture plugins, set their parameters with --set plugin.param=value,
@@ -18,6 +19,7 @@
 #include "core/json_writer.hpp"
 #include "loop/haptic_loop.hpp"
 #include "loop/report.hpp"
+#include "model/model_library.hpp"
 #include "plugin/host.hpp"
 #include "plugin/device_instance.hpp"
 #include "plugin/fixture_instance.hpp"
@@ -96,6 +98,11 @@ int cmd_run(int argc, char** argv) {
       {"master", true, false, "master device plugin (default sim_master)"},
       {"slave", true, false, "slave device plugin (default sim_slave; 'none' for no slave)"},
       {"fixture", true, true, "fixture plugin rendered on the master (repeatable)"},
+      {"model", true, true,
+       "surface model NAME=FILE[,units=mm][,backend=vfix|embree|cgal] (repeatable)"},
+      {"curve", true, true,
+       "curve model NAME=FILE.csv[,units=mm][,fit=spline|bernstein|polyline][,order=N]"
+       "[,on=SURFACE] (repeatable)"},
       {"seconds", true, false, "run time in s (default 10)"},
       {"rate", true, false, "loop rate in Hz, 100 to 20000 (default 1000)"},
       {"free-run", false, false, "no sleeping: report the highest sustainable rate"},
@@ -160,13 +167,33 @@ int cmd_run(int argc, char** argv) {
   for (const auto& s : args->values("set"))
     if (!apply_set(named, s, &error)) return fail_usage(error);
 
+  // Models first: fixtures bind theirs by name when they are created.
+  model::ModelLibrary models;
+  for (const auto& spec : args->values("model")) {
+    auto parsed = model::parse_surface_spec(spec, &error);
+    if (!parsed) return fail_usage(error);
+    if (models.load_surface(parsed->first, parsed->second, &error) == nullptr) {
+      std::fprintf(stderr, "vfix run: %s\n", error.c_str());
+      return 1;
+    }
+  }
+  for (const auto& spec : args->values("curve")) {
+    auto parsed = model::parse_curve_spec(spec, &error);
+    if (!parsed) return fail_usage(error);
+    if (models.load_curve(parsed->first, parsed->second, &error) == nullptr) {
+      std::fprintf(stderr, "vfix run: %s\n", error.c_str());
+      return 1;
+    }
+  }
+
   Host host;
+  host.set_models(&models);
   std::optional<DeviceInstance> master, slave;
   std::vector<FixtureInstance> fixtures;
   for (Named& n : named) {
     if (n.role == "fixture") {
       auto f = FixtureInstance::create(*n.entry, *n.params, host, &error);
-      if (!f) return fail_usage(std::string(n.entry->desc->name) + ": " + error);
+      if (!f) return fail_usage(error);
       fixtures.push_back(std::move(*f));
       continue;
     }

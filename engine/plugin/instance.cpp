@@ -1,5 +1,7 @@
 #include "plugin/instance.hpp"
 
+#include "model/model_library.hpp"
+
 #include "plugin/names.hpp"
 #include "plugin/text.hpp"
 
@@ -24,6 +26,26 @@ std::optional<Instance> Instance::create(const PluginEntry& entry, vfix_kind kin
     set_error(error, cat("parameters of '", params.descriptor().name, "' cannot create '", name,
                          "'"));
     return std::nullopt;
+  }
+  // MODEL and CURVE parameters must name a model of that kind in the scene:
+  // said here, with the parameter, rather than by each plugin its own way.
+  for (uint32_t i = 0; i < params.size(); ++i) {
+    const vfix_param_desc& q = params.schema(i);
+    if (q.type != VFIX_PARAM_MODEL && q.type != VFIX_PARAM_CURVE) continue;
+    const char* wanted = params.value(i).string != nullptr ? params.value(i).string : "";
+    const vfix_model_kind kind_wanted =
+        q.type == VFIX_PARAM_MODEL ? VFIX_MODEL_SURFACE : VFIX_MODEL_CURVE;
+    const char* what = q.type == VFIX_PARAM_MODEL ? "surface" : "curve";
+    const model::Model* m = host.models() != nullptr ? host.models()->find(wanted) : nullptr;
+    if (m == nullptr) {
+      set_error(error, cat(name, ".", q.name, ": the scene has no ", what, " model named '",
+                           wanted, "'"));
+      return std::nullopt;
+    }
+    if (m->model_kind() != kind_wanted) {
+      set_error(error, cat(name, ".", q.name, ": model '", wanted, "' is not a ", what));
+      return std::nullopt;
+    }
   }
   ErrorBuffer why;
   void* instance = entry.desc->create(host.c_host(), params.data(), why.data(), why.size());
