@@ -2,8 +2,10 @@
 # out-of-tree plugin built against the installed SDK.
 vfix_add_test(vfix_cli_test SOURCES cli_test.cpp LABELS integration)
 vfix_add_test(vfix_cli_rate_test SOURCES cli_rate_test.cpp LABELS integration SERIAL)
+vfix_add_test(vfix_cli_model_test SOURCES cli_model_test.cpp LABELS integration)
+target_compile_definitions(vfix_cli_model_test PRIVATE VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets")
 get_property(_bundled GLOBAL PROPERTY VFIX_BUNDLED_PLUGINS)
-foreach(t vfix_cli_test vfix_cli_rate_test)
+foreach(t vfix_cli_test vfix_cli_rate_test vfix_cli_model_test)
   target_compile_definitions(${t} PRIVATE VFIX_BINARY="$<TARGET_FILE:vfix>")
   add_dependencies(${t} vfix ${_bundled})
 endforeach()
