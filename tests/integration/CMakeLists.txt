@@ -27,3 +27,22 @@ if(NOT VFIX_SANITIZE)
             ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree)
   set_tests_properties(vfix_out_of_tree_plugin PROPERTIES LABELS integration TIMEOUT 300)
 endif()
+
+# The plugin guide's example (docs/plugin-guide.md, docs/examples/standoff):
+# built here too, so that the project's warnings (-Werror) check it, and its
+# behaviour tested against a model; then built out of tree exactly as the
+# guide tells an author to, against vfix installed into a temporary prefix.
+set(_guide_example ${PROJECT_SOURCE_DIR}/docs/examples/standoff)
+vfix_add_plugin(guide_standoff SOURCES ${_guide_example}/standoff.cpp
+  OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests/guide-plugins)
+set_target_properties(guide_standoff PROPERTIES OUTPUT_NAME standoff)
+vfix_add_test(vfix_standoff_example_test SOURCES standoff_example_test.cpp LABELS integration)
+target_compile_definitions(vfix_standoff_example_test PRIVATE
+  VFIX_STANDOFF_SO="$<TARGET_FILE:guide_standoff>")
+add_dependencies(vfix_standoff_example_test guide_standoff)
+if(NOT VFIX_SANITIZE)
+  add_test(NAME vfix_out_of_tree_guide_example
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/guide_example_test.sh ${PROJECT_BINARY_DIR}
+            ${_guide_example})
+  set_tests_properties(vfix_out_of_tree_guide_example PROPERTIES LABELS integration TIMEOUT 300)
+endif()
