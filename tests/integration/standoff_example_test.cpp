@@ -19,6 +19,8 @@
 #include "plugin/registry.hpp"
 #include "render/algorithm1.hpp"
 
+#include <vfix/frames.hpp>
+
 namespace {
 
 using namespace vfix;
