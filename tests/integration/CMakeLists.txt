@@ -40,6 +40,11 @@ vfix_add_test(vfix_standoff_example_test SOURCES standoff_example_test.cpp LABEL
 target_compile_definitions(vfix_standoff_example_test PRIVATE
   VFIX_STANDOFF_SO="$<TARGET_FILE:guide_standoff>")
 add_dependencies(vfix_standoff_example_test guide_standoff)
+if(TARGET vfix_rtguard)
+  target_link_libraries(vfix_standoff_example_test PRIVATE
+    "$<LINK_LIBRARY:WHOLE_ARCHIVE,vfix_rtguard>")
+  set_target_properties(vfix_standoff_example_test PROPERTIES ENABLE_EXPORTS ON)
+endif()
 if(NOT VFIX_SANITIZE)
   add_test(NAME vfix_out_of_tree_guide_example
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/guide_example_test.sh ${PROJECT_BINARY_DIR}

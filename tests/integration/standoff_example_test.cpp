@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 
+#include "core/rt_guard.hpp"
 #include "geometry/mesh.hpp"
 #include "model/model_library.hpp"
 #include "plugin/fixture_instance.hpp"
@@ -163,6 +164,39 @@ TEST(StandoffExample, NaNToolRuntimeParamsInfoAndAMissingModel) {
   ASSERT_TRUE(other.parse_assignment("surface=\"liver\"", &error)) << error;
   EXPECT_FALSE(rig.make(other, &error));
   EXPECT_NE(error.find("liver"), std::string::npos) << error;
+}
+
+TEST(StandoffExample, EvaluateNeitherAllocatesNorLocksNorThrows) {
+  if (!rt::available()) GTEST_SKIP() << "allocation counting unavailable in this build";
+  Rig rig;
+  ASSERT_NE(rig.entry, nullptr);
+  std::string error;
+  auto f = rig.make(ParamSet(*rig.entry->desc), &error);
+  ASSERT_TRUE(f) << error;
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  // Above, inside, round an edge, far away, jumping across the box, NaN:
+  // every branch of evaluate, the first query from scratch among them.
+  std::array<Vec3, 8> points = {Vec3(0.05, 0.05, 0.104), Vec3(0.05, 0.05, 0.097),
+                                Vec3(0.102, 0.05, 0.102), Vec3(0.05, 0.05, 0.5),
+                                Vec3(-0.004, 0.02, 0.03), Vec3(0.05, 0.104, 0.05),
+                                Vec3(kNaN, 0, 0), Vec3(0.05, 0.05, 0.1)};
+  std::array<vfix_vf_element, 2> el{};
+  uint32_t active = 0;
+  rt::reset();
+  {
+    rt::ScopedArm arm;
+    for (int round = 0; round < 100; ++round)
+      for (const Vec3& p : points) {
+        const vfix_fixture_input in = at(p + Vec3(1e-5 * round, 0, 0), Vec3(0.01, 0, -0.01));
+        active += f->evaluate(in, el.data(), 2);
+      }
+  }
+  const rt::Counts c = rt::counts();
+  EXPECT_EQ(c.allocations, 0u);
+  EXPECT_EQ(c.frees, 0u);
+  EXPECT_EQ(c.locks, 0u);
+  EXPECT_EQ(c.throws, 0u);
+  EXPECT_EQ(active, 600u);  // all but the far point and the NaN
 }
 
 }  // namespace
