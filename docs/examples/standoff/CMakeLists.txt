@@ -12,3 +12,4 @@ endif()
 
 find_package(vfix 0.1 REQUIRED)  # gives vfix::sdk and vfix_add_plugin()
 vfix_add_plugin(standoff SOURCES standoff.cpp)  # -> build-standoff/standoff.so
+target_compile_options(standoff PRIVATE -Wall -Wextra -Wpedantic)  # add -Werror in CI
