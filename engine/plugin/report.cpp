@@ -48,7 +48,9 @@ class Table {
 std::string default_text(const vfix_param_desc& q) {
   switch (q.type) {
     case VFIX_PARAM_BOOL: return q.default_value != 0.0 ? "true" : "false";
-    case VFIX_PARAM_STRING: return cat("\"", q.default_string, "\"");
+    case VFIX_PARAM_STRING:
+    case VFIX_PARAM_MODEL:
+    case VFIX_PARAM_CURVE: return cat("\"", q.default_string, "\"");
     case VFIX_PARAM_VEC3:
       return cat("(", format_number(q.default_vec[0]), ", ", format_number(q.default_vec[1]), ", ",
                  format_number(q.default_vec[2]), ")");
@@ -73,7 +75,9 @@ void write_param(JsonWriter& json, const vfix_param_desc& q) {
   json.key("default");
   switch (q.type) {
     case VFIX_PARAM_BOOL: json.value(q.default_value != 0.0); break;
-    case VFIX_PARAM_STRING: json.value(q.default_string); break;
+    case VFIX_PARAM_STRING:
+    case VFIX_PARAM_MODEL:
+    case VFIX_PARAM_CURVE: json.value(q.default_string); break;
     case VFIX_PARAM_VEC3:
       json.begin_array();
       for (double x : q.default_vec) json.value(x);

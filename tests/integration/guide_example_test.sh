@@ -40,22 +40,18 @@ if grep -qi "refus" "$work/plugins.txt"; then cat "$work/plugins.txt" >&2; fail 
 say "vfix plugins lists standoff"
 
 # 4. Run it on the reference phantom.
-if "$vfix" run --help 2>/dev/null | grep -q -- '--model'; then
-  "$vfix" run --plugins "$plugin_dir" --fixture standoff --seconds 0.2 --json --no-rt \
-    --model "surface=$phantom,units=mm" --set standoff.height=2mm > "$work/run.json" ||
-    fail "vfix run with standoff"
-  grep -q '"ticks"' "$work/run.json" || { cat "$work/run.json" >&2; fail "no ticks in the run report"; }
-  say "vfix run ran standoff on $phantom"
-else
-  # Before `vfix run --model`: the fixture loads, and refuses to start
-  # without its model, saying which.
-  if "$vfix" run --plugins "$plugin_dir" --fixture standoff --seconds 0.2 --no-rt \
-      2> "$work/run.err" >/dev/null; then
-    fail "standoff ran with no surface model"
-  fi
-  grep -q "surface" "$work/run.err" || { cat "$work/run.err" >&2; fail "the refusal does not name the model"; }
-  say "SKIP run: vfix run has no --model yet (standoff refused to start without it: $(head -1 "$work/run.err"))"
+"$vfix" run --plugins "$plugin_dir" --fixture standoff --seconds 0.2 --json --no-rt \
+  --model "surface=$phantom,units=mm" --set standoff.height=2mm > "$work/run.json" ||
+  fail "vfix run with standoff"
+grep -q '"ticks"' "$work/run.json" || { cat "$work/run.json" >&2; fail "no ticks in the run report"; }
+say "vfix run ran standoff on $phantom"
+# Without its model it refuses to start, saying which.
+if "$vfix" run --plugins "$plugin_dir" --fixture standoff --seconds 0.2 --no-rt \
+    2> "$work/run.err" >/dev/null; then
+  fail "standoff ran with no surface model"
 fi
+grep -q "surface" "$work/run.err" || { cat "$work/run.err" >&2; fail "the refusal does not name the model"; }
+say "without a model: $(head -1 "$work/run.err")"
 
 # 5. Validate it.
 if "$vfix" conform --help >/dev/null 2>&1; then
