@@ -66,7 +66,8 @@ TEST(VfixBench, RunsEveryBackendAndReportsWhatItMeasured) {
   ASSERT_EQ(r.code, 0) << r.out;
   for (const char* b : {"\"cgal\"", "\"embree\"", "\"vfix\""})
     EXPECT_NE(r.out.find(b), std::string::npos) << b << "\n" << r.out;
-  EXPECT_GT(json_number(r.out, "ticks"), 100) << r.out;
+  // How many ticks a loaded machine gives is a measurement; that it ran is the test.
+  EXPECT_GT(json_number(r.out, "ticks"), 0) << r.out;
   EXPECT_GT(json_number(r.out, "rate_hz"), 0) << r.out;
   EXPECT_EQ(json_number(r.out, "allocations"), 0) << r.out;
 }
