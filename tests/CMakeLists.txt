@@ -36,8 +36,10 @@ add_subdirectory(unit/loop)
 add_subdirectory(unit/plugin)
 add_subdirectory(unit/render)
 add_subdirectory(unit/geometry)
+add_subdirectory(unit/model)
 add_subdirectory(plugins)
 add_subdirectory(sim)
+add_subdirectory(fixtures)
 add_subdirectory(integration)
 
 # What the TSan preset builds: only the tests labelled "concurrency".

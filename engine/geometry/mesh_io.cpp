@@ -102,6 +102,7 @@ std::optional<LoadedMesh> load_mesh_from_memory(std::string_view bytes, std::str
   }
   lm.mesh.vertices = std::move(raw.vertices);
   lm.mesh.triangles = std::move(raw.triangles);
+  lm.mesh.triangle_stiffness = std::move(raw.triangle_stiffness);
 
   MeshReport& r = lm.report;
   r.file = std::string(name);

@@ -29,6 +29,9 @@ static_assert(std::endian::native == std::endian::little,
 struct RawMesh {
   std::vector<Vec3> vertices;
   std::vector<Triangle> triangles;
+  // N/m, one per triangle when the faces carry a per-face 'stiffness'
+  // (PLY), else empty; NaN for a face whose value is not a stiffness.
+  std::vector<double> triangle_stiffness;
   std::size_t polygons = 0;  // faces with more than three corners
   std::vector<std::string> warnings;
   std::string format;  // "stl-ascii", "ply-binary-le", ...

@@ -1,5 +1,7 @@
 #include "geometry/phantom_generator.hpp"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -167,6 +169,46 @@ TriangleMesh make_phantom(const PhantomParams& p) {
     // and the fan shares the side's vertices exactly (no T-junctions).
     m.triangles.push_back({centre, B1, B0});
   }
+  return m;
+}
+
+std::vector<double> phantom_triangle_stiffness(const TriangleMesh& mesh, const PhantomStiffness& s) {
+  auto stiffness_ok = [](double k) { return k >= 0 && std::isfinite(k); };
+  if (!stiffness_ok(s.soft))
+    throw std::invalid_argument("phantom_triangle_stiffness: soft must be a non-negative, finite N/m");
+  for (std::size_t k = 0; k < s.inclusions.size(); ++k) {
+    const PhantomInclusion& c = s.inclusions[k];
+    if (!stiffness_ok(c.stiffness) || !(c.radius_x > 0) || !(c.radius_y > 0) ||
+        !std::isfinite(c.radius_x) || !std::isfinite(c.radius_y) || !std::isfinite(c.x) ||
+        !std::isfinite(c.y)) {
+      throw std::invalid_argument("phantom_triangle_stiffness: inclusion " + std::to_string(k) +
+                                  " needs a finite centre, positive semi-axes and a "
+                                  "non-negative, finite stiffness");
+    }
+  }
+  std::vector<double> out(mesh.triangles.size(), s.soft);
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const Vec3& a = mesh.vertices.at(mesh.triangles[t][0]);
+    const Vec3& b = mesh.vertices.at(mesh.triangles[t][1]);
+    const Vec3& c = mesh.vertices.at(mesh.triangles[t][2]);
+    const Vec3 n = (b - a).cross(c - a);
+    const double len = n.norm();
+    if (!(len > 0) || !(n.z() / len > 0.5)) continue;
+    const Vec3 g = (a + b + c) / 3.0;
+    bool inside = false;
+    for (const PhantomInclusion& inc : s.inclusions) {
+      const double u = (g.x() - inc.x) / inc.radius_x, v = (g.y() - inc.y) / inc.radius_y;
+      if (u * u + v * v > 1.0) continue;
+      out[t] = inside ? std::max(out[t], inc.stiffness) : inc.stiffness;
+      inside = true;
+    }
+  }
+  return out;
+}
+
+TriangleMesh make_annotated_phantom(const PhantomParams& p, const PhantomStiffness& s) {
+  TriangleMesh m = make_phantom(p);
+  m.triangle_stiffness = phantom_triangle_stiffness(m, s);
   return m;
 }
 

@@ -49,6 +49,29 @@ double phantom_volume(const PhantomParams& p);  // m^3, the integral of h over t
 
 TriangleMesh make_phantom(const PhantomParams& p);
 
+// Tissue stiffness for palpation: soft silicone with stiffer inclusions (a
+// tumour under the top), each an ellipse in the x-y plane.
+struct PhantomInclusion {
+  double x = 0.030, y = 0.030;                // m, centre (the top's middle, on the S path)
+  double radius_x = 0.006, radius_y = 0.004;  // m, semi-axes, > 0
+  double stiffness = 1500.0;                  // N/m
+};
+
+struct PhantomStiffness {
+  double soft = 300.0;  // N/m, everywhere outside the inclusions
+  std::vector<PhantomInclusion> inclusions = {PhantomInclusion{}};
+};
+
+// One stiffness per triangle of `mesh` (N/m): a triangle facing up (its
+// normal's z above 0.5, i.e. the top) whose centroid lies in an inclusion's
+// ellipse gets that inclusion's stiffness (the largest where they overlap);
+// every other triangle gets `soft`. Throws std::invalid_argument for a
+// negative or non-finite stiffness or a non-positive semi-axis.
+std::vector<double> phantom_triangle_stiffness(const TriangleMesh& mesh,
+                                               const PhantomStiffness& s = {});
+// make_phantom, with triangle_stiffness filled by phantom_triangle_stiffness.
+TriangleMesh make_annotated_phantom(const PhantomParams& p, const PhantomStiffness& s = {});
+
 // The target path: an S across the top, y = y_center + y_amplitude sin(2 pi tau)
 // for x from x_begin to x_end, tau in [0, 1]; z on the surface.
 struct PhantomPath {

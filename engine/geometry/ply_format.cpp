@@ -1,8 +1,15 @@
 // PLY, ASCII and binary (both byte orders). Only the vertex element's x, y,
-// z and the face element's vertex_indices (or vertex_index) list are used;
-// other properties (normals, colours, in any order and type) and other
-// elements are skipped by their declared types. Polygons are fan-triangulated.
+// z, the face element's vertex_indices (or vertex_index) list and its
+// optional scalar `stiffness` (any numeric type, N/m, the tissue stiffness
+// the palpation fixture renders) are used; other properties (normals,
+// colours, in any order and type) and other elements are skipped by their
+// declared types. Polygons are fan-triangulated; every triangle of a face
+// gets the face's stiffness. NaN means "no annotation"; a stiffness that is
+// negative or infinite is kept as NaN too, with one warning for the file. Stiffness is
+// per face and is not scaled by the file's length unit: it is always N/m.
 #include <array>
+#include <cmath>
+#include <limits>
 #include <optional>
 
 #include "geometry/mesh_io_detail.hpp"
@@ -55,8 +62,10 @@ struct Element {
   std::size_t line = 0;
   // For the vertex element: which properties are x, y, z.
   std::array<int, 3> xyz{-1, -1, -1};
-  // For the face element: which property is the index list.
+  // For the face element: which property is the index list, and which
+  // the (scalar) stiffness, if any.
   int indices = -1;
+  int stiffness = -1;
 };
 
 enum class Encoding : uint8_t { ascii, le, be };
@@ -212,6 +221,12 @@ bool find_roles(Header& h, Failure& fail) {
           break;
         }
       }
+      for (std::size_t p = 0; p < el.props.size(); ++p) {
+        if (!el.props[p].list && el.props[p].name == "stiffness") {
+          el.stiffness = static_cast<int>(p);
+          break;
+        }
+      }
       if (el.indices < 0) {
         fail = {line_at(el.line), "the face element has no 'vertex_indices' list property"};
         return false;
@@ -237,7 +252,19 @@ class Collector {
 
   void vertex_value(int k, double x) { cur_[k] = x; }
   void end_vertex() { out_.vertices.push_back(cur_); }
-  void begin_face() { corners_.clear(); }
+  void begin_face() {
+    corners_.clear();
+    stiffness_ = std::numeric_limits<double>::quiet_NaN();
+  }
+  void face_stiffness(double k) {
+    if (std::isnan(k)) return;  // written for "no annotation": kept, silently
+    if (k >= 0 && is_finite(k)) {
+      stiffness_ = k;
+    } else {
+      ++bad_stiffness_;
+      if (first_bad_ == 0) first_bad_ = out_.triangle_stiffness.size() + 1;
+    }
+  }
   bool corner(long long i, const std::string& where, Failure& fail) {
     if (i < 0 || i >= static_cast<long long>(nv())) {
       fail = {where, "vertex index " + std::to_string(i) + " out of range (expected 0.." +
@@ -255,7 +282,17 @@ class Collector {
       return false;
     }
     add_fan(out_, corners_.data(), corners_.size());
+    if (annotated()) out_.triangle_stiffness.resize(out_.triangles.size(), stiffness_);
     return true;
+  }
+  bool annotated() const { return h_.elements[static_cast<std::size_t>(h_.face)].stiffness >= 0; }
+  // After the body: the one warning for values that are no stiffness.
+  void finish() {
+    if (bad_stiffness_ > 0)
+      out_.warnings.push_back(std::to_string(bad_stiffness_) +
+                              " face stiffness value(s) negative or infinite (first at "
+                              "triangle " + std::to_string(first_bad_) +
+                              "): kept as no annotation");
   }
   uint64_t nv() const { return h_.elements[static_cast<std::size_t>(h_.vertex)].count; }
 
@@ -264,16 +301,21 @@ class Collector {
   RawMesh& out_;
   Vec3 cur_ = Vec3::Zero();
   std::vector<uint32_t> corners_;
+  double stiffness_ = 0;
+  std::size_t bad_stiffness_ = 0, first_bad_ = 0;
 };
 
-// Which role a property plays: 0..2 a coordinate, 3 the face indices, -1 none.
+// Which role a property plays: 0..2 a coordinate, 3 the face indices, 4 the
+// face stiffness, -1 none.
+constexpr int kRoleIndices = 3, kRoleStiffness = 4;
 int role_of(const Header& h, std::size_t e, std::size_t p) {
   const Element& el = h.elements[e];
   if (static_cast<int>(e) == h.vertex) {
     for (int k = 0; k < 3; ++k)
       if (el.xyz[static_cast<std::size_t>(k)] == static_cast<int>(p)) return k;
   }
-  if (static_cast<int>(e) == h.face && el.indices == static_cast<int>(p)) return 3;
+  if (static_cast<int>(e) == h.face && el.indices == static_cast<int>(p)) return kRoleIndices;
+  if (static_cast<int>(e) == h.face && el.stiffness == static_cast<int>(p)) return kRoleStiffness;
   return -1;
 }
 
@@ -290,6 +332,7 @@ bool read_ascii_body(std::string_view b, const Header& h, RawMesh& out, Failure&
     if (el.props.empty()) continue;
     if (is_vertex) out.vertices.reserve(capacity_for(remaining, 6, el.count));
     if (is_face) out.triangles.reserve(capacity_for(remaining, 8, el.count));
+    if (is_face && c.annotated()) out.triangle_stiffness.reserve(capacity_for(remaining, 8, el.count));
     for (uint64_t i = 0; i < el.count; ++i) {
       if (is_face) c.begin_face();
       for (std::size_t p = 0; p < el.props.size(); ++p) {
@@ -315,6 +358,8 @@ bool read_ascii_body(std::string_view b, const Header& h, RawMesh& out, Failure&
               return false;
             }
             c.vertex_value(role, x);
+          } else if (role == kRoleStiffness) {
+            c.face_stiffness(x);
           }
           continue;
         }
@@ -328,19 +373,20 @@ bool read_ascii_body(std::string_view b, const Header& h, RawMesh& out, Failure&
           if (!ts.next(t)) return missing();
           long long v = 0;
           double x = 0;
-          if (role == 3 ? !parse_int(t, v) : !parse_double(t, x)) {
-            fail = {here(), std::string(role == 3 ? "expected a vertex index (an integer)"
+          if (role == kRoleIndices ? !parse_int(t, v) : !parse_double(t, x)) {
+            fail = {here(), std::string(role == kRoleIndices ? "expected a vertex index (an integer)"
                                                   : "expected a number") +
                                 " in list '" + std::string(pr.name) + "', found " + quoted(t)};
             return false;
           }
-          if (role == 3 && !c.corner(v, here(), fail)) return false;
+          if (role == kRoleIndices && !c.corner(v, here(), fail)) return false;
         }
       }
       if (is_vertex) c.end_vertex();
       if (is_face && !c.end_face(i, here(), fail)) return false;
     }
   }
+  c.finish();
   if (ts.next(t)) out.warnings.push_back("content after the last element, from " + here() + ", ignored");
   return true;
 }
@@ -356,6 +402,7 @@ class BinaryBody {
       const Element& el = h_.elements[e];
       if (!element(e, el)) return false;
     }
+    c_.finish();
     if (pos_ < b_.size()) {
       out_.warnings.push_back(std::to_string(b_.size() - pos_) +
                               " bytes after the last element (byte " + std::to_string(pos_) +
@@ -398,6 +445,8 @@ class BinaryBody {
     }
     if (is_vertex) out_.vertices.reserve(el.count);
     if (is_face) out_.triangles.reserve(capacity_for(remaining, min_record + 3, el.count));
+    if (is_face && c_.annotated())
+      out_.triangle_stiffness.reserve(capacity_for(remaining, min_record + 3, el.count));
     for (uint64_t i = 0; i < el.count; ++i) {
       if (is_face) c_.begin_face();
       for (std::size_t p = 0; p < el.props.size(); ++p) {
@@ -414,6 +463,8 @@ class BinaryBody {
               return false;
             }
             c_.vertex_value(role, x);
+          } else if (role == kRoleStiffness) {
+            c_.face_stiffness(real(pr.type));
           }
           pos_ += size_of(pr.type);
           continue;
@@ -435,7 +486,7 @@ class BinaryBody {
                                       std::to_string(b_.size() - pos_) + " left"};
           return false;
         }
-        if (role == 3) {
+        if (role == kRoleIndices) {
           for (long long k = 0; k < n; ++k) {
             if (!c_.corner(integer(pr.type), byte_at(pos_), fail_)) return false;
             pos_ += item;
@@ -513,13 +564,19 @@ void write_ply(const TriangleMesh& mesh, double s, std::string& out) {
   out += "element vertex " + std::to_string(mesh.vertices.size()) + "\n";
   out += "property double x\nproperty double y\nproperty double z\n";
   out += "element face " + std::to_string(mesh.triangles.size()) + "\n";
-  out += "property list uchar uint vertex_indices\nend_header\n";
-  out.reserve(out.size() + 24 * mesh.vertices.size() + 13 * mesh.triangles.size());
+  out += "property list uchar uint vertex_indices\n";
+  // The per-triangle stiffness (N/m, never scaled), when there is one per
+  // triangle; NaN ("none") is written as is and read back as NaN.
+  const bool annotated = !mesh.triangles.empty() && mesh.triangle_stiffness.size() == mesh.triangles.size();
+  if (annotated) out += "property double stiffness\n";
+  out += "end_header\n";
+  out.reserve(out.size() + 24 * mesh.vertices.size() + (annotated ? 21 : 13) * mesh.triangles.size());
   for (const Vec3& v : mesh.vertices)
     for (int k = 0; k < 3; ++k) store_le<double>(out, v[k] * s);
-  for (const Triangle& t : mesh.triangles) {
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
     store_le<uint8_t>(out, 3);
-    for (uint32_t i : t) store_le<uint32_t>(out, i);
+    for (uint32_t i : mesh.triangles[f]) store_le<uint32_t>(out, i);
+    if (annotated) store_le<double>(out, mesh.triangle_stiffness[f]);
   }
 }
 

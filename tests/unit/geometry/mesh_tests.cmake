@@ -3,7 +3,7 @@
 set(_mesh_data ${PROJECT_SOURCE_DIR}/tests/data/meshes)
 
 vfix_add_test(vfix_mesh_tests
-  SOURCES mesh_io_test.cpp mesh_clean_test.cpp mesh_roundtrip_test.cpp
+  SOURCES mesh_io_test.cpp mesh_clean_test.cpp mesh_roundtrip_test.cpp mesh_ply_stiffness_test.cpp
   LABELS geometry)
 target_compile_definitions(vfix_mesh_tests PRIVATE VFIX_MESH_DATA_DIR="${_mesh_data}")
 

@@ -138,6 +138,29 @@ TEST(Algorithm1, DampingOpposesVelocityWithTheHalfChosenByPosition) {
               Vector3d(0, 0, 10.0));
 }
 
+TEST(Algorithm1, NegativeHalfDampingOpposesMotionOutwardToo) {
+  vfix_vf_element el = element();
+  el.k_neg[2] = 1000.0;
+  el.b_neg[2] = 5.0;
+  // 2 mm inside and rising at 10 cm/s: the damper still takes the negative
+  // half (position decides) and opposes the motion:
+  // g = -1000 * (-0.002) - 5 * 0.1 = 2 - 0.5 = 1.5 N.
+  expect_near(element_force(el, Vector3d(0, 0, -0.002), Vector3d(0, 0, 0.1)),
+              Vector3d(0, 0, 1.5), 1e-12);
+}
+
+TEST(Algorithm1, BiasOnBothHalvesIsContinuousThroughZero) {
+  // The surface-following element: a+ = a- = -0.7 N, k- = 1000 N/m.
+  vfix_vf_element el = element();
+  el.a_pos[2] = el.a_neg[2] = -0.7;
+  el.k_neg[2] = 1000.0;
+  expect_near(element_force(el, Vector3d(0, 0, 1e-9), kRest), Vector3d(0, 0, -0.7), 1e-12);
+  expect_near(element_force(el, Vector3d(0, 0, 0.0), kRest), Vector3d(0, 0, -0.7), 1e-12);
+  // 2 mm in: -0.7 + 2 = 1.3 N out; at rest 0.7 mm in, nothing.
+  expect_near(element_force(el, Vector3d(0, 0, -0.002), kRest), Vector3d(0, 0, 1.3), 1e-12);
+  expect_near(element_force(el, Vector3d(0, 0, -0.0007), kRest), Vector3d::Zero(), 1e-12);
+}
+
 TEST(Algorithm1, BiasIsAddedPerHalf) {
   vfix_vf_element el = element();
   el.a_pos[2] = -0.7;  // surface following: hold contact from above
@@ -194,6 +217,64 @@ TEST(Algorithm1, RotatedFrameExpressesTheForceInW) {
               Vector3d(0, 1.2, 0), 1e-9);
 }
 
+TEST(Algorithm1, RotatedFrameSelectsHalvesAndDeadbandsInItsOwnAxes) {
+  // +90 deg about z: x_C = y_W, y_C = -x_W, z_C = z_W.
+  const Mat3 R_WC = Eigen::AngleAxisd(M_PI / 2, Vector3d::UnitZ()).toRotationMatrix();
+  vfix_vf_element el = element(R_WC, Vector3d(0, 0, 0));
+  el.k_pos[0] = 100.0;  // x_C, positive half
+  el.k_neg[0] = 900.0;
+  el.k_pos[1] = 800.0;
+  el.k_neg[1] = 200.0;  // y_C, negative half
+  el.deadband_pos[0] = 0.002;
+  el.deadband_neg[1] = 0.001;
+  // d_W = (0.004, 0.005, 0): e_C = R^T d = (0.005, -0.004, 0).
+  // x_C: 0.005 - 0.002 = 0.003 -> g_x = -100 * 0.003 = -0.3 N (along +y_W: -0.3 y_W)
+  // y_C: -0.004 + 0.001 = -0.003 -> g_y = -200 * (-0.003) = +0.6 N (along -x_W)
+  // f_W = R g = g_x x_C + g_y y_C = (-0.6, -0.3, 0).
+  expect_near(element_force(el, Vector3d(0.004, 0.005, 0), kRest), Vector3d(-0.6, -0.3, 0), 1e-12);
+}
+
+TEST(Algorithm1, MatchesTheDvrkControllerWithNegatedGains) {
+  // sawControllers' osaCartesianImpedanceController, per axis:
+  //   e = R^T (p - ForcePosition), v = R^T v; e > 0: e = max(e - |DB+|, 0),
+  //   F = P+ e + D+ v + Bias+; else e = min(e + |DB-|, 0), F = P- e + D- v + Bias-;
+  //   F_W = R F. With P = -k, D = -b, Bias = a it is Algorithm 1.
+  const Mat3 R = Eigen::AngleAxisd(1.1, Vector3d(-1, 3, 2).normalized()).toRotationMatrix();
+  const Vector3d c(0.01, -0.02, 0.03);
+  vfix_vf_element el = element(R, c);
+  double P_pos[3], P_neg[3], D_pos[3], D_neg[3];
+  for (int i = 0; i < 3; ++i) {
+    el.k_pos[i] = 100.0 * (i + 1);
+    el.k_neg[i] = 350.0 * (3 - i);
+    el.b_pos[i] = 1.5 * (i + 1);
+    el.b_neg[i] = 0.5 * (i + 2);
+    el.a_pos[i] = 0.1 * (i - 1);
+    el.a_neg[i] = -0.2 * i;
+    el.deadband_pos[i] = 0.001 * i;
+    el.deadband_neg[i] = 0.0015 * (2 - i);
+    P_pos[i] = -el.k_pos[i];
+    P_neg[i] = -el.k_neg[i];
+    D_pos[i] = -el.b_pos[i];
+    D_neg[i] = -el.b_neg[i];
+  }
+  for (int trial = 0; trial < 50; ++trial) {
+    const Vector3d p = c + 0.01 * Vector3d(std::sin(trial), std::cos(1.7 * trial), std::sin(2.3 * trial + 1));
+    const Vector3d v = 0.1 * Vector3d(std::cos(trial), std::sin(0.7 * trial), std::cos(3.1 * trial));
+    const Vector3d e = R.transpose() * (p - c), vc = R.transpose() * v;
+    Vector3d F;
+    for (int i = 0; i < 3; ++i) {
+      if (e[i] > 0) {
+        const double ei = std::max(e[i] - std::abs(el.deadband_pos[i]), 0.0);
+        F[i] = P_pos[i] * ei + D_pos[i] * vc[i] + el.a_pos[i];
+      } else {
+        const double ei = std::min(e[i] + std::abs(el.deadband_neg[i]), 0.0);
+        F[i] = P_neg[i] * ei + D_neg[i] * vc[i] + el.a_neg[i];
+      }
+    }
+    expect_near(element_force(el, p, v), R * F, 1e-12);
+  }
+}
+
 TEST(Algorithm1, IsotropicSymmetricElementIsASpringInAnyFrame) {
   // With the same gains on every axis and half, Algorithm 1 is the spring
   // -k (p - p_WC) - b v whatever Rc is: a property check on a generic
@@ -223,6 +304,36 @@ TEST(Render, SumsElements) {
   EXPECT_FALSE(r.saturated);
   EXPECT_NEAR(r.unsaturated_norm, std::sqrt(26.0), 1e-12);
   EXPECT_EQ(r.rejected, 0u);
+}
+
+TEST(Render, SumsThreeElementsInDifferentFrames) {
+  // A floor (z up), a wall rotated 90 deg about z (its z_C = +z_W too, but
+  // displaced), and a lateral rail along x_W (y both ways).
+  const Mat3 Rz = Eigen::AngleAxisd(M_PI / 2, Vector3d::UnitZ()).toRotationMatrix();
+  const Mat3 Rx = Eigen::AngleAxisd(-M_PI / 2, Vector3d::UnitX()).toRotationMatrix();  // z_C = +y_W
+  std::array<vfix_vf_element, 3> els{element(), element(Rz, Vector3d(0, 0, -0.001)),
+                                     element(Rx, Vector3d(0, 0.002, 0))};
+  els[0].k_neg[2] = 1000.0;            // floor at z = 0
+  els[0].a_pos[2] = els[0].a_neg[2] = -0.5;
+  els[1].k_neg[2] = 500.0;             // floor at z = -1 mm
+  els[2].k_pos[2] = els[2].k_neg[2] = 200.0;  // spring along y_W to y = 2 mm
+  // At (0, 0.005, -0.003):
+  //   floor 0: e_z = -0.003: -0.5 + 3 = 2.5 N along +z
+  //   floor 1: e_z = -0.002: 1.0 N along +z
+  //   rail: e along z_C = y_W: 0.003: -0.6 N along +y_W
+  const RenderResult r = render(els, Vector3d(0, 0.005, -0.003), kRest, 100.0);
+  expect_near(r.f_T_W, Vector3d(0, -0.6, 3.5), 1e-12);
+  EXPECT_EQ(r.rejected, 0u);
+}
+
+TEST(Render, SaturationAppliesToTheSumNotToEachElement) {
+  std::array<vfix_vf_element, 2> els{element(), element()};
+  els[0].a_neg[2] = 3.0;   // alone above the 2 N limit
+  els[1].a_neg[2] = -2.0;  // the sum: 1 N, under it
+  const RenderResult r = render(els, kRest, kRest, 2.0);
+  expect_near(r.f_T_W, Vector3d(0, 0, 1.0), 1e-12);
+  EXPECT_FALSE(r.saturated);
+  EXPECT_NEAR(r.unsaturated_norm, 1.0, 1e-12);
 }
 
 TEST(Render, NoElementsNoForce) {
