@@ -45,11 +45,19 @@ case "$cmd" in
   demo)
     ensure_packages
     build release
-    # The operator presses a circle into a wall at z = 0; the slave follows
-    # onto a soft plane placed where its 3 mm ball touches as the master does.
-    exec build/release/bin/vfix run --master sim_master --slave sim_slave --fixture wall \
-      --seconds 10 --set sim_master.trajectory=press \
-      --set "sim_slave.plane_point=0,0,-3mm" --set sim_slave.contact_stiffness=1000N/m
+    # The default scene: the silicone phantom and its ablation path. The
+    # operator strokes across the path; curve following (which carries
+    # surface following in its normal axis, as the paper's Fig. 6) holds the
+    # tool on the path within 2 mm of it, surface following elsewhere; the
+    # slave follows the master onto a plane under the phantom's top.
+    exec build/release/bin/vfix run --seconds 10 \
+      --model surface=assets/phantom.stl,units=mm \
+      --curve curve=assets/ablation-path.csv,units=mm,on=surface \
+      --fixture curve_following --fixture surface_following --combine priority \
+      --set sim_master.trajectory=line --set "sim_master.point_a=(10,31,13.5)mm" \
+      --set "sim_master.point_b=(50,29,13.5)mm" --set sim_master.period=8s \
+      --set "sim_slave.initial_position=(10,31,20)mm" --set "sim_slave.plane_point=(0,0,10)mm" \
+      --set sim_slave.contact_stiffness=1000N/m
     ;;
   test)
     ensure_packages

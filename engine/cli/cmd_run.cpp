@@ -4,6 +4,7 @@
 // The foundation's way to run a scene until the DSL lands: name the device
 // and fixture plugins, set their parameters with --set plugin.param=value,
 // run the haptic loop, print the rate report.
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -24,6 +25,7 @@
 #include "plugin/device_instance.hpp"
 #include "plugin/fixture_instance.hpp"
 #include "plugin/params.hpp"
+#include "render/composition.hpp"
 #include "scene/teleop_scene.hpp"
 
 namespace vfix::cli {
@@ -98,6 +100,8 @@ int cmd_run(int argc, char** argv) {
       {"master", true, false, "master device plugin (default sim_master)"},
       {"slave", true, false, "slave device plugin (default sim_slave; 'none' for no slave)"},
       {"fixture", true, true, "fixture plugin rendered on the master (repeatable)"},
+      {"combine", true, false,
+       "how the fixtures combine: sum (default) or priority (the first active one wins)"},
       {"model", true, true,
        "surface model NAME=FILE[,units=mm][,backend=vfix|embree|cgal] (repeatable)"},
       {"curve", true, true,
@@ -146,6 +150,10 @@ int cmd_run(int argc, char** argv) {
   SceneOptions scene_options;
   if (auto w = args->number("watchdog", 0.001, 10, &error)) scene_options.watchdog_s = *w;
   if (!error.empty()) return fail_usage(error);
+
+  const std::string combine = args->value("combine").value_or("sum");
+  if (combine != "sum" && combine != "priority")
+    return fail_usage("--combine '" + combine + "' is unknown (expected sum or priority)");
 
   Registry registry;
   load_plugins(registry, args->values("plugins"));
@@ -207,9 +215,29 @@ int cmd_run(int argc, char** argv) {
     (n.role == "master" ? master : slave) = std::move(d);
   }
 
-  std::vector<FixtureInstance*> fixture_ptrs;
-  for (auto& f : fixtures) fixture_ptrs.push_back(&f);
-  TeleopScene scene(*master, slave ? &*slave : nullptr, fixture_ptrs, scene_options);
+  // The fixtures, as the DSL will compose them: summed, or the first active
+  // one in the order given (curve following before surface following).
+  render::Composition composition;
+  std::vector<render::Composition::NodeId> leaves;
+  for (auto& f : fixtures) {
+    leaves.push_back(composition.leaf(
+        render::ElementSource{&f,
+                              [](void* self, const vfix_fixture_input& in, vfix_vf_element* out,
+                                 uint32_t capacity) noexcept {
+                                return static_cast<FixtureInstance*>(self)->evaluate(in, out,
+                                                                                     capacity);
+                              }},
+        std::string(f.name())));
+  }
+  if (combine == "priority") {
+    composition.priority(std::move(leaves));
+  } else {
+    composition.sum(std::move(leaves));
+  }
+  scene_options.max_elements =
+      std::max<uint32_t>(1, scene_options.max_elements_per_fixture *
+                                static_cast<uint32_t>(fixtures.size()));
+  TeleopScene scene(*master, slave ? &*slave : nullptr, composition, scene_options);
 
   std::unique_ptr<HapticLoop> loop;
   try {
