@@ -33,6 +33,7 @@ std::optional<Instance> Instance::create(const PluginEntry& entry, vfix_kind kin
     const vfix_param_desc& q = params.schema(i);
     if (q.type != VFIX_PARAM_MODEL && q.type != VFIX_PARAM_CURVE) continue;
     const char* wanted = params.value(i).string != nullptr ? params.value(i).string : "";
+    if (wanted[0] == '\0') continue;  // "" binds no model: the plugin decides if it may
     const vfix_model_kind kind_wanted =
         q.type == VFIX_PARAM_MODEL ? VFIX_MODEL_SURFACE : VFIX_MODEL_CURVE;
     const char* what = q.type == VFIX_PARAM_MODEL ? "surface" : "curve";

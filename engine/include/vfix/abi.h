@@ -67,7 +67,9 @@ typedef enum vfix_param_type {
 /* The parameter may be changed with set_param while the instance runs. */
 #define VFIX_PARAM_FLAG_RUNTIME 1u
 /* MODEL and CURVE parameters (ABI 1.1) carry the name of a scene model in
- * `string`, defaulting to `default_string`; they are never runtime. */
+ * `string`, defaulting to `default_string`; they are never runtime. The
+ * engine refuses to create a plugin whose non-empty name matches no model of
+ * that kind; "" binds none (for a model the plugin can do without). */
 
 typedef struct vfix_param_desc {
   const char *name;           /* snake_case, unique within the plugin */
