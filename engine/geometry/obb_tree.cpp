@@ -51,7 +51,7 @@ ObbTree::ObbTree(std::shared_ptr<const ClosestMesh> mesh) : mesh_(std::move(mesh
     centroids[t] = (c.v[0] + c.v[1] + c.v[2]) / 3;
     perm[t] = t;
   }
-  pairs_.reserve(n / kLeafSize + 1);
+  pairs_.reserve(2 * (n / kLeafSize) + 2);
   tris_.reserve(n);
   exact_.reserve(n);
   leaf_ids_.reserve(n);
@@ -165,9 +165,12 @@ uint32_t ObbTree::build(uint32_t pair, int lane, uint32_t begin, uint32_t end, s
     const uint32_t mid = begin + (end - begin) / 2;
     std::nth_element(perm.begin() + begin, perm.begin() + mid, perm.begin() + end,
                      [&](uint32_t a, uint32_t b) { return centroids[a][axis] < centroids[b][axis]; });
-    first = static_cast<uint32_t>(pairs_.size());
-    pairs_.emplace_back();
-    parent_.push_back(pair == kRoot ? kRoot : 2 * pair + static_cast<uint32_t>(lane));
+    // Heap order: this node's number (the root 1, node c's children 2c
+    // and 2c + 1) is the pair that holds its children.
+    first = pair == kRoot ? 1 : 2 * pair + static_cast<uint32_t>(lane);
+    if (first >= (1u << kCountShift)) throw std::length_error("ObbTree: deeper than 29 levels");
+    if (first >= pairs_.size()) pairs_.resize(first + 1);
+    ++pair_count_;
     d = std::max(build(first, 0, begin, mid, perm, centroids, level + 1),
                  build(first, 1, mid, end, perm, centroids, level + 1));
   }
@@ -281,10 +284,22 @@ bool ObbTree::beyond(const Tri& f, const Query& q) noexcept {
 }
 
 void ObbTree::test_leaf(uint32_t first, uint32_t count, Query& q) const noexcept {
+  // The float bound first, for the whole leaf; then the exact records of
+  // the survivors, whose loads are all asked for before the first is used.
+  uint32_t survivors[kLeafSize];
+  uint32_t m = 0;
   for (uint32_t i = first; i < first + count; ++i) {
     if (i == q.best_slot) continue;  // already the candidate
     const Tri& f = tris_[i];
     if (!f.exact_only && beyond(f, q)) continue;
+    const char* x = reinterpret_cast<const char*>(&exact_[i]);
+    __builtin_prefetch(x);
+    __builtin_prefetch(x + 64);
+    survivors[m++] = i;
+  }
+  for (uint32_t j = 0; j < m; ++j) {
+    const uint32_t i = survivors[j];
+    if (j > 0 && !tris_[i].exact_only && beyond(tris_[i], q)) continue;  // the limit may have shrunk
     const PointTriangleResult r = closest_on_triangle(q.p, exact_[i].rec);
     ++q.tested;
     if (r.dist2 < q.best.dist2) {
@@ -359,6 +374,13 @@ void ObbTree::climb(uint32_t s, Query& q) const noexcept {
   }
   uint32_t pair = leaf / 2;
   int lane = static_cast<int>(leaf % 2);
+  // The climb's pairs are the leaf's ancestors, pair >> k, each next to
+  // the pair of its sibling's children (heap order), which is where a
+  // descent into the sibling starts: ask for all of them at once.
+  for (uint32_t a = pair; a > 1; a >>= 1) {
+    const char* x = reinterpret_cast<const char*>(&pairs_[a & ~1u]);
+    for (int o = 0; o < 256; o += 64) __builtin_prefetch(x + o);
+  }
   test_leaf(child_first(pairs_[pair].child[lane]), child_count(pairs_[pair].child[lane]), q);
   while (true) {
     const NodePair& n = pairs_[pair];
@@ -367,10 +389,9 @@ void ObbTree::climb(uint32_t s, Query& q) const noexcept {
     const int sibling = 1 - lane;
     const uint32_t c = n.child[sibling];
     if (b[sibling] <= q.limit2) descend(child_first(c), child_count(c), b[sibling], q);
-    const uint32_t up = parent_[pair];
-    if (up == kRoot) break;
-    pair = up / 2;
-    lane = static_cast<int>(up % 2);
+    if (pair == 1) break;  // the root's children
+    lane = static_cast<int>(pair % 2);
+    pair /= 2;
   }
 }
 

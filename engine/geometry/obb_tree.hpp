@@ -44,7 +44,7 @@ class ObbTree {
   explicit ObbTree(std::shared_ptr<const ClosestMesh> mesh);
 
   const ClosestMesh& mesh() const noexcept { return *mesh_; }
-  size_t node_count() const noexcept { return 2 * pairs_.size() + 1; }
+  size_t node_count() const noexcept { return 2 * pair_count_ + 1; }
   uint32_t depth() const noexcept { return depth_; }
 
   // [thread-safe, real-time safe] Improves (best_t, best) to the nearest
@@ -139,8 +139,13 @@ class ObbTree {
   std::shared_ptr<const ClosestMesh> mesh_;
   Box root_box_{};
   uint32_t root_first_ = 0, root_count_ = 0;
+  // In heap order: pair c holds the two children (2c, 2c + 1) of node c
+  // (the root is node 1; pair 0 and the pairs below leaves are unused), so
+  // a node's ancestors are c >> k and a pair's neighbour in memory is its
+  // sibling's. Median splits keep the tree balanced: at least half the
+  // pairs are used.
   std::vector<NodePair> pairs_;
-  std::vector<uint32_t> parent_;     // per pair: 2 * pair + lane of its parent node (kRoot: the root's children)
+  size_t pair_count_ = 0;
   std::vector<Tri> tris_;            // per slot (triangles in leaf order, a leaf's consecutive)
   std::vector<Exact> exact_;         // per slot: the exact record
   std::vector<uint32_t> leaf_ids_;   // per slot: the mesh's triangle id
