@@ -21,26 +21,6 @@ constexpr uint32_t kNone = UINT32_MAX;
 
 }  // namespace
 
-ObbTree::Tri ObbTree::make_tri(const TriangleRecord& rec, uint32_t leaf) noexcept {
-  Tri f{};
-  bool finite = true;
-  for (int i = 0; i < 3; ++i) {
-    for (int k = 0; k < 3; ++k) {
-      f.v[i][k] = static_cast<float>(rec.v[i][k]);  // round to nearest
-      finite = finite && std::isfinite(f.v[i][k]);
-    }
-  }
-  f.nb[0] = f.nb[1] = f.nb[2] = kNone;
-  f.leaf = leaf;
-  // The float bound's rounding analysis (Query) needs a well-shaped
-  // triangle in float as well as in double.
-  const TriangleRecord rounded = make_triangle_record(Vec3(f.v[0][0], f.v[0][1], f.v[0][2]),
-                                                      Vec3(f.v[1][0], f.v[1][1], f.v[1][2]),
-                                                      Vec3(f.v[2][0], f.v[2][1], f.v[2][2]));
-  f.exact_only = !finite || rec.inv_area2 == 0 || rounded.inv_area2 == 0 || !std::isfinite(rounded.inv_area2);
-  return f;
-}
-
 ObbTree::ObbTree(std::shared_ptr<const ClosestMesh> mesh) : mesh_(std::move(mesh)) {
   const auto n = static_cast<uint32_t>(mesh_->triangle_count());
   if (n == 0) return;
@@ -51,18 +31,18 @@ ObbTree::ObbTree(std::shared_ptr<const ClosestMesh> mesh) : mesh_(std::move(mesh
     centroids[t] = (c.v[0] + c.v[1] + c.v[2]) / 3;
     perm[t] = t;
   }
-  pairs_.reserve(2 * (n / kLeafSize) + 2);
-  tris_.reserve(n);
-  exact_.reserve(n);
+  pairs_.reserve(n / kLeafSize + 1);
+  slots_.reserve(n);
   leaf_ids_.reserve(n);
+  slot_leaf_.reserve(n);
   slot_of_.assign(n, 0);
   depth_ = build(kRoot, 0, 0, n, perm, centroids, 1);
   const MeshTopology& topo = mesh_->topology();
-  for (size_t s = 0; s < tris_.size(); ++s) {
-    const uint32_t t = leaf_ids_[s];
+  for (Slot& s : slots_) {
+    const uint32_t t = leaf_ids_[static_cast<size_t>(&s - slots_.data())];
     for (int i = 0; i < 3; ++i) {
       const uint32_t nb = topo.neighbors[t][i];
-      tris_[s].nb[i] = nb == kNoNeighbor ? kNone : slot_of_[nb];
+      s.nb[i] = nb == kNoNeighbor ? kNone : slot_of_[nb];
     }
   }
   // Median splits: depth = ceil(log2(n / kLeafSize)) + 1 <= 32 for 32-bit
@@ -149,9 +129,9 @@ uint32_t ObbTree::build(uint32_t pair, int lane, uint32_t begin, uint32_t end, s
     count = end - begin;
     for (uint32_t i = begin; i < end; ++i) {
       slot_of_[perm[i]] = static_cast<uint32_t>(leaf_ids_.size());
+      slot_leaf_.push_back(pair == kRoot ? kRoot : 2 * pair + static_cast<uint32_t>(lane));
       leaf_ids_.push_back(perm[i]);
-      exact_.push_back(Exact{mesh_->corners(perm[i])});
-      tris_.push_back(make_tri(mesh_->corners(perm[i]), pair == kRoot ? kRoot : 2 * pair + static_cast<uint32_t>(lane)));
+      slots_.push_back(Slot{mesh_->corners(perm[i]), {kNone, kNone, kNone}});
     }
   } else {
     // Median split along the longest extent of the centroids.
@@ -165,12 +145,9 @@ uint32_t ObbTree::build(uint32_t pair, int lane, uint32_t begin, uint32_t end, s
     const uint32_t mid = begin + (end - begin) / 2;
     std::nth_element(perm.begin() + begin, perm.begin() + mid, perm.begin() + end,
                      [&](uint32_t a, uint32_t b) { return centroids[a][axis] < centroids[b][axis]; });
-    // Heap order: this node's number (the root 1, node c's children 2c
-    // and 2c + 1) is the pair that holds its children.
-    first = pair == kRoot ? 1 : 2 * pair + static_cast<uint32_t>(lane);
-    if (first >= (1u << kCountShift)) throw std::length_error("ObbTree: deeper than 29 levels");
-    if (first >= pairs_.size()) pairs_.resize(first + 1);
-    ++pair_count_;
+    first = static_cast<uint32_t>(pairs_.size());
+    pairs_.emplace_back();
+    parent_.push_back(pair == kRoot ? kRoot : 2 * pair + static_cast<uint32_t>(lane));
     d = std::max(build(first, 0, begin, mid, perm, centroids, level + 1),
                  build(first, 1, mid, end, perm, centroids, level + 1));
   }
@@ -189,37 +166,23 @@ uint32_t ObbTree::build(uint32_t pair, int lane, uint32_t begin, uint32_t end, s
 struct ObbTree::Query {
   const Vec3& p;
   double eps;
-  double delta;
   double radius;
   uint32_t best_slot;  // kNone: nothing yet
   PointTriangleResult& best;
   double limit2 = 0;
-  double tri_limit2 = 0;
   uint32_t tested = 0;
 
   Query(const ObbTree& tree, const Vec3& q, double r, uint32_t slot, PointTriangleResult& b)
       : p(q),
         // Rounding allowance of the box tests (see the header).
         eps(1e-14 * (tree.mesh_->max_abs_coordinate() + q.cwiseAbs().maxCoeff()) + 1e-300),
-        // Allowance of the float triangle bound (beyond()): the corners'
-        // rounding to float moves each point of the triangle by at most
-        // 2^-24 sqrt(3) M (1.03e-7 M), which the distance inherits; the
-        // bound's double arithmetic on those corners errs by less than
-        // ~10 u |p - a| / sin(smallest angle) <= 1e-12 (M + |p|) on the
-        // triangles it is used for (sin^2 >= kSliverSin2, in float too).
-        delta(2e-7 * tree.mesh_->max_abs_coordinate() + 1e-11 * (tree.mesh_->max_abs_coordinate() + q.cwiseAbs().maxCoeff()) + 1e-40),
         radius(r), best_slot(slot), best(b) {
     update_limit();
   }
   void update_limit() noexcept {
     const double d = std::min(radius, std::sqrt(best.dist2));
-    if (d < std::numeric_limits<double>::max()) {
-      limit2 = (1 + 1e-6) * (d + eps) * (d + eps);
-      const double t = std::sqrt(limit2) + delta;
-      tri_limit2 = (1 + 1e-9) * t * t;
-    } else {
-      limit2 = tri_limit2 = std::numeric_limits<double>::infinity();
-    }
+    limit2 = d < std::numeric_limits<double>::max() ? (1 + 1e-6) * (d + eps) * (d + eps)
+                                                     : std::numeric_limits<double>::infinity();
   }
 };
 
@@ -255,52 +218,10 @@ inline void ObbTree::bounds(const NodePair& n, const Vec3& p, double b2[2]) cons
 #endif
 }
 
-// A lower bound on the distance to the triangle of the float corners w:
-// with n = (w1 - w0) x (w2 - w0), the distance is at least that to the
-// triangle's plane, and at least sqrt(h^2 + s_k^2) with s_k the in-plane
-// distance beyond edge k's line (the triangle lies in the plane, inside
-// each edge's half-plane). Compared squared and scaled to avoid divisions:
-//   h^2 / |n|^2 + num_k^2 / (|e_k|^2 |n|^2)  >  tri_limit2.
-// tri_limit2 = (sqrt(limit2) + delta)^2 (1 + 1e-9) pads the float corners
-// and the arithmetic (Query). NaN or infinity compare false: not beyond.
-bool ObbTree::beyond(const Tri& f, const Query& q) noexcept {
-  const Vec3 a(f.v[0][0], f.v[0][1], f.v[0][2]);
-  const Vec3 b(f.v[1][0], f.v[1][1], f.v[1][2]);
-  const Vec3 c(f.v[2][0], f.v[2][1], f.v[2][2]);
-  const Vec3 ab = b - a, bc = c - b, ca = a - c;
-  const Vec3 n = ab.cross(c - a);
-  const double h = (q.p - a).dot(n);
-  const double h2 = h * h;
-  const double rhs = q.tri_limit2 * n.squaredNorm();
-  if (h2 > rhs) return true;
-  // Outward in-plane normal of edge k (from corner k): e_k x n.
-  auto edge = [&](const Vec3& corner, const Vec3& e) {
-    const double num = (q.p - corner).dot(e.cross(n));
-    if (!(num > 0)) return false;
-    const double e2 = e.squaredNorm();
-    return h2 * e2 + num * num > rhs * e2;
-  };
-  return edge(a, ab) || edge(b, bc) || edge(c, ca);
-}
-
 void ObbTree::test_leaf(uint32_t first, uint32_t count, Query& q) const noexcept {
-  // The float bound first, for the whole leaf; then the exact records of
-  // the survivors, whose loads are all asked for before the first is used.
-  uint32_t survivors[kLeafSize];
-  uint32_t m = 0;
   for (uint32_t i = first; i < first + count; ++i) {
     if (i == q.best_slot) continue;  // already the candidate
-    const Tri& f = tris_[i];
-    if (!f.exact_only && beyond(f, q)) continue;
-    const char* x = reinterpret_cast<const char*>(&exact_[i]);
-    __builtin_prefetch(x);
-    __builtin_prefetch(x + 64);
-    survivors[m++] = i;
-  }
-  for (uint32_t j = 0; j < m; ++j) {
-    const uint32_t i = survivors[j];
-    if (j > 0 && !tris_[i].exact_only && beyond(tris_[i], q)) continue;  // the limit may have shrunk
-    const PointTriangleResult r = closest_on_triangle(q.p, exact_[i].rec);
+    const PointTriangleResult r = closest_on_triangle(q.p, slots_[i].rec);
     ++q.tested;
     if (r.dist2 < q.best.dist2) {
       q.best = r;
@@ -322,9 +243,9 @@ void ObbTree::descend(uint32_t first, uint32_t count, double b2, Query& q) const
   // child's data as soon as it is pushed, so the far child's lines arrive
   // while the near one is searched.
   auto prefetch = [this](const Entry& e) {
-    const char* a = e.count > 0 ? reinterpret_cast<const char*>(&tris_[e.first])
+    const char* a = e.count > 0 ? reinterpret_cast<const char*>(&slots_[e.first])
                                 : reinterpret_cast<const char*>(&pairs_[e.first]);
-    const size_t bytes = e.count > 0 ? e.count * sizeof(Tri) : sizeof(NodePair);
+    const size_t bytes = e.count > 0 ? e.count * sizeof(Slot) : sizeof(NodePair);
     for (size_t o = 0; o < bytes; o += 64) __builtin_prefetch(a + o);
   };
   stack[sp++] = {first, count, b2};
@@ -352,7 +273,7 @@ void ObbTree::descend(uint32_t first, uint32_t count, double b2, Query& q) const
 }
 
 uint32_t ObbTree::nearest(const Vec3& p, double radius, uint32_t& best_t, PointTriangleResult& best) const noexcept {
-  if (tris_.empty()) return 0;
+  if (slots_.empty()) return 0;
   Query q(*this, p, radius, best_t < slot_of_.size() ? slot_of_[best_t] : kNone, best);
   double s = 0;
   for (int k = 0; k < 3; ++k) {
@@ -367,20 +288,13 @@ uint32_t ObbTree::nearest(const Vec3& p, double radius, uint32_t& best_t, PointT
 // Every triangle is in slot s's leaf or below a sibling of one of the
 // leaf's ancestors: test the leaf, then each sibling on the way up.
 void ObbTree::climb(uint32_t s, Query& q) const noexcept {
-  const uint32_t leaf = tris_[s].leaf;
+  const uint32_t leaf = slot_leaf_[s];
   if (leaf == kRoot) {  // the whole tree is one leaf
     test_leaf(root_first_, root_count_, q);
     return;
   }
   uint32_t pair = leaf / 2;
   int lane = static_cast<int>(leaf % 2);
-  // The climb's pairs are the leaf's ancestors, pair >> k, each next to
-  // the pair of its sibling's children (heap order), which is where a
-  // descent into the sibling starts: ask for all of them at once.
-  for (uint32_t a = pair; a > 1; a >>= 1) {
-    const char* x = reinterpret_cast<const char*>(&pairs_[a & ~1u]);
-    for (int o = 0; o < 256; o += 64) __builtin_prefetch(x + o);
-  }
   test_leaf(child_first(pairs_[pair].child[lane]), child_count(pairs_[pair].child[lane]), q);
   while (true) {
     const NodePair& n = pairs_[pair];
@@ -389,14 +303,15 @@ void ObbTree::climb(uint32_t s, Query& q) const noexcept {
     const int sibling = 1 - lane;
     const uint32_t c = n.child[sibling];
     if (b[sibling] <= q.limit2) descend(child_first(c), child_count(c), b[sibling], q);
-    if (pair == 1) break;  // the root's children
-    lane = static_cast<int>(pair % 2);
-    pair /= 2;
+    const uint32_t up = parent_[pair];
+    if (up == kRoot) break;
+    pair = up / 2;
+    lane = static_cast<int>(up % 2);
   }
 }
 
 uint32_t ObbTree::search_from(const Vec3& p, uint32_t& best_t, PointTriangleResult& best) const noexcept {
-  if (tris_.empty()) return 0;
+  if (slots_.empty()) return 0;
   if (best_t >= slot_of_.size()) return nearest(p, std::numeric_limits<double>::infinity(), best_t, best);
   Query q(*this, p, std::numeric_limits<double>::infinity(), slot_of_[best_t], best);
   climb(q.best_slot, q);
@@ -406,25 +321,20 @@ uint32_t ObbTree::search_from(const Vec3& p, uint32_t& best_t, PointTriangleResu
 
 // Point location by walking: step across the edge on whose far side the
 // query's projection onto the current triangle's plane lies (the most
-// negative barycentric), until the projection is inside. One line (the
-// float record) and a few dot products per step; no exact tests on the
-// way (the search certifies whatever it finds).
+// negative barycentric), until the projection is inside. One neighbour
+// load and two dot products per step; no exact tests on the way.
 int ObbTree::locate(const Vec3& p, uint32_t& s, int max_steps) const noexcept {
   int steps = 0;
   uint32_t prev = kNone;
   while (steps < max_steps) {
-    const Tri& cur = tris_[s];
-    if (cur.exact_only) break;  // sliver: no reliable plane
-    const Vec3 a(cur.v[0][0], cur.v[0][1], cur.v[0][2]);
-    const Vec3 ab = Vec3(cur.v[1][0], cur.v[1][1], cur.v[1][2]) - a;
-    const Vec3 ac = Vec3(cur.v[2][0], cur.v[2][1], cur.v[2][2]) - a;
-    const Vec3 ap = p - a;
-    const double d00 = ab.squaredNorm(), d01 = ab.dot(ac), d11 = ac.squaredNorm();
-    const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-    // Barycentrics times the (positive) squared area.
-    const double v = d11 * d1 - d01 * d2;
-    const double w = d00 * d2 - d01 * d1;
-    const double u = (d00 * d11 - d01 * d01) - v - w;
+    const Slot& cur = slots_[s];
+    const TriangleRecord& t = cur.rec;
+    if (t.inv_area2 == 0) break;  // sliver: no reliable plane
+    const Vec3 ap = p - t.v[0];
+    const double d1 = (t.v[1] - t.v[0]).dot(ap), d2 = (t.v[2] - t.v[0]).dot(ap);
+    const double v = (t.d11 * d1 - t.d01 * d2) * t.inv_area2;
+    const double w = (t.d00 * d2 - t.d01 * d1) * t.inv_area2;
+    const double u = 1 - v - w;
     // Edge opposite the most negative coordinate: a -> edge 1, b -> 2, c -> 0.
     int e;
     if (u <= v && u <= w) e = u < 0 ? 1 : -1;
@@ -443,10 +353,10 @@ int ObbTree::locate(const Vec3& p, uint32_t& s, int max_steps) const noexcept {
 ObbTree::Refined ObbTree::refine(const Vec3& p, uint32_t& t, PointTriangleResult& r,
                                  int max_walk_steps) const noexcept {
   Refined out;
-  if (tris_.empty() || t >= slot_of_.size()) return out;
+  if (slots_.empty() || t >= slot_of_.size()) return out;
   uint32_t s = slot_of_[t];
   out.walk_steps = locate(p, s, max_walk_steps);
-  r = closest_on_triangle(p, exact_[s].rec);
+  r = closest_on_triangle(p, slots_[s].rec);
   Query q(*this, p, std::numeric_limits<double>::infinity(), s, r);
   climb(s, q);
   out.corrected = q.best_slot != s;

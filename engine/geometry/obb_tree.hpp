@@ -44,7 +44,7 @@ class ObbTree {
   explicit ObbTree(std::shared_ptr<const ClosestMesh> mesh);
 
   const ClosestMesh& mesh() const noexcept { return *mesh_; }
-  size_t node_count() const noexcept { return 2 * pair_count_ + 1; }
+  size_t node_count() const noexcept { return 2 * pairs_.size() + 1; }
   uint32_t depth() const noexcept { return depth_; }
 
   // [thread-safe, real-time safe] Improves (best_t, best) to the nearest
@@ -65,7 +65,7 @@ class ObbTree {
 
   // [thread-safe, real-time safe] ClosestMesh::test, from the tree's copy.
   PointTriangleResult test(uint32_t t, const Vec3& p) const noexcept {
-    return closest_on_triangle(p, exact_[slot_of_[t]].rec);
+    return closest_on_triangle(p, slots_[slot_of_[t]].rec);
   }
 
   // [thread-safe, real-time safe] The coherent query's core
@@ -103,31 +103,17 @@ class ObbTree {
   static constexpr uint32_t kCountShift = 29;
   static uint32_t child_first(uint32_t c) noexcept { return c & ((1u << kCountShift) - 1); }
   static uint32_t child_count(uint32_t c) noexcept { return c >> kCountShift; }
-  // One triangle in the tree's order, in two records. Tri (one cache
-  // line) is what the walk and the search read: the corners rounded to
-  // float, the neighbours, the leaf. From it the search computes a lower
-  // bound on the triangle's exact distance (beyond()), so that the exact
-  // record (Exact, two lines, double) loads only for triangles that may be
-  // nearer than the best so far: near the answer's neighbours the bound is
-  // ~1e-4 of d away from d, the float rounding ~1e-6.
-  struct alignas(64) Tri {
-    float v[3][3];       // corners, rounded to nearest float
-    uint32_t nb[3];      // slot across edge i (manifold edges), else kNone
-    uint32_t leaf;       // 2 * pair + lane of its leaf (kRoot: the root is a leaf)
-    uint32_t exact_only; // 1: a sliver (in double or in float): no float bound, no walk across it
-    uint32_t pad[2];
-  };
-  static_assert(sizeof(Tri) == 64);
-  struct alignas(64) Exact {
+  // One triangle in the tree's order: its record and its neighbours as
+  // slots, two cache lines.
+  struct alignas(64) Slot {
     TriangleRecord rec;
+    uint32_t nb[3];  // slot across edge i (manifold edges), else kNone
   };
-  static_assert(sizeof(Exact) == 128);
+  static_assert(sizeof(Slot) == 128);
   struct Query;
 
   void bounds(const NodePair& n, const Vec3& p, double b2[2]) const noexcept;
   void test_leaf(uint32_t first, uint32_t count, Query& q) const noexcept;
-  static bool beyond(const Tri& f, const Query& q) noexcept;
-  static Tri make_tri(const TriangleRecord& rec, uint32_t leaf) noexcept;
   int locate(const Vec3& p, uint32_t& s, int max_steps) const noexcept;
   void climb(uint32_t s, Query& q) const noexcept;
   void descend(uint32_t first, uint32_t count, double b2, Query& q) const noexcept;
@@ -139,16 +125,11 @@ class ObbTree {
   std::shared_ptr<const ClosestMesh> mesh_;
   Box root_box_{};
   uint32_t root_first_ = 0, root_count_ = 0;
-  // In heap order: pair c holds the two children (2c, 2c + 1) of node c
-  // (the root is node 1; pair 0 and the pairs below leaves are unused), so
-  // a node's ancestors are c >> k and a pair's neighbour in memory is its
-  // sibling's. Median splits keep the tree balanced: at least half the
-  // pairs are used.
   std::vector<NodePair> pairs_;
-  size_t pair_count_ = 0;
-  std::vector<Tri> tris_;            // per slot (triangles in leaf order, a leaf's consecutive)
-  std::vector<Exact> exact_;         // per slot: the exact record
+  std::vector<uint32_t> parent_;     // per pair: 2 * pair + lane of its parent node (kRoot: the root's children)
+  std::vector<Slot> slots_;          // triangles in leaf order (a leaf's are consecutive)
   std::vector<uint32_t> leaf_ids_;   // per slot: the mesh's triangle id
+  std::vector<uint32_t> slot_leaf_;  // per slot: 2 * pair + lane of its leaf (kRoot: the root is a leaf)
   std::vector<uint32_t> slot_of_;    // per triangle id: its slot
   uint32_t depth_ = 0;
 };
