@@ -39,6 +39,7 @@ add_subdirectory(unit/geometry)
 add_subdirectory(plugins)
 add_subdirectory(sim)
 add_subdirectory(integration)
+add_subdirectory(conform)
 
 # What the TSan preset builds: only the tests labelled "concurrency".
 get_property(_vfix_concurrency GLOBAL PROPERTY VFIX_CONCURRENCY_TESTS)

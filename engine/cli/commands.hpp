@@ -7,5 +7,6 @@ namespace vfix::cli {
 int cmd_run(int argc, char** argv);
 int cmd_plugins(int argc, char** argv);
 int cmd_mesh(int argc, char** argv);
+int cmd_conform(int argc, char** argv);
 
 }  // namespace vfix::cli

@@ -18,6 +18,7 @@ void print_help() {
       "  run       run a scene: devices, fixtures and the haptic loop, then print the rate report\n"
       "  plugins   list the plugins found on the plugin path, with their parameters\n"
       "  mesh      mesh info FILE: load a mesh (STL, OBJ, PLY, OFF) and report or refuse it\n"
+      "  conform   run the conformance suite on plugin files (PLUGIN.so...)\n"
       "  version   print the version\n"
       "\n"
       "`vfix <command> --help` describes a command's options.\n",
@@ -36,6 +37,7 @@ int main(int argc, char** argv) {
   if (cmd == "run") return vfix::cli::cmd_run(argc, argv);
   if (cmd == "plugins") return vfix::cli::cmd_plugins(argc, argv);
   if (cmd == "mesh") return vfix::cli::cmd_mesh(argc, argv);
+  if (cmd == "conform") return vfix::cli::cmd_conform(argc, argv);
   if (cmd == "version" || cmd == "--version") {
     std::printf("vfix %s\n", vfix::version());
     return 0;

@@ -1,0 +1,26 @@
+// How `vfix conform` was asked to run.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace vfix::conform {
+
+// Strictness levels (docs/conformance.md):
+//   0  loads: descriptor-valid and create-destroy only
+//   1  the documented CI minimum: every check; timing only WARNs
+//   2  --strict: every check, and a timing over budget FAILs
+inline constexpr int kMaxLevel = 2;
+inline constexpr int kCiLevel = 1;
+
+struct Options {
+  int level = kCiLevel;
+  bool strict() const noexcept { return level >= 2; }
+  uint64_t seed = 0;
+  double budget_us = 20.0;      // timing: p99 of one evaluate
+  double timeout_s = 30.0;      // per check, child process included
+  std::vector<std::string> checks;  // ids to run; empty: all of the level
+};
+
+}  // namespace vfix::conform

@@ -1,0 +1,98 @@
+#include "conform/suite.hpp"
+
+#include <algorithm>
+#include <chrono>
+
+#include "conform/runner.hpp"
+#include "core/rt_guard.hpp"
+
+namespace vfix::conform {
+namespace {
+
+bool selected(const Options& o, const Check& c) {
+  return o.checks.empty() || std::find(o.checks.begin(), o.checks.end(), c.id) != o.checks.end();
+}
+
+CheckResult run_one(const Check& check, const std::filesystem::path& file, const Options& options,
+                    const Reference& ref) {
+  CheckResult r = run_in_child(
+      [&]() -> CheckResult {
+        std::string error;
+        std::unique_ptr<Subject> s = Subject::load(file, ref, &error);
+        if (s == nullptr) return CheckResult::fail("refused by the loader: " + error);
+        const Context ctx{options, ref, *s};
+        return check.run(ctx);
+      },
+      options.timeout_s);
+  if (check.randomised && r.status == Status::kFail && r.detail.find("--seed") == std::string::npos)
+    r.detail += " (replay with --seed " + std::to_string(options.seed) + ")";
+  return r;
+}
+
+}  // namespace
+
+int Report::count(Status s) const {
+  int n = 0;
+  for (const PluginReport& p : plugins)
+    for (const CheckOutcome& o : p.outcomes) n += o.result.status == s ? 1 : 0;
+  return n;
+}
+
+int Report::exit_code() const {
+  if (count(Status::kFail) > 0) return 1;
+  if (options.strict() && count(Status::kWarn) > 0) return 1;
+  return 0;
+}
+
+Report run_suite(const std::vector<std::filesystem::path>& files, const Options& options,
+                 const Reference& ref, const Progress& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  Report report;
+  report.options = options;
+  report.mesh_file = ref.mesh_file;
+  report.curve_file = ref.curve_file;
+  const rt::Features f = rt::features();
+  report.count_allocations = f.allocations;
+  report.count_locks = f.locks;
+  report.count_throws = f.throws;
+
+  const std::span<const Check> checks = all_checks();
+  for (const std::filesystem::path& file : files) {
+    PluginReport pr;
+    pr.file = file;
+    pr.name = file.stem().string();
+    auto emit = [&](const Check& c, CheckResult r) {
+      pr.outcomes.push_back({&c, std::move(r)});
+      if (progress) progress(pr, pr.outcomes.back());
+    };
+    // descriptor-valid always runs: it tells the kind.
+    const Check& first = checks.front();
+    CheckResult probe = run_one(first, file, options, ref);
+    if (const std::string* n = probe.find_note("name")) pr.name = *n;
+    if (const std::string* k = probe.find_note("kind")) pr.kind = *k;
+    if (const std::string* v = probe.find_note("version")) pr.version = *v;
+    const bool loaded = probe.status == Status::kPass;
+    const std::string probe_detail = probe.detail;
+    if (selected(options, first)) emit(first, std::move(probe));
+    for (const Check& c : checks.subspan(1)) {
+      if (!selected(options, c)) continue;
+      if (c.level > options.level) {
+        emit(c, CheckResult::skip("a level " + std::to_string(c.level) + " check (this run is level " +
+                                  std::to_string(options.level) + ")"));
+      } else if (!loaded) {
+        emit(c, CheckResult::skip("descriptor-valid failed: " + probe_detail));
+      } else if (!c.devices && pr.kind != "fixture") {
+        emit(c, CheckResult::skip("a fixture check; a " + pr.kind +
+                                  " plugin gets descriptor-valid, create-destroy and "
+                                  "rejects-out-of-range"));
+      } else {
+        emit(c, run_one(c, file, options, ref));
+      }
+    }
+    report.plugins.push_back(std::move(pr));
+  }
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return report;
+}
+
+}  // namespace vfix::conform

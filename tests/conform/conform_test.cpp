@@ -1,0 +1,203 @@
+// `vfix conform` as CI runs it: every bundled plugin passes at level 1, and
+// each deliberately faulty fixture fails exactly the check it was written
+// to fail, with every other check PASS, WARN or SKIP.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <map>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "run_vfix.hpp"
+
+namespace {
+
+using vfix::test::Result;
+using vfix::test::run;
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= s.size()) {
+    const std::size_t end = s.find(sep, start);
+    const std::string item = s.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    if (!item.empty()) out.push_back(item);
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  return out;
+}
+
+// check id -> result, from --json output (one plugin).
+std::map<std::string, std::string> results(const std::string& json) {
+  std::map<std::string, std::string> out;
+  const std::regex re("\"id\": \"([a-z-]+)\",\\s*\"result\": \"([A-Z]+)\"");
+  for (auto it = std::sregex_iterator(json.begin(), json.end(), re); it != std::sregex_iterator(); ++it)
+    out[(*it)[1]] = (*it)[2];
+  return out;
+}
+
+bool json_flag(const std::string& json, const std::string& key) {
+  return json.find("\"" + key + "\": true") != std::string::npos;
+}
+
+std::string quoted(const std::string& path) { return "'" + path + "'"; }
+
+std::string faulty(const std::string& name) {
+  return std::string(VFIX_CONFORM_FAULTY_DIR) + "/faulty_" + name + ".so";
+}
+
+constexpr std::size_t kChecks = 11;
+
+// ---------------------------------------------------------------------------
+
+class Bundled : public testing::TestWithParam<std::string> {};
+
+TEST_P(Bundled, PassesLevelOne) {
+  const Result r = run("conform " + quoted(GetParam()) + " --json");
+  const auto res = results(r.out);
+  ASSERT_EQ(res.size(), kChecks) << r.out;
+  for (const auto& [id, status] : res)
+    EXPECT_NE(status, "FAIL") << id << " fails on " << GetParam() << "\n" << r.out;
+  EXPECT_EQ(r.code, 0) << r.out;
+}
+
+std::vector<std::string> bundled() { return split(VFIX_CONFORM_BUNDLED, '|'); }
+
+std::string stem(const testing::TestParamInfo<std::string>& info) {
+  return std::filesystem::path(info.param).stem().string();
+}
+
+INSTANTIATE_TEST_SUITE_P(Plugins, Bundled, testing::ValuesIn(bundled()), stem);
+
+// ---------------------------------------------------------------------------
+
+struct Fault {
+  std::string plugin;  // tests/conform/faulty/<plugin>.cpp
+  std::string check;   // the one check that must FAIL
+  std::string extra;   // options
+};
+
+// ctest names the cases by plugin, not by bytes.
+void PrintTo(const Fault& f, std::ostream* os) { *os << f.plugin; }
+
+class Faulty : public testing::TestWithParam<Fault> {};
+
+TEST_P(Faulty, FailsExactlyItsCheck) {
+  const Fault& f = GetParam();
+  const Result r = run("conform " + quoted(faulty(f.plugin)) + " --json " + f.extra);
+  const auto res = results(r.out);
+  ASSERT_EQ(res.size(), kChecks) << r.out;
+  // Under sanitizers the rt guard counts allocations only: a lock is then
+  // out of its sight, and the check WARNs that it could not look.
+  const bool unseen = f.plugin == "realtime_lock" && !json_flag(r.out, "locks");
+  for (const auto& [id, status] : res) {
+    if (id == f.check && !unseen) {
+      EXPECT_EQ(status, "FAIL") << id << "\n" << r.out;
+    } else if (id == f.check) {
+      EXPECT_EQ(status, "WARN") << id << " (locks are not counted in this build)\n" << r.out;
+    } else {
+      EXPECT_NE(status, "FAIL") << id << " fails too on " << f.plugin << "\n" << r.out;
+    }
+  }
+  EXPECT_EQ(r.code, unseen ? 0 : 1) << r.out;
+}
+
+const Fault kFaults[] = {
+    {"create_destroy", "create-destroy", ""},
+    {"rejects_out_of_range", "rejects-out-of-range", ""},
+    {"realtime_alloc", "realtime-evaluate", ""},
+    {"realtime_lock", "realtime-evaluate", ""},
+    {"realtime_throw", "realtime-evaluate", ""},
+    {"finite_output", "finite-output", ""},
+    {"force_limit", "force-limit", ""},
+    {"deterministic", "deterministic", ""},
+    {"continuous", "continuous", ""},
+    {"passive", "passive", ""},
+    {"timing", "timing", "--strict"},
+    {"param_thread_safety", "param-thread-safety", ""},
+    {"crash", "finite-output", ""},
+    {"hang", "finite-output", "--timeout 2"},
+};
+
+INSTANTIATE_TEST_SUITE_P(Plugins, Faulty, testing::ValuesIn(kFaults),
+                         [](const testing::TestParamInfo<Fault>& i) { return i.param.plugin; });
+
+// ---------------------------------------------------------------------------
+
+TEST(Conform, TimingOverBudgetOnlyWarnsBelowStrict) {
+  const Result r = run("conform " + quoted(faulty("timing")) + " --json --check timing");
+  const auto res = results(r.out);
+  ASSERT_EQ(res.size(), 1u) << r.out;
+  EXPECT_EQ(res.at("timing"), "WARN") << r.out;
+  EXPECT_EQ(r.code, 0) << r.out;
+}
+
+TEST(Conform, CrashAndHangAreNamed) {
+  const Result crash = run("conform " + quoted(faulty("crash")) + " --check finite-output");
+  EXPECT_EQ(crash.code, 1) << crash.out;
+  EXPECT_NE(crash.out.find("crashed"), std::string::npos) << crash.out;
+  const Result hang = run("conform " + quoted(faulty("hang")) + " --check finite-output --timeout 1");
+  EXPECT_EQ(hang.code, 1) << hang.out;
+  EXPECT_NE(hang.out.find("timed out after 1 s"), std::string::npos) << hang.out;
+}
+
+TEST(Conform, LoaderRefusalIsADescriptorFailureAndTheRestSkip) {
+  const std::string broken = std::string(VFIX_CONFORM_BROKEN_DIR) + "/broken_schema_range.so";
+  const Result r = run("conform " + quoted(broken) + " --json");
+  const auto res = results(r.out);
+  ASSERT_EQ(res.size(), kChecks) << r.out;
+  EXPECT_EQ(res.at("descriptor-valid"), "FAIL") << r.out;
+  for (const auto& [id, status] : res) {
+    if (id != "descriptor-valid") {
+      EXPECT_EQ(status, "SKIP") << id << "\n" << r.out;
+    }
+  }
+  EXPECT_NE(r.out.find("refused by the loader"), std::string::npos) << r.out;
+  EXPECT_EQ(r.code, 1);
+}
+
+TEST(Conform, ARandomisedFailureNamesTheSeedThatReplaysIt) {
+  const Result r = run("conform " + quoted(faulty("create_destroy")) + " --seed 4242 --check create-destroy");
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("--seed 4242"), std::string::npos) << r.out;
+  // The same seed gives the same report.
+  const Result again = run("conform " + quoted(faulty("create_destroy")) + " --seed 4242 --check create-destroy");
+  const auto line = [](const std::string& s) { return s.substr(s.find("create-destroy")); };
+  EXPECT_EQ(line(r.out).substr(0, 200), line(again.out).substr(0, 200));
+}
+
+TEST(Conform, LevelZeroRunsOnlyTheLoadChecks) {
+  const Result r = run("conform " + quoted(faulty("passive")) + " --json --level 0");
+  const auto res = results(r.out);
+  ASSERT_EQ(res.size(), kChecks) << r.out;
+  EXPECT_EQ(res.at("descriptor-valid"), "PASS");
+  EXPECT_EQ(res.at("create-destroy"), "PASS");
+  EXPECT_EQ(res.at("passive"), "SKIP");
+  EXPECT_EQ(r.code, 0) << r.out;
+}
+
+TEST(Conform, TextReportIsATable) {
+  const Result r = run("conform " + quoted(faulty("continuous")) + " --check continuous --check force-limit");
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("plugin"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("faulty_continuous  continuous"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("FAIL"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("1 PASS, 1 FAIL"), std::string::npos) << r.out;
+}
+
+TEST(Conform, UsageErrors) {
+  EXPECT_EQ(run("conform").code, 2);
+  const Result unknown = run("conform " + quoted(faulty("passive")) + " --check pasive");
+  EXPECT_EQ(unknown.code, 2);
+  EXPECT_NE(unknown.out.find("did you mean 'passive'"), std::string::npos) << unknown.out;
+  EXPECT_EQ(run("conform /nonexistent/plugin.so").code, 2);
+  EXPECT_EQ(run("conform " + quoted(faulty("passive")) + " --level 7").code, 2);
+  EXPECT_EQ(run("conform " + quoted(faulty("passive")) + " --mesh x.stl").code, 2);
+  const Result list = run("conform --list");
+  EXPECT_EQ(list.code, 0);
+  EXPECT_NE(list.out.find("param-thread-safety"), std::string::npos) << list.out;
+}
+
+}  // namespace
