@@ -33,8 +33,9 @@ constexpr std::array<Check, 11> kChecks = {{
      "Two fresh instances fed the same input sequence return bitwise-equal elements.", 1, false,
      true, &check_deterministic},
     {"continuous",
-     "Along small steps at rest the rendered force changes by at most the declared stiffness "
-     "times the step, except where a fixture flagged ENGAGES changes its element count.",
+     "Along small steps at rest the rendered force changes in size by at most the declared "
+     "stiffness times the step (and turns by at most 15 degrees), except where a fixture flagged "
+     "ENGAGES changes its element count.",
      1, false, true, &check_continuous},
     {"passive",
      "Around closed paths near the surface, the curve and the origin, at 10 mm/s and 1 kHz, the "

@@ -4,15 +4,23 @@
 // along the straight lines through the surface, across the curve and
 // through the origin (kStep), around the closed loops (10 um steps), and on
 // random walks from the workspace samples (kStep). Algorithm 1 renders each
-// step's elements with a limit too large to saturate, and each change of
-// force must satisfy
-//   |df| <= 1.5 * n * max_stiffness * |dp| + 0.01 N,
-// n the larger element count of the two steps (each element's spring is
+// step's elements with a limit too large to saturate. With
+//   L = 1.5 * n * max_stiffness * |dp| + 0.01 N
+// (n the larger element count of the two steps: each element's spring is
 // Lipschitz in max_stiffness; the 1.5 covers a frame turning on a curved
 // model, |e|/radius up to one half; 10 mN is below what a hand on a master
-// tells apart). Steps where the element count changes are exempt only for
-// a fixture that declared VFIX_FIXTURE_FLAG_ENGAGES. The worst ratio of
-// |df| to the bound is reported.
+// tells apart), each step must keep
+//   | |f1| - |f0| |  <= L                         (magnitude)
+//   |df across f0|   <= L + sin(15 deg) min(|f0|, |f1|)   (direction)
+// so a force may turn by up to 15 degrees in one step (a hand tells force
+// directions apart only some tens of degrees apart; a closest-point frame
+// turns that fast where it blends the pseudonormal into the distance
+// gradient at a facet edge) but not change its size. Steps where the
+// element count changes are exempt only for a fixture that declared
+// VFIX_FIXTURE_FLAG_ENGAGES. The worst ratio to the bound is reported.
+#include <algorithm>
+#include <cmath>
+
 #include "conform/check.hpp"
 #include "conform/probe.hpp"
 #include "conform/rng.hpp"
@@ -24,6 +32,17 @@ constexpr int kWalks = 64;
 constexpr int kWalkSteps = 60;
 constexpr double kSlack = 1.5;
 constexpr double kAbsTolerance = 0.01;  // N
+constexpr double kSinTurn = 0.25881904510252074;  // sin(15 degrees)
+
+// The larger of the magnitude and direction ratios to their bounds.
+double step_ratio(const Vec3& f0, const Vec3& f1, double lipschitz) {
+  const double m0 = f0.norm(), m1 = f1.norm();
+  const double magnitude = std::abs(m1 - m0) / lipschitz;
+  const Vec3 df = f1 - f0;
+  const Vec3 across = m0 > 0 ? Vec3(df - df.dot(f0 / m0) * (f0 / m0)) : df;
+  const double direction = across.norm() / (lipschitz + kSinTurn * std::min(m0, m1));
+  return std::max(magnitude, direction);
+}
 
 }  // namespace
 
@@ -68,11 +87,10 @@ CheckResult check_continuous(const Context& c) {
       } else {
         const double n = std::max({now.n, prev.n, 1u});
         const double dp = (p - path.points[i - 1]).norm();
-        const double df = (f_now - f_prev).norm();
-        const double bound = kSlack * n * info.max_stiffness * dp + kAbsTolerance;
-        if (df / bound > worst) {
-          worst = df / bound;
-          worst_df = df;
+        const double ratio = step_ratio(f_prev, f_now, kSlack * n * info.max_stiffness * dp + kAbsTolerance);
+        if (ratio > worst) {
+          worst = ratio;
+          worst_df = (f_now - f_prev).norm();
           worst_where = path.name + " at " + mm(p) + " (" + std::to_string(prev.n) + " -> " +
                         std::to_string(now.n) + " elements)";
         }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <unordered_map>
 
 #include "conform/rng.hpp"
 #include "model/model.hpp"
@@ -31,12 +32,49 @@ Vec3 perpendicular(const Vec3& t) {
   return t.cross(helper).normalized();
 }
 
+// The mesh's edges whose two faces meet at more than kSharpDegrees (and
+// its boundary edges), as segments.
+class SharpEdges {
+ public:
+  explicit SharpEdges(const geometry::ClosestMesh& mesh) {
+    const auto& v = mesh.vertices();
+    const auto& t = mesh.triangles();
+    std::unordered_map<uint64_t, std::vector<Vec3>> faces;  // edge -> normals
+    for (const auto& tri : t) {
+      const Vec3 n = (v[tri[1]] - v[tri[0]]).cross(v[tri[2]] - v[tri[0]]).normalized();
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t a = tri[static_cast<std::size_t>(k)], b = tri[static_cast<std::size_t>((k + 1) % 3)];
+        faces[(static_cast<uint64_t>(std::min(a, b)) << 32) | std::max(a, b)].push_back(n);
+      }
+    }
+    const double cos_sharp = std::cos(kSharpDegrees * std::numbers::pi / 180.0);
+    for (const auto& [key, normals] : faces) {
+      const bool sharp = normals.size() != 2 || normals[0].dot(normals[1]) < cos_sharp;
+      if (sharp) segments_.emplace_back(v[key >> 32], v[key & 0xffffffffu]);
+    }
+  }
+  std::size_t size() const { return segments_.size(); }
+  bool clear(const Vec3& p, double radius) const {
+    for (const auto& [a, b] : segments_) {
+      const Vec3 ab = b - a;
+      const double len2 = ab.squaredNorm();
+      const double s = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+      if ((a + s * ab - p).squaredNorm() < radius * radius) return false;
+    }
+    return true;
+  }
+
+ private:
+  std::vector<std::pair<Vec3, Vec3>> segments_;
+};
+
 struct SurfaceSample {
   Vec3 point;   // on the surface
   Vec3 normal;  // the triangle's, outward
 };
 
-std::vector<SurfaceSample> sample_surface(const geometry::ClosestMesh& mesh, int count, Rng& rng) {
+std::vector<SurfaceSample> sample_surface(const geometry::ClosestMesh& mesh, const SharpEdges& sharp,
+                                          int count, Rng& rng) {
   const auto& v = mesh.vertices();
   const auto& t = mesh.triangles();
   std::vector<double> cumulative(t.size());
@@ -46,7 +84,10 @@ std::vector<SurfaceSample> sample_surface(const geometry::ClosestMesh& mesh, int
     cumulative[i] = total;
   }
   std::vector<SurfaceSample> out;
-  while (static_cast<int>(out.size()) < count) {
+  // Clear of sharp edges while that finds samples; a mesh that is all
+  // edges (a small box) is then sampled anyway.
+  for (int tries = 0; static_cast<int>(out.size()) < count; ++tries) {
+    const bool filter = tries < 50 * count;
     const double a = rng.uniform(0, total);
     const std::size_t i = static_cast<std::size_t>(
         std::lower_bound(cumulative.begin(), cumulative.end(), a) - cumulative.begin());
@@ -58,7 +99,8 @@ std::vector<SurfaceSample> sample_surface(const geometry::ClosestMesh& mesh, int
     if (!(n.norm() > 0)) continue;
     const double r1 = std::sqrt(rng.uniform());
     const double r2 = rng.uniform();
-    out.push_back({(1 - r1) * A + r1 * (1 - r2) * B + r1 * r2 * C, n.normalized()});
+    const Vec3 p = (1 - r1) * A + r1 * (1 - r2) * B + r1 * r2 * C;
+    if (!filter || sharp.clear(p, kClearance)) out.push_back({p, n.normalized()});
   }
   return out;
 }
@@ -96,14 +138,17 @@ Path closed_walk(std::string name, const Vec3& start, int steps, Rng& rng) {
 Workspace sample_workspace(const model::Model& surface, const model::Model& curve, uint64_t seed) {
   Workspace w;
   Rng rng(seed, "workspace");
-  const std::vector<SurfaceSample> s =
-      sample_surface(*surface.surface_now()->mesh, kSurfaceSamples, rng);
+  const geometry::ClosestMesh& mesh = *surface.surface_now()->mesh;
+  const SharpEdges sharp(mesh);
+  w.sharp_edges = sharp.size();
+  const std::vector<SurfaceSample> s = sample_surface(mesh, sharp, kSurfaceSamples, rng);
   for (const SurfaceSample& q : s) w.surface.push_back(q.point + rng.uniform(-1e-3, 3e-3) * q.normal);
 
   const geometry::Curve& c = curve.curve_now()->curve;
   std::vector<std::pair<Vec3, Vec3>> curve_points;  // point, tangent
-  for (int i = 0; i < kCurveSamples; ++i) {
+  for (int tries = 0; static_cast<int>(w.curve.size()) < kCurveSamples; ++tries) {
     const double arc = rng.uniform(0, c.length());
+    if (tries < 50 * kCurveSamples && !sharp.clear(c.point(arc), kClearance)) continue;
     const Vec3 t = c.tangent(arc);
     const Vec3 u = perpendicular(t);
     const Vec3 v = t.cross(u);
@@ -112,9 +157,23 @@ Workspace sample_workspace(const model::Model& surface, const model::Model& curv
     w.curve.push_back(c.point(arc) + r * (std::cos(a) * u + std::sin(a) * v));
     curve_points.emplace_back(c.point(arc), t);
   }
-  for (int i = 0; i < kOriginSamples; ++i)
-    w.origin.emplace_back(rng.uniform(-5e-3, 5e-3), rng.uniform(-5e-3, 5e-3),
-                          rng.uniform(-5e-3, 5e-3));
+  // The origin probe: the nearest grid point of z = 0 clear of sharp edges.
+  double best = 1e300;
+  for (int i = -20; i <= 20; ++i)
+    for (int j = -20; j <= 20; ++j) {
+      const Vec3 q(i * 1e-3, j * 1e-3, 0.0);
+      if (q.norm() < best && sharp.clear(q, kClearance + 2e-3)) {
+        best = q.norm();
+        w.origin_probe = q;
+      }
+    }
+  const Vec3 o = w.origin_probe;
+  for (int tries = 0; static_cast<int>(w.origin.size()) < kOriginSamples && tries < 100 * kOriginSamples;
+       ++tries) {
+    const Vec3 q = o + Vec3(rng.uniform(-5e-3, 5e-3), rng.uniform(-5e-3, 5e-3), rng.uniform(-5e-3, 5e-3));
+    if (sharp.clear(q, kClearance)) w.origin.push_back(q);
+  }
+  if (w.origin.empty()) w.origin.push_back(o);
 
   // Circles of 2 mm in the three planes of W: about points 0.5 mm under
   // the surface (in and out of contact), 1 mm off the curve (inside a
@@ -122,15 +181,26 @@ Workspace sample_workspace(const model::Model& surface, const model::Model& curv
   const Vec3 X = Vec3::UnitX(), Y = Vec3::UnitY(), Z = Vec3::UnitZ();
   const std::pair<Vec3, Vec3> planes[3] = {{X, Y}, {Y, Z}, {Z, X}};
   const char* plane_names[3] = {"xy", "yz", "zx"};
+  // Paths reach 2-3 mm from where they start: their centres and starts
+  // keep that much more clearance (the first samples that do, else the
+  // first samples).
+  auto pick = [&](std::size_t count, std::size_t size, double reach, auto point_of) {
+    std::vector<std::size_t> out;
+    for (std::size_t i = 0; i < size && out.size() < count; ++i)
+      if (sharp.clear(point_of(i), kClearance + reach)) out.push_back(i);
+    for (std::size_t i = 0; out.size() < count && i < size; ++i) out.push_back(i);
+    return out;
+  };
   std::vector<std::pair<std::string, Vec3>> centres;
-  for (int i = 0; i < 3; ++i)
-    centres.emplace_back("surface #" + std::to_string(i), s[static_cast<std::size_t>(i)].point -
-                                                              0.5e-3 * s[static_cast<std::size_t>(i)].normal);
-  for (int i = 0; i < 3; ++i) {
-    const auto& [p, t] = curve_points[static_cast<std::size_t>(i)];
-    centres.emplace_back("curve #" + std::to_string(i), p + 1e-3 * perpendicular(t));
+  int label = 0;
+  for (std::size_t i : pick(3, s.size(), 2.5e-3, [&](std::size_t k) { return s[k].point; }))
+    centres.emplace_back("surface #" + std::to_string(label++), s[i].point - 0.5e-3 * s[i].normal);
+  label = 0;
+  for (std::size_t i : pick(3, curve_points.size(), 3e-3, [&](std::size_t k) { return curve_points[k].first; })) {
+    const auto& [p, t] = curve_points[i];
+    centres.emplace_back("curve #" + std::to_string(label++), p + 1e-3 * perpendicular(t));
   }
-  centres.emplace_back("origin", Vec3::Zero());
+  centres.emplace_back("origin", o);
   for (const auto& [name, centre] : centres)
     for (int k = 0; k < 3; ++k)
       w.loops.push_back(circle(std::string("circle ") + plane_names[k] + " at " + name, centre,
@@ -148,10 +218,12 @@ Workspace sample_workspace(const model::Model& surface, const model::Model& curv
     const auto& [p, t] = curve_points[static_cast<std::size_t>(i)];
     line("across the curve at #" + std::to_string(i), p, perpendicular(t));
   }
-  line("along x through the origin", Vec3::Zero(), X);
-  line("along y through the origin", Vec3::Zero(), Y);
-  line("along z through the origin", Vec3::Zero(), Z);
-  const Vec3 starts[4] = {w.surface[3], w.surface[4], w.curve[3], w.origin[0]};
+  line("along x through the origin", o, X);
+  line("along y through the origin", o, Y);
+  line("along z through the origin", o, Z);
+  const auto sw = pick(2, w.surface.size(), 3e-3, [&](std::size_t k) { return w.surface[k]; });
+  const auto cw = pick(1, w.curve.size(), 3e-3, [&](std::size_t k) { return w.curve[k]; });
+  const Vec3 starts[4] = {w.surface[sw[0]], w.surface[sw[1]], w.curve[cw[0]], o};
   for (int i = 0; i < 4; ++i)
     w.loops.push_back(closed_walk("closed walk #" + std::to_string(i), starts[i], 300, rng));
   return w;

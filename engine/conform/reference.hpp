@@ -35,10 +35,23 @@ struct Path {
   std::vector<Vec3> points;  // m
 };
 
+// Every sample and path keeps this far from the reference mesh's sharp
+// edges (faces meeting at more than kSharpDegrees): there the closest point
+// is discontinuous off the surface, and every closest-point fixture's force
+// jumps however well it is written (the phantom's base rim and sides).
+inline constexpr double kClearance = 4e-3;     // m
+inline constexpr double kSharpDegrees = 30.0;  // dihedral angle
+
 struct Workspace {
   std::vector<Vec3> surface;  // m: on the surface's normals, 1 mm inside to 3 mm outside
   std::vector<Vec3> curve;    // m: within 4 mm of the curve
-  std::vector<Vec3> origin;   // m: a 10 mm box about W's origin, where point parameters default
+  std::vector<Vec3> origin;   // m: a 10 mm box about the origin probe, where point parameters default
+  // W's origin, or, when that is not kClearance + 2 mm clear of sharp edges
+  // (its circles' radius), the nearest point of the plane z = 0 on a 1 mm
+  // grid that is: the centre of the
+  // origin box, circles and lines (the plane through it is the wall's).
+  Vec3 origin_probe = Vec3::Zero();
+  std::size_t sharp_edges = 0;  // of the reference mesh
   std::vector<Path> loops;    // closed paths at kSlowSpeed near the surface, the curve, the origin
   // Straight 3 mm segments in kStep steps through the surface along its
   // normal, across the curve, and along each axis through the origin.

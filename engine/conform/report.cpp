@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "conform/probe.hpp"
 #include "plugin/text.hpp"
 
 namespace vfix::conform {
@@ -27,7 +28,9 @@ std::string header(const Report& r) {
   std::snprintf(budget, sizeof budget, "%g", o.budget_us);
   return cat("vfix conform: level ", std::to_string(o.level), o.strict() ? " (strict)" : "",
              ", seed ", std::to_string(o.seed), ", timing budget ", budget, " us\n",
-             "reference: ", r.mesh_file.string(), ", ", r.curve_file.string(), "\n");
+             "reference: ", r.mesh_file.string(), ", ", r.curve_file.string(), " (",
+             std::to_string(r.sharp_edges), " sharp edges kept 4 mm clear; origin probe ",
+             mm(r.origin_probe), ")\n");
 }
 
 }  // namespace
@@ -59,6 +62,10 @@ void write_json(JsonWriter& w, const Report& r) {
   w.field("budget_us", o.budget_us).field("timeout_s", o.timeout_s);
   w.key("reference").begin_object();
   w.field("mesh", r.mesh_file.string()).field("curve", r.curve_file.string());
+  w.field("sharp_edges", static_cast<uint64_t>(r.sharp_edges));
+  w.key("origin_probe_m").begin_array();
+  for (int i = 0; i < 3; ++i) w.value(r.origin_probe[i]);
+  w.end_array();
   w.end_object();
   w.key("rt_guard").begin_object();
   w.field("allocations", r.count_allocations).field("locks", r.count_locks).field("throws", r.count_throws);

@@ -51,6 +51,8 @@ Report run_suite(const std::vector<std::filesystem::path>& files, const Options&
   report.options = options;
   report.mesh_file = ref.mesh_file;
   report.curve_file = ref.curve_file;
+  report.origin_probe = ref.workspace.origin_probe;
+  report.sharp_edges = ref.workspace.sharp_edges;
   const rt::Features f = rt::features();
   report.count_allocations = f.allocations;
   report.count_locks = f.locks;

@@ -31,6 +31,8 @@ struct PluginReport {
 struct Report {
   Options options;
   std::filesystem::path mesh_file, curve_file;
+  Vec3 origin_probe = Vec3::Zero();  // m
+  std::size_t sharp_edges = 0;
   bool count_allocations = false, count_locks = false, count_throws = false;
   std::vector<PluginReport> plugins;
   double seconds = 0;

@@ -1,8 +1,8 @@
 // Fails passive: besides the wall, a second element whose bias is a swirl
 // about the z axis near the origin, f = c w(r) (-y, x, 0) with c = 1000 N/m
-// and w = 1 - r^2/R^2 inside R = 10 mm (continuous, within max_force, but
-// with a curl: it does c w 2 pi r^2 of work around a circle of radius r,
-// some 24 mJ around a 2 mm one).
+// and w = 1 - r^2/R^2 inside R = 30 mm (continuous, within max_force, but
+// with a curl: it does about c w 2 pi r^2 of work around a circle of
+// radius r, some 20 mJ around a 2 mm one near the origin).
 #include "faulty_wall.hpp"
 
 namespace {
@@ -12,7 +12,7 @@ class FaultySwirl final : public faulty::Wall {
   static constexpr const char* kVersion = "1.0.0";
   static constexpr const char* kDescription = "A wall with a swirling (non-conservative) bias.";
   static constexpr double kCurl = 1000.0;  // N/m
-  static constexpr double kRadius = 0.01;  // m
+  static constexpr double kRadius = 0.03;  // m
   using Wall::Wall;
   uint32_t evaluate(const faulty::sdk::FixtureInput& in, faulty::sdk::Elements out) override {
     if (out.size() < 2) return 0;
@@ -27,7 +27,7 @@ class FaultySwirl final : public faulty::Wall {
     return 2;
   }
   vfix_fixture_info info() const override {
-    return faulty::sdk::fixture_info(2, faulty::kMaxStiffness, faulty::kMaxDamping, 5.0);
+    return faulty::sdk::fixture_info(2, faulty::kMaxStiffness, faulty::kMaxDamping, 12.0);
   }
 };
 }  // namespace
