@@ -158,14 +158,15 @@ Workspace sample_workspace(const model::Model& surface, const model::Model& curv
     curve_points.emplace_back(c.point(arc), t);
   }
   // The origin probe: the nearest grid point of z = 0 clear of sharp edges.
-  double best = 1e300;
+  std::vector<Vec3> grid;
   for (int i = -20; i <= 20; ++i)
-    for (int j = -20; j <= 20; ++j) {
-      const Vec3 q(i * 1e-3, j * 1e-3, 0.0);
-      if (q.norm() < best && sharp.clear(q, kClearance + 2e-3)) {
-        best = q.norm();
-        w.origin_probe = q;
-      }
+    for (int j = -20; j <= 20; ++j) grid.emplace_back(i * 1e-3, j * 1e-3, 0.0);
+  std::stable_sort(grid.begin(), grid.end(),
+                   [](const Vec3& a, const Vec3& b) { return a.squaredNorm() < b.squaredNorm(); });
+  for (const Vec3& q : grid)
+    if (sharp.clear(q, kClearance + 2e-3)) {
+      w.origin_probe = q;
+      break;
     }
   const Vec3 o = w.origin_probe;
   for (int tries = 0; static_cast<int>(w.origin.size()) < kOriginSamples && tries < 100 * kOriginSamples;
