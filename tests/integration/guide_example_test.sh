@@ -54,11 +54,7 @@ grep -q "surface" "$work/run.err" || { cat "$work/run.err" >&2; fail "the refusa
 say "without a model: $(head -1 "$work/run.err")"
 
 # 5. Validate it.
-if "$vfix" conform --help >/dev/null 2>&1; then
-  "$vfix" conform --json "$plugin_dir/standoff.so" > "$work/conform.json" ||
-    { cat "$work/conform.json" >&2; fail "vfix conform failed standoff"; }
-  say "vfix conform passes standoff"
-else
-  say "SKIP conform: not available"
-fi
+"$vfix" conform --json "$plugin_dir/standoff.so" > "$work/conform.json" ||
+  { cat "$work/conform.json" >&2; fail "vfix conform failed standoff"; }
+say "vfix conform passes standoff"
 echo "the plugin guide's example builds out of tree against the installed vfix and runs"
