@@ -25,6 +25,7 @@
 #include <vfix/frames.hpp>
 
 #include <array>
+#include <cmath>
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -226,6 +227,14 @@ inline void log(const vfix_host* host, vfix_log_level level, const char* text) n
 // Models: the scene's surfaces and curves, queried at each tick
 // ---------------------------------------------------------------------------
 
+// [any thread] The tool is somewhere a fixture should act: finite and
+// within a kilometre of the origin (no workspace is larger; beyond it
+// squared distances lose all precision). A fixture returns 0 elements
+// otherwise.
+inline bool in_workspace(const Vec3& p_W) noexcept {
+  return p_W.allFinite() && p_W.cwiseAbs().maxCoeff() <= 1e3;
+}
+
 struct SurfacePoint {
   Vec3 p_W = Vec3::Zero();   // m, closest point on the surface
   Vec3 n_W = Vec3::Zero();   // unit outward pseudonormal there
@@ -233,6 +242,26 @@ struct SurfacePoint {
   double stiffness = 0;      // N/m, the triangle's annotation; NaN when none
   uint32_t triangle = 0;
   vfix_feature feature = VFIX_FEATURE_NONE;
+
+  // Within this distance of the surface the pseudonormal dominates
+  // outward(); beyond it the direction from the closest point does.
+  static constexpr double kBlend = 1e-5;  // m
+
+  // [any thread] The outward unit direction at the tool p_W (whose closest
+  // point this is): normalize(sign * (p_W - p_W_closest) + kBlend * n_W).
+  // Away from the surface it is the gradient of the distance, so a bias or
+  // a spring along it is a potential field even around edges and corners,
+  // where the pseudonormal is constant over a wedge and would turn the
+  // force at once; at the surface it is the pseudonormal. Continuous through
+  // the surface: sign * (p - p_c) goes to zero from both sides and never
+  // cancels kBlend * n, because the sign is that of n . (p - p_c).
+  Vec3 outward(const Vec3& p_tool_W) const noexcept {
+    const double sign = signed_distance < 0.0 ? -1.0 : 1.0;
+    const Vec3 z = sign * (p_tool_W - p_W) + kBlend * n_W;
+    const double n = z.norm();
+    if (!(n > 0.0) || !std::isfinite(n)) return n_W;
+    return z / n;
+  }
 };
 
 struct CurvePoint {
@@ -278,6 +307,11 @@ class SurfaceModel {
     sp.struct_size = sizeof sp;
     const double q[3] = {p_W.x(), p_W.y(), p_W.z()};
     if (api_->closest_surface(model_, q, &cache, &sp) != 0) return false;
+    // The engine answers finite queries with finite points; a NaN here would
+    // be a bug, and must not reach a hand.
+    if (!as_vec3(sp.p_W).allFinite() || !as_vec3(sp.n_W).allFinite() ||
+        !std::isfinite(sp.signed_distance))
+      return false;
     out.p_W = as_vec3(sp.p_W);
     out.n_W = as_vec3(sp.n_W);
     out.signed_distance = sp.signed_distance;
