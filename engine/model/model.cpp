@@ -35,8 +35,8 @@ bool parse_backend(std::string_view text, SurfaceBackend& out) noexcept {
   return false;
 }
 
-std::unique_ptr<const SurfaceSnapshot> build_surface(const geometry::TriangleMesh& mesh,
-                                                     SurfaceBackend backend) {
+std::unique_ptr<SurfaceSnapshot> build_surface(const geometry::TriangleMesh& mesh,
+                                               SurfaceBackend backend) {
   if (mesh.triangles.empty()) throw std::invalid_argument("the mesh has no triangles");
   auto s = std::make_unique<SurfaceSnapshot>();
   s->mesh = geometry::ClosestMesh::build(mesh);
@@ -56,8 +56,8 @@ std::unique_ptr<const SurfaceSnapshot> build_surface(const geometry::TriangleMes
   return s;
 }
 
-std::unique_ptr<const CurveSnapshot> build_curve(geometry::Curve curve,
-                                                 const SurfaceSnapshot* surface) {
+std::unique_ptr<CurveSnapshot> build_curve(geometry::Curve curve,
+                                           const SurfaceSnapshot* surface) {
   if (curve.empty()) throw std::invalid_argument("the curve has fewer than two points");
   auto c = std::make_unique<CurveSnapshot>();
   c->curve = std::move(curve);

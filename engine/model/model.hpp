@@ -65,12 +65,12 @@ inline constexpr unsigned kMaxQueryThreads = 8;
 // [main/modeler] Builds a surface snapshot: the closest-point structure of
 // `backend` over `mesh` (which must be non-empty and finite: throws
 // std::invalid_argument naming the triangle or vertex otherwise).
-std::unique_ptr<const SurfaceSnapshot> build_surface(const geometry::TriangleMesh& mesh,
-                                                     SurfaceBackend backend);
+std::unique_ptr<SurfaceSnapshot> build_surface(const geometry::TriangleMesh& mesh,
+                                               SurfaceBackend backend);
 // [main/modeler] A curve snapshot; with `surface`, each polyline vertex
 // gets the surface normal at its closest surface point.
-std::unique_ptr<const CurveSnapshot> build_curve(geometry::Curve curve,
-                                                 const SurfaceSnapshot* surface);
+std::unique_ptr<CurveSnapshot> build_curve(geometry::Curve curve,
+                                           const SurfaceSnapshot* surface);
 
 class Model : public vfix_model {
  public:

@@ -120,9 +120,7 @@ TEST_F(Library, ReplacingTheSurfaceBumpsTheGenerationAndTheNextQuerySeesIt) {
   std::string error;
   const Model* reference = lib.add_surface("raised", up, SurfaceBackend::kVfix, &error);
   ASSERT_NE(reference, nullptr) << error;
-  std::unique_ptr<const SurfaceSnapshot> built = build_surface(up, SurfaceBackend::kVfix);
-  surface->replace_surface(
-      std::unique_ptr<SurfaceSnapshot>(const_cast<SurfaceSnapshot*>(built.release())));
+  surface->replace_surface(build_surface(up, SurfaceBackend::kVfix));
   EXPECT_EQ(api().generation(surface), 1u);
   EXPECT_EQ(surface->generation(), 1u);
   // The old cache names the old generation: the query starts afresh on the
