@@ -189,18 +189,19 @@ class Params {
     std::atomic<double> number{0};
     Copy copies[2];
   };
+  // A seqlock without fences (TSan has no model of them): the data are
+  // stored with release and loaded with acquire, so a reader that sees any
+  // value of a write also sees that write's opening increment when it
+  // re-reads seq, and a reader that sees a write's closing seq sees its data.
   static bool read_copy(const Copy& c, Vec3& out) noexcept {
     const uint32_t s1 = c.seq.load(std::memory_order_acquire);
     if ((s1 & 1u) != 0) return false;
-    for (int k = 0; k < 3; ++k) out[k] = c.v[k].load(std::memory_order_relaxed);
-    std::atomic_thread_fence(std::memory_order_acquire);
+    for (int k = 0; k < 3; ++k) out[k] = c.v[k].load(std::memory_order_acquire);
     return c.seq.load(std::memory_order_relaxed) == s1;
   }
   static void write_copy(Copy& c, const double* v) noexcept {
-    const uint32_t s = c.seq.load(std::memory_order_relaxed);
-    c.seq.store(s + 1, std::memory_order_relaxed);
-    std::atomic_thread_fence(std::memory_order_release);
-    for (int k = 0; k < 3; ++k) c.v[k].store(v[k], std::memory_order_relaxed);
+    const uint32_t s = c.seq.fetch_add(1, std::memory_order_acq_rel);  // odd: writing
+    for (int k = 0; k < 3; ++k) c.v[k].store(v[k], std::memory_order_release);
     c.seq.store(s + 2, std::memory_order_release);
   }
 
