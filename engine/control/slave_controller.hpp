@@ -122,7 +122,10 @@ class SlaveController {
 
   // [haptic-thread] Start from the slave at rest at p_WT: p_cmd = p_WT,
   // integral zero. A non-finite p_WT leaves the controller unprimed (the
-  // first finite measurement primes it).
+  // first finite measurement primes it). A hold freezes p_cmd (the LLC keeps
+  // the slave where it was told to stay); if the slave moved meanwhile with
+  // its motors off, call reset() with its measured position before the next
+  // command, so resuming is bumpless.
   void reset(const Vec3& p_WT) noexcept;
 
   // [haptic-thread] One tick of dt seconds (the MLC's period). Never

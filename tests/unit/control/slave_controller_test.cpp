@@ -90,6 +90,18 @@ TEST(ControlSlave, MotionAcrossNdIsUnaffectedByForceError) {
   }
 }
 
+TEST(ControlSlave, ZeroNdIsPureMotion) {
+  // The ABI's n_d is "unit or 0": 0 means no force-controlled direction.
+  SlaveController c(base_params());
+  c.reset(Vec3::Zero());
+  const auto out = c.update(SlaveSetpoint::admittance(Vec3(0, 0, 1e-4), Vec3::Zero(), Vec3::Zero(), 0.7),
+                            at(Vec3::Zero(), Vec3(0, 0, 0.5)), kDt);
+  EXPECT_EQ(out.rank, 0);
+  EXPECT_EQ(out.flags, 0u);
+  EXPECT_LE((out.v_cmd_WT_W - Vec3(0, 0, 1e-3)).norm(), 1e-15);
+  EXPECT_EQ(out.f_cmd_W, Vec3::Zero());
+}
+
 TEST(ControlSlave, TwoForceDirectionsLeaveOneMotionDirection) {
   SlaveControllerParams params = base_params();
   params.velocity_limit = 1.0;
