@@ -43,6 +43,22 @@ TEST(VfixModels, BadSpecsAreUsageErrorsThatSayWhatWasExpected) {
   EXPECT_NE(r.out.find("expected spline, bernstein or polyline"), std::string::npos) << r.out;
 }
 
+TEST(VfixModels, UnknownCombinationIsAUsageError) {
+  const Result r = run("run --seconds 0.1 --fixture wall --combine max");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("expected sum or priority"), std::string::npos) << r.out;
+}
+
+TEST(VfixModels, PriorityRunsTheDefaultScene) {
+  const Result r = run("run --no-rt --seconds 0.2 --json --model surface=" + kAssets +
+                       "/phantom.stl,units=mm --curve curve=" + kAssets +
+                       "/ablation-path.csv,units=mm,on=surface --fixture curve_following "
+                       "--fixture surface_following --combine priority "
+                       "--set \"sim_master.centre=(30,30,13.5)mm\"");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_GT(json_number(r.out, "ticks"), 0) << r.out;
+}
+
 TEST(VfixModels, CurveOnAnUnknownSurfaceIsRefused) {
   const Result r = run("run --no-rt --seconds 0.1 --curve c=" + kAssets +
                        "/ablation-path.csv,on=nowhere");
