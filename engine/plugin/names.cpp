@@ -66,14 +66,16 @@ std::string_view param_type_name(uint32_t type) {
 std::string_view interface_id(uint32_t kind) {
   switch (kind) {
     case VFIX_KIND_FIXTURE: return VFIX_FIXTURE_INTERFACE;
+    case VFIX_KIND_BEHAVIOR: return VFIX_BEHAVIOR_INTERFACE;
     case VFIX_KIND_DEVICE: return VFIX_DEVICE_INTERFACE;
-    default: return {};  // "vfix.behavior/1" is not defined by ABI 1 yet
+    default: return {};
   }
 }
 
 std::size_t interface_size(uint32_t kind) {
   switch (kind) {
     case VFIX_KIND_FIXTURE: return sizeof(vfix_fixture_api);
+    case VFIX_KIND_BEHAVIOR: return sizeof(vfix_behavior_api);
     case VFIX_KIND_DEVICE: return sizeof(vfix_device_api);
     default: return 0;
   }

@@ -49,13 +49,9 @@ bool has_runtime_param(const vfix_plugin_descriptor& d) {
 }
 
 void check_interface(const vfix_plugin_descriptor& d, Problems& p) {
-  if (d.kind == VFIX_KIND_BEHAVIOR) {
-    p.push_back("kind 'behavior' is not supported by this vfix (no \"vfix.behavior/1\" interface yet)");
-    return;
-  }
   const std::string_view id = interface_id(d.kind);
   if (id.empty()) {
-    p.push_back(cat("kind ", std::to_string(d.kind), " is unknown (expected 1 fixture or 3 device)"));
+    p.push_back(cat("kind ", std::to_string(d.kind), " is unknown (expected 1 fixture, 2 behavior or 3 device)"));
     return;
   }
   if (d.get_interface == nullptr) return;  // already reported
@@ -78,6 +74,12 @@ void check_interface(const vfix_plugin_descriptor& d, Problems& p) {
   };
   if (d.kind == VFIX_KIND_FIXTURE) {
     const auto* api = static_cast<const vfix_fixture_api*>(table);
+    need(api->evaluate != nullptr, "evaluate");
+    need(api->set_param != nullptr, "set_param");
+    need(api->get_info != nullptr, "get_info");
+  } else if (d.kind == VFIX_KIND_BEHAVIOR) {
+    const auto* api = static_cast<const vfix_behavior_api*>(table);
+    need(api->enter != nullptr, "enter");
     need(api->evaluate != nullptr, "evaluate");
     need(api->set_param != nullptr, "set_param");
     need(api->get_info != nullptr, "get_info");

@@ -5,9 +5,11 @@
 #include <limits>
 #include <span>
 
+#include "plugin/behavior_instance.hpp"
 #include "plugin/device_instance.hpp"
 #include "plugin/fixture_instance.hpp"
 #include "render/algorithm1.hpp"
+#include "scene/mode_set.hpp"
 
 namespace vfix {
 
@@ -56,7 +58,9 @@ TeleopScene::TeleopScene(DeviceInstance& master, DeviceInstance* slave,
 }
 
 void TeleopScene::init(const SceneOptions& options) {
-  elements_.resize(std::max<uint32_t>(1, options.max_elements));
+  fixture_capacity_ = std::max<uint32_t>(1, options.max_elements);
+  max_behavior_elements_ = options.max_behavior_elements;
+  elements_.resize(fixture_capacity_);
   const vfix_device_info mi = master_.info();
   master_max_force_ = mi.max_force > 0 ? mi.max_force : 0;
   master_watchdog_ = options.watchdog_s > 0 ? options.watchdog_s : mi.watchdog;
@@ -100,10 +104,21 @@ void TeleopScene::read(const TickContext& ctx) noexcept {
   slave_silent_ = s_silent;
 }
 
+void TeleopScene::set_modes(ModeSet* modes) {
+  modes_ = modes;
+  if (modes_ == nullptr) return;
+  // Room for the fixtures and what a behaviour adds; the fading mode gets a
+  // buffer of its own, so both can be evaluated in one tick.
+  const std::size_t n = elements_.size();
+  elements_.resize(n + max_behavior_elements_);
+  prev_elements_.resize(elements_.size());
+  init_command(next_cmd_);
+  init_command(prev_cmd_);
+}
+
 void TeleopScene::evaluate(const TickContext& ctx) noexcept {
   ++stats_.ticks;
   const Vec3 p_WT = as_vec3(master_state_.p_WT);
-  const Vec3 v_WT_W = as_vec3(master_state_.v_WT_W);
 
   vfix_fixture_input in{};
   in.struct_size = sizeof(in);
@@ -113,40 +128,168 @@ void TeleopScene::evaluate(const TickContext& ctx) noexcept {
   std::copy_n(master_state_.v_WT_W, 3, in.v_WT_W);
   std::copy_n(master_state_.w_WT_W, 3, in.w_WT_W);
 
-  element_count_ = fixtures_->evaluate(in, elements_);
+  const std::span<vfix_vf_element> fixture_room(elements_.data(), fixture_capacity_);
+  element_count_ = fixtures_->evaluate(in, fixture_room);
+  fixture_count_ = element_count_;
   if (element_count_ > 0) ++stats_.active_element_ticks;
 
-  const render::RenderResult r = render::render(
-      std::span<const vfix_vf_element>(elements_.data(), element_count_), p_WT, v_WT_W,
-      master_max_force_);
-  if (r.saturated) ++stats_.saturated_ticks;
-
-  // A silent master gets zero force: its position is unknown, so is the
-  // right force. Its slave holds still rather than chase a stale target.
-  init_command(master_cmd_);
-  if (!master_silent_) {
-    master_cmd_.mode = VFIX_CMD_SERVO_CF;
-    store(r.f_T_W, master_cmd_.f_T_W);
+  if (modes_ != nullptr && modes_->size() > 0) {
+    evaluate_modes(ctx);
+  } else {
+    const render::RenderResult r = render::render(
+        std::span<const vfix_vf_element>(elements_.data(), element_count_), p_WT,
+        as_vec3(master_state_.v_WT_W), master_max_force_);
+    evaluate_fixed(ctx, r);
   }
-  const double fn = r.f_T_W.norm();
-  stats_.master_force_max = std::max(stats_.master_force_max, master_silent_ ? 0.0 : fn);
-  stats_.master_force_sum += master_silent_ ? 0.0 : fn;
 
   if (slave_ != nullptr) {
-    init_command(slave_cmd_);
-    if (!master_silent_ && !slave_silent_) {
-      // Position following, the foundation's behaviour: the slave goes where
-      // the master is (master, slave and model frames registered to W).
-      slave_cmd_.mode = VFIX_CMD_SERVO_CP;
-      std::copy_n(master_state_.p_WT, 3, slave_cmd_.p_des_WT);
-      std::copy_n(master_state_.R_WT, 9, slave_cmd_.R_des_WT);
-      std::copy_n(master_state_.v_WT_W, 3, slave_cmd_.v_des_WT_W);
-    }
     stats_.slave_force_max = std::max(stats_.slave_force_max, as_vec3(slave_state_.f_T_W).norm());
     stats_.slave_p_final = as_vec3(slave_state_.p_WT);
   }
   stats_.master_p_final = p_WT;
   stats_.master_p_min_z = std::min(stats_.master_p_min_z, p_WT.z());
+}
+
+void TeleopScene::commit_master(const Vec3& f, bool saturated) noexcept {
+  if (saturated) ++stats_.saturated_ticks;
+  // A silent master gets zero force: its position is unknown, so is the
+  // right force.
+  init_command(master_cmd_);
+  const Vec3 sent = master_silent_ ? Vec3::Zero() : f;
+  if (!master_silent_) {
+    master_cmd_.mode = VFIX_CMD_SERVO_CF;
+    store(sent, master_cmd_.f_T_W);
+  }
+  const double fn = sent.norm();
+  stats_.master_force_max = std::max(stats_.master_force_max, fn);
+  stats_.master_force_sum += fn;
+  if (have_last_master_f_)
+    stats_.master_force_step_max =
+        std::max(stats_.master_force_step_max, (sent - last_master_f_).norm());
+  last_master_f_ = sent;
+  have_last_master_f_ = true;
+}
+
+void TeleopScene::evaluate_fixed(const TickContext&, const render::RenderResult& r) noexcept {
+  commit_master(r.f_T_W, r.saturated);
+  if (slave_ != nullptr) {
+    init_command(slave_cmd_);
+    if (!master_silent_ && !slave_silent_) {
+      // Position following: the slave goes where the master is (master,
+      // slave and model frames registered to W). A silent device's slave
+      // holds still rather than chase a stale target.
+      slave_cmd_.mode = VFIX_CMD_SERVO_CP;
+      std::copy_n(master_state_.p_WT, 3, slave_cmd_.p_des_WT);
+      std::copy_n(master_state_.R_WT, 9, slave_cmd_.R_des_WT);
+      std::copy_n(master_state_.v_WT_W, 3, slave_cmd_.v_des_WT_W);
+    }
+  }
+}
+
+Vec3 TeleopScene::run_behavior(uint32_t mode, const vfix_behavior_input& in,
+                               vfix_vf_element* buffer, vfix_device_command& slave_cmd,
+                               uint32_t* flags) noexcept {
+  init_command(slave_cmd);
+  if (mode == ModeSet::kNone) return Vec3::Zero();  // "no mode": zero force, slave holds
+  if (buffer != elements_.data()) std::copy_n(elements_.data(), fixture_count_, buffer);
+  vfix_behavior_output out{};
+  out.struct_size = sizeof(out);
+  out.master_elements = buffer;
+  out.master_capacity = static_cast<uint32_t>(elements_.size());
+  out.master_count = fixture_count_;
+  out.slave = slave_ != nullptr ? &slave_cmd : nullptr;
+  modes_->behavior(mode).evaluate(in, out);
+  *flags = out.flags;
+
+  Vec3 extra = as_vec3(out.master_f_W);
+  if (!extra.allFinite() || !scene::slave_command_finite(slave_cmd)) {
+    // A corrupt output must not push the hand or the tissue: keep the
+    // fixtures (already checked by the renderer), no extra force, hold.
+    ++stats_.behavior_rejected;
+    extra = Vec3::Zero();
+    init_command(slave_cmd);
+  }
+  slave_cmd.struct_size = sizeof(slave_cmd);
+  const render::RenderResult r =
+      render::render(std::span<const vfix_vf_element>(buffer, out.master_count),
+                     as_vec3(master_state_.p_WT), as_vec3(master_state_.v_WT_W),
+                     master_max_force_);
+  return r.f_T_W + extra;
+}
+
+void TeleopScene::evaluate_modes(const TickContext& ctx) noexcept {
+  // A switch is performed here, between two ticks' evaluations; one
+  // requested during a ramp waits for the ramp's end.
+  const uint32_t wanted = modes_->requested();
+  if (!ramping_ && wanted != active_ && wanted < modes_->size()) {
+    previous_ = active_;
+    active_ = wanted;
+    ramping_ = true;
+    ramp_start_ = ctx.t;
+    t_entered_ = ctx.t;
+    slave_at_switch_.p_WT = as_vec3(slave_state_.p_WT);
+    slave_at_switch_.f_applied_W = -as_vec3(slave_state_.f_T_W);
+    if (!slave_at_switch_.p_WT.allFinite()) slave_at_switch_.p_WT.setZero();
+    if (!slave_at_switch_.f_applied_W.allFinite()) slave_at_switch_.f_applied_W.setZero();
+    modes_->publish_done(active_, false);
+  }
+
+  vfix_behavior_input in{};
+  in.struct_size = sizeof(in);
+  in.t = ctx.t;
+  in.dt = ctx.dt;
+  in.t_entered = t_entered_;
+  in.master = &master_state_;
+  in.slave = slave_ != nullptr ? &slave_state_ : nullptr;
+  in.flags = (master_silent_ ? VFIX_BEHAVIOR_MASTER_SILENT : 0u) |
+             (slave_silent_ ? VFIX_BEHAVIOR_SLAVE_SILENT : 0u) |
+             (slave_ == nullptr ? VFIX_BEHAVIOR_NO_SLAVE : 0u);
+  if (ramping_ && ctx.t == ramp_start_) {
+    modes_->behavior(active_).enter(in);
+    modes_->publish_active(active_);
+    ++stats_.mode_entries;
+  }
+
+  uint32_t flags = 0;
+  const Vec3 f_next = run_behavior(active_, in, elements_.data(), next_cmd_, &flags);
+  modes_->publish_done(active_, (flags & VFIX_BEHAVIOR_DONE) != 0);
+
+  Vec3 f = f_next;
+  vfix_device_command* slave_out = &next_cmd_;
+  if (ramping_) {
+    const double w = scene::ramp_weight((ctx.t - ramp_start_) / modes_->ramp_time());
+    if (w >= 1.0) {
+      ramping_ = false;
+    } else {
+      ++stats_.ramp_ticks;
+      vfix_behavior_input fading = in;
+      fading.flags |= VFIX_BEHAVIOR_RAMPING_OUT;
+      uint32_t prev_flags = 0;
+      const Vec3 f_prev =
+          run_behavior(previous_, fading, prev_elements_.data(), prev_cmd_, &prev_flags);
+      f = (1.0 - w) * f_prev + w * f_next;
+      scene::blend_slave_command(prev_cmd_, next_cmd_, slave_at_switch_, w, slave_cmd_);
+      slave_out = &slave_cmd_;
+    }
+  }
+
+  // The extra force is added after the renderer's saturation: saturate the
+  // sum again, direction kept.
+  bool saturated = false;
+  const double fn = f.norm();
+  if (!(master_max_force_ > 0)) {
+    f.setZero();
+  } else if (fn > master_max_force_) {
+    f *= master_max_force_ / fn;
+    saturated = true;
+  }
+  commit_master(f, saturated);
+
+  if (slave_ != nullptr) {
+    if (slave_out != &slave_cmd_) slave_cmd_ = *slave_out;
+    std::copy_n(master_state_.R_WT, 9, slave_cmd_.R_des_WT);
+    if (master_silent_ || slave_silent_) init_command(slave_cmd_);
+  }
 }
 
 void TeleopScene::write(const TickContext& ctx) noexcept {

@@ -2,9 +2,12 @@
 // evaluate the fixtures at the master's tool, render (Algorithm 1), command the
 // master's force and the slave's motion.
 //
-// This is the foundation's fixed behaviour (position following with master
-// fixtures); behaviour plugins replace the evaluate step later. Everything
-// the haptic thread touches is allocated in the constructor.
+// With a ModeSet the active behaviour plugin decides, from the fixtures'
+// elements and both devices' states, what the master renders and what the
+// slave is commanded (the paper's TeleOp, section 2); switches ramp (see
+// mode_blend.hpp). Without one the scene runs the foundation's fixed
+// behaviour: the master feels the fixtures, the slave follows its position.
+// Everything the haptic thread touches is allocated before the loop starts.
 #pragma once
 
 #include <vfix/abi.h>
@@ -15,9 +18,13 @@
 #include <vector>
 
 #include "loop/haptic_loop.hpp"
+#include "render/algorithm1.hpp"
 #include "render/composition.hpp"
+#include "scene/mode_blend.hpp"
 
 namespace vfix {
+
+class ModeSet;
 
 namespace plugin {
 class DeviceInstance;
@@ -33,6 +40,8 @@ struct SceneOptions {
   uint32_t max_elements = 64;
   // Silence after which a device is treated as lost; 0 = use the device's own.
   double watchdog_s = 0;
+  // Elements a behaviour may add to the fixtures' per tick.
+  uint32_t max_behavior_elements = 16;
 };
 
 // What a run of the scene measured. Written by the haptic thread, read after
@@ -51,6 +60,11 @@ struct SceneStats {
   Vec3 master_p_final = Vec3::Zero(); // m
   Vec3 slave_p_final = Vec3::Zero();  // m
   double master_p_min_z = 0;          // m, lowest tool height seen
+  // Behaviours (with a ModeSet)
+  uint64_t mode_entries = 0;          // enter() calls, the first mode's included
+  uint64_t ramp_ticks = 0;            // ticks spent blending two modes
+  uint64_t behavior_rejected = 0;     // outputs refused for non-finite values
+  double master_force_step_max = 0;   // N, largest |f(k) - f(k-1)| commanded to the master
 };
 
 class TeleopScene final : public TickHandler {
@@ -63,6 +77,10 @@ class TeleopScene final : public TickHandler {
   // outlive the scene.
   TeleopScene(DeviceInstance& master, DeviceInstance* slave, render::Composition& fixtures,
               SceneOptions options = {});
+
+  // [main, before the loop] Run the behaviours of `modes` (which must
+  // outlive the scene); the scene starts in modes->requested().
+  void set_modes(ModeSet* modes);
 
   void on_start() override;
   void read(const TickContext& ctx) noexcept override;
@@ -77,6 +95,12 @@ class TeleopScene final : public TickHandler {
   bool silent(const vfix_device_state& s, double t, double watchdog) const noexcept;
 
   void init(const SceneOptions& options);
+  void evaluate_fixed(const TickContext& ctx, const render::RenderResult& r) noexcept;
+  void evaluate_modes(const TickContext& ctx) noexcept;
+  // One behaviour's tick: output preset, evaluated, checked, rendered.
+  Vec3 run_behavior(uint32_t mode, const vfix_behavior_input& in, vfix_vf_element* buffer,
+                    vfix_device_command& slave_cmd, uint32_t* flags) noexcept;
+  void commit_master(const Vec3& f, bool saturated) noexcept;
 
   DeviceInstance& master_;
   DeviceInstance* slave_;
@@ -84,6 +108,8 @@ class TeleopScene final : public TickHandler {
   render::Composition* fixtures_;
   std::vector<vfix_vf_element> elements_;  // preallocated
   uint32_t element_count_ = 0;
+  uint32_t fixture_capacity_ = 1;       // elements_[0, fixture_capacity_) for the fixtures
+  uint32_t max_behavior_elements_ = 0;
 
   double master_max_force_ = 0;
   double master_watchdog_ = 0, slave_watchdog_ = 0;
@@ -94,6 +120,18 @@ class TeleopScene final : public TickHandler {
   vfix_device_command master_cmd_{};
   vfix_device_command slave_cmd_{};
   SceneStats stats_;
+
+  // Behaviours: preallocated in set_modes.
+  ModeSet* modes_ = nullptr;
+  uint32_t fixture_count_ = 0;                 // elements the fixtures gave this tick
+  std::vector<vfix_vf_element> prev_elements_; // the fading mode's buffer
+  uint32_t active_ = ~0u, previous_ = ~0u;     // ~0u: none (zero force, slave holds)
+  double t_entered_ = 0, ramp_start_ = 0;
+  bool ramping_ = false;
+  scene::SlaveAtSwitch slave_at_switch_;
+  vfix_device_command next_cmd_{}, prev_cmd_{};
+  Vec3 last_master_f_ = Vec3::Zero();
+  bool have_last_master_f_ = false;
 };
 
 }  // namespace vfix

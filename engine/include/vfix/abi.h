@@ -1,5 +1,5 @@
 /*
- * vfix plugin ABI, version 1.
+ * vfix plugin ABI, version 1 (minor 2).
  *
  * The contract between the vfix engine and every plugin: a shared library
  * exports one C function, `vfix_plugin_entry`, returning a static descriptor.
@@ -35,7 +35,7 @@ extern "C" {
 
 #define VFIX_ABI_VERSION 1u
 /* Minor revisions only append fields to struct_size-guarded structs. */
-#define VFIX_ABI_MINOR 1u
+#define VFIX_ABI_MINOR 2u
 #define VFIX_ENTRY_SYMBOL "vfix_plugin_entry"
 
 #if defined(_WIN32)
@@ -50,7 +50,7 @@ extern "C" {
 
 typedef enum vfix_kind {
   VFIX_KIND_FIXTURE = 1,
-  VFIX_KIND_BEHAVIOR = 2,
+  VFIX_KIND_BEHAVIOR = 2, /* ABI 1.2 */
   VFIX_KIND_DEVICE = 3
 } vfix_kind;
 
@@ -408,6 +408,101 @@ typedef struct vfix_device_api {
                        const vfix_param_value *value, char *error,
                        size_t error_size);
 } vfix_device_api;
+
+/* ------------------------------------------------------------------------ */
+/* Behaviours: "vfix.behavior/1" (ABI 1.2), the paper's TeleOp modes         */
+/* ------------------------------------------------------------------------ */
+
+/* A behaviour maps the master's and the slave's state (and, through MODEL
+ * parameters, the scene's models) to what the master renders and what the
+ * slave is commanded, once per tick (the paper's section 2: TeleOp "based on
+ * the ... state information and the current behavior mode ... determines
+ * appropriate admittance commands [for the slave] ... [and] impedance
+ * commands [for the master]"). The engine evaluates the scene's fixtures at
+ * the master's tool first and hands their elements to the behaviour, which
+ * keeps them (the operator feels the model), replaces or extends them, and
+ * fills the slave's command. One behaviour is active at a time; a switch,
+ * requested from any thread, takes effect between two ticks, and the engine
+ * ramps from the old behaviour's output to the new one's over a set time
+ * (it evaluates both meanwhile), so no force is stepped. */
+
+#define VFIX_BEHAVIOR_INTERFACE "vfix.behavior/1"
+
+/* vfix_behavior_input.flags */
+#define VFIX_BEHAVIOR_MASTER_SILENT 1u /* the master's watchdog tripped: its state is stale */
+#define VFIX_BEHAVIOR_SLAVE_SILENT 2u  /* likewise for the slave */
+#define VFIX_BEHAVIOR_NO_SLAVE 4u      /* the scene has no slave: `slave` is NULL */
+#define VFIX_BEHAVIOR_RAMPING_OUT 8u   /* this behaviour was switched away from and is
+                                          being faded out: evaluate as usual */
+
+typedef struct vfix_behavior_input {
+  uint32_t struct_size;
+  uint32_t flags;                  /* VFIX_BEHAVIOR_* above */
+  double t;                        /* s, loop time of this tick */
+  double dt;                       /* s, the loop's period */
+  double t_entered;                /* s, loop time at which enter() was called */
+  const vfix_device_state *master; /* never NULL; W = the scene's world frame */
+  const vfix_device_state *slave;  /* NULL with VFIX_BEHAVIOR_NO_SLAVE */
+} vfix_behavior_input;
+
+/* vfix_behavior_output.flags */
+/* The behaviour has finished what it does (a scan's pattern is complete);
+ * the engine reports it and a script may switch on it. It stays active. */
+#define VFIX_BEHAVIOR_DONE 1u
+
+typedef struct vfix_behavior_output {
+  uint32_t struct_size;
+  uint32_t flags;                     /* VFIX_BEHAVIOR_DONE */
+  /* What the master renders with Algorithm 1 (render/): the host preloads
+   * the scene's fixture elements at the master's tool this tick, count in
+   * master_count. Keep them to let the operator feel the model, set
+   * master_count to 0 to drop them, or overwrite/append up to
+   * master_capacity. */
+  vfix_vf_element *master_elements;   /* host-owned buffer */
+  uint32_t master_capacity;           /* set by the host */
+  uint32_t master_count;              /* preloaded by the host, final value by the behaviour */
+  double master_f_W[3];               /* N, a force on the master's tool added to the
+                                         rendered one (spatial, W); host zeroes it */
+  /* The slave's command, preset by the host to VFIX_CMD_NONE (hold) with
+   * struct_size filled; NULL with VFIX_BEHAVIOR_NO_SLAVE. Modes: SERVO_CP
+   * (motion) or ADMITTANCE (hybrid motion/force along n_d, the paper's Fig. 3
+   * MLC inputs x_des, f_des, n_d). */
+  vfix_device_command *slave;
+} vfix_behavior_output;
+
+/* vfix_behavior_info.flags */
+#define VFIX_BEHAVIOR_NEEDS_SLAVE 1u /* refuses to run without a slave */
+
+typedef struct vfix_behavior_info {
+  uint32_t struct_size;
+  uint32_t flags;             /* VFIX_BEHAVIOR_NEEDS_SLAVE */
+  double max_master_force;    /* N, bound on |master_f_W| */
+  double max_slave_force;     /* N, bound on |f_des| of an admittance command */
+  uint32_t max_master_elements; /* elements it writes beyond the preloaded ones */
+  uint32_t reserved;
+  double max_stiffness;       /* N/m, bound on every k of the elements it writes */
+  double max_damping;         /* N*s/m, bound on every b of the elements it writes */
+} vfix_behavior_info;
+
+typedef struct vfix_behavior_api {
+  uint32_t struct_size;
+  uint32_t reserved;
+  /* [haptic-thread] The behaviour becomes the active one at this tick; called
+   * once, right before the first evaluate after the switch (and at the
+   * start of a run for the first mode). Capture what the mode starts from
+   * (a clutch offset, the scan's start point). Re-entering restarts it. */
+  void (*enter)(void *instance, const vfix_behavior_input *in);
+  /* [haptic-thread] One tick. No allocation, lock, block or exception;
+   * bounded time. Non-finite values in the output are refused by the host
+   * (the master gets no extra force, the slave holds). */
+  void (*evaluate)(void *instance, const vfix_behavior_input *in, vfix_behavior_output *out);
+  /* [main-thread] As for fixtures: a VFIX_PARAM_FLAG_RUNTIME parameter,
+   * safe while evaluate runs. */
+  int32_t (*set_param)(void *instance, uint32_t index, const vfix_param_value *value,
+                       char *error, size_t error_size);
+  /* [thread-safe] */
+  void (*get_info)(void *instance, vfix_behavior_info *out);
+} vfix_behavior_api;
 
 #ifdef __cplusplus
 }

@@ -1,5 +1,5 @@
-// Refused: a behavior, which this vfix cannot host yet ("vfix.behavior/1" is
-// not defined by ABI 1).
+// Refused: a descriptor of kind behavior whose get_interface offers only the
+// fixture table, so "vfix.behavior/1" is missing.
 #include "handmade.hpp"
 
 HANDMADE_ENTRY([] {

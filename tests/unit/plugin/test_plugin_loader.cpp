@@ -124,11 +124,10 @@ TEST(LoaderRefuses, ADescriptorSmallerThanAbi1) {
                    std::to_string(sizeof(vfix_plugin_descriptor))));
 }
 
-TEST(LoaderRefuses, ABehaviorForNow) {
+TEST(LoaderRefuses, ABehaviorWithoutItsInterface) {
   EXPECT_EQ(refusal_of(broken("broken_behavior_kind.so")),
             in(broken("broken_behavior_kind.so"),
-               "kind 'behavior' is not supported by this vfix (no \"vfix.behavior/1\" "
-               "interface yet)"));
+               "get_interface(\"vfix.behavior/1\") returned NULL: a behavior must provide it"));
 }
 
 TEST(LoaderRefuses, ADefaultOutsideItsRange) {

@@ -32,9 +32,11 @@ TEST(PluginNames, KindsTypesAndInterfaces) {
   EXPECT_EQ(param_type_name(0), "unknown");
   EXPECT_EQ(interface_id(VFIX_KIND_FIXTURE), "vfix.fixture/1");
   EXPECT_EQ(interface_id(VFIX_KIND_DEVICE), "vfix.device/1");
-  EXPECT_TRUE(interface_id(VFIX_KIND_BEHAVIOR).empty());
+  EXPECT_EQ(interface_id(VFIX_KIND_BEHAVIOR), "vfix.behavior/1");
+  EXPECT_TRUE(interface_id(42).empty());
   EXPECT_EQ(interface_size(VFIX_KIND_DEVICE), sizeof(vfix_device_api));
-  EXPECT_EQ(interface_size(VFIX_KIND_BEHAVIOR), 0u);
+  EXPECT_EQ(interface_size(VFIX_KIND_BEHAVIOR), sizeof(vfix_behavior_api));
+  EXPECT_EQ(interface_size(42), 0u);
 }
 
 TEST(Suggest, EditDistance) {

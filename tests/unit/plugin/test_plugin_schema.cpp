@@ -127,12 +127,13 @@ TEST(Schema, NullFunctions) {
 TEST(Schema, Kinds) {
   vfix_plugin_descriptor d = handmade::fixture("wall");
   d.kind = VFIX_KIND_BEHAVIOR;
+  // handmade::fixture's get_interface offers only the fixture table.
   EXPECT_THAT(validate_descriptor(d),
-              ElementsAre("kind 'behavior' is not supported by this vfix (no "
-                          "\"vfix.behavior/1\" interface yet)"));
+              ElementsAre("get_interface(\"vfix.behavior/1\") returned NULL: a behavior must "
+                          "provide it"));
   d.kind = 9;
   EXPECT_THAT(validate_descriptor(d),
-              ElementsAre("kind 9 is unknown (expected 1 fixture or 3 device)"));
+              ElementsAre("kind 9 is unknown (expected 1 fixture, 2 behavior or 3 device)"));
   // A fixture's table asked for as a device's is missing.
   d.kind = VFIX_KIND_DEVICE;
   EXPECT_THAT(validate_descriptor(d),
