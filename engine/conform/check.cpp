@@ -5,50 +5,74 @@
 namespace vfix::conform {
 namespace {
 
-constexpr std::array<Check, 11> kChecks = {{
+constexpr uint32_t kAll = kFixtures | kBehaviors | kDevices;
+constexpr uint32_t kModels = kFixtures | kBehaviors;  // what evaluates
+
+constexpr std::array<Check, 12> kChecks = {{
     {"descriptor-valid",
      "The library loads and its descriptor and parameter schema pass the loader's validation.", 0,
-     true, false, &check_descriptor_valid},
+     kAll, false, &check_descriptor_valid},
     {"create-destroy",
      "Instances are created and destroyed with the defaults, with every value at its minimum and "
      "maximum, and with random in-range parameter sets.",
-     0, true, true, &check_create_destroy},
+     0, kAll, true, &check_create_destroy},
     {"rejects-out-of-range",
      "set_param refuses values below the minimum, above the maximum and NaN for every runtime "
      "parameter, with a message naming it, and the host refuses such creation values.",
-     1, true, false, &check_rejects_out_of_range},
+     1, kAll, false, &check_rejects_out_of_range},
     {"realtime-evaluate",
      "evaluate makes no heap allocation, takes no lock and throws no exception across the "
      "workspace.",
-     1, false, true, &check_realtime_evaluate},
+     1, kModels, true, &check_realtime_evaluate, &check_realtime_evaluate_behavior,
+     "enter and evaluate make no heap allocation, take no lock and throw no exception over "
+     "random and smooth master/slave inputs."},
     {"finite-output",
      "NaN, infinite and huge (1e300) positions, velocities, orientations and times give only "
      "finite elements (or none), and the fixture recovers afterwards.",
-     1, false, true, &check_finite_output},
+     1, kModels, true, &check_finite_output, &check_finite_output_behavior,
+     "For random valid master and slave states, slave forces and silent flags, the master force, "
+     "the elements, the element count and the slave command's fields of its mode (NONE, "
+     "SERVO_CP or ADMITTANCE) are finite and valid."},
     {"force-limit",
      "Every element keeps 0 <= k <= max_stiffness, 0 <= b <= max_damping, |a| <= max_force, a "
      "rotation frame and non-negative deadbands, and the count stays <= max_elements.",
-     1, false, true, &check_force_limit},
+     1, kModels, true, &check_force_limit, &check_force_limit_behavior,
+     "|master_f_W| <= max_master_force, an admittance |f_des| <= max_slave_force, every element "
+     "it writes has k <= max_stiffness and b <= max_damping, and it adds at most "
+     "max_master_elements, with the defaults and random parameters."},
     {"deterministic",
-     "Two fresh instances fed the same input sequence return bitwise-equal elements.", 1, false,
-     true, &check_deterministic},
+     "Two fresh instances fed the same input sequence return bitwise-equal elements.", 1, kModels,
+     true, &check_deterministic, &check_deterministic_behavior,
+     "Two fresh instances fed the same sequence (enter, then evaluates) return bitwise-equal "
+     "outputs and slave commands."},
     {"continuous",
      "Along small steps at rest the rendered force changes in size by at most the declared "
      "stiffness times the step (and turns by at most 15 degrees), except where a fixture flagged "
      "ENGAGES changes its element count.",
-     1, false, true, &check_continuous},
+     1, kModels, true, &check_continuous, &check_continuous_behavior,
+     "Along smooth master and slave trajectories the master force and the slave command's "
+     "p_des and f_des change by bounded steps per tick (bounds from get_info), except right "
+     "after enter."},
     {"passive",
      "Around closed paths near the surface, the curve and the origin, at 10 mm/s and 1 kHz, the "
      "fixture returns no more than 1 mJ of energy to the hand.",
-     1, false, true, &check_passive},
+     1, kFixtures, true, &check_passive, nullptr, {},
+     "a fixture check: a behaviour's energy flows through the slave and the tissue, so its "
+     "passivity belongs to a closed-loop test"},
     {"timing",
      "The 99th percentile of one evaluate on the reference mesh is within the budget (WARN over "
      "it; FAIL under --strict).",
-     1, false, true, &check_timing},
+     1, kModels, true, &check_timing, &check_timing_behavior,
+     "The 99th percentile of one behaviour evaluate along smooth trajectories is within the "
+     "budget (WARN over it; FAIL under --strict)."},
     {"param-thread-safety",
      "Runtime parameter updates while another thread evaluates give only outputs seen with the "
      "same values applied sequentially (no torn state), and no crash.",
-     1, false, false, &check_param_thread_safety},
+     1, kModels, false, &check_param_thread_safety},
+    {"no-slave",
+     "Without a slave (VFIX_BEHAVIOR_NO_SLAVE, slave and out.slave NULL) enter and evaluate do "
+     "not crash and give finite outputs, unless the behaviour declares NEEDS_SLAVE (SKIP).",
+     1, kBehaviors, true, &check_no_slave},
 }};
 
 }  // namespace
@@ -59,6 +83,34 @@ const Check* find_check(std::string_view id) {
   for (const Check& c : kChecks)
     if (c.id == id) return &c;
   return nullptr;
+}
+
+uint32_t kind_bit(uint32_t vfix_kind) noexcept {
+  switch (vfix_kind) {
+    case VFIX_KIND_FIXTURE: return kFixtures;
+    case VFIX_KIND_BEHAVIOR: return kBehaviors;
+    case VFIX_KIND_DEVICE: return kDevices;
+    default: return 0;
+  }
+}
+
+std::string kinds_text(uint32_t kinds) {
+  std::string out;
+  for (auto [bit, name] : {std::pair{kFixtures, "fixtures"}, {kBehaviors, "behaviours"},
+                           {kDevices, "devices"}})
+    if ((kinds & bit) != 0) out += (out.empty() ? "" : ", ") + std::string(name);
+  return out;
+}
+
+std::string not_applicable(const Check& check, uint32_t vfix_kind) {
+  const uint32_t bit = kind_bit(vfix_kind);
+  if (bit == kBehaviors && !check.behavior_skip.empty()) return std::string(check.behavior_skip);
+  std::string gets;
+  for (const Check& c : kChecks)
+    if ((c.kinds & bit) != 0) gets += (gets.empty() ? "" : ", ") + std::string(c.id);
+  const std::string kind = bit == kFixtures ? "fixture" : bit == kBehaviors ? "behaviour" : "device";
+  return "a check for " + kinds_text(check.kinds) + "; a " + kind + " plugin gets " +
+         (gets.empty() ? std::string("none") : gets);
 }
 
 }  // namespace vfix::conform

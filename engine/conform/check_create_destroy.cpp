@@ -2,8 +2,10 @@
 // allows, since the host checks values against it and nothing else. The
 // sets: the defaults (twice), every value at its minimum, every value at
 // its maximum, and kRandomSets drawn from the seed. A fixture evaluates a
-// few workspace samples before it is destroyed (under ASan a leak or a
-// use-after-free shows here).
+// few workspace samples before it is destroyed, a behaviour enters and
+// evaluates a few ticks (under ASan a leak or a use-after-free shows here;
+// a behaviour without a slave is no-slave's business).
+#include "conform/behavior_samples.hpp"
 #include "conform/check.hpp"
 #include "conform/probe.hpp"
 #include "conform/rng.hpp"
@@ -39,6 +41,13 @@ CheckResult check_create_destroy(const Context& c) {
     if (f == nullptr)
       return CheckResult::fail("refused " + k.name + " {" + Subject::describe(k.params) +
                                "}: " + error + (k.random ? replay(c) : ""));
+    if (s.is_behavior()) {
+      BehaviorRig rig(f->behavior_info(), c.ref.workspace.origin_probe);
+      Rng ticks(c.options.seed, "create-destroy ticks");
+      const std::vector<BehaviorSample> in =
+          random_ticks(c.ref.workspace, ticks, kSmokeSamples, 0, false);
+      for (std::size_t i = 0; i < in.size(); ++i) rig.tick(*f, in[i], i == 0);
+    }
     if (s.is_fixture()) {
       Elements out(element_capacity(f->info()));
       for (std::size_t i = 0; i < kSmokeSamples && i < samples.size(); ++i)

@@ -21,6 +21,7 @@ CheckResult check_descriptor_valid(const Context& c) {
                           ", " + std::to_string(d.param_count) + " parameters");
   }
   r.note("name", d.name).note("version", d.version).note("kind", std::string(plugin::kind_name(d.kind)));
+  r.note("kind_id", std::to_string(d.kind));
   return r;
 }
 

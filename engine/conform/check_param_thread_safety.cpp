@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "conform/check.hpp"
+#include "conform/fixed_probe.hpp"
 #include "conform/probe.hpp"
 
 namespace vfix::conform {
@@ -54,14 +55,14 @@ bool two_values(const vfix_param_desc& q, vfix_param_value& a, vfix_param_value&
   }
 }
 
-// The output at `in` once it has settled (two calls in a row agree), or
+// The output at `p` once it has settled (two calls in a row agree), or
 // false when it does not.
-bool settled(const Instance& f, const vfix_fixture_input& in, Elements& out) {
-  Elements again(out.capacity());
-  out.evaluate(f, in);
+bool settled(FixedProbe& probe, const Vec3& p, std::string& out) {
+  std::string again;
+  probe.at(p, out);
   for (int i = 0; i < 4; ++i) {
-    again.evaluate(f, in);
-    if (same_bits(out, again)) return true;
+    probe.at(p, again);
+    if (out == again) return true;
     std::swap(out, again);
   }
   return false;
@@ -82,28 +83,28 @@ CheckResult check_param_thread_safety(const Context& c) {
     CheckResult skip;
     std::unique_ptr<Instance> f = default_instance(c, &skip);
     if (f == nullptr) return skip;
-    const uint32_t cap = element_capacity(f->info());
-    Elements out_a(cap), out_b(cap);
+    FixedProbe probe(c, *f);
+    std::string out_a, out_b;
     std::string error;
     auto set = [&](const vfix_param_value& v) { return f->set_param(i, v, &error) == 0; };
 
-    vfix_fixture_input in = make_input(0, samples.front(), Vec3::Zero());
+    Vec3 in = samples.front();
     bool differ = false;
     for (int s = 0; s < kSearch && s < static_cast<int>(samples.size()); ++s) {
-      in = make_input(0, samples[static_cast<std::size_t>(s) * samples.size() / kSearch], Vec3::Zero());
+      in = samples[static_cast<std::size_t>(s) * samples.size() / kSearch];
       if (!set(va))
         return CheckResult::fail(std::string("set_param refused the in-range value A for '") + q.name +
                                  "': " + error);
-      if (!settled(*f, in, out_a))
+      if (!settled(probe, in, out_a))
         return CheckResult::skip(std::string("the output at a fixed input is not repeatable (see "
                                              "deterministic), so torn updates of '") + q.name +
                                  "' cannot be told apart");
       if (!set(vb))
         return CheckResult::fail(std::string("set_param refused the in-range value B for '") + q.name +
                                  "': " + error);
-      if (!settled(*f, in, out_b))
+      if (!settled(probe, in, out_b))
         return CheckResult::skip("the output at a fixed input is not repeatable (see deterministic)");
-      if (!same_bits(out_a, out_b)) {
+      if (out_a != out_b) {
         differ = true;
         break;
       }
@@ -112,21 +113,13 @@ CheckResult check_param_thread_safety(const Context& c) {
 
     std::atomic<bool> stop{false};
     std::atomic<uint64_t> calls{0}, torn{0};
-    Elements seen(cap);
-    bool recorded = false;
     std::thread evaluator([&] {
-      Elements now(cap);
+      FixedProbe mine(c, *f);
+      std::string now;
       while (!stop.load(std::memory_order_acquire)) {
-        now.evaluate(*f, in);
+        mine.at(in, now);
         calls.fetch_add(1, std::memory_order_relaxed);
-        if (!same_bits(now, out_a) && !same_bits(now, out_b)) {
-          if (!recorded) {
-            seen.n = now.n;
-            seen.data = now.data;
-            recorded = true;
-          }
-          torn.fetch_add(1, std::memory_order_relaxed);
-        }
+        if (now != out_a && now != out_b) torn.fetch_add(1, std::memory_order_relaxed);
       }
     });
     uint64_t updates = 0;
@@ -147,10 +140,9 @@ CheckResult check_param_thread_safety(const Context& c) {
     if (torn.load() > 0)
       return CheckResult::fail(std::to_string(torn.load()) + " of " + std::to_string(calls.load()) +
                                " outputs while '" + q.name + "' alternated between two values were "
-                               "neither value's output (torn state) at " +
-                               mm(Vec3(in.p_WT[0], in.p_WT[1], in.p_WT[2])));
-    Elements last(cap);
-    if (!set(va) || !settled(*f, in, last) || !same_bits(last, out_a))
+                               "neither value's output (torn state) at " + mm(in));
+    std::string last;
+    if (!set(va) || !settled(probe, in, last) || last != out_a)
       return CheckResult::fail(std::string("after the concurrent updates, '") + q.name +
                                "' set to A no longer gives A's output");
     ++tested;

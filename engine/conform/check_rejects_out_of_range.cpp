@@ -11,6 +11,7 @@
 #include <limits>
 
 #include "conform/check.hpp"
+#include "conform/fixed_probe.hpp"
 #include "conform/probe.hpp"
 
 namespace vfix::conform {
@@ -68,16 +69,17 @@ CheckResult check_rejects_out_of_range(const Context& c) {
   std::unique_ptr<Instance> f = default_instance(c, &skip);
   if (f == nullptr) return skip;
 
-  // What the output was before, if it is repeatable at a fixed input.
-  const bool fixture = s.is_fixture();
+  // What the output was before, if it is repeatable at a fixed input (a
+  // fixture's elements, a behaviour's whole output).
+  const bool evaluates = s.is_fixture() || s.is_behavior();
   const Vec3 p0 = c.ref.workspace.surface.front();
-  const vfix_fixture_input in0 = make_input(0, p0, Vec3::Zero());
-  Elements before(fixture ? element_capacity(f->info()) : 1), again(before.capacity());
+  FixedProbe probe(c, *f);
+  std::string before, again;
   bool repeatable = false;
-  if (fixture) {
-    before.evaluate(*f, in0);
-    again.evaluate(*f, in0);
-    repeatable = same_bits(before, again);
+  if (evaluates) {
+    probe.at(p0, before);
+    probe.at(p0, again);
+    repeatable = before == again;
   }
 
   int plugin_refusals = 0;
@@ -117,9 +119,9 @@ CheckResult check_rejects_out_of_range(const Context& c) {
                                ", past the last parameter");
   }
   if (repeatable) {
-    Elements after(before.capacity());
-    after.evaluate(*f, in0);
-    if (!same_bits(before, after))
+    std::string after;
+    probe.at(p0, after);
+    if (after != before)
       return CheckResult::fail("a refused set_param changed the output at " + mm(p0));
   }
   return CheckResult::pass(std::to_string(plugin_refusals) + " bad values refused by set_param over " +

@@ -78,6 +78,7 @@ void write_json(JsonWriter& w, const Report& r) {
     for (const CheckOutcome& c : p.outcomes) {
       w.begin_object();
       w.field("id", c.check->id).field("result", status_name(c.result.status));
+      w.field("applies", c.applies);
       w.field("detail", c.result.detail).field("seconds", c.result.seconds);
       w.key("metrics").begin_object();
       for (const auto& [k, v] : c.result.metrics) w.field(k, v);
@@ -97,12 +98,20 @@ void write_json(JsonWriter& w, const Report& r) {
 }
 
 std::string format_check_list() {
-  std::size_t wc = 0;
-  for (const Check& c : all_checks()) wc = std::max(wc, c.id.size());
-  std::string out;
-  for (const Check& c : all_checks())
-    out += cat(pad(std::string(c.id), wc + 2), "level ", std::to_string(c.level),
-               c.devices ? "  fixtures, devices  " : "  fixtures           ", c.description, "\n");
+  std::size_t wc = 0, wk = 0;
+  for (const Check& c : all_checks()) {
+    wc = std::max(wc, c.id.size());
+    wk = std::max(wk, kinds_text(c.kinds).size());
+  }
+  std::string out = cat(pad("check", wc + 2), "level    ", pad("applies to", wk + 2), "what\n");
+  const std::string indent(wc + 2 + 9 + wk + 2, ' ');
+  for (const Check& c : all_checks()) {
+    out += cat(pad(std::string(c.id), wc + 2), "level ", std::to_string(c.level), "  ",
+               pad(kinds_text(c.kinds), wk + 2), c.description, "\n");
+    if (!c.behavior_description.empty())
+      out += cat(indent, "behaviours: ", c.behavior_description, "\n");
+    if (!c.behavior_skip.empty()) out += cat(indent, "behaviours: SKIP, ", c.behavior_skip, "\n");
+  }
   return out;
 }
 

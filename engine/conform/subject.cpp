@@ -115,6 +115,8 @@ std::unique_ptr<Instance> Instance::create(const Subject& s, const plugin::Param
     out->fixture_ = static_cast<const vfix_fixture_api*>(s.entry().api);
   else if (s.entry().kind == VFIX_KIND_DEVICE)
     out->device_ = static_cast<const vfix_device_api*>(s.entry().api);
+  else if (s.entry().kind == VFIX_KIND_BEHAVIOR)
+    out->behavior_ = static_cast<const vfix_behavior_api*>(s.entry().api);
   return out;
 }
 
@@ -129,15 +131,31 @@ vfix_fixture_info Instance::info() const {
   return i;
 }
 
+vfix_behavior_info Instance::behavior_info() const {
+  vfix_behavior_info i{};
+  i.struct_size = sizeof i;
+  if (behavior_ != nullptr) behavior_->get_info(instance_, &i);
+  return i;
+}
+
+namespace {
+
+using SetParamFn = int32_t (*)(void*, uint32_t, const vfix_param_value*, char*, size_t);
+
+}  // namespace
+
 bool Instance::has_set_param() const noexcept {
   return (fixture_ != nullptr && fixture_->set_param != nullptr) ||
-         (device_ != nullptr && device_->set_param != nullptr);
+         (device_ != nullptr && device_->set_param != nullptr) ||
+         (behavior_ != nullptr && behavior_->set_param != nullptr);
 }
 
 int32_t Instance::set_param(uint32_t index, const vfix_param_value& v, std::string* error) const {
   plugin::ErrorBuffer why;
-  auto fn = fixture_ != nullptr ? fixture_->set_param
-                                : (device_ != nullptr ? device_->set_param : nullptr);
+  SetParamFn fn = nullptr;
+  if (fixture_ != nullptr) fn = fixture_->set_param;
+  if (device_ != nullptr) fn = device_->set_param;
+  if (behavior_ != nullptr) fn = behavior_->set_param;
   if (fn == nullptr) {
     if (error != nullptr) *error = "no set_param";
     return -1;

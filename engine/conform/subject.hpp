@@ -33,6 +33,7 @@ class Subject {
   const plugin::PluginEntry& entry() const { return *entry_; }
   const vfix_plugin_descriptor& desc() const { return *entry_->desc; }
   bool is_fixture() const { return entry_->kind == VFIX_KIND_FIXTURE; }
+  bool is_behavior() const { return entry_->kind == VFIX_KIND_BEHAVIOR; }
   const plugin::Host& host() const { return host_; }
   const Reference& reference() const { return *ref_; }
 
@@ -68,13 +69,20 @@ class Instance {
   void* get() const noexcept { return instance_; }
   const vfix_fixture_api* fixture() const noexcept { return fixture_; }
   const vfix_device_api* device() const noexcept { return device_; }
+  const vfix_behavior_api* behavior() const noexcept { return behavior_; }
 
   // Fixtures only. [haptic-thread]
   uint32_t evaluate(const vfix_fixture_input& in, vfix_vf_element* out, uint32_t capacity) const noexcept {
     return fixture_->evaluate(instance_, &in, out, capacity);
   }
   vfix_fixture_info info() const;
-  // The plugin's own set_param (fixture or device), no host check before
+  // Behaviours only. [haptic-thread]
+  void enter(const vfix_behavior_input& in) const noexcept { behavior_->enter(instance_, &in); }
+  void evaluate(const vfix_behavior_input& in, vfix_behavior_output& out) const noexcept {
+    behavior_->evaluate(instance_, &in, &out);
+  }
+  vfix_behavior_info behavior_info() const;
+  // The plugin's own set_param (fixture, behaviour or device), no host check before
   // it: 0 when accepted; `error` gets what the plugin wrote.
   int32_t set_param(uint32_t index, const vfix_param_value& v, std::string* error) const;
   bool has_set_param() const noexcept;
@@ -85,6 +93,7 @@ class Instance {
   void* instance_ = nullptr;
   const vfix_fixture_api* fixture_ = nullptr;
   const vfix_device_api* device_ = nullptr;
+  const vfix_behavior_api* behavior_ = nullptr;
 };
 
 // A tool at rest-free pose: identity orientation, no spin.

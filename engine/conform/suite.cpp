@@ -15,12 +15,14 @@ bool selected(const Options& o, const Check& c) {
 
 CheckResult run_one(const Check& check, const std::filesystem::path& file, const Options& options,
                     const Reference& ref) {
+  // descriptor-valid learns the kind; a behaviour version runs on behaviours.
   CheckResult r = run_in_child(
       [&]() -> CheckResult {
         std::string error;
         std::unique_ptr<Subject> s = Subject::load(file, ref, &error);
         if (s == nullptr) return CheckResult::fail("refused by the loader: " + error);
         const Context ctx{options, ref, *s};
+        if (s->is_behavior() && check.behavior != nullptr) return check.behavior(ctx);
         return check.run(ctx);
       },
       options.timeout_s);
@@ -63,8 +65,8 @@ Report run_suite(const std::vector<std::filesystem::path>& files, const Options&
     PluginReport pr;
     pr.file = file;
     pr.name = file.stem().string();
-    auto emit = [&](const Check& c, CheckResult r) {
-      pr.outcomes.push_back({&c, std::move(r)});
+    auto emit = [&](const Check& c, CheckResult r, bool applies = true) {
+      pr.outcomes.push_back({&c, std::move(r), applies});
       if (progress) progress(pr, pr.outcomes.back());
     };
     // descriptor-valid always runs: it tells the kind.
@@ -73,6 +75,8 @@ Report run_suite(const std::vector<std::filesystem::path>& files, const Options&
     if (const std::string* n = probe.find_note("name")) pr.name = *n;
     if (const std::string* k = probe.find_note("kind")) pr.kind = *k;
     if (const std::string* v = probe.find_note("version")) pr.version = *v;
+    uint32_t kind = 0;
+    if (const std::string* k = probe.find_note("kind_id")) kind = static_cast<uint32_t>(std::stoul(*k));
     const bool loaded = probe.status == Status::kPass;
     const std::string probe_detail = probe.detail;
     if (selected(options, first)) emit(first, std::move(probe));
@@ -83,10 +87,8 @@ Report run_suite(const std::vector<std::filesystem::path>& files, const Options&
                                   std::to_string(options.level) + ")"));
       } else if (!loaded) {
         emit(c, CheckResult::skip("descriptor-valid failed: " + probe_detail));
-      } else if (!c.devices && pr.kind != "fixture") {
-        emit(c, CheckResult::skip("a fixture check; a " + pr.kind +
-                                  " plugin gets descriptor-valid, create-destroy and "
-                                  "rejects-out-of-range"));
+      } else if ((c.kinds & kind_bit(kind)) == 0) {
+        emit(c, CheckResult::skip(not_applicable(c, kind)), false);
       } else {
         emit(c, run_one(c, file, options, ref));
       }

@@ -18,12 +18,13 @@ namespace vfix::conform {
 struct CheckOutcome {
   const Check* check;
   CheckResult result;
+  bool applies = true;  // false: SKIP because the check is not for this kind of plugin
 };
 
 struct PluginReport {
   std::filesystem::path file;
   std::string name;     // from the descriptor; the file's stem when it did not load
-  std::string kind;     // "fixture", "device", or "" when unknown
+  std::string kind;     // "fixture", "behavior", "device", or "" when unknown
   std::string version;
   std::vector<CheckOutcome> outcomes;
 };

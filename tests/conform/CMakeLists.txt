@@ -1,21 +1,54 @@
 # The conformance suite's own tests: `vfix conform` on every bundled plugin
-# (all PASS at level 1), and on one deliberately faulty fixture per check
-# (exactly that check FAILs). The faulty plugins live in their own
-# directory, which no scan of good plugins includes.
+# (no FAIL at level 1; a behaviour PASSes every check that applies to it),
+# on one deliberately faulty fixture or behaviour per check (exactly that
+# check FAILs), and on good behaviours it passes entirely. The faulty
+# plugins live in their own directory, which no scan of good plugins
+# includes.
 set(_faulty_dir ${VFIX_TEST_PLUGIN_DIR}/faulty)
 set(VFIX_FAULTY_PLUGINS create_destroy rejects_out_of_range realtime_alloc realtime_lock
     realtime_throw finite_output force_limit deterministic continuous passive timing
-    param_thread_safety crash hang)
+    param_thread_safety crash hang
+    behavior_create_destroy behavior_rejects_out_of_range behavior_realtime_alloc
+    behavior_realtime_enter behavior_finite_output behavior_force_limit behavior_deterministic
+    behavior_continuous behavior_continuous_force behavior_no_slave behavior_timing
+    behavior_param_thread_safety)
 set(_faulty_targets)
 foreach(f ${VFIX_FAULTY_PLUGINS})
   vfix_add_plugin(faulty_${f} SOURCES faulty/${f}.cpp OUTPUT_DIRECTORY ${_faulty_dir})
   target_include_directories(faulty_${f} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/faulty)
   list(APPEND _faulty_targets faulty_${f})
 endforeach()
+foreach(g good_behavior good_behavior_needs_slave)
+  vfix_add_plugin(${g} SOURCES faulty/${g}.cpp OUTPUT_DIRECTORY ${_faulty_dir})
+  target_include_directories(${g} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/faulty)
+  list(APPEND _faulty_targets ${g})
+endforeach()
 
-# Every bundled plugin, whoever adds it: plugins/ is configured before
-# tests/, so the property is complete here.
+# Every bundled plugin, whoever adds it: every MODULE library defined
+# anywhere under plugins/ (a behaviour added under plugins/behaviors/ is
+# included when it lands, whether or not it registers itself), and what
+# registered itself in VFIX_BUNDLED_PLUGINS. plugins/ is configured before
+# tests/, so both are complete here.
+function(_vfix_plugin_modules dir out)
+  set(found)
+  get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+  foreach(t ${targets})
+    get_target_property(type ${t} TYPE)
+    if(type STREQUAL "MODULE_LIBRARY")
+      list(APPEND found ${t})
+    endif()
+  endforeach()
+  get_property(subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
+  foreach(d ${subdirs})
+    _vfix_plugin_modules(${d} sub)
+    list(APPEND found ${sub})
+  endforeach()
+  set(${out} ${found} PARENT_SCOPE)
+endfunction()
+_vfix_plugin_modules(${PROJECT_SOURCE_DIR}/plugins _modules)
 get_property(_bundled GLOBAL PROPERTY VFIX_BUNDLED_PLUGINS)
+list(APPEND _bundled ${_modules})
+list(REMOVE_DUPLICATES _bundled)
 set(_bundled_files)
 foreach(t ${_bundled})
   list(APPEND _bundled_files "$<TARGET_FILE:${t}>")

@@ -1,6 +1,8 @@
-// `vfix conform` as CI runs it: every bundled plugin passes at level 1, and
-// each deliberately faulty fixture fails exactly the check it was written
-// to fail, with every other check PASS, WARN or SKIP.
+// `vfix conform` as CI runs it: every bundled plugin passes at level 1 (a
+// behaviour PASSes every check that applies to it), each deliberately
+// faulty fixture or behaviour fails exactly the check it was written to
+// fail, with every other check PASS, WARN or SKIP, and the good behaviours
+// pass entirely.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -12,6 +14,8 @@
 #include "run_vfix.hpp"
 
 namespace {
+
+constexpr std::size_t kChecks = 12;
 
 using vfix::test::Result;
 using vfix::test::run;
@@ -38,6 +42,52 @@ std::map<std::string, std::string> results(const std::string& json) {
   return out;
 }
 
+struct Outcome {
+  std::string result;
+  bool applies = true;
+  std::string detail;
+};
+
+// check id -> result, whether it applies to the plugin's kind, and detail.
+std::map<std::string, Outcome> outcomes(const std::string& json) {
+  std::map<std::string, Outcome> out;
+  const std::regex re(
+      "\"id\": \"([a-z-]+)\",\\s*\"result\": \"([A-Z]+)\",\\s*\"applies\": (true|false),"
+      "\\s*\"detail\": \"((?:[^\"\\\\]|\\\\.)*)\"");
+  for (auto it = std::sregex_iterator(json.begin(), json.end(), re); it != std::sregex_iterator(); ++it)
+    out[(*it)[1]] = Outcome{(*it)[2], (*it)[3] == "true", (*it)[4]};
+  return out;
+}
+
+std::string plugin_kind(const std::string& json) {
+  std::smatch m;
+  static const std::regex re("\"kind\": \"([a-z]*)\"");
+  return std::regex_search(json, m, re) ? std::string(m[1]) : std::string();
+}
+
+bool json_flag(const std::string& json, const std::string& key);
+
+// A behaviour must PASS every check that applies to it: WARN only where
+// the machine decides (timing below --strict; realtime-evaluate when this
+// build cannot count locks and throws), SKIP only for no-slave when it
+// declares NEEDS_SLAVE; the checks that do not apply SKIP.
+void expect_passes_what_applies(const std::string& json, const std::string& who) {
+  const auto res = outcomes(json);
+  ASSERT_EQ(res.size(), kChecks) << json;
+  const bool counts_all = json_flag(json, "locks") && json_flag(json, "throws");
+  for (const auto& [id, o] : res) {
+    if (!o.applies) {
+      EXPECT_EQ(o.result, "SKIP") << id << " on " << who << "\n" << json;
+    } else if (id == "timing" || (id == "realtime-evaluate" && !counts_all)) {
+      EXPECT_TRUE(o.result == "PASS" || o.result == "WARN") << id << " on " << who << "\n" << json;
+    } else if (id == "no-slave" && o.result == "SKIP") {
+      EXPECT_NE(o.detail.find("NEEDS_SLAVE"), std::string::npos) << who << "\n" << json;
+    } else {
+      EXPECT_EQ(o.result, "PASS") << id << " on " << who << ": " << o.detail << "\n" << json;
+    }
+  }
+}
+
 bool json_flag(const std::string& json, const std::string& key) {
   return json.find("\"" + key + "\": true") != std::string::npos;
 }
@@ -48,7 +98,6 @@ std::string faulty(const std::string& name) {
   return std::string(VFIX_CONFORM_FAULTY_DIR) + "/faulty_" + name + ".so";
 }
 
-constexpr std::size_t kChecks = 11;
 
 // ---------------------------------------------------------------------------
 
@@ -60,6 +109,7 @@ TEST_P(Bundled, PassesLevelOne) {
   ASSERT_EQ(res.size(), kChecks) << r.out;
   for (const auto& [id, status] : res)
     EXPECT_NE(status, "FAIL") << id << " fails on " << GetParam() << "\n" << r.out;
+  if (plugin_kind(r.out) == "behavior") expect_passes_what_applies(r.out, GetParam());
   EXPECT_EQ(r.code, 0) << r.out;
 }
 
@@ -119,10 +169,61 @@ const Fault kFaults[] = {
     {"param_thread_safety", "param-thread-safety", ""},
     {"crash", "finite-output", ""},
     {"hang", "finite-output", "--timeout 2"},
+    {"behavior_create_destroy", "create-destroy", ""},
+    {"behavior_rejects_out_of_range", "rejects-out-of-range", ""},
+    {"behavior_realtime_alloc", "realtime-evaluate", ""},
+    {"behavior_realtime_enter", "realtime-evaluate", ""},
+    {"behavior_finite_output", "finite-output", ""},
+    {"behavior_force_limit", "force-limit", ""},
+    {"behavior_deterministic", "deterministic", ""},
+    {"behavior_continuous", "continuous", ""},
+    {"behavior_continuous_force", "continuous", ""},
+    {"behavior_no_slave", "no-slave", ""},
+    {"behavior_timing", "timing", "--strict"},
+    {"behavior_param_thread_safety", "param-thread-safety", ""},
 };
 
 INSTANTIATE_TEST_SUITE_P(Plugins, Faulty, testing::ValuesIn(kFaults),
                          [](const testing::TestParamInfo<Fault>& i) { return i.param.plugin; });
+
+// ---------------------------------------------------------------------------
+
+class Good : public testing::TestWithParam<std::string> {};
+
+TEST_P(Good, PassesEveryCheckThatApplies) {
+  const std::string file = std::string(VFIX_CONFORM_FAULTY_DIR) + "/" + GetParam() + ".so";
+  const Result r = run("conform " + quoted(file) + " --json");
+  EXPECT_EQ(plugin_kind(r.out), "behavior") << r.out;
+  expect_passes_what_applies(r.out, GetParam());
+  const auto res = outcomes(r.out);
+  ASSERT_EQ(res.count("passive"), 1u) << r.out;
+  EXPECT_FALSE(res.at("passive").applies) << r.out;
+  EXPECT_EQ(r.code, 0) << r.out;
+}
+
+INSTANTIATE_TEST_SUITE_P(Behaviors, Good,
+                         testing::Values("good_behavior", "good_behavior_needs_slave"));
+
+TEST(Conform, NoSlaveSkipsABehaviourThatNeedsOne) {
+  const std::string file = std::string(VFIX_CONFORM_FAULTY_DIR) + "/good_behavior_needs_slave.so";
+  const auto res = outcomes(run("conform " + quoted(file) + " --json --check no-slave").out);
+  ASSERT_EQ(res.count("no-slave"), 1u);
+  EXPECT_EQ(res.at("no-slave").result, "SKIP");
+  EXPECT_TRUE(res.at("no-slave").applies);
+}
+
+TEST(Conform, AFixtureSkipsTheBehaviourChecksAndABehaviourThePassiveOne) {
+  const auto fixture = outcomes(run("conform " + quoted(faulty("passive")) + " --json --check no-slave").out);
+  ASSERT_EQ(fixture.count("no-slave"), 1u);
+  EXPECT_EQ(fixture.at("no-slave").result, "SKIP");
+  EXPECT_FALSE(fixture.at("no-slave").applies);
+  EXPECT_NE(fixture.at("no-slave").detail.find("a check for behaviours"), std::string::npos);
+  const std::string good = std::string(VFIX_CONFORM_FAULTY_DIR) + "/good_behavior.so";
+  const auto behavior = outcomes(run("conform " + quoted(good) + " --json --check passive").out);
+  ASSERT_EQ(behavior.count("passive"), 1u);
+  EXPECT_EQ(behavior.at("passive").result, "SKIP");
+  EXPECT_NE(behavior.at("passive").detail.find("closed-loop"), std::string::npos);
+}
 
 // ---------------------------------------------------------------------------
 
@@ -198,6 +299,11 @@ TEST(Conform, UsageErrors) {
   const Result list = run("conform --list");
   EXPECT_EQ(list.code, 0);
   EXPECT_NE(list.out.find("param-thread-safety"), std::string::npos) << list.out;
+  // Which kinds each check applies to.
+  EXPECT_NE(list.out.find("applies to"), std::string::npos) << list.out;
+  EXPECT_NE(list.out.find("fixtures, behaviours, devices"), std::string::npos) << list.out;
+  EXPECT_NE(list.out.find("no-slave"), std::string::npos) << list.out;
+  EXPECT_NE(list.out.find("behaviours: SKIP"), std::string::npos) << list.out;
 }
 
 }  // namespace
