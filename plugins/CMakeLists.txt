@@ -1,2 +1,3 @@
 add_subdirectory(fixtures)
+add_subdirectory(behaviors)
 add_subdirectory(devices)

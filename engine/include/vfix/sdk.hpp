@@ -474,10 +474,10 @@ struct BehaviorInput {
   Vec3 v_master_W() const noexcept { return as_vec3(master->v_WT_W); }  // m/s
   Mat3 R_master_W() const noexcept { return as_mat3(master->R_WT); }
   // Slave state; zero without a slave.
-  Vec3 p_slave_W() const noexcept { return slave ? as_vec3(slave->p_WT) : Vec3::Zero(); }
-  Vec3 v_slave_W() const noexcept { return slave ? as_vec3(slave->v_WT_W) : Vec3::Zero(); }
+  Vec3 p_slave_W() const noexcept { return slave ? Vec3(as_vec3(slave->p_WT)) : Vec3(Vec3::Zero()); }
+  Vec3 v_slave_W() const noexcept { return slave ? Vec3(as_vec3(slave->v_WT_W)) : Vec3(Vec3::Zero()); }
   // measured_cf: the force the environment exerts on the slave's tool (N, W).
-  Vec3 f_slave_W() const noexcept { return slave ? as_vec3(slave->f_T_W) : Vec3::Zero(); }
+  Vec3 f_slave_W() const noexcept { return slave ? Vec3(as_vec3(slave->f_T_W)) : Vec3(Vec3::Zero()); }
 };
 
 // What a behaviour writes at one tick: a view on vfix_behavior_output.
