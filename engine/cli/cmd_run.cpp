@@ -1,12 +1,16 @@
 // vfix run --master NAME --slave NAME --fixture NAME... --model NAME=FILE...
-//          --curve NAME=FILE... --seconds S [--rate HZ] [--json]
+//          --curve NAME=FILE... --behavior NAME... --switch T=NAME...
+//          --seconds S [--rate HZ] [--json]
 //
-// The foundation's way to run a scene until the DSL lands: name the device
-// and fixture plugins, set their parameters with --set plugin.param=value,
-// run the haptic loop, print the rate report.
+// The way to run a scene until the DSL lands: name the device, fixture and
+// behaviour plugins, set their parameters with --set plugin.param=value,
+// run the haptic loop (switching modes from this thread at the times
+// --switch gives), print the rate and scene report.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
 #include <csignal>
 #include <cstdio>
 #include <memory>
@@ -21,17 +25,20 @@
 #include "loop/haptic_loop.hpp"
 #include "loop/report.hpp"
 #include "model/model_library.hpp"
+#include "plugin/behavior_instance.hpp"
 #include "plugin/host.hpp"
 #include "plugin/device_instance.hpp"
 #include "plugin/fixture_instance.hpp"
 #include "plugin/params.hpp"
 #include "render/composition.hpp"
+#include "scene/mode_set.hpp"
 #include "scene/teleop_scene.hpp"
 
 namespace vfix::cli {
 
 namespace {
 
+using plugin::BehaviorInstance;
 using plugin::DeviceInstance;
 using plugin::FixtureInstance;
 using plugin::Host;
@@ -56,7 +63,7 @@ const char* kind_name(vfix_kind k) {
 
 // One plugin the command line names, with its parameters.
 struct Named {
-  std::string role;  // "master", "slave", "fixture"
+  std::string role;  // "master", "slave", "fixture", "behavior"
   const PluginEntry* entry = nullptr;
   std::unique_ptr<ParamSet> params;
 };
@@ -93,6 +100,31 @@ bool apply_set(std::vector<Named>& named, const std::string& text, std::string* 
   return true;
 }
 
+// --switch T=NAME: at T seconds (an optional trailing 's'), switch to the
+// behaviour NAME.
+struct TimedSwitch {
+  double t = 0;
+  std::string mode;
+};
+
+std::optional<TimedSwitch> parse_switch(const std::string& text, std::string* error) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size()) {
+    *error = "--switch '" + text + "': expected SECONDS=BEHAVIOR (e.g. 5=position_following)";
+    return std::nullopt;
+  }
+  std::string when = text.substr(0, eq);
+  if (!when.empty() && when.back() == 's') when.pop_back();
+  char* end = nullptr;
+  const double t = std::strtod(when.c_str(), &end);
+  if (when.empty() || end != when.c_str() + when.size() || !(t >= 0) || !std::isfinite(t)) {
+    *error = "--switch '" + text + "': '" + text.substr(0, eq) +
+             "' is not a time in seconds (e.g. 5 or 2.5s)";
+    return std::nullopt;
+  }
+  return TimedSwitch{t, text.substr(eq + 1)};
+}
+
 }  // namespace
 
 int cmd_run(int argc, char** argv) {
@@ -100,6 +132,12 @@ int cmd_run(int argc, char** argv) {
       {"master", true, false, "master device plugin (default sim_master)"},
       {"slave", true, false, "slave device plugin (default sim_slave; 'none' for no slave)"},
       {"fixture", true, true, "fixture plugin rendered on the master (repeatable)"},
+      {"behavior", true, true,
+       "behaviour plugin, one mode each (repeatable); the first is the start mode. Without "
+       "one, the master feels the fixtures and the slave follows the master"},
+      {"switch", true, true,
+       "T=BEHAVIOR: switch to that mode T seconds into the run (repeatable)"},
+      {"ramp", true, false, "mode-switch ramp time in s (default 0.5)"},
       {"combine", true, false,
        "how the fixtures combine: sum (default) or priority (the first active one wins)"},
       {"model", true, true,
@@ -172,6 +210,28 @@ int cmd_run(int argc, char** argv) {
   if (slave_name != "none" && !add("slave", VFIX_KIND_DEVICE, slave_name)) return fail_usage(error);
   for (const auto& f : args->values("fixture"))
     if (!add("fixture", VFIX_KIND_FIXTURE, f)) return fail_usage(error);
+  for (const auto& b : args->values("behavior")) {
+    for (const Named& n : named)
+      if (n.role == "behavior" && n.entry->desc->name == b)
+        return fail_usage("--behavior '" + b + "' is given twice");
+    if (!add("behavior", VFIX_KIND_BEHAVIOR, b)) return fail_usage(error);
+  }
+  std::vector<TimedSwitch> switches;
+  for (const auto& text : args->values("switch")) {
+    auto sw = parse_switch(text, &error);
+    if (!sw) return fail_usage(error);
+    bool known = false;
+    for (const Named& n : named) known = known || (n.role == "behavior" && n.entry->desc->name == sw->mode);
+    if (!known)
+      return fail_usage("--switch '" + text + "': '" + sw->mode +
+                        "' is not one of this run's --behavior modes");
+    switches.push_back(*sw);
+  }
+  std::stable_sort(switches.begin(), switches.end(),
+                   [](const TimedSwitch& a, const TimedSwitch& b) { return a.t < b.t; });
+  double ramp_s = 0.5;
+  if (auto r = args->number("ramp", 0.001, 60, &error)) ramp_s = *r;
+  if (!error.empty()) return fail_usage(error);
   for (const auto& s : args->values("set"))
     if (!apply_set(named, s, &error)) return fail_usage(error);
 
@@ -198,11 +258,21 @@ int cmd_run(int argc, char** argv) {
   host.set_models(&models);
   std::optional<DeviceInstance> master, slave;
   std::vector<FixtureInstance> fixtures;
+  std::vector<BehaviorInstance> behaviors;
+  behaviors.reserve(named.size());  // ModeSet keeps pointers into it
   for (Named& n : named) {
     if (n.role == "fixture") {
       auto f = FixtureInstance::create(*n.entry, *n.params, host, &error);
       if (!f) return fail_usage(error);
       fixtures.push_back(std::move(*f));
+      continue;
+    }
+    if (n.role == "behavior") {
+      auto b = BehaviorInstance::create(*n.entry, *n.params, host, &error);
+      if (!b) return fail_usage(error);
+      if ((b->info().flags & VFIX_BEHAVIOR_NEEDS_SLAVE) != 0 && slave_name == "none")
+        return fail_usage("behavior '" + std::string(b->name()) + "' needs a slave (--slave none)");
+      behaviors.push_back(std::move(*b));
       continue;
     }
     auto d = DeviceInstance::create(*n.entry, *n.params, host, &error);
@@ -238,6 +308,10 @@ int cmd_run(int argc, char** argv) {
       std::max<uint32_t>(1, scene_options.max_elements_per_fixture *
                                 static_cast<uint32_t>(fixtures.size()));
   TeleopScene scene(*master, slave ? &*slave : nullptr, composition, scene_options);
+  ModeSet modes(ramp_s);
+  for (auto& b : behaviors)
+    if (!modes.add(std::string(b.name()), b, &error)) return fail_usage(error);
+  if (modes.size() > 0) scene.set_modes(&modes);
 
   std::unique_ptr<HapticLoop> loop;
   try {
@@ -264,9 +338,17 @@ int cmd_run(int argc, char** argv) {
                    static_cast<int>(text.size()), text.data());
     });
   };
+  // Mode switches are requested from this thread, as the behaviour
+  // selection process does (the haptic thread performs them between ticks).
+  const auto started = std::chrono::steady_clock::now();
+  std::size_t next_switch = 0;
   while (!done.load()) {
     drain();
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    while (next_switch < switches.size() && switches[next_switch].t <= elapsed)
+      modes.request(switches[next_switch++].mode);
+    std::this_thread::sleep_for(std::chrono::milliseconds(switches.empty() ? 20 : 5));
   }
   runner.join();
   g_running_loop.store(nullptr);
@@ -285,12 +367,12 @@ int cmd_run(int argc, char** argv) {
     w.key("loop");
     write_report_json(w, report);
     w.key("scene");
-    write_scene_json(w, scene, plugins);
+    write_scene_json(w, scene, plugins, &modes);
     w.end_object();
     std::printf("%s\n", w.str().c_str());
   } else {
     std::printf("%s", format_report_text(report).c_str());
-    std::printf("%s", format_scene_text(scene, plugins).c_str());
+    std::printf("%s", format_scene_text(scene, plugins, &modes).c_str());
   }
   return 0;
 }

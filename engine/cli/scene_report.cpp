@@ -19,7 +19,8 @@ void write_vec(JsonWriter& w, const Vec3& v) {
 
 }  // namespace
 
-std::string format_scene_text(const TeleopScene& scene, const std::vector<RunPlugin>& plugins) {
+std::string format_scene_text(const TeleopScene& scene, const std::vector<RunPlugin>& plugins,
+                              const ModeSet* modes) {
   const SceneStats& s = scene.stats();
   std::string out = "scene\n";
   char buf[256];
@@ -57,11 +58,26 @@ std::string format_scene_text(const TeleopScene& scene, const std::vector<RunPlu
                 1e3 * s.master_p_final.z(),
                 std::isfinite(s.master_p_min_z) ? 1e3 * s.master_p_min_z : 0.0);
   out += buf;
+  if (modes != nullptr && modes->size() > 0) {
+    const uint32_t a = modes->active();
+    std::snprintf(buf, sizeof buf,
+                  "  modes            %llu entered, final '%s', ramp %.3f s (%llu ticks), "
+                  "largest master force step %.4f N, %llu outputs refused\n",
+                  static_cast<unsigned long long>(s.mode_entries),
+                  a < modes->size() ? modes->name(a).c_str() : "none", modes->ramp_time(),
+                  static_cast<unsigned long long>(s.ramp_ticks), s.master_force_step_max,
+                  static_cast<unsigned long long>(s.behavior_rejected));
+    out += buf;
+    for (uint32_t i = 0; i < modes->size(); ++i) {
+      if (!modes->done(i)) continue;
+      out += "  mode done        " + modes->name(i) + "\n";
+    }
+  }
   return out;
 }
 
 void write_scene_json(JsonWriter& w, const TeleopScene& scene,
-                      const std::vector<RunPlugin>& plugins) {
+                      const std::vector<RunPlugin>& plugins, const ModeSet* modes) {
   const SceneStats& s = scene.stats();
   w.begin_object();
   w.key("plugins").begin_array();
@@ -88,6 +104,21 @@ void write_scene_json(JsonWriter& w, const TeleopScene& scene,
   w.key("slave_p_final_m");
   write_vec(w, s.slave_p_final);
   w.field("master_p_min_z_m", std::isfinite(s.master_p_min_z) ? s.master_p_min_z : 0.0);
+  w.field("master_force_step_max_N", s.master_force_step_max);
+  if (modes != nullptr && modes->size() > 0) {
+    const uint32_t a = modes->active();
+    w.key("modes").begin_object();
+    w.field("entered", s.mode_entries);
+    w.field("final", a < modes->size() ? modes->name(a) : std::string("none"));
+    w.field("ramp_s", modes->ramp_time());
+    w.field("ramp_ticks", s.ramp_ticks);
+    w.field("outputs_refused", s.behavior_rejected);
+    w.key("done").begin_array();
+    for (uint32_t i = 0; i < modes->size(); ++i)
+      if (modes->done(i)) w.value(modes->name(i));
+    w.end_array();
+    w.end_object();
+  }
   w.end_object();
 }
 

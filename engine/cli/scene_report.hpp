@@ -6,18 +6,21 @@
 #include <vector>
 
 #include "core/json_writer.hpp"
+#include "scene/mode_set.hpp"
 #include "scene/teleop_scene.hpp"
 
 namespace vfix::cli {
 
 struct RunPlugin {
-  std::string role;  // master, slave, fixture
+  std::string role;  // master, slave, fixture, behavior
   std::string name;
   std::string version;
 };
 
-std::string format_scene_text(const TeleopScene& scene, const std::vector<RunPlugin>& plugins);
+// `modes` may be null (a run without behaviours).
+std::string format_scene_text(const TeleopScene& scene, const std::vector<RunPlugin>& plugins,
+                              const ModeSet* modes = nullptr);
 void write_scene_json(JsonWriter& w, const TeleopScene& scene,
-                      const std::vector<RunPlugin>& plugins);
+                      const std::vector<RunPlugin>& plugins, const ModeSet* modes = nullptr);
 
 }  // namespace vfix::cli

@@ -183,9 +183,10 @@ void check_param(const vfix_plugin_descriptor& d, uint32_t i, Problems& p) {
     // The scene binds these once, before create: never runtime.
     if (q.flags != 0)
       p.push_back(cat(who, ": a ", param_type_name(q.type), " parameter takes no flags"));
-    if (q.default_string == nullptr || q.default_string[0] == '\0')
+    // "" is a default too: the plugin binds no model unless the scene names one.
+    if (q.default_string == nullptr)
       p.push_back(cat(who, ": a ", param_type_name(q.type),
-                      " parameter needs a default model name in default_string"));
+                      " parameter needs default_string (a model name, or \"\" for none)"));
     if (q.doc == nullptr || q.doc[0] == '\0') p.push_back(cat(who, ": has no doc sentence"));
     return;
   }

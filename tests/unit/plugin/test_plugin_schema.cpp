@@ -201,18 +201,22 @@ TEST(Schema, ParameterNames) {
 TEST(Schema, ParameterTypesAndFlags) {
   WithParams w;
   w.params = {real("a", "", 0, 0, 1), real("b", "", 0, 0, 1), real("c", "", 0, 0, 1),
-              real("d", "", 0, 0, 1)};
+              real("d", "", 0, 0, 1), real("e", "", 0, 0, 1)};
   w.params[0].type = 0;
   w.params[1].type = VFIX_PARAM_MODEL;
+  w.params[1].default_string = nullptr;
   w.params[2].type = VFIX_PARAM_CURVE;
+  w.params[2].default_string = nullptr;
   w.params[3].flags = 0x6;
+  w.params[4].type = VFIX_PARAM_MODEL;  // default "": binds no model, accepted
+  w.params[4].default_string = "";
   EXPECT_THAT(w.check(),
               ElementsAre("parameter 'a': type 0 is unknown (expected real, int, bool, string, "
                           "vec3, model or curve)",
-                          "parameter 'b': a model parameter needs a default model name in "
-                          "default_string",
-                          "parameter 'c': a curve parameter needs a default model name in "
-                          "default_string",
+                          "parameter 'b': a model parameter needs default_string (a model "
+                          "name, or \"\" for none)",
+                          "parameter 'c': a curve parameter needs default_string (a model "
+                          "name, or \"\" for none)",
                           "parameter 'd': flags 0x6 has unknown bits"));
 }
 
