@@ -42,6 +42,7 @@ add_subdirectory(unit/control)
 add_subdirectory(plugins)
 add_subdirectory(sim)
 add_subdirectory(fixtures)
+add_subdirectory(behaviors)
 add_subdirectory(integration)
 add_subdirectory(conform)
 

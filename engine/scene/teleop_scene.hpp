@@ -89,6 +89,12 @@ class TeleopScene final : public TickHandler {
 
   // [main, after the loop] What the run measured.
   const SceneStats& stats() const noexcept { return stats_; }
+  // [haptic, or main after the loop] This tick's device states (after read)
+  // and commands (after evaluate): what a closed-loop test records.
+  const vfix_device_state& master_state() const noexcept { return master_state_; }
+  const vfix_device_state& slave_state() const noexcept { return slave_state_; }
+  const vfix_device_command& master_command() const noexcept { return master_cmd_; }
+  const vfix_device_command& slave_command() const noexcept { return slave_cmd_; }
   double master_force_limit() const noexcept { return master_max_force_; }
 
  private:

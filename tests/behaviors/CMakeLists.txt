@@ -1,0 +1,15 @@
+# tests: behaviors
+# The behaviours' shared pieces and the mode blend (unit), and every bundled
+# behaviour in closed loop with the simulated devices on the deformed phantom.
+vfix_add_test(vfix_behavior_unit_tests SOURCES common_test.cpp mode_blend_test.cpp
+  LIBRARIES vfix_behavior_common LABELS behaviors unit)
+
+set(_vfix_behavior_plugins sim_master sim_slave surface_following position_following
+    model_mediated force_bias palpation_overlay autonomous_scan)
+vfix_add_test(vfix_behavior_closed_loop_tests SOURCES closed_loop_test.cpp rig.cpp
+  LABELS behaviors sim)
+target_compile_definitions(vfix_behavior_closed_loop_tests PRIVATE
+  VFIX_BUILD_PLUGIN_DIR="${VFIX_PLUGIN_OUTPUT_DIR}"
+  VFIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+target_include_directories(vfix_behavior_closed_loop_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_dependencies(vfix_behavior_closed_loop_tests ${_vfix_behavior_plugins})
