@@ -16,7 +16,8 @@ if(TARGET vfix_rtguard)
   vfix_add_test(vfix_scene_alloc_test SOURCES scene_alloc_test.cpp
     LIBRARIES "$<LINK_LIBRARY:WHOLE_ARCHIVE,vfix_rtguard>" LABELS integration)
   target_compile_definitions(vfix_scene_alloc_test PRIVATE
-    VFIX_BUILD_PLUGIN_DIR="${VFIX_PLUGIN_OUTPUT_DIR}")
+    VFIX_BUILD_PLUGIN_DIR="${VFIX_PLUGIN_OUTPUT_DIR}"
+    VFIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
   set_target_properties(vfix_scene_alloc_test PROPERTIES ENABLE_EXPORTS ON)
   if(_bundled)
     add_dependencies(vfix_scene_alloc_test ${_bundled})
