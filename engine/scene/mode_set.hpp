@@ -50,7 +50,8 @@ class ModeSet {
   bool request(std::string_view name) noexcept;
 
   // [any thread] The mode the haptic thread runs now (kNone before the first
-  // tick), how many switches it performed, and the modes that said done.
+  // tick), how many modes it entered (the first included), and the modes
+  // that said done.
   uint32_t active() const noexcept { return active_.load(std::memory_order_acquire); }
   uint64_t switches() const noexcept { return switches_.load(std::memory_order_acquire); }
   bool done(uint32_t index) const noexcept {

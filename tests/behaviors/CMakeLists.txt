@@ -13,3 +13,12 @@ target_compile_definitions(vfix_behavior_closed_loop_tests PRIVATE
   VFIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 target_include_directories(vfix_behavior_closed_loop_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(vfix_behavior_closed_loop_tests ${_vfix_behavior_plugins})
+
+# The switch requests across threads: TSan runs this one (label concurrency).
+vfix_add_test(vfix_behavior_mode_tests SOURCES mode_set_test.cpp rig.cpp
+  LIBRARIES Threads::Threads LABELS behaviors concurrency)
+target_compile_definitions(vfix_behavior_mode_tests PRIVATE
+  VFIX_BUILD_PLUGIN_DIR="${VFIX_PLUGIN_OUTPUT_DIR}"
+  VFIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+target_include_directories(vfix_behavior_mode_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_dependencies(vfix_behavior_mode_tests ${_vfix_behavior_plugins})
