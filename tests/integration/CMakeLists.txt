@@ -50,6 +50,14 @@ if(TARGET vfix_rtguard)
     "$<LINK_LIBRARY:WHOLE_ARCHIVE,vfix_rtguard>")
   set_target_properties(vfix_standoff_example_test PROPERTIES ENABLE_EXPORTS ON)
 endif()
+# The guide's behaviour example, run by vfix_cli_behavior_test.
+vfix_add_plugin(guide_press_down SOURCES ${PROJECT_SOURCE_DIR}/docs/examples/press_down/press_down.cpp
+  OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests/guide-plugins)
+set_target_properties(guide_press_down PROPERTIES OUTPUT_NAME press_down)
+target_compile_definitions(vfix_cli_behavior_test PRIVATE
+  VFIX_GUIDE_PLUGIN_DIR="${PROJECT_BINARY_DIR}/tests/guide-plugins"
+  VFIX_PRESS_DOWN_SO="$<TARGET_FILE:guide_press_down>")
+add_dependencies(vfix_cli_behavior_test guide_press_down)
 if(NOT VFIX_SANITIZE)
   add_test(NAME vfix_out_of_tree_guide_example
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/guide_example_test.sh ${PROJECT_BINARY_DIR}

@@ -81,4 +81,14 @@ TEST(VfixModes, MistakesAreUsageErrors) {
       << r.out;
 }
 
+// The plugin guide's behaviour example, built from docs/examples/press_down.
+TEST(VfixModes, TheGuidesExampleRuns) {
+  const Result r = run(std::string("run --no-rt --json --seconds 0.8 --plugins ") +
+                       VFIX_GUIDE_PLUGIN_DIR + " --behavior press_down --set press_down.push=0.4N");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(json_number(r.out, "entered"), 1) << r.out;
+  // The hand at rest and no fixtures: the force is the push, once ramped in.
+  EXPECT_NEAR(json_number(r.out, "master_force_max_N"), 0.4, 1e-9) << r.out;
+}
+
 }  // namespace
