@@ -4,8 +4,10 @@ vfix_add_test(vfix_cli_test SOURCES cli_test.cpp LABELS integration)
 vfix_add_test(vfix_cli_rate_test SOURCES cli_rate_test.cpp LABELS integration SERIAL)
 vfix_add_test(vfix_cli_model_test SOURCES cli_model_test.cpp LABELS integration)
 target_compile_definitions(vfix_cli_model_test PRIVATE VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets")
+vfix_add_test(vfix_cli_behavior_test SOURCES cli_behavior_test.cpp LABELS integration behaviors)
+target_compile_definitions(vfix_cli_behavior_test PRIVATE VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets")
 get_property(_bundled GLOBAL PROPERTY VFIX_BUNDLED_PLUGINS)
-foreach(t vfix_cli_test vfix_cli_rate_test vfix_cli_model_test)
+foreach(t vfix_cli_test vfix_cli_rate_test vfix_cli_model_test vfix_cli_behavior_test)
   target_compile_definitions(${t} PRIVATE VFIX_BINARY="$<TARGET_FILE:vfix>")
   add_dependencies(${t} vfix ${_bundled})
 endforeach()
@@ -14,7 +16,8 @@ if(TARGET vfix_rtguard)
   vfix_add_test(vfix_scene_alloc_test SOURCES scene_alloc_test.cpp
     LIBRARIES "$<LINK_LIBRARY:WHOLE_ARCHIVE,vfix_rtguard>" LABELS integration)
   target_compile_definitions(vfix_scene_alloc_test PRIVATE
-    VFIX_BUILD_PLUGIN_DIR="${VFIX_PLUGIN_OUTPUT_DIR}")
+    VFIX_BUILD_PLUGIN_DIR="${VFIX_PLUGIN_OUTPUT_DIR}"
+    VFIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
   set_target_properties(vfix_scene_alloc_test PROPERTIES ENABLE_EXPORTS ON)
   if(_bundled)
     add_dependencies(vfix_scene_alloc_test ${_bundled})
@@ -47,6 +50,14 @@ if(TARGET vfix_rtguard)
     "$<LINK_LIBRARY:WHOLE_ARCHIVE,vfix_rtguard>")
   set_target_properties(vfix_standoff_example_test PROPERTIES ENABLE_EXPORTS ON)
 endif()
+# The guide's behaviour example, run by vfix_cli_behavior_test.
+vfix_add_plugin(guide_press_down SOURCES ${PROJECT_SOURCE_DIR}/docs/examples/press_down/press_down.cpp
+  OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests/guide-plugins)
+set_target_properties(guide_press_down PROPERTIES OUTPUT_NAME press_down)
+target_compile_definitions(vfix_cli_behavior_test PRIVATE
+  VFIX_GUIDE_PLUGIN_DIR="${PROJECT_BINARY_DIR}/tests/guide-plugins"
+  VFIX_PRESS_DOWN_SO="$<TARGET_FILE:guide_press_down>")
+add_dependencies(vfix_cli_behavior_test guide_press_down)
 if(NOT VFIX_SANITIZE)
   add_test(NAME vfix_out_of_tree_guide_example
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/guide_example_test.sh ${PROJECT_BINARY_DIR}
