@@ -67,12 +67,13 @@ bool moving(uint32_t mode) { return mode == VFIX_CMD_SERVO_CP || mode == VFIX_CM
 
 struct Worst {
   double ratio = 0, step = 0;
-  std::string what, where;
-  void see(double r, double s, const char* w, const std::string& at) {
+  std::string what, unit, where;
+  void see(double r, double s, const char* w, const char* u, const std::string& at) {
     if (std::isfinite(r) && r > ratio) {
       ratio = r;
       step = s;
       what = w;
+      unit = u;
       where = at;
     }
   }
@@ -107,21 +108,21 @@ CheckResult check_continuous_behavior(const Context& c) {
         const std::string at = tr.name + " at tick " + std::to_string(i) + " (master at " + mm(s.p_m) + ")";
         const double dp = (now.p_m - prev.p_m).norm() + (now.p_s - prev.p_s).norm();
         const double dmf = (now.master_f - prev.master_f).norm();
-        worst.see(dmf / (fmax * (1 + 1e-9) + 1e-12), dmf, "master_f_W", at);
+        worst.see(dmf / (fmax * (1 + 1e-9) + 1e-12), dmf, "master_f_W", "N", at);
         if (now.count == prev.count) {
           const double n = std::max(now.count, 1u);
           const double bound = fmax + kSlack * n * k * dp +
                                n * damping * std::max(now.v_m.norm(), prev.v_m.norm()) + kAbsForce;
           const double d = (now.felt - prev.felt).norm();
-          worst.see(d / bound, d, "the felt master force", at);
+          worst.see(d / bound, d, "the felt master force", "N", at);
         }
         if (moving(now.mode) && moving(prev.mode)) {
           const double d = (now.p_des - prev.p_des).norm();
-          worst.see(d / (2 * dp + kAbsTarget), d * 1e3, "p_des (mm)", at);
+          worst.see(d / (2 * dp + kAbsTarget), d * 1e3, "p_des", "mm", at);
         }
         if (now.mode == VFIX_CMD_ADMITTANCE && prev.mode == VFIX_CMD_ADMITTANCE) {
           const double d = std::abs(now.f_des - prev.f_des);
-          worst.see(d / fdes_step, d, "f_des", at);
+          worst.see(d / fdes_step, d, "f_des", "N", at);
         }
       }
       prev = now;
@@ -132,7 +133,7 @@ CheckResult check_continuous_behavior(const Context& c) {
                               std::to_string(steps) + " steps" +
                               (worst.what.empty() ? std::string() : " (" + worst.what + ")");
   CheckResult r = worst.ratio > 1.0
-                      ? CheckResult::fail(worst.what + " jumps by " + num(worst.step) + " in one tick on " +
+                      ? CheckResult::fail(worst.what + " jumps by " + num(worst.step) + " " + worst.unit + " in one tick on " +
                                           worst.where + ": " + figures)
                       : CheckResult::pass(figures);
   return r.metric("worst_ratio", worst.ratio).metric("worst_jump", worst.step).metric("steps", static_cast<double>(steps));

@@ -17,10 +17,7 @@ void FixedProbe::at(const Vec3& p, std::string& out) {
     s.p_m = p;
     s.p_s = p + Vec3(0, 0, -0.5e-3);
     s.f_s = Vec3(0.6, 0, 1.9);
-    const bool enter = !entered_ || p != entered_at_;
-    rig_->tick(f_, s, enter);
-    entered_ = true;
-    entered_at_ = p;
+    rig_->tick(f_, s, true);
     out = rig_->bytes();
   } else if (f_.fixture() != nullptr) {
     elements_.evaluate(f_, make_input(0, p, Vec3::Zero()));

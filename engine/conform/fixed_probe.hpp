@@ -1,8 +1,10 @@
 // A plugin's output at a fixed input, as bytes to compare: what
 // rejects-out-of-range and param-thread-safety look at, for a fixture (its
-// elements) or a behaviour (its whole output: entered once at the input,
-// then evaluated there; the slave 0.5 mm off the master reading 2 N). One
-// per thread. Child-process code.
+// elements) or a behaviour (its whole output on the first tick after
+// entering at the input: enter, then one evaluate, every time, since a
+// behaviour may integrate state from tick to tick, a phase or a scan's
+// progress; the slave 0.5 mm below the master reading 2 N). One per
+// thread. Child-process code.
 #pragma once
 
 #include <memory>
@@ -25,8 +27,6 @@ class FixedProbe {
   bool behavior_;
   Elements elements_;
   std::unique_ptr<BehaviorRig> rig_;
-  bool entered_ = false;
-  Vec3 entered_at_ = Vec3::Zero();
 };
 
 }  // namespace vfix::conform
