@@ -49,15 +49,17 @@ case "$cmd" in
     # operator strokes across the path; curve following (which carries
     # surface following in its normal axis, as the paper's Fig. 6) holds the
     # tool on the path within 2 mm of it, surface following elsewhere; the
-    # slave follows the master onto a plane under the phantom's top.
+    # slave follows the master onto the "real" tissue: the phantom deformed
+    # by the simulator's known deformation (docs/simulator.md), which sits a
+    # few mm off the model the master feels, so the slave presses into it.
     exec build/release/bin/vfix run --seconds 10 \
       --model surface=assets/phantom.stl,units=mm \
       --curve curve=assets/ablation-path.csv,units=mm,on=surface \
+      --model tissue=assets/phantom-deformed.ply,units=mm \
       --fixture curve_following --fixture surface_following --combine priority \
       --set sim_master.trajectory=line --set "sim_master.point_a=(10,31,13.5)mm" \
       --set "sim_master.point_b=(50,29,13.5)mm" --set sim_master.period=8s \
-      --set "sim_slave.initial_position=(10,31,20)mm" --set "sim_slave.plane_point=(0,0,10)mm" \
-      --set sim_slave.contact_stiffness=1000N/m
+      --set "sim_slave.initial_position=(10,31,20)mm" --set sim_slave.environment=tissue
     ;;
   test)
     ensure_packages

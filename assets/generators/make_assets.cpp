@@ -1,5 +1,7 @@
 // Writes the small silicone-like phantom and its target curve, the assets
-// the example scripts use. Deterministic: the same build writes the same
+// the example scripts use, and the "real" phantom the simulated slave
+// touches: the annotated phantom moved by the known deformation
+// (engine/sim/deformation.hpp), so the ground truth of registration is known. Deterministic: the same build writes the same
 // bytes, and a test compares them with the files shipped in assets/.
 #include <cstdio>
 #include <filesystem>
@@ -10,6 +12,7 @@
 #include "geometry/curve_csv.hpp"
 #include "geometry/mesh_io.hpp"
 #include "geometry/phantom_generator.hpp"
+#include "sim/deformation.hpp"
 
 namespace {
 
@@ -48,6 +51,15 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "vfix_make_assets: %s\n", error.c_str());
     return 1;
   }
+  // Every vertex mapped, the triangles and their stiffness kept: vertex i of
+  // the deformed mesh is D(vertex i) of the a-priori one.
+  vfix::geometry::TriangleMesh deformed = vfix::geometry::make_annotated_phantom(params);
+  const vfix::sim::Deformation truth = vfix::sim::Deformation::phantom_default();
+  for (Vec3& v : deformed.vertices) v = truth.apply(v);
+  if (!vfix::geometry::write_mesh(dir / "phantom-deformed.ply", deformed, 1e-3, &error)) {
+    std::fprintf(stderr, "vfix_make_assets: %s\n", error.c_str());
+    return 1;
+  }
   if (!write_csv_mm(dir / "ablation-path.csv", vfix::geometry::make_phantom_curve(params, path),
                     "target curve on the phantom's surface") ||
       !write_csv_mm(dir / "ablation-path-digitised.csv",
@@ -55,7 +67,9 @@ int main(int argc, char** argv) {
                     "the target curve as a digitiser gives it (0.5 mm noise per axis)")) {
     return 1;
   }
-  std::printf("wrote phantom.stl, ablation-path.csv, ablation-path-digitised.csv to %s\n",
+  std::printf(
+      "wrote phantom.stl, phantom-deformed.ply, ablation-path.csv, ablation-path-digitised.csv "
+      "to %s\n",
               dir.c_str());
   return 0;
 }

@@ -108,7 +108,8 @@ std::vector<HapticBenchRow> run_haptic_bench(const plugin::Registry& registry,
       set(mp, "period=2 s");
       ParamSet sp(*slave_entry.desc);
       set(sp, "initial_position=(0, 0, " + std::to_string(z_mm + 5) + ") mm");
-      set(sp, "plane_point=(0, 0, " + std::to_string((lay.top_z - 0.003) * 1e3) + ") mm");
+      // The slave moves in free space (sim_slave's environment ""): its
+      // contact queries would be the simulator's cost, not the engine's.
 
       auto master = DeviceInstance::create(master_entry, mp, host, &error);
       if (!master) throw std::runtime_error("vfix bench: sim_master: " + error);

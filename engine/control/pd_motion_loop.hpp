@@ -7,8 +7,8 @@
 //
 // It lets a simulated stage close the loop around SlaveController's
 // (v_cmd, p_cmd). The real slave has its own LLC; this class is for
-// simulation and tests (plugins/devices/sim's CartesianStage does the same
-// thing inline, and can move to this class when sim_slave adopts control/).
+// simulation and tests: engine/sim's SlaveModel drives its CartesianStage
+// with it, every 0.1 ms substep.
 //
 // Thread: [haptic-thread] or a simulation thread; stateless apart from its
 // gains, noexcept, allocation-free.

@@ -1,22 +1,25 @@
 # tests: sim
 # The simulated devices and the wall, through the C ABI (dlopen of the built
-# plugins) in closed loop with Algorithm 1, and their models directly.
+# plugins) in closed loop with Algorithm 1, and engine/sim's models directly.
+# The slave's environment is a surface model of the engine's ModelLibrary
+# (environment.hpp), so the harness links vfix_engine.
 set(_vfix_sim_plugin_defs
   VFIX_WALL_SO="$<TARGET_FILE:wall>"
   VFIX_SIM_MASTER_SO="$<TARGET_FILE:sim_master>"
   VFIX_SIM_SLAVE_SO="$<TARGET_FILE:sim_slave>")
 
-add_library(vfix_sim_test_harness STATIC plugin_harness.cpp)
-target_link_libraries(vfix_sim_test_harness PUBLIC vfix_sdk GTest::gtest ${CMAKE_DL_LIBS})
+add_library(vfix_sim_test_harness STATIC plugin_harness.cpp environment.cpp)
+target_link_libraries(vfix_sim_test_harness PUBLIC vfix_engine vfix_sdk GTest::gtest ${CMAKE_DL_LIBS})
 target_include_directories(vfix_sim_test_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(vfix_sim_test_harness PRIVATE ${_vfix_sim_plugin_defs})
+target_compile_definitions(vfix_sim_test_harness PRIVATE ${_vfix_sim_plugin_defs}
+  VFIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 add_dependencies(vfix_sim_test_harness wall sim_master sim_slave)
 
-vfix_add_test(vfix_sim_models_tests SOURCES models_test.cpp
-  LIBRARIES vfix_sim_models LABELS sim)
+vfix_add_test(vfix_sim_models_tests SOURCES models_test.cpp deformation_test.cpp
+  LIBRARIES vfix_sim LABELS sim)
 vfix_add_test(vfix_sim_device_tests
   SOURCES master_test.cpp slave_test.cpp stability_test.cpp determinism_test.cpp
-          lifecycle_test.cpp wall_test.cpp
+          lifecycle_test.cpp wall_test.cpp environment_test.cpp
   LIBRARIES vfix_sim_test_harness LABELS sim)
 # Its own executable: it replaces the global operator new to count
 # allocations, which must not leak into the other tests.

@@ -3,6 +3,7 @@
 // for info and finally deactivates. Labelled "concurrency" so that the
 // ThreadSanitizer preset runs it; in the other presets it checks that
 // nothing breaks (finite states, the device ends at zero force).
+#include "environment.hpp"
 #include "plugin_harness.hpp"
 
 #include <gtest/gtest.h>
@@ -14,10 +15,16 @@ namespace vfix::simtest {
 namespace {
 
 TEST(SimConcurrency, ParametersChangeWhileTheHapticThreadRuns) {
+  // The slave follows the master onto a slab: the haptic thread queries
+  // the engine's model while the main thread changes the contact's stiffness.
+  World world;
+  world.add_slab("slab", 0.0, 800.0, kNoAnnotation);
   Library ml(sim_master_path()), sl(sim_slave_path());
   Values mv(ml.descriptor());
   mv.set("tremor_amplitude", 0.0);  // hold still, so that zero force is zero
-  Device master(ml, mv), slave(sl, Values(sl.descriptor()));
+  Values sv(sl.descriptor());
+  sv.set("environment", std::string("slab"));
+  Device master(ml, mv), slave(sl, sv, world.host());
   master.start();
   slave.start();
   std::atomic<bool> stop{false};
@@ -39,7 +46,7 @@ TEST(SimConcurrency, ParametersChangeWhileTheHapticThreadRuns) {
     EXPECT_EQ(master.set_param("hand_stiffness", 200.0 + i), 0);
     EXPECT_EQ(master.set_param("centre", Vec3(0.001 * i, 0, 0)), 0);
     EXPECT_EQ(slave.set_param("sensor_bias", Vec3(0, 0, 0.001 * i)), 0);
-    EXPECT_EQ(slave.set_param("contact_stiffness", 5000.0 + i), 0);
+    EXPECT_EQ(slave.set_param("contact_stiffness", 500.0 + i), 0);
     EXPECT_GT(master.info().max_force, 0.0);
     std::this_thread::yield();
   }

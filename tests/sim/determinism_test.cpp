@@ -1,5 +1,6 @@
 // (e) Determinism: the same seed and the same calls give the same states,
 // bit for bit; another seed gives others (the seed is really used).
+#include "environment.hpp"
 #include "plugin_harness.hpp"
 #include "teleop_loop.hpp"
 
@@ -32,11 +33,15 @@ std::vector<vfix_device_state> master_run(double seed) {
   return out;
 }
 
+// Pressing on a slab 1 mm below the start, so that the noise feeds back
+// into the motion through the force loop.
 std::vector<vfix_device_state> slave_run(double seed) {
+  World world;
+  world.add_slab("slab", 0.006);
   Library lib(sim_slave_path());
   Values v(lib.descriptor());
-  v.set("seed", seed).set("sensor_noise", 0.02);
-  Device slave(lib, v);
+  v.set("seed", seed).set("sensor_noise", 0.02).set("environment", std::string("slab"));
+  Device slave(lib, v, world.host());
   slave.start();
   std::vector<vfix_device_state> out;
   vfix_device_state s = blank_state();
@@ -45,7 +50,7 @@ std::vector<vfix_device_state> slave_run(double seed) {
   store(Vec3(0.01, 0, 0), c.p_des_WT);
   store(Vec3(0, 0, -1), c.n_d_W);
   c.f_des = 1.0;
-  c.admittance_gain = 0.002;
+  c.admittance_gain = 0.01;
   for (long k = 0; k < 4000; ++k) {
     const double t = static_cast<double>(k) / 1000.0;
     EXPECT_EQ(slave.read(t, s), VFIX_RW_OK);
@@ -81,10 +86,12 @@ TEST(Determinism, InstancesShareNoState) {
   // Two instances interleaved tick by tick give what each gives alone: no
   // hidden global (a shared random stream would break this).
   const auto alone = slave_run(7);
+  World world;
+  world.add_slab("slab", 0.006);
   Library lib(sim_slave_path());
   Values v(lib.descriptor());
-  v.set("seed", 7.0).set("sensor_noise", 0.02);
-  Device a(lib, v), b(lib, v);
+  v.set("seed", 7.0).set("sensor_noise", 0.02).set("environment", std::string("slab"));
+  Device a(lib, v, world.host()), b(lib, v, world.host());
   a.start();
   b.start();
   vfix_device_command c = blank_command();
@@ -92,7 +99,7 @@ TEST(Determinism, InstancesShareNoState) {
   store(Vec3(0.01, 0, 0), c.p_des_WT);
   store(Vec3(0, 0, -1), c.n_d_W);
   c.f_des = 1.0;
-  c.admittance_gain = 0.002;
+  c.admittance_gain = 0.01;
   std::vector<vfix_device_state> ra, rb;
   for (long k = 0; k < 4000; ++k) {
     const double t = static_cast<double>(k) / 1000.0;

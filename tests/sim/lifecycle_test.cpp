@@ -1,5 +1,6 @@
 // The simulated devices' ABI behaviour: lifecycle, refusals, stale
 // commands, time running backwards, older hosts' smaller structs.
+#include "environment.hpp"
 #include "plugin_harness.hpp"
 
 #include <gtest/gtest.h>
@@ -157,10 +158,12 @@ TEST(SimDevices, OlderHostsSmallerStateIsNotOverrun) {
 }
 
 TEST(SimSlave, DeactivateSwitchesTheMotorsOffAndTheSurfacePushesTheProbeOut) {
+  World world;
+  world.add_slab("slab");
   Library lib(sim_slave_path());
   Values v(lib.descriptor());
-  v.set("sensor_noise", 0.0);
-  Device d(lib, v);
+  v.set("sensor_noise", 0.0).set("environment", std::string("slab"));
+  Device d(lib, v, world.host());
   d.start();
   const double r = v.value("probe_radius").number;
   vfix_device_state s = blank_state();
@@ -168,7 +171,7 @@ TEST(SimSlave, DeactivateSwitchesTheMotorsOffAndTheSurfacePushesTheProbeOut) {
     ASSERT_EQ(d.read(k / 1000.0, s), VFIX_RW_OK);
     ASSERT_EQ(d.write(k / 1000.0, servo_cp(Vec3(0, 0, r - 0.001))), VFIX_RW_OK);
   }
-  ASSERT_NEAR(s.f_T_W[2], 10.0, 1e-3);
+  ASSERT_NEAR(s.f_T_W[2], v.value("contact_stiffness").number * 0.001, 1e-3);
   ASSERT_EQ(d.api().deactivate(d.get()), 0);
   for (long k = 2000; k < 3000; ++k) ASSERT_EQ(d.read(k / 1000.0, s), VFIX_RW_OK);
   EXPECT_EQ(s.operating_state, static_cast<uint32_t>(VFIX_OPSTATE_DISABLED));

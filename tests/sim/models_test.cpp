@@ -1,12 +1,12 @@
-// The simulation models on their own (linked from the static library),
-// against closed-form physics.
+// The simulation models on their own (linked from engine/sim's static
+// library), against closed-form physics.
 #include "sim/cartesian_stage.hpp"
 #include "sim/force_sensor.hpp"
 #include "sim/hand.hpp"
 #include "sim/master_arm.hpp"
-#include "sim/plane_contact.hpp"
 #include "sim/rng.hpp"
-#include "sim/slave_mlc.hpp"
+#include "sim/slave_model.hpp"
+#include "sim/surface_contact.hpp"
 #include "sim/substeps.hpp"
 #include "sim/trajectory.hpp"
 #include "sim/tremor.hpp"
@@ -17,7 +17,7 @@
 #include <limits>
 #include <numbers>
 
-namespace vfix::simdev {
+namespace vfix::sim {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -274,23 +274,57 @@ TEST(MasterArm, DeliveredForceIsSaturatedInNormAndNaNIsZero) {
 // Slave pieces
 // ---------------------------------------------------------------------------
 
-TEST(PlaneContact, PenaltyAlongTheNormalOnlyWhenInsideAndNeverPulling) {
-  PlaneEnvironment env;
-  env.point_W = Vec3(0, 0, 0.1);
-  env.normal_W = Vec3(0, 0, 2);  // normalised inside
-  env.stiffness = 1000;
-  env.damping = 10;
-  const double r = 0.005;
-  EXPECT_EQ(ball_plane_contact(env, r, Vec3(0, 0, 0.106), Vec3(0, 0, -1)).f_W.norm(), 0.0);
-  ContactState c = ball_plane_contact(env, r, Vec3(1, 2, 0.103), Vec3(0.5, 0, -0.01));
-  EXPECT_NEAR(c.penetration, 0.002, 1e-15);
-  EXPECT_LT((c.f_W - Vec3(0, 0, 1000 * 0.002 + 10 * 0.01)).norm(), 1e-12);
+// The closest point of a horizontal surface at z = 0.1 under the probe.
+sdk::SurfacePoint floor_below(const Vec3& c, double stiffness) {
+  sdk::SurfacePoint sp;
+  sp.p_W = Vec3(c.x(), c.y(), 0.1);
+  sp.n_W = Vec3::UnitZ();
+  sp.signed_distance = c.z() - 0.1;
+  sp.stiffness = stiffness;
+  sp.triangle = 7;
+  return sp;
+}
+
+TEST(PenaltyContact, AlongTheNormalOnlyWhenInsideAndNeverPulling) {
+  ContactParams p{1000.0, 10.0, 0.005};
+  Vec3 c(0, 0, 0.106);  // 1 mm clear
+  EXPECT_FALSE(penalty_contact(floor_below(c, kNaN), c, Vec3(0, 0, -1), p).touching);
+  c = Vec3(1, 2, 0.103);  // 2 mm deep, moving in at 1 cm/s and sideways
+  ContactState s = penalty_contact(floor_below(c, kNaN), c, Vec3(0.5, 0, -0.01), p);
+  EXPECT_TRUE(s.touching);
+  EXPECT_NEAR(s.depth, 0.002, 1e-15);
+  EXPECT_EQ(s.stiffness, 1000.0);  // no annotation: the default
+  EXPECT_EQ(s.triangle, 7u);
+  // Frictionless: the sideways 0.5 m/s gives no sideways force.
+  EXPECT_LT((s.f_W - Vec3(0, 0, 1000 * 0.002 + 10 * 0.01)).norm(), 1e-12);
   // Leaving at 1 m/s: the damper would pull (2 - 10 < 0); the surface does not.
-  c = ball_plane_contact(env, r, Vec3(0, 0, 0.103), Vec3(0, 0, 1.0));
-  EXPECT_EQ(c.f_W.norm(), 0.0);
-  EXPECT_GT(c.penetration, 0.0);
-  env.normal_W = Vec3::Zero();
-  EXPECT_EQ(ball_plane_contact(env, r, Vec3(0, 0, 0), Vec3::Zero()).f_W.norm(), 0.0);
+  s = penalty_contact(floor_below(c, kNaN), c, Vec3(0, 0, 1.0), p);
+  EXPECT_EQ(s.f_W.norm(), 0.0);
+  EXPECT_GT(s.depth, 0.0);
+}
+
+TEST(PenaltyContact, TheTrianglesAnnotationIsTheStiffness) {
+  const ContactParams p{1000.0, 0.0, 0.005};
+  const Vec3 c(0, 0, 0.104);  // 1 mm deep, at rest
+  const ContactState soft = penalty_contact(floor_below(c, 300.0), c, Vec3::Zero(), p);
+  const ContactState hard = penalty_contact(floor_below(c, 1500.0), c, Vec3::Zero(), p);
+  EXPECT_NEAR(soft.f_W.z(), 0.3, 1e-12);
+  EXPECT_NEAR(hard.f_W.z(), 1.5, 1e-12);
+  EXPECT_EQ(hard.stiffness, 1500.0);
+  // Deeper than the radius (the centre inside the material): still pushed out.
+  const Vec3 deep(0, 0, 0.099);
+  const ContactState in = penalty_contact(floor_below(deep, kNaN), deep, Vec3::Zero(), p);
+  EXPECT_NEAR(in.depth, 0.006, 1e-15);
+  EXPECT_GT(in.f_W.z(), 0.0);
+  EXPECT_NEAR(in.n_W.z(), 1.0, 1e-12);
+}
+
+TEST(SurfaceContact, NoModelIsFreeSpace) {
+  SurfaceContact none;
+  EXPECT_FALSE(none.has_environment());
+  const ContactState s = none.evaluate(Vec3::Zero(), Vec3::Zero(), ContactParams{1e4, 10, 0.01});
+  EXPECT_FALSE(s.touching);
+  EXPECT_EQ(s.f_W, Vec3::Zero());
 }
 
 TEST(ForceSensor, ReadingIsTruthPlusBiasPlusHeldNoise) {
@@ -305,64 +339,85 @@ TEST(ForceSensor, ReadingIsTruthPlusBiasPlusHeldNoise) {
   EXPECT_NE(r1, f + b);
 }
 
-TEST(SlaveMlc, ResolvedRatesFeedForwardAndLimit) {
-  MlcGains g{10.0, 0.05};
-  SlaveCommand c;
-  EXPECT_EQ(mlc_velocity(c, Vec3(1, 2, 3), Vec3::Zero(), g).norm(), 0.0);  // stop
-  c.mode = SlaveMode::kServoCp;
-  c.p_des_W = Vec3(0.001, 0, 0);
-  c.v_ff_W = Vec3(0, 0.002, 0);
-  EXPECT_LT((mlc_velocity(c, Vec3::Zero(), Vec3::Zero(), g) - Vec3(0.01, 0.002, 0)).norm(), 1e-15);
-  c.p_des_W = Vec3(0.3, 0.4, 0);
-  c.v_ff_W.setZero();
-  // 5 m/s asked, 0.05 allowed, direction kept.
-  EXPECT_LT((mlc_velocity(c, Vec3::Zero(), Vec3::Zero(), g) - Vec3(0.03, 0.04, 0)).norm(), 1e-15);
-}
-
-TEST(SlaveMlc, AdmittanceMovesAlongNdByTheForceErrorAndTracksAcrossIt) {
-  MlcGains g{10.0, 1.0};
-  SlaveCommand c;
-  c.mode = SlaveMode::kAdmittance;
-  c.p_des_W = Vec3(0.01, 0, 0.5);  // its z is across nothing: projected away
-  c.n_d_W = Vec3(0, 0, -1);
-  c.f_des = 2.0;
-  c.admittance_gain = 0.01;
-  // Reading 0.5 N up (the surface pushes back 0.5 N): the probe applies
-  // 0.5 N along n_d, 1.5 N short, so it moves along n_d at 0.015 m/s.
-  const Vec3 v = mlc_velocity(c, Vec3::Zero(), Vec3(0, 0, 0.5), g);
-  EXPECT_LT((v - Vec3(0.1, 0, -0.015)).norm(), 1e-15) << v.transpose();
-  // Pushing 3 N: back off.
-  EXPECT_GT(mlc_velocity(c, Vec3::Zero(), Vec3(0, 0, 3.0), g).z(), 0.0);
-}
-
-TEST(CartesianStage, PdSettlesOnTheReferenceAndCoastsWithMotorsOff) {
-  StageParams p{2.0, 20.0, 3e4, 350.0, 20.0};
+TEST(CartesianStage, ForceAcceleratesAndFrictionDecaysAtCOverM) {
+  const StageParams p{2.0, 20.0};
   CartesianStage st;
   st.reset(Vec3::Zero());
-  for (int i = 0; i < 5000; ++i) st.step(1e-4, Vec3(0.01, 0, 0), Vec3::Zero(), true, p);
-  // Constant velocity: the PD lags by the friction it must overcome, c v / kp,
-  // less the v dt the stage moves after the force is computed.
-  EXPECT_NEAR(st.v_WT_W().x(), 0.01, 1e-9);
-  EXPECT_NEAR(st.p_ref_W().x() - st.p_WT().x(), 20.0 * 0.01 / 3e4 - 0.01 * 1e-4, 1e-12);
-  for (int i = 0; i < 10000; ++i) st.step(1e-4, Vec3(0.01, 0, 0), Vec3::Zero(), false, p);
-  // Motors off: friction alone, v = v0 exp(-c t / m) -> e^-10 after 1 s.
-  EXPECT_NEAR(st.v_WT_W().x(), 0.01 * std::exp(-10.0), 1e-7);
-  EXPECT_EQ(st.motor_force_W().norm(), 0.0);
-  EXPECT_EQ(st.p_ref_W(), st.p_WT());
+  // 1 N for 1 ms from rest: v = F t / m (friction changes it by c t / m = 1 %).
+  for (int i = 0; i < 10; ++i) st.step(1e-4, Vec3(1, 0, 0), Vec3::Zero(), p);
+  EXPECT_NEAR(st.v_WT_W().x(), 1e-3 / 2.0, 1e-3 / 2.0 * 0.011);
+  const double v0 = st.v_WT_W().x();
+  // Coasting 1 s: v = v0 exp(-c t / m) = v0 e^-10 (implicit Euler, 1e4 steps).
+  for (int i = 0; i < 10000; ++i) st.step(1e-4, Vec3::Zero(), Vec3::Zero(), p);
+  EXPECT_NEAR(st.v_WT_W().x() / v0, std::exp(-10.0), 5e-6);
+  // A NaN force is not integrated.
+  const Vec3 before = st.p_WT();
+  st.step(1e-4, Vec3(kNaN, 0, 0), Vec3::Zero(), p);
+  EXPECT_EQ(st.p_WT(), before);
 }
 
-TEST(CartesianStage, BlockedStageDoesNotWindUp) {
-  StageParams p{2.0, 20.0, 3e4, 350.0, 20.0};
-  CartesianStage st;
-  st.reset(Vec3::Zero());
-  // An external 1 MN/m spring at x = 0 holds it while the command pushes on.
-  for (int i = 0; i < 20000; ++i) {
-    const Vec3 f_ext(-1e6 * std::max(0.0, st.p_WT().x()), 0, 0);
-    st.step(1e-4, Vec3(0.05, 0, 0), f_ext, true, p);
+SlaveModelParams free_params() {
+  SlaveModelParams p;
+  p.stage = StageParams{2.0, 20.0};
+  p.llc = control::PdGains::uniform(3e4, 350.0, 20.0);
+  return p;
+}
+
+TEST(SlaveModel, MidLevelOncePerTickLowLevelEverySubstep) {
+  SlaveModel m(1, control::SlaveControllerParams::scalar_rr(20.0), SurfaceContact{});
+  const SlaveModelParams p = free_params();
+  m.start(Vec3::Zero());
+  // 0.4 mm away: 8 mm/s, inside the default 10 mm/s velocity limit.
+  const auto sp = control::SlaveSetpoint::motion(Vec3(0.0004, 0, 0));
+  // A second command in the same tick does nothing: one MLC step per tick.
+  m.advance_to(1e-3, true, p);
+  m.sample_sensor(p);
+  ASSERT_TRUE(m.command(1e-3, sp));
+  const Vec3 p_cmd = m.last_output().p_cmd_WT;
+  EXPECT_NEAR(p_cmd.x(), 1e-3 * 20.0 * 0.0004, 1e-15);  // dt K_rr (x_des - x)
+  EXPECT_FALSE(m.command(1e-3, sp));
+  EXPECT_EQ(m.last_output().p_cmd_WT, p_cmd);
+  // The reference runs from where it was to p_cmd over one period, then stays.
+  Vec3 v;
+  EXPECT_NEAR(m.reference_at(1.5e-3, &v).x(), 0.5 * p_cmd.x(), 1e-15);
+  EXPECT_NEAR(v.x(), p_cmd.x() / 1e-3, 1e-12);
+  EXPECT_EQ(m.reference_at(5e-3, &v), p_cmd);
+  EXPECT_EQ(v, Vec3::Zero());
+  // 2 s of ticks: the stage settles on x_des.
+  for (int k = 2; k <= 2000; ++k) {
+    const double t = k * 1e-3;
+    m.advance_to(t, true, p);
+    m.sample_sensor(p);
+    m.command(t, sp);
   }
-  EXPECT_LE(st.p_ref_W().x() - st.p_WT().x(), 20.0 / 3e4 + 1e-12);
-  EXPECT_NEAR(st.motor_force_W().norm(), 20.0, 1e-9);
+  EXPECT_NEAR(m.stage().p_WT().x(), 0.0004, 1e-8);
+  EXPECT_EQ(m.measured_force_W(), Vec3::Zero());  // no environment, no noise
+}
+
+TEST(SlaveModel, AfterCoastingTheRearmIsBumpless) {
+  SlaveModel m(1, control::SlaveControllerParams::scalar_rr(20.0), SurfaceContact{});
+  const SlaveModelParams p = free_params();
+  m.start(Vec3::Zero());
+  const auto hold = control::SlaveSetpoint{};
+  // Pushed off at 10 mm/s with the motors off: it coasts away.
+  m.advance_to(1e-3, true, p);
+  m.command(1e-3, control::SlaveSetpoint::motion(Vec3(0.05, 0, 0)));
+  for (int k = 2; k <= 100; ++k) m.advance_to(k * 1e-3, true, p);
+  m.advance_to(0.2, false, p);
+  EXPECT_TRUE(m.needs_rearm());
+  const Vec3 where = m.stage().p_WT();
+  m.rearm(0.199);
+  EXPECT_FALSE(m.needs_rearm());
+  EXPECT_EQ(m.controller().p_cmd_WT(), where);
+  // Holding from there: no jump back to the old target.
+  for (int k = 200; k <= 400; ++k) {
+    const double t = k * 1e-3;
+    m.advance_to(t, true, p);
+    m.sample_sensor(p);
+    m.command(t, hold);
+  }
+  EXPECT_LT((m.stage().p_WT() - where).norm(), 1e-4);
 }
 
 }  // namespace
-}  // namespace vfix::simdev
+}  // namespace vfix::sim

@@ -39,7 +39,9 @@ Values::Values(const vfix_plugin_descriptor& d) : desc_(&d), values_(d.param_cou
     vfix_param_value& v = values_[i];
     v.number = p.default_value;
     std::memcpy(v.vec, p.default_vec, sizeof v.vec);
-    v.string = p.type == VFIX_PARAM_STRING ? p.default_string : nullptr;
+    const bool text = p.type == VFIX_PARAM_STRING || p.type == VFIX_PARAM_MODEL ||
+                      p.type == VFIX_PARAM_CURVE;
+    v.string = text ? p.default_string : nullptr;
   }
 }
 
@@ -65,9 +67,10 @@ Values& Values::set(const std::string& name, const std::string& text) {
   return *this;
 }
 
-Instance::Instance(const Library& lib, const Values& values) : desc_(&lib.descriptor()) {
+Instance::Instance(const Library& lib, const Values& values, const vfix_host* host)
+    : desc_(&lib.descriptor()) {
   char error[256] = {0};
-  instance_ = desc_->create(nullptr, values.data(), error, sizeof error);
+  instance_ = desc_->create(host, values.data(), error, sizeof error);
   if (instance_ == nullptr) die(std::string(desc_->name) + ": create failed: " + error);
 }
 
@@ -99,8 +102,8 @@ int32_t Instance::set_param(const std::string& name, double number) {
   return set_param(name, pv);
 }
 
-Device::Device(const Library& lib, const Values& values)
-    : Instance(lib, values),
+Device::Device(const Library& lib, const Values& values, const vfix_host* host)
+    : Instance(lib, values, host),
       api_(static_cast<const vfix_device_api*>(
           lib.descriptor().get_interface(VFIX_DEVICE_INTERFACE))) {
   if (api_ == nullptr) die(std::string(lib.descriptor().name) + ": no " VFIX_DEVICE_INTERFACE);
@@ -163,6 +166,17 @@ vfix_device_command servo_cp(const Vec3& p_des_WT, const Vec3& v_des_WT_W) {
   c.mode = VFIX_CMD_SERVO_CP;
   store(p_des_WT, c.p_des_WT);
   store(v_des_WT_W, c.v_des_WT_W);
+  return c;
+}
+
+vfix_device_command admittance(const Vec3& p_des_WT, const Vec3& n_d_W, double f_des,
+                               double admittance_gain) {
+  vfix_device_command c = blank_command();
+  c.mode = VFIX_CMD_ADMITTANCE;
+  store(p_des_WT, c.p_des_WT);
+  store(n_d_W, c.n_d_W);
+  c.f_des = f_des;
+  c.admittance_gain = admittance_gain;
   return c;
 }
 

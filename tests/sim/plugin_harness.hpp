@@ -47,7 +47,8 @@ class Values {
 // An instance of a plugin; destroyed with the object.
 class Instance {
  public:
-  Instance(const Library& lib, const Values& values);
+  // host: what create() receives (a World's, to offer models); null: none.
+  Instance(const Library& lib, const Values& values, const vfix_host* host = nullptr);
   ~Instance();
   Instance(const Instance&) = delete;
   Instance& operator=(const Instance&) = delete;
@@ -65,7 +66,7 @@ class Instance {
 
 class Device : public Instance {
  public:
-  Device(const Library& lib, const Values& values);
+  Device(const Library& lib, const Values& values, const vfix_host* host = nullptr);
   // configure + activate, failing the test on a refusal.
   void start();
   const vfix_device_api& api() const { return *api_; }
@@ -92,6 +93,10 @@ vfix_device_state blank_state();
 vfix_device_command blank_command();
 vfix_device_command servo_cf(const Vec3& f_T_W);
 vfix_device_command servo_cp(const Vec3& p_des_WT, const Vec3& v_des_WT_W = Vec3::Zero());
+// The admittance command: f_des is the force the probe applies along n_d;
+// admittance_gain 0 takes the slave's default.
+vfix_device_command admittance(const Vec3& p_des_WT, const Vec3& n_d_W, double f_des,
+                               double admittance_gain = 0.0);
 
 // Plugin paths, known at build time.
 std::string wall_path();

@@ -1,6 +1,8 @@
 // sim_slave through the C ABI: (c) servo_cp tracking with the resolved-rates
-// lag, contact force = stiffness x penetration, and the force sensor's bias
-// and noise statistics; the basic admittance mode.
+// lag, contact force = stiffness x penetration on a slab, the force sensor's
+// bias and noise statistics, the force and motor limits, and the admittance
+// mode's split of force and motion.
+#include "environment.hpp"
 #include "plugin_harness.hpp"
 
 #include <gtest/gtest.h>
@@ -26,12 +28,14 @@ TEST(SimSlaveServoCp, TracksARampWithTheResolvedRatesLag) {
   const double lambda = v.value("rr_gain").number, T = 1.0 / kRate;
   const Vec3 vel(0.01, 0.0, 0.0);  // 10 mm/s
 
-  // Without feed-forward, resolved rates settle where lambda * lag equals
-  // the target's speed: lag = v / lambda (0.5 mm). The target is sampled
-  // once per tick and held, a delay of T/2 on average: + v T/2, and the
-  // read instants ripple within +-v T/2 around that mean.
-  const double expected = vel.norm() * (1.0 / lambda + 0.5 * T);
-  const double ripple = 0.5 * vel.norm() * T + 1e-6;
+  // Without feed-forward, resolved rates (once per tick, on the position
+  // measured at the tick) settle where lambda * lag equals the target's
+  // speed: p_cmd then advances by v T a tick, as the target does. The
+  // measured lag is exactly v / lambda (0.5 mm); the stage's PD lag is
+  // inside the loop and taken up by p_cmd.
+  const double expected = vel.norm() / lambda;
+  const double ripple = 1e-6;
+  (void)T;
   vfix_device_state s = blank_state();
   double max_lag = 0.0;
   std::vector<double> steady;
@@ -70,9 +74,9 @@ TEST(SimSlaveServoCp, FeedForwardRemovesTheLag) {
     const double t = static_cast<double>(k) / kRate;
     ASSERT_EQ(slave.read(t, s), VFIX_RW_OK);
     const Vec3 target = p0 + vel * t;
-    // Held target: lags the continuous one by at most v T.
+    // Feed-forward carries the whole speed: nothing is left for lambda.
     if (t >= 1.0) {
-      EXPECT_LT((target - p_of(s)).norm(), vel.norm() * T + 1e-6) << t;
+      EXPECT_LT((target - p_of(s)).norm(), 1e-3 * vel.norm() * T + 1e-9) << t;
     }
     ASSERT_EQ(slave.write(t, servo_cp(target, vel)), VFIX_RW_OK);
   }
@@ -92,10 +96,10 @@ TEST(SimSlaveServoCp, RespectsTheVelocityLimit) {
     v_max = std::max(v_max, as_vec3(s.v_WT_W).norm());
     ASSERT_EQ(slave.write(t, servo_cp(Vec3(0.5, 0, 0.05))), VFIX_RW_OK);  // far away
   }
-  // The limit bounds the command. The stage follows it through its PD,
-  // (kd s + kp) / (m s^2 + (kd + c) s + kp): zeta 0.75 but a zero at
-  // 0.7 omega_n, so the velocity overshoots a step by ~17 % before it
-  // cruises at the limit.
+  // The limit bounds the command. The stage follows the reference ramp
+  // through its PD with velocity feed-forward, (kd s + kp) / (m s^2 +
+  // (kd + c) s + kp): zeta 0.75 but a zero at 0.7 omega_n, so the velocity
+  // overshoots the step of the ramp's speed before it cruises at the limit.
   EXPECT_GT(v_max, 0.02);
   EXPECT_LT(v_max, 0.02 * 1.25);
   EXPECT_NEAR(s.v_WT_W[0], 0.02, 1e-6);
@@ -105,11 +109,14 @@ struct PressSamples {
   std::vector<Vec3> f, expected;
 };
 
-// Press the probe into the plane at z = 0 with servo_cp and record every
-// reading against K pen n - B v.n n (the contact law) plus the bias.
-PressSamples press_samples(const Values& v, const Vec3& p_des, long settle, long n) {
+// Press the probe into a slab whose top is z = 0 with servo_cp and record
+// every reading against K pen n - B v.n n (the contact law) plus the bias.
+PressSamples press_samples(Values& v, const Vec3& p_des, long settle, long n) {
+  World world;
+  world.add_slab("slab");
+  v.set("environment", std::string("slab"));
   Library lib(sim_slave_path());
-  Device slave(lib, v);
+  Device slave(lib, v, world.host());
   slave.start();
   const double K = v.value("contact_stiffness").number, B = v.value("contact_damping").number;
   const double r = v.value("probe_radius").number;
@@ -135,8 +142,8 @@ TEST(SimSlaveContact, NoiselessReadingIsContactStiffnessTimesPenetration) {
   Values v(lib.descriptor());
   v.set("sensor_noise", 0.0);
   const double K = v.value("contact_stiffness").number, r = v.value("probe_radius").number;
-  // 1 mm into the plane: 10 N, inside the 20 N the motors have, so the
-  // position loop gets there and holds.
+  // 1 mm into the slab: 1 N, inside the 2 N force limit, so the position
+  // loop gets there and holds.
   const PressSamples p = press_samples(v, Vec3(0, 0, r - 0.001), 2000, 1000);
   for (size_t i = 0; i < p.f.size(); ++i) {
     EXPECT_LT((p.f[i] - p.expected[i]).norm(), 1e-9);
@@ -193,43 +200,60 @@ TEST(SimSlaveContact, SensorBiasAndNoiseMatchTheirParameters) {
   EXPECT_NEAR(mean_f.z(), K * 0.0008 + bias.z(), 5.0 * sigma / std::sqrt(N) + 1e-6);
 }
 
+TEST(SimSlaveContact, ForceLimitBoundsThePushIntoTheSurface) {
+  Library lib(sim_slave_path());
+  Values v(lib.descriptor());
+  v.set("sensor_noise", 0.0);
+  const double r = v.value("probe_radius").number, f_max = v.value("force_limit").number;
+  // 5 mm into 1000 N/m would take 5 N; the controller stops pushing once
+  // the probe applies force_limit (2 N). What gets past is the motion of the
+  // tick that crossed it.
+  const PressSamples p = press_samples(v, Vec3(0, 0, r - 0.005), 3000, 500);
+  record("force_held_N", p.f.back().z());
+  for (const Vec3& f : p.f) {
+    EXPECT_GE(f.z(), f_max);
+    EXPECT_LT(f.z(), f_max + 0.1);
+  }
+}
+
 TEST(SimSlaveContact, MotorLimitBoundsThePushIntoTheSurface) {
   Library lib(sim_slave_path());
   Values v(lib.descriptor());
-  v.set("sensor_noise", 0.0).set("max_force", 8.0);
+  v.set("sensor_noise", 0.0).set("max_force", 0.5);
   const double r = v.value("probe_radius").number, K = v.value("contact_stiffness").number;
-  // 5 mm into a 10 kN/m surface would take 50 N; the motors have 8 N, and
-  // the anti-windup keeps the stage at that instead of winding up.
-  const PressSamples p = press_samples(v, Vec3(0, 0, r - 0.005), 3000, 500);
-  for (const Vec3& f : p.f) EXPECT_NEAR(f.z(), 8.0, 1e-6);
-  EXPECT_NEAR(p.f.back().z() / K, 0.0008, 1e-9);
+  // 1 mm into 1000 N/m takes 1 N; the motors have 0.5 N. The following-
+  // error bound keeps p_cmd 0.5 mm ahead instead of winding it up, and
+  // the stage rests where the saturated motors balance the tissue.
+  const PressSamples p = press_samples(v, Vec3(0, 0, r - 0.001), 3000, 500);
+  for (const Vec3& f : p.f) EXPECT_NEAR(f.z(), 0.5, 1e-6);
+  EXPECT_NEAR(p.f.back().z() / K, 0.0005, 1e-9);
 }
 
 TEST(SimSlaveAdmittance, RegulatesTheReadForceAlongNdAndFollowsAcrossIt) {
+  World world;
+  world.add_slab("slab");
   Library lib(sim_slave_path());
   const Vec3 bias(0.0, 0.0, 0.2);
   Values v(lib.descriptor());
-  v.set("sensor_noise", 0.0).set("sensor_bias", bias).set("initial_position", Vec3(0, 0, 0.005));
-  Device slave(lib, v);
-  slave.start();
+  v.set("environment", std::string("slab")).set("sensor_noise", 0.0).set("sensor_bias", bias);
   const double K = v.value("contact_stiffness").number, r = v.value("probe_radius").number;
-  const double f_des = 2.0;
-  vfix_device_command c = blank_command();
-  c.mode = VFIX_CMD_ADMITTANCE;
-  store(Vec3(0.004, -0.003, 0.5), c.p_des_WT);  // z of x_des must not matter
-  store(Vec3(0, 0, -1), c.n_d_W);               // push down, into the plane
-  c.f_des = f_des;
-  c.admittance_gain = 0.002;  // m/(N*s): 20/s of force-loop gain on 10 kN/m
+  v.set("initial_position", Vec3(0, 0, r + 0.0005));
+  Device slave(lib, v, world.host());
+  slave.start();
+  const double f_des = 0.7;
+  // z of x_des must not matter (projected away); push down, into the slab.
+  const vfix_device_command c = admittance(Vec3(0.004, -0.003, 0.5), Vec3(0, 0, -1), f_des);
   vfix_device_state s = blank_state();
-  for (long k = 0; k < 4000; ++k) {
+  for (long k = 0; k < 8000; ++k) {
     const double t = static_cast<double>(k) / kRate;
     ASSERT_EQ(slave.read(t, s), VFIX_RW_OK);
     ASSERT_EQ(slave.write(t, c), VFIX_RW_OK);
   }
   // The controller regulates what the sensor reads: the probe pushes with
   // f_des as read, f_des - bias in truth (a biased sensor's real error).
-  EXPECT_NEAR(s.f_T_W[2], f_des, 1e-6);
-  EXPECT_NEAR(K * (r - s.p_WT[2]), f_des - bias.z(), 1e-5);
+  // The integral's slow pole (0.1/s) leaves a few mN after 8 s.
+  EXPECT_NEAR(s.f_T_W[2], f_des, 5e-3);
+  EXPECT_NEAR(K * (r - s.p_WT[2]), f_des - bias.z(), 5e-3);
   EXPECT_NEAR(s.p_WT[0], 0.004, 1e-6);
   EXPECT_NEAR(s.p_WT[1], -0.003, 1e-6);
 }

@@ -1,6 +1,7 @@
 // (d) Stability of the simulated devices at loop rates of 100 Hz, 1 kHz and
 // 20 kHz: no NaN, bounded energy that does not grow, and the same physics
 // whatever the rate the host reads at.
+#include "environment.hpp"
 #include "plugin_harness.hpp"
 #include "teleop_loop.hpp"
 
@@ -153,10 +154,12 @@ class SlaveAtRate : public ::testing::TestWithParam<double> {};
 
 TEST_P(SlaveAtRate, CircleWhilePressingIsStableAndRateIndependent) {
   const double rate = GetParam();
+  World world;
+  world.add_slab("slab");  // top at z = 0
   Library lib(sim_slave_path());
   Values v(lib.descriptor());
-  v.set("sensor_noise", 0.0);
-  Device slave(lib, v);
+  v.set("sensor_noise", 0.0).set("environment", std::string("slab"));
+  Device slave(lib, v, world.host());
   slave.start();
   const double r = v.value("probe_radius").number, K = v.value("contact_stiffness").number;
   const double m = v.value("mass").number, kp = v.value("kp").number;
@@ -181,7 +184,7 @@ TEST_P(SlaveAtRate, CircleWhilePressingIsStableAndRateIndependent) {
       fz_late.push_back(s.f_T_W[2]);
     }
     // A 2 cm circle in 3 s (42 mm/s) 1 mm into the surface: frictionless,
-    // so the normal force stays K * 1 mm = 10 N while it slides. The
+    // so the normal force stays K * 1 mm = 1 N while it slides. The
     // windows [2, 5) and [5, 8) are a lap each.
     const double w = 2.0 * M_PI / 3.0;
     const Vec3 target(0.02 * std::cos(w * t), 0.02 * std::sin(w * t), r - 0.001);
@@ -194,10 +197,12 @@ TEST_P(SlaveAtRate, CircleWhilePressingIsStableAndRateIndependent) {
   record("energy_5_8s_J", e_late);
   // The contact can never hold more than the motors push plus the inertia
   // of a start from 7 mm above at the 50 mm/s limit (K x^2 / 2 = m v^2 / 2
-  // -> 0.7 N at most): 1.5 x max_force is a hard ceiling.
+  // -> 2.2 N at most on 1000 N/m): 1.5 x max_force is a hard ceiling, and
+  // the controller's force limit (2 N) is what really bounds it.
   EXPECT_LT(f_max, 1.5 * max_force);
+  EXPECT_LT(f_max, v.value("force_limit").number + 0.5);
   EXPECT_LT(e_late, 1.2 * e_early);
-  for (double fz : fz_late) EXPECT_NEAR(fz, 10.0, 0.05) << "rate " << rate;
+  for (double fz : fz_late) EXPECT_NEAR(fz, K * 0.001, 0.01) << "rate " << rate;
 }
 
 INSTANTIATE_TEST_SUITE_P(Rates, SlaveAtRate, ::testing::Values(100.0, 1000.0, 20000.0),

@@ -17,7 +17,7 @@ namespace {
 
 using vfix::Vec3;
 namespace sdk = vfix::sdk;
-namespace sim = vfix::simdev;
+namespace sim = vfix::sim;
 
 class SimMaster final : public sdk::Device {
  public:

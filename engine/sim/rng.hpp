@@ -8,7 +8,7 @@
 
 #include <cstdint>
 
-namespace vfix::simdev {
+namespace vfix::sim {
 
 class Rng {
  public:
@@ -28,4 +28,4 @@ class Rng {
   bool has_spare_ = false;
 };
 
-}  // namespace vfix::simdev
+}  // namespace vfix::sim

@@ -8,7 +8,7 @@
 #include <cstddef>
 #include <cstring>
 
-namespace vfix::simdev {
+namespace vfix::sim {
 
 // Copy `full` into the host's state, as much of it as the host's struct
 // holds. False (nothing written) when the host's struct cannot even hold
@@ -28,4 +28,4 @@ inline bool command_covers(const vfix_device_command& cmd, std::size_t end) noex
   return cmd.struct_size >= end;
 }
 
-}  // namespace vfix::simdev
+}  // namespace vfix::sim

@@ -9,7 +9,7 @@
 
 #include <cstdint>
 
-namespace vfix::simdev {
+namespace vfix::sim {
 
 struct MasterArmParams {
   double mass = 1.0;       // kg
@@ -50,4 +50,4 @@ class MasterArm {
   TargetSample hand_now_{Vec3::Zero(), Vec3::Zero()};  // at tau_, kept to not evaluate twice
 };
 
-}  // namespace vfix::simdev
+}  // namespace vfix::sim

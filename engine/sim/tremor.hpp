@@ -7,7 +7,7 @@
 
 #include <cstdint>
 
-namespace vfix::simdev {
+namespace vfix::sim {
 
 class Tremor {
  public:
@@ -28,4 +28,4 @@ class Tremor {
   double phase_[3][kComponents];
 };
 
-}  // namespace vfix::simdev
+}  // namespace vfix::sim

@@ -10,7 +10,7 @@
 
 #include <cstdint>
 
-namespace vfix::simdev {
+namespace vfix::sim {
 
 struct HandParams {
   TrajectorySpec trajectory;
@@ -39,4 +39,4 @@ class Hand {
   Tremor tremor_;
 };
 
-}  // namespace vfix::simdev
+}  // namespace vfix::sim

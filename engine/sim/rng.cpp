@@ -3,7 +3,7 @@
 #include <cmath>
 #include <numbers>
 
-namespace vfix::simdev {
+namespace vfix::sim {
 
 namespace {
 
@@ -57,4 +57,4 @@ double Rng::gaussian() noexcept {
   return radius * std::cos(angle);
 }
 
-}  // namespace vfix::simdev
+}  // namespace vfix::sim

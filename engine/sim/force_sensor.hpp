@@ -9,7 +9,7 @@
 
 #include <cstdint>
 
-namespace vfix::simdev {
+namespace vfix::sim {
 
 class ForceSensor {
  public:
@@ -31,4 +31,4 @@ class ForceSensor {
   Vec3 noise_ = Vec3::Zero();
 };
 
-}  // namespace vfix::simdev
+}  // namespace vfix::sim

@@ -7,7 +7,7 @@
 
 #include <string_view>
 
-namespace vfix::simdev {
+namespace vfix::sim {
 
 enum class TrajectoryKind { kHold, kLine, kCircle, kPress };
 
@@ -34,4 +34,4 @@ struct TargetSample {
 // point at rest (the operator has not reacted yet).
 TargetSample target_at(const TrajectorySpec& spec, double tau) noexcept;
 
-}  // namespace vfix::simdev
+}  // namespace vfix::sim

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-namespace vfix::simdev {
+namespace vfix::sim {
 
 Tremor::Tremor(uint64_t seed) noexcept {
   Rng rng(seed);
@@ -29,4 +29,4 @@ void Tremor::evaluate(double tau, double rms, double centre_hz, Vec3& d_W,
   }
 }
 
-}  // namespace vfix::simdev
+}  // namespace vfix::sim

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-namespace vfix::simdev {
+namespace vfix::sim {
 
 void MasterArm::start(const MasterArmParams& p) noexcept {
   tau_ = 0.0;
@@ -46,4 +46,4 @@ Vec3 MasterArm::hand_force_W(const MasterArmParams& p) const noexcept {
   return Hand::force_on_handle(p.hand, hand_now_, p_WT_, v_WT_W_);
 }
 
-}  // namespace vfix::simdev
+}  // namespace vfix::sim

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-namespace vfix::simdev {
+namespace vfix::sim {
 
 // 0.1 ms keeps omega*dt at most 0.25 for the stiffest spring the devices'
 // parameter ranges allow (slave: sqrt((kp + contact) / m) <= 2450 rad/s;
@@ -32,4 +32,4 @@ inline SubstepPlan plan_substeps(double interval) noexcept {
   return SubstepPlan{count, simulated / count, interval - simulated};
 }
 
-}  // namespace vfix::simdev
+}  // namespace vfix::sim

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <numbers>
 
-namespace vfix::simdev {
+namespace vfix::sim {
 
 bool parse_trajectory(std::string_view name, TrajectoryKind& out) noexcept {
   if (name == "hold") {
@@ -74,4 +74,4 @@ TargetSample target_at(const TrajectorySpec& s, double tau) noexcept {
   return out;
 }
 
-}  // namespace vfix::simdev
+}  // namespace vfix::sim

@@ -1,6 +1,6 @@
 #include "sim/hand.hpp"
 
-namespace vfix::simdev {
+namespace vfix::sim {
 
 TargetSample Hand::pose_at(const HandParams& p, double tau) const noexcept {
   TargetSample s = target_at(p.trajectory, tau - p.delay);
@@ -11,4 +11,4 @@ TargetSample Hand::pose_at(const HandParams& p, double tau) const noexcept {
   return s;
 }
 
-}  // namespace vfix::simdev
+}  // namespace vfix::sim
