@@ -191,7 +191,6 @@ Vec3 TeleopScene::run_behavior(uint32_t mode, const vfix_behavior_input& in,
                                uint32_t* flags) noexcept {
   init_command(slave_cmd);
   if (mode == ModeSet::kNone) return Vec3::Zero();  // "no mode": zero force, slave holds
-  if (buffer != elements_.data()) std::copy_n(elements_.data(), fixture_count_, buffer);
   vfix_behavior_output out{};
   out.struct_size = sizeof(out);
   out.master_elements = buffer;
@@ -250,6 +249,9 @@ void TeleopScene::evaluate_modes(const TickContext& ctx) noexcept {
     ++stats_.mode_entries;
   }
 
+  // The fading mode gets its own copy of the fixtures' elements, taken
+  // before the active one may overwrite them in place.
+  if (ramping_) std::copy_n(elements_.data(), fixture_count_, prev_elements_.data());
   uint32_t flags = 0;
   const Vec3 f_next = run_behavior(active_, in, elements_.data(), next_cmd_, &flags);
   modes_->publish_done(active_, (flags & VFIX_BEHAVIOR_DONE) != 0);

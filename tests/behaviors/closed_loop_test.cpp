@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -24,10 +25,12 @@ std::string mm(const Vec3& p) {
   return buf;
 }
 
-// A point `above` metres over the tissue (ground truth) near (x, y).
+// Where the ball probe's centre is when the ball's surface is `above`
+// metres over the tissue (ground truth) near (x, y); negative: indented.
+constexpr double kProbeRadius = 0.003;  // sim_slave's default
 Vec3 above_tissue(const Rig& rig, double x, double y, double above) {
   const TruthPoint t = tissue_at(rig, Vec3(x, y, 0.03));
-  return t.p + above * t.n;
+  return t.p + (kProbeRadius + above) * t.n;
 }
 
 // The operator's script: strokes from a to b and back (period s), the hand
@@ -52,8 +55,10 @@ struct Stats {
 
 TEST(ModelMediated, KeepsTheSlavesNormalForceAtPointSevenNewtonsWhileTheOperatorTraces) {
   Rig rig;
-  const Vec3 start = above_tissue(rig, 0.015, 0.030, 0.001);
-  rig.master(operator_line(Vec3(0.015, 0.030, 0.0125), Vec3(0.045, 0.030, 0.0125), 12));
+  // Across two bumps of the soft silicone (the stiff inclusion round (30, 30)
+  // mm is the next test's), 28 mm in 6 s each way.
+  const Vec3 start = above_tissue(rig, 0.012, 0.036, 0.001);
+  rig.master(operator_line(Vec3(0.012, 0.036, 0.0125), Vec3(0.040, 0.036, 0.0125), 12));
   rig.slave({"environment=tissue", "initial_position=" + mm(start)});
   rig.fixture("surface_following");
   rig.behavior("model_mediated", {"force=0.7N", "surface=surface"});
@@ -83,9 +88,49 @@ TEST(ModelMediated, KeepsTheSlavesNormalForceAtPointSevenNewtonsWhileTheOperator
   EXPECT_EQ(rig.scene().stats().behavior_rejected, 0u);
 }
 
+// Across the stiff inclusion: at the border the tissue's stiffness steps
+// from 300 to 1500 N/m (per-triangle annotation), so at the depth that gave
+// 0.7 N the force steps by 5x and no controller can hold it within a tick.
+// What is asserted is that the force loop recovers: back within 0.1 N of
+// 0.7 N within 0.5 s of each crossing, and within the band 90 % of the time.
+TEST(ModelMediated, RecoversFromTheStiffnessStepsAtTheInclusionsBorder) {
+  Rig rig;
+  const Vec3 start = above_tissue(rig, 0.015, 0.030, 0.001);
+  rig.master(operator_line(Vec3(0.015, 0.030, 0.0125), Vec3(0.045, 0.030, 0.0125), 12));
+  rig.slave({"environment=tissue", "initial_position=" + mm(start)});
+  rig.fixture("surface_following");
+  rig.behavior("model_mediated", {"force=0.7N", "surface=surface"});
+  rig.start();
+  rig.run(3.0);
+  uint64_t in_band = 0, n = 0, crossings = 0;
+  double out_since = -1, longest_out = 0, worst = 0;
+  rig.run(12.0, [&](const Sample& s) {
+    const double e = s.f_slave_meas.dot(tissue_at(rig, s.p_slave).n) - 0.7;
+    worst = std::max(worst, std::abs(e));
+    ++n;
+    if (std::abs(e) <= 0.1) {
+      ++in_band;
+      if (out_since >= 0) longest_out = std::max(longest_out, s.t - out_since);
+      out_since = -1;
+    } else if (out_since < 0) {
+      out_since = s.t;
+      ++crossings;
+    }
+  });
+  std::printf("model_mediated across the inclusion: %.1f %% of ticks within 0.1 N, %llu "
+              "excursions, the longest %.3f s, the worst %.3f N\n",
+              100.0 * in_band / n, static_cast<unsigned long long>(crossings), longest_out, worst);
+  EXPECT_GE(crossings, 2u);  // it did cross the border (the step is real)
+  EXPECT_GE(static_cast<double>(in_band) / n, 0.9);
+  EXPECT_LE(longest_out, 0.5);
+  EXPECT_LT(out_since, 0) << "the run ended outside the band";
+}
+
 TEST(AutonomousScan, KeepsTheForceErrorBoundedOverAWholePattern) {
   Rig rig;
-  const Vec3 start = above_tissue(rig, 0.022, 0.026, 0.0005);
+  // Soft silicone (the inclusion, a 5x stiffer ellipse round (30, 30) mm,
+  // is the next test's).
+  const Vec3 start = above_tissue(rig, 0.012, 0.034, 0.0005);
   rig.master({"trajectory=hold", "centre=(30,30,25)mm"});
   rig.slave({"environment=tissue", "initial_position=" + mm(start)});
   rig.behavior("autonomous_scan", {"width=8mm", "height=4mm", "spacing=2mm", "speed=1mm/s",
@@ -132,41 +177,47 @@ TEST(AutonomousScan, KeepsTheForceErrorBoundedOverAWholePattern) {
   EXPECT_LT(master_drift.max_abs, 0.003);
 }
 
-// Model-mediated under load, then the scan, then position following: the
-// forces on the hand and on the tissue change only by small steps per tick.
+// Model-mediated under load, then the scan, then force bias, and back: the
+// forces on the hand and on the tissue change only by small steps per tick
+// around each switch (from the tick before it to 0.1 s after its ramp).
 // The same switches with a 1 ms ramp step the forces: the bound can fail.
 struct SwitchSteps {
-  double master_step = 0, slave_step = 0;
+  double master_step = 0, slave_step = 0;  // around the switches
+  double master_steady = 0, slave_steady = 0;  // the modes' own, away from switches
 };
 
 SwitchSteps run_switches(double ramp_s) {
   Rig rig;
-  const Vec3 start = above_tissue(rig, 0.025, 0.030, 0.0005);
-  rig.master(operator_line(Vec3(0.025, 0.030, 0.0125), Vec3(0.035, 0.030, 0.0125), 10));
+  const Vec3 start = above_tissue(rig, 0.012, 0.038, 0.0005);
+  rig.master(operator_line(Vec3(0.012, 0.038, 0.0125), Vec3(0.022, 0.038, 0.0125), 10));
   rig.slave({"environment=tissue", "initial_position=" + mm(start)});
   rig.fixture("surface_following");
   rig.behavior("model_mediated", {"force=0.7N", "surface=surface"});
   rig.behavior("autonomous_scan", {"force=1.2N", "width=4mm", "height=0mm", "surface=surface"});
-  rig.behavior("force_bias", {"bias=(0,0,-0.5)N", "normal_bias=0N", "render_fixtures=false"});
+  rig.behavior("force_bias", {"bias=(0,0,-0.3)N", "normal_bias=0.3N", "surface=surface"});
   rig.start(ramp_s);
   rig.run(3.0);
   SwitchSteps steps;
-  Vec3 last_master = Vec3::Zero(), last_slave = Vec3::Zero();
-  bool first = true;
+  Vec3 last_master = as_vec3(rig.scene().master_command().f_T_W);
+  Vec3 last_slave = as_vec3(rig.scene().slave_state().f_T_W);
   auto watch = [&](const Sample& s) {
-    if (!first) {
-      steps.master_step = std::max(steps.master_step, (s.f_master_cmd - last_master).norm());
-      steps.slave_step = std::max(steps.slave_step, (s.f_slave_meas - last_slave).norm());
-    }
-    first = false;
+    steps.master_step = std::max(steps.master_step, (s.f_master_cmd - last_master).norm());
+    steps.slave_step = std::max(steps.slave_step, (s.f_slave_meas - last_slave).norm());
     last_master = s.f_master_cmd;
     last_slave = s.f_slave_meas;
   };
-  rig.run(0.5, watch);  // the steps of the mode itself, for comparison
   for (const char* to : {"autonomous_scan", "force_bias", "model_mediated"}) {
     EXPECT_TRUE(rig.modes().request(to));
-    rig.run(2.0, watch);
+    rig.run(0.6, watch);
     EXPECT_EQ(rig.modes().name(rig.modes().active()), to);
+    rig.run(1.4, [&](const Sample& s) {
+      steps.master_steady = std::max(steps.master_steady, (s.f_master_cmd - last_master).norm());
+      last_master = s.f_master_cmd;
+      steps.slave_steady = std::max(steps.slave_steady, (s.f_slave_meas - last_slave).norm());
+      last_slave = s.f_slave_meas;
+    });
+    last_master = as_vec3(rig.scene().master_command().f_T_W);
+    last_slave = as_vec3(rig.scene().slave_state().f_T_W);
   }
   EXPECT_EQ(rig.scene().stats().mode_entries, 4u);
   return steps;
@@ -175,14 +226,20 @@ SwitchSteps run_switches(double ramp_s) {
 TEST(ModeSwitch, UnderLoadProducesNoForceStep) {
   const SwitchSteps ramped = run_switches(0.5);
   const SwitchSteps stepped = run_switches(0.001);
-  std::printf("mode switches under load: largest per-tick change, 0.5 s ramp: master %.4f N, "
-              "slave %.4f N; 1 ms ramp: master %.4f N, slave %.4f N\n",
-              ramped.master_step, ramped.slave_step, stepped.master_step, stepped.slave_step);
-  // Bounds: 0.05 N per tick on the hand (a 1 N change over the ramp's
-  // steepest tick is 1.5 x 1 N / 500 = 3 mN; the rest is the operator's
-  // own motion and tremor), 0.05 N on the tissue (sensor noise is 5 mN).
-  EXPECT_LE(ramped.master_step, 0.05);
-  EXPECT_LE(ramped.slave_step, 0.05);
+  std::printf("mode switches under load: largest per-tick change around a switch, 0.5 s ramp: "
+              "master %.4f N, slave %.4f N; 1 ms ramp: master %.4f N, slave %.4f N; the "
+              "modes' own, away from switches: master %.4f N, slave %.4f N\n",
+              ramped.master_step, ramped.slave_step, stepped.master_step, stepped.slave_step,
+              ramped.master_steady, ramped.slave_steady);
+  // Bounds: 0.08 N per tick on the hand, twice what a steady mode does
+  // (the operator's own motion and tremor under the fixtures, ~0.04 N; a
+  // 1 N change over the ramp's steepest tick adds 1.5 x 1 N / 500 = 3 mN).
+  // On the tissue, 0.1 N: the measured force of a
+  // steady mode already moves by up to ~0.07 N in one tick (5 mN sensor
+  // noise per axis, and the penalty force turning by a few degrees where the
+  // probe crosses from one facet of the tissue mesh to the next).
+  EXPECT_LE(ramped.master_step, 0.08);
+  EXPECT_LE(ramped.slave_step, 0.1);
   // Without the ramp the master's force steps (the check above can fail).
   EXPECT_GT(stepped.master_step, 0.2);
 }
@@ -239,11 +296,16 @@ TEST(ForceBias, TheOperatorFeelsTheBiasConstantOrAlongTheNormal) {
   }
 }
 
-TEST(PalpationOverlay, IndentsPeriodicallyAndTheForceSwingsWithTheStiffness) {
+// Slightly in contact under position following, then the overlay: 1 mm at
+// 1 Hz. Returns the force's swing (max - min) and the tissue's stiffness
+// there; `worst` is the largest change over one period (periodicity).
+struct Palpation {
+  double swing = 0, k = 0, worst = 0;
+};
+
+Palpation palpate(double x, double y) {
   Rig rig;
-  // Slightly in contact under position following, then the overlay: 1 mm
-  // at 1 Hz on the soft silicone (the annotation's default region).
-  const Vec3 touch = above_tissue(rig, 0.012, 0.048, -0.0003);
+  const Vec3 touch = above_tissue(rig, x, y, -0.0003);
   rig.master({"trajectory=hold", "centre=" + mm(touch), "hand_stiffness=2000N/m",
               "tremor_amplitude=0m"});
   rig.slave({"environment=tissue", "initial_position=" + mm(touch + Vec3(0, 0, 0.001))});
@@ -252,26 +314,33 @@ TEST(PalpationOverlay, IndentsPeriodicallyAndTheForceSwingsWithTheStiffness) {
   rig.run(1.5);
   std::vector<double> f;
   rig.run(4.0, [&](const Sample& s) { f.push_back(s.f_slave_meas.norm()); });
-  // Peak-to-peak per period, and where the peaks fall.
-  double lo = 1e9, hi = -1e9;
-  for (double v : f) {
-    lo = std::min(lo, v);
-    hi = std::max(hi, v);
-  }
-  const TruthPoint truth = tissue_at(rig, touch);
+  Palpation out;
+  const auto [lo, hi] = std::minmax_element(f.begin(), f.end());
+  out.swing = *hi - *lo;
+  for (std::size_t i = 0; i + 1000 < f.size(); ++i)
+    out.worst = std::max(out.worst, std::abs(f[i + 1000] - f[i]));
   vfix_surface_point sp{};
   sp.struct_size = sizeof sp;
   const double q[3] = {touch.x(), touch.y(), touch.z()};
-  model::model_api()->closest_surface(rig.models.find("tissue"), q, nullptr, &sp);
-  const double k = std::isfinite(sp.stiffness) ? sp.stiffness : 1000.0;
-  std::printf("palpation_overlay: force swings %.3f..%.3f N (k %.0f N/m x 1 mm = %.3f N)\n", lo,
-              hi, k, k * 0.001);
-  (void)truth;
-  EXPECT_NEAR(hi - lo, k * 0.001, 0.3 * k * 0.001);
-  // Periodic at 1 Hz: the force one period later is the same within noise.
-  double worst = 0;
-  for (std::size_t i = 0; i + 1000 < f.size(); ++i) worst = std::max(worst, std::abs(f[i + 1000] - f[i]));
-  EXPECT_LT(worst, 0.1 * (hi - lo) + 0.03);
+  EXPECT_EQ(model::model_api()->closest_surface(rig.models.find("tissue"), q, nullptr, &sp), 0);
+  out.k = sp.stiffness;
+  return out;
+}
+
+TEST(PalpationOverlay, IndentsPeriodicallyAndTheForceSwingsWithTheLocalStiffness) {
+  const Palpation soft = palpate(0.012, 0.048);
+  const Palpation stiff = palpate(0.030, 0.030);  // the inclusion's centre
+  std::printf("palpation_overlay: force swing %.3f N on k %.0f N/m, %.3f N on k %.0f N/m "
+              "(k x 1 mm: %.3f and %.3f N)\n",
+              soft.swing, soft.k, stiff.swing, stiff.k, soft.k * 0.001, stiff.k * 0.001);
+  ASSERT_TRUE(std::isfinite(soft.k) && std::isfinite(stiff.k)) << "the tissue is annotated";
+  EXPECT_GT(stiff.k, 3 * soft.k);
+  // The swing is about k x amplitude (the probe's motion is the overlay's).
+  EXPECT_NEAR(soft.swing, soft.k * 0.001, 0.3 * soft.k * 0.001);
+  EXPECT_NEAR(stiff.swing, stiff.k * 0.001, 0.3 * stiff.k * 0.001);
+  // Periodic at 1 Hz: one period later the force is the same within noise.
+  EXPECT_LT(soft.worst, 0.1 * soft.swing + 0.03);
+  EXPECT_LT(stiff.worst, 0.1 * stiff.swing + 0.03);
 }
 
 }  // namespace

@@ -40,7 +40,7 @@ TEST(ModeSet, NamesAndRequests) {
 
 TEST(ModeSetConcurrency, RequestsFromAnotherThreadArePerformedBetweenTicks) {
   Rig rig;
-  const Vec3 start = tissue_at(rig, Vec3(0.03, 0.03, 0.03)).p + Vec3(0, 0, 0.0005);
+  const Vec3 start = tissue_at(rig, Vec3(0.03, 0.03, 0.03)).p + Vec3(0, 0, 0.0035);  // ball 0.5 mm above
   char buf[96];
   std::snprintf(buf, sizeof buf, "initial_position=(%.4f,%.4f,%.4f)mm", 1e3 * start.x(),
                 1e3 * start.y(), 1e3 * start.z());
