@@ -61,7 +61,7 @@ struct Deformation {
   // Sized to the shipped phantom (60 x 60 mm, top near z = 13.5 mm): 2 degrees
   // about a tilted axis through its centre, 1.8 mm of translation, the top
   // bent down 1.5 mm in the middle, one swelling of 1.2 mm and one sideways
-  // push of 0.8 mm. Total displacement up to about 4.5 mm.
+  // push of 0.8 mm. Every vertex of the phantom moves by 0.7 to 3.2 mm.
   static Deformation phantom_default() noexcept;
 
   // x' = D(x).
