@@ -70,7 +70,8 @@ bool json_flag(const std::string& json, const std::string& key);
 // A behaviour must PASS every check that applies to it: WARN only where
 // the machine decides (timing below --strict; realtime-evaluate when this
 // build cannot count locks and throws), SKIP only for no-slave when it
-// declares NEEDS_SLAVE; the checks that do not apply SKIP.
+// declares NEEDS_SLAVE and for param-thread-safety on a stateful behaviour;
+// the checks that do not apply SKIP.
 void expect_passes_what_applies(const std::string& json, const std::string& who) {
   const auto res = outcomes(json);
   ASSERT_EQ(res.size(), kChecks) << json;
@@ -82,6 +83,12 @@ void expect_passes_what_applies(const std::string& json, const std::string& who)
       EXPECT_TRUE(o.result == "PASS" || o.result == "WARN") << id << " on " << who << "\n" << json;
     } else if (id == "no-slave" && o.result == "SKIP") {
       EXPECT_NE(o.detail.find("NEEDS_SLAVE"), std::string::npos) << who << "\n" << json;
+    } else if (id == "param-thread-safety" && o.result == "SKIP") {
+      // A behaviour with state of its own (a scan's progress, a palpation's
+      // phase) gives a new output at the same input each tick, so torn
+      // parameters cannot be told from its own motion: the check can only
+      // say so. deterministic (which must PASS) still holds it to its seed.
+      EXPECT_NE(o.detail.find("not repeatable"), std::string::npos) << who << "\n" << json;
     } else {
       EXPECT_EQ(o.result, "PASS") << id << " on " << who << ": " << o.detail << "\n" << json;
     }

@@ -72,7 +72,7 @@ class SimSlave final : public sdk::Device {
       // A surface model of the scene; "" is free space. (A STRING and not a
       // MODEL parameter: a MODEL parameter must default to a model's name,
       // and the slave must run without one.)
-      sdk::text("environment", "",
+      sdk::model("environment", "",
                 "Surface model the probe touches (e.g. the deformed phantom); empty: free space."),
       // Silicone-like tissue; the triangles' stiffness annotation overrides it.
       sdk::real("contact_stiffness", "N/m", 1000, 0, 1e6,

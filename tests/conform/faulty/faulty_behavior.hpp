@@ -40,7 +40,10 @@ class Follow : public sdk::Behavior {
 
   void evaluate(const sdk::BehaviorInput& in, sdk::BehaviorOutput& out) override {
     if (!in.has_slave() || in.master_silent() || in.slave_silent()) return;  // the host's preset: hold
-    const Vec3 target = in.p_master_W() + params().vector(kOffset);
+    // Read once per tick: two reads may straddle a set_param from the main
+    // thread and mix two values in one output (each read is tear-free).
+    const Vec3 offset = params().vector(kOffset);
+    const Vec3 target = in.p_master_W() + offset;
     const double press = params().number(kPress);
     if (press > 0) {
       const double ramp = std::clamp(in.t_mode() / kRampSeconds, 0.0, 1.0);
@@ -51,9 +54,10 @@ class Follow : public sdk::Behavior {
     Vec3 f = -params().number(kReflect) * in.f_slave_W();
     if (f.norm() > kMaxMasterForce) f *= kMaxMasterForce / f.norm();
     out.set_master_force(f);
-    vfix_vf_element e = sdk::make_element(vfix::Mat3::Identity(), in.p_slave_W() - params().vector(kOffset));
+    vfix_vf_element e = sdk::make_element(vfix::Mat3::Identity(), in.p_slave_W() - offset);
+    const double coupling = params().number(kCoupling);
     for (int i = 0; i < 3; ++i) {
-      e.k_pos[i] = e.k_neg[i] = params().number(kCoupling);
+      e.k_pos[i] = e.k_neg[i] = coupling;
       e.b_pos[i] = e.b_neg[i] = 1.0;
     }
     out.add_master_element(e);
