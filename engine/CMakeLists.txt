@@ -33,3 +33,12 @@ add_subdirectory(loop)
 add_subdirectory(scene)
 add_subdirectory(conform)
 add_subdirectory(cli)
+
+# Unity builds (CMAKE_UNITY_BUILD, the presets' default) merge a room's
+# sources into a few translation units; these define helpers of the same
+# name in their anonymous namespaces, or give a class a member of an
+# anonymous-namespace type (-Wsubobject-linkage), so they compile alone.
+set_source_files_properties(
+  conform/check_force_limit_behavior.cpp conform/check_continuous_behavior.cpp
+  geometry/shape_generators.cpp geometry/cgal_aabb_closest.cpp
+  PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
