@@ -70,7 +70,10 @@ bool json_flag(const std::string& json, const std::string& key);
 // A behaviour must PASS every check that applies to it: WARN only where
 // the machine decides (timing below --strict; realtime-evaluate when this
 // build cannot count locks and throws), SKIP only for no-slave when it
-// declares NEEDS_SLAVE; the checks that do not apply SKIP.
+// declares NEEDS_SLAVE; the checks that do not apply SKIP. (A behaviour with
+// state of its own, a scan's progress or a palpation's phase, still PASSes
+// param-thread-safety: its fixed-input output is the first tick after an
+// enter there.)
 void expect_passes_what_applies(const std::string& json, const std::string& who) {
   const auto res = outcomes(json);
   ASSERT_EQ(res.size(), kChecks) << json;

@@ -40,8 +40,8 @@ class Follow : public sdk::Behavior {
 
   void evaluate(const sdk::BehaviorInput& in, sdk::BehaviorOutput& out) override {
     if (!in.has_slave() || in.master_silent() || in.slave_silent()) return;  // the host's preset: hold
-    // Each parameter read once a tick: two reads of a runtime parameter
-    // can straddle a set_param, and the tick then mixes two values.
+    // Read once per tick: two reads may straddle a set_param from the main
+    // thread and mix two values in one output (each read is tear-free).
     const Vec3 offset = params().vector(kOffset);
     const Vec3 target = in.p_master_W() + offset;
     const double press = params().number(kPress);
@@ -55,9 +55,9 @@ class Follow : public sdk::Behavior {
     if (f.norm() > kMaxMasterForce) f *= kMaxMasterForce / f.norm();
     out.set_master_force(f);
     vfix_vf_element e = sdk::make_element(vfix::Mat3::Identity(), in.p_slave_W() - offset);
-    const double k = params().number(kCoupling);
+    const double coupling = params().number(kCoupling);
     for (int i = 0; i < 3; ++i) {
-      e.k_pos[i] = e.k_neg[i] = k;
+      e.k_pos[i] = e.k_neg[i] = coupling;
       e.b_pos[i] = e.b_neg[i] = 1.0;
     }
     out.add_master_element(e);
