@@ -40,5 +40,6 @@ add_subdirectory(cli)
 # anonymous-namespace type (-Wsubobject-linkage), so they compile alone.
 set_source_files_properties(
   conform/check_force_limit_behavior.cpp conform/check_continuous_behavior.cpp
+  conform/check_realtime_evaluate_behavior.cpp
   geometry/shape_generators.cpp geometry/cgal_aabb_closest.cpp
   PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -27,3 +27,6 @@ vfix_add_test(vfix_sim_noalloc_tests SOURCES noalloc_test.cpp
   LIBRARIES vfix_sim_test_harness LABELS sim)
 vfix_add_test(vfix_sim_concurrency_tests SOURCES concurrency_test.cpp
   LIBRARIES vfix_sim_test_harness Threads::Threads LABELS sim concurrency)
+
+# Unity builds: these share helper names in their anonymous namespaces.
+set_source_files_properties(slave_test.cpp environment.cpp wall_test.cpp environment_test.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -27,3 +27,7 @@ endforeach()
 # The log queue under several producers: the TSan preset runs this label.
 vfix_add_test(test_plugin_log_queue SOURCES test_plugin_log_queue.cpp alloc_counter.cpp
   LIBRARIES GTest::gmock LABELS concurrency)
+
+# It replaces the global operator new/delete: merged into a unity source,
+# GCC pairs them with the other files' calls (-Wmismatched-new-delete).
+set_source_files_properties(alloc_counter.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
