@@ -17,15 +17,21 @@ function(vfix_add_test name)
   if("concurrency" IN_LIST ARG_LABELS)
     set_property(GLOBAL APPEND PROPERTY VFIX_CONCURRENCY_TESTS ${name})
   endif()
-  # A list value would split into PROPERTIES' key/value pairs: escape it,
-  # and leave LABELS out when there is none.
   set(_props ENVIRONMENT "VFIX_TEST_PLUGIN_DIR=${PROJECT_BINARY_DIR}/tests/plugins"
       RUN_SERIAL ${_serial})
-  if(ARG_LABELS)
-    string(REPLACE ";" "\\;" _labels "${ARG_LABELS}")
-    list(APPEND _props LABELS "${_labels}")
-  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${_props})
+  # Labels are set after discovery, from the list of the tests it found:
+  # gtest_discover_tests' PROPERTIES cannot carry a list (LABELS "sim;
+  # concurrency" arrived as LABELS sim, and the TSan preset, which selects
+  # label concurrency, silently skipped such tests).
+  if(ARG_LABELS)
+    set(_labels_file ${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake)
+    file(WRITE ${_labels_file}
+      "foreach(_t IN LISTS ${name}_TESTS)\n"
+      "  set_tests_properties(\"\${_t}\" PROPERTIES LABELS \"${ARG_LABELS}\")\n"
+      "endforeach()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${_labels_file})
+  endif()
 endfunction()
 
 # Plugins that only tests load (deliberately broken ones among them).
