@@ -27,7 +27,11 @@ if(NOT VFIX_SANITIZE)
   add_test(NAME vfix_out_of_tree_plugin
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree_test.sh ${PROJECT_BINARY_DIR}
             ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree)
-  set_tests_properties(vfix_out_of_tree_plugin PROPERTIES LABELS integration TIMEOUT 300)
+  # COST: the longest tests of the release suite (15-20 s: an install and a
+  # CMake build), started first so that ctest's two jobs end together (on a
+  # clean checkout ctest has no timings of its own to order by).
+  set_tests_properties(vfix_out_of_tree_plugin PROPERTIES LABELS integration TIMEOUT 300
+    COST 15)
 endif()
 
 # The plugin guide's example (docs/plugin-guide.md, docs/examples/standoff):
@@ -51,5 +55,6 @@ if(NOT VFIX_SANITIZE)
   add_test(NAME vfix_out_of_tree_guide_example
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/guide_example_test.sh ${PROJECT_BINARY_DIR}
             ${_guide_example})
-  set_tests_properties(vfix_out_of_tree_guide_example PROPERTIES LABELS integration TIMEOUT 300)
+  set_tests_properties(vfix_out_of_tree_guide_example PROPERTIES LABELS integration TIMEOUT 300
+    COST 18)
 endif()
