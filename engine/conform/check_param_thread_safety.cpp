@@ -57,13 +57,21 @@ bool two_values(const vfix_param_desc& q, vfix_param_value& a, vfix_param_value&
 
 // The output at `p` once it has settled (two calls in a row agree), or
 // false when it does not.
+// Three equal probes in a row: an output that drifts by itself (a clock, a
+// counter) can repeat twice by chance, and would then make every output
+// under the alternating writes look torn.
 bool settled(FixedProbe& probe, const Vec3& p, std::string& out) {
   std::string again;
   probe.at(p, out);
-  for (int i = 0; i < 4; ++i) {
+  int repeats = 0;
+  for (int i = 0; i < 8; ++i) {
     probe.at(p, again);
-    if (out == again) return true;
-    std::swap(out, again);
+    if (out == again) {
+      if (++repeats == 2) return true;
+    } else {
+      repeats = 0;
+      std::swap(out, again);
+    }
   }
   return false;
 }

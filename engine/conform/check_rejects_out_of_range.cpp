@@ -77,9 +77,15 @@ CheckResult check_rejects_out_of_range(const Context& c) {
   std::string before, again;
   bool repeatable = false;
   if (evaluates) {
+    // Three equal probes: an output that drifts by itself (a clock, a
+    // counter) can repeat twice by chance and then look changed by a
+    // refused set_param; deterministic is the check that reports drift.
     probe.at(p0, before);
-    probe.at(p0, again);
-    repeatable = before == again;
+    repeatable = true;
+    for (int k = 0; k < 2 && repeatable; ++k) {
+      probe.at(p0, again);
+      repeatable = before == again;
+    }
   }
 
   int plugin_refusals = 0;
@@ -121,8 +127,15 @@ CheckResult check_rejects_out_of_range(const Context& c) {
   if (repeatable) {
     std::string after;
     probe.at(p0, after);
-    if (after != before)
-      return CheckResult::fail("a refused set_param changed the output at " + mm(p0));
+    if (after != before) {
+      // Changed, and repeatably so: the refusal left a trace. A new output
+      // that does not repeat is drift (deterministic's to report).
+      std::string after2, after3;
+      probe.at(p0, after2);
+      probe.at(p0, after3);
+      if (after2 == after && after3 == after)
+        return CheckResult::fail("a refused set_param changed the output at " + mm(p0));
+    }
   }
   return CheckResult::pass(std::to_string(plugin_refusals) + " bad values refused by set_param over " +
                            std::to_string(runtime) + " runtime parameters, " +

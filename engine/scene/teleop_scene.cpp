@@ -107,10 +107,13 @@ void TeleopScene::read(const TickContext& ctx) noexcept {
 void TeleopScene::set_modes(ModeSet* modes) {
   modes_ = modes;
   if (modes_ == nullptr) return;
-  // Room for the fixtures and what a behaviour adds; the fading mode gets a
-  // buffer of its own, so both can be evaluated in one tick.
-  const std::size_t n = elements_.size();
-  elements_.resize(n + max_behavior_elements_);
+  // Room for the fixtures and what a behaviour adds (the most any mode
+  // declares, at least the options' default); the fading mode gets a buffer
+  // of its own, so both can be evaluated in one tick.
+  uint32_t extra = max_behavior_elements_;
+  for (uint32_t i = 0; i < modes_->size(); ++i)
+    extra = std::max(extra, modes_->behavior(i).info().max_master_elements);
+  elements_.resize(fixture_capacity_ + static_cast<std::size_t>(extra));
   prev_elements_.resize(elements_.size());
   init_command(next_cmd_);
   init_command(prev_cmd_);

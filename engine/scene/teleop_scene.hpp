@@ -40,7 +40,8 @@ struct SceneOptions {
   uint32_t max_elements = 64;
   // Silence after which a device is treated as lost; 0 = use the device's own.
   double watchdog_s = 0;
-  // Elements a behaviour may add to the fixtures' per tick.
+  // Elements a behaviour may add to the fixtures' per tick (at least; a
+  // mode that declares more in its info gets what it declares).
   uint32_t max_behavior_elements = 16;
 };
 
