@@ -8,6 +8,7 @@
 // allocation is still one on the haptic thread). Under ASan/TSan only
 // allocations are counted: a clean run then WARNs that locks and throws
 // were not checked.
+#include "conform/rt_counts_text.hpp"
 #include "conform/check.hpp"
 #include "conform/probe.hpp"
 #include "conform/rng.hpp"
@@ -49,25 +50,15 @@ CheckResult check_realtime_evaluate(const Context& c) {
     out.evaluate(*f, inputs[i]);
     rt::disarm();
     const rt::Counts k = rt::counts();
-    total.allocations += k.allocations;
-    total.frees += k.frees;
-    total.locks += k.locks;
-    total.throws += k.throws;
-    if (first_bad == inputs.size() && (k.allocations + k.frees + k.locks + k.throws) > 0) {
+    total += k;
+    if (first_bad == inputs.size() && rt::any(k)) {
       first_bad = i;
       first = k;
     }
   }
   const std::string n = std::to_string(inputs.size());
   if (first_bad < inputs.size()) {
-    std::string what;
-    auto add = [&](uint64_t count, const char* name) {
-      if (count > 0) what += (what.empty() ? "" : ", ") + std::to_string(count) + " " + name;
-    };
-    add(total.allocations, "allocations");
-    add(total.frees, "frees");
-    add(total.locks, "locks");
-    add(total.throws, "throws");
+    const std::string what = describe(total);
     const Vec3 p(inputs[first_bad].p_WT[0], inputs[first_bad].p_WT[1], inputs[first_bad].p_WT[2]);
     return CheckResult::fail(what + " in " + n + " evaluate calls; the first at call #" +
                              std::to_string(first_bad + 1) + " " + mm(p) +

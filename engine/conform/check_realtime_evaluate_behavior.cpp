@@ -4,6 +4,7 @@
 // silent flags) and again every 64 ticks, evaluate at each; then enter and
 // evaluate tick by tick along four smooth trajectories. Under ASan/TSan
 // only allocations are counted: a clean run then WARNs.
+#include "conform/rt_counts_text.hpp"
 #include "conform/behavior_samples.hpp"
 #include "conform/check.hpp"
 #include "conform/probe.hpp"
@@ -63,12 +64,9 @@ CheckResult check_realtime_evaluate_behavior(const Context& c) {
         rig.evaluate(*b);
       rt::disarm();
       const rt::Counts k = rt::counts();
-      total.allocations += k.allocations;
-      total.frees += k.frees;
-      total.locks += k.locks;
-      total.throws += k.throws;
+      total += k;
       if (phase == 0) ++enters;
-      if (first_bad == calls.size() && (k.allocations + k.frees + k.locks + k.throws) > 0) {
+      if (first_bad == calls.size() && rt::any(k)) {
         first_bad = i;
         first_in = phase == 0 ? "enter" : "evaluate";
       }
@@ -76,14 +74,7 @@ CheckResult check_realtime_evaluate_behavior(const Context& c) {
   }
   const std::string n = std::to_string(calls.size()) + " evaluate and " + std::to_string(enters) + " enter calls";
   if (first_bad < calls.size()) {
-    std::string what;
-    auto add = [&](uint64_t count, const char* name) {
-      if (count > 0) what += (what.empty() ? "" : ", ") + std::to_string(count) + " " + name;
-    };
-    add(total.allocations, "allocations");
-    add(total.frees, "frees");
-    add(total.locks, "locks");
-    add(total.throws, "throws");
+    const std::string what = describe(total);
     return CheckResult::fail(what + " in " + n + "; the first in " + first_in + " at tick #" +
                              std::to_string(first_bad + 1) + ", master at " + mm(calls[first_bad].s.p_m) +
                              (first_bad == 0 ? " (the first call)" : "") + replay(c))

@@ -25,6 +25,17 @@ inline Counts operator-(const Counts& a, const Counts& b) noexcept {
   return {a.allocations - b.allocations, a.frees - b.frees, a.locks - b.locks,
           a.throws - b.throws};
 }
+inline Counts& operator+=(Counts& a, const Counts& b) noexcept {
+  a.allocations += b.allocations;
+  a.frees += b.frees;
+  a.locks += b.locks;
+  a.throws += b.throws;
+  return a;
+}
+// Any violation at all.
+inline bool any(const Counts& c) noexcept {
+  return c.allocations + c.frees + c.locks + c.throws > 0;
+}
 inline bool operator==(const Counts& a, const Counts& b) noexcept {
   return a.allocations == b.allocations && a.frees == b.frees && a.locks == b.locks &&
          a.throws == b.throws;
