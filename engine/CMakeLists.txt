@@ -31,6 +31,7 @@ add_subdirectory(model)
 add_subdirectory(bench)
 add_subdirectory(loop)
 add_subdirectory(scene)
+add_subdirectory(dsl)
 add_subdirectory(conform)
 add_subdirectory(cli)
 

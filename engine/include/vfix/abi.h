@@ -343,11 +343,23 @@ typedef struct vfix_device_state {
   double w_WT_W[3];        /* measured_cv, rad/s */
   double f_T_W[3];         /* measured_cf: force on the tool, N, spatial */
   double tau_T_W[3];       /* measured_cf: torque, N*m, spatial */
-  uint32_t buttons;        /* one bit per button or pedal, device-defined */
+  uint32_t buttons;        /* one bit per button or pedal: VFIX_BUTTON_* */
   uint32_t operating_state;/* vfix_operating_state */
   uint32_t is_homed;
   uint32_t is_busy;
 } vfix_device_state;
+
+/* Buttons and pedals (ABI 1.2, names only: the bits were device-defined
+ * before). The dVRK's foot pedals and the MTM's own switches have fixed
+ * bits, so that a script's pedal("coag") means the same on every master;
+ * bits 8 to 31 are the device's own (its documentation names them). */
+#define VFIX_BUTTON_CLUTCH (1u << 0)   /* dVRK pedal "clutch" */
+#define VFIX_BUTTON_COAG (1u << 1)     /* dVRK pedal "coag" (the monopolar one) */
+#define VFIX_BUTTON_CAMERA (1u << 2)   /* dVRK pedal "camera" */
+#define VFIX_BUTTON_BICOAG (1u << 3)   /* dVRK pedal "bicoag" */
+#define VFIX_BUTTON_OPERATOR (1u << 4) /* operator present (head sensor / dead man) */
+#define VFIX_BUTTON_GRIPPER (1u << 5)  /* MTM gripper closed */
+#define VFIX_BUTTON_DEVICE_FIRST 8u    /* first device-defined bit */
 
 /* Command modes, a bit each in vfix_device_info.command_modes. */
 #define VFIX_CMD_NONE 0u       /* hold: zero wrench for a master, stop for a slave */
