@@ -1,0 +1,293 @@
+#include "dsl/compiler.hpp"
+
+#include "dsl/builtins.hpp"
+#include "dsl/plugin_call.hpp"
+#include "dsl/text.hpp"
+#include "plugin/names.hpp"
+#include "scene/scene_spec.hpp"
+
+namespace vfix::dsl {
+namespace {
+
+SymKind symbol_kind(Stmt::Kind k) {
+  switch (k) {
+    case Stmt::Kind::kDevice: return SymKind::kDevice;
+    case Stmt::Kind::kModel: return SymKind::kSurface;
+    case Stmt::Kind::kCurve: return SymKind::kCurve;
+    case Stmt::Kind::kFixture: return SymKind::kFixture;
+    case Stmt::Kind::kMode: return SymKind::kMode;
+    default: return SymKind::kLet;
+  }
+}
+
+struct Setting {
+  const char* name;
+  units::Dimension dim;
+  const char* unit;
+  double min;
+  double max;
+  const char* range;
+  const char* meaning;
+};
+
+constexpr Setting kRate{
+    "rate", kFrequency, "Hz", 100, 20000, "100 Hz to 20 kHz", "the haptic loop's rate"};
+constexpr Setting kRamp{
+    "ramp", kTime, "s", 1e-3, 60, "1 ms to 60 s", "how long a mode switch ramps the forces"};
+constexpr Setting kWatchdog{"watchdog",
+                            kTime,
+                            "s",
+                            1e-3,
+                            10,
+                            "1 ms to 10 s",
+                            "how long a device may be silent before it gets zero force"};
+
+class ProgramCompiler {
+ public:
+  ProgramCompiler(Checker& c, const std::vector<Stmt>& stmts, const std::string& main_file,
+                  SceneSpec& spec)
+      : c_(c), stmts_(stmts), main_file_(main_file), spec_(spec), owner_(stmts.size(), nullptr) {}
+
+  void run() {
+    declare();
+    for (std::size_t i = 0; i < stmts_.size(); ++i) {
+      const Stmt& s = stmts_[i];
+      c_.set_current_file(s.keyword.file);
+      Symbol* sym = owner_[i];
+      if (defines_name(s.kind) && sym == nullptr) continue;  // a duplicate, reported
+      c_.defining = sym;
+      const bool ok = statement(s, sym);
+      c_.defining = nullptr;
+      if (sym != nullptr) {
+        sym->ready = true;
+        sym->poisoned = sym->poisoned || !ok;
+      }
+    }
+    finish();
+  }
+
+ private:
+  void declare() {
+    for (std::size_t i = 0; i < stmts_.size(); ++i) {
+      const Stmt& s = stmts_[i];
+      const Stmt::Kind kind = s.kind == Stmt::Kind::kBroken ? s.broken_kind : s.kind;
+      if (!defines_name(kind)) continue;
+      c_.set_current_file(s.keyword.file);
+      if (const Symbol* first = c_.find(s.name.name)) {
+        c_.duplicate(s.name, *first);
+        continue;
+      }
+      Symbol* sym = c_.declare(s.name, symbol_kind(kind));
+      owner_[i] = sym;
+      if (s.kind == Stmt::Kind::kBroken) sym->poisoned = true;
+      if (kind == Stmt::Kind::kDevice && s.name.name != "master" && s.name.name != "slave") {
+        c_.error(s.name.span,
+                 cat("a device is named by its role: master or slave, not '", s.name.name, "'"),
+                 "a scene has one `device master = ...` (required) and at most one `device slave = "
+                 "...`");
+        sym->poisoned = true;
+      }
+    }
+  }
+
+  bool statement(const Stmt& s, Symbol* sym) {
+    switch (s.kind) {
+      case Stmt::Kind::kBroken: return false;
+      case Stmt::Kind::kInclude: return true;  // spliced by the loader
+      case Stmt::Kind::kPlugins: {
+        const std::filesystem::path dir =
+            (c_.sources()[s.keyword.file].absolute.parent_path() / std::filesystem::path(s.text))
+                .lexically_normal();
+        for (const auto& d : spec_.plugin_dirs)
+          if (d == dir) return true;
+        spec_.plugin_dirs.push_back(dir);
+        return true;
+      }
+      case Stmt::Kind::kRate: return setting(s, kRate, rate_at_, spec_.rate_hz);
+      case Stmt::Kind::kRamp: return setting(s, kRamp, ramp_at_, spec_.ramp_s);
+      case Stmt::Kind::kWatchdog: return setting(s, kWatchdog, watchdog_at_, spec_.watchdog_s);
+      case Stmt::Kind::kLet: return let(s, *sym);
+      case Stmt::Kind::kDevice: return device(s, *sym);
+      case Stmt::Kind::kModel: return model(s, *sym);
+      case Stmt::Kind::kCurve: return curve(s, *sym);
+      case Stmt::Kind::kFixture: {
+        const std::optional<uint32_t> node =
+            compile_fixture_expr(c_, *s.value, s.name.name, true, spec_);
+        if (node) sym->index = *node;
+        return node.has_value();
+      }
+      case Stmt::Kind::kMode: return mode(s, *sym);
+      case Stmt::Kind::kStart: {
+        if (start_at_) {
+          c_.error(s.keyword, cat("the start mode is already set at ", c_.where_line(*start_at_)));
+          return false;
+        }
+        start_at_ = s.keyword;
+        spec_.start_mode = s.name.name;
+        return resolve_mode(c_, s.name, "start");
+      }
+      case Stmt::Kind::kOn: {
+        RuleSpec r;
+        if (!compile_rule(c_, s, r)) return false;
+        spec_.rules.push_back(std::move(r));
+        return true;
+      }
+    }
+    return false;
+  }
+
+  bool setting(const Stmt& s, const Setting& what, std::optional<Span>& seen, double& into) {
+    if (seen) {
+      c_.error(s.keyword, cat(what.name, " is already set at ", c_.where_line(*seen)));
+      return false;
+    }
+    seen = s.keyword;
+    const std::string detail = cat(what.meaning, ", ", what.range);
+    const std::optional<Quantity> q = c_.quantity(*s.value, what.dim, what.unit, what.name, detail);
+    if (!q) return false;
+    if (!(q->si >= what.min && q->si <= what.max)) {
+      c_.error(s.value->span, cat(what.name, " ", q->text(), " is outside ", what.range),
+               std::string(what.meaning));
+      return false;
+    }
+    into = q->si;
+    return true;
+  }
+
+  bool let(const Stmt& s, Symbol& sym) {
+    Value v = c_.eval(*s.value);
+    if (v.kind == Value::Kind::kBad) return false;
+    if (v.kind == Value::Kind::kSymbol || v.kind == Value::Kind::kOther) {
+      c_.error(s.value->span,
+               cat("a constant holds a number, a vector, a string or true/false, not ",
+                   describe_value(v)),
+               "name models, curves and fixtures with their own statements");
+      return false;
+    }
+    sym.value = std::move(v);
+    return true;
+  }
+
+  const Expr* call_of(const Stmt& s, std::string_view fn, const std::string& wrong,
+                      const char* example) {
+    const Expr& e = *s.value;
+    if (e.kind == Expr::Kind::kCall && (fn.empty() || e.text == fn)) return &e;
+    const Value v = e.kind == Expr::Kind::kCall ? Value::of(Value::Kind::kOther) : c_.eval(e);
+    if (v.kind != Value::Kind::kBad) c_.error(e.span, wrong, example);
+    return nullptr;
+  }
+
+  bool device(const Stmt& s, Symbol& sym) {
+    const Expr* call =
+        call_of(s, {}, "a device is a device plugin call", "device master = sim_master()");
+    if (call == nullptr) return false;
+    DeviceSpec d;
+    d.role = s.name.name;
+    PluginCall how;
+    how.kind = VFIX_KIND_DEVICE;
+    if (!bind_plugin_call(c_, *call, how, d.plugin) || sym.poisoned) return false;
+    (d.role == "master" ? spec_.master : spec_.slave) = std::move(d);
+    return true;
+  }
+
+  bool model_name(const NameRef& name) {
+    if (plugin::is_snake_case(name.name)) return true;
+    c_.error(
+        name.span, cat("model name '", name.name, "' is not snake_case"),
+        "the engine names models in lowercase letters, digits and single '_' (e.g. 'phantom')");
+    return false;
+  }
+
+  bool model(const Stmt& s, Symbol& sym) {
+    const Expr* call = call_of(s, "mesh", "a model is a mesh file: mesh(\"file\", units: mm)",
+                               "model phantom = mesh(\"assets/phantom.stl\", units: mm)");
+    bool ok = model_name(s.name);
+    if (call == nullptr) return false;
+    SurfaceSpec m;
+    m.name = s.name.name;
+    if (!compile_mesh(c_, *call, m) || !ok) return false;
+    sym.index = static_cast<uint32_t>(spec_.surfaces.size());
+    spec_.surfaces.push_back(std::move(m));
+    return true;
+  }
+
+  bool curve(const Stmt& s, Symbol& sym) {
+    const Expr* call =
+        call_of(s, "curve", "a curve is a CSV file: curve(\"file.csv\", units: mm)",
+                "curve path = curve(\"assets/ablation-path.csv\", units: mm, on: phantom)");
+    bool ok = model_name(s.name);
+    if (call == nullptr) return false;
+    CurveSpec m;
+    m.name = s.name.name;
+    if (!compile_curve(c_, *call, m) || !ok) return false;
+    sym.on_surface = m.source.on_surface;
+    sym.index = static_cast<uint32_t>(spec_.curves.size());
+    spec_.curves.push_back(std::move(m));
+    return true;
+  }
+
+  bool mode(const Stmt& s, Symbol& sym) {
+    const Expr* call =
+        call_of(s, {}, "a mode is a behaviour plugin call", "mode free = position_following()");
+    if (call == nullptr) return false;
+    ModeSpec m;
+    m.name = s.name.name;
+    PluginCall how;
+    how.kind = VFIX_KIND_BEHAVIOR;
+    how.reserved = "fixtures";
+    bool ok = bind_plugin_call(c_, *call, how, m.plugin);
+    if (how.reserved_arg != nullptr) {
+      const std::optional<uint32_t> node =
+          compile_fixture_expr(c_, *how.reserved_arg->value, s.name.name, false, spec_);
+      m.fixtures = node;
+      ok = ok && node.has_value();
+    }
+    if (!ok) return false;
+    sym.index = static_cast<uint32_t>(spec_.modes.size());
+    spec_.modes.push_back(std::move(m));
+    return true;
+  }
+
+  void finish() {
+    const Symbol* master = c_.find("master");
+    if (master == nullptr || master->kind != SymKind::kDevice)
+      c_.reporter().error_in_file(main_file_, "no master device",
+                                  "a scene needs one: device master = sim_master() (or another "
+                                  "device plugin)");
+    bool any_mode = false;
+    for (const auto& s : c_.symbols()) any_mode = any_mode || s->kind == SymKind::kMode;
+    if (!any_mode)
+      c_.reporter().error_in_file(main_file_, "no mode",
+                                  "a scene needs at least one: mode free = position_following()");
+    // Definitions of an included file are left alone: a shared file
+    // defines what its includers may use, not what each of them must.
+    for (const auto& s : c_.symbols()) {
+      if (s->used || s->poisoned || c_.sources()[s->def.file].included) continue;
+      if (s->kind == SymKind::kFixture) {
+        c_.warning(s->def, cat("fixture '", s->name, "' is defined but never used"),
+                   cat("a mode renders it with fixtures: ", s->name));
+      } else if (s->kind == SymKind::kSurface || s->kind == SymKind::kCurve) {
+        c_.warning(s->def,
+                   cat(s->kind == SymKind::kSurface ? "model" : "curve", " '", s->name,
+                       "' is defined but never used"),
+                   "name it in a fixture, a mode, a device or a rule, or remove it");
+      }
+    }
+  }
+
+  Checker& c_;
+  const std::vector<Stmt>& stmts_;
+  const std::string& main_file_;
+  SceneSpec& spec_;
+  std::vector<Symbol*> owner_;
+  std::optional<Span> rate_at_, ramp_at_, watchdog_at_, start_at_;
+};
+
+}  // namespace
+
+void compile_program(Checker& c, const std::vector<Stmt>& stmts, const std::string& main_file,
+                     SceneSpec& spec) {
+  ProgramCompiler(c, stmts, main_file, spec).run();
+}
+
+}  // namespace vfix::dsl

@@ -1,0 +1,195 @@
+// mesh() and curve(): a file, the unit its numbers are in (required: mesh
+// and CSV files carry none), and how to load it.
+#include <array>
+#include <cmath>
+
+#include "dsl/builtins.hpp"
+#include "dsl/plugin_call.hpp"
+#include "dsl/text.hpp"
+#include "plugin/suggest.hpp"
+#include "scene/scene_spec.hpp"
+
+namespace vfix::dsl {
+namespace {
+
+// A bare identifier out of `choices` (`backend: embree`, `fit: spline`).
+std::optional<std::string> choice(Checker& c, const Expr& e, const std::string& what,
+                                  const std::vector<std::string_view>& choices) {
+  std::string list;
+  for (std::size_t i = 0; i < choices.size(); ++i) {
+    if (i > 0) list += i + 1 == choices.size() ? " or " : ", ";
+    list += choices[i];
+  }
+  if (e.kind == Expr::Kind::kString) {
+    c.error(e.span, cat(what, " is written without quotes"), cat("write ", what, ": ", e.text));
+    return std::nullopt;
+  }
+  if (e.kind != Expr::Kind::kName) {
+    const Value v = c.eval(e);
+    if (v.kind != Value::Kind::kBad)
+      c.error(e.span, cat(what, " expects ", list, ", got ", describe_value(v)));
+    return std::nullopt;
+  }
+  for (std::string_view ch : choices)
+    if (ch == e.text) return e.text;
+  const std::vector<std::string> near =
+      e.text.size() <= 64 ? plugin::suggest_names(e.text, choices) : std::vector<std::string>{};
+  c.error(e.span, cat("unknown ", what, " '", e.text, "'"),
+          near.empty() ? cat(what, " is ", list) : cat("did you mean '", near[0], "'?"));
+  return std::nullopt;
+}
+
+// The file argument: a string (or a constant holding one), relative to the
+// file of the statement.
+std::optional<std::filesystem::path> file_path(Checker& c, const Arg* arg, const Expr& call) {
+  if (arg == nullptr) {
+    c.error(call.name_span, cat(call.text, "() needs the file to read"),
+            cat(call.text, "(\"path/to/file\", units: mm)"));
+    return std::nullopt;
+  }
+  const Value v = c.eval(*arg->value);
+  if (v.kind == Value::Kind::kBad) return std::nullopt;
+  if (v.kind != Value::Kind::kString) {
+    c.error(arg->value->span,
+            cat(call.text, "() expects a file name in quotes, got ", describe_value(v)));
+    return std::nullopt;
+  }
+  if (v.text.empty() || v.text.find('\0') != std::string::npos) {
+    c.error(arg->value->span, "not a file name", "a path is non-empty text without NUL characters");
+    return std::nullopt;
+  }
+  const std::filesystem::path dir = c.sources()[c.current_file()].absolute.parent_path();
+  return (dir / std::filesystem::path(v.text)).lexically_normal();
+}
+
+bool units_argument(Checker& c, const Arg* arg, const Expr& call, double& metres,
+                    std::string& name) {
+  if (arg == nullptr) {
+    c.error(call.name_span, cat(call.text, "() needs units"),
+            cat("a ", call.text == "mesh" ? "mesh" : "curve",
+                " file carries no unit: say which, e.g. units: mm"));
+    return false;
+  }
+  const std::optional<std::pair<double, std::string>> u =
+      length_unit(c, *arg->value, cat(call.text, "()"));
+  if (!u) return false;
+  metres = u->first;
+  name = u->second;
+  return true;
+}
+
+}  // namespace
+
+std::optional<std::pair<double, std::string>> length_unit(Checker& c, const Expr& e,
+                                                          const std::string& fn) {
+  if (e.kind == Expr::Kind::kString) {
+    c.error(e.span, "a unit is written without quotes", cat("write units: ", e.text));
+    return std::nullopt;
+  }
+  if (e.kind != Expr::Kind::kName) {
+    const Value v = c.eval(e);
+    if (v.kind != Value::Kind::kBad)
+      c.error(e.span, cat(fn, " expects a length unit such as mm, got ", describe_value(v)),
+              "a unit is written bare: units: mm");
+    return std::nullopt;
+  }
+  UnitText t;
+  t.text = e.text;
+  t.span = e.span;
+  t.pieces.emplace_back(0, e.span);
+  const std::optional<units::Unit> u = c.parse_unit(t);
+  if (!u) return std::nullopt;
+  if (u->dim != kLength) {
+    c.error(e.span,
+            cat(fn, " expects a length unit, got ", units::describe(u->dim), " (", e.text, ")"),
+            "the unit the file's coordinates are in: mm, m, um ...");
+    return std::nullopt;
+  }
+  return std::make_pair(u->scale, e.text);
+}
+
+bool compile_mesh(Checker& c, const Expr& call, SurfaceSpec& out) {
+  static constexpr std::array<BuiltinParam, 3> kParams{
+      {{"path", true}, {"units", false}, {"backend", false}}};
+  std::vector<const Arg*> args;
+  bool ok = bind_builtin(c, call, kParams, args);
+  out.origin = origin_of(c.sources(), call.name_span);
+  if (std::optional<std::filesystem::path> p = file_path(c, args[0], call)) {
+    out.source.path = std::move(*p);
+  } else {
+    ok = false;
+  }
+  ok = units_argument(c, args[1], call, out.source.metres_per_unit, out.source.units_name) && ok;
+  if (args[2] != nullptr) {
+    if (const std::optional<std::string> b =
+            choice(c, *args[2]->value, "backend", {"vfix", "embree", "cgal"})) {
+      model::parse_backend(*b, out.source.backend);
+    } else {
+      ok = false;
+    }
+  }
+  return ok;
+}
+
+bool compile_curve(Checker& c, const Expr& call, CurveSpec& out) {
+  static constexpr std::array<BuiltinParam, 5> kParams{
+      {{"path", true}, {"units", false}, {"on", false}, {"fit", false}, {"order", false}}};
+  std::vector<const Arg*> args;
+  bool ok = bind_builtin(c, call, kParams, args);
+  out.origin = origin_of(c.sources(), call.name_span);
+  if (std::optional<std::filesystem::path> p = file_path(c, args[0], call)) {
+    out.source.path = std::move(*p);
+  } else {
+    ok = false;
+  }
+  std::string unit_name;
+  ok = units_argument(c, args[1], call, out.source.metres_per_unit, unit_name) && ok;
+  if (const Arg* on = args[2]) {
+    const Expr& e = *on->value;
+    if (e.kind != Expr::Kind::kName) {
+      const Value v = c.eval(e);
+      if (v.kind != Value::Kind::kBad)
+        c.error(e.span, cat("on: expects a surface model, got ", describe_value(v)));
+      ok = false;
+    } else if (Symbol* s = c.resolve(NameRef{e.text, e.span}, SymKind::kSurface)) {
+      if (!c.expect_kind(*s, e.span, SymKind::kSurface, "on: expects a surface model")) {
+        ok = false;
+      } else {
+        out.source.on_surface = s->name;
+        ok = ok && !s->poisoned;
+      }
+    } else {
+      ok = false;
+    }
+  }
+  if (args[3] != nullptr) {
+    const std::optional<std::string> f =
+        choice(c, *args[3]->value, "fit", {"spline", "bernstein", "polyline"});
+    if (!f) {
+      ok = false;
+    } else if (*f == "spline") {
+      out.source.fit = model::CurveFit::kSpline;
+    } else if (*f == "bernstein") {
+      out.source.fit = model::CurveFit::kBernstein;
+    } else {
+      out.source.fit = model::CurveFit::kPolyline;
+    }
+  }
+  if (args[4] != nullptr) {
+    const std::optional<Quantity> q = c.quantity(*args[4]->value, kDimensionless, "", "order",
+                                                 "the Bernstein polynomial's order");
+    if (!q) {
+      ok = false;
+    } else if (std::floor(q->si) != q->si || q->si < 1 || q->si > 30) {
+      c.error(args[4]->value->span,
+              cat("order: expected a whole number from 1 to 30, got ", q->text()),
+              "the Bernstein polynomial's order (the paper's is 10)");
+      ok = false;
+    } else {
+      out.source.bernstein_order = static_cast<int>(q->si);
+    }
+  }
+  return ok;
+}
+
+}  // namespace vfix::dsl
