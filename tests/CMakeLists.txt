@@ -51,6 +51,7 @@ add_subdirectory(fixtures)
 add_subdirectory(behaviors)
 add_subdirectory(integration)
 add_subdirectory(conform)
+add_subdirectory(dsl)
 
 # What the TSan preset builds: only the tests labelled "concurrency".
 get_property(_vfix_concurrency GLOBAL PROPERTY VFIX_CONCURRENCY_TESTS)

@@ -29,14 +29,16 @@ enum class SymKind : uint8_t { kLet, kDevice, kSurface, kCurve, kFixture, kMode 
 std::string_view kind_noun(SymKind k);
 
 // A number as written and in SI.
-struct Quantity {
+struct Amount {
   double si = 0;
   double written = 0;  // the number before its unit ("9" of "9 N/mm")
   units::Dimension dim;
   bool has_unit = false;
   std::string unit;  // as written, "N/mm"; empty without
   Span span;
-  std::string text() const;  // "9 N/mm", "800"
+  std::string shown;           // the number as messages show it, when not `written` ("(1, 2, 3)")
+  std::string number() const;  // "9", or `shown`
+  std::string text() const;    // "9 N/mm", "800"
 };
 
 struct Symbol;
@@ -53,11 +55,12 @@ struct Value {
   };
   Kind kind = Kind::kBad;
   Span span;
-  Quantity q;                   // kQuantity
-  std::vector<Quantity> items;  // kVector: three
-  std::string text;             // kString; kSymbol: the name
-  bool flag = false;            // kBool
-  Symbol* symbol = nullptr;     // kSymbol
+  Amount q;                   // kQuantity
+  std::vector<Amount> items;  // kVector: three
+  bool vector_unit = false;   // kVector: one unit after the vector, for all
+  std::string text;           // kString; kSymbol: the name
+  bool flag = false;          // kBool
+  Symbol* symbol = nullptr;   // kSymbol
 
   static Value of(Kind k) {
     Value v;
@@ -135,11 +138,11 @@ class Checker {
   // Reports "800 needs a unit: a stiffness, e.g. 800 N/m", "expected a
   // stiffness (N/m), got a length (mm)" or "<what> is a plain number, got a
   // length (mm)", with `detail` under it.
-  bool check_dimension(const Quantity& q, units::Dimension want, std::string_view want_unit,
+  bool check_dimension(const Amount& q, units::Dimension want, std::string_view want_unit,
                        const std::string& what, const std::string& detail);
   // The value is a single quantity of dimension `want`; otherwise reported.
-  std::optional<Quantity> quantity(const Expr& e, units::Dimension want, std::string_view want_unit,
-                                   const std::string& what, const std::string& detail);
+  std::optional<Amount> quantity(const Expr& e, units::Dimension want, std::string_view want_unit,
+                                 const std::string& what, const std::string& detail);
 
  private:
   Value eval_vector(const Expr& e);

@@ -54,7 +54,18 @@ class ProgramCompiler {
       const Stmt& s = stmts_[i];
       c_.set_current_file(s.keyword.file);
       Symbol* sym = owner_[i];
-      if (defines_name(s.kind) && sym == nullptr) continue;  // a duplicate, reported
+      // A duplicate (reported) is still checked, against a symbol of its
+      // own that nothing can name, so that its errors are found and the
+      // names it uses count as used.
+      Symbol scratch;
+      if (defines_name(s.kind) && sym == nullptr) {
+        scratch.name = s.name.name;
+        scratch.kind = symbol_kind(s.kind);
+        scratch.def = s.name.span;
+        scratch.poisoned = true;
+        statement(s, &scratch);
+        continue;
+      }
       c_.defining = sym;
       const bool ok = statement(s, sym);
       c_.defining = nullptr;
@@ -143,7 +154,7 @@ class ProgramCompiler {
     }
     seen = s.keyword;
     const std::string detail = cat(what.meaning, ", ", what.range);
-    const std::optional<Quantity> q = c_.quantity(*s.value, what.dim, what.unit, what.name, detail);
+    const std::optional<Amount> q = c_.quantity(*s.value, what.dim, what.unit, what.name, detail);
     if (!q) return false;
     if (!(q->si >= what.min && q->si <= what.max)) {
       c_.error(s.value->span, cat(what.name, " ", q->text(), " is outside ", what.range),

@@ -131,7 +131,7 @@ class FixtureBuilder {
           e.span, "gate() needs within: <distance>",
           "the fixture acts while the tool is within this distance of it: gate(f, within: 5 mm)");
       ok = false;
-    } else if (const std::optional<Quantity> q =
+    } else if (const std::optional<Amount> q =
                    c_.quantity(*args[1]->value, kLength, "m", "within", "")) {
       if (q->si <= 0) {
         c_.error(args[1]->value->span, cat("within: ", q->text(), " is not a positive distance"));
@@ -142,7 +142,7 @@ class FixtureBuilder {
       ok = false;
     }
     if (args[2] != nullptr) {
-      if (const std::optional<Quantity> q =
+      if (const std::optional<Amount> q =
               c_.quantity(*args[2]->value, kLength, "m", "hysteresis", "")) {
         if (q->si < 0) {
           c_.error(args[2]->value->span, cat("hysteresis: ", q->text(), " is negative"),
@@ -171,7 +171,7 @@ class FixtureBuilder {
         c_.error(e.span, "scale() needs a factor", "scale(fixture, 0.5): the forces times 0.5");
         ok = false;
       }
-    } else if (const std::optional<Quantity> q =
+    } else if (const std::optional<Amount> q =
                    c_.quantity(*args[1]->value, kDimensionless, "", "scale()'s factor", "")) {
       if (q->si < 0 || q->si > 10) {
         c_.error(args[1]->value->span, cat("scale()'s factor ", q->text(), " is outside [0, 10]"));

@@ -176,8 +176,8 @@ bool compile_curve(Checker& c, const Expr& call, CurveSpec& out) {
     }
   }
   if (args[4] != nullptr) {
-    const std::optional<Quantity> q = c.quantity(*args[4]->value, kDimensionless, "", "order",
-                                                 "the Bernstein polynomial's order");
+    const std::optional<Amount> q = c.quantity(*args[4]->value, kDimensionless, "", "order",
+                                               "the Bernstein polynomial's order");
     if (!q) {
       ok = false;
     } else if (std::floor(q->si) != q->si || q->si < 1 || q->si > 30) {

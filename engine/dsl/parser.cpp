@@ -100,16 +100,17 @@ class Parser {
                      cat("got ", describe(got)));
   }
 
-  // Skips to the next token that begins a statement. A keyword followed by
-  // ':' is an argument's name (`on: surface`), and `curve(` the builtin.
+  // A keyword that begins a statement, unless followed by ':' (an
+  // argument's name, `on: surface`) or, for `curve`, by '(' (the builtin).
+  bool at_statement_start() const {
+    const Token& t = peek();
+    return starts_statement(t.kind) && peek(1).kind != Tok::kColon &&
+           !(t.kind == Tok::kCurve && peek(1).kind == Tok::kLParen);
+  }
+
+  // Skips to the next token that begins a statement.
   void synchronise() {
-    while (!at(Tok::kEnd)) {
-      const Token& t = peek();
-      if (starts_statement(t.kind) && peek(1).kind != Tok::kColon &&
-          !(t.kind == Tok::kCurve && peek(1).kind == Tok::kLParen))
-        return;
-      advance();
-    }
+    while (!at(Tok::kEnd) && !at_statement_start()) advance();
   }
 
   bool name(NameRef& out, const char* what) {
@@ -126,6 +127,7 @@ class Parser {
     if (is_keyword(t.kind)) {
       error(t.span, cat("'", t.text, "' is a keyword and cannot be a name"),
             cat("expected ", what));
+      advance();  // or the skip to the next statement would stop right here
       return false;
     }
     expected(what);
@@ -350,6 +352,7 @@ class Parser {
     v->open = open.span;
     v->items.push_back(std::move(first));
     while (accept(Tok::kComma)) {
+      if (at_statement_start()) break;  // the closing bracket is missing
       ExprPtr next = expr();
       if (next == nullptr) return nullptr;
       v->items.push_back(std::move(next));
@@ -375,6 +378,7 @@ class Parser {
     c->name_span = callee.span;
     c->open = open.span;
     while (!at(Tok::kRParen)) {
+      if (at_statement_start()) break;  // the ')' is missing
       Arg a;
       const Token& t = peek();
       if ((t.kind == Tok::kIdent || is_keyword(t.kind)) && peek(1).kind == Tok::kColon) {

@@ -196,10 +196,20 @@ class ArgBinder {
     if (v.kind != Value::Kind::kVector) return wrong(e, v);
     bool ok = true;
     std::array<double, 3> si{};
-    for (std::size_t k = 0; k < 3; ++k) {
-      ok = c_.check_dimension(v.items[k], dimension(q), unit(q), who_, doc_) && ok;
-      si[k] = v.items[k].si;
+    bool any_unit = false;
+    for (const Amount& x : v.items) any_unit = any_unit || x.has_unit;
+    if (v.vector_unit || !any_unit) {
+      // One unit for the three (or none): one message for the vector.
+      Amount whole = v.items[0];
+      whole.span = e.span;
+      whole.shown =
+          cat("(", v.items[0].number(), ", ", v.items[1].number(), ", ", v.items[2].number(), ")");
+      ok = c_.check_dimension(whole, dimension(q), unit(q), who_, doc_);
+    } else {
+      for (const Amount& x : v.items)
+        ok = c_.check_dimension(x, dimension(q), unit(q), who_, doc_) && ok;
     }
+    for (std::size_t k = 0; k < 3; ++k) si[k] = v.items[k].si;
     if (!ok) return false;
     std::string why;
     if (!set_.set_vec3(q.name, si, &why)) {
@@ -239,6 +249,22 @@ class ArgBinder {
   std::string who_;
   std::string doc_;
 };
+
+// For a positional quantity with a unit: the parameter it was probably
+// meant for, the first of the same dimension ("name it: stiffness: 800 N/m").
+std::string name_for(Checker& c, const plugin::ParamSet& set, const Expr& e) {
+  if (e.kind != Expr::Kind::kNumber || !e.unit.present()) return {};
+  const std::optional<units::Unit> u = units::parse(e.unit.text, nullptr);
+  if (!u) return {};
+  for (uint32_t i = 0; i < set.size(); ++i) {
+    const vfix_param_desc& q = set.schema(i);
+    if (q.type != VFIX_PARAM_REAL && q.type != VFIX_PARAM_VEC3) continue;
+    const std::optional<units::Unit> d = units::parse(q.unit != nullptr ? q.unit : "", nullptr);
+    if (d && d->dim == u->dim && !u->dim.dimensionless())
+      return cat("name it: ", q.name, ": ", c.text(e.span));
+  }
+  return {};
+}
 
 }  // namespace
 
@@ -319,6 +345,11 @@ bool bind_plugin_call(Checker& c, const Expr& call, PluginCall& how, PluginSpec&
       continue;
     }
     if (s == nullptr || (s->kind != SymKind::kSurface && s->kind != SymKind::kCurve)) {
+      if (std::string hint = name_for(c, set, e); !hint.empty()) {
+        c.error(e.span, "an argument without a name must be a model or a curve", std::move(hint));
+        ok = false;
+        continue;
+      }
       c.error(e.span, "an argument without a name must be a model or a curve",
               cat("give the others as name: value (", desc.name,
                   "'s parameters: ", join_names(names), ")"));
@@ -334,6 +365,25 @@ bool bind_plugin_call(Checker& c, const Expr& call, PluginCall& how, PluginSpec&
       }
     if (slot == set.size()) {
       s->used = true;
+      bool has_kind = false;
+      uint32_t other = set.size();
+      for (uint32_t i = 0; i < set.size(); ++i) {
+        has_kind = has_kind || set.schema(i).type == want;
+        if (other == set.size() && bound[i] == nullptr &&
+            (set.schema(i).type == VFIX_PARAM_MODEL || set.schema(i).type == VFIX_PARAM_CURVE))
+          other = i;
+      }
+      if (!has_kind && other < set.size()) {
+        // A curve where only a surface fits (or the reverse): say what the
+        // free parameter expects.
+        c.expect_kind(
+            *s, e.span,
+            set.schema(other).type == VFIX_PARAM_MODEL ? SymKind::kSurface : SymKind::kCurve,
+            cat(set.schema(other).name, " expects ",
+                set.schema(other).type == VFIX_PARAM_MODEL ? "a surface model" : "a curve"));
+        ok = false;
+        continue;
+      }
       c.error(e.span,
               cat(desc.name, " has no ", want == VFIX_PARAM_MODEL ? "surface" : "curve",
                   " parameter left for '", s->name, "'"),

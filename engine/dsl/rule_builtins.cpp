@@ -111,8 +111,8 @@ class RuleCompiler {
     if (e.text == "timer") {
       static constexpr std::array<BuiltinParam, 1> kParams{{{"after", true}}};
       if (!bind(e, kParams, args)) return false;
-      const std::optional<Quantity> t = c_.quantity(*args[0]->value, kTime, "s", "timer()",
-                                                    "timer(5 s): once, 5 s after the start");
+      const std::optional<Amount> t = c_.quantity(*args[0]->value, kTime, "s", "timer()",
+                                                  "timer(5 s): once, 5 s after the start");
       if (!t) return false;
       if (t->si < 0) {
         c_.error(args[0]->value->span, cat("timer() ", t->text(), " is negative"));
@@ -154,9 +154,8 @@ class RuleCompiler {
 
   bool button(const Expr& device, const Expr& index) {
     Symbol* d = resolve_device(c_, device, "button()");
-    const std::optional<Quantity> q =
-        c_.quantity(index, kDimensionless, "", "button()'s index",
-                    "button(master, 3): bit 3 of the device's buttons");
+    const std::optional<Amount> q = c_.quantity(index, kDimensionless, "", "button()'s index",
+                                                "button(master, 3): bit 3 of the device's buttons");
     if (d == nullptr || !q) return false;
     if (std::floor(q->si) != q->si || q->si < 0 || q->si > 31) {
       c_.error(index.span, cat("button index ", q->text(), " is not a whole number from 0 to 31"));

@@ -40,11 +40,9 @@ std::string quoted_list(const std::vector<std::string>& names) {
 
 }  // namespace
 
-std::string Quantity::text() const {
-  std::string s = units::format_number(written);
-  if (has_unit) s += " " + unit;
-  return s;
-}
+std::string Amount::number() const { return shown.empty() ? units::format_number(written) : shown; }
+
+std::string Amount::text() const { return has_unit ? cat(number(), " ", unit) : number(); }
 
 std::string describe_value(const Value& v) {
   switch (v.kind) {
@@ -92,7 +90,7 @@ Value Checker::eval(const Expr& e) {
   v.span = e.span;
   switch (e.kind) {
     case Expr::Kind::kNumber: {
-      Quantity& q = v.q;
+      Amount& q = v.q;
       q.written = e.number;
       q.si = e.number;
       q.span = e.span;
@@ -115,7 +113,7 @@ Value Checker::eval(const Expr& e) {
     case Expr::Kind::kNegate: {
       v = eval_vector(*e.items[0]);
       v.span = e.span;
-      for (Quantity& q : v.items) {
+      for (Amount& q : v.items) {
         q.si = -q.si;
         q.written = -q.written;
       }
@@ -141,7 +139,7 @@ Value Checker::eval(const Expr& e) {
         v = s->value;
         v.span = e.span;
         v.q.span = e.span;
-        for (Quantity& q : v.items) q.span = e.span;
+        for (Amount& q : v.items) q.span = e.span;
         return v;
       }
       v.kind = Value::Kind::kSymbol;
@@ -181,7 +179,7 @@ Value Checker::eval_vector(const Expr& e) {
       ok = false;
       continue;
     }
-    Quantity q = c.q;
+    Amount q = c.q;
     if (common) {
       if (q.has_unit) {
         error(item->span,
@@ -199,10 +197,11 @@ Value Checker::eval_vector(const Expr& e) {
   }
   if (!ok) return v;
   v.kind = Value::Kind::kVector;
+  v.vector_unit = common.has_value();
   return v;
 }
 
-bool Checker::check_dimension(const Quantity& q, units::Dimension want, std::string_view want_unit,
+bool Checker::check_dimension(const Amount& q, units::Dimension want, std::string_view want_unit,
                               const std::string& what, const std::string& detail) {
   if (want.dimensionless()) {
     if (!q.has_unit || q.dim.dimensionless()) return true;
@@ -210,7 +209,7 @@ bool Checker::check_dimension(const Quantity& q, units::Dimension want, std::str
           detail.empty() ? "write it without a unit" : detail);
     return false;
   }
-  const std::string number = units::format_number(q.written);
+  const std::string number = q.number();
   if (!q.has_unit) {
     error(q.span,
           cat(number, " needs a unit: ", units::describe(want), ", e.g. ", number, " ", want_unit),
@@ -227,9 +226,9 @@ bool Checker::check_dimension(const Quantity& q, units::Dimension want, std::str
   return true;
 }
 
-std::optional<Quantity> Checker::quantity(const Expr& e, units::Dimension want,
-                                          std::string_view want_unit, const std::string& what,
-                                          const std::string& detail) {
+std::optional<Amount> Checker::quantity(const Expr& e, units::Dimension want,
+                                        std::string_view want_unit, const std::string& what,
+                                        const std::string& detail) {
   const Value v = eval(e);
   if (v.kind == Value::Kind::kBad) return std::nullopt;
   if (v.kind != Value::Kind::kQuantity) {

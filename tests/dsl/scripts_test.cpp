@@ -1,0 +1,54 @@
+// Every example script in scripts/ compiles without errors, one ctest each.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "support.hpp"
+
+namespace vfix::dsl {
+namespace {
+
+std::vector<std::string> scripts() {
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(test::source_dir() / "scripts"))
+    if (e.path().extension() == ".vfx") names.push_back(e.path().stem().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// sim_master's press_button, press_at and press_for are being added to the
+// plugin (issue 6): until they are, a script may fail on them alone.
+bool only_pending_press_params(const CompileResult& r) {
+  bool any = false;
+  for (const Diagnostic& d : r.diagnostics) {
+    if (d.severity != Severity::kError) continue;
+    if (d.summary.rfind("sim_master has no parameter 'press_", 0) != 0) return false;
+    any = true;
+  }
+  return any;
+}
+
+class DslScripts : public testing::TestWithParam<std::string> {};
+
+TEST_P(DslScripts, CompileWithoutErrors) {
+  test::ScopedCwd cwd(test::source_dir());
+  const CompileResult r = compile_file("scripts/" + GetParam() + ".vfx", test::bundled_plugins());
+  if (!r.ok() && only_pending_press_params(r))
+    GTEST_SKIP() << "sim_master has no press_button/press_at/press_for yet:\n" << r.render();
+  EXPECT_TRUE(r.ok()) << r.render();
+  EXPECT_EQ(r.error_count, 0u) << r.render();
+}
+
+INSTANTIATE_TEST_SUITE_P(Examples, DslScripts, testing::ValuesIn(scripts()),
+                         [](const testing::TestParamInfo<std::string>& i) { return i.param; });
+
+TEST(DslScripts, SharedPhantomAloneHasNoSceneButNoOtherError) {
+  test::ScopedCwd cwd(test::source_dir());
+  const CompileResult r = compile_file("scripts/common/phantom.vfx", test::bundled_plugins());
+  ASSERT_EQ(r.error_count, 2u) << r.render();
+  EXPECT_EQ(r.diagnostics.at(r.diagnostics.size() - 2).summary, "no master device");
+  EXPECT_EQ(r.diagnostics.back().summary, "no mode");
+}
+
+}  // namespace
+}  // namespace vfix::dsl
