@@ -3,15 +3,20 @@
 # every error kind (errors/NAME.vfx -> errors/NAME.expected, one ctest each;
 # VFIX_DSL_REGENERATE=1 rewrites the .expected files instead of comparing),
 # and every example script in scripts/ (one ctest each).
-get_property(_bundled GLOBAL PROPERTY VFIX_BUNDLED_PLUGINS)
-vfix_add_test(vfix_dsl_tests
-  SOURCES lexer_test.cpp parser_test.cpp units_test.cpp render_test.cpp compiler_test.cpp
-          include_test.cpp errors_test.cpp scripts_test.cpp support.cpp
-  LABELS dsl)
+#
+# Not vfix_add_test: the tests are discovered with the prefix "dsl." so that
+# `ctest -R dsl` selects them all (and only them).
+add_executable(vfix_dsl_tests
+  lexer_test.cpp parser_test.cpp units_test.cpp render_test.cpp compiler_test.cpp
+  include_test.cpp errors_test.cpp scripts_test.cpp support.cpp)
+target_link_libraries(vfix_dsl_tests PRIVATE vfix_engine GTest::gtest GTest::gtest_main)
+set_target_properties(vfix_dsl_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
 target_compile_definitions(vfix_dsl_tests PRIVATE
   VFIX_BUILD_PLUGIN_DIR="${VFIX_PLUGIN_OUTPUT_DIR}"
   VFIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(vfix_dsl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+gtest_discover_tests(vfix_dsl_tests TEST_PREFIX "dsl." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dsl)
+get_property(_bundled GLOBAL PROPERTY VFIX_BUNDLED_PLUGINS)
 if(_bundled)
   add_dependencies(vfix_dsl_tests ${_bundled})
 endif()

@@ -29,7 +29,7 @@ std::string demo_text() {
   return text;
 }
 
-TEST(DslCompiler, Demo) {
+TEST(Compiler, Demo) {
   const CompileResult r = test::compile(demo_text(), "demo.vfx");
   ASSERT_TRUE(r.ok()) << r.render();
   EXPECT_TRUE(r.diagnostics.empty()) << r.render();
@@ -139,7 +139,7 @@ CompileResult compile_with_prelude(const std::string& body) {
   return test::compile(std::string(kPrelude) + body);
 }
 
-TEST(DslCompiler, CompositionNodesAndAnonymousInstances) {
+TEST(Compiler, CompositionNodesAndAnonymousInstances) {
   const CompileResult r = compile_with_prelude(
       "fixture both = surface_following(surface) + curve_following(path) +\n"
       "               scale(gate(surface_following(surface, normal_force: 0.5 N), within: 5 mm),\n"
@@ -173,7 +173,7 @@ TEST(DslCompiler, CompositionNodesAndAnonymousInstances) {
   EXPECT_EQ(s.nodes[root.children[1]].fixture, 3u);
 }
 
-TEST(DslCompiler, AFixtureNamedTwiceIsOneInstanceAndOneNode) {
+TEST(Compiler, AFixtureNamedTwiceIsOneInstanceAndOneNode) {
   const CompileResult r = compile_with_prelude(
       "fixture hold = surface_following(surface)\n"
       "fixture alias = hold\n"
@@ -192,7 +192,7 @@ TEST(DslCompiler, AFixtureNamedTwiceIsOneInstanceAndOneNode) {
   EXPECT_EQ(s.start_mode, "");  // no start: the first mode
 }
 
-TEST(DslCompiler, Settings) {
+TEST(Compiler, Settings) {
   const CompileResult r = compile_with_prelude(
       "rate 2.5 kHz\nramp 200 ms\nwatchdog 30 ms\nmode m = position_following()\n"
       "plugins \"../build/plugins\"\nplugins \"../build/plugins\"\n");
@@ -204,7 +204,7 @@ TEST(DslCompiler, Settings) {
   EXPECT_EQ(r.spec->plugin_dirs[0], test::source_dir() / "build/plugins");
 }
 
-TEST(DslCompiler, ModelsAndCurves) {
+TEST(Compiler, ModelsAndCurves) {
   const CompileResult r = test::compile(
       "model a = mesh(\"../assets/x.stl\", units: um, backend: embree)\n"
       "model b = mesh(\"/abs/y.ply\", units: \u00b5m, backend: cgal)\n"
@@ -233,7 +233,7 @@ TEST(DslCompiler, ModelsAndCurves) {
   EXPECT_EQ(s.curves[1].source.fit, model::CurveFit::kPolyline);
 }
 
-TEST(DslCompiler, RulesOfEveryKind) {
+TEST(Compiler, RulesOfEveryKind) {
   const CompileResult r = compile_with_prelude(
       "mode a = position_following()\n"
       "mode b = autonomous_scan(surface)\n"
@@ -292,7 +292,7 @@ TEST(DslCompiler, RulesOfEveryKind) {
   EXPECT_EQ(ok.spec->start_mode, "b");
 }
 
-TEST(DslCompiler, ConstantsOfEveryKind) {
+TEST(Compiler, ConstantsOfEveryKind) {
   const CompileResult r = compile_with_prelude(
       "let k = 0.8 N/mm\nlet k2 = k\nlet where = (20, 30, 13) mm\nlet name = \"circle\"\n"
       "let yes = true\nlet scale_by = 0.5\n"
@@ -314,7 +314,7 @@ TEST(DslCompiler, ConstantsOfEveryKind) {
   EXPECT_DOUBLE_EQ(param(s.fixtures[0].plugin, "stiffness")->number, 800);
 }
 
-TEST(DslCompiler, PositionalModelsBindInSchemaOrder) {
+TEST(Compiler, PositionalModelsBindInSchemaOrder) {
   // curve_following(path, surface): the first CURVE, then the first MODEL.
   const CompileResult r = compile_with_prelude(
       "fixture f = curve_following(path, tissue)\n"
@@ -326,7 +326,7 @@ TEST(DslCompiler, PositionalModelsBindInSchemaOrder) {
   EXPECT_EQ(param(r.spec->fixtures[1].plugin, "surface")->text, "tissue");
 }
 
-TEST(DslCompiler, ADefaultModelThatExistsNeedsNoArgument) {
+TEST(Compiler, ADefaultModelThatExistsNeedsNoArgument) {
   // surface_following's surface defaults to "surface", which phantom.vfx defines.
   const CompileResult r =
       compile_with_prelude("mode m = position_following(fixtures: surface_following())\n");
@@ -334,13 +334,13 @@ TEST(DslCompiler, ADefaultModelThatExistsNeedsNoArgument) {
   EXPECT_EQ(param(r.spec->fixtures[0].plugin, "surface"), nullptr);  // left to the default
 }
 
-TEST(DslCompiler, ErrorsGiveNoSpec) {
+TEST(Compiler, ErrorsGiveNoSpec) {
   const CompileResult r = compile_with_prelude("mode m = position_following(scale: 9)\n");
   EXPECT_FALSE(r.ok());
   EXPECT_EQ(r.error_count, 1u);
 }
 
-TEST(DslCompiler, WarningsKeepTheSpec) {
+TEST(Compiler, WarningsKeepTheSpec) {
   const CompileResult r =
       compile_with_prelude("fixture spare = surface_following()\nmode m = position_following()\n");
   ASSERT_TRUE(r.ok()) << r.render();

@@ -22,9 +22,9 @@ std::vector<std::string> cases() {
   return names;
 }
 
-class DslErrors : public testing::TestWithParam<std::string> {};
+class Errors : public testing::TestWithParam<std::string> {};
 
-TEST_P(DslErrors, RenderExactly) {
+TEST_P(Errors, RenderExactly) {
   const std::string name = GetParam();
   // Messages name the script as given: run from its directory.
   test::ScopedCwd cwd(errors_dir());
@@ -42,7 +42,7 @@ TEST_P(DslErrors, RenderExactly) {
   EXPECT_FALSE(r.diagnostics.empty());
 }
 
-INSTANTIATE_TEST_SUITE_P(Golden, DslErrors, testing::ValuesIn(cases()),
+INSTANTIATE_TEST_SUITE_P(Golden, Errors, testing::ValuesIn(cases()),
                          [](const testing::TestParamInfo<std::string>& i) { return i.param; });
 
 }  // namespace

@@ -13,7 +13,7 @@ using test::TempDir;
 
 constexpr const char* kScene = "device master = sim_master()\nmode m = position_following()\n";
 
-TEST(DslInclude, ADiamondIsIncludedOnce) {
+TEST(Include, ADiamondIsIncludedOnce) {
   TempDir dir;
   dir.write("main.vfx", std::string("include \"left/l.vfx\"\ninclude \"right.vfx\"\n") + kScene +
                             "mode n = position_following(fixtures: surface_following(base))\n");
@@ -36,7 +36,7 @@ TEST(DslInclude, ADiamondIsIncludedOnce) {
             (dir.path() / "left/../shared/base.vfx").lexically_normal().string());
 }
 
-TEST(DslInclude, MessagesNameIncludesRelativeToTheScriptAsGiven) {
+TEST(Include, MessagesNameIncludesRelativeToTheScriptAsGiven) {
   TempDir dir;
   dir.write("a/main.vfx", std::string("include \"../b/inc.vfx\"\n") + kScene);
   dir.write("b/inc.vfx", "let x = nope\n");
@@ -47,7 +47,7 @@ TEST(DslInclude, MessagesNameIncludesRelativeToTheScriptAsGiven) {
   EXPECT_EQ(r.diagnostics[0].line, 1u);
 }
 
-TEST(DslInclude, ASelfIncludeIsACycle) {
+TEST(Include, ASelfIncludeIsACycle) {
   TempDir dir;
   dir.write("self.vfx", std::string("include \"./self.vfx\"\n") + kScene);
   test::ScopedCwd cwd(dir.path());
@@ -56,7 +56,7 @@ TEST(DslInclude, ASelfIncludeIsACycle) {
   EXPECT_EQ(r.diagnostics[0].summary, "include cycle: self.vfx -> self.vfx");
 }
 
-TEST(DslInclude, ASymlinkCannotHideACycle) {
+TEST(Include, ASymlinkCannotHideACycle) {
   TempDir dir;
   dir.write("a.vfx", std::string("include \"link.vfx\"\n") + kScene);
   std::filesystem::create_symlink(dir.path() / "a.vfx", dir.path() / "link.vfx");
@@ -66,7 +66,7 @@ TEST(DslInclude, ASymlinkCannotHideACycle) {
   EXPECT_EQ(r.diagnostics[0].summary, "include cycle: a.vfx -> link.vfx");
 }
 
-TEST(DslInclude, AnUnreadableScript) {
+TEST(Include, AnUnreadableScript) {
   const CompileResult r = compile_file("/nonexistent/x.vfx", test::bundled_plugins());
   EXPECT_FALSE(r.ok());
   ASSERT_EQ(r.diagnostics.size(), 1u);
@@ -75,7 +75,7 @@ TEST(DslInclude, AnUnreadableScript) {
             "directory\n1 error\n");
 }
 
-TEST(DslInclude, IncludesOfDevicesAreRefused) {
+TEST(Include, IncludesOfDevicesAreRefused) {
   TempDir dir;
   dir.write("main.vfx", std::string("include \"/dev/zero\"\n") + kScene);
   const CompileResult r = compile_file(dir.path() / "main.vfx", test::bundled_plugins());
@@ -83,7 +83,7 @@ TEST(DslInclude, IncludesOfDevicesAreRefused) {
   EXPECT_EQ(r.diagnostics[0].summary, "cannot read '/dev/zero': it is not a regular file");
 }
 
-TEST(DslInclude, CompileTextReadsIncludesFromDisk) {
+TEST(Include, CompileTextReadsIncludesFromDisk) {
   TempDir dir;
   dir.write("inc.vfx", kScene);
   const CompileResult r =
@@ -94,7 +94,7 @@ TEST(DslInclude, CompileTextReadsIncludesFromDisk) {
   EXPECT_EQ(r.spec->sources[1], dir.path() / "inc.vfx");
 }
 
-TEST(DslInclude, NeededPluginDirsFollowIncludes) {
+TEST(Include, NeededPluginDirsFollowIncludes) {
   TempDir dir;
   dir.write("main.vfx",
             "plugins \"p1\"\ninclude \"sub/inc.vfx\"\nplugins \"p1\"\n"
@@ -106,7 +106,7 @@ TEST(DslInclude, NeededPluginDirsFollowIncludes) {
   EXPECT_TRUE(needed_plugin_dirs(dir.path() / "nope.vfx").empty());
 }
 
-TEST(DslInclude, PluginDirsAreAbsolute) {
+TEST(Include, PluginDirsAreAbsolute) {
   TempDir dir;
   dir.write("main.vfx", std::string("plugins \"./x/../plugins\"\n") + kScene);
   test::ScopedCwd cwd(dir.path());

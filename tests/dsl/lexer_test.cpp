@@ -29,7 +29,7 @@ std::vector<Tok> kinds(const Lexed& l) {
   return k;
 }
 
-TEST(DslLexer, KeywordsNamesAndPunctuation) {
+TEST(Lexer, KeywordsNamesAndPunctuation) {
   const Lexed l = lex_text("fixture guide = priority(a, b) + c -> on: [x] < <= > >= * / ^ stop in");
   EXPECT_EQ(kinds(l),
             (std::vector<Tok>{Tok::kFixture,      Tok::kIdent, Tok::kAssign,    Tok::kIdent,
@@ -43,7 +43,7 @@ TEST(DslLexer, KeywordsNamesAndPunctuation) {
   EXPECT_EQ(l.tokens[1].text, "guide");
 }
 
-TEST(DslLexer, EveryKeyword) {
+TEST(Lexer, EveryKeyword) {
   const Lexed l = lex_text(
       "plugins include rate ramp watchdog let device model curve fixture mode start on in stop "
       "true false");
@@ -61,7 +61,7 @@ TEST(DslLexer, EveryKeyword) {
   EXPECT_FALSE(starts_statement(Tok::kStop));
 }
 
-TEST(DslLexer, Numbers) {
+TEST(Lexer, Numbers) {
   const Lexed l = lex_text("12 0.7 .5 1e-3 2.5E+2 12. 3e");
   ASSERT_EQ(l.tokens.size(), 9u);
   const std::vector<double> want{12, 0.7, 0.5, 1e-3, 250, 12, 3};
@@ -75,20 +75,20 @@ TEST(DslLexer, Numbers) {
   EXPECT_TRUE(l.messages.empty());
 }
 
-TEST(DslLexer, MinusIsAnOperatorAndArrowIsOneToken) {
+TEST(Lexer, MinusIsAnOperatorAndArrowIsOneToken) {
   const Lexed l = lex_text("-5 ->-");
   EXPECT_EQ(kinds(l),
             (std::vector<Tok>{Tok::kMinus, Tok::kNumber, Tok::kArrow, Tok::kMinus, Tok::kEnd}));
 }
 
-TEST(DslLexer, NumberOutOfRangeIsAnError) {
+TEST(Lexer, NumberOutOfRangeIsAnError) {
   const Lexed l = lex_text("1e999");
   EXPECT_EQ(l.tokens[0].kind, Tok::kError);
   ASSERT_EQ(l.messages.size(), 1u);
   EXPECT_EQ(l.messages[0].summary, "number 1e999 is out of range");
 }
 
-TEST(DslLexer, UnitsAfterNumbers) {
+TEST(Lexer, UnitsAfterNumbers) {
   // 2 N·s/m: the middle dot is a product; µ, μ and ° start unit symbols.
   const Lexed l = lex_text("2 N\u00b7s/m 5 \u00b5m 3 \u03bcs 90 \u00b0 1 mm");
   EXPECT_EQ(kinds(l),
@@ -103,7 +103,7 @@ TEST(DslLexer, UnitsAfterNumbers) {
   EXPECT_TRUE(l.messages.empty());
 }
 
-TEST(DslLexer, StringsAndEscapes) {
+TEST(Lexer, StringsAndEscapes) {
   const Lexed l = lex_text(R"("plain" "a \"q\" \\ \n\t" "")");
   ASSERT_EQ(l.tokens.size(), 4u);
   EXPECT_EQ(l.tokens[0].value, "plain");
@@ -112,7 +112,7 @@ TEST(DslLexer, StringsAndEscapes) {
   EXPECT_TRUE(l.messages.empty());
 }
 
-TEST(DslLexer, UnterminatedStringStopsAtTheLineEnd) {
+TEST(Lexer, UnterminatedStringStopsAtTheLineEnd) {
   const Lexed l = lex_text("let a = \"open\nlet b = 2");
   ASSERT_EQ(l.messages.size(), 1u);
   EXPECT_EQ(l.messages[0].summary, "unterminated string");
@@ -124,24 +124,24 @@ TEST(DslLexer, UnterminatedStringStopsAtTheLineEnd) {
                               Tok::kIdent, Tok::kAssign, Tok::kNumber, Tok::kEnd}));
 }
 
-TEST(DslLexer, UnknownEscape) {
+TEST(Lexer, UnknownEscape) {
   const Lexed l = lex_text(R"("a\qb")");
   ASSERT_EQ(l.messages.size(), 1u);
   EXPECT_EQ(l.messages[0].summary, "unknown escape '\\q'");
   EXPECT_EQ(l.tokens[0].kind, Tok::kError);
 }
 
-TEST(DslLexer, CommentsBothWays) {
+TEST(Lexer, CommentsBothWays) {
   const Lexed l = lex_text("rate # one\n// two\n1 kHz // three\n# four");
   EXPECT_EQ(kinds(l), (std::vector<Tok>{Tok::kRate, Tok::kNumber, Tok::kIdent, Tok::kEnd}));
 }
 
-TEST(DslLexer, SlashIsNotACommentAlone) {
+TEST(Lexer, SlashIsNotACommentAlone) {
   const Lexed l = lex_text("N/m//c");
   EXPECT_EQ(kinds(l), (std::vector<Tok>{Tok::kIdent, Tok::kSlash, Tok::kIdent, Tok::kEnd}));
 }
 
-TEST(DslLexer, ColumnsCountCodePoints) {
+TEST(Lexer, ColumnsCountCodePoints) {
   // "µm" and "é" take two bytes each; columns count characters.
   const Lexed l = lex_text("# caf\u00e9\nlet x = 5 \u00b5m + y");
   const SourceFile& f = l.sources[0];
@@ -153,7 +153,7 @@ TEST(DslLexer, ColumnsCountCodePoints) {
   EXPECT_EQ(f.position(static_cast<uint32_t>(f.text.find('\n'))).column, 7u);
 }
 
-TEST(DslLexer, UnexpectedCharactersAreOneErrorPerRun) {
+TEST(Lexer, UnexpectedCharactersAreOneErrorPerRun) {
   const Lexed l = lex_text("let a = 1 @@@ let b = \xff\xfe 2");
   ASSERT_EQ(l.messages.size(), 2u);
   EXPECT_EQ(l.messages[0].summary, "unexpected character '@'");
@@ -161,14 +161,14 @@ TEST(DslLexer, UnexpectedCharactersAreOneErrorPerRun) {
   EXPECT_EQ(l.messages[1].summary, "unexpected character byte 0xFF (not UTF-8)");
 }
 
-TEST(DslLexer, ControlAndNonAsciiCharacters) {
+TEST(Lexer, ControlAndNonAsciiCharacters) {
   const Lexed l = lex_text(std::string("a \x01 \u00e9", 6));
   ASSERT_EQ(l.messages.size(), 2u);
   EXPECT_EQ(l.messages[0].summary, "unexpected character U+0001");
   EXPECT_EQ(l.messages[1].summary, "unexpected character '\u00e9' (U+00E9)");
 }
 
-TEST(DslLexer, EmptyTextIsJustTheEnd) {
+TEST(Lexer, EmptyTextIsJustTheEnd) {
   const Lexed l = lex_text("");
   EXPECT_EQ(kinds(l), std::vector<Tok>{Tok::kEnd});
 }

@@ -30,7 +30,7 @@ std::string summaries(const Parsed& p) {
   return s;
 }
 
-TEST(DslParser, PluginsIncludeAndSettings) {
+TEST(Parser, PluginsIncludeAndSettings) {
   const Parsed p = parse_text(
       "plugins \"build/plugins\" include \"common/a.vfx\" rate 1 kHz "
       "ramp 0.5 s watchdog 30 ms");
@@ -48,7 +48,7 @@ TEST(DslParser, PluginsIncludeAndSettings) {
   EXPECT_EQ(p.stmts[4].value->unit.text, "ms");
 }
 
-TEST(DslParser, Definitions) {
+TEST(Parser, Definitions) {
   const Parsed p = parse_text(R"(
     let hold = -0.7 N
     device master = sim_master(trajectory: "line", point_a: (10, 31, 13.5) mm)
@@ -94,14 +94,14 @@ TEST(DslParser, Definitions) {
   EXPECT_EQ(p.stmts[6].name.name, "follow");
 }
 
-TEST(DslParser, SumsAreFlat) {
+TEST(Parser, SumsAreFlat) {
   // a + b + c is one sum of three, so that a long sum nests no deeper.
   const Parsed p = parse_text("fixture f = a + b + c + d");
   ASSERT_EQ(p.stmts.size(), 1u);
   EXPECT_EQ(p.stmts[0].value->items.size(), 4u);
 }
 
-TEST(DslParser, Rules) {
+TEST(Parser, Rules) {
   const Parsed p = parse_text(R"(
     on pedal("coag") in follow, scan -> scan
     on force(slave) >= 3 N -> free
@@ -133,7 +133,7 @@ TEST(DslParser, Rules) {
   EXPECT_TRUE(d.actions[0].stop);
 }
 
-TEST(DslParser, UnitExpressions) {
+TEST(Parser, UnitExpressions) {
   const Parsed p = parse_text(
       "let a = 2 N*s/m\n"
       "let b = 2 N\u00b7s/m\n"
@@ -148,7 +148,7 @@ TEST(DslParser, UnitExpressions) {
   EXPECT_EQ(p.stmts[4].value->unit.text, "mm/s");
 }
 
-TEST(DslParser, NegativeVectorsAndParentheses) {
+TEST(Parser, NegativeVectorsAndParentheses) {
   const Parsed p = parse_text("let v = -(1, 2, 3) mm let w = (5) let x = [1, 2, 3]");
   ASSERT_EQ(p.stmts.size(), 3u) << summaries(p);
   EXPECT_EQ(p.stmts[0].value->kind, Expr::Kind::kNegate);
@@ -156,18 +156,18 @@ TEST(DslParser, NegativeVectorsAndParentheses) {
   EXPECT_EQ(p.stmts[2].value->kind, Expr::Kind::kVector);
 }
 
-TEST(DslParser, MinusOnlyBeforeNumbersAndVectors) {
+TEST(Parser, MinusOnlyBeforeNumbersAndVectors) {
   const Parsed p = parse_text("let v = -hold");
   EXPECT_EQ(summaries(p), "1: '-' applies to a number or a vector only\n");
 }
 
-TEST(DslParser, TrailingCommaInArguments) {
+TEST(Parser, TrailingCommaInArguments) {
   const Parsed p = parse_text("mode m = position_following(scale: 1,)");
   ASSERT_EQ(p.stmts.size(), 1u) << summaries(p);
   EXPECT_EQ(p.stmts[0].value->args.size(), 1u);
 }
 
-TEST(DslParser, RecoversAtTheNextStatementKeyword) {
+TEST(Parser, RecoversAtTheNextStatementKeyword) {
   const Parsed p = parse_text(
       "device master = sim_master(\n"    // 1: unclosed
       "mode a = position_following()\n"  // 2: fine
@@ -188,7 +188,7 @@ TEST(DslParser, RecoversAtTheNextStatementKeyword) {
   EXPECT_EQ(p.stmts[3].name.name, "c");
 }
 
-TEST(DslParser, AMissingTokenAtALineEndIsBlamedThere) {
+TEST(Parser, AMissingTokenAtALineEndIsBlamedThere) {
   const Parsed p = parse_text("let a =\nlet b = 2");
   ASSERT_EQ(p.messages.size(), 1u);
   EXPECT_EQ(p.messages[0].summary, "expected a value, got 'let'");
@@ -196,14 +196,14 @@ TEST(DslParser, AMissingTokenAtALineEndIsBlamedThere) {
   EXPECT_EQ(p.messages[0].column, 8u);
 }
 
-TEST(DslParser, KeywordsAndUnitSymbolsAreNotNames) {
+TEST(Parser, KeywordsAndUnitSymbolsAreNotNames) {
   const Parsed p = parse_text("let mode = 1 let \u00b5m = 2");
   EXPECT_EQ(summaries(p),
             "1: 'mode' is a keyword and cannot be a name\n"
             "1: '\u00b5m' is a unit symbol, not a name\n");
 }
 
-TEST(DslParser, NestingIsBounded) {
+TEST(Parser, NestingIsBounded) {
   std::string deep = "let x = " + std::string(10000, '(') + "1" + std::string(10000, ')');
   deep += "\nlet y = f(" + std::string(5000, '[') + "\nlet z = 1";
   const Parsed p = parse_text(deep);
@@ -212,7 +212,7 @@ TEST(DslParser, NestingIsBounded) {
   EXPECT_EQ(p.stmts[2].name.name, "z");
 }
 
-TEST(DslParser, NestingWithinTheLimitParses) {
+TEST(Parser, NestingWithinTheLimitParses) {
   const std::string ok =
       "let x = " + std::string(kMaxDepth, '(') + "1" + std::string(kMaxDepth, ')');
   EXPECT_TRUE(parse_text(ok).messages.empty());
@@ -221,7 +221,7 @@ TEST(DslParser, NestingWithinTheLimitParses) {
   EXPECT_EQ(summaries(parse_text(over)), "1: nested too deeply\n");
 }
 
-TEST(DslParser, LexicalErrorsAreNotReportedTwice) {
+TEST(Parser, LexicalErrorsAreNotReportedTwice) {
   const Parsed p = parse_text("device master = sim_master(trajectory: \"line)\nmode a = b()");
   EXPECT_EQ(summaries(p), "1: unterminated string\n");
   ASSERT_EQ(p.stmts.size(), 2u);

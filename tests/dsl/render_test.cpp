@@ -20,7 +20,7 @@ Diagnostic make(uint32_t line, uint32_t column, uint32_t length, std::string sou
   return d;
 }
 
-TEST(DslRender, TheFormat) {
+TEST(Render, TheFormat) {
   const Diagnostic d = make(3, 17, 14, "fixture guide = surface_follow(surface)",
                             "did you mean 'surface_following'?");
   EXPECT_EQ(d.render(),
@@ -30,7 +30,7 @@ TEST(DslRender, TheFormat) {
             "  did you mean 'surface_following'?\n");
 }
 
-TEST(DslRender, NoDetailNoDetailLine) {
+TEST(Render, NoDetailNoDetailLine) {
   const Diagnostic d = make(3, 1, 1, "x");
   EXPECT_EQ(d.render(),
             "scripts/bad.vfx:3:1: error: unknown fixture plugin 'surface_follow'\n"
@@ -38,7 +38,7 @@ TEST(DslRender, NoDetailNoDetailLine) {
             "      | ^\n");
 }
 
-TEST(DslRender, GutterGrowsWithTheLineNumber) {
+TEST(Render, GutterGrowsWithTheLineNumber) {
   const Diagnostic d = make(1234, 2, 2, "abc");
   EXPECT_EQ(d.render(),
             "scripts/bad.vfx:1234:2: error: unknown fixture plugin 'surface_follow'\n"
@@ -46,7 +46,7 @@ TEST(DslRender, GutterGrowsWithTheLineNumber) {
             "         |  ^~\n");
 }
 
-TEST(DslRender, TabsStayTabsUnderTheCaret) {
+TEST(Render, TabsStayTabsUnderTheCaret) {
   const Diagnostic d = make(2, 4, 3, "\t\tx foo");
   EXPECT_EQ(d.render(),
             "scripts/bad.vfx:2:4: error: unknown fixture plugin 'surface_follow'\n"
@@ -54,7 +54,7 @@ TEST(DslRender, TabsStayTabsUnderTheCaret) {
             "      | \t\t ^~~\n");
 }
 
-TEST(DslRender, ColumnsAreCodePoints) {
+TEST(Render, ColumnsAreCodePoints) {
   // "é" and "µ" take two bytes: one column, one space of padding each.
   const Diagnostic d = make(1, 6, 2, "\u00e9\u00b5 = 5 xx");
   EXPECT_EQ(d.render(),
@@ -63,7 +63,7 @@ TEST(DslRender, ColumnsAreCodePoints) {
             "      |      ^~\n");
 }
 
-TEST(DslRender, WithoutAPosition) {
+TEST(Render, WithoutAPosition) {
   Diagnostic d;
   d.file = "a.vfx";
   d.summary = "no mode";
@@ -74,7 +74,7 @@ TEST(DslRender, WithoutAPosition) {
   EXPECT_EQ(d.render(), "a.vfx: warning: no mode\n");
 }
 
-TEST(DslRender, ResultSummaryLine) {
+TEST(Render, ResultSummaryLine) {
   CompileResult r;
   EXPECT_EQ(r.render(), "");
   Diagnostic e;
@@ -93,7 +93,7 @@ TEST(DslRender, ResultSummaryLine) {
   EXPECT_EQ(r.render(), "a.vfx: warning: x\n1 warning\n");
 }
 
-TEST(DslRender, ACaretPastTheLineEnd) {
+TEST(Render, ACaretPastTheLineEnd) {
   // Where something is missing at the end of a line.
   const CompileResult r = test::compile("let a =\n", "end.vfx");
   ASSERT_EQ(r.diagnostics.size(), 3u) << r.render();  // and no master, no mode
@@ -102,7 +102,7 @@ TEST(DslRender, ACaretPastTheLineEnd) {
             "      |        ^\n");
 }
 
-TEST(DslRender, TooManyErrorsAreCounted) {
+TEST(Render, TooManyErrorsAreCounted) {
   std::string text = "device master = sim_master()\nmode m = position_following()\n";
   for (int i = 0; i < 60; ++i) text += "let x" + std::to_string(i) + " = nope\n";
   CompileOptions o;

@@ -28,9 +28,9 @@ bool only_pending_press_params(const CompileResult& r) {
   return any;
 }
 
-class DslScripts : public testing::TestWithParam<std::string> {};
+class Scripts : public testing::TestWithParam<std::string> {};
 
-TEST_P(DslScripts, CompileWithoutErrors) {
+TEST_P(Scripts, CompileWithoutErrors) {
   test::ScopedCwd cwd(test::source_dir());
   const CompileResult r = compile_file("scripts/" + GetParam() + ".vfx", test::bundled_plugins());
   if (!r.ok() && only_pending_press_params(r))
@@ -39,10 +39,10 @@ TEST_P(DslScripts, CompileWithoutErrors) {
   EXPECT_EQ(r.error_count, 0u) << r.render();
 }
 
-INSTANTIATE_TEST_SUITE_P(Examples, DslScripts, testing::ValuesIn(scripts()),
+INSTANTIATE_TEST_SUITE_P(Examples, Scripts, testing::ValuesIn(scripts()),
                          [](const testing::TestParamInfo<std::string>& i) { return i.param; });
 
-TEST(DslScripts, SharedPhantomAloneHasNoSceneButNoOtherError) {
+TEST(Scripts, SharedPhantomAloneHasNoSceneButNoOtherError) {
   test::ScopedCwd cwd(test::source_dir());
   const CompileResult r = compile_file("scripts/common/phantom.vfx", test::bundled_plugins());
   ASSERT_EQ(r.error_count, 2u) << r.render();

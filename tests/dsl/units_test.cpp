@@ -48,7 +48,7 @@ Amount quantity(const std::string& expr) {
   return e.value.q;
 }
 
-TEST(DslUnits, StiffnessPerMillimetreToPerMetre) {
+TEST(Units, StiffnessPerMillimetreToPerMetre) {
   const Amount q = quantity("0.8 N/mm");
   EXPECT_DOUBLE_EQ(q.si, 800);
   EXPECT_EQ(q.dim, kStiffness);
@@ -56,7 +56,7 @@ TEST(DslUnits, StiffnessPerMillimetreToPerMetre) {
   EXPECT_DOUBLE_EQ(q.written, 0.8);
 }
 
-TEST(DslUnits, DampingWithStarOrMiddleDot) {
+TEST(Units, DampingWithStarOrMiddleDot) {
   for (const char* e : {"2 N*s/m", "2 N\u00b7s/m"}) {
     const Amount q = quantity(e);
     EXPECT_DOUBLE_EQ(q.si, 2) << e;
@@ -64,7 +64,7 @@ TEST(DslUnits, DampingWithStarOrMiddleDot) {
   }
 }
 
-TEST(DslUnits, KilohertzAndDegrees) {
+TEST(Units, KilohertzAndDegrees) {
   EXPECT_DOUBLE_EQ(quantity("1 kHz").si, 1000);
   EXPECT_EQ(quantity("1 kHz").dim, kFrequency);
   const Amount d = quantity("90 deg");
@@ -73,13 +73,13 @@ TEST(DslUnits, KilohertzAndDegrees) {
   EXPECT_DOUBLE_EQ(quantity("90 \u00b0").si, std::numbers::pi / 2);
 }
 
-TEST(DslUnits, MicroInBothSpellings) {
+TEST(Units, MicroInBothSpellings) {
   EXPECT_DOUBLE_EQ(quantity("5 \u00b5m").si, 5e-6);
   EXPECT_DOUBLE_EQ(quantity("5 \u03bcm").si, 5e-6);
   EXPECT_DOUBLE_EQ(quantity("5 um").si, 5e-6);
 }
 
-TEST(DslUnits, QuotientsProductsPowers) {
+TEST(Units, QuotientsProductsPowers) {
   const Amount a = quantity("0.002 m/(N*s)");
   EXPECT_DOUBLE_EQ(a.si, 0.002);
   EXPECT_EQ(a.dim, kAdmittance);
@@ -89,7 +89,7 @@ TEST(DslUnits, QuotientsProductsPowers) {
   EXPECT_EQ(quantity("20 s^-1").dim, kFrequency);
 }
 
-TEST(DslUnits, NumbersWithoutUnitsAreDimensionless) {
+TEST(Units, NumbersWithoutUnitsAreDimensionless) {
   const Amount q = quantity(".5");
   EXPECT_FALSE(q.has_unit);
   EXPECT_TRUE(q.dim.dimensionless());
@@ -97,7 +97,7 @@ TEST(DslUnits, NumbersWithoutUnitsAreDimensionless) {
   EXPECT_DOUBLE_EQ(quantity("-2.5E+2").si, -250);
 }
 
-TEST(DslUnits, VectorsTakeOneUnitOrOneEach) {
+TEST(Units, VectorsTakeOneUnitOrOneEach) {
   const Evaluated v = eval_text("(10, 31, 13.5) mm");
   ASSERT_EQ(v.value.kind, Value::Kind::kVector);
   EXPECT_TRUE(v.value.vector_unit);
@@ -116,7 +116,7 @@ TEST(DslUnits, VectorsTakeOneUnitOrOneEach) {
   EXPECT_DOUBLE_EQ(n.value.items[1].si, -2e-3);
 }
 
-TEST(DslUnits, UnknownSymbolGetsADidYouMean) {
+TEST(Units, UnknownSymbolGetsADidYouMean) {
   const Evaluated e = eval_text("800 N/mmm");
   EXPECT_EQ(e.value.kind, Value::Kind::kBad);
   ASSERT_EQ(e.messages.size(), 1u);
@@ -125,14 +125,14 @@ TEST(DslUnits, UnknownSymbolGetsADidYouMean) {
   EXPECT_EQ(e.messages[0].column, 15u);  // under "mmm"
 }
 
-TEST(DslUnits, AUnitSymbolAloneIsNotAValue) {
+TEST(Units, AUnitSymbolAloneIsNotAValue) {
   const Evaluated e = eval_text("\u00b5m");
   ASSERT_EQ(e.messages.size(), 1u);
   EXPECT_EQ(e.messages[0].summary, "'\u00b5m' is a unit symbol, not a value");
 }
 
 // Through a plugin's schema: what the spec receives is SI.
-TEST(DslUnits, SchemaUnitsConvert) {
+TEST(Units, SchemaUnitsConvert) {
   // A unit is not arithmetic: "60 mm/s / 60" is refused.
   const CompileResult r = test::compile(
       "device master = sim_master()\n"
