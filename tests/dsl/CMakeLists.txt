@@ -20,3 +20,21 @@ get_property(_bundled GLOBAL PROPERTY VFIX_BUNDLED_PLUGINS)
 if(_bundled)
   add_dependencies(vfix_dsl_tests ${_bundled})
 endif()
+
+# The fuzz target's corpus (tests/fuzz/corpus/dsl: the examples, the error
+# cases and every input the fuzzer found a fault with) through the same
+# checks, in ordinary builds: g++, and the ASan/UBSan preset.
+add_executable(vfix_dsl_corpus_replay ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_dsl.cpp
+  ${PROJECT_SOURCE_DIR}/tests/fuzz/replay_main.cpp)
+target_link_libraries(vfix_dsl_corpus_replay PRIVATE vfix_engine)
+target_compile_definitions(vfix_dsl_corpus_replay PRIVATE
+  VFIX_FUZZ_PLUGIN_DIR="${VFIX_PLUGIN_OUTPUT_DIR}"
+  VFIX_FUZZ_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
+set_target_properties(vfix_dsl_corpus_replay PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+if(_bundled)
+  add_dependencies(vfix_dsl_corpus_replay ${_bundled})
+endif()
+add_test(NAME dsl.corpus_replay
+  COMMAND vfix_dsl_corpus_replay ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/dsl)
+set_tests_properties(dsl.corpus_replay PROPERTIES LABELS dsl TIMEOUT 300)

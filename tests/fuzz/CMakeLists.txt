@@ -31,3 +31,36 @@ set_target_properties(fuzz_mesh PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BI
 add_test(NAME fuzz_mesh_corpus
   COMMAND fuzz_mesh -runs=0 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/mesh)
 set_tests_properties(fuzz_mesh_corpus PROPERTIES LABELS fuzz TIMEOUT 300)
+
+# The DSL front end (engine/dsl/, and the units, parameter-set and
+# did-you-mean code it checks with) compiled again with coverage. The rest
+# of libvfix (registry, loader) comes from the shared library, which this
+# tree builds with clang too; the instrumented copies in the executable take
+# precedence over the library's. The target loads this tree's plugins.
+#   cmake --build build/fuzz --target fuzz_dsl
+#   build/fuzz/tests/fuzz_dsl -dict=tests/fuzz/dsl.dict -max_total_time=600 SCRATCH \
+#         tests/fuzz/corpus/dsl
+file(GLOB _dsl_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/engine/dsl/*.cpp)
+add_library(vfix_dsl_fuzzlib STATIC ${_dsl_sources}
+  ${PROJECT_SOURCE_DIR}/engine/core/units.cpp
+  ${PROJECT_SOURCE_DIR}/engine/plugin/params.cpp
+  ${PROJECT_SOURCE_DIR}/engine/plugin/suggest.cpp)
+target_link_libraries(vfix_dsl_fuzzlib PUBLIC vfix_engine)
+target_compile_options(vfix_dsl_fuzzlib PRIVATE -fsanitize=fuzzer-no-link ${_fuzz_san})
+
+add_executable(fuzz_dsl fuzz_dsl.cpp)
+target_link_libraries(fuzz_dsl PRIVATE vfix_dsl_fuzzlib)
+target_compile_definitions(fuzz_dsl PRIVATE
+  VFIX_FUZZ_PLUGIN_DIR="${VFIX_PLUGIN_OUTPUT_DIR}"
+  VFIX_FUZZ_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
+target_compile_options(fuzz_dsl PRIVATE -fsanitize=fuzzer ${_fuzz_san})
+target_link_options(fuzz_dsl PRIVATE -fsanitize=fuzzer ${_fuzz_san})
+set_target_properties(fuzz_dsl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+get_property(_fuzz_plugins GLOBAL PROPERTY VFIX_BUNDLED_PLUGINS)
+if(_fuzz_plugins)
+  add_dependencies(fuzz_dsl ${_fuzz_plugins})
+endif()
+
+add_test(NAME fuzz_dsl_corpus
+  COMMAND fuzz_dsl -runs=0 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/dsl)
+set_tests_properties(fuzz_dsl_corpus PROPERTIES LABELS fuzz TIMEOUT 300)
