@@ -85,9 +85,7 @@ std::vector<std::filesystem::path> needed_plugin_dirs(const std::filesystem::pat
     std::vector<std::filesystem::path> dirs;
     for (const Stmt& s : stmts) {
       if (s.kind != Stmt::Kind::kPlugins) continue;
-      const std::filesystem::path dir =
-          (sources[s.keyword.file].absolute.parent_path() / std::filesystem::path(s.text))
-              .lexically_normal();
+      const std::filesystem::path dir = relative_to(sources[s.keyword.file], s.text);
       bool seen = false;
       for (const auto& d : dirs) seen = seen || d == dir;
       if (!seen) dirs.push_back(dir);

@@ -1,6 +1,7 @@
 #include "dsl/compiler.hpp"
 
 #include "dsl/builtins.hpp"
+#include "dsl/loader.hpp"
 #include "dsl/plugin_call.hpp"
 #include "dsl/text.hpp"
 #include "plugin/names.hpp"
@@ -106,9 +107,7 @@ class ProgramCompiler {
       case Stmt::Kind::kBroken: return false;
       case Stmt::Kind::kInclude: return true;  // spliced by the loader
       case Stmt::Kind::kPlugins: {
-        const std::filesystem::path dir =
-            (c_.sources()[s.keyword.file].absolute.parent_path() / std::filesystem::path(s.text))
-                .lexically_normal();
+        const std::filesystem::path dir = relative_to(c_.sources()[s.keyword.file], s.text);
         for (const auto& d : spec_.plugin_dirs)
           if (d == dir) return true;
         spec_.plugin_dirs.push_back(dir);

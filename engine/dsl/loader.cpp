@@ -16,6 +16,10 @@ std::filesystem::path absolute_normal(const std::filesystem::path& path) {
   return abs.lexically_normal();
 }
 
+std::filesystem::path relative_to(const SourceFile& file, std::string_view written) {
+  return (file.absolute.parent_path() / std::filesystem::path(written)).lexically_normal();
+}
+
 bool read_script_file(const std::filesystem::path& path, std::string& out, std::string& why) {
   if (path.native().find('\0') != std::string::npos) {
     why = "the path contains a NUL character";
@@ -123,7 +127,7 @@ class Loader {
     const std::filesystem::path written(s.text);
     const std::string display =
         (std::filesystem::path(f.display).parent_path() / written).lexically_normal().string();
-    const std::filesystem::path abs = (f.absolute.parent_path() / written).lexically_normal();
+    const std::filesystem::path abs = relative_to(f, s.text);
     const std::string identity = file_identity(abs);
     for (std::size_t i = 0; i < stack_.size(); ++i) {
       if (stack_[i].identity != identity) continue;

@@ -37,4 +37,8 @@ bool read_script_file(const std::filesystem::path& path, std::string& out, std::
 // `path` made absolute and lexically normal; as given when that fails.
 std::filesystem::path absolute_normal(const std::filesystem::path& path);
 
+// `written` (a path in a script) relative to the directory of the file that
+// names it, lexically normal: absolute when the file's path is.
+std::filesystem::path relative_to(const SourceFile& file, std::string_view written);
+
 }  // namespace vfix::dsl

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "dsl/builtins.hpp"
+#include "dsl/loader.hpp"
 #include "dsl/plugin_call.hpp"
 #include "dsl/text.hpp"
 #include "plugin/suggest.hpp"
@@ -58,8 +59,7 @@ std::optional<std::filesystem::path> file_path(Checker& c, const Arg* arg, const
     c.error(arg->value->span, "not a file name", "a path is non-empty text without NUL characters");
     return std::nullopt;
   }
-  const std::filesystem::path dir = c.sources()[c.current_file()].absolute.parent_path();
-  return (dir / std::filesystem::path(v.text)).lexically_normal();
+  return relative_to(c.sources()[c.current_file()], v.text);
 }
 
 bool units_argument(Checker& c, const Arg* arg, const Expr& call, double& metres,

@@ -27,6 +27,9 @@ struct SpecOrigin {
   uint32_t line = 0;
   uint32_t column = 0;
   std::string text() const;  // "demo.vfx:12:3" or "" for the command line
+  // Without it the defaulted == of the specs that carry an origin is
+  // deleted (clang: -Wdefaulted-function-deleted).
+  bool operator==(const SpecOrigin&) const = default;
 };
 
 // One parameter value, already checked against the plugin's schema by the
