@@ -86,6 +86,13 @@ Symbol* Checker::resolve(const NameRef& name, std::optional<SymKind> hint) {
   return s;
 }
 
+void Checker::mark_used(const Expr& e) {
+  if (e.kind == Expr::Kind::kName)
+    if (Symbol* s = find(e.text)) s->used = true;
+  for (const ExprPtr& item : e.items) mark_used(*item);  // depth bounded by the parser
+  for (const Arg& a : e.args) mark_used(*a.value);
+}
+
 bool Checker::expect_kind(const Symbol& sym, Span at, SymKind want, const std::string& context) {
   if (sym.kind == want) return true;
   error(at, cat("'", sym.name, "' is ", kind_noun(sym.kind), defined_at(sym), "; ", context));

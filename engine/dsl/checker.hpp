@@ -126,6 +126,9 @@ class Checker {
   bool expect_kind(const Symbol& sym, Span at, SymKind want, const std::string& context);
   // " (defined at line 5)" or " (defined at common/phantom.vfx:5)".
   std::string defined_at(const Symbol& sym) const;
+  // Every name in `e` counts as used: for an expression that cannot be
+  // checked (its plugin is unknown), so that its names draw no warning.
+  void mark_used(const Expr& e);
   // "did you mean 'x'?" over defined names of `kind` (all when nullopt), or "".
   std::string suggest_name(std::string_view name, std::optional<SymKind> kind) const;
 

@@ -269,8 +269,12 @@ class ProgramCompiler {
     if (!any_mode)
       c_.reporter().error_in_file(main_file_, "no mode",
                                   "a scene needs at least one: mode free = position_following()");
-    // Definitions of an included file are left alone: a shared file
-    // defines what its includers may use, not what each of them must.
+    // Only for a script without errors: an error (a misspelt name, a
+    // statement that did not parse) often leaves a definition unused, and
+    // the warning would only repeat it. Definitions of an included file are
+    // left alone: a shared file defines what its includers may use, not
+    // what each of them must.
+    if (c_.reporter().error_count() > 0) return;
     for (const auto& s : c_.symbols()) {
       if (s->used || s->poisoned || c_.sources()[s->def.file].included) continue;
       if (s->kind == SymKind::kFixture) {

@@ -266,6 +266,53 @@ std::string name_for(Checker& c, const plugin::ParamSet& set, const Expr& e) {
   return {};
 }
 
+// One argument without a name: a model or curve, bound to the first
+// parameter of its kind not bound yet. False after reporting.
+bool bind_positional(Checker& c, const vfix_plugin_descriptor& desc, const plugin::ParamSet& set,
+                     const std::string& all, const Arg& a, std::vector<const Arg*>& bound) {
+  const Expr& e = *a.value;
+  Symbol* s = e.kind == Expr::Kind::kName ? c.find(e.text) : nullptr;
+  if (e.kind == Expr::Kind::kName && s == nullptr) {
+    c.resolve(NameRef{e.text, e.span});  // reports the unknown name
+    return false;
+  }
+  if (s == nullptr || (s->kind != SymKind::kSurface && s->kind != SymKind::kCurve)) {
+    std::string hint = name_for(c, set, e);
+    if (hint.empty()) hint = cat("give the others as name: value (", all, ")");
+    c.error(e.span, "an argument without a name must be a model or a curve", std::move(hint));
+    return false;
+  }
+  const uint32_t want = s->kind == SymKind::kSurface ? VFIX_PARAM_MODEL : VFIX_PARAM_CURVE;
+  bool has_kind = false;
+  uint32_t other = set.size();  // the first free parameter of the other kind
+  for (uint32_t i = 0; i < set.size(); ++i) {
+    const uint32_t type = set.schema(i).type;
+    if (type == want && bound[i] == nullptr) {
+      bound[i] = &a;
+      return true;
+    }
+    has_kind = has_kind || type == want;
+    if (other == set.size() && bound[i] == nullptr &&
+        (type == VFIX_PARAM_MODEL || type == VFIX_PARAM_CURVE))
+      other = i;
+  }
+  s->used = true;
+  if (!has_kind && other < set.size()) {
+    // A curve where only a surface fits (or the reverse): say what the
+    // free parameter expects.
+    const bool surface = set.schema(other).type == VFIX_PARAM_MODEL;
+    c.expect_kind(
+        *s, e.span, surface ? SymKind::kSurface : SymKind::kCurve,
+        cat(set.schema(other).name, " expects ", surface ? "a surface model" : "a curve"));
+    return false;
+  }
+  c.error(e.span,
+          cat(desc.name, " has no ", want == VFIX_PARAM_MODEL ? "surface" : "curve",
+              " parameter left for '", s->name, "'"),
+          all);
+  return false;
+}
+
 }  // namespace
 
 SpecOrigin origin_of(const SourceSet& sources, Span at) {
@@ -288,11 +335,9 @@ bool bind_plugin_call(Checker& c, const Expr& call, PluginCall& how, PluginSpec&
   out.origin = origin_of(c.sources(), call.name_span);
   const plugin::PluginEntry* entry = find_plugin(c, call, how.kind);
   if (entry == nullptr) {
-    // The models it names are used, whatever the plugin: no second message
+    // The names it uses are used, whatever the plugin: no second message
     // ("defined but never used") for a typo in the plugin's name.
-    for (const Arg& a : call.args)
-      if (a.value->kind == Expr::Kind::kName)
-        if (Symbol* s = c.find(a.value->text)) s->used = true;
+    c.mark_used(call);
     return false;
   }
   const vfix_plugin_descriptor& desc = *entry->desc;
@@ -335,63 +380,12 @@ bool bind_plugin_call(Checker& c, const Expr& call, PluginCall& how, PluginSpec&
     bound[*i] = &a;
   }
 
+  // A positional argument that failed may have been meant for a model
+  // parameter: its default is then not reported missing as well.
+  bool positional_failed = false;
   for (const Arg& a : call.args) {
     if (!a.name.empty()) continue;
-    const Expr& e = *a.value;
-    Symbol* s = e.kind == Expr::Kind::kName ? c.find(e.text) : nullptr;
-    if (e.kind == Expr::Kind::kName && s == nullptr) {
-      c.resolve(NameRef{e.text, e.span});  // reports the unknown name
-      ok = false;
-      continue;
-    }
-    if (s == nullptr || (s->kind != SymKind::kSurface && s->kind != SymKind::kCurve)) {
-      if (std::string hint = name_for(c, set, e); !hint.empty()) {
-        c.error(e.span, "an argument without a name must be a model or a curve", std::move(hint));
-        ok = false;
-        continue;
-      }
-      c.error(e.span, "an argument without a name must be a model or a curve",
-              cat("give the others as name: value (", desc.name,
-                  "'s parameters: ", join_names(names), ")"));
-      ok = false;
-      continue;
-    }
-    const uint32_t want = s->kind == SymKind::kSurface ? VFIX_PARAM_MODEL : VFIX_PARAM_CURVE;
-    uint32_t slot = set.size();
-    for (uint32_t i = 0; i < set.size(); ++i)
-      if (set.schema(i).type == want && bound[i] == nullptr) {
-        slot = i;
-        break;
-      }
-    if (slot == set.size()) {
-      s->used = true;
-      bool has_kind = false;
-      uint32_t other = set.size();
-      for (uint32_t i = 0; i < set.size(); ++i) {
-        has_kind = has_kind || set.schema(i).type == want;
-        if (other == set.size() && bound[i] == nullptr &&
-            (set.schema(i).type == VFIX_PARAM_MODEL || set.schema(i).type == VFIX_PARAM_CURVE))
-          other = i;
-      }
-      if (!has_kind && other < set.size()) {
-        // A curve where only a surface fits (or the reverse): say what the
-        // free parameter expects.
-        c.expect_kind(
-            *s, e.span,
-            set.schema(other).type == VFIX_PARAM_MODEL ? SymKind::kSurface : SymKind::kCurve,
-            cat(set.schema(other).name, " expects ",
-                set.schema(other).type == VFIX_PARAM_MODEL ? "a surface model" : "a curve"));
-        ok = false;
-        continue;
-      }
-      c.error(e.span,
-              cat(desc.name, " has no ", want == VFIX_PARAM_MODEL ? "surface" : "curve",
-                  " parameter left for '", s->name, "'"),
-              all);
-      ok = false;
-      continue;
-    }
-    bound[slot] = &a;
+    if (!bind_positional(c, desc, set, all, a, bound)) positional_failed = true;
   }
 
   ArgBinder binder(c, desc, set);
@@ -409,7 +403,8 @@ bool bind_plugin_call(Checker& c, const Expr& call, PluginCall& how, PluginSpec&
   // name up among the scene's models when the plugin is created: a default
   // that names no model of this script is a missing argument now, not a
   // refusal at run time. "" binds none.
-  for (uint32_t i = 0; i < set.size(); ++i) {
+  ok = ok && !positional_failed;
+  for (uint32_t i = 0; i < set.size() && !positional_failed; ++i) {
     const vfix_param_desc& q = set.schema(i);
     if (bound[i] != nullptr || (q.type != VFIX_PARAM_MODEL && q.type != VFIX_PARAM_CURVE)) continue;
     const std::string def = q.default_string != nullptr ? q.default_string : "";

@@ -352,3 +352,38 @@ TEST(Compiler, WarningsKeepTheSpec) {
 
 }  // namespace
 }  // namespace vfix::dsl
+
+namespace vfix::dsl {
+namespace {
+
+TEST(Compiler, OneMistakeOneMessage) {
+  // A misspelt model: not also "missing argument 'surface'" (its default).
+  CompileResult r = test::compile(
+      "model phantom = mesh(\"a.stl\", units: mm)\n"
+      "device master = sim_master()\n"
+      "fixture hold = surface_following(phantm)\n"
+      "mode m = position_following(fixtures: hold)\n");
+  ASSERT_EQ(r.error_count, 1u) << r.render();
+  EXPECT_EQ(r.diagnostics[0].summary, "unknown identifier 'phantm'");
+  EXPECT_EQ(r.diagnostics[0].detail, "did you mean 'phantom'?");
+
+  // A definition that failed is poisoned: its uses say nothing more.
+  r = test::compile(
+      "device master = sim_master()\n"
+      "fixture hold = surface_folowing(phantom)\n"
+      "mode m = position_following(fixtures: hold + scale(hold, 0.5))\n"
+      "mode n = position_following(fixtures: hold)\n");
+  ASSERT_EQ(r.error_count, 1u) << r.render();
+  EXPECT_EQ(r.diagnostics[0].summary, "unknown fixture plugin 'surface_folowing'");
+
+  // A plugin's unknown name does not make its models unused.
+  r = test::compile(
+      "model phantom = mesh(\"a.stl\", units: mm)\n"
+      "device master = sim_master()\n"
+      "mode m = position_folowing(fixtures: surface_following(phantom))\n");
+  ASSERT_EQ(r.error_count, 1u) << r.render();
+  EXPECT_EQ(r.diagnostics.size(), 1u) << r.render();
+}
+
+}  // namespace
+}  // namespace vfix::dsl
