@@ -262,6 +262,11 @@ class Parser {
       e->span = join(minus, e->span);
       return e;
     }
+    if (e->kind == Expr::Kind::kNegate) {  // -(-v): v again
+      ExprPtr inner = std::move(e->items[0]);
+      inner->span = join(minus, e->span);
+      return inner;
+    }
     if (e->kind != Expr::Kind::kVector) {
       error(join(minus, e->span), "'-' applies to a number or a vector only");
       return nullptr;

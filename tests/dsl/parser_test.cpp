@@ -149,11 +149,13 @@ TEST(Parser, UnitExpressions) {
 }
 
 TEST(Parser, NegativeVectorsAndParentheses) {
-  const Parsed p = parse_text("let v = -(1, 2, 3) mm let w = (5) let x = [1, 2, 3]");
-  ASSERT_EQ(p.stmts.size(), 3u) << summaries(p);
+  const Parsed p =
+      parse_text("let v = -(1, 2, 3) mm let w = (5) let x = [1, 2, 3] let y = -(-(1, 2, 3) mm)");
+  ASSERT_EQ(p.stmts.size(), 4u) << summaries(p);
   EXPECT_EQ(p.stmts[0].value->kind, Expr::Kind::kNegate);
   EXPECT_EQ(p.stmts[1].value->kind, Expr::Kind::kNumber);
   EXPECT_EQ(p.stmts[2].value->kind, Expr::Kind::kVector);
+  EXPECT_EQ(p.stmts[3].value->kind, Expr::Kind::kVector);  // two minuses cancel
 }
 
 TEST(Parser, MinusOnlyBeforeNumbersAndVectors) {

@@ -66,7 +66,7 @@ void check_spec(const vfix::SceneSpec& s) {
   }
 }
 
-void check(const vfix::dsl::CompileResult& r) {
+void check(const vfix::dsl::CompileResult& r, uint32_t max_errors) {
   uint32_t errors = 0;
   for (const auto& d : r.diagnostics) {
     if (d.summary.empty()) fail("a message without a summary");
@@ -76,8 +76,8 @@ void check(const vfix::dsl::CompileResult& r) {
   }
   if (errors > r.error_count) fail("more error messages than errors");
   if (r.ok() != (r.error_count == 0)) fail("a spec and errors, or neither");
-  if (r.error_count > 0 && errors == 0 && r.error_count <= vfix::dsl::CompileOptions{}.max_errors)
-    fail("errors counted but none shown");
+  if (r.error_count > 0 && errors == 0 && max_errors > 0) fail("errors counted but none shown");
+  if (errors > max_errors) fail("more errors shown than the limit");
   if (r.ok()) check_spec(*r.spec);
   (void)r.render();
 }
@@ -91,6 +91,11 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
-  check(vfix::dsl::compile_text(text, VFIX_FUZZ_SCRIPTS_DIR "/fuzz.vfx", registry()));
+  // Mostly the default limit; now and then a small one (0 included), so
+  // that what is counted past the limit is exercised too.
+  vfix::dsl::CompileOptions options;
+  if (size % 13 == 0) options.max_errors = static_cast<uint32_t>(size % 5);
+  check(vfix::dsl::compile_text(text, VFIX_FUZZ_SCRIPTS_DIR "/fuzz.vfx", registry(), options),
+        options.max_errors);
   return 0;
 }
