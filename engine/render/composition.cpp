@@ -103,6 +103,13 @@ uint32_t Composition::evaluate(const vfix_fixture_input& in, std::span<vfix_vf_e
   return eval(root_, in, out.data(), cap, 0);
 }
 
+uint32_t Composition::evaluate_from(NodeId root, const vfix_fixture_input& in,
+                                    std::span<vfix_vf_element> out) noexcept {
+  if (out.empty()) return 0;
+  const uint32_t cap = out.size() > UINT32_MAX ? UINT32_MAX : static_cast<uint32_t>(out.size());
+  return eval(root, in, out.data(), cap, 0);
+}
+
 uint32_t Composition::eval(NodeId id, const vfix_fixture_input& in, vfix_vf_element* out,
                            uint32_t capacity, int depth) noexcept {
   if (id >= nodes_.size() || depth > kMaxDepth || capacity == 0) return 0;

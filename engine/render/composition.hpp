@@ -59,6 +59,11 @@ class Composition {
   // [haptic-thread] Elements of the whole tree into `out`; how many.
   // Zero for an empty composition.
   uint32_t evaluate(const vfix_fixture_input& in, std::span<vfix_vf_element> out) noexcept;
+  // [haptic-thread] The same from another node (each behaviour mode renders
+  // a subtree of its own); zero for an id that is not a node.
+  uint32_t evaluate_from(NodeId root, const vfix_fixture_input& in,
+                         std::span<vfix_vf_element> out) noexcept;
+  NodeId root() const noexcept { return root_; }
 
   std::size_t node_count() const noexcept { return nodes_.size(); }
   bool empty() const noexcept { return nodes_.empty(); }

@@ -14,6 +14,11 @@ ModeSet::ModeSet(double ramp_time_s) : ramp_time_s_(ramp_time_s) {
 
 std::optional<uint32_t> ModeSet::add(std::string name, BehaviorInstance& behavior,
                                      std::string* error) {
+  return add(std::move(name), behavior, kSceneFixtures, error);
+}
+
+std::optional<uint32_t> ModeSet::add(std::string name, BehaviorInstance& behavior,
+                                     uint32_t fixtures, std::string* error) {
   if (find(name)) {
     if (error) *error = "mode '" + name + "' is defined twice";
     return std::nullopt;
@@ -22,7 +27,7 @@ std::optional<uint32_t> ModeSet::add(std::string name, BehaviorInstance& behavio
     if (error) *error = "more than " + std::to_string(kMaxModes) + " modes";
     return std::nullopt;
   }
-  modes_.push_back(Mode{std::move(name), &behavior});
+  modes_.push_back(Mode{std::move(name), &behavior, fixtures});
   return static_cast<uint32_t>(modes_.size() - 1);
 }
 

@@ -32,11 +32,20 @@ class ModeSet {
   // output into the new one's (and the first mode's in from zero force).
   explicit ModeSet(double ramp_time_s = 0.5);
 
+  // Which fixtures a mode's master renders: a node of the scene's
+  // composition (render/composition.hpp), or none at all.
+  static constexpr uint32_t kSceneFixtures = ~0u;  // the composition's root
+  static constexpr uint32_t kNoFixtures = ~0u - 1;
+
   // [main, before the loop] Add a mode; its index, or nullopt (with a
   // reason) for a duplicate name or more than kMaxModes. The first mode added
   // is the one the scene starts in unless request() says otherwise.
+  // `fixtures`: kSceneFixtures, kNoFixtures or a composition node id.
   std::optional<uint32_t> add(std::string name, BehaviorInstance& behavior,
                               std::string* error);
+  std::optional<uint32_t> add(std::string name, BehaviorInstance& behavior, uint32_t fixtures,
+                              std::string* error);
+  uint32_t fixtures(uint32_t index) const { return modes_.at(index).fixtures; }
 
   uint32_t size() const noexcept { return static_cast<uint32_t>(modes_.size()); }
   std::optional<uint32_t> find(std::string_view name) const noexcept;
@@ -67,6 +76,7 @@ class ModeSet {
   struct Mode {
     std::string name;
     BehaviorInstance* behavior;
+    uint32_t fixtures = kSceneFixtures;
   };
   std::vector<Mode> modes_;
   double ramp_time_s_;

@@ -10,6 +10,7 @@
 #include "plugin/fixture_instance.hpp"
 #include "render/algorithm1.hpp"
 #include "scene/mode_set.hpp"
+#include "scene/telemetry.hpp"
 
 namespace vfix {
 
@@ -131,14 +132,16 @@ void TeleopScene::evaluate(const TickContext& ctx) noexcept {
   std::copy_n(master_state_.v_WT_W, 3, in.v_WT_W);
   std::copy_n(master_state_.w_WT_W, 3, in.w_WT_W);
 
-  const std::span<vfix_vf_element> fixture_room(elements_.data(), fixture_capacity_);
-  element_count_ = fixtures_->evaluate(in, fixture_room);
-  fixture_count_ = element_count_;
-  if (element_count_ > 0) ++stats_.active_element_ticks;
-
   if (modes_ != nullptr && modes_->size() > 0) {
+    // Each mode renders its own fixtures: evaluated once the switch (if
+    // any) is decided.
+    fixture_in_ = in;
     evaluate_modes(ctx);
   } else {
+    const std::span<vfix_vf_element> fixture_room(elements_.data(), fixture_capacity_);
+    element_count_ = fixtures_->evaluate(in, fixture_room);
+    fixture_count_ = element_count_;
+    if (element_count_ > 0) ++stats_.active_element_ticks;
     const render::RenderResult r = render::render(
         std::span<const vfix_vf_element>(elements_.data(), element_count_), p_WT,
         as_vec3(master_state_.v_WT_W), master_max_force_);
@@ -151,6 +154,50 @@ void TeleopScene::evaluate(const TickContext& ctx) noexcept {
   }
   stats_.master_p_final = p_WT;
   stats_.master_p_min_z = std::min(stats_.master_p_min_z, p_WT.z());
+  if (telemetry_ != nullptr) publish_telemetry(ctx);
+}
+
+void TeleopScene::publish_telemetry(const TickContext& ctx) noexcept {
+  TelemetrySample s;
+  s.tick = ctx.index;
+  s.t = ctx.t;
+  s.master_p_W = as_vec3(master_state_.p_WT);
+  s.master_v_W = as_vec3(master_state_.v_WT_W);
+  s.master_f_W = last_master_f_;
+  s.master_buttons = master_state_.buttons;
+  s.master_silent = master_silent_;
+  s.has_slave = slave_ != nullptr;
+  if (slave_ != nullptr) {
+    s.slave_p_W = as_vec3(slave_state_.p_WT);
+    s.slave_v_W = as_vec3(slave_state_.v_WT_W);
+    s.slave_f_W = as_vec3(slave_state_.f_T_W);
+    s.slave_buttons = slave_state_.buttons;
+    s.slave_silent = slave_silent_;
+  }
+  s.mode = active_;
+  s.t_mode_entered = t_entered_;
+  telemetry_->publish(s);
+}
+
+void TeleopScene::hand_over_from(const TeleopScene& old) noexcept {
+  handed_over_ = true;
+  handover_f_ = old.last_master_f_;
+  handover_cmd_ = old.slave_cmd_;
+  last_master_f_ = old.last_master_f_;
+  have_last_master_f_ = old.have_last_master_f_;
+  // The old scene's last reads: the watchdog and the first behaviour input
+  // start from real samples (on_start is not called for a swapped-in scene).
+  master_state_ = old.master_state_;
+  slave_state_ = old.slave_state_;
+}
+
+uint32_t TeleopScene::evaluate_fixtures(uint32_t mode, vfix_vf_element* buffer) noexcept {
+  if (mode == ModeSet::kNone) return 0;
+  const uint32_t which = modes_->fixtures(mode);
+  if (which == ModeSet::kNoFixtures) return 0;
+  const std::span<vfix_vf_element> room(buffer, fixture_capacity_);
+  return which == ModeSet::kSceneFixtures ? fixtures_->evaluate(fixture_in_, room)
+                                          : fixtures_->evaluate_from(which, fixture_in_, room);
 }
 
 void TeleopScene::commit_master(const Vec3& f, bool saturated) noexcept {
@@ -190,15 +237,15 @@ void TeleopScene::evaluate_fixed(const TickContext&, const render::RenderResult&
 }
 
 Vec3 TeleopScene::run_behavior(uint32_t mode, const vfix_behavior_input& in,
-                               vfix_vf_element* buffer, vfix_device_command& slave_cmd,
-                               uint32_t* flags) noexcept {
+                               vfix_vf_element* buffer, uint32_t fixture_count,
+                               vfix_device_command& slave_cmd, uint32_t* flags) noexcept {
   init_command(slave_cmd);
   if (mode == ModeSet::kNone) return Vec3::Zero();  // "no mode": zero force, slave holds
   vfix_behavior_output out{};
   out.struct_size = sizeof(out);
   out.master_elements = buffer;
   out.master_capacity = static_cast<uint32_t>(elements_.size());
-  out.master_count = fixture_count_;
+  out.master_count = fixture_count;
   out.slave = slave_ != nullptr ? &slave_cmd : nullptr;
   modes_->behavior(mode).evaluate(in, out);
   *flags = out.flags;
@@ -252,11 +299,24 @@ void TeleopScene::evaluate_modes(const TickContext& ctx) noexcept {
     ++stats_.mode_entries;
   }
 
-  // The fading mode gets its own copy of the fixtures' elements, taken
-  // before the active one may overwrite them in place.
-  if (ramping_) std::copy_n(elements_.data(), fixture_count_, prev_elements_.data());
+  // Each mode's fixtures into its own buffer; the fading mode's are a copy
+  // when both render the same ones (taken before the active behaviour may
+  // overwrite them in place).
+  fixture_count_ = evaluate_fixtures(active_, elements_.data());
+  element_count_ = fixture_count_;
+  if (fixture_count_ > 0) ++stats_.active_element_ticks;
+  uint32_t prev_count = 0;
+  if (ramping_ && previous_ != ModeSet::kNone) {
+    if (modes_->fixtures(previous_) == modes_->fixtures(active_)) {
+      std::copy_n(elements_.data(), fixture_count_, prev_elements_.data());
+      prev_count = fixture_count_;
+    } else {
+      prev_count = evaluate_fixtures(previous_, prev_elements_.data());
+    }
+  }
   uint32_t flags = 0;
-  const Vec3 f_next = run_behavior(active_, in, elements_.data(), next_cmd_, &flags);
+  const Vec3 f_next =
+      run_behavior(active_, in, elements_.data(), fixture_count_, next_cmd_, &flags);
   modes_->publish_done(active_, (flags & VFIX_BEHAVIOR_DONE) != 0);
 
   Vec3 f = f_next;
@@ -270,8 +330,15 @@ void TeleopScene::evaluate_modes(const TickContext& ctx) noexcept {
       vfix_behavior_input fading = in;
       fading.flags |= VFIX_BEHAVIOR_RAMPING_OUT;
       uint32_t prev_flags = 0;
-      const Vec3 f_prev =
-          run_behavior(previous_, fading, prev_elements_.data(), prev_cmd_, &prev_flags);
+      Vec3 f_prev = Vec3::Zero();
+      if (previous_ == ModeSet::kNone && handed_over_) {
+        // The scene this one replaced: its last outputs, held.
+        f_prev = handover_f_;
+        prev_cmd_ = handover_cmd_;
+      } else {
+        f_prev = run_behavior(previous_, fading, prev_elements_.data(), prev_count, prev_cmd_,
+                              &prev_flags);
+      }
       f = (1.0 - w) * f_prev + w * f_next;
       scene::blend_slave_command(prev_cmd_, next_cmd_, slave_at_switch_, w, slave_cmd_);
       slave_out = &slave_cmd_;

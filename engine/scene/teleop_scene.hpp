@@ -25,6 +25,7 @@
 namespace vfix {
 
 class ModeSet;
+class Telemetry;
 
 namespace plugin {
 class DeviceInstance;
@@ -83,6 +84,16 @@ class TeleopScene final : public TickHandler {
   // outlive the scene); the scene starts in modes->requested().
   void set_modes(ModeSet* modes);
 
+  // [main, before the loop] Publish each tick's telemetry (devices, master
+  // force, mode) into `telemetry`, which must outlive the scene; null: none.
+  void set_telemetry(Telemetry* telemetry) noexcept { telemetry_ = telemetry; }
+
+  // [haptic, before this scene's first tick] Take over from a scene that ran
+  // until now (a reloaded script): the first mode ramps in from the old
+  // scene's last master force and slave command instead of from zero, so the
+  // operator's hand and the tissue feel no step at the swap.
+  void hand_over_from(const TeleopScene& old) noexcept;
+
   void on_start() override;
   void read(const TickContext& ctx) noexcept override;
   void evaluate(const TickContext& ctx) noexcept override;
@@ -106,7 +117,11 @@ class TeleopScene final : public TickHandler {
   void evaluate_modes(const TickContext& ctx) noexcept;
   // One behaviour's tick: output preset, evaluated, checked, rendered.
   Vec3 run_behavior(uint32_t mode, const vfix_behavior_input& in, vfix_vf_element* buffer,
-                    vfix_device_command& slave_cmd, uint32_t* flags) noexcept;
+                    uint32_t fixture_count, vfix_device_command& slave_cmd,
+                    uint32_t* flags) noexcept;
+  // The fixtures `mode` renders into `buffer`; how many elements.
+  uint32_t evaluate_fixtures(uint32_t mode, vfix_vf_element* buffer) noexcept;
+  void publish_telemetry(const TickContext& ctx) noexcept;
   void commit_master(const Vec3& f, bool saturated) noexcept;
 
   DeviceInstance& master_;
@@ -139,6 +154,14 @@ class TeleopScene final : public TickHandler {
   vfix_device_command next_cmd_{}, prev_cmd_{};
   Vec3 last_master_f_ = Vec3::Zero();
   bool have_last_master_f_ = false;
+  vfix_fixture_input fixture_in_{};            // this tick's, for the modes' subtrees
+
+  // Hand-over from a previous scene (hand_over_from).
+  bool handed_over_ = false;
+  Vec3 handover_f_ = Vec3::Zero();
+  vfix_device_command handover_cmd_{};
+
+  Telemetry* telemetry_ = nullptr;
 };
 
 }  // namespace vfix
