@@ -1,0 +1,106 @@
+// A SceneSpec built into a running scene: the one construction path of
+// `vfix run`, for a script and for the command line's flags alike.
+//
+// A session opens its devices once (scene_devices.hpp); a *generation* is
+// everything else: the models, the fixture and behaviour instances, the
+// composition of the fixtures, the modes and the TeleopScene. A reload
+// (`vfix run --watch`) builds a new generation off the haptic thread and
+// swaps it in between two ticks (scene_switch.hpp); the old one is destroyed
+// once the haptic thread has left it.
+//
+// Threads: build() and the destructor are [main] (they allocate, load files
+// and create plugin instances); scene() is what the haptic thread ticks.
+#pragma once
+
+#include <deque>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "plugin/behavior_instance.hpp"
+#include "plugin/fixture_instance.hpp"
+#include "plugin/registry.hpp"
+#include "render/composition.hpp"
+#include "scene/build_common.hpp"
+#include "scene/mode_set.hpp"
+#include "scene/scene_devices.hpp"
+#include "scene/scene_models.hpp"
+#include "scene/scene_spec.hpp"
+#include "scene/teleop_scene.hpp"
+
+namespace vfix {
+
+class Telemetry;
+
+class SceneGeneration {
+ public:
+  // [main] Builds every part of `spec` but its devices, which `devices`
+  // holds (opened from an equal device spec; see restart_reason). `models`:
+  // this generation's, loaded from `spec` (load_models). `telemetry`, if
+  // given, receives the scene's ticks and must outlive the generation.
+  // Fixtures and modes are checked here as well as by the compiler: a
+  // fixture index out of range, a child after its parent, a mode that needs
+  // a slave the scene lacks, an unknown start mode are kInvalid errors, each
+  // naming the element's origin and plugin; so is a plugin that refuses its
+  // parameters. Null on error.
+  static std::unique_ptr<SceneGeneration> build(const SceneSpec& spec,
+                                                const plugin::Registry& registry,
+                                                SceneDevices& devices,
+                                                std::shared_ptr<SceneModels> models,
+                                                Telemetry* telemetry, BuildError* error);
+  SceneGeneration(const SceneGeneration&) = delete;
+  SceneGeneration& operator=(const SceneGeneration&) = delete;
+  ~SceneGeneration();
+
+  // What the haptic thread ticks (through a SceneSwitch).
+  TeleopScene& scene() noexcept { return *scene_; }
+  const TeleopScene& scene() const noexcept { return *scene_; }
+  // Null for a scene without modes (the fixed behaviour: the master feels
+  // the fixtures' root, the slave follows the master).
+  ModeSet* modes() noexcept { return modes_.get(); }
+  const ModeSet* modes() const noexcept { return modes_.get(); }
+
+  // [main] For rules, reports and tests.
+  const model::ModelLibrary& models() const noexcept { return models_->library; }
+  plugin::Host& host() noexcept { return models_->host; }
+  const std::vector<BuiltPlugin>& plugins() const noexcept { return plugins_; }
+  const render::Composition& composition() const noexcept { return composition_; }
+  // The composition node built for spec node `i`.
+  render::Composition::NodeId node(uint32_t i) const { return node_ids_.at(i); }
+  const std::deque<plugin::FixtureInstance>& fixtures() const noexcept { return fixtures_; }
+  const std::deque<plugin::BehaviorInstance>& behaviors() const noexcept { return behaviors_; }
+  // The element room the scene was sized with (SceneOptions::max_elements).
+  uint32_t max_elements() const noexcept { return max_elements_; }
+
+ private:
+  SceneGeneration() = default;
+  bool build_fixtures(const SceneSpec& spec, const plugin::Registry& registry, BuildError* error);
+  bool build_composition(const SceneSpec& spec, BuildError* error);
+  bool build_modes(const SceneSpec& spec, const plugin::Registry& registry, bool has_slave,
+                   BuildError* error);
+
+  // Declared in the order they depend on each other: destroyed in reverse,
+  // the scene first, the models and their host last.
+  std::shared_ptr<SceneModels> models_;
+  std::deque<plugin::FixtureInstance> fixtures_;    // stable addresses: leaves point at them
+  std::deque<plugin::BehaviorInstance> behaviors_;  // stable addresses: modes point at them
+  render::Composition composition_;
+  std::vector<render::Composition::NodeId> node_ids_;
+  std::unique_ptr<ModeSet> modes_;
+  std::unique_ptr<TeleopScene> scene_;
+  std::vector<BuiltPlugin> plugins_;
+  uint32_t max_elements_ = 0;
+};
+
+// A whole scene from `spec`: its models, its devices opened on them (not
+// active: SceneDevices::activate before the loop), and its first generation
+// on the same models.
+struct BuiltScene {
+  std::unique_ptr<SceneDevices> devices;
+  std::unique_ptr<SceneGeneration> generation;  // destroyed before the devices
+};
+// [main] nullopt on error.
+std::optional<BuiltScene> build_scene(const SceneSpec& spec, const plugin::Registry& registry,
+                                      Telemetry* telemetry, BuildError* error);
+
+}  // namespace vfix
