@@ -15,6 +15,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -50,6 +51,9 @@ class RuleRunner {
   // resolve (the compiler has checked them: this is an invariant).
   RuleRunner(std::vector<RuleSpec> rules, ModeSet& modes, const model::ModelLibrary& models,
              Actions actions);
+  ~RuleRunner();
+  RuleRunner(const RuleRunner&) = delete;
+  RuleRunner& operator=(const RuleRunner&) = delete;
 
   // [behaviour-selection thread] One evaluation period: reads `telemetry`
   // (this runner is its only reader), evaluates every rule, acts. Returns
@@ -59,24 +63,24 @@ class RuleRunner {
   // [after the thread has stopped] Firings of each rule, in spec order.
   const std::vector<uint64_t>& fire_counts() const noexcept { return counts_; }
   const std::vector<RuleSpec>& rules() const noexcept { return rules_; }
-  // Why an update action failed (last one), for the log; empty if none.
+  // Why actions failed (an update refused, or no update handler), in order.
   const std::vector<std::string>& errors() const noexcept { return errors_; }
 
  private:
-  struct Armed;
+  struct Rule;  // a spec with its names resolved and its edge state
+  bool armed(const Rule& r) const noexcept;
+  bool triggered(Rule& r, bool armed, uint32_t master_presses, uint32_t slave_presses);
+  double measure(Rule& r) const noexcept;
+  void act(uint32_t index, bool* stopped);
+
   std::vector<RuleSpec> rules_;
+  std::vector<Rule> resolved_;
   ModeSet& modes_;
-  const model::ModelLibrary& models_;
   Actions actions_;
   std::vector<uint64_t> counts_;
   std::vector<RuleFiring> fired_;
   std::vector<std::string> errors_;
-  std::vector<uint8_t> was_true_;      // per rule: the condition's last value
-  std::vector<uint8_t> done_seen_;     // per rule (done events): last done flag
-  std::vector<uint8_t> timer_fired_;   // per rule (timers)
-  std::vector<uint32_t> mode_index_;   // per rule: SwitchAction/Done target indices, resolved
   TelemetrySample sample_;
-  bool have_sample_ = false;
 };
 
 // The behaviour-selection thread: runs `runner.step()` every `period_s` until
@@ -85,12 +89,14 @@ class BehaviorSelection {
  public:
   BehaviorSelection(RuleRunner& runner, Telemetry& telemetry, double period_s = 0.01);
   ~BehaviorSelection();  // stops and joins
-  void start();
-  void stop();
-  uint64_t periods() const noexcept;
+  BehaviorSelection(const BehaviorSelection&) = delete;
+  BehaviorSelection& operator=(const BehaviorSelection&) = delete;
+  void start();  // [main] idempotent
+  void stop();   // [main] joins; idempotent
+  uint64_t periods() const noexcept;  // [any] evaluation periods run
  private:
   struct Impl;
-  Impl* impl_;
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace vfix

@@ -22,3 +22,13 @@ target_compile_definitions(vfix_behavior_mode_tests PRIVATE
   VFIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 target_include_directories(vfix_behavior_mode_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(vfix_behavior_mode_tests ${_vfix_behavior_plugins})
+
+# The rules of a script at run time, and the telemetry they read (TSan runs
+# the concurrency test of the triple buffer).
+vfix_add_test(vfix_rules_tests SOURCES rules_test.cpp rig.cpp
+  LIBRARIES Threads::Threads LABELS behaviors concurrency)
+target_compile_definitions(vfix_rules_tests PRIVATE
+  VFIX_BUILD_PLUGIN_DIR="${VFIX_PLUGIN_OUTPUT_DIR}"
+  VFIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+target_include_directories(vfix_rules_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_dependencies(vfix_rules_tests ${_vfix_behavior_plugins})

@@ -58,7 +58,13 @@ class SimMaster final : public sdk::Device {
       sdk::vec3("point_b", "m", 0.02, 0, 0, -10, 10, "Line: the far end."),
       sdk::integer("seed", 1, 0, 4294967295.0, "Seed of the tremor's phases."),
       // The MTM's motors saturate at a few newtons at the handle.
-      sdk::real("max_force", "N", 5, 0, 20, "Limit on the commanded force's norm."));
+      sdk::real("max_force", "N", 5, 0, 20, "Limit on the commanded force's norm."),
+      // A scripted press of one button or pedal, so that a script's
+      // `on pedal("coag")` rule runs without a foot on a real pedal.
+      sdk::integer("press_button", -1, -1, 31,
+                   "Button bit the operator presses (1: the coag pedal, see VFIX_BUTTON_*; -1: none)."),
+      sdk::real("press_at", "s", 1, 0, 1e6, "When the press starts, from the first sample."),
+      sdk::real("press_for", "s", 0.2, 0.001, 1e6, "How long the button is held."));
   static constexpr uint32_t kMass = sdk::index_of(kParams, "mass");
   static constexpr uint32_t kDamping = sdk::index_of(kParams, "damping");
   static constexpr uint32_t kHandStiffness = sdk::index_of(kParams, "hand_stiffness");
@@ -75,9 +81,17 @@ class SimMaster final : public sdk::Device {
   static constexpr uint32_t kPointB = sdk::index_of(kParams, "point_b");
   static constexpr uint32_t kSeed = sdk::index_of(kParams, "seed");
   static constexpr uint32_t kMaxForce = sdk::index_of(kParams, "max_force");
+  static constexpr uint32_t kPressButton = sdk::index_of(kParams, "press_button");
+  static constexpr uint32_t kPressAt = sdk::index_of(kParams, "press_at");
+  static constexpr uint32_t kPressFor = sdk::index_of(kParams, "press_for");
 
   explicit SimMaster(const sdk::Context& ctx)
       : Device(ctx), arm_(static_cast<uint64_t>(params().number(kSeed))) {
+    const double bit = params().number(kPressButton);
+    press_bit_ = bit >= 0 ? static_cast<uint32_t>(bit) : 0;
+    press_ = bit >= 0;
+    press_from_ = params().number(kPressAt);
+    press_to_ = press_from_ + params().number(kPressFor);
     const std::string& name = params().string(kTrajectory);
     if (!sim::parse_trajectory(name, trajectory_)) {
       throw sdk::Error("sim_master: trajectory '" + name + "' is not one of " +
@@ -118,7 +132,7 @@ class SimMaster final : public sdk::Device {
     vfix::store_identity(s.R_WT);
     vfix::store(arm_.v_WT_W(), s.v_WT_W);
     vfix::store(arm_.hand_force_W(p), s.f_T_W);
-    s.buttons = 0;
+    s.buttons = pressed(t_last_ - t0_) ? 1u << press_bit_ : 0u;
     s.operating_state = lifecycle() == sdk::Lifecycle::kActive ? VFIX_OPSTATE_ENABLED
                                                                 : VFIX_OPSTATE_DISABLED;
     s.is_homed = 1;  // a simulated arm has no encoders to home
@@ -181,7 +195,14 @@ class SimMaster final : public sdk::Device {
     return p;
   }
 
+  bool pressed(double t_operator) const noexcept {
+    return press_ && started_ && t_operator >= press_from_ && t_operator < press_to_;
+  }
+
   sim::TrajectoryKind trajectory_ = sim::TrajectoryKind::kHold;
+  bool press_ = false;
+  uint32_t press_bit_ = 0;
+  double press_from_ = 0, press_to_ = 0;  // s of the operator's clock
   sim::MasterArm arm_;
   std::atomic<uint32_t> epoch_{0};
   // Haptic-thread state.
