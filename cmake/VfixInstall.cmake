@@ -1,5 +1,6 @@
 # `cmake --install` lays out: bin/vfix, lib/libvfix.so, lib/vfix/plugins/*.so,
-# include/vfix/*, and lib/cmake/vfix/ so that find_package(vfix) gives
+# include/vfix/*, share/vfix/scripts/*.vfx (the example scripts; their paths
+# to ../assets hold in the installed tree too), and lib/cmake/vfix/ so that find_package(vfix) gives
 # vfix::sdk (headers for plugin authors), vfix::engine and vfix_add_plugin().
 include(CMakePackageConfigHelpers)
 set(VFIX_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/vfix)
@@ -15,6 +16,8 @@ get_property(_vfix_plugins GLOBAL PROPERTY VFIX_BUNDLED_PLUGINS)
 if(_vfix_plugins)
   install(TARGETS ${_vfix_plugins} LIBRARY DESTINATION ${VFIX_INSTALL_PLUGINDIR})
 endif()
+install(DIRECTORY scripts/ DESTINATION ${CMAKE_INSTALL_DATADIR}/vfix/scripts
+        FILES_MATCHING PATTERN "*.vfx")
 install(EXPORT vfixTargets NAMESPACE vfix:: DESTINATION ${VFIX_CMAKEDIR})
 configure_package_config_file(cmake/vfixConfig.cmake.in
   ${PROJECT_BINARY_DIR}/vfixConfig.cmake INSTALL_DESTINATION ${VFIX_CMAKEDIR})
