@@ -1,13 +1,33 @@
-# The `vfix` command.
+# The `vfix` command: main.cpp, and the subcommands in a static library that
+# tests link too (the flags' SceneSpec, the spec summary, the run session).
 file(GLOB _cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(_cli_sources)
-  add_executable(vfix ${_cli_sources})
-  target_link_libraries(vfix PRIVATE vfix_engine)
-  if(TARGET vfix_rtguard)
-    # Whole archive: the interposed malloc must win even if nothing names it.
-    target_link_libraries(vfix PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,vfix_rtguard>")
+list(REMOVE_ITEM _cli_sources ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+
+# TEMPORARY: until the DSL front end (branch wt-dsl) is merged, engine/dsl/
+# defines no compile_file; a stand-in that refuses every script keeps the
+# command linkable. Found by content, so it drops out by itself on the merge.
+set(_vfix_have_dsl FALSE)
+file(GLOB _dsl_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/engine/dsl/*.cpp)
+foreach(_f IN LISTS _dsl_sources)
+  file(STRINGS ${_f} _hit REGEX "CompileResult compile_file\\(")
+  if(_hit)
+    set(_vfix_have_dsl TRUE)
   endif()
-  set_target_properties(vfix PROPERTIES
-    BUILD_RPATH "${PROJECT_BINARY_DIR}/lib"
-    INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+endforeach()
+if(NOT _vfix_have_dsl)
+  message(STATUS "vfix: engine/dsl has no compile_file yet: `vfix run/check SCRIPT` refuse scripts")
+  list(APPEND _cli_sources ${CMAKE_CURRENT_SOURCE_DIR}/pending/dsl_bridge.cpp)
 endif()
+
+add_library(vfix_cli STATIC ${_cli_sources})
+target_link_libraries(vfix_cli PUBLIC vfix_engine)
+
+add_executable(vfix ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+target_link_libraries(vfix PRIVATE vfix_cli vfix_engine)
+if(TARGET vfix_rtguard)
+  # Whole archive: the interposed malloc must win even if nothing names it.
+  target_link_libraries(vfix PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,vfix_rtguard>")
+endif()
+set_target_properties(vfix PROPERTIES
+  BUILD_RPATH "${PROJECT_BINARY_DIR}/lib"
+  INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

@@ -5,6 +5,7 @@
 namespace vfix::cli {
 
 int cmd_run(int argc, char** argv);
+int cmd_check(int argc, char** argv);
 int cmd_plugins(int argc, char** argv);
 int cmd_mesh(int argc, char** argv);
 int cmd_bench(int argc, char** argv);

@@ -15,7 +15,9 @@ void print_help() {
       "usage: vfix <command> [options]\n"
       "\n"
       "commands:\n"
-      "  run       run a scene: devices, fixtures and the haptic loop, then print the rate report\n"
+      "  run       run a scene (a script, or flags): devices, fixtures, modes, rules and the\n"
+      "            haptic loop, then print the rate report; --watch reloads a changed script\n"
+      "  check     compile a script (SCRIPT.vfx) and summarise the scene, or show its errors\n"
       "  plugins   list the plugins found on the plugin path, with their parameters\n"
       "  mesh      mesh info FILE: load a mesh (STL, OBJ, PLY, OFF) and report or refuse it\n"
       "  bench     measure the haptic loop: latency, jitter, free-running rate per mesh size\n"
@@ -36,6 +38,7 @@ int main(int argc, char** argv) {
   }
   const std::string cmd = argv[1];
   if (cmd == "run") return vfix::cli::cmd_run(argc, argv);
+  if (cmd == "check") return vfix::cli::cmd_check(argc, argv);
   if (cmd == "plugins") return vfix::cli::cmd_plugins(argc, argv);
   if (cmd == "mesh") return vfix::cli::cmd_mesh(argc, argv);
   if (cmd == "bench") return vfix::cli::cmd_bench(argc, argv);

@@ -1,5 +1,6 @@
 #include "cli/scene_report.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -21,17 +22,51 @@ void write_vec(JsonWriter& w, const Vec3& v) {
 
 std::string format_scene_text(const TeleopScene& scene, const std::vector<RunPlugin>& plugins,
                               const ModeSet* modes) {
-  const SceneStats& s = scene.stats();
+  return format_scene_text(scene.stats(), scene.master_force_limit(), plugins, modes);
+}
+
+void write_scene_json(JsonWriter& w, const TeleopScene& scene,
+                      const std::vector<RunPlugin>& plugins, const ModeSet* modes) {
+  write_scene_json(w, scene.stats(), scene.master_force_limit(), plugins, modes);
+}
+
+void accumulate(SceneStats& total, const SceneStats& next) {
+  total.ticks += next.ticks;
+  total.active_element_ticks += next.active_element_ticks;
+  total.saturated_ticks += next.saturated_ticks;
+  total.watchdog_trips += next.watchdog_trips;
+  total.watchdog_ticks += next.watchdog_ticks;
+  total.master_read_errors += next.master_read_errors;
+  total.master_write_errors += next.master_write_errors;
+  total.slave_read_errors += next.slave_read_errors;
+  total.slave_write_errors += next.slave_write_errors;
+  total.master_force_max = std::max(total.master_force_max, next.master_force_max);
+  total.master_force_sum += next.master_force_sum;
+  total.slave_force_max = std::max(total.slave_force_max, next.slave_force_max);
+  if (next.ticks > 0) {
+    total.master_p_final = next.master_p_final;
+    total.slave_p_final = next.slave_p_final;
+  }
+  total.master_p_min_z = std::min(total.master_p_min_z, next.master_p_min_z);
+  total.mode_entries += next.mode_entries;
+  total.ramp_ticks += next.ramp_ticks;
+  total.behavior_rejected += next.behavior_rejected;
+  total.master_force_step_max = std::max(total.master_force_step_max, next.master_force_step_max);
+}
+
+std::string format_scene_text(const SceneStats& s, double force_limit_N,
+                              const std::vector<RunPlugin>& plugins, const ModeSet* modes) {
   std::string out = "scene\n";
   char buf[256];
   for (const auto& p : plugins) {
-    std::snprintf(buf, sizeof buf, "  %-8s %s %s\n", p.role.c_str(), p.name.c_str(),
+    std::snprintf(buf, sizeof buf, "  %-8s %s %s", p.role.c_str(), p.name.c_str(),
                   p.version.c_str());
     out += buf;
+    out += p.instance.empty() ? "\n" : " (" + p.instance + ")\n";
   }
   std::snprintf(buf, sizeof buf,
                 "  master force     max %.3f N, mean %.3f N, limit %.3f N, saturated %llu ticks\n",
-                s.master_force_max, mean_force(s), scene.master_force_limit(),
+                s.master_force_max, mean_force(s), force_limit_N,
                 static_cast<unsigned long long>(s.saturated_ticks));
   out += buf;
   std::snprintf(buf, sizeof buf, "  fixture active   %llu of %llu ticks\n",
@@ -76,13 +111,13 @@ std::string format_scene_text(const TeleopScene& scene, const std::vector<RunPlu
   return out;
 }
 
-void write_scene_json(JsonWriter& w, const TeleopScene& scene,
+void write_scene_json(JsonWriter& w, const SceneStats& s, double force_limit_N,
                       const std::vector<RunPlugin>& plugins, const ModeSet* modes) {
-  const SceneStats& s = scene.stats();
   w.begin_object();
   w.key("plugins").begin_array();
   for (const auto& p : plugins) {
     w.begin_object().field("role", p.role).field("name", p.name).field("version", p.version);
+    if (!p.instance.empty()) w.field("instance", p.instance);
     w.end_object();
   }
   w.end_array();
@@ -91,7 +126,7 @@ void write_scene_json(JsonWriter& w, const TeleopScene& scene,
   w.field("saturated_ticks", s.saturated_ticks);
   w.field("master_force_max_N", s.master_force_max);
   w.field("master_force_mean_N", mean_force(s));
-  w.field("master_force_limit_N", scene.master_force_limit());
+  w.field("master_force_limit_N", force_limit_N);
   w.field("slave_force_max_N", s.slave_force_max);
   w.field("watchdog_trips", s.watchdog_trips);
   w.field("watchdog_silent_ticks", s.watchdog_ticks);

@@ -15,6 +15,7 @@ struct RunPlugin {
   std::string role;  // master, slave, fixture, behavior
   std::string name;
   std::string version;
+  std::string instance;  // the script's name for it, when it has one of its own
 };
 
 // `modes` may be null (a run without behaviours).
@@ -22,5 +23,16 @@ std::string format_scene_text(const TeleopScene& scene, const std::vector<RunPlu
                               const ModeSet* modes = nullptr);
 void write_scene_json(JsonWriter& w, const TeleopScene& scene,
                       const std::vector<RunPlugin>& plugins, const ModeSet* modes = nullptr);
+
+// The same from statistics gathered over several scenes (the generations
+// of a reloaded script); `force_limit_N` is the master's.
+std::string format_scene_text(const SceneStats& stats, double force_limit_N,
+                              const std::vector<RunPlugin>& plugins, const ModeSet* modes);
+void write_scene_json(JsonWriter& w, const SceneStats& stats, double force_limit_N,
+                      const std::vector<RunPlugin>& plugins, const ModeSet* modes);
+
+// Adds a generation's statistics to a session's: counts and sums add up,
+// maxima and minima combine, the final positions are `next`'s.
+void accumulate(SceneStats& total, const SceneStats& next);
 
 }  // namespace vfix::cli

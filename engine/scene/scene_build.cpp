@@ -10,7 +10,7 @@ namespace vfix {
 namespace {
 
 // A fixture instance as a composition leaf.
-uint32_t evaluate_fixture(void* self, const vfix_fixture_input& in, vfix_vf_element* out,
+uint32_t evaluate_leaf(void* self, const vfix_fixture_input& in, vfix_vf_element* out,
                           uint32_t capacity) noexcept {
   return static_cast<plugin::FixtureInstance*>(self)->evaluate(in, out, capacity);
 }
@@ -77,7 +77,7 @@ bool SceneGeneration::build_composition(const SceneSpec& spec, BuildError* error
           plugin::FixtureInstance& f = fixtures_[n.fixture];
           const uint32_t declared = f.info().max_elements;
           room += declared > 0 ? declared : SceneOptions{}.max_elements_per_fixture;
-          node_ids_.push_back(composition_.leaf(render::ElementSource{&f, &evaluate_fixture},
+          node_ids_.push_back(composition_.leaf(render::ElementSource{&f, &evaluate_leaf},
                                                 spec.fixtures[n.fixture].name));
           break;
         }

@@ -1,0 +1,44 @@
+// The session half of `vfix run`'s report: the script, the modes entered,
+// each rule with its origin and how many times it fired, and the reloads
+// (`--watch`) applied and refused.
+//
+// [main]
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/json_writer.hpp"
+
+namespace vfix::cli {
+
+struct SessionReport {
+  struct ModeEntry {
+    std::string mode;
+    double t_s = 0;  // since the run started (sampled by the main thread every ~10 ms)
+  };
+  struct RuleCount {
+    std::string origin;  // "demo.vfx:33:1", or "" for the command line
+    std::string rule;    // rule_text()
+    uint64_t fired = 0;  // over every generation that had this rule
+  };
+  struct Reload {
+    double t_s = 0;
+    bool applied = false;
+    uint64_t generation = 0;  // applied: the generation now running
+    std::string reason;       // refused: why (the first error, or what needs a restart)
+  };
+  std::string script;  // empty: the command line
+  std::vector<ModeEntry> modes_entered;
+  std::vector<RuleCount> rules;
+  std::vector<Reload> reloads;
+  bool watching = false;
+};
+
+std::string format_session_text(const SessionReport& r);
+// Fields of the report's top-level object: "script", "modes_entered",
+// "rules", "reloads".
+void write_session_json(JsonWriter& w, const SessionReport& r);
+
+}  // namespace vfix::cli

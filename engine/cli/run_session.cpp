@@ -1,0 +1,421 @@
+#include "cli/run_session.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include "cli/plugin_env.hpp"
+#include "cli/run_report.hpp"
+#include "cli/scene_report.hpp"
+#include "cli/source_watch.hpp"
+#include "cli/spec_text.hpp"
+#include "core/json_writer.hpp"
+#include "dsl/compile.hpp"
+#include "loop/haptic_loop.hpp"
+#include "loop/report.hpp"
+#include "scene/rules.hpp"
+#include "scene/scene_build.hpp"
+#include "scene/scene_switch.hpp"
+#include "scene/telemetry.hpp"
+
+namespace vfix::cli {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::atomic<HapticLoop*> g_running_loop{nullptr};
+
+extern "C" void on_interrupt(int) {
+  // Async-signal-safe: a lock-free atomic load and a relaxed store inside.
+  if (HapticLoop* loop = g_running_loop.load()) loop->request_stop();
+}
+
+void print_log(int level, std::string_view text) {
+  std::fprintf(stderr, "vfix: [%s] %.*s\n",
+               level >= VFIX_LOG_ERROR  ? "error"
+               : level >= VFIX_LOG_WARN ? "warn"
+                                        : "info",
+               static_cast<int>(text.size()), text.data());
+}
+
+// The key under which a rule's firings add up across generations: its text
+// and which occurrence of that text it is (an edit that moves a rule to
+// another line keeps its count; two equal rules keep theirs apart).
+std::vector<std::string> rule_keys(const std::vector<RuleSpec>& rules) {
+  std::map<std::string, int> seen;
+  std::vector<std::string> keys;
+  for (const RuleSpec& r : rules) {
+    const std::string text = rule_text(r);
+    keys.push_back(text + "#" + std::to_string(seen[text]++));
+  }
+  return keys;
+}
+
+// One generation of the scene with the rules that run on it.
+struct Generation {
+  uint64_t id = 0;
+  SceneSpec spec;
+  std::unique_ptr<SceneGeneration> scene;
+  std::vector<std::string> keys;       // per spec rule
+  std::vector<uint32_t> rule_index;    // the runner's rule k is spec.rules[rule_index[k]]
+  std::unique_ptr<RuleRunner> rules;   // null without rules
+  std::unique_ptr<BehaviorSelection> selection;
+
+  ~Generation() {
+    // The thread reads the runner, which reads the modes: stopped first.
+    if (selection) selection->stop();
+    selection.reset();
+    rules.reset();
+  }
+};
+
+class Session {
+ public:
+  Session(plugin::Registry& registry, SessionOptions options)
+      : registry_(registry), o_(std::move(options)) {
+    totals_.master_p_min_z = std::numeric_limits<double>::infinity();
+    report_.script = o_.script.string();
+    report_.watching = o_.watch;
+  }
+  int run(SceneSpec spec);
+
+ private:
+  int fail(const BuildError& e) {
+    std::fprintf(stderr, "vfix run: %s\n", e.message.c_str());
+    return e.kind == BuildError::Kind::kInvalid && o_.script.empty() ? 2 : 1;
+  }
+  double elapsed() const { return std::chrono::duration<double>(Clock::now() - started_).count(); }
+  std::unique_ptr<Generation> make_generation(SceneSpec spec,
+                                              std::unique_ptr<SceneGeneration> scene,
+                                              double t_loop, BuildError* error);
+  void retire(Generation& g);
+  void drain();
+  void note_mode();
+  void reload();
+  void refuse_reload(const std::string& why);
+  bool wait_for_swap(uint64_t id);
+  void print_report(const LoopReport& loop_report);
+
+  plugin::Registry& registry_;
+  SessionOptions o_;
+  Telemetry telemetry_;  // one for the session: each generation's scene writes it
+  std::unique_ptr<SceneDevices> devices_;
+  std::unique_ptr<HapticLoop> loop_;
+  SceneSwitch* switch_ = nullptr;
+  std::unique_ptr<Generation> current_;
+  uint64_t next_id_ = 2;
+  std::atomic<bool> loop_done_{false};
+  Clock::time_point started_ = Clock::now();
+  SourceWatch watch_;
+
+  SceneStats totals_;                        // retired generations' statistics
+  std::map<std::string, uint64_t> fired_;    // retired generations' firings, by rule key
+  SessionReport report_;
+};
+
+std::unique_ptr<Generation> Session::make_generation(SceneSpec spec,
+                                                     std::unique_ptr<SceneGeneration> scene,
+                                                     double t_loop, BuildError* error) {
+  auto g = std::make_unique<Generation>();
+  g->spec = std::move(spec);
+  g->scene = std::move(scene);
+  g->keys = rule_keys(g->spec.rules);
+  std::vector<RuleSpec> rules;
+  for (uint32_t i = 0; i < g->spec.rules.size(); ++i) {
+    // A timer fires once a session: one a reloaded generation finds already
+    // past has fired (or been passed) in the generation before.
+    const auto* timer = std::get_if<TimerEvent>(&g->spec.rules[i].trigger);
+    if (timer != nullptr && t_loop >= 0 && timer->t_s <= t_loop) continue;
+    g->rule_index.push_back(i);
+    rules.push_back(g->spec.rules[i]);
+  }
+  if (rules.empty()) return g;
+  ModeSet* modes = g->scene->modes();
+  if (modes == nullptr) {
+    build_failed(error, BuildError::Kind::kInvalid,
+                 at_origin(rules.front().origin, "a rule needs modes, and the scene has none"));
+    return nullptr;
+  }
+  RuleRunner::Actions actions;
+  HapticLoop* loop = loop_.get();
+  actions.stop = [loop] { loop->request_stop(); };
+  // actions.update stays empty: a spec with an update action never runs
+  // (update_refusal), until issue 7's pipeline is there to give it one.
+  try {
+    g->rules = std::make_unique<RuleRunner>(std::move(rules), *modes, g->scene->models(),
+                                            std::move(actions));
+    g->selection = std::make_unique<BehaviorSelection>(*g->rules, telemetry_);
+  } catch (const std::invalid_argument& e) {
+    build_failed(error, BuildError::Kind::kInvalid, e.what());
+    return nullptr;
+  }
+  return g;
+}
+
+void Session::retire(Generation& g) {
+  if (g.selection) g.selection->stop();
+  accumulate(totals_, g.scene->scene().stats());
+  if (g.rules) {
+    const auto& counts = g.rules->fire_counts();
+    for (std::size_t k = 0; k < counts.size(); ++k) fired_[g.keys[g.rule_index[k]]] += counts[k];
+  }
+  g.scene->host().drain(print_log);
+}
+
+void Session::drain() {
+  devices_->host().drain(print_log);
+  if (current_ && &current_->scene->host() != &devices_->host())
+    current_->scene->host().drain(print_log);
+}
+
+void Session::note_mode() {
+  const ModeSet* m = current_->scene->modes();
+  if (m == nullptr) return;
+  const uint32_t a = m->active();
+  if (a == ModeSet::kNone || a >= m->size()) return;
+  // By name: a reload that keeps the mode is not an entry of another mode.
+  const std::string& name = m->name(a);
+  if (report_.modes_entered.empty() || report_.modes_entered.back().mode != name)
+    report_.modes_entered.push_back({name, elapsed()});
+}
+
+void Session::refuse_reload(const std::string& why) {
+  std::fprintf(stderr, "vfix: %s changed; not reloaded, the running scene continues: %s\n",
+               o_.script.string().c_str(), why.c_str());
+  report_.reloads.push_back({elapsed(), false, 0, why});
+}
+
+bool Session::wait_for_swap(uint64_t id) {
+  // The haptic thread takes the offer at its next tick; a loop that ends
+  // first never does, and the offer is taken back (exactly one of the two
+  // exchanges gets it).
+  while (switch_->running() != id) {
+    if (loop_done_.load(std::memory_order_acquire) && switch_->withdraw()) return false;
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  return true;
+}
+
+void Session::reload() {
+  const std::size_t refusals = registry_.refusals().size();
+  scan_new_dirs(registry_, o_.scanned_dirs, dsl::needed_plugin_dirs(o_.script));
+  print_refusals(registry_, refusals);
+  dsl::CompileResult compiled = dsl::compile_file(o_.script, registry_);
+  if (!compiled.diagnostics.empty()) std::fprintf(stderr, "%s", compiled.render().c_str());
+  if (!compiled.ok()) {
+    // Watch the files the errors are in too: an include being written.
+    std::vector<std::filesystem::path> files = watch_.files();
+    for (const dsl::Diagnostic& d : compiled.diagnostics) {
+      std::error_code ec;
+      const std::filesystem::path p = std::filesystem::absolute(d.file, ec);
+      if (!ec && std::find(files.begin(), files.end(), p) == files.end() &&
+          std::filesystem::exists(p, ec))
+        files.push_back(p);
+    }
+    watch_.reset(std::move(files));
+    std::string first = "the script has errors";
+    for (const dsl::Diagnostic& d : compiled.diagnostics) {
+      if (d.severity != dsl::Severity::kError) continue;
+      first = d.file + ":" + std::to_string(d.line) + ":" + std::to_string(d.column) +
+              ": error: " + d.summary;
+      break;
+    }
+    refuse_reload(first);
+    return;
+  }
+  SceneSpec next = std::move(*compiled.spec);
+  watch_.reset(next.sources);
+  if (auto why = restart_reason(current_->spec, next)) {
+    refuse_reload(*why + "; restart vfix to apply it");
+    return;
+  }
+  if (const std::string why = update_refusal(next); !why.empty()) {
+    refuse_reload(why);
+    return;
+  }
+
+  // Built here, off the haptic thread, while the old generation runs.
+  BuildError error;
+  std::shared_ptr<SceneModels> models = load_models(next, &error);
+  std::unique_ptr<SceneGeneration> scene;
+  if (models)
+    scene = SceneGeneration::build(next, registry_, *devices_, std::move(models), &telemetry_,
+                                   &error);
+  if (!scene) {
+    refuse_reload(error.message);
+    return;
+  }
+  scene->host().drain(print_log);
+
+  // The rules stop for the swap: the old runner reads the old modes, and
+  // the new one must not act before its scene runs. With the thread
+  // stopped this thread may read the telemetry (one reader at a time).
+  if (current_->selection) current_->selection->stop();
+  TelemetrySample last;
+  const double t_loop = telemetry_.latest(last) ? last.t : 0.0;
+  // The mode the operator is in carries over when the new script has it
+  // (a parameter tuned during a scan goes on scanning); else its start mode.
+  if (const ModeSet* old_modes = current_->scene->modes(); old_modes && scene->modes()) {
+    const uint32_t a = old_modes->active();
+    if (a < old_modes->size()) scene->modes()->request(old_modes->name(a));
+  }
+  std::unique_ptr<Generation> gen = make_generation(std::move(next), std::move(scene), t_loop,
+                                                    &error);
+  if (!gen) {
+    if (current_->selection) current_->selection->start();
+    refuse_reload(error.message);
+    return;
+  }
+  gen->id = next_id_++;
+  if (!switch_->offer(gen->scene->scene(), gen->id) || !wait_for_swap(gen->id)) {
+    refuse_reload("the run ended before the new scene could take over");
+    return;
+  }
+  // Acknowledged: the haptic thread runs the new generation and never
+  // touches the old one again. Its statistics and firings go to the
+  // totals; then it is destroyed, here on the main thread.
+  retire(*current_);
+  current_ = std::move(gen);
+  if (current_->selection) current_->selection->start();
+  std::fprintf(stderr, "vfix: %s changed; reloaded (generation %llu)\n",
+               o_.script.string().c_str(), static_cast<unsigned long long>(current_->id));
+  report_.reloads.push_back({elapsed(), true, current_->id, {}});
+}
+
+int Session::run(SceneSpec spec) {
+  if (const std::string why = update_refusal(spec); !why.empty()) {
+    std::fprintf(stderr, "vfix run: %s\n", why.c_str());
+    return 1;
+  }
+  BuildError error;
+  std::optional<BuiltScene> built = build_scene(spec, registry_, &telemetry_, &error);
+  if (!built) return fail(error);
+  devices_ = std::move(built->devices);
+
+  LoopConfig config = o_.loop;
+  config.rate_hz = spec.rate_hz;
+  try {
+    loop_ = std::make_unique<HapticLoop>(config);
+  } catch (const std::exception& e) {
+    return fail(BuildError{BuildError::Kind::kInvalid, e.what()});
+  }
+  const std::vector<std::filesystem::path> sources = spec.sources;
+  current_ = make_generation(std::move(spec), std::move(built->generation), -1, &error);
+  if (!current_) return fail(error);
+  current_->id = 1;
+  if (!devices_->activate(&error)) return fail(error);
+  if (o_.watch) watch_.reset(sources);
+
+  SceneSwitch sw(current_->scene->scene(), current_->id);
+  switch_ = &sw;
+  g_running_loop.store(loop_.get());
+  std::signal(SIGINT, on_interrupt);
+  std::signal(SIGTERM, on_interrupt);
+  LoopReport loop_report;
+  std::string loop_error;
+  started_ = Clock::now();
+  // The loop runs the haptic thread; this one drains the plugins' logs so
+  // that a plugin's message never makes the haptic thread wait.
+  std::thread runner([&] {
+    try {
+      loop_report = loop_->run(sw);
+    } catch (const std::exception& e) {
+      loop_error = e.what();
+    }
+    loop_done_.store(true, std::memory_order_release);
+  });
+  if (current_->selection) current_->selection->start();
+  auto next_poll = Clock::now();
+  while (!loop_done_.load(std::memory_order_acquire)) {
+    drain();
+    note_mode();
+    if (o_.watch && Clock::now() >= next_poll) {
+      next_poll = Clock::now() + std::chrono::milliseconds(250);
+      if (watch_.poll()) reload();
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  runner.join();
+  g_running_loop.store(nullptr);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (current_->selection) current_->selection->stop();
+  note_mode();
+  if (auto why = devices_->deactivate())
+    std::fprintf(stderr, "vfix run: deactivating: %s\n", why->c_str());
+  drain();
+  if (!loop_error.empty()) {
+    std::fprintf(stderr, "vfix run: the loop failed: %s\n", loop_error.c_str());
+    return 1;
+  }
+  print_report(loop_report);
+  return 0;
+}
+
+void Session::print_report(const LoopReport& loop_report) {
+  // The running generation's last figures join the retired ones'.
+  retire(*current_);
+  for (uint32_t i = 0; i < current_->spec.rules.size(); ++i) {
+    const RuleSpec& r = current_->spec.rules[i];
+    report_.rules.push_back({r.origin.text(), rule_text(r), fired_[current_->keys[i]]});
+  }
+  std::vector<RunPlugin> plugins;
+  for (const BuiltPlugin& p : current_->scene->plugins()) {
+    const bool own_name = p.instance != p.role && p.instance != p.plugin;
+    plugins.push_back(RunPlugin{p.role, p.plugin, p.version, own_name ? p.instance : ""});
+  }
+  const TeleopScene& scene = current_->scene->scene();
+  const ModeSet* modes = current_->scene->modes();
+  if (o_.json) {
+    JsonWriter w;
+    w.begin_object();
+    w.key("loop");
+    write_report_json(w, loop_report);
+    w.key("scene");
+    write_scene_json(w, totals_, scene.master_force_limit(), plugins, modes);
+    write_session_json(w, report_);
+    w.end_object();
+    std::printf("%s\n", w.str().c_str());
+  } else {
+    std::printf("%s", format_report_text(loop_report).c_str());
+    std::printf("%s", format_scene_text(totals_, scene.master_force_limit(), plugins, modes).c_str());
+    // A flags run without modes or rules has no session to speak of.
+    if (!report_.script.empty() || !report_.modes_entered.empty() || !report_.rules.empty())
+      std::printf("%s", format_session_text(report_).c_str());
+  }
+}
+
+}  // namespace
+
+std::string update_refusal(const SceneSpec& spec) {
+  for (const RuleSpec& r : spec.rules) {
+    for (const Action& a : r.actions) {
+      if (!std::holds_alternative<UpdateAction>(a)) continue;
+      const std::string where =
+          r.origin.file.empty() ? std::string("command line")
+                                : r.origin.file + ":" + std::to_string(r.origin.line);
+      return where +
+             ": update(...) needs the registration pipeline (issue 7), which this build does "
+             "not have";
+    }
+  }
+  return {};
+}
+
+int run_session(plugin::Registry& registry, SceneSpec spec, SessionOptions options) {
+  Session session(registry, std::move(options));
+  return session.run(std::move(spec));
+}
+
+}  // namespace vfix::cli

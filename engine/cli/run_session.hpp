@@ -1,0 +1,50 @@
+// `vfix run`'s session: a SceneSpec (from a script or the flags) built once,
+// run by the haptic loop with the behaviour-selection thread evaluating its
+// rules, and, with --watch, replaced by a new generation each time the
+// script changes on disk.
+//
+// Threads:
+//   main      builds, starts the loop and the rules, drains the plugins'
+//             logs, samples the active mode, polls the script (--watch),
+//             recompiles and builds a new generation, destroys an old one
+//             once the haptic thread has acknowledged the swap; then
+//             stops everything and prints the report.
+//   runner    calls HapticLoop::run (which owns the haptic thread).
+//   haptic    SceneSwitch -> the current generation's TeleopScene.
+//   behaviour selection  the current generation's RuleRunner, every 10 ms;
+//             stopped around a swap (the runner reads its generation's
+//             ModeSet and models) and restarted with the new one's.
+#pragma once
+
+#include <filesystem>
+#include <vector>
+
+#include "loop/config.hpp"
+#include "plugin/registry.hpp"
+#include "scene/scene_spec.hpp"
+
+namespace vfix::cli {
+
+struct SessionOptions {
+  LoopConfig loop;                 // rate_hz is the spec's
+  std::filesystem::path script;    // empty: the spec came from the command line
+  bool watch = false;              // reload the script when its files change
+  bool json = false;               // the report as JSON
+  // The plugin directories already scanned into the registry, so that a
+  // reloaded script's new `plugins` statements are scanned once.
+  std::vector<std::filesystem::path> scanned_dirs;
+};
+
+// [main] Runs `spec` to its end (the loop's duration, a `stop` rule, SIGINT
+// or SIGTERM) and prints the report on stdout; the exit code: 0 after a
+// run, 1 when the scene could not be built or run, 2 for a command-line
+// scene the plugins refuse (a usage error, as before scripts existed).
+int run_session(plugin::Registry& registry, SceneSpec spec, SessionOptions options);
+
+// The message that refuses `spec` when one of its rules updates a model
+// (issue 7's registration pipeline, not in this build): "FILE:LINE:
+// update(...) needs the registration pipeline (issue 7), which this build
+// does not have"; empty when none does.
+std::string update_refusal(const SceneSpec& spec);
+
+}  // namespace vfix::cli
