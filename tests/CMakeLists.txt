@@ -49,6 +49,7 @@ add_subdirectory(plugins)
 add_subdirectory(sim)
 add_subdirectory(fixtures)
 add_subdirectory(behaviors)
+add_subdirectory(scene)
 add_subdirectory(integration)
 add_subdirectory(conform)
 

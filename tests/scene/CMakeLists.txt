@@ -1,0 +1,22 @@
+# tests: scene building and the run session's pieces
+# The builder on hand-written SceneSpecs (the built plugins, the shipped
+# phantom), the command line's flags as a spec, and a generation swapped in
+# while the real loop runs (TSan runs that one: label concurrency).
+set(_vfix_scene_plugins sim_master sim_slave surface_following curve_following wall
+    position_following model_mediated autonomous_scan)
+
+vfix_add_test(vfix_scene_build_test SOURCES scene_build_test.cpp flags_spec_test.cpp
+  LIBRARIES vfix_cli LABELS scene)
+vfix_add_test(vfix_scene_switch_test SOURCES scene_switch_test.cpp
+  LIBRARIES Threads::Threads LABELS scene concurrency)
+if(TARGET vfix_rtguard)
+  target_link_libraries(vfix_scene_switch_test PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,vfix_rtguard>")
+  set_target_properties(vfix_scene_switch_test PROPERTIES ENABLE_EXPORTS ON)
+endif()
+foreach(t vfix_scene_build_test vfix_scene_switch_test)
+  target_compile_definitions(${t} PRIVATE
+    VFIX_BUILD_PLUGIN_DIR="${VFIX_PLUGIN_OUTPUT_DIR}"
+    VFIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+  target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  add_dependencies(${t} ${_vfix_scene_plugins})
+endforeach()
