@@ -6,8 +6,12 @@ vfix_add_test(vfix_cli_model_test SOURCES cli_model_test.cpp LABELS integration)
 target_compile_definitions(vfix_cli_model_test PRIVATE VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets")
 vfix_add_test(vfix_cli_behavior_test SOURCES cli_behavior_test.cpp LABELS integration behaviors)
 target_compile_definitions(vfix_cli_behavior_test PRIVATE VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets")
+# Scripts: vfix check, vfix run SCRIPT (each example), --watch.
+vfix_add_test(vfix_cli_script_test SOURCES cli_script_test.cpp LABELS integration)
+target_compile_definitions(vfix_cli_script_test PRIVATE VFIX_SCRIPTS="${PROJECT_SOURCE_DIR}/scripts")
 get_property(_bundled GLOBAL PROPERTY VFIX_BUNDLED_PLUGINS)
-foreach(t vfix_cli_test vfix_cli_rate_test vfix_cli_model_test vfix_cli_behavior_test)
+foreach(t vfix_cli_test vfix_cli_rate_test vfix_cli_model_test vfix_cli_behavior_test
+          vfix_cli_script_test)
   target_compile_definitions(${t} PRIVATE VFIX_BINARY="$<TARGET_FILE:vfix>")
   add_dependencies(${t} vfix ${_bundled})
 endforeach()

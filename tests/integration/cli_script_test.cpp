@@ -1,0 +1,178 @@
+// `vfix check SCRIPT` and `vfix run SCRIPT [--watch]` as a user runs them:
+// exit codes, the summary, every example script running, the demo's rules
+// firing, and a script edited (then broken) under a running --watch.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include "run_vfix.hpp"
+
+namespace {
+
+using vfix::test::json_number;
+using vfix::test::Result;
+using vfix::test::run;
+namespace fs = std::filesystem;
+
+const std::string kScripts = VFIX_SCRIPTS;
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void write(const fs::path& p, const std::string& text) {
+  std::ofstream out(p, std::ios::trunc);
+  out << text;
+}
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << "'" << from << "' not in the script";
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+// An example script moved to a scratch directory: its include made absolute,
+// so that the shared phantom (and the assets it names) still resolve.
+fs::path scratch_copy(const std::string& name, const std::string& as) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "vfix-script-test";
+  fs::create_directories(dir);
+  const fs::path out = dir / as;
+  write(out, replaced(read(kScripts + "/" + name), "include \"common/phantom.vfx\"",
+                      "include \"" + kScripts + "/common/phantom.vfx\""));
+  return out;
+}
+
+// The DSL front end is written on another branch; until it is merged this
+// build refuses every script, and these tests have nothing to test.
+bool have_dsl() {
+  static const bool have =
+      run("check " + kScripts + "/demo.vfx").out.find("no DSL front end") == std::string::npos;
+  return have;
+}
+#define REQUIRE_DSL()                                                              \
+  if (!have_dsl()) GTEST_SKIP() << "this build has no DSL front end (engine/dsl)"
+
+TEST(VfixCheck, SummarisesTheDemo) {
+  REQUIRE_DSL();
+  const Result r = run("check " + kScripts + "/demo.vfx");
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* line :
+       {"demo.vfx: ok", "  rate         1000 Hz", "  ramp         0.5 s", "  master       sim_master",
+        "  slave        sim_slave", "  surface      mesh ", "  tissue       mesh ",
+        "  path         curve ", "  on_surface   surface_following", "  on_path      curve_following",
+        "  follow       model_mediated", "      priority", "  scan         autonomous_scan",
+        "    fixtures none", "  start        follow", "on pedal(master, coag) in follow -> scan",
+        "on done(scan) -> follow", "on force(slave) > 3 N -> free"})
+    EXPECT_NE(r.out.find(line), std::string::npos) << "'" << line << "' missing in\n" << r.out;
+}
+
+TEST(VfixCheck, JsonCarriesTheScene) {
+  REQUIRE_DSL();
+  const Result r = run("check --json " + kScripts + "/demo.vfx");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("\"ok\": true"), std::string::npos) << r.out;
+  EXPECT_EQ(json_number(r.out, "rate_hz"), 1000) << r.out;
+  EXPECT_NE(r.out.find("\"start\": \"follow\""), std::string::npos) << r.out;
+}
+
+TEST(VfixCheck, ErrorsExitOneAndAreRendered) {
+  REQUIRE_DSL();
+  const fs::path bad = scratch_copy("model_mediated.vfx", "bad.vfx");
+  write(bad, replaced(read(bad), "model_mediated(", "model_mediatd("));
+  const Result r = run("check " + bad.string());
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("bad.vfx:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("error"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("model_mediatd"), std::string::npos) << r.out;
+  EXPECT_EQ(run("run --no-rt --seconds 0.5 " + bad.string()).code, 1);
+}
+
+TEST(VfixCheck, UsageErrors) {
+  EXPECT_EQ(run("check").code, 2);
+  EXPECT_EQ(run("check a.vfx b.vfx").code, 2);
+  const Result r = run("run " + kScripts + "/demo.vfx --fixture wall");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("a script and --fixture do not mix"), std::string::npos) << r.out;
+  EXPECT_EQ(run("run --watch --fixture wall").code, 2);
+  const Result help = run("help");
+  EXPECT_NE(help.out.find("check"), std::string::npos) << help.out;
+}
+
+TEST(VfixCheck, AnUpdatePassesCheckButRunRefusesIt) {
+  REQUIRE_DSL();
+  const fs::path s = scratch_copy("autonomous_scan.vfx", "update.vfx");
+  write(s, replaced(read(s), "on done(scan) -> stop", "on done(scan) -> update(surface, from: scan) -> stop"));
+  const Result c = run("check " + s.string());
+  EXPECT_EQ(c.code, 0) << c.out;
+  const Result r = run("run --no-rt --seconds 0.5 " + s.string());
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("update.vfx:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(": update(...) needs the registration pipeline (issue 7), which this "
+                       "build does not have"),
+            std::string::npos)
+      << r.out;
+}
+
+class EachScript : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(EachScript, RunsTwoSeconds) {
+  REQUIRE_DSL();
+  const Result r = run(std::string("run --no-rt --json --seconds 2 ") + kScripts + "/" + GetParam());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_GT(json_number(r.out, "ticks"), 1000) << r.out;
+  EXPECT_EQ(json_number(r.out, "outputs_refused"), 0) << r.out;
+  EXPECT_NE(r.out.find("\"script\": "), std::string::npos) << r.out;
+}
+
+INSTANTIATE_TEST_SUITE_P(Examples, EachScript,
+                         ::testing::Values("demo.vfx", "autonomous_scan.vfx", "force_bias.vfx",
+                                           "model_mediated.vfx", "palpation_overlay.vfx",
+                                           "position_following.vfx", "surface_and_curve.vfx"));
+
+// The demo with the operator's pedal at 1 s instead of 6 s: the pedal rule
+// fires once and the scan is entered.
+TEST(VfixRunScript, TheDemosPedalStartsTheScan) {
+  REQUIRE_DSL();
+  const fs::path s = scratch_copy("demo.vfx", "demo-early.vfx");
+  write(s, replaced(read(s), "press_at: 6 s", "press_at: 1 s"));
+  const Result r = run("run --no-rt --seconds 3 " + s.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("on pedal(master, coag) in follow -> scan: fired 1"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("on force(slave) > 3 N -> free: fired 0"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("modes entered    follow at "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(", scan at "), std::string::npos) << r.out;
+}
+
+// --watch: a parameter changed after ~1 s is reloaded; a broken script
+// written after ~2 s is refused with its error printed, the scene running on.
+TEST(VfixRunScript, WatchAppliesAnEditAndRefusesABrokenOne) {
+  REQUIRE_DSL();
+  const fs::path s = scratch_copy("model_mediated.vfx", "watched.vfx");
+  const std::string original = read(s);
+  Result r;
+  std::thread vfix([&] { r = run("run --no-rt --json --watch --seconds 4 " + s.string()); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  write(s, replaced(original, "force: 0.7 N)", "force: 0.5 N)"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  write(s, replaced(original, "model_mediated(", "model_mediatd("));
+  vfix.join();
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(json_number(r.out, "applied"), 1) << r.out;
+  EXPECT_EQ(json_number(r.out, "refused"), 1) << r.out;
+  EXPECT_NE(r.out.find("model_mediatd"), std::string::npos) << "the error, printed:\n" << r.out;
+  EXPECT_NE(r.out.find("reloaded (generation 2)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("not reloaded, the running scene continues"), std::string::npos) << r.out;
+}
+
+}  // namespace
