@@ -389,7 +389,8 @@ void Session::print_report(const LoopReport& loop_report) {
     std::printf("%s\n", w.str().c_str());
   } else {
     std::printf("%s", format_report_text(loop_report).c_str());
-    std::printf("%s", format_scene_text(totals_, scene.master_force_limit(), plugins, modes).c_str());
+    std::printf("%s",
+                format_scene_text(totals_, scene.master_force_limit(), plugins, modes).c_str());
     // A flags run without modes or rules has no session to speak of.
     if (!report_.script.empty() || !report_.modes_entered.empty() || !report_.rules.empty())
       std::printf("%s", format_session_text(report_).c_str());

@@ -139,7 +139,8 @@ std::optional<SceneSpec> spec_from_flags(const Args& args, const plugin::Registr
     if (!t) return std::nullopt;
     const std::string mode = text.substr(text.find('=') + 1);
     bool known = false;
-    for (const Named& n : named) known = known || (n.role == "behavior" && n.entry->desc->name == mode);
+    for (const Named& n : named)
+      known = known || (n.role == "behavior" && n.entry->desc->name == mode);
     if (!known) {
       *error = "--switch '" + text + "': '" + mode + "' is not one of this run's --behavior modes";
       return std::nullopt;

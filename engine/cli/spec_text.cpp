@@ -284,7 +284,8 @@ std::string format_spec_text(const SceneSpec& spec, const plugin::Registry* reg)
 
 void write_spec_json(JsonWriter& w, const SceneSpec& spec, const plugin::Registry*) {
   w.begin_object();
-  w.field("rate_hz", spec.rate_hz).field("ramp_s", spec.ramp_s).field("watchdog_s", spec.watchdog_s);
+  w.field("rate_hz", spec.rate_hz).field("ramp_s", spec.ramp_s);
+  w.field("watchdog_s", spec.watchdog_s);
   w.key("sources").begin_array();
   for (const auto& s : spec.sources) w.value(s.string());
   w.end_array();

@@ -96,7 +96,8 @@ std::unique_ptr<SceneDevices> SceneDevices::open(const SceneSpec& spec,
     auto inst = plugin::DeviceInstance::create(*resolved->entry, resolved->params,
                                                d->models_->host, &why);
     if (!inst) {
-      build_failed(error, BuildError::Kind::kInvalid, at_origin(ds.plugin.origin, who + ": " + why));
+      build_failed(error, BuildError::Kind::kInvalid,
+                   at_origin(ds.plugin.origin, who + ": " + why));
       return nullptr;
     }
     if (!inst->configure(&why)) {

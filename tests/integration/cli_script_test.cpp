@@ -67,12 +67,13 @@ TEST(VfixCheck, SummarisesTheDemo) {
   const Result r = run("check " + kScripts + "/demo.vfx");
   ASSERT_EQ(r.code, 0) << r.out;
   for (const char* line :
-       {"demo.vfx: ok", "  rate         1000 Hz", "  ramp         0.5 s", "  master       sim_master",
-        "  slave        sim_slave", "  surface      mesh ", "  tissue       mesh ",
-        "  path         curve ", "  on_surface   surface_following", "  on_path      curve_following",
-        "  follow       model_mediated", "      priority", "  scan         autonomous_scan",
-        "    fixtures none", "  start        follow", "on pedal(master, coag) in follow -> scan",
-        "on done(scan) -> follow", "on force(slave) > 3 N -> free"})
+       {"demo.vfx: ok", "  rate         1000 Hz", "  ramp         0.5 s",
+        "  master       sim_master", "  slave        sim_slave", "  surface      mesh ",
+        "  tissue       mesh ", "  path         curve ", "  on_surface   surface_following",
+        "  on_path      curve_following", "  follow       model_mediated", "      priority",
+        "  scan         autonomous_scan", "    fixtures none", "  start        follow",
+        "on pedal(master, coag) in follow -> scan", "on done(scan) -> follow",
+        "on force(slave) > 3 N -> free"})
     EXPECT_NE(r.out.find(line), std::string::npos) << "'" << line << "' missing in\n" << r.out;
 }
 
@@ -111,7 +112,8 @@ TEST(VfixCheck, UsageErrors) {
 TEST(VfixCheck, AnUpdatePassesCheckButRunRefusesIt) {
   REQUIRE_DSL();
   const fs::path s = scratch_copy("autonomous_scan.vfx", "update.vfx");
-  write(s, replaced(read(s), "on done(scan) -> stop", "on done(scan) -> update(surface, from: scan) -> stop"));
+  write(s, replaced(read(s), "on done(scan) -> stop",
+                    "on done(scan) -> update(surface, from: scan) -> stop"));
   const Result c = run("check " + s.string());
   EXPECT_EQ(c.code, 0) << c.out;
   const Result r = run("run --no-rt --seconds 0.5 " + s.string());
@@ -127,7 +129,8 @@ class EachScript : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(EachScript, RunsTwoSeconds) {
   REQUIRE_DSL();
-  const Result r = run(std::string("run --no-rt --json --seconds 2 ") + kScripts + "/" + GetParam());
+  const Result r =
+      run(std::string("run --no-rt --json --seconds 2 ") + kScripts + "/" + GetParam());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_GT(json_number(r.out, "ticks"), 1000) << r.out;
   EXPECT_EQ(json_number(r.out, "outputs_refused"), 0) << r.out;
