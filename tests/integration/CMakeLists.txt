@@ -8,10 +8,14 @@ vfix_add_test(vfix_cli_behavior_test SOURCES cli_behavior_test.cpp LABELS integr
 target_compile_definitions(vfix_cli_behavior_test PRIVATE VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets")
 # Scripts: vfix check, vfix run SCRIPT (each example), --watch.
 vfix_add_test(vfix_cli_script_test SOURCES cli_script_test.cpp LABELS integration)
-target_compile_definitions(vfix_cli_script_test PRIVATE VFIX_SCRIPTS="${PROJECT_SOURCE_DIR}/scripts")
+# The reload under a running scene: TSan runs it (the vfix it builds).
+vfix_add_test(vfix_cli_watch_test SOURCES cli_watch_test.cpp LABELS integration concurrency)
+foreach(t vfix_cli_script_test vfix_cli_watch_test)
+  target_compile_definitions(${t} PRIVATE VFIX_SCRIPTS="${PROJECT_SOURCE_DIR}/scripts")
+endforeach()
 get_property(_bundled GLOBAL PROPERTY VFIX_BUNDLED_PLUGINS)
 foreach(t vfix_cli_test vfix_cli_rate_test vfix_cli_model_test vfix_cli_behavior_test
-          vfix_cli_script_test)
+          vfix_cli_script_test vfix_cli_watch_test)
   target_compile_definitions(${t} PRIVATE VFIX_BINARY="$<TARGET_FILE:vfix>")
   add_dependencies(${t} vfix ${_bundled})
 endforeach()

@@ -1,66 +1,17 @@
-// `vfix check SCRIPT` and `vfix run SCRIPT [--watch]` as a user runs them:
-// exit codes, the summary, every example script running, the demo's rules
-// firing, and a script edited (then broken) under a running --watch.
+// `vfix check SCRIPT` and `vfix run SCRIPT` as a user runs them: exit codes,
+// the summary, every example script running, the demo's rules firing
+// (--watch: cli_watch_test.cpp).
 #include <gtest/gtest.h>
 
-#include <chrono>
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
-#include <thread>
 
 #include "run_vfix.hpp"
+#include "script_files.hpp"
 
 namespace {
 
-using vfix::test::json_number;
-using vfix::test::Result;
-using vfix::test::run;
-namespace fs = std::filesystem;
-
-const std::string kScripts = VFIX_SCRIPTS;
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void write(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::trunc);
-  out << text;
-}
-
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const auto at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << "'" << from << "' not in the script";
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
-}
-
-// An example script moved to a scratch directory: its include made absolute,
-// so that the shared phantom (and the assets it names) still resolve.
-fs::path scratch_copy(const std::string& name, const std::string& as) {
-  const fs::path dir = fs::path(::testing::TempDir()) / "vfix-script-test";
-  fs::create_directories(dir);
-  const fs::path out = dir / as;
-  write(out, replaced(read(kScripts + "/" + name), "include \"common/phantom.vfx\"",
-                      "include \"" + kScripts + "/common/phantom.vfx\""));
-  return out;
-}
-
-// The DSL front end is written on another branch; until it is merged this
-// build refuses every script, and these tests have nothing to test.
-bool have_dsl() {
-  static const bool have =
-      run("check " + kScripts + "/demo.vfx").out.find("no DSL front end") == std::string::npos;
-  return have;
-}
-#define REQUIRE_DSL()                                                              \
-  if (!have_dsl()) GTEST_SKIP() << "this build has no DSL front end (engine/dsl)"
+using namespace vfix::test;
 
 TEST(VfixCheck, SummarisesTheDemo) {
   REQUIRE_DSL();
@@ -155,27 +106,6 @@ TEST(VfixRunScript, TheDemosPedalStartsTheScan) {
   EXPECT_NE(r.out.find("on force(slave) > 3 N -> free: fired 0"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("modes entered    follow at "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(", scan at "), std::string::npos) << r.out;
-}
-
-// --watch: a parameter changed after ~1 s is reloaded; a broken script
-// written after ~2 s is refused with its error printed, the scene running on.
-TEST(VfixRunScript, WatchAppliesAnEditAndRefusesABrokenOne) {
-  REQUIRE_DSL();
-  const fs::path s = scratch_copy("model_mediated.vfx", "watched.vfx");
-  const std::string original = read(s);
-  Result r;
-  std::thread vfix([&] { r = run("run --no-rt --json --watch --seconds 4 " + s.string()); });
-  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
-  write(s, replaced(original, "force: 0.7 N)", "force: 0.5 N)"));
-  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
-  write(s, replaced(original, "model_mediated(", "model_mediatd("));
-  vfix.join();
-  ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_EQ(json_number(r.out, "applied"), 1) << r.out;
-  EXPECT_EQ(json_number(r.out, "refused"), 1) << r.out;
-  EXPECT_NE(r.out.find("model_mediatd"), std::string::npos) << "the error, printed:\n" << r.out;
-  EXPECT_NE(r.out.find("reloaded (generation 2)"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("not reloaded, the running scene continues"), std::string::npos) << r.out;
 }
 
 }  // namespace
