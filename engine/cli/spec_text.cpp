@@ -155,6 +155,14 @@ void node_tree(const SceneSpec& spec, uint32_t i, const std::string& indent, std
   for (uint32_t c : n.children) node_tree(spec, c, indent + "  ", out, depth + 1);
 }
 
+// "mm" for a file in millimetres; "0.0254 m per unit" for anything unnamed.
+std::string length_unit(double metres_per_unit) {
+  if (metres_per_unit == 1) return "units m";
+  if (metres_per_unit == 1e-2) return "units cm";
+  if (metres_per_unit == 1e-3) return "units mm";
+  return quantity(metres_per_unit, "m") + " per unit";
+}
+
 const char* fit_name(model::CurveFit f) {
   switch (f) {
     case model::CurveFit::kPolyline: return "polyline";
@@ -244,8 +252,7 @@ std::string format_spec_text(const SceneSpec& spec, const plugin::Registry* reg)
   if (!spec.curves.empty()) out += "curves\n";
   for (const CurveSpec& c : spec.curves) {
     out += "  " + pad(c.name, w) + "curve " + c.source.path.string() + ", " +
-           quantity(c.source.metres_per_unit, "m") + " per unit, fit " +
-           fit_name(c.source.fit);
+           length_unit(c.source.metres_per_unit) + ", fit " + fit_name(c.source.fit);
     if (c.source.fit == model::CurveFit::kBernstein)
       out += " of order " + std::to_string(c.source.bernstein_order);
     out += c.source.on_surface.empty() ? ", free" : ", on " + c.source.on_surface;
