@@ -1,5 +1,5 @@
 // The scene half of `vfix run`'s report: which plugins ran and what the
-// scene measured (forces, watchdog, device errors).
+// scene measured (forces, watchdog, device errors). [main]
 #pragma once
 
 #include <string>

@@ -6,6 +6,7 @@ set(_vfix_scene_plugins sim_master sim_slave surface_following curve_following w
     position_following model_mediated autonomous_scan)
 
 vfix_add_test(vfix_scene_build_test SOURCES scene_build_test.cpp flags_spec_test.cpp
+  switch_protocol_test.cpp source_watch_test.cpp
   LIBRARIES vfix_cli LABELS scene)
 vfix_add_test(vfix_scene_switch_test SOURCES scene_switch_test.cpp
   LIBRARIES Threads::Threads LABELS scene concurrency)
