@@ -156,7 +156,7 @@ std::unique_ptr<Generation> Session::make_generation(SceneSpec spec,
     g->rules = std::make_unique<RuleRunner>(std::move(rules), *modes, g->scene->models(),
                                             std::move(actions));
     g->selection = std::make_unique<BehaviorSelection>(*g->rules, telemetry_);
-  } catch (const std::invalid_argument& e) {
+  } catch (const std::exception& e) {  // invalid_argument: a name that does not resolve
     build_failed(error, BuildError::Kind::kInvalid, e.what());
     return nullptr;
   }
