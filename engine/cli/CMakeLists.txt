@@ -3,22 +3,6 @@
 file(GLOB _cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM _cli_sources ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 
-# TEMPORARY: until the DSL front end (branch wt-dsl) is merged, engine/dsl/
-# defines no compile_file; a stand-in that refuses every script keeps the
-# command linkable. Found by content, so it drops out by itself on the merge.
-set(_vfix_have_dsl FALSE)
-file(GLOB _dsl_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/engine/dsl/*.cpp)
-foreach(_f IN LISTS _dsl_sources)
-  file(STRINGS ${_f} _hit REGEX "CompileResult compile_file\\(")
-  if(_hit)
-    set(_vfix_have_dsl TRUE)
-  endif()
-endforeach()
-if(NOT _vfix_have_dsl)
-  message(STATUS "vfix: engine/dsl has no compile_file yet: `vfix run/check SCRIPT` refuse scripts")
-  list(APPEND _cli_sources ${CMAKE_CURRENT_SOURCE_DIR}/pending/dsl_bridge.cpp)
-endif()
-
 add_library(vfix_cli STATIC ${_cli_sources})
 target_link_libraries(vfix_cli PUBLIC vfix_engine)
 

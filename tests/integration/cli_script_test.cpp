@@ -14,7 +14,6 @@ namespace {
 using namespace vfix::test;
 
 TEST(VfixCheck, SummarisesTheDemo) {
-  REQUIRE_DSL();
   const Result r = run("check " + kScripts + "/demo.vfx");
   ASSERT_EQ(r.code, 0) << r.out;
   for (const char* line :
@@ -29,7 +28,6 @@ TEST(VfixCheck, SummarisesTheDemo) {
 }
 
 TEST(VfixCheck, JsonCarriesTheScene) {
-  REQUIRE_DSL();
   const Result r = run("check --json " + kScripts + "/demo.vfx");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("\"ok\": true"), std::string::npos) << r.out;
@@ -38,7 +36,6 @@ TEST(VfixCheck, JsonCarriesTheScene) {
 }
 
 TEST(VfixCheck, ErrorsExitOneAndAreRendered) {
-  REQUIRE_DSL();
   const fs::path bad = scratch_copy("model_mediated.vfx", "bad.vfx");
   write(bad, replaced(read(bad), "model_mediated(", "model_mediatd("));
   const Result r = run("check " + bad.string());
@@ -61,7 +58,6 @@ TEST(VfixCheck, UsageErrors) {
 }
 
 TEST(VfixCheck, AnUpdatePassesCheckButRunRefusesIt) {
-  REQUIRE_DSL();
   const fs::path s = scratch_copy("autonomous_scan.vfx", "update.vfx");
   write(s, replaced(read(s), "on done(scan) -> stop",
                     "on done(scan) -> update(surface, from: scan) -> stop"));
@@ -79,7 +75,6 @@ TEST(VfixCheck, AnUpdatePassesCheckButRunRefusesIt) {
 class EachScript : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(EachScript, RunsTwoSeconds) {
-  REQUIRE_DSL();
   const Result r =
       run(std::string("run --no-rt --json --seconds 2 ") + kScripts + "/" + GetParam());
   ASSERT_EQ(r.code, 0) << r.out;
@@ -96,7 +91,6 @@ INSTANTIATE_TEST_SUITE_P(Examples, EachScript,
 // The demo with the operator's pedal at 1 s instead of 6 s: the pedal rule
 // fires once and the scan is entered.
 TEST(VfixRunScript, TheDemosPedalStartsTheScan) {
-  REQUIRE_DSL();
   const fs::path s = scratch_copy("demo.vfx", "demo-early.vfx");
   write(s, replaced(read(s), "press_at: 6 s", "press_at: 1 s"));
   const Result r = run("run --no-rt --seconds 3 " + s.string());

@@ -20,7 +20,6 @@ using namespace vfix::test;
 // --watch: a parameter changed after ~1 s is reloaded; a broken script
 // written after ~2 s is refused with its error printed, the scene running on.
 TEST(VfixRunScript, WatchAppliesAnEditAndRefusesABrokenOne) {
-  REQUIRE_DSL();
   const fs::path s = scratch_copy("model_mediated.vfx", "watched.vfx");
   const std::string original = read(s);
   Result r;

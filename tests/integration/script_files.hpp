@@ -1,5 +1,5 @@
 // Example scripts in a scratch directory, for the tests of `vfix check` and
-// `vfix run SCRIPT`, and whether this build has the DSL front end at all.
+// `vfix run SCRIPT`.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -50,15 +50,5 @@ inline fs::path scratch_copy(const std::string& name, const std::string& as) {
                       "include \"" + kScripts + "/common/phantom.vfx\""));
   return out;
 }
-
-// The DSL front end is written on another branch; until it is merged this
-// build refuses every script, and these tests have nothing to test.
-inline bool have_dsl() {
-  static const bool have =
-      run("check " + kScripts + "/demo.vfx").out.find("no DSL front end") == std::string::npos;
-  return have;
-}
-#define REQUIRE_DSL() \
-  if (!::vfix::test::have_dsl()) GTEST_SKIP() << "this build has no DSL front end (engine/dsl)"
 
 }  // namespace vfix::test
