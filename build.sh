@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # vfix's one entry point for people and CI.
-#   ./build.sh demo   build (Release) and run the default simulated scene for 12 s
+#   ./build.sh demo   build (Release) and run the default simulated scene (scripts/demo.vfx)
 #   ./build.sh test   build and run the whole test suite (Release, then the
 #                     ASan+UBSan preset, then the TSan preset on the concurrency tests)
 #   ./build.sh deps   only install the Debian packages that are missing
@@ -45,25 +45,12 @@ case "$cmd" in
   demo)
     ensure_packages
     build release
-    # The default scene, the paper's model-mediated telemanipulation: the
-    # operator strokes across the ablation path on the a-priori phantom;
-    # curve following (which carries surface following in its normal axis,
-    # as the paper's Fig. 6) holds the tool on the path within 2 mm of it,
-    # surface following elsewhere. The slave follows in hybrid motion/force
-    # control at 0.7 N on the "real" tissue: the phantom deformed by the
-    # simulator's known deformation (docs/simulator.md), a few mm off the
-    # model the master feels. After 6 s the slave scans a raster on its own.
-    exec build/release/bin/vfix run --seconds 12 \
-      --model surface=assets/phantom.stl,units=mm \
-      --curve curve=assets/ablation-path.csv,units=mm,on=surface \
-      --model tissue=assets/phantom-deformed.ply,units=mm \
-      --fixture curve_following --fixture surface_following --combine priority \
-      --behavior model_mediated --behavior autonomous_scan --switch 6=autonomous_scan \
-      --set model_mediated.surface=surface --set autonomous_scan.surface=surface \
-      --set autonomous_scan.width=4mm --set autonomous_scan.height=2mm \
-      --set sim_master.trajectory=line --set "sim_master.point_a=(10,31,13.5)mm" \
-      --set "sim_master.point_b=(50,29,13.5)mm" --set sim_master.period=8s \
-      --set "sim_slave.initial_position=(10,31,20)mm" --set sim_slave.environment=tissue
+    # The default scene, scripts/demo.vfx: the paper's model-mediated
+    # telemanipulation on simulated devices (curve following on the ablation
+    # path, surface following elsewhere, the slave at 0.7 N on the deformed
+    # tissue), the coag pedal at 4 s starting an autonomous scan, back to
+    # the operator when it is done; it stops itself at 18 s.
+    exec build/release/bin/vfix run scripts/demo.vfx
     ;;
   test)
     ensure_packages

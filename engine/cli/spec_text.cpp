@@ -48,13 +48,15 @@ std::string trigger_text(const Trigger& t) {
   return std::visit(
       Overloaded{
           [](const ButtonEvent& e) {
+            // As the script would write it: pedal("coag") for a named bit of
+            // the master, button(device, bit) otherwise.
             const char* name = e.bit < 32 ? button_name(e.bit) : nullptr;
-            return "pedal(" + e.device + ", " +
-                   (name != nullptr ? std::string(name) : "button " + std::to_string(e.bit)) +
-                   ")";
+            if (name != nullptr && e.device == "master")
+              return "pedal(\"" + std::string(name) + "\")";
+            return "button(" + e.device + ", " + std::to_string(e.bit) + ")";
           },
           [](const DoneEvent& e) { return "done(" + e.mode + ")"; },
-          [](const TimerEvent& e) { return "time " + quantity(e.t_s, "s"); },
+          [](const TimerEvent& e) { return "timer(" + quantity(e.t_s, "s") + ")"; },
           [](const Condition& c) {
             std::string q;
             const char* unit = "";

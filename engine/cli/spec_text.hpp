@@ -15,7 +15,7 @@
 namespace vfix::cli {
 
 // "on pedal(master, coag) in follow -> scan", "on force(slave) > 3 N -> free",
-// "on time 6 s -> autonomous_scan", "on done(scan) -> update(surface, path,
+// "on timer(6 s) -> autonomous_scan", "on done(scan) -> update(surface, path,
 // from: scan) -> follow".
 std::string rule_text(const RuleSpec& rule);
 

@@ -22,8 +22,8 @@ TEST(VfixCheck, SummarisesTheDemo) {
         "  tissue       mesh ", "  path         curve ", "  on_surface   surface_following",
         "  on_path      curve_following", "  follow       model_mediated", "      priority",
         "  scan         autonomous_scan", "    fixtures none", "  start        follow",
-        "on pedal(master, coag) in follow -> scan", "on done(scan) -> follow",
-        "on force(slave) > 3 N -> free"})
+        "on pedal(\"coag\") in follow -> scan", "on done(scan) -> follow",
+        "on force(slave) > 5 N -> free", "on timer(18 s) -> stop"})
     EXPECT_NE(r.out.find(line), std::string::npos) << "'" << line << "' missing in\n" << r.out;
 }
 
@@ -88,16 +88,17 @@ INSTANTIATE_TEST_SUITE_P(Examples, EachScript,
                                            "model_mediated.vfx", "palpation_overlay.vfx",
                                            "position_following.vfx", "surface_and_curve.vfx"));
 
-// The demo with the operator's pedal at 0.5 s instead of 6 s: the pedal rule
-// fires once and the scan is entered. The 3 N safety net is not asserted:
-// with the loop skipping deadlines on a loaded machine, the slave's measured
-// force has passed 3 N within 2 s of model-mediated telemanipulation.
+// The demo with the operator's pedal at 0.5 s instead of 4 s: the pedal rule
+// fires once and the scan is entered. The 5 N safety net is not asserted:
+// on a machine loaded enough for the loop to skip deadlines, the slave's
+// measured force has passed 5 N (6.9 N seen) within 2 s of model-mediated
+// telemanipulation, where it peaks at 3.5 N on a quiet one.
 TEST(VfixRunScript, TheDemosPedalStartsTheScan) {
   const fs::path s = scratch_copy("demo.vfx", "demo-early.vfx");
-  write(s, replaced(read(s), "press_at: 6 s", "press_at: 0.5 s"));
+  write(s, replaced(read(s), "press_at: 4 s", "press_at: 0.5 s"));
   const Result r = run("run --no-rt --seconds 3 " + s.string());
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("on pedal(master, coag) in follow -> scan: fired 1"), std::string::npos)
+  EXPECT_NE(r.out.find("on pedal(\"coag\") in follow -> scan: fired 1"), std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("modes entered    follow at "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(", scan at "), std::string::npos) << r.out;
