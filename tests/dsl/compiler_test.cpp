@@ -50,7 +50,7 @@ TEST(Compiler, Demo) {
   EXPECT_EQ(s.slave->plugin.plugin, "sim_slave");
   EXPECT_EQ(param(s.slave->plugin, "environment")->text, "tissue");
   EXPECT_EQ(s.master->plugin.origin.text(),
-            (test::source_dir() / "scripts/demo.vfx").string() + ":18:17");
+            (test::source_dir() / "scripts/demo.vfx").string() + ":19:17");
 
   // Three models: two surfaces, one curve on the first.
   ASSERT_EQ(s.surfaces.size(), 2u);
@@ -99,8 +99,8 @@ TEST(Compiler, Demo) {
   EXPECT_FALSE(s.modes[2].fixtures.has_value());
   EXPECT_EQ(s.start_mode, "follow");
 
-  // Three rules.
-  ASSERT_EQ(s.rules.size(), 3u);
+  // Four rules.
+  ASSERT_EQ(s.rules.size(), 4u);
   const auto* pedal = std::get_if<ButtonEvent>(&s.rules[0].trigger);
   ASSERT_NE(pedal, nullptr);
   EXPECT_EQ(pedal->device, "master");
@@ -120,9 +120,15 @@ TEST(Compiler, Demo) {
   EXPECT_EQ(cond->quantity, Quantity::kForce);
   EXPECT_EQ(cond->device, "slave");
   EXPECT_EQ(cond->compare, Compare::kGreater);
-  EXPECT_DOUBLE_EQ(cond->threshold, 3);
+  EXPECT_DOUBLE_EQ(cond->threshold, 5);
   EXPECT_EQ(std::get<SwitchAction>(s.rules[2].actions[0]).mode, "free");
-  EXPECT_EQ(s.rules[2].origin.line, 35u);
+  EXPECT_EQ(s.rules[2].origin.line, 39u);
+
+  const auto* timer = std::get_if<TimerEvent>(&s.rules[3].trigger);
+  ASSERT_NE(timer, nullptr);
+  EXPECT_DOUBLE_EQ(timer->t_s, 18);
+  ASSERT_EQ(s.rules[3].actions.size(), 1u);
+  EXPECT_TRUE(std::holds_alternative<StopAction>(s.rules[3].actions[0]));
 
   // The files read: the script and its include.
   ASSERT_EQ(s.sources.size(), 2u);
