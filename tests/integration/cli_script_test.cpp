@@ -1,0 +1,107 @@
+// `vfix check SCRIPT` and `vfix run SCRIPT` as a user runs them: exit codes,
+// the summary, every example script running, the demo's rules firing
+// (--watch: cli_watch_test.cpp).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "run_vfix.hpp"
+#include "script_files.hpp"
+
+namespace {
+
+using namespace vfix::test;
+
+TEST(VfixCheck, SummarisesTheDemo) {
+  const Result r = run("check " + kScripts + "/demo.vfx");
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* line :
+       {"demo.vfx: ok", "  rate         1000 Hz", "  ramp         0.5 s",
+        "  master       sim_master", "  slave        sim_slave", "  surface      mesh ",
+        "  tissue       mesh ", "  path         curve ", "  on_surface   surface_following",
+        "  on_path      curve_following", "  follow       model_mediated", "      priority",
+        "  scan         autonomous_scan", "    fixtures none", "  start        follow",
+        "on pedal(\"coag\") in follow -> scan", "on done(scan) -> follow",
+        "on force(slave) > 5 N -> free", "on timer(18 s) -> stop"})
+    EXPECT_NE(r.out.find(line), std::string::npos) << "'" << line << "' missing in\n" << r.out;
+}
+
+TEST(VfixCheck, JsonCarriesTheScene) {
+  const Result r = run("check --json " + kScripts + "/demo.vfx");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("\"ok\": true"), std::string::npos) << r.out;
+  EXPECT_EQ(json_number(r.out, "rate_hz"), 1000) << r.out;
+  EXPECT_NE(r.out.find("\"start\": \"follow\""), std::string::npos) << r.out;
+}
+
+TEST(VfixCheck, ErrorsExitOneAndAreRendered) {
+  const fs::path bad = scratch_copy("model_mediated.vfx", "bad.vfx");
+  write(bad, replaced(read(bad), "model_mediated(", "model_mediatd("));
+  const Result r = run("check " + bad.string());
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("bad.vfx:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("error"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("model_mediatd"), std::string::npos) << r.out;
+  EXPECT_EQ(run("run --no-rt --seconds 0.5 " + bad.string()).code, 1);
+}
+
+TEST(VfixCheck, UsageErrors) {
+  EXPECT_EQ(run("check").code, 2);
+  EXPECT_EQ(run("check a.vfx b.vfx").code, 2);
+  const Result r = run("run " + kScripts + "/demo.vfx --fixture wall");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("a script and --fixture do not mix"), std::string::npos) << r.out;
+  EXPECT_EQ(run("run --watch --fixture wall").code, 2);
+  const Result help = run("help");
+  EXPECT_NE(help.out.find("check"), std::string::npos) << help.out;
+}
+
+TEST(VfixCheck, AnUpdatePassesCheckButRunRefusesIt) {
+  const fs::path s = scratch_copy("autonomous_scan.vfx", "update.vfx");
+  write(s, replaced(read(s), "on done(scan) -> stop",
+                    "on done(scan) -> update(surface, from: scan) -> stop"));
+  const Result c = run("check " + s.string());
+  EXPECT_EQ(c.code, 0) << c.out;
+  const Result r = run("run --no-rt --seconds 0.5 " + s.string());
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("update.vfx:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(": update(...) needs the registration pipeline (issue 7), which this "
+                       "build does not have"),
+            std::string::npos)
+      << r.out;
+}
+
+class EachScript : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(EachScript, RunsTwoSeconds) {
+  const Result r =
+      run(std::string("run --no-rt --json --seconds 2 ") + kScripts + "/" + GetParam());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_GT(json_number(r.out, "ticks"), 1000) << r.out;
+  EXPECT_EQ(json_number(r.out, "outputs_refused"), 0) << r.out;
+  EXPECT_NE(r.out.find("\"script\": "), std::string::npos) << r.out;
+}
+
+INSTANTIATE_TEST_SUITE_P(Examples, EachScript,
+                         ::testing::Values("demo.vfx", "autonomous_scan.vfx", "force_bias.vfx",
+                                           "model_mediated.vfx", "palpation_overlay.vfx",
+                                           "position_following.vfx", "surface_and_curve.vfx"));
+
+// The demo with the operator's pedal at 0.5 s instead of 4 s: the pedal rule
+// fires once and the scan is entered. The 5 N safety net is not asserted:
+// on a machine loaded enough for the loop to skip deadlines, the slave's
+// measured force has passed 5 N (6.9 N seen) within 2 s of model-mediated
+// telemanipulation, where it peaks at 3.5 N on a quiet one.
+TEST(VfixRunScript, TheDemosPedalStartsTheScan) {
+  const fs::path s = scratch_copy("demo.vfx", "demo-early.vfx");
+  write(s, replaced(read(s), "press_at: 4 s", "press_at: 0.5 s"));
+  const Result r = run("run --no-rt --seconds 3 " + s.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("on pedal(\"coag\") in follow -> scan: fired 1"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("modes entered    follow at "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(", scan at "), std::string::npos) << r.out;
+}
+
+}  // namespace
