@@ -1,9 +1,6 @@
 // What scripts compile to: the SceneSpec's fields.
 #include <gtest/gtest.h>
 
-#include <regex>
-
-#include "plugin/params.hpp"
 #include "scene/scene_spec.hpp"
 #include "support.hpp"
 
@@ -18,19 +15,9 @@ const ParamValue* param(const PluginSpec& p, std::string_view name) {
   return nullptr;
 }
 
-// demo.vfx as it is, or without sim_master's press_* parameters while the
-// bundled sim_master does not have them yet (they are being added).
-std::string demo_text() {
-  std::string text = test::read_file(test::source_dir() / "scripts/demo.vfx");
-  const plugin::PluginEntry* m = test::bundled_plugins().find(VFIX_KIND_DEVICE, "sim_master");
-  if (m != nullptr && !plugin::ParamSet(*m->desc).index_of("press_button"))
-    // Lines stay where they are (a trailing comma is allowed).
-    text = std::regex_replace(text, std::regex(R"(press_(button|at|for):[^,)]*(,[ \t]*)?)"), "");
-  return text;
-}
-
 TEST(Compiler, Demo) {
-  const CompileResult r = test::compile(demo_text(), "demo.vfx");
+  const CompileResult r =
+      test::compile(test::read_file(test::source_dir() / "scripts/demo.vfx"), "demo.vfx");
   ASSERT_TRUE(r.ok()) << r.render();
   EXPECT_TRUE(r.diagnostics.empty()) << r.render();
   const SceneSpec& s = *r.spec;
@@ -47,6 +34,8 @@ TEST(Compiler, Demo) {
   EXPECT_EQ(param(s.master->plugin, "trajectory")->text, "line");
   EXPECT_DOUBLE_EQ(param(s.master->plugin, "point_a")->vec[1], 0.031);
   EXPECT_DOUBLE_EQ(param(s.master->plugin, "period")->number, 8);
+  EXPECT_DOUBLE_EQ(param(s.master->plugin, "press_button")->number, 1);
+  EXPECT_DOUBLE_EQ(param(s.master->plugin, "press_at")->number, 4);
   EXPECT_EQ(s.slave->plugin.plugin, "sim_slave");
   EXPECT_EQ(param(s.slave->plugin, "environment")->text, "tissue");
   EXPECT_EQ(s.master->plugin.origin.text(),

@@ -16,25 +16,11 @@ std::vector<std::string> scripts() {
   return names;
 }
 
-// sim_master's press_button, press_at and press_for are being added to the
-// plugin (issue 6): until they are, a script may fail on them alone.
-bool only_pending_press_params(const CompileResult& r) {
-  bool any = false;
-  for (const Diagnostic& d : r.diagnostics) {
-    if (d.severity != Severity::kError) continue;
-    if (d.summary.rfind("sim_master has no parameter 'press_", 0) != 0) return false;
-    any = true;
-  }
-  return any;
-}
-
 class Scripts : public testing::TestWithParam<std::string> {};
 
 TEST_P(Scripts, CompileWithoutErrors) {
   test::ScopedCwd cwd(test::source_dir());
   const CompileResult r = compile_file("scripts/" + GetParam() + ".vfx", test::bundled_plugins());
-  if (!r.ok() && only_pending_press_params(r))
-    GTEST_SKIP() << "sim_master has no press_button/press_at/press_for yet:\n" << r.render();
   EXPECT_TRUE(r.ok()) << r.render();
   EXPECT_EQ(r.error_count, 0u) << r.render();
 }
