@@ -107,6 +107,7 @@ int cmd_run(int argc, char** argv) {
   session.scanned_dirs =
       load_plugins(registry, args->values("plugins"), dsl::needed_plugin_dirs(script));
   print_refusals(registry);
+  session.compiled_at = std::filesystem::file_time_type::clock::now();
   dsl::CompileResult compiled = dsl::compile_file(script, registry);
   // Warnings too go to stderr, and the run goes on.
   if (!compiled.diagnostics.empty()) std::fprintf(stderr, "%s", compiled.render().c_str());

@@ -211,6 +211,7 @@ void Session::reload() {
   const std::size_t refusals = registry_.refusals().size();
   scan_new_dirs(registry_, o_.scanned_dirs, dsl::needed_plugin_dirs(o_.script));
   print_refusals(registry_, refusals);
+  const auto read_at = std::filesystem::file_time_type::clock::now();
   dsl::CompileResult compiled = dsl::compile_file(o_.script, registry_);
   if (!compiled.diagnostics.empty()) std::fprintf(stderr, "%s", compiled.render().c_str());
   if (!compiled.ok()) {
@@ -223,7 +224,7 @@ void Session::reload() {
           std::filesystem::exists(p, ec))
         files.push_back(p);
     }
-    watch_.reset(std::move(files));
+    watch_.reset(std::move(files), read_at);
     std::string first = "the script has errors";
     for (const dsl::Diagnostic& d : compiled.diagnostics) {
       if (d.severity != dsl::Severity::kError) continue;
@@ -235,7 +236,7 @@ void Session::reload() {
     return;
   }
   SceneSpec next = std::move(*compiled.spec);
-  watch_.reset(next.sources);
+  watch_.reset(next.sources, read_at);
   if (auto why = restart_reason(current_->spec, next)) {
     refuse_reload(*why + "; restart vfix to apply it");
     return;
@@ -315,7 +316,11 @@ int Session::run(SceneSpec spec) {
   if (!current_) return fail(error);
   current_->id = 1;
   if (!devices_->activate(&error)) return fail(error);
-  if (o_.watch) watch_.reset(sources);
+  if (o_.watch) {
+    watch_.reset(sources, o_.compiled_at);
+    std::fprintf(stderr, "vfix: watching %zu file%s of %s for changes\n", sources.size(),
+                 sources.size() == 1 ? "" : "s", o_.script.string().c_str());
+  }
 
   SceneSwitch sw(current_->scene->scene(), current_->id);
   switch_ = &sw;

@@ -17,6 +17,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <vector>
 
 #include "loop/config.hpp"
@@ -30,6 +31,8 @@ struct SessionOptions {
   std::filesystem::path script;    // empty: the spec came from the command line
   bool watch = false;              // reload the script when its files change
   bool json = false;               // the report as JSON
+  // When the script's compile began: files written since are reloaded.
+  std::optional<std::filesystem::file_time_type> compiled_at;
   // The plugin directories already scanned into the registry, so that a
   // reloaded script's new `plugins` statements are scanned once.
   std::vector<std::filesystem::path> scanned_dirs;

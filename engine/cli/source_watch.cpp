@@ -2,10 +2,14 @@
 
 namespace vfix::cli {
 
-void SourceWatch::reset(std::vector<std::filesystem::path> files) {
+void SourceWatch::reset(std::vector<std::filesystem::path> files,
+                        std::optional<std::filesystem::file_time_type> read_at) {
   files_ = std::move(files);
   seen_ = stamps();
   settling_.reset();
+  if (!read_at) return;
+  for (Stamp& s : seen_)
+    if (s.exists && s.mtime >= *read_at) s = Stamp{};  // not seen: the next polls report it
 }
 
 std::vector<SourceWatch::Stamp> SourceWatch::stamps() const {

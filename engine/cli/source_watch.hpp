@@ -18,9 +18,13 @@ namespace vfix::cli {
 class SourceWatch {
  public:
   SourceWatch() = default;
-  // Watch `files`, taking their present state as seen.
+  // Watch `files`, taking their present state as seen; but a file written
+  // at or after `read_at` (when the compile that listed them began) counts
+  // as changed, so that an edit made while the script was being compiled
+  // and built is not lost.
   explicit SourceWatch(std::vector<std::filesystem::path> files) { reset(std::move(files)); }
-  void reset(std::vector<std::filesystem::path> files);
+  void reset(std::vector<std::filesystem::path> files,
+             std::optional<std::filesystem::file_time_type> read_at = std::nullopt);
 
   // One poll: true when the files differ from what was last seen and did not
   // change since the previous poll; what they are now is then "seen".

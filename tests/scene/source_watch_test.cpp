@@ -2,6 +2,7 @@
 // after it has held still for one poll.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -44,6 +45,33 @@ TEST(SourceWatch, AChangeIsReportedOnceItHoldsStill) {
   write(a, "rate 1 kHz\n");
   EXPECT_FALSE(watch.poll());
   EXPECT_TRUE(watch.poll());
+  fs::remove_all(dir);
+}
+
+// An edit made after the compile began (while the scene was being built,
+// before the watch was set up) is not taken as already seen.
+TEST(SourceWatch, AnEditDuringTheCompileIsReported) {
+  const fs::path dir =
+      fs::path(::testing::TempDir()) / ("vfix-watch-read-at-" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const fs::path a = dir / "a.vfx", b = dir / "b.vfx";
+  write(a, "rate 1 kHz\n");
+  write(b, "ramp 0.5 s\n");
+  // Written before the compile: seen. The clock the kernel stamps files
+  // with is coarse (a tick): step past it before taking the compile's time.
+  const auto before = fs::last_write_time(a);
+  auto read_at = fs::file_time_type::clock::now();
+  while (read_at <= before + std::chrono::milliseconds(20)) {
+    usleep(5000);
+    read_at = fs::file_time_type::clock::now();
+  }
+  usleep(20000);
+  write(b, "ramp 0.25 s\n");  // during the compile
+  vfix::cli::SourceWatch watch;
+  watch.reset({a, b}, read_at);
+  EXPECT_FALSE(watch.poll()) << "seen once";
+  EXPECT_TRUE(watch.poll()) << "b changed after the compile began";
+  EXPECT_FALSE(watch.poll());
   fs::remove_all(dir);
 }
 
