@@ -53,6 +53,38 @@ fi
 grep -q "surface" "$work/run.err" || { cat "$work/run.err" >&2; fail "the refusal does not name the model"; }
 say "without a model: $(head -1 "$work/run.err")"
 
+# 4b. Run it from the guide's script (its paths made this prefix's).
+cat > "$work/standoff.vfx" <<EOF
+plugins "build-standoff"
+
+model surface = mesh("$phantom", units: mm)
+
+device master = sim_master(trajectory: "circle", centre: (30, 30, 14.5) mm,
+                           radius: 8 mm, period: 4 s)
+
+fixture hover = standoff(surface, height: 2 mm, stiffness: 300 N/m)
+
+mode feel = position_following(fixtures: hover)
+EOF
+"$vfix" check "$work/standoff.vfx" > "$work/check.txt" 2>&1 ||
+  { cat "$work/check.txt" >&2; fail "vfix check standoff.vfx"; }
+grep -q "hover        standoff" "$work/check.txt" || { cat "$work/check.txt" >&2; fail "check summary"; }
+"$vfix" run "$work/standoff.vfx" --seconds 0.2 --json --no-rt > "$work/script-run.json" ||
+  fail "vfix run standoff.vfx"
+grep -q '"ticks"' "$work/script-run.json" || fail "no ticks in the script run's report"
+# The guide's three mistakes, each refused at its place.
+sed 's/height: 2 mm/height: 2/' "$work/standoff.vfx" > "$work/bad1.vfx"
+sed 's/height: 2 mm/heigth: 2 mm/' "$work/standoff.vfx" > "$work/bad2.vfx"
+sed 's/height: 2 mm/height: 9 cm/' "$work/standoff.vfx" > "$work/bad3.vfx"
+for n in 1 2 3; do
+  if "$vfix" check "$work/bad$n.vfx" > "$work/bad$n.txt" 2>&1; then fail "bad$n.vfx passed vfix check"; fi
+done
+grep -q "bad1.vfx:8:43: error: 2 needs a unit: a length, e.g. 2 m" "$work/bad1.txt" ||
+  { cat "$work/bad1.txt" >&2; fail "bare number message"; }
+grep -q "did you mean 'height'?" "$work/bad2.txt" || { cat "$work/bad2.txt" >&2; fail "did-you-mean"; }
+grep -q "bad3.vfx:8:43: error: .*outside" "$work/bad3.txt" || { cat "$work/bad3.txt" >&2; fail "range"; }
+say "the guide's script runs standoff, and its three mistakes are refused"
+
 # 5. Validate it.
 "$vfix" conform --json "$plugin_dir/standoff.so" > "$work/conform.json" ||
   { cat "$work/conform.json" >&2; fail "vfix conform failed standoff"; }
