@@ -92,6 +92,9 @@ class Checker {
   const SourceSet& sources() const { return sources_; }
   Reporter& reporter() { return reporter_; }
   const plugin::Registry& registry() const { return registry_; }
+  // mesh() and curve() files must exist (CompileOptions::check_files).
+  void set_check_files(bool on) { check_files_ = on; }
+  bool check_files() const { return check_files_; }
   std::string_view text(Span s) const { return sources_.slice(s); }
 
   // The file of the statement being compiled (positions in messages about
@@ -152,6 +155,7 @@ class Checker {
 
   const SourceSet& sources_;
   Reporter& reporter_;
+  bool check_files_ = true;
   const plugin::Registry& registry_;
   uint32_t current_file_ = 0;
   std::vector<std::unique_ptr<Symbol>> symbols_;

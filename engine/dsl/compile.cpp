@@ -36,6 +36,7 @@ CompileResult compile_script(const MainScript& main, const plugin::Registry& reg
     const std::vector<Stmt> stmts = load_program(sources, &reporter, main);
     if (sources.size() > 0) {
       Checker checker(sources, reporter, registry);
+      checker.set_check_files(options.check_files);
       compile_program(checker, stmts, main.display, spec);
       for (uint32_t i = 0; i < sources.size(); ++i) spec.sources.push_back(sources[i].absolute);
     }

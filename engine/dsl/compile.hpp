@@ -43,6 +43,10 @@ struct Diagnostic {
 struct CompileOptions {
   // How many errors to collect before giving up (the rest are counted).
   uint32_t max_errors = 50;
+  // Whether the files mesh() and curve() name must exist and be readable
+  // regular files (so that `vfix check` catches a mistyped asset path, not
+  // only `vfix run`). Off for tests of the language on made-up paths.
+  bool check_files = true;
 };
 
 struct CompileResult {

@@ -1,7 +1,11 @@
 // mesh() and curve(): a file, the unit its numbers are in (required: mesh
 // and CSV files carry none), and how to load it.
 #include <array>
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
 
 #include "dsl/builtins.hpp"
 #include "dsl/loader.hpp"
@@ -59,7 +63,32 @@ std::optional<std::filesystem::path> file_path(Checker& c, const Arg* arg, const
     c.error(arg->value->span, "not a file name", "a path is non-empty text without NUL characters");
     return std::nullopt;
   }
-  return relative_to(c.sources()[c.current_file()], v.text);
+  std::filesystem::path path = relative_to(c.sources()[c.current_file()], v.text);
+  if (c.check_files()) {
+    // Checked here so that `vfix check` says it, at the string, instead of
+    // `vfix run` failing after the plugins are loaded. Reading is the
+    // loader's job (and its errors name the line or byte).
+    std::error_code ec;
+    const auto status = std::filesystem::status(path, ec);
+    if (ec || !std::filesystem::exists(status)) {
+      c.error(arg->value->span, cat("cannot read '", v.text, "': no such file"),
+              cat("looked for ", path.string()));
+      return std::nullopt;
+    }
+    if (!std::filesystem::is_regular_file(status)) {
+      c.error(arg->value->span, cat("cannot read '", v.text, "': not a regular file"),
+              cat(path.string(), " is a directory or a special file"));
+      return std::nullopt;
+    }
+    if (FILE* f = std::fopen(path.c_str(), "rb")) {
+      std::fclose(f);
+    } else {
+      c.error(arg->value->span, cat("cannot read '", v.text, "': ", std::strerror(errno)),
+              cat("looked for ", path.string()));
+      return std::nullopt;
+    }
+  }
+  return path;
 }
 
 bool units_argument(Checker& c, const Arg* arg, const Expr& call, double& metres,

@@ -1,5 +1,7 @@
 #include "render/composition.hpp"
 
+#include <limits>
+
 #include <cmath>
 
 namespace vfix::render {
@@ -135,7 +137,7 @@ uint32_t Composition::eval(NodeId id, const vfix_fixture_input& in, vfix_vf_elem
       const uint32_t k = eval(n.children[0], in, out, capacity, depth + 1);
       // The nearest frame origin: a surface fixture's is the surface point,
       // so this is the tool's distance to what the child renders.
-      double nearest = INFINITY;
+      double nearest = std::numeric_limits<double>::infinity();
       for (uint32_t i = 0; i < k; ++i) {
         const double dx = in.p_WT[0] - out[i].p_WC[0];
         const double dy = in.p_WT[1] - out[i].p_WC[1];

@@ -381,4 +381,29 @@ TEST(Compiler, OneMistakeOneMessage) {
 }
 
 }  // namespace
+// mesh() and curve() name files that must exist and be readable regular
+// files; each mistake is reported at its string, all in one pass.
+TEST(Compiler, AssetFilesMustExist) {
+  const std::string text =
+      "device master = sim_master()\n"
+      "model a = mesh(\"../assets/phantom.stl\", units: mm)\n"
+      "model b = mesh(\"../assets/no-such-mesh.stl\", units: mm)\n"
+      "model c = mesh(\"../assets\", units: mm)\n"
+      "curve p = curve(\"../assets/no-such-path.csv\", units: mm, on: a)\n"
+      "mode m = position_following(fixtures: surface_following(a) + surface_following(b) +\n"
+      "                            surface_following(c) + curve_following(p, surface: a))\n";
+  const CompileResult r =
+      compile_text(text, test::source_dir() / "scripts" / "files.vfx", test::bundled_plugins());
+  ASSERT_FALSE(r.ok());
+  const std::string out = r.render();
+  EXPECT_NE(out.find("files.vfx:3:16: error: cannot read '../assets/no-such-mesh.stl': no such file"),
+            std::string::npos) << out;
+  EXPECT_NE(out.find("files.vfx:4:16: error: cannot read '../assets': not a regular file"),
+            std::string::npos) << out;
+  EXPECT_NE(out.find("files.vfx:5:17: error: cannot read '../assets/no-such-path.csv': no such file"),
+            std::string::npos) << out;
+  EXPECT_EQ(out.find("files.vfx:2:"), std::string::npos) << "the shipped phantom exists\n" << out;
+  EXPECT_EQ(r.error_count, 3u) << out;
+}
+
 }  // namespace vfix::dsl

@@ -21,6 +21,7 @@ TEST(Include, ADiamondIsIncludedOnce) {
   dir.write("right.vfx", "include \"shared/base.vfx\"\n");
   // Included twice, it would define `base` twice.
   dir.write("shared/base.vfx", "model base = mesh(\"base.stl\", units: mm)\n");
+  dir.write("shared/base.stl", "");  // mesh() files must exist; it is not read
   const CompileResult r = compile_file(dir.path() / "main.vfx", test::bundled_plugins());
   ASSERT_TRUE(r.ok()) << r.render();
   const SceneSpec& s = *r.spec;

@@ -31,7 +31,11 @@ void write_file(const std::filesystem::path& p, std::string_view text) {
 }
 
 CompileResult compile(std::string_view text, std::string_view name) {
-  return compile_text(text, source_dir() / "scripts" / name, bundled_plugins());
+  // The language on made-up asset paths: whether they exist is the
+  // concern of the file tests (compiler_test's AssetFilesMustExist).
+  CompileOptions options;
+  options.check_files = false;
+  return compile_text(text, source_dir() / "scripts" / name, bundled_plugins(), options);
 }
 
 ScopedCwd::ScopedCwd(const std::filesystem::path& dir) : saved_(std::filesystem::current_path()) {
