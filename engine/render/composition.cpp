@@ -1,8 +1,7 @@
 #include "render/composition.hpp"
 
-#include <limits>
-
 #include <cmath>
+#include <limits>
 
 namespace vfix::render {
 
