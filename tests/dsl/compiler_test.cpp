@@ -229,7 +229,7 @@ TEST(Compiler, ModelsAndCurves) {
 }
 
 TEST(Compiler, RulesOfEveryKind) {
-  const CompileResult r = compile_with_prelude(
+  const std::string common =
       "mode a = position_following()\n"
       "mode b = autonomous_scan(surface)\n"
       "start b\n"
@@ -239,23 +239,13 @@ TEST(Compiler, RulesOfEveryKind) {
       "on timer(1.5 s) -> b\n"
       "on distance(master, path) <= 2 mm -> a\n"
       "on distance(slave, tissue) < 1 cm -> a\n"
-      "on speed(slave) > 1 cm/s -> stop\n"
-      "on time >= 1 min_is_not_a_unit -> stop\n");
+      "on speed(slave) > 1 cm/s -> stop\n";
+  const CompileResult r = compile_with_prelude(common + "on time >= 1 min_is_not_a_unit -> stop\n");
   ASSERT_FALSE(r.ok());
-  const CompileResult ok = compile_with_prelude(
-      "mode a = position_following()\n"
-      "mode b = autonomous_scan(surface)\n"
-      "start b\n"
-      "on button(slave, 9) in a, b -> b\n"
-      "on pedal(\"clutch\") -> a\n"
-      "on pedal(\"gripper\") -> stop\n"
-      "on timer(1.5 s) -> b\n"
-      "on distance(master, path) <= 2 mm -> a\n"
-      "on distance(slave, tissue) < 1 cm -> a\n"
-      "on speed(slave) > 1 cm/s -> stop\n"
-      "on time >= 60 s -> stop\n"
-      "on mode_time > 500 ms in b -> a\n"
-      "on done(b) -> update(surface, path, from: b) -> a\n");
+  const CompileResult ok = compile_with_prelude(common +
+                                                "on time >= 60 s -> stop\n"
+                                                "on mode_time > 500 ms in b -> a\n"
+                                                "on done(b) -> update(surface, path, from: b) -> a\n");
   ASSERT_TRUE(ok.ok()) << ok.render();
   const std::vector<RuleSpec>& rules = ok.spec->rules;
   ASSERT_EQ(rules.size(), 10u);
