@@ -153,7 +153,7 @@ void node_tree(const SceneSpec& spec, uint32_t i, const std::string& indent, std
     return;
   }
   const CompositionNode& n = spec.nodes[i];
-  out += indent + node_head(spec, n) + "\n";
+  out += indent + (n.name.empty() ? "" : n.name + ": ") + node_head(spec, n) + "\n";
   for (uint32_t c : n.children) node_tree(spec, c, indent + "  ", out, depth + 1);
 }
 
@@ -180,6 +180,7 @@ void write_node_json(JsonWriter& w, const SceneSpec& spec, uint32_t i, int depth
     const CompositionNode& n = spec.nodes[i];
     static const char* kOps[] = {"fixture", "sum", "gate", "priority", "scale"};
     w.field("op", kOps[static_cast<int>(n.op)]);
+    if (!n.name.empty()) w.field("name", n.name);
     if (n.op == CompositionNode::Op::kFixture && n.fixture < spec.fixtures.size())
       w.field("fixture", spec.fixtures[n.fixture].name);
     if (n.op == CompositionNode::Op::kGate)

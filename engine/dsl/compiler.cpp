@@ -124,6 +124,11 @@ class ProgramCompiler {
         const std::optional<uint32_t> node =
             compile_fixture_expr(c_, *s.value, s.name.name, true, spec_);
         if (node) sym->index = *node;
+        // A composite takes the statement's name (a leaf's fixture has it
+        // already; an alias `fixture a = b` keeps b's).
+        if (node && spec_.nodes[*node].op != CompositionNode::Op::kFixture &&
+            spec_.nodes[*node].name.empty())
+          spec_.nodes[*node].name = s.name.name;
         return node.has_value();
       }
       case Stmt::Kind::kMode: return mode(s, *sym);

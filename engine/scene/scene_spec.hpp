@@ -87,6 +87,9 @@ struct CompositionNode {
   double distance_m = 0;           // kGate: engage within this distance
   double hysteresis_m = 0;         // kGate: released beyond distance + this
   double factor = 1;               // kScale
+  // The script's name for a composite (`fixture guide = priority(...)`);
+  // empty for a leaf (its fixture has the name) and for unnamed inner nodes.
+  std::string name;
   SpecOrigin origin;
 };
 

@@ -72,6 +72,8 @@ TEST(Compiler, Demo) {
   EXPECT_EQ(s.nodes[1].fixture, 1u);
   EXPECT_EQ(s.nodes[2].op, Op::kPriority);
   EXPECT_EQ(s.nodes[2].children, (std::vector<uint32_t>{1, 0}));
+  EXPECT_EQ(s.nodes[2].name, "guide");  // the composite carries the script's name
+  EXPECT_TRUE(s.nodes[0].name.empty());  // a leaf: its fixture has it
 
   // Three modes; follow renders the priority node.
   ASSERT_EQ(s.modes.size(), 3u);

@@ -20,7 +20,7 @@ TEST(VfixCheck, SummarisesTheDemo) {
        {"demo.vfx: ok", "  rate         1000 Hz", "  ramp         0.5 s",
         "  master       sim_master", "  slave        sim_slave", "  surface      mesh ",
         "  tissue       mesh ", "  path         curve ", "  on_surface   surface_following",
-        "  on_path      curve_following", "  follow       model_mediated", "      priority",
+        "  on_path      curve_following", "  follow       model_mediated", "      guide: priority",
         "  scan         autonomous_scan", "    fixtures none", "  start        follow",
         "on pedal(\"coag\") in follow -> scan", "on done(scan) -> follow",
         "on force(slave) > 5 N -> free", "on timer(18 s) -> stop"})
