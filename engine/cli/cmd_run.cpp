@@ -41,6 +41,9 @@ int cmd_run(int argc, char** argv) {
        "run time in s (default 10; a script runs until a stop rule or Ctrl-C)"},
       {"rate", true, false, "loop rate in Hz, 100 to 20000 (default 1000)"},
       {"free-run", false, false, "no sleeping: report the highest sustainable rate"},
+      {"sim-time", false, false,
+       "simulated time: ticks back to back, each one period later (simulated devices only)"},
+      {"save-models", true, false, "write the models update(...) changed to DIR at the end"},
       {"set", true, true, "plugin.param=value, with a unit where the parameter has one"},
       {"watchdog", true, false, "device silence in s after which force is zeroed"},
       {"watch", false, false,
@@ -82,11 +85,15 @@ int cmd_run(int argc, char** argv) {
   if (auto s = args->number("seconds", 0.001, 1e6, &error)) config.seconds = *s;
   if (!error.empty()) return fail_usage(error);
   config.free_run = args->flag("free-run");
+  config.sim_time = args->flag("sim-time");
+  if (config.free_run && config.sim_time)
+    return fail_usage("--free-run and --sim-time do not mix (wall-clock or simulated time)");
+  if (auto dir = args->value("save-models")) session.save_models = *dir;
   // Real-time scheduling and locked memory are used when permitted and
   // reported when refused, never fatal: a haptic loop should ask for them.
   // Not in free run: a thread that never sleeps exhausts the kernel's RT
   // bandwidth (sched_rt_runtime_us) and is throttled for tens of ms a second.
-  config.rt.fifo = !args->flag("no-rt") && !config.free_run;
+  config.rt.fifo = !args->flag("no-rt") && !config.free_run && !config.sim_time;
   config.rt.lock_memory = !args->flag("no-rt");
   if (auto c = args->number("rt-cpu", 0, 1023, &error)) config.rt.cpu = static_cast<int>(*c);
   if (!error.empty()) return fail_usage(error);

@@ -32,6 +32,12 @@ std::string format_session_text(const SessionReport& r) {
                   static_cast<unsigned long long>(rule.fired));
     out += buf;
   }
+  for (const auto& u : r.updates) out += "  " + format_update_line(u) + "\n";
+  if (!r.updates.empty() && r.exploration_drops > 0) {
+    std::snprintf(buf, sizeof buf, "  exploration      %llu readings dropped (ring full)\n",
+                  static_cast<unsigned long long>(r.exploration_drops));
+    out += buf;
+  }
   if (r.watching || !r.reloads.empty()) {
     std::snprintf(buf, sizeof buf, "  reloads          %llu applied, %llu refused\n",
                   static_cast<unsigned long long>(count_reloads(r, true)),
@@ -62,6 +68,34 @@ void write_session_json(JsonWriter& w, const SessionReport& r) {
     w.field("fired", rule.fired).end_object();
   }
   w.end_array();
+  if (!r.updates.empty()) {
+    w.key("updates").begin_array();
+    for (const auto& u : r.updates) {
+      w.begin_object().field("ok", u.ok).field("surface", u.surface);
+      w.key("curves").begin_array();
+      for (const auto& c : u.curves) w.value(c);
+      w.end_array();
+      if (!u.ok) w.field("error", u.error);
+      w.field("samples", static_cast<uint64_t>(u.samples))
+          .field("contacts", static_cast<uint64_t>(u.contacts))
+          .field("explore_points", static_cast<uint64_t>(u.explore_points))
+          .field("model_points", static_cast<uint64_t>(u.model_points))
+          .field("rigid_iterations", static_cast<int64_t>(u.rigid_iterations))
+          .field("nonrigid_iterations", static_cast<int64_t>(u.nonrigid_iterations))
+          .field("sigma2_m2", u.sigma2)
+          .field("rms_before_m", u.rms_before)
+          .field("rms_after_m", u.rms_after)
+          .field("max_vertex_motion_m", u.max_vertex_motion)
+          .field("seconds_register", u.seconds_register)
+          .field("seconds_build", u.seconds_build)
+          .field("generation", u.generation)
+          .field("e_step", u.e_step)
+          .field("m_step", u.m_step);
+      w.end_object();
+    }
+    w.end_array();
+    w.field("exploration_drops", r.exploration_drops);
+  }
   w.key("reloads").begin_object();
   w.field("applied", count_reloads(r, true)).field("refused", count_reloads(r, false));
   w.key("events").begin_array();
@@ -76,6 +110,25 @@ void write_session_json(JsonWriter& w, const SessionReport& r) {
   }
   w.end_array();
   w.end_object();
+}
+
+std::string format_update_line(const reg::ModelUpdateReport& r) {
+  std::string names = r.surface;
+  for (const std::string& c : r.curves) names += ", " + c;
+  char buf[512];
+  if (!r.ok) {
+    std::snprintf(buf, sizeof buf, "update(%s) failed: %s", names.c_str(), r.error.c_str());
+    return buf;
+  }
+  std::snprintf(buf, sizeof buf,
+                "update(%s): %zu contact points vs %zu model points, rigid %d + non-rigid %d "
+                "iterations, sigma %.3f mm, %.2f s + %.2f s build; RMS to the model %.3f -> "
+                "%.3f mm; generation %llu",
+                names.c_str(), r.explore_points, r.model_points, r.rigid_iterations,
+                r.nonrigid_iterations, std::sqrt(std::max(r.sigma2, 0.0)) * 1e3,
+                r.seconds_register, r.seconds_build, r.rms_before * 1e3, r.rms_after * 1e3,
+                static_cast<unsigned long long>(r.generation));
+  return buf;
 }
 
 }  // namespace vfix::cli

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/json_writer.hpp"
+#include "register/model_update.hpp"
 
 namespace vfix::cli {
 
@@ -34,7 +35,12 @@ struct SessionReport {
   std::vector<RuleCount> rules;
   std::vector<Reload> reloads;
   bool watching = false;
+  std::vector<reg::ModelUpdateReport> updates;  // update(...) runs, in order
+  uint64_t exploration_drops = 0;               // tap readings lost to a full ring
 };
+
+// One line: "update(surface, path): 1234 contact points, ... RMS 0.41 -> 0.12 mm".
+std::string format_update_line(const reg::ModelUpdateReport& r);
 
 std::string format_session_text(const SessionReport& r);
 // Fields of the report's top-level object: "script", "modes_entered",

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <fstream>
+#include <functional>
 #include <limits>
 #include <map>
 #include <memory>
@@ -27,6 +29,11 @@
 #include "scene/scene_build.hpp"
 #include "scene/scene_switch.hpp"
 #include "scene/telemetry.hpp"
+#include "explore/contact_cloud.hpp"
+#include "explore/exploration_log.hpp"
+#include "geometry/curve_csv.hpp"
+#include "geometry/mesh_io.hpp"
+#include "register/model_updater.hpp"
 
 namespace vfix::cli {
 
@@ -100,6 +107,8 @@ class Session {
                                               std::unique_ptr<SceneGeneration> scene,
                                               double t_loop, BuildError* error);
   void retire(Generation& g);
+  std::function<bool(const UpdateAction&, std::string*)> update_action(SceneGeneration& scene);
+  void save_models();
   void drain();
   void note_mode();
   void reload();
@@ -119,6 +128,10 @@ class Session {
   Clock::time_point started_ = Clock::now();
   SourceWatch watch_;
 
+  // With an update(...) rule: the exploration data set and the modeler.
+  std::unique_ptr<explore::ExplorationLog> explore_;
+  std::unique_ptr<reg::ModelUpdater> updater_;
+
   SceneStats totals_;                        // retired generations' statistics
   std::map<std::string, uint64_t> fired_;    // retired generations' firings, by rule key
   SessionReport report_;
@@ -130,6 +143,7 @@ std::unique_ptr<Generation> Session::make_generation(SceneSpec spec,
   auto g = std::make_unique<Generation>();
   g->spec = std::move(spec);
   g->scene = std::move(scene);
+  if (explore_) g->scene->scene().set_exploration_tap(explore_.get());
   g->keys = rule_keys(g->spec.rules);
   std::vector<RuleSpec> rules;
   for (uint32_t i = 0; i < g->spec.rules.size(); ++i) {
@@ -150,8 +164,7 @@ std::unique_ptr<Generation> Session::make_generation(SceneSpec spec,
   RuleRunner::Actions actions;
   HapticLoop* loop = loop_.get();
   actions.stop = [loop] { loop->request_stop(); };
-  // actions.update stays empty: a spec with an update action never runs
-  // (update_refusal), until issue 7's pipeline is there to give it one.
+  if (explore_ && updater_) actions.update = update_action(*g->scene);
   try {
     g->rules = std::make_unique<RuleRunner>(std::move(rules), *modes, g->scene->models(),
                                             std::move(actions));
@@ -165,6 +178,8 @@ std::unique_ptr<Generation> Session::make_generation(SceneSpec spec,
 
 void Session::retire(Generation& g) {
   if (g.selection) g.selection->stop();
+  // A running update writes into this generation's models.
+  if (updater_) updater_->wait_idle();
   accumulate(totals_, g.scene->scene().stats());
   if (g.rules) {
     const auto& counts = g.rules->fire_counts();
@@ -241,8 +256,9 @@ void Session::reload() {
     refuse_reload(*why + "; restart vfix to apply it");
     return;
   }
-  if (const std::string why = update_refusal(next); !why.empty()) {
-    refuse_reload(why);
+  if (has_update(next) && !explore_) {
+    refuse_reload("the new script updates a model and the running one gathers no exploration "
+                  "data; restart vfix to apply it");
     return;
   }
 
@@ -295,9 +311,9 @@ void Session::reload() {
 }
 
 int Session::run(SceneSpec spec) {
-  if (const std::string why = update_refusal(spec); !why.empty()) {
-    std::fprintf(stderr, "vfix run: %s\n", why.c_str());
-    return 1;
+  if (has_update(spec)) {
+    explore_ = std::make_unique<explore::ExplorationLog>();
+    updater_ = std::make_unique<reg::ModelUpdater>();
   }
   BuildError error;
   std::optional<BuiltScene> built = build_scene(spec, registry_, &telemetry_, &error);
@@ -340,11 +356,14 @@ int Session::run(SceneSpec spec) {
     }
     loop_done_.store(true, std::memory_order_release);
   });
+  if (explore_) explore_->start();
   if (current_->selection) current_->selection->start();
   auto next_poll = Clock::now();
   while (!loop_done_.load(std::memory_order_acquire)) {
     drain();
     note_mode();
+    // Replaced snapshots are freed here, once no query reads them.
+    current_->scene->models().reclaim();
     if (o_.watch && Clock::now() >= next_poll) {
       next_poll = Clock::now() + std::chrono::milliseconds(250);
       if (watch_.poll()) reload();
@@ -352,6 +371,7 @@ int Session::run(SceneSpec spec) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   runner.join();
+  if (explore_) explore_->stop();
   g_running_loop.store(nullptr);
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
@@ -363,6 +383,12 @@ int Session::run(SceneSpec spec) {
   if (!loop_error.empty()) {
     std::fprintf(stderr, "vfix run: the loop failed: %s\n", loop_error.c_str());
     return 1;
+  }
+  if (updater_) {
+    updater_->wait_idle();
+    report_.updates = updater_->reports();
+    if (explore_) report_.exploration_drops = explore_->drops();
+    if (!o_.save_models.empty()) save_models();
   }
   print_report(loop_report);
   return 0;
@@ -402,21 +428,82 @@ void Session::print_report(const LoopReport& loop_report) {
   }
 }
 
-}  // namespace
+std::function<bool(const UpdateAction&, std::string*)> Session::update_action(
+    SceneGeneration& scene) {
+  explore::ExplorationLog* log = explore_.get();
+  reg::ModelUpdater* updater = updater_.get();
+  SceneGeneration* sg = &scene;
+  return [log, updater, sg](const UpdateAction& u, std::string* error) -> bool {
+    const ModeSet* modes = sg->modes();
+    const std::optional<uint32_t> mode = modes != nullptr ? modes->find(u.from_mode) : std::nullopt;
+    model::Model* surface = sg->models().find(u.surface);
+    if (!mode || surface == nullptr) {
+      if (error != nullptr) *error = "update(" + u.surface + "): no mode '" + u.from_mode + "' or model";
+      return false;
+    }
+    std::vector<model::Model*> curves;
+    for (const std::string& c : u.curves) {
+      model::Model* m = sg->models().find(c);
+      if (m == nullptr) {
+        if (error != nullptr) *error = "update(" + u.surface + "): no curve '" + c + "'";
+        return false;
+      }
+      curves.push_back(m);
+    }
+    const double radius = u.probe_radius;
+    const uint32_t from = *mode;
+    return updater->request(
+        [log, surface, curves, from, radius](const std::atomic<bool>& cancel) {
+          // Everything the haptic thread pushed before the rule fired.
+          log->flush();
+          explore::ContactEstimatorConfig config = log->config();
+          config.probe_radius = radius;
+          const std::vector<explore::ExplorationSample> samples =
+              explore::reestimate(log->samples(from), config);
+          reg::ModelUpdateOptions options = reg::default_update_options();
+          options.cancel = &cancel;
+          reg::ModelUpdateReport r = reg::update_model(*surface, curves, samples, options);
+          std::fprintf(stderr, "vfix: %s\n", format_update_line(r).c_str());
+          return r;
+        },
+        error);
+  };
+}
 
-std::string update_refusal(const SceneSpec& spec) {
-  for (const RuleSpec& r : spec.rules) {
-    for (const Action& a : r.actions) {
-      if (!std::holds_alternative<UpdateAction>(a)) continue;
-      const std::string where =
-          r.origin.file.empty() ? std::string("command line")
-                                : r.origin.file + ":" + std::to_string(r.origin.line);
-      return where +
-             ": update(...) needs the registration pipeline (issue 7), which this build does "
-             "not have";
+void Session::save_models() {
+  std::error_code ec;
+  std::filesystem::create_directories(o_.save_models, ec);
+  for (const reg::ModelUpdateReport& r : report_.updates) {
+    if (!r.ok) continue;
+    const model::ModelLibrary& lib = current_->scene->models();
+    if (const model::Model* m = lib.find(r.surface); m && m->surface_now()) {
+      const geometry::ClosestMesh& cm = *m->surface_now()->mesh;
+      geometry::TriangleMesh mesh;
+      mesh.vertices = cm.vertices();
+      mesh.triangles = cm.triangles();
+      std::string why;
+      if (!geometry::write_mesh(o_.save_models / (r.surface + ".ply"), mesh, 1e-3, &why))
+        std::fprintf(stderr, "vfix run: --save-models: %s\n", why.c_str());
+    }
+    for (const std::string& c : r.curves) {
+      const model::Model* m = lib.find(c);
+      if (m == nullptr || m->curve_now() == nullptr) continue;
+      const std::filesystem::path p = o_.save_models / (c + ".csv");
+      std::ofstream out(p, std::ios::binary);
+      out << "# " << c << " after update(" << r.surface << "), mm\n"
+          << geometry::format_curve_csv(m->curve_now()->curve.vertices(), geometry::kMillimetres);
+      if (!out) std::fprintf(stderr, "vfix run: --save-models: cannot write %s\n", p.c_str());
     }
   }
-  return {};
+}
+
+}  // namespace
+
+bool has_update(const SceneSpec& spec) {
+  for (const RuleSpec& r : spec.rules)
+    for (const Action& a : r.actions)
+      if (std::holds_alternative<UpdateAction>(a)) return true;
+  return false;
 }
 
 int run_session(plugin::Registry& registry, SceneSpec spec, SessionOptions options) {

@@ -36,6 +36,9 @@ struct SessionOptions {
   // The plugin directories already scanned into the registry, so that a
   // reloaded script's new `plugins` statements are scanned once.
   std::vector<std::filesystem::path> scanned_dirs;
+  // Non-empty: at the end of the run, every model an update(...) changed is
+  // written here, surfaces as NAME.ply and curves as NAME.csv (mm).
+  std::filesystem::path save_models;
 };
 
 // [main] Runs `spec` to its end (the loop's duration, a `stop` rule, SIGINT
@@ -44,10 +47,8 @@ struct SessionOptions {
 // scene the plugins refuse (a usage error, as before scripts existed).
 int run_session(plugin::Registry& registry, SceneSpec spec, SessionOptions options);
 
-// The message that refuses `spec` when one of its rules updates a model
-// (issue 7's registration pipeline, not in this build): "FILE:LINE:
-// update(...) needs the registration pipeline (issue 7), which this build
-// does not have"; empty when none does.
-std::string update_refusal(const SceneSpec& spec);
+// Whether a rule of `spec` updates a model (the session then gathers the
+// exploration data set and runs the registration pipeline).
+bool has_update(const SceneSpec& spec);
 
 }  // namespace vfix::cli

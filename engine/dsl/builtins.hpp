@@ -47,6 +47,9 @@ std::optional<std::pair<double, std::string>> length_unit(Checker& c, const Expr
 
 bool compile_mesh(Checker& c, const Expr& call, SurfaceSpec& out);
 bool compile_curve(Checker& c, const Expr& call, CurveSpec& out);
+// scan_plan("region.csv", units: mm, spacing: 2 mm): the raster covering
+// the region the CSV's start and via points enclose (explore/scan_plan.hpp).
+bool compile_scan_plan(Checker& c, const Expr& call, CurveSpec& out);
 
 // The node of `e` in spec.nodes (children added first). `owner` is the
 // fixture or mode the expression belongs to; inline plugin calls become

@@ -227,14 +227,20 @@ class ProgramCompiler {
   }
 
   bool curve(const Stmt& s, Symbol& sym) {
+    const Expr& rhs = *s.value;
+    const bool plan = rhs.kind == Expr::Kind::kCall && rhs.text == "scan_plan";
     const Expr* call =
-        call_of(s, "curve", "a curve is a CSV file: curve(\"file.csv\", units: mm)",
-                "curve path = curve(\"assets/ablation-path.csv\", units: mm, on: phantom)");
+        plan ? &rhs
+             : call_of(s, "curve",
+                       "a curve is a CSV file, curve(\"file.csv\", units: mm), or a scan plan, "
+                       "scan_plan(\"region.csv\", units: mm, spacing: 2 mm)",
+                       "curve path = curve(\"assets/ablation-path.csv\", units: mm, on: phantom)");
     bool ok = model_name(s.name);
     if (call == nullptr) return false;
     CurveSpec m;
     m.name = s.name.name;
-    if (!compile_curve(c_, *call, m) || !ok) return false;
+    if (!(plan ? compile_scan_plan(c_, *call, m) : compile_curve(c_, *call, m)) || !ok)
+      return false;
     sym.on_surface = m.source.on_surface;
     sym.index = static_cast<uint32_t>(spec_.curves.size());
     spec_.curves.push_back(std::move(m));

@@ -221,4 +221,35 @@ bool compile_curve(Checker& c, const Expr& call, CurveSpec& out) {
   return ok;
 }
 
+bool compile_scan_plan(Checker& c, const Expr& call, CurveSpec& out) {
+  static constexpr std::array<BuiltinParam, 3> kParams{
+      {{"path", true}, {"units", false}, {"spacing", false}}};
+  std::vector<const Arg*> args;
+  bool ok = bind_builtin(c, call, kParams, args);
+  out.origin = origin_of(c.sources(), call.name_span);
+  if (std::optional<std::filesystem::path> p = file_path(c, args[0], call)) {
+    out.source.path = std::move(*p);
+  } else {
+    ok = false;
+  }
+  std::string unit_name;
+  ok = units_argument(c, args[1], call, out.source.metres_per_unit, unit_name) && ok;
+  out.source.fit = model::CurveFit::kPolyline;
+  if (args[2] == nullptr) {
+    c.error(call.span, "scan_plan() needs spacing: the distance between raster lines",
+            "scan_plan(\"region.csv\", units: mm, spacing: 2 mm)");
+    return false;
+  }
+  const std::optional<Amount> q =
+      c.quantity(*args[2]->value, kLength, "m", "spacing", "the distance between raster lines");
+  if (!q) return false;
+  if (!(q->si >= 1e-4 && q->si <= 0.05)) {
+    c.error(args[2]->value->span, cat("spacing: expected 0.1 mm to 50 mm, got ", q->text()),
+            "the distance between raster lines (the paper's probe is 6 mm across)");
+    return false;
+  }
+  out.source.plan_spacing = q->si;
+  return ok;
+}
+
 }  // namespace vfix::dsl

@@ -27,6 +27,9 @@ std::string builtin_hint(std::string_view name) {
   if (name == "mesh") return "mesh() makes a surface model: model NAME = mesh(\"file\", units: mm)";
   if (name == "curve")
     return "curve() makes a curve model: curve NAME = curve(\"file\", units: mm)";
+  if (name == "scan_plan")
+    return "scan_plan() makes a curve model: curve NAME = scan_plan(\"region.csv\", units: mm, "
+           "spacing: 2 mm)";
   if (name == "priority" || name == "gate" || name == "scale")
     return cat(name, "() composes fixtures: fixture NAME = ", name, "(...)");
   if (name == "pedal" || name == "button" || name == "done" || name == "timer" || name == "force" ||

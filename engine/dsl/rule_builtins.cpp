@@ -288,6 +288,17 @@ class RuleCompiler {
     for (const Arg& a : e.args) {
       if (a.name.empty()) {
         models.push_back(&a);
+      } else if (a.name == "probe_radius") {
+        const std::optional<Amount> q = c_.quantity(*a.value, kLength, "m", "probe_radius",
+                                                    "the ball probe's radius");
+        if (!q) {
+          ok = false;
+        } else if (!(q->si >= 0 && q->si <= 0.05)) {
+          c_.error(a.value->span, cat("probe_radius: expected 0 to 50 mm, got ", q->text()));
+          ok = false;
+        } else {
+          u.probe_radius = q->si;
+        }
       } else if (a.name == "from") {
         if (from != nullptr) {
           c_.error(a.name_span, "'from' is given twice");
@@ -296,7 +307,7 @@ class RuleCompiler {
         from = &a;
       } else {
         c_.error(a.name_span, cat("update() has no argument '", a.name, "'"),
-                 "update(surface, curves on it..., from: mode)");
+                 "update(surface, curves on it..., from: mode, probe_radius: 3 mm)");
         ok = false;
       }
     }

@@ -23,6 +23,10 @@ struct LoopConfig {
 
   double rate_hz = 1000;   // Hz, 100..20000
   bool free_run = false;   // back-to-back ticks, no sleep: measures the highest sustainable rate
+  // Back-to-back ticks whose time advances by exactly one period each: a
+  // simulation as fast as the machine runs it (simulated devices, which
+  // take their time from the tick; deadlines are not counted).
+  bool sim_time = false;
   double seconds = 0;      // s, run length; 0 = until max_ticks or request_stop
   uint64_t max_ticks = 0;  // 0 = no limit
   double spin_s = 50e-6;   // s, 0..0.01: busy-wait this long before each deadline

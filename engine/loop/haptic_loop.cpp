@@ -128,6 +128,23 @@ class Ticker {
     }
   }
 
+  void run_simulated() noexcept {
+    const double period_s = 1.0 / c_.rate_hz;
+    const uint64_t slot_limit =
+        c_.seconds > 0 ? static_cast<uint64_t>(std::ceil(c_.seconds * c_.rate_hz - 1e-6)) : UINT64_MAX;
+    const int64_t start = monotonic_ns();
+    rec_.start_ns = start;
+    rec_.end_ns = start;
+    for (uint64_t slot = 0;; ++slot) {
+      if (stop_before_tick()) return;
+      if (slot >= slot_limit) {
+        rec_.stop_reason = StopReason::duration;
+        return;
+      }
+      tick(TickContext{rec_.ticks, static_cast<double>(slot) * period_s, period_s}, monotonic_ns());
+    }
+  }
+
   void run_free() noexcept {
     const auto limit_ns = static_cast<int64_t>(std::llround(c_.seconds * 1e9));
     const int64_t start = monotonic_ns();
@@ -172,6 +189,7 @@ void haptic_thread(const LoopConfig& c, const std::atomic<bool>& stop, TickHandl
   rt::arm();
   Ticker ticker(c, stop, handler, rec);
   if (c.free_run) ticker.run_free();
+  else if (c.sim_time) ticker.run_simulated();
   else ticker.run_fixed();
   rt::disarm();
   rec.counts = rt::counts();

@@ -6,6 +6,7 @@
 #include "geometry/embree_coherent_closest.hpp"
 #include "geometry/embree_scene.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -40,6 +41,7 @@ std::unique_ptr<SurfaceSnapshot> build_surface(const geometry::TriangleMesh& mes
   if (mesh.triangles.empty()) throw std::invalid_argument("the mesh has no triangles");
   auto s = std::make_unique<SurfaceSnapshot>();
   s->mesh = geometry::ClosestMesh::build(mesh);
+  s->backend = backend;
   switch (backend) {
     case SurfaceBackend::kVfix:
       s->query = std::make_unique<geometry::CoherentClosest>(s->mesh);
@@ -278,6 +280,46 @@ int32_t Model::closest_curve(const double p_W[3], vfix_query_cache* cache,
   r.s = cc.s;
   r.length = s.curve.length();
   r.distance = cc.distance;
+  const std::size_t room = out->struct_size < sizeof r ? out->struct_size : sizeof r;
+  r.struct_size = static_cast<uint32_t>(room);
+  std::memcpy(static_cast<void*>(out), &r, room);
+  return 0;
+}
+
+int32_t Model::curve_at(double s_query, vfix_curve_point* out) const noexcept {
+  if (!curve_ || out == nullptr || !std::isfinite(s_query)) return 1;
+  Pinned<CurveSnapshot> pin(*curve_);
+  if (!pin.ok()) return 1;
+  const CurveSnapshot& snap = *pin.snapshot;
+  const geometry::Curve& c = snap.curve;
+  if (c.empty()) return 1;
+  const double s = std::clamp(s_query, 0.0, c.length());
+  const std::vector<double>& arc = c.arc_lengths();
+  // The segment holding s: the last vertex at or before it (the final
+  // vertex belongs to the last segment).
+  auto it = std::upper_bound(arc.begin(), arc.end(), s);
+  std::size_t seg = it == arc.begin() ? 0 : static_cast<std::size_t>(it - arc.begin()) - 1;
+  seg = std::min(seg, c.segment_count() - 1);
+  const double span = arc[seg + 1] - arc[seg];
+  const double t = span > 0 ? std::clamp((s - arc[seg]) / span, 0.0, 1.0) : 0.0;
+  vfix_curve_point r{};
+  r.struct_size = sizeof r;
+  r.segment = static_cast<uint32_t>(seg);
+  const Vec3 p = c.point(s), tan = c.tangent(s);
+  Vec3 n = Vec3::Zero();
+  if (seg + 1 < snap.normals.size()) {
+    n = (1.0 - t) * snap.normals[seg] + t * snap.normals[seg + 1];
+    const double len = n.norm();
+    n = len > 1e-12 ? Vec3(n / len) : snap.normals[t < 0.5 ? seg : seg + 1];
+  }
+  for (int i = 0; i < 3; ++i) {
+    r.p_W[i] = p[i];
+    r.tangent_W[i] = tan[i];
+    r.n_W[i] = n[i];
+  }
+  r.s = s;
+  r.length = c.length();
+  r.distance = 0;
   const std::size_t room = out->struct_size < sizeof r ? out->struct_size : sizeof r;
   r.struct_size = static_cast<uint32_t>(room);
   std::memcpy(static_cast<void*>(out), &r, room);

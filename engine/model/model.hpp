@@ -49,6 +49,7 @@ struct SurfaceSnapshot {
   std::unique_ptr<const geometry::ClosestPointQuery> query;
   std::vector<double> stiffness;  // N/m per triangle, or empty
   uint64_t generation = 0;
+  SurfaceBackend backend = SurfaceBackend::kVfix;  // what `query` is (a rebuild uses the same)
 };
 
 // One immutable version of a curve; `normals` (one per polyline vertex,
@@ -104,6 +105,8 @@ class Model : public vfix_model {
                           vfix_surface_point* out) const noexcept;
   int32_t closest_curve(const double p_W[3], vfix_query_cache* cache,
                         vfix_curve_point* out) const noexcept;
+  // [haptic-thread] The curve's point at arc length s (clamped).
+  int32_t curve_at(double s, vfix_curve_point* out) const noexcept;
 
  private:
   template <class T>

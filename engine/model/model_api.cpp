@@ -36,8 +36,13 @@ uint64_t generation(const vfix_model* m) {
   return model != nullptr ? model->generation() : 0u;
 }
 
+int32_t curve_at(const vfix_model* m, double s, vfix_curve_point* out) {
+  const Model* model = as_model(m);
+  return model != nullptr ? model->curve_at(s, out) : 1;
+}
+
 constexpr vfix_model_api kApi{sizeof(vfix_model_api), 0, &closest_surface, &closest_curve, &kind,
-                              &generation};
+                              &generation, &curve_at};
 
 }  // namespace
 

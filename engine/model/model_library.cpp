@@ -1,5 +1,7 @@
 #include "model/model_library.hpp"
 
+#include "explore/scan_plan.hpp"
+
 #include "core/units.hpp"
 #include "geometry/bernstein.hpp"
 #include "geometry/curve_csv.hpp"
@@ -220,6 +222,13 @@ Model* ModelLibrary::load_curve(const std::string& name, const CurveSource& sour
     co.metres_per_unit = source.metres_per_unit;
     const geometry::CurvePoints pts = geometry::read_curve_csv(source.path.string(), co);
     geometry::Curve curve;
+    if (source.plan_spacing > 0) {
+      const explore::ScanPlan plan = explore::plan_raster(pts.points, source.plan_spacing);
+      std::string why;
+      Model* m = add_curve(name, geometry::Curve::from_polyline(plan.points), "", &why);
+      if (m == nullptr) fail(error, why + " (from " + source.path.string() + ")");
+      return m;
+    }
     switch (source.fit) {
       case CurveFit::kPolyline:
         curve = geometry::Curve::from_polyline(pts.points);

@@ -39,6 +39,10 @@ struct CurveSource {
   // A surface model already in the library: the curve is projected onto it
   // and carries its normals. Empty: a free curve (no normals).
   std::string on_surface;
+  // > 0 (m): the file holds a scan region (a start point, then via points)
+  // and the curve is the raster plan covering it at this spacing
+  // (explore/scan_plan.hpp); `fit` is then ignored.
+  double plan_spacing = 0;
 };
 
 class ModelLibrary {

@@ -62,6 +62,8 @@ class SceneGeneration {
 
   // [main] For rules, reports and tests.
   const model::ModelLibrary& models() const noexcept { return models_->library; }
+  // [main] For reclaim(): the models themselves are shared with the haptic thread.
+  model::ModelLibrary& models() noexcept { return models_->library; }
   plugin::Host& host() noexcept { return models_->host; }
   const std::vector<BuiltPlugin>& plugins() const noexcept { return plugins_; }
   const render::Composition& composition() const noexcept { return composition_; }

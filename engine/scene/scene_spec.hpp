@@ -144,6 +144,9 @@ struct UpdateAction {
   std::string surface;
   std::vector<std::string> curves;
   std::string from_mode;
+  // m, the ball probe's radius for the contact points x_EE - n r (or the
+  // effective one `vfix explore calibrate` found).
+  double probe_radius = 0.003;
 };
 using Action = std::variant<SwitchAction, StopAction, UpdateAction>;
 

@@ -11,6 +11,7 @@
 #include "render/algorithm1.hpp"
 #include "scene/mode_set.hpp"
 #include "scene/telemetry.hpp"
+#include "explore/exploration_log.hpp"
 
 namespace vfix {
 
@@ -155,6 +156,17 @@ void TeleopScene::evaluate(const TickContext& ctx) noexcept {
   stats_.master_p_final = p_WT;
   stats_.master_p_min_z = std::min(stats_.master_p_min_z, p_WT.z());
   if (telemetry_ != nullptr) publish_telemetry(ctx);
+  if (exploration_ != nullptr && slave_ != nullptr) {
+    explore::TapSample t;
+    t.t = ctx.t;
+    for (int i = 0; i < 3; ++i) {
+      t.tool_W[i] = slave_state_.p_WT[i];
+      t.force_W[i] = slave_state_.f_T_W[i];
+    }
+    for (int i = 0; i < 9; ++i) t.R_WT[i] = slave_state_.R_WT[i];
+    t.mode = active_;
+    exploration_->tap_push(t);  // a full ring drops and counts: never waits
+  }
 }
 
 void TeleopScene::publish_telemetry(const TickContext& ctx) noexcept {

@@ -24,6 +24,10 @@
 
 namespace vfix {
 
+namespace explore {
+class ExplorationLog;
+}
+
 class ModeSet;
 class Telemetry;
 
@@ -87,6 +91,10 @@ class TeleopScene final : public TickHandler {
   // [main, before the loop] Publish each tick's telemetry (devices, master
   // force, mode) into `telemetry`, which must outlive the scene; null: none.
   void set_telemetry(Telemetry* telemetry) noexcept { telemetry_ = telemetry; }
+  // [main, before the loop] Hand each tick's slave reading (pose, measured
+  // force, active mode) to the exploration log's ring: the exploration data
+  // set an update(...) registers from. Wait-free; null: none.
+  void set_exploration_tap(explore::ExplorationLog* log) noexcept { exploration_ = log; }
 
   // [haptic, before this scene's first tick] Take over from a scene that ran
   // until now (a reloaded script): the first mode ramps in from the old
@@ -162,6 +170,7 @@ class TeleopScene final : public TickHandler {
   vfix_device_command handover_cmd_{};
 
   Telemetry* telemetry_ = nullptr;
+  explore::ExplorationLog* exploration_ = nullptr;
 };
 
 }  // namespace vfix

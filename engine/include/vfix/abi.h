@@ -35,7 +35,7 @@ extern "C" {
 
 #define VFIX_ABI_VERSION 1u
 /* Minor revisions only append fields to struct_size-guarded structs. */
-#define VFIX_ABI_MINOR 2u
+#define VFIX_ABI_MINOR 3u
 #define VFIX_ENTRY_SYMBOL "vfix_plugin_entry"
 
 #if defined(_WIN32)
@@ -247,6 +247,13 @@ typedef struct vfix_model_api {
   uint32_t (*kind)(const vfix_model *model);
   /* [thread-safe] How many times the geometry was replaced (0 at first). */
   uint64_t (*generation)(const vfix_model *model);
+  /* ABI 1.3 (present when struct_size covers it). [haptic-thread] The point
+   * of a curve model at arc length s (m, clamped to [0, length]): p_W,
+   * tangent_W, n_W, s, length and segment as closest_curve fills them,
+   * distance 0. What follows a path at a speed (autonomous_scan along a
+   * planned raster) needs it; non-zero for a surface model or a non-finite
+   * s. No allocation, lock or exception; O(log n). */
+  int32_t (*curve_at)(const vfix_model *model, double s, vfix_curve_point *out);
 } vfix_model_api;
 
 /* ------------------------------------------------------------------------ */

@@ -352,6 +352,23 @@ class CurveModel {
     out.distance = cp.distance;
     return true;
   }
+  // [haptic-thread] The point at arc length s (clamped to the curve); false
+  // for an engine before ABI 1.3 (no curve_at) or an empty curve.
+  bool at(double s, CurvePoint& out) const noexcept {
+    if (model_ == nullptr || api_->struct_size < offsetof(vfix_model_api, curve_at) + sizeof(void*) ||
+        api_->curve_at == nullptr)
+      return false;
+    vfix_curve_point cp{};
+    cp.struct_size = sizeof cp;
+    if (api_->curve_at(model_, s, &cp) != 0) return false;
+    out.p_W = as_vec3(cp.p_W);
+    out.tangent_W = as_vec3(cp.tangent_W);
+    out.n_W = as_vec3(cp.n_W);
+    out.s = cp.s;
+    out.length = cp.length;
+    out.distance = cp.distance;
+    return true;
+  }
   uint64_t generation() const noexcept { return model_ != nullptr ? api_->generation(model_) : 0; }
 
  private:

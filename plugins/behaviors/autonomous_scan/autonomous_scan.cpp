@@ -11,6 +11,12 @@
 // so a lost contact pauses the pattern instead of skipping it), done (the
 // probe holds the last point, still force-regulated, and the behaviour says
 // done). The master is held where it was on entering, or mirrors the slave.
+//
+// The pattern is either the rectangle of `corner`, `width`, `height` and
+// `spacing`, or, with `pattern`, a curve model planned from a start point
+// and via points (the paper's Fig. 9a; DSL `scan_plan(...)`,
+// engine/explore/scan_plan.hpp), followed by arc length: its x and y are
+// the command, z comes from the force control either way.
 #include "common/raster.hpp"
 #include "common/shared_params.hpp"
 
@@ -18,6 +24,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 namespace {
 
@@ -45,6 +52,8 @@ class AutonomousScan final : public sdk::Behavior {
           sdk::real("width", "m", 0.02, 0, 0.5, "Length of a raster line, along +x.", 0),
           sdk::real("height", "m", 0.01, 0, 0.5, "Extent across the lines, along +y.", 0),
           sdk::real("spacing", "m", 0.002, 0.0002, 0.05, "Distance between raster lines.", 0),
+          sdk::curve("pattern", "",
+                     "A planned scan path to follow instead of the rectangle (\"\": none)."),
           // The paper's 1 mm/s: slow enough that the probe's inertia does
           // not disturb the force-based normal estimate.
           sdk::real("speed", "m/s", 0.001, 0.0001, 0.02, "Speed along the pattern."),
@@ -60,6 +69,7 @@ class AutonomousScan final : public sdk::Behavior {
   static constexpr uint32_t kWidth = sdk::index_of(kParams, "width");
   static constexpr uint32_t kHeight = sdk::index_of(kParams, "height");
   static constexpr uint32_t kSpacing = sdk::index_of(kParams, "spacing");
+  static constexpr uint32_t kPattern = sdk::index_of(kParams, "pattern");
   static constexpr uint32_t kSpeed = sdk::index_of(kParams, "speed");
   static constexpr uint32_t kForce = sdk::index_of(kParams, "force");
   static constexpr uint32_t kGain = sdk::index_of(kParams, "admittance_gain");
@@ -69,6 +79,14 @@ class AutonomousScan final : public sdk::Behavior {
 
   explicit AutonomousScan(const sdk::Context& ctx) : Behavior(ctx) {
     bh::load_normal<AutonomousScan>(host(), params(), normal_);
+    const std::string pattern = params().string(kPattern);
+    if (!pattern.empty()) {
+      pattern_ = sdk::CurveModel(host(), pattern);
+      sdk::CurvePoint probe;
+      if (!pattern_.at(0.0, probe))
+        throw sdk::Error("pattern '" + pattern + "' cannot be followed: the engine offers no "
+                         "curve_at (ABI 1.3) or the curve is empty");
+    }
   }
 
   void enter(const sdk::BehaviorInput& in) override {
@@ -76,6 +94,9 @@ class AutonomousScan final : public sdk::Behavior {
         params().flag(kStartAtSlave) ? in.p_slave_W() : params().vector(kCorner);
     raster_.configure(corner, params().number(kWidth), params().number(kHeight),
                       params().number(kSpacing));
+    length_ = raster_.length();
+    sdk::CurvePoint cp;
+    if (pattern_.bound() && pattern_.at(0.0, cp)) length_ = cp.length;
     normal_.reset();
     s_ = 0.0;
     touched_ = false;
@@ -89,16 +110,23 @@ class AutonomousScan final : public sdk::Behavior {
     const bool contact = normal_.in_contact();
     touched_ = touched_ || contact;
     const double speed = params().number(kSpeed);
-    const bool scanning = contact && s_ < raster_.length();
+    const bool scanning = contact && s_ < length_;
     const double dt = std::isfinite(in.dt) && in.dt > 0 ? in.dt : 0.0;
-    if (scanning) s_ = std::min(raster_.length(), s_ + speed * dt);
+    if (scanning) s_ = std::min(length_, s_ + speed * dt);
     // x, y from the pattern; z from the probe, as the paper sends it: the
     // force loop finds the height.
-    Vec3 p = raster_.point(s_);
+    Vec3 p = raster_.point(s_), tangent = raster_.tangent(s_);
+    sdk::CurvePoint cp;
+    if (pattern_.bound() && pattern_.at(s_, cp)) {
+      p = cp.p_W;
+      tangent = Vec3(cp.tangent_W.x(), cp.tangent_W.y(), 0.0);
+      const double len = tangent.norm();
+      tangent = len > 1e-9 ? Vec3(tangent / len) : Vec3(Vec3::Zero());
+    }
     p.z() = in.p_slave_W().z();
-    const Vec3 v = scanning ? Vec3(speed * raster_.tangent(s_)) : Vec3(Vec3::Zero());
+    const Vec3 v = scanning ? Vec3(speed * tangent) : Vec3(Vec3::Zero());
     out.slave_admittance(p, v, -n.n_W, params().number(kForce), params().number(kGain));
-    if (touched_ && s_ >= raster_.length()) out.set_done();
+    if (touched_ && s_ >= length_) out.set_done();
   }
 
   vfix_behavior_info info() const override {
@@ -124,8 +152,9 @@ class AutonomousScan final : public sdk::Behavior {
   }
 
   bh::Raster raster_;
+  sdk::CurveModel pattern_;
   bh::SurfaceNormal normal_;
-  double s_ = 0.0;
+  double s_ = 0.0, length_ = 0.0;
   bool touched_ = false;
   Vec3 master_anchor_ = Vec3::Zero();
 };

@@ -1,0 +1,3 @@
+# Sources of this room join libvfix; one file per purpose, globbed.
+file(GLOB _room_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+target_sources(vfix_engine PRIVATE ${_room_sources})
