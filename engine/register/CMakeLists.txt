@@ -1,0 +1,19 @@
+# Coherent point drift (Myronenko & Song, TPAMI 2010): the deformable
+# registration T2 <- DReg(P_explore, P_a) of the paper's section 4. Off the
+# haptic thread (the modeler); see docs/registration.md.
+set(_register_sources
+  ${CMAKE_CURRENT_SOURCE_DIR}/cpd.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/cpd_transform.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/cpd_rigid_affine.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/cpd_nonrigid.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/gauss_sum.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/gaussian_kernel.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/kd_tree.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/low_rank_kernel.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/normalisation.cpp)
+target_sources(vfix_engine PRIVATE ${_register_sources})
+# Compiled alone: the numeric kernels here are edited and tuned often, and a
+# change to one should not rebuild a unity batch of other rooms; the source
+# properties must be set in the directory that owns the target.
+set_source_files_properties(${_register_sources} DIRECTORY ${PROJECT_SOURCE_DIR}/engine
+  PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -1,0 +1,199 @@
+#include "register/cpd.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "register/cpd_steps.hpp"
+#include "register/gauss_sum.hpp"
+#include "register/normalisation.hpp"
+
+namespace vfix::reg {
+
+const char* to_string(EStep e) noexcept {
+  switch (e) {
+    case EStep::automatic: return "automatic";
+    case EStep::direct: return "direct";
+    case EStep::truncated: return "truncated";
+  }
+  return "?";
+}
+
+namespace {
+
+constexpr Eigen::Index kExactMax = 5000;
+
+void check_points(const Points& p, const char* name) {
+  if (p.rows() == 0) throw std::invalid_argument(std::string("cpd_register: the ") + name + " is empty");
+  for (Eigen::Index i = 0; i < p.rows(); ++i)
+    if (!p.row(i).allFinite())
+      throw std::invalid_argument(std::string("cpd_register: the ") + name +
+                                  " has a non-finite coordinate at row " + std::to_string(i));
+}
+
+void check_option(bool ok, const char* what, double value) {
+  if (!ok)
+    throw std::invalid_argument(std::string("cpd_register: options.") + what + ", got " +
+                                std::to_string(value));
+}
+
+void validate(const Points& X, const Points& Y, const CpdOptions& o) {
+  check_points(X, "fixed set X");
+  check_points(Y, "moving set Y");
+  check_option(o.w >= 0 && o.w < 1, "w (outlier weight) must be in [0, 1)", o.w);
+  check_option(o.beta > 0 && std::isfinite(o.beta), "beta must be positive and finite", o.beta);
+  check_option(o.lambda > 0 && std::isfinite(o.lambda), "lambda must be positive and finite", o.lambda);
+  check_option(o.max_iterations >= 1, "max_iterations must be at least 1", o.max_iterations);
+  check_option(o.tolerance >= 0 && std::isfinite(o.tolerance), "tolerance must be >= 0 and finite",
+               o.tolerance);
+  check_option(o.sigma2_floor >= 0 && std::isfinite(o.sigma2_floor),
+               "sigma2_floor must be >= 0 and finite", o.sigma2_floor);
+  check_option(o.cutoff > 0 && o.cutoff < 1, "cutoff must be in (0, 1)", o.cutoff);
+  check_option(o.rank >= 0, "rank must be >= 0", o.rank);
+  check_option(o.threads >= 1 && o.threads <= 256, "threads must be in [1, 256]", o.threads);
+  if (o.method == CpdMethod::nonrigid && o.low_rank == LowRank::exact && Y.rows() > kExactMax)
+    throw std::invalid_argument("cpd_register: options.low_rank = exact needs M <= " +
+                                std::to_string(kExactMax) + " (an M x M matrix), got M = " +
+                                std::to_string(Y.rows()));
+}
+
+// Myronenko's initial sigma^2: the mean squared distance over all pairs,
+// sum_mn |x_n - y_m|^2 / (D M N), in closed form.
+double initial_sigma2(const Points& X, const Points& Y) {
+  const auto n = static_cast<double>(X.rows()), m = static_cast<double>(Y.rows());
+  const double s = m * X.squaredNorm() + n * Y.squaredNorm() -
+                   2.0 * X.colwise().sum().dot(Y.colwise().sum());
+  return s / (3.0 * m * n);
+}
+
+// Rank of the Nystrom kernel when not given: the kernel's numerical rank
+// grows with (extent / beta)^d; 80 at beta = 2 on a normalised set (RMS
+// radius 1) reproduced the exact M-step within 1e-4 of the RMS (measured,
+// docs/registration.md).
+int automatic_rank(double beta, Eigen::Index m) {
+  const double k = 80.0 * std::pow(2.0 / beta, 2.0);
+  return static_cast<int>(std::min<double>(static_cast<double>(m), std::clamp(k, 40.0, 800.0)));
+}
+
+EStep choose_e_step(const CpdOptions& o, const Points& X, const Points& T, const GaussSumParams& p) {
+  if (o.e_step != EStep::automatic) return o.e_step;
+  // Small problems: the tree costs more than it saves.
+  if (static_cast<double>(X.rows()) * static_cast<double>(T.rows()) <= 1e6) return EStep::direct;
+  return truncated_pair_share(X, T, p) < 0.3 ? EStep::truncated : EStep::direct;
+}
+
+std::string count_text(int direct, int truncated) {
+  std::string s;
+  if (direct > 0) s += "direct x" + std::to_string(direct);
+  if (truncated > 0) s += std::string(s.empty() ? "" : ", ") + "truncated x" + std::to_string(truncated);
+  return s;
+}
+
+}  // namespace
+
+CpdResult cpd_register(const Points& fixed_X, const Points& moving_Y, const CpdOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  validate(fixed_X, moving_Y, o);
+  const Normalised frames = make_frames(fixed_X, moving_Y, o.normalisation);
+  const Points X = frames.x.to_normalised(fixed_X);
+  const Points Y = frames.y.to_normalised(moving_Y);
+
+  CpdResult result;
+  double sigma2 = initial_sigma2(X, Y);
+  if (!(sigma2 > 0)) sigma2 = 1.0;  // X and Y coincide point for point: any scale will do
+  Points T = Y;
+  RigidStep rigid;
+  AffineStep affine;
+  std::unique_ptr<NonrigidSolver> nonrigid;
+  if (o.method == CpdMethod::nonrigid) {
+    LowRank mode = o.low_rank;
+    if (mode == LowRank::automatic) mode = Y.rows() <= 400 ? LowRank::exact : LowRank::nystrom;
+    const int rank = o.rank > 0 ? o.rank : automatic_rank(o.beta, Y.rows());
+    nonrigid = std::make_unique<NonrigidSolver>(Y, o.beta, o.lambda, mode, rank, o.threads);
+    result.m_step_used = nonrigid->describe();
+  } else {
+    result.m_step_used = o.method == CpdMethod::rigid ? "rigid" : "affine";
+  }
+
+  Posterior post;
+  double nll_old = std::numeric_limits<double>::quiet_NaN();
+  int direct_count = 0, truncated_count = 0;
+  for (int it = 1; it <= o.max_iterations; ++it) {
+    if (o.cancel && o.cancel->load(std::memory_order_relaxed)) {
+      result.cancelled = true;
+      break;
+    }
+    const GaussSumParams gp{sigma2, o.w, o.threads, o.cutoff};
+    const EStep e = choose_e_step(o, X, T, gp);
+    if (e == EStep::truncated) {
+      posterior_truncated(X, T, gp, post);
+      ++truncated_count;
+    } else {
+      posterior_direct(X, T, gp, post);
+      ++direct_count;
+    }
+    double nll = -post.log_sum + 1.5 * static_cast<double>(X.rows()) * std::log(sigma2);
+    if (nonrigid) nll += nonrigid->regulariser();
+    const double change = it == 1 ? std::numeric_limits<double>::infinity()
+                                  : std::abs(nll - nll_old) / std::max(std::abs(nll), 1e-300);
+    nll_old = nll;
+    result.iterations = it;
+    if (!(post.np() > 1e-12)) break;  // the uniform term explains all of X: nothing to fit
+
+    switch (o.method) {
+      case CpdMethod::rigid:
+        rigid = rigid_m_step(X, Y, post, o.scale);
+        T = (Y * (rigid.s * rigid.R).transpose()).rowwise() + rigid.t.transpose();
+        sigma2 = rigid.sigma2;
+        break;
+      case CpdMethod::affine:
+        affine = affine_m_step(X, Y, post);
+        T = (Y * affine.B.transpose()).rowwise() + affine.t.transpose();
+        sigma2 = affine.sigma2;
+        break;
+      case CpdMethod::nonrigid:
+        sigma2 = nonrigid->step(X, post, sigma2, T);
+        break;
+    }
+    bool floor = false;
+    if (!(sigma2 > o.sigma2_floor)) {  // also a rounding-negative sigma^2 of an exact fit
+      sigma2 = std::max(o.sigma2_floor, std::numeric_limits<double>::min());
+      floor = true;
+    }
+    if (o.on_iteration) o.on_iteration(CpdProgress{it, sigma2, nll, change, e});
+    if (change <= o.tolerance || floor) {
+      result.converged = true;
+      break;
+    }
+  }
+
+  const double xs = frames.x.scale, ys = frames.y.scale;
+  switch (o.method) {
+    case CpdMethod::rigid: {
+      const double s = rigid.s * xs / ys;
+      result.transform = CpdTransform::rigid(
+          s, rigid.R, frames.x.mean + xs * rigid.t - s * rigid.R * frames.y.mean);
+      break;
+    }
+    case CpdMethod::affine: {
+      const Mat3 b = affine.B * (xs / ys);
+      result.transform = CpdTransform::affine(b, frames.x.mean + xs * affine.t - b * frames.y.mean);
+      break;
+    }
+    case CpdMethod::nonrigid:
+      result.transform = CpdTransform::nonrigid(nonrigid->centres(), nonrigid->coefficients(), o.beta,
+                                                frames.y.mean, ys, frames.x.mean, xs);
+      break;
+  }
+  result.moved = frames.x.to_metres(T);
+  result.sigma2 = sigma2 * xs * xs;
+  result.e_step_used = count_text(direct_count, truncated_count);
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace vfix::reg

@@ -1,0 +1,40 @@
+// The E-step of coherent point drift: the posteriors
+//   P(m | x_n) = k_mn / (sum_j k_jn + c),  k_mn = exp(-|x_n - t_m|^2 / (2 sigma^2)),
+//   c = (2 pi sigma^2)^(D/2) w / (1 - w) M / N,
+// reduced to what the M-steps need (P is never stored): P1 = P 1, Pt1 = P^T 1,
+// PX = P X and sum_n log(sum_j k_jn + c) for the likelihood.
+// Every x_n's sum is taken relative to its nearest t_m (log-sum-exp), so a
+// small sigma or w = 0 never divides by an underflowed zero.
+// Threads: [modeler]; starts params.threads - 1 workers.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "register/cpd_transform.hpp"
+
+namespace vfix::reg {
+
+struct Posterior {
+  Eigen::VectorXd p1;    // M
+  Eigen::VectorXd pt1;   // N
+  Points px;             // M x 3
+  double log_sum = 0;    // sum_n log(sum_m k_mn + c)
+  double np() const { return p1.sum(); }
+};
+
+struct GaussSumParams {
+  double sigma2 = 1;
+  double w = 0;
+  int threads = 1;
+  double cutoff = 1e-10;  // truncated: relative to the nearest pair's Gaussian
+};
+
+// Every pair. O(M N).
+void posterior_direct(const Points& X, const Points& T, const GaussSumParams& p, Posterior& out);
+// Pairs within the cutoff of each x_n's nearest t_m, found with a KD-tree on T.
+void posterior_truncated(const Points& X, const Points& T, const GaussSumParams& p, Posterior& out);
+// The share of the M N pairs the truncated sum would visit, estimated on a
+// few x_n (for EStep::automatic).
+double truncated_pair_share(const Points& X, const Points& T, const GaussSumParams& p);
+
+}  // namespace vfix::reg

@@ -1,0 +1,44 @@
+// A static 3-d tree for the truncated E-step: which moved points lie within
+// the kernel cutoff of an x_n. Built once per iteration (the moved set
+// changes), queried N times. Written here because the engine's spatial
+// structures are over triangles (Embree, CGAL's AABB tree) and the range
+// query with squared distances is twenty lines.
+// Threads: construction [modeler]; const queries [any], concurrently.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "register/cpd_transform.hpp"
+
+namespace vfix::reg {
+
+struct Neighbour {
+  int32_t index;  // row in the set the tree was built on
+  double d2;      // squared distance
+};
+
+class KdTree {
+ public:
+  explicit KdTree(const Points& points, int leaf_size = 16);
+
+  // Appends every point with |p - q|^2 <= r2 (order unspecified).
+  void radius(const Vec3& q, double r2, std::vector<Neighbour>& out) const;
+  // The closest point (the tree is never empty).
+  Neighbour nearest(const Vec3& q) const;
+
+ private:
+  struct Node {
+    double lo[3], hi[3];
+    int32_t begin, end;    // range in order_/xyz_
+    int32_t left, right;   // children; -1 for a leaf
+  };
+  int32_t build(int32_t begin, int32_t end, int leaf_size);
+  static double box_d2(const Node& n, const Vec3& q) noexcept;
+
+  std::vector<Node> nodes_;
+  std::vector<int32_t> order_;  // tree order -> original row
+  std::vector<double> xyz_;     // points in tree order, interleaved
+};
+
+}  // namespace vfix::reg
