@@ -31,6 +31,9 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(CGAL REQUIRED)
+# NLopt's C API (libnlopt-dev, which libnlopt-cxx-dev brings): calibration
+# and the other optimisers run off the haptic thread.
+find_package(NLopt 2.7 REQUIRED CONFIG)
 
 include(cmake/VfixPlugin.cmake)
 

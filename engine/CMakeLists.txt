@@ -18,7 +18,7 @@ target_include_directories(vfix_engine PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_
 set_target_properties(vfix_engine PROPERTIES EXPORT_NAME engine)
 target_compile_definitions(vfix_engine PRIVATE VFIX_VERSION_STRING="${PROJECT_VERSION}")
 target_link_libraries(vfix_engine PUBLIC vfix_sdk Threads::Threads
-  PRIVATE ${CMAKE_DL_LIBS} embree CGAL::CGAL)
+  PRIVATE ${CMAKE_DL_LIBS} embree CGAL::CGAL NLopt::nlopt)
 
 add_subdirectory(rtguard)
 add_subdirectory(core)

@@ -29,8 +29,8 @@ bool segments_meet(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
   const double d3 = cross(d - c, a - c), d4 = cross(d - c, b - c);
   if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0)))
     return true;
-  auto on = [](const Vec2& p, const Vec2& q, const Vec2& r, double c) {
-    return c == 0 && std::min(p.x(), q.x()) <= r.x() && r.x() <= std::max(p.x(), q.x()) &&
+  auto on = [](const Vec2& p, const Vec2& q, const Vec2& r, double side) {
+    return side == 0 && std::min(p.x(), q.x()) <= r.x() && r.x() <= std::max(p.x(), q.x()) &&
            std::min(p.y(), q.y()) <= r.y() && r.y() <= std::max(p.y(), q.y());
   };
   return on(a, b, c, d1) || on(a, b, d, d2) || on(c, d, a, d3) || on(c, d, b, d4);

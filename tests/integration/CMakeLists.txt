@@ -10,12 +10,16 @@ target_compile_definitions(vfix_cli_behavior_test PRIVATE VFIX_ASSETS="${PROJECT
 vfix_add_test(vfix_cli_script_test SOURCES cli_script_test.cpp LABELS integration)
 # The reload under a running scene: TSan runs it (the vfix it builds).
 vfix_add_test(vfix_cli_watch_test SOURCES cli_watch_test.cpp LABELS integration concurrency)
-foreach(t vfix_cli_script_test vfix_cli_watch_test)
+# Sections 3 and 4 end to end: explore, register, update (simulated time).
+vfix_add_test(vfix_explore_e2e_test SOURCES explore_e2e_test.cpp LIBRARIES vfix_sim
+  LABELS integration)
+target_compile_definitions(vfix_explore_e2e_test PRIVATE VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets")
+foreach(t vfix_cli_script_test vfix_cli_watch_test vfix_explore_e2e_test)
   target_compile_definitions(${t} PRIVATE VFIX_SCRIPTS="${PROJECT_SOURCE_DIR}/scripts")
 endforeach()
 get_property(_bundled GLOBAL PROPERTY VFIX_BUNDLED_PLUGINS)
 foreach(t vfix_cli_test vfix_cli_rate_test vfix_cli_model_test vfix_cli_behavior_test
-          vfix_cli_script_test vfix_cli_watch_test)
+          vfix_cli_script_test vfix_cli_watch_test vfix_explore_e2e_test)
   target_compile_definitions(${t} PRIVATE VFIX_BINARY="$<TARGET_FILE:vfix>")
   add_dependencies(${t} vfix ${_bundled})
 endforeach()
