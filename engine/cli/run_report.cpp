@@ -1,5 +1,7 @@
 #include "cli/run_report.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace vfix::cli {
@@ -82,6 +84,8 @@ void write_session_json(JsonWriter& w, const SessionReport& r) {
           .field("model_points", static_cast<uint64_t>(u.model_points))
           .field("rigid_iterations", static_cast<int64_t>(u.rigid_iterations))
           .field("nonrigid_iterations", static_cast<int64_t>(u.nonrigid_iterations))
+          .field("nonrigid_method", u.nonrigid_method)
+          .field("field_rms_m", u.field_rms)
           .field("sigma2_m2", u.sigma2)
           .field("rms_before_m", u.rms_before)
           .field("rms_after_m", u.rms_after)
@@ -121,11 +125,11 @@ std::string format_update_line(const reg::ModelUpdateReport& r) {
     return buf;
   }
   std::snprintf(buf, sizeof buf,
-                "update(%s): %zu contact points vs %zu model points, rigid %d + non-rigid %d "
-                "iterations, sigma %.3f mm, %.2f s + %.2f s build; RMS to the model %.3f -> "
+                "update(%s): %zu contact points vs %zu model points, rigid CPD %d + %s %d "
+                "iterations, %.2f s + %.2f s build; RMS to the model %.3f -> "
                 "%.3f mm; generation %llu",
                 names.c_str(), r.explore_points, r.model_points, r.rigid_iterations,
-                r.nonrigid_iterations, std::sqrt(std::max(r.sigma2, 0.0)) * 1e3,
+                r.nonrigid_method.c_str(), r.nonrigid_iterations,
                 r.seconds_register, r.seconds_build, r.rms_before * 1e3, r.rms_after * 1e3,
                 static_cast<unsigned long long>(r.generation));
   return buf;

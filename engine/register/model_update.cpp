@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <stdexcept>
 
 namespace vfix::reg {
 
@@ -62,7 +63,11 @@ ModelUpdateOptions default_update_options() {
 
 RegistrationOutcome register_exploration(const std::vector<Vec3>& explore_points,
                                          const std::vector<Vec3>& model_vertices,
+                                         const std::vector<Vec3>& model_normals,
                                          const ModelUpdateOptions& options) {
+  const bool field = options.nonrigid_method == NonRigid::surface_field;
+  if (field && model_normals.size() != model_vertices.size())
+    throw std::invalid_argument("register: the surface field needs one normal per model vertex");
   RegistrationOutcome out;
   ModelUpdateReport& r = out.report;
   const auto t0 = Clock::now();
@@ -82,11 +87,17 @@ RegistrationOutcome register_exploration(const std::vector<Vec3>& explore_points
   // P_a: the vertices near the exploration, thinned.
   explore::PointGrid near(options.crop);
   for (const Vec3& p : ex) near.insert(p);
-  std::vector<Vec3> cropped;
-  for (const Vec3& v : model_vertices)
-    if (near.any_within(v)) cropped.push_back(v);
-  std::vector<Vec3> ya;
-  for (uint32_t i : explore::thin_points(cropped, options.model_spacing)) ya.push_back(cropped[i]);
+  std::vector<Vec3> cropped, cropped_normals;
+  for (std::size_t i = 0; i < model_vertices.size(); ++i) {
+    if (!near.any_within(model_vertices[i])) continue;
+    cropped.push_back(model_vertices[i]);
+    if (field) cropped_normals.push_back(model_normals[i]);
+  }
+  std::vector<Vec3> ya, ya_normals;
+  for (uint32_t i : explore::thin_points(cropped, options.model_spacing)) {
+    ya.push_back(cropped[i]);
+    if (field) ya_normals.push_back(cropped_normals[i]);
+  }
   r.model_points = ya.size();
   if (ya.size() < options.min_points) {
     r.error = "only " + std::to_string(ya.size()) + " model vertices lie within " +
@@ -107,7 +118,10 @@ RegistrationOutcome register_exploration(const std::vector<Vec3>& explore_points
     r.error = "cancelled";
     return out;
   }
-  if (!options.skip_nonrigid) {
+  out.transform.kind = options.nonrigid_method;
+  r.sigma2 = rr.sigma2;
+  if (options.nonrigid_method == NonRigid::cpd) {
+    r.nonrigid_method = "cpd";
     CpdOptions nr = options.nonrigid;
     nr.method = CpdMethod::nonrigid;
     nr.cancel = options.cancel;
@@ -121,8 +135,16 @@ RegistrationOutcome register_exploration(const std::vector<Vec3>& explore_points
       r.error = "cancelled";
       return out;
     }
+  } else if (field) {
+    r.nonrigid_method = "surface field";
+    const SurfaceFieldResult sf = fit_surface_field(
+        out.model, to_points(ya_normals), out.explore, rr.transform.rotation(),
+        rr.transform.translation(), options.field);
+    r.nonrigid_iterations = sf.iterations;
+    r.field_rms = sf.rms;
+    out.transform.field = sf.field;
   } else {
-    r.sigma2 = rr.sigma2;
+    r.nonrigid_method = "none";
   }
   r.seconds_register = seconds_since(t0);
   r.ok = true;
@@ -144,7 +166,14 @@ ModelUpdateReport update_model(model::Model& surface, std::span<model::Model* co
     r.samples = samples.size();
     const std::vector<Vec3> contacts = explore::contact_cloud(samples, options.explore_spacing);
     const geometry::ClosestMesh& mesh = *now->mesh;
-    RegistrationOutcome reg = register_exploration(contacts, mesh.vertices(), options);
+    std::vector<Vec3> normals;
+    if (options.nonrigid_method == NonRigid::surface_field) {
+      // The outward pseudonormal at each vertex: the closest point of a
+      // vertex is the vertex itself.
+      normals.reserve(mesh.vertices().size());
+      for (const Vec3& v : mesh.vertices()) normals.push_back(now->query->closest(v).normal);
+    }
+    RegistrationOutcome reg = register_exploration(contacts, mesh.vertices(), normals, options);
     ModelUpdateReport rep = reg.report;
     rep.surface = r.surface;
     rep.samples = r.samples;

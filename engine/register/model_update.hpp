@@ -2,8 +2,10 @@
 // to a deformed model and fixture, swapped in while the loop runs.
 //
 //   P_explore        contact points of the exploration (explore/contact_cloud)
-//   T2 <- DReg(P_explore, P_a)   (Eq. 2): rigid CPD (with scale), then
-//                    non-rigid CPD from there; T2 is their composition
+//   T2 <- DReg(P_explore, P_a)   (Eq. 2): rigid CPD, then a non-rigid
+//                    step from there: by default the surface-constrained
+//                    refinement (register/surface_field.hpp, which says why),
+//                    or non-rigid CPD as the paper has it (NonRigid::cpd)
 //   P_a' = T2(P_a)   (Eq. 3): every vertex of the surface, same triangles
 //   C_a' = T2(C_a)   (Eq. 4): every curve defined on the surface
 //
@@ -31,6 +33,7 @@
 #include "explore/exploration_sample.hpp"
 #include "model/model.hpp"
 #include "register/cpd.hpp"
+#include "register/surface_field.hpp"
 
 #include <atomic>
 #include <span>
@@ -39,14 +42,21 @@
 
 namespace vfix::reg {
 
+enum class NonRigid {
+  surface_field,  // rigid CPD, then normal displacements fitted point-to-plane (default)
+  cpd,            // rigid CPD, then non-rigid CPD (the paper's DReg)
+  none            // rigid CPD only
+};
+
 struct ModelUpdateOptions {
+  NonRigid nonrigid_method = NonRigid::surface_field;
+  SurfaceFieldOptions field;
   double explore_spacing = 0.001;  // m, thinning of the contact points
   double model_spacing = 0.001;    // m, thinning of the model's vertices
   double crop = 0.004;             // m, model vertices farther from every contact point are left out
   std::size_t min_points = 50;     // contact points needed to register at all
   CpdOptions rigid;                // method forced to rigid
   CpdOptions nonrigid;             // method forced to nonrigid
-  bool skip_nonrigid = false;      // rigid only (a quick re-registration)
   const std::atomic<bool>* cancel = nullptr;
 };
 
@@ -66,7 +76,9 @@ struct ModelUpdateReport {
   std::size_t model_points = 0;     // |P_a| after crop and thinning
   std::size_t vertices = 0, triangles = 0;
   int rigid_iterations = 0, nonrigid_iterations = 0;
-  double sigma2 = 0;                // m^2, the non-rigid step's final sigma^2
+  std::string nonrigid_method;      // "surface field", "cpd", "none"
+  double sigma2 = 0;                // m^2, the last CPD step's final sigma^2
+  double field_rms = 0;             // m, the surface field's point-to-plane residual
   double rigid_scale = 1;           // s of the rigid step
   double seconds_register = 0;      // s, the two CPD runs
   double seconds_build = 0;         // s, the new closest-point structure and curves
@@ -78,11 +90,18 @@ struct ModelUpdateReport {
   std::string e_step, m_step;       // what the non-rigid step ran
 };
 
-// The composition T2 = nonrigid o rigid, as a value: applies to any points.
+// T2 as a value that applies to any points: CPD's nonrigid o rigid, or the
+// surface field (which carries its own rigid part).
 struct ModelTransform {
-  CpdTransform rigid, nonrigid;
-  Points apply(const Points& p) const { return nonrigid.apply(rigid.apply(p)); }
-  Vec3 apply(const Vec3& p) const { return nonrigid.apply(rigid.apply(p)); }
+  NonRigid kind = NonRigid::none;
+  CpdTransform rigid, nonrigid;  // cpd, none
+  SurfaceField field;            // surface_field
+  Points apply(const Points& p) const {
+    return kind == NonRigid::surface_field ? field.apply(p) : nonrigid.apply(rigid.apply(p));
+  }
+  Vec3 apply(const Vec3& p) const {
+    return kind == NonRigid::surface_field ? field.apply(p) : nonrigid.apply(rigid.apply(p));
+  }
 };
 
 // Registers the model to the exploration, computes T2 and the deformed
@@ -92,8 +111,11 @@ struct RegistrationOutcome {
   Points explore, model;  // the point sets registered (P_explore, P_a)
   ModelUpdateReport report;
 };
+// model_normals: the outward unit normal at each model vertex (needed by
+// the surface field; may be empty otherwise).
 RegistrationOutcome register_exploration(const std::vector<Vec3>& explore_points,
                                          const std::vector<Vec3>& model_vertices,
+                                         const std::vector<Vec3>& model_normals,
                                          const ModelUpdateOptions& options);
 
 // The whole update: registration, the new snapshots, the swaps.

@@ -73,7 +73,7 @@ TEST(ScanPlan, RejectsBadRegionsByName) {
   EXPECT_NE(message({{0, 0, 0}, {1, 0, 0}}, 0.1).find("at least 2 via points"), std::string::npos);
   EXPECT_NE(message({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}, 0.1).find("no area"), std::string::npos);
   // A bow tie crosses itself.
-  EXPECT_NE(message({{0, 0, 0}, {1, 1, 0}, {1, 0, 0}, {0, 1, 0}}, 0.1).find("crosses itself"),
+  EXPECT_NE(message({{0, 0, 0}, {2, 2, 0}, {2, 0, 0}, {0, 1, 0}}, 0.1).find("crosses itself"),
             std::string::npos);
   EXPECT_NE(message({{0, 0, 0}, {1, 0, 0}, {1, NAN, 0}}, 0.1).find("via point 2"),
             std::string::npos);

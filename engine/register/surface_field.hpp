@@ -1,0 +1,91 @@
+// Surface-constrained non-rigid refinement: a rigid motion and a smooth
+// displacement along the model's normals, fitted point-to-plane to the
+// exploration's contact points by Gauss-Newton (a non-rigid ICP).
+//
+//   T(y) = R (y + d(y)) + t,   d(y) = sum_k phi(|y - c_k|) a_k n_k,
+//   phi(r) = exp(-r^2 / (2 s^2)),
+//
+// with centres c_k on the model (its vertices near the exploration,
+// thinned to `centre_spacing`), n_k the model's outward normal there and a_k
+// scalars (m): the tissue may swell, sag or be pressed in, and a smooth
+// blend of normal displacements describes that.
+//
+// Why not non-rigid CPD alone (docs/registration.md measures it): an
+// exploration covers a patch of a smooth organ, and CPD's Gaussian mixture
+// is pulled by every sample. Its centroids at the patch's border see data
+// on one side only and move inward, and on a smooth surface nothing
+// resists a tangential slide: on the simulated phantom the model contracts
+// by 14% toward the explored patch and its vertices end up 2.7 mm from
+// where the tissue really is, while lying on the explored surface to
+// 0.2 mm. The refinement looks from the other side: each contact point is
+// matched to the model (which extends beyond the patch, so the border has
+// data), the residual is measured along the model's normal (so sampling
+// density and tangential sliding cost nothing and gain nothing), and the
+// non-rigid part moves only along normals. What is tangential is left to
+// the rigid part, which the surface's shape pins down.
+//
+// The rigid start is CPD's (rigid, no correspondences needed).
+//
+// Thread: [modeler]. Allocates. Units m, frame W.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+#include "register/cpd_transform.hpp"
+
+namespace vfix::reg {
+
+struct SurfaceFieldOptions {
+  double centre_spacing = 0.004;  // m, between field centres
+  double kernel_width = 0.005;    // m, s of phi
+  // Prior on the field's amplitude and the data's precision: the penalty
+  // is sum_i r_i^2 / sigma_data^2 + sum_k a_k^2 / amplitude^2.
+  double sigma_data = 1e-4;       // m
+  double amplitude = 3e-3;        // m
+  double max_pair_distance = 3e-3;  // m, a contact farther from the model is not used
+  int iterations = 40;
+  double tolerance = 1e-8;        // m, stop when no point moves more
+};
+
+class SurfaceField {
+ public:
+  SurfaceField() = default;  // the identity
+  SurfaceField(const Mat3& R, const Vec3& t, Points centres, Points normals,
+               Eigen::VectorXd amplitudes, double kernel_width);
+  Vec3 apply(const Vec3& y) const;          // [any]
+  Points apply(const Points& y) const;      // [any]
+  // The displacement d(y) before the rigid motion.
+  Vec3 displacement(const Vec3& y) const;
+  const Mat3& rotation() const noexcept { return R_; }
+  const Vec3& translation() const noexcept { return t_; }
+  Eigen::Index centres() const noexcept { return c_.rows(); }
+
+ private:
+  Mat3 R_ = Mat3::Identity();
+  Vec3 t_ = Vec3::Zero();
+  Points c_, n_;
+  Eigen::VectorXd a_;
+  double inv2s2_ = 0;
+  double cutoff2_ = 0;  // squared distance past which phi is below 1e-12
+};
+
+struct SurfaceFieldResult {
+  SurfaceField field;
+  int iterations = 0;
+  std::size_t pairs = 0;       // contact points used at the end
+  double rms = 0;              // m, point-to-plane residual at the end
+  double max_amplitude = 0;    // m, largest |a_k|
+};
+
+// model: points of the model (its vertices near the exploration) with
+// their outward unit normals; contacts: the exploration's contact points;
+// R0, t0: the start (CPD rigid). Throws std::invalid_argument for empty or
+// mismatched input.
+SurfaceFieldResult fit_surface_field(const Points& model, const Points& model_normals,
+                                     const Points& contacts, const Mat3& R0, const Vec3& t0,
+                                     const SurfaceFieldOptions& options = {});
+
+}  // namespace vfix::reg
