@@ -1,0 +1,64 @@
+#include "record/csv_export.hpp"
+
+#include <cerrno>
+#include <cstring>
+
+namespace vfix::record {
+
+const char* const kCsvHeader =
+    "t_s,x_m,y_m,z_m,qx,qy,qz,qw,contact_x_m,contact_y_m,contact_z_m,"
+    "normal_x,normal_y,normal_z,fx_N,fy_N,fz_N,in_contact";
+
+namespace {
+
+// %.17g: every double comes back bit for bit from its text.
+void put3(std::FILE* out, const std::array<double, 3>& v) {
+  std::fprintf(out, ",%.17g,%.17g,%.17g", v[0], v[1], v[2]);
+}
+
+}  // namespace
+
+bool write_csv(std::FILE* out, std::span<const ExplorationSample> samples) {
+  std::fprintf(out, "%s\n", kCsvHeader);
+  for (const ExplorationSample& s : samples) {
+    // Nanoseconds are all a bag's stamp holds: print exactly those.
+    std::fprintf(out, "%.9f", s.t);
+    put3(out, s.tool_position_W);
+    const auto& q = s.tool_orientation_W;
+    std::fprintf(out, ",%.17g,%.17g,%.17g,%.17g", q[0], q[1], q[2], q[3]);
+    if (s.in_contact) {
+      put3(out, s.contact_W);
+      put3(out, s.normal_W);
+    } else {
+      std::fputs(",,,,,,", out);
+    }
+    put3(out, s.force_W);
+    std::fprintf(out, ",%d\n", s.in_contact ? 1 : 0);
+  }
+  return std::ferror(out) == 0;
+}
+
+std::optional<CsvExport> export_csv(const std::filesystem::path& bag_path,
+                                    const std::filesystem::path& csv_path, std::string* error) {
+  BagReadError read_error;
+  auto bag = read_bag(bag_path, &read_error);
+  if (!bag) {
+    *error = read_error.text();
+    return std::nullopt;
+  }
+  std::FILE* out = std::fopen(csv_path.c_str(), "w");
+  if (!out) {
+    *error = csv_path.string() + ": cannot create: " + std::strerror(errno);
+    return std::nullopt;
+  }
+  const bool wrote = write_csv(out, bag->samples);
+  const int write_errno = errno;
+  const bool closed = std::fclose(out) == 0;
+  if (!wrote || !closed) {
+    *error = csv_path.string() + ": write failed: " + std::strerror(wrote ? errno : write_errno);
+    return std::nullopt;
+  }
+  return CsvExport{std::move(*bag)};
+}
+
+}  // namespace vfix::record
