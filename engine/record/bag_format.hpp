@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include "record/le_bytes.hpp"
@@ -44,7 +45,9 @@ class RecordBuilder {
   RecordBuilder(const RecordBuilder&) = delete;
   RecordBuilder& operator=(const RecordBuilder&) = delete;
 
+  // Arithmetic only: a string literal must not bind here as a pointer.
   template <class T>
+    requires std::is_arithmetic_v<T>
   RecordBuilder& field(std::string_view name, T value) {
     put_le<uint32_t>(out_, static_cast<uint32_t>(name.size() + 1 + sizeof(T)));
     put_bytes(out_, name);
