@@ -12,6 +12,7 @@ PACKAGES=(
   cmake ninja-build g++ clang pkg-config
   libeigen3-dev libcgal-dev libembree-dev libnlopt-cxx-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  python3-rosbag
 )
 
 ensure_packages() {

@@ -15,3 +15,6 @@ endif()
 set_target_properties(vfix PROPERTIES
   BUILD_RPATH "${PROJECT_BINARY_DIR}/lib"
   INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+# Alone, so that adding it left the other subcommands' unity batches as they were.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/cmd_explore.cpp
+  PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

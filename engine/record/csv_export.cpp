@@ -1,6 +1,7 @@
 #include "record/csv_export.hpp"
 
 #include <cerrno>
+#include <charconv>
 #include <cstring>
 
 namespace vfix::record {
@@ -11,9 +12,16 @@ const char* const kCsvHeader =
 
 namespace {
 
-// %.17g: every double comes back bit for bit from its text.
+// The shortest text that reads back as the same double (to_chars): exact,
+// and 0.03 stays "0.03" rather than %.17g's "0.029999999999999999".
+void put(std::FILE* out, double x) {
+  char b[32];
+  b[0] = ',';
+  const auto r = std::to_chars(b + 1, b + sizeof b, x);
+  std::fwrite(b, 1, static_cast<std::size_t>(r.ptr - b), out);
+}
 void put3(std::FILE* out, const std::array<double, 3>& v) {
-  std::fprintf(out, ",%.17g,%.17g,%.17g", v[0], v[1], v[2]);
+  for (double x : v) put(out, x);
 }
 
 }  // namespace
@@ -25,7 +33,7 @@ bool write_csv(std::FILE* out, std::span<const ExplorationSample> samples) {
     std::fprintf(out, "%.9f", s.t);
     put3(out, s.tool_position_W);
     const auto& q = s.tool_orientation_W;
-    std::fprintf(out, ",%.17g,%.17g,%.17g,%.17g", q[0], q[1], q[2], q[3]);
+    for (double x : q) put(out, x);
     if (s.in_contact) {
       put3(out, s.contact_W);
       put3(out, s.normal_W);

@@ -161,7 +161,7 @@ TEST(CsvExport, OneRowPerSampleWithUnitsInTheHeader) {
   EXPECT_EQ(rows[1].back(), '1');
   EXPECT_NE(rows[7].find(",,,,,,"), std::string::npos) << rows[7];
   EXPECT_EQ(rows[7].back(), '0');
-  // %.17g: the doubles come back exactly.
+  // Shortest round-trip text: the doubles come back exactly.
   EXPECT_EQ(std::stod(rows[3].substr(rows[3].find(',') + 1)), want[3].tool_position_W[0]);
 }
 
