@@ -47,7 +47,7 @@ Summary summarise(const record::ExplorationBag& bag) {
 }
 
 std::string state_text(const record::ExplorationBag& bag) {
-  if (bag.indexed) return "indexed (closed by the recorder)";
+  if (bag.indexed) return "indexed (closed)";
   std::string t = "recovered (not closed: read up to its last flush";
   if (bag.truncated_tail)
     t += "; " + std::to_string(bag.file_bytes - bag.used_bytes) + " bytes of an interrupted flush left out";

@@ -64,3 +64,25 @@ endif()
 add_test(NAME fuzz_dsl_corpus
   COMMAND fuzz_dsl -runs=0 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/dsl)
 set_tests_properties(fuzz_dsl_corpus PROPERTIES LABELS fuzz TIMEOUT 300)
+
+# The exploration bag reader (engine/record/: the reader, the writer the
+# corpus was made with, the message codecs) compiled again with coverage.
+#   cmake --build build/fuzz --target fuzz_bag
+#   build/fuzz/tests/fuzz_bag -dict=tests/fuzz/bag.dict -max_total_time=60 SCRATCH tests/fuzz/corpus/bag
+file(GLOB _bag_sources CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/engine/record/bag_*.cpp
+  ${PROJECT_SOURCE_DIR}/engine/record/ros_*.cpp)
+add_library(vfix_bag_fuzzlib STATIC ${_bag_sources})
+target_include_directories(vfix_bag_fuzzlib PUBLIC ${PROJECT_SOURCE_DIR}/engine)
+target_link_libraries(vfix_bag_fuzzlib PUBLIC vfix_sdk)
+target_compile_options(vfix_bag_fuzzlib PRIVATE -fsanitize=fuzzer-no-link ${_fuzz_san})
+
+add_executable(fuzz_bag fuzz_bag.cpp)
+target_link_libraries(fuzz_bag PRIVATE vfix_bag_fuzzlib)
+target_compile_options(fuzz_bag PRIVATE -fsanitize=fuzzer ${_fuzz_san})
+target_link_options(fuzz_bag PRIVATE -fsanitize=fuzzer ${_fuzz_san})
+set_target_properties(fuzz_bag PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+
+add_test(NAME fuzz_bag_corpus
+  COMMAND fuzz_bag -runs=0 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/bag)
+set_tests_properties(fuzz_bag_corpus PROPERTIES LABELS fuzz TIMEOUT 300)

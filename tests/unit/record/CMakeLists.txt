@@ -19,3 +19,12 @@ if(TARGET vfix_rtguard)
   target_compile_definitions(vfix_recorder_alloc_test PRIVATE ${_vfix_record_defs})
   set_target_properties(vfix_recorder_alloc_test PROPERTIES ENABLE_EXPORTS ON)
 endif()
+
+# The fuzz target's checks over its corpus, driven by a plain main: runs in
+# every build, under the sanitizers in debug.
+set(_fuzz ${PROJECT_SOURCE_DIR}/tests/fuzz)
+add_executable(vfix_bag_corpus_replay ${_fuzz}/fuzz_bag.cpp ${_fuzz}/replay_main.cpp)
+target_link_libraries(vfix_bag_corpus_replay PRIVATE vfix_engine)
+set_target_properties(vfix_bag_corpus_replay PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+add_test(NAME vfix_bag_corpus_replay COMMAND vfix_bag_corpus_replay ${_fuzz}/corpus/bag)
+set_tests_properties(vfix_bag_corpus_replay PROPERTIES LABELS unit TIMEOUT 120)
