@@ -380,35 +380,30 @@ bool Parser::read_unindexed(uint64_t first) {
   const uint64_t size = f_.size();
   uint64_t at = first;
   bag_.used_bytes = first;
-  // The chunk read last, kept back until its IndexData is complete too: a
-  // flush is one chunk and its IndexData, and only a whole flush counts
-  // (rosbag's reindex draws the same line).
+  // The chunk read last, kept back until its IndexData records count all its
+  // messages: a flush is one chunk and its IndexData, and only a whole flush
+  // counts (rosbag's reindex draws the same line at the tail).
   std::vector<Message> pending;
   bool have_pending = false;
-  uint64_t pending_messages = 0, pending_indexed = 0;
-  uint64_t pending_end = first;
-  auto accept_pending = [&]() {
-    if (!have_pending) return true;
-    have_pending = false;
-    bag_.used_bytes = pending_end;
-    return commit(pending);
+  uint64_t pending_at = 0, pending_messages = 0, pending_indexed = 0;
+  auto pending_mismatch = [&](uint64_t where, const char* got) {
+    return fail(where, "expected the rest of the IndexData of the chunk at byte " +
+                           std::to_string(pending_at) + " (" + std::to_string(pending_indexed) + " of " +
+                           std::to_string(pending_messages) + " messages indexed), got " + got);
   };
   Record r;
   while (at < size) {
     std::string why;
-    if (read_record(at, size, r, &why) == Status::truncated) {
-      bag_.truncated_tail = true;
-      break;
-    }
+    if (read_record(at, size, r, &why) == Status::truncated) break;
     if (!parse_record_fields(r)) return false;
     switch (static_cast<Op>(r.op)) {
       case Op::chunk:
-        if (!accept_pending()) return false;
+        if (have_pending) return pending_mismatch(at, "another chunk");
         pending.clear();
         if (!read_chunk(r, pending, &pending_messages)) return false;
-        have_pending = true;
+        pending_at = at;
         pending_indexed = 0;
-        pending_end = r.end;
+        have_pending = true;
         break;
       case Op::index_data: {
         uint32_t count = 0;
@@ -418,15 +413,15 @@ bool Parser::read_unindexed(uint64_t first) {
                                      " bytes of data (expected " + std::to_string(count) +
                                      " entries x 12)");
         pending_indexed += count;
-        if (have_pending) pending_end = r.end;
         break;
       }
       case Op::connection:
         // The index of a bag whose header was never pointed at it.
-        if (!accept_pending() || !on_connection(r)) return false;
+        if (have_pending) return pending_mismatch(at, "a connection record");
+        if (!on_connection(r)) return false;
         break;
       case Op::chunk_info:
-        if (!accept_pending()) return false;
+        if (have_pending) return pending_mismatch(at, "a chunk info record");
         break;
       case Op::message_data:
       case Op::bag_header:
@@ -434,15 +429,15 @@ bool Parser::read_unindexed(uint64_t first) {
         return fail(at, "expected a chunk, index data, connection or chunk info record, got op " +
                             hex_op(r.op) + " (" + op_name(r.op) + ")");
     }
+    if (have_pending && pending_indexed >= pending_messages) {
+      have_pending = false;
+      if (!commit(pending)) return false;
+    }
+    if (!have_pending) bag_.used_bytes = r.end;
     at = r.end;
   }
-  if (have_pending && pending_indexed >= pending_messages) {
-    if (!accept_pending()) return false;
-  } else if (have_pending) {
-    bag_.truncated_tail = true;
-    --bag_.chunks;
-  }
-  if (bag_.used_bytes < size) bag_.truncated_tail = true;
+  if (have_pending) --bag_.chunks;  // its flush was interrupted: left out
+  bag_.truncated_tail = bag_.used_bytes < size;
   return true;
 }
 
