@@ -41,7 +41,7 @@ void Recorder::fail(std::string message) noexcept {
   state_.store(RecorderState::failed, std::memory_order_release);
 }
 
-void Recorder::drain() noexcept {
+void Recorder::drain() {
   ExplorationSample s;
   const bool failed = state_.load(std::memory_order_relaxed) == RecorderState::failed;
   while (ring_.try_pop(s)) {
@@ -55,6 +55,22 @@ void Recorder::drain() noexcept {
 }
 
 void Recorder::run() noexcept {
+  // The writer's buffers can only fail to grow (bad_alloc): a status like a
+  // failed write, not the end of the process.
+  try {
+    loop();
+  } catch (const std::exception& e) {
+    fail(path_.string() + ": recorder thread: " + e.what());
+    // Failed: drain (and count as lost) until stopped, so push never fills up.
+    while (!stop_requested_.load(std::memory_order_acquire)) {
+      drain();
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    drain();
+  }
+}
+
+void Recorder::loop() {
   using namespace std::chrono;
   const auto period_ns = static_cast<int64_t>(std::llround(options_.flush_period * 1e9));
   // Drained a few times per flush period: keeps the ring short and spreads

@@ -63,7 +63,8 @@ class Recorder {
 
   // [haptic] Queues a copy of the sample: a few loads and stores, no
   // allocation, no lock, no system call. False (and counted as dropped) when
-  // the ring is full; the sample is then not recorded.
+  // the ring is full; the sample is then not recorded. One pushing thread
+  // only: the ring is single-producer.
   bool push(const ExplorationSample& sample) noexcept {
     if (ring_.try_push(sample)) {
       // One writer (this thread): load and store, no read-modify-write.
@@ -92,7 +93,8 @@ class Recorder {
  private:
   Recorder(const std::filesystem::path& path, const RecorderOptions& options);
   void run() noexcept;         // [recorder]
-  void drain() noexcept;       // [recorder]
+  void loop();                 // [recorder]
+  void drain();               // [recorder]; throws only bad_alloc
   void fail(std::string message) noexcept;  // [recorder]
 
   const std::filesystem::path path_;
