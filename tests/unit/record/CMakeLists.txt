@@ -4,6 +4,10 @@ set(_vfix_record_defs VFIX_RECORD_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 vfix_add_test(vfix_record_tests SOURCES bag_roundtrip_test.cpp bag_malformed_test.cpp LABELS unit)
 target_compile_definitions(vfix_record_tests PRIVATE ${_vfix_record_defs})
 
+vfix_add_test(vfix_explore_cli_test SOURCES explore_cli_test.cpp LABELS integration)
+target_compile_definitions(vfix_explore_cli_test PRIVATE ${_vfix_record_defs} VFIX_BINARY="$<TARGET_FILE:vfix>")
+add_dependencies(vfix_explore_cli_test vfix)
+
 # The recorder thread against a pushing thread: the TSan preset runs it.
 vfix_add_test(vfix_recorder_concurrency_tests SOURCES recorder_test.cpp LABELS concurrency)
 target_compile_definitions(vfix_recorder_concurrency_tests PRIVATE ${_vfix_record_defs})
