@@ -57,7 +57,9 @@ struct Record {
   uint8_t op = 0;
 };
 
-enum class Status { ok, truncated, malformed };
+// A record either fits in its region or runs past it; what is wrong inside
+// a record that fits is an error, reported where it is found.
+enum class Status { ok, truncated };
 
 // One decoded exploration message, waiting for its chunk to be accepted.
 struct Message {
