@@ -3,7 +3,9 @@
 // _md5sum of Debian's python3-geometry-msgs 1.13.1). Tools that read a bag
 // (rosbag, rqt_bag, PlotJuggler) build their decoders from these strings and
 // compare the md5sums with their own, so a single changed byte of a comment
-// is harmless but a changed field is not: do not edit by hand.
+// is harmless but a changed field is not: do not edit by hand. Each string
+// is, line for line, what this prints (python3-geometry-msgs installed):
+//   /usr/bin/python3 -c 'import geometry_msgs.msg as g; print(g.PoseStamped._full_text)'
 #include "record/ros_messages.hpp"
 
 namespace vfix::record {
