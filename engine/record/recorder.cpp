@@ -1,5 +1,7 @@
 #include "record/recorder.hpp"
 
+#include <pthread.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -72,6 +74,8 @@ void Recorder::run() noexcept {
 
 void Recorder::loop() {
   using namespace std::chrono;
+  // Named, so that top -H and a debugger show which thread is writing.
+  pthread_setname_np(pthread_self(), "vfix-recorder");
   const auto period_ns = static_cast<int64_t>(std::llround(options_.flush_period * 1e9));
   // Drained a few times per flush period: keeps the ring short and spreads
   // the encoding work; the flush itself is what bounds the data's age.
