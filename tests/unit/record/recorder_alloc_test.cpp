@@ -26,7 +26,7 @@ TEST(RecorderRealtime, PushNeitherAllocatesNorLocksAndCountsDrops) {
   constexpr uint64_t kPushes = 20000;
   std::vector<ExplorationSample> samples;
   for (uint64_t i = 0; i < kPushes; ++i) samples.push_back(sample_at(i, 1.0 + 1e-6 * static_cast<double>(i)));
-  uint64_t accepted = 0;
+  uint64_t accepted = 0, slow = 0;
   int64_t worst_ns = 0;
   rt::reset();
   {
@@ -34,7 +34,9 @@ TEST(RecorderRealtime, PushNeitherAllocatesNorLocksAndCountsDrops) {
     for (const ExplorationSample& s : samples) {
       const int64_t t0 = monotonic_ns();
       accepted += rec->push(s) ? 1 : 0;
-      worst_ns = std::max(worst_ns, monotonic_ns() - t0);
+      const int64_t took = monotonic_ns() - t0;
+      worst_ns = std::max(worst_ns, took);
+      slow += took > 1'000'000 ? 1 : 0;
     }
   }
   const rt::Counts counts = rt::counts();
@@ -49,9 +51,11 @@ TEST(RecorderRealtime, PushNeitherAllocatesNorLocksAndCountsDrops) {
   EXPECT_LT(accepted, kPushes) << "the burst was meant to overrun the ring";
   EXPECT_GE(accepted, 1024u);
   EXPECT_EQ(rec->dropped(), kPushes - accepted);
-  // A waiting push would take a poll period (ms); a wait-free one takes
-  // nanoseconds. 1 ms leaves room for a preemption on a loaded machine.
-  EXPECT_LT(worst_ns, 1'000'000) << "a push took " << worst_ns << " ns";
+  // A push that waited for room would take the recorder's poll period (ms)
+  // each time the ring is full, some 19000 times here; a wait-free one takes
+  // nanoseconds, and only a preemption of this thread (a loaded machine)
+  // makes one slow now and then.
+  EXPECT_LE(slow, 5u) << slow << " pushes took over 1 ms, the slowest " << worst_ns << " ns";
   ASSERT_TRUE(rec->stop(&error)) << error;
   const auto st = rec->status();
   EXPECT_EQ(st.pushed, accepted);
