@@ -1,0 +1,34 @@
+# tests: unit/record (the exploration bag: writer, reader, recorder, CSV)
+set(_vfix_record_defs VFIX_RECORD_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+vfix_add_test(vfix_record_tests SOURCES bag_roundtrip_test.cpp bag_malformed_test.cpp LABELS unit)
+target_compile_definitions(vfix_record_tests PRIVATE ${_vfix_record_defs})
+
+vfix_add_test(vfix_explore_cli_test SOURCES explore_cli_test.cpp LABELS integration)
+target_compile_definitions(vfix_explore_cli_test PRIVATE ${_vfix_record_defs} VFIX_BINARY="$<TARGET_FILE:vfix>")
+add_dependencies(vfix_explore_cli_test vfix)
+
+# The recorder thread against a pushing thread: the TSan preset runs it.
+vfix_add_test(vfix_recorder_concurrency_tests SOURCES recorder_test.cpp LABELS concurrency)
+target_compile_definitions(vfix_recorder_concurrency_tests PRIVATE ${_vfix_record_defs})
+
+# kill -9 of a recording child: fork() and timing, so neither under TSan
+# nor in parallel with other tests.
+vfix_add_test(vfix_recorder_kill_tests SOURCES recorder_kill_test.cpp LABELS unit SERIAL)
+target_compile_definitions(vfix_recorder_kill_tests PRIVATE ${_vfix_record_defs})
+
+if(TARGET vfix_rtguard)
+  vfix_add_test(vfix_recorder_alloc_test SOURCES recorder_alloc_test.cpp
+    LIBRARIES "$<LINK_LIBRARY:WHOLE_ARCHIVE,vfix_rtguard>" LABELS unit)
+  target_compile_definitions(vfix_recorder_alloc_test PRIVATE ${_vfix_record_defs})
+  set_target_properties(vfix_recorder_alloc_test PROPERTIES ENABLE_EXPORTS ON)
+endif()
+
+# The fuzz target's checks over its corpus, driven by a plain main: runs in
+# every build, under the sanitizers in debug.
+set(_fuzz ${PROJECT_SOURCE_DIR}/tests/fuzz)
+add_executable(vfix_bag_corpus_replay ${_fuzz}/fuzz_bag.cpp ${_fuzz}/replay_main.cpp)
+target_link_libraries(vfix_bag_corpus_replay PRIVATE vfix_engine)
+set_target_properties(vfix_bag_corpus_replay PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+add_test(NAME vfix_bag_corpus_replay COMMAND vfix_bag_corpus_replay ${_fuzz}/corpus/bag)
+set_tests_properties(vfix_bag_corpus_replay PROPERTIES LABELS unit TIMEOUT 120)
