@@ -1,11 +1,16 @@
 // vfix explore info BAG [--json]
 // vfix explore export BAG --csv OUT.csv
+// vfix explore calibrate BAG --surface MESH [--units mm] [--radius R] [--json]
 //
 // The exploration data set a scan recorded (docs/recording.md): what a bag
 // holds, and the bag as CSV. Both read a bag the recorder closed and one it
 // left behind when killed (recovered up to its last flush).
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <optional>
 #include <string>
 
 #include "cli/args.hpp"
@@ -13,6 +18,9 @@
 #include "core/json_writer.hpp"
 #include "record/bag_reader.hpp"
 #include "record/csv_export.hpp"
+#include "explore/probe_calibration.hpp"
+#include "geometry/mesh_io.hpp"
+#include "model/model.hpp"
 
 namespace vfix::cli {
 
@@ -25,6 +33,10 @@ constexpr const char* kExploreHelp =
     "                        was closed (indexed) or recovered after a crash\n"
     "  export BAG --csv OUT  one row per sample: t_s, x_m, y_m, z_m, qx..qw, contact_*_m,\n"
     "                        normal_*, fx_N, fy_N, fz_N, in_contact (docs/recording.md)\n"
+    "  calibrate BAG --surface MESH [--units mm] [--radius 3mm]\n"
+    "                        the probe's effective radius and the force sensor's bias from\n"
+    "                        a scan over a surface of known shape and pose (NLopt BOBYQA;\n"
+    "                        docs/exploration.md)\n"
     "\n"
     "Exit status: 0 done; 1 the bag was refused (the message names the byte offset);\n"
     "2 bad usage.\n";
@@ -113,12 +125,121 @@ int explore_export(const Args& args) {
   return 0;
 }
 
+// "3mm", "0.003", "3 mm": a length in m; nullopt when it is not one.
+std::optional<double> length_of(const std::string& text) {
+  char* end = nullptr;
+  const double x = std::strtod(text.c_str(), &end);
+  if (end == text.c_str() || !std::isfinite(x) || x < 0) return std::nullopt;
+  std::string unit(end);
+  unit.erase(std::remove(unit.begin(), unit.end(), ' '), unit.end());
+  if (unit.empty() || unit == "m") return x;
+  if (unit == "mm") return x * 1e-3;
+  if (unit == "cm") return x * 1e-2;
+  if (unit == "um") return x * 1e-6;
+  return std::nullopt;
+}
+
+int explore_calibrate(const Args& args) {
+  if (args.positional().size() != 2) {
+    std::fprintf(stderr, "vfix explore calibrate: expected one BAG (got %zu)\n",
+                 args.positional().size() - 1);
+    return 2;
+  }
+  const auto surface_path = args.value("surface");
+  if (!surface_path) {
+    std::fprintf(stderr, "vfix explore calibrate: --surface MESH (the surface scanned, in the "
+                         "slave's frame) is required\n");
+    return 2;
+  }
+  geometry::LoadOptions lo;
+  const std::string units = args.value("units").value_or("mm");
+  const std::optional<double> unit = length_of("1" + units);
+  if (!unit) {
+    std::fprintf(stderr, "vfix explore calibrate: --units: expected m, cm, mm or um, got '%s'\n",
+                 units.c_str());
+    return 2;
+  }
+  lo.metres_per_unit = *unit;
+  lo.units_name = units;
+  lo.units_given = true;
+  explore::CalibrationOptions co;
+  if (const auto r = args.value("radius")) {
+    const std::optional<double> radius = length_of(*r);
+    if (!radius || *radius > co.max_radius) {
+      std::fprintf(stderr, "vfix explore calibrate: --radius: expected a length from 0 to 20 mm, "
+                           "got '%s'\n", r->c_str());
+      return 2;
+    }
+    co.estimator.probe_radius = *radius;
+  }
+  geometry::MeshLoadError merr;
+  const auto mesh = geometry::load_mesh(*surface_path, lo, &merr);
+  if (!mesh) {
+    std::fprintf(stderr, "vfix explore calibrate: %s\n", merr.text().c_str());
+    return 1;
+  }
+  record::BagReadError berr;
+  const auto bag = record::read_bag(args.positional()[1], &berr);
+  if (!bag) {
+    std::fprintf(stderr, "vfix explore calibrate: %s\n", berr.text().c_str());
+    return 1;
+  }
+  std::vector<explore::ExplorationSample> samples;
+  samples.reserve(bag->samples.size());
+  for (const record::ExplorationSample& r : bag->samples) {
+    explore::ExplorationSample s;
+    s.t = r.t;
+    s.tool_W = record::to_vec3(r.tool_position_W);
+    s.force_W = record::to_vec3(r.force_W);
+    samples.push_back(s);
+  }
+  try {
+    const auto snapshot = model::build_surface(mesh->mesh, model::SurfaceBackend::kVfix);
+    const explore::CalibrationResult c = explore::calibrate_probe(samples, *snapshot->query, co);
+    if (args.flag("json")) {
+      JsonWriter w;
+      w.begin_object()
+          .field("probe_radius_m", c.probe_radius)
+          .key("sensor_bias_N")
+          .begin_array()
+          .value(c.sensor_bias.x())
+          .value(c.sensor_bias.y())
+          .value(c.sensor_bias.z())
+          .end_array()
+          .field("rms_before_m", c.rms_before)
+          .field("rms_after_m", c.rms_after)
+          .field("contact_points", static_cast<uint64_t>(c.contact_samples))
+          .field("free_samples", static_cast<uint64_t>(c.free_samples))
+          .field("evaluations", static_cast<int64_t>(c.evaluations))
+          .field("status", c.status)
+          .end_object();
+      std::printf("%s\n", w.str().c_str());
+    } else {
+      std::printf("probe radius   %.4f mm (effective, at the force the scan held)\n"
+                  "sensor bias    (%.4f, %.4f, %.4f) N\n"
+                  "contact RMS    %.4f mm -> %.4f mm to %s\n"
+                  "data           %zu contact points, %zu free readings; NLopt BOBYQA %d "
+                  "evaluations, %s\n",
+                  c.probe_radius * 1e3, c.sensor_bias.x(), c.sensor_bias.y(), c.sensor_bias.z(),
+                  c.rms_before * 1e3, c.rms_after * 1e3, surface_path->c_str(), c.contact_samples,
+                  c.free_samples, c.evaluations, c.status.c_str());
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "vfix explore calibrate: %s: %s\n", args.positional()[1].c_str(), e.what());
+    return 1;
+  }
+  return 0;
+}
+
 }  // namespace
 
 int cmd_explore(int argc, char** argv) {
   const std::vector<OptionSpec> specs = {
       {"csv", true, false, "export: the CSV file to write"},
-      {"json", false, false, "info: print the summary as JSON"},
+      {"json", false, false, "info, calibrate: print the result as JSON"},
+      {"surface", true, false, "calibrate: the mesh of the surface the scan touched"},
+      {"units", true, false, "calibrate: the mesh file's unit (default mm)"},
+      {"radius", true, false, "calibrate: the nominal probe radius, the search's start (3mm)"},
       {"help", false, false, "show this help"},
   };
   std::string error;
@@ -128,13 +249,16 @@ int cmd_explore(int argc, char** argv) {
     return 2;
   }
   if (args->flag("help") || args->positional().empty()) {
-    std::printf("%s%s", usage("explore", "info|export BAG [options]", specs).c_str(), kExploreHelp);
+    std::printf("%s%s", usage("explore", "info|export|calibrate BAG [options]", specs).c_str(), kExploreHelp);
     return args->flag("help") ? 0 : 2;
   }
   const std::string& sub = args->positional()[0];
   if (sub == "info") return explore_info(*args);
   if (sub == "export") return explore_export(*args);
-  std::fprintf(stderr, "vfix explore: unknown subcommand '%s' (expected 'info' or 'export')\n", sub.c_str());
+  if (sub == "calibrate") return explore_calibrate(*args);
+  std::fprintf(stderr,
+               "vfix explore: unknown subcommand '%s' (expected 'info', 'export' or 'calibrate')\n",
+               sub.c_str());
   return 2;
 }
 

@@ -44,6 +44,8 @@ int cmd_run(int argc, char** argv) {
       {"sim-time", false, false,
        "simulated time: ticks back to back, each one period later (simulated devices only)"},
       {"save-models", true, false, "write the models update(...) changed to DIR at the end"},
+      {"record", true, false,
+       "record the exploration data set (slave pose, force, contact, normal) to a rosbag"},
       {"set", true, true, "plugin.param=value, with a unit where the parameter has one"},
       {"watchdog", true, false, "device silence in s after which force is zeroed"},
       {"watch", false, false,
@@ -89,6 +91,7 @@ int cmd_run(int argc, char** argv) {
   if (config.free_run && config.sim_time)
     return fail_usage("--free-run and --sim-time do not mix (wall-clock or simulated time)");
   if (auto dir = args->value("save-models")) session.save_models = *dir;
+  if (auto bag = args->value("record")) session.record = *bag;
   // Real-time scheduling and locked memory are used when permitted and
   // reported when refused, never fatal: a haptic loop should ask for them.
   // Not in free run: a thread that never sleeps exhausts the kernel's RT

@@ -34,6 +34,9 @@
 #include "geometry/curve_csv.hpp"
 #include "geometry/mesh_io.hpp"
 #include "register/model_updater.hpp"
+#include "record/recorder.hpp"
+
+#include <Eigen/Geometry>
 
 namespace vfix::cli {
 
@@ -131,6 +134,7 @@ class Session {
   // With an update(...) rule: the exploration data set and the modeler.
   std::unique_ptr<explore::ExplorationLog> explore_;
   std::unique_ptr<reg::ModelUpdater> updater_;
+  std::unique_ptr<record::Recorder> recorder_;  // --record
 
   SceneStats totals_;                        // retired generations' statistics
   std::map<std::string, uint64_t> fired_;    // retired generations' firings, by rule key
@@ -164,7 +168,7 @@ std::unique_ptr<Generation> Session::make_generation(SceneSpec spec,
   RuleRunner::Actions actions;
   HapticLoop* loop = loop_.get();
   actions.stop = [loop] { loop->request_stop(); };
-  if (explore_ && updater_) actions.update = update_action(*g->scene);
+  if (updater_) actions.update = update_action(*g->scene);
   try {
     g->rules = std::make_unique<RuleRunner>(std::move(rules), *modes, g->scene->models(),
                                             std::move(actions));
@@ -256,7 +260,7 @@ void Session::reload() {
     refuse_reload(*why + "; restart vfix to apply it");
     return;
   }
-  if (has_update(next) && !explore_) {
+  if (has_update(next) && !updater_) {
     refuse_reload("the new script updates a model and the running one gathers no exploration "
                   "data; restart vfix to apply it");
     return;
@@ -311,9 +315,34 @@ void Session::reload() {
 }
 
 int Session::run(SceneSpec spec) {
-  if (has_update(spec)) {
+  if (has_update(spec) || !o_.record.empty()) {
     explore_ = std::make_unique<explore::ExplorationLog>();
-    updater_ = std::make_unique<reg::ModelUpdater>();
+    if (has_update(spec)) updater_ = std::make_unique<reg::ModelUpdater>();
+  }
+  if (!o_.record.empty()) {
+    std::string why;
+    recorder_ = record::Recorder::start(o_.record, {}, &why);
+    if (!recorder_) {
+      std::fprintf(stderr, "vfix run: --record: %s\n", why.c_str());
+      return 1;
+    }
+    record::Recorder* rec = recorder_.get();
+    // On the log's thread, its only producer.
+    explore_->set_sink([rec](const explore::ExplorationSample& s) {
+      record::ExplorationSample r;
+      r.t = s.t;
+      r.tool_position_W = record::to_array(s.tool_W);
+      Eigen::Matrix3d R;
+      for (int i = 0; i < 9; ++i) R(i / 3, i % 3) = s.R_WT[i];
+      r.tool_orientation_W = record::to_array(Eigen::Quaterniond(R).normalized());
+      r.force_W = record::to_array(s.force_W);
+      r.in_contact = s.in_contact;
+      if (s.in_contact) {
+        r.contact_W = record::to_array(s.contact_W);
+        r.normal_W = record::to_array(s.normal_W);
+      }
+      rec->push(r);
+    });
   }
   BuildError error;
   std::optional<BuiltScene> built = build_scene(spec, registry_, &telemetry_, &error);
@@ -372,6 +401,14 @@ int Session::run(SceneSpec spec) {
   }
   runner.join();
   if (explore_) explore_->stop();
+  if (recorder_) {
+    std::string why;
+    if (!recorder_->stop(&why)) std::fprintf(stderr, "vfix run: --record: %s\n", why.c_str());
+    const record::RecorderStatus st = recorder_->status();
+    std::fprintf(stderr, "vfix: recorded %llu samples to %s (%llu dropped)\n",
+                 static_cast<unsigned long long>(st.written), o_.record.c_str(),
+                 static_cast<unsigned long long>(st.dropped + (explore_ ? explore_->drops() : 0)));
+  }
   g_running_loop.store(nullptr);
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
@@ -451,13 +488,15 @@ std::function<bool(const UpdateAction&, std::string*)> Session::update_action(
       curves.push_back(m);
     }
     const double radius = u.probe_radius;
+    const Vec3 bias(u.sensor_bias[0], u.sensor_bias[1], u.sensor_bias[2]);
     const uint32_t from = *mode;
     return updater->request(
-        [log, surface, curves, from, radius](const std::atomic<bool>& cancel) {
+        [log, surface, curves, from, radius, bias](const std::atomic<bool>& cancel) {
           // Everything the haptic thread pushed before the rule fired.
           log->flush();
           explore::ContactEstimatorConfig config = log->config();
           config.probe_radius = radius;
+          config.sensor_bias = bias;
           const std::vector<explore::ExplorationSample> samples =
               explore::reestimate(log->samples(from), config);
           reg::ModelUpdateOptions options = reg::default_update_options();

@@ -39,6 +39,9 @@ struct SessionOptions {
   // Non-empty: at the end of the run, every model an update(...) changed is
   // written here, surfaces as NAME.ply and curves as NAME.csv (mm).
   std::filesystem::path save_models;
+  // Non-empty: the exploration data set (every tick of the slave, with the
+  // estimated contact point and normal) is recorded to this rosbag.
+  std::filesystem::path record;
 };
 
 // [main] Runs `spec` to its end (the loop's duration, a `stop` rule, SIGINT

@@ -299,6 +299,22 @@ class RuleCompiler {
         } else {
           u.probe_radius = q->si;
         }
+      } else if (a.name == "sensor_bias") {
+        const Value v = c_.eval(*a.value);
+        bool good = v.kind == Value::Kind::kVector && v.items.size() == 3;
+        for (std::size_t i = 0; good && i < 3; ++i)
+          good = v.items[i].has_unit && v.items[i].dim == kForce && std::isfinite(v.items[i].si) &&
+                 std::abs(v.items[i].si) <= 10;
+        if (!good) {
+          if (v.kind != Value::Kind::kBad)
+            c_.error(a.value->span,
+                     cat("sensor_bias: expected a force vector within 10 N per axis, got ",
+                         describe_value(v)),
+                     "sensor_bias: (0.02, -0.01, 0.05) N");
+          ok = false;
+        } else {
+          for (std::size_t i = 0; i < 3; ++i) u.sensor_bias[i] = v.items[i].si;
+        }
       } else if (a.name == "from") {
         if (from != nullptr) {
           c_.error(a.name_span, "'from' is given twice");
@@ -307,7 +323,7 @@ class RuleCompiler {
         from = &a;
       } else {
         c_.error(a.name_span, cat("update() has no argument '", a.name, "'"),
-                 "update(surface, curves on it..., from: mode, probe_radius: 3 mm)");
+                 "update(surface, curves on it..., from: mode, probe_radius: 3 mm, sensor_bias: (0, 0, 0) N)");
         ok = false;
       }
     }

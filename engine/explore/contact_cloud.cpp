@@ -18,11 +18,33 @@ std::vector<Vec3> contact_cloud(std::span<const ExplorationSample> samples, doub
     contacts.push_back(s.contact_W);
     contact_normals.push_back(s.normal_W);
   }
+  // Seeds at least `spacing` apart, then each seed replaced by the mean of
+  // the contacts nearest to it: a pass at 1 kHz leaves a hundred readings
+  // per millimetre, a few independent ones (the filter spans 30), and their
+  // mean halves the noise a single pick keeps. The mean of points on a
+  // surface of curvature k within spacing/2 lies k s^2 / 8 inside it
+  // (25 um for s = 1 mm on a 5 mm bump).
+  const std::vector<uint32_t> seeds = thin_points(contacts, spacing);
+  std::vector<Vec3> sum(seeds.size(), Vec3::Zero()), nsum(seeds.size(), Vec3::Zero());
+  std::vector<uint32_t> count(seeds.size(), 0);
+  {
+    std::vector<Vec3> seed_points;
+    for (uint32_t i : seeds) seed_points.push_back(contacts[i]);
+    const PointGrid grid(spacing, seed_points);
+    for (std::size_t i = 0; i < contacts.size(); ++i) {
+      const int32_t k = grid.nearest_within(contacts[i]);
+      if (k < 0) continue;
+      sum[static_cast<std::size_t>(k)] += contacts[i];
+      nsum[static_cast<std::size_t>(k)] += contact_normals[i];
+      ++count[static_cast<std::size_t>(k)];
+    }
+  }
   std::vector<Vec3> out;
   if (normals != nullptr) normals->clear();
-  for (uint32_t i : thin_points(contacts, spacing)) {
-    out.push_back(contacts[i]);
-    if (normals != nullptr) normals->push_back(contact_normals[i]);
+  for (std::size_t k = 0; k < seeds.size(); ++k) {
+    if (count[k] == 0) continue;
+    out.push_back(sum[k] / static_cast<double>(count[k]));
+    if (normals != nullptr) normals->push_back(nsum[k].normalized());
   }
   return out;
 }

@@ -28,8 +28,11 @@ namespace vfix::explore {
 
 struct ContactEstimatorConfig {
   uint32_t width = 30;          // samples, 1..ContactEstimator::kMaxWidth
-  double engage_force = 0.2;    // N, > 0
-  double release_force = 0.1;   // N, 0..engage_force
+  // A light touch: an exploration presses 0.1-0.2 N so that the tissue
+  // gives little under the probe (docs/exploration.md); the sensor's noise
+  // (5 mN) averaged over 30 samples is far below these.
+  double engage_force = 0.05;   // N, > 0
+  double release_force = 0.025; // N, 0..engage_force
   double probe_radius = 0.003;  // m, >= 0 (the ball's; or the calibrated effective one)
   Vec3 sensor_bias = Vec3::Zero();  // N, subtracted from every reading
 };

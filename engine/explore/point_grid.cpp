@@ -22,6 +22,31 @@ PointGrid::Key PointGrid::key(const Vec3& p) const noexcept {
              static_cast<int64_t>(std::floor(p.z() * inv_))};
 }
 
+PointGrid::PointGrid(double cell, const std::vector<Vec3>& points) : PointGrid(cell) {
+  for (const Vec3& p : points) insert(p);
+}
+
+int32_t PointGrid::nearest_within(const Vec3& q) const {
+  if (!q.allFinite()) return -1;
+  const Key k = key(q);
+  double best = cell_ * cell_;
+  int32_t found = -1;
+  for (int64_t dx = -1; dx <= 1; ++dx)
+    for (int64_t dy = -1; dy <= 1; ++dy)
+      for (int64_t dz = -1; dz <= 1; ++dz) {
+        const auto it = cells_.find(Key{k.x + dx, k.y + dy, k.z + dz});
+        if (it == cells_.end()) continue;
+        for (uint32_t i : it->second) {
+          const double d2 = (points_[i] - q).squaredNorm();
+          if (d2 < best) {
+            best = d2;
+            found = static_cast<int32_t>(i);
+          }
+        }
+      }
+  return found;
+}
+
 void PointGrid::insert(const Vec3& p) {
   cells_[key(p)].push_back(static_cast<uint32_t>(points_.size()));
   points_.push_back(p);

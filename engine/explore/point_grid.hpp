@@ -21,9 +21,13 @@ class PointGrid {
   // cell > 0 (m): the radius the queries use. Throws std::invalid_argument
   // otherwise.
   explicit PointGrid(double cell);
+  PointGrid(double cell, const std::vector<Vec3>& points);  // inserts them in order
   void insert(const Vec3& p);
   // Some inserted point within `cell` of q.
   bool any_within(const Vec3& q) const;
+  // The index (insertion order) of the inserted point nearest to q among
+  // those within `cell`, or -1.
+  int32_t nearest_within(const Vec3& q) const;
   std::size_t size() const noexcept { return points_.size(); }
 
  private:

@@ -18,7 +18,7 @@ struct ExplorationSample {
   std::array<double, 4> tool_orientation_W{0, 0, 0, 1};  // unit quaternion x, y, z, w (ROS order)
   std::array<double, 3> contact_W{};                  // m; meaningful only when in_contact
   std::array<double, 3> normal_W{};                   // unit; meaningful only when in_contact
-  std::array<double, 3> force_W{};                    // N, force on the tissue by the tool
+  std::array<double, 3> force_W{};                    // N, as the sensor reads it (measured_cf: the environment on the tool)
   bool in_contact = false;
 };
 

@@ -51,7 +51,7 @@ ModelUpdateOptions default_update_options() {
   o.rigid.w = 0.1;
   o.rigid.scale = false;  // tissue does not grow; a scale would absorb the sag
   o.rigid.normalisation = Normalisation::joint;
-  o.rigid.max_iterations = 100;
+  o.rigid.max_iterations = 200;
   o.nonrigid.method = CpdMethod::nonrigid;
   o.nonrigid.w = 0.1;
   o.nonrigid.beta = 2.0;

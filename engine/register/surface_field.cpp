@@ -97,77 +97,124 @@ SurfaceFieldResult fit_surface_field(const Points& model, const Points& model_no
   const double w_data = 1.0 / (o.sigma_data * o.sigma_data);
   const double w_prior = 1.0 / (o.amplitude * o.amplitude);
   const double max_d2 = o.max_pair_distance * o.max_pair_distance;
-  Vec3 c0 = contacts.colwise().mean().transpose();
+  const Vec3 c0 = contacts.colwise().mean().transpose();
 
-  SurfaceFieldResult res;
+  // The cost and, when asked, its Gauss-Newton normal equations at (R, t,
+  // a), with the correspondences found anew (ICP style).
+  struct Linearised {
+    double cost = 0, sum_r2 = 0;
+    std::size_t pairs = 0;
+    Eigen::MatrixXd H;
+    Eigen::VectorXd g;
+  };
   Points moved(model.rows(), 3);
-  auto deform = [&] {
+  auto linearise = [&](const Mat3& Rc, const Vec3& tc, const Eigen::VectorXd& ac, bool normal_eq) {
+    Linearised L;
     for (Eigen::Index i = 0; i < model.rows(); ++i) {
       Vec3 d = Vec3::Zero();
       for (const Weight& w : phi[static_cast<std::size_t>(i)])
-        d += w.phi * a[w.k] * Nc.row(w.k).transpose();
-      moved.row(i) = (R * (Vec3(model.row(i).transpose()) + d) + t).transpose();
+        d += w.phi * ac[w.k] * Nc.row(w.k).transpose();
+      moved.row(i) = (Rc * (Vec3(model.row(i).transpose()) + d) + tc).transpose();
     }
-  };
-  for (int it = 0; it < o.iterations; ++it) {
-    deform();
     const KdTree tree(moved);
-    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(U, U);
-    Eigen::VectorXd g = Eigen::VectorXd::Zero(U);
-    Eigen::VectorXd J(U);
-    double sum_r2 = 0;
-    std::size_t pairs = 0;
+    if (normal_eq) {
+      L.H = Eigen::MatrixXd::Zero(U, U);
+      L.g = Eigen::VectorXd::Zero(U);
+    }
+    Eigen::VectorXd J = Eigen::VectorXd::Zero(U);
+    std::vector<Eigen::Index> nz;
     for (Eigen::Index i = 0; i < contacts.rows(); ++i) {
       const Vec3 x = contacts.row(i).transpose();
       const Neighbour nb = tree.nearest(x);
       if (nb.d2 > max_d2) continue;
       const auto j = static_cast<std::size_t>(nb.index);
       const Vec3 yj = moved.row(nb.index).transpose();
-      // The normal of the moved model point: the rotated normal (the field
-      // tilts it a little, a second-order effect on a point-to-plane step).
-      const Vec3 n = (R * model_normals.row(nb.index).transpose()).normalized();
+      // The moved point's normal: the rotated normal (the field tilts it a
+      // little, a second-order effect on a point-to-plane step).
+      const Vec3 n = (Rc * model_normals.row(nb.index).transpose()).normalized();
       const double r = n.dot(x - yj);
-      J.setZero();
+      L.sum_r2 += r * r;
+      ++L.pairs;
+      if (!normal_eq) continue;
+      nz.assign({0, 1, 2, 3, 4, 5});
       J.segment<3>(0) = -(yj - c0).cross(n);
       J.segment<3>(3) = -n;
-      for (const Weight& w : phi[j]) J[6 + w.k] = -w.phi * n.dot(R * Nc.row(w.k).transpose());
-      // Sparse in the field part: accumulate only the non-zero columns.
-      std::vector<Eigen::Index> nz{0, 1, 2, 3, 4, 5};
-      for (const Weight& w : phi[j]) nz.push_back(6 + w.k);
-      for (Eigen::Index p : nz) {
-        g[p] += w_data * J[p] * r;
-        for (Eigen::Index q : nz) H(p, q) += w_data * J[p] * J[q];
+      for (const Weight& w : phi[j]) {
+        J[6 + w.k] = -w.phi * n.dot(Rc * Nc.row(w.k).transpose());
+        nz.push_back(6 + w.k);
       }
-      sum_r2 += r * r;
-      ++pairs;
+      for (Eigen::Index p : nz) {
+        L.g[p] += w_data * J[p] * r;
+        for (Eigen::Index q : nz) L.H(p, q) += w_data * J[p] * J[q];
+      }
+      for (const Weight& w : phi[j]) J[6 + w.k] = 0;
     }
-    if (pairs < 3) throw std::invalid_argument("surface field: fewer than 3 contacts lie within " +
-                                               std::to_string(o.max_pair_distance * 1e3) +
-                                               " mm of the model");
-    // The prior on the field's amplitudes; a whisper of damping on the
-    // rigid part keeps a flat patch (rotation about its normal barely
-    // observed) from drifting.
-    for (Eigen::Index k = 0; k < K; ++k) {
-      H(6 + k, 6 + k) += w_prior;
-      g[6 + k] += w_prior * a[k];
+    // A contact left without a partner costs as much as one at the
+    // threshold: otherwise moving the model away from data would pay.
+    const double unpaired = static_cast<double>(contacts.rows()) - static_cast<double>(L.pairs);
+    L.cost = w_data * (L.sum_r2 + unpaired * max_d2) + w_prior * ac.squaredNorm();
+    if (normal_eq) {
+      for (Eigen::Index k = 0; k < K; ++k) {
+        L.H(6 + k, 6 + k) += w_prior;
+        L.g[6 + k] += w_prior * ac[k];
+      }
     }
-    for (Eigen::Index p = 0; p < 6; ++p) H(p, p) += 1e-9 * (H(p, p) + 1.0);
-    const Eigen::VectorXd delta = H.ldlt().solve(-g);
-    if (!delta.allFinite()) break;
-    const Mat3 dR = rotation_of(delta.segment<3>(0));
-    R = dR * R;
-    t = dR * (t - c0) + c0 + delta.segment<3>(3);
-    a += delta.tail(K);
-    res.iterations = it + 1;
-    res.pairs = pairs;
-    res.rms = std::sqrt(sum_r2 / static_cast<double>(pairs));
-    // Largest motion of a model point this step, bounded above by the
-    // rotation at the patch's extent plus the translation and field steps.
-    const double extent = (moved.rowwise() - c0.transpose()).rowwise().norm().maxCoeff();
-    const double step = delta.segment<3>(0).norm() * extent + delta.segment<3>(3).norm() +
-                        (K > 0 ? delta.tail(K).cwiseAbs().maxCoeff() : 0.0);
-    if (step < o.tolerance) break;
+    return L;
+  };
+
+  SurfaceFieldResult res;
+  Linearised cur = linearise(R, t, a, true);
+  if (cur.pairs < 3)
+    throw std::invalid_argument("surface field: fewer than 3 contacts lie within " +
+                                std::to_string(o.max_pair_distance * 1e3) + " mm of the model");
+  // Levenberg-Marquardt: a step is taken only if it lowers the cost, so a
+  // poor start (a rigid estimate a few mm off) cannot run away. Two
+  // phases: the rigid part alone first (point-to-plane ICP from CPD's
+  // estimate), then rigid and field together. The field's normal
+  // displacements on a bump's flanks can mimic a small shift of the bump,
+  // so letting it loose from a start a degree off settles in the valley
+  // that mixes both; the rigid phase gets the shape's features aligned
+  // first.
+  for (int phase = o.rigid_first ? 0 : 1; phase < 2; ++phase) {
+    const Eigen::Index free = phase == 0 ? 6 : U;
+    double mu = 1e-4;
+    for (int it = 0; it < o.iterations; ++it) {
+      bool accepted = false;
+      for (int attempt = 0; attempt < 12 && !accepted; ++attempt) {
+        Eigen::MatrixXd A = cur.H.topLeftCorner(free, free);
+        for (Eigen::Index p = 0; p < free; ++p) A(p, p) += mu * (cur.H(p, p) + 1e-12);
+        Eigen::VectorXd delta = Eigen::VectorXd::Zero(U);
+        delta.head(free) = A.ldlt().solve(-cur.g.head(free));
+        if (!delta.allFinite()) {
+          mu *= 10;
+          continue;
+        }
+        const Mat3 dR = rotation_of(delta.segment<3>(0));
+        const Mat3 R2 = dR * R;
+        const Vec3 t2 = dR * (t - c0) + c0 + delta.segment<3>(3);
+        const Eigen::VectorXd a2 = a + delta.tail(K);
+        Linearised next = linearise(R2, t2, a2, false);
+        if (next.cost < cur.cost) {
+          accepted = true;
+          const double extent = (moved.rowwise() - c0.transpose()).rowwise().norm().maxCoeff();
+          const double step = delta.segment<3>(0).norm() * extent + delta.segment<3>(3).norm() +
+                              (K > 0 ? delta.tail(K).cwiseAbs().maxCoeff() : 0.0);
+          R = R2;
+          t = t2;
+          a = a2;
+          mu = std::max(mu / 3, 1e-9);
+          cur = linearise(R, t, a, true);
+          ++res.iterations;
+          if (step < o.tolerance) it = o.iterations;  // converged
+        } else {
+          mu *= 4;
+        }
+      }
+      if (!accepted) break;  // no step lowers the cost: a minimum
+    }
   }
+  res.pairs = cur.pairs;
+  res.rms = cur.pairs > 0 ? std::sqrt(cur.sum_r2 / static_cast<double>(cur.pairs)) : 0.0;
   res.max_amplitude = K > 0 ? a.cwiseAbs().maxCoeff() : 0.0;
   res.field = SurfaceField(R, t, std::move(C), std::move(Nc), std::move(a), o.kernel_width);
   return res;

@@ -44,9 +44,10 @@ struct SurfaceFieldOptions {
   // Prior on the field's amplitude and the data's precision: the penalty
   // is sum_i r_i^2 / sigma_data^2 + sum_k a_k^2 / amplitude^2.
   double sigma_data = 1e-4;       // m
-  double amplitude = 3e-3;        // m
+  double amplitude = 1e-3;        // m
   double max_pair_distance = 3e-3;  // m, a contact farther from the model is not used
-  int iterations = 40;
+  int iterations = 40;            // per phase
+  bool rigid_first = true;        // a rigid point-to-plane phase before the field is fitted
   double tolerance = 1e-8;        // m, stop when no point moves more
 };
 

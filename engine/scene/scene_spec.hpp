@@ -147,6 +147,9 @@ struct UpdateAction {
   // m, the ball probe's radius for the contact points x_EE - n r (or the
   // effective one `vfix explore calibrate` found).
   double probe_radius = 0.003;
+  // N, the force sensor's constant offset, subtracted before the normal is
+  // taken (vfix explore calibrate measures it too).
+  double sensor_bias[3] = {0, 0, 0};
 };
 using Action = std::variant<SwitchAction, StopAction, UpdateAction>;
 

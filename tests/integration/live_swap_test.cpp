@@ -1,0 +1,132 @@
+// The live update's real-time promise (issue 7): a 100k-triangle model is
+// rebuilt off the haptic thread (its closest-point structure too) and
+// swapped in while a 1 kHz loop queries it every tick the way a fixture
+// does, and no tick misses its deadline across the swap.
+//
+// What always holds, whatever the machine: the haptic thread sees the new
+// generation from one tick to the next, never waits, allocates, locks or
+// throws (the rt guard counts), and its queries land on the new geometry.
+// The deadline count is asserted when the loop got SCHED_FIFO (CI runs as
+// root); without it a shared machine's scheduler decides, and the test
+// prints the count instead of asserting it. SERIAL: alone on the machine.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <thread>
+
+#include "geometry/phantom_generator.hpp"
+#include "loop/haptic_loop.hpp"
+#include "loop/tick.hpp"
+#include "model/model.hpp"
+#include "sim/deformation.hpp"
+
+namespace vfix {
+namespace {
+
+// Queries the surface each tick from a probe point moving over the top,
+// as surface_following does through model_api; remembers when the
+// generation changed and where the closest point was before and after.
+class SurfaceTicker final : public TickHandler {
+ public:
+  explicit SurfaceTicker(const model::Model& m) : model_(m) {}
+  void read(const TickContext&) noexcept override {}
+  void evaluate(const TickContext& ctx) noexcept override {
+    const double x = 0.02 + 0.01 * std::sin(ctx.t * 3.0);
+    const double p[3] = {x, 0.03, 0.02};
+    vfix_surface_point sp{};
+    sp.struct_size = sizeof sp;
+    if (model_.closest_surface(p, &cache_, &sp) != 0) {
+      failures_.fetch_add(1, std::memory_order_relaxed);
+      return;
+    }
+    const uint64_t g = model_.generation();
+    if (g != last_generation_) {
+      switch_tick_.store(ctx.index, std::memory_order_relaxed);
+      last_generation_ = g;
+    }
+    z_.store(sp.p_W[2], std::memory_order_relaxed);
+    generation_seen_.store(g, std::memory_order_relaxed);
+  }
+  void write(const TickContext&) noexcept override {}
+
+  std::atomic<uint64_t> switch_tick_{0}, generation_seen_{0}, failures_{0};
+  std::atomic<double> z_{0};
+
+ private:
+  const model::Model& model_;
+  vfix_query_cache cache_{};
+  uint64_t last_generation_ = 0;
+};
+
+TEST(LiveSwap, A100kTriangleModelSwapsInWithoutAMissedTick) {
+  geometry::PhantomParams params;
+  params.cells_x = params.cells_y = geometry::phantom_cells_for(100'000);
+  const geometry::TriangleMesh apriori = geometry::make_phantom(params);
+  ASSERT_GE(apriori.triangles.size(), 100'000u);
+  model::Model surface("surface", model::build_surface(apriori, model::SurfaceBackend::kVfix));
+
+  SurfaceTicker ticker(surface);
+  LoopConfig config;
+  config.rate_hz = 1000;
+  config.seconds = 3.0;
+  config.rt.fifo = true;
+  config.rt.lock_memory = true;
+  HapticLoop loop(config);
+  LoopReport report;
+  std::thread runner([&] { report = loop.run(ticker); });
+
+  // The modeler: deform every vertex (the update's T2(P_a)), build the new
+  // snapshot, then swap, while the loop runs.
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  const double z_before = ticker.z_.load();
+  const auto t0 = std::chrono::steady_clock::now();
+  geometry::TriangleMesh deformed = apriori;
+  const sim::Deformation d = sim::Deformation::phantom_default();
+  for (Vec3& v : deformed.vertices) v = d.apply(v);
+  std::unique_ptr<model::SurfaceSnapshot> next =
+      model::build_surface(deformed, model::SurfaceBackend::kVfix);
+  const double build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  surface.replace_surface(std::move(next));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const double z_after = ticker.z_.load();
+  runner.join();
+  const std::size_t reclaimed = surface.reclaim();
+
+  bool fifo = false;
+  for (const std::string& n : report.realtime_notes)
+    if (n.find("SCHED_FIFO") != std::string::npos && n.find("applied") != std::string::npos) fifo = true;
+  std::printf("%zu triangles rebuilt in %.3f s off the haptic thread; swap seen at tick %llu; "
+              "%llu ticks, %llu deadline misses, compute p99 %.1f us, max %.1f us (%s)\n",
+              apriori.triangles.size(), build_s,
+              static_cast<unsigned long long>(ticker.switch_tick_.load()),
+              static_cast<unsigned long long>(report.ticks),
+              static_cast<unsigned long long>(report.deadline_misses), report.compute.p99_s * 1e6,
+              report.compute.max_s * 1e6, fifo ? "SCHED_FIFO" : "no SCHED_FIFO");
+
+  EXPECT_EQ(ticker.failures_.load(), 0u);
+  EXPECT_EQ(ticker.generation_seen_.load(), 1u);
+  EXPECT_GT(ticker.switch_tick_.load(), 0u);
+  // The query moved with the surface: the deformed top is elsewhere.
+  EXPECT_GT(std::abs(z_after - z_before), 1e-4);
+  EXPECT_EQ(reclaimed, 1u);
+  if (report.rt_guard.available) {
+    EXPECT_EQ(report.rt_guard.allocations, 0u);
+    EXPECT_EQ(report.rt_guard.frees, 0u);
+  }
+  if (report.rt_guard.locks_counted) {
+    EXPECT_EQ(report.rt_guard.locks, 0u);
+  }
+  if (fifo) {
+    EXPECT_EQ(report.deadline_misses, 0u);
+  } else {
+    std::printf("SCHED_FIFO was refused: the deadline count above is the scheduler's, not "
+                "asserted\n");
+  }
+}
+
+}  // namespace
+}  // namespace vfix
