@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <random>
+
 namespace vfix::explore {
 namespace {
 
@@ -17,8 +20,31 @@ TEST(ContactCloud, KeepsContactsOnlyAndThinsToTheSpacing) {
   const std::vector<Vec3> c = contact_cloud(s, 0.001);
   ASSERT_GE(c.size(), 9u);
   ASSERT_LE(c.size(), 11u);
-  for (std::size_t i = 1; i < c.size(); ++i)
-    for (std::size_t j = 0; j < i; ++j) EXPECT_GE((c[i] - c[j]).norm(), 0.001);
+  // Local means of the contacts around seeds 1 mm apart: about 1 mm apart
+  // themselves, on the line, and never from the samples out of contact
+  // (which would not change a mean on a line: test the count instead).
+  for (std::size_t i = 1; i < c.size(); ++i) EXPECT_GE((c[i] - c[i - 1]).norm(), 0.0007);
+  for (const Vec3& p : c) EXPECT_NEAR(p.y(), 0.0, 1e-15);
+  std::vector<ExplorationSample> none(s);
+  for (auto& x : none) x.in_contact = false;
+  EXPECT_TRUE(contact_cloud(none, 0.001).empty());
+}
+
+TEST(ContactCloud, AveragesTheNoiseOfAPass) {
+  std::vector<ExplorationSample> s;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0, 1e-4);
+  for (int i = 0; i < 10000; ++i) {
+    ExplorationSample x;
+    x.in_contact = true;
+    x.contact_W = Vec3(i * 1e-6, 0, noise(rng));  // 10 mm, 0.1 mm of white noise in z
+    s.push_back(x);
+  }
+  double sum2 = 0;
+  const std::vector<Vec3> c = contact_cloud(s, 0.001);
+  for (const Vec3& p : c) sum2 += p.z() * p.z();
+  // About 1000 readings a point: the noise drops by ~30.
+  EXPECT_LT(std::sqrt(sum2 / static_cast<double>(c.size())), 1e-5);
 }
 
 TEST(ContactCloud, ReestimateAppliesANewProbeRadius) {
