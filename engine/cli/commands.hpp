@@ -10,5 +10,6 @@ int cmd_plugins(int argc, char** argv);
 int cmd_mesh(int argc, char** argv);
 int cmd_bench(int argc, char** argv);
 int cmd_conform(int argc, char** argv);
+int cmd_register(int argc, char** argv);
 
 }  // namespace vfix::cli

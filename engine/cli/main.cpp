@@ -22,6 +22,8 @@ void print_help() {
       "  mesh      mesh info FILE: load a mesh (STL, OBJ, PLY, OFF) and report or refuse it\n"
       "  bench     measure the haptic loop: latency, jitter, free-running rate per mesh size\n"
       "  conform   run the conformance suite on plugin files (PLUGIN.so...)\n"
+      "  register  register a moving point set or mesh onto a fixed one (coherent point\n"
+      "            drift: rigid, affine, nonrigid); report the fit, --out the moved set\n"
       "  version   print the version\n"
       "\n"
       "`vfix <command> --help` describes a command's options.\n",
@@ -43,6 +45,7 @@ int main(int argc, char** argv) {
   if (cmd == "mesh") return vfix::cli::cmd_mesh(argc, argv);
   if (cmd == "bench") return vfix::cli::cmd_bench(argc, argv);
   if (cmd == "conform") return vfix::cli::cmd_conform(argc, argv);
+  if (cmd == "register") return vfix::cli::cmd_register(argc, argv);
   if (cmd == "version" || cmd == "--version") {
     std::printf("vfix %s\n", vfix::version());
     return 0;

@@ -51,10 +51,11 @@ std::optional<LoadedMesh> refuse(MeshLoadError* error, std::string_view file, st
   return std::nullopt;
 }
 
-bool parse(std::string_view fmt, std::string_view b, d::RawMesh& raw, d::Failure& f) {
+bool parse(std::string_view fmt, std::string_view b, d::RawMesh& raw, d::Failure& f,
+           bool allow_point_cloud) {
   if (fmt == "stl") return d::read_stl(b, raw, f);
   if (fmt == "obj") return d::read_obj(b, raw, f);
-  if (fmt == "ply") return d::read_ply(b, raw, f);
+  if (fmt == "ply") return d::read_ply(b, raw, f, allow_point_cloud);
   return d::read_off(b, raw, f);
 }
 
@@ -86,8 +87,11 @@ std::optional<LoadedMesh> load_mesh_from_memory(std::string_view bytes, std::str
   if ((fmt == "obj" || fmt == "off") && bytes.substr(0, 3) == "\xEF\xBB\xBF") bytes.remove_prefix(3);
   d::RawMesh raw;
   d::Failure f;
-  if (!parse(fmt, bytes, raw, f)) return refuse(error, name, std::move(f.where), std::move(f.message));
-  if (raw.triangles.empty()) return refuse(error, name, "", "no triangles (expected at least one)");
+  if (!parse(fmt, bytes, raw, f, options.allow_point_cloud))
+    return refuse(error, name, std::move(f.where), std::move(f.message));
+  const bool point_cloud = raw.triangles.empty() && options.allow_point_cloud && fmt == "ply";
+  if (raw.triangles.empty() && !point_cloud)
+    return refuse(error, name, "", "no triangles (expected at least one)");
 
   LoadedMesh lm;
   lm.format = raw.format;
@@ -113,6 +117,19 @@ std::optional<LoadedMesh> load_mesh_from_memory(std::string_view bytes, std::str
   r.triangles_in = lm.mesh.triangles.size();
   r.polygons_triangulated = raw.polygons;
   r.warnings = std::move(raw.warnings);
+  if (point_cloud) {
+    // Nothing to clean or analyse without faces: welding would reorder the
+    // points a caller writes back in their order.
+    r.vertices = lm.mesh.vertices.size();
+    if (!lm.mesh.vertices.empty()) {
+      r.bbox_min = r.bbox_max = lm.mesh.vertices.front();
+      for (const Vec3& v : lm.mesh.vertices) {
+        r.bbox_min = r.bbox_min.cwiseMin(v);
+        r.bbox_max = r.bbox_max.cwiseMax(v);
+      }
+    }
+    return lm;
+  }
   CleanOptions co;
   co.weld_tolerance = options.weld_tolerance;
   if (options.clean) clean(lm.mesh, r, co);

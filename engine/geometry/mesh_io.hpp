@@ -26,6 +26,10 @@ struct LoadOptions {
   bool units_given = false;      // false: the report says the unit was assumed
   bool clean = true;             // weld, drop degenerate/duplicate faces, orient
   double weld_tolerance = 0;     // m; 0 welds exactly equal vertices only (mesh_clean.hpp)
+  // PLY only: a file with a vertex element and no (or 0) faces loads as a
+  // mesh without triangles, uncleaned, instead of being refused; for callers
+  // that want points (registration), not a surface.
+  bool allow_point_cloud = false;
 };
 
 struct MeshLoadError {

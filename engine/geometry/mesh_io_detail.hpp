@@ -140,7 +140,9 @@ void store_le(std::string& out, T v) {
 // The readers, one per format file. Each fills `out` or `fail`.
 bool read_stl(std::string_view bytes, RawMesh& out, Failure& fail);
 bool read_obj(std::string_view bytes, RawMesh& out, Failure& fail);
-bool read_ply(std::string_view bytes, RawMesh& out, Failure& fail);
+// `allow_no_faces`: a vertex-only PLY (no face element, or 0 faces) reads
+// as vertices without triangles instead of failing.
+bool read_ply(std::string_view bytes, RawMesh& out, Failure& fail, bool allow_no_faces = false);
 bool read_off(std::string_view bytes, RawMesh& out, Failure& fail);
 
 // The writers: coordinates multiplied by `units_per_metre`.

@@ -178,7 +178,7 @@ bool read_header(std::string_view b, Header& h, Failure& fail) {
   return false;
 }
 
-bool find_roles(Header& h, Failure& fail) {
+bool find_roles(Header& h, Failure& fail, bool allow_no_faces) {
   for (std::size_t e = 0; e < h.elements.size(); ++e) {
     Element& el = h.elements[e];
     if (el.name == "vertex" && h.vertex < 0) {
@@ -237,7 +237,7 @@ bool find_roles(Header& h, Failure& fail) {
     fail = {"", "the header declares no 'vertex' element"};
     return false;
   }
-  if (h.face < 0 || h.elements[static_cast<std::size_t>(h.face)].count == 0) {
+  if (!allow_no_faces && (h.face < 0 || h.elements[static_cast<std::size_t>(h.face)].count == 0)) {
     fail = {"", h.face < 0 ? "the header declares no 'face' element (a point cloud is not a surface)"
                            : "the header declares 0 faces (expected at least one)"};
     return false;
@@ -547,9 +547,9 @@ class BinaryBody {
 
 }  // namespace
 
-bool read_ply(std::string_view b, RawMesh& out, Failure& fail) {
+bool read_ply(std::string_view b, RawMesh& out, Failure& fail, bool allow_no_faces) {
   Header h;
-  if (!read_header(b, h, fail) || !find_roles(h, fail)) return false;
+  if (!read_header(b, h, fail) || !find_roles(h, fail, allow_no_faces)) return false;
   switch (h.encoding) {
     case Encoding::ascii: out.format = "ply-ascii"; return read_ascii_body(b, h, out, fail);
     case Encoding::le: out.format = "ply-binary-le"; break;

@@ -1,0 +1,34 @@
+// The picture `vfix register --plot` writes: two panels side by side, the
+// sets before and after registration, seen orthographically along the
+// fixed set's least-spread axis (its best-spread plane, by PCA), both
+// panels at one scale so that they compare. Fixed points blue, moving
+// orange; labels in a 3x5 pixel font, so that no font is needed.
+// Threads: [any]; allocates.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <vector>
+
+#include "cli/png_writer.hpp"
+
+namespace vfix::cli {
+
+struct RegisterPlotColours {
+  static constexpr uint32_t background = 0xFFFFFF;
+  static constexpr uint32_t frame = 0x808080;
+  static constexpr uint32_t fixed = 0x1F77B4;   // blue
+  static constexpr uint32_t moving = 0xFF7F0E;  // orange
+  static constexpr uint32_t text = 0x202020;
+};
+
+// `panel` pixels a side (clamped to 64..2000). Points in any one unit.
+RgbImage plot_registration(const std::vector<Eigen::Vector3d>& fixed,
+                           const std::vector<Eigen::Vector3d>& before,
+                           const std::vector<Eigen::Vector3d>& after, int panel = 360);
+
+// Draws `text` (A-Z, 0-9, space, '.', '-') with its top-left at (x, y),
+// each font pixel `scale` image pixels; other characters are blanks.
+void draw_text(RgbImage& img, int x, int y, const char* text, uint32_t colour, int scale = 2);
+
+}  // namespace vfix::cli
