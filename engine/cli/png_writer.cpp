@@ -90,7 +90,8 @@ uint32_t adler32(const uint8_t* data, std::size_t n, uint32_t adler) {
 }
 
 std::string encode_png(const RgbImage& img) {
-  using namespace png_impl;
+  using png_impl::put_u32_be;
+  using png_impl::chunk;
   const std::size_t w = static_cast<std::size_t>(img.width), h = static_cast<std::size_t>(img.height);
   if (w == 0 || h == 0 || img.rgb.size() != w * h * 3) return {};
   // Scanlines, each after its filter byte (0: none).

@@ -54,7 +54,9 @@ void each_sampled(const std::vector<Eigen::Vector3d>& pts, std::size_t max, F&& 
 }  // namespace register_plot_impl
 
 void draw_text(RgbImage& img, int x, int y, const char* text, uint32_t colour, int scale) {
-  using namespace register_plot_impl;
+  using register_plot_impl::Glyph;
+  using register_plot_impl::kFont;
+  using register_plot_impl::fill_rect;
   for (const char* p = text; *p != '\0'; ++p) {
     const char c = (*p >= 'a' && *p <= 'z') ? static_cast<char>(*p - 'a' + 'A') : *p;
     for (const Glyph& g : kFont) {
@@ -72,7 +74,9 @@ void draw_text(RgbImage& img, int x, int y, const char* text, uint32_t colour, i
 RgbImage plot_registration(const std::vector<Eigen::Vector3d>& fixed,
                            const std::vector<Eigen::Vector3d>& before,
                            const std::vector<Eigen::Vector3d>& after, int panel) {
-  using namespace register_plot_impl;
+  using register_plot_impl::fill_rect;
+  using register_plot_impl::frame;
+  using register_plot_impl::each_sampled;
   using C = RegisterPlotColours;
   panel = std::clamp(panel, 64, 2000);
   constexpr int kMargin = 12, kTitle = 20, kLegend = 22;

@@ -93,7 +93,10 @@ bool is_xyz_extension(std::string_view ext) {
 
 std::optional<PointFile> parse_xyz(std::string_view text, std::string_view name,
                                    const PointLoadOptions& options, MeshLoadError* error) {
-  using namespace point_io_impl;
+  using point_io_impl::refuse;
+  using point_io_impl::Field;
+  using point_io_impl::split;
+  namespace md = mesh_io_detail;
   const double s = options.metres_per_unit;
   if (!(s > 0) || !std::isfinite(s))
     return refuse(error, name, "", "the unit must be a positive length");
@@ -172,7 +175,7 @@ std::optional<PointFile> parse_xyz(std::string_view text, std::string_view name,
                   std::string(pf.has_header ? "a header and no points" : "no points") +
                       " (expected lines of x y z)");
   if (pf.points.size() < options.min_points)
-    return refuse(error, name, "", point_count_refusal(pf.points.size(), options.min_points));
+    return refuse(error, name, "", point_io_impl::point_count_refusal(pf.points.size(), options.min_points));
   pf.text = std::string(text);
   return pf;
 }
@@ -181,7 +184,8 @@ std::optional<PointFile> load_points_from_memory(std::string_view bytes, std::st
                                                  std::string_view extension,
                                                  const PointLoadOptions& options,
                                                  MeshLoadError* error) {
-  using namespace point_io_impl;
+  using point_io_impl::refuse;
+  using point_io_impl::lower_ascii;
   std::string ext = lower_ascii(extension);
   if (!ext.empty() && ext.front() == '.') ext.erase(0, 1);
   if (is_xyz_extension(ext)) {
@@ -210,13 +214,14 @@ std::optional<PointFile> load_points_from_memory(std::string_view bytes, std::st
   pf.warnings = std::move(m->report.warnings);
   if (pf.kind == PointFileKind::mesh) pf.mesh = std::move(m->mesh);
   if (pf.points.size() < options.min_points)
-    return refuse(error, name, "", point_count_refusal(pf.points.size(), options.min_points));
+    return refuse(error, name, "", point_io_impl::point_count_refusal(pf.points.size(), options.min_points));
   return pf;
 }
 
 std::optional<PointFile> load_points(const std::filesystem::path& path,
                                      const PointLoadOptions& options, MeshLoadError* error) {
-  using namespace point_io_impl;
+  using point_io_impl::refuse;
+  using point_io_impl::lower_ascii;
   const std::string name = path.string();
   std::string ext = path.extension().string();
   if (!ext.empty()) ext.erase(0, 1);
@@ -241,7 +246,6 @@ std::optional<PointFile> load_points(const std::filesystem::path& path,
 
 std::optional<std::string> encode_points(const PointFile& like, const std::vector<Vec3>& points,
                                          double metres_per_unit, std::string* error) {
-  using namespace point_io_impl;
   const auto fail = [&](std::string m) -> std::optional<std::string> {
     if (error != nullptr) *error = std::move(m);
     return std::nullopt;
@@ -264,7 +268,7 @@ std::optional<std::string> encode_points(const PointFile& like, const std::vecto
           if (sp.begin[a] < pos || sp.end[a] > like.text.size())
             return fail("the text layout does not match the text");
           out.append(like.text, pos, sp.begin[a] - pos);
-          append_shortest(out, points[i][static_cast<Eigen::Index>(a)] * k);
+          point_io_impl::append_shortest(out, points[i][static_cast<Eigen::Index>(a)] * k);
           pos = sp.end[a];
         }
       }

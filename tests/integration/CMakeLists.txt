@@ -4,6 +4,12 @@ vfix_add_test(vfix_cli_test SOURCES cli_test.cpp LABELS integration)
 vfix_add_test(vfix_cli_rate_test SOURCES cli_rate_test.cpp LABELS integration SERIAL)
 vfix_add_test(vfix_cli_model_test SOURCES cli_model_test.cpp LABELS integration)
 target_compile_definitions(vfix_cli_model_test PRIVATE VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets")
+# `vfix register`: point files and meshes registered, written back, plotted.
+vfix_add_test(vfix_cli_register_test SOURCES cli_register_test.cpp LABELS integration)
+# No plugins: registration loads none, so it waits for vfix only.
+target_compile_definitions(vfix_cli_register_test PRIVATE VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets"
+  VFIX_BINARY="$<TARGET_FILE:vfix>")
+add_dependencies(vfix_cli_register_test vfix)
 vfix_add_test(vfix_cli_behavior_test SOURCES cli_behavior_test.cpp LABELS integration behaviors)
 target_compile_definitions(vfix_cli_behavior_test PRIVATE VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets")
 # Scripts: vfix check, vfix run SCRIPT (each example), --watch.
