@@ -211,7 +211,16 @@ std::optional<PointFile> load_points_from_memory(std::string_view bytes, std::st
   pf.format = m->format;
   pf.kind = m->mesh.triangles.empty() ? PointFileKind::ply_cloud : PointFileKind::mesh;
   pf.points = m->mesh.vertices;
-  pf.warnings = std::move(m->report.warnings);
+  // The parser's warnings only: an uncleaned mesh always looks open and
+  // unwelded (an STL's vertices are repeated per triangle), which says
+  // nothing about its points.
+  for (std::string& w : m->report.warnings) {
+    static constexpr std::string_view kTopology[] = {"open:", "non-manifold:", "inconsistent orientation:",
+                                                     "not orientable:", "closed but inward-facing"};
+    bool topology = false;
+    for (std::string_view t : kTopology) topology = topology || w.rfind(t, 0) == 0;
+    if (!topology) pf.warnings.push_back(std::move(w));
+  }
   if (pf.kind == PointFileKind::mesh) pf.mesh = std::move(m->mesh);
   if (pf.points.size() < options.min_points)
     return refuse(error, name, "", point_io_impl::point_count_refusal(pf.points.size(), options.min_points));

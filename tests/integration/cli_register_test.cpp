@@ -190,7 +190,9 @@ TEST(VfixRegister, JsonCarriesTheReportAndThePlotIsAPng) {
            static_cast<uint32_t>(static_cast<uint8_t>(png[at + 3]));
   };
   EXPECT_EQ(be32(16), 2U * 360 + 36);  // two panels and three margins
-  EXPECT_EQ(be32(20), 360U + 20 + 22 + 24);
+  // Top views, side views as tall as the set is thick (40 px at least).
+  EXPECT_GE(be32(20), 12U + 20 + 360 + 8 + 40 + 22 + 12);
+  EXPECT_LE(be32(20), 12U + 20 + 360 + 8 + 360 + 22 + 12);
 }
 
 struct Bad {
@@ -215,7 +217,7 @@ TEST(VfixRegister, MalformedInputIsRefusedNamingFileAndLine) {
       {"header-only.xyz", "x y z\n", "", "no points"},
       {"binary.xyz", std::string("1 2 3\n\0\0\0", 9), ":byte 6", "control byte"},
       {"cut.ply", truncated_ply, ":byte", "truncated"},
-      {"cloud.stl", "solid x\nendsolid x\n", "", "no triangles"},
+      {"cloud.stl", "solid x\nendsolid x\n", "", "no facets"},
       {"points.foo", good, "", "unknown extension"},
   };
   for (const Bad& b : cases) {
