@@ -64,3 +64,25 @@ endif()
 add_test(NAME fuzz_dsl_corpus
   COMMAND fuzz_dsl -runs=0 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/dsl)
 set_tests_properties(fuzz_dsl_corpus PROPERTIES LABELS fuzz TIMEOUT 300)
+
+# The point-file reader (engine/geometry/point_io.cpp) on the mesh readers
+# it builds on, compiled again with coverage.
+#   cmake --build build/fuzz --target fuzz_points
+#   build/fuzz/tests/fuzz_points -max_total_time=60 SCRATCH tests/fuzz/corpus/points
+add_library(vfix_points_fuzzlib STATIC ${_mesh_sources}
+  ${PROJECT_SOURCE_DIR}/engine/geometry/point_io.cpp
+  ${PROJECT_SOURCE_DIR}/engine/core/json_writer.cpp
+  ${PROJECT_SOURCE_DIR}/engine/core/units.cpp)
+target_include_directories(vfix_points_fuzzlib PUBLIC ${PROJECT_SOURCE_DIR}/engine)
+target_link_libraries(vfix_points_fuzzlib PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL)
+target_compile_options(vfix_points_fuzzlib PRIVATE -fsanitize=fuzzer-no-link ${_fuzz_san})
+
+add_executable(fuzz_points fuzz_points.cpp)
+target_link_libraries(fuzz_points PRIVATE vfix_points_fuzzlib)
+target_compile_options(fuzz_points PRIVATE -fsanitize=fuzzer ${_fuzz_san})
+target_link_options(fuzz_points PRIVATE -fsanitize=fuzzer ${_fuzz_san})
+set_target_properties(fuzz_points PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+
+add_test(NAME fuzz_points_corpus
+  COMMAND fuzz_points -runs=0 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/points)
+set_tests_properties(fuzz_points_corpus PROPERTIES LABELS fuzz TIMEOUT 300)

@@ -1,0 +1,14 @@
+# tests: unit/cli, the pieces of `vfix register` below the command: the
+# point-file reader and writer, the PNG encoder and the plot; and the
+# point-file fuzz target's checks over its corpus.
+vfix_add_test(vfix_point_io_test SOURCES point_io_test.cpp LABELS geometry)
+vfix_add_test(vfix_png_writer_test SOURCES png_writer_test.cpp LIBRARIES vfix_cli LABELS cli)
+
+# Replayed by a plain main, as the mesh corpus is: in every build, under
+# the sanitizers in debug.
+set(_fuzz ${PROJECT_SOURCE_DIR}/tests/fuzz)
+add_executable(vfix_points_corpus_replay ${_fuzz}/fuzz_points.cpp ${_fuzz}/replay_main.cpp)
+target_link_libraries(vfix_points_corpus_replay PRIVATE vfix_engine)
+set_target_properties(vfix_points_corpus_replay PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+add_test(NAME vfix_points_corpus_replay COMMAND vfix_points_corpus_replay ${_fuzz}/corpus/points)
+set_tests_properties(vfix_points_corpus_replay PROPERTIES LABELS geometry TIMEOUT 120)
