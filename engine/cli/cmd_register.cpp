@@ -63,6 +63,15 @@ const char* method_name(reg::CpdMethod m) {
   return "?";
 }
 
+const char* kind_key(geometry::PointFileKind k) {
+  switch (k) {
+    case geometry::PointFileKind::xyz: return "xyz";
+    case geometry::PointFileKind::ply_cloud: return "ply-cloud";
+    case geometry::PointFileKind::mesh: return "mesh";
+  }
+  return "?";
+}
+
 const char* kind_name(geometry::PointFileKind k) {
   switch (k) {
     case geometry::PointFileKind::xyz: return "points";
@@ -148,7 +157,7 @@ struct Loaded {
 
 void set_json(JsonWriter& w, const char* key, const Loaded& l) {
   w.key(key).begin_object();
-  w.field("file", l.file).field("format", l.pf.format).field("kind", kind_name(l.pf.kind));
+  w.field("file", l.file).field("format", l.pf.format).field("kind", kind_key(l.pf.kind));
   w.field("points", static_cast<uint64_t>(l.pf.points.size()));
   w.field("distinct", static_cast<uint64_t>(l.distinct));
   w.field("registered", static_cast<uint64_t>(l.used.size()));

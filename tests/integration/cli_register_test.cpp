@@ -175,7 +175,7 @@ TEST(VfixRegister, JsonCarriesTheReportAndThePlotIsAPng) {
   ASSERT_EQ(r.code, 0) << r.out;
   for (const char* key : {"\"method\": \"rigid\"", "\"iterations\"", "\"seconds\"", "\"sigma2_mm2\"",
                           "\"rms_before_mm\"", "\"rms_after_mm\"", "\"e_step_used\"",
-                          "\"m_step_used\"", "\"transform\"", "\"translation_mm\"", "\"registered\": 80"})
+                          "\"m_step_used\"", "\"transform\"", "\"kind\": \"xyz\"", "\"translation_mm\"", "\"registered\": 80"})
     EXPECT_NE(r.out.find(key), std::string::npos) << key << "\n" << r.out;
   EXPECT_GT(json_number(r.out, "iterations"), 0);
   EXPECT_GT(json_number(r.out, "rms_before_mm"), json_number(r.out, "rms_after_mm"));
