@@ -280,6 +280,13 @@ int run(const Args& args) {
     return 1;
   }
   const std::vector<Vec3> moved = to_vector(r.transform.apply(to_matrix(moving.pf.points)));
+  for (const Vec3& p : moved)
+    if (!p.allFinite()) {
+      // A diverged fit would otherwise be written out as "nan" coordinates.
+      std::fprintf(stderr, "vfix register: registration failed: the transform moves points to "
+                           "non-finite coordinates (try --method rigid, or a larger --lambda)\n");
+      return 1;
+    }
 
   const NearestPoints nearest(fixed.pf.points);
   const double rms_before = rms_to_nearest(moving.pf.points, nearest) * 1e3;

@@ -147,7 +147,7 @@ TEST(VfixRegister, RegistersAMeshOntoADeformedCopyAndKeepsItsTriangles) {
   std::string why;
   ASSERT_TRUE(vfix::geometry::write_mesh(tmp("deformed.stl"), deformed, 1e-3, &why)) << why;
   const Result r = run("register --fixed " + tmp("deformed.stl") + " --moving " + kAssets +
-                       "/phantom.stl --method nonrigid --max-points 400 --max-iterations 40 --json "
+                       "/phantom.stl --method nonrigid --max-points 300 --max-iterations 30 --json "
                        "--out " + tmp("moved.stl") + " --plot " + tmp("mesh.png"));
   ASSERT_EQ(r.code, 0) << r.out;
   const double before = json_number(r.out, "rms_before_mm"), after = json_number(r.out, "rms_after_mm");

@@ -2,7 +2,8 @@
 # point-file reader and writer, the PNG encoder and the plot; and the
 # point-file fuzz target's checks over its corpus.
 vfix_add_test(vfix_point_io_test SOURCES point_io_test.cpp LABELS geometry)
-vfix_add_test(vfix_png_writer_test SOURCES png_writer_test.cpp LIBRARIES vfix_cli LABELS cli)
+vfix_add_test(vfix_register_parts_test SOURCES png_writer_test.cpp nearest_points_test.cpp
+  LIBRARIES vfix_cli LABELS cli)
 
 # Replayed by a plain main, as the mesh corpus is: in every build, under
 # the sanitizers in debug.
