@@ -240,6 +240,14 @@ int run(const Args& args) {
     geometry::MeshLoadError e;
     auto pf = geometry::load_points(l->file, lo, &e);
     if (!pf) {
+      if (json) {
+        // As `vfix mesh info --json` refuses: a script reads why from stdout.
+        JsonWriter w;
+        w.begin_object().key("error").begin_object();
+        w.field("file", e.file).field("where", e.where).field("message", e.message);
+        w.field("text", e.text()).end_object().end_object();
+        std::printf("%s\n", w.str().c_str());
+      }
       std::fprintf(stderr, "vfix register: %s\n", e.text().c_str());
       return 1;
     }

@@ -230,6 +230,9 @@ TEST(VfixRegister, MalformedInputIsRefusedNamingFileAndLine) {
       EXPECT_NE(r.out.find(b.expect_text), std::string::npos) << b.name << ": " << r.out;
     }
   }
+  const Result json = run("register --json --fixed " + tmp("nan.xyz") + " --moving " + tmp("good.xyz"));
+  EXPECT_EQ(json.code, 1) << json.out;
+  EXPECT_NE(json.out.find("\"where\": \"line 3\""), std::string::npos) << json.out;
   const Result missing = run("register --fixed /nonexistent/f.xyz --moving " + tmp("good.xyz"));
   EXPECT_EQ(missing.code, 1) << missing.out;
   EXPECT_NE(missing.out.find("/nonexistent/f.xyz: cannot open"), std::string::npos) << missing.out;
