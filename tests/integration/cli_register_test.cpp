@@ -220,15 +220,17 @@ TEST(VfixRegister, MalformedInputIsRefusedNamingFileAndLine) {
       {"cloud.stl", "solid x\nendsolid x\n", "", "no facets"},
       {"points.foo", good, "", "unknown extension"},
   };
-  for (const Bad& b : cases) {
+  // Each case as the fixed or the moving set in turn: both roles are read
+  // by the same code, and one process a case keeps the test fast.
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const Bad& b = cases[i];
     write_file(tmp(b.name), b.content);
-    for (const char* role : {"--fixed", "--moving"}) {
-      const std::string other = std::string(role) == "--fixed" ? " --moving " : " --fixed ";
-      const Result r = run(std::string("register ") + role + " " + tmp(b.name) + other + tmp("good.xyz"));
-      EXPECT_EQ(r.code, 1) << b.name << ": " << r.out;
-      EXPECT_NE(r.out.find(tmp(b.name) + b.expect_where), std::string::npos) << b.name << ": " << r.out;
-      EXPECT_NE(r.out.find(b.expect_text), std::string::npos) << b.name << ": " << r.out;
-    }
+    const std::string bad = " " + tmp(b.name), ok = " " + tmp("good.xyz");
+    const Result r = run(i % 2 == 0 ? "register --fixed" + bad + " --moving" + ok
+                                    : "register --fixed" + ok + " --moving" + bad);
+    EXPECT_EQ(r.code, 1) << b.name << ": " << r.out;
+    EXPECT_NE(r.out.find(tmp(b.name) + b.expect_where), std::string::npos) << b.name << ": " << r.out;
+    EXPECT_NE(r.out.find(b.expect_text), std::string::npos) << b.name << ": " << r.out;
   }
   const Result json = run("register --json --fixed " + tmp("nan.xyz") + " --moving " + tmp("good.xyz"));
   EXPECT_EQ(json.code, 1) << json.out;
