@@ -225,9 +225,10 @@ TEST(VfixRegister, MalformedInputIsRefusedNamingFileAndLine) {
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const Bad& b = cases[i];
     write_file(tmp(b.name), b.content);
-    const std::string bad = " " + tmp(b.name), ok = " " + tmp("good.xyz");
-    const Result r = run(i % 2 == 0 ? "register --fixed" + bad + " --moving" + ok
-                                    : "register --fixed" + ok + " --moving" + bad);
+    const std::string bad = tmp(b.name), ok = tmp("good.xyz");
+    std::string args = "register --fixed ";
+    args.append(i % 2 == 0 ? bad : ok).append(" --moving ").append(i % 2 == 0 ? ok : bad);
+    const Result r = run(args);
     EXPECT_EQ(r.code, 1) << b.name << ": " << r.out;
     EXPECT_NE(r.out.find(tmp(b.name) + b.expect_where), std::string::npos) << b.name << ": " << r.out;
     EXPECT_NE(r.out.find(b.expect_text), std::string::npos) << b.name << ": " << r.out;
