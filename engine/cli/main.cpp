@@ -23,6 +23,8 @@ void print_help() {
       "  bench     measure the haptic loop: latency, jitter, free-running rate per mesh size\n"
       "  conform   run the conformance suite on plugin files (PLUGIN.so...)\n"
       "  explore   explore info|export BAG: an exploration bag's summary, or it as CSV\n"
+      "  register  register a moving point set or mesh onto a fixed one (coherent point\n"
+      "            drift: rigid, affine, nonrigid); report the fit, --out the moved set\n"
       "  version   print the version\n"
       "\n"
       "`vfix <command> --help` describes a command's options.\n",
@@ -45,6 +47,7 @@ int main(int argc, char** argv) {
   if (cmd == "bench") return vfix::cli::cmd_bench(argc, argv);
   if (cmd == "conform") return vfix::cli::cmd_conform(argc, argv);
   if (cmd == "explore") return vfix::cli::cmd_explore(argc, argv);
+  if (cmd == "register") return vfix::cli::cmd_register(argc, argv);
   if (cmd == "version" || cmd == "--version") {
     std::printf("vfix %s\n", vfix::version());
     return 0;
