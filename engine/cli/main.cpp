@@ -22,7 +22,7 @@ void print_help() {
       "  mesh      mesh info FILE: load a mesh (STL, OBJ, PLY, OFF) and report or refuse it\n"
       "  bench     measure the haptic loop: latency, jitter, free-running rate per mesh size\n"
       "  conform   run the conformance suite on plugin files (PLUGIN.so...)\n"
-      "  explore   explore info|export BAG: an exploration bag's summary, or it as CSV\n"
+      "  explore   explore info|export|calibrate BAG: a bag's summary, CSV, probe calibration\n"
       "  register  register a moving point set or mesh onto a fixed one (coherent point\n"
       "            drift: rigid, affine, nonrigid); report the fit, --out the moved set\n"
       "  version   print the version\n"
