@@ -222,8 +222,8 @@ bool compile_curve(Checker& c, const Expr& call, CurveSpec& out) {
 }
 
 bool compile_scan_plan(Checker& c, const Expr& call, CurveSpec& out) {
-  static constexpr std::array<BuiltinParam, 3> kParams{
-      {{"path", true}, {"units", false}, {"spacing", false}}};
+  static constexpr std::array<BuiltinParam, 4> kParams{
+      {{"path", true}, {"units", false}, {"spacing", false}, {"direction", false}}};
   std::vector<const Arg*> args;
   bool ok = bind_builtin(c, call, kParams, args);
   out.origin = origin_of(c.sources(), call.name_span);
@@ -249,6 +249,24 @@ bool compile_scan_plan(Checker& c, const Expr& call, CurveSpec& out) {
     return false;
   }
   out.source.plan_spacing = q->si;
+  if (const Arg* d = args[3]) {
+    const Expr& e = *d->value;
+    if (e.kind == Expr::Kind::kString) {
+      if (e.text != "shortest") {
+        c.error(e.span, cat("direction: expected an angle or \"shortest\", got \"", e.text, "\""),
+                "direction: 30 deg (the lines' direction from +x), or \"shortest\" (the "
+                "direction of the shortest path, found by NLopt)");
+        return false;
+      }
+      out.source.plan_shortest = true;
+    } else {
+      static constexpr units::Dimension kAngle{0, 0, 0, 1};
+      const std::optional<Amount> a =
+          c.quantity(e, kAngle, "rad", "direction", "the lines' direction from +x");
+      if (!a) return false;
+      out.source.plan_direction = a->si;
+    }
+  }
   return ok;
 }
 

@@ -1,7 +1,10 @@
 #include "explore/scan_plan.hpp"
 
+#include <nlopt.h>
+
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -154,6 +157,54 @@ double cell_distance(const Cell& c, const Vec2& from) {
 }
 
 }  // namespace
+
+ScanPlan plan_raster(const std::vector<Vec3>& region_W, double spacing, double angle) {
+  if (!std::isfinite(angle)) throw std::invalid_argument("scan plan: the line direction is not finite");
+  // Plan in a frame whose x is the line direction, then turn back.
+  const double c = std::cos(angle), s = std::sin(angle);
+  std::vector<Vec3> turned;
+  turned.reserve(region_W.size());
+  for (const Vec3& p : region_W) turned.emplace_back(c * p.x() + s * p.y(), -s * p.x() + c * p.y(), p.z());
+  ScanPlan plan = plan_raster(turned, spacing);
+  for (Vec3& p : plan.points) p = Vec3(c * p.x() - s * p.y(), s * p.x() + c * p.y(), 0.0);
+  return plan;
+}
+
+double shortest_raster_angle(const std::vector<Vec3>& region_W, double spacing, double* length) {
+  plan_raster(region_W, spacing);  // throws for a bad region, naming the point
+  struct Data {
+    const std::vector<Vec3>* region;
+    double spacing;
+  } data{&region_W, spacing};
+  auto objective = [](unsigned, const double* x, double*, void* d) -> double {
+    const auto* dd = static_cast<const Data*>(d);
+    try {
+      return plan_raster(*dd->region, dd->spacing, x[0]).length;
+    } catch (const std::exception&) {
+      return HUGE_VAL;  // a degenerate angle (too many lines): not a candidate
+    }
+  };
+  nlopt_opt opt = nlopt_create(NLOPT_GN_DIRECT_L, 1);
+  if (opt == nullptr) throw std::runtime_error("scan plan: NLopt could not start");
+  const double lb = 0, ub = M_PI;
+  nlopt_set_lower_bounds(opt, &lb);
+  nlopt_set_upper_bounds(opt, &ub);
+  nlopt_set_min_objective(opt, objective, &data);
+  nlopt_set_maxeval(opt, 400);
+  nlopt_set_xtol_abs1(opt, 1e-3);  // 0.06 degrees
+  double x = 0, best = 0;
+  const nlopt_result rc = nlopt_optimize(opt, &x, &best);
+  nlopt_destroy(opt);
+  // The robot's own x is the paper's choice: keep it unless the search
+  // found a shorter path (DIRECT samples the middle of the interval first).
+  const double along_x = plan_raster(region_W, spacing).length;
+  if (rc < 0 || !(best < along_x)) {
+    x = 0;
+    best = along_x;
+  }
+  if (length != nullptr) *length = best;
+  return x;
+}
 
 ScanPlan plan_raster(const std::vector<Vec3>& region_W, double spacing) {
   if (!(std::isfinite(spacing) && spacing > 0))

@@ -40,5 +40,17 @@ struct ScanPlan {
 // spacing > 0 (m); a region thinner than one spacing gets one line through
 // its middle.
 ScanPlan plan_raster(const std::vector<Vec3>& region_W, double spacing);
+// The same with the lines along the direction `angle` (rad, about +z from
+// +x) instead of x.
+ScanPlan plan_raster(const std::vector<Vec3>& region_W, double spacing, double angle);
+
+// The line direction that makes the shortest path over the region (fewer
+// turns, fewer cells: lines along the region's long side), found by NLopt
+// (DIRECT-L, global on [0, pi): the length is piecewise smooth in the angle,
+// with jumps where a line appears or a cell splits). The paper kept its
+// lines parallel to the robot's x; a region drawn at an angle scans faster
+// along itself. Returns the angle (rad); `length` gets the plan's length.
+double shortest_raster_angle(const std::vector<Vec3>& region_W, double spacing,
+                             double* length = nullptr);
 
 }  // namespace vfix::explore

@@ -223,7 +223,11 @@ Model* ModelLibrary::load_curve(const std::string& name, const CurveSource& sour
     const geometry::CurvePoints pts = geometry::read_curve_csv(source.path.string(), co);
     geometry::Curve curve;
     if (source.plan_spacing > 0) {
-      const explore::ScanPlan plan = explore::plan_raster(pts.points, source.plan_spacing);
+      const double direction =
+          source.plan_shortest ? explore::shortest_raster_angle(pts.points, source.plan_spacing)
+                               : source.plan_direction;
+      const explore::ScanPlan plan =
+          explore::plan_raster(pts.points, source.plan_spacing, direction);
       std::string why;
       Model* m = add_curve(name, geometry::Curve::from_polyline(plan.points), "", &why);
       if (m == nullptr) fail(error, why + " (from " + source.path.string() + ")");

@@ -43,6 +43,8 @@ struct CurveSource {
   // and the curve is the raster plan covering it at this spacing
   // (explore/scan_plan.hpp); `fit` is then ignored.
   double plan_spacing = 0;
+  double plan_direction = 0;    // rad about +z from +x: the lines' direction
+  bool plan_shortest = false;   // choose the direction of the shortest path instead (NLopt)
 };
 
 class ModelLibrary {

@@ -17,7 +17,8 @@ target_sources(vfix_engine PRIVATE ${_register_sources})
 target_sources(vfix_engine PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/model_update.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/model_updater.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/surface_field.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/surface_field.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/digitised_curve.cpp)
 # Compiled alone: the numeric kernels here are edited and tuned often, and a
 # change to one should not rebuild a unity batch of other rooms; the source
 # properties must be set in the directory that owns the target.

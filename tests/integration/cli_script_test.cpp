@@ -57,19 +57,21 @@ TEST(VfixCheck, UsageErrors) {
   EXPECT_NE(help.out.find("check"), std::string::npos) << help.out;
 }
 
-TEST(VfixCheck, AnUpdatePassesCheckButRunRefusesIt) {
+TEST(VfixCheck, AnUpdateRunsAfterTheScanAndReportsWhatItDid) {
   const fs::path s = scratch_copy("autonomous_scan.vfx", "update.vfx");
   write(s, replaced(read(s), "on done(scan) -> stop",
                     "on done(scan) -> update(surface, from: scan) -> stop"));
   const Result c = run("check " + s.string());
   EXPECT_EQ(c.code, 0) << c.out;
-  const Result r = run("run --no-rt --seconds 0.5 " + s.string());
-  EXPECT_EQ(r.code, 1) << r.out;
-  EXPECT_NE(r.out.find("update.vfx:"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find(": update(...) needs the registration pipeline (issue 7), which this "
-                       "build does not have"),
+  // The script's 8 x 4 mm patch gives a few dozen contact points: too few
+  // to register, which the update reports (and the model stays as it was),
+  // while the run itself goes on to its stop.
+  const Result r = run("run --no-rt --sim-time " + s.string());
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("update(surface) failed: update(surface): the exploration has "),
             std::string::npos)
       << r.out;
+  EXPECT_NE(r.out.find("a registration needs"), std::string::npos) << r.out;
 }
 
 class EachScript : public ::testing::TestWithParam<const char*> {};

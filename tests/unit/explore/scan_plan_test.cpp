@@ -84,3 +84,26 @@ TEST(ScanPlan, RejectsBadRegionsByName) {
 
 }  // namespace
 }  // namespace vfix::explore
+
+namespace vfix::explore {
+namespace {
+
+TEST(ScanPlan, AnAngleTurnsTheLinesAndTheShortestFollowsTheLongSide) {
+  // A 40 x 10 mm strip drawn at 30 degrees.
+  const double a = 30.0 * M_PI / 180.0;
+  const Vec3 u(std::cos(a), std::sin(a), 0), v(-std::sin(a), std::cos(a), 0);
+  const std::vector<Vec3> strip{Vec3::Zero(), 0.04 * u, 0.04 * u + 0.01 * v, 0.01 * v};
+  const ScanPlan along = plan_raster(strip, 0.002, a);
+  EXPECT_EQ(along.lines, 5u);
+  // Lines run along u.
+  const Vec3 d = (along.points[2] - along.points[1]).normalized();
+  EXPECT_NEAR(std::abs(d.dot(u)), 1.0, 1e-9);
+  double length = 0;
+  const double best = shortest_raster_angle(strip, 0.002, &length);
+  EXPECT_NEAR(std::fmod(best, M_PI), a, 0.02);
+  EXPECT_LT(length, plan_raster(strip, 0.002).length);
+  EXPECT_NEAR(length, along.length, 0.02 * along.length);
+}
+
+}  // namespace
+}  // namespace vfix::explore
