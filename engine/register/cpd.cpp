@@ -98,7 +98,9 @@ std::string count_text(int direct, int truncated) {
 CpdResult cpd_register(const Points& fixed_X, const Points& moving_Y, const CpdOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   validate(fixed_X, moving_Y, o);
-  const Normalised frames = make_frames(fixed_X, moving_Y, o.normalisation);
+  Normalised frames = make_frames(fixed_X, moving_Y, o.normalisation);
+  // A rigid fit without scale must not get one from the normalisation.
+  if (o.method == CpdMethod::rigid && !o.scale) frames.x.scale = frames.y.scale;
   const Points X = frames.x.to_normalised(fixed_X);
   const Points Y = frames.y.to_normalised(moving_Y);
 

@@ -1,1 +1,2 @@
-# tests: unit/register
+# tests: unit/register (coherent point drift)
+vfix_add_test(vfix_register_tests SOURCES cpd_test.cpp cpd_parts_test.cpp LIBRARIES vfix_sim LABELS unit)
