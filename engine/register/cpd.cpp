@@ -83,7 +83,8 @@ EStep choose_e_step(const CpdOptions& o, const Points& X, const Points& T, const
   if (o.e_step != EStep::automatic) return o.e_step;
   // Small problems: the tree costs more than it saves.
   if (static_cast<double>(X.rows()) * static_cast<double>(T.rows()) <= 1e6) return EStep::direct;
-  return truncated_pair_share(X, T, p) < 0.3 ? EStep::truncated : EStep::direct;
+  // The tree pays for itself until about half the pairs are visited (measured).
+  return truncated_pair_share(X, T, p) < 0.5 ? EStep::truncated : EStep::direct;
 }
 
 std::string count_text(int direct, int truncated) {

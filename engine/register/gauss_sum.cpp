@@ -6,7 +6,6 @@
 #include <numbers>
 #include <vector>
 
-#include "register/fast_exp.hpp"
 #include "register/gaussian_kernel.hpp"
 #include "register/kd_tree.hpp"
 #include "register/parallel.hpp"
@@ -76,39 +75,27 @@ void posterior_direct(const Points& X, const Points& T, const GaussSumParams& p,
   out.pt1.resize(n);
   parallel_for(n, p.threads, kChunk, [&](Eigen::Index begin, Eigen::Index end, int worker) {
     Accumulator& a = acc[static_cast<size_t>(worker)];
-    double* k = buffers[static_cast<size_t>(worker)].data();
-    const double* tx = t.x.data();
-    const double* ty = t.y.data();
-    const double* tz = t.z.data();
-    double* p1 = a.p1.data();
-    double* px = a.px.data();
-    double* py = a.py.data();
-    double* pz = a.pz.data();
+    using Arr = Eigen::Map<Eigen::ArrayXd>;
+    using CArr = Eigen::Map<const Eigen::ArrayXd>;
+    const CArr tx(t.x.data(), m), ty(t.y.data(), m), tz(t.z.data(), m);
+    Arr k(buffers[static_cast<size_t>(worker)].data(), m);
+    Arr p1(a.p1.data(), m), px(a.px.data(), m), py(a.py.data(), m), pz(a.pz.data(), m);
+    // Eigen's array expressions: its exp and its reductions are vectorised,
+    // where a plain loop's sum is not (no reassociation without fast-math).
     for (Eigen::Index i = begin; i < end; ++i) {
       const double x0 = X(i, 0), x1 = X(i, 1), x2 = X(i, 2);
-      double d2min = std::numeric_limits<double>::infinity();
-      for (Eigen::Index j = 0; j < m; ++j) {
-        const double dx = x0 - tx[j], dy = x1 - ty[j], dz = x2 - tz[j];
-        k[j] = dx * dx + dy * dy + dz * dz;
-      }
-      for (Eigen::Index j = 0; j < m; ++j) d2min = std::min(d2min, k[j]);
-      double sum = 0;
-      for (Eigen::Index j = 0; j < m; ++j) {
-        k[j] = exp_nonpositive((d2min - k[j]) * inv);
-        sum += k[j];
-      }
+      k = (tx - x0).square() + (ty - x1).square() + (tz - x2).square();
+      const double d2min = k.minCoeff();
+      k = ((d2min - k) * inv).exp();
       double log_sp = 0, pt1 = 0;
-      const double s = normaliser(sum, d2min * inv, c, log_sp, pt1);
+      const double s = normaliser(k.sum(), d2min * inv, c, log_sp, pt1);
       a.log_sum += log_sp;
       out.pt1[i] = pt1;
       if (s == 0) continue;
-      const double sx = s * x0, sy = s * x1, sz = s * x2;
-      for (Eigen::Index j = 0; j < m; ++j) {
-        p1[j] += s * k[j];
-        px[j] += sx * k[j];
-        py[j] += sy * k[j];
-        pz[j] += sz * k[j];
-      }
+      p1 += s * k;
+      px += (s * x0) * k;
+      py += (s * x1) * k;
+      pz += (s * x2) * k;
     }
   });
   reduce(acc, out);
@@ -131,6 +118,7 @@ void posterior_truncated(const Points& X, const Points& T, const GaussSumParams&
   const int workers = parallel_workers(n, p.threads, kChunk);
   std::vector<Accumulator> acc(static_cast<size_t>(workers), Accumulator(m));
   std::vector<std::vector<Neighbour>> lists(static_cast<size_t>(workers));
+  std::vector<std::vector<double>> kernels(static_cast<size_t>(workers));
   out.pt1.resize(n);
   parallel_for(n, p.threads, kChunk, [&](Eigen::Index begin, Eigen::Index end, int worker) {
     Accumulator& a = acc[static_cast<size_t>(worker)];
@@ -142,21 +130,20 @@ void posterior_truncated(const Points& X, const Points& T, const GaussSumParams&
       // pairs the direct sum would weigh (its nearest among them).
       const Neighbour best = tree.nearest(x);
       tree.radius(x, cutoff_radius2(best.d2, p), nb);
-      double d2min = std::numeric_limits<double>::infinity();
-      for (const Neighbour& e : nb) d2min = std::min(d2min, e.d2);
-      double sum = 0;
-      for (Neighbour& e : nb) {
-        e.d2 = exp_nonpositive((d2min - e.d2) * inv);  // now the kernel value
-        sum += e.d2;
-      }
+      std::vector<double>& kv = kernels[static_cast<size_t>(worker)];
+      kv.resize(nb.size());
+      for (size_t j = 0; j < nb.size(); ++j) kv[j] = nb[j].d2;
+      Eigen::Map<Eigen::ArrayXd> k(kv.data(), static_cast<Eigen::Index>(kv.size()));
+      const double d2min = best.d2;
+      k = ((d2min - k) * inv).exp();
       double log_sp = 0, pt1 = 0;
-      const double s = normaliser(sum, d2min * inv, c, log_sp, pt1);
+      const double s = normaliser(k.sum(), d2min * inv, c, log_sp, pt1);
       a.log_sum += log_sp;
       out.pt1[i] = pt1;
       if (s == 0) continue;
-      for (const Neighbour& e : nb) {
-        const auto j = static_cast<size_t>(e.index);
-        const double v = s * e.d2;
+      for (size_t q = 0; q < nb.size(); ++q) {
+        const auto j = static_cast<size_t>(nb[q].index);
+        const double v = s * kv[q];
         a.p1[j] += v;
         a.px[j] += v * x.x();
         a.py[j] += v * x.y();

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 
-#include "register/fast_exp.hpp"
 #include "register/parallel.hpp"
 
 namespace vfix::reg {
@@ -24,15 +23,12 @@ namespace {
 
 // One row of the kernel, g(q, b_j) for all j, into out[0, |B|).
 void kernel_row(const Vec3& q, const PointsSoA& b, double inv_two_beta2, double* out) noexcept {
-  const double qx = q.x(), qy = q.y(), qz = q.z();
-  const double* bx = b.x.data();
-  const double* by = b.y.data();
-  const double* bz = b.z.data();
+  using CArr = Eigen::Map<const Eigen::ArrayXd>;
   const Eigen::Index n = b.size();
-  for (Eigen::Index j = 0; j < n; ++j) {
-    const double dx = qx - bx[j], dy = qy - by[j], dz = qz - bz[j];
-    out[j] = exp_nonpositive(-(dx * dx + dy * dy + dz * dz) * inv_two_beta2);
-  }
+  const CArr bx(b.x.data(), n), by(b.y.data(), n), bz(b.z.data(), n);
+  // Eigen's exp is vectorised; the libm call in a loop is not.
+  Eigen::Map<Eigen::ArrayXd>(out, n) =
+      (-((bx - q.x()).square() + (by - q.y()).square() + (bz - q.z()).square()) * inv_two_beta2).exp();
 }
 
 }  // namespace

@@ -7,3 +7,10 @@ find_package(benchmark REQUIRED)
 add_executable(vfix_geometry_bench geometry_bench.cpp bench_timer.cpp)
 target_link_libraries(vfix_geometry_bench PRIVATE vfix_engine benchmark::benchmark)
 set_target_properties(vfix_geometry_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+
+# Non-rigid coherent point drift at 1k, 5k, 20k points, fast against the
+# reference. See docs/registration.md.
+add_executable(vfix_cpd_bench cpd_bench.cpp)
+target_include_directories(vfix_cpd_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/register)
+target_link_libraries(vfix_cpd_bench PRIVATE vfix_engine vfix_sim benchmark::benchmark)
+set_target_properties(vfix_cpd_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)

@@ -1,12 +1,11 @@
 // The pieces under coherent point drift, each against the plain computation
-// it replaces: the vectorisable exp, the KD-tree, the truncated E-step, the
+// it replaces: the KD-tree, the truncated E-step, the
 // Nystrom kernel.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "cpd_test_data.hpp"
-#include "register/fast_exp.hpp"
 #include "register/gauss_sum.hpp"
 #include "register/gaussian_kernel.hpp"
 #include "register/kd_tree.hpp"
@@ -14,18 +13,6 @@
 
 namespace vfix::reg {
 namespace {
-
-TEST(FastExp, MatchesLibmOnTheWholeRange) {
-  double worst = 0;
-  for (int i = 0; i <= 200000; ++i) {
-    const double x = -708.0 * i / 200000.0;
-    worst = std::max(worst, std::abs(exp_nonpositive(x) - std::exp(x)) / std::exp(x));
-  }
-  EXPECT_LT(worst, 1e-15);
-  EXPECT_EQ(exp_nonpositive(0.0), 1.0);
-  EXPECT_GE(exp_nonpositive(-1e300), 0.0);
-  EXPECT_LT(exp_nonpositive(-1e300), 1e-300);
-}
 
 TEST(KdTree, RadiusAndNearestMatchBruteForce) {
   const Points p = testdata::sample_phantom(700, 3);
