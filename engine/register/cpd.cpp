@@ -19,6 +19,7 @@ const char* to_string(EStep e) noexcept {
     case EStep::automatic: return "automatic";
     case EStep::direct: return "direct";
     case EStep::truncated: return "truncated";
+    case EStep::binned: return "binned";
   }
   return "?";
 }
@@ -81,16 +82,18 @@ int automatic_rank(double beta, Eigen::Index m) {
 
 EStep choose_e_step(const CpdOptions& o, const Points& X, const Points& T, const GaussSumParams& p) {
   if (o.e_step != EStep::automatic) return o.e_step;
-  // Small problems: the tree costs more than it saves.
-  if (static_cast<double>(X.rows()) * static_cast<double>(T.rows()) <= 1e6) return EStep::direct;
   // The tree pays for itself until about half the pairs are visited (measured).
-  return truncated_pair_share(X, T, p) < 0.5 ? EStep::truncated : EStep::direct;
+  if (truncated_pair_share(X, T, p) < 0.5) return EStep::truncated;
+  // Large sigma: cells of 0.4 sigma are few; on sets this size their error
+  // (a few per cent of P, early on) does not reach the result (measured).
+  return static_cast<double>(X.rows()) * static_cast<double>(T.rows()) > 4e6 ? EStep::binned : EStep::direct;
 }
 
-std::string count_text(int direct, int truncated) {
+std::string count_text(const int (&counts)[4]) {
   std::string s;
-  if (direct > 0) s += "direct x" + std::to_string(direct);
-  if (truncated > 0) s += std::string(s.empty() ? "" : ", ") + "truncated x" + std::to_string(truncated);
+  for (int e = 1; e < 4; ++e)
+    if (counts[e] > 0)
+      s += std::string(s.empty() ? "" : ", ") + to_string(static_cast<EStep>(e)) + " x" + std::to_string(counts[e]);
   return s;
 }
 
@@ -124,7 +127,7 @@ CpdResult cpd_register(const Points& fixed_X, const Points& moving_Y, const CpdO
 
   Posterior post;
   double nll_old = std::numeric_limits<double>::quiet_NaN();
-  int direct_count = 0, truncated_count = 0;
+  int counts[4] = {0, 0, 0, 0};  // per EStep
   for (int it = 1; it <= o.max_iterations; ++it) {
     if (o.cancel && o.cancel->load(std::memory_order_relaxed)) {
       result.cancelled = true;
@@ -132,13 +135,13 @@ CpdResult cpd_register(const Points& fixed_X, const Points& moving_Y, const CpdO
     }
     const GaussSumParams gp{sigma2, o.w, o.threads, o.cutoff};
     const EStep e = choose_e_step(o, X, T, gp);
-    if (e == EStep::truncated) {
-      posterior_truncated(X, T, gp, post);
-      ++truncated_count;
-    } else {
-      posterior_direct(X, T, gp, post);
-      ++direct_count;
+    switch (e) {
+      case EStep::truncated: posterior_truncated(X, T, gp, post); break;
+      case EStep::binned: posterior_binned(X, T, gp, post); break;
+      case EStep::automatic:
+      case EStep::direct: posterior_direct(X, T, gp, post); break;
     }
+    ++counts[static_cast<int>(e)];
     double nll = -post.log_sum + 1.5 * static_cast<double>(X.rows()) * std::log(sigma2);
     if (nonrigid) nll += nonrigid->regulariser();
     const double change = it == 1 ? std::numeric_limits<double>::infinity()
@@ -194,7 +197,7 @@ CpdResult cpd_register(const Points& fixed_X, const Points& moving_Y, const CpdO
   }
   result.moved = frames.x.to_metres(T);
   result.sigma2 = sigma2 * xs * xs;
-  result.e_step_used = count_text(direct_count, truncated_count);
+  result.e_step_used = count_text(counts);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
 }

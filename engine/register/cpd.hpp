@@ -27,9 +27,12 @@ enum class CpdMethod { rigid, affine, nonrigid };
 
 // How the E-step sums the Gaussians of every (x_n, y_m) pair.
 enum class EStep {
-  automatic,  // direct while most pairs matter (large sigma), truncated after
+  automatic,  // while most pairs matter (large sigma): direct for small sets,
+              // binned for large; truncated after
   direct,     // every pair: O(M N) per iteration, the reference
   truncated,  // only pairs within the kernel cutoff, found with a KD-tree
+  binned,     // both sets merged into grid cells of side 0.4 sigma: for large
+              // sigma only (a few per cent off; cheap while cells are few)
 };
 
 // How the non-rigid M-step treats the M x M kernel matrix G.
@@ -86,7 +89,7 @@ struct CpdResult {
   double seconds = 0;      // wall time of cpd_register
   bool converged = false;  // tolerance or sigma^2 floor reached (not max_iterations)
   bool cancelled = false;
-  std::string e_step_used;   // e.g. "direct x4, truncated x31"
+  std::string e_step_used;   // e.g. "binned x4, truncated x31"
   std::string m_step_used;   // "rigid", "affine", "exact", "nystrom k=80 (rank 80)"
 };
 

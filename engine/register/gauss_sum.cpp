@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <unordered_map>
 #include <vector>
 
 #include "register/gaussian_kernel.hpp"
@@ -152,6 +153,109 @@ void posterior_truncated(const Points& X, const Points& T, const GaussSumParams&
     }
   });
   reduce(acc, out);
+}
+
+namespace {
+
+struct Cells {
+  Points centre;                   // weighted centroids
+  Eigen::VectorXd weight;          // total weight
+  Points weighted_sum;             // sum of weight * point
+};
+
+// Grid cells of side h over the weighted points (a hash of the integer cell
+// coordinates; the sets are normalised, so 21 bits a coordinate suffice).
+Cells bin(const Points& p, const Eigen::VectorXd& w, double h) {
+  std::unordered_map<int64_t, int> index;
+  index.reserve(static_cast<size_t>(p.rows()));
+  std::vector<int> cell_of(static_cast<size_t>(p.rows()));
+  const Eigen::RowVector3d lo = p.colwise().minCoeff();
+  for (Eigen::Index i = 0; i < p.rows(); ++i) {
+    int64_t key = 0;
+    for (int d = 0; d < 3; ++d)
+      key = (key << 21) | (static_cast<int64_t>(std::floor((p(i, d) - lo[d]) / h)) & 0x1FFFFF);
+    const auto it = index.emplace(key, static_cast<int>(index.size())).first;
+    cell_of[static_cast<size_t>(i)] = it->second;
+  }
+  const auto c = static_cast<Eigen::Index>(index.size());
+  Cells cells;
+  cells.weight.setZero(c);
+  cells.weighted_sum.setZero(c, 3);
+  for (Eigen::Index i = 0; i < p.rows(); ++i) {
+    const int k = cell_of[static_cast<size_t>(i)];
+    cells.weight[k] += w[i];
+    cells.weighted_sum.row(k) += w[i] * p.row(i);
+  }
+  cells.centre.resize(c, 3);
+  for (Eigen::Index k = 0; k < c; ++k)
+    cells.centre.row(k) = cells.weight[k] > 0 ? Eigen::RowVector3d(cells.weighted_sum.row(k) / cells.weight[k])
+                                              : Eigen::RowVector3d::Zero();
+  return cells;
+}
+
+}  // namespace
+
+void posterior_binned(const Points& X, const Points& T, const GaussSumParams& p, Posterior& out) {
+  const Eigen::Index m = T.rows(), n = X.rows();
+  const double inv = 1.0 / (2.0 * p.sigma2);
+  const double c = outlier_constant(p, m, n);
+  const double h = p.bin_size * std::sqrt(p.sigma2);
+  using Arr = Eigen::Map<Eigen::ArrayXd>;
+  using CArr = Eigen::Map<const Eigen::ArrayXd>;
+
+  // Denominators: each x_n against the cells of T (weight = point count).
+  const Cells ct = bin(T, Eigen::VectorXd::Ones(m), h);
+  const Eigen::Index cn = ct.weight.size();
+  const PointsSoA cts(ct.centre);
+  const CArr cx(cts.x.data(), cn), cy(cts.y.data(), cn), cz(cts.z.data(), cn);
+  const CArr cw(ct.weight.data(), cn);
+  // 1 / (sum_m k_mn + c) for every x_n, as a log: it multiplies the kernels
+  // of the second pass, which are not relative to x_n's nearest.
+  Eigen::VectorXd log_inv_sp(n);
+  out.pt1.resize(n);
+  const int workers = parallel_workers(n, p.threads, kChunk);
+  std::vector<double> log_sums(static_cast<size_t>(workers), 0.0);
+  std::vector<std::vector<double>> buffers(static_cast<size_t>(workers), std::vector<double>(static_cast<size_t>(cn)));
+  parallel_for(n, p.threads, kChunk, [&](Eigen::Index begin, Eigen::Index end, int worker) {
+    Arr k(buffers[static_cast<size_t>(worker)].data(), cn);
+    for (Eigen::Index i = begin; i < end; ++i) {
+      k = (cx - X(i, 0)).square() + (cy - X(i, 1)).square() + (cz - X(i, 2)).square();
+      const double d2min = k.minCoeff();
+      k = ((d2min - k) * inv).exp() * cw;
+      double log_sp = 0, pt1 = 0;
+      normaliser(k.sum(), d2min * inv, c, log_sp, pt1);
+      log_sums[static_cast<size_t>(worker)] += log_sp;
+      out.pt1[i] = pt1;
+      log_inv_sp[i] = -log_sp;
+    }
+  });
+  out.log_sum = 0;
+  for (double v : log_sums) out.log_sum += v;
+
+  // P1 and PX: each t_m against the cells of X weighted by 1 / sp_n. The
+  // weights are taken relative to the largest so none overflows.
+  const double log_w_max = log_inv_sp.maxCoeff();
+  const Eigen::VectorXd w = (log_inv_sp.array() - log_w_max).exp().matrix();
+  const Cells cxs = bin(X, w, h);
+  const Eigen::Index xn = cxs.weight.size();
+  const PointsSoA cs(cxs.centre);
+  const CArr sx(cs.x.data(), xn), sy(cs.y.data(), xn), sz(cs.z.data(), xn);
+  const double scale = std::exp(log_w_max);
+  const Eigen::VectorXd cell_w = cxs.weight * scale;
+  const Points cell_s = cxs.weighted_sum * scale;
+  out.p1.resize(m);
+  out.px.resize(m, 3);
+  const int workers2 = parallel_workers(m, p.threads, kChunk);
+  std::vector<std::vector<double>> buffers2(static_cast<size_t>(workers2), std::vector<double>(static_cast<size_t>(xn)));
+  parallel_for(m, p.threads, kChunk, [&](Eigen::Index begin, Eigen::Index end, int worker) {
+    Arr k(buffers2[static_cast<size_t>(worker)].data(), xn);
+    for (Eigen::Index j = begin; j < end; ++j) {
+      k = (-((sx - T(j, 0)).square() + (sy - T(j, 1)).square() + (sz - T(j, 2)).square()) * inv).exp();
+      const Eigen::Map<const Eigen::VectorXd> kv(k.data(), xn);
+      out.p1[j] = kv.dot(cell_w);
+      out.px.row(j) = kv.transpose() * cell_s;
+    }
+  });
 }
 
 double truncated_pair_share(const Points& X, const Points& T, const GaussSumParams& p) {

@@ -27,12 +27,19 @@ struct GaussSumParams {
   double w = 0;
   int threads = 1;
   double cutoff = 1e-10;  // truncated: relative to the nearest pair's Gaussian
+  double bin_size = 0.4;  // binned: cell side in units of sigma
 };
 
 // Every pair. O(M N).
 void posterior_direct(const Points& X, const Points& T, const GaussSumParams& p, Posterior& out);
 // Pairs within the cutoff of each x_n's nearest t_m, found with a KD-tree on T.
 void posterior_truncated(const Points& X, const Points& T, const GaussSumParams& p, Posterior& out);
+// Both sets merged into grid cells of side bin_size sigma, each at its
+// (weighted) centroid: the sums over a cell's points become one Gaussian at
+// the centroid, exact to first order in the cell size (the first moment is
+// kept), a few per cent off at bin_size 0.4. O(N C_T + M C_X) for C cells:
+// for large sigma, where every pair matters and few cells cover the sets.
+void posterior_binned(const Points& X, const Points& T, const GaussSumParams& p, Posterior& out);
 // The share of the M N pairs the truncated sum would visit, estimated on a
 // few x_n (for EStep::automatic).
 double truncated_pair_share(const Points& X, const Points& T, const GaussSumParams& p);

@@ -191,6 +191,17 @@ TEST(CpdNonrigid, TruncatedEStepMatchesDirect) {
   EXPECT_EQ(direct.iterations, truncated.iterations);
 }
 
+TEST(CpdNonrigid, BinnedThenTruncatedMatchesDirect) {
+  const Deformed d = deformed_phantom(300, 350, false);
+  CpdOptions o = nonrigid_options();
+  o.e_step = EStep::direct;
+  const CpdResult direct = cpd_register(d.x, d.y, o);
+  o.e_step = EStep::automatic;
+  const CpdResult fast = cpd_register(d.x, d.y, o);
+  EXPECT_NE(fast.e_step_used.find("truncated"), std::string::npos) << fast.e_step_used;
+  EXPECT_LT(rms(direct.moved, fast.moved), 0.02 * rms(direct.moved, d.truth)) << fast.e_step_used;
+}
+
 TEST(CpdNonrigid, NystromMStepMatchesExact) {
   const Deformed d = deformed_phantom(300, 300);
   CpdOptions o = nonrigid_options();
