@@ -80,13 +80,24 @@ int automatic_rank(double beta, Eigen::Index m) {
   return static_cast<int>(std::min<double>(static_cast<double>(m), std::clamp(k, 40.0, 800.0)));
 }
 
+// The cheapest E-step by a cost model of kernel evaluations: direct M N;
+// truncated 2 x the pairs it visits (the tree walk and the scattered
+// accumulation, measured against the vectorised direct loop); binned
+// (M + N) x the cells each point meets (all of them while they are few,
+// else those within the cutoff, through a tree), allowed only while cells
+// are few next to the points, so the last iterations, which set the result,
+// are never binned.
 EStep choose_e_step(const CpdOptions& o, const Points& X, const Points& T, const GaussSumParams& p) {
   if (o.e_step != EStep::automatic) return o.e_step;
-  // The tree pays for itself until about half the pairs are visited (measured).
-  if (truncated_pair_share(X, T, p) < 0.5) return EStep::truncated;
-  // Large sigma: cells of 0.4 sigma are few; on sets this size their error
-  // (a few per cent of P, early on) does not reach the result (measured).
-  return static_cast<double>(X.rows()) * static_cast<double>(T.rows()) > 4e6 ? EStep::binned : EStep::direct;
+  const auto m = static_cast<double>(T.rows()), n = static_cast<double>(X.rows());
+  const double share = truncated_pair_share(X, T, p);
+  const double direct = m * n;
+  const double truncated = 2.0 * share * m * n;
+  double binned = std::numeric_limits<double>::infinity();
+  const auto cells = static_cast<double>(binned_cell_count(T, p));
+  if (cells < 0.25 * m) binned = (m + n) * (cells <= 256 ? cells : 2.0 * share * cells);
+  if (truncated <= direct && truncated <= binned) return EStep::truncated;
+  return binned < direct ? EStep::binned : EStep::direct;
 }
 
 std::string count_text(const int (&counts)[4]) {
@@ -128,13 +139,19 @@ CpdResult cpd_register(const Points& fixed_X, const Points& moving_Y, const CpdO
   Posterior post;
   double nll_old = std::numeric_limits<double>::quiet_NaN();
   int counts[4] = {0, 0, 0, 0};  // per EStep
+  double truncated_from = 0;      // automatic: the sigma^2 at which truncated first won
   for (int it = 1; it <= o.max_iterations; ++it) {
     if (o.cancel && o.cancel->load(std::memory_order_relaxed)) {
       result.cancelled = true;
       break;
     }
     const GaussSumParams gp{sigma2, o.w, o.threads, o.cutoff};
-    const EStep e = choose_e_step(o, X, T, gp);
+    // Once the tree has won it wins while sigma^2 keeps below where it did
+    // (its pairs only get fewer): the choice's own cost, two trees and a
+    // binning, is then saved for the long tail of small-sigma iterations.
+    const EStep e = truncated_from > 0 && sigma2 <= truncated_from ? EStep::truncated
+                                                                   : choose_e_step(o, X, T, gp);
+    if (o.e_step == EStep::automatic && e == EStep::truncated && truncated_from == 0) truncated_from = sigma2;
     switch (e) {
       case EStep::truncated: posterior_truncated(X, T, gp, post); break;
       case EStep::binned: posterior_binned(X, T, gp, post); break;

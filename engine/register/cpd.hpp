@@ -70,7 +70,7 @@ struct CpdOptions {
   EStep e_step = EStep::automatic;
   // Truncation: pairs whose Gaussian is below `cutoff` times the nearest
   // one's are dropped (cutoff radius^2 = d_min^2 + 2 sigma^2 ln(1/cutoff)).
-  double cutoff = 1e-10;
+  double cutoff = 1e-6;
   LowRank low_rank = LowRank::automatic;
   int rank = 0;          // Nystrom landmarks k; 0: automatic
   int threads = 2;       // worker threads, >= 1

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numbers>
 #include <unordered_map>
 #include <vector>
@@ -120,6 +121,7 @@ void posterior_truncated(const Points& X, const Points& T, const GaussSumParams&
   std::vector<Accumulator> acc(static_cast<size_t>(workers), Accumulator(m));
   std::vector<std::vector<Neighbour>> lists(static_cast<size_t>(workers));
   std::vector<std::vector<double>> kernels(static_cast<size_t>(workers));
+  const double r0_2 = cutoff_radius2(0, p);
   out.pt1.resize(n);
   parallel_for(n, p.threads, kChunk, [&](Eigen::Index begin, Eigen::Index end, int worker) {
     Accumulator& a = acc[static_cast<size_t>(worker)];
@@ -127,15 +129,23 @@ void posterior_truncated(const Points& X, const Points& T, const GaussSumParams&
     for (Eigen::Index i = begin; i < end; ++i) {
       const Vec3 x = X.row(i).transpose();
       nb.clear();
-      // The cutoff is relative to the nearest pair, so a far x_n keeps the
-      // pairs the direct sum would weigh (its nearest among them).
-      const Neighbour best = tree.nearest(x);
-      tree.radius(x, cutoff_radius2(best.d2, p), nb);
+      // The cutoff is relative to the nearest pair (d_min^2 + r0^2), so a far
+      // x_n keeps the pairs the direct sum would weigh. One query of radius
+      // r0 finds d_min for most x_n; when d_min^2 > r0^2 / 8 the pairs it
+      // missed could weigh more than the cutoff, and the query is redone
+      // with the full radius.
+      tree.radius(x, r0_2, nb);
+      double d2min = std::numeric_limits<double>::infinity();
+      for (const Neighbour& e : nb) d2min = std::min(d2min, e.d2);
+      if (!(d2min <= 0.125 * r0_2)) {
+        if (nb.empty()) d2min = tree.nearest(x).d2;
+        nb.clear();
+        tree.radius(x, cutoff_radius2(d2min, p), nb);
+      }
       std::vector<double>& kv = kernels[static_cast<size_t>(worker)];
       kv.resize(nb.size());
       for (size_t j = 0; j < nb.size(); ++j) kv[j] = nb[j].d2;
       Eigen::Map<Eigen::ArrayXd> k(kv.data(), static_cast<Eigen::Index>(kv.size()));
-      const double d2min = best.d2;
       k = ((d2min - k) * inv).exp();
       double log_sp = 0, pt1 = 0;
       const double s = normaliser(k.sum(), d2min * inv, c, log_sp, pt1);
@@ -195,35 +205,89 @@ Cells bin(const Points& p, const Eigen::VectorXd& w, double h) {
 
 }  // namespace
 
+namespace {
+
+// Gaussians of q against weighted centres, relative to the nearest centre:
+// fills k (kernel times weight, for the centres in `ids`, or all) and
+// returns d_min^2. Dense and vectorised for few centres; through the tree,
+// within the cutoff of the nearest, for many.
+struct CellSums {
+  const Points& centre;
+  PointsSoA soa;
+  std::unique_ptr<KdTree> tree;
+  static constexpr Eigen::Index kDense = 256;
+  explicit CellSums(const Points& c) : centre(c), soa(c) {
+    if (c.rows() > kDense) tree = std::make_unique<KdTree>(c);
+  }
+  struct Scratch {
+    std::vector<Neighbour> nb;
+    std::vector<double> k;
+    std::vector<int32_t> ids;
+  };
+  // Kernel values exp(-(d^2 - d_min^2) / (2 sigma^2)) into s.k, their
+  // centres into s.ids (empty: all, in order); returns d_min^2.
+  double evaluate(const Vec3& q, const GaussSumParams& p, Scratch& s) const {
+    const double inv = 1.0 / (2.0 * p.sigma2);
+    if (!tree) {
+      const Eigen::Index c = soa.size();
+      s.k.resize(static_cast<size_t>(c));
+      s.ids.clear();
+      using CArr = Eigen::Map<const Eigen::ArrayXd>;
+      Eigen::Map<Eigen::ArrayXd> k(s.k.data(), c);
+      k = (CArr(soa.x.data(), c) - q.x()).square() + (CArr(soa.y.data(), c) - q.y()).square() +
+          (CArr(soa.z.data(), c) - q.z()).square();
+      const double d2min = k.minCoeff();
+      k = ((d2min - k) * inv).exp();
+      return d2min;
+    }
+    const Neighbour best = tree->nearest(q);
+    s.nb.clear();
+    // The cells' own error is ~1e-2; a cutoff far below it buys nothing.
+    GaussSumParams loose = p;
+    loose.cutoff = std::max(p.cutoff, 1e-4);
+    tree->radius(q, cutoff_radius2(best.d2, loose), s.nb);
+    s.k.resize(s.nb.size());
+    s.ids.resize(s.nb.size());
+    for (size_t j = 0; j < s.nb.size(); ++j) {
+      s.k[j] = s.nb[j].d2;
+      s.ids[j] = s.nb[j].index;
+    }
+    Eigen::Map<Eigen::ArrayXd> k(s.k.data(), static_cast<Eigen::Index>(s.k.size()));
+    k = ((best.d2 - k) * inv).exp();
+    return best.d2;
+  }
+};
+
+}  // namespace
+
 void posterior_binned(const Points& X, const Points& T, const GaussSumParams& p, Posterior& out) {
   const Eigen::Index m = T.rows(), n = X.rows();
   const double inv = 1.0 / (2.0 * p.sigma2);
   const double c = outlier_constant(p, m, n);
   const double h = p.bin_size * std::sqrt(p.sigma2);
-  using Arr = Eigen::Map<Eigen::ArrayXd>;
-  using CArr = Eigen::Map<const Eigen::ArrayXd>;
 
   // Denominators: each x_n against the cells of T (weight = point count).
   const Cells ct = bin(T, Eigen::VectorXd::Ones(m), h);
-  const Eigen::Index cn = ct.weight.size();
-  const PointsSoA cts(ct.centre);
-  const CArr cx(cts.x.data(), cn), cy(cts.y.data(), cn), cz(cts.z.data(), cn);
-  const CArr cw(ct.weight.data(), cn);
-  // 1 / (sum_m k_mn + c) for every x_n, as a log: it multiplies the kernels
-  // of the second pass, which are not relative to x_n's nearest.
+  const CellSums t_cells(ct.centre);
+  // 1 / (sum_m k_mn + c) for every x_n, as a log: it weighs the second
+  // pass's kernels, which are not relative to x_n's nearest.
   Eigen::VectorXd log_inv_sp(n);
   out.pt1.resize(n);
   const int workers = parallel_workers(n, p.threads, kChunk);
   std::vector<double> log_sums(static_cast<size_t>(workers), 0.0);
-  std::vector<std::vector<double>> buffers(static_cast<size_t>(workers), std::vector<double>(static_cast<size_t>(cn)));
+  std::vector<CellSums::Scratch> scratch(static_cast<size_t>(std::max(workers, parallel_workers(m, p.threads, kChunk))));
   parallel_for(n, p.threads, kChunk, [&](Eigen::Index begin, Eigen::Index end, int worker) {
-    Arr k(buffers[static_cast<size_t>(worker)].data(), cn);
+    CellSums::Scratch& s = scratch[static_cast<size_t>(worker)];
     for (Eigen::Index i = begin; i < end; ++i) {
-      k = (cx - X(i, 0)).square() + (cy - X(i, 1)).square() + (cz - X(i, 2)).square();
-      const double d2min = k.minCoeff();
-      k = ((d2min - k) * inv).exp() * cw;
+      const double d2min = t_cells.evaluate(X.row(i).transpose(), p, s);
+      double sum = 0;
+      if (s.ids.empty()) {
+        sum = Eigen::Map<const Eigen::VectorXd>(s.k.data(), ct.weight.size()).dot(ct.weight);
+      } else {
+        for (size_t j = 0; j < s.ids.size(); ++j) sum += s.k[j] * ct.weight[s.ids[j]];
+      }
       double log_sp = 0, pt1 = 0;
-      normaliser(k.sum(), d2min * inv, c, log_sp, pt1);
+      normaliser(sum, d2min * inv, c, log_sp, pt1);
       log_sums[static_cast<size_t>(worker)] += log_sp;
       out.pt1[i] = pt1;
       log_inv_sp[i] = -log_sp;
@@ -232,30 +296,42 @@ void posterior_binned(const Points& X, const Points& T, const GaussSumParams& p,
   out.log_sum = 0;
   for (double v : log_sums) out.log_sum += v;
 
-  // P1 and PX: each t_m against the cells of X weighted by 1 / sp_n. The
-  // weights are taken relative to the largest so none overflows.
+  // P1 and PX: each t_m against the cells of X weighted by 1 / sp_n, taken
+  // relative to the largest weight so that none overflows; each t_m's sum
+  // relative to its nearest cell, scaled back at the end.
   const double log_w_max = log_inv_sp.maxCoeff();
   const Eigen::VectorXd w = (log_inv_sp.array() - log_w_max).exp().matrix();
-  const Cells cxs = bin(X, w, h);
-  const Eigen::Index xn = cxs.weight.size();
-  const PointsSoA cs(cxs.centre);
-  const CArr sx(cs.x.data(), xn), sy(cs.y.data(), xn), sz(cs.z.data(), xn);
-  const double scale = std::exp(log_w_max);
-  const Eigen::VectorXd cell_w = cxs.weight * scale;
-  const Points cell_s = cxs.weighted_sum * scale;
+  const Cells cx = bin(X, w, h);
+  const CellSums x_cells(cx.centre);
   out.p1.resize(m);
   out.px.resize(m, 3);
-  const int workers2 = parallel_workers(m, p.threads, kChunk);
-  std::vector<std::vector<double>> buffers2(static_cast<size_t>(workers2), std::vector<double>(static_cast<size_t>(xn)));
   parallel_for(m, p.threads, kChunk, [&](Eigen::Index begin, Eigen::Index end, int worker) {
-    Arr k(buffers2[static_cast<size_t>(worker)].data(), xn);
+    CellSums::Scratch& s = scratch[static_cast<size_t>(worker)];
     for (Eigen::Index j = begin; j < end; ++j) {
-      k = (-((sx - T(j, 0)).square() + (sy - T(j, 1)).square() + (sz - T(j, 2)).square()) * inv).exp();
-      const Eigen::Map<const Eigen::VectorXd> kv(k.data(), xn);
-      out.p1[j] = kv.dot(cell_w);
-      out.px.row(j) = kv.transpose() * cell_s;
+      const double d2min = x_cells.evaluate(T.row(j).transpose(), p, s);
+      double p1 = 0;
+      Eigen::RowVector3d px = Eigen::RowVector3d::Zero();
+      if (s.ids.empty()) {
+        const Eigen::Map<const Eigen::VectorXd> k(s.k.data(), cx.weight.size());
+        p1 = k.dot(cx.weight);
+        px = k.transpose() * cx.weighted_sum;
+      } else {
+        for (size_t q = 0; q < s.ids.size(); ++q) {
+          p1 += s.k[q] * cx.weight[s.ids[q]];
+          px += s.k[q] * cx.weighted_sum.row(s.ids[q]);
+        }
+      }
+      // Back from relative to the nearest cell and to the largest weight;
+      // the exponent is bounded (a far t_m underflows to zero, as it should).
+      const double scale = std::exp(std::min(700.0, log_w_max - d2min * inv));
+      out.p1[j] = p1 * scale;
+      out.px.row(j) = px * scale;
     }
   });
+}
+
+Eigen::Index binned_cell_count(const Points& points, const GaussSumParams& p) {
+  return bin(points, Eigen::VectorXd::Ones(points.rows()), p.bin_size * std::sqrt(p.sigma2)).weight.size();
 }
 
 double truncated_pair_share(const Points& X, const Points& T, const GaussSumParams& p) {

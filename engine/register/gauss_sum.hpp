@@ -40,6 +40,8 @@ void posterior_truncated(const Points& X, const Points& T, const GaussSumParams&
 // kept), a few per cent off at bin_size 0.4. O(N C_T + M C_X) for C cells:
 // for large sigma, where every pair matters and few cells cover the sets.
 void posterior_binned(const Points& X, const Points& T, const GaussSumParams& p, Posterior& out);
+// How many grid cells of the binned E-step would cover `points`.
+Eigen::Index binned_cell_count(const Points& points, const GaussSumParams& p);
 // The share of the M N pairs the truncated sum would visit, estimated on a
 // few x_n (for EStep::automatic).
 double truncated_pair_share(const Points& X, const Points& T, const GaussSumParams& p);

@@ -51,13 +51,14 @@ const Problem& problem(long n) {
   return g_problems.emplace(n, std::move(p)).first->second;
 }
 
-// Stiffer than Myronenko's default (lambda 2), which folds the thin phantom's
-// top onto its bottom from a different sampling (see cpd_test.cpp).
+// Stiffer than Myronenko's default (beta 2, lambda 2), which folds the thin
+// phantom's top onto its bottom from a different sampling (see cpd_test.cpp;
+// lambda 10 still did at 20k).
 CpdOptions base_options() {
   CpdOptions o;
   o.method = CpdMethod::nonrigid;
-  o.beta = 2.0;
-  o.lambda = 10.0;
+  o.beta = 3.0;
+  o.lambda = 50.0;
   o.threads = 2;
   return o;
 }
