@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
+#include <utility>
+#include <vector>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -62,6 +65,25 @@ void validate(const Points& X, const Points& Y, const CpdOptions& o) {
                                 std::to_string(Y.rows()));
 }
 
+Points spatially_sorted(const Points& p) {
+  const Eigen::RowVector3d lo = p.colwise().minCoeff();
+  const double extent = std::max((p.colwise().maxCoeff() - lo).maxCoeff(), 1e-300);
+  std::vector<std::pair<uint64_t, Eigen::Index>> keys(static_cast<size_t>(p.rows()));
+  for (Eigen::Index i = 0; i < p.rows(); ++i) {
+    uint64_t key = 0;
+    uint64_t c[3];
+    for (int d = 0; d < 3; ++d)
+      c[d] = static_cast<uint64_t>(std::clamp((p(i, d) - lo[d]) / extent, 0.0, 1.0) * 2097151.0);
+    for (int b = 20; b >= 0; --b)
+      for (int d = 0; d < 3; ++d) key = (key << 1) | ((c[d] >> b) & 1u);
+    keys[static_cast<size_t>(i)] = {key, i};
+  }
+  std::sort(keys.begin(), keys.end());
+  Points out(p.rows(), 3);
+  for (size_t i = 0; i < keys.size(); ++i) out.row(static_cast<Eigen::Index>(i)) = p.row(keys[i].second);
+  return out;
+}
+
 // Myronenko's initial sigma^2: the mean squared distance over all pairs,
 // sum_mn |x_n - y_m|^2 / (D M N), in closed form.
 double initial_sigma2(const Points& X, const Points& Y) {
@@ -116,7 +138,10 @@ CpdResult cpd_register(const Points& fixed_X, const Points& moving_Y, const CpdO
   Normalised frames = make_frames(fixed_X, moving_Y, o.normalisation);
   // A rigid fit without scale must not get one from the normalisation.
   if (o.method == CpdMethod::rigid && !o.scale) frames.x.scale = frames.y.scale;
-  const Points X = frames.x.to_normalised(fixed_X);
+  // X only enters through sums over its points, so its order is free: in
+  // spatial (Morton) order, neighbouring queries of the tree-based E-steps
+  // touch the same nodes and accumulators.
+  const Points X = spatially_sorted(frames.x.to_normalised(fixed_X));
   const Points Y = frames.y.to_normalised(moving_Y);
 
   CpdResult result;

@@ -20,7 +20,7 @@ struct Neighbour {
 
 class KdTree {
  public:
-  explicit KdTree(const Points& points, int leaf_size = 16);
+  explicit KdTree(const Points& points, int leaf_size = 8);
 
   // Appends every point with |p - q|^2 <= r2 (order unspecified).
   void radius(const Vec3& q, double r2, std::vector<Neighbour>& out) const;

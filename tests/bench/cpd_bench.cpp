@@ -3,14 +3,20 @@
 // the a-priori surface (another sampling), M = N. The fast configuration
 // (automatic E-step and Nystrom M-step) against the reference, both run here
 // on the same data:
-//   reference = direct E-step (every pair) + exact M-step (Cholesky of the
-//   M x M system) at 1k; at 5k and 20k the exact M-step is out of reach
-//   (M^3 = 1.25e11 / 8e12 flops per iteration), so the reference M-step is
-//   Nystrom at a rank (400 / 300) well past the fast one's, whose effect on
-//   the result is measured against exact at 1k (docs/registration.md).
+//   1k:  direct E-step (every pair) + exact M-step (Cholesky of the M x M
+//        system);
+//   5k:  direct E-step + Nystrom M-step at rank 400 (10x the fast one's): the
+//        exact M-step is out of reach (M^3 / 3 = 4e10 flops an iteration);
+//   20k: truncated E-step at cutoff 1e-14 (the direct one is 4e8 kernels an
+//        iteration, ~10 min a registration on this machine; the pairs it
+//        drops weigh < 1e-14 of each point's nearest) + Nystrom at rank 300.
+//   Each reference's own error (Nystrom rank, cutoff) is measured at the
+//   size below it, where both it and the exact method run
+//   (docs/registration.md).
 // Counters: CPD iterations, RMS against the ground truth D(Y) in mm, RMS
 // against the reference's moved set in mm, and the ratio of the two
-// configurations' ground-truth RMS. Report medians: --benchmark_repetitions.
+// configurations' ground-truth RMS. The fast one runs 3 times: report the
+// median row. CPU time is the process's (both threads).
 //
 //   vfix_cpd_bench [--sizes=1000,5000,20000] [--no-reference] [google benchmark flags]
 #include <benchmark/benchmark.h>
@@ -71,6 +77,10 @@ CpdOptions reference_options(long n) {
   } else {
     o.low_rank = LowRank::nystrom;
     o.rank = n <= 5000 ? 400 : 300;
+  }
+  if (n > 5000) {
+    o.e_step = EStep::truncated;
+    o.cutoff = 1e-14;
   }
   return o;
 }
@@ -156,12 +166,14 @@ int main(int argc, char** argv) {
   for (long n : g_opt.sizes) {
     if (g_opt.reference)
       benchmark::RegisterBenchmark("cpd_reference", BM_cpd_reference)
-          ->Arg(n)->Iterations(1)->Repetitions(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+          ->Arg(n)->Iterations(1)->Repetitions(1)->Unit(benchmark::kMillisecond)->UseRealTime()
+          ->MeasureProcessCPUTime();
     benchmark::RegisterBenchmark("cpd_fast", BM_cpd_fast)
-        ->Arg(n)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+        ->Arg(n)->Iterations(1)->Repetitions(3)->Unit(benchmark::kMillisecond)->UseRealTime()
+        ->MeasureProcessCPUTime();
   }
   benchmark::RegisterBenchmark("cpd_apply_100k_points", BM_cpd_apply_100k)
-      ->Unit(benchmark::kMillisecond)->UseRealTime();
+      ->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
   int rest_argc = static_cast<int>(rest.size());
   benchmark::Initialize(&rest_argc, rest.data());
   benchmark::RunSpecifiedBenchmarks();
