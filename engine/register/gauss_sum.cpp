@@ -118,13 +118,16 @@ void posterior_truncated(const Points& X, const Points& T, const GaussSumParams&
   const double inv = 1.0 / (2.0 * p.sigma2);
   const double c = outlier_constant(p, m, n);
   const int workers = parallel_workers(n, p.threads, kChunk);
-  std::vector<Accumulator> acc(static_cast<size_t>(workers), Accumulator(m));
+  // Per worker, P1 and PX interleaved (one cache line a point) and in the
+  // tree's order (a leaf's points adjacent).
+  std::vector<std::vector<double>> acc(static_cast<size_t>(workers), std::vector<double>(4 * static_cast<size_t>(m)));
+  std::vector<double> log_sums(static_cast<size_t>(workers), 0.0);
   std::vector<std::vector<Neighbour>> lists(static_cast<size_t>(workers));
   std::vector<std::vector<double>> kernels(static_cast<size_t>(workers));
   const double r0_2 = cutoff_radius2(0, p);
   out.pt1.resize(n);
   parallel_for(n, p.threads, kChunk, [&](Eigen::Index begin, Eigen::Index end, int worker) {
-    Accumulator& a = acc[static_cast<size_t>(worker)];
+    double* a = acc[static_cast<size_t>(worker)].data();
     std::vector<Neighbour>& nb = lists[static_cast<size_t>(worker)];
     for (Eigen::Index i = begin; i < end; ++i) {
       const Vec3 x = X.row(i).transpose();
@@ -134,13 +137,13 @@ void posterior_truncated(const Points& X, const Points& T, const GaussSumParams&
       // r0 finds d_min for most x_n; when d_min^2 > r0^2 / 8 the pairs it
       // missed could weigh more than the cutoff, and the query is redone
       // with the full radius.
-      tree.radius(x, r0_2, nb);
+      tree.radius(x, r0_2, nb, true);
       double d2min = std::numeric_limits<double>::infinity();
       for (const Neighbour& e : nb) d2min = std::min(d2min, e.d2);
       if (!(d2min <= 0.125 * r0_2)) {
         if (nb.empty()) d2min = tree.nearest(x).d2;
         nb.clear();
-        tree.radius(x, cutoff_radius2(d2min, p), nb);
+        tree.radius(x, cutoff_radius2(d2min, p), nb, true);
       }
       std::vector<double>& kv = kernels[static_cast<size_t>(worker)];
       kv.resize(nb.size());
@@ -149,20 +152,33 @@ void posterior_truncated(const Points& X, const Points& T, const GaussSumParams&
       k = ((d2min - k) * inv).exp();
       double log_sp = 0, pt1 = 0;
       const double s = normaliser(k.sum(), d2min * inv, c, log_sp, pt1);
-      a.log_sum += log_sp;
+      log_sums[static_cast<size_t>(worker)] += log_sp;
       out.pt1[i] = pt1;
       if (s == 0) continue;
       for (size_t q = 0; q < nb.size(); ++q) {
-        const auto j = static_cast<size_t>(nb[q].index);
+        double* e = a + 4 * static_cast<size_t>(nb[q].index);
         const double v = s * kv[q];
-        a.p1[j] += v;
-        a.px[j] += v * x.x();
-        a.py[j] += v * x.y();
-        a.pz[j] += v * x.z();
+        e[0] += v;
+        e[1] += v * x.x();
+        e[2] += v * x.y();
+        e[3] += v * x.z();
       }
     }
   });
-  reduce(acc, out);
+  out.p1.setZero(m);
+  out.px.setZero(m, 3);
+  out.log_sum = 0;
+  for (size_t w = 0; w < acc.size(); ++w) {
+    const double* a = acc[w].data();
+    for (int32_t pos = 0; pos < tree.size(); ++pos) {
+      const int32_t j = tree.row_of(pos);
+      out.p1[j] += a[4 * pos];
+      out.px(j, 0) += a[4 * pos + 1];
+      out.px(j, 1) += a[4 * pos + 2];
+      out.px(j, 2) += a[4 * pos + 3];
+    }
+    out.log_sum += log_sums[w];
+  }
 }
 
 namespace {

@@ -70,7 +70,7 @@ double KdTree::box_d2(const Node& n, const Vec3& q) noexcept {
   return d2;
 }
 
-void KdTree::radius(const Vec3& q, double r2, std::vector<Neighbour>& out) const {
+void KdTree::radius(const Vec3& q, double r2, std::vector<Neighbour>& out, bool tree_positions) const {
   int32_t stack[64];
   int top = 0;
   stack[top++] = 0;
@@ -82,7 +82,7 @@ void KdTree::radius(const Vec3& q, double r2, std::vector<Neighbour>& out) const
         const double* p = &xyz_[3 * static_cast<size_t>(i)];
         const double dx = p[0] - q.x(), dy = p[1] - q.y(), dz = p[2] - q.z();
         const double d2 = dx * dx + dy * dy + dz * dz;
-        if (d2 <= r2) out.push_back({order_[static_cast<size_t>(i)], d2});
+        if (d2 <= r2) out.push_back({tree_positions ? i : order_[static_cast<size_t>(i)], d2});
       }
     } else {
       stack[top++] = n.left;

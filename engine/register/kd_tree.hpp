@@ -22,8 +22,13 @@ class KdTree {
  public:
   explicit KdTree(const Points& points, int leaf_size = 8);
 
-  // Appends every point with |p - q|^2 <= r2 (order unspecified).
-  void radius(const Vec3& q, double r2, std::vector<Neighbour>& out) const;
+  // Appends every point with |p - q|^2 <= r2 (order unspecified). With
+  // tree_positions, Neighbour::index is the point's position in the tree's
+  // order (row_of maps it back): a leaf's points are consecutive, so
+  // per-point accumulators kept in that order are written contiguously.
+  void radius(const Vec3& q, double r2, std::vector<Neighbour>& out, bool tree_positions = false) const;
+  int32_t row_of(int32_t position) const noexcept { return order_[static_cast<size_t>(position)]; }
+  int32_t size() const noexcept { return static_cast<int32_t>(order_.size()); }
   // The closest point (the tree is never empty).
   Neighbour nearest(const Vec3& q) const;
 
