@@ -31,7 +31,7 @@ enum class EStep {
               // binned for large; truncated after
   direct,     // every pair: O(M N) per iteration, the reference
   truncated,  // only pairs within the kernel cutoff, found with a KD-tree
-  binned,     // both sets merged into grid cells of side 0.4 sigma: for large
+  binned,     // both sets merged into grid cells of side 0.6 sigma: for large
               // sigma only (a few per cent off; cheap while cells are few)
 };
 
