@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <atomic>
+#include <limits>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -266,7 +267,7 @@ TEST(Cpd, RejectsBadInputNamingTheProblem) {
   bad(7, 1) = std::nan("");
   expect_rejected(x, bad, o, "moving set Y has a non-finite coordinate at row 7");
   bad = x;
-  bad(3, 2) = INFINITY;
+  bad(3, 2) = std::numeric_limits<double>::infinity();
   expect_rejected(bad, y, o, "fixed set X has a non-finite coordinate at row 3");
   expect_rejected(Points::Constant(10, 3, 0.01), y, o, "fixed set X has all its points at one place");
   auto with = [&](auto edit) {
@@ -279,7 +280,7 @@ TEST(Cpd, RejectsBadInputNamingTheProblem) {
   expect_rejected(x, y, with([](CpdOptions& c) { c.beta = 0; }), "beta");
   expect_rejected(x, y, with([](CpdOptions& c) { c.lambda = -1; }), "lambda");
   expect_rejected(x, y, with([](CpdOptions& c) { c.max_iterations = 0; }), "max_iterations");
-  expect_rejected(x, y, with([](CpdOptions& c) { c.tolerance = NAN; }), "tolerance");
+  expect_rejected(x, y, with([](CpdOptions& c) { c.tolerance = std::numeric_limits<double>::quiet_NaN(); }), "tolerance");
   expect_rejected(x, y, with([](CpdOptions& c) { c.threads = 0; }), "threads");
   expect_rejected(x, y, with([](CpdOptions& c) { c.cutoff = 0; }), "cutoff");
   expect_rejected(x, y, with([](CpdOptions& c) { c.rank = -2; }), "rank");
