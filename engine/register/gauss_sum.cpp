@@ -112,72 +112,149 @@ double cutoff_radius2(double d2min, const GaussSumParams& p) {
 
 }  // namespace
 
+namespace {
+
+// One x_n through the tree on its own: the fallback of the blocked loop below
+// for an x_n whose nearest t_m lies beyond the block's candidates' reach.
+// Returns the scale s_n of its kernels (0: the outlier term explains it) and
+// leaves the kernels in kv, their tree positions in nb.
+double truncated_one(const KdTree& tree, const Vec3& x, const GaussSumParams& p, double c,
+                     std::vector<Neighbour>& nb, std::vector<double>& kv, double& log_sp, double& pt1) {
+  const double inv = 1.0 / (2.0 * p.sigma2);
+  nb.clear();
+  const double d2min = tree.nearest(x).d2;
+  tree.radius(x, cutoff_radius2(d2min, p), nb, true);
+  kv.resize(nb.size());
+  for (size_t j = 0; j < nb.size(); ++j) kv[j] = nb[j].d2;
+  Eigen::Map<Eigen::ArrayXd> k(kv.data(), static_cast<Eigen::Index>(kv.size()));
+  k = ((d2min - k) * inv).exp();
+  return normaliser(k.sum(), d2min * inv, c, log_sp, pt1);
+}
+
+}  // namespace
+
 void posterior_truncated(const Points& X, const Points& T, const GaussSumParams& p, Posterior& out) {
   const Eigen::Index m = T.rows(), n = X.rows();
   const KdTree tree(T);
   const double inv = 1.0 / (2.0 * p.sigma2);
   const double c = outlier_constant(p, m, n);
-  const int workers = parallel_workers(n, p.threads, kChunk);
-  // Per worker, P1 and PX interleaved (one cache line a point) and in the
-  // tree's order (a leaf's points adjacent).
-  std::vector<std::vector<double>> acc(static_cast<size_t>(workers), std::vector<double>(4 * static_cast<size_t>(m)));
-  std::vector<double> log_sums(static_cast<size_t>(workers), 0.0);
-  std::vector<std::vector<Neighbour>> lists(static_cast<size_t>(workers));
-  std::vector<std::vector<double>> kernels(static_cast<size_t>(workers));
   const double r0_2 = cutoff_radius2(0, p);
+  const double r0 = std::sqrt(r0_2);
+  // Blocks of consecutive x_n (X comes in Morton order, so a block is a
+  // small patch): one tree walk per block, for the leaves within r0 plus the
+  // block's radius of its centre, whose points are then every x_n's
+  // candidates in a dense, vectorised loop, the direct sum over a subset.
+  // The extra candidates beyond an x_n's own cutoff only add exact terms.
+  constexpr Eigen::Index kBlock = 16;
+  const int workers = parallel_workers(n, p.threads, kChunk);
+  struct Work {
+    std::vector<double> p1, px, py, pz;  // tree order
+    double log_sum = 0;
+    std::vector<std::pair<int32_t, int32_t>> ranges;
+    std::vector<double> cx, cy, cz, k, a1, ax, ay, az;
+    std::vector<Neighbour> nb;
+    std::vector<double> kv;
+  };
+  std::vector<Work> work(static_cast<size_t>(workers));
+  for (Work& w : work) {
+    w.p1.assign(static_cast<size_t>(m), 0.0);
+    w.px.assign(static_cast<size_t>(m), 0.0);
+    w.py.assign(static_cast<size_t>(m), 0.0);
+    w.pz.assign(static_cast<size_t>(m), 0.0);
+  }
+  const double* txyz = tree.tree_xyz();
   out.pt1.resize(n);
   parallel_for(n, p.threads, kChunk, [&](Eigen::Index begin, Eigen::Index end, int worker) {
-    double* a = acc[static_cast<size_t>(worker)].data();
-    std::vector<Neighbour>& nb = lists[static_cast<size_t>(worker)];
-    for (Eigen::Index i = begin; i < end; ++i) {
-      const Vec3 x = X.row(i).transpose();
-      nb.clear();
-      // The cutoff is relative to the nearest pair (d_min^2 + r0^2), so a far
-      // x_n keeps the pairs the direct sum would weigh. One query of radius
-      // r0 finds d_min for most x_n; when d_min^2 > r0^2 / 8 the pairs it
-      // missed could weigh more than the cutoff, and the query is redone
-      // with the full radius.
-      tree.radius(x, r0_2, nb, true);
-      double d2min = std::numeric_limits<double>::infinity();
-      for (const Neighbour& e : nb) d2min = std::min(d2min, e.d2);
-      if (!(d2min <= 0.125 * r0_2)) {
-        if (nb.empty()) d2min = tree.nearest(x).d2;
-        nb.clear();
-        tree.radius(x, cutoff_radius2(d2min, p), nb, true);
+    Work& w = work[static_cast<size_t>(worker)];
+    using Arr = Eigen::Map<Eigen::ArrayXd>;
+    for (Eigen::Index b0 = begin, b1 = begin; b0 < end; b0 = b1) {
+      // A block ends at kBlock points or at the first one farther than r0
+      // from where it began (the Morton order jumps now and then), so its
+      // candidates stay within about 2 r0 of each of its points.
+      b1 = b0 + 1;
+      while (b1 < std::min(end, b0 + kBlock) && (X.row(b1) - X.row(b0)).squaredNorm() <= r0_2) ++b1;
+      const Eigen::RowVector3d centre = X.middleRows(b0, b1 - b0).colwise().mean();
+      const double spread = std::sqrt((X.middleRows(b0, b1 - b0).rowwise() - centre).rowwise().squaredNorm().maxCoeff());
+      w.ranges.clear();
+      tree.leaves(centre.transpose(), (r0 + spread) * (r0 + spread), w.ranges);
+      Eigen::Index count = 0;
+      for (const auto& r : w.ranges) count += r.second - r.first;
+      const auto sc = static_cast<size_t>(count);
+      for (auto* v : {&w.cx, &w.cy, &w.cz, &w.k}) v->resize(sc);
+      for (auto* v : {&w.a1, &w.ax, &w.ay, &w.az}) v->assign(sc, 0.0);
+      size_t q = 0;
+      for (const auto& r : w.ranges)
+        for (int32_t pos = r.first; pos < r.second; ++pos, ++q) {
+          w.cx[q] = txyz[3 * static_cast<size_t>(pos)];
+          w.cy[q] = txyz[3 * static_cast<size_t>(pos) + 1];
+          w.cz[q] = txyz[3 * static_cast<size_t>(pos) + 2];
+        }
+      const Arr cx(w.cx.data(), count), cy(w.cy.data(), count), cz(w.cz.data(), count);
+      Arr k(w.k.data(), count), a1(w.a1.data(), count), ax(w.ax.data(), count), ay(w.ay.data(), count),
+          az(w.az.data(), count);
+      for (Eigen::Index i = b0; i < b1; ++i) {
+        const double x0 = X(i, 0), x1 = X(i, 1), x2 = X(i, 2);
+        double log_sp = 0, pt1 = 0, s = 0;
+        double d2min = std::numeric_limits<double>::infinity();
+        if (count > 0) {
+          k = (cx - x0).square() + (cy - x1).square() + (cz - x2).square();
+          d2min = k.minCoeff();
+        }
+        // Candidates hold every t_m within r0 of x_n; with the nearest
+        // within r0 / sqrt(8) the pairs beyond r0 weigh below cutoff^(7/8)
+        // of it. Otherwise x_n goes through the tree on its own.
+        if (!(d2min <= 0.125 * r0_2)) {
+          s = truncated_one(tree, X.row(i).transpose(), p, c, w.nb, w.kv, log_sp, pt1);
+          w.log_sum += log_sp;
+          out.pt1[i] = pt1;
+          if (s == 0) continue;
+          for (size_t j = 0; j < w.nb.size(); ++j) {
+            const auto pos = static_cast<size_t>(w.nb[j].index);
+            const double v = s * w.kv[j];
+            w.p1[pos] += v;
+            w.px[pos] += v * x0;
+            w.py[pos] += v * x1;
+            w.pz[pos] += v * x2;
+          }
+          continue;
+        }
+        k = ((d2min - k) * inv).exp();
+        s = normaliser(k.sum(), d2min * inv, c, log_sp, pt1);
+        w.log_sum += log_sp;
+        out.pt1[i] = pt1;
+        if (s == 0) continue;
+        a1 += s * k;
+        ax += (s * x0) * k;
+        ay += (s * x1) * k;
+        az += (s * x2) * k;
       }
-      std::vector<double>& kv = kernels[static_cast<size_t>(worker)];
-      kv.resize(nb.size());
-      for (size_t j = 0; j < nb.size(); ++j) kv[j] = nb[j].d2;
-      Eigen::Map<Eigen::ArrayXd> k(kv.data(), static_cast<Eigen::Index>(kv.size()));
-      k = ((d2min - k) * inv).exp();
-      double log_sp = 0, pt1 = 0;
-      const double s = normaliser(k.sum(), d2min * inv, c, log_sp, pt1);
-      log_sums[static_cast<size_t>(worker)] += log_sp;
-      out.pt1[i] = pt1;
-      if (s == 0) continue;
-      for (size_t q = 0; q < nb.size(); ++q) {
-        double* e = a + 4 * static_cast<size_t>(nb[q].index);
-        const double v = s * kv[q];
-        e[0] += v;
-        e[1] += v * x.x();
-        e[2] += v * x.y();
-        e[3] += v * x.z();
+      // The block's sums back into the tree-ordered accumulators, range by
+      // range (contiguous on both sides).
+      q = 0;
+      for (const auto& r : w.ranges) {
+        const Eigen::Index len = r.second - r.first;
+        const auto qi = static_cast<Eigen::Index>(q);
+        Arr(w.p1.data() + r.first, len) += a1.segment(qi, len);
+        Arr(w.px.data() + r.first, len) += ax.segment(qi, len);
+        Arr(w.py.data() + r.first, len) += ay.segment(qi, len);
+        Arr(w.pz.data() + r.first, len) += az.segment(qi, len);
+        q += static_cast<size_t>(len);
       }
     }
   });
   out.p1.setZero(m);
   out.px.setZero(m, 3);
   out.log_sum = 0;
-  for (size_t w = 0; w < acc.size(); ++w) {
-    const double* a = acc[w].data();
+  for (const Work& w : work) {
     for (int32_t pos = 0; pos < tree.size(); ++pos) {
       const int32_t j = tree.row_of(pos);
-      out.p1[j] += a[4 * pos];
-      out.px(j, 0) += a[4 * pos + 1];
-      out.px(j, 1) += a[4 * pos + 2];
-      out.px(j, 2) += a[4 * pos + 3];
+      const auto sp = static_cast<size_t>(pos);
+      out.p1[j] += w.p1[sp];
+      out.px(j, 0) += w.px[sp];
+      out.px(j, 1) += w.py[sp];
+      out.px(j, 2) += w.pz[sp];
     }
-    out.log_sum += log_sums[w];
+    out.log_sum += w.log_sum;
   }
 }
 

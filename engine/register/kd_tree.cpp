@@ -91,6 +91,28 @@ void KdTree::radius(const Vec3& q, double r2, std::vector<Neighbour>& out, bool 
   }
 }
 
+void KdTree::leaves(const Vec3& q, double r2, std::vector<std::pair<int32_t, int32_t>>& out) const {
+  int32_t stack[64];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& n = nodes_[static_cast<size_t>(stack[--top])];
+    if (box_d2(n, q) > r2) continue;
+    if (n.left < 0) {
+      // Adjacent leaves come out adjacent (right pushed first, left popped
+      // first): merge them into one range.
+      if (!out.empty() && out.back().second == n.begin) {
+        out.back().second = n.end;
+      } else {
+        out.emplace_back(n.begin, n.end);
+      }
+    } else {
+      stack[top++] = n.right;
+      stack[top++] = n.left;
+    }
+  }
+}
+
 Neighbour KdTree::nearest(const Vec3& q) const {
   Neighbour best{-1, std::numeric_limits<double>::infinity()};
   int32_t stack[64];

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "register/cpd_transform.hpp"
@@ -27,6 +28,11 @@ class KdTree {
   // order (row_of maps it back): a leaf's points are consecutive, so
   // per-point accumulators kept in that order are written contiguously.
   void radius(const Vec3& q, double r2, std::vector<Neighbour>& out, bool tree_positions = false) const;
+  // The position ranges [begin, end) of the leaves whose box meets the ball,
+  // and the points in tree order (x, y, z interleaved): for a caller that
+  // takes every point of those leaves as candidates.
+  void leaves(const Vec3& q, double r2, std::vector<std::pair<int32_t, int32_t>>& out) const;
+  const double* tree_xyz() const noexcept { return xyz_.data(); }
   int32_t row_of(int32_t position) const noexcept { return order_[static_cast<size_t>(position)]; }
   int32_t size() const noexcept { return static_cast<int32_t>(order_.size()); }
   // The closest point (the tree is never empty).
