@@ -168,11 +168,11 @@ void posterior_truncated(const Points& X, const Points& T, const GaussSumParams&
     Work& w = work[static_cast<size_t>(worker)];
     using Arr = Eigen::Map<Eigen::ArrayXd>;
     for (Eigen::Index b0 = begin, b1 = begin; b0 < end; b0 = b1) {
-      // A block ends at kBlock points or at the first one farther than r0
+      // A block ends at kBlock points or at the first one farther than r0 / 2
       // from where it began (the Morton order jumps now and then), so its
       // candidates stay within about 2 r0 of each of its points.
       b1 = b0 + 1;
-      while (b1 < std::min(end, b0 + kBlock) && (X.row(b1) - X.row(b0)).squaredNorm() <= r0_2) ++b1;
+      while (b1 < std::min(end, b0 + kBlock) && (X.row(b1) - X.row(b0)).squaredNorm() <= 0.25 * r0_2) ++b1;
       const Eigen::RowVector3d centre = X.middleRows(b0, b1 - b0).colwise().mean();
       const double spread = std::sqrt((X.middleRows(b0, b1 - b0).rowwise() - centre).rowwise().squaredNorm().maxCoeff());
       w.ranges.clear();
