@@ -106,8 +106,8 @@ int automatic_rank(double beta, Eigen::Index m) {
 // truncated 2 x the pairs it visits (the tree walk and the scattered
 // accumulation, measured against the vectorised direct loop); binned
 // (M + N) x the cells each point meets (all of them while they are few,
-// else those within the cutoff, through a tree), allowed only while cells
-// are few next to the points, so the last iterations, which set the result,
+// else those within the cutoff, through a tree), allowed only while the
+// cells number under M / 8, so the last iterations, which set the result,
 // are never binned.
 EStep choose_e_step(const CpdOptions& o, const Points& X, const Points& T, const GaussSumParams& p) {
   if (o.e_step != EStep::automatic) return o.e_step;
@@ -117,7 +117,7 @@ EStep choose_e_step(const CpdOptions& o, const Points& X, const Points& T, const
   const double truncated = 2.0 * share * m * n;
   double binned = std::numeric_limits<double>::infinity();
   const auto cells = static_cast<double>(binned_cell_count(T, p));
-  if (cells < 0.25 * m) binned = (m + n) * (cells <= 256 ? cells : 2.0 * share * cells);
+  if (cells < 0.125 * m) binned = (m + n) * (cells <= 256 ? cells : 2.0 * share * cells);
   if (truncated <= direct && truncated <= binned) return EStep::truncated;
   return binned < direct ? EStep::binned : EStep::direct;
 }

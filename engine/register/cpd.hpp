@@ -31,8 +31,8 @@ enum class EStep {
               // binned for large; truncated after
   direct,     // every pair: O(M N) per iteration, the reference
   truncated,  // only pairs within the kernel cutoff, found with a KD-tree
-  binned,     // both sets merged into grid cells of side 0.6 sigma: for large
-              // sigma only (a few per cent off; cheap while cells are few)
+  binned,     // both sets merged into grid cells of side 0.8 sigma, to second
+              // order: for large sigma (~0.1 % off; cheap while cells are few)
 };
 
 // How the non-rigid M-step treats the M x M kernel matrix G.

@@ -264,6 +264,7 @@ struct Cells {
   Points centre;                   // weighted centroids
   Eigen::VectorXd weight;          // total weight
   Points weighted_sum;             // sum of weight * point
+  Eigen::Matrix<double, Eigen::Dynamic, 6> cov;  // weighted covariance: xx yy zz xy xz yz
 };
 
 // Grid cells of side h over the weighted points (a hash of the integer cell
@@ -293,6 +294,15 @@ Cells bin(const Points& p, const Eigen::VectorXd& w, double h) {
   for (Eigen::Index k = 0; k < c; ++k)
     cells.centre.row(k) = cells.weight[k] > 0 ? Eigen::RowVector3d(cells.weighted_sum.row(k) / cells.weight[k])
                                               : Eigen::RowVector3d::Zero();
+  cells.cov.setZero(c, 6);
+  for (Eigen::Index i = 0; i < p.rows(); ++i) {
+    const int k = cell_of[static_cast<size_t>(i)];
+    const Eigen::RowVector3d d = p.row(i) - cells.centre.row(k);
+    cells.cov.row(k) += w[i] * Eigen::Matrix<double, 1, 6>(d.x() * d.x(), d.y() * d.y(), d.z() * d.z(),
+                                                           d.x() * d.y(), d.x() * d.z(), d.y() * d.z());
+  }
+  for (Eigen::Index k = 0; k < c; ++k)
+    if (cells.weight[k] > 0) cells.cov.row(k) /= cells.weight[k];
   return cells;
 }
 
@@ -305,18 +315,37 @@ namespace {
 // returns d_min^2. Dense and vectorised for few centres; through the tree,
 // within the cutoff of the nearest, for many.
 struct CellSums {
-  const Points& centre;
+  const Cells& cells;
   PointsSoA soa;
   std::unique_ptr<KdTree> tree;
   static constexpr Eigen::Index kDense = 256;
-  explicit CellSums(const Points& c) : centre(c), soa(c) {
-    if (c.rows() > kDense) tree = std::make_unique<KdTree>(c);
+  explicit CellSums(const Cells& c) : cells(c), soa(c.centre) {
+    if (c.centre.rows() > kDense) tree = std::make_unique<KdTree>(c.centre);
   }
   struct Scratch {
     std::vector<Neighbour> nb;
     std::vector<double> k;
     std::vector<int32_t> ids;
+    std::vector<Vec3> g;
   };
+  // The second-order correction for the spread of the points in a cell
+  // about its centroid (delta, covariance S): with u = q - centroid,
+  //   sum_cell w exp(-|u - delta|^2 / 2 s2) ~ W K(u) (1 + (u^T S u / s2 - tr S) / (2 s2))
+  //   sum_cell w delta exp(...)            ~ W K(u) S u / s2     (into s.g)
+  // (third moments dropped). Applied to the kernels evaluate() left in s.k.
+  void second_order(const Vec3& q, double sigma2, Scratch& s, bool want_g) const {
+    const size_t count = s.ids.empty() ? static_cast<size_t>(cells.centre.rows()) : s.ids.size();
+    if (want_g) s.g.resize(count);
+    for (size_t j = 0; j < count; ++j) {
+      const Eigen::Index c = s.ids.empty() ? static_cast<Eigen::Index>(j) : s.ids[j];
+      const Vec3 u = q - cells.centre.row(c).transpose();
+      const auto v = cells.cov.row(c);
+      const Vec3 su(v[0] * u.x() + v[3] * u.y() + v[4] * u.z(), v[3] * u.x() + v[1] * u.y() + v[5] * u.z(),
+                    v[4] * u.x() + v[5] * u.y() + v[2] * u.z());
+      if (want_g) s.g[j] = s.k[j] * su / sigma2;
+      s.k[j] *= 1.0 + (u.dot(su) / sigma2 - (v[0] + v[1] + v[2])) / (2.0 * sigma2);
+    }
+  }
   // Kernel values exp(-(d^2 - d_min^2) / (2 sigma^2)) into s.k, their
   // centres into s.ids (empty: all, in order); returns d_min^2.
   double evaluate(const Vec3& q, const GaussSumParams& p, Scratch& s) const {
@@ -361,7 +390,7 @@ void posterior_binned(const Points& X, const Points& T, const GaussSumParams& p,
 
   // Denominators: each x_n against the cells of T (weight = point count).
   const Cells ct = bin(T, Eigen::VectorXd::Ones(m), h);
-  const CellSums t_cells(ct.centre);
+  const CellSums t_cells(ct);
   // 1 / (sum_m k_mn + c) for every x_n, as a log: it weighs the second
   // pass's kernels, which are not relative to x_n's nearest.
   Eigen::VectorXd log_inv_sp(n);
@@ -373,6 +402,7 @@ void posterior_binned(const Points& X, const Points& T, const GaussSumParams& p,
     CellSums::Scratch& s = scratch[static_cast<size_t>(worker)];
     for (Eigen::Index i = begin; i < end; ++i) {
       const double d2min = t_cells.evaluate(X.row(i).transpose(), p, s);
+      t_cells.second_order(X.row(i).transpose(), p.sigma2, s, false);
       double sum = 0;
       if (s.ids.empty()) {
         sum = Eigen::Map<const Eigen::VectorXd>(s.k.data(), ct.weight.size()).dot(ct.weight);
@@ -395,23 +425,25 @@ void posterior_binned(const Points& X, const Points& T, const GaussSumParams& p,
   const double log_w_max = log_inv_sp.maxCoeff();
   const Eigen::VectorXd w = (log_inv_sp.array() - log_w_max).exp().matrix();
   const Cells cx = bin(X, w, h);
-  const CellSums x_cells(cx.centre);
+  const CellSums x_cells(cx);
   out.p1.resize(m);
   out.px.resize(m, 3);
   parallel_for(m, p.threads, kChunk, [&](Eigen::Index begin, Eigen::Index end, int worker) {
     CellSums::Scratch& s = scratch[static_cast<size_t>(worker)];
     for (Eigen::Index j = begin; j < end; ++j) {
       const double d2min = x_cells.evaluate(T.row(j).transpose(), p, s);
+      x_cells.second_order(T.row(j).transpose(), p.sigma2, s, true);
       double p1 = 0;
       Eigen::RowVector3d px = Eigen::RowVector3d::Zero();
       if (s.ids.empty()) {
         const Eigen::Map<const Eigen::VectorXd> k(s.k.data(), cx.weight.size());
         p1 = k.dot(cx.weight);
         px = k.transpose() * cx.weighted_sum;
+        for (Eigen::Index q = 0; q < cx.weight.size(); ++q) px += cx.weight[q] * s.g[static_cast<size_t>(q)].transpose();
       } else {
         for (size_t q = 0; q < s.ids.size(); ++q) {
           p1 += s.k[q] * cx.weight[s.ids[q]];
-          px += s.k[q] * cx.weighted_sum.row(s.ids[q]);
+          px += s.k[q] * cx.weighted_sum.row(s.ids[q]) + cx.weight[s.ids[q]] * s.g[q].transpose();
         }
       }
       // Back from relative to the nearest cell and to the largest weight;

@@ -27,7 +27,7 @@ struct GaussSumParams {
   double w = 0;
   int threads = 1;
   double cutoff = 1e-10;  // truncated: relative to the nearest pair's Gaussian
-  double bin_size = 0.6;  // binned: cell side in units of sigma (measured: P1 ~0.3 % off on average, 2 % at worst)
+  double bin_size = 0.8;  // binned: cell side in units of sigma (measured: P1 0.07 % off on average, 0.5 % at worst)
 };
 
 // Every pair. O(M N).
@@ -36,8 +36,9 @@ void posterior_direct(const Points& X, const Points& T, const GaussSumParams& p,
 void posterior_truncated(const Points& X, const Points& T, const GaussSumParams& p, Posterior& out);
 // Both sets merged into grid cells of side bin_size sigma, each at its
 // (weighted) centroid: the sums over a cell's points become one Gaussian at
-// the centroid, exact to first order in the cell size (the first moment is
-// kept), a few per cent off at bin_size 0.6. O(N C_T + M C_X) for C cells:
+// the centroid, corrected to second order in the points' spread about it
+// (the first moment vanishes there, the covariance enters), a few tenths of
+// a per cent off at bin_size 0.8. O(N C_T + M C_X) for C cells:
 // for large sigma, where every pair matters and few cells cover the sets.
 void posterior_binned(const Points& X, const Points& T, const GaussSumParams& p, Posterior& out);
 // How many grid cells of the binned E-step would cover `points`.

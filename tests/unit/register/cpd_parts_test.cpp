@@ -71,7 +71,8 @@ TEST(GaussSum, TruncatedAgreesWithDirect) {
 }
 
 // The binned E-step at a large sigma (where automatic uses it): P1 and PX
-// within a few per cent of the direct sums, the likelihood within 0.5 %.
+// within 2 % of the direct sums (measured 0.5 % at worst), the likelihood
+// within 0.1 %.
 TEST(GaussSum, BinnedIsCloseToDirectAtLargeSigma) {
   const Points x = testdata::sample_phantom(800, 8) / 0.025;
   const Points t = testdata::sample_phantom(700, 9) / 0.025;
@@ -80,9 +81,9 @@ TEST(GaussSum, BinnedIsCloseToDirectAtLargeSigma) {
     Posterior d, b;
     posterior_direct(x, t, p, d);
     posterior_binned(x, t, p, b);
-    EXPECT_LT(((d.p1 - b.p1).array().abs() / d.p1.array()).maxCoeff(), 0.05) << sigma2;
-    EXPECT_LT((d.px - b.px).cwiseAbs().maxCoeff(), 0.05 * d.px.cwiseAbs().maxCoeff()) << sigma2;
-    EXPECT_NEAR(d.log_sum, b.log_sum, 5e-3 * std::abs(d.log_sum)) << sigma2;
+    EXPECT_LT(((d.p1 - b.p1).array().abs() / d.p1.array()).maxCoeff(), 0.02) << sigma2;
+    EXPECT_LT((d.px - b.px).cwiseAbs().maxCoeff(), 0.01 * d.px.cwiseAbs().maxCoeff()) << sigma2;
+    EXPECT_NEAR(d.log_sum, b.log_sum, 1e-3 * std::abs(d.log_sum)) << sigma2;
     EXPECT_LT((d.pt1 - b.pt1).cwiseAbs().maxCoeff(), 1e-12);  // w = 0: all 1
   }
 }
