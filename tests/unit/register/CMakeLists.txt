@@ -1,2 +1,3 @@
 # tests: unit/register (coherent point drift)
 vfix_add_test(vfix_register_tests SOURCES cpd_test.cpp cpd_parts_test.cpp LIBRARIES vfix_sim LABELS unit)
+vfix_add_test(vfix_register_concurrency_tests SOURCES cpd_concurrency_test.cpp LIBRARIES vfix_sim LABELS concurrency)
