@@ -27,8 +27,8 @@ enum class CpdMethod { rigid, affine, nonrigid };
 
 // How the E-step sums the Gaussians of every (x_n, y_m) pair.
 enum class EStep {
-  automatic,  // while most pairs matter (large sigma): direct for small sets,
-              // binned for large; truncated after
+  automatic,  // per iteration, the cheapest by a cost model: binned or direct
+              // while sigma is large, truncated after
   direct,     // every pair: O(M N) per iteration, the reference
   truncated,  // only pairs within the kernel cutoff, found with a KD-tree
   binned,     // both sets merged into grid cells of side 0.8 sigma, to second
@@ -37,7 +37,7 @@ enum class EStep {
 
 // How the non-rigid M-step treats the M x M kernel matrix G.
 enum class LowRank {
-  automatic,  // exact for small M, Nystrom above
+  automatic,  // exact up to M = 400, Nystrom above
   exact,      // G itself, Cholesky of (sqrt(dP) G sqrt(dP) + lambda sigma^2 I): O(M^3); M <= 5000
   nystrom,    // G ~ Phi Phi^T on `rank` landmarks, Woodbury: O(M k^2)
 };
@@ -72,7 +72,7 @@ struct CpdOptions {
   // one's are dropped (cutoff radius^2 = d_min^2 + 2 sigma^2 ln(1/cutoff)).
   double cutoff = 1e-6;
   LowRank low_rank = LowRank::automatic;
-  int rank = 0;          // Nystrom landmarks k; 0: automatic
+  int rank = 0;          // Nystrom landmarks k; 0: 80 (2 / beta)^2 in [40, 800]
   int threads = 2;       // worker threads, >= 1
   // Called on the calling thread after every iteration.
   std::function<void(const CpdProgress&)> on_iteration;
@@ -89,7 +89,7 @@ struct CpdResult {
   double seconds = 0;      // wall time of cpd_register
   bool converged = false;  // tolerance or sigma^2 floor reached (not max_iterations)
   bool cancelled = false;
-  std::string e_step_used;   // e.g. "binned x4, truncated x31"
+  std::string e_step_used;   // e.g. "truncated x31, binned x4"
   std::string m_step_used;   // "rigid", "affine", "exact", "nystrom k=80 (rank 80)"
 };
 
