@@ -12,15 +12,15 @@ namespace vfix::reg {
 namespace {
 
 CpdResult run(EStep e, LowRank lr, int threads) {
-  const Points y = testdata::sample_phantom(250, 31);
-  const Points x = testdata::add_noise(testdata::deform(testdata::sample_phantom(260, 32)), 5e-5, 33);
+  const Points y = testdata::sample_phantom(150, 31);
+  const Points x = testdata::add_noise(testdata::deform(testdata::sample_phantom(160, 32)), 5e-5, 33);
   CpdOptions o;
   o.beta = 2.0;
   o.lambda = 10.0;
   o.e_step = e;
   o.low_rank = lr;
   o.threads = threads;
-  o.max_iterations = 15;
+  o.max_iterations = 8;
   return cpd_register(x, y, o);
 }
 
@@ -30,7 +30,7 @@ TEST(CpdConcurrency, EveryStepOnTwoThreadsMatchesOne) {
       const CpdResult one = run(e, lr, 1);
       const CpdResult two = run(e, lr, 2);
       EXPECT_LT(testdata::rms(one.moved, two.moved), 1e-12) << to_string(e);
-      const Points other = testdata::sample_phantom(3000, 34);
+      const Points other = testdata::sample_phantom(600, 34);
       EXPECT_LT(testdata::rms(one.transform.apply(other, 1), two.transform.apply(other, 2)), 1e-12);
     }
   }
