@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
+#include <utility>
+#include <vector>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -19,6 +22,7 @@ const char* to_string(EStep e) noexcept {
     case EStep::automatic: return "automatic";
     case EStep::direct: return "direct";
     case EStep::truncated: return "truncated";
+    case EStep::binned: return "binned";
   }
   return "?";
 }
@@ -61,6 +65,25 @@ void validate(const Points& X, const Points& Y, const CpdOptions& o) {
                                 std::to_string(Y.rows()));
 }
 
+Points spatially_sorted(const Points& p) {
+  const Eigen::RowVector3d lo = p.colwise().minCoeff();
+  const double extent = std::max((p.colwise().maxCoeff() - lo).maxCoeff(), 1e-300);
+  std::vector<std::pair<uint64_t, Eigen::Index>> keys(static_cast<size_t>(p.rows()));
+  for (Eigen::Index i = 0; i < p.rows(); ++i) {
+    uint64_t key = 0;
+    uint64_t c[3];
+    for (int d = 0; d < 3; ++d)
+      c[d] = static_cast<uint64_t>(std::clamp((p(i, d) - lo[d]) / extent, 0.0, 1.0) * 2097151.0);
+    for (int b = 20; b >= 0; --b)
+      for (int d = 0; d < 3; ++d) key = (key << 1) | ((c[d] >> b) & 1u);
+    keys[static_cast<size_t>(i)] = {key, i};
+  }
+  std::sort(keys.begin(), keys.end());
+  Points out(p.rows(), 3);
+  for (size_t i = 0; i < keys.size(); ++i) out.row(static_cast<Eigen::Index>(i)) = p.row(keys[i].second);
+  return out;
+}
+
 // Myronenko's initial sigma^2: the mean squared distance over all pairs,
 // sum_mn |x_n - y_m|^2 / (D M N), in closed form.
 double initial_sigma2(const Points& X, const Points& Y) {
@@ -79,17 +102,31 @@ int automatic_rank(double beta, Eigen::Index m) {
   return static_cast<int>(std::min<double>(static_cast<double>(m), std::clamp(k, 40.0, 800.0)));
 }
 
+// The cheapest E-step by a cost model of kernel evaluations: direct M N;
+// truncated 2 x the pairs it visits (the tree walk and the scattered
+// accumulation, measured against the vectorised direct loop); binned
+// (M + N) x the cells each point meets (all of them while they are few,
+// else those within the cutoff, through a tree), allowed only while the
+// cells number under M / 8, so the last iterations, which set the result,
+// are never binned.
 EStep choose_e_step(const CpdOptions& o, const Points& X, const Points& T, const GaussSumParams& p) {
   if (o.e_step != EStep::automatic) return o.e_step;
-  // Small problems: the tree costs more than it saves.
-  if (static_cast<double>(X.rows()) * static_cast<double>(T.rows()) <= 1e6) return EStep::direct;
-  return truncated_pair_share(X, T, p) < 0.3 ? EStep::truncated : EStep::direct;
+  const auto m = static_cast<double>(T.rows()), n = static_cast<double>(X.rows());
+  const double share = truncated_pair_share(X, T, p);
+  const double direct = m * n;
+  const double truncated = 2.0 * share * m * n;
+  double binned = std::numeric_limits<double>::infinity();
+  const auto cells = static_cast<double>(binned_cell_count(T, p));
+  if (cells < 0.125 * m) binned = (m + n) * (cells <= 256 ? cells : 2.0 * share * cells);
+  if (truncated <= direct && truncated <= binned) return EStep::truncated;
+  return binned < direct ? EStep::binned : EStep::direct;
 }
 
-std::string count_text(int direct, int truncated) {
+std::string count_text(const int (&counts)[4]) {
   std::string s;
-  if (direct > 0) s += "direct x" + std::to_string(direct);
-  if (truncated > 0) s += std::string(s.empty() ? "" : ", ") + "truncated x" + std::to_string(truncated);
+  for (int e = 1; e < 4; ++e)
+    if (counts[e] > 0)
+      s += std::string(s.empty() ? "" : ", ") + to_string(static_cast<EStep>(e)) + " x" + std::to_string(counts[e]);
   return s;
 }
 
@@ -98,8 +135,13 @@ std::string count_text(int direct, int truncated) {
 CpdResult cpd_register(const Points& fixed_X, const Points& moving_Y, const CpdOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   validate(fixed_X, moving_Y, o);
-  const Normalised frames = make_frames(fixed_X, moving_Y, o.normalisation);
-  const Points X = frames.x.to_normalised(fixed_X);
+  Normalised frames = make_frames(fixed_X, moving_Y, o.normalisation);
+  // A rigid fit without scale must not get one from the normalisation.
+  if (o.method == CpdMethod::rigid && !o.scale) frames.x.scale = frames.y.scale;
+  // X only enters through sums over its points, so its order is free: in
+  // spatial (Morton) order, neighbouring queries of the tree-based E-steps
+  // touch the same nodes and accumulators.
+  const Points X = spatially_sorted(frames.x.to_normalised(fixed_X));
   const Points Y = frames.y.to_normalised(moving_Y);
 
   CpdResult result;
@@ -121,21 +163,27 @@ CpdResult cpd_register(const Points& fixed_X, const Points& moving_Y, const CpdO
 
   Posterior post;
   double nll_old = std::numeric_limits<double>::quiet_NaN();
-  int direct_count = 0, truncated_count = 0;
+  int counts[4] = {0, 0, 0, 0};  // per EStep
+  double truncated_from = 0;      // automatic: the sigma^2 at which truncated first won
   for (int it = 1; it <= o.max_iterations; ++it) {
     if (o.cancel && o.cancel->load(std::memory_order_relaxed)) {
       result.cancelled = true;
       break;
     }
     const GaussSumParams gp{sigma2, o.w, o.threads, o.cutoff};
-    const EStep e = choose_e_step(o, X, T, gp);
-    if (e == EStep::truncated) {
-      posterior_truncated(X, T, gp, post);
-      ++truncated_count;
-    } else {
-      posterior_direct(X, T, gp, post);
-      ++direct_count;
+    // Once the tree has won it wins while sigma^2 keeps below where it did
+    // (its pairs only get fewer): the choice's own cost, two trees and a
+    // binning, is then saved for the long tail of small-sigma iterations.
+    const EStep e = truncated_from > 0 && sigma2 <= truncated_from ? EStep::truncated
+                                                                   : choose_e_step(o, X, T, gp);
+    if (o.e_step == EStep::automatic && e == EStep::truncated && truncated_from == 0) truncated_from = sigma2;
+    switch (e) {
+      case EStep::truncated: posterior_truncated(X, T, gp, post); break;
+      case EStep::binned: posterior_binned(X, T, gp, post); break;
+      case EStep::automatic:
+      case EStep::direct: posterior_direct(X, T, gp, post); break;
     }
+    ++counts[static_cast<int>(e)];
     double nll = -post.log_sum + 1.5 * static_cast<double>(X.rows()) * std::log(sigma2);
     if (nonrigid) nll += nonrigid->regulariser();
     const double change = it == 1 ? std::numeric_limits<double>::infinity()
@@ -191,7 +239,7 @@ CpdResult cpd_register(const Points& fixed_X, const Points& moving_Y, const CpdO
   }
   result.moved = frames.x.to_metres(T);
   result.sigma2 = sigma2 * xs * xs;
-  result.e_step_used = count_text(direct_count, truncated_count);
+  result.e_step_used = count_text(counts);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
 }

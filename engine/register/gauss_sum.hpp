@@ -27,12 +27,22 @@ struct GaussSumParams {
   double w = 0;
   int threads = 1;
   double cutoff = 1e-10;  // truncated: relative to the nearest pair's Gaussian
+  double bin_size = 0.8;  // binned: cell side in units of sigma (measured: P1 0.07 % off on average, 0.5 % at worst)
 };
 
 // Every pair. O(M N).
 void posterior_direct(const Points& X, const Points& T, const GaussSumParams& p, Posterior& out);
 // Pairs within the cutoff of each x_n's nearest t_m, found with a KD-tree on T.
 void posterior_truncated(const Points& X, const Points& T, const GaussSumParams& p, Posterior& out);
+// Both sets merged into grid cells of side bin_size sigma, each at its
+// (weighted) centroid: the sums over a cell's points become one Gaussian at
+// the centroid, corrected to second order in the points' spread about it
+// (the first moment vanishes there, the covariance enters), a few tenths of
+// a per cent off at bin_size 0.8. O(N C_T + M C_X) for C cells:
+// for large sigma, where every pair matters and few cells cover the sets.
+void posterior_binned(const Points& X, const Points& T, const GaussSumParams& p, Posterior& out);
+// How many grid cells of the binned E-step would cover `points`.
+Eigen::Index binned_cell_count(const Points& points, const GaussSumParams& p);
 // The share of the M N pairs the truncated sum would visit, estimated on a
 // few x_n (for EStep::automatic).
 double truncated_pair_share(const Points& X, const Points& T, const GaussSumParams& p);

@@ -70,7 +70,7 @@ double KdTree::box_d2(const Node& n, const Vec3& q) noexcept {
   return d2;
 }
 
-void KdTree::radius(const Vec3& q, double r2, std::vector<Neighbour>& out) const {
+void KdTree::radius(const Vec3& q, double r2, std::vector<Neighbour>& out, bool tree_positions) const {
   int32_t stack[64];
   int top = 0;
   stack[top++] = 0;
@@ -82,11 +82,33 @@ void KdTree::radius(const Vec3& q, double r2, std::vector<Neighbour>& out) const
         const double* p = &xyz_[3 * static_cast<size_t>(i)];
         const double dx = p[0] - q.x(), dy = p[1] - q.y(), dz = p[2] - q.z();
         const double d2 = dx * dx + dy * dy + dz * dz;
-        if (d2 <= r2) out.push_back({order_[static_cast<size_t>(i)], d2});
+        if (d2 <= r2) out.push_back({tree_positions ? i : order_[static_cast<size_t>(i)], d2});
       }
     } else {
       stack[top++] = n.left;
       stack[top++] = n.right;
+    }
+  }
+}
+
+void KdTree::leaves(const Vec3& q, double r2, std::vector<std::pair<int32_t, int32_t>>& out) const {
+  int32_t stack[64];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& n = nodes_[static_cast<size_t>(stack[--top])];
+    if (box_d2(n, q) > r2) continue;
+    if (n.left < 0) {
+      // Adjacent leaves come out adjacent (right pushed first, left popped
+      // first): merge them into one range.
+      if (!out.empty() && out.back().second == n.begin) {
+        out.back().second = n.end;
+      } else {
+        out.emplace_back(n.begin, n.end);
+      }
+    } else {
+      stack[top++] = n.right;
+      stack[top++] = n.left;
     }
   }
 }
