@@ -54,8 +54,10 @@ ModelUpdateOptions default_update_options() {
   o.rigid.max_iterations = 200;
   o.nonrigid.method = CpdMethod::nonrigid;
   o.nonrigid.w = 0.1;
-  o.nonrigid.beta = 2.0;
-  o.nonrigid.lambda = 2.0;
+  // Stiffer than Myronenko's 2 and 2: with X and Y sampled apart the
+  // softer field can fold the phantom's top (docs/registration.md).
+  o.nonrigid.beta = 3.0;
+  o.nonrigid.lambda = 50.0;
   o.nonrigid.normalisation = Normalisation::joint;
   o.nonrigid.max_iterations = 150;
   return o;

@@ -60,10 +60,10 @@ struct ModelUpdateOptions {
   const std::atomic<bool>* cancel = nullptr;
 };
 
-// Sensible defaults for an exploration of a few centimetres: outliers
-// allowed (w = 0.1: the probe's first touches, the crop's edge), joint
-// normalisation (the scan covers part of the model), beta and lambda as
-// Myronenko recommends for smooth deformations.
+// Defaults for an exploration of a few centimetres: outliers allowed
+// (w = 0.1: the probe's first touches, the crop's edge), joint
+// normalisation (the scan covers part of the model), a stiff non-rigid CPD
+// (beta 3, lambda 50) for NonRigid::cpd.
 ModelUpdateOptions default_update_options();
 
 struct ModelUpdateReport {
