@@ -160,11 +160,14 @@ bool compile_mesh(Checker& c, const Expr& call, SurfaceSpec& out) {
   return ok;
 }
 
-bool compile_curve(Checker& c, const Expr& call, CurveSpec& out) {
-  static constexpr std::array<BuiltinParam, 5> kParams{
-      {{"path", true}, {"units", false}, {"on", false}, {"fit", false}, {"order", false}}};
-  std::vector<const Arg*> args;
-  bool ok = bind_builtin(c, call, kParams, args);
+namespace {
+
+// What curve() and scan_plan() share: the call bound against `params`
+// (the file first, its units second), the origin, the file and the unit.
+template <std::size_t N>
+bool curve_file(Checker& c, const Expr& call, const std::array<BuiltinParam, N>& params,
+                std::vector<const Arg*>& args, CurveSpec& out) {
+  bool ok = bind_builtin(c, call, params, args);
   out.origin = origin_of(c.sources(), call.name_span);
   if (std::optional<std::filesystem::path> p = file_path(c, args[0], call)) {
     out.source.path = std::move(*p);
@@ -172,7 +175,16 @@ bool compile_curve(Checker& c, const Expr& call, CurveSpec& out) {
     ok = false;
   }
   std::string unit_name;
-  ok = units_argument(c, args[1], call, out.source.metres_per_unit, unit_name) && ok;
+  return units_argument(c, args[1], call, out.source.metres_per_unit, unit_name) && ok;
+}
+
+}  // namespace
+
+bool compile_curve(Checker& c, const Expr& call, CurveSpec& out) {
+  static constexpr std::array<BuiltinParam, 5> kParams{
+      {{"path", true}, {"units", false}, {"on", false}, {"fit", false}, {"order", false}}};
+  std::vector<const Arg*> args;
+  bool ok = curve_file(c, call, kParams, args, out);
   if (const Arg* on = args[2]) {
     const Expr& e = *on->value;
     if (e.kind != Expr::Kind::kName) {
@@ -225,15 +237,7 @@ bool compile_scan_plan(Checker& c, const Expr& call, CurveSpec& out) {
   static constexpr std::array<BuiltinParam, 4> kParams{
       {{"path", true}, {"units", false}, {"spacing", false}, {"direction", false}}};
   std::vector<const Arg*> args;
-  bool ok = bind_builtin(c, call, kParams, args);
-  out.origin = origin_of(c.sources(), call.name_span);
-  if (std::optional<std::filesystem::path> p = file_path(c, args[0], call)) {
-    out.source.path = std::move(*p);
-  } else {
-    ok = false;
-  }
-  std::string unit_name;
-  ok = units_argument(c, args[1], call, out.source.metres_per_unit, unit_name) && ok;
+  bool ok = curve_file(c, call, kParams, args, out);
   out.source.fit = model::CurveFit::kPolyline;
   if (args[2] == nullptr) {
     c.error(call.span, "scan_plan() needs spacing: the distance between raster lines",

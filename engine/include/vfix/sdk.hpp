@@ -344,12 +344,7 @@ class CurveModel {
     cp.struct_size = sizeof cp;
     const double q[3] = {p_W.x(), p_W.y(), p_W.z()};
     if (api_->closest_curve(model_, q, &cache, &cp) != 0) return false;
-    out.p_W = as_vec3(cp.p_W);
-    out.tangent_W = as_vec3(cp.tangent_W);
-    out.n_W = as_vec3(cp.n_W);
-    out.s = cp.s;
-    out.length = cp.length;
-    out.distance = cp.distance;
+    copy(cp, out);
     return true;
   }
   // [haptic-thread] The point at arc length s (clamped to the curve); false
@@ -361,17 +356,21 @@ class CurveModel {
     vfix_curve_point cp{};
     cp.struct_size = sizeof cp;
     if (api_->curve_at(model_, s, &cp) != 0) return false;
+    copy(cp, out);
+    return true;
+  }
+  uint64_t generation() const noexcept { return model_ != nullptr ? api_->generation(model_) : 0; }
+
+ private:
+  static void copy(const vfix_curve_point& cp, CurvePoint& out) noexcept {
     out.p_W = as_vec3(cp.p_W);
     out.tangent_W = as_vec3(cp.tangent_W);
     out.n_W = as_vec3(cp.n_W);
     out.s = cp.s;
     out.length = cp.length;
     out.distance = cp.distance;
-    return true;
   }
-  uint64_t generation() const noexcept { return model_ != nullptr ? api_->generation(model_) : 0; }
 
- private:
   const vfix_model* model_ = nullptr;
   const vfix_model_api* api_ = nullptr;
 };
