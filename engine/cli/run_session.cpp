@@ -147,7 +147,24 @@ std::unique_ptr<Generation> Session::make_generation(SceneSpec spec,
   auto g = std::make_unique<Generation>();
   g->spec = std::move(spec);
   g->scene = std::move(scene);
-  if (explore_) g->scene->scene().set_exploration_tap(explore_.get());
+  if (explore_) {
+    g->scene->scene().set_exploration_tap(explore_.get());
+    // Only what an update registers from is kept in memory (the bag, with
+    // --record, gets every mode).
+    bool any = false;
+    if (const ModeSet* modes = g->scene->modes()) {
+      for (const RuleSpec& r : g->spec.rules)
+        for (const Action& a : r.actions)
+          if (const auto* u = std::get_if<UpdateAction>(&a))
+            if (const std::optional<uint32_t> m = modes->find(u->from_mode)) {
+              explore_->keep_mode(*m);
+              any = true;
+            }
+    }
+    // A --record run without an update keeps none in memory: a mode index
+    // no scene has.
+    if (!any) explore_->keep_mode(ModeSet::kNone - 1);
+  }
   g->keys = rule_keys(g->spec.rules);
   std::vector<RuleSpec> rules;
   for (uint32_t i = 0; i < g->spec.rules.size(); ++i) {

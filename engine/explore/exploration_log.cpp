@@ -1,5 +1,6 @@
 #include "explore/exploration_log.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 namespace vfix::explore {
@@ -17,6 +18,11 @@ ExplorationLog::~ExplorationLog() { stop(); }
 
 void ExplorationLog::set_sink(std::function<void(const ExplorationSample&)> sink) {
   sink_ = std::move(sink);
+}
+
+void ExplorationLog::keep_mode(uint32_t mode) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  kept_.push_back(mode);
 }
 
 void ExplorationLog::start() {
@@ -79,8 +85,10 @@ std::size_t ExplorationLog::drain() {
       s.in_contact = e.in_contact && st.estimator.settled();
       s.contact_W = e.contact_W;
       s.normal_W = e.normal_W;
-      st.samples.push_back(s);
-      if (s.in_contact) ++st.contacts;
+      if (kept_.empty() || std::find(kept_.begin(), kept_.end(), t.mode) != kept_.end()) {
+        st.samples.push_back(s);
+        if (s.in_contact) ++st.contacts;
+      }
       ++drained_;
     }
     if (sink_) sink_(s);

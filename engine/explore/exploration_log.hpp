@@ -39,6 +39,10 @@ class ExplorationLog {
   // [main, before start] Called with every estimated sample, on the log's
   // thread (the recorder's push).
   void set_sink(std::function<void(const ExplorationSample&)> sink);
+  // [main] Keep the samples of `mode` for samples(): an
+  // hour at 1 kHz is 600 MB, so only the modes an update(...) registers
+  // from are kept (every mode's go to the sink). None named: all are kept.
+  void keep_mode(uint32_t mode);
 
   void start();  // [main] idempotent
   void stop();   // [main] drains what is left, joins; idempotent
@@ -80,6 +84,7 @@ class ExplorationLog {
   mutable std::mutex mutex_;  // streams_, drained_, rounds_, stop_
   std::condition_variable cv_;
   std::map<uint32_t, Stream> streams_;
+  std::vector<uint32_t> kept_;  // empty: all
   uint32_t last_mode_ = ~0u;  // the drain thread's
   uint64_t drained_ = 0;      // readings taken off the ring
   uint64_t rounds_ = 0;       // drain rounds done (flush waits on it)
