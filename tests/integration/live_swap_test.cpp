@@ -89,7 +89,7 @@ TEST(LiveSwap, A100kTriangleModelSwapsInWithoutAMissedTick) {
   SurfaceTicker ticker(surface);
   LoopConfig config;
   config.rate_hz = 1000;
-  config.seconds = 3.0;
+  config.seconds = 0;  // until stopped: the rebuild takes 0.3 s here, 3 s under ASan
   config.rt.fifo = true;
   config.rt.lock_memory = true;
   HapticLoop loop(config);
@@ -110,6 +110,7 @@ TEST(LiveSwap, A100kTriangleModelSwapsInWithoutAMissedTick) {
   surface.replace_surface(std::move(next));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const double z_after = ticker.z_.load();
+  loop.request_stop();
   runner.join();
   surface.reclaim();
 
