@@ -27,6 +27,8 @@
 #include "model/model.hpp"
 #include "sim/deformation.hpp"
 
+#include "../unit/concurrency/sanitizer_build.hpp"
+
 namespace vfix {
 namespace {
 
@@ -145,11 +147,14 @@ TEST(LiveSwap, A100kTriangleModelSwapsInWithoutAMissedTick) {
   if (report.rt_guard.locks_counted) {
     EXPECT_EQ(report.rt_guard.locks, 0u);
   }
-  if (fifo) {
+  // Under a sanitizer the modeler's rebuild (3 s of instrumented
+  // allocation on the other core) delays the haptic thread's wake-ups all
+  // through the run, not only at the swap: the count is the sanitizer's.
+  if (fifo && !test::kSanitized) {
     EXPECT_EQ(near_swap, 0u);
   } else {
-    std::printf("SCHED_FIFO was refused: the deadline count above is the scheduler's, not "
-                "asserted\n");
+    std::printf("%s: the deadline count above is not asserted\n",
+                fifo ? "a sanitizer build" : "SCHED_FIFO was refused");
   }
 }
 
