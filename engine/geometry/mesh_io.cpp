@@ -200,26 +200,20 @@ std::optional<std::string> encode_mesh(const TriangleMesh& mesh, std::string_vie
   return out;
 }
 
-bool write_mesh(const std::filesystem::path& path, const TriangleMesh& mesh,
-                double metres_per_unit, std::string* error) {
-  const std::string name = path.string();
+namespace mesh_io_detail {
+
+bool write_file_replacing(const std::filesystem::path& path, std::string_view bytes,
+                          std::string* why) {
   const auto fail = [&](const std::string& m) {
-    if (error != nullptr) *error = name + ": " + m;
+    if (why != nullptr) *why = m;
     return false;
   };
-  const std::string fmt = format_from_extension(path);
-  if (fmt.empty())
-    return fail("unknown extension '" + path.extension().string() +
-                "' (expected .stl, .obj, .ply or .off)");
-  std::string why;
-  const auto bytes = encode_mesh(mesh, fmt, metres_per_unit, &why);
-  if (!bytes) return fail(why);
   std::filesystem::path tmp = path;
   tmp += ".tmp-" + std::to_string(::getpid());
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) return fail(std::string("cannot create: ") + std::strerror(errno));
-    out.write(bytes->data(), static_cast<std::streamsize>(bytes->size()));
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
     out.flush();
     if (!out) {
       std::error_code ec;
@@ -234,6 +228,26 @@ bool write_mesh(const std::filesystem::path& path, const TriangleMesh& mesh,
     std::filesystem::remove(tmp, ec);
     return fail("cannot rename into place: " + why_rename);
   }
+  return true;
+}
+
+}  // namespace mesh_io_detail
+
+bool write_mesh(const std::filesystem::path& path, const TriangleMesh& mesh,
+                double metres_per_unit, std::string* error) {
+  const std::string name = path.string();
+  const auto fail = [&](const std::string& m) {
+    if (error != nullptr) *error = name + ": " + m;
+    return false;
+  };
+  const std::string fmt = format_from_extension(path);
+  if (fmt.empty())
+    return fail("unknown extension '" + path.extension().string() +
+                "' (expected .stl, .obj, .ply or .off)");
+  std::string why;
+  const auto bytes = encode_mesh(mesh, fmt, metres_per_unit, &why);
+  if (!bytes) return fail(why);
+  if (!mesh_io_detail::write_file_replacing(path, *bytes, &why)) return fail(why);
   return true;
 }
 

@@ -9,6 +9,8 @@
 // bytes can fill, and name the place of every refusal.
 #pragma once
 
+#include <filesystem>
+
 #include <bit>
 #include <cstddef>
 #include <cstdint>
@@ -41,6 +43,11 @@ struct Failure {
   std::string where;    // "line 12", "byte 84", "" for the whole file
   std::string message;
 };
+
+// Writes `bytes` to `path` through a temporary file renamed into place, so
+// that a reader never sees half a file. False, with what failed in `why`.
+bool write_file_replacing(const std::filesystem::path& path, std::string_view bytes,
+                          std::string* why);
 
 std::string line_at(std::size_t line);
 std::string byte_at(std::size_t offset);

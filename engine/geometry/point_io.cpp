@@ -308,27 +308,7 @@ bool write_points(const std::filesystem::path& path, const PointFile& like,
   std::string why;
   const auto bytes = encode_points(like, points, metres_per_unit, &why);
   if (!bytes) return fail(why);
-  // A temporary renamed into place: a reader never sees half a file.
-  std::filesystem::path tmp = path;
-  tmp += ".tmp-" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return fail(std::string("cannot create: ") + std::strerror(errno));
-    out.write(bytes->data(), static_cast<std::streamsize>(bytes->size()));
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      return fail(std::string("cannot write: ") + std::strerror(errno));
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    const std::string why_rename = ec.message();
-    std::filesystem::remove(tmp, ec);
-    return fail("cannot rename into place: " + why_rename);
-  }
+  if (!mesh_io_detail::write_file_replacing(path, *bytes, &why)) return fail(why);
   return true;
 }
 
