@@ -2,6 +2,8 @@
 
 #include "plugin/text.hpp"
 
+#include <cstddef>
+
 namespace vfix::plugin {
 
 std::string_view device_state_name(DeviceState s) {
@@ -86,6 +88,16 @@ vfix_device_info DeviceInstance::info() const {
   out.struct_size = sizeof out;
   api_->get_info(base_.get(), &out);
   return out;
+}
+
+bool DeviceInstance::link_stats(vfix_device_link_stats& out) const {
+  out = vfix_device_link_stats{};
+  out.struct_size = sizeof out;
+  // A plugin's table from before ABI 1.4 ends at set_param.
+  if (api_->struct_size < offsetof(vfix_device_api, get_link_stats) + sizeof(api_->get_link_stats) ||
+      api_->get_link_stats == nullptr)
+    return false;
+  return api_->get_link_stats(base_.get(), &out) == 0;
 }
 
 }  // namespace vfix::plugin

@@ -58,6 +58,9 @@ class DeviceInstance {
   // [thread-safe]
   DeviceState state() const noexcept { return shared_->state.load(std::memory_order_acquire); }
   vfix_device_info info() const;
+  // [thread-safe] The plugin's link counters (ABI 1.4); false for a device
+  // without a link or a plugin built before 1.4.
+  bool link_stats(vfix_device_link_stats& out) const;
 
   // [main-thread] As for fixtures; refused unless the parameter is runtime.
   bool set_param(std::string_view assignment, std::string* error) {

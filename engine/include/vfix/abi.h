@@ -1,5 +1,5 @@
 /*
- * vfix plugin ABI, version 1 (minor 2).
+ * vfix plugin ABI, version 1 (minor 4).
  *
  * The contract between the vfix engine and every plugin: a shared library
  * exports one C function, `vfix_plugin_entry`, returning a static descriptor.
@@ -35,7 +35,7 @@ extern "C" {
 
 #define VFIX_ABI_VERSION 1u
 /* Minor revisions only append fields to struct_size-guarded structs. */
-#define VFIX_ABI_MINOR 3u
+#define VFIX_ABI_MINOR 4u
 #define VFIX_ENTRY_SYMBOL "vfix_plugin_entry"
 
 #if defined(_WIN32)
@@ -389,9 +389,21 @@ typedef struct vfix_device_command {
   double n_d_W[3];          /* admittance: force-controlled direction (unit or 0) */
   double admittance_gain;   /* admittance: m/(N*s), velocity per newton of force error */
   uint32_t ci_count;        /* servo_ci */
-  uint32_t reserved;
+  uint32_t ci_flags;        /* servo_ci: VFIX_CI_* (ABI 1.4; was reserved, 0) */
   vfix_vf_element ci[VFIX_MAX_CI_ELEMENTS];
 } vfix_device_command;
+
+/* servo_ci (ABI 1.4). A master that declares VFIX_CMD_SERVO_CI is sent
+ * mode VFIX_CMD_SERVO_CI every tick with BOTH the elements the scene
+ * rendered this tick (ci[0..ci_count), in W, vfix's sign convention) AND in
+ * f_T_W the force the engine computed from them (saturated to max_force,
+ * plus any behaviour force and mode-switch blend): a device renders the
+ * elements itself when it can express them exactly, and otherwise streams
+ * f_T_W. VFIX_CI_EXACT says the elements alone give f_T_W at the sampled
+ * state (no behaviour force, no blend, no saturation, every element fits in
+ * ci[]); without it only f_T_W is the command. A silent master gets
+ * VFIX_CMD_NONE (zero force) as before. */
+#define VFIX_CI_EXACT 1u
 
 typedef struct vfix_device_info {
   uint32_t struct_size;
@@ -401,6 +413,31 @@ typedef struct vfix_device_info {
   double max_force;        /* N, the device's force limit; the renderer saturates to it */
   double watchdog;         /* s, silence after which the engine zeroes the output */
 } vfix_device_info;
+
+/* Why a networked device dropped an incoming datagram (ABI 1.4): a slot
+ * each in vfix_device_link_stats.rejected. */
+typedef enum vfix_link_reject {
+  VFIX_REJECT_FOREIGN_SENDER = 0, /* not from the configured peer */
+  VFIX_REJECT_OVERSIZE = 1,       /* longer than the protocol allows */
+  VFIX_REJECT_LENGTH = 2,         /* not the protocol's fixed length */
+  VFIX_REJECT_MALFORMED = 3,      /* the parser refused it (bad JSON, bad header) */
+  VFIX_REJECT_CHECKSUM = 4,
+  VFIX_REJECT_SEQUENCE = 5,       /* stale or repeated sequence number */
+  VFIX_REJECT_VALUE = 6,          /* NaN or out-of-range field */
+  VFIX_REJECT_SOCKET = 7,         /* the socket call failed */
+  VFIX_REJECT_COUNT = 8
+} vfix_link_reject;
+
+typedef struct vfix_device_link_stats {
+  uint32_t struct_size;
+  uint32_t reserved;
+  uint64_t received;      /* datagrams accepted */
+  uint64_t sent;          /* datagrams sent */
+  uint64_t send_dropped;  /* not sent: the socket's buffer was full */
+  uint64_t rejected[VFIX_REJECT_COUNT];
+  uint64_t silent_trips;  /* the device's own watchdog fired (peer silent) */
+  uint64_t fallbacks;     /* commands sent on a fallback link (device-defined) */
+} vfix_device_link_stats;
 
 /* Lifecycle (ros2_control): unconfigured -create-> unconfigured
  *   -configure-> inactive (read allowed, no commands)
@@ -426,6 +463,11 @@ typedef struct vfix_device_api {
   int32_t (*set_param)(void *instance, uint32_t index,
                        const vfix_param_value *value, char *error,
                        size_t error_size);
+  /* ABI 1.4 (present when struct_size covers it; may be NULL). [any thread]
+   * The link's counters since create: what a networked device received,
+   * sent and rejected, by reason. Returns 0 and fills `out` as far as
+   * out->struct_size goes; non-zero for a device without a link. */
+  int32_t (*get_link_stats)(void *instance, vfix_device_link_stats *out);
 } vfix_device_api;
 
 /* ------------------------------------------------------------------------ */

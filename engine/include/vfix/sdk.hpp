@@ -460,6 +460,9 @@ class Device : public PluginBase {
   virtual vfix_rw_status write(double t, const vfix_device_command& cmd) = 0;
   // [thread-safe]
   virtual vfix_device_info info() const = 0;
+  // [thread-safe] A networked device's link counters (ABI 1.4): fill `out`
+  // (struct_size is set by the glue) and return true; false: no link.
+  virtual bool link_stats(vfix_device_link_stats& /*out*/) const { return false; }
 
   Lifecycle lifecycle() const noexcept { return state_.load(std::memory_order_acquire); }
 
@@ -758,10 +761,25 @@ struct DeviceGlue {
       return 1;
     }
   }
+  static int32_t get_link_stats(void* self, vfix_device_link_stats* out) {
+    if (out == nullptr || out->struct_size < sizeof(uint64_t) * 2) return 1;
+    try {
+      vfix_device_link_stats full{};
+      full.struct_size = sizeof(full);
+      if (!dev(self)->link_stats(full)) return 1;
+      const std::size_t n = out->struct_size < sizeof(full) ? out->struct_size : sizeof(full);
+      const uint32_t size = out->struct_size;
+      std::memcpy(out, &full, n);
+      out->struct_size = size;
+      return 0;
+    } catch (...) {
+      return 1;
+    }
+  }
   static const void* get_interface(const char* id) {
     static const vfix_device_api api{sizeof(vfix_device_api), 0,     &configure, &activate,
                                      &deactivate,             &read, &write,     &get_info,
-                                     &set_param};
+                                     &set_param,              &get_link_stats};
     return std::strcmp(id, VFIX_DEVICE_INTERFACE) == 0 ? &api : nullptr;
   }
 };

@@ -1,0 +1,186 @@
+#include "devio/udp_link.hpp"
+
+#include <arpa/inet.h>
+#include <cerrno>
+#include <cstring>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+namespace vfix::devio {
+
+namespace {
+
+sockaddr_in to_sockaddr(const Endpoint& e) noexcept {
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(e.address);
+  a.sin_port = htons(e.port);
+  return a;
+}
+
+Endpoint from_sockaddr(const sockaddr_in& a) noexcept {
+  return Endpoint{ntohl(a.sin_addr.s_addr), ntohs(a.sin_port)};
+}
+
+}  // namespace
+
+bool parse_address(std::string_view text, uint32_t& address, std::string& error) {
+  if (text == "localhost") {
+    address = 0x7f000001u;
+    return true;
+  }
+  char buf[INET_ADDRSTRLEN + 1];
+  in_addr a{};
+  if (text.size() < sizeof buf) {
+    std::memcpy(buf, text.data(), text.size());
+    buf[text.size()] = '\0';
+    if (inet_pton(AF_INET, buf, &a) == 1) {
+      address = ntohl(a.s_addr);
+      return true;
+    }
+  }
+  error = "'" + std::string(text) +
+          "' is not an IPv4 address (dotted quad such as 127.0.0.1, or localhost)";
+  return false;
+}
+
+std::string to_string(const Endpoint& e) {
+  char buf[INET_ADDRSTRLEN] = {};
+  const in_addr a{htonl(e.address)};
+  inet_ntop(AF_INET, &a, buf, sizeof buf);
+  return std::string(buf) + ":" + std::to_string(e.port);
+}
+
+const char* reject_name(Reject r) noexcept {
+  switch (r) {
+    case Reject::kForeignSender: return "foreign sender";
+    case Reject::kOversize: return "oversize";
+    case Reject::kLength: return "wrong length";
+    case Reject::kMalformed: return "malformed";
+    case Reject::kChecksum: return "bad checksum";
+    case Reject::kSequence: return "stale or repeated sequence";
+    case Reject::kValue: return "bad value";
+    case Reject::kSocketError: return "socket error";
+    case Reject::kCount: break;
+  }
+  return "unknown";
+}
+
+void LinkCounters::store(vfix_device_link_stats& out) const noexcept {
+  out.received = received.load(std::memory_order_relaxed);
+  out.sent = sent.load(std::memory_order_relaxed);
+  out.send_dropped = send_dropped.load(std::memory_order_relaxed);
+  for (std::size_t i = 0; i < static_cast<std::size_t>(Reject::kCount); ++i)
+    out.rejected[i] = rejected[i].load(std::memory_order_relaxed);
+}
+
+UdpLink::~UdpLink() { close(); }
+
+bool UdpLink::open(const Endpoint& local, bool allow_network, std::string& error) {
+  close();
+  if (!local.is_loopback() && !allow_network) {
+    error = "refusing to bind " + to_string(local) +
+            ": not a loopback address (name the address in the script to listen on a network)";
+    return false;
+  }
+  const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+  if (fd < 0) {
+    error = std::string("socket: ") + std::strerror(errno);
+    return false;
+  }
+  const sockaddr_in a = to_sockaddr(local);
+  if (::bind(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0) {
+    error = "bind " + to_string(local) + ": " + std::strerror(errno);
+    ::close(fd);
+    return false;
+  }
+  sockaddr_in bound{};
+  socklen_t len = sizeof bound;
+  if (::getsockname(fd, reinterpret_cast<sockaddr*>(&bound), &len) != 0) {
+    error = std::string("getsockname: ") + std::strerror(errno);
+    ::close(fd);
+    return false;
+  }
+  fd_ = fd;
+  local_ = from_sockaddr(bound);
+  has_sender_ = false;
+  return true;
+}
+
+void UdpLink::close() noexcept {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+}
+
+void UdpLink::set_peer(const Endpoint& peer, bool reply_to_sender) noexcept {
+  peer_ = peer;
+  have_peer_ = true;
+  reply_to_sender_ = reply_to_sender;
+  has_sender_ = false;
+}
+
+UdpLink::Received UdpLink::receive(std::span<std::byte> buffer, std::size_t& length,
+                                   std::size_t keep_spare) noexcept {
+  length = 0;
+  if (fd_ < 0) return Received::kNothing;
+  sockaddr_in from{};
+  socklen_t from_len = sizeof from;
+  // MSG_TRUNC: Linux returns the datagram's real length even when it did
+  // not fit, so an oversize datagram is told from one that fits exactly.
+  const ssize_t n = ::recvfrom(fd_, buffer.data(), buffer.size(), MSG_DONTWAIT | MSG_TRUNC,
+                               reinterpret_cast<sockaddr*>(&from), &from_len);
+  if (n < 0) {
+    if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) return Received::kNothing;
+    // ECONNREFUSED and friends: an ICMP error from an earlier send. Count
+    // it and go on; the datagram queue is not lost.
+    counters_.count(Reject::kSocketError);
+    return Received::kRejected;
+  }
+  const Endpoint sender = from_sockaddr(from);
+  if (have_peer_ && (sender.address != peer_.address ||
+                     (peer_.port != 0 && sender.port != peer_.port))) {
+    counters_.count(Reject::kForeignSender);
+    return Received::kRejected;
+  }
+  const std::size_t got = static_cast<std::size_t>(n);
+  if (got + keep_spare > buffer.size()) {
+    counters_.count(Reject::kOversize);
+    return Received::kRejected;
+  }
+  sender_ = sender;
+  has_sender_ = true;
+  length = got;
+  counters_.received.fetch_add(1, std::memory_order_relaxed);
+  return Received::kDatagram;
+}
+
+bool UdpLink::send(std::span<const std::byte> datagram) noexcept {
+  if (!have_peer_) return false;
+  if (reply_to_sender_) {
+    if (!has_sender_) return false;
+    return send_to(sender_, datagram);
+  }
+  if (peer_.port == 0) return false;
+  return send_to(peer_, datagram);
+}
+
+bool UdpLink::send_to(const Endpoint& to, std::span<const std::byte> datagram) noexcept {
+  if (fd_ < 0) return false;
+  const sockaddr_in a = to_sockaddr(to);
+  const ssize_t n = ::sendto(fd_, datagram.data(), datagram.size(), MSG_DONTWAIT | MSG_NOSIGNAL,
+                             reinterpret_cast<const sockaddr*>(&a), sizeof a);
+  if (n == static_cast<ssize_t>(datagram.size())) {
+    counters_.sent.fetch_add(1, std::memory_order_relaxed);
+    return true;
+  }
+  if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == ENOBUFS)) {
+    counters_.send_dropped.fetch_add(1, std::memory_order_relaxed);
+    return false;
+  }
+  counters_.count(Reject::kSocketError);
+  return false;
+}
+
+}  // namespace vfix::devio
