@@ -12,5 +12,9 @@ int cmd_bench(int argc, char** argv);
 int cmd_conform(int argc, char** argv);
 int cmd_explore(int argc, char** argv);
 int cmd_register(int argc, char** argv);
+// vfix emulate mtm|slave: cmd_emulate dispatches on argv[2].
+int cmd_emulate(int argc, char** argv);
+int cmd_emulate_mtm(int argc, char** argv);
+int cmd_emulate_slave(int argc, char** argv);
 
 }  // namespace vfix::cli

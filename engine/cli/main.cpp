@@ -25,6 +25,8 @@ void print_help() {
       "  explore   explore info|export|calibrate BAG: a bag's summary, CSV, probe calibration\n"
       "  register  register a moving point set or mesh onto a fixed one (coherent point\n"
       "            drift: rigid, affine, nonrigid); report the fit, --out the moved set\n"
+      "  emulate   emulate mtm|slave: the far end of a networked device on loopback (the\n"
+      "            dVRK's sawSocketStreamer and arm, the Simulink Cartesian slave)\n"
       "  version   print the version\n"
       "\n"
       "`vfix <command> --help` describes a command's options.\n",
@@ -48,6 +50,7 @@ int main(int argc, char** argv) {
   if (cmd == "conform") return vfix::cli::cmd_conform(argc, argv);
   if (cmd == "explore") return vfix::cli::cmd_explore(argc, argv);
   if (cmd == "register") return vfix::cli::cmd_register(argc, argv);
+  if (cmd == "emulate") return vfix::cli::cmd_emulate(argc, argv);
   if (cmd == "version" || cmd == "--version") {
     std::printf("vfix %s\n", vfix::version());
     return 0;

@@ -1,0 +1,9 @@
+# Device emulators: the far end of each networked device's protocol on
+# loopback (the dVRK's sawSocketStreamer and arm, the Simulink slave), run
+# by `vfix emulate` and in-process by the tests. On devio (the same wire
+# code the plugins use) and sim (the same arm and stage the simulated
+# devices run), so that a script behaves alike against either.
+file(GLOB _emulate_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(vfix_emulate STATIC ${_emulate_sources})
+target_include_directories(vfix_emulate PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/..>)
+target_link_libraries(vfix_emulate PUBLIC vfix_devio vfix_sim Threads::Threads)
