@@ -1,5 +1,6 @@
 // vfix conform PLUGIN.so... [--json] [--strict] [--level N] [--seed S] [--check ID]...
 //              [--budget-us X] [--timeout S] [--mesh FILE --curve FILE] [--list]
+//              [--set NAME=VALUE]... [--device-budget-us X]
 //
 // The conformance suite: every check of engine/conform/ on each plugin
 // file, each in a child process. Exit 0 when everything passes (WARN allowed
@@ -45,6 +46,10 @@ int cmd_conform(int argc, char** argv) {
       {"check", true, true, "run only this check (repeatable); --list names them"},
       {"budget-us", true, false, "timing: p99 budget of one evaluate in microseconds (default 20)"},
       {"timeout", true, false, "seconds one check may take before it is killed (default 30)"},
+      {"set", true, true,
+       "device checks: name=value over the defaults (repeatable), e.g. the peer's port"},
+      {"device-budget-us", true, false,
+       "device-timing: p99 budget of one read plus write in microseconds (default 100)"},
       {"mesh", true, false, "reference surface instead of the phantom (STL/OBJ/PLY/OFF, mm)"},
       {"curve", true, false, "reference curve CSV (mm) on --mesh instead of the ablation path"},
       {"list", false, false, "list the checks and exit"},
@@ -84,6 +89,16 @@ int cmd_conform(int argc, char** argv) {
     const auto b = args->number("budget-us", 0.01, 1e6, &error);
     if (!b) return usage_error(error);
     o.budget_us = *b;
+  }
+  for (const std::string& a : args->values("set")) {
+    if (a.find('=') == std::string::npos)
+      return usage_error("option '--set': expected name=value, got '" + a + "'");
+    o.sets.push_back(a);
+  }
+  if (args->value("device-budget-us")) {
+    const auto b = args->number("device-budget-us", 0.01, 1e6, &error);
+    if (!b) return usage_error(error);
+    o.device_budget_us = *b;
   }
   if (args->value("timeout")) {
     const auto t = args->number("timeout", 0.1, 3600, &error);

@@ -8,7 +8,7 @@ namespace {
 constexpr uint32_t kAll = kFixtures | kBehaviors | kDevices;
 constexpr uint32_t kModels = kFixtures | kBehaviors;  // what evaluates
 
-constexpr std::array<Check, 12> kChecks = {{
+constexpr std::array<Check, 17> kChecks = {{
     {"descriptor-valid",
      "The library loads and its descriptor and parameter schema pass the loader's validation.", 0,
      kAll, false, &check_descriptor_valid},
@@ -73,6 +73,26 @@ constexpr std::array<Check, 12> kChecks = {{
      "Without a slave (VFIX_BEHAVIOR_NO_SLAVE, slave and out.slave NULL) enter and evaluate do "
      "not crash and give finite outputs, unless the behaviour declares NEEDS_SLAVE (SKIP).",
      1, kBehaviors, true, &check_no_slave},
+    {"device-lifecycle",
+     "Out-of-order lifecycle calls are refused; inactive reads and refuses commands; active "
+     "takes a command of every declared mode; deactivate, reactivate and destroy while active.",
+     1, kDevices, false, &check_device_lifecycle},
+    {"device-realtime",
+     "read and write make no heap allocation, take no lock and throw no exception over 2 s of "
+     "1 kHz ticks through every declared command mode.",
+     1, kDevices, false, &check_device_realtime},
+    {"device-timing",
+     "The 99th percentile of one tick's read plus write is within --device-budget-us (WARN over "
+     "it; FAIL under --strict).",
+     1, kDevices, false, &check_device_timing},
+    {"device-zero-force",
+     "The force the device reports it commands is zero after a NONE command and after "
+     "deactivate, and within max_force for ten-times-the-limit and NaN commands.",
+     1, kDevices, false, &check_device_zero_force},
+    {"device-watchdog",
+     "When the host stops writing, the device falls to zero force by itself within twice its "
+     "watchdog, counts a silent trip, and takes the next command.",
+     1, kDevices, false, &check_device_watchdog},
 }};
 
 }  // namespace

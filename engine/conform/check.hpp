@@ -64,6 +64,13 @@ CheckResult check_passive(const Context& c);
 CheckResult check_timing(const Context& c);
 CheckResult check_param_thread_safety(const Context& c);
 
+// The devices' own (check_device_<id>.cpp).
+CheckResult check_device_lifecycle(const Context& c);
+CheckResult check_device_realtime(const Context& c);
+CheckResult check_device_timing(const Context& c);
+CheckResult check_device_zero_force(const Context& c);
+CheckResult check_device_watchdog(const Context& c);
+
 // The behaviour versions (check_<id>_behavior.cpp) and the behaviours' own.
 CheckResult check_realtime_evaluate_behavior(const Context& c);
 CheckResult check_finite_output_behavior(const Context& c);

@@ -21,6 +21,10 @@ struct Options {
   double budget_us = 20.0;      // timing: p99 of one evaluate
   double timeout_s = 30.0;      // per check, child process included
   std::vector<std::string> checks;  // ids to run; empty: all of the level
+  // "name=value" over the defaults for the device checks (--set): the
+  // address of a networked device's peer (its emulator or the hardware).
+  std::vector<std::string> sets;
+  double device_budget_us = 100.0;  // device-timing: p99 of one read or write
 };
 
 }  // namespace vfix::conform

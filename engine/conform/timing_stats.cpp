@@ -40,18 +40,19 @@ double reference_spread() {
 
 }  // namespace
 
-CheckResult timing_verdict(const Context& c, std::vector<double>& us) {
+CheckResult timing_verdict(const Context& c, std::vector<double>& us, double budget_us) {
   if (us.empty()) return CheckResult::skip("no calls timed");
+  const double budget = budget_us > 0 ? budget_us : c.options.budget_us;
   const double p50 = quantile(us, 0.5);
   const double p99 = quantile(us, 0.99);
   const double worst = *std::max_element(us.begin(), us.end());
   const double noise = reference_spread();
   const std::string figures = "p50 " + num(p50) + " us, p99 " + num(p99) + " us, max " + num(worst) +
                               " us over " + std::to_string(us.size()) + " calls (budget " +
-                              num(c.options.budget_us) + " us; reference workload p99/p50 " +
+                              num(budget) + " us; reference workload p99/p50 " +
                               num(noise) + ")";
   CheckResult r;
-  if (p99 <= c.options.budget_us)
+  if (p99 <= budget)
     r = CheckResult::pass(figures);
   else if (c.options.strict())
     r = CheckResult::fail("p99 over budget: " + figures);

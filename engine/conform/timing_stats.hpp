@@ -13,7 +13,8 @@ namespace vfix::conform {
 inline constexpr int kTimingWarmup = 1000;
 inline constexpr int kTimingCalls = 20000;
 
-// `us`: one entry per measured call, in microseconds (reordered).
-CheckResult timing_verdict(const Context& c, std::vector<double>& us);
+// `us`: one entry per measured call, in microseconds (reordered). The
+// budget is --budget-us unless given.
+CheckResult timing_verdict(const Context& c, std::vector<double>& us, double budget_us = 0);
 
 }  // namespace vfix::conform

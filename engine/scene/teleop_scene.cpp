@@ -65,6 +65,7 @@ void TeleopScene::init(const SceneOptions& options) {
   elements_.resize(fixture_capacity_);
   const vfix_device_info mi = master_.info();
   master_max_force_ = mi.max_force > 0 ? mi.max_force : 0;
+  master_takes_ci_ = (mi.command_modes & VFIX_CMD_SERVO_CI) != 0;
   master_watchdog_ = options.watchdog_s > 0 ? options.watchdog_s : mi.watchdog;
   if (slave_ != nullptr) {
     const vfix_device_info si = slave_->info();
@@ -212,7 +213,8 @@ uint32_t TeleopScene::evaluate_fixtures(uint32_t mode, vfix_vf_element* buffer) 
                                           : fixtures_->evaluate_from(which, fixture_in_, room);
 }
 
-void TeleopScene::commit_master(const Vec3& f, bool saturated) noexcept {
+void TeleopScene::commit_master(const Vec3& f, bool saturated, const vfix_vf_element* elements,
+                                uint32_t count, bool exact) noexcept {
   if (saturated) ++stats_.saturated_ticks;
   // A silent master gets zero force: its position is unknown, so is the
   // right force.
@@ -221,6 +223,18 @@ void TeleopScene::commit_master(const Vec3& f, bool saturated) noexcept {
   if (!master_silent_) {
     master_cmd_.mode = VFIX_CMD_SERVO_CF;
     store(sent, master_cmd_.f_T_W);
+    if (master_takes_ci_) {
+      // Both the elements and the force: the device renders the elements
+      // at its own rate when it can express them, and streams the force
+      // when it cannot (more elements than it renders, a behaviour's extra
+      // force, a blend, saturation).
+      master_cmd_.mode = VFIX_CMD_SERVO_CI;
+      const uint32_t n = elements != nullptr ? std::min(count, VFIX_MAX_CI_ELEMENTS) : 0;
+      std::copy_n(elements, n, master_cmd_.ci);
+      master_cmd_.ci_count = n;
+      master_cmd_.ci_flags =
+          exact && !saturated && n == count && elements != nullptr ? VFIX_CI_EXACT : 0u;
+    }
   }
   const double fn = sent.norm();
   stats_.master_force_max = std::max(stats_.master_force_max, fn);
@@ -233,7 +247,7 @@ void TeleopScene::commit_master(const Vec3& f, bool saturated) noexcept {
 }
 
 void TeleopScene::evaluate_fixed(const TickContext&, const render::RenderResult& r) noexcept {
-  commit_master(r.f_T_W, r.saturated);
+  commit_master(r.f_T_W, r.saturated, elements_.data(), element_count_, r.rejected == 0);
   if (slave_ != nullptr) {
     init_command(slave_cmd_);
     if (!master_silent_ && !slave_silent_) {
@@ -250,8 +264,10 @@ void TeleopScene::evaluate_fixed(const TickContext&, const render::RenderResult&
 
 Vec3 TeleopScene::run_behavior(uint32_t mode, const vfix_behavior_input& in,
                                vfix_vf_element* buffer, uint32_t fixture_count,
-                               vfix_device_command& slave_cmd, uint32_t* flags) noexcept {
+                               vfix_device_command& slave_cmd, uint32_t* flags,
+                               Rendered* rendered) noexcept {
   init_command(slave_cmd);
+  if (rendered != nullptr) *rendered = Rendered{0, true};
   if (mode == ModeSet::kNone) return Vec3::Zero();  // "no mode": zero force, slave holds
   vfix_behavior_output out{};
   out.struct_size = sizeof(out);
@@ -275,6 +291,8 @@ Vec3 TeleopScene::run_behavior(uint32_t mode, const vfix_behavior_input& in,
       render::render(std::span<const vfix_vf_element>(buffer, out.master_count),
                      as_vec3(master_state_.p_WT), as_vec3(master_state_.v_WT_W),
                      master_max_force_);
+  if (rendered != nullptr)
+    *rendered = Rendered{out.master_count, r.rejected == 0 && !r.saturated && extra.isZero(0.0)};
   return r.f_T_W + extra;
 }
 
@@ -327,8 +345,9 @@ void TeleopScene::evaluate_modes(const TickContext& ctx) noexcept {
     }
   }
   uint32_t flags = 0;
+  Rendered rendered;
   const Vec3 f_next =
-      run_behavior(active_, in, elements_.data(), fixture_count_, next_cmd_, &flags);
+      run_behavior(active_, in, elements_.data(), fixture_count_, next_cmd_, &flags, &rendered);
   modes_->publish_done(active_, (flags & VFIX_BEHAVIOR_DONE) != 0);
 
   Vec3 f = f_next;
@@ -367,7 +386,9 @@ void TeleopScene::evaluate_modes(const TickContext& ctx) noexcept {
     f *= master_max_force_ / fn;
     saturated = true;
   }
-  commit_master(f, saturated);
+  // A blend of two modes is a force, not one mode's elements.
+  commit_master(f, saturated, elements_.data(), rendered.count,
+                rendered.exact && slave_out != &slave_cmd_);
 
   if (slave_ != nullptr) {
     if (slave_out != &slave_cmd_) slave_cmd_ = *slave_out;

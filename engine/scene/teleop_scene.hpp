@@ -124,13 +124,22 @@ class TeleopScene final : public TickHandler {
   void evaluate_fixed(const TickContext& ctx, const render::RenderResult& r) noexcept;
   void evaluate_modes(const TickContext& ctx) noexcept;
   // One behaviour's tick: output preset, evaluated, checked, rendered.
+  // `rendered` (may be null): what the master force is made of, for servo_ci.
+  struct Rendered {
+    uint32_t count = 0;   // elements in the buffer
+    bool exact = false;   // the force is exactly their sum (no extra force, none dropped)
+  };
   Vec3 run_behavior(uint32_t mode, const vfix_behavior_input& in, vfix_vf_element* buffer,
-                    uint32_t fixture_count, vfix_device_command& slave_cmd,
-                    uint32_t* flags) noexcept;
+                    uint32_t fixture_count, vfix_device_command& slave_cmd, uint32_t* flags,
+                    Rendered* rendered = nullptr) noexcept;
   // The fixtures `mode` renders into `buffer`; how many elements.
   uint32_t evaluate_fixtures(uint32_t mode, vfix_vf_element* buffer) noexcept;
   void publish_telemetry(const TickContext& ctx) noexcept;
-  void commit_master(const Vec3& f, bool saturated) noexcept;
+  // The master's command: servo_cf, or for a master that renders
+  // impedances itself (VFIX_CMD_SERVO_CI) the elements and the force
+  // together; `exact` (not saturated, elements are the whole force).
+  void commit_master(const Vec3& f, bool saturated, const vfix_vf_element* elements = nullptr,
+                     uint32_t count = 0, bool exact = false) noexcept;
 
   DeviceInstance& master_;
   DeviceInstance* slave_;
@@ -142,6 +151,7 @@ class TeleopScene final : public TickHandler {
   uint32_t max_behavior_elements_ = 0;
 
   double master_max_force_ = 0;
+  bool master_takes_ci_ = false;  // the master declares VFIX_CMD_SERVO_CI
   double master_watchdog_ = 0, slave_watchdog_ = 0;
   bool master_silent_ = false, slave_silent_ = false;
 

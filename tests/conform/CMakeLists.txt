@@ -11,14 +11,15 @@ set(VFIX_FAULTY_PLUGINS create_destroy rejects_out_of_range realtime_alloc realt
     behavior_create_destroy behavior_rejects_out_of_range behavior_realtime_alloc
     behavior_realtime_enter behavior_finite_output behavior_force_limit behavior_deterministic
     behavior_continuous behavior_continuous_force behavior_no_slave behavior_timing
-    behavior_param_thread_safety)
+    behavior_param_thread_safety
+    device_lifecycle device_realtime device_timing device_zero_force device_watchdog)
 set(_faulty_targets)
 foreach(f ${VFIX_FAULTY_PLUGINS})
   vfix_add_plugin(faulty_${f} SOURCES faulty/${f}.cpp OUTPUT_DIRECTORY ${_faulty_dir})
   target_include_directories(faulty_${f} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/faulty)
   list(APPEND _faulty_targets faulty_${f})
 endforeach()
-foreach(g good_behavior good_behavior_needs_slave)
+foreach(g good_behavior good_behavior_needs_slave good_device)
   vfix_add_plugin(${g} SOURCES faulty/${g}.cpp OUTPUT_DIRECTORY ${_faulty_dir})
   target_include_directories(${g} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/faulty)
   list(APPEND _faulty_targets ${g})

@@ -15,7 +15,7 @@
 
 namespace {
 
-constexpr std::size_t kChecks = 12;
+constexpr std::size_t kChecks = 17;
 
 using vfix::test::Result;
 using vfix::test::run;
@@ -184,6 +184,11 @@ const Fault kFaults[] = {
     {"behavior_no_slave", "no-slave", ""},
     {"behavior_timing", "timing", "--strict"},
     {"behavior_param_thread_safety", "param-thread-safety", ""},
+    {"device_lifecycle", "device-lifecycle", ""},
+    {"device_realtime", "device-realtime", ""},
+    {"device_timing", "device-timing", "--strict"},
+    {"device_zero_force", "device-zero-force", ""},
+    {"device_watchdog", "device-watchdog", ""},
 };
 
 INSTANTIATE_TEST_SUITE_P(Plugins, Faulty, testing::ValuesIn(kFaults),
@@ -206,6 +211,30 @@ TEST_P(Good, PassesEveryCheckThatApplies) {
 
 INSTANTIATE_TEST_SUITE_P(Behaviors, Good,
                          testing::Values("good_behavior", "good_behavior_needs_slave"));
+
+// A device that passes every device check (none SKIPs: it reports what it
+// commands), and gets none of the fixtures' and behaviours'.
+TEST(Conform, AGoodDevicePassesEveryDeviceCheck) {
+  const std::string file = std::string(VFIX_CONFORM_FAULTY_DIR) + "/good_device.so";
+  const Result r = run("conform " + quoted(file) + " --json");
+  EXPECT_EQ(plugin_kind(r.out), "device") << r.out;
+  const auto res = outcomes(r.out);
+  ASSERT_EQ(res.size(), kChecks) << r.out;
+  const bool counts_all = json_flag(r.out, "locks") && json_flag(r.out, "throws");
+  for (const auto& [id, o] : res) {
+    const bool device_check = id.rfind("device-", 0) == 0 || id == "descriptor-valid" ||
+                              id == "create-destroy" || id == "rejects-out-of-range";
+    EXPECT_EQ(o.applies, device_check) << id << "\n" << r.out;
+    if (!o.applies) {
+      EXPECT_EQ(o.result, "SKIP") << id;
+    } else if (id == "device-timing" || (id == "device-realtime" && !counts_all)) {
+      EXPECT_TRUE(o.result == "PASS" || o.result == "WARN") << id << ": " << o.detail;
+    } else {
+      EXPECT_EQ(o.result, "PASS") << id << ": " << o.detail << "\n" << r.out;
+    }
+  }
+  EXPECT_EQ(r.code, 0) << r.out;
+}
 
 TEST(Conform, NoSlaveSkipsABehaviourThatNeedsOne) {
   const std::string file = std::string(VFIX_CONFORM_FAULTY_DIR) + "/good_behavior_needs_slave.so";

@@ -6,8 +6,11 @@ set(_vfix_scene_plugins sim_master sim_slave surface_following curve_following w
     position_following model_mediated autonomous_scan)
 
 vfix_add_test(vfix_scene_build_test SOURCES scene_build_test.cpp flags_spec_test.cpp
-  switch_protocol_test.cpp source_watch_test.cpp
+  switch_protocol_test.cpp source_watch_test.cpp servo_ci_command_test.cpp
   LIBRARIES vfix_cli LABELS scene)
+target_compile_definitions(vfix_scene_build_test PRIVATE
+  VFIX_TEST_PLUGIN_BUILD_DIR="${VFIX_TEST_PLUGIN_DIR}")
+add_dependencies(vfix_scene_build_test vfix_test_plugins)
 vfix_add_test(vfix_scene_switch_test SOURCES scene_switch_test.cpp
   LIBRARIES Threads::Threads LABELS scene concurrency)
 if(TARGET vfix_rtguard)

@@ -435,8 +435,15 @@ typedef struct vfix_device_link_stats {
   uint64_t sent;          /* datagrams sent */
   uint64_t send_dropped;  /* not sent: the socket's buffer was full */
   uint64_t rejected[VFIX_REJECT_COUNT];
-  uint64_t silent_trips;  /* the device's own watchdog fired (peer silent) */
-  uint64_t fallbacks;     /* commands sent on a fallback link (device-defined) */
+  uint64_t silent_trips;  /* the device's own watchdog fired (peer silent, or no
+                             write() within the watchdog: the host stalled) */
+  uint64_t fallbacks;     /* commands sent in a fallback form (device-defined:
+                             the dVRK's force stream instead of servo_ci) */
+  double last_force;      /* N, the norm of the force the device last commanded
+                             its hardware (for an impedance, at the last
+                             measured pose): 0 after a zero command. What the
+                             conformance suite holds to zero on stop and on
+                             watchdog, and to max_force always. */
 } vfix_device_link_stats;
 
 /* Lifecycle (ros2_control): unconfigured -create-> unconfigured

@@ -1,7 +1,9 @@
 // A well-formed device for the lifecycle tests. It logs every lifecycle step
 // (so a test can check their order), reads back the force last commanded as
 // its measured force, zeroes it on deactivate, and asks to be deactivated
-// when commanded more than max_force.
+// when commanded more than max_force. With servo_ci it declares
+// VFIX_CMD_SERVO_CI too (a master that renders impedances itself, as the
+// dVRK does) and takes the force the engine sends alongside the elements.
 #include <vfix/sdk.hpp>
 
 namespace {
@@ -18,11 +20,13 @@ class TestDevice final : public vfix::sdk::Device {
       real("max_force", "N", 10, 0, 50, "Force above which the device asks to deactivate."),
       boolean("fail_configure", false, "Refuse configure, to test the error path.", 0),
       boolean("fail_activate", false, "Refuse activate, to test the error path.", 0),
-      boolean("fail_create", false, "Refuse to be created, to test the error path.", 0));
+      boolean("fail_create", false, "Refuse to be created, to test the error path.", 0),
+      boolean("servo_ci", false, "Declare VFIX_CMD_SERVO_CI as well as SERVO_CF.", 0));
   static constexpr uint32_t kMaxForce = vfix::sdk::index_of(kParams, "max_force");
   static constexpr uint32_t kFailConfigure = vfix::sdk::index_of(kParams, "fail_configure");
   static constexpr uint32_t kFailActivate = vfix::sdk::index_of(kParams, "fail_activate");
   static constexpr uint32_t kFailCreate = vfix::sdk::index_of(kParams, "fail_create");
+  static constexpr uint32_t kServoCi = vfix::sdk::index_of(kParams, "servo_ci");
 
   explicit TestDevice(const vfix::sdk::Context& ctx) : Device(ctx) {
     if (params().flag(kFailCreate)) throw vfix::sdk::Error("fail_create is set");
@@ -59,7 +63,8 @@ class TestDevice final : public vfix::sdk::Device {
   }
 
   vfix_rw_status write(double, const vfix_device_command& cmd) override {
-    if (cmd.mode != VFIX_CMD_SERVO_CF) return VFIX_RW_ERROR;
+    const bool ci = cmd.mode == VFIX_CMD_SERVO_CI && params().flag(kServoCi);
+    if (cmd.mode != VFIX_CMD_SERVO_CF && !ci) return VFIX_RW_ERROR;
     const vfix::Vec3 f = vfix::as_vec3(cmd.f_T_W);
     if (f.norm() > params().number(kMaxForce)) {
       force_.setZero();
@@ -70,7 +75,9 @@ class TestDevice final : public vfix::sdk::Device {
   }
 
   vfix_device_info info() const override {
-    return vfix_device_info{sizeof(vfix_device_info), VFIX_ROLE_MASTER, VFIX_CMD_SERVO_CF, 0,
+    const uint32_t modes =
+        VFIX_CMD_SERVO_CF | (params().flag(kServoCi) ? VFIX_CMD_SERVO_CI : 0u);
+    return vfix_device_info{sizeof(vfix_device_info), VFIX_ROLE_MASTER, modes, 0,
                             params().number(kMaxForce), 0.03};
   }
 

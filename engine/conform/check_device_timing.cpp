@@ -1,0 +1,50 @@
+// device-timing: read and write share the tick with every fixture and the
+// renderer, so each must take bounded time: a non-blocking socket call and
+// a parse, never a wait. Each call of a second of 1 kHz ticks is timed on
+// the steady clock; the 99th percentile of read + write must be within
+// --device-budget-us (100 us by default; WARN over it, FAIL under
+// --strict), the slowest call is reported alongside.
+#include <chrono>
+
+#include "conform/check.hpp"
+#include "conform/device_clock.hpp"
+#include "conform/device_rig.hpp"
+#include "conform/timing_stats.hpp"
+
+namespace vfix::conform {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+constexpr int kWarmup = 100;
+constexpr int kTicks = 1000;
+}  // namespace
+
+CheckResult check_device_timing(const Context& c) {
+  CheckResult why;
+  std::unique_ptr<DeviceRig> d = DeviceRig::create(c, &why);
+  if (d == nullptr) return why;
+  std::string error;
+  if (!d->configure(&error)) return CheckResult::fail("configure failed: " + error);
+  if (!d->activate(&error)) return CheckResult::fail("activate failed: " + error);
+  DeviceClock clock;
+  vfix_device_state s{};
+  d->read(clock.now(), s);
+  const std::vector<vfix_device_command> cmds = d->commands(0.1 * d->info().max_force, s.p_WT);
+  std::vector<double> us;
+  us.reserve(kTicks);
+  for (int k = 0; k < kWarmup + kTicks; ++k) {
+    const double t = clock.now();
+    const auto t0 = Clock::now();
+    s = vfix_device_state{};
+    s.struct_size = sizeof s;
+    d->api().read(d->self(), t, &s);
+    d->write(t, cmds[static_cast<std::size_t>(k / 100) % cmds.size()]);
+    const auto t1 = Clock::now();
+    if (k >= kWarmup) us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    clock.tick();
+  }
+  d->deactivate();
+  return timing_verdict(c, us, c.options.device_budget_us);
+}
+
+}  // namespace vfix::conform
