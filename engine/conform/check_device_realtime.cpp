@@ -12,7 +12,7 @@
 namespace vfix::conform {
 
 namespace {
-constexpr int kTicks = 2000;
+constexpr int kRealtimeTicks = 2000;
 }  // namespace
 
 CheckResult check_device_realtime(const Context& c) {
@@ -33,7 +33,7 @@ CheckResult check_device_realtime(const Context& c) {
   rt::Counts total;
   int first_bad = -1;
   const char* where = "";
-  for (int k = 0; k < kTicks; ++k) {
+  for (int k = 0; k < kRealtimeTicks; ++k) {
     const double t = clock.now();
     s = vfix_device_state{};
     s.struct_size = sizeof s;
@@ -56,7 +56,7 @@ CheckResult check_device_realtime(const Context& c) {
     clock.tick();
   }
   d->deactivate();
-  const std::string n = std::to_string(kTicks);
+  const std::string n = std::to_string(kRealtimeTicks);
   if (first_bad >= 0)
     return CheckResult::fail(describe(total) + " in " + n + " ticks of read and write; the first in " +
                              where + " at tick #" + std::to_string(first_bad + 1))
@@ -68,7 +68,7 @@ CheckResult check_device_realtime(const Context& c) {
                              " ticks of read and write; locks and throws are not counted in this "
                              "build (sanitizers own those hooks)");
   return CheckResult::pass("no allocation, lock or throw in " + n + " ticks of read and write")
-      .metric("ticks", kTicks);
+      .metric("ticks", kRealtimeTicks);
 }
 
 }  // namespace vfix::conform

@@ -14,9 +14,9 @@
 namespace vfix::conform {
 
 namespace {
-using Clock = std::chrono::steady_clock;
-constexpr int kWarmup = 100;
-constexpr int kTicks = 1000;
+using DeviceTimingClock = std::chrono::steady_clock;
+constexpr int kDeviceTimingWarmup = 100;
+constexpr int kDeviceTimingTicks = 1000;
 }  // namespace
 
 CheckResult check_device_timing(const Context& c) {
@@ -31,16 +31,16 @@ CheckResult check_device_timing(const Context& c) {
   d->read(clock.now(), s);
   const std::vector<vfix_device_command> cmds = d->commands(0.1 * d->info().max_force, s.p_WT);
   std::vector<double> us;
-  us.reserve(kTicks);
-  for (int k = 0; k < kWarmup + kTicks; ++k) {
+  us.reserve(kDeviceTimingTicks);
+  for (int k = 0; k < kDeviceTimingWarmup + kDeviceTimingTicks; ++k) {
     const double t = clock.now();
-    const auto t0 = Clock::now();
+    const auto t0 = DeviceTimingClock::now();
     s = vfix_device_state{};
     s.struct_size = sizeof s;
     d->api().read(d->self(), t, &s);
     d->write(t, cmds[static_cast<std::size_t>(k / 100) % cmds.size()]);
-    const auto t1 = Clock::now();
-    if (k >= kWarmup) us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    const auto t1 = DeviceTimingClock::now();
+    if (k >= kDeviceTimingWarmup) us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
     clock.tick();
   }
   d->deactivate();
