@@ -18,6 +18,7 @@
 
 #include "cli/plugin_env.hpp"
 #include "cli/run_report.hpp"
+#include "cli/link_report.hpp"
 #include "cli/scene_report.hpp"
 #include "cli/source_watch.hpp"
 #include "cli/spec_text.hpp"
@@ -462,6 +463,13 @@ void Session::print_report(const LoopReport& loop_report) {
   }
   const TeleopScene& scene = current_->scene->scene();
   const ModeSet* modes = current_->scene->modes();
+  std::vector<DeviceLink> links;
+  auto link_of = [&](const char* role, const plugin::DeviceInstance* d) {
+    DeviceLink l{role, d != nullptr ? std::string(d->name()) : std::string(), {}};
+    if (d != nullptr && d->link_stats(l.stats)) links.push_back(std::move(l));
+  };
+  link_of("master", &devices_->master());
+  link_of("slave", devices_->slave());
   if (o_.json) {
     JsonWriter w;
     w.begin_object();
@@ -469,6 +477,8 @@ void Session::print_report(const LoopReport& loop_report) {
     write_report_json(w, loop_report);
     w.key("scene");
     write_scene_json(w, totals_, scene.master_force_limit(), plugins, modes);
+    w.key("links");
+    write_links_json(w, links);
     write_session_json(w, report_);
     w.end_object();
     std::printf("%s\n", w.str().c_str());
@@ -476,6 +486,7 @@ void Session::print_report(const LoopReport& loop_report) {
     std::printf("%s", format_report_text(loop_report).c_str());
     std::printf("%s",
                 format_scene_text(totals_, scene.master_force_limit(), plugins, modes).c_str());
+    std::printf("%s", format_links_text(links).c_str());
     // A flags run without modes or rules has no session to speak of.
     if (!report_.script.empty() || !report_.modes_entered.empty() || !report_.rules.empty())
       std::printf("%s", format_session_text(report_).c_str());

@@ -1,0 +1,70 @@
+#include "cli/link_report.hpp"
+
+#include <cstdio>
+
+namespace vfix::cli {
+
+namespace {
+
+// The ABI's reasons, in vfix_link_reject order, as JSON keys and words.
+constexpr const char* kRejectKeys[VFIX_REJECT_COUNT] = {
+    "foreign_sender", "oversize", "length", "malformed",
+    "checksum",       "sequence", "value",  "socket"};
+constexpr const char* kRejectWords[VFIX_REJECT_COUNT] = {
+    "foreign sender", "oversize",         "wrong length", "malformed",
+    "bad checksum",   "stale/repeated sequence", "bad value", "socket error"};
+
+unsigned long long ull(uint64_t x) { return static_cast<unsigned long long>(x); }
+
+}  // namespace
+
+std::string format_links_text(const std::vector<DeviceLink>& links) {
+  std::string out;
+  for (const DeviceLink& l : links) {
+    const vfix_device_link_stats& s = l.stats;
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "  link %-6s (%s)  %llu received, %llu sent, %llu not sent (buffer full)\n",
+                  l.role.c_str(), l.plugin.c_str(), ull(s.received), ull(s.sent),
+                  ull(s.send_dropped));
+    out += line;
+    uint64_t rejected = 0;
+    std::string reasons;
+    for (int i = 0; i < VFIX_REJECT_COUNT; ++i) {
+      rejected += s.rejected[i];
+      if (s.rejected[i] == 0) continue;
+      std::snprintf(line, sizeof line, "%s%llu %s", reasons.empty() ? "" : ", ",
+                    ull(s.rejected[i]), kRejectWords[i]);
+      reasons += line;
+    }
+    std::snprintf(line, sizeof line,
+                  "                    %llu rejected%s%s%s, %llu silent trips, %llu fallbacks\n",
+                  ull(rejected), reasons.empty() ? "" : " (", reasons.c_str(),
+                  reasons.empty() ? "" : ")", ull(s.silent_trips), ull(s.fallbacks));
+    out += line;
+  }
+  return out.empty() ? out : "links\n" + out;
+}
+
+void write_links_json(JsonWriter& w, const std::vector<DeviceLink>& links) {
+  w.begin_array();
+  for (const DeviceLink& l : links) {
+    const vfix_device_link_stats& s = l.stats;
+    w.begin_object();
+    w.field("role", l.role);
+    w.field("plugin", l.plugin);
+    w.field("received", s.received);
+    w.field("sent", s.sent);
+    w.field("send_dropped", s.send_dropped);
+    w.key("rejected");
+    w.begin_object();
+    for (int i = 0; i < VFIX_REJECT_COUNT; ++i) w.field(kRejectKeys[i], s.rejected[i]);
+    w.end_object();
+    w.field("silent_trips", s.silent_trips);
+    w.field("fallbacks", s.fallbacks);
+    w.end_object();
+  }
+  w.end_array();
+}
+
+}  // namespace vfix::cli
