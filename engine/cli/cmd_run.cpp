@@ -50,6 +50,9 @@ int cmd_run(int argc, char** argv) {
       {"watchdog", true, false, "device silence in s after which force is zeroed"},
       {"watch", false, false,
        "with SCRIPT: reload it when its files change (devices and rate need a restart)"},
+      {"simulate", false, false,
+       "with SCRIPT: run its `simulate` stand-ins in place of its devices (a dry run of a "
+       "hardware script on simulated devices)"},
       {"plugins", true, true, "also scan DIR for plugins"},
       {"no-rt", false, false, "do not ask for SCHED_FIFO and mlockall (asked by default)"},
       {"rt-cpu", true, false, "pin the haptic thread to this CPU"},
@@ -80,6 +83,8 @@ int cmd_run(int argc, char** argv) {
   } else if (args->flag("watch")) {
     return fail_usage("--watch needs a script to watch (vfix run SCRIPT.vfx --watch)");
   }
+  if (!script_mode && args->flag("simulate"))
+    return fail_usage("--simulate needs a script (its `simulate` statements name the stand-ins)");
 
   SessionOptions session;
   LoopConfig& config = session.loop;
@@ -122,6 +127,14 @@ int cmd_run(int argc, char** argv) {
   // Warnings too go to stderr, and the run goes on.
   if (!compiled.diagnostics.empty()) std::fprintf(stderr, "%s", compiled.render().c_str());
   if (!compiled.ok()) return 1;
+  if (args->flag("simulate")) {
+    session.simulate = true;
+    const std::vector<std::string> swapped = use_simulated_devices(*compiled.spec);
+    if (swapped.empty())
+      return fail_usage("--simulate: " + script.string() +
+                        " has no `simulate master = ...` or `simulate slave = ...` stand-in");
+    for (const std::string& s : swapped) std::fprintf(stderr, "vfix run: --simulate: %s\n", s.c_str());
+  }
   return run_session(registry, std::move(*compiled.spec), std::move(session));
 }
 

@@ -273,6 +273,7 @@ void Session::reload() {
     return;
   }
   SceneSpec next = std::move(*compiled.spec);
+  if (o_.simulate) use_simulated_devices(next);
   watch_.reset(next.sources, read_at);
   if (auto why = restart_reason(current_->spec, next)) {
     refuse_reload(*why + "; restart vfix to apply it");

@@ -36,6 +36,9 @@ struct SessionOptions {
   // The plugin directories already scanned into the registry, so that a
   // reloaded script's new `plugins` statements are scanned once.
   std::vector<std::filesystem::path> scanned_dirs;
+  // --simulate: every compile of the script (the first and each reload)
+  // runs its `simulate` stand-ins in place of its devices.
+  bool simulate = false;
   // Non-empty: at the end of the run, every model an update(...) changed is
   // written here, surfaces as NAME.ply and curves as NAME.csv (mm).
   std::filesystem::path save_models;

@@ -81,6 +81,7 @@ struct Stmt {
     kWatchdog,
     kLet,
     kDevice,
+    kSimulate,  // simulate master = sim_master(...): the stand-in for --simulate
     kModel,
     kCurve,
     kFixture,

@@ -118,6 +118,7 @@ class ProgramCompiler {
       case Stmt::Kind::kWatchdog: return setting(s, kWatchdog, watchdog_at_, spec_.watchdog_s);
       case Stmt::Kind::kLet: return let(s, *sym);
       case Stmt::Kind::kDevice: return device(s, *sym);
+      case Stmt::Kind::kSimulate: return simulate(s);
       case Stmt::Kind::kModel: return model(s, *sym);
       case Stmt::Kind::kCurve: return curve(s, *sym);
       case Stmt::Kind::kFixture: {
@@ -205,6 +206,35 @@ class ProgramCompiler {
     return true;
   }
 
+  // simulate ROLE = plugin(...): what `vfix run --simulate` runs in place of
+  // the role's device, so that a script written for the lab's hardware
+  // runs unchanged on simulated devices (ros2_control's mock hardware).
+  bool simulate(const Stmt& s) {
+    const std::string& role = s.name.name;
+    if (role != "master" && role != "slave") {
+      c_.error(s.name.span, cat("simulate names a device role: master or slave, not '", role, "'"),
+               "simulate master = sim_master(trajectory: \"circle\")");
+      return false;
+    }
+    std::optional<Span>& at = role == "master" ? master_sim_at_ : slave_sim_at_;
+    if (at) {
+      c_.error(s.name.span, cat("simulate ", role, " is given twice"),
+               "one stand-in per device: remove one of them");
+      return false;
+    }
+    at = s.name.span;
+    const Expr* call = call_of(s, {}, "a stand-in is a device plugin call",
+                               "simulate master = sim_master()");
+    if (call == nullptr) return false;
+    DeviceSpec d;
+    d.role = role;
+    PluginCall how;
+    how.kind = VFIX_KIND_DEVICE;
+    if (!bind_plugin_call(c_, *call, how, d.plugin)) return false;
+    (role == "master" ? spec_.master_sim : spec_.slave_sim) = std::move(d);
+    return true;
+  }
+
   bool model_name(const NameRef& name) {
     if (plugin::is_snake_case(name.name)) return true;
     c_.error(
@@ -275,6 +305,13 @@ class ProgramCompiler {
       c_.reporter().error_in_file(main_file_, "no master device",
                                   "a scene needs one: device master = sim_master() (or another "
                                   "device plugin)");
+    for (const char* role : {"master", "slave"}) {
+      const std::optional<Span>& at = std::string_view(role) == "master" ? master_sim_at_ : slave_sim_at_;
+      const Symbol* dev = c_.find(role);
+      if (at && (dev == nullptr || dev->kind != SymKind::kDevice))
+        c_.error(*at, cat("simulate ", role, ": the scene has no `device ", role, " = ...`"),
+                 "a stand-in replaces a device under --simulate: define the device too");
+    }
     bool any_mode = false;
     for (const auto& s : c_.symbols()) any_mode = any_mode || s->kind == SymKind::kMode;
     if (!any_mode)
@@ -306,6 +343,7 @@ class ProgramCompiler {
   SceneSpec& spec_;
   std::vector<Symbol*> owner_;
   std::optional<Span> rate_at_, ramp_at_, watchdog_at_, start_at_;
+  std::optional<Span> master_sim_at_, slave_sim_at_;
 };
 
 }  // namespace

@@ -5,8 +5,8 @@ namespace vfix::dsl {
 namespace {
 
 constexpr const char* kStatementList =
-    "a statement begins with plugins, include, rate, ramp, watchdog, let, device, model, curve, "
-    "fixture, mode, start or on";
+    "a statement begins with plugins, include, rate, ramp, watchdog, let, device, simulate, "
+    "model, curve, fixture, mode, start or on";
 
 // Nothing is thrown: a failed parse returns null (or false) after
 // reporting, and every caller passes it up to the statement, which skips to
@@ -162,6 +162,7 @@ class Parser {
         return s.value != nullptr;
       case Tok::kLet: return definition(s, Stmt::Kind::kLet);
       case Tok::kDevice: return definition(s, Stmt::Kind::kDevice);
+      case Tok::kSimulate: return definition(s, Stmt::Kind::kSimulate);
       case Tok::kModel: return definition(s, Stmt::Kind::kModel);
       case Tok::kCurve: return definition(s, Stmt::Kind::kCurve);
       case Tok::kFixture: return definition(s, Stmt::Kind::kFixture);

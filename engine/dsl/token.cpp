@@ -7,7 +7,7 @@
 namespace vfix::dsl {
 namespace {
 
-constexpr std::array<std::pair<std::string_view, Tok>, 17> kKeywords{{
+constexpr std::array<std::pair<std::string_view, Tok>, 18> kKeywords{{
     {"plugins", Tok::kPlugins},
     {"include", Tok::kInclude},
     {"rate", Tok::kRate},
@@ -15,6 +15,7 @@ constexpr std::array<std::pair<std::string_view, Tok>, 17> kKeywords{{
     {"watchdog", Tok::kWatchdog},
     {"let", Tok::kLet},
     {"device", Tok::kDevice},
+    {"simulate", Tok::kSimulate},
     {"model", Tok::kModel},
     {"curve", Tok::kCurve},
     {"fixture", Tok::kFixture},

@@ -24,6 +24,7 @@ enum class Tok : uint8_t {
   kWatchdog,
   kLet,
   kDevice,
+  kSimulate,
   kModel,
   kCurve,
   kFixture,

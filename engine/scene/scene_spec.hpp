@@ -168,6 +168,9 @@ struct SceneSpec {
   double watchdog_s = 0;    // 0: the devices' own
   std::optional<DeviceSpec> master;  // required to run
   std::optional<DeviceSpec> slave;   // none: no slave
+  // The script's `simulate` stand-ins: what `vfix run --simulate` runs in
+  // place of master and slave (use_simulated_devices).
+  std::optional<DeviceSpec> master_sim, slave_sim;
   std::vector<SurfaceSpec> surfaces;  // loaded in this order
   std::vector<CurveSpec> curves;      // after the surfaces
   std::vector<FixtureSpec> fixtures;
@@ -179,5 +182,10 @@ struct SceneSpec {
   // for --watch.
   std::vector<std::filesystem::path> sources;
 };
+
+// `vfix run --simulate`: master and slave replaced by their stand-ins
+// (SceneSpec::master_sim, slave_sim). Returns one line per replacement
+// ("master: dvrk_mtm -> sim_master"); empty when the spec has none.
+std::vector<std::string> use_simulated_devices(SceneSpec& spec);
 
 }  // namespace vfix

@@ -201,6 +201,29 @@ TEST(Compiler, Settings) {
   EXPECT_EQ(r.spec->plugin_dirs[0], test::source_dir() / "build/plugins");
 }
 
+// A stand-in for --simulate: bound like a device, kept apart from it, and
+// swapped in by use_simulated_devices.
+TEST(Compiler, SimulateStandIns) {
+  const CompileResult r = compile_with_prelude(
+      "simulate master = sim_master(trajectory: \"circle\", radius: 1 cm)\n"
+      "mode m = position_following()\n");
+  ASSERT_TRUE(r.ok()) << r.render();
+  SceneSpec s = *r.spec;
+  ASSERT_TRUE(s.master_sim);
+  EXPECT_FALSE(s.slave_sim);
+  EXPECT_EQ(s.master_sim->plugin.plugin, "sim_master");
+  const ParamValue* radius = param(s.master_sim->plugin, "radius");
+  ASSERT_NE(radius, nullptr);
+  EXPECT_DOUBLE_EQ(radius->number, 0.01);
+  EXPECT_EQ(param(s.master->plugin, "radius"), nullptr) << "the device keeps its own parameters";
+  const std::vector<std::string> swapped = use_simulated_devices(s);
+  ASSERT_EQ(swapped.size(), 1u);
+  EXPECT_EQ(swapped[0], "master: sim_master -> sim_master");
+  ASSERT_NE(param(s.master->plugin, "radius"), nullptr);
+  EXPECT_EQ(s.slave->plugin.plugin, "sim_slave");
+  EXPECT_TRUE(use_simulated_devices(s).empty()) << "swapped once";
+}
+
 TEST(Compiler, ModelsAndCurves) {
   const CompileResult r = test::compile(
       "model a = mesh(\"../assets/x.stl\", units: um, backend: embree)\n"
