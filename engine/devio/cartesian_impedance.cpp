@@ -1,0 +1,89 @@
+#include "devio/cartesian_impedance.hpp"
+
+#include <cmath>
+#include <cstring>
+
+namespace vfix::devio {
+
+namespace {
+
+bool finite(const double* a, int n) noexcept {
+  for (int i = 0; i < n; ++i)
+    if (!std::isfinite(a[i])) return false;
+  return true;
+}
+
+bool finite(const HalfPlaneGains& g) noexcept {
+  return finite(g.P, 3) && finite(g.D, 3) && finite(g.Bias, 3) && finite(g.Deadband, 3);
+}
+
+void copy3(double* out, const double* in, double scale = 1.0) noexcept {
+  for (int i = 0; i < 3; ++i) out[i] = scale * in[i];
+}
+
+}  // namespace
+
+bool operator==(const CartesianImpedance& a, const CartesianImpedance& b) noexcept {
+  // Plain doubles, no padding: bitwise equality is "the streamer would
+  // receive the same numbers" (and -0 vs 0 counts as a change, harmlessly).
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
+
+CartesianImpedance zero_impedance() noexcept { return CartesianImpedance{}; }
+
+CartesianImpedance impedance_from_element(const vfix_vf_element& e) noexcept {
+  CartesianImpedance ci;
+  std::memcpy(ci.ForceOrientation, e.R_WC, sizeof ci.ForceOrientation);
+  copy3(ci.ForcePosition, e.p_WC);
+  copy3(ci.PositionPositive.P, e.k_pos, -1.0);
+  copy3(ci.PositionNegative.P, e.k_neg, -1.0);
+  copy3(ci.PositionPositive.D, e.b_pos, -1.0);
+  copy3(ci.PositionNegative.D, e.b_neg, -1.0);
+  copy3(ci.PositionPositive.Bias, e.a_pos);
+  copy3(ci.PositionNegative.Bias, e.a_neg);
+  copy3(ci.PositionPositive.Deadband, e.deadband_pos);
+  copy3(ci.PositionNegative.Deadband, e.deadband_neg);
+  return ci;
+}
+
+CartesianImpedance constant_force(const Vec3& f_W) noexcept {
+  CartesianImpedance ci;
+  for (int i = 0; i < 3; ++i) {
+    ci.PositionPositive.Bias[i] = f_W[i];
+    ci.PositionNegative.Bias[i] = f_W[i];
+  }
+  return ci;
+}
+
+bool impedance_finite(const CartesianImpedance& ci) noexcept {
+  return finite(ci.ForceOrientation, 9) && finite(ci.ForcePosition, 3) &&
+         finite(ci.TorqueOrientation, 9) && finite(ci.PositionPositive) &&
+         finite(ci.PositionNegative) && finite(ci.OrientationPositive) &&
+         finite(ci.OrientationNegative);
+}
+
+Vec3 impedance_force(const CartesianImpedance& ci, const Vec3& p_W, const Vec3& v_W) noexcept {
+  if (!p_W.allFinite() || !v_W.allFinite() || !impedance_finite(ci)) return Vec3::Zero();
+  const auto R_F = as_mat3(ci.ForceOrientation);
+  // The controller writes ForceOrientation.Inverse(); for the rotation it
+  // must be, that is the transpose.
+  const Vec3 e_F = R_F.transpose() * (p_W - as_vec3(ci.ForcePosition));
+  const Vec3 v_F = R_F.transpose() * v_W;
+  Vec3 f_F;
+  for (int i = 0; i < 3; ++i) {
+    double e = e_F[i];
+    const HalfPlaneGains& g = e > 0.0 ? ci.PositionPositive : ci.PositionNegative;
+    if (e > 0.0) {
+      e = e - std::fabs(g.Deadband[i]);
+      if (e < 0.0) e = 0.0;
+    } else {
+      e = e + std::fabs(g.Deadband[i]);
+      if (e > 0.0) e = 0.0;
+    }
+    f_F[i] = g.P[i] * e + g.D[i] * v_F[i] + g.Bias[i];
+  }
+  const Vec3 f_W = R_F * f_F;
+  return f_W.allFinite() ? f_W : Vec3::Zero();
+}
+
+}  // namespace vfix::devio
