@@ -86,4 +86,53 @@ Vec3 impedance_force(const CartesianImpedance& ci, const Vec3& p_W, const Vec3& 
   return f_W.allFinite() ? f_W : Vec3::Zero();
 }
 
+CiChoice choose_impedance(const vfix_device_command& cmd, const Vec3& p_W, const Vec3& v_W,
+                          double max_force, double headroom) noexcept {
+  CiChoice c;
+  c.ci = zero_impedance();
+  const double limit = std::isfinite(max_force) && max_force > 0.0 ? max_force : 0.0;
+  auto stream = [&]() {
+    const Vec3 f = as_vec3(cmd.f_T_W);
+    if (!f.allFinite()) {
+      c.refused = true;
+      return;
+    }
+    const double n = f.norm();
+    const Vec3 f_sat = n > limit ? Vec3(n > 0.0 ? Vec3(f * (limit / n)) : Vec3(Vec3::Zero())) : f;
+    c.ci = constant_force(f_sat);
+    c.kind = CiKind::kStream;
+    c.predicted = f_sat.norm();
+  };
+  switch (cmd.mode) {
+    case VFIX_CMD_NONE:
+      return c;
+    case VFIX_CMD_SERVO_CF:
+      stream();
+      return c;
+    case VFIX_CMD_SERVO_CI: {
+      // Exact and no element: no force at all, which zero says exactly.
+      if ((cmd.ci_flags & VFIX_CI_EXACT) != 0 && cmd.ci_count == 0) return c;
+      if ((cmd.ci_flags & VFIX_CI_EXACT) != 0 && cmd.ci_count == 1) {
+        const CartesianImpedance ci = impedance_from_element(cmd.ci[0]);
+        if (impedance_finite(ci)) {
+          const Vec3 f = impedance_force(ci, p_W, v_W);
+          const double n = f.norm();
+          if (n <= headroom * limit) {
+            c.ci = ci;
+            c.kind = CiKind::kExact;
+            c.predicted = n;
+            return c;
+          }
+        }
+      }
+      c.fallback = true;
+      stream();
+      return c;
+    }
+    default:
+      c.refused = true;
+      return c;
+  }
+}
+
 }  // namespace vfix::devio

@@ -10,6 +10,8 @@
 #include <vfix/abi.h>
 #include <vfix/frames.hpp>
 
+#include <cstdint>
+
 namespace vfix::devio {
 
 // prmCartesianImpedanceHalfPlaneGains: per axis of the force frame.
@@ -54,5 +56,26 @@ bool impedance_finite(const CartesianImpedance& ci) noexcept;
 // (e_i raised by |DB-_i|, not above 0), F_i = P_i e_i + D_i v_i + Bias_i;
 // F = R_F F. Zero for a non-finite input or result.
 Vec3 impedance_force(const CartesianImpedance& ci, const Vec3& p_W, const Vec3& v_W) noexcept;
+
+// What a master's command becomes on the dVRK (the dvrk_mtm plugin's
+// policy, here so that it is tested without a socket).
+enum class CiKind : uint8_t {
+  kZero,    // all zero: VFIX_CMD_NONE, or a command refused
+  kExact,   // the one element itself: the arm renders it at 1.5 kHz
+  kStream,  // a constant force (f_T_W saturated), replaced at each update
+};
+struct CiChoice {
+  CartesianImpedance ci;
+  CiKind kind = CiKind::kZero;
+  bool fallback = false;   // SERVO_CI that could not go out as the element
+  bool refused = false;    // a mode the MTM does not take, or a non-finite command
+  double predicted = 0.0;  // N, |force| the arm applies at (p_W, v_W)
+};
+// SERVO_CI with VFIX_CI_EXACT, one element, finite, whose force at the
+// last measured state stays within headroom * max_force: kExact. Any other
+// SERVO_CI, and SERVO_CF: kStream of f_T_W saturated in norm to max_force.
+// NONE: kZero. Other modes and non-finite forces: kZero, refused.
+CiChoice choose_impedance(const vfix_device_command& cmd, const Vec3& p_W, const Vec3& v_W,
+                          double max_force, double headroom) noexcept;
 
 }  // namespace vfix::devio

@@ -1,0 +1,312 @@
+#include "emulate/mtm_emulator.hpp"
+
+#include "devio/streamer_json_writer.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+
+namespace vfix::emulate {
+
+namespace {
+
+// The dVRK's arm loop: the law is evaluated at this rate.
+constexpr double kArmRate = 1500.0;  // Hz
+
+double steady_now() noexcept {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
+
+sim::MasterArmParams MtmEmulatorOptions::default_arm_params() noexcept {
+  // sim_master's defaults (see its schema for the reasons).
+  sim::MasterArmParams p;
+  p.mass = 0.25;
+  p.damping = 0.5;
+  p.max_force = 20.0;  // the actuators; vfix's limit is the plugin's max_force
+  p.hand.stiffness = 300;
+  p.hand.damping = 5;
+  p.hand.delay = 0.15;
+  p.hand.tremor_rms = 5e-5;
+  p.hand.tremor_frequency = 10;
+  p.hand.trajectory.kind = sim::TrajectoryKind::kHold;
+  p.hand.trajectory.radius = 0.02;
+  p.hand.trajectory.period = 4;
+  return p;
+}
+
+MtmEmulator::MtmEmulator(MtmEmulatorOptions options)
+    : o_(std::move(options)), destination_(o_.destination), arm_(o_.seed), rng_(o_.seed ^ 0x9e37u) {
+  state_.state = devio::OperatingState::kDisabled;
+  state_.is_homed = o_.start_homed;
+}
+
+MtmEmulator::~MtmEmulator() { stop(); }
+
+bool MtmEmulator::open(std::string& error) { return link_.open(o_.local, o_.allow_network, error); }
+
+void MtmEmulator::start() {
+  if (running_.exchange(true)) return;
+  thread_ = std::thread([this] { run(); });
+}
+
+void MtmEmulator::stop() {
+  if (!running_.exchange(false)) return;
+  if (thread_.joinable()) thread_.join();
+}
+
+void MtmEmulator::run() {
+  using clock = std::chrono::steady_clock;
+  const auto period = std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(o_.period));
+  auto next = clock::now();
+  while (running_.load(std::memory_order_acquire)) {
+    step();
+    next += period;
+    const auto now = clock::now();
+    // A stalled machine: skip the missed periods rather than burst.
+    if (next < now) next = now;
+    std::this_thread::sleep_until(next);
+  }
+}
+
+void MtmEmulator::step() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const double now = steady_now();
+  if (!started_) {
+    t_origin_ = now;
+    arm_.start(o_.arm_params);
+    started_ = true;
+  }
+  step_locked(now - t_origin_);
+}
+
+void MtmEmulator::step_locked(double tau_end) {
+  ++counters_.periods;
+  // mtsSocketStreamer::Run sends first, then reads.
+  send_locked();
+  receive_locked();
+  if (homed_at_ >= 0.0 && tau_end >= homed_at_) {
+    state_.is_homed = true;
+    state_.is_busy = false;
+    homed_at_ = -1.0;
+  }
+  const bool applying = state_.state == devio::OperatingState::kEnabled && state_.is_homed;
+  // The arm's loop runs the law at 1.5 kHz on the pose of each step.
+  const double h = 1.0 / kArmRate;
+  while (tau_ < tau_end) {
+    const double t_next = tau_ + h < tau_end ? tau_ + h : tau_end;
+    f_applied_ = applying ? devio::impedance_force(ci_, arm_.p_WT(), arm_.v_WT_W()) : Vec3::Zero();
+    const double n = f_applied_.norm();
+    if (n > f_max_) f_max_ = n;
+    arm_.advance_to(t_next, f_applied_, o_.arm_params);
+    tau_ = t_next;
+  }
+}
+
+void MtmEmulator::receive_locked() {
+  // char buffer[1024], NUL at the length read: 1023 bytes of JSON at most.
+  std::byte buffer[devio::kMaxDatagram + 1];
+  for (int guard = 0; guard < 1000; ++guard) {
+    std::size_t n = 0;
+    const auto r = link_.receive(buffer, n, 1);
+    if (r == devio::UdpLink::Received::kNothing) break;
+    if (r == devio::UdpLink::Received::kRejected) {
+      // Oversize (or a socket error): the sender still spoke last.
+      continue;
+    }
+    destination_ = link_.last_sender();
+    if (loss_ > 0.0 && rng_.uniform() < loss_) {
+      ++counters_.lost;
+      continue;
+    }
+    ++counters_.received;
+    devio::ClientMessage m;
+    devio::ParseError e;
+    const std::string_view text(reinterpret_cast<const char*>(buffer), n);
+    if (!devio::parse_client_datagram(text, m, e)) {
+      if (e.reason == devio::Reject::kValue)
+        ++counters_.rejected_value;
+      else
+        ++counters_.rejected_malformed;
+      continue;
+    }
+    apply_locked(m);
+  }
+  counters_.rejected_oversize = link_.counters().count_of(devio::Reject::kOversize);
+}
+
+void MtmEmulator::apply_locked(const devio::ClientMessage& m) {
+  if (m.has_state_command) {
+    ++counters_.state_commands;
+    using devio::OperatingState;
+    using devio::StateCommand;
+    switch (m.state_command) {
+      case StateCommand::kEnable:
+        if (state_.state != OperatingState::kFault) state_.state = OperatingState::kEnabled;
+        break;
+      case StateCommand::kDisable:
+        state_.state = OperatingState::kDisabled;
+        break;
+      case StateCommand::kHome:
+        // Homing powers the arm and moves it: busy for a while.
+        if (state_.state != OperatingState::kFault) {
+          state_.state = OperatingState::kEnabled;
+          state_.is_busy = true;
+          homed_at_ = tau_ + o_.homing_time;
+        }
+        break;
+      case StateCommand::kUnhome:
+        state_.is_homed = false;
+        break;
+      case StateCommand::kPause:
+        if (state_.state == OperatingState::kEnabled) state_.state = OperatingState::kPaused;
+        break;
+      case StateCommand::kResume:
+        if (state_.state == OperatingState::kPaused) state_.state = OperatingState::kEnabled;
+        break;
+    }
+  }
+  if (m.has_servo_ci) {
+    // The arm takes servo_ci only when ready, and keeps it until the next.
+    if (state_.state == devio::OperatingState::kEnabled && state_.is_homed) {
+      ci_ = m.servo_ci;
+      ++counters_.servo_ci;
+    } else {
+      ++counters_.ignored;
+    }
+  }
+}
+
+void MtmEmulator::send_datagram_locked(const char* data, std::size_t n, bool lossy) {
+  if (n == 0) return;
+  if (lossy && loss_ > 0.0 && rng_.uniform() < loss_) {
+    ++counters_.lost;
+    return;
+  }
+  if (link_.send_to(destination_, std::as_bytes(std::span<const char>(data, n)))) ++counters_.sent;
+}
+
+void MtmEmulator::send_locked() {
+  if (silent_ || !link_.is_open()) return;
+  const std::string reference = o_.arm + "_base";
+  char buf[2048];
+  devio::PoseMessage pose;
+  store_identity(pose.R);
+  store(arm_.p_WT(), pose.p);
+  pose.timestamp = tau_;
+  pose.valid = true;
+  if (out_of_range_ > 0) {
+    --out_of_range_;
+    pose.p[0] = 50.0;
+  }
+  std::size_t n = devio::write_measured_cp(pose, o_.arm, reference, std::span<char>(buf, devio::kMaxDatagram));
+  if (nan_ > 0 && n > 0) {
+    // jsoncpp writes a NaN as null: put one in place of the first coordinate.
+    --nan_;
+    const char* key = "\"Translation\":[";
+    char* at = std::strstr(buf, key);
+    if (at != nullptr) {
+      char* first = at + std::strlen(key);
+      char* comma = std::strchr(first, ',');
+      if (comma != nullptr) {
+        std::memmove(first + 4, comma, static_cast<std::size_t>(buf + n - comma));
+        std::memcpy(first, "null", 4);
+        n = static_cast<std::size_t>(first + 4 - buf) + static_cast<std::size_t>(buf + n - comma);
+      }
+    }
+  }
+  if (corrupt_ > 0 && n > 10) {
+    --corrupt_;
+    n = n / 2;  // cut mid-object
+  }
+  if (oversize_ > 0 && n > 0) {
+    --oversize_;
+    // Valid JSON, too long: {"measured_cp":{...},"pad":"xxxx..."}
+    std::size_t m = n - 1;
+    const char* pad = ",\"pad\":\"";
+    std::memcpy(buf + m, pad, std::strlen(pad));
+    m += std::strlen(pad);
+    while (m < 1500) buf[m++] = 'x';
+    buf[m++] = '"';
+    buf[m++] = '}';
+    n = m;
+  }
+  send_datagram_locked(buf, n);
+  devio::TwistMessage twist;
+  store(arm_.v_WT_W(), twist.v);
+  twist.valid = true;
+  n = devio::write_measured_cv(twist, tau_, o_.arm, reference, std::span<char>(buf, devio::kMaxDatagram));
+  send_datagram_locked(buf, n);
+  n = devio::write_operating_state(state_, tau_, std::span<char>(buf, devio::kMaxDatagram));
+  send_datagram_locked(buf, n);
+}
+
+devio::CartesianImpedance MtmEmulator::impedance() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return ci_;
+}
+Vec3 MtmEmulator::applied_force() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return f_applied_;
+}
+double MtmEmulator::max_applied_force() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return f_max_;
+}
+void MtmEmulator::reset_max_force() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  f_max_ = 0.0;
+}
+Vec3 MtmEmulator::position() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return arm_.p_WT();
+}
+devio::OperatingStateMessage MtmEmulator::operating_state() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return state_;
+}
+MtmEmulatorCounters MtmEmulator::counters() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return counters_;
+}
+void MtmEmulator::set_operating_state(devio::OperatingState s, bool homed) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  state_.state = s;
+  state_.is_homed = homed;
+}
+void MtmEmulator::set_loss(double fraction) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  loss_ = fraction;
+}
+void MtmEmulator::set_silent(bool silent) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  silent_ = silent;
+}
+void MtmEmulator::corrupt_next(int n) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  corrupt_ = n;
+}
+void MtmEmulator::oversize_next(int n) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  oversize_ = n;
+}
+void MtmEmulator::nan_next(int n) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  nan_ = n;
+}
+void MtmEmulator::out_of_range_next(int n) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  out_of_range_ = n;
+}
+void MtmEmulator::press(const std::string& event_name, bool pressed) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  char buf[256];
+  const std::size_t n =
+      devio::write_button(event_name, pressed ? devio::ButtonEvent::kPressed : devio::ButtonEvent::kReleased,
+                          tau_, o_.button_type, std::span<char>(buf, sizeof buf));
+  // A write-event goes out at once, not at the period.
+  if (!silent_) send_datagram_locked(buf, n);
+}
+
+}  // namespace vfix::emulate

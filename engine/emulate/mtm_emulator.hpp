@@ -1,0 +1,140 @@
+// A dVRK MTM behind its sawSocketStreamer, on loopback: what the dvrk_mtm
+// plugin talks to in tests and under `vfix emulate mtm`.
+//
+// Like mtsSocketStreamer::Run, a periodic task that each period sends one
+// datagram per read-command (measured_cp, measured_cv, operating_state) to
+// its destination and reads every pending datagram into a 1024-byte buffer
+// (so at most 1023 bytes of JSON: longer ones are refused and counted, where
+// the real one would truncate them). Its destination starts as configured
+// (the streamer's "ip"/"port") and becomes the sender of the last datagram
+// received, as osaSocket's does.
+//
+// Behind it, the arm: engine/sim's MasterArm moved by a scripted hand (as
+// sim_master runs it), with servo_ci applied through the
+// osaCartesianImpedanceController law at the arm's 1.5 kHz, only while
+// ENABLED and homed, and the last impedance kept for ever, as the dVRK does.
+// state_command (enable, disable, home, unhome, pause, resume) drives
+// operating_state.
+//
+// Thread: the emulator runs its own thread between start() and stop();
+// every other member is thread-safe (a mutex: the emulator is no
+// real-time code).
+#pragma once
+
+#include "devio/cartesian_impedance.hpp"
+#include "devio/streamer_json.hpp"
+#include "devio/udp_link.hpp"
+#include "sim/master_arm.hpp"
+#include "sim/rng.hpp"
+
+#include <atomic>
+#include <cstdint>
+#include <mutex>
+#include <string>
+#include <thread>
+
+namespace vfix::emulate {
+
+struct MtmEmulatorOptions {
+  std::string arm = "MTMR";  // MovingFrame; ReferenceFrame is arm + "_base"
+  // Where the streamer sends (its config's "ip" and "port": vfix's port).
+  devio::Endpoint destination{0x7f000001u, 48055};
+  // The streamer's own socket; port 0: ephemeral, as osaSocket's.
+  devio::Endpoint local{0x7f000001u, 0};
+  bool allow_network = false;
+  double period = 0.001;  // s, the task's Period
+  // The arm under the hand (sim_master's defaults).
+  sim::MasterArmParams arm_params = default_arm_params();
+  uint64_t seed = 1;
+  bool start_homed = false;   // a freshly powered arm must be homed
+  double homing_time = 0.05;  // s busy before is_homed
+  // Button events with a "Type" field; false: what a stock prmEventButton
+  // gives (no JSON of its own: the mtsGenericObject fields only).
+  bool button_type = true;
+
+  static sim::MasterArmParams default_arm_params() noexcept;
+};
+
+struct MtmEmulatorCounters {
+  uint64_t periods = 0;
+  uint64_t servo_ci = 0;       // impedances taken
+  uint64_t state_commands = 0;
+  uint64_t ignored = 0;        // commands the arm's state refused (not enabled and homed)
+  uint64_t lost = 0;           // datagrams dropped by the loss fault, both ways
+  uint64_t rejected_malformed = 0, rejected_value = 0, rejected_oversize = 0;
+  uint64_t sent = 0, received = 0;
+};
+
+class MtmEmulator {
+ public:
+  explicit MtmEmulator(MtmEmulatorOptions options);
+  ~MtmEmulator();
+  MtmEmulator(const MtmEmulator&) = delete;
+  MtmEmulator& operator=(const MtmEmulator&) = delete;
+
+  // Bind the socket (before start). False with the reason.
+  bool open(std::string& error);
+  devio::Endpoint local() const noexcept { return link_.local(); }
+  void start();
+  void stop();
+  // One period, for a caller that drives the emulator itself (no thread).
+  void step();
+
+  // The impedance in force (the last servo_ci taken), the force the law
+  // gives on the arm now, and the largest force norm it gave since
+  // reset_max_force (every 1.5 kHz step counted).
+  devio::CartesianImpedance impedance() const;
+  Vec3 applied_force() const;
+  double max_applied_force() const;
+  void reset_max_force();
+  Vec3 position() const;
+  devio::OperatingStateMessage operating_state() const;
+  MtmEmulatorCounters counters() const;
+  // Hand-initiated state changes (a power loss, an e-stop).
+  void set_operating_state(devio::OperatingState s, bool homed);
+
+  // Faults. loss: the fraction of datagrams dropped, each way. silent: send
+  // nothing (still reads). The next n measured_cp go out corrupted (cut
+  // JSON), oversized (1500 bytes), or with a null (jsoncpp's NaN) in place
+  // of a coordinate, or 50 m away.
+  void set_loss(double fraction);
+  void set_silent(bool silent);
+  void corrupt_next(int n);
+  void oversize_next(int n);
+  void nan_next(int n);
+  void out_of_range_next(int n);
+  // A console event (Clutch, Coag, ...) forwarded as a write-event.
+  void press(const std::string& event_name, bool pressed);
+
+ private:
+  void run();
+  void step_locked(double tau_end);
+  void receive_locked();
+  void send_locked();
+  void send_datagram_locked(const char* data, std::size_t n, bool lossy = true);
+  void apply_locked(const devio::ClientMessage& m);
+
+  MtmEmulatorOptions o_;
+  devio::UdpLink link_;
+  devio::Endpoint destination_;
+  mutable std::mutex mutex_;
+  std::thread thread_;
+  std::atomic<bool> running_{false};
+  // Under mutex_.
+  sim::MasterArm arm_;
+  sim::Rng rng_;
+  bool started_ = false;
+  double tau_ = 0.0;        // s since start
+  double t_origin_ = 0.0;   // steady clock at start
+  devio::CartesianImpedance ci_ = devio::zero_impedance();
+  Vec3 f_applied_ = Vec3::Zero();
+  double f_max_ = 0.0;
+  devio::OperatingStateMessage state_;
+  double homed_at_ = -1.0;  // tau at which homing completes, or < 0
+  MtmEmulatorCounters counters_;
+  double loss_ = 0.0;
+  bool silent_ = false;
+  int corrupt_ = 0, oversize_ = 0, nan_ = 0, out_of_range_ = 0;
+};
+
+}  // namespace vfix::emulate

@@ -1,0 +1,410 @@
+// dvrk_mtm: a dVRK master tool manipulator (MTM) over the sawSocketStreamer
+// (link 1: UDP JSON, see docs/devices-dvrk-mtm.md). It reads measured_cp,
+// measured_cv, operating_state and the console's pedals, and sends the
+// renderer's fixture element as servo_ci, so that the dVRK renders it in
+// its own 1.5 kHz loop; what one impedance cannot express goes out as a
+// constant-force servo_ci updated every tick (the force stream over link
+// 1: servo_cf's JSON is empty in cisst). Zero impedance on stop, on
+// error, on either watchdog, and whenever the engine sends no command.
+#include "streamer_link.hpp"
+
+#include "devio/cartesian_impedance.hpp"
+#include "devio/streamer_json_writer.hpp"
+
+#include <vfix/sdk.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstddef>
+#include <cstring>
+#include <string>
+#include <thread>
+
+namespace {
+
+namespace sdk = vfix::sdk;
+namespace devio = vfix::devio;
+using vfix::Vec3;
+
+int64_t steady_ns() noexcept {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+class DvrkMtm final : public sdk::Device {
+ public:
+  static constexpr const char* kName = "dvrk_mtm";
+  static constexpr const char* kVersion = "1.0.0";
+  static constexpr const char* kDescription =
+      "A dVRK MTM through the sawSocketStreamer: fixture elements rendered by the arm as servo_ci.";
+  static constexpr auto kParams = sdk::schema(
+      sdk::text("arm", "MTMR", "The arm's name in the dVRK console (MTML, MTMR)."),
+      sdk::text("host", "127.0.0.1", "The streamer's address: the only sender accepted."),
+      // The dVRK's example streamer configs send MTML to 48054, MTMR to 48055.
+      sdk::integer("port", 48055, 1, 65535, "Local UDP port vfix listens on (the streamer's \"port\")."),
+      sdk::text("listen", "127.0.0.1",
+                "Local address to listen on; a non-loopback one opens the link to the network."),
+      // The dVRK's own PC-FPGA watchdog is 30 ms.
+      sdk::real("watchdog", "s", 0.030, 0.002, 1.0,
+                "Silence of the streamer, or of the engine's writes, after which zero force is sent.", 0),
+      // The MTM's motors give a few newtons at the handle; 5 N is what the
+      // simulated master declares too.
+      sdk::real("max_force", "N", 5, 0, 15, "Limit on the force vfix asks of the arm.", 0),
+      sdk::real("exact_headroom", "", 0.8, 0.1, 1.0,
+                "The element goes out as is while its force stays within this fraction of max_force."),
+      sdk::real("send_interval", "s", 0.001, 0, 0.1,
+                "servo_ci is sent when it changed, at most this often (zero force: at once)."),
+      sdk::real("connect_timeout", "s", 2.0, 0.05, 60, "configure waits this long for measured_cp.", 0),
+      sdk::real("enable_timeout", "s", 15.0, 0.05, 120,
+                "activate waits this long for ENABLED and homed.", 0),
+      sdk::boolean("home", true, "activate homes the arm when it is not homed.", 0),
+      sdk::integer("zero_repeats", 3, 1, 20, "Zero impedance is sent this many times on stop (UDP may lose one)."));
+  static constexpr uint32_t kArm = sdk::index_of(kParams, "arm");
+  static constexpr uint32_t kHost = sdk::index_of(kParams, "host");
+  static constexpr uint32_t kPort = sdk::index_of(kParams, "port");
+  static constexpr uint32_t kListen = sdk::index_of(kParams, "listen");
+  static constexpr uint32_t kWatchdog = sdk::index_of(kParams, "watchdog");
+  static constexpr uint32_t kMaxForce = sdk::index_of(kParams, "max_force");
+  static constexpr uint32_t kHeadroom = sdk::index_of(kParams, "exact_headroom");
+  static constexpr uint32_t kSendInterval = sdk::index_of(kParams, "send_interval");
+  static constexpr uint32_t kConnectTimeout = sdk::index_of(kParams, "connect_timeout");
+  static constexpr uint32_t kEnableTimeout = sdk::index_of(kParams, "enable_timeout");
+  static constexpr uint32_t kHome = sdk::index_of(kParams, "home");
+  static constexpr uint32_t kZeroRepeats = sdk::index_of(kParams, "zero_repeats");
+
+  // Datagrams one read() takes at most: a few periods' worth of the
+  // streamer's three read-commands, so that a burst cannot stretch a tick.
+  static constexpr uint32_t kMaxDatagramsPerRead = 32;
+
+  explicit DvrkMtm(const sdk::Context& ctx) : Device(ctx) {
+    std::string error;
+    if (!devio::parse_address(params().string(kHost), streamer_address_, error))
+      throw sdk::Error("dvrk_mtm: host: " + error);
+    uint32_t listen = 0;
+    if (!devio::parse_address(params().string(kListen), listen, error))
+      throw sdk::Error("dvrk_mtm: listen: " + error);
+    listen_ = devio::Endpoint{listen, static_cast<uint16_t>(params().number(kPort))};
+    if (!devio::Endpoint{streamer_address_, 0}.is_loopback() && listen_.is_loopback())
+      throw sdk::Error("dvrk_mtm: host " + params().string(kHost) +
+                       " is on the network but listen is loopback: name the local address to listen on");
+  }
+
+  ~DvrkMtm() override {
+    stop_watchdog();
+    if (configured_) send_zero_repeated();
+    link_.close();
+  }
+
+  void configure() override {
+    std::string error;
+    // The script named a non-loopback address: that is the permission.
+    if (!link_.open(listen_, !listen_.is_loopback(), streamer_address_, error))
+      throw sdk::Error("dvrk_mtm: " + error);
+    const double timeout = params().number(kConnectTimeout);
+    link_.take();
+    const bool got = wait_for([&] { return link_.state().has_cp; }, timeout);
+    link_.give();
+    if (!got) {
+      link_.close();
+      throw sdk::Error("dvrk_mtm: no measured_cp from the streamer at " + params().string(kHost) +
+                       " on " + devio::to_string(listen_) + " within " + std::to_string(timeout) +
+                       " s: check that its config sends to this address and port (\"ip\", \"port\") "
+                       "and lists measured_cp in its read-commands");
+    }
+    configured_ = true;
+    watchdog_running_.store(true);
+    watchdog_thread_ = std::thread([this] { no_write_watchdog(); });
+  }
+
+  void activate() override {
+    const double timeout = params().number(kEnableTimeout);
+    link_.take();
+    std::string why;
+    const bool ok = enable(timeout, why);
+    link_.give();
+    if (!ok) throw sdk::Error("dvrk_mtm: cannot activate " + params().string(kArm) + ": " + why);
+    // The arm may hold an impedance from an earlier client: start from zero.
+    send_zero_repeated();
+    epoch_.fetch_add(1, std::memory_order_acq_rel);
+    writes_seen_.store(false, std::memory_order_release);
+    restart_cp_clock_.store(true, std::memory_order_release);
+  }
+
+  void deactivate() override {
+    // The glue has already refused further writes.
+    epoch_.fetch_add(1, std::memory_order_acq_rel);
+    writes_seen_.store(false, std::memory_order_release);
+    send_zero_repeated();
+  }
+
+  vfix_rw_status read(double t, vfix_device_state& out) override {
+    if (!std::isfinite(t)) return VFIX_RW_ERROR;
+    if (link_.try_take()) {
+      const uint32_t fresh = link_.drain(kMaxDatagramsPerRead);
+      last_ = copy_state();
+      link_.give();
+      // A measured_cp taken on the main thread (configure, activate) has
+      // no engine time: it counts from now, as does a new activation.
+      const bool restart = restart_cp_clock_.exchange(false, std::memory_order_acq_rel);
+      if (fresh > 0 || ((restart || !have_t_cp_) && last_.has_cp)) {
+        t_cp_ = t;
+        have_t_cp_ = true;
+      }
+    }
+    log_rejects();
+    silence_watchdog(t);
+    out_state(out);
+    return VFIX_RW_OK;
+  }
+
+  vfix_rw_status write(double t, const vfix_device_command& cmd) override {
+    last_write_ns_.store(steady_ns(), std::memory_order_release);
+    writes_seen_.store(true, std::memory_order_release);
+    if (cmd.struct_size < offsetof(vfix_device_command, ci) + sizeof(vfix_device_command::ci)) {
+      send_choice(t, zero_choice(), true);
+      return VFIX_RW_ERROR;
+    }
+    // The streamer is silent: the arm has been zeroed; nothing goes out
+    // until it speaks again (a stale command must not come back with it).
+    if (silent_) return VFIX_RW_OK;
+    const devio::CiChoice c =
+        devio::choose_impedance(cmd, vfix::as_vec3(last_.p), vfix::as_vec3(last_.v),
+                                params().number(kMaxForce), params().number(kHeadroom));
+    if (c.fallback) {
+      fallbacks_.fetch_add(1, std::memory_order_relaxed);
+      if (!fallback_logged_) {
+        fallback_logged_ = true;
+        sdk::log(host(), VFIX_LOG_WARN,
+                 "dvrk_mtm: the command is not one element within the force headroom: "
+                 "streaming the engine's force as a constant-force servo_ci instead (counted in fallbacks)");
+      }
+    }
+    send_choice(t, c, false);
+    return c.refused ? VFIX_RW_ERROR : VFIX_RW_OK;
+  }
+
+  vfix_device_info info() const override {
+    vfix_device_info i{};
+    i.struct_size = sizeof(i);
+    i.role = VFIX_ROLE_MASTER;
+    i.command_modes = VFIX_CMD_SERVO_CI | VFIX_CMD_SERVO_CF;
+    i.max_force = params().number(kMaxForce);
+    i.watchdog = params().number(kWatchdog);
+    return i;
+  }
+
+  bool link_stats(vfix_device_link_stats& out) const override {
+    link_.counters().store(out);
+    out.silent_trips = silent_trips_.load(std::memory_order_relaxed);
+    out.fallbacks = fallbacks_.load(std::memory_order_relaxed);
+    return true;
+  }
+
+ private:
+  struct dvrk_state_copy : vfix::dvrk::ArmState {};
+
+  dvrk_state_copy copy_state() const noexcept {
+    dvrk_state_copy c;
+    static_cast<vfix::dvrk::ArmState&>(c) = link_.state();
+    return c;
+  }
+
+  template <class Done>
+  bool wait_for(Done done, double timeout) {
+    const int64_t until = steady_ns() + static_cast<int64_t>(timeout * 1e9);
+    while (true) {
+      link_.drain(kMaxDatagramsPerRead);
+      log_rejects();
+      if (done()) return true;
+      if (steady_ns() > until) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  }
+
+  // [main, token held] state_command enable (and home), watching
+  // operating_state, resent every half second (UDP may lose one).
+  bool enable(double timeout, std::string& why) {
+    const int64_t until = steady_ns() + static_cast<int64_t>(timeout * 1e9);
+    int64_t next_send = 0;
+    while (true) {
+      link_.drain(kMaxDatagramsPerRead);
+      log_rejects();
+      const vfix::dvrk::ArmState& s = link_.state();
+      const devio::OperatingStateMessage& op = s.operating_state;
+      if (s.has_operating_state) {
+        if (op.state == devio::OperatingState::kFault) {
+          why = "its operating_state is FAULT (clear it from the console)";
+          return false;
+        }
+        if (op.state == devio::OperatingState::kEnabled && op.is_homed && !op.is_busy) return true;
+        if (!op.is_homed && !params().flag(kHome)) {
+          why = "it is not homed (home it from the console, or set home to true)";
+          return false;
+        }
+      }
+      const int64_t now = steady_ns();
+      if (now > until) {
+        static constexpr const char* kNames[] = {"UNDEFINED", "DISABLED", "ENABLED", "PAUSED", "FAULT"};
+        why = s.has_operating_state
+                  ? std::string("operating_state still ") + kNames[static_cast<int>(op.state)] +
+                        (op.is_homed ? ", homed" : ", not homed") + (op.is_busy ? ", busy" : "") +
+                        " after " + std::to_string(timeout) + " s"
+                  : "no operating_state from the streamer (add it to its read-commands)";
+        return false;
+      }
+      if (now >= next_send && s.has_operating_state) {
+        if (op.state != devio::OperatingState::kEnabled)
+          link_.send_state_command(op.state == devio::OperatingState::kPaused ? devio::StateCommand::kResume
+                                                                               : devio::StateCommand::kEnable);
+        if (!op.is_homed && !op.is_busy) link_.send_state_command(devio::StateCommand::kHome);
+        next_send = now + 500'000'000;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  }
+
+  static devio::CiChoice zero_choice() noexcept {
+    devio::CiChoice c;
+    c.ci = devio::zero_impedance();
+    return c;
+  }
+
+  // [haptic] Send when the impedance changed, at most every send_interval;
+  // a change of kind (and zero) at once; everything again after someone
+  // else zeroed the arm.
+  void send_choice(double t, const devio::CiChoice& c, bool force) noexcept {
+    const uint32_t epoch = epoch_.load(std::memory_order_acquire);
+    const bool stale = epoch != sent_epoch_ || !have_sent_;
+    const bool changed = !(c.ci == sent_);
+    if (!force && !stale && !changed) return;
+    const bool urgent = force || stale || c.kind != sent_kind_ || c.kind == devio::CiKind::kZero;
+    if (!urgent && t - t_sent_ < params().number(kSendInterval)) return;
+    const std::size_t n = devio::write_servo_ci(c.ci, std::span<char>(buf_, sizeof buf_));
+    const bool ok = n > 0 ? link_.send(buf_, n) : link_.send_zero();
+    if (!ok) return;  // counted by the link; retried next tick
+    sent_ = n > 0 ? c.ci : devio::zero_impedance();
+    sent_kind_ = n > 0 ? c.kind : devio::CiKind::kZero;
+    sent_epoch_ = epoch;
+    have_sent_ = true;
+    t_sent_ = t;
+  }
+
+  // [haptic] No valid measured_cp for the watchdog time while active: zero
+  // once, count it; the next measured_cp ends it.
+  void silence_watchdog(double t) noexcept {
+    if (lifecycle() != sdk::Lifecycle::kActive || !have_t_cp_) return;
+    const bool quiet = t - t_cp_ > params().number(kWatchdog);
+    if (quiet && !silent_) {
+      silent_ = true;
+      silent_trips_.fetch_add(1, std::memory_order_relaxed);
+      link_.send_zero();
+      epoch_.fetch_add(1, std::memory_order_acq_rel);
+      sdk::log(host(), VFIX_LOG_WARN, "dvrk_mtm: the streamer is silent past the watchdog: zero force sent");
+    } else if (!quiet && silent_) {
+      silent_ = false;
+      sdk::log(host(), VFIX_LOG_INFO, "dvrk_mtm: the streamer speaks again");
+    }
+  }
+
+  // The no-write watchdog, a thread of its own: while active, writes that
+  // stop for the watchdog time (the engine stalled or died between ticks)
+  // get the arm zeroed, since the dVRK would hold the last impedance for
+  // ever. Shares only atomics with the haptic thread: the last write's
+  // steady-clock time, the epoch (which makes the next write resend) and
+  // the link's send (see streamer_link.hpp).
+  void no_write_watchdog() {
+    const double w = params().number(kWatchdog);
+    const auto nap = std::chrono::microseconds(static_cast<int64_t>(w * 1e6 / 4) + 1);
+    bool zeroed = false;
+    while (watchdog_running_.load(std::memory_order_acquire)) {
+      std::this_thread::sleep_for(nap);
+      if (lifecycle() != sdk::Lifecycle::kActive || !writes_seen_.load(std::memory_order_acquire)) {
+        zeroed = false;
+        continue;
+      }
+      const int64_t since = steady_ns() - last_write_ns_.load(std::memory_order_acquire);
+      if (since <= static_cast<int64_t>(w * 1e9)) {
+        zeroed = false;
+        continue;
+      }
+      if (zeroed) continue;
+      zeroed = true;
+      epoch_.fetch_add(1, std::memory_order_acq_rel);
+      link_.send_zero();
+      silent_trips_.fetch_add(1, std::memory_order_relaxed);
+      sdk::log(host(), VFIX_LOG_WARN, "dvrk_mtm: no command from the engine past the watchdog: zero force sent");
+    }
+  }
+
+  void stop_watchdog() {
+    watchdog_running_.store(false, std::memory_order_release);
+    if (watchdog_thread_.joinable()) watchdog_thread_.join();
+  }
+
+  void send_zero_repeated() noexcept {
+    const int n = static_cast<int>(params().number(kZeroRepeats));
+    for (int i = 0; i < n; ++i) link_.send_zero();
+  }
+
+  void log_rejects() noexcept {
+    char note[200];
+    if (link_.take_new_reject_note(note, sizeof note)) sdk::log(host(), VFIX_LOG_WARN, note);
+  }
+
+  void out_state(vfix_device_state& out) const noexcept {
+    if (out.struct_size < offsetof(vfix_device_state, t_sample) + sizeof(double)) return;
+    vfix_device_state s{};
+    s.struct_size = sizeof s;
+    s.valid = (last_.has_cp ? VFIX_MEASURED_CP : 0u) | (last_.has_cv ? VFIX_MEASURED_CV : 0u);
+    s.t_sample = have_t_cp_ ? t_cp_ : 0.0;
+    std::memcpy(s.p_WT, last_.p, sizeof s.p_WT);
+    std::memcpy(s.R_WT, last_.R, sizeof s.R_WT);
+    std::memcpy(s.v_WT_W, last_.v, sizeof s.v_WT_W);
+    std::memcpy(s.w_WT_W, last_.w, sizeof s.w_WT_W);
+    s.buttons = last_.buttons;
+    switch (last_.operating_state.state) {
+      case devio::OperatingState::kEnabled: s.operating_state = VFIX_OPSTATE_ENABLED; break;
+      case devio::OperatingState::kPaused: s.operating_state = VFIX_OPSTATE_PAUSED; break;
+      case devio::OperatingState::kFault: s.operating_state = VFIX_OPSTATE_FAULT; break;
+      default: s.operating_state = VFIX_OPSTATE_DISABLED; break;
+    }
+    s.is_homed = last_.operating_state.is_homed ? 1u : 0u;
+    s.is_busy = last_.operating_state.is_busy ? 1u : 0u;
+    const std::size_t size = out.struct_size;
+    const std::size_t n = size < sizeof s ? size : sizeof s;
+    std::memcpy(&out, &s, n);
+    out.struct_size = static_cast<uint32_t>(size);
+  }
+
+  uint32_t streamer_address_ = 0;
+  devio::Endpoint listen_{};
+  vfix::dvrk::StreamerLink link_;
+  bool configured_ = false;
+  // Shared with the no-write watchdog (atomics only).
+  std::atomic<bool> watchdog_running_{false};
+  std::atomic<int64_t> last_write_ns_{0};
+  std::atomic<bool> writes_seen_{false};
+  std::atomic<bool> restart_cp_clock_{false};
+  std::atomic<uint32_t> epoch_{0};  // bumped by whoever zeroes the arm
+  std::atomic<uint64_t> silent_trips_{0};
+  std::atomic<uint64_t> fallbacks_{0};
+  std::thread watchdog_thread_;
+  // Haptic-thread state.
+  dvrk_state_copy last_{};
+  double t_cp_ = 0.0;
+  bool have_t_cp_ = false;
+  bool silent_ = false;
+  bool fallback_logged_ = false;
+  devio::CartesianImpedance sent_ = devio::zero_impedance();
+  devio::CiKind sent_kind_ = devio::CiKind::kZero;
+  uint32_t sent_epoch_ = ~0u;
+  bool have_sent_ = false;
+  double t_sent_ = -1e300;
+  char buf_[devio::kMaxDatagram + 1] = {};
+};
+
+}  // namespace
+
+VFIX_DEVICE_PLUGIN(DvrkMtm)
