@@ -17,8 +17,13 @@ bool finite(const HalfPlaneGains& g) noexcept {
   return finite(g.P, 3) && finite(g.D, 3) && finite(g.Bias, 3) && finite(g.Deadband, 3);
 }
 
-void copy3(double* out, const double* in, double scale = 1.0) noexcept {
-  for (int i = 0; i < 3; ++i) out[i] = scale * in[i];
+void copy3(double* out, const double* in) noexcept {
+  for (int i = 0; i < 3; ++i) out[i] = in[i];
+}
+
+// 0 - x, not -x: a zero gain stays +0 (what the JSON carries back).
+void negate3(double* out, const double* in) noexcept {
+  for (int i = 0; i < 3; ++i) out[i] = 0.0 - in[i];
 }
 
 }  // namespace
@@ -35,10 +40,10 @@ CartesianImpedance impedance_from_element(const vfix_vf_element& e) noexcept {
   CartesianImpedance ci;
   std::memcpy(ci.ForceOrientation, e.R_WC, sizeof ci.ForceOrientation);
   copy3(ci.ForcePosition, e.p_WC);
-  copy3(ci.PositionPositive.P, e.k_pos, -1.0);
-  copy3(ci.PositionNegative.P, e.k_neg, -1.0);
-  copy3(ci.PositionPositive.D, e.b_pos, -1.0);
-  copy3(ci.PositionNegative.D, e.b_neg, -1.0);
+  negate3(ci.PositionPositive.P, e.k_pos);
+  negate3(ci.PositionNegative.P, e.k_neg);
+  negate3(ci.PositionPositive.D, e.b_pos);
+  negate3(ci.PositionNegative.D, e.b_neg);
   copy3(ci.PositionPositive.Bias, e.a_pos);
   copy3(ci.PositionNegative.Bias, e.a_neg);
   copy3(ci.PositionPositive.Deadband, e.deadband_pos);

@@ -107,3 +107,27 @@ set_target_properties(fuzz_points PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_
 add_test(NAME fuzz_points_corpus
   COMMAND fuzz_points -runs=0 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/points)
 set_tests_properties(fuzz_points_corpus PROPERTIES LABELS fuzz TIMEOUT 300)
+
+# The sawSocketStreamer JSON readers and writers (engine/devio/streamer_json*,
+# the impedance they carry) compiled again with coverage.
+#   cmake --build build/fuzz --target fuzz_streamer_json
+#   build/fuzz/tests/fuzz_streamer_json -max_len=1100 -max_total_time=60 SCRATCH \
+#         tests/fuzz/corpus/streamer_json
+file(GLOB _streamer_json_sources CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/engine/devio/streamer_json*.cpp)
+add_library(vfix_streamer_json_fuzzlib STATIC ${_streamer_json_sources}
+  ${PROJECT_SOURCE_DIR}/engine/devio/cartesian_impedance.cpp
+  ${PROJECT_SOURCE_DIR}/engine/devio/udp_link.cpp)
+target_include_directories(vfix_streamer_json_fuzzlib PUBLIC ${PROJECT_SOURCE_DIR}/engine)
+target_link_libraries(vfix_streamer_json_fuzzlib PUBLIC vfix_sdk)
+target_compile_options(vfix_streamer_json_fuzzlib PRIVATE -fsanitize=fuzzer-no-link ${_fuzz_san})
+
+add_executable(fuzz_streamer_json fuzz_streamer_json.cpp)
+target_link_libraries(fuzz_streamer_json PRIVATE vfix_streamer_json_fuzzlib)
+target_compile_options(fuzz_streamer_json PRIVATE -fsanitize=fuzzer ${_fuzz_san})
+target_link_options(fuzz_streamer_json PRIVATE -fsanitize=fuzzer ${_fuzz_san})
+set_target_properties(fuzz_streamer_json PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+
+add_test(NAME fuzz_streamer_json_corpus
+  COMMAND fuzz_streamer_json -runs=0 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/streamer_json)
+set_tests_properties(fuzz_streamer_json_corpus PROPERTIES LABELS fuzz TIMEOUT 300)

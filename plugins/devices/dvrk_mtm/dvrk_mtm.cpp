@@ -56,6 +56,10 @@ class DvrkMtm final : public sdk::Device {
                 "The element goes out as is while its force stays within this fraction of max_force."),
       sdk::real("send_interval", "s", 0.001, 0, 0.1,
                 "servo_ci is sent when it changed, at most this often (zero force: at once)."),
+      // A change lost on the way would otherwise stay lost: the same
+      // impedance goes out again at this interval.
+      sdk::real("resend_interval", "s", 0.02, 0.001, 1.0,
+                "An unchanged servo_ci is sent again this often (UDP may lose one)."),
       sdk::real("connect_timeout", "s", 2.0, 0.05, 60, "configure waits this long for measured_cp.", 0),
       sdk::real("enable_timeout", "s", 15.0, 0.05, 120,
                 "activate waits this long for ENABLED and homed.", 0),
@@ -69,6 +73,7 @@ class DvrkMtm final : public sdk::Device {
   static constexpr uint32_t kMaxForce = sdk::index_of(kParams, "max_force");
   static constexpr uint32_t kHeadroom = sdk::index_of(kParams, "exact_headroom");
   static constexpr uint32_t kSendInterval = sdk::index_of(kParams, "send_interval");
+  static constexpr uint32_t kResendInterval = sdk::index_of(kParams, "resend_interval");
   static constexpr uint32_t kConnectTimeout = sdk::index_of(kParams, "connect_timeout");
   static constexpr uint32_t kEnableTimeout = sdk::index_of(kParams, "enable_timeout");
   static constexpr uint32_t kHome = sdk::index_of(kParams, "home");
@@ -278,7 +283,7 @@ class DvrkMtm final : public sdk::Device {
     const uint32_t epoch = epoch_.load(std::memory_order_acquire);
     const bool stale = epoch != sent_epoch_ || !have_sent_;
     const bool changed = !(c.ci == sent_);
-    if (!force && !stale && !changed) return;
+    if (!force && !stale && !changed && t - t_sent_ < params().number(kResendInterval)) return;
     const bool urgent = force || stale || c.kind != sent_kind_ || c.kind == devio::CiKind::kZero;
     if (!urgent && t - t_sent_ < params().number(kSendInterval)) return;
     const std::size_t n = devio::write_servo_ci(c.ci, std::span<char>(buf_, sizeof buf_));

@@ -1,0 +1,223 @@
+// The dvrk_mtm plugin against the MTM emulator on loopback: the lifecycle
+// through state_command, the element as servo_ci, the force-stream
+// fallback, zero force on every stop, and both watchdogs.
+#include "mtm_rig.hpp"
+
+#include "devio/streamer_json_writer.hpp"
+
+#include <gtest/gtest.h>
+
+namespace vfix::mtmtest {
+namespace {
+
+using devio::CartesianImpedance;
+using devio::OperatingState;
+
+TEST(DvrkMtm, InactiveReadsTheArmAndSendsNoCommand) {
+  Rig rig;
+  std::string why;
+  ASSERT_EQ(rig.configure(&why), 0) << why;
+  ASSERT_TRUE(rig.loop(3.0, [&](const vfix_device_state& s) {
+    return (s.valid & VFIX_MEASURED_CP) != 0 && (s.valid & VFIX_MEASURED_CV) != 0 && rig.now() > 0.2;
+  }));
+  const vfix_device_state& s = rig.last();
+  EXPECT_NEAR((as_vec3(s.p_WT) - rig.emu().position()).norm(), 0.0, 0.01);
+  EXPECT_EQ(s.operating_state, static_cast<uint32_t>(VFIX_OPSTATE_DISABLED));
+  EXPECT_EQ(s.is_homed, 0u);
+  // Writes are refused while inactive (the glue), and nothing went out.
+  EXPECT_EQ(rig.dev().write(rig.now(), servo_ci({spring_at(Vec3::Zero(), 100)}, Vec3::Zero())),
+            VFIX_RW_ERROR);
+  const auto c = rig.emu().counters();
+  EXPECT_EQ(c.state_commands, 0u);
+  EXPECT_EQ(c.servo_ci, 0u);
+  EXPECT_EQ(c.received, 0u);
+  const vfix_device_link_stats st = rig.stats();
+  EXPECT_GT(st.received, 10u);
+  EXPECT_EQ(st.sent, 0u);
+  vfix_device_info info = rig.dev().info();
+  EXPECT_EQ(info.command_modes, static_cast<uint32_t>(VFIX_CMD_SERVO_CI | VFIX_CMD_SERVO_CF));
+  EXPECT_DOUBLE_EQ(info.max_force, 5.0);
+  EXPECT_DOUBLE_EQ(info.watchdog, 0.030);
+}
+
+TEST(DvrkMtm, ConfigureNamesTheStreamerWhenNothingArrives) {
+  simtest::Library lib(dvrk_mtm_path());
+  simtest::Values v(lib.descriptor());
+  const uint16_t port = free_port();
+  v.set("port", static_cast<double>(port)).set("connect_timeout", 0.1);
+  simtest::Device dev(lib, v);
+  char error[512] = {0};
+  EXPECT_NE(dev.api().configure(dev.get(), error, sizeof error), 0);
+  const std::string why = error;
+  EXPECT_NE(why.find("no measured_cp"), std::string::npos) << why;
+  EXPECT_NE(why.find("127.0.0.1:" + std::to_string(port)), std::string::npos) << why;
+}
+
+TEST(DvrkMtm, NetworkNeedsTheScriptToNameTheListenAddress) {
+  simtest::Library lib(dvrk_mtm_path());
+  simtest::Values v(lib.descriptor());
+  v.set("host", std::string("192.168.7.20"));
+  char error[512] = {0};
+  EXPECT_EQ(lib.descriptor().create(nullptr, v.data(), error, sizeof error), nullptr);
+  EXPECT_NE(std::string(error).find("listen"), std::string::npos) << error;
+}
+
+TEST(DvrkMtm, ActivateEnablesAndHomesThroughStateCommand) {
+  Rig rig;
+  std::string why;
+  ASSERT_EQ(rig.configure(&why), 0) << why;
+  ASSERT_EQ(rig.activate(&why), 0) << why;
+  const devio::OperatingStateMessage op = rig.emu().operating_state();
+  EXPECT_EQ(op.state, OperatingState::kEnabled);
+  EXPECT_TRUE(op.is_homed);
+  EXPECT_GE(rig.emu().counters().state_commands, 2u);  // enable and home
+  EXPECT_TRUE(rig.emu().impedance() == devio::zero_impedance());
+  ASSERT_TRUE(rig.loop(3.0, [](const vfix_device_state& s) {
+    return s.operating_state == VFIX_OPSTATE_ENABLED && s.is_homed == 1;
+  }));
+}
+
+TEST(DvrkMtm, ActivateRefusesAFaultWithTheReason) {
+  Rig rig;
+  std::string why;
+  ASSERT_EQ(rig.configure(&why), 0) << why;
+  rig.emu().set_operating_state(OperatingState::kFault, true);
+  EXPECT_NE(rig.activate(&why), 0);
+  EXPECT_NE(why.find("FAULT"), std::string::npos) << why;
+}
+
+TEST(DvrkMtm, ActivateRefusesAnUnhomedArmWhenHomingIsOff) {
+  Rig rig({}, [](simtest::Values& v) { v.set("home", 0.0); });
+  std::string why;
+  ASSERT_EQ(rig.configure(&why), 0) << why;
+  EXPECT_NE(rig.activate(&why), 0);
+  EXPECT_NE(why.find("not homed"), std::string::npos) << why;
+}
+
+TEST(DvrkMtm, OneExactElementGoesOutAsServoCiAndTheArmRendersIt) {
+  Rig rig;
+  rig.start();
+  const Vec3 p0 = rig.emu().position();
+  const vfix_vf_element el = spring_at(p0 + Vec3(0, 0, 0.002), 200, 2);
+  const CartesianImpedance expected = devio::impedance_from_element(el);
+  ASSERT_TRUE(rig.until_impedance(expected, 3.0, [&](const vfix_device_state&) {
+    return servo_ci({el}, Vec3::Zero());
+  }));
+  EXPECT_EQ(rig.stats().fallbacks, 0u);
+  // The arm feels the spring: about k * 2 mm up, minus the hand's pull.
+  rig.run(0.1, [&](const vfix_device_state&) { return servo_ci({el}, Vec3::Zero()); });
+  EXPECT_GT(rig.emu().applied_force().z(), 0.05);
+  EXPECT_LE(rig.emu().max_applied_force(), 5.0);
+}
+
+TEST(DvrkMtm, TwoElementsAndSaturationFallBackToTheBiasStream) {
+  Rig rig;
+  rig.start();
+  const Vec3 p0 = rig.emu().position();
+  const vfix_vf_element a = spring_at(p0, 100), b = spring_at(p0, 50);
+  ASSERT_TRUE(rig.until_impedance(devio::constant_force(Vec3(1, 0, 0)), 3.0,
+                                  [&](const vfix_device_state&) { return servo_ci({a, b}, Vec3(1, 0, 0)); }));
+  EXPECT_GT(rig.stats().fallbacks, 0u);
+  // 30 N asked, 5 N declared: 5 N along the same direction.
+  ASSERT_TRUE(rig.until_impedance(devio::constant_force(Vec3(0, 0, -5)), 3.0,
+                                  [&](const vfix_device_state&) { return servo_ci({a, b}, Vec3(0, 0, -30)); }));
+  EXPECT_LE(rig.emu().max_applied_force(), 5.0 + 1e-9);
+  // One element whose spring would pass the headroom: the stream too.
+  const vfix_vf_element stiff = spring_at(p0 + Vec3(0, 0, 0.1), 1000);
+  const uint64_t before = rig.stats().fallbacks;
+  ASSERT_TRUE(rig.until_impedance(devio::constant_force(Vec3(0, 0, 5)), 3.0,
+                                  [&](const vfix_device_state&) { return servo_ci({stiff}, Vec3(0, 0, 100)); }));
+  EXPECT_GT(rig.stats().fallbacks, before);
+  EXPECT_LE(rig.emu().max_applied_force(), 5.0 + 1e-9);
+}
+
+TEST(DvrkMtm, ServoCfStreamsTheSaturatedForce) {
+  Rig rig;
+  rig.start();
+  ASSERT_TRUE(rig.until_impedance(devio::constant_force(Vec3(0, 3, 4)), 3.0, [&](const vfix_device_state&) {
+    return simtest::servo_cf(Vec3(0, 6, 8));
+  }));
+  EXPECT_EQ(rig.stats().fallbacks, 0u);
+}
+
+CartesianImpedance holding(Rig& rig) {
+  const vfix_vf_element el = spring_at(rig.emu().position(), 150);
+  const CartesianImpedance ci = devio::impedance_from_element(el);
+  EXPECT_TRUE(rig.until_impedance(ci, 3.0, [&](const vfix_device_state&) { return servo_ci({el}, Vec3::Zero()); }));
+  return ci;
+}
+
+TEST(DvrkMtm, ZeroImpedanceOnDeactivate) {
+  Rig rig;
+  rig.start();
+  holding(rig);
+  ASSERT_EQ(rig.dev().api().deactivate(rig.dev().get()), 0);
+  EXPECT_TRUE(rig.until_impedance(devio::zero_impedance(), 3.0));
+}
+
+TEST(DvrkMtm, ZeroImpedanceOnDestroy) {
+  Rig rig;
+  rig.start();
+  holding(rig);
+  rig.destroy();
+  const double until = steady_s() + 3.0;
+  while (!(rig.emu().impedance() == devio::zero_impedance()) && steady_s() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  EXPECT_TRUE(rig.emu().impedance() == devio::zero_impedance());
+}
+
+TEST(DvrkMtm, ZeroImpedanceOnCommandNone) {
+  Rig rig;
+  rig.start();
+  holding(rig);
+  EXPECT_TRUE(rig.until_impedance(devio::zero_impedance(), 3.0,
+                                  [](const vfix_device_state&) { return simtest::blank_command(); }));
+}
+
+TEST(DvrkMtm, StreamerSilencePastTheWatchdogZeroesTheArmAndAgesTheSample) {
+  Rig rig;
+  rig.start();
+  const vfix_vf_element el = spring_at(rig.emu().position(), 150);
+  holding(rig);
+  const auto cmd = [&](const vfix_device_state&) { return servo_ci({el}, Vec3::Zero()); };
+  rig.emu().set_silent(true);
+  const double t_silent = rig.now();
+  ASSERT_TRUE(rig.loop(3.0, [&](const vfix_device_state&) { return rig.stats().silent_trips >= 1; }, cmd));
+  EXPECT_TRUE(rig.until_impedance(devio::zero_impedance(), 3.0, cmd));
+  rig.run(0.1, cmd);
+  // The engine sees an old sample: its own watchdog can fire too.
+  EXPECT_LT(rig.last().t_sample, t_silent + 0.05);
+  EXPECT_GT(rig.now() - rig.last().t_sample, 0.05);
+  // Still zero while the engine keeps asking for the element.
+  EXPECT_TRUE(rig.emu().impedance() == devio::zero_impedance());
+  // The streamer speaks again: the element comes back.
+  rig.emu().set_silent(false);
+  EXPECT_TRUE(rig.until_impedance(devio::impedance_from_element(el), 3.0, cmd));
+  EXPECT_EQ(rig.stats().silent_trips, 1u);
+}
+
+TEST(DvrkMtm, NoWritesPastTheWatchdogZeroTheArm) {
+  Rig rig;
+  rig.start();
+  holding(rig);
+  // The engine stalls: reads only, no write, for much longer than 30 ms.
+  ASSERT_TRUE(rig.until_impedance(devio::zero_impedance(), 3.0));
+  EXPECT_GE(rig.stats().silent_trips, 1u);
+  // Writes resume: the element is sent again even though it did not change.
+  holding(rig);
+}
+
+TEST(DvrkMtm, PedalsAndButtonsMapToVfixBits) {
+  Rig rig;
+  rig.start();
+  rig.emu().press("Clutch", true);
+  rig.emu().press("Coag", true);
+  ASSERT_TRUE(rig.loop(3.0, [](const vfix_device_state& s) {
+    return s.buttons == (VFIX_BUTTON_CLUTCH | VFIX_BUTTON_COAG);
+  }));
+  rig.emu().press("Clutch", false);
+  ASSERT_TRUE(rig.loop(3.0, [](const vfix_device_state& s) { return s.buttons == VFIX_BUTTON_COAG; }));
+}
+
+}  // namespace
+}  // namespace vfix::mtmtest
