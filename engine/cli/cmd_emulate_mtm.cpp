@@ -1,13 +1,183 @@
-// vfix emulate mtm: being built (issue 8); the emulator lands with its device plugin.
+// vfix emulate mtm [--port P] [--peer HOST:PORT] [--arm MTMR] [--period S]
+//                  [--trajectory hold|line|circle|press ...] [--loss F]
+//                  [--silent-after S] [--duration S] [--homed]
+//
+// A dVRK MTM behind its sawSocketStreamer (engine/emulate/mtm_emulator.hpp)
+// on loopback, for the dvrk_mtm plugin to talk to without hardware. --peer
+// is where the streamer sends (its config's "ip" and "port": vfix's
+// listening address, 127.0.0.1:48055 for MTMR); --port is the streamer's
+// own port (0: ephemeral, as the real one). Prints the counters at the end.
+#include <chrono>
+#include <csignal>
 #include <cstdio>
+#include <string>
+#include <thread>
 
+#include "cli/args.hpp"
 #include "cli/commands.hpp"
+#include "devio/udp_link.hpp"
+#include "emulate/mtm_emulator.hpp"
+#include "sim/trajectory.hpp"
 
 namespace vfix::cli {
 
-int cmd_emulate_mtm(int, char**) {
-  std::fprintf(stderr, "vfix emulate mtm: not in this build yet\n");
-  return 2;
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+bool parse_endpoint(const std::string& text, devio::Endpoint& out, std::string& error) {
+  const std::size_t colon = text.rfind(':');
+  if (colon == std::string::npos) {
+    error = "'" + text + "' is not HOST:PORT";
+    return false;
+  }
+  uint32_t address = 0;
+  if (!devio::parse_address(text.substr(0, colon), address, error)) return false;
+  const std::string port = text.substr(colon + 1);
+  char* end = nullptr;
+  const long p = std::strtol(port.c_str(), &end, 10);
+  if (port.empty() || *end != '\0' || p < 1 || p > 65535) {
+    error = "'" + port + "' is not a port (1 to 65535)";
+    return false;
+  }
+  out = devio::Endpoint{address, static_cast<uint16_t>(p)};
+  return true;
+}
+
+bool parse_vec3(const std::string& text, Vec3& out) {
+  double x = 0, y = 0, z = 0;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &x, &y, &z, &tail) != 3) return false;
+  out = Vec3(x, y, z);
+  return out.allFinite();
+}
+
+}  // namespace
+
+int cmd_emulate_mtm(int argc, char** argv) {
+  const std::vector<OptionSpec> specs = {
+      {"port", true, false, "the streamer's own UDP port (default 0: ephemeral, as the real one)"},
+      {"peer", true, false, "where it sends: vfix's HOST:PORT (default 127.0.0.1:48055)"},
+      {"bind", true, false, "the streamer's own address (default 127.0.0.1; another one opens the network)"},
+      {"arm", true, false, "arm name, MovingFrame (default MTMR; ReferenceFrame ARM_base)"},
+      {"period", true, false, "the streamer's Period, s (default 0.001)"},
+      {"trajectory", true, false, "the operator's hand: hold, line, circle or press (default hold)"},
+      {"centre", true, false, "hold point, circle and press centre, m: X,Y,Z (default 0,0,0)"},
+      {"radius", true, false, "circle and press radius, m (default 0.02)"},
+      {"lap", true, false, "the trajectory's period, s (default 4)"},
+      {"loss", true, false, "fraction of datagrams dropped each way (default 0)"},
+      {"silent-after", true, false, "stop sending after S seconds (the silence fault)"},
+      {"duration", true, false, "run S seconds, then stop (default: until Ctrl-C)"},
+      {"homed", false, false, "start homed (default: the arm must be homed through state_command)"},
+      {"untyped-buttons", false, false, "button events without Type, as a stock prmEventButton"},
+      {"help", false, false, "show this help"},
+  };
+  std::string error;
+  auto args = Args::parse(argc, argv, 2, specs, &error);
+  auto fail_usage = [&](const std::string& why) {
+    std::fprintf(stderr, "vfix emulate mtm: %s\n", why.c_str());
+    return 2;
+  };
+  if (!args) return fail_usage(error);
+  if (args->flag("help")) {
+    std::printf("%s", usage("emulate mtm", "[options]", specs).c_str());
+    return 0;
+  }
+  if (!args->positional().empty())
+    return fail_usage("unexpected argument '" + args->positional().front() + "'");
+
+  emulate::MtmEmulatorOptions o;
+  if (auto v = args->value("peer"))
+    if (!parse_endpoint(*v, o.destination, error)) return fail_usage("--peer: " + error);
+  if (auto v = args->value("bind"))
+    if (!devio::parse_address(*v, o.local.address, error)) return fail_usage("--bind: " + error);
+  o.allow_network = !o.local.is_loopback();
+  if (args->value("port")) {
+    auto p = args->number("port", 0, 65535, &error);
+    if (!p) return fail_usage(error);
+    o.local.port = static_cast<uint16_t>(*p);
+  }
+  if (auto v = args->value("arm")) o.arm = *v;
+  if (args->value("period")) {
+    auto p = args->number("period", 1e-4, 1.0, &error);
+    if (!p) return fail_usage(error);
+    o.period = *p;
+  }
+  if (auto v = args->value("trajectory")) {
+    if (!sim::parse_trajectory(*v, o.arm_params.hand.trajectory.kind))
+      return fail_usage("--trajectory: '" + *v + "' is not one of " + sim::kTrajectoryNames);
+  }
+  if (auto v = args->value("centre")) {
+    if (!parse_vec3(*v, o.arm_params.hand.trajectory.centre))
+      return fail_usage("--centre: '" + *v + "' is not X,Y,Z in metres");
+  }
+  if (args->value("radius")) {
+    auto r = args->number("radius", 0, 1, &error);
+    if (!r) return fail_usage(error);
+    o.arm_params.hand.trajectory.radius = *r;
+  }
+  if (args->value("lap")) {
+    auto r = args->number("lap", 0.1, 1000, &error);
+    if (!r) return fail_usage(error);
+    o.arm_params.hand.trajectory.period = *r;
+  }
+  double loss = 0, silent_after = -1, duration = -1;
+  if (args->value("loss")) {
+    auto r = args->number("loss", 0, 1, &error);
+    if (!r) return fail_usage(error);
+    loss = *r;
+  }
+  if (args->value("silent-after")) {
+    auto r = args->number("silent-after", 0, 1e6, &error);
+    if (!r) return fail_usage(error);
+    silent_after = *r;
+  }
+  if (args->value("duration")) {
+    auto r = args->number("duration", 0, 1e6, &error);
+    if (!r) return fail_usage(error);
+    duration = *r;
+  }
+  o.start_homed = args->flag("homed");
+  o.button_type = !args->flag("untyped-buttons");
+
+  emulate::MtmEmulator emu(o);
+  if (!emu.open(error)) {
+    std::fprintf(stderr, "vfix emulate mtm: %s\n", error.c_str());
+    return 1;
+  }
+  emu.set_loss(loss);
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  std::printf("vfix emulate mtm: %s streamer on %s sending to %s every %g s\n", o.arm.c_str(),
+              devio::to_string(emu.local()).c_str(), devio::to_string(o.destination).c_str(), o.period);
+  std::fflush(stdout);
+  emu.start();
+  const auto t0 = std::chrono::steady_clock::now();
+  bool silenced = false;
+  while (g_stop == 0) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (silent_after >= 0 && !silenced && t >= silent_after) {
+      emu.set_silent(true);
+      silenced = true;
+      std::printf("vfix emulate mtm: silent from t = %.3f s\n", t);
+      std::fflush(stdout);
+    }
+    if (duration >= 0 && t >= duration) break;
+  }
+  emu.stop();
+  const emulate::MtmEmulatorCounters c = emu.counters();
+  std::printf(
+      "vfix emulate mtm: %llu periods, sent %llu, received %llu, servo_ci %llu, state_command %llu, "
+      "ignored %llu, lost %llu, refused: %llu malformed, %llu bad value, %llu oversize; max force %.3f N\n",
+      static_cast<unsigned long long>(c.periods), static_cast<unsigned long long>(c.sent),
+      static_cast<unsigned long long>(c.received), static_cast<unsigned long long>(c.servo_ci),
+      static_cast<unsigned long long>(c.state_commands), static_cast<unsigned long long>(c.ignored),
+      static_cast<unsigned long long>(c.lost), static_cast<unsigned long long>(c.rejected_malformed),
+      static_cast<unsigned long long>(c.rejected_value), static_cast<unsigned long long>(c.rejected_oversize),
+      emu.max_applied_force());
+  return 0;
 }
 
 }  // namespace vfix::cli

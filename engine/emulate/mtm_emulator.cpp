@@ -196,12 +196,16 @@ void MtmEmulator::send_locked() {
   store(arm_.p_WT(), pose.p);
   pose.timestamp = tau_;
   pose.valid = true;
+  // One fault per datagram, so that each is counted for what it is.
+  bool faulted = false;
   if (out_of_range_ > 0) {
     --out_of_range_;
     pose.p[0] = 50.0;
+    faulted = true;
   }
   std::size_t n = devio::write_measured_cp(pose, o_.arm, reference, std::span<char>(buf, devio::kMaxDatagram));
-  if (nan_ > 0 && n > 0) {
+  if (!faulted && nan_ > 0 && n > 0) {
+    faulted = true;
     // jsoncpp writes a NaN as null: put one in place of the first coordinate.
     --nan_;
     const char* key = "\"Translation\":[";
@@ -216,11 +220,12 @@ void MtmEmulator::send_locked() {
       }
     }
   }
-  if (corrupt_ > 0 && n > 10) {
+  if (!faulted && corrupt_ > 0 && n > 10) {
+    faulted = true;
     --corrupt_;
     n = n / 2;  // cut mid-object
   }
-  if (oversize_ > 0 && n > 0) {
+  if (!faulted && oversize_ > 0 && n > 0) {
     --oversize_;
     // Valid JSON, too long: {"measured_cp":{...},"pad":"xxxx..."}
     std::size_t m = n - 1;

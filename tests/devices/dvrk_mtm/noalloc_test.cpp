@@ -12,6 +12,23 @@
 namespace vfix::mtmtest {
 namespace {
 
+// Keeps the optimiser from removing a new/delete pair.
+template <class T>
+T* escape(T* p) {
+  asm volatile("" : : "g"(p) : "memory");
+  return p;
+}
+
+TEST(DvrkMtmRealtime, TheGuardCounts) {
+  ASSERT_TRUE(rt::available());
+  rt::reset();
+  {
+    rt::ScopedArm armed;
+    delete escape(new int(3));
+  }
+  EXPECT_EQ(rt::counts().allocations, 1u);
+}
+
 TEST(DvrkMtmRealtime, ReadAndWriteNeitherAllocateNorLock) {
   ASSERT_TRUE(rt::available()) << "the test links the interposer; counting must work";
   Rig rig;
