@@ -56,13 +56,15 @@ struct OperatingStateMessage {
 // forward only the mtsGenericObject fields, or null).
 enum class ButtonEvent : uint8_t { kPressed, kReleased, kClicked, kDoubleClicked, kUndefined, kNoType };
 struct ButtonMessage {
-  uint32_t bit = 0;  // VFIX_BUTTON_* of the key
+  uint32_t bit = 0;      // VFIX_BUTTON_* of the key; 0 for the generic "Button"
+  bool generic = false;  // the key was "Button", the dVRK's own event name
   ButtonEvent event = ButtonEvent::kNoType;
 };
 
 // The button keys vfix maps, each to its VFIX_BUTTON_* bit: the console's
 // event names (Clutch, Camera, OperatorPresent, Coag, BiCoag) and vfix's own
-// pedal names. 0 for any other key.
+// pedal names. 0 for any other key (the generic "Button" included: see
+// ButtonMessage::generic).
 uint32_t button_bit(std::string_view key) noexcept;
 
 inline constexpr uint32_t kMaxButtonsPerDatagram = 8;

@@ -393,12 +393,16 @@ bool parse_streamer_datagram(std::string_view datagram, StreamerMessage& out,
       return first_time(r, seen, 4, key) && parse_operating_state(r, v, out.operating_state) &&
              (out.has_operating_state = true);
     const uint32_t bit = button_bit(key);
-    if (bit == 0 || out.button_count >= kMaxButtonsPerDatagram) {
+    // "Button" is what every dVRK button interface names its event: one
+    // streamer per pedal, each telling vfix only that "a" button changed.
+    const bool generic = key == "Button";
+    if ((bit == 0 && !generic) || out.button_count >= kMaxButtonsPerDatagram) {
       ++out.unknown_keys;
       return true;
     }
     ButtonMessage& b = out.buttons[out.button_count];
     b.bit = bit;
+    b.generic = generic;
     if (!parse_button(r, v, key, b)) return false;
     ++out.button_count;
     return true;

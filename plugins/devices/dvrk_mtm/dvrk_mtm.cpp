@@ -64,7 +64,12 @@ class DvrkMtm final : public sdk::Device {
       sdk::real("enable_timeout", "s", 15.0, 0.05, 120,
                 "activate waits this long for ENABLED and homed.", 0),
       sdk::boolean("home", true, "activate homes the arm when it is not homed.", 0),
-      sdk::integer("zero_repeats", 3, 1, 20, "Zero impedance is sent this many times on stop (UDP may lose one)."));
+      sdk::integer("zero_repeats", 3, 1, 20, "Zero impedance is sent this many times on stop (UDP may lose one)."),
+      // Every dVRK button interface (console/clutch, ...) names its event
+      // "Button": a streamer connected to one of them forwards {"Button":
+      // ...}, and this says which pedal that is.
+      sdk::integer("button_bit", -1, -1, 31,
+                   "VFIX_BUTTON_* bit a generic \"Button\" event sets (0: clutch, 1: coag; -1: ignore it)."));
   static constexpr uint32_t kArm = sdk::index_of(kParams, "arm");
   static constexpr uint32_t kHost = sdk::index_of(kParams, "host");
   static constexpr uint32_t kPort = sdk::index_of(kParams, "port");
@@ -78,6 +83,7 @@ class DvrkMtm final : public sdk::Device {
   static constexpr uint32_t kEnableTimeout = sdk::index_of(kParams, "enable_timeout");
   static constexpr uint32_t kHome = sdk::index_of(kParams, "home");
   static constexpr uint32_t kZeroRepeats = sdk::index_of(kParams, "zero_repeats");
+  static constexpr uint32_t kButtonBit = sdk::index_of(kParams, "button_bit");
 
   // Datagrams one read() takes at most: a few periods' worth of the
   // streamer's three read-commands, so that a burst cannot stretch a tick.
@@ -105,7 +111,9 @@ class DvrkMtm final : public sdk::Device {
   void configure() override {
     std::string error;
     // The script named a non-loopback address: that is the permission.
-    if (!link_.open(listen_, !listen_.is_loopback(), streamer_address_, error))
+    const double bit = params().number(kButtonBit);
+    const uint32_t generic_bit = bit >= 0 ? 1u << static_cast<uint32_t>(bit) : 0u;
+    if (!link_.open(listen_, !listen_.is_loopback(), streamer_address_, generic_bit, error))
       throw sdk::Error("dvrk_mtm: " + error);
     const double timeout = params().number(kConnectTimeout);
     link_.take();

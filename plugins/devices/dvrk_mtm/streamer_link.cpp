@@ -27,7 +27,9 @@ void append(char* out, std::size_t size, std::size_t& n, const char* s) noexcept
 }  // namespace
 
 bool StreamerLink::open(const devio::Endpoint& listen, bool allow_network,
-                        uint32_t streamer_address, std::string& error) {
+                        uint32_t streamer_address, uint32_t generic_button_bit,
+                        std::string& error) {
+  generic_button_bit_ = generic_button_bit;
   if (!link_.open(listen, allow_network, error)) return false;
   // The streamer sends from an ephemeral port: accept any port of its host.
   link_.set_peer(devio::Endpoint{streamer_address, 0}, true);
@@ -90,8 +92,9 @@ void StreamerLink::process(const char* data, std::size_t n) noexcept {
   }
   for (uint32_t b = 0; b < m.button_count; ++b) {
     const devio::ButtonMessage& bm = m.buttons[b];
-    if (bm.event == devio::ButtonEvent::kPressed) state_.buttons |= bm.bit;
-    if (bm.event == devio::ButtonEvent::kReleased) state_.buttons &= ~bm.bit;
+    const uint32_t bit = bm.generic ? generic_button_bit_ : bm.bit;
+    if (bm.event == devio::ButtonEvent::kPressed) state_.buttons |= bit;
+    if (bm.event == devio::ButtonEvent::kReleased) state_.buttons &= ~bit;
     // CLICKED, DOUBLE_CLICKED, UNDEFINED and no Type change no level.
   }
 }

@@ -41,8 +41,9 @@ struct ArmState {
 class StreamerLink {
  public:
   // [main] Bind listen, accept only `streamer` (any port of it).
+  // generic_button_bit: the VFIX_BUTTON_* bit a "Button" event sets, or 0.
   bool open(const devio::Endpoint& listen, bool allow_network, uint32_t streamer_address,
-            std::string& error);
+            uint32_t generic_button_bit, std::string& error);
   void close() noexcept { link_.close(); }
   devio::Endpoint local() const noexcept { return link_.local(); }
 
@@ -88,6 +89,7 @@ class StreamerLink {
   char note_[160] = {};
   std::atomic<bool> note_ready_{false};
   uint32_t taken_cp_ = 0;
+  uint32_t generic_button_bit_ = 0;
 };
 
 }  // namespace vfix::dvrk

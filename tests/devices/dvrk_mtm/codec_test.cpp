@@ -77,7 +77,11 @@ TEST(StreamerJson, ParsesTwistBothShapesStateAndButtons) {
   ASSERT_TRUE(parse_streamer_datagram(R"({"coag":null})", m, e));
   EXPECT_EQ(m.buttons[0].bit, static_cast<uint32_t>(VFIX_BUTTON_COAG));
   ASSERT_TRUE(parse_streamer_datagram(R"({"Button":{"Type":"RELEASED"}})", m, e));
-  EXPECT_EQ(m.button_count, 0u);  // unmapped
+  ASSERT_EQ(m.button_count, 1u);  // the dVRK's generic name: the plugin maps it
+  EXPECT_TRUE(m.buttons[0].generic);
+  EXPECT_EQ(m.buttons[0].event, ButtonEvent::kReleased);
+  ASSERT_TRUE(parse_streamer_datagram(R"({"Headlights":{"Type":"RELEASED"}})", m, e));
+  EXPECT_EQ(m.button_count, 0u);
   EXPECT_EQ(m.unknown_keys, 1u);
 }
 

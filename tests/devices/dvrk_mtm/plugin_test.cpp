@@ -219,5 +219,25 @@ TEST(DvrkMtm, PedalsAndButtonsMapToVfixBits) {
   ASSERT_TRUE(rig.loop(3.0, [](const vfix_device_state& s) { return s.buttons == VFIX_BUTTON_COAG; }));
 }
 
+TEST(DvrkMtm, TheDvrksGenericButtonEventMapsToTheConfiguredBit) {
+  Rig rig({}, [](simtest::Values& v) { v.set("button_bit", 1.0); });
+  rig.start();
+  rig.emu().press("Button", true);
+  ASSERT_TRUE(rig.loop(3.0, [](const vfix_device_state& s) { return s.buttons == VFIX_BUTTON_COAG; }));
+  rig.emu().press("Button", false);
+  ASSERT_TRUE(rig.loop(3.0, [](const vfix_device_state& s) { return s.buttons == 0u; }));
+}
+
+TEST(DvrkMtm, AnUntypedButtonEventChangesNoBit) {
+  emulate::MtmEmulatorOptions o;
+  o.button_type = false;  // a stock prmEventButton: no JSON of its own
+  Rig rig(o);
+  rig.start();
+  rig.emu().press("Clutch", true);
+  rig.run(0.1);
+  EXPECT_EQ(rig.last().buttons, 0u);
+  EXPECT_EQ(rig.stats().rejected[VFIX_REJECT_MALFORMED], 0u);
+}
+
 }  // namespace
 }  // namespace vfix::mtmtest
