@@ -58,13 +58,16 @@ uint32_t StreamerLink::drain(uint32_t max_datagrams) noexcept {
     const auto r = link_.receive(buffer, n, 1);
     if (r == devio::UdpLink::Received::kNothing) break;
     if (r == devio::UdpLink::Received::kRejected) continue;
-    dest_.store(pack(link_.last_sender()), std::memory_order_release);
-    process(reinterpret_cast<const char*>(buffer), n);
+    // Only the arm's streamer (the one sending measured_cp) takes
+    // commands: a second streamer for the pedals, on the same host, has no
+    // write-commands, and replying to it would lose every servo_ci.
+    if (process(reinterpret_cast<const char*>(buffer), n))
+      dest_.store(pack(link_.last_sender()), std::memory_order_release);
   }
   return taken_cp_;
 }
 
-void StreamerLink::process(const char* data, std::size_t n) noexcept {
+bool StreamerLink::process(const char* data, std::size_t n) noexcept {
   devio::StreamerMessage m;
   devio::ParseError e;
   if (!devio::parse_streamer_datagram(std::string_view(data, n), m, e)) {
@@ -72,7 +75,7 @@ void StreamerLink::process(const char* data, std::size_t n) noexcept {
     link_.counters().received.fetch_sub(1, std::memory_order_relaxed);
     link_.counters().count(e.reason);
     note_reject(e);
-    return;
+    return false;
   }
   if (m.has_cp && m.cp.valid) {
     std::memcpy(state_.R, m.cp.R, sizeof state_.R);
@@ -97,6 +100,7 @@ void StreamerLink::process(const char* data, std::size_t n) noexcept {
     if (bm.event == devio::ButtonEvent::kReleased) state_.buttons &= ~bit;
     // CLICKED, DOUBLE_CLICKED, UNDEFINED and no Type change no level.
   }
+  return m.has_cp;
 }
 
 void StreamerLink::note_reject(const devio::ParseError& e) noexcept {

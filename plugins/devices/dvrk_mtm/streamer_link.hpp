@@ -5,7 +5,8 @@
 //
 // Threads. The haptic thread (read/write), the main thread (configure,
 // activate, deactivate, destroy) and the plugin's no-write watchdog all use
-// the link:
+// the link (replies go to the sender of the last measured_cp: the arm's
+// streamer, not one forwarding pedals from the same host):
 //  - receiving and the state it updates belong to whoever holds the
 //    receive token (an atomic); the haptic thread only ever tries to take
 //    it and, when the main thread holds it, reports its last state instead
@@ -75,7 +76,8 @@ class StreamerLink {
   bool take_new_reject_note(char* out, std::size_t size) noexcept;
 
  private:
-  void process(const char* data, std::size_t n) noexcept;
+  // True when the datagram carried a measured_cp (its sender is the arm's).
+  bool process(const char* data, std::size_t n) noexcept;
   void note_reject(const devio::ParseError& e) noexcept;
 
   devio::UdpLink link_;

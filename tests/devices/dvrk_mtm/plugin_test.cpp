@@ -228,6 +228,34 @@ TEST(DvrkMtm, TheDvrksGenericButtonEventMapsToTheConfiguredBit) {
   ASSERT_TRUE(rig.loop(3.0, [](const vfix_device_state& s) { return s.buttons == 0u; }));
 }
 
+TEST(DvrkMtm, APedalStreamerOnTheSameHostDoesNotTakeTheCommands) {
+  Rig rig({}, [](simtest::Values& v) { v.set("button_bit", 0.0); });
+  rig.start();
+  // A second streamer (the console's clutch) sends from its own port.
+  devio::UdpLink pedals;
+  std::string error;
+  ASSERT_TRUE(pedals.open(devio::Endpoint{0x7f000001u, 0}, false, error)) << error;
+  char buf[256];
+  const std::size_t n = devio::write_button("Button", devio::ButtonEvent::kPressed, 1.0, true,
+                                            std::span<char>(buf, sizeof buf));
+  ASSERT_TRUE(pedals.send_to(devio::Endpoint{0x7f000001u, rig.port()}, std::as_bytes(std::span<const char>(buf, n))));
+  ASSERT_TRUE(rig.loop(3.0, [](const vfix_device_state& s) { return s.buttons == VFIX_BUTTON_CLUTCH; }));
+  // The element still reaches the arm's streamer, however often the
+  // pedal streamer speaks; nothing goes to the pedal streamer.
+  const vfix_vf_element el = spring_at(rig.emu().position(), 120);
+  rig.run(0.2, [&](const vfix_device_state&) {
+    pedals.send_to(devio::Endpoint{0x7f000001u, rig.port()}, std::as_bytes(std::span<const char>(buf, n)));
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+    return servo_ci({el}, Vec3::Zero());
+  });
+  EXPECT_TRUE(rig.emu().impedance() == devio::impedance_from_element(el));
+  std::size_t got = 0;
+  std::byte in[1100];
+  int to_pedals = 0;
+  while (pedals.receive(in, got) == devio::UdpLink::Received::kDatagram) ++to_pedals;
+  EXPECT_EQ(to_pedals, 0);
+}
+
 TEST(DvrkMtm, AnUntypedButtonEventChangesNoBit) {
   emulate::MtmEmulatorOptions o;
   o.button_type = false;  // a stock prmEventButton: no JSON of its own
