@@ -10,7 +10,7 @@ void ParseError::set(Reject r, const char* why, std::string_view name) noexcept 
   reason = r;
   what = why;
   const std::size_t n = name.size() < sizeof field - 1 ? name.size() : sizeof field - 1;
-  std::memcpy(field, name.data(), n);
+  if (n > 0) std::memcpy(field, name.data(), n);
   field[n] = '\0';
 }
 

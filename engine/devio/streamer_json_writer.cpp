@@ -20,7 +20,7 @@ class Out {
       ok_ = false;
       return;
     }
-    std::memcpy(p_ + n_, s.data(), s.size());
+    if (!s.empty()) std::memcpy(p_ + n_, s.data(), s.size());
     n_ += s.size();
   }
   // A JSON string; the names written here are plain, but escape anyway.

@@ -175,7 +175,10 @@ class DvrkMtm final : public sdk::Device {
   vfix_rw_status write(double t, const vfix_device_command& cmd) override {
     last_write_ns_.store(steady_ns(), std::memory_order_release);
     writes_seen_.store(true, std::memory_order_release);
-    if (cmd.struct_size < offsetof(vfix_device_command, ci) + sizeof(vfix_device_command::ci)) {
+    // An older host's command stops before ci[]: it may still send forces.
+    constexpr std::size_t kForceEnd = offsetof(vfix_device_command, f_T_W) + sizeof(vfix_device_command::f_T_W);
+    constexpr std::size_t kCiEnd = offsetof(vfix_device_command, ci) + sizeof(vfix_device_command::ci);
+    if (cmd.struct_size < kForceEnd || (cmd.mode == VFIX_CMD_SERVO_CI && cmd.struct_size < kCiEnd)) {
       send_choice(t, zero_choice(), true);
       return VFIX_RW_ERROR;
     }

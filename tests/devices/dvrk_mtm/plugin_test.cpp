@@ -131,6 +131,19 @@ TEST(DvrkMtm, TwoElementsAndSaturationFallBackToTheBiasStream) {
   EXPECT_LE(rig.emu().max_applied_force(), 5.0 + 1e-9);
 }
 
+TEST(DvrkMtm, AnOlderHostsShortCommandStillStreamsForcesButNoElements) {
+  Rig rig;
+  rig.start();
+  vfix_device_command cf = simtest::servo_cf(Vec3(0, 0, 2));
+  cf.struct_size = offsetof(vfix_device_command, ci_count);  // before ABI 1.4's servo_ci fields
+  ASSERT_TRUE(rig.until_impedance(devio::constant_force(Vec3(0, 0, 2)), 3.0,
+                                  [&](const vfix_device_state&) { return cf; }));
+  vfix_device_command ci = servo_ci({spring_at(Vec3::Zero(), 100)}, Vec3::Zero());
+  ci.struct_size = offsetof(vfix_device_command, ci);
+  EXPECT_EQ(rig.dev().write(rig.now(), ci), VFIX_RW_ERROR);
+  EXPECT_TRUE(rig.until_impedance(devio::zero_impedance(), 3.0));
+}
+
 TEST(DvrkMtm, ServoCfStreamsTheSaturatedForce) {
   Rig rig;
   rig.start();
