@@ -7,7 +7,7 @@ set(_mtm_defs VFIX_DVRK_MTM_SO="$<TARGET_FILE:dvrk_mtm>")
 vfix_add_test(vfix_dvrk_mtm_codec_tests SOURCES codec_test.cpp impedance_test.cpp
   LIBRARIES vfix_devio LABELS devices)
 
-vfix_add_test(vfix_dvrk_mtm_plugin_tests SOURCES plugin_test.cpp faults_test.cpp
+vfix_add_test(vfix_dvrk_mtm_plugin_tests SOURCES plugin_test.cpp faults_test.cpp emulator_test.cpp
   LIBRARIES vfix_emulate vfix_sim_test_harness LABELS devices)
 target_compile_definitions(vfix_dvrk_mtm_plugin_tests PRIVATE ${_mtm_defs})
 add_dependencies(vfix_dvrk_mtm_plugin_tests dvrk_mtm)
