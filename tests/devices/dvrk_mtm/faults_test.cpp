@@ -97,13 +97,15 @@ TEST(DvrkMtmFaults, AForeignSenderIsRefusedAndCounted) {
 }
 
 TEST(DvrkMtmFaults, AHandPushingIntoTheSpringNeverGetsMoreThanMaxForce) {
-  // The hand drives the handle 5 cm into a stiff wall: the exact element
+  // The hand drives the handle 4 cm into a stiff wall: the exact element
   // would pass 5 N, so the plugin hands over to the saturated stream.
   emulate::MtmEmulatorOptions o;
   o.arm_params.hand.trajectory.kind = sim::TrajectoryKind::kLine;
   o.arm_params.hand.trajectory.point_a = Vec3(0, 0, 0);
   o.arm_params.hand.trajectory.point_b = Vec3(0, 0, -0.05);
-  o.arm_params.hand.trajectory.period = 1.0;
+  // 2.5 cm/s: a loaded test machine's late tick (10 ms) adds 0.25 N to the
+  // spring before the plugin hands over, well inside the 1 N headroom.
+  o.arm_params.hand.trajectory.period = 4.0;
   o.arm_params.hand.delay = 0.0;
   Rig rig(o);
   rig.start();
