@@ -215,6 +215,7 @@ class DvrkMtm final : public sdk::Device {
     link_.counters().store(out);
     out.silent_trips = silent_trips_.load(std::memory_order_relaxed);
     out.fallbacks = fallbacks_.load(std::memory_order_relaxed);
+    out.last_force = last_force_.load(std::memory_order_relaxed);
     return true;
   }
 
@@ -302,6 +303,8 @@ class DvrkMtm final : public sdk::Device {
     if (!ok) return;  // counted by the link; retried next tick
     sent_ = n > 0 ? c.ci : devio::zero_impedance();
     sent_kind_ = n > 0 ? c.kind : devio::CiKind::kZero;
+    last_force_.store(sent_kind_ == devio::CiKind::kZero ? 0.0 : c.predicted,
+                      std::memory_order_relaxed);
     sent_epoch_ = epoch;
     have_sent_ = true;
     t_sent_ = t;
@@ -315,7 +318,7 @@ class DvrkMtm final : public sdk::Device {
     if (quiet && !silent_) {
       silent_ = true;
       silent_trips_.fetch_add(1, std::memory_order_relaxed);
-      link_.send_zero();
+      if (link_.send_zero()) last_force_.store(0.0, std::memory_order_relaxed);
       epoch_.fetch_add(1, std::memory_order_acq_rel);
       sdk::log(host(), VFIX_LOG_WARN, "dvrk_mtm: the streamer is silent past the watchdog: zero force sent");
     } else if (!quiet && silent_) {
@@ -348,7 +351,7 @@ class DvrkMtm final : public sdk::Device {
       if (zeroed) continue;
       zeroed = true;
       epoch_.fetch_add(1, std::memory_order_acq_rel);
-      link_.send_zero();
+      if (link_.send_zero()) last_force_.store(0.0, std::memory_order_relaxed);
       silent_trips_.fetch_add(1, std::memory_order_relaxed);
       sdk::log(host(), VFIX_LOG_WARN, "dvrk_mtm: no command from the engine past the watchdog: zero force sent");
     }
@@ -361,7 +364,9 @@ class DvrkMtm final : public sdk::Device {
 
   void send_zero_repeated() noexcept {
     const int n = static_cast<int>(params().number(kZeroRepeats));
-    for (int i = 0; i < n; ++i) link_.send_zero();
+    bool sent = false;
+    for (int i = 0; i < n; ++i) sent = link_.send_zero() || sent;
+    if (sent) last_force_.store(0.0, std::memory_order_relaxed);
   }
 
   void log_rejects() noexcept {
@@ -406,6 +411,9 @@ class DvrkMtm final : public sdk::Device {
   std::atomic<uint32_t> epoch_{0};  // bumped by whoever zeroes the arm
   std::atomic<uint64_t> silent_trips_{0};
   std::atomic<uint64_t> fallbacks_{0};
+  // N, what the arm was last told to apply (at the pose it was sent at):
+  // link_stats' last_force, which the conformance suite holds to zero.
+  std::atomic<double> last_force_{0.0};
   std::thread watchdog_thread_;
   // Haptic-thread state.
   dvrk_state_copy last_{};
