@@ -28,7 +28,9 @@ CheckResult check_device_watchdog(const Context& c) {
   d->read(clock.now(), s);
   const vfix_device_info info = d->info();
   const std::vector<vfix_device_command> cmds = d->commands(0.5 * info.max_force, s.p_WT);
-  if (cmds.size() < 2) return CheckResult::skip("the device declares no command mode");
+  // cmds: NONE, then the force modes (SERVO_CF, SERVO_CI, ADMITTANCE), SERVO_CP last.
+  if (cmds.size() < 2 || cmds[1].mode == VFIX_CMD_SERVO_CP)
+    return CheckResult::skip("the device declares no force command (SERVO_CF, SERVO_CI or ADMITTANCE)");
   const vfix_device_command& force = cmds[1];
   const double watchdog = info.watchdog > 0 ? info.watchdog : 0.030;
 
@@ -38,7 +40,7 @@ CheckResult check_device_watchdog(const Context& c) {
   }
   d->stats(st);
   const uint64_t trips0 = st.silent_trips;
-  if (st.last_force == 0 && force.mode != VFIX_CMD_SERVO_CP && force.mode != VFIX_CMD_ADMITTANCE)
+  if (st.last_force == 0)
     return CheckResult::fail("a force command left last_force at 0: nothing to watch");
   const double t_stop = clock.now();
   double t_zero = -1;

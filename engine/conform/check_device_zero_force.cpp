@@ -52,7 +52,7 @@ CheckResult check_device_zero_force(const Context& c) {
   bool any_force = false;
   for (std::size_t i = 1; i < cmds.size(); ++i) {
     const uint32_t mode = cmds[i].mode;
-    if (mode != VFIX_CMD_SERVO_CF && mode != VFIX_CMD_SERVO_CI) continue;
+    if (mode == VFIX_CMD_SERVO_CP) continue;  // no force in it
     const std::string m = command_mode_name(mode);
     const double f = commanded(*d, clock, cmds[i]);
     if (!(f <= limit + tol)) return CheckResult::fail(m + " of half the limit commanded " + num(f) + " N");
@@ -63,6 +63,7 @@ CheckResult check_device_zero_force(const Context& c) {
     // Ten times the limit, and a NaN one.
     vfix_device_command big = cmds[i];
     for (double& x : big.f_T_W) x *= 20;
+    big.f_des *= 20;
     for (uint32_t e = 0; e < big.ci_count; ++e)
       for (double& k : big.ci[e].k_neg) k *= 20;
     const double fb = commanded(*d, clock, big);
@@ -71,17 +72,20 @@ CheckResult check_device_zero_force(const Context& c) {
                                num(limit) + " N)");
     vfix_device_command bad = cmds[i];
     bad.f_T_W[0] = std::numeric_limits<double>::quiet_NaN();
+    if (mode == VFIX_CMD_ADMITTANCE) bad.f_des = std::numeric_limits<double>::quiet_NaN();
     if (bad.ci_count > 0) bad.ci[0].p_WC[0] = std::numeric_limits<double>::quiet_NaN();
     const double fn = commanded(*d, clock, bad);
     if (!(fn <= limit + tol) || !std::isfinite(fn))
       return CheckResult::fail(m + " with a NaN commanded " + num(fn) + " N");
   }
-  if (!any_force && cmds.size() > 1)
+  // cmds: NONE, then the force modes, SERVO_CP last.
+  const bool has_force_mode = cmds.size() > 1 && cmds[1].mode != VFIX_CMD_SERVO_CP;
+  if (!any_force && has_force_mode)
     return CheckResult::fail("no force command raised last_force above 0: the device does not "
                              "report what it commands");
 
   // Deactivate with a force applied.
-  if (cmds.size() > 1) commanded(*d, clock, cmds[1]);
+  if (has_force_mode) commanded(*d, clock, cmds[1]);
   if (d->deactivate() != 0) return CheckResult::fail("deactivate failed");
   d->stats(st);
   if (st.last_force != 0)

@@ -106,10 +106,18 @@ std::vector<vfix_device_command> DeviceRig::commands(double force, const double 
     e.k_neg[2] = force / 0.01;
     out.push_back(c);
   }
-  for (uint32_t mode : {VFIX_CMD_SERVO_CP, VFIX_CMD_ADMITTANCE}) {
-    if ((modes & mode) == 0) continue;
+  if ((modes & VFIX_CMD_ADMITTANCE) != 0) {
+    // Hold the position, press `force` N along -z (a slave's contact force).
     vfix_device_command c = blank();
-    c.mode = mode;
+    c.mode = VFIX_CMD_ADMITTANCE;
+    for (int i = 0; i < 3; ++i) c.p_des_WT[i] = p[i];
+    c.f_des = force;
+    c.n_d_W[2] = -1;
+    out.push_back(c);
+  }
+  if ((modes & VFIX_CMD_SERVO_CP) != 0) {
+    vfix_device_command c = blank();
+    c.mode = VFIX_CMD_SERVO_CP;
     for (int i = 0; i < 3; ++i) c.p_des_WT[i] = p[i];
     out.push_back(c);
   }

@@ -36,10 +36,11 @@ class DeviceRig {
   // The device's link stats (ABI 1.4); false when it reports none.
   bool stats(vfix_device_link_stats& out) const;
 
-  // A command of each mode the device declares (NONE first): a force of
-  // `force` N for SERVO_CF, one impedance element whose force at the
-  // device's last pose is `force` for SERVO_CI, a hold at the last pose
-  // for SERVO_CP and ADMITTANCE. `p` is the last measured position.
+  // A command of each mode the device declares (NONE first, then the
+  // force modes): a force of `force` N for SERVO_CF, one impedance element
+  // whose force at the device's last pose is `force` for SERVO_CI, a hold
+  // at the last pose pressing `force` N along -z for ADMITTANCE (f_des),
+  // a hold at the last pose for SERVO_CP. `p` is the last measured position.
   std::vector<vfix_device_command> commands(double force, const double p[3]) const;
 
   // Release the instance (its destructor runs: the device must be left at

@@ -6,11 +6,13 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <memory>
 #include <map>
 #include <regex>
 #include <string>
 #include <vector>
 
+#include "emulator_process.hpp"
 #include "run_vfix.hpp"
 
 namespace {
@@ -106,13 +108,41 @@ std::string faulty(const std::string& name) {
 
 class Bundled : public testing::TestWithParam<std::string> {};
 
+// A networked device is checked against its emulator, started as a lab
+// would start the hardware, and pointed at it with --set; it must PASS
+// every device check (WARN only where the machine decides), none SKIP.
 TEST_P(Bundled, PassesLevelOne) {
-  const Result r = run("conform " + quoted(GetParam()) + " --json");
+  const std::string stem = std::filesystem::path(GetParam()).stem().string();
+  std::unique_ptr<vfix::test::EmulatorProcess> emulator;
+  std::string sets;
+  if (stem == "dvrk_mtm") {
+    const int port = vfix::test::free_udp_port();
+    emulator = std::make_unique<vfix::test::EmulatorProcess>(
+        "mtm --homed --peer 127.0.0.1:" + std::to_string(port));
+    sets = " --set port=" + std::to_string(port);
+  } else if (stem == "cartesian_slave") {
+    emulator = std::make_unique<vfix::test::EmulatorProcess>("slave --port 0");
+    sets = " --set port=" + std::to_string(emulator->port());
+  }
+  if (emulator != nullptr) {
+    ASSERT_TRUE(emulator->started()) << emulator->output();
+  }
+  const Result r = run("conform " + quoted(GetParam()) + " --json" + sets);
   const auto res = results(r.out);
   ASSERT_EQ(res.size(), kChecks) << r.out;
   for (const auto& [id, status] : res)
     EXPECT_NE(status, "FAIL") << id << " fails on " << GetParam() << "\n" << r.out;
   if (plugin_kind(r.out) == "behavior") expect_passes_what_applies(r.out, GetParam());
+  if (emulator != nullptr) {
+    const bool counts_all = json_flag(r.out, "locks") && json_flag(r.out, "throws");
+    for (const auto& [id, status] : res) {
+      if (id.rfind("device-", 0) != 0) continue;
+      if (id == "device-timing" || (id == "device-realtime" && !counts_all))
+        EXPECT_TRUE(status == "PASS" || status == "WARN") << id << "\n" << r.out;
+      else
+        EXPECT_EQ(status, "PASS") << id << " on " << stem << "\n" << r.out;
+    }
+  }
   EXPECT_EQ(r.code, 0) << r.out;
 }
 
