@@ -41,8 +41,11 @@ bool parse_address(std::string_view text, uint32_t& address, std::string& error)
       return true;
     }
   }
-  error = "'" + std::string(text) +
-          "' is not an IPv4 address (dotted quad such as 127.0.0.1, or localhost)";
+  // Appended, not "'" + std::string(text): GCC 12's -Wrestrict misfires on
+  // that (a false positive, once unity builds merge this file with others).
+  error.assign(1, '\'');
+  error.append(text);
+  error.append("' is not an IPv4 address (dotted quad such as 127.0.0.1, or localhost)");
   return false;
 }
 

@@ -1,0 +1,2 @@
+vfix_add_plugin(cartesian_slave SOURCES cartesian_slave.cpp LIBRARIES vfix_devio)
+set_property(GLOBAL APPEND PROPERTY VFIX_BUNDLED_PLUGINS cartesian_slave)

@@ -1,0 +1,374 @@
+// cartesian_slave: the paper's Cartesian slave (an XYZ admittance-controlled
+// stage with a force sensor, the slave of Fig. 3) on a Simulink Real-Time
+// target, over UDP: one fixed-size float64 command packet per write() (the
+// MLC inputs x_des, v_des, f_des, n_d, admittance gain, mode) and state
+// packets at the model's rate (position, velocity, the measured force, a
+// status word). Wire format: engine/devio/slave_packet.hpp and
+// docs/devices-cartesian-slave.md.
+//
+// Safety, in this order of defence:
+//  - anything refused (a non-finite or out-of-workspace command, a mode the
+//    slave does not take) is sent as a hold, and write() says VFIX_RW_ERROR;
+//  - no valid state for `watchdog` seconds: the plugin sends hold whatever
+//    it is told (counted in silent_trips), and the state's old t_sample
+//    trips the engine's watchdog;
+//  - deactivate and destroy send `hold_repeats` hold packets (UDP may lose
+//    one);
+//  - the slave itself holds when commands stop for its own watchdog.
+// Incoming datagrams are taken only from the configured peer, of exactly
+// the packet's length, with a good checksum, in sequence, finite and within
+// the declared limits (|force| within sensor_range); every other one is
+// dropped and counted by reason (link_stats).
+//
+// Sequence policy: a state is taken when its sequence is after the newest
+// taken (wrap-aware, RFC 1982), so stale, repeated and reordered packets
+// are dropped. After a silence longer than the watchdog, any sequence is
+// taken: the slave's model may have restarted from 0 (logged).
+#include "devio/slave_packet.hpp"
+#include "devio/udp_link.hpp"
+#include "sim/device_io.hpp"
+
+#include <vfix/sdk.hpp>
+
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstddef>
+#include <string>
+#include <thread>
+
+namespace {
+
+using vfix::Vec3;
+namespace sdk = vfix::sdk;
+namespace devio = vfix::devio;
+namespace wire = vfix::devio::slave;
+
+constexpr uint32_t kFixed = 0;
+
+class CartesianSlave final : public sdk::Device {
+ public:
+  static constexpr const char* kName = "cartesian_slave";
+  static constexpr const char* kVersion = "1.0.0";
+  static constexpr const char* kDescription =
+      "A Cartesian admittance slave on a Simulink Real-Time target, over UDP float64 packets.";
+  static constexpr auto kParams = sdk::schema(
+      sdk::text("host", "127.0.0.1", "IPv4 address of the slave's target (the peer)."),
+      sdk::integer("port", 25000, 1, 65535, "UDP port the slave's model receives commands on."),
+      sdk::integer("slave_send_port", -1, -1, 65535,
+                   "Port the slave sends its state from: -1 the same as port, 0 any port of host."),
+      sdk::text("local_host", "127.0.0.1",
+                "Address to bind; a non-loopback one opens the link to that network."),
+      sdk::integer("local_port", 0, 0, 65535,
+                   "Port to bind (the slave's model sends its state there); 0 an ephemeral one."),
+      // The dVRK's PC-FPGA watchdog, the design card's default.
+      sdk::real("watchdog", "s", 0.030, 0.001, 1.0, "Silence after which the slave is held.",
+                kFixed),
+      sdk::real("max_force", "N", 20, 0.01, 200,
+                "Declared force limit: an admittance f_des beyond it is refused.", kFixed),
+      // A Nano17's calibrated range is 12 to 70 N depending on axis and
+      // calibration: a reading beyond the sensor's range is not a reading.
+      sdk::real("sensor_range", "N", 50, 0.1, 1000,
+                "A state whose force exceeds this on any axis is refused.", kFixed),
+      sdk::vec3("workspace_min", "m", -0.5, -0.5, -0.5, -10, 10,
+                "Lower corner of the box x_des must lie in."),
+      sdk::vec3("workspace_max", "m", 0.5, 0.5, 0.5, -10, 10,
+                "Upper corner of the box x_des must lie in."),
+      sdk::real("max_speed", "m/s", 0.1, 0.001, 10, "Bound on the feed-forward velocity v_des."),
+      sdk::real("connect_timeout", "s", 1.0, 0, 10,
+                "configure() waits this long for a first state packet; 0 does not wait.", kFixed),
+      sdk::integer("hold_repeats", 3, 1, 20, "Hold packets sent on deactivate and destroy."),
+      sdk::integer("max_datagrams_per_read", 64, 1, 1024,
+                   "Bound on the datagrams one read() drains."));
+  static constexpr uint32_t kHost = sdk::index_of(kParams, "host");
+  static constexpr uint32_t kPort = sdk::index_of(kParams, "port");
+  static constexpr uint32_t kSlaveSendPort = sdk::index_of(kParams, "slave_send_port");
+  static constexpr uint32_t kLocalHost = sdk::index_of(kParams, "local_host");
+  static constexpr uint32_t kLocalPort = sdk::index_of(kParams, "local_port");
+  static constexpr uint32_t kWatchdog = sdk::index_of(kParams, "watchdog");
+  static constexpr uint32_t kMaxForce = sdk::index_of(kParams, "max_force");
+  static constexpr uint32_t kSensorRange = sdk::index_of(kParams, "sensor_range");
+  static constexpr uint32_t kWorkspaceMin = sdk::index_of(kParams, "workspace_min");
+  static constexpr uint32_t kWorkspaceMax = sdk::index_of(kParams, "workspace_max");
+  static constexpr uint32_t kMaxSpeed = sdk::index_of(kParams, "max_speed");
+  static constexpr uint32_t kConnectTimeout = sdk::index_of(kParams, "connect_timeout");
+  static constexpr uint32_t kHoldRepeats = sdk::index_of(kParams, "hold_repeats");
+  static constexpr uint32_t kMaxDatagrams = sdk::index_of(kParams, "max_datagrams_per_read");
+
+  explicit CartesianSlave(const sdk::Context& ctx) : Device(ctx) {
+    const Vec3 lo = params().vector(kWorkspaceMin), hi = params().vector(kWorkspaceMax);
+    if (!(lo.array() < hi.array()).all())
+      throw sdk::Error("cartesian_slave: workspace_min must be below workspace_max on every axis");
+  }
+
+  ~CartesianSlave() override {
+    if (link_.is_open()) send_holds();
+  }
+
+  void configure() override {
+    std::string error;
+    uint32_t peer_address = 0, local_address = 0;
+    if (!devio::parse_address(params().string(kHost), peer_address, error))
+      throw sdk::Error("cartesian_slave: parameter 'host': " + error);
+    if (!devio::parse_address(params().string(kLocalHost), local_address, error))
+      throw sdk::Error("cartesian_slave: parameter 'local_host': " + error);
+    const devio::Endpoint local{local_address, port_param(kLocalPort)};
+    command_to_ = devio::Endpoint{peer_address, port_param(kPort)};
+    if (!command_to_.is_loopback() && local.is_loopback())
+      throw sdk::Error("cartesian_slave: host " + params().string(kHost) +
+                       " is not on loopback but local_host is: set local_host to this "
+                       "machine's address on the slave's network (or 0.0.0.0)");
+    // The script named a network address to bind: only then listen beyond loopback.
+    if (!link_.open(local, /*allow_network=*/!local.is_loopback(), error))
+      throw sdk::Error("cartesian_slave: local_host/local_port: " + error);
+    const int send_port = static_cast<int>(params().number(kSlaveSendPort));
+    const uint16_t from_port = send_port < 0 ? command_to_.port : static_cast<uint16_t>(send_port);
+    link_.set_peer(devio::Endpoint{peer_address, from_port});
+
+    // Our first hold tells the slave (or its emulator) where we are; wait
+    // for its answer so that a wrong address is reported here, not as a
+    // silent slave later.
+    const double timeout = params().number(kConnectTimeout);
+    using clock = std::chrono::steady_clock;
+    const auto deadline = clock::now() + std::chrono::duration<double>(timeout);
+    auto next_hold = clock::now();
+    do {
+      if (clock::now() >= next_hold) {
+        send_command(hold_packet(0.0));
+        next_hold += std::chrono::milliseconds(10);
+      }
+      if (drain()) {
+        pending_first_ = true;
+        return;
+      }
+      if (timeout > 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    } while (timeout > 0 && clock::now() < deadline);
+    if (timeout <= 0) return;
+    const devio::LinkCounters& c = link_.counters();
+    std::string why = "cartesian_slave: no valid state packet from " +
+                      devio::to_string(link_.peer()) + " within " + std::to_string(timeout) +
+                      " s (is the slave's model running and sending to " +
+                      devio::to_string(link_.local()) + "?)";
+    for (std::size_t i = 0; i < static_cast<std::size_t>(devio::Reject::kCount); ++i) {
+      const uint64_t n = c.rejected[i].load(std::memory_order_relaxed);
+      if (n > 0)
+        why += "; " + std::to_string(n) + " datagram(s) refused: " +
+               devio::reject_name(static_cast<devio::Reject>(i));
+    }
+    link_.close();
+    throw sdk::Error(why);
+  }
+
+  void activate() override { epoch_.fetch_add(1, std::memory_order_acq_rel); }
+  void deactivate() override {
+    send_holds();
+    epoch_.fetch_add(1, std::memory_order_acq_rel);
+  }
+
+  vfix_rw_status read(double t, vfix_device_state& out) override {
+    if (!std::isfinite(t)) return VFIX_RW_ERROR;
+    if (!clock_started_) {
+      clock_started_ = true;
+      t_last_valid_ = t;
+      t_last_keepalive_ = t;
+      if (pending_first_) t_sample_ = t;
+    }
+    const double watchdog = params().number(kWatchdog);
+    if (drain(t - t_last_valid_ > watchdog)) {
+      t_sample_ = t;
+      t_last_valid_ = t;
+    }
+    const bool quiet = !(t - t_last_valid_ <= watchdog);
+    if (quiet && !silent_) {
+      silent_trips_.fetch_add(1, std::memory_order_relaxed);
+      send_command(hold_packet(t));
+      sdk::log(host(), VFIX_LOG_WARN, "cartesian_slave: no valid state within the watchdog: holding");
+    }
+    silent_ = quiet;
+    // Inactive, nothing commands the slave: a hold now and then keeps it
+    // holding and tells it where to send its state.
+    if (lifecycle() != sdk::Lifecycle::kActive && t - t_last_keepalive_ >= watchdog) {
+      send_command(hold_packet(t));
+      t_last_keepalive_ = t;
+    }
+
+    vfix_device_state s{};
+    s.struct_size = sizeof(s);
+    vfix::store_identity(s.R_WT);  // an XYZ stage does not rotate its tool
+    if (have_state_) {
+      s.valid = VFIX_MEASURED_CP | VFIX_MEASURED_CV | VFIX_MEASURED_CF;
+      s.t_sample = t_sample_;
+      for (int k = 0; k < 3; ++k) {
+        s.p_WT[k] = state_.position[k];
+        s.v_WT_W[k] = state_.velocity[k];
+        s.f_T_W[k] = state_.force[k];
+      }
+      const uint32_t st = state_.status;
+      s.operating_state = (st & wire::kStatusFault) != 0     ? VFIX_OPSTATE_FAULT
+                          : (st & wire::kStatusEnabled) != 0 ? VFIX_OPSTATE_ENABLED
+                                                             : VFIX_OPSTATE_DISABLED;
+      s.is_homed = (st & wire::kStatusHomed) != 0 ? 1u : 0u;
+    } else {
+      s.t_sample = kNever;  // nothing yet: the engine's watchdog sees silence
+    }
+    if (!vfix::sim::deliver_state(s, out)) return VFIX_RW_ERROR;
+    return VFIX_RW_OK;
+  }
+
+  vfix_rw_status write(double t, const vfix_device_command& cmd) override {
+    wire::CommandPacket c = hold_packet(t);
+    const vfix_rw_status status = packet_of(cmd, c);
+    if (silent_) c = hold_packet(t);  // nothing to close the loop on: hold
+    if (!std::isfinite(c.t_send)) c.t_send = 0.0;
+    send_command(c);
+    return status;
+  }
+
+  vfix_device_info info() const override {
+    vfix_device_info i{};
+    i.struct_size = sizeof(i);
+    i.role = VFIX_ROLE_SLAVE;
+    i.command_modes = VFIX_CMD_SERVO_CP | VFIX_CMD_ADMITTANCE;
+    i.max_force = params().number(kMaxForce);
+    i.watchdog = params().number(kWatchdog);
+    return i;
+  }
+
+  bool link_stats(vfix_device_link_stats& out) const override {
+    link_.counters().store(out);
+    out.silent_trips = silent_trips_.load(std::memory_order_relaxed);
+    out.fallbacks = 0;
+    return true;
+  }
+
+ private:
+  static constexpr double kNever = -1e9;  // s: the t_sample of no sample
+
+  uint16_t port_param(uint32_t i) const { return static_cast<uint16_t>(params().number(i)); }
+
+  static wire::CommandPacket hold_packet(double t) noexcept {
+    wire::CommandPacket c;
+    c.mode = wire::Mode::kHold;
+    c.t_send = t;
+    return c;
+  }
+
+  // The command as a packet; VFIX_RW_ERROR (and `c` left the hold) for
+  // what the slave must not be sent.
+  vfix_rw_status packet_of(const vfix_device_command& cmd, wire::CommandPacket& c) const noexcept {
+    if (!vfix::sim::command_covers(cmd, offsetof(vfix_device_command, admittance_gain) +
+                                            sizeof(vfix_device_command::admittance_gain)))
+      return VFIX_RW_ERROR;
+    if (cmd.mode == VFIX_CMD_NONE) return VFIX_RW_OK;
+    if (cmd.mode != VFIX_CMD_SERVO_CP && cmd.mode != VFIX_CMD_ADMITTANCE) return VFIX_RW_ERROR;
+    const Vec3 x = vfix::as_vec3(cmd.p_des_WT);
+    const Vec3 v = vfix::as_vec3(cmd.v_des_WT_W);
+    const Vec3 lo = params().vector(kWorkspaceMin), hi = params().vector(kWorkspaceMax);
+    if (!x.allFinite() || !(x.array() >= lo.array()).all() || !(x.array() <= hi.array()).all())
+      return VFIX_RW_ERROR;
+    if (!v.allFinite() || !(v.norm() <= params().number(kMaxSpeed))) return VFIX_RW_ERROR;
+    Vec3 n = Vec3::Zero();
+    if (cmd.mode == VFIX_CMD_ADMITTANCE) {
+      const Vec3 n_raw = vfix::as_vec3(cmd.n_d_W);
+      if (!n_raw.allFinite() || !std::isfinite(cmd.f_des) ||
+          !(std::fabs(cmd.f_des) <= params().number(kMaxForce)) ||
+          !(cmd.admittance_gain >= 0.0 && cmd.admittance_gain <= wire::kMaxAdmittanceGain))
+        return VFIX_RW_ERROR;
+      // The wire wants a unit n_d or zero; a tiny one is no direction.
+      const double norm = n_raw.norm();
+      if (!std::isfinite(norm)) return VFIX_RW_ERROR;
+      if (norm > 1e-9) n = n_raw / norm;
+      c.mode = wire::Mode::kAdmittance;
+      c.f_des = cmd.f_des;
+      c.admittance_gain = cmd.admittance_gain;
+    } else {
+      c.mode = wire::Mode::kServoCp;
+    }
+    for (int k = 0; k < 3; ++k) {
+      c.x_des[k] = x[k];
+      c.v_des[k] = v[k];
+      c.n_d[k] = n[k];
+    }
+    return VFIX_RW_OK;
+  }
+
+  // [haptic-thread, or main while configuring] Encode and send; the
+  // sequence counts every packet sent (atomic: deactivate() on the main
+  // thread may send while read() does).
+  void send_command(wire::CommandPacket c) noexcept {
+    c.sequence = tx_sequence_.fetch_add(1, std::memory_order_relaxed);
+    wire::PacketBytes bytes;
+    wire::encode(c, bytes);
+    link_.send_to(command_to_, bytes);
+  }
+
+  void send_holds() noexcept {
+    const int n = static_cast<int>(params().number(kHoldRepeats));
+    for (int i = 0; i < n; ++i) send_command(hold_packet(0.0));
+  }
+
+  // [haptic-thread] Every pending datagram, at most max_datagrams_per_read;
+  // the newest valid state kept. True when one was. `restart_ok`: after a
+  // silence, the first valid state is taken whatever its sequence.
+  bool drain(bool restart_ok = false) noexcept {
+    const int limit = static_cast<int>(params().number(kMaxDatagrams));
+    const double range = params().number(kSensorRange);
+    bool got = false;
+    std::array<std::byte, wire::kPacketBytes + 1> buf;
+    for (int i = 0; i < limit; ++i) {
+      std::size_t n = 0;
+      const devio::UdpLink::Received r = link_.receive(buf, n, /*keep_spare=*/1);
+      if (r == devio::UdpLink::Received::kNothing) break;
+      if (r == devio::UdpLink::Received::kRejected) continue;
+      wire::StatePacket s;
+      const wire::DecodeResult d = wire::decode(std::span<const std::byte>(buf.data(), n), s);
+      if (!d) {
+        link_.counters().count(d.reason);
+        continue;
+      }
+      if (!(std::fabs(s.force[0]) <= range && std::fabs(s.force[1]) <= range &&
+            std::fabs(s.force[2]) <= range)) {
+        link_.counters().count(devio::Reject::kValue);
+        continue;
+      }
+      if (have_sequence_ && !wire::sequence_after(s.sequence, newest_sequence_)) {
+        if (!restart_ok) {
+          link_.counters().count(devio::Reject::kSequence);
+          continue;
+        }
+        sdk::log(host(), VFIX_LOG_WARN,
+                 "cartesian_slave: state sequence restarted after a silence (slave restarted?)");
+      }
+      restart_ok = false;
+      state_ = s;
+      newest_sequence_ = s.sequence;
+      have_sequence_ = true;
+      have_state_ = true;
+      got = true;
+    }
+    return got;
+  }
+
+  devio::UdpLink link_;
+  devio::Endpoint command_to_{};
+  std::atomic<uint32_t> tx_sequence_{0};
+  std::atomic<uint64_t> silent_trips_{0};
+  std::atomic<uint32_t> epoch_{0};
+
+  // Haptic-thread state (configure() writes it before the loop runs).
+  wire::StatePacket state_{};
+  bool have_state_ = false;
+  bool pending_first_ = false;  // configure() received a state before any read
+  bool have_sequence_ = false;
+  uint32_t newest_sequence_ = 0;
+  bool clock_started_ = false;
+  bool silent_ = false;
+  double t_sample_ = kNever;
+  double t_last_valid_ = 0.0;
+  double t_last_keepalive_ = 0.0;
+};
+
+}  // namespace
+
+VFIX_DEVICE_PLUGIN(CartesianSlave)
