@@ -1,13 +1,197 @@
-// vfix emulate slave: being built (issue 8); the emulator lands with its device plugin.
+// vfix emulate slave [--port P] [--bind A] [--peer host:port]
+//                    [--environment FILE] [--units U] [--rate HZ] [--watchdog S]
+//                    [--loss F] [--corrupt F] [--silent-after S] [--duration S] [--seed N]
+//
+// A Simulink Real-Time Cartesian slave on loopback (emulate/slave_emulator):
+// the simulator's stage, touching a mesh, behind the cartesian_slave
+// protocol, for running a script against the network device with no
+// hardware. State packets go to whoever sent the last valid command.
+#include <atomic>
+#include <chrono>
+#include <csignal>
 #include <cstdio>
+#include <exception>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
 
+#include "cli/args.hpp"
 #include "cli/commands.hpp"
+#include "core/units.hpp"
+#include "devio/udp_link.hpp"
+#include "emulate/slave_emulator.hpp"
+#include "model/model_library.hpp"
+#include "plugin/host.hpp"
 
 namespace vfix::cli {
 
-int cmd_emulate_slave(int, char**) {
-  std::fprintf(stderr, "vfix emulate slave: not in this build yet\n");
-  return 2;
+// Named, not only anonymous: unity builds merge this file with the other commands.
+namespace emulate_slave_cmd {
+namespace {
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop.store(true); }
+
+constexpr const char* kHelpTail =
+    "\n"
+    "The emulator binds --bind:--port (default 127.0.0.1 and an ephemeral port,\n"
+    "printed on the first line), steps the stage at --rate and sends one state\n"
+    "packet per step to the sender of the last valid command. With --peer only\n"
+    "that address (and port, unless 0) may command it. With no command for\n"
+    "--watchdog seconds it holds, as the real slave's model must.\n"
+    "--environment: a mesh the probe touches (in --units, default mm), e.g.\n"
+    "assets/phantom-deformed.ply; none: free space.\n"
+    "Faults: --loss drops that fraction of packets each way, --corrupt flips a\n"
+    "bit in that fraction of state packets, --silent-after stops sending states.\n"
+    "\n"
+    "Exit status: 0 after --duration or on SIGINT/SIGTERM; 1 the socket or the\n"
+    "mesh could not be opened; 2 bad usage.\n";
+
+bool parse_endpoint(const std::string& text, devio::Endpoint& out, std::string& error) {
+  const std::size_t colon = text.rfind(':');
+  if (colon == std::string::npos) {
+    error = "'" + text + "' is not host:port";
+    return false;
+  }
+  if (!devio::parse_address(text.substr(0, colon), out.address, error)) return false;
+  try {
+    std::size_t used = 0;
+    const std::string port = text.substr(colon + 1);
+    const long p = std::stol(port, &used);
+    if (used != port.size() || p < 0 || p > 65535) throw std::out_of_range("port");
+    out.port = static_cast<uint16_t>(p);
+  } catch (const std::exception&) {
+    error = "'" + text + "': the port must be 0 to 65535";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+}  // namespace emulate_slave_cmd
+
+int cmd_emulate_slave(int argc, char** argv) {
+  using namespace emulate_slave_cmd;
+  const std::vector<OptionSpec> specs = {
+      {"port", true, false, "UDP port to listen on (default 0: an ephemeral one)"},
+      {"bind", true, false, "address to bind (default 127.0.0.1)"},
+      {"peer", true, false, "accept commands only from host:port (port 0: any port)"},
+      {"environment", true, false, "mesh the probe touches (default: free space)"},
+      {"units", true, false, "units of the mesh file (default mm)"},
+      {"rate", true, false, "steps and state packets per second, Hz (default 1000)"},
+      {"watchdog", true, false, "hold after this long without a valid command, s (default 0.030)"},
+      {"loss", true, false, "fraction of packets lost each way, 0 to 1 (default 0)"},
+      {"corrupt", true, false, "fraction of state packets with a flipped bit (default 0)"},
+      {"silent-after", true, false, "stop sending state after this many s (default never)"},
+      {"duration", true, false, "stop after this many s (default: until interrupted)"},
+      {"seed", true, false, "seed of the sensor noise (default 1)"},
+      {"help", false, false, "show this help"},
+  };
+  std::string error;
+  auto args = Args::parse(argc, argv, 2, specs, &error);
+  auto fail_usage = [&](const std::string& why) {
+    std::fprintf(stderr, "vfix emulate slave: %s\n", why.c_str());
+    return 2;
+  };
+  if (!args) return fail_usage(error);
+  if (args->flag("help")) {
+    std::printf("%s%s", usage("emulate slave", "[options]", specs).c_str(), kHelpTail);
+    return 0;
+  }
+  if (!args->positional().empty())
+    return fail_usage("unexpected argument '" + args->positional().front() + "'");
+
+  emulate::SlaveEmulatorConfig cfg;
+  auto number = [&](const char* name, double min, double max, double& into) {
+    if (!args->value(name)) return true;
+    const auto v = args->number(name, min, max, &error);
+    if (!v) return false;
+    into = *v;
+    return true;
+  };
+  double port = 0, duration = -1, seed = 1;
+  if (!number("port", 0, 65535, port) || !number("rate", 1, 20000, cfg.rate) ||
+      !number("watchdog", 0.001, 10, cfg.command_watchdog) || !number("loss", 0, 1, cfg.loss) ||
+      !number("corrupt", 0, 1, cfg.corrupt) ||
+      !number("silent-after", 0, 1e9, cfg.silent_after) ||
+      !number("duration", 0, 1e9, duration) || !number("seed", 0, 4294967295.0, seed))
+    return fail_usage(error);
+  if (auto b = args->value("bind")) {
+    if (!devio::parse_address(*b, cfg.local.address, error)) return fail_usage("--bind: " + error);
+    // Naming an address on the command line is what allows the network.
+    cfg.allow_network = !cfg.local.is_loopback();
+  }
+  cfg.local.port = static_cast<uint16_t>(port);
+  cfg.seed = static_cast<uint64_t>(seed);
+  if (auto p = args->value("peer")) {
+    if (!parse_endpoint(*p, cfg.peer, error)) return fail_usage("--peer: " + error);
+    cfg.has_peer = true;
+  }
+
+  // The mesh, offered to the stage's contact the way a scene offers it to sim_slave.
+  model::ModelLibrary models;
+  plugin::Host host;
+  host.set_models(&models);
+  sim::SurfaceContact environment;
+  try {
+    if (auto env = args->value("environment")) {
+      model::SurfaceSource src;
+      src.path = *env;
+      if (auto u = args->value("units")) {
+        const std::optional<units::Unit> unit = units::parse(*u, &error);
+        if (!unit) return fail_usage("--units: " + error);
+        if (unit->dim != units::Dimension{1, 0, 0, 0} || !(unit->scale > 0))
+          return fail_usage("--units: '" + *u + "' is not a length unit (m, cm, mm, ...)");
+        src.metres_per_unit = unit->scale;
+        src.units_name = *u;
+      }
+      if (models.load_surface("environment", src, &error) == nullptr) {
+        std::fprintf(stderr, "vfix emulate slave: %s\n", error.c_str());
+        return 1;
+      }
+      environment = sim::SurfaceContact(sdk::SurfaceModel(host.c_host(), "environment"));
+    }
+    emulate::SlaveEmulator emu(cfg, environment);
+    if (!emu.open(error)) {
+      std::fprintf(stderr, "vfix emulate slave: %s\n", error.c_str());
+      return 1;
+    }
+    std::printf("vfix emulate slave: listening on %s (%g Hz, command watchdog %g s%s)\n",
+                devio::to_string(emu.local()).c_str(), cfg.rate, cfg.command_watchdog,
+                cfg.has_peer ? (", peer " + devio::to_string(cfg.peer)).c_str() : "");
+    std::fflush(stdout);
+    g_stop.store(false);
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    emu.start();
+    const auto t0 = std::chrono::steady_clock::now();
+    while (!g_stop.load()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      if (duration >= 0 &&
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >= duration)
+        break;
+    }
+    emu.stop();
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+    const emulate::SlaveEmulatorCounters c = emu.counters();
+    std::printf("vfix emulate slave: %llu steps, %llu commands applied, %llu states sent, "
+                "%llu watchdog holds",
+                static_cast<unsigned long long>(c.steps),
+                static_cast<unsigned long long>(c.commands_applied),
+                static_cast<unsigned long long>(c.states_sent),
+                static_cast<unsigned long long>(c.watchdog_trips));
+    for (std::size_t i = 0; i < static_cast<std::size_t>(devio::Reject::kCount); ++i)
+      if (c.rejected[i] > 0)
+        std::printf(", %llu refused (%s)", static_cast<unsigned long long>(c.rejected[i]),
+                    devio::reject_name(static_cast<devio::Reject>(i)));
+    std::printf("\n");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "vfix emulate slave: %s\n", e.what());
+    return 1;
+  }
+  return 0;
 }
 
 }  // namespace vfix::cli

@@ -77,11 +77,14 @@ control::SlaveSetpoint SlaveEmulator::setpoint_of(const slave_wire::CommandPacke
   return control::SlaveSetpoint{};  // hold
 }
 
+void SlaveEmulator::start_model() noexcept {
+  if (started_) return;
+  model_.start(config_.initial_position);
+  started_ = true;
+}
+
 void SlaveEmulator::advance_and_send(double tau) noexcept {
-  if (!started_) {
-    model_.start(config_.initial_position);
-    started_ = true;
-  }
+  start_model();
   n_.steps.fetch_add(1, std::memory_order_relaxed);
   model_.advance_to(tau, /*motors_on=*/true, config_.model);
   model_.sample_sensor(config_.model);
@@ -134,7 +137,8 @@ void SlaveEmulator::advance_and_send(double tau) noexcept {
   if (link_.send_to(reply_to_, bytes)) n_.states_sent.fetch_add(1, std::memory_order_relaxed);
 }
 
-void SlaveEmulator::receive_and_command(double tau) noexcept {
+bool SlaveEmulator::receive_and_command(double tau, bool require_command) noexcept {
+  start_model();
   // After a silence longer than the watchdog the sender may have
   // restarted: its first command is taken whatever its sequence.
   bool accept_any = !have_command_ || tau - tau_last_command_ > config_.command_watchdog;
@@ -173,6 +177,8 @@ void SlaveEmulator::receive_and_command(double tau) noexcept {
     std::lock_guard<std::mutex> lock(observed_mutex_);
     observed_command_ = command_;
     observed_has_command_ = true;
+  } else if (require_command) {
+    return false;
   }
 
   const bool hold = !have_command_ || tau - tau_last_command_ > config_.command_watchdog;
@@ -180,6 +186,7 @@ void SlaveEmulator::receive_and_command(double tau) noexcept {
     n_.watchdog_trips.fetch_add(1, std::memory_order_relaxed);
   holding_.store(hold && have_command_, std::memory_order_relaxed);
   model_.command(tau, hold ? control::SlaveSetpoint{} : setpoint_of(command_));
+  return got;
 }
 
 void SlaveEmulator::start() {

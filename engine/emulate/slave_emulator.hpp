@@ -98,7 +98,10 @@ class SlaveEmulator {
   // One step at tau (s since the first step), in two halves for tests that
   // run vfix and the emulator in lock step; step() is both.
   void advance_and_send(double tau) noexcept;
-  void receive_and_command(double tau) noexcept;
+  // With require_command (lock step), a call that finds no new valid
+  // command changes nothing and returns false, so that it can be retried
+  // at the same tau once the datagram is there. True when one was applied.
+  bool receive_and_command(double tau, bool require_command = false) noexcept;
   void step(double tau) noexcept {
     advance_and_send(tau);
     receive_and_command(tau);
@@ -123,6 +126,7 @@ class SlaveEmulator {
   void set_silent(bool silent) noexcept { silent_.store(silent, std::memory_order_relaxed); }
 
  private:
+  void start_model() noexcept;
   static control::SlaveSetpoint setpoint_of(const devio::slave::CommandPacket& c) noexcept;
   bool lose(double fraction) noexcept;
 

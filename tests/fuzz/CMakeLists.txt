@@ -107,3 +107,24 @@ set_target_properties(fuzz_points PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_
 add_test(NAME fuzz_points_corpus
   COMMAND fuzz_points -runs=0 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/points)
 set_tests_properties(fuzz_points_corpus PROPERTIES LABELS fuzz TIMEOUT 300)
+
+# The Cartesian slave's packet decoder (engine/devio/slave_packet.cpp),
+# compiled again with coverage; the g++ replay of the same corpus is
+# tests/devices/cartesian_slave's vfix_slave_packet_corpus_replay.
+#   cmake --build build/fuzz --target fuzz_slave_packet
+#   build/fuzz/tests/fuzz_slave_packet -max_len=256 -max_total_time=60 SCRATCH \
+#         tests/fuzz/corpus/slave_packet
+add_library(vfix_slave_packet_fuzzlib STATIC ${PROJECT_SOURCE_DIR}/engine/devio/slave_packet.cpp)
+target_include_directories(vfix_slave_packet_fuzzlib PUBLIC ${PROJECT_SOURCE_DIR}/engine)
+target_link_libraries(vfix_slave_packet_fuzzlib PUBLIC vfix_sdk)
+target_compile_options(vfix_slave_packet_fuzzlib PRIVATE -fsanitize=fuzzer-no-link ${_fuzz_san})
+
+add_executable(fuzz_slave_packet fuzz_slave_packet.cpp)
+target_link_libraries(fuzz_slave_packet PRIVATE vfix_slave_packet_fuzzlib)
+target_compile_options(fuzz_slave_packet PRIVATE -fsanitize=fuzzer ${_fuzz_san})
+target_link_options(fuzz_slave_packet PRIVATE -fsanitize=fuzzer ${_fuzz_san})
+set_target_properties(fuzz_slave_packet PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+
+add_test(NAME fuzz_slave_packet_corpus
+  COMMAND fuzz_slave_packet -runs=0 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/slave_packet)
+set_tests_properties(fuzz_slave_packet_corpus PROPERTIES LABELS fuzz TIMEOUT 300)

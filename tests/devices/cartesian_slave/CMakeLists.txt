@@ -1,0 +1,40 @@
+# tests: the Cartesian slave (its wire codec, the plugin through its .so,
+# the emulator, every fault of issue 8, the no-allocation rule, and the
+# same behaviour as sim_slave). The plugin harness and the slab/phantom
+# scene come from tests/sim.
+set(_cs_defs VFIX_CARTESIAN_SLAVE_SO="$<TARGET_FILE:cartesian_slave>")
+
+vfix_add_test(vfix_slave_packet_tests SOURCES slave_packet_test.cpp LIBRARIES vfix_devio
+  LABELS unit)
+target_compile_definitions(vfix_slave_packet_tests PRIVATE
+  VFIX_SLAVE_CORPUS_DIR="${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/slave_packet")
+
+vfix_add_test(vfix_cartesian_slave_tests
+  SOURCES slave_rig.cpp plugin_link_test.cpp emulator_test.cpp equivalence_test.cpp
+  LIBRARIES vfix_sim_test_harness vfix_emulate LABELS devices concurrency)
+target_compile_definitions(vfix_cartesian_slave_tests PRIVATE ${_cs_defs})
+add_dependencies(vfix_cartesian_slave_tests cartesian_slave sim_slave)
+
+if(TARGET vfix_rtguard)
+  vfix_add_test(vfix_cartesian_slave_noalloc_tests SOURCES slave_rig.cpp noalloc_test.cpp
+    LIBRARIES vfix_sim_test_harness vfix_devio "$<LINK_LIBRARY:WHOLE_ARCHIVE,vfix_rtguard>"
+    LABELS devices)
+  target_compile_definitions(vfix_cartesian_slave_noalloc_tests PRIVATE ${_cs_defs})
+  set_target_properties(vfix_cartesian_slave_noalloc_tests PROPERTIES ENABLE_EXPORTS ON)
+  add_dependencies(vfix_cartesian_slave_noalloc_tests cartesian_slave)
+endif()
+
+# The fuzz target's checks over its corpus, with a plain main (g++ builds
+# have no libFuzzer): every committed input once.
+set(_fuzz ${PROJECT_SOURCE_DIR}/tests/fuzz)
+add_executable(vfix_slave_packet_corpus_replay ${_fuzz}/fuzz_slave_packet.cpp ${_fuzz}/replay_main.cpp)
+target_link_libraries(vfix_slave_packet_corpus_replay PRIVATE vfix_devio)
+set_target_properties(vfix_slave_packet_corpus_replay PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+add_test(NAME vfix_slave_packet_corpus_replay
+  COMMAND vfix_slave_packet_corpus_replay ${_fuzz}/corpus/slave_packet)
+set_tests_properties(vfix_slave_packet_corpus_replay PROPERTIES LABELS unit TIMEOUT 120)
+
+# Unity builds: the tests share helper names in their anonymous namespaces.
+set_source_files_properties(plugin_link_test.cpp emulator_test.cpp equivalence_test.cpp
+  PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
