@@ -101,7 +101,8 @@ void SlaveEmulator::advance_and_send(double tau) noexcept {
     s.velocity[k] = v[k];
     s.force[k] = f[k];
   }
-  const bool holding = holding_.load(std::memory_order_relaxed);
+  // As receive_and_command will decide at this tau, unless a command comes.
+  const bool holding = have_command_ && tau - tau_last_command_ > config_.command_watchdog;
   s.status = slave_wire::kStatusEnabled | slave_wire::kStatusHomed;
   if (have_command_) s.status |= slave_wire::kStatusCommandValid;
   if (holding || !have_command_) s.status |= slave_wire::kStatusWatchdog;

@@ -53,8 +53,12 @@ TEST(CartesianSlaveRealTime, ReadAndWriteDoNotAllocate) {
   }
   EXPECT_EQ(total.allocations, 0u);
   EXPECT_EQ(total.frees, 0u);
-  if (rt::features().locks) EXPECT_EQ(total.locks, 0u);
-  if (rt::features().throws) EXPECT_EQ(total.throws, 0u);
+  if (rt::features().locks) {
+    EXPECT_EQ(total.locks, 0u);
+  }
+  if (rt::features().throws) {
+    EXPECT_EQ(total.throws, 0u);
+  }
   const vfix_device_link_stats st = link_stats(dev);
   EXPECT_GE(st.silent_trips, 1u);
   EXPECT_GT(st.rejected[VFIX_REJECT_CHECKSUM], 0u);
