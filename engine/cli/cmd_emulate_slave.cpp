@@ -1,5 +1,6 @@
 // vfix emulate slave [--port P] [--bind A] [--peer host:port]
-//                    [--environment FILE] [--units U] [--rate HZ] [--watchdog S]
+//                    [--environment FILE] [--units U] [--initial-position X,Y,Z]
+//                    [--rate HZ] [--watchdog S]
 //                    [--loss F] [--corrupt F] [--silent-after S] [--duration S] [--seed N]
 //
 // A Simulink Real-Time Cartesian slave on loopback (emulate/slave_emulator):
@@ -35,8 +36,9 @@ void on_signal(int) { g_stop.store(true); }
 
 constexpr const char* kHelpTail =
     "\n"
-    "The emulator binds --bind:--port (default 127.0.0.1 and an ephemeral port,\n"
-    "printed on the first line), steps the stage at --rate and sends one state\n"
+    "The emulator binds --bind:--port (default 127.0.0.1:25000, where a script's\n"
+    "cartesian_slave() looks by default; the address is printed on the first\n"
+    "line), steps the stage at --rate and sends one state\n"
     "packet per step to the sender of the last valid command. With --peer only\n"
     "that address (and port, unless 0) may command it. With no command for\n"
     "--watchdog seconds it holds, as the real slave's model must.\n"
@@ -74,11 +76,14 @@ bool parse_endpoint(const std::string& text, devio::Endpoint& out, std::string& 
 int cmd_emulate_slave(int argc, char** argv) {
   using namespace emulate_slave_cmd;
   const std::vector<OptionSpec> specs = {
-      {"port", true, false, "UDP port to listen on (default 0: an ephemeral one)"},
+      {"port", true, false,
+       "UDP port to listen on (default 25000, cartesian_slave's; 0: an ephemeral one)"},
       {"bind", true, false, "address to bind (default 127.0.0.1)"},
       {"peer", true, false, "accept commands only from host:port (port 0: any port)"},
       {"environment", true, false, "mesh the probe touches (default: free space)"},
-      {"units", true, false, "units of the mesh file (default mm)"},
+      {"units", true, false, "length unit of the mesh file and --initial-position (default mm)"},
+      {"initial-position", true, false,
+       "where the probe's centre starts, x,y,z in --units (default 0,0,10 mm, as sim_slave)"},
       {"rate", true, false, "steps and state packets per second, Hz (default 1000)"},
       {"watchdog", true, false, "hold after this long without a valid command, s (default 0.030)"},
       {"loss", true, false, "fraction of packets lost each way, 0 to 1 (default 0)"},
@@ -110,7 +115,7 @@ int cmd_emulate_slave(int argc, char** argv) {
     into = *v;
     return true;
   };
-  double port = 0, duration = -1, seed = 1;
+  double port = 25000, duration = -1, seed = 1;
   if (!number("port", 0, 65535, port) || !number("rate", 1, 20000, cfg.rate) ||
       !number("watchdog", 0.001, 10, cfg.command_watchdog) || !number("loss", 0, 1, cfg.loss) ||
       !number("corrupt", 0, 1, cfg.corrupt) ||
@@ -129,6 +134,25 @@ int cmd_emulate_slave(int argc, char** argv) {
     cfg.has_peer = true;
   }
 
+  double metres_per_unit = 1e-3;
+  std::string units_name = "mm";
+  if (auto u = args->value("units")) {
+    const std::optional<units::Unit> unit = units::parse(*u, &error);
+    if (!unit) return fail_usage("--units: " + error);
+    if (unit->dim != units::Dimension{1, 0, 0, 0} || !(unit->scale > 0))
+      return fail_usage("--units: '" + *u + "' is not a length unit (m, cm, mm, ...)");
+    metres_per_unit = unit->scale;
+    units_name = *u;
+  }
+  if (auto p = args->value("initial-position")) {
+    Vec3 x;
+    int used = 0;
+    if (std::sscanf(p->c_str(), "%lf,%lf,%lf%n", &x[0], &x[1], &x[2], &used) != 3 ||
+        used != static_cast<int>(p->size()) || !x.allFinite())
+      return fail_usage("--initial-position: '" + *p + "' is not x,y,z (three numbers)");
+    cfg.initial_position = x * metres_per_unit;
+  }
+
   // The mesh, offered to the stage's contact the way a scene offers it to sim_slave.
   model::ModelLibrary models;
   plugin::Host host;
@@ -138,14 +162,8 @@ int cmd_emulate_slave(int argc, char** argv) {
     if (auto env = args->value("environment")) {
       model::SurfaceSource src;
       src.path = *env;
-      if (auto u = args->value("units")) {
-        const std::optional<units::Unit> unit = units::parse(*u, &error);
-        if (!unit) return fail_usage("--units: " + error);
-        if (unit->dim != units::Dimension{1, 0, 0, 0} || !(unit->scale > 0))
-          return fail_usage("--units: '" + *u + "' is not a length unit (m, cm, mm, ...)");
-        src.metres_per_unit = unit->scale;
-        src.units_name = *u;
-      }
+      src.metres_per_unit = metres_per_unit;
+      src.units_name = units_name;
       if (models.load_surface("environment", src, &error) == nullptr) {
         std::fprintf(stderr, "vfix emulate slave: %s\n", error.c_str());
         return 1;

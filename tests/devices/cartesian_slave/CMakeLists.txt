@@ -24,6 +24,12 @@ if(TARGET vfix_rtguard)
   add_dependencies(vfix_cartesian_slave_noalloc_tests cartesian_slave)
 endif()
 
+vfix_add_test(vfix_emulate_slave_cli_tests SOURCES slave_rig.cpp cli_test.cpp
+  LIBRARIES vfix_sim_test_harness vfix_devio LABELS integration)
+target_compile_definitions(vfix_emulate_slave_cli_tests PRIVATE ${_cs_defs}
+  VFIX_BINARY="$<TARGET_FILE:vfix>" VFIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+add_dependencies(vfix_emulate_slave_cli_tests cartesian_slave vfix)
+
 # The fuzz target's checks over its corpus, with a plain main (g++ builds
 # have no libFuzzer): every committed input once.
 set(_fuzz ${PROJECT_SOURCE_DIR}/tests/fuzz)
@@ -36,5 +42,5 @@ add_test(NAME vfix_slave_packet_corpus_replay
 set_tests_properties(vfix_slave_packet_corpus_replay PROPERTIES LABELS unit TIMEOUT 120)
 
 # Unity builds: the tests share helper names in their anonymous namespaces.
-set_source_files_properties(plugin_link_test.cpp emulator_test.cpp equivalence_test.cpp
+set_source_files_properties(plugin_link_test.cpp emulator_test.cpp equivalence_test.cpp cli_test.cpp
   PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
