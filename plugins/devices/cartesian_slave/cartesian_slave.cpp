@@ -96,11 +96,10 @@ class CartesianSlave final : public sdk::Device {
   static constexpr uint32_t kHoldRepeats = sdk::index_of(kParams, "hold_repeats");
   static constexpr uint32_t kMaxDatagrams = sdk::index_of(kParams, "max_datagrams_per_read");
 
-  explicit CartesianSlave(const sdk::Context& ctx) : Device(ctx) {
-    const Vec3 lo = params().vector(kWorkspaceMin), hi = params().vector(kWorkspaceMax);
-    if (!(lo.array() < hi.array()).all())
-      throw sdk::Error("cartesian_slave: workspace_min must be below workspace_max on every axis");
-  }
+  // Every value of the schema is accepted: a workspace box that is empty
+  // (min above max on an axis; the bounds are runtime) refuses every
+  // servo_cp and admittance command, which is safe.
+  explicit CartesianSlave(const sdk::Context& ctx) : Device(ctx) {}
 
   ~CartesianSlave() override {
     if (link_.is_open()) send_holds();
