@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <span>
 
 namespace {
@@ -50,8 +51,9 @@ bool same(const P& a, const P& b) {
 
 }  // namespace
 
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  const std::span<const std::byte> in(reinterpret_cast<const std::byte*>(data), size);
+namespace {
+
+void decode_both(std::span<const std::byte> in) {
   wire::CommandPacket c;
   if (const wire::DecodeResult r = wire::decode(in, c)) {
     check_command(c);
@@ -71,6 +73,21 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     check(static_cast<bool>(wire::decode(b, again)) && same(s, again));
   } else {
     check(r.detail != nullptr && r.detail[0] != '\0');
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::span<const std::byte> in(reinterpret_cast<const std::byte*>(data), size);
+  decode_both(in);
+  // A mutation almost never keeps the CRC right: seal a packet-sized input
+  // too, so that the header, spare and value checks behind it are reached.
+  if (size == wire::kPacketBytes) {
+    wire::PacketBytes sealed;
+    std::memcpy(sealed.data(), data, size);
+    wire::seal(sealed);
+    decode_both(sealed);
   }
   return 0;
 }
