@@ -170,6 +170,11 @@ int cmd_emulate_slave(int argc, char** argv) {
       }
       environment = sim::SurfaceContact(sdk::SurfaceModel(host.c_host(), "environment"));
     }
+    if (cfg.allow_network && !cfg.has_peer)
+      std::fprintf(stderr,
+                   "vfix emulate slave: warning: listening on a network with no --peer: "
+                   "anyone who reaches %s can command the stage\n",
+                   devio::to_string(cfg.local).c_str());
     emulate::SlaveEmulator emu(cfg, environment);
     if (!emu.open(error)) {
       std::fprintf(stderr, "vfix emulate slave: %s\n", error.c_str());

@@ -28,7 +28,7 @@ vfix_add_test(vfix_emulate_slave_cli_tests SOURCES slave_rig.cpp cli_test.cpp
   LIBRARIES vfix_sim_test_harness vfix_devio LABELS integration)
 target_compile_definitions(vfix_emulate_slave_cli_tests PRIVATE ${_cs_defs}
   VFIX_BINARY="$<TARGET_FILE:vfix>" VFIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
-add_dependencies(vfix_emulate_slave_cli_tests cartesian_slave vfix)
+add_dependencies(vfix_emulate_slave_cli_tests cartesian_slave sim_master vfix)
 
 # The fuzz target's checks over its corpus, with a plain main (g++ builds
 # have no libFuzzer): every committed input once.

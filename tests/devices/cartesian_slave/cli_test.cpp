@@ -61,6 +61,37 @@ TEST(EmulateSlaveCli, RunsTheStageBehindThePort) {
   EXPECT_NE(rest.find("commands applied"), std::string::npos) << rest;
 }
 
+// The engine's own loop against the emulator process, which falls silent:
+// the run reports the slave's watchdog trip.
+TEST(EmulateSlaveCli, TheLoopReportsASilentSlave) {
+  const std::string emu_cmd = std::string(VFIX_BINARY) +
+                              " emulate slave --port 0 --duration 4 --silent-after 1.2 2>&1";
+  std::FILE* emu = popen(emu_cmd.c_str(), "r");
+  ASSERT_NE(emu, nullptr);
+  char line[256] = {0};
+  ASSERT_NE(std::fgets(line, sizeof line, emu), nullptr);
+  const std::string first = line;
+  const std::size_t at = first.find("listening on 127.0.0.1:");
+  ASSERT_NE(at, std::string::npos) << first;
+  const std::string port = std::to_string(std::stoi(first.substr(at + 23)));
+  int status = 0;
+  const std::string out =
+      run_capture(std::string(VFIX_BINARY) + " run --slave cartesian_slave --set cartesian_slave.port=" +
+                      port + " --seconds 1.5 --no-rt 2>&1",
+                  &status);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << out;
+  EXPECT_NE(out.find("cartesian_slave: no valid state within the watchdog"), std::string::npos)
+      << out;
+  const std::size_t w = out.find("watchdog ");
+  ASSERT_NE(w, std::string::npos) << out;
+  const std::string report = out.substr(w, out.find('\n', w) - w);
+  EXPECT_EQ(report.find(" 0 trips"), std::string::npos) << report;
+  EXPECT_NE(report.find(" trips"), std::string::npos) << report;
+  std::string rest;
+  while (std::fgets(line, sizeof line, emu) != nullptr) rest += line;
+  pclose(emu);
+}
+
 TEST(EmulateSlaveCli, LoadsThePhantom) {
   int status = 0;
   const std::string out = run_capture(std::string(VFIX_BINARY) +
