@@ -170,16 +170,16 @@ int cmd_emulate_slave(int argc, char** argv) {
       }
       environment = sim::SurfaceContact(sdk::SurfaceModel(host.c_host(), "environment"));
     }
-    if (cfg.allow_network && !cfg.has_peer)
-      std::fprintf(stderr,
-                   "vfix emulate slave: warning: listening on a network with no --peer: "
-                   "anyone who reaches %s can command the stage\n",
-                   devio::to_string(cfg.local).c_str());
     emulate::SlaveEmulator emu(cfg, environment);
     if (!emu.open(error)) {
       std::fprintf(stderr, "vfix emulate slave: %s\n", error.c_str());
       return 1;
     }
+    if (cfg.allow_network && !cfg.has_peer)
+      std::fprintf(stderr,
+                   "vfix emulate slave: warning: listening on a network with no --peer: "
+                   "anyone who reaches %s can command the stage\n",
+                   devio::to_string(emu.local()).c_str());
     std::printf("vfix emulate slave: listening on %s (%g Hz, command watchdog %g s%s)\n",
                 devio::to_string(emu.local()).c_str(), cfg.rate, cfg.command_watchdog,
                 cfg.has_peer ? (", peer " + devio::to_string(cfg.peer)).c_str() : "");
