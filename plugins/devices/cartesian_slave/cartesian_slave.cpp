@@ -159,11 +159,9 @@ class CartesianSlave final : public sdk::Device {
     throw sdk::Error(why);
   }
 
-  void activate() override { epoch_.fetch_add(1, std::memory_order_acq_rel); }
-  void deactivate() override {
-    send_holds();
-    epoch_.fetch_add(1, std::memory_order_acq_rel);
-  }
+  // [main-thread] May run while the haptic thread still reads: it only
+  // sends (the sequence is atomic, the socket call thread-safe).
+  void deactivate() override { send_holds(); }
 
   vfix_rw_status read(double t, vfix_device_state& out) override {
     if (!std::isfinite(t)) return VFIX_RW_ERROR;
@@ -353,7 +351,6 @@ class CartesianSlave final : public sdk::Device {
   devio::Endpoint command_to_{};
   std::atomic<uint32_t> tx_sequence_{0};
   std::atomic<uint64_t> silent_trips_{0};
-  std::atomic<uint32_t> epoch_{0};
 
   // Haptic-thread state (configure() writes it before the loop runs).
   wire::StatePacket state_{};
