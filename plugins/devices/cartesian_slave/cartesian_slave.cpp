@@ -35,6 +35,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstddef>
+#include <cstdio>
 #include <string>
 #include <thread>
 
@@ -145,8 +146,10 @@ class CartesianSlave final : public sdk::Device {
     } while (timeout > 0 && clock::now() < deadline);
     if (timeout <= 0) return;
     const devio::LinkCounters& c = link_.counters();
+    char seconds[32];
+    std::snprintf(seconds, sizeof seconds, "%g", timeout);
     std::string why = "cartesian_slave: no valid state packet from " +
-                      devio::to_string(link_.peer()) + " within " + std::to_string(timeout) +
+                      devio::to_string(link_.peer()) + " within " + seconds +
                       " s (is the slave's model running and sending to " +
                       devio::to_string(link_.local()) + "?)";
     for (std::size_t i = 0; i < static_cast<std::size_t>(devio::Reject::kCount); ++i) {
