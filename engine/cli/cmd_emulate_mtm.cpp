@@ -23,27 +23,8 @@ namespace vfix::cli {
 
 namespace {
 
-volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
-
-bool parse_endpoint(const std::string& text, devio::Endpoint& out, std::string& error) {
-  const std::size_t colon = text.rfind(':');
-  if (colon == std::string::npos) {
-    error = "'" + text + "' is not HOST:PORT";
-    return false;
-  }
-  uint32_t address = 0;
-  if (!devio::parse_address(text.substr(0, colon), address, error)) return false;
-  const std::string port = text.substr(colon + 1);
-  char* end = nullptr;
-  const long p = std::strtol(port.c_str(), &end, 10);
-  if (port.empty() || *end != '\0' || p < 1 || p > 65535) {
-    error = "'" + port + "' is not a port (1 to 65535)";
-    return false;
-  }
-  out = devio::Endpoint{address, static_cast<uint16_t>(p)};
-  return true;
-}
+volatile std::sig_atomic_t g_mtm_stop = 0;
+void on_mtm_signal(int) { g_mtm_stop = 1; }
 
 bool parse_vec3(const std::string& text, Vec3& out) {
   double x = 0, y = 0, z = 0;
@@ -89,7 +70,7 @@ int cmd_emulate_mtm(int argc, char** argv) {
 
   emulate::MtmEmulatorOptions o;
   if (auto v = args->value("peer"))
-    if (!parse_endpoint(*v, o.destination, error)) return fail_usage("--peer: " + error);
+    if (!devio::parse_endpoint(*v, o.destination, error)) return fail_usage("--peer: " + error);
   if (auto v = args->value("bind"))
     if (!devio::parse_address(*v, o.local.address, error)) return fail_usage("--bind: " + error);
   o.allow_network = !o.local.is_loopback();
@@ -147,15 +128,15 @@ int cmd_emulate_mtm(int argc, char** argv) {
     return 1;
   }
   emu.set_loss(loss);
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  std::signal(SIGINT, on_mtm_signal);
+  std::signal(SIGTERM, on_mtm_signal);
   std::printf("vfix emulate mtm: %s streamer on %s sending to %s every %g s\n", o.arm.c_str(),
               devio::to_string(emu.local()).c_str(), devio::to_string(o.destination).c_str(), o.period);
   std::fflush(stdout);
   emu.start();
   const auto t0 = std::chrono::steady_clock::now();
   bool silenced = false;
-  while (g_stop == 0) {
+  while (g_mtm_stop == 0) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (silent_after >= 0 && !silenced && t >= silent_after) {

@@ -50,26 +50,6 @@ constexpr const char* kHelpTail =
     "Exit status: 0 after --duration or on SIGINT/SIGTERM; 1 the socket or the\n"
     "mesh could not be opened; 2 bad usage.\n";
 
-bool parse_endpoint(const std::string& text, devio::Endpoint& out, std::string& error) {
-  const std::size_t colon = text.rfind(':');
-  if (colon == std::string::npos) {
-    error = "'" + text + "' is not host:port";
-    return false;
-  }
-  if (!devio::parse_address(text.substr(0, colon), out.address, error)) return false;
-  try {
-    std::size_t used = 0;
-    const std::string port = text.substr(colon + 1);
-    const long p = std::stol(port, &used);
-    if (used != port.size() || p < 0 || p > 65535) throw std::out_of_range("port");
-    out.port = static_cast<uint16_t>(p);
-  } catch (const std::exception&) {
-    error = "'" + text + "': the port must be 0 to 65535";
-    return false;
-  }
-  return true;
-}
-
 }  // namespace
 }  // namespace emulate_slave_cmd
 
@@ -130,7 +110,8 @@ int cmd_emulate_slave(int argc, char** argv) {
   cfg.local.port = static_cast<uint16_t>(port);
   cfg.seed = static_cast<uint64_t>(seed);
   if (auto p = args->value("peer")) {
-    if (!parse_endpoint(*p, cfg.peer, error)) return fail_usage("--peer: " + error);
+    if (!devio::parse_endpoint(*p, cfg.peer, error, /*allow_any_port=*/true))
+      return fail_usage("--peer: " + error);
     cfg.has_peer = true;
   }
 

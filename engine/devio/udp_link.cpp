@@ -48,6 +48,34 @@ bool parse_address(std::string_view text, uint32_t& address, std::string& error)
   return false;
 }
 
+bool parse_endpoint(std::string_view text, Endpoint& out, std::string& error,
+                    bool allow_any_port) {
+  const std::size_t colon = text.rfind(':');
+  if (colon == std::string_view::npos) {
+    error.assign(1, '\'');
+    error.append(text);
+    error.append("' is not HOST:PORT");
+    return false;
+  }
+  uint32_t address = 0;
+  if (!parse_address(text.substr(0, colon), address, error)) return false;
+  const std::string_view port = text.substr(colon + 1);
+  long p = -1;
+  if (!port.empty() && port.size() <= 5 &&
+      port.find_first_not_of("0123456789") == std::string_view::npos)
+    p = std::stol(std::string(port));
+  const long lowest = allow_any_port ? 0 : 1;
+  if (p < lowest || p > 65535) {
+    error.assign(1, '\'');
+    error.append(port);
+    error.append(allow_any_port ? "' is not a port (0 for any, or 1 to 65535)"
+                                : "' is not a port (1 to 65535)");
+    return false;
+  }
+  out = Endpoint{address, static_cast<uint16_t>(p)};
+  return true;
+}
+
 std::string to_string(const Endpoint& e) {
   char buf[INET_ADDRSTRLEN] = {};
   const in_addr a{htonl(e.address)};

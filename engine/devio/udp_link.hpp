@@ -33,6 +33,11 @@ struct Endpoint {
 // not resolved: a device link must not wait on DNS).
 bool parse_address(std::string_view text, uint32_t& address, std::string& error);
 std::string to_string(const Endpoint& e);
+// "HOST:PORT" as parse_address takes HOST; PORT 1 to 65535, or 0 too when
+// allow_any_port (a peer whose every port is accepted). False with the
+// reason in `error`.
+bool parse_endpoint(std::string_view text, Endpoint& out, std::string& error,
+                    bool allow_any_port = false);
 
 // Why a datagram was not handed over: the ABI's vfix_link_reject, slot for
 // slot. UdpLink counts the first two and kSocketError itself; a protocol's

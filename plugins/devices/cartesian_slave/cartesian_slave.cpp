@@ -14,6 +14,9 @@
 //    trips the engine's watchdog;
 //  - deactivate and destroy send `hold_repeats` hold packets (UDP may lose
 //    one);
+//  - no write() for `watchdog` seconds while active (the engine stalled or
+//    died between ticks): a thread of the plugin's own sends a hold
+//    (counted in silent_trips too);
 //  - the slave itself holds when commands stop for its own watchdog.
 // Incoming datagrams are taken only from the configured peer, of exactly
 // the packet's length, with a good checksum, in sequence, finite and within
@@ -103,6 +106,7 @@ class CartesianSlave final : public sdk::Device {
   explicit CartesianSlave(const sdk::Context& ctx) : Device(ctx) {}
 
   ~CartesianSlave() override {
+    stop_watchdog();
     if (link_.is_open()) send_holds();
   }
 
@@ -164,7 +168,16 @@ class CartesianSlave final : public sdk::Device {
 
   // [main-thread] May run while the haptic thread still reads: it only
   // sends (the sequence is atomic, the socket call thread-safe).
-  void deactivate() override { send_holds(); }
+  void deactivate() override {
+    stop_watchdog();
+    send_holds();
+  }
+
+  void activate() override {
+    writes_seen_.store(false, std::memory_order_release);
+    watchdog_running_.store(true, std::memory_order_release);
+    watchdog_thread_ = std::thread([this] { no_write_watchdog(); });
+  }
 
   vfix_rw_status read(double t, vfix_device_state& out) override {
     if (!std::isfinite(t)) return VFIX_RW_ERROR;
@@ -217,6 +230,8 @@ class CartesianSlave final : public sdk::Device {
   }
 
   vfix_rw_status write(double t, const vfix_device_command& cmd) override {
+    last_write_ns_.store(steady_ns(), std::memory_order_release);
+    writes_seen_.store(true, std::memory_order_release);
     wire::CommandPacket c = hold_packet(t);
     const vfix_rw_status status = packet_of(cmd, c);
     if (silent_) c = hold_packet(t);  // nothing to close the loop on: hold
@@ -239,6 +254,7 @@ class CartesianSlave final : public sdk::Device {
     link_.counters().store(out);
     out.silent_trips = silent_trips_.load(std::memory_order_relaxed);
     out.fallbacks = 0;
+    out.last_force = last_force_.load(std::memory_order_relaxed);
     return true;
   }
 
@@ -300,7 +316,45 @@ class CartesianSlave final : public sdk::Device {
     c.sequence = tx_sequence_.fetch_add(1, std::memory_order_relaxed);
     wire::PacketBytes bytes;
     wire::encode(c, bytes);
-    link_.send_to(command_to_, bytes);
+    if (link_.send_to(command_to_, bytes))
+      last_force_.store(c.mode == wire::Mode::kAdmittance ? std::fabs(c.f_des) : 0.0,
+                        std::memory_order_relaxed);
+  }
+
+  static int64_t steady_ns() noexcept {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(
+               std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+  }
+
+  // The no-write watchdog, a thread of its own while active: the slave's
+  // model should hold when commands stop, but a model built without that
+  // watchdog would press on with the last f_des; this one does not rely on
+  // it. Shares only atomics with the haptic thread (send_command is a
+  // sendto and atomic counters).
+  void no_write_watchdog() {
+    const double w = params().number(kWatchdog);
+    const auto nap = std::chrono::microseconds(static_cast<int64_t>(w * 1e6 / 4) + 1);
+    bool held = false;
+    while (watchdog_running_.load(std::memory_order_acquire)) {
+      std::this_thread::sleep_for(nap);
+      if (!writes_seen_.load(std::memory_order_acquire)) continue;
+      const int64_t since = steady_ns() - last_write_ns_.load(std::memory_order_acquire);
+      if (since <= static_cast<int64_t>(w * 1e9)) {
+        held = false;
+        continue;
+      }
+      if (held) continue;
+      held = true;
+      send_command(hold_packet(0.0));
+      silent_trips_.fetch_add(1, std::memory_order_relaxed);
+      sdk::log(host(), VFIX_LOG_WARN, "cartesian_slave: no command from the engine past the watchdog: holding");
+    }
+  }
+
+  void stop_watchdog() {
+    watchdog_running_.store(false, std::memory_order_release);
+    if (watchdog_thread_.joinable()) watchdog_thread_.join();
   }
 
   void send_holds() noexcept {
@@ -354,6 +408,14 @@ class CartesianSlave final : public sdk::Device {
   devio::Endpoint command_to_{};
   std::atomic<uint32_t> tx_sequence_{0};
   std::atomic<uint64_t> silent_trips_{0};
+  // N: |f_des| of the last command sent (0 for hold and servo_cp), what
+  // link_stats reports as last_force.
+  std::atomic<double> last_force_{0.0};
+  // The no-write watchdog.
+  std::atomic<bool> watchdog_running_{false};
+  std::atomic<bool> writes_seen_{false};
+  std::atomic<int64_t> last_write_ns_{0};
+  std::thread watchdog_thread_;
 
   // Haptic-thread state (configure() writes it before the loop runs).
   wire::StatePacket state_{};
