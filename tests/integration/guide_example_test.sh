@@ -30,13 +30,15 @@ test -f "$plugin_dir/standoff.so" || fail "no standoff.so in $plugin_dir"
 say "built $plugin_dir/standoff.so against $prefix"
 
 # 3. List it, with its schema.
-"$vfix" plugins --plugins "$plugin_dir" > "$work/plugins.txt"
+"$vfix" plugins --plugins "$plugin_dir" > "$work/plugins.txt" 2> "$work/plugins.err"
 grep -q "standoff" "$work/plugins.txt" || { cat "$work/plugins.txt" >&2; fail "vfix plugins does not list standoff"; }
 "$vfix" plugins --plugins "$plugin_dir" --json > "$work/plugins.json"
 for word in '"standoff"' '"height"' '"deadband"' '"engage"' '"surface"'; do
   grep -q "$word" "$work/plugins.json" || fail "vfix plugins --json has no $word"
 done
-if grep -qi "refus" "$work/plugins.txt"; then cat "$work/plugins.txt" >&2; fail "a plugin was refused"; fi
+# The loader's refusals ("vfix: refused FILE: why") go to stderr; the
+# listing's own text may say "refused" in a parameter's description.
+if grep -q "^vfix: refused" "$work/plugins.err"; then cat "$work/plugins.err" >&2; fail "a plugin was refused"; fi
 say "vfix plugins lists standoff"
 
 # 4. Run it on the reference phantom.
