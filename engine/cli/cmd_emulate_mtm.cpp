@@ -44,13 +44,16 @@ int cmd_emulate_mtm(int argc, char** argv) {
       {"arm", true, false, "arm name, MovingFrame (default MTMR; ReferenceFrame ARM_base)"},
       {"period", true, false, "the streamer's Period, s (default 0.001)"},
       {"trajectory", true, false, "the operator's hand: hold, line, circle or press (default hold)"},
-      {"centre", true, false, "hold point, circle and press centre, m: X,Y,Z (default 0,0,0)"},
-      {"radius", true, false, "circle and press radius, m (default 0.02)"},
+      {"centre", true, false, "hold point, circle and press centre, mm: X,Y,Z (default 0,0,0)"},
+      {"radius", true, false, "circle and press radius, mm (default 20)"},
       {"lap", true, false, "the trajectory's period, s (default 4)"},
       {"loss", true, false, "fraction of datagrams dropped each way (default 0)"},
       {"silent-after", true, false, "stop sending after S seconds (the silence fault)"},
       {"duration", true, false, "run S seconds, then stop (default: until Ctrl-C)"},
       {"homed", false, false, "start homed (default: the arm must be homed through state_command)"},
+      {"grasp-on-command", false, false,
+       "the hand grasps the handle at the first servo_ci and its trajectory starts then (as a "
+       "script's sim_master stand-in starts at the first sample)"},
       {"untyped-buttons", false, false, "button events without Type, as a stock prmEventButton"},
       {"help", false, false, "show this help"},
   };
@@ -90,13 +93,16 @@ int cmd_emulate_mtm(int argc, char** argv) {
       return fail_usage("--trajectory: '" + *v + "' is not one of " + sim::kTrajectoryNames);
   }
   if (auto v = args->value("centre")) {
+    // Millimetres at the command line, as the slave's emulator and the
+    // assets are; metres inside.
     if (!parse_vec3(*v, o.arm_params.hand.trajectory.centre))
-      return fail_usage("--centre: '" + *v + "' is not X,Y,Z in metres");
+      return fail_usage("--centre: '" + *v + "' is not X,Y,Z in millimetres");
+    o.arm_params.hand.trajectory.centre *= 1e-3;
   }
   if (args->value("radius")) {
-    auto r = args->number("radius", 0, 1, &error);
+    auto r = args->number("radius", 0, 1000, &error);
     if (!r) return fail_usage(error);
-    o.arm_params.hand.trajectory.radius = *r;
+    o.arm_params.hand.trajectory.radius = *r * 1e-3;
   }
   if (args->value("lap")) {
     auto r = args->number("lap", 0.1, 1000, &error);
@@ -120,6 +126,7 @@ int cmd_emulate_mtm(int argc, char** argv) {
     duration = *r;
   }
   o.start_homed = args->flag("homed");
+  o.grasp_on_command = args->flag("grasp-on-command");
   o.button_type = !args->flag("untyped-buttons");
 
   emulate::MtmEmulator emu(o);

@@ -83,6 +83,7 @@ void MtmEmulator::step() {
 
 void MtmEmulator::step_locked(double tau_end) {
   ++counters_.periods;
+  t_now_ = tau_end;
   // mtsSocketStreamer::Run sends first, then reads.
   send_locked();
   receive_locked();
@@ -92,10 +93,24 @@ void MtmEmulator::step_locked(double tau_end) {
     homed_at_ = -1.0;
   }
   const bool applying = state_.state == devio::OperatingState::kEnabled && state_.is_homed;
+  double arm_end = tau_end;
+  if (o_.grasp_on_command) {
+    if (!grasped_) {
+      if (counters_.servo_ci == 0) {
+        f_applied_ = Vec3::Zero();  // nobody holds the handle yet: the arm rests
+        return;
+      }
+      grasped_ = true;
+      grasp_at_ = tau_end;
+      arm_.start(o_.arm_params);
+      tau_ = 0.0;
+    }
+    arm_end = tau_end - grasp_at_;
+  }
   // The arm's loop runs the law at 1.5 kHz on the pose of each step.
   const double h = 1.0 / kArmRate;
-  while (tau_ < tau_end) {
-    const double t_next = tau_ + h < tau_end ? tau_ + h : tau_end;
+  while (tau_ < arm_end) {
+    const double t_next = tau_ + h < arm_end ? tau_ + h : arm_end;
     f_applied_ = applying ? devio::impedance_force(ci_, arm_.p_WT(), arm_.v_WT_W()) : Vec3::Zero();
     const double n = f_applied_.norm();
     if (n > f_max_) f_max_ = n;
@@ -153,7 +168,7 @@ void MtmEmulator::apply_locked(const devio::ClientMessage& m) {
         if (state_.state != OperatingState::kFault) {
           state_.state = OperatingState::kEnabled;
           state_.is_busy = true;
-          homed_at_ = tau_ + o_.homing_time;
+          homed_at_ = t_now_ + o_.homing_time;
         }
         break;
       case StateCommand::kUnhome:

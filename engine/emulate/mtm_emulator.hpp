@@ -47,6 +47,12 @@ struct MtmEmulatorOptions {
   sim::MasterArmParams arm_params = default_arm_params();
   uint64_t seed = 1;
   bool start_homed = false;   // a freshly powered arm must be homed
+  // The hand grasps the handle at the first servo_ci taken, and its
+  // trajectory starts then (until then the arm rests where the trajectory
+  // begins): as sim_master's operator starts at the session's first
+  // sample, so that a script's `simulate` stand-in and this emulator move
+  // in step. false: the hand moves from start().
+  bool grasp_on_command = false;
   double homing_time = 0.05;  // s busy before is_homed
   // Button events with a "Type" field; false: what a stock prmEventButton
   // gives (no JSON of its own: the mtsGenericObject fields only).
@@ -124,7 +130,10 @@ class MtmEmulator {
   sim::MasterArm arm_;
   sim::Rng rng_;
   bool started_ = false;
-  double tau_ = 0.0;        // s since start
+  double tau_ = 0.0;        // s of the arm's (and the hand's) clock
+  double t_now_ = 0.0;      // s since start
+  bool grasped_ = false;    // grasp_on_command: the first servo_ci came
+  double grasp_at_ = 0.0;   // s since start, when it did
   double t_origin_ = 0.0;   // steady clock at start
   devio::CartesianImpedance ci_ = devio::zero_impedance();
   Vec3 f_applied_ = Vec3::Zero();
