@@ -13,6 +13,7 @@ PACKAGES=(
   libeigen3-dev libcgal-dev libembree-dev libnlopt-cxx-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-rosbag
+  libroscpp-dev libgeometry-msgs-dev libstd-msgs-dev python3-rosmaster
 )
 
 ensure_packages() {

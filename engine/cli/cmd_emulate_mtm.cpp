@@ -1,12 +1,15 @@
 // vfix emulate mtm [--port P] [--peer HOST:PORT] [--arm MTMR] [--period S]
 //                  [--trajectory hold|line|circle|press ...] [--loss F]
 //                  [--silent-after S] [--duration S] [--homed]
+//                  [--ros [--ros-master URI]]
 //
 // A dVRK MTM behind its sawSocketStreamer (engine/emulate/mtm_emulator.hpp)
 // on loopback, for the dvrk_mtm plugin to talk to without hardware. --peer
 // is where the streamer sends (its config's "ip" and "port": vfix's
 // listening address, 127.0.0.1:48055 for MTMR); --port is the streamer's
-// own port (0: ephemeral, as the real one). Prints the counters at the end.
+// own port (0: ephemeral, as the real one). --ros also takes the dvrk_mtm
+// plugin's link 2 from ROS 1 (/ARM/body/servo_cf, WrenchStamped), as the
+// dVRK's ROS bridge does. Prints the counters at the end.
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -71,6 +74,8 @@ int cmd_emulate_mtm(int argc, char** argv) {
       {"duration", true, false, "run S seconds, then stop (default: until Ctrl-C)"},
       {"homed", false, false, "start homed (default: the arm must be homed through state_command)"},
       {"untyped-buttons", false, false, "button events without Type, as a stock prmEventButton"},
+      {"ros", false, false, "also take /ARM/body/servo_cf (WrenchStamped) from ROS 1, as the dVRK's bridge"},
+      {"ros-master", true, false, "with --ros: the master's URI (default ROS_MASTER_URI)"},
       {"help", false, false, "show this help"},
   };
   std::string error;
@@ -146,6 +151,19 @@ int cmd_emulate_mtm(int argc, char** argv) {
     std::fprintf(stderr, "vfix emulate mtm: %s\n", error.c_str());
     return 1;
   }
+  if (args->flag("ros")) {
+    emulate::MtmRosOptions ro;
+    ro.arm = o.arm;
+    if (auto v = args->value("ros-master")) ro.master_uri = *v;
+    if (!emu.open_ros(ro, error)) {
+      std::fprintf(stderr, "vfix emulate mtm: --ros: %s\n", error.c_str());
+      return 1;
+    }
+    std::printf("vfix emulate mtm: taking /%s/body/servo_cf from ROS (master %s)\n", o.arm.c_str(),
+                ro.master_uri.empty() ? "from ROS_MASTER_URI" : ro.master_uri.c_str());
+  } else if (args->value("ros-master")) {
+    return fail_usage("--ros-master needs --ros");
+  }
   emu.set_loss(loss);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -169,10 +187,11 @@ int cmd_emulate_mtm(int argc, char** argv) {
   emu.stop();
   const emulate::MtmEmulatorCounters c = emu.counters();
   std::printf(
-      "vfix emulate mtm: %llu periods, sent %llu, received %llu, servo_ci %llu, state_command %llu, "
+      "vfix emulate mtm: %llu periods, sent %llu, received %llu, servo_ci %llu, servo_cf %llu, state_command %llu, "
       "ignored %llu, lost %llu, refused: %llu malformed, %llu bad value, %llu oversize; max force %.3f N\n",
       static_cast<unsigned long long>(c.periods), static_cast<unsigned long long>(c.sent),
       static_cast<unsigned long long>(c.received), static_cast<unsigned long long>(c.servo_ci),
+      static_cast<unsigned long long>(c.servo_cf),
       static_cast<unsigned long long>(c.state_commands), static_cast<unsigned long long>(c.ignored),
       static_cast<unsigned long long>(c.lost), static_cast<unsigned long long>(c.rejected_malformed),
       static_cast<unsigned long long>(c.rejected_value), static_cast<unsigned long long>(c.rejected_oversize),

@@ -42,7 +42,41 @@ MtmEmulator::MtmEmulator(MtmEmulatorOptions options)
   state_.is_homed = o_.start_homed;
 }
 
-MtmEmulator::~MtmEmulator() { stop(); }
+MtmEmulator::~MtmEmulator() {
+  stop();
+  close_ros();
+}
+
+bool MtmEmulator::open_ros(const MtmRosOptions& options, std::string& error) {
+  if (!ros_) ros_ = std::make_unique<MtmRosSubscriber>();
+  return ros_->open(
+      options, [this](const double f[3], const double*) { take_wrench(f); },
+      [this](bool absolute) { take_flag(absolute); }, error);
+}
+
+void MtmEmulator::close_ros() {
+  if (ros_) ros_->close();
+}
+
+void MtmEmulator::take_wrench(const double force[3]) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  // mtsIntuitiveResearchKitArm::body_servo_cf: only when the arm is ready;
+  // it leaves impedance mode.
+  if (state_.state == devio::OperatingState::kEnabled && state_.is_homed) {
+    control_ = MtmControl::kWrench;
+    wrench_ = Vec3(force[0], force[1], force[2]);
+    if (!wrench_.allFinite()) wrench_ = Vec3::Zero();
+    ++counters_.servo_cf;
+  } else {
+    ++counters_.ignored;
+  }
+}
+
+void MtmEmulator::take_flag(bool absolute) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  cf_absolute_ = absolute;
+  ++counters_.cf_flags;
+}
 
 bool MtmEmulator::open(std::string& error) { return link_.open(o_.local, o_.allow_network, error); }
 
@@ -96,7 +130,12 @@ void MtmEmulator::step_locked(double tau_end) {
   const double h = 1.0 / kArmRate;
   while (tau_ < tau_end) {
     const double t_next = tau_ + h < tau_end ? tau_ + h : tau_end;
-    f_applied_ = applying ? devio::impedance_force(ci_, arm_.p_WT(), arm_.v_WT_W()) : Vec3::Zero();
+    // The user's wrench is in body axes unless the orientation flag is
+    // set; this arm's tool axes are its base axes (measured_cp's rotation
+    // is the identity), so both give the same force here.
+    const Vec3 f = control_ == MtmControl::kImpedance ? devio::impedance_force(ci_, arm_.p_WT(), arm_.v_WT_W())
+                                                      : wrench_;
+    f_applied_ = applying ? f : Vec3::Zero();
     const double n = f_applied_.norm();
     if (n > f_max_) f_max_ = n;
     arm_.advance_to(t_next, f_applied_, o_.arm_params);
@@ -171,6 +210,10 @@ void MtmEmulator::apply_locked(const devio::ClientMessage& m) {
     // The arm takes servo_ci only when ready, and keeps it until the next.
     if (state_.state == devio::OperatingState::kEnabled && state_.is_homed) {
       ci_ = m.servo_ci;
+      // mtsIntuitiveResearchKitArm::servo_ci: impedance mode, and the
+      // orientation flag set as a side effect.
+      control_ = MtmControl::kImpedance;
+      cf_absolute_ = true;
       ++counters_.servo_ci;
     } else {
       ++counters_.ignored;
@@ -266,6 +309,18 @@ void MtmEmulator::reset_max_force() {
 Vec3 MtmEmulator::position() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return arm_.p_WT();
+}
+Vec3 MtmEmulator::wrench() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return wrench_;
+}
+MtmControl MtmEmulator::control() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return control_;
+}
+bool MtmEmulator::cf_orientation_absolute() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return cf_absolute_;
 }
 devio::OperatingStateMessage MtmEmulator::operating_state() const {
   std::lock_guard<std::mutex> lock(mutex_);

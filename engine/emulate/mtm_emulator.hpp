@@ -16,6 +16,14 @@
 // state_command (enable, disable, home, unhome, pause, resume) drives
 // operating_state.
 //
+// With open_ros (`vfix emulate mtm --ros`), the arm also takes
+// /<arm>/body/servo_cf (WrenchStamped) and body/set_cf_orientation_absolute
+// from ROS 1, as the dVRK's ROS bridge hands them to
+// mtsIntuitiveResearchKitArm: a wrench switches the arm to its user-wrench
+// mode, a servo_ci to its impedance mode, the last command wins (both only
+// while ENABLED and homed), and a servo_ci also sets the orientation flag,
+// as the dVRK's servo_ci does. The ROS callbacks run on their own thread.
+//
 // Thread: the emulator runs its own thread between start() and stop();
 // every other member is thread-safe (a mutex: the emulator is no
 // real-time code).
@@ -24,11 +32,13 @@
 #include "devio/cartesian_impedance.hpp"
 #include "devio/streamer_json.hpp"
 #include "devio/udp_link.hpp"
+#include "emulate/mtm_emulator_ros.hpp"
 #include "sim/master_arm.hpp"
 #include "sim/rng.hpp"
 
 #include <atomic>
 #include <cstdint>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -58,12 +68,18 @@ struct MtmEmulatorOptions {
 struct MtmEmulatorCounters {
   uint64_t periods = 0;
   uint64_t servo_ci = 0;       // impedances taken
+  uint64_t servo_cf = 0;       // wrenches taken from ROS (body/servo_cf)
+  uint64_t cf_flags = 0;       // body/set_cf_orientation_absolute messages
   uint64_t state_commands = 0;
   uint64_t ignored = 0;        // commands the arm's state refused (not enabled and homed)
   uint64_t lost = 0;           // datagrams dropped by the loss fault, both ways
   uint64_t rejected_malformed = 0, rejected_value = 0, rejected_oversize = 0;
   uint64_t sent = 0, received = 0;
 };
+
+// What the arm applies: mtsIntuitiveResearchKitArm's m_cartesian_impedance
+// (servo_ci) or the user's wrench (body/servo_cf).
+enum class MtmControl : uint8_t { kImpedance, kWrench };
 
 class MtmEmulator {
  public:
@@ -77,6 +93,11 @@ class MtmEmulator {
   devio::Endpoint local() const noexcept { return link_.local(); }
   void start();
   void stop();
+  // Subscribe to the arm's ROS topics (link 2). False with the reason.
+  bool open_ros(const MtmRosOptions& options, std::string& error);
+  void close_ros();
+  // Publishers connected to /<arm>/body/servo_cf (0 without open_ros).
+  unsigned ros_publishers() const { return ros_ ? ros_->publishers() : 0u; }
   // One period, for a caller that drives the emulator itself (no thread).
   void step();
 
@@ -88,6 +109,11 @@ class MtmEmulator {
   double max_applied_force() const;
   void reset_max_force();
   Vec3 position() const;
+  // The last wrench taken from ROS (force, N), the mode the arm is in, and
+  // its body/set_cf_orientation_absolute flag.
+  Vec3 wrench() const;
+  MtmControl control() const;
+  bool cf_orientation_absolute() const;
   devio::OperatingStateMessage operating_state() const;
   MtmEmulatorCounters counters() const;
   // Hand-initiated state changes (a power loss, an e-stop).
@@ -113,6 +139,8 @@ class MtmEmulator {
   void send_locked();
   void send_datagram_locked(const char* data, std::size_t n, bool lossy = true);
   void apply_locked(const devio::ClientMessage& m);
+  void take_wrench(const double force[3]);
+  void take_flag(bool absolute);
 
   MtmEmulatorOptions o_;
   devio::UdpLink link_;
@@ -127,6 +155,9 @@ class MtmEmulator {
   double tau_ = 0.0;        // s since start
   double t_origin_ = 0.0;   // steady clock at start
   devio::CartesianImpedance ci_ = devio::zero_impedance();
+  MtmControl control_ = MtmControl::kImpedance;
+  Vec3 wrench_ = Vec3::Zero();
+  bool cf_absolute_ = false;  // the dVRK's default
   Vec3 f_applied_ = Vec3::Zero();
   double f_max_ = 0.0;
   devio::OperatingStateMessage state_;
@@ -135,6 +166,8 @@ class MtmEmulator {
   double loss_ = 0.0;
   bool silent_ = false;
   int corrupt_ = 0, oversize_ = 0, nan_ = 0, out_of_range_ = 0;
+  // Last: its callbacks take mutex_, so it goes first.
+  std::unique_ptr<MtmRosSubscriber> ros_;
 };
 
 }  // namespace vfix::emulate

@@ -4,8 +4,13 @@
 // renderer's fixture element as servo_ci, so that the dVRK renders it in
 // its own 1.5 kHz loop; what one impedance cannot express goes out as a
 // constant-force servo_ci updated every tick (the force stream over link
-// 1: servo_cf's JSON is empty in cisst). Zero impedance on stop, on
-// error, on either watchdog, and whenever the engine sends no command.
+// 1: servo_cf's JSON is empty in cisst), or, with force_link "ros", as
+// WrenchStamped on /<arm>/body/servo_cf over ROS 1 (link 2, ros_link.hpp).
+// Zero on stop, on error, on either watchdog, and whenever the engine
+// sends no command: a zero impedance on link 1, and a zero wrench on link
+// 2 when it carried the last force (on the dVRK the last command kind wins,
+// so whatever was commanded last must be zeroed).
+#include "ros_link.hpp"
 #include "streamer_link.hpp"
 
 #include "devio/cartesian_impedance.hpp"
@@ -69,7 +74,12 @@ class DvrkMtm final : public sdk::Device {
       // "Button": a streamer connected to one of them forwards {"Button":
       // ...}, and this says which pedal that is.
       sdk::integer("button_bit", -1, -1, 31,
-                   "VFIX_BUTTON_* bit a generic \"Button\" event sets (0: clutch, 1: coag; -1: ignore it)."));
+                   "VFIX_BUTTON_* bit a generic \"Button\" event sets (0: clutch, 1: coag; -1: ignore it)."),
+      sdk::text("force_link", "servo_ci",
+                "Where the force stream goes: \"servo_ci\" (link 1, a constant-force impedance) or \"ros\" "
+                "(link 2, WrenchStamped on /<arm>/body/servo_cf through the dVRK's ROS 1 bridge)."),
+      sdk::text("ros_master", "", "force_link ros: the master's URI (\"\": ROS_MASTER_URI)."),
+      sdk::text("ros_node", "", "force_link ros: the node's name (\"\": vfix_dvrk_mtm, anonymous)."));
   static constexpr uint32_t kArm = sdk::index_of(kParams, "arm");
   static constexpr uint32_t kHost = sdk::index_of(kParams, "host");
   static constexpr uint32_t kPort = sdk::index_of(kParams, "port");
@@ -84,6 +94,13 @@ class DvrkMtm final : public sdk::Device {
   static constexpr uint32_t kHome = sdk::index_of(kParams, "home");
   static constexpr uint32_t kZeroRepeats = sdk::index_of(kParams, "zero_repeats");
   static constexpr uint32_t kButtonBit = sdk::index_of(kParams, "button_bit");
+  static constexpr uint32_t kForceLink = sdk::index_of(kParams, "force_link");
+  static constexpr uint32_t kRosMaster = sdk::index_of(kParams, "ros_master");
+  static constexpr uint32_t kRosNode = sdk::index_of(kParams, "ros_node");
+  // After link 2 stops carrying the force, a wrench already on its way may
+  // land after link 1's servo_ci: the impedance goes out every
+  // send_interval for this long.
+  static constexpr double kSettle = 0.05;  // s
 
   // Datagrams one read() takes at most: a few periods' worth of the
   // streamer's three read-commands, so that a burst cannot stretch a tick.
@@ -100,11 +117,19 @@ class DvrkMtm final : public sdk::Device {
     if (!devio::Endpoint{streamer_address_, 0}.is_loopback() && listen_.is_loopback())
       throw sdk::Error("dvrk_mtm: host " + params().string(kHost) +
                        " is on the network but listen is loopback: name the local address to listen on");
+    const std::string& fl = params().string(kForceLink);
+    if (fl != "servo_ci" && fl != "ros")
+      throw sdk::Error("dvrk_mtm: force_link: '" + fl + "': expected \"servo_ci\" or \"ros\"");
+    use_ros_ = fl == "ros";
+    if (use_ros_ && !vfix::dvrk::RosLink::available())
+      throw sdk::Error("dvrk_mtm: force_link \"ros\": this dvrk_mtm was built without roscpp (install "
+                       "libroscpp-dev, libgeometry-msgs-dev and libstd-msgs-dev and rebuild)");
   }
 
   ~DvrkMtm() override {
     stop_watchdog();
     if (configured_) send_zero_repeated();
+    ros_.close();
     link_.close();
   }
 
@@ -125,6 +150,20 @@ class DvrkMtm final : public sdk::Device {
                        " on " + devio::to_string(listen_) + " within " + std::to_string(timeout) +
                        " s: check that its config sends to this address and port (\"ip\", \"port\") "
                        "and lists measured_cp in its read-commands");
+    }
+    if (use_ros_) {
+      vfix::dvrk::RosLinkOptions o;
+      o.arm = params().string(kArm);
+      o.master_uri = params().string(kRosMaster);
+      o.node_name = params().string(kRosNode);
+      o.connect_timeout = timeout;
+      if (!ros_.open(o, error)) {
+        link_.close();
+        throw sdk::Error("dvrk_mtm: force_link \"ros\": " + error);
+      }
+      sdk::log(host(), VFIX_LOG_INFO,
+               ("dvrk_mtm: link 2: the force stream goes out as WrenchStamped on " + ros_.topic() +
+                " (ROS master " + ros_.master_uri() + ")").c_str());
     }
     configured_ = true;
     watchdog_running_.store(true);
@@ -179,6 +218,7 @@ class DvrkMtm final : public sdk::Device {
     constexpr std::size_t kForceEnd = offsetof(vfix_device_command, f_T_W) + sizeof(vfix_device_command::f_T_W);
     constexpr std::size_t kCiEnd = offsetof(vfix_device_command, ci) + sizeof(vfix_device_command::ci);
     if (cmd.struct_size < kForceEnd || (cmd.mode == VFIX_CMD_SERVO_CI && cmd.struct_size < kCiEnd)) {
+      if (ros_live_.load(std::memory_order_relaxed)) leave_ros(t, zero_choice());
       send_choice(t, zero_choice(), true);
       return VFIX_RW_ERROR;
     }
@@ -193,11 +233,18 @@ class DvrkMtm final : public sdk::Device {
       if (!fallback_logged_) {
         fallback_logged_ = true;
         sdk::log(host(), VFIX_LOG_WARN,
-                 "dvrk_mtm: the command is not one element within the force headroom: "
-                 "streaming the engine's force as a constant-force servo_ci instead (counted in fallbacks)");
+                 use_ros_ ? "dvrk_mtm: the command is not one element within the force headroom: "
+                            "streaming the engine's force on ROS body/servo_cf instead (counted in fallbacks)"
+                          : "dvrk_mtm: the command is not one element within the force headroom: "
+                            "streaming the engine's force as a constant-force servo_ci instead (counted in fallbacks)");
       }
     }
-    send_choice(t, c, false);
+    if (use_ros_ && c.kind == devio::CiKind::kStream) {
+      stream_on_ros(c);
+    } else {
+      if (ros_live_.load(std::memory_order_relaxed)) leave_ros(t, c);
+      send_choice(t, c, false);
+    }
     return c.refused ? VFIX_RW_ERROR : VFIX_RW_OK;
   }
 
@@ -213,6 +260,9 @@ class DvrkMtm final : public sdk::Device {
 
   bool link_stats(vfix_device_link_stats& out) const override {
     link_.counters().store(out);
+    const vfix::dvrk::RosLinkCounters& rc = ros_.counters();
+    out.sent += rc.sent.load(std::memory_order_relaxed);
+    out.send_dropped += rc.dropped.load(std::memory_order_relaxed);
     out.silent_trips = silent_trips_.load(std::memory_order_relaxed);
     out.fallbacks = fallbacks_.load(std::memory_order_relaxed);
     out.last_force = last_force_.load(std::memory_order_relaxed);
@@ -294,8 +344,12 @@ class DvrkMtm final : public sdk::Device {
   void send_choice(double t, const devio::CiChoice& c, bool force) noexcept {
     const uint32_t epoch = epoch_.load(std::memory_order_acquire);
     const bool stale = epoch != sent_epoch_ || !have_sent_;
+    // Someone zeroed the arm, on link 2 too perhaps: that zero may land
+    // after this servo_ci.
+    if (stale && use_ros_) settle_until_ = t + kSettle;
+    const bool settling = t < settle_until_;
     const bool changed = !(c.ci == sent_);
-    if (!force && !stale && !changed && t - t_sent_ < params().number(kResendInterval)) return;
+    if (!force && !stale && !changed && !settling && t - t_sent_ < params().number(kResendInterval)) return;
     const bool urgent = force || stale || c.kind != sent_kind_ || c.kind == devio::CiKind::kZero;
     if (!urgent && t - t_sent_ < params().number(kSendInterval)) return;
     const std::size_t n = devio::write_servo_ci(c.ci, std::span<char>(buf_, sizeof buf_));
@@ -318,7 +372,7 @@ class DvrkMtm final : public sdk::Device {
     if (quiet && !silent_) {
       silent_ = true;
       silent_trips_.fetch_add(1, std::memory_order_relaxed);
-      if (link_.send_zero()) last_force_.store(0.0, std::memory_order_relaxed);
+      if (zero_both()) last_force_.store(0.0, std::memory_order_relaxed);
       epoch_.fetch_add(1, std::memory_order_acq_rel);
       sdk::log(host(), VFIX_LOG_WARN, "dvrk_mtm: the streamer is silent past the watchdog: zero force sent");
     } else if (!quiet && silent_) {
@@ -351,7 +405,7 @@ class DvrkMtm final : public sdk::Device {
       if (zeroed) continue;
       zeroed = true;
       epoch_.fetch_add(1, std::memory_order_acq_rel);
-      if (link_.send_zero()) last_force_.store(0.0, std::memory_order_relaxed);
+      if (zero_both()) last_force_.store(0.0, std::memory_order_relaxed);
       silent_trips_.fetch_add(1, std::memory_order_relaxed);
       sdk::log(host(), VFIX_LOG_WARN, "dvrk_mtm: no command from the engine past the watchdog: zero force sent");
     }
@@ -362,7 +416,44 @@ class DvrkMtm final : public sdk::Device {
     if (watchdog_thread_.joinable()) watchdog_thread_.join();
   }
 
+  // [any thread] Link 1's zero impedance, and link 2's zero wrench when it
+  // carried the last force. True when the arm was told zero on the link
+  // its force came from.
+  bool zero_both() noexcept {
+    const bool ros = ros_live_.exchange(false, std::memory_order_acq_rel);
+    if (ros) ros_.post_zero();
+    return link_.send_zero() || ros;
+  }
+
+  // [haptic] The stream on link 2. The arm leaves impedance mode with the
+  // first wrench: link 1 sends everything again when it takes over.
+  void stream_on_ros(const devio::CiChoice& c) noexcept {
+    // constant_force: Bias+ = Bias- = the saturated f_T_W.
+    ros_.post(c.ci.PositionPositive.Bias);
+    ros_live_.store(true, std::memory_order_release);
+    last_force_.store(c.predicted, std::memory_order_relaxed);
+    have_sent_ = false;
+  }
+
+  // [haptic] Link 1 takes the force back: an unpublished wrench is taken
+  // back; a zero goes out on link 2 as well; a servo_ci is repeated for
+  // kSettle (a wrench on the wire may still land after it).
+  void leave_ros(double t, const devio::CiChoice& c) noexcept {
+    ros_live_.store(false, std::memory_order_release);
+    if (c.kind == devio::CiKind::kZero)
+      ros_.post_zero();
+    else
+      ros_.withdraw();
+    settle_until_ = t + kSettle;
+  }
+
+  // [main] Stop: link 2's zero first and published (so that nothing
+  // non-zero follows it on its connection), then link 1's.
   void send_zero_repeated() noexcept {
+    if (ros_live_.exchange(false, std::memory_order_acq_rel)) {
+      if (!ros_.zero_and_wait(0.5))
+        sdk::log(host(), VFIX_LOG_WARN, "dvrk_mtm: the zero wrench on ROS was not published within 0.5 s");
+    }
     const int n = static_cast<int>(params().number(kZeroRepeats));
     bool sent = false;
     for (int i = 0; i < n; ++i) sent = link_.send_zero() || sent;
@@ -402,6 +493,10 @@ class DvrkMtm final : public sdk::Device {
   uint32_t streamer_address_ = 0;
   devio::Endpoint listen_{};
   vfix::dvrk::StreamerLink link_;
+  vfix::dvrk::RosLink ros_;
+  bool use_ros_ = false;
+  // Link 2 carried the last force (its zero is owed on stop).
+  std::atomic<bool> ros_live_{false};
   bool configured_ = false;
   // Shared with the no-write watchdog (atomics only).
   std::atomic<bool> watchdog_running_{false};
@@ -426,6 +521,7 @@ class DvrkMtm final : public sdk::Device {
   uint32_t sent_epoch_ = ~0u;
   bool have_sent_ = false;
   double t_sent_ = -1e300;
+  double settle_until_ = -1e300;
   char buf_[devio::kMaxDatagram + 1] = {};
 };
 

@@ -30,3 +30,24 @@ set_target_properties(vfix_streamer_json_corpus_replay PROPERTIES
 add_test(NAME vfix_streamer_json_corpus_replay
   COMMAND vfix_streamer_json_corpus_replay ${_fuzz}/corpus/streamer_json)
 set_tests_properties(vfix_streamer_json_corpus_replay PROPERTIES LABELS unit TIMEOUT 120)
+
+# Link 2 (ROS 1): a rosmaster of the test's own, the emulator taking the
+# topic in-process and as a `vfix emulate mtm --ros` child (the TCP wire),
+# read/write under the rtguard interposer on the ROS stream. ros_probe.cpp
+# asks roscpp about its sockets, as C++17 (ROS 1's messages are not C++20).
+if(TARGET vfix_ros1)
+  add_library(vfix_dvrk_mtm_ros_probe STATIC ros_probe.cpp)
+  set_target_properties(vfix_dvrk_mtm_ros_probe PROPERTIES CXX_STANDARD 17 UNITY_BUILD OFF)
+  target_link_libraries(vfix_dvrk_mtm_ros_probe PUBLIC vfix_ros1)
+  set(_ros_libs vfix_emulate vfix_sim_test_harness vfix_dvrk_mtm_ros_probe)
+  if(TARGET vfix_rtguard)
+    list(APPEND _ros_libs "$<LINK_LIBRARY:WHOLE_ARCHIVE,vfix_rtguard>")
+  endif()
+  vfix_add_test(vfix_dvrk_mtm_ros_tests SOURCES ros_link_test.cpp LIBRARIES ${_ros_libs} LABELS devices)
+  target_compile_definitions(vfix_dvrk_mtm_ros_tests PRIVATE ${_mtm_defs} VFIX_EXE="$<TARGET_FILE:vfix>")
+  if(TARGET vfix_rtguard)
+    target_compile_definitions(vfix_dvrk_mtm_ros_tests PRIVATE VFIX_TEST_RTGUARD=1)
+    set_target_properties(vfix_dvrk_mtm_ros_tests PROPERTIES ENABLE_EXPORTS ON)
+  endif()
+  add_dependencies(vfix_dvrk_mtm_ros_tests dvrk_mtm vfix)
+endif()

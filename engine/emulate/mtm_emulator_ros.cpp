@@ -1,0 +1,145 @@
+#include "emulate/mtm_emulator_ros.hpp"
+
+#if VFIX_HAVE_ROSCPP
+#include <ros/callback_queue.h>
+#include <ros/master.h>
+#include <ros/ros.h>
+#include <geometry_msgs/WrenchStamped.h>
+#include <std_msgs/Bool.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <mutex>
+#include <thread>
+#endif
+
+namespace vfix::emulate {
+
+#if VFIX_HAVE_ROSCPP
+
+namespace {
+
+double wall_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// ros::init runs once per process (the plugin may share it in tests).
+bool ensure_ros(const MtmRosOptions& o, std::string& uri, std::string& error) {
+  static std::mutex m;
+  std::lock_guard<std::mutex> lock(m);
+  std::string want = o.master_uri;
+  if (want.empty()) {
+    const char* env = std::getenv("ROS_MASTER_URI");
+    want = env != nullptr && *env != '\0' ? env : "http://localhost:11311";
+  }
+  if (!ros::isInitialized()) {
+    ros::M_string remap;
+    remap["__master"] = want;
+    try {
+      ros::init(remap, "vfix_emulate_mtm",
+                ros::init_options::NoSigintHandler | ros::init_options::NoRosout |
+                    ros::init_options::AnonymousName);
+    } catch (const std::exception& e) {
+      error = std::string("ros::init failed: ") + e.what();
+      return false;
+    }
+  } else if (!o.master_uri.empty() && ros::master::getURI() != o.master_uri) {
+    error = "ROS is already initialised in this process with the master " + ros::master::getURI();
+    return false;
+  }
+  uri = ros::master::getURI();
+  return true;
+}
+
+}  // namespace
+
+struct MtmRosSubscriber::Impl {
+  ros::CallbackQueue queue;
+  std::unique_ptr<ros::NodeHandle> nh;
+  ros::Subscriber wrench, flag;
+  std::thread thread;
+  std::atomic<bool> running{false};
+  WrenchFn on_wrench;
+  FlagFn on_flag;
+};
+
+bool MtmRosSubscriber::available() noexcept { return true; }
+MtmRosSubscriber::MtmRosSubscriber() : impl_(std::make_unique<Impl>()) {}
+MtmRosSubscriber::~MtmRosSubscriber() { close(); }
+
+bool MtmRosSubscriber::open(const MtmRosOptions& o, WrenchFn on_wrench, FlagFn on_flag,
+                            std::string& error) {
+  if (impl_->running.load()) return true;
+  if (!ensure_ros(o, master_uri_, error)) return false;
+  ros::master::setRetryTimeout(ros::WallDuration(o.connect_timeout));
+  const double until = wall_s() + o.connect_timeout;
+  while (!ros::master::check()) {
+    if (wall_s() > until) {
+      error = "no ROS master answers at " + master_uri_ + " within " + std::to_string(o.connect_timeout) +
+              " s (start roscore, or set ROS_MASTER_URI)";
+      return false;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  impl_->on_wrench = std::move(on_wrench);
+  impl_->on_flag = std::move(on_flag);
+  try {
+    impl_->nh = std::make_unique<ros::NodeHandle>("/" + o.arm);
+    impl_->nh->setCallbackQueue(&impl_->queue);
+    Impl* m = impl_.get();
+    // As the dVRK's bridge takes them: every message, in order. No
+    // tcpNoDelay asked: the plugin must not depend on the subscriber for it.
+    impl_->wrench = impl_->nh->subscribe<geometry_msgs::WrenchStamped>(
+        "body/servo_cf", 100,
+        [m](const geometry_msgs::WrenchStamped::ConstPtr& w) {
+          const double f[3] = {w->wrench.force.x, w->wrench.force.y, w->wrench.force.z};
+          const double t[3] = {w->wrench.torque.x, w->wrench.torque.y, w->wrench.torque.z};
+          if (m->on_wrench) m->on_wrench(f, t);
+        });
+    impl_->flag = impl_->nh->subscribe<std_msgs::Bool>(
+        "body/set_cf_orientation_absolute", 10,
+        [m](const std_msgs::Bool::ConstPtr& b) {
+          if (m->on_flag) m->on_flag(b->data);
+        });
+  } catch (const std::exception& e) {
+    error = std::string("cannot subscribe on ROS: ") + e.what();
+    impl_->nh.reset();
+    return false;
+  }
+  topic_ = impl_->wrench.getTopic();
+  impl_->running.store(true);
+  impl_->thread = std::thread([m = impl_.get()] {
+    while (m->running.load(std::memory_order_acquire)) m->queue.callAvailable(ros::WallDuration(0.01));
+  });
+  return true;
+}
+
+void MtmRosSubscriber::close() {
+  if (!impl_->running.exchange(false)) return;
+  if (impl_->thread.joinable()) impl_->thread.join();
+  impl_->wrench.shutdown();
+  impl_->flag.shutdown();
+  impl_->nh.reset();
+}
+
+unsigned MtmRosSubscriber::publishers() const {
+  return impl_->running.load() ? static_cast<unsigned>(impl_->wrench.getNumPublishers()) : 0u;
+}
+
+#else
+
+struct MtmRosSubscriber::Impl {};
+bool MtmRosSubscriber::available() noexcept { return false; }
+MtmRosSubscriber::MtmRosSubscriber() = default;
+MtmRosSubscriber::~MtmRosSubscriber() = default;
+bool MtmRosSubscriber::open(const MtmRosOptions&, WrenchFn, FlagFn, std::string& error) {
+  error = "vfix was built without roscpp (install libroscpp-dev, libgeometry-msgs-dev, libstd-msgs-dev)";
+  return false;
+}
+void MtmRosSubscriber::close() {}
+unsigned MtmRosSubscriber::publishers() const { return 0; }
+
+#endif
+
+}  // namespace vfix::emulate
