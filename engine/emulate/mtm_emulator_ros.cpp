@@ -9,6 +9,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <mutex>
 #include <thread>
@@ -76,7 +77,9 @@ bool MtmRosSubscriber::open(const MtmRosOptions& o, WrenchFn on_wrench, FlagFn o
   const double until = wall_s() + o.connect_timeout;
   while (!ros::master::check()) {
     if (wall_s() > until) {
-      error = "no ROS master answers at " + master_uri_ + " within " + std::to_string(o.connect_timeout) +
+      char secs[32];
+      std::snprintf(secs, sizeof secs, "%g", o.connect_timeout);
+      error = "no ROS master answers at " + master_uri_ + " within " + secs +
               " s (start roscore, or set ROS_MASTER_URI)";
       return false;
     }

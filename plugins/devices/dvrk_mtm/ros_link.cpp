@@ -20,6 +20,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <mutex>
 #endif
@@ -148,7 +149,9 @@ bool RosLink::open(const RosLinkOptions& o, std::string& error) {
   const double until = wall_s() + o.connect_timeout;
   while (!ros::master::check()) {
     if (wall_s() > until) {
-      error = "no ROS master answers at " + uri + " within " + std::to_string(o.connect_timeout) +
+      char secs[32];
+      std::snprintf(secs, sizeof secs, "%g", o.connect_timeout);
+      error = "no ROS master answers at " + uri + " within " + secs +
               " s: start roscore (or the dVRK's ROS console) there, or set ROS_MASTER_URI or ros_master";
       return false;
     }
@@ -162,7 +165,9 @@ bool RosLink::open(const RosLinkOptions& o, std::string& error) {
     };
     // Queue of one: a slow connection drops the older wrench, never the newest.
     impl_->wrench = impl_->nh->advertise<geometry_msgs::WrenchStamped>("body/servo_cf", 1, on_connect);
-    impl_->flag = impl_->nh->advertise<std_msgs::Bool>("body/set_cf_orientation_absolute", 1, true);
+    impl_->flag = impl_->nh->advertise<std_msgs::Bool>("body/set_cf_orientation_absolute", 1, on_connect,
+                                                       ros::SubscriberStatusCallback(), ros::VoidConstPtr(),
+                                                       true);
   } catch (const std::exception& e) {
     error = std::string("cannot advertise on ROS: ") + e.what();
     impl_->nh.reset();
