@@ -450,12 +450,12 @@ class DvrkMtm final : public sdk::Device {
   // [main] Stop: link 2's zero first and published (so that nothing
   // non-zero follows it on its connection), then link 1's.
   void send_zero_repeated() noexcept {
-    if (ros_live_.exchange(false, std::memory_order_acq_rel)) {
-      if (!ros_.zero_and_wait(0.5))
-        sdk::log(host(), VFIX_LOG_WARN, "dvrk_mtm: the zero wrench on ROS was not published within 0.5 s");
-    }
+    // The arm's force came from link 2: its zero is what zeroes it.
+    const bool ros = ros_live_.exchange(false, std::memory_order_acq_rel);
+    if (ros && !ros_.zero_and_wait(0.5))
+      sdk::log(host(), VFIX_LOG_WARN, "dvrk_mtm: the zero wrench on ROS was not published within 0.5 s");
     const int n = static_cast<int>(params().number(kZeroRepeats));
-    bool sent = false;
+    bool sent = ros;
     for (int i = 0; i < n; ++i) sent = link_.send_zero() || sent;
     if (sent) last_force_.store(0.0, std::memory_order_relaxed);
   }
