@@ -74,7 +74,8 @@ bool ensure_ros(const RosLinkOptions& o, std::string& uri, std::string& error) {
 }
 
 // roscpp negotiates TCP_NODELAY from the subscriber's side only: a
-// subscriber that does not ask for it (the dVRK bridge's) gets Nagle, and
+// subscriber that does not ask for it (cisst-ros's mtsROSBridge takes no
+// transport hints for its subscribers) gets Nagle, and
 // Nagle behind a delayed ACK stalls a 1 kHz stream by tens of ms. The
 // publisher's end of every accepted TCPROS connection of this process is a
 // socket whose local port is roscpp's TCPROS port: set it there.
