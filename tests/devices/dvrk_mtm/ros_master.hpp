@@ -17,6 +17,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <string>
 #include <thread>
 
@@ -54,7 +55,14 @@ class RosMaster {
     static RosMaster m;
     return m;
   }
-  ~RosMaster() { stop(); }
+  ~RosMaster() {
+    stop();
+    remove_logs();
+  }
+  void remove_logs() {
+    std::error_code ec;
+    if (!log_dir_.empty()) std::filesystem::remove_all(log_dir_, ec);
+  }
 
   static std::string executable() {
     const char* path = std::getenv("PATH");
@@ -158,7 +166,10 @@ class RosMaster {
 // Kills the master when the tests end (before roscpp's own exit handlers).
 class RosMasterEnvironment : public ::testing::Environment {
  public:
-  void TearDown() override { RosMaster::get().stop(); }
+  void TearDown() override {
+    RosMaster::get().stop();
+    RosMaster::get().remove_logs();
+  }
 };
 
 }  // namespace vfix::mtmtest
