@@ -58,9 +58,9 @@ struct MtmEmulatorOptions {
   uint64_t seed = 1;
   bool start_homed = false;   // a freshly powered arm must be homed
   // The hand grasps the handle at the first command taken (servo_ci or a
-  // ROS wrench), and its
-  // trajectory starts then (until then the arm rests where the trajectory
-  // begins): as sim_master's operator starts at the session's first
+  // ROS wrench), and its trajectory starts then (until then the arm rests
+  // where the trajectory begins): as sim_master's operator starts at the
+  // session's first
   // sample, so that a script's `simulate` stand-in and this emulator move
   // in step. false: the hand moves from start().
   bool grasp_on_command = false;

@@ -27,12 +27,16 @@ endif()
 vfix_add_test(vfix_explore_e2e_test SOURCES explore_e2e_test.cpp LIBRARIES vfix_sim
   LABELS integration)
 target_compile_definitions(vfix_explore_e2e_test PRIVATE VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets")
-foreach(t vfix_cli_script_test vfix_cli_watch_test vfix_explore_e2e_test)
+# scripts/dvrk_session.vfx against the two device emulators (processes,
+# the script's fixed ports 48055 and 25000: alone) and on its stand-ins.
+vfix_add_test(vfix_dvrk_session_test SOURCES dvrk_session_test.cpp LABELS integration devices SERIAL)
+target_compile_definitions(vfix_dvrk_session_test PRIVATE VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets")
+foreach(t vfix_cli_script_test vfix_cli_watch_test vfix_explore_e2e_test vfix_dvrk_session_test)
   target_compile_definitions(${t} PRIVATE VFIX_SCRIPTS="${PROJECT_SOURCE_DIR}/scripts")
 endforeach()
 get_property(_bundled GLOBAL PROPERTY VFIX_BUNDLED_PLUGINS)
 foreach(t vfix_cli_test vfix_cli_rate_test vfix_cli_model_test vfix_cli_behavior_test
-          vfix_cli_script_test vfix_cli_watch_test vfix_explore_e2e_test)
+          vfix_cli_script_test vfix_cli_watch_test vfix_explore_e2e_test vfix_dvrk_session_test)
   target_compile_definitions(${t} PRIVATE VFIX_BINARY="$<TARGET_FILE:vfix>")
   add_dependencies(${t} vfix ${_bundled})
 endforeach()

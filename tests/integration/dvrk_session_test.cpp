@@ -1,0 +1,105 @@
+// scripts/dvrk_session.vfx, unchanged, two ways: against the two device
+// emulators (`vfix emulate mtm`, `vfix emulate slave`, each a process
+// speaking its protocol on loopback, the script's own ports) and on the
+// script's `simulate` stand-ins (--simulate, no network). The model-mediated
+// session must behave the same within tolerance: the master's and the
+// slave's forces and where both end up, with no silence and nothing
+// rejected on the links. (Measured when written: the means agree to 0.1 %,
+// the final positions to 10 um.)
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <regex>
+#include <string>
+
+#include "emulator_process.hpp"
+#include "run_vfix.hpp"
+
+namespace {
+
+using vfix::test::EmulatorProcess;
+using vfix::test::json_number;
+using vfix::test::Result;
+using vfix::test::run;
+
+const std::string kScript = std::string(VFIX_SCRIPTS) + "/dvrk_session.vfx";
+
+struct Session {
+  double f_master_mean = 0, f_master_max = 0, f_slave_max = 0;
+  double master_p[3] = {0, 0, 0}, slave_p[3] = {0, 0, 0};
+  double watchdog_trips = -1;
+};
+
+bool vec(const std::string& json, const std::string& key, double out[3]) {
+  const std::string num = "\\s*(-?[0-9.eE+-]+)\\s*";
+  const std::regex re("\"" + key + "\": \\[" + num + "," + num + "," + num + "\\]");
+  std::smatch m;
+  if (!std::regex_search(json, m, re)) return false;
+  for (int i = 0; i < 3; ++i) out[i] = std::stod(m[i + 1]);
+  return true;
+}
+
+Session parse(const std::string& json) {
+  Session s;
+  s.f_master_mean = json_number(json, "master_force_mean_N");
+  s.f_master_max = json_number(json, "master_force_max_N");
+  s.f_slave_max = json_number(json, "slave_force_max_N");
+  s.watchdog_trips = json_number(json, "watchdog_trips");
+  EXPECT_TRUE(vec(json, "master_p_final_m", s.master_p)) << json;
+  EXPECT_TRUE(vec(json, "slave_p_final_m", s.slave_p)) << json;
+  return s;
+}
+
+double distance(const double a[3], const double b[3]) {
+  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                   (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+TEST(DvrkSession, TheSameScriptOnTheEmulatorsAndOnTheSimulatedDevices) {
+  // The stand-ins' parameters, as the script's header tells a user to run
+  // the emulators.
+  EmulatorProcess mtm(
+      "mtm --grasp-on-command --trajectory circle --centre 30,30,12 --radius 10 --lap 6");
+  ASSERT_TRUE(mtm.started()) << mtm.output();
+  EmulatorProcess slave("slave --port 25000 --environment " + std::string(VFIX_ASSETS) +
+                        "/phantom-deformed.ply --initial-position 40,30,20");
+  ASSERT_TRUE(slave.started()) << slave.output();
+  ASSERT_EQ(slave.port(), 25000) << "is another slave emulator running? " << slave.output();
+
+  const Result emulated = run("run " + kScript + " --json --no-rt");
+  ASSERT_EQ(emulated.code, 0) << emulated.out << "\nmtm:\n" << mtm.output() << "\nslave:\n" << slave.output();
+  mtm.stop();
+  slave.stop();
+  const Result simulated = run("run " + kScript + " --simulate --json --no-rt");
+  ASSERT_EQ(simulated.code, 0) << simulated.out;
+  EXPECT_NE(simulated.out.find("--simulate: master: dvrk_mtm -> sim_master"), std::string::npos)
+      << simulated.out;
+
+  const Session e = parse(emulated.out), s = parse(simulated.out);
+  EXPECT_EQ(e.watchdog_trips, 0) << emulated.out;
+  EXPECT_EQ(s.watchdog_trips, 0) << simulated.out;
+  // The session did something: the hand rode the model at about 0.7 N and
+  // the slave pressed the tissue.
+  EXPECT_GT(s.f_master_mean, 0.3) << simulated.out;
+  EXPECT_GT(s.f_slave_max, 0.5) << simulated.out;
+  // Within tolerance: the network adds a tick of delay each way and the
+  // dVRK renders the fixture's element at 1.5 kHz itself; a loaded machine
+  // adds jitter to the emulators' real time.
+  EXPECT_NEAR(e.f_master_mean, s.f_master_mean, 0.1 * s.f_master_mean) << emulated.out;
+  EXPECT_NEAR(e.f_master_max, s.f_master_max, 0.2 * s.f_master_max) << emulated.out;
+  EXPECT_NEAR(e.f_slave_max, s.f_slave_max, 0.2 * s.f_slave_max) << emulated.out;
+  EXPECT_LT(distance(e.master_p, s.master_p), 2e-3) << emulated.out;
+  EXPECT_LT(distance(e.slave_p, s.slave_p), 2e-3) << emulated.out;
+
+  // The links: both devices heard, nothing rejected, the fixture rendered
+  // on the dVRK as servo_ci (the fallback only during the start ramp).
+  const std::regex rejected("\"rejected\": \\{[^}]*[1-9][^}]*\\}");
+  EXPECT_FALSE(std::regex_search(emulated.out, rejected)) << emulated.out;
+  EXPECT_NE(emulated.out.find("\"plugin\": \"dvrk_mtm\""), std::string::npos) << emulated.out;
+  EXPECT_NE(emulated.out.find("\"plugin\": \"cartesian_slave\""), std::string::npos) << emulated.out;
+  const double fallbacks = json_number(emulated.out, "fallbacks");
+  EXPECT_GE(fallbacks, 0);
+  EXPECT_LT(fallbacks, 2000) << "most of the session should be exact servo_ci\n" << emulated.out;
+}
+
+}  // namespace
