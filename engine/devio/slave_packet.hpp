@@ -3,7 +3,7 @@
 // them with its UDP Send/Receive and Byte Pack/Unpack blocks (every field a
 // double, integers as exact integer-valued doubles, so one Byte Unpack of
 // 24 doubles reads a whole packet), with the protocol version, a sequence
-// number and a CRC-32 added by vfix. docs/devices-cartesian-slave.md has the
+// number and a CRC-32 added by vfix. docs/devices.md has the
 // byte-by-byte layout the Simulink side is built from.
 //
 // Threads: every function here is [any thread, real-time safe]: noexcept,

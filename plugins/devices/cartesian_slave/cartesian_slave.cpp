@@ -4,7 +4,7 @@
 // MLC inputs x_des, v_des, f_des, n_d, admittance gain, mode) and state
 // packets at the model's rate (position, velocity, the measured force, a
 // status word). Wire format: engine/devio/slave_packet.hpp and
-// docs/devices-cartesian-slave.md.
+// docs/devices.md.
 //
 // Safety, in this order of defence:
 //  - anything refused (a non-finite or out-of-workspace command, a mode the

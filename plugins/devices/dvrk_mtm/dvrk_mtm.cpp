@@ -1,5 +1,5 @@
 // dvrk_mtm: a dVRK master tool manipulator (MTM) over the sawSocketStreamer
-// (link 1: UDP JSON, see docs/devices-dvrk-mtm.md). It reads measured_cp,
+// (link 1: UDP JSON, see docs/devices.md). It reads measured_cp,
 // measured_cv, operating_state and the console's pedals, and sends the
 // renderer's fixture element as servo_ci, so that the dVRK renders it in
 // its own 1.5 kHz loop; what one impedance cannot express goes out as a

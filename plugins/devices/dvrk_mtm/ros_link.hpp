@@ -1,6 +1,6 @@
 // Link 2 of the dvrk_mtm plugin: the force stream as ROS 1
 // geometry_msgs/WrenchStamped on /<arm>/body/servo_cf, for labs that run
-// the dVRK's ROS bridge (see docs/devices-dvrk-mtm.md, "Link 2").
+// the dVRK's ROS bridge (see docs/devices.md, "Link 2").
 //
 // Why body/servo_cf and not spatial/servo_cf: the dVRK applies
 // spatial/servo_cf through cisst's spatial Jacobian, which is taken about
