@@ -7,8 +7,10 @@ set(_mtm_defs VFIX_DVRK_MTM_SO="$<TARGET_FILE:dvrk_mtm>")
 vfix_add_test(vfix_dvrk_mtm_codec_tests SOURCES codec_test.cpp impedance_test.cpp
   LIBRARIES vfix_devio LABELS devices)
 
+# The plugin has a watchdog thread of its own: the TSan preset runs these
+# (label concurrency).
 vfix_add_test(vfix_dvrk_mtm_plugin_tests SOURCES plugin_test.cpp faults_test.cpp emulator_test.cpp
-  LIBRARIES vfix_emulate vfix_sim_test_harness LABELS devices)
+  LIBRARIES vfix_emulate vfix_sim_test_harness LABELS devices concurrency)
 target_compile_definitions(vfix_dvrk_mtm_plugin_tests PRIVATE ${_mtm_defs})
 add_dependencies(vfix_dvrk_mtm_plugin_tests dvrk_mtm)
 
@@ -51,3 +53,10 @@ if(TARGET vfix_ros1)
   endif()
   add_dependencies(vfix_dvrk_mtm_ros_tests dvrk_mtm vfix)
 endif()
+
+# The engine's loop (`vfix run`) against a `vfix emulate mtm` process that
+# falls silent.
+vfix_add_test(vfix_dvrk_mtm_loop_tests SOURCES loop_silence_test.cpp LABELS devices integration)
+target_include_directories(vfix_dvrk_mtm_loop_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration)
+target_compile_definitions(vfix_dvrk_mtm_loop_tests PRIVATE VFIX_BINARY="$<TARGET_FILE:vfix>")
+add_dependencies(vfix_dvrk_mtm_loop_tests vfix dvrk_mtm wall)
