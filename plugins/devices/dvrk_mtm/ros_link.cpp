@@ -200,14 +200,18 @@ void RosLink::close() {
   impl_->nh.reset();
 }
 
+// A seqlock without fences (TSan has no model of them, and GCC refuses
+// atomic_thread_fence under -fsanitize=thread), as sdk::Params' vectors:
+// the data are stored with release and loaded with acquire, so a reader
+// that sees any value of a write also sees that write's opening increment
+// when it re-reads seq_, and a reader that sees a write's closing seq_ sees
+// its data.
 void RosLink::write_slot(bool wrench, const double* f) noexcept {
   const uint64_t t = tickets_.fetch_add(1, std::memory_order_acq_rel) + 1;
-  const uint64_t s = seq_.load(std::memory_order_relaxed);
-  seq_.store(s + 1, std::memory_order_relaxed);
-  std::atomic_thread_fence(std::memory_order_release);
-  slot_ticket_.store(t, std::memory_order_relaxed);
-  slot_wrench_.store(wrench, std::memory_order_relaxed);
-  for (int i = 0; i < 3; ++i) slot_f_[i].store(f[i], std::memory_order_relaxed);
+  const uint64_t s = seq_.fetch_add(1, std::memory_order_acq_rel);  // odd: writing
+  slot_ticket_.store(t, std::memory_order_release);
+  slot_wrench_.store(wrench, std::memory_order_release);
+  for (int i = 0; i < 3; ++i) slot_f_[i].store(f[i], std::memory_order_release);
   seq_.store(s + 2, std::memory_order_release);
 }
 
@@ -215,10 +219,9 @@ bool RosLink::read_slot(Slot& out) const noexcept {
   for (int tries = 0; tries < 1000; ++tries) {
     const uint64_t s1 = seq_.load(std::memory_order_acquire);
     if ((s1 & 1u) != 0) continue;
-    out.ticket = slot_ticket_.load(std::memory_order_relaxed);
-    out.wrench = slot_wrench_.load(std::memory_order_relaxed);
-    for (int i = 0; i < 3; ++i) out.f[i] = slot_f_[i].load(std::memory_order_relaxed);
-    std::atomic_thread_fence(std::memory_order_acquire);
+    out.ticket = slot_ticket_.load(std::memory_order_acquire);
+    out.wrench = slot_wrench_.load(std::memory_order_acquire);
+    for (int i = 0; i < 3; ++i) out.f[i] = slot_f_[i].load(std::memory_order_acquire);
     if (seq_.load(std::memory_order_relaxed) == s1) return true;
   }
   return false;
