@@ -20,11 +20,8 @@ CheckResult check_device_realtime(const Context& c) {
   if (!feats.allocations)
     return CheckResult::skip("the rt guard is not in this process: run the vfix executable");
   CheckResult why;
-  std::unique_ptr<DeviceRig> d = DeviceRig::create(c, &why);
+  std::unique_ptr<DeviceRig> d = DeviceRig::active(c, /*needs_stats=*/false, &why);
   if (d == nullptr) return why;
-  std::string error;
-  if (!d->configure(&error)) return CheckResult::fail("configure failed: " + error);
-  if (!d->activate(&error)) return CheckResult::fail("activate failed: " + error);
   DeviceClock clock;
   vfix_device_state s{};
   d->read(clock.now(), s);

@@ -21,11 +21,8 @@ constexpr int kDeviceTimingTicks = 1000;
 
 CheckResult check_device_timing(const Context& c) {
   CheckResult why;
-  std::unique_ptr<DeviceRig> d = DeviceRig::create(c, &why);
+  std::unique_ptr<DeviceRig> d = DeviceRig::active(c, /*needs_stats=*/false, &why);
   if (d == nullptr) return why;
-  std::string error;
-  if (!d->configure(&error)) return CheckResult::fail("configure failed: " + error);
-  if (!d->activate(&error)) return CheckResult::fail("activate failed: " + error);
   DeviceClock clock;
   vfix_device_state s{};
   d->read(clock.now(), s);

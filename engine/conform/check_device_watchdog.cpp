@@ -14,15 +14,9 @@ namespace vfix::conform {
 
 CheckResult check_device_watchdog(const Context& c) {
   CheckResult why;
-  std::unique_ptr<DeviceRig> d = DeviceRig::create(c, &why);
+  std::unique_ptr<DeviceRig> d = DeviceRig::active(c, /*needs_stats=*/true, &why);
   if (d == nullptr) return why;
   vfix_device_link_stats st{};
-  if (!d->stats(st))
-    return CheckResult::skip("the device reports no link stats (get_link_stats, ABI 1.4): the "
-                             "force it commands cannot be observed");
-  std::string error;
-  if (!d->configure(&error)) return CheckResult::fail("configure failed: " + error);
-  if (!d->activate(&error)) return CheckResult::fail("activate failed: " + error);
   DeviceClock clock;
   vfix_device_state s{};
   d->read(clock.now(), s);

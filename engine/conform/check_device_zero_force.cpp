@@ -33,15 +33,9 @@ double commanded(DeviceRig& d, DeviceClock& clock, const vfix_device_command& cm
 
 CheckResult check_device_zero_force(const Context& c) {
   CheckResult why;
-  std::unique_ptr<DeviceRig> d = DeviceRig::create(c, &why);
+  std::unique_ptr<DeviceRig> d = DeviceRig::active(c, /*needs_stats=*/true, &why);
   if (d == nullptr) return why;
   vfix_device_link_stats st{};
-  if (!d->stats(st))
-    return CheckResult::skip("the device reports no link stats (get_link_stats, ABI 1.4): the "
-                             "force it commands cannot be observed");
-  std::string error;
-  if (!d->configure(&error)) return CheckResult::fail("configure failed: " + error);
-  if (!d->activate(&error)) return CheckResult::fail("activate failed: " + error);
   DeviceClock clock;
   vfix_device_state s{};
   d->read(clock.now(), s);

@@ -38,6 +38,26 @@ std::unique_ptr<DeviceRig> DeviceRig::create(const Context& c, CheckResult* why)
   return rig;
 }
 
+std::unique_ptr<DeviceRig> DeviceRig::active(const Context& c, bool needs_stats,
+                                             CheckResult* why) {
+  std::unique_ptr<DeviceRig> d = create(c, why);
+  if (d == nullptr) return nullptr;
+  vfix_device_link_stats st{};
+  std::string error;
+  CheckResult r;
+  if (needs_stats && !d->stats(st))
+    r = CheckResult::skip("the device reports no link stats (get_link_stats, ABI 1.4): the "
+                          "force it commands cannot be observed");
+  else if (!d->configure(&error))
+    r = CheckResult::fail("configure failed: " + error);
+  else if (!d->activate(&error))
+    r = CheckResult::fail("activate failed: " + error);
+  else
+    return d;
+  if (why != nullptr) *why = std::move(r);
+  return nullptr;
+}
+
 vfix_device_info DeviceRig::info() const {
   vfix_device_info i{};
   i.struct_size = sizeof i;

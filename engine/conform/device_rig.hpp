@@ -20,6 +20,10 @@ class DeviceRig {
   // Null and a SKIP (cannot be created) or FAIL (the --set assignments do
   // not apply) in `why`.
   static std::unique_ptr<DeviceRig> create(const Context& c, CheckResult* why);
+  // Created, configured and activated; with needs_stats, a device that
+  // reports no link stats is a SKIP (what it commands cannot be seen).
+  // Null and the SKIP or FAIL in `why`.
+  static std::unique_ptr<DeviceRig> active(const Context& c, bool needs_stats, CheckResult* why);
 
   const vfix_device_api& api() const { return *inst_->device(); }
   void* self() const { return inst_->get(); }

@@ -5,6 +5,7 @@
 # emulators (vfix emulate) and the tests all run the same code. PIC and
 # hidden, as vfix_sim is, for the same reasons.
 file(GLOB _devio_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(FILTER _devio_sources EXCLUDE REGEX "/ros1_[^/]*\\.cpp$")
 add_library(vfix_devio STATIC ${_devio_sources})
 target_include_directories(vfix_devio PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/..>)
 target_link_libraries(vfix_devio PUBLIC vfix_sdk)
@@ -12,3 +13,31 @@ set_target_properties(vfix_devio PROPERTIES
   POSITION_INDEPENDENT_CODE ON
   CXX_VISIBILITY_PRESET hidden
   VISIBILITY_INLINES_HIDDEN ON)
+
+# ROS 1 (Debian's roscpp, geometry_msgs, std_msgs), optional: the dvrk_mtm
+# plugin's link 2 and `vfix emulate mtm --ros`. vfix_ros1 carries
+# VFIX_HAVE_ROSCPP=1; without it both build and refuse ROS with the reason.
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(VFIX_ROSCPP QUIET IMPORTED_TARGET GLOBAL roscpp)
+endif()
+if(VFIX_ROSCPP_FOUND)
+  find_path(VFIX_GEOMETRY_MSGS_INCLUDE geometry_msgs/WrenchStamped.h)
+  find_path(VFIX_STD_MSGS_INCLUDE std_msgs/Bool.h)
+endif()
+if(VFIX_ROSCPP_FOUND AND VFIX_GEOMETRY_MSGS_INCLUDE AND VFIX_STD_MSGS_INCLUDE)
+  add_library(vfix_ros1 INTERFACE)
+  target_link_libraries(vfix_ros1 INTERFACE PkgConfig::VFIX_ROSCPP)
+  target_compile_definitions(vfix_ros1 INTERFACE VFIX_HAVE_ROSCPP=1)
+  # The once-per-process ros::init both users share (C++17: ROS 1's headers
+  # are not C++20).
+  add_library(vfix_ros1_init STATIC ${CMAKE_CURRENT_SOURCE_DIR}/ros1_init.cpp)
+  target_include_directories(vfix_ros1_init PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/..>)
+  target_link_libraries(vfix_ros1_init PUBLIC vfix_ros1)
+  set_target_properties(vfix_ros1_init PROPERTIES CXX_STANDARD 17 UNITY_BUILD OFF
+    POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  message(STATUS "vfix: ROS 1 (roscpp ${VFIX_ROSCPP_VERSION}) found: dvrk_mtm link 2 and emulate mtm --ros")
+else()
+  message(STATUS "vfix: ROS 1 not found (libroscpp-dev, libgeometry-msgs-dev, libstd-msgs-dev): "
+                 "dvrk_mtm builds without link 2")
+endif()

@@ -32,6 +32,7 @@ struct PoseMessage {
   double R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};  // row-major, ReferenceFrame axes
   double p[3] = {0, 0, 0};                    // m
   double timestamp = 0.0;                     // s, the dVRK's clock
+  bool has_timestamp = false;                 // the payload carried one
   bool valid = false;                         // the arm's Valid flag
 };
 

@@ -122,7 +122,7 @@ bool first_time(Reader& r, uint32_t& seen, uint32_t bit, std::string_view key) n
 
 // The mtsGenericObject fields every payload carries; true when `key` was one.
 bool generic_field(Reader& r, std::size_t k, std::size_t v, bool& valid, double& timestamp,
-                   bool& ok) noexcept {
+                   bool& ok, bool* has_timestamp = nullptr) noexcept {
   const JsonDoc& d = r.doc();
   if (d.is(d[k], "Valid")) {
     ok = r.boolean(v, valid, "Valid");
@@ -135,6 +135,7 @@ bool generic_field(Reader& r, std::size_t k, std::size_t v, bool& valid, double&
   }
   if (d.is(d[k], "Timestamp")) {
     ok = r.number(v, timestamp, "Timestamp");
+    if (has_timestamp != nullptr) *has_timestamp = ok;
     return true;
   }
   return false;
@@ -147,7 +148,7 @@ bool parse_pose(Reader& r, std::size_t obj, PoseMessage& out) noexcept {
   out.valid = true;  // a payload without the flag is taken at its word
   const bool ok = r.members(obj, [&](std::size_t k, std::size_t v) {
     bool fine = true;
-    if (generic_field(r, k, v, out.valid, out.timestamp, fine)) return fine;
+    if (generic_field(r, k, v, out.valid, out.timestamp, fine, &out.has_timestamp)) return fine;
     std::string_view ignored;
     if (d.is(d[k], "MovingFrame")) return r.string(v, ignored, "measured_cp.MovingFrame");
     if (d.is(d[k], "ReferenceFrame")) return r.string(v, ignored, "measured_cp.ReferenceFrame");

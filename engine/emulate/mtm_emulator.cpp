@@ -252,11 +252,20 @@ void MtmEmulator::send_locked() {
   devio::PoseMessage pose;
   store_identity(pose.R);
   store(arm_.p_WT(), pose.p);
-  pose.timestamp = tau_;
+  pose.timestamp = t_now_;  // the component's clock: monotonic, as cisst's
   pose.valid = true;
   // One fault per datagram, so that each is counted for what it is.
   bool faulted = false;
-  if (out_of_range_ > 0) {
+  if (stale_ > 0 || repeat_ > 0) {
+    // An old sample, as a network that reorders datagrams delivers one.
+    pose.timestamp = stale_ > 0 ? last_stamp_ - 0.5 : last_stamp_;
+    pose.p[0] += 0.1;
+    --(stale_ > 0 ? stale_ : repeat_);
+    faulted = true;
+  } else {
+    last_stamp_ = pose.timestamp;
+  }
+  if (!faulted && out_of_range_ > 0) {
     --out_of_range_;
     pose.p[0] = 50.0;
     faulted = true;
@@ -365,6 +374,14 @@ void MtmEmulator::corrupt_next(int n) {
 void MtmEmulator::oversize_next(int n) {
   std::lock_guard<std::mutex> lock(mutex_);
   oversize_ = n;
+}
+void MtmEmulator::stale_next(int n) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  stale_ = n;
+}
+void MtmEmulator::repeat_next(int n) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  repeat_ = n;
 }
 void MtmEmulator::nan_next(int n) {
   std::lock_guard<std::mutex> lock(mutex_);

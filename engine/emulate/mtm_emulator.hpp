@@ -136,6 +136,10 @@ class MtmEmulator {
   void oversize_next(int n);
   void nan_next(int n);
   void out_of_range_next(int n);
+  // The next n measured_cp carry an older Timestamp (stale: reordered on the
+  // way) or the last one sent again (repeated), 10 cm off where the arm is.
+  void stale_next(int n);
+  void repeat_next(int n);
   // A console event (Clutch, Coag, ...) forwarded as a write-event.
   void press(const std::string& event_name, bool pressed);
 
@@ -175,7 +179,8 @@ class MtmEmulator {
   MtmEmulatorCounters counters_;
   double loss_ = 0.0;
   bool silent_ = false;
-  int corrupt_ = 0, oversize_ = 0, nan_ = 0, out_of_range_ = 0;
+  int corrupt_ = 0, oversize_ = 0, nan_ = 0, out_of_range_ = 0, stale_ = 0, repeat_ = 0;
+  double last_stamp_ = 0.0;  // the Timestamp of the last good measured_cp sent
   // Last: its callbacks take mutex_, so it goes first.
   std::unique_ptr<MtmRosSubscriber> ros_;
 };

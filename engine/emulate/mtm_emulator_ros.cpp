@@ -1,6 +1,8 @@
 #include "emulate/mtm_emulator_ros.hpp"
 
 #if VFIX_HAVE_ROSCPP
+#include "devio/ros1_init.hpp"
+
 #include <ros/callback_queue.h>
 #include <ros/master.h>
 #include <ros/ros.h>
@@ -25,34 +27,6 @@ double wall_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-// ros::init runs once per process (the plugin may share it in tests).
-bool ensure_ros(const MtmRosOptions& o, std::string& uri, std::string& error) {
-  static std::mutex m;
-  std::lock_guard<std::mutex> lock(m);
-  std::string want = o.master_uri;
-  if (want.empty()) {
-    const char* env = std::getenv("ROS_MASTER_URI");
-    want = env != nullptr && *env != '\0' ? env : "http://localhost:11311";
-  }
-  if (!ros::isInitialized()) {
-    ros::M_string remap;
-    remap["__master"] = want;
-    try {
-      ros::init(remap, "vfix_emulate_mtm",
-                ros::init_options::NoSigintHandler | ros::init_options::NoRosout |
-                    ros::init_options::AnonymousName);
-    } catch (const std::exception& e) {
-      error = std::string("ros::init failed: ") + e.what();
-      return false;
-    }
-  } else if (!o.master_uri.empty() && ros::master::getURI() != o.master_uri) {
-    error = "ROS is already initialised in this process with the master " + ros::master::getURI();
-    return false;
-  }
-  uri = ros::master::getURI();
-  return true;
-}
-
 }  // namespace
 
 struct MtmRosSubscriber::Impl {
@@ -72,7 +46,7 @@ MtmRosSubscriber::~MtmRosSubscriber() { close(); }
 bool MtmRosSubscriber::open(const MtmRosOptions& o, WrenchFn on_wrench, FlagFn on_flag,
                             std::string& error) {
   if (impl_->running.load()) return true;
-  if (!ensure_ros(o, master_uri_, error)) return false;
+  if (!devio::ros1_ensure_init(o.master_uri, "", "vfix_emulate_mtm", master_uri_, error)) return false;
   ros::master::setRetryTimeout(ros::WallDuration(o.connect_timeout));
   const double until = wall_s() + o.connect_timeout;
   while (!ros::master::check()) {

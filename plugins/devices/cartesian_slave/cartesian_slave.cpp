@@ -29,6 +29,7 @@
 // taken: the slave's model may have restarted from 0 (logged).
 #include "devio/slave_packet.hpp"
 #include "devio/udp_link.hpp"
+#include "devio/write_watchdog.hpp"
 #include "sim/device_io.hpp"
 
 #include <vfix/sdk.hpp>
@@ -106,7 +107,7 @@ class CartesianSlave final : public sdk::Device {
   explicit CartesianSlave(const sdk::Context& ctx) : Device(ctx) {}
 
   ~CartesianSlave() override {
-    stop_watchdog();
+    write_watchdog_.stop();
     if (link_.is_open()) send_holds();
   }
 
@@ -169,14 +170,12 @@ class CartesianSlave final : public sdk::Device {
   // [main-thread] May run while the haptic thread still reads: it only
   // sends (the sequence is atomic, the socket call thread-safe).
   void deactivate() override {
-    stop_watchdog();
+    write_watchdog_.stop();
     send_holds();
   }
 
   void activate() override {
-    writes_seen_.store(false, std::memory_order_release);
-    watchdog_running_.store(true, std::memory_order_release);
-    watchdog_thread_ = std::thread([this] { no_write_watchdog(); });
+    write_watchdog_.start(params().number(kWatchdog), [this] { on_write_silence(); });
   }
 
   vfix_rw_status read(double t, vfix_device_state& out) override {
@@ -230,8 +229,7 @@ class CartesianSlave final : public sdk::Device {
   }
 
   vfix_rw_status write(double t, const vfix_device_command& cmd) override {
-    last_write_ns_.store(steady_ns(), std::memory_order_release);
-    writes_seen_.store(true, std::memory_order_release);
+    write_watchdog_.note_write();
     wire::CommandPacket c = hold_packet(t);
     const vfix_rw_status status = packet_of(cmd, c);
     if (silent_) c = hold_packet(t);  // nothing to close the loop on: hold
@@ -321,40 +319,14 @@ class CartesianSlave final : public sdk::Device {
                         std::memory_order_relaxed);
   }
 
-  static int64_t steady_ns() noexcept {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(
-               std::chrono::steady_clock::now().time_since_epoch())
-        .count();
-  }
-
-  // The no-write watchdog, a thread of its own while active: the slave's
-  // model should hold when commands stop, but a model built without that
-  // watchdog would press on with the last f_des; this one does not rely on
-  // it. Shares only atomics with the haptic thread (send_command is a
-  // sendto and atomic counters).
-  void no_write_watchdog() {
-    const double w = params().number(kWatchdog);
-    const auto nap = std::chrono::microseconds(static_cast<int64_t>(w * 1e6 / 4) + 1);
-    bool held = false;
-    while (watchdog_running_.load(std::memory_order_acquire)) {
-      std::this_thread::sleep_for(nap);
-      if (!writes_seen_.load(std::memory_order_acquire)) continue;
-      const int64_t since = steady_ns() - last_write_ns_.load(std::memory_order_acquire);
-      if (since <= static_cast<int64_t>(w * 1e9)) {
-        held = false;
-        continue;
-      }
-      if (held) continue;
-      held = true;
-      send_command(hold_packet(0.0));
-      silent_trips_.fetch_add(1, std::memory_order_relaxed);
-      sdk::log(host(), VFIX_LOG_WARN, "cartesian_slave: no command from the engine past the watchdog: holding");
-    }
-  }
-
-  void stop_watchdog() {
-    watchdog_running_.store(false, std::memory_order_release);
-    if (watchdog_thread_.joinable()) watchdog_thread_.join();
+  // The no-write watchdog (devio::WriteWatchdog, a thread of its own
+  // while active): the slave's model should hold when commands stop, but a
+  // model built without that watchdog would press on with the last f_des;
+  // this one does not rely on it. send_command is a sendto and atomics.
+  void on_write_silence() {
+    send_command(hold_packet(0.0));
+    silent_trips_.fetch_add(1, std::memory_order_relaxed);
+    sdk::log(host(), VFIX_LOG_WARN, "cartesian_slave: no command from the engine past the watchdog: holding");
   }
 
   void send_holds() noexcept {
@@ -411,11 +383,7 @@ class CartesianSlave final : public sdk::Device {
   // N: |f_des| of the last command sent (0 for hold and servo_cp), what
   // link_stats reports as last_force.
   std::atomic<double> last_force_{0.0};
-  // The no-write watchdog.
-  std::atomic<bool> watchdog_running_{false};
-  std::atomic<bool> writes_seen_{false};
-  std::atomic<int64_t> last_write_ns_{0};
-  std::thread watchdog_thread_;
+  devio::WriteWatchdog write_watchdog_;
 
   // Haptic-thread state (configure() writes it before the loop runs).
   wire::StatePacket state_{};

@@ -8,7 +8,7 @@ target_link_libraries(dvrk_mtm_ros PRIVATE Threads::Threads)
 vfix_add_plugin(dvrk_mtm SOURCES dvrk_mtm.cpp streamer_link.cpp
   LIBRARIES vfix_devio dvrk_mtm_ros Threads::Threads)
 if(TARGET vfix_ros1)
-  target_link_libraries(dvrk_mtm_ros PRIVATE vfix_ros1)
+  target_link_libraries(dvrk_mtm_ros PRIVATE vfix_ros1 vfix_ros1_init)
   target_link_libraries(dvrk_mtm PRIVATE vfix_ros1)
   # roscpp's threads outlive any one instance: never unmap its code under them.
   target_link_options(dvrk_mtm PRIVATE -Wl,-z,nodelete)

@@ -15,6 +15,7 @@
 
 #include "devio/cartesian_impedance.hpp"
 #include "devio/streamer_json_writer.hpp"
+#include "devio/write_watchdog.hpp"
 
 #include <vfix/sdk.hpp>
 
@@ -127,7 +128,7 @@ class DvrkMtm final : public sdk::Device {
   }
 
   ~DvrkMtm() override {
-    stop_watchdog();
+    write_watchdog_.stop();
     if (configured_) send_zero_repeated();
     ros_.close();
     link_.close();
@@ -166,8 +167,9 @@ class DvrkMtm final : public sdk::Device {
                 " (ROS master " + ros_.master_uri() + ")").c_str());
     }
     configured_ = true;
-    watchdog_running_.store(true);
-    watchdog_thread_ = std::thread([this] { no_write_watchdog(); });
+    write_watchdog_.start(
+        params().number(kWatchdog), [this] { on_write_silence(); },
+        [this] { return lifecycle() == sdk::Lifecycle::kActive; });
   }
 
   void activate() override {
@@ -180,20 +182,21 @@ class DvrkMtm final : public sdk::Device {
     // The arm may hold an impedance from an earlier client: start from zero.
     send_zero_repeated();
     epoch_.fetch_add(1, std::memory_order_acq_rel);
-    writes_seen_.store(false, std::memory_order_release);
+    write_watchdog_.forget();
     restart_cp_clock_.store(true, std::memory_order_release);
   }
 
   void deactivate() override {
     // The glue has already refused further writes.
     epoch_.fetch_add(1, std::memory_order_acq_rel);
-    writes_seen_.store(false, std::memory_order_release);
+    write_watchdog_.forget();
     send_zero_repeated();
   }
 
   vfix_rw_status read(double t, vfix_device_state& out) override {
     if (!std::isfinite(t)) return VFIX_RW_ERROR;
     if (link_.try_take()) {
+      if (silent_) link_.accept_any_timestamp();
       const uint32_t fresh = link_.drain(kMaxDatagramsPerRead);
       last_ = copy_state();
       link_.give();
@@ -212,8 +215,7 @@ class DvrkMtm final : public sdk::Device {
   }
 
   vfix_rw_status write(double t, const vfix_device_command& cmd) override {
-    last_write_ns_.store(steady_ns(), std::memory_order_release);
-    writes_seen_.store(true, std::memory_order_release);
+    write_watchdog_.note_write();
     // An older host's command stops before ci[]: it may still send forces.
     constexpr std::size_t kForceEnd = offsetof(vfix_device_command, f_T_W) + sizeof(vfix_device_command::f_T_W);
     constexpr std::size_t kCiEnd = offsetof(vfix_device_command, ci) + sizeof(vfix_device_command::ci);
@@ -381,39 +383,16 @@ class DvrkMtm final : public sdk::Device {
     }
   }
 
-  // The no-write watchdog, a thread of its own: while active, writes that
-  // stop for the watchdog time (the engine stalled or died between ticks)
-  // get the arm zeroed, since the dVRK would hold the last impedance for
-  // ever. Shares only atomics with the haptic thread: the last write's
-  // steady-clock time, the epoch (which makes the next write resend) and
-  // the link's send (see streamer_link.hpp).
-  void no_write_watchdog() {
-    const double w = params().number(kWatchdog);
-    const auto nap = std::chrono::microseconds(static_cast<int64_t>(w * 1e6 / 4) + 1);
-    bool zeroed = false;
-    while (watchdog_running_.load(std::memory_order_acquire)) {
-      std::this_thread::sleep_for(nap);
-      if (lifecycle() != sdk::Lifecycle::kActive || !writes_seen_.load(std::memory_order_acquire)) {
-        zeroed = false;
-        continue;
-      }
-      const int64_t since = steady_ns() - last_write_ns_.load(std::memory_order_acquire);
-      if (since <= static_cast<int64_t>(w * 1e9)) {
-        zeroed = false;
-        continue;
-      }
-      if (zeroed) continue;
-      zeroed = true;
-      epoch_.fetch_add(1, std::memory_order_acq_rel);
-      if (zero_both()) last_force_.store(0.0, std::memory_order_relaxed);
-      silent_trips_.fetch_add(1, std::memory_order_relaxed);
-      sdk::log(host(), VFIX_LOG_WARN, "dvrk_mtm: no command from the engine past the watchdog: zero force sent");
-    }
-  }
-
-  void stop_watchdog() {
-    watchdog_running_.store(false, std::memory_order_release);
-    if (watchdog_thread_.joinable()) watchdog_thread_.join();
+  // The no-write watchdog (devio::WriteWatchdog, a thread of its own):
+  // while active, writes that stop for the watchdog time (the engine stalled
+  // or died between ticks) get the arm zeroed, since the dVRK would hold the
+  // last impedance for ever. It shares only atomics with the haptic thread:
+  // the epoch (which makes the next write resend) and the links' sends.
+  void on_write_silence() {
+    epoch_.fetch_add(1, std::memory_order_acq_rel);
+    if (zero_both()) last_force_.store(0.0, std::memory_order_relaxed);
+    silent_trips_.fetch_add(1, std::memory_order_relaxed);
+    sdk::log(host(), VFIX_LOG_WARN, "dvrk_mtm: no command from the engine past the watchdog: zero force sent");
   }
 
   // [any thread] Link 1's zero impedance, and link 2's zero wrench when it
@@ -499,9 +478,6 @@ class DvrkMtm final : public sdk::Device {
   std::atomic<bool> ros_live_{false};
   bool configured_ = false;
   // Shared with the no-write watchdog (atomics only).
-  std::atomic<bool> watchdog_running_{false};
-  std::atomic<int64_t> last_write_ns_{0};
-  std::atomic<bool> writes_seen_{false};
   std::atomic<bool> restart_cp_clock_{false};
   std::atomic<uint32_t> epoch_{0};  // bumped by whoever zeroes the arm
   std::atomic<uint64_t> silent_trips_{0};
@@ -509,7 +485,7 @@ class DvrkMtm final : public sdk::Device {
   // N, what the arm was last told to apply (at the pose it was sent at):
   // link_stats' last_force, which the conformance suite holds to zero.
   std::atomic<double> last_force_{0.0};
-  std::thread watchdog_thread_;
+  devio::WriteWatchdog write_watchdog_;
   // Haptic-thread state.
   dvrk_state_copy last_{};
   double t_cp_ = 0.0;

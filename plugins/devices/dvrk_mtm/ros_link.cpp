@@ -1,5 +1,7 @@
 #include "ros_link.hpp"
 
+#include "devio/ros1_init.hpp"
+
 #include <chrono>
 #include <thread>
 
@@ -38,40 +40,6 @@ double wall_s() noexcept {
 #if VFIX_HAVE_ROSCPP
 
 namespace {
-
-// ros::init may run once per process; the first caller names the node and
-// the master (the emulator may share the process in tests).
-bool ensure_ros(const RosLinkOptions& o, std::string& uri, std::string& error) {
-  static std::mutex m;
-  std::lock_guard<std::mutex> lock(m);
-  std::string want = o.master_uri;
-  if (want.empty()) {
-    const char* env = std::getenv("ROS_MASTER_URI");
-    want = env != nullptr && *env != '\0' ? env : "http://localhost:11311";
-  }
-  if (!ros::isInitialized()) {
-    ros::M_string remap;
-    remap["__master"] = want;
-    uint32_t options = ros::init_options::NoSigintHandler | ros::init_options::NoRosout;
-    std::string name = o.node_name;
-    if (name.empty()) {
-      name = "vfix_dvrk_mtm";
-      options |= ros::init_options::AnonymousName;
-    }
-    try {
-      ros::init(remap, name, options);
-    } catch (const std::exception& e) {
-      error = std::string("ros::init failed: ") + e.what();
-      return false;
-    }
-  } else if (!o.master_uri.empty() && ros::master::getURI() != o.master_uri) {
-    error = "ROS is already initialised in this process with the master " + ros::master::getURI() +
-            ", not " + o.master_uri + " (one master per process)";
-    return false;
-  }
-  uri = ros::master::getURI();
-  return true;
-}
 
 // roscpp negotiates TCP_NODELAY from the subscriber's side only: a
 // subscriber that does not ask for it (cisst-ros's mtsROSBridge takes no
@@ -143,7 +111,7 @@ bool RosLink::open(const RosLinkOptions& o, std::string& error) {
     return false;
   }
   std::string uri;
-  if (!ensure_ros(o, uri, error)) return false;
+  if (!devio::ros1_ensure_init(o.master_uri, o.node_name, "vfix_dvrk_mtm", uri, error)) return false;
   master_uri_ = uri;
   // Never wait for ever on a master that went away (advertise, shutdown).
   ros::master::setRetryTimeout(ros::WallDuration(o.connect_timeout));

@@ -77,6 +77,24 @@ bool StreamerLink::process(const char* data, std::size_t n) noexcept {
     note_reject(e);
     return false;
   }
+  if (m.has_cp && m.cp.valid && m.cp.has_timestamp) {
+    // The arm's clock orders its samples: one that is not after the last
+    // taken is stale (reordered) or repeated, and must not refresh the
+    // watchdog. After a silence any is taken: the console may have restarted.
+    if (have_cp_stamp_ && !accept_any_stamp_ && !(m.cp.timestamp > last_cp_stamp_)) {
+      link_.counters().received.fetch_sub(1, std::memory_order_relaxed);
+      devio::ParseError stale;
+      stale.set(devio::Reject::kSequence,
+                "a Timestamp after the last one taken (this one is stale or repeated)",
+                "measured_cp.Timestamp");
+      link_.counters().count(stale.reason);
+      note_reject(stale);
+      return false;
+    }
+    last_cp_stamp_ = m.cp.timestamp;
+    have_cp_stamp_ = true;
+    accept_any_stamp_ = false;
+  }
   if (m.has_cp && m.cp.valid) {
     std::memcpy(state_.R, m.cp.R, sizeof state_.R);
     std::memcpy(state_.p, m.cp.p, sizeof state_.p);

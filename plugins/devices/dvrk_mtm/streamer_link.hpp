@@ -59,6 +59,9 @@ class StreamerLink {
   // of each reason is described in first_reject (for the log).
   uint32_t drain(uint32_t max_datagrams) noexcept;
   const ArmState& state() const noexcept { return state_; }
+  // [token holder] The next measured_cp is taken whatever its Timestamp
+  // (after a silence: the console may have restarted its clock).
+  void accept_any_timestamp() noexcept { accept_any_stamp_ = true; }
 
   // [any thread] The streamer's address is known (it has spoken).
   bool has_destination() const noexcept { return dest_.load(std::memory_order_acquire) != 0; }
@@ -91,6 +94,10 @@ class StreamerLink {
   char note_[160] = {};
   std::atomic<bool> note_ready_{false};
   uint32_t taken_cp_ = 0;
+  // The newest measured_cp's Timestamp taken (token holder only).
+  double last_cp_stamp_ = 0.0;
+  bool have_cp_stamp_ = false;
+  bool accept_any_stamp_ = false;
   uint32_t generic_button_bit_ = 0;
 };
 

@@ -1,6 +1,7 @@
 // Every fault of the link, each rejected and counted, none crashing, none
 // giving a force above max_force at the emulated arm: loss, malformed
-// JSON, oversize datagrams, NaN and out-of-range values, a foreign sender.
+// JSON, oversize datagrams, NaN and out-of-range values, stale and repeated
+// samples (the arm's Timestamp orders them), a foreign sender.
 #include "mtm_rig.hpp"
 
 #include "devio/streamer_json_writer.hpp"
@@ -64,6 +65,28 @@ TEST(DvrkMtmFaults, MalformedOversizeNanAndOutOfRangeAreRefusedAndCounted) {
   }, cmd));
   EXPECT_FALSE(saw_far);
   // The link still works and the arm still holds the element.
+  rig.run(0.1, cmd);
+  EXPECT_TRUE(rig.emu().impedance() == h.ci);
+  EXPECT_LE(rig.emu().max_applied_force(), 5.0);
+}
+
+TEST(DvrkMtmFaults, StaleAndRepeatedSamplesAreRefusedAndCounted) {
+  Rig rig;
+  rig.start();
+  const Holding h = hold(rig);
+  const auto cmd = [&](const vfix_device_state&) { return servo_ci({h.el}, Vec3::Zero()); };
+  ASSERT_TRUE(rig.until_impedance(h.ci, 3.0, cmd));
+  // Each carries the arm 10 cm off where it is: taking one would show.
+  bool jumped = false;
+  const auto watch = [&](const vfix_device_state& s, uint64_t want) {
+    jumped = jumped || std::fabs(s.p_WT[0] - rig.emu().position().x()) > 0.05;
+    return rejected(rig.stats(), VFIX_REJECT_SEQUENCE) >= want;
+  };
+  rig.emu().stale_next(4);
+  ASSERT_TRUE(rig.loop(3.0, [&](const vfix_device_state& s) { return watch(s, 4); }, cmd));
+  rig.emu().repeat_next(4);
+  ASSERT_TRUE(rig.loop(3.0, [&](const vfix_device_state& s) { return watch(s, 8); }, cmd));
+  EXPECT_FALSE(jumped);
   rig.run(0.1, cmd);
   EXPECT_TRUE(rig.emu().impedance() == h.ci);
   EXPECT_LE(rig.emu().max_applied_force(), 5.0);

@@ -304,9 +304,12 @@ TEST(DvrkMtmRos, TheWrenchCrossesTheWireToAnEmulatorProcess) {
       tick(cf);
       dev.api().get_link_stats(dev.get(), &st);
       if (sent0 == 0 && st.sent > 0) sent0 = st.sent;
-      if (sent0 > 0 && st.sent > sent0 + 300) break;
+      // 500 published; the child must take over 300 of them: the first
+      // few go out before its subscription's TCP connection is up (roscpp
+      // publishes to no one then), and a loaded machine widens that gap.
+      if (sent0 > 0 && st.sent > sent0 + 500) break;
     }
-    ASSERT_GT(st.sent, sent0 + 300) << "the child never subscribed";
+    ASSERT_GT(st.sent, sent0 + 500) << "the child never subscribed";
     const NodelayCount nd = tcpros_publisher_sockets();
     EXPECT_GE(nd.with, 1) << "no TCPROS publisher socket with TCP_NODELAY";
     EXPECT_EQ(nd.without, 0) << "a TCPROS publisher socket without TCP_NODELAY";
