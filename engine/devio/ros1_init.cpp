@@ -3,15 +3,20 @@
 #include <ros/master.h>
 #include <ros/ros.h>
 
+#include <chrono>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <mutex>
+#include <thread>
 
 namespace vfix::devio {
 
-bool ros1_ensure_init(const std::string& master_uri, const std::string& node_name,
-                      const char* default_name, std::string& uri, std::string& error) {
+namespace {
+
+bool init_once(const std::string& master_uri, const std::string& node_name,
+               const char* default_name, std::string& uri, std::string& error) {
   static std::mutex m;
   std::lock_guard<std::mutex> lock(m);
   std::string want = master_uri;
@@ -40,6 +45,31 @@ bool ros1_ensure_init(const std::string& master_uri, const std::string& node_nam
     return false;
   }
   uri = ros::master::getURI();
+  return true;
+}
+
+double wall_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
+
+bool ros1_ensure_init(const std::string& master_uri, const std::string& node_name,
+                      const char* default_name, double connect_timeout_s, const char* hint,
+                      std::string& uri, std::string& error) {
+  if (!init_once(master_uri, node_name, default_name, uri, error)) return false;
+  // Never wait for ever on a master that went away (advertise, shutdown).
+  ros::master::setRetryTimeout(ros::WallDuration(connect_timeout_s));
+  const double until = wall_s() + connect_timeout_s;
+  while (!ros::master::check()) {
+    if (wall_s() > until) {
+      char secs[32];
+      std::snprintf(secs, sizeof secs, "%g", connect_timeout_s);
+      error = "no ROS master answers at " + uri + " within " + secs + " s: " + hint;
+      return false;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
   return true;
 }
 

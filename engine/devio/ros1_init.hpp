@@ -11,9 +11,12 @@
 namespace vfix::devio {
 
 // master_uri "": ROS_MASTER_URI, else http://localhost:11311. node_name "":
-// `default_name`, anonymous. True with the master's URI in `uri`; false
-// with the reason in `error`.
+// `default_name`, anonymous. Then waits up to connect_timeout_s for the
+// master to answer (and bounds roscpp's own retries by it). True with the
+// master's URI in `uri`; false with the reason in `error`, which ends with
+// `hint` (what the user should do) when no master answers.
 bool ros1_ensure_init(const std::string& master_uri, const std::string& node_name,
-                      const char* default_name, std::string& uri, std::string& error);
+                      const char* default_name, double connect_timeout_s, const char* hint,
+                      std::string& uri, std::string& error);
 
 }  // namespace vfix::devio

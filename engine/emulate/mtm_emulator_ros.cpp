@@ -21,14 +21,6 @@ namespace vfix::emulate {
 
 #if VFIX_HAVE_ROSCPP
 
-namespace {
-
-double wall_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-}  // namespace
-
 struct MtmRosSubscriber::Impl {
   ros::CallbackQueue queue;
   std::unique_ptr<ros::NodeHandle> nh;
@@ -46,19 +38,9 @@ MtmRosSubscriber::~MtmRosSubscriber() { close(); }
 bool MtmRosSubscriber::open(const MtmRosOptions& o, WrenchFn on_wrench, FlagFn on_flag,
                             std::string& error) {
   if (impl_->running.load()) return true;
-  if (!devio::ros1_ensure_init(o.master_uri, "", "vfix_emulate_mtm", master_uri_, error)) return false;
-  ros::master::setRetryTimeout(ros::WallDuration(o.connect_timeout));
-  const double until = wall_s() + o.connect_timeout;
-  while (!ros::master::check()) {
-    if (wall_s() > until) {
-      char secs[32];
-      std::snprintf(secs, sizeof secs, "%g", o.connect_timeout);
-      error = "no ROS master answers at " + master_uri_ + " within " + secs +
-              " s (start roscore, or set ROS_MASTER_URI)";
-      return false;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  if (!devio::ros1_ensure_init(o.master_uri, "", "vfix_emulate_mtm", o.connect_timeout,
+                               "start roscore, or set ROS_MASTER_URI", master_uri_, error))
+    return false;
   impl_->on_wrench = std::move(on_wrench);
   impl_->on_flag = std::move(on_flag);
   try {

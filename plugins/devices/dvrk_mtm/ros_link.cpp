@@ -111,21 +111,14 @@ bool RosLink::open(const RosLinkOptions& o, std::string& error) {
     return false;
   }
   std::string uri;
-  if (!devio::ros1_ensure_init(o.master_uri, o.node_name, "vfix_dvrk_mtm", uri, error)) return false;
-  master_uri_ = uri;
-  // Never wait for ever on a master that went away (advertise, shutdown).
-  ros::master::setRetryTimeout(ros::WallDuration(o.connect_timeout));
-  const double until = wall_s() + o.connect_timeout;
-  while (!ros::master::check()) {
-    if (wall_s() > until) {
-      char secs[32];
-      std::snprintf(secs, sizeof secs, "%g", o.connect_timeout);
-      error = "no ROS master answers at " + uri + " within " + secs +
-              " s: start roscore (or the dVRK's ROS console) there, or set ROS_MASTER_URI or ros_master";
-      return false;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  if (!devio::ros1_ensure_init(o.master_uri, o.node_name, "vfix_dvrk_mtm", o.connect_timeout,
+                               "start roscore (or the dVRK's ROS console) there, or set "
+                               "ROS_MASTER_URI or ros_master",
+                               uri, error)) {
+    master_uri_ = uri;
+    return false;
   }
+  master_uri_ = uri;
   try {
     impl_->nh = std::make_unique<ros::NodeHandle>("/" + o.arm);
     impl_->nh->setCallbackQueue(&impl_->queue);
