@@ -17,6 +17,7 @@ option(VFIX_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
 set(VFIX_SANITIZE "" CACHE STRING "Sanitizers: '', 'address;undefined' or 'thread'")
 
 include(GNUInstallDirs)
+include(cmake/VfixCcache.cmake)
 include(cmake/VfixWarnings.cmake)
 include(cmake/VfixSanitizers.cmake)
 

@@ -9,7 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")"
 
 PACKAGES=(
-  cmake ninja-build g++ clang pkg-config
+  cmake ninja-build g++ clang pkg-config ccache
   libeigen3-dev libcgal-dev libembree-dev libnlopt-cxx-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-rosbag
@@ -39,6 +39,17 @@ build() {  # build <preset> [targets...]
   fi
 }
 
+# phase <name> <command...>: run it and note how long it took; the test
+# command prints every phase's time at the end.
+PHASES=""
+phase() {
+  local name=$1; shift
+  local t0; t0=$(date +%s)
+  "$@"
+  PHASES="${PHASES}
+  $(printf '%-18s %5d s' "$name" $(( $(date +%s) - t0 )))"
+}
+
 cmd=${1:-demo}
 case "$cmd" in
   deps)
@@ -57,12 +68,13 @@ case "$cmd" in
   test)
     ensure_packages
     start=$(date +%s)
-    build release
-    ctest --preset release
-    build debug
-    ctest --preset debug
-    build tsan vfix_tsan_targets
-    ctest --preset tsan
+    phase "release build" build release
+    phase "release tests" ctest --preset release
+    phase "asan+ubsan build" build debug
+    phase "asan+ubsan tests" ctest --preset debug
+    phase "tsan build" build tsan vfix_tsan_targets
+    phase "tsan tests" ctest --preset tsan
+    echo "build.sh: phase times:${PHASES}"
     echo "build.sh: whole suite passed in $(( $(date +%s) - start )) s"
     ;;
   *)
