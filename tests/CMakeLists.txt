@@ -34,6 +34,35 @@ function(vfix_add_test name)
   endif()
 endfunction()
 
+# vfix_test_paths(<target> NAME="value" ...)
+# Paths of this checkout or build tree that a test needs (data, plugins, the
+# vfix binary; generator expressions allowed). The target sees each NAME as a
+# macro that yields a const char* (tests/support/test_paths.hpp), found at
+# run time in vfix-test-paths.txt at the top of the build tree, so that no
+# absolute path reaches the compile flags and a fresh clone elsewhere still
+# hits the compiler cache. A NAME means one path everywhere in the tree.
+function(vfix_test_paths target)
+  foreach(def IN LISTS ARGN)
+    if(NOT def MATCHES "^([A-Za-z_][A-Za-z0-9_]*)=\"?([^\"]*)\"?$")
+      message(FATAL_ERROR "vfix_test_paths(${target}): '${def}' is not NAME=\"path\"")
+    endif()
+    set(_name ${CMAKE_MATCH_1})
+    set(_value ${CMAKE_MATCH_2})
+    get_property(_known GLOBAL PROPERTY VFIX_TEST_PATH_${_name})
+    if(NOT "${_known}" STREQUAL "" AND NOT "${_known}" STREQUAL "${_value}")
+      message(FATAL_ERROR "vfix_test_paths(${target}): ${_name} is '${_value}' here but "
+                          "'${_known}' elsewhere; give one of them another name")
+    endif()
+    if("${_known}" STREQUAL "")
+      set_property(GLOBAL PROPERTY VFIX_TEST_PATH_${_name} "${_value}")
+      set_property(GLOBAL APPEND PROPERTY VFIX_TEST_PATH_NAMES ${_name})
+    endif()
+    target_compile_definitions(${target} PRIVATE "${_name}=::vfix_test_paths::path(\"${_name}\")")
+  endforeach()
+  target_compile_options(${target} PRIVATE
+    "SHELL:-include ${PROJECT_SOURCE_DIR}/tests/support/test_paths.hpp")
+endfunction()
+
 # Plugins that only tests load (deliberately broken ones among them).
 set(VFIX_TEST_PLUGIN_DIR ${PROJECT_BINARY_DIR}/tests/plugins)
 
@@ -73,3 +102,12 @@ if(VFIX_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
 add_subdirectory(assets)
+
+# The paths every vfix_test_paths() declared, one NAME=path a line.
+get_property(_names GLOBAL PROPERTY VFIX_TEST_PATH_NAMES)
+set(_lines "")
+foreach(_name IN LISTS _names)
+  get_property(_value GLOBAL PROPERTY VFIX_TEST_PATH_${_name})
+  string(APPEND _lines "${_name}=${_value}\n")
+endforeach()
+file(GENERATE OUTPUT ${PROJECT_BINARY_DIR}/vfix-test-paths.txt CONTENT "${_lines}")

@@ -8,7 +8,7 @@ set(_vfix_behavior_plugins sim_master sim_slave surface_following position_follo
     model_mediated force_bias palpation_overlay autonomous_scan)
 vfix_add_test(vfix_behavior_closed_loop_tests SOURCES closed_loop_test.cpp rig.cpp
   LABELS behaviors sim)
-target_compile_definitions(vfix_behavior_closed_loop_tests PRIVATE
+vfix_test_paths(vfix_behavior_closed_loop_tests
   VFIX_BUILD_PLUGIN_DIR="${VFIX_PLUGIN_OUTPUT_DIR}"
   VFIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 target_include_directories(vfix_behavior_closed_loop_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -17,7 +17,7 @@ add_dependencies(vfix_behavior_closed_loop_tests ${_vfix_behavior_plugins})
 # The switch requests across threads: TSan runs this one (label concurrency).
 vfix_add_test(vfix_behavior_mode_tests SOURCES mode_set_test.cpp rig.cpp
   LIBRARIES Threads::Threads LABELS behaviors concurrency)
-target_compile_definitions(vfix_behavior_mode_tests PRIVATE
+vfix_test_paths(vfix_behavior_mode_tests
   VFIX_BUILD_PLUGIN_DIR="${VFIX_PLUGIN_OUTPUT_DIR}"
   VFIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 target_include_directories(vfix_behavior_mode_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -27,7 +27,7 @@ add_dependencies(vfix_behavior_mode_tests ${_vfix_behavior_plugins})
 # the concurrency test of the triple buffer).
 vfix_add_test(vfix_rules_tests SOURCES rules_test.cpp rig.cpp
   LIBRARIES Threads::Threads LABELS behaviors concurrency)
-target_compile_definitions(vfix_rules_tests PRIVATE
+vfix_test_paths(vfix_rules_tests
   VFIX_BUILD_PLUGIN_DIR="${VFIX_PLUGIN_OUTPUT_DIR}"
   VFIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 target_include_directories(vfix_rules_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

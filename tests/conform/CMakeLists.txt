@@ -58,7 +58,7 @@ list(JOIN _bundled_files "|" _bundled_joined)
 
 vfix_add_test(vfix_conform_test SOURCES conform_test.cpp LABELS conformance integration)
 target_include_directories(vfix_conform_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration)
-target_compile_definitions(vfix_conform_test PRIVATE
+vfix_test_paths(vfix_conform_test
   VFIX_BINARY="$<TARGET_FILE:vfix>"
   VFIX_CONFORM_BUNDLED="${_bundled_joined}"
   VFIX_CONFORM_FAULTY_DIR="${_faulty_dir}"

@@ -11,7 +11,7 @@ add_executable(vfix_dsl_tests
   include_test.cpp errors_test.cpp scripts_test.cpp support.cpp)
 target_link_libraries(vfix_dsl_tests PRIVATE vfix_engine GTest::gtest GTest::gtest_main)
 set_target_properties(vfix_dsl_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
-target_compile_definitions(vfix_dsl_tests PRIVATE
+vfix_test_paths(vfix_dsl_tests
   VFIX_BUILD_PLUGIN_DIR="${VFIX_PLUGIN_OUTPUT_DIR}"
   VFIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(vfix_dsl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -27,7 +27,7 @@ endif()
 add_executable(vfix_dsl_corpus_replay ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_dsl.cpp
   ${PROJECT_SOURCE_DIR}/tests/fuzz/replay_main.cpp)
 target_link_libraries(vfix_dsl_corpus_replay PRIVATE vfix_engine)
-target_compile_definitions(vfix_dsl_corpus_replay PRIVATE
+vfix_test_paths(vfix_dsl_corpus_replay
   VFIX_FUZZ_PLUGIN_DIR="${VFIX_PLUGIN_OUTPUT_DIR}"
   VFIX_FUZZ_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 set_target_properties(vfix_dsl_corpus_replay PROPERTIES

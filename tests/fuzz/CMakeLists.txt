@@ -50,7 +50,7 @@ target_compile_options(vfix_dsl_fuzzlib PRIVATE -fsanitize=fuzzer-no-link ${_fuz
 
 add_executable(fuzz_dsl fuzz_dsl.cpp)
 target_link_libraries(fuzz_dsl PRIVATE vfix_dsl_fuzzlib)
-target_compile_definitions(fuzz_dsl PRIVATE
+vfix_test_paths(fuzz_dsl
   VFIX_FUZZ_PLUGIN_DIR="${VFIX_PLUGIN_OUTPUT_DIR}"
   VFIX_FUZZ_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 target_compile_options(fuzz_dsl PRIVATE -fsanitize=fuzzer ${_fuzz_san})

@@ -95,7 +95,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   // that what is counted past the limit is exercised too.
   vfix::dsl::CompileOptions options;
   if (size % 13 == 0) options.max_errors = static_cast<uint32_t>(size % 5);
-  check(vfix::dsl::compile_text(text, VFIX_FUZZ_SCRIPTS_DIR "/fuzz.vfx", registry(), options),
+  check(vfix::dsl::compile_text(text, std::string(VFIX_FUZZ_SCRIPTS_DIR) + "/fuzz.vfx", registry(), options),
         options.max_errors);
   return 0;
 }

@@ -3,15 +3,15 @@
 vfix_add_test(vfix_cli_test SOURCES cli_test.cpp LABELS integration)
 vfix_add_test(vfix_cli_rate_test SOURCES cli_rate_test.cpp LABELS integration SERIAL)
 vfix_add_test(vfix_cli_model_test SOURCES cli_model_test.cpp LABELS integration)
-target_compile_definitions(vfix_cli_model_test PRIVATE VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets")
+vfix_test_paths(vfix_cli_model_test VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets")
 # `vfix register`: point files and meshes registered, written back, plotted.
 vfix_add_test(vfix_cli_register_test SOURCES cli_register_test.cpp LABELS integration)
 # No plugins: registration loads none, so it waits for vfix only.
-target_compile_definitions(vfix_cli_register_test PRIVATE VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets"
+vfix_test_paths(vfix_cli_register_test VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets"
   VFIX_BINARY="$<TARGET_FILE:vfix>")
 add_dependencies(vfix_cli_register_test vfix)
 vfix_add_test(vfix_cli_behavior_test SOURCES cli_behavior_test.cpp LABELS integration behaviors)
-target_compile_definitions(vfix_cli_behavior_test PRIVATE VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets")
+vfix_test_paths(vfix_cli_behavior_test VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets")
 # Scripts: vfix check, vfix run SCRIPT (each example), --watch.
 vfix_add_test(vfix_cli_script_test SOURCES cli_script_test.cpp LABELS integration)
 # The reload under a running scene: TSan runs it (the vfix it builds).
@@ -26,25 +26,25 @@ endif()
 # Sections 3 and 4 end to end: explore, register, update (simulated time).
 vfix_add_test(vfix_explore_e2e_test SOURCES explore_e2e_test.cpp LIBRARIES vfix_sim
   LABELS integration)
-target_compile_definitions(vfix_explore_e2e_test PRIVATE VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets")
+vfix_test_paths(vfix_explore_e2e_test VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets")
 # scripts/dvrk_session.vfx against the two device emulators (processes,
 # the script's fixed ports 48055 and 25000: alone) and on its stand-ins.
 vfix_add_test(vfix_dvrk_session_test SOURCES dvrk_session_test.cpp LABELS integration devices SERIAL)
-target_compile_definitions(vfix_dvrk_session_test PRIVATE VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets")
+vfix_test_paths(vfix_dvrk_session_test VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets")
 foreach(t vfix_cli_script_test vfix_cli_watch_test vfix_explore_e2e_test vfix_dvrk_session_test)
-  target_compile_definitions(${t} PRIVATE VFIX_SCRIPTS="${PROJECT_SOURCE_DIR}/scripts")
+  vfix_test_paths(${t} VFIX_SCRIPTS="${PROJECT_SOURCE_DIR}/scripts")
 endforeach()
 get_property(_bundled GLOBAL PROPERTY VFIX_BUNDLED_PLUGINS)
 foreach(t vfix_cli_test vfix_cli_rate_test vfix_cli_model_test vfix_cli_behavior_test
           vfix_cli_script_test vfix_cli_watch_test vfix_explore_e2e_test vfix_dvrk_session_test)
-  target_compile_definitions(${t} PRIVATE VFIX_BINARY="$<TARGET_FILE:vfix>")
+  vfix_test_paths(${t} VFIX_BINARY="$<TARGET_FILE:vfix>")
   add_dependencies(${t} vfix ${_bundled})
 endforeach()
 
 if(TARGET vfix_rtguard)
   vfix_add_test(vfix_scene_alloc_test SOURCES scene_alloc_test.cpp
     LIBRARIES "$<LINK_LIBRARY:WHOLE_ARCHIVE,vfix_rtguard>" LABELS integration)
-  target_compile_definitions(vfix_scene_alloc_test PRIVATE
+  vfix_test_paths(vfix_scene_alloc_test
     VFIX_BUILD_PLUGIN_DIR="${VFIX_PLUGIN_OUTPUT_DIR}"
     VFIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
   set_target_properties(vfix_scene_alloc_test PROPERTIES ENABLE_EXPORTS ON)
@@ -75,7 +75,7 @@ vfix_add_plugin(guide_standoff SOURCES ${_guide_example}/standoff.cpp
   OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests/guide-plugins)
 set_target_properties(guide_standoff PROPERTIES OUTPUT_NAME standoff)
 vfix_add_test(vfix_standoff_example_test SOURCES standoff_example_test.cpp LABELS integration)
-target_compile_definitions(vfix_standoff_example_test PRIVATE
+vfix_test_paths(vfix_standoff_example_test
   VFIX_STANDOFF_SO="$<TARGET_FILE:guide_standoff>")
 add_dependencies(vfix_standoff_example_test guide_standoff)
 if(TARGET vfix_rtguard)
@@ -87,7 +87,7 @@ endif()
 vfix_add_plugin(guide_press_down SOURCES ${PROJECT_SOURCE_DIR}/docs/examples/press_down/press_down.cpp
   OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests/guide-plugins)
 set_target_properties(guide_press_down PROPERTIES OUTPUT_NAME press_down)
-target_compile_definitions(vfix_cli_behavior_test PRIVATE
+vfix_test_paths(vfix_cli_behavior_test
   VFIX_GUIDE_PLUGIN_DIR="${PROJECT_BINARY_DIR}/tests/guide-plugins"
   VFIX_PRESS_DOWN_SO="$<TARGET_FILE:guide_press_down>")
 add_dependencies(vfix_cli_behavior_test guide_press_down)

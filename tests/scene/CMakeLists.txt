@@ -8,7 +8,7 @@ set(_vfix_scene_plugins sim_master sim_slave surface_following curve_following w
 vfix_add_test(vfix_scene_build_test SOURCES scene_build_test.cpp flags_spec_test.cpp
   switch_protocol_test.cpp source_watch_test.cpp servo_ci_command_test.cpp
   LIBRARIES vfix_cli LABELS scene)
-target_compile_definitions(vfix_scene_build_test PRIVATE
+vfix_test_paths(vfix_scene_build_test
   VFIX_TEST_PLUGIN_BUILD_DIR="${VFIX_TEST_PLUGIN_DIR}")
 add_dependencies(vfix_scene_build_test vfix_test_plugins)
 vfix_add_test(vfix_scene_switch_test SOURCES scene_switch_test.cpp
@@ -18,7 +18,7 @@ if(TARGET vfix_rtguard)
   set_target_properties(vfix_scene_switch_test PROPERTIES ENABLE_EXPORTS ON)
 endif()
 foreach(t vfix_scene_build_test vfix_scene_switch_test)
-  target_compile_definitions(${t} PRIVATE
+  vfix_test_paths(${t}
     VFIX_BUILD_PLUGIN_DIR="${VFIX_PLUGIN_OUTPUT_DIR}"
     VFIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
   target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -11,7 +11,7 @@ set(_vfix_sim_plugin_defs
 add_library(vfix_sim_test_harness STATIC plugin_harness.cpp environment.cpp)
 target_link_libraries(vfix_sim_test_harness PUBLIC vfix_engine vfix_sdk GTest::gtest ${CMAKE_DL_LIBS})
 target_include_directories(vfix_sim_test_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(vfix_sim_test_harness PRIVATE ${_vfix_sim_plugin_defs}
+vfix_test_paths(vfix_sim_test_harness ${_vfix_sim_plugin_defs}
   VFIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 add_dependencies(vfix_sim_test_harness wall sim_master sim_slave)
 

@@ -6,27 +6,27 @@ set(_cs_defs VFIX_CARTESIAN_SLAVE_SO="$<TARGET_FILE:cartesian_slave>")
 
 vfix_add_test(vfix_slave_packet_tests SOURCES slave_packet_test.cpp LIBRARIES vfix_devio
   LABELS unit)
-target_compile_definitions(vfix_slave_packet_tests PRIVATE
+vfix_test_paths(vfix_slave_packet_tests
   VFIX_SLAVE_CORPUS_DIR="${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/slave_packet")
 
 vfix_add_test(vfix_cartesian_slave_tests
   SOURCES slave_rig.cpp plugin_link_test.cpp emulator_test.cpp equivalence_test.cpp
   LIBRARIES vfix_sim_test_harness vfix_emulate LABELS devices concurrency)
-target_compile_definitions(vfix_cartesian_slave_tests PRIVATE ${_cs_defs})
+vfix_test_paths(vfix_cartesian_slave_tests ${_cs_defs})
 add_dependencies(vfix_cartesian_slave_tests cartesian_slave sim_slave)
 
 if(TARGET vfix_rtguard)
   vfix_add_test(vfix_cartesian_slave_noalloc_tests SOURCES slave_rig.cpp noalloc_test.cpp
     LIBRARIES vfix_sim_test_harness vfix_devio "$<LINK_LIBRARY:WHOLE_ARCHIVE,vfix_rtguard>"
     LABELS devices)
-  target_compile_definitions(vfix_cartesian_slave_noalloc_tests PRIVATE ${_cs_defs})
+  vfix_test_paths(vfix_cartesian_slave_noalloc_tests ${_cs_defs})
   set_target_properties(vfix_cartesian_slave_noalloc_tests PROPERTIES ENABLE_EXPORTS ON)
   add_dependencies(vfix_cartesian_slave_noalloc_tests cartesian_slave)
 endif()
 
 vfix_add_test(vfix_emulate_slave_cli_tests SOURCES slave_rig.cpp cli_test.cpp
   LIBRARIES vfix_sim_test_harness vfix_devio LABELS integration)
-target_compile_definitions(vfix_emulate_slave_cli_tests PRIVATE ${_cs_defs}
+vfix_test_paths(vfix_emulate_slave_cli_tests ${_cs_defs}
   VFIX_BINARY="$<TARGET_FILE:vfix>" VFIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 add_dependencies(vfix_emulate_slave_cli_tests cartesian_slave sim_master vfix)
 

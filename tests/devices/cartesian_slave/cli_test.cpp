@@ -96,7 +96,7 @@ TEST(EmulateSlaveCli, LoadsThePhantom) {
   int status = 0;
   const std::string out = run_capture(std::string(VFIX_BINARY) +
                                           " emulate slave --port 0 --duration 0.1 --environment " +
-                                          VFIX_ASSETS_DIR "/phantom-deformed.ply 2>&1",
+                                          VFIX_ASSETS_DIR + "/phantom-deformed.ply 2>&1",
                                       &status);
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << out;
   EXPECT_NE(out.find("listening on"), std::string::npos) << out;

@@ -11,14 +11,14 @@ vfix_add_test(vfix_dvrk_mtm_codec_tests SOURCES codec_test.cpp impedance_test.cp
 # (label concurrency).
 vfix_add_test(vfix_dvrk_mtm_plugin_tests SOURCES plugin_test.cpp faults_test.cpp emulator_test.cpp
   LIBRARIES vfix_emulate vfix_sim_test_harness LABELS devices concurrency)
-target_compile_definitions(vfix_dvrk_mtm_plugin_tests PRIVATE ${_mtm_defs})
+vfix_test_paths(vfix_dvrk_mtm_plugin_tests ${_mtm_defs})
 add_dependencies(vfix_dvrk_mtm_plugin_tests dvrk_mtm)
 
 if(TARGET vfix_rtguard)
   vfix_add_test(vfix_dvrk_mtm_noalloc_tests SOURCES noalloc_test.cpp
     LIBRARIES vfix_emulate vfix_sim_test_harness "$<LINK_LIBRARY:WHOLE_ARCHIVE,vfix_rtguard>"
     LABELS devices)
-  target_compile_definitions(vfix_dvrk_mtm_noalloc_tests PRIVATE ${_mtm_defs})
+  vfix_test_paths(vfix_dvrk_mtm_noalloc_tests ${_mtm_defs})
   set_target_properties(vfix_dvrk_mtm_noalloc_tests PROPERTIES ENABLE_EXPORTS ON)
   add_dependencies(vfix_dvrk_mtm_noalloc_tests dvrk_mtm)
 endif()
@@ -46,7 +46,7 @@ if(TARGET vfix_ros1)
     list(APPEND _ros_libs "$<LINK_LIBRARY:WHOLE_ARCHIVE,vfix_rtguard>")
   endif()
   vfix_add_test(vfix_dvrk_mtm_ros_tests SOURCES ros_link_test.cpp LIBRARIES ${_ros_libs} LABELS devices)
-  target_compile_definitions(vfix_dvrk_mtm_ros_tests PRIVATE ${_mtm_defs} VFIX_EXE="$<TARGET_FILE:vfix>")
+  vfix_test_paths(vfix_dvrk_mtm_ros_tests ${_mtm_defs} VFIX_EXE="$<TARGET_FILE:vfix>")
   if(TARGET vfix_rtguard)
     target_compile_definitions(vfix_dvrk_mtm_ros_tests PRIVATE VFIX_TEST_RTGUARD=1)
     set_target_properties(vfix_dvrk_mtm_ros_tests PROPERTIES ENABLE_EXPORTS ON)
@@ -58,5 +58,5 @@ endif()
 # falls silent.
 vfix_add_test(vfix_dvrk_mtm_loop_tests SOURCES loop_silence_test.cpp LABELS devices integration)
 target_include_directories(vfix_dvrk_mtm_loop_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration)
-target_compile_definitions(vfix_dvrk_mtm_loop_tests PRIVATE VFIX_BINARY="$<TARGET_FILE:vfix>")
+vfix_test_paths(vfix_dvrk_mtm_loop_tests VFIX_BINARY="$<TARGET_FILE:vfix>")
 add_dependencies(vfix_dvrk_mtm_loop_tests vfix dvrk_mtm wall)
