@@ -5,11 +5,11 @@ set(_mesh_data ${PROJECT_SOURCE_DIR}/tests/data/meshes)
 vfix_add_test(vfix_mesh_tests
   SOURCES mesh_io_test.cpp mesh_clean_test.cpp mesh_roundtrip_test.cpp mesh_ply_stiffness_test.cpp
   LABELS geometry)
-target_compile_definitions(vfix_mesh_tests PRIVATE VFIX_MESH_DATA_DIR="${_mesh_data}")
+vfix_test_paths(vfix_mesh_tests VFIX_MESH_DATA_DIR="${_mesh_data}")
 
 vfix_add_test(vfix_mesh_cli_test SOURCES mesh_cli_test.cpp LABELS integration)
 target_include_directories(vfix_mesh_cli_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration)
-target_compile_definitions(vfix_mesh_cli_test PRIVATE
+vfix_test_paths(vfix_mesh_cli_test
   VFIX_BINARY="$<TARGET_FILE:vfix>" VFIX_MESH_DATA_DIR="${_mesh_data}")
 add_dependencies(vfix_mesh_cli_test vfix)
 
