@@ -164,7 +164,7 @@ std::optional<SceneSpec> spec_from_flags(const Args& args, const plugin::Registr
   for (const auto& text : args.values("curve")) {
     auto parsed = model::parse_curve_spec(text, error);
     if (!parsed) return std::nullopt;
-    spec.curves.push_back(CurveSpec{parsed->first, parsed->second, {}});
+    spec.curves.push_back(CurveSpec{parsed->first, parsed->second, {}, {}});
   }
 
   std::vector<uint32_t> leaves;

@@ -4,7 +4,7 @@
 #include "dsl/loader.hpp"
 #include "dsl/plugin_call.hpp"
 #include "dsl/text.hpp"
-#include "plugin/names.hpp"
+#include "core/names.hpp"
 #include "scene/scene_spec.hpp"
 
 namespace vfix::dsl {
@@ -236,7 +236,7 @@ class ProgramCompiler {
   }
 
   bool model_name(const NameRef& name) {
-    if (plugin::is_snake_case(name.name)) return true;
+    if (is_snake_case(name.name)) return true;
     c_.error(
         name.span, cat("model name '", name.name, "' is not snake_case"),
         "the engine names models in lowercase letters, digits and single '_' (e.g. 'phantom')");

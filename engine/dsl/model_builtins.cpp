@@ -252,7 +252,7 @@ bool compile_scan_plan(Checker& c, const Expr& call, CurveSpec& out) {
             "the distance between raster lines (the paper's probe is 6 mm across)");
     return false;
   }
-  out.source.plan_spacing = q->si;
+  out.plan.spacing = q->si;
   if (const Arg* d = args[3]) {
     const Expr& e = *d->value;
     if (e.kind == Expr::Kind::kString) {
@@ -262,13 +262,13 @@ bool compile_scan_plan(Checker& c, const Expr& call, CurveSpec& out) {
                 "direction of the shortest path, found by NLopt)");
         return false;
       }
-      out.source.plan_shortest = true;
+      out.plan.shortest = true;
     } else {
       static constexpr units::Dimension kAngle{0, 0, 0, 1};
       const std::optional<Amount> a =
           c.quantity(e, kAngle, "rad", "direction", "the lines' direction from +x");
       if (!a) return false;
-      out.source.plan_direction = a->si;
+      out.plan.direction = a->si;
     }
   }
   return ok;

@@ -1,14 +1,12 @@
 #include "model/model_library.hpp"
 
-#include "explore/scan_plan.hpp"
-
+#include "core/names.hpp"
 #include "core/units.hpp"
 #include "geometry/bernstein.hpp"
 #include "geometry/curve_csv.hpp"
 #include "geometry/curve_projection.hpp"
 #include "geometry/mesh_io.hpp"
 #include "geometry/smoothing_spline.hpp"
-#include "plugin/names.hpp"
 
 #include <charconv>
 #include <exception>
@@ -148,7 +146,7 @@ std::optional<std::pair<std::string, CurveSource>> parse_curve_spec(std::string_
 }
 
 bool ModelLibrary::check_name(const std::string& name, std::string* error) const {
-  if (!plugin::is_snake_case(name))
+  if (!is_snake_case(name))
     return fail(error, "model name '" + name + "' is not snake_case (expected e.g. 'phantom')");
   if (models_.count(name) != 0) return fail(error, "model '" + name + "' is defined twice");
   return true;
@@ -222,17 +220,6 @@ Model* ModelLibrary::load_curve(const std::string& name, const CurveSource& sour
     co.metres_per_unit = source.metres_per_unit;
     const geometry::CurvePoints pts = geometry::read_curve_csv(source.path.string(), co);
     geometry::Curve curve;
-    if (source.plan_spacing > 0) {
-      const double direction =
-          source.plan_shortest ? explore::shortest_raster_angle(pts.points, source.plan_spacing)
-                               : source.plan_direction;
-      const explore::ScanPlan plan =
-          explore::plan_raster(pts.points, source.plan_spacing, direction);
-      std::string why;
-      Model* m = add_curve(name, geometry::Curve::from_polyline(plan.points), "", &why);
-      if (m == nullptr) fail(error, why + " (from " + source.path.string() + ")");
-      return m;
-    }
     switch (source.fit) {
       case CurveFit::kPolyline:
         curve = geometry::Curve::from_polyline(pts.points);

@@ -39,12 +39,8 @@ struct CurveSource {
   // A surface model already in the library: the curve is projected onto it
   // and carries its normals. Empty: a free curve (no normals).
   std::string on_surface;
-  // > 0 (m): the file holds a scan region (a start point, then via points)
-  // and the curve is the raster plan covering it at this spacing
-  // (explore/scan_plan.hpp); `fit` is then ignored.
-  double plan_spacing = 0;
-  double plan_direction = 0;    // rad about +z from +x: the lines' direction
-  bool plan_shortest = false;   // choose the direction of the shortest path instead (NLopt)
+  // A scan region's raster plan is not a fit of this room's: the scene plans
+  // it (explore/scan_plan.hpp, above this room) and adds it by add_curve.
 };
 
 class ModelLibrary {

@@ -1,8 +1,12 @@
 // The vocabulary of the plugin ABI as text: kind and type names, interface
-// ids, and the naming rules a descriptor must follow.
+// ids.
 #pragma once
 
 #include <vfix/abi.h>
+
+// The naming rules themselves (is_snake_case, is_semver) are core's: models
+// are named by them too, and the model room sits below this one.
+#include "core/names.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -29,13 +33,5 @@ bool has_range(uint32_t type);
 
 // "[0, 5000]", without the unit.
 std::string range_text(const vfix_param_desc& q);
-
-// Lowercase ASCII letters and digits in words joined by single underscores,
-// starting with a letter: "surface_following", "k2"; not "Wall", "a__b", "_x".
-bool is_snake_case(std::string_view s);
-
-// Semantic Versioning 2.0: MAJOR.MINOR.PATCH without leading zeros, with an
-// optional -prerelease and +build ("1.0.0", "0.3.1-rc.1+abc").
-bool is_semver(std::string_view s);
 
 }  // namespace vfix::plugin

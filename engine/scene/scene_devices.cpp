@@ -51,6 +51,7 @@ bool same_curve(const SceneSpec& sa, const CurveSpec* a, const SceneSpec& sb,
   const model::CurveSource& y = b->source;
   return x.path == y.path && x.metres_per_unit == y.metres_per_unit && x.fit == y.fit &&
          x.bernstein_order == y.bernstein_order && x.on_surface == y.on_surface &&
+         a->plan == b->plan &&
          (x.on_surface.empty() ||
           same_surface(find_surface(sa, x.on_surface), find_surface(sb, y.on_surface)));
 }

@@ -65,9 +65,21 @@ struct SurfaceSpec {
   SpecOrigin origin;
 };
 
+// scan_plan(...): the curve's file holds a scan region (a start point, then
+// via points) and the curve is the raster covering it (explore/scan_plan.hpp),
+// planned when the scene's models are loaded (scene_models.cpp); the source's
+// `fit` and `on_surface` are then not used.
+struct ScanPlanSpec {
+  double spacing = 0;     // m; > 0: plan a raster; 0: the file is the curve
+  double direction = 0;   // rad about +z from +x: the lines' direction
+  bool shortest = false;  // the direction of the shortest path instead (NLopt)
+  bool operator==(const ScanPlanSpec&) const = default;
+};
+
 struct CurveSpec {
   std::string name;
   model::CurveSource source;  // on_surface names a SurfaceSpec
+  ScanPlanSpec plan;
   SpecOrigin origin;
 };
 

@@ -30,9 +30,9 @@
 #include "devio/slave_packet.hpp"
 #include "devio/udp_link.hpp"
 #include "devio/write_watchdog.hpp"
-#include "sim/device_io.hpp"
 
 #include <vfix/sdk.hpp>
+#include <vfix/struct_size.hpp>
 
 #include <array>
 #include <atomic>
@@ -224,7 +224,7 @@ class CartesianSlave final : public sdk::Device {
     } else {
       s.t_sample = kNever;  // nothing yet: the engine's watchdog sees silence
     }
-    if (!vfix::sim::deliver_state(s, out)) return VFIX_RW_ERROR;
+    if (!sdk::deliver_state(s, out)) return VFIX_RW_ERROR;
     return VFIX_RW_OK;
   }
 
@@ -271,7 +271,7 @@ class CartesianSlave final : public sdk::Device {
   // The command as a packet; VFIX_RW_ERROR (and `c` left the hold) for
   // what the slave must not be sent.
   vfix_rw_status packet_of(const vfix_device_command& cmd, wire::CommandPacket& c) const noexcept {
-    if (!vfix::sim::command_covers(cmd, offsetof(vfix_device_command, admittance_gain) +
+    if (!sdk::command_covers(cmd, offsetof(vfix_device_command, admittance_gain) +
                                             sizeof(vfix_device_command::admittance_gain)))
       return VFIX_RW_ERROR;
     if (cmd.mode == VFIX_CMD_NONE) return VFIX_RW_OK;

@@ -2,11 +2,11 @@
 // scripted operator, so that every scene runs without hardware. It takes
 // servo_cf like the real arm's spatial/servo_cf and reports what the real
 // one does: measured_cp, measured_cv and the hand's force as measured_cf.
-#include "sim/device_io.hpp"
 #include "sim/master_arm.hpp"
 #include "sim/trajectory.hpp"
 
 #include <vfix/sdk.hpp>
+#include <vfix/struct_size.hpp>
 
 #include <atomic>
 #include <cmath>
@@ -137,14 +137,14 @@ class SimMaster final : public sdk::Device {
                                                                 : VFIX_OPSTATE_DISABLED;
     s.is_homed = 1;  // a simulated arm has no encoders to home
     s.is_busy = 0;
-    if (!sim::deliver_state(s, out)) return VFIX_RW_ERROR;
+    if (!sdk::deliver_state(s, out)) return VFIX_RW_ERROR;
     return status;
   }
 
   vfix_rw_status write(double, const vfix_device_command& cmd) override {
     cmd_epoch_ = epoch_.load(std::memory_order_acquire);
     f_cmd_T_W_.setZero();  // anything refused below holds zero force
-    if (!sim::command_covers(cmd, offsetof(vfix_device_command, f_T_W) +
+    if (!sdk::command_covers(cmd, offsetof(vfix_device_command, f_T_W) +
                                       sizeof(vfix_device_command::f_T_W))) {
       return VFIX_RW_ERROR;
     }

@@ -5,11 +5,11 @@
 // admittance command of the paper's slave MLC, runs engine/sim's SlaveModel
 // (control::SlaveController once per tick, control::PdMotionLoop every
 // 0.1 ms substep), and reports the stage's pose and the sensor's force.
-#include "sim/device_io.hpp"
 #include "sim/slave_model.hpp"
 #include "sim/surface_contact.hpp"
 
 #include <vfix/sdk.hpp>
+#include <vfix/struct_size.hpp>
 
 #include <atomic>
 #include <cmath>
@@ -156,7 +156,7 @@ class SimSlave final : public sdk::Device {
     s.operating_state = lifecycle() == sdk::Lifecycle::kActive ? VFIX_OPSTATE_ENABLED
                                                                 : VFIX_OPSTATE_DISABLED;
     s.is_homed = 1;
-    if (!sim::deliver_state(s, out)) return VFIX_RW_ERROR;
+    if (!sdk::deliver_state(s, out)) return VFIX_RW_ERROR;
     return status;
   }
 
@@ -187,7 +187,7 @@ class SimSlave final : public sdk::Device {
   // hold) for what the slave refuses.
   static vfix_rw_status setpoint_of(const vfix_device_command& cmd,
                                     control::SlaveSetpoint& sp) noexcept {
-    if (!sim::command_covers(cmd, offsetof(vfix_device_command, admittance_gain) +
+    if (!sdk::command_covers(cmd, offsetof(vfix_device_command, admittance_gain) +
                                       sizeof(vfix_device_command::admittance_gain))) {
       return VFIX_RW_ERROR;
     }
