@@ -59,6 +59,7 @@ add_subdirectory(devices)
 add_subdirectory(integration)
 add_subdirectory(conform)
 add_subdirectory(dsl)
+add_subdirectory(layers)
 
 # What the TSan preset builds: only the tests labelled "concurrency".
 get_property(_vfix_concurrency GLOBAL PROPERTY VFIX_CONCURRENCY_TESTS)

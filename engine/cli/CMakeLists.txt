@@ -4,7 +4,9 @@ file(GLOB _cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM _cli_sources ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 
 add_library(vfix_cli STATIC ${_cli_sources})
-target_link_libraries(vfix_cli PUBLIC vfix_engine vfix_emulate)
+# libvfix and vfix_emulate: by the layer table (engine/layers.cmake).
+target_include_directories(vfix_cli PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/..>)
+target_link_libraries(vfix_cli PUBLIC vfix_sdk)
 
 add_executable(vfix ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 target_link_libraries(vfix PRIVATE vfix_cli vfix_engine)

@@ -1,3 +1,7 @@
-# Sources of this room join libvfix; one file per purpose, globbed.
+# A room of libvfix (engine/CMakeLists.txt; its links: engine/layers.cmake);
+# one file per purpose, globbed.
 file(GLOB _room_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-target_sources(vfix_engine PRIVATE ${_room_sources})
+vfix_engine_room(core ${_room_sources})
+target_compile_definitions(vfix_core PRIVATE VFIX_VERSION_STRING="${PROJECT_VERSION}")
+# dlsym: the rt guard finds rtguard's interposer in the executable at run time.
+target_link_libraries(vfix_core PRIVATE ${CMAKE_DL_LIBS})

@@ -1,3 +1,4 @@
-# Sources of this room join libvfix; one file per purpose, globbed.
+# A room of libvfix (engine/CMakeLists.txt; its links: engine/layers.cmake);
+# one file per purpose, globbed.
 file(GLOB _room_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-target_sources(vfix_engine PRIVATE ${_room_sources})
+vfix_engine_room(dsl ${_room_sources})

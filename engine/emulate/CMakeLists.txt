@@ -9,7 +9,8 @@ add_library(vfix_emulate STATIC ${_emulate_sources})
 set_source_files_properties(mtm_emulator_ros.cpp PROPERTIES
   COMPILE_OPTIONS "-std=c++17" SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(vfix_emulate PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/..>)
-target_link_libraries(vfix_emulate PUBLIC vfix_devio vfix_sim Threads::Threads)
+# vfix_devio, vfix_sim: by the layer table (engine/layers.cmake).
+target_link_libraries(vfix_emulate PUBLIC vfix_sdk Threads::Threads)
 if(TARGET vfix_ros1)
   target_link_libraries(vfix_emulate PUBLIC vfix_ros1 vfix_ros1_init)
 endif()

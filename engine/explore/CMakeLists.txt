@@ -1,3 +1,6 @@
-# Sources of this room join libvfix; one file per purpose, globbed.
+# A room of libvfix (engine/CMakeLists.txt; its links: engine/layers.cmake);
+# one file per purpose, globbed.
 file(GLOB _room_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-target_sources(vfix_engine PRIVATE ${_room_sources})
+vfix_engine_room(explore ${_room_sources})
+# NLopt: probe calibration and the shortest raster's direction.
+target_link_libraries(vfix_explore PRIVATE NLopt::nlopt)

@@ -1,6 +1,7 @@
 # Coherent point drift (Myronenko & Song, TPAMI 2010): the deformable
 # registration T2 <- DReg(P_explore, P_a) of the paper's section 4. Off the
-# haptic thread (the modeler); see docs/registration.md.
+# haptic thread (the modeler); see docs/registration.md. A room of libvfix
+# (engine/CMakeLists.txt; its links: engine/layers.cmake).
 set(_register_sources
   ${CMAKE_CURRENT_SOURCE_DIR}/cpd.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/cpd_transform.cpp
@@ -11,16 +12,13 @@ set(_register_sources
   ${CMAKE_CURRENT_SOURCE_DIR}/kd_tree.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/low_rank_kernel.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/normalisation.cpp)
-target_sources(vfix_engine PRIVATE ${_register_sources})
 # The section-4 pipeline on top of CPD: the model update and the modeler
 # thread that runs it.
-target_sources(vfix_engine PRIVATE
+vfix_engine_room(register ${_register_sources}
   ${CMAKE_CURRENT_SOURCE_DIR}/model_update.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/model_updater.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/surface_field.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/digitised_curve.cpp)
 # Compiled alone: the numeric kernels here are edited and tuned often, and a
-# change to one should not rebuild a unity batch of other rooms; the source
-# properties must be set in the directory that owns the target.
-set_source_files_properties(${_register_sources} DIRECTORY ${PROJECT_SOURCE_DIR}/engine
-  PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+# change to one should not rebuild a unity batch of the pipeline's files.
+set_source_files_properties(${_register_sources} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -9,7 +9,8 @@
 file(GLOB _sim_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(vfix_sim STATIC ${_sim_sources})
 target_include_directories(vfix_sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/..>)
-target_link_libraries(vfix_sim PUBLIC vfix_sdk vfix_control)
+# vfix_control: by the layer table (engine/layers.cmake).
+target_link_libraries(vfix_sim PUBLIC vfix_sdk)
 set_target_properties(vfix_sim PROPERTIES
   POSITION_INDEPENDENT_CODE ON
   CXX_VISIBILITY_PRESET hidden
