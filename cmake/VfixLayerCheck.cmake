@@ -306,8 +306,9 @@ if(_violations)
   foreach(v IN LISTS _violations)
     message("${v}")
   endforeach()
-  message(FATAL_ERROR "vfix layers: ${n} include(s) against the layer table ${_table_rel} "
-                      "(docs/architecture.md, \"Rooms\")")
+  message(NOTICE "vfix layers: ${n} include(s) against the layer table ${_table_rel} "
+                 "(the rule: docs/architecture.md, \"The layers\")")
+  message(FATAL_ERROR "vfix layers: includes against the layers")
 endif()
 
 if(VFIX_LAYER_MODE STREQUAL "check")

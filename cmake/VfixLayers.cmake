@@ -14,8 +14,11 @@
 # A row naming an unknown room, a malformed row or a cycle is a fatal error
 # that names the row.
 
+# The reason on a line of its own (a FATAL_ERROR's text is re-wrapped), then
+# the stop.
 function(_vfix_layers_fail table text)
-  message(FATAL_ERROR "${table}: ${text}")
+  message(NOTICE "${table}: ${text}")
+  message(FATAL_ERROR "vfix layers: the layer table ${table} is refused")
 endfunction()
 
 function(vfix_layers_load table)
