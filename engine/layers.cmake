@@ -22,7 +22,12 @@
 #   and the scene plans a scan region's raster when it loads its models.
 # - control, sim, devio stand apart on the SDK alone: they are PIC static
 #   libraries with hidden symbols that bundled plugins link (a plugin may
-#   not link libvfix); emulate (the devices' far ends) is one too.
+#   not link libvfix), so they may not reach into libvfix's rooms; emulate,
+#   the networked devices' far ends, sits on devio and sim for `vfix
+#   emulate` and the tests.
+# - loop on core alone: the loop calls a TickHandler and knows nothing of
+#   rendering; render on the SDK alone (Algorithm 1 needs the ABI's element
+#   and Eigen).
 set(VFIX_LAYERS
   "rtguard  :"
   "core     : rtguard(header)"
