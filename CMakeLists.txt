@@ -36,6 +36,23 @@ find_package(CGAL REQUIRED)
 # and the other optimisers run off the haptic thread.
 find_package(NLopt 2.7 REQUIRED CONFIG)
 
+# The libraries that replaced vfix's own copies (docs/architecture.md,
+# "Library choices"), each a Debian package; a missing one stops the
+# configuration naming the package to install.
+macro(vfix_require_package name debian_package)
+  find_package(${name} ${ARGN} QUIET)
+  if(NOT ${name}_FOUND)
+    message(FATAL_ERROR "vfix: ${name} not found: install the Debian package "
+                        "'${debian_package}' (./build.sh deps installs every dependency)")
+  endif()
+endmacro()
+# zlib's crc32: the Cartesian slave's packet checksum (engine/devio).
+vfix_require_package(ZLIB zlib1g-dev)
+# libpng: the PNG plots (`vfix register --plot`, engine/cli).
+vfix_require_package(PNG libpng-dev)
+# nlohmann::json: the JSON reports (engine/core/json_writer).
+vfix_require_package(nlohmann_json nlohmann-json3-dev 3.11 CONFIG)
+
 include(cmake/VfixPlugin.cmake)
 
 add_subdirectory(engine)
