@@ -8,7 +8,9 @@ file(GLOB _devio_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(FILTER _devio_sources EXCLUDE REGEX "/ros1_[^/]*\\.cpp$")
 add_library(vfix_devio STATIC ${_devio_sources})
 target_include_directories(vfix_devio PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/..>)
-target_link_libraries(vfix_devio PUBLIC vfix_sdk)
+# zlib: the slave packet's CRC-32 (a static library's private dependency
+# still reaches whoever links it: the plugins, the emulators, the tests).
+target_link_libraries(vfix_devio PUBLIC vfix_sdk PRIVATE ZLIB::ZLIB)
 set_target_properties(vfix_devio PROPERTIES
   POSITION_INDEPENDENT_CODE ON
   CXX_VISIBILITY_PRESET hidden

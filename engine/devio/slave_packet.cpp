@@ -1,22 +1,13 @@
 #include "devio/slave_packet.hpp"
 
+#include <zlib.h>
+
 #include <cmath>
 #include <cstring>
 
 namespace vfix::devio::slave {
 
 namespace {
-
-constexpr std::array<uint32_t, 256> make_crc_table() noexcept {
-  std::array<uint32_t, 256> t{};
-  for (uint32_t n = 0; n < 256; ++n) {
-    uint32_t c = n;
-    for (int k = 0; k < 8; ++k) c = (c & 1u) != 0 ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-    t[n] = c;
-  }
-  return t;
-}
-constexpr std::array<uint32_t, 256> kCrcTable = make_crc_table();
 
 // The bytes before the checksum field.
 constexpr std::size_t kCovered = kPacketBytes - sizeof(double);
@@ -98,10 +89,15 @@ DecodeResult check_frame(std::span<const std::byte> in, PacketType type, std::si
 
 }  // namespace
 
+// zlib's: the wire format is defined as what it computes, and the CRC
+// then has one implementation in vfix. Fit for the haptic thread: its
+// tables are static arrays (no allocation, no lock), and it is a bounded
+// loop over the 184 covered bytes (the rt guard's no-allocation tests of
+// the slave plugin run it).
 uint32_t crc32(std::span<const std::byte> data) noexcept {
-  uint32_t c = 0xFFFFFFFFu;
-  for (std::byte b : data) c = kCrcTable[(c ^ static_cast<uint32_t>(b)) & 0xffu] ^ (c >> 8);
-  return c ^ 0xFFFFFFFFu;
+  if (data.empty()) return 0;  // zlib's value too; data() may be null here
+  return static_cast<uint32_t>(
+      ::crc32_z(0, reinterpret_cast<const Bytef*>(data.data()), data.size()));
 }
 
 double field(std::span<const std::byte, kPacketBytes> p, std::size_t i) noexcept {

@@ -18,7 +18,7 @@ add_library(vfix_mesh_fuzzlib STATIC ${_mesh_sources}
   ${PROJECT_SOURCE_DIR}/engine/core/json_writer.cpp
   ${PROJECT_SOURCE_DIR}/engine/core/units.cpp)
 target_include_directories(vfix_mesh_fuzzlib PUBLIC ${PROJECT_SOURCE_DIR}/engine)
-target_link_libraries(vfix_mesh_fuzzlib PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL)
+target_link_libraries(vfix_mesh_fuzzlib PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL nlohmann_json::nlohmann_json)
 target_compile_options(vfix_mesh_fuzzlib PRIVATE -fsanitize=fuzzer-no-link ${_fuzz_san})
 
 add_executable(fuzz_mesh fuzz_mesh.cpp)
@@ -95,7 +95,7 @@ add_library(vfix_points_fuzzlib STATIC ${_mesh_sources}
   ${PROJECT_SOURCE_DIR}/engine/core/json_writer.cpp
   ${PROJECT_SOURCE_DIR}/engine/core/units.cpp)
 target_include_directories(vfix_points_fuzzlib PUBLIC ${PROJECT_SOURCE_DIR}/engine)
-target_link_libraries(vfix_points_fuzzlib PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL)
+target_link_libraries(vfix_points_fuzzlib PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL nlohmann_json::nlohmann_json)
 target_compile_options(vfix_points_fuzzlib PRIVATE -fsanitize=fuzzer-no-link ${_fuzz_san})
 
 add_executable(fuzz_points fuzz_points.cpp)
@@ -139,7 +139,7 @@ set_tests_properties(fuzz_streamer_json_corpus PROPERTIES LABELS fuzz TIMEOUT 30
 #         tests/fuzz/corpus/slave_packet
 add_library(vfix_slave_packet_fuzzlib STATIC ${PROJECT_SOURCE_DIR}/engine/devio/slave_packet.cpp)
 target_include_directories(vfix_slave_packet_fuzzlib PUBLIC ${PROJECT_SOURCE_DIR}/engine)
-target_link_libraries(vfix_slave_packet_fuzzlib PUBLIC vfix_sdk)
+target_link_libraries(vfix_slave_packet_fuzzlib PUBLIC vfix_sdk ZLIB::ZLIB)
 target_compile_options(vfix_slave_packet_fuzzlib PRIVATE -fsanitize=fuzzer-no-link ${_fuzz_san})
 
 add_executable(fuzz_slave_packet fuzz_slave_packet.cpp)
