@@ -4,7 +4,7 @@ file(GLOB _cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM _cli_sources ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 
 add_library(vfix_cli STATIC ${_cli_sources})
-target_link_libraries(vfix_cli PUBLIC vfix_engine vfix_emulate)
+target_link_libraries(vfix_cli PUBLIC vfix_engine vfix_emulate PRIVATE PNG::PNG)
 
 add_executable(vfix ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 target_link_libraries(vfix PRIVATE vfix_cli vfix_engine)

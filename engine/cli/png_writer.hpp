@@ -1,8 +1,6 @@
-// PNG files of RGB images, without zlib: the image data go into deflate
-// "stored" (uncompressed) blocks, so the encoder is a few dozen lines of
-// CRC-32 and Adler-32 instead of a dependency. Plots are small (a few
-// hundred kB at most), which is all the size the lack of compression costs.
-// Threads: [any]; allocates.
+// PNG files of RGB images, encoded by libpng (its simplified write API:
+// 8-bit RGB, deflate-compressed, tagged sRGB, which the plots' colours
+// are). Threads: [any]; allocates.
 #pragma once
 
 #include <cstdint>
@@ -23,14 +21,10 @@ struct RgbImage {
   uint32_t at(int x, int y) const;  // 0xRRGGBB; 0 outside
 };
 
-// CRC-32 (ISO 3309, as PNG chunks use) and Adler-32 (zlib), exposed for
-// the tests.
-uint32_t crc32(const uint8_t* data, std::size_t n, uint32_t crc = 0);
-uint32_t adler32(const uint8_t* data, std::size_t n, uint32_t adler = 1);
-
 // The bytes of a PNG (8-bit RGB, no interlace). Empty for an empty or
-// inconsistent image.
-std::string encode_png(const RgbImage& image);
+// inconsistent image, and when libpng refuses it (`error`, when given,
+// then says why).
+std::string encode_png(const RgbImage& image, std::string* error = nullptr);
 
 // False and a sentence naming the file in `error`.
 bool write_png(const std::filesystem::path& path, const RgbImage& image, std::string* error);

@@ -1,8 +1,13 @@
-// The PNG encoder (cli/png_writer.hpp), checked by decoding what it wrote
-// with a reader of its own (stored deflate blocks only) and against the
-// published check values of CRC-32 and Adler-32; and the plot's image.
+// The PNG encoder (cli/png_writer.hpp, libpng's writer), checked by
+// decoding what it wrote with libpng's reader (which checks every chunk's
+// CRC and the zlib stream's Adler-32) and by walking its chunks with
+// zlib's CRC-32; and the plot's image.
 #include <gtest/gtest.h>
 
+#include <png.h>
+#include <zlib.h>
+
+#include <algorithm>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -22,57 +27,49 @@ uint32_t be32(const std::string& s, std::size_t at) {
 
 struct Decoded {
   uint32_t width = 0, height = 0;
-  std::string raw;  // scanlines with their filter bytes
+  std::string rgb;  // 3 bytes a pixel, row-major, top row first
 };
 
-// Walks the chunks (checking each CRC), then the zlib stream of IDAT.
+// The chunks (signature, IHDR first: 8-bit RGB, no interlace; IDAT; IEND
+// last; each CRC), then the pixels as libpng reads them back.
 Decoded decode(const std::string& png) {
   Decoded d;
   EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
-  std::string idat;
   std::size_t pos = 8;
   std::vector<std::string> types;
   while (pos + 12 <= png.size()) {
     const uint32_t len = be32(png, pos);
     const std::string type = png.substr(pos + 4, 4);
     types.push_back(type);
-    const auto* p = reinterpret_cast<const uint8_t*>(png.data() + pos + 4);
-    EXPECT_EQ(vfix::cli::crc32(p, len + 4), be32(png, pos + 8 + len)) << type;
+    const auto* p = reinterpret_cast<const Bytef*>(png.data() + pos + 4);
+    EXPECT_EQ(::crc32(0, p, len + 4), be32(png, pos + 8 + len)) << type;
     if (type == "IHDR") {
-      d.width = be32(png, pos + 8);
-      d.height = be32(png, pos + 12);
       EXPECT_EQ(png.substr(pos + 16, 5), std::string("\x08\x02\x00\x00\x00", 5));
     }
-    if (type == "IDAT") idat += png.substr(pos + 8, len);
     pos += 12 + len;
   }
   EXPECT_EQ(pos, png.size());
-  EXPECT_EQ(types, (std::vector<std::string>{"IHDR", "IDAT", "IEND"}));
-  EXPECT_EQ((static_cast<uint8_t>(idat[0]) * 256 + static_cast<uint8_t>(idat[1])) % 31, 0);
-  std::size_t z = 2;
-  bool last = false;
-  while (!last && z + 5 <= idat.size()) {
-    last = (idat[z] & 1) != 0;
-    EXPECT_EQ(idat[z] & 6, 0) << "stored blocks only";
-    const uint32_t len = static_cast<uint8_t>(idat[z + 1]) | (static_cast<uint8_t>(idat[z + 2]) << 8);
-    const uint32_t nlen = static_cast<uint8_t>(idat[z + 3]) | (static_cast<uint8_t>(idat[z + 4]) << 8);
-    EXPECT_EQ(len ^ 0xFFFFU, nlen);
-    d.raw += idat.substr(z + 5, len);
-    z += 5 + len;
+  EXPECT_GE(types.size(), 3U);
+  if (types.size() >= 3) {
+    EXPECT_EQ(types.front(), "IHDR");
+    EXPECT_EQ(types.back(), "IEND");
   }
-  EXPECT_TRUE(last);
-  EXPECT_EQ(z + 4, idat.size());
-  EXPECT_EQ(vfix::cli::adler32(reinterpret_cast<const uint8_t*>(d.raw.data()), d.raw.size()),
-            be32(idat, z));
-  return d;
-}
+  EXPECT_NE(std::find(types.begin(), types.end(), "IDAT"), types.end());
 
-TEST(PngWriter, ChecksumsMatchTheirPublishedCheckValues) {
-  const char* digits = "123456789";
-  EXPECT_EQ(vfix::cli::crc32(reinterpret_cast<const uint8_t*>(digits), 9), 0xCBF43926U);
-  const char* wiki = "Wikipedia";
-  EXPECT_EQ(vfix::cli::adler32(reinterpret_cast<const uint8_t*>(wiki), 9), 0x11E60398U);
-  EXPECT_EQ(vfix::cli::adler32(nullptr, 0), 1U);
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  if (png_image_begin_read_from_memory(&image, png.data(), png.size()) == 0) {
+    ADD_FAILURE() << "libpng: " << image.message;
+    return d;
+  }
+  image.format = PNG_FORMAT_RGB;
+  d.width = image.width;
+  d.height = image.height;
+  d.rgb.assign(PNG_IMAGE_SIZE(image), '\0');
+  if (png_image_finish_read(&image, nullptr, d.rgb.data(), 0, nullptr) == 0)
+    ADD_FAILURE() << "libpng: " << image.message;
+  png_image_free(&image);
+  return d;
 }
 
 TEST(PngWriter, DecodesBackToThePixelsWritten) {
@@ -83,20 +80,22 @@ TEST(PngWriter, DecodesBackToThePixelsWritten) {
   const Decoded d = decode(vfix::cli::encode_png(img));
   EXPECT_EQ(d.width, 3U);
   EXPECT_EQ(d.height, 2U);
-  ASSERT_EQ(d.raw.size(), 2U * (1 + 9));
-  EXPECT_EQ(d.raw[0], '\0');
-  EXPECT_EQ(d.raw.substr(1, 9), std::string("\x10\x20\x30\xFF\x00\x00\x10\x20\x30", 9));
-  EXPECT_EQ(d.raw.substr(11, 9), std::string("\x10\x20\x30\x10\x20\x30\x00\xFF\x7F", 9));
+  ASSERT_EQ(d.rgb.size(), 2U * 9);
+  EXPECT_EQ(d.rgb.substr(0, 9), std::string("\x10\x20\x30\xFF\x00\x00\x10\x20\x30", 9));
+  EXPECT_EQ(d.rgb.substr(9, 9), std::string("\x10\x20\x30\x10\x20\x30\x00\xFF\x7F", 9));
   EXPECT_EQ(img.at(2, 1), 0x00FF7FU);
 }
 
-TEST(PngWriter, SplitsLargeImagesIntoSeveralStoredBlocks) {
-  RgbImage img(300, 200, 0xABCDEF);  // 180200 bytes of scanlines: three blocks
+TEST(PngWriter, LargeImagesDecodeBackToThePixelsWritten) {
+  RgbImage img(300, 200, 0xABCDEF);  // 180000 bytes of pixels: several zlib blocks
   for (int i = 0; i < 200; ++i) img.set(i, i, static_cast<uint32_t>(i));
-  const Decoded d = decode(vfix::cli::encode_png(img));
-  ASSERT_EQ(d.raw.size(), 200U * 901);
+  const std::string png = vfix::cli::encode_png(img);
+  const Decoded d = decode(png);
+  ASSERT_EQ(d.rgb.size(), 200U * 900);
+  EXPECT_EQ(d.rgb, std::string(img.rgb.begin(), img.rgb.end()));
   for (int i = 0; i < 200; ++i)
-    EXPECT_EQ(static_cast<uint8_t>(d.raw[static_cast<std::size_t>(i) * 901 + 1 + 3 * static_cast<std::size_t>(i) + 2]), i);
+    EXPECT_EQ(static_cast<uint8_t>(d.rgb[static_cast<std::size_t>(i) * 900 + 3 * static_cast<std::size_t>(i) + 2]), i);
+  EXPECT_LT(png.size(), img.rgb.size() / 10) << "a flat image compresses";
 }
 
 TEST(PngWriter, RefusesAnEmptyImage) {
