@@ -296,7 +296,7 @@ int run(const Args& args) {
       return 1;
     }
 
-  const NearestPoints nearest(fixed.pf.points);
+  const reg::KdTree nearest(to_matrix(fixed.pf.points));
   const double rms_before = rms_to_nearest(moving.pf.points, nearest) * 1e3;
   const double rms_after = rms_to_nearest(moved, nearest) * 1e3;
 
