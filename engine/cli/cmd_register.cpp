@@ -180,11 +180,24 @@ std::string fmt(const char* f, double x) {
   return b;
 }
 
-int run(const Args& args) {
-  const auto usage_error = [](const std::string& m) {
-    std::fprintf(stderr, "vfix register: %s\n", m.c_str());
-    return 2;
-  };
+int usage_error(const std::string& m) {
+  std::fprintf(stderr, "vfix register: %s\n", m.c_str());
+  return 2;
+}
+
+// What the command line asks for.
+struct Request {
+  std::string fixed_file, moving_file;
+  reg::CpdOptions cpd;
+  double max_points = 0;  // 0: all
+  std::string units_name = "mm";
+  double metres_per_unit = 1e-3;
+  bool json = false, quiet = false;
+  std::optional<std::string> out_file, plot_file;
+};
+
+// The request, or the exit status of a usage error.
+std::optional<int> parse_request(const Args& args, Request& q) {
   if (!args.positional().empty())
     return usage_error("unexpected argument '" + args.positional().front() +
                        "' (the files are given with --fixed and --moving)");
@@ -192,8 +205,10 @@ int run(const Args& args) {
   if (!fixed_file || !moving_file)
     return usage_error(std::string("expected --fixed FILE and --moving FILE (missing ") +
                        (!fixed_file ? "--fixed" : "--moving") + "); see `vfix register --help`");
+  q.fixed_file = *fixed_file;
+  q.moving_file = *moving_file;
 
-  reg::CpdOptions o;
+  reg::CpdOptions& o = q.cpd;
   o.method = reg::CpdMethod::rigid;
   if (auto m = args.value("method")) {
     if (*m == "rigid") o.method = reg::CpdMethod::rigid;
@@ -206,41 +221,46 @@ int run(const Args& args) {
     if (auto x = args.number(name, lo, hi, &why)) out = *x;
     return why.empty();
   };
-  double iters = o.max_iterations, max_points = 0;
+  double iters = o.max_iterations;
   if (!number("w", 0, 0.99, o.w) || !number("beta", 1e-6, 1e6, o.beta) ||
       !number("lambda", 1e-9, 1e9, o.lambda) || !number("max-iterations", 1, 1e6, iters) ||
-      !number("tolerance", 0, 1, o.tolerance) || !number("max-points", 0, 1e9, max_points))
+      !number("tolerance", 0, 1, o.tolerance) || !number("max-points", 0, 1e9, q.max_points))
     return usage_error(why);
   if (iters != std::floor(iters)) return usage_error("option '--max-iterations': expected a whole number");
   o.max_iterations = static_cast<int>(iters);
   o.scale = !args.flag("no-scale");
 
-  std::string units_name = "mm";
-  double metres_per_unit = 1e-3;
   if (auto u = args.value("units")) {
     const auto unit = units::parse(*u, &why);
     if (!unit) return usage_error("--units '" + *u + "': " + why);
     if (unit->dim != units::Dimension{1, 0, 0, 0} || !(unit->scale > 0))
       return usage_error("--units '" + *u + "' is " + units::describe(unit->dim) +
                          " (expected a length: m, cm, mm, ...)");
-    units_name = *u;
-    metres_per_unit = unit->scale;
+    q.units_name = *u;
+    q.metres_per_unit = unit->scale;
   }
-  const bool json = args.flag("json"), quiet = args.flag("quiet");
-  const auto out_file = args.value("out"), plot_file = args.value("plot");
-  if (plot_file && lower_extension(*plot_file) != "png")
-    return usage_error("--plot '" + *plot_file + "': expected a .png file");
+  q.json = args.flag("json");
+  q.quiet = args.flag("quiet");
+  q.out_file = args.value("out");
+  q.plot_file = args.value("plot");
+  if (q.plot_file && lower_extension(*q.plot_file) != "png")
+    return usage_error("--plot '" + *q.plot_file + "': expected a .png file");
+  return std::nullopt;
+}
 
-  // Both files read before any work, so that a bad one is refused at once.
+// Both files, read before any work so that a bad one is refused at once;
+// the exit status when one is.
+std::optional<int> load_sets(const Request& q, Loaded& fixed, Loaded& moving) {
   geometry::PointLoadOptions lo;
-  lo.metres_per_unit = metres_per_unit;
+  lo.metres_per_unit = q.metres_per_unit;
   lo.min_points = kMinPoints;
-  Loaded fixed{*fixed_file, {}, {}, 0}, moving{*moving_file, {}, {}, 0};
+  fixed = Loaded{q.fixed_file, {}, {}, 0};
+  moving = Loaded{q.moving_file, {}, {}, 0};
   for (Loaded* l : {&fixed, &moving}) {
     geometry::MeshLoadError e;
     auto pf = geometry::load_points(l->file, lo, &e);
     if (!pf) {
-      if (json) {
+      if (q.json) {
         // As `vfix mesh info --json` refuses: a script reads why from stdout.
         JsonWriter w;
         w.begin_object().key("error").begin_object();
@@ -254,23 +274,28 @@ int run(const Args& args) {
     for (const auto& wmsg : pf->warnings)
       std::fprintf(stderr, "vfix register: warning: %s: %s\n", l->file.c_str(), wmsg.c_str());
     l->pf = std::move(*pf);
-    l->used = registration_points(l->pf.points, static_cast<std::size_t>(max_points), &l->distinct);
+    l->used = registration_points(l->pf.points, static_cast<std::size_t>(q.max_points), &l->distinct);
     if (l->distinct < kMinPoints) {
       std::fprintf(stderr, "vfix register: %s: %zu distinct points (expected at least %zu)\n",
                    l->file.c_str(), l->distinct, kMinPoints);
       return 1;
     }
   }
-  if (out_file && !same_format(lower_extension(*out_file), moving.pf))
-    return usage_error("--out '" + *out_file + "': expected the moving set's format (." +
+  if (q.out_file && !same_format(lower_extension(*q.out_file), moving.pf))
+    return usage_error("--out '" + *q.out_file + "': expected the moving set's format (." +
                        moving.pf.extension + "), in which it is written");
+  return std::nullopt;
+}
 
-  // Progress on stderr (stdout may be the JSON): a line at most every
-  // kProgressPeriod, and none for a run shorter than that.
+// Registers, with progress on stderr (stdout may be the JSON): a line at
+// most every kProgressPeriod, and none for a run shorter than that. False
+// (and the reason on stderr) when CPD fails.
+bool register_sets(const Request& q, const Loaded& fixed, const Loaded& moving, reg::CpdResult& r) {
+  reg::CpdOptions o = q.cpd;
   const double x_scale = rms_radius(fixed.used);
   const auto start = std::chrono::steady_clock::now();
   double next_report = kProgressPeriod;
-  if (!quiet) {
+  if (!q.quiet) {
     o.on_iteration = [&](const reg::CpdProgress& p) {
       const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       if (t < next_report) return;
@@ -279,82 +304,64 @@ int run(const Args& args) {
                    p.iteration, std::sqrt(p.sigma2) * x_scale * 1e3, p.change, t);
     };
   }
-
-  reg::CpdResult r;
   try {
     r = reg::cpd_register(to_matrix(fixed.used), to_matrix(moving.used), o);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "vfix register: registration failed: %s\n", e.what());
-    return 1;
+    return false;
   }
-  const std::vector<Vec3> moved = to_vector(r.transform.apply(to_matrix(moving.pf.points)));
-  for (const Vec3& p : moved)
-    if (!p.allFinite()) {
-      // A diverged fit would otherwise be written out as "nan" coordinates.
-      std::fprintf(stderr, "vfix register: registration failed: the transform moves points to "
-                           "non-finite coordinates (try --method rigid, or a larger --lambda)\n");
-      return 1;
-    }
+  return true;
+}
 
-  const reg::KdTree nearest(to_matrix(fixed.pf.points));
-  const double rms_before = rms_to_nearest(moving.pf.points, nearest) * 1e3;
-  const double rms_after = rms_to_nearest(moved, nearest) * 1e3;
+// The fit's figures, as the report gives them.
+struct Fit {
+  double rms_before_mm = 0, rms_after_mm = 0, sigma2_mm2 = 0;
+};
 
-  if (out_file) {
-    if (!geometry::write_points(*out_file, moving.pf, moved, metres_per_unit, &why)) {
-      std::fprintf(stderr, "vfix register: %s\n", why.c_str());
-      return 1;
-    }
-  }
-  if (plot_file) {
-    const RgbImage img = plot_registration(fixed.pf.points, moving.pf.points, moved);
-    if (!write_png(*plot_file, img, &why)) {
-      std::fprintf(stderr, "vfix register: %s\n", why.c_str());
-      return 1;
-    }
-  }
-
+void print_json(const Request& q, const Loaded& fixed, const Loaded& moving,
+                const reg::CpdResult& r, const Fit& fit) {
   const reg::CpdTransform& T = r.transform;
-  const double sigma2_mm2 = r.sigma2 * 1e6;
-  if (json) {
-    JsonWriter w;
-    w.begin_object();
-    w.field("method", method_name(o.method)).field("units", units_name);
-    set_json(w, "fixed", fixed);
-    set_json(w, "moving", moving);
-    w.field("iterations", r.iterations).field("converged", r.converged);
-    w.field("seconds", r.seconds).field("sigma2_mm2", sigma2_mm2);
-    w.field("rms_before_mm", rms_before).field("rms_after_mm", rms_after);
-    w.field("e_step_used", r.e_step_used).field("m_step_used", r.m_step_used);
-    w.key("transform").begin_object();
-    switch (T.kind()) {
-      case reg::CpdTransform::Kind::identity: w.field("kind", "identity"); break;
-      case reg::CpdTransform::Kind::rigid:
-        w.field("kind", "rigid").field("scale", T.scale());
-        matrix_json(w, "rotation", T.rotation());
-        break;
-      case reg::CpdTransform::Kind::affine:
-        w.field("kind", "affine");
-        matrix_json(w, "linear", T.linear());
-        break;
-      case reg::CpdTransform::Kind::nonrigid:
-        w.field("kind", "nonrigid").field("centres", static_cast<int64_t>(T.centre_count()));
-        break;
-    }
-    if (T.kind() == reg::CpdTransform::Kind::rigid || T.kind() == reg::CpdTransform::Kind::affine) {
-      w.key("translation_mm").begin_array();
-      for (int k = 0; k < 3; ++k) w.value(T.translation()[k] * 1e3);
-      w.end_array();
-    }
-    w.end_object();
-    if (out_file) w.field("out", *out_file);
-    else w.key("out").null();
-    if (plot_file) w.field("plot", *plot_file);
-    else w.key("plot").null();
-    w.end_object();
-    std::printf("%s\n", w.str().c_str());
-    return 0;
+  JsonWriter w;
+  w.begin_object();
+  w.field("method", method_name(q.cpd.method)).field("units", q.units_name);
+  set_json(w, "fixed", fixed);
+  set_json(w, "moving", moving);
+  w.field("iterations", r.iterations).field("converged", r.converged);
+  w.field("seconds", r.seconds).field("sigma2_mm2", fit.sigma2_mm2);
+  w.field("rms_before_mm", fit.rms_before_mm).field("rms_after_mm", fit.rms_after_mm);
+  w.field("e_step_used", r.e_step_used).field("m_step_used", r.m_step_used);
+  w.key("transform").begin_object();
+  switch (T.kind()) {
+    case reg::CpdTransform::Kind::identity: w.field("kind", "identity"); break;
+    case reg::CpdTransform::Kind::rigid:
+      w.field("kind", "rigid").field("scale", T.scale());
+      matrix_json(w, "rotation", T.rotation());
+      break;
+    case reg::CpdTransform::Kind::affine:
+      w.field("kind", "affine");
+      matrix_json(w, "linear", T.linear());
+      break;
+    case reg::CpdTransform::Kind::nonrigid:
+      w.field("kind", "nonrigid").field("centres", static_cast<int64_t>(T.centre_count()));
+      break;
   }
+  if (T.kind() == reg::CpdTransform::Kind::rigid || T.kind() == reg::CpdTransform::Kind::affine) {
+    w.key("translation_mm").begin_array();
+    for (int k = 0; k < 3; ++k) w.value(T.translation()[k] * 1e3);
+    w.end_array();
+  }
+  w.end_object();
+  if (q.out_file) w.field("out", *q.out_file);
+  else w.key("out").null();
+  if (q.plot_file) w.field("plot", *q.plot_file);
+  else w.key("plot").null();
+  w.end_object();
+  std::printf("%s\n", w.str().c_str());
+}
+
+void print_text(const Request& q, const Loaded& fixed, const Loaded& moving,
+                const reg::CpdResult& r, const Fit& fit) {
+  const reg::CpdTransform& T = r.transform;
   const auto describe = [](const Loaded& l) {
     std::string s = l.file + " (" + l.pf.format + ", " + std::to_string(l.pf.points.size()) + " " +
                     kind_name(l.pf.kind);
@@ -362,15 +369,15 @@ int run(const Args& args) {
     if (l.used.size() != l.distinct) s += ", " + std::to_string(l.used.size()) + " registered";
     return s + ")";
   };
-  std::printf("vfix register: %s, units %s\n", method_name(o.method), units_name.c_str());
+  std::printf("vfix register: %s, units %s\n", method_name(q.cpd.method), q.units_name.c_str());
   std::printf("  fixed       %s\n", describe(fixed).c_str());
   std::printf("  moving      %s\n", describe(moving).c_str());
   std::printf("  iterations  %d (%s)\n", r.iterations,
               r.converged ? "converged" : "stopped at --max-iterations");
   std::printf("  time        %.3f s\n", r.seconds);
-  std::printf("  sigma^2     %s mm^2\n", fmt("%.4g", sigma2_mm2).c_str());
+  std::printf("  sigma^2     %s mm^2\n", fmt("%.4g", fit.sigma2_mm2).c_str());
   std::printf("  RMS         %s mm before, %s mm after (to the nearest fixed point)\n",
-              fmt("%.4g", rms_before).c_str(), fmt("%.4g", rms_after).c_str());
+              fmt("%.4g", fit.rms_before_mm).c_str(), fmt("%.4g", fit.rms_after_mm).c_str());
   std::printf("  E-step      %s\n", r.e_step_used.c_str());
   std::printf("  M-step      %s\n", r.m_step_used.c_str());
   if (T.kind() == reg::CpdTransform::Kind::rigid) {
@@ -390,8 +397,45 @@ int run(const Args& args) {
     std::printf("  transform   non-rigid, %lld kernel centres\n",
                 static_cast<long long>(T.centre_count()));
   }
-  if (out_file) std::printf("  wrote       %s\n", out_file->c_str());
-  if (plot_file) std::printf("  plot        %s\n", plot_file->c_str());
+  if (q.out_file) std::printf("  wrote       %s\n", q.out_file->c_str());
+  if (q.plot_file) std::printf("  plot        %s\n", q.plot_file->c_str());
+}
+
+int run(const Args& args) {
+  Request q;
+  if (const auto status = parse_request(args, q)) return *status;
+  Loaded fixed, moving;
+  if (const auto status = load_sets(q, fixed, moving)) return *status;
+
+  reg::CpdResult r;
+  if (!register_sets(q, fixed, moving, r)) return 1;
+  const std::vector<Vec3> moved = to_vector(r.transform.apply(to_matrix(moving.pf.points)));
+  for (const Vec3& p : moved)
+    if (!p.allFinite()) {
+      // A diverged fit would otherwise be written out as "nan" coordinates.
+      std::fprintf(stderr, "vfix register: registration failed: the transform moves points to "
+                           "non-finite coordinates (try --method rigid, or a larger --lambda)\n");
+      return 1;
+    }
+
+  const reg::KdTree nearest(to_matrix(fixed.pf.points));
+  const Fit fit{rms_to_nearest(moving.pf.points, nearest) * 1e3, rms_to_nearest(moved, nearest) * 1e3,
+                r.sigma2 * 1e6};
+
+  std::string why;
+  if (q.out_file && !geometry::write_points(*q.out_file, moving.pf, moved, q.metres_per_unit, &why)) {
+    std::fprintf(stderr, "vfix register: %s\n", why.c_str());
+    return 1;
+  }
+  if (q.plot_file) {
+    const RgbImage img = plot_registration(fixed.pf.points, moving.pf.points, moved);
+    if (!write_png(*q.plot_file, img, &why)) {
+      std::fprintf(stderr, "vfix register: %s\n", why.c_str());
+      return 1;
+    }
+  }
+  if (q.json) print_json(q, fixed, moving, r, fit);
+  else print_text(q, fixed, moving, r, fit);
   return 0;
 }
 
