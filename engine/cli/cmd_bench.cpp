@@ -7,6 +7,7 @@
 // so that the backends compare side by side.
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <stdexcept>
 
 #include "bench/haptic_bench.hpp"
@@ -77,6 +78,133 @@ constexpr Target kTarget{900'000, 1'100'000, "embree"};
 constexpr double kComputeP99TargetUs = 25;
 constexpr double kFreeRunTargetHz = 20'000;
 
+int bench_usage_error(const std::string& why) {
+  std::fprintf(stderr, "vfix bench: %s\n", why.c_str());
+  return 2;
+}
+
+// The measuring options from the command line; a usage error's exit
+// status when one is wrong.
+std::optional<int> parse_bench_options(const Args& args, bench::HapticBenchOptions& opt) {
+  std::string error;
+  if (auto s = args.value("sizes")) {
+    opt.sizes.clear();
+    for (const std::string& item : split(*s)) {
+      std::size_t n = 0;
+      if (!parse_size(item, n))
+        return bench_usage_error("--sizes: '" + item + "' is not a triangle count (e.g. 10k, 1M, 250000)");
+      opt.sizes.push_back(n);
+    }
+    if (opt.sizes.empty()) return bench_usage_error("--sizes: no size given");
+  }
+  if (auto b = args.value("backends")) {
+    opt.backends.clear();
+    for (const std::string& item : split(*b)) {
+      model::SurfaceBackend backend;
+      if (!model::parse_backend(item, backend))
+        return bench_usage_error("--backends: '" + item + "' is unknown (expected cgal, embree or vfix)");
+      opt.backends.push_back(backend);
+    }
+    if (opt.backends.empty()) return bench_usage_error("--backends: no backend given");
+  }
+  if (!args.values("fixture").empty()) opt.fixtures = args.values("fixture");
+  if (auto s = args.number("seconds", 0.01, 3600, &error)) opt.seconds = *s;
+  if (!error.empty()) return bench_usage_error(error);
+  if (auto s = args.number("free-seconds", 0.01, 3600, &error)) opt.free_seconds = *s;
+  if (!error.empty()) return bench_usage_error(error);
+  opt.realtime = !args.flag("no-rt");
+  return std::nullopt;
+}
+
+// The table for plots (scripts/plot-bench.sh); false when it cannot be
+// written.
+bool write_bench_csv(const std::string& path, const std::vector<bench::HapticBenchRow>& rows) {
+  std::ofstream csv(path);
+  csv << "triangles,backend,build_s,compute_p50_us,compute_p99_us,compute_p999_us,"
+         "compute_max_us,jitter_p50_us,jitter_p99_us,jitter_max_us,deadline_misses,"
+         "free_run_hz,free_compute_p99_us,engaged_fraction,allocations\n";
+  for (const auto& r : rows) {
+    csv << r.triangles << ',' << r.backend << ',' << r.build_s << ',' << us(r.paced.compute.p50_s)
+        << ',' << us(r.paced.compute.p99_s) << ',' << us(r.paced.compute.p999_s) << ','
+        << us(r.paced.compute.max_s) << ',' << us(r.paced.jitter.p50_s) << ','
+        << us(r.paced.jitter.p99_s) << ',' << us(r.paced.jitter.max_s) << ','
+        << r.paced.deadline_misses << ',' << r.free_run.achieved_rate_hz << ','
+        << us(r.free_run.compute.p99_s) << ',' << r.engaged_fraction << ','
+        << r.paced.rt_guard.allocations + r.free_run.rt_guard.allocations << '\n';
+  }
+  return static_cast<bool>(csv);
+}
+
+void print_bench_json(const bench::HapticBenchOptions& opt, const std::vector<bench::HapticBenchRow>& rows) {
+  JsonWriter w;
+  w.begin_object();
+  w.field("rate_hz", opt.rate_hz);
+  w.field("seconds", opt.seconds);
+  w.field("free_seconds", opt.free_seconds);
+  w.key("rows").begin_array();
+  for (const auto& r : rows) {
+    w.begin_object();
+    w.field("triangles", static_cast<uint64_t>(r.triangles));
+    w.field("backend", r.backend);
+    w.field("build_s", r.build_s);
+    w.field("engaged_fraction", r.engaged_fraction);
+    w.key("paced").begin_object();
+    w.field("ticks", r.paced.ticks);
+    w.field("achieved_rate_hz", r.paced.achieved_rate_hz);
+    write_stats(w, "compute", r.paced.compute);
+    write_stats(w, "evaluate", r.paced.evaluate);
+    write_stats(w, "jitter", r.paced.jitter);
+    w.field("deadline_misses", r.paced.deadline_misses);
+    w.field("skipped_deadlines", r.paced.skipped_deadlines);
+    w.field("allocations", r.paced.rt_guard.allocations);
+    w.end_object();
+    w.key("free_run").begin_object();
+    w.field("ticks", r.free_run.ticks);
+    w.field("rate_hz", r.free_run.achieved_rate_hz);
+    write_stats(w, "compute", r.free_run.compute);
+    w.field("allocations", r.free_run.rt_guard.allocations);
+    w.end_object();
+    w.end_object();
+  }
+  w.end_array();
+  w.end_object();
+  std::printf("%s\n", w.str().c_str());
+}
+
+// The markdown table, then the targets on the row they name.
+void print_bench_table(const bench::HapticBenchOptions& opt, const std::vector<bench::HapticBenchRow>& rows) {
+  std::printf("Haptic loop, full scene (sim master + slave, %zu fixture(s), Algorithm 1), "
+              "%.0f Hz for %g s then free-running for %g s; times in us\n",
+              opt.fixtures.size(), opt.rate_hz, opt.seconds, opt.free_seconds);
+  std::printf("| triangles | backend | build s | compute p50 | p99 | p99.9 | max | jitter p50 | "
+              "jitter p99 | jitter max | misses | free-run kHz | free p99 | engaged | allocs |\n");
+  std::printf("|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const auto& r : rows) {
+    std::printf("| %zu | %s | %.2f | %.2f | %.2f | %.2f | %.1f | %.2f | %.2f | %.1f | %llu | "
+                "%.1f | %.2f | %.2f | %llu |\n",
+                r.triangles, r.backend.c_str(), r.build_s, us(r.paced.compute.p50_s),
+                us(r.paced.compute.p99_s), us(r.paced.compute.p999_s), us(r.paced.compute.max_s),
+                us(r.paced.jitter.p50_s), us(r.paced.jitter.p99_s), us(r.paced.jitter.max_s),
+                static_cast<unsigned long long>(r.paced.deadline_misses),
+                r.free_run.achieved_rate_hz / 1e3, us(r.free_run.compute.p99_s),
+                r.engaged_fraction,
+                static_cast<unsigned long long>(r.paced.rt_guard.allocations +
+                                                r.free_run.rt_guard.allocations));
+  }
+  for (const auto& r : rows) {
+    if (r.triangles < kTarget.min_triangles || r.triangles > kTarget.max_triangles ||
+        r.backend != kTarget.backend)
+      continue;
+    const double p99 = us(r.paced.compute.p99_s);
+    std::printf("target (%zu triangles, %s): compute p99 %.2f us (goal <= %.0f): %s; "
+                "free-running %.1f kHz (goal >= %.0f): %s\n",
+                r.triangles, r.backend.c_str(), p99, kComputeP99TargetUs,
+                p99 <= kComputeP99TargetUs ? "met" : "NOT met", r.free_run.achieved_rate_hz / 1e3,
+                kFreeRunTargetHz / 1e3,
+                r.free_run.achieved_rate_hz >= kFreeRunTargetHz ? "met" : "NOT met");
+  }
+}
+
 }  // namespace
 
 int cmd_bench(int argc, char** argv) {
@@ -95,45 +223,16 @@ int cmd_bench(int argc, char** argv) {
   };
   std::string error;
   auto args = Args::parse(argc, argv, 2, specs, &error);
-  auto fail_usage = [&](const std::string& why) {
-    std::fprintf(stderr, "vfix bench: %s\n", why.c_str());
-    return 2;
-  };
-  if (!args) return fail_usage(error);
+  if (!args) return bench_usage_error(error);
   if (args->flag("help")) {
     std::printf("%s", usage("bench", "[options]", specs).c_str());
     return 0;
   }
   if (!args->positional().empty())
-    return fail_usage("unexpected argument '" + args->positional().front() + "'");
+    return bench_usage_error("unexpected argument '" + args->positional().front() + "'");
 
   bench::HapticBenchOptions opt;
-  if (auto s = args->value("sizes")) {
-    opt.sizes.clear();
-    for (const std::string& item : split(*s)) {
-      std::size_t n = 0;
-      if (!parse_size(item, n))
-        return fail_usage("--sizes: '" + item + "' is not a triangle count (e.g. 10k, 1M, 250000)");
-      opt.sizes.push_back(n);
-    }
-    if (opt.sizes.empty()) return fail_usage("--sizes: no size given");
-  }
-  if (auto b = args->value("backends")) {
-    opt.backends.clear();
-    for (const std::string& item : split(*b)) {
-      model::SurfaceBackend backend;
-      if (!model::parse_backend(item, backend))
-        return fail_usage("--backends: '" + item + "' is unknown (expected cgal, embree or vfix)");
-      opt.backends.push_back(backend);
-    }
-    if (opt.backends.empty()) return fail_usage("--backends: no backend given");
-  }
-  if (!args->values("fixture").empty()) opt.fixtures = args->values("fixture");
-  if (auto s = args->number("seconds", 0.01, 3600, &error)) opt.seconds = *s;
-  if (!error.empty()) return fail_usage(error);
-  if (auto s = args->number("free-seconds", 0.01, 3600, &error)) opt.free_seconds = *s;
-  if (!error.empty()) return fail_usage(error);
-  opt.realtime = !args->flag("no-rt");
+  if (const auto status = parse_bench_options(*args, opt)) return *status;
 
   Registry registry;
   load_plugins(registry, args->values("plugins"));
@@ -149,91 +248,14 @@ int cmd_bench(int argc, char** argv) {
     return 1;
   }
 
-  if (auto path = args->value("csv")) {
-    std::ofstream csv(*path);
-    csv << "triangles,backend,build_s,compute_p50_us,compute_p99_us,compute_p999_us,"
-           "compute_max_us,jitter_p50_us,jitter_p99_us,jitter_max_us,deadline_misses,"
-           "free_run_hz,free_compute_p99_us,engaged_fraction,allocations\n";
-    for (const auto& r : rows) {
-      csv << r.triangles << ',' << r.backend << ',' << r.build_s << ',' << us(r.paced.compute.p50_s)
-          << ',' << us(r.paced.compute.p99_s) << ',' << us(r.paced.compute.p999_s) << ','
-          << us(r.paced.compute.max_s) << ',' << us(r.paced.jitter.p50_s) << ','
-          << us(r.paced.jitter.p99_s) << ',' << us(r.paced.jitter.max_s) << ','
-          << r.paced.deadline_misses << ',' << r.free_run.achieved_rate_hz << ','
-          << us(r.free_run.compute.p99_s) << ',' << r.engaged_fraction << ','
-          << r.paced.rt_guard.allocations + r.free_run.rt_guard.allocations << '\n';
-    }
-    if (!csv) {
-      std::fprintf(stderr, "vfix bench: cannot write '%s'\n", path->c_str());
-      return 1;
-    }
+  if (auto path = args->value("csv"); path && !write_bench_csv(*path, rows)) {
+    std::fprintf(stderr, "vfix bench: cannot write '%s'\n", path->c_str());
+    return 1;
   }
-
   if (args->flag("json")) {
-    JsonWriter w;
-    w.begin_object();
-    w.field("rate_hz", opt.rate_hz);
-    w.field("seconds", opt.seconds);
-    w.field("free_seconds", opt.free_seconds);
-    w.key("rows").begin_array();
-    for (const auto& r : rows) {
-      w.begin_object();
-      w.field("triangles", static_cast<uint64_t>(r.triangles));
-      w.field("backend", r.backend);
-      w.field("build_s", r.build_s);
-      w.field("engaged_fraction", r.engaged_fraction);
-      w.key("paced").begin_object();
-      w.field("ticks", r.paced.ticks);
-      w.field("achieved_rate_hz", r.paced.achieved_rate_hz);
-      write_stats(w, "compute", r.paced.compute);
-      write_stats(w, "evaluate", r.paced.evaluate);
-      write_stats(w, "jitter", r.paced.jitter);
-      w.field("deadline_misses", r.paced.deadline_misses);
-      w.field("skipped_deadlines", r.paced.skipped_deadlines);
-      w.field("allocations", r.paced.rt_guard.allocations);
-      w.end_object();
-      w.key("free_run").begin_object();
-      w.field("ticks", r.free_run.ticks);
-      w.field("rate_hz", r.free_run.achieved_rate_hz);
-      write_stats(w, "compute", r.free_run.compute);
-      w.field("allocations", r.free_run.rt_guard.allocations);
-      w.end_object();
-      w.end_object();
-    }
-    w.end_array();
-    w.end_object();
-    std::printf("%s\n", w.str().c_str());
+    print_bench_json(opt, rows);
   } else {
-    std::printf("Haptic loop, full scene (sim master + slave, %zu fixture(s), Algorithm 1), "
-                "%.0f Hz for %g s then free-running for %g s; times in us\n",
-                opt.fixtures.size(), opt.rate_hz, opt.seconds, opt.free_seconds);
-    std::printf("| triangles | backend | build s | compute p50 | p99 | p99.9 | max | jitter p50 | "
-                "jitter p99 | jitter max | misses | free-run kHz | free p99 | engaged | allocs |\n");
-    std::printf("|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
-    for (const auto& r : rows) {
-      std::printf("| %zu | %s | %.2f | %.2f | %.2f | %.2f | %.1f | %.2f | %.2f | %.1f | %llu | "
-                  "%.1f | %.2f | %.2f | %llu |\n",
-                  r.triangles, r.backend.c_str(), r.build_s, us(r.paced.compute.p50_s),
-                  us(r.paced.compute.p99_s), us(r.paced.compute.p999_s), us(r.paced.compute.max_s),
-                  us(r.paced.jitter.p50_s), us(r.paced.jitter.p99_s), us(r.paced.jitter.max_s),
-                  static_cast<unsigned long long>(r.paced.deadline_misses),
-                  r.free_run.achieved_rate_hz / 1e3, us(r.free_run.compute.p99_s),
-                  r.engaged_fraction,
-                  static_cast<unsigned long long>(r.paced.rt_guard.allocations +
-                                                  r.free_run.rt_guard.allocations));
-    }
-    for (const auto& r : rows) {
-      if (r.triangles < kTarget.min_triangles || r.triangles > kTarget.max_triangles ||
-          r.backend != kTarget.backend)
-        continue;
-      const double p99 = us(r.paced.compute.p99_s);
-      std::printf("target (%zu triangles, %s): compute p99 %.2f us (goal <= %.0f): %s; "
-                  "free-running %.1f kHz (goal >= %.0f): %s\n",
-                  r.triangles, r.backend.c_str(), p99, kComputeP99TargetUs,
-                  p99 <= kComputeP99TargetUs ? "met" : "NOT met", r.free_run.achieved_rate_hz / 1e3,
-                  kFreeRunTargetHz / 1e3,
-                  r.free_run.achieved_rate_hz >= kFreeRunTargetHz ? "met" : "NOT met");
-    }
+    print_bench_table(opt, rows);
   }
   return 0;
 }
