@@ -49,132 +49,161 @@ Mat3 rotation_of(const Vec3& w) {
   return Eigen::AngleAxisd(a, w / a).toRotationMatrix();
 }
 
-}  // namespace
-
-SurfaceFieldResult fit_surface_field(const Points& model, const Points& model_normals,
-                                     const Points& contacts, const Mat3& R0, const Vec3& t0,
-                                     const SurfaceFieldOptions& o) {
+void check_inputs(const Points& model, const Points& model_normals, const Points& contacts,
+                  const SurfaceFieldOptions& o) {
   if (model.rows() < 3 || contacts.rows() < 3)
     throw std::invalid_argument("surface field: needs at least 3 model points and 3 contacts");
   if (model_normals.rows() != model.rows())
     throw std::invalid_argument("surface field: one normal per model point is needed");
   if (!(o.centre_spacing > 0 && o.kernel_width > 0 && o.sigma_data > 0 && o.amplitude > 0))
     throw std::invalid_argument("surface field: spacing, width, sigma and amplitude must be > 0");
+}
 
-  // Centres: the model thinned.
+// The field's centres: the model thinned to `spacing`, each with its unit
+// normal.
+void choose_centres(const Points& model, const Points& model_normals, double spacing, Points& C,
+                    Points& Nc) {
   std::vector<Vec3> pts(static_cast<std::size_t>(model.rows()));
   for (Eigen::Index i = 0; i < model.rows(); ++i) pts[static_cast<std::size_t>(i)] = model.row(i).transpose();
-  const std::vector<uint32_t> keep = explore::thin_points(pts, o.centre_spacing);
+  const std::vector<uint32_t> keep = explore::thin_points(pts, spacing);
   const auto K = static_cast<Eigen::Index>(keep.size());
-  Points C(K, 3), Nc(K, 3);
+  C.resize(K, 3);
+  Nc.resize(K, 3);
   for (Eigen::Index k = 0; k < K; ++k) {
     C.row(k) = model.row(keep[static_cast<std::size_t>(k)]);
     Nc.row(k) = model_normals.row(keep[static_cast<std::size_t>(k)]).normalized();
   }
-  // phi between each model point and each centre, sparse by the cutoff.
-  const double inv2s2 = 1.0 / (2 * o.kernel_width * o.kernel_width);
-  const double cut2 = std::log(1e12) / inv2s2;
-  struct Weight {
-    int32_t k;
-    double phi;
-  };
-  std::vector<std::vector<Weight>> phi(static_cast<std::size_t>(model.rows()));
-  {
-    const KdTree centres(C);
-    std::vector<Neighbour> near;
-    for (Eigen::Index i = 0; i < model.rows(); ++i) {
-      near.clear();
-      centres.radius(Vec3(model.row(i).transpose()), cut2, near);
-      for (const Neighbour& n : near)
-        phi[static_cast<std::size_t>(i)].push_back(Weight{n.index, std::exp(-n.d2 * inv2s2)});
-    }
+}
+
+struct Weight {
+  int32_t k;
+  double phi;
+};
+using Weights = std::vector<std::vector<Weight>>;  // per model point
+
+// phi between each model point and each centre, sparse by the cutoff.
+Weights kernel_weights(const Points& model, const Points& C, double inv2s2, double cut2) {
+  Weights phi(static_cast<std::size_t>(model.rows()));
+  const KdTree centres(C);
+  std::vector<Neighbour> near;
+  for (Eigen::Index i = 0; i < model.rows(); ++i) {
+    near.clear();
+    centres.radius(Vec3(model.row(i).transpose()), cut2, near);
+    for (const Neighbour& n : near)
+      phi[static_cast<std::size_t>(i)].push_back(Weight{n.index, std::exp(-n.d2 * inv2s2)});
   }
+  return phi;
+}
 
-  Mat3 R = R0;
-  Vec3 t = t0;
-  Eigen::VectorXd a = Eigen::VectorXd::Zero(K);
-  const Eigen::Index U = 6 + K;
-  const double w_data = 1.0 / (o.sigma_data * o.sigma_data);
-  const double w_prior = 1.0 / (o.amplitude * o.amplitude);
-  const double max_d2 = o.max_pair_distance * o.max_pair_distance;
-  const Vec3 c0 = contacts.colwise().mean().transpose();
+// The cost at (R, t, a) and, when asked, its Gauss-Newton normal equations.
+struct Linearised {
+  double cost = 0, sum_r2 = 0;
+  std::size_t pairs = 0;
+  Eigen::MatrixXd H;
+  Eigen::VectorXd g;
+};
 
-  // The cost and, when asked, its Gauss-Newton normal equations at (R, t,
-  // a), with the correspondences found anew (ICP style).
-  struct Linearised {
-    double cost = 0, sum_r2 = 0;
-    std::size_t pairs = 0;
-    Eigen::MatrixXd H;
-    Eigen::VectorXd g;
-  };
-  Points moved(model.rows(), 3);
-  auto linearise = [&](const Mat3& Rc, const Vec3& tc, const Eigen::VectorXd& ac, bool normal_eq) {
+// The fit's problem: the model moved by (R, t, a), matched to the contacts
+// anew at each linearisation (ICP style), point to plane, with a Gaussian
+// prior on the amplitudes. Unknowns: a rotation vector about the contacts'
+// centroid, a translation, then the K amplitudes.
+class FieldFit {
+ public:
+  FieldFit(const Points& model, const Points& model_normals, const Points& contacts,
+           const Points& centre_normals, const Weights& phi, const SurfaceFieldOptions& o)
+      : model_(model), normals_(model_normals), contacts_(contacts), Nc_(centre_normals),
+        phi_(phi), K_(centre_normals.rows()), U_(6 + K_),
+        w_data_(1.0 / (o.sigma_data * o.sigma_data)), w_prior_(1.0 / (o.amplitude * o.amplitude)),
+        max_d2_(o.max_pair_distance * o.max_pair_distance),
+        c0_(contacts.colwise().mean().transpose()), moved_(model.rows(), 3) {}
+
+  Eigen::Index amplitudes() const noexcept { return K_; }
+  Eigen::Index unknowns() const noexcept { return U_; }
+  const Vec3& centroid() const noexcept { return c0_; }
+  // The model as the last linearise() moved it.
+  const Points& moved() const noexcept { return moved_; }
+
+  Linearised linearise(const Mat3& Rc, const Vec3& tc, const Eigen::VectorXd& ac, bool normal_eq) {
     Linearised L;
-    for (Eigen::Index i = 0; i < model.rows(); ++i) {
-      Vec3 d = Vec3::Zero();
-      for (const Weight& w : phi[static_cast<std::size_t>(i)])
-        d += w.phi * ac[w.k] * Nc.row(w.k).transpose();
-      moved.row(i) = (Rc * (Vec3(model.row(i).transpose()) + d) + tc).transpose();
-    }
-    const KdTree tree(moved);
+    move_model(Rc, tc, ac);
+    const KdTree tree(moved_);
     if (normal_eq) {
-      L.H = Eigen::MatrixXd::Zero(U, U);
-      L.g = Eigen::VectorXd::Zero(U);
+      L.H = Eigen::MatrixXd::Zero(U_, U_);
+      L.g = Eigen::VectorXd::Zero(U_);
     }
-    Eigen::VectorXd J = Eigen::VectorXd::Zero(U);
+    Eigen::VectorXd J = Eigen::VectorXd::Zero(U_);
     std::vector<Eigen::Index> nz;
-    for (Eigen::Index i = 0; i < contacts.rows(); ++i) {
-      const Vec3 x = contacts.row(i).transpose();
+    for (Eigen::Index i = 0; i < contacts_.rows(); ++i) {
+      const Vec3 x = contacts_.row(i).transpose();
       const Neighbour nb = tree.nearest(x);
-      if (nb.d2 > max_d2) continue;
+      if (nb.d2 > max_d2_) continue;
       const auto j = static_cast<std::size_t>(nb.index);
-      const Vec3 yj = moved.row(nb.index).transpose();
+      const Vec3 yj = moved_.row(nb.index).transpose();
       // The moved point's normal: the rotated normal (the field tilts it a
       // little, a second-order effect on a point-to-plane step).
-      const Vec3 n = (Rc * model_normals.row(nb.index).transpose()).normalized();
+      const Vec3 n = (Rc * normals_.row(nb.index).transpose()).normalized();
       const double r = n.dot(x - yj);
       L.sum_r2 += r * r;
       ++L.pairs;
       if (!normal_eq) continue;
       nz.assign({0, 1, 2, 3, 4, 5});
-      J.segment<3>(0) = -(yj - c0).cross(n);
+      J.segment<3>(0) = -(yj - c0_).cross(n);
       J.segment<3>(3) = -n;
-      for (const Weight& w : phi[j]) {
-        J[6 + w.k] = -w.phi * n.dot(Rc * Nc.row(w.k).transpose());
+      for (const Weight& w : phi_[j]) {
+        J[6 + w.k] = -w.phi * n.dot(Rc * Nc_.row(w.k).transpose());
         nz.push_back(6 + w.k);
       }
       for (Eigen::Index p : nz) {
-        L.g[p] += w_data * J[p] * r;
-        for (Eigen::Index q : nz) L.H(p, q) += w_data * J[p] * J[q];
+        L.g[p] += w_data_ * J[p] * r;
+        for (Eigen::Index q : nz) L.H(p, q) += w_data_ * J[p] * J[q];
       }
-      for (const Weight& w : phi[j]) J[6 + w.k] = 0;
+      for (const Weight& w : phi_[j]) J[6 + w.k] = 0;
     }
     // A contact left without a partner costs as much as one at the
     // threshold: otherwise moving the model away from data would pay.
-    const double unpaired = static_cast<double>(contacts.rows()) - static_cast<double>(L.pairs);
-    L.cost = w_data * (L.sum_r2 + unpaired * max_d2) + w_prior * ac.squaredNorm();
+    const double unpaired = static_cast<double>(contacts_.rows()) - static_cast<double>(L.pairs);
+    L.cost = w_data_ * (L.sum_r2 + unpaired * max_d2_) + w_prior_ * ac.squaredNorm();
     if (normal_eq) {
-      for (Eigen::Index k = 0; k < K; ++k) {
-        L.H(6 + k, 6 + k) += w_prior;
-        L.g[6 + k] += w_prior * ac[k];
+      for (Eigen::Index k = 0; k < K_; ++k) {
+        L.H(6 + k, 6 + k) += w_prior_;
+        L.g[6 + k] += w_prior_ * ac[k];
       }
     }
     return L;
-  };
+  }
 
-  SurfaceFieldResult res;
-  Linearised cur = linearise(R, t, a, true);
-  if (cur.pairs < 3)
-    throw std::invalid_argument("surface field: fewer than 3 contacts lie within " +
-                                std::to_string(o.max_pair_distance * 1e3) + " mm of the model");
-  // Levenberg-Marquardt: a step is taken only if it lowers the cost, so a
-  // poor start (a rigid estimate a few mm off) cannot run away. Two
-  // phases: the rigid part alone first (point-to-plane ICP from CPD's
-  // estimate), then rigid and field together. The field's normal
-  // displacements on a bump's flanks can mimic a small shift of the bump,
-  // so letting it loose from a start a degree off settles in the valley
-  // that mixes both; the rigid phase gets the shape's features aligned
-  // first.
+ private:
+  void move_model(const Mat3& Rc, const Vec3& tc, const Eigen::VectorXd& ac) {
+    for (Eigen::Index i = 0; i < model_.rows(); ++i) {
+      Vec3 d = Vec3::Zero();
+      for (const Weight& w : phi_[static_cast<std::size_t>(i)])
+        d += w.phi * ac[w.k] * Nc_.row(w.k).transpose();
+      moved_.row(i) = (Rc * (Vec3(model_.row(i).transpose()) + d) + tc).transpose();
+    }
+  }
+
+  const Points &model_, &normals_, &contacts_, &Nc_;
+  const Weights& phi_;
+  Eigen::Index K_, U_;
+  double w_data_, w_prior_, max_d2_;
+  Vec3 c0_;
+  Points moved_;
+};
+
+// The estimate (R, t, a), with `cur` its linearisation, after the
+// Levenberg-Marquardt iterations: a step is taken only if it lowers the
+// cost, so a poor start (a rigid estimate a few mm off) cannot run away.
+// Two phases: the rigid part alone first (point-to-plane ICP from CPD's
+// estimate), then rigid and field together. The field's normal
+// displacements on a bump's flanks can mimic a small shift of the bump,
+// so letting it loose from a start a degree off settles in the valley
+// that mixes both; the rigid phase gets the shape's features aligned
+// first. Returns the number of steps taken.
+int minimise(FieldFit& fit, const SurfaceFieldOptions& o, Mat3& R, Vec3& t, Eigen::VectorXd& a,
+             Linearised& cur) {
+  const Eigen::Index U = fit.unknowns(), K = fit.amplitudes();
+  const Vec3& c0 = fit.centroid();
+  int steps = 0;
   for (int phase = o.rigid_first ? 0 : 1; phase < 2; ++phase) {
     const Eigen::Index free = phase == 0 ? 6 : U;
     double mu = 1e-4;
@@ -193,9 +222,10 @@ SurfaceFieldResult fit_surface_field(const Points& model, const Points& model_no
         const Mat3 R2 = dR * R;
         const Vec3 t2 = dR * (t - c0) + c0 + delta.segment<3>(3);
         const Eigen::VectorXd a2 = a + delta.tail(K);
-        Linearised next = linearise(R2, t2, a2, false);
+        Linearised next = fit.linearise(R2, t2, a2, false);
         if (next.cost < cur.cost) {
           accepted = true;
+          const Points& moved = fit.moved();  // by the step just tried
           const double extent = (moved.rowwise() - c0.transpose()).rowwise().norm().maxCoeff();
           const double step = delta.segment<3>(0).norm() * extent + delta.segment<3>(3).norm() +
                               (K > 0 ? delta.tail(K).cwiseAbs().maxCoeff() : 0.0);
@@ -203,8 +233,8 @@ SurfaceFieldResult fit_surface_field(const Points& model, const Points& model_no
           t = t2;
           a = a2;
           mu = std::max(mu / 3, 1e-9);
-          cur = linearise(R, t, a, true);
-          ++res.iterations;
+          cur = fit.linearise(R, t, a, true);
+          ++steps;
           if (step < o.tolerance) it = o.iterations;  // converged
         } else {
           mu *= 4;
@@ -213,9 +243,34 @@ SurfaceFieldResult fit_surface_field(const Points& model, const Points& model_no
       if (!accepted) break;  // no step lowers the cost: a minimum
     }
   }
+  return steps;
+}
+
+}  // namespace
+
+SurfaceFieldResult fit_surface_field(const Points& model, const Points& model_normals,
+                                     const Points& contacts, const Mat3& R0, const Vec3& t0,
+                                     const SurfaceFieldOptions& o) {
+  check_inputs(model, model_normals, contacts, o);
+  Points C, Nc;
+  choose_centres(model, model_normals, o.centre_spacing, C, Nc);
+  const double inv2s2 = 1.0 / (2 * o.kernel_width * o.kernel_width);
+  const double cut2 = std::log(1e12) / inv2s2;
+  const Weights phi = kernel_weights(model, C, inv2s2, cut2);
+
+  FieldFit fit(model, model_normals, contacts, Nc, phi, o);
+  Mat3 R = R0;
+  Vec3 t = t0;
+  Eigen::VectorXd a = Eigen::VectorXd::Zero(fit.amplitudes());
+  Linearised cur = fit.linearise(R, t, a, true);
+  if (cur.pairs < 3)
+    throw std::invalid_argument("surface field: fewer than 3 contacts lie within " +
+                                std::to_string(o.max_pair_distance * 1e3) + " mm of the model");
+  SurfaceFieldResult res;
+  res.iterations = minimise(fit, o, R, t, a, cur);
   res.pairs = cur.pairs;
   res.rms = cur.pairs > 0 ? std::sqrt(cur.sum_r2 / static_cast<double>(cur.pairs)) : 0.0;
-  res.max_amplitude = K > 0 ? a.cwiseAbs().maxCoeff() : 0.0;
+  res.max_amplitude = fit.amplitudes() > 0 ? a.cwiseAbs().maxCoeff() : 0.0;
   res.field = SurfaceField(R, t, std::move(C), std::move(Nc), std::move(a), o.kernel_width);
   return res;
 }
