@@ -143,6 +143,11 @@ std::vector<HapticBenchRow> run_haptic_bench(const plugin::Registry& registry,
       free.free_run = true;
       free.seconds = options.free_seconds;
       row.free_run = HapticLoop(free).run(scene);
+      // A failed engine invariant stopped a run early: its figures mean
+      // nothing, and the failure is the news (core/check.hpp).
+      for (const LoopReport* r : {&row.paced, &row.free_run})
+        if (r->stop_reason == StopReason::invariant)
+          throw std::runtime_error("vfix bench: " + r->invariant_failure);
 
       master->deactivate(&error);
       slave->deactivate(&error);

@@ -447,6 +447,12 @@ int Session::run(SceneSpec spec) {
     if (!o_.save_models.empty()) save_models();
   }
   print_report(loop_report);
+  if (loop_report.stop_reason == StopReason::invariant) {
+    // The engine broke one of its own rules on the haptic thread; the
+    // devices got zero force and the loop stopped (core/check.hpp).
+    std::fprintf(stderr, "vfix run: %s\n", loop_report.invariant_failure.c_str());
+    return 1;
+  }
   return 0;
 }
 

@@ -53,7 +53,6 @@
 #pragma once
 
 #include <atomic>
-#include <cassert>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -61,6 +60,8 @@
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "core/check.hpp"
 
 namespace vfix {
 
@@ -118,8 +119,15 @@ class SnapshotCell {
     // [reader] The current snapshot, valid until release() or the next
     // acquire() of this reader, whatever the writer publishes meanwhile. A
     // reader holds at most one snapshot: acquiring again drops the previous.
+    // Never null, except on a haptic thread after the invariant below
+    // failed (an unregistered reader: moved from, or default-constructed);
+    // the loop then stops after the tick (core/check.hpp), and the caller's
+    // null path only has to get it there.
     const T* acquire() noexcept {
-      assert(slot_ != nullptr && "acquire on an unregistered Reader");
+      if (!VFIX_DEMAND(slot_ != nullptr,
+                       "acquire() on a SnapshotCell reader that holds no slot (moved from, or "
+                       "never given one by SnapshotCell::reader())"))
+        return nullptr;
       const std::atomic<const T*>& current = cell_->current_;
       for (int attempt = 0; attempt < kValidateAttempts; ++attempt) {
         const T* p = current.load(std::memory_order_seq_cst);                    // V1
@@ -134,7 +142,11 @@ class SnapshotCell {
     }
 
     // [reader] Ends the use of the acquired snapshot.
-    void release() noexcept { slot_->hazard.store(kEmpty, std::memory_order_release); }  // R4
+    void release() noexcept {
+      if (!VFIX_DEMAND(slot_ != nullptr, "release() on a SnapshotCell reader that holds no slot"))
+        return;
+      slot_->hazard.store(kEmpty, std::memory_order_release);  // R4
+    }
 
     // RAII form of acquire/release.
     Guard guard() noexcept { return Guard(*this); }

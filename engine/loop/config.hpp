@@ -33,7 +33,8 @@ struct LoopConfig {
   RealtimeOptions rt;
 };
 
-// [any] Throws std::invalid_argument("LoopConfig.<field> must be ...").
+// [any] Throws vfix::InputError (a std::invalid_argument, core/check.hpp):
+// "LoopConfig.<field> must be ..., got <value>".
 void validate(const LoopConfig& config);
 
 }  // namespace vfix

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "core/check.hpp"
 #include "core/clock.hpp"
 #include "core/rt_guard.hpp"
 #include "loop/histogram.hpp"
@@ -45,6 +46,8 @@ struct Recorder {
   rt::Counts counts;
   rt::Features features;
   std::exception_ptr error;
+  // The haptic thread's VFIX_DEMAND failures (core/check.hpp).
+  check::Latch latch;
 };
 
 class Ticker {
@@ -52,13 +55,17 @@ class Ticker {
   Ticker(const LoopConfig& c, const std::atomic<bool>& stop, TickHandler& h, Recorder& rec) noexcept
       : c_(c), stop_(stop), h_(h), rec_(rec) {}
 
-  // One tick: the three phases, timed. Returns the end time.
+  // One tick: the three phases, timed. Returns the end time. After an
+  // invariant failure in a phase the rest of the tick is the handler's
+  // fail_safe: no evaluate or write from state already known to be wrong,
+  // and the devices commanded to their safe state at once.
   int64_t tick(const TickContext& ctx, int64_t t0) noexcept {
     h_.read(ctx);
     const int64_t t1 = monotonic_ns();
-    h_.evaluate(ctx);
+    if (!failed()) h_.evaluate(ctx);
     const int64_t t2 = monotonic_ns();
-    h_.write(ctx);
+    if (!failed()) h_.write(ctx);
+    if (failed()) h_.fail_safe(ctx);
     const int64_t t3 = monotonic_ns();
     rec_.read.record(t1 - t0);
     rec_.evaluate.record(t2 - t1);
@@ -71,7 +78,13 @@ class Ticker {
     return t3;
   }
 
+  bool failed() const noexcept { return rec_.latch.tripped(); }
+
   bool stop_before_tick() noexcept {
+    if (failed()) {
+      rec_.stop_reason = StopReason::invariant;
+      return true;
+    }
     if (stop_.load(std::memory_order_relaxed)) {
       rec_.stop_reason = StopReason::requested;
       return true;
@@ -174,12 +187,25 @@ class Ticker {
 
 void haptic_thread(const LoopConfig& c, const std::atomic<bool>& stop, TickHandler& handler,
                    Recorder& rec) {
+  // From here on a failed VFIX_DEMAND on this thread trips rec.latch
+  // instead of aborting the process (core/check.hpp).
+  check::set_thread_latch(&rec.latch);
+  struct Unmark {
+    ~Unmark() { check::set_thread_latch(nullptr); }
+  } unmark;
   try {
     rec.realtime = apply_realtime(c.rt);
     prefault_stack();
     handler.on_start();
   } catch (...) {
     rec.error = std::current_exception();
+    if (rec.realtime.memory_locked) munlockall();
+    return;
+  }
+  if (rec.latch.tripped()) {
+    // In on_start: no tick runs; the devices are sent to safety once.
+    handler.fail_safe(TickContext{0, 0.0, 1.0 / c.rate_hz});
+    rec.stop_reason = StopReason::invariant;
     if (rec.realtime.memory_locked) munlockall();
     return;
   }
@@ -223,6 +249,8 @@ LoopReport make_report(const LoopConfig& c, const Recorder& rec) {
   r.rt_guard.frees = rec.counts.frees;
   r.rt_guard.locks = rec.counts.locks;
   r.rt_guard.throws = rec.counts.throws;
+  r.invariant_failure = rec.latch.text();
+  r.invariant_failures = rec.latch.failures();
   return r;
 }
 

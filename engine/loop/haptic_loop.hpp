@@ -15,6 +15,13 @@
 //
 // Free run: no sleep, ticks back to back; the report's achieved rate is the
 // highest rate this handler sustains on this machine.
+//
+// Invariants. The haptic thread is marked (check::set_thread_latch), so a
+// VFIX_DEMAND that fails on it records the failure instead of aborting. The
+// loop looks at the latch after each phase: the rest of that tick is
+// handler.fail_safe() (zero force, slaves hold), then the loop stops with
+// StopReason::invariant and the report names the check (file:line,
+// condition, message).
 #pragma once
 
 #include <atomic>

@@ -14,6 +14,7 @@ const char* to_string(StopReason r) noexcept {
     case StopReason::tick_limit: return "tick-limit";
     case StopReason::duration: return "duration";
     case StopReason::requested: return "requested";
+    case StopReason::invariant: return "invariant";
   }
   return "unknown";
 }
@@ -92,6 +93,13 @@ std::string format_report_text(const LoopReport& r) {
                static_cast<unsigned long long>(r.ticks), r.elapsed_s, r.target_rate_hz,
                r.achieved_rate_hz);
   out += fmt("stopped by: %s\n", to_string(r.stop_reason));
+  if (!r.invariant_failure.empty()) {
+    out += r.invariant_failure + "\n";
+    if (r.invariant_failures > 1)
+      out += fmt("  (%llu failures in all; the first is shown)\n",
+                 static_cast<unsigned long long>(r.invariant_failures));
+    out += "  the devices were commanded to zero force (slaves hold) and the loop stopped\n";
+  }
   if (!r.free_run)
     out += fmt("deadline misses: %llu (deadlines skipped by re-phasing: %llu)\n",
                static_cast<unsigned long long>(r.deadline_misses),
@@ -133,6 +141,10 @@ void write_report_json(JsonWriter& j, const LoopReport& r) {
   j.field("target_rate_hz", r.target_rate_hz);
   j.field("achieved_rate_hz", r.achieved_rate_hz);
   j.field("stop_reason", to_string(r.stop_reason));
+  if (!r.invariant_failure.empty()) {
+    j.field("invariant_failure", r.invariant_failure);
+    j.field("invariant_failures", r.invariant_failures);
+  }
   j.field("deadline_misses", r.deadline_misses);
   j.field("skipped_deadlines", r.skipped_deadlines);
   j.key("phases").begin_object();

@@ -12,8 +12,11 @@ namespace vfix {
 
 class JsonWriter;
 
-enum class StopReason { tick_limit, duration, requested };
-const char* to_string(StopReason r) noexcept;  // "tick-limit", "duration", "requested"
+// invariant: an engine invariant failed on the haptic thread (a VFIX_DEMAND,
+// core/check.hpp); the loop zeroed the devices and stopped.
+enum class StopReason { tick_limit, duration, requested, invariant };
+// "tick-limit", "duration", "requested", "invariant"
+const char* to_string(StopReason r) noexcept;
 
 // What the haptic thread did between arming (after on_start) and the end of
 // the run, as counted by the rt guard (core/rt_guard.hpp).
@@ -45,6 +48,12 @@ struct LoopReport {
   // with a tick limit, the last tick's slot is ticks - 1 + skipped; with a
   // duration, ticks + skipped is the number of slots in it.
   uint64_t skipped_deadlines = 0;
+
+  // With StopReason::invariant: "invariant failed at engine/x.cpp:123: cond
+  // (message)", the first failure; and how many failures the thread
+  // recorded in all (later ones in the same tick count but are not kept).
+  std::string invariant_failure;
+  uint64_t invariant_failures = 0;
 
   std::vector<HistogramBucket> compute_histogram;  // non-empty buckets, ascending
   std::vector<std::string> realtime_notes;         // what was applied or refused

@@ -27,6 +27,12 @@ class TickHandler {
   // [haptic-thread, before arming] Warm-up: touch caches and buffers, size
   // workspaces. May allocate; may throw (run() rethrows it).
   virtual void on_start() {}
+  // [haptic-thread] An engine invariant failed during this tick (a
+  // VFIX_DEMAND, core/check.hpp): the loop skips the tick's remaining
+  // phases, calls this instead, and stops after it. Command every device to
+  // its safe state: masters no force, slaves hold. The same rules as the
+  // phases (no allocation, lock or throw). The default has no devices.
+  virtual void fail_safe(const TickContext& tick) noexcept { (void)tick; }
 };
 
 }  // namespace vfix

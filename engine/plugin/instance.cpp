@@ -1,5 +1,6 @@
 #include "plugin/instance.hpp"
 
+#include "core/check.hpp"
 #include "model/model_library.hpp"
 
 #include "plugin/names.hpp"
@@ -94,7 +95,12 @@ bool Instance::set_param(SetParamFn fn, std::string_view name, double value, std
 
 bool Instance::commit(SetParamFn fn, std::string_view name, ParamSet candidate,
                       std::string* error) {
-  const uint32_t i = *candidate.index_of(name);  // the set above found it
+  // Both callers assigned `name` to the candidate first, which looked it up.
+  const std::optional<uint32_t> found = candidate.index_of(name);
+  if (!VFIX_DEMAND(found.has_value(), "parameter '", name, "' of '", desc_->name,
+                   "' was assigned but is not in its schema"))
+    return set_error(error, cat(desc_->name, ".", name, ": not in the schema"));
+  const uint32_t i = *found;
   const std::string who = cat(desc_->name, ".", name);
   if ((candidate.schema(i).flags & VFIX_PARAM_FLAG_RUNTIME) == 0)
     return set_error(error,

@@ -1,14 +1,18 @@
 #include "render/composition.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "core/check.hpp"
 
 namespace vfix::render {
 
 namespace {
 
 // Children are made before parents, so a tree is at most as deep as it has
-// nodes; this bound only guards evaluate() against a corrupted id.
+// nodes; add() refuses deeper trees (a script can chain named fixtures
+// without nesting), so evaluate() recursing past this is a corrupted id.
 constexpr int kMaxDepth = 64;
 
 bool distance_ok(double d) { return std::isfinite(d) && d > 0; }
@@ -17,6 +21,10 @@ bool factor_ok(double f) { return std::isfinite(f) && f >= 0 && f <= 10; }
 }  // namespace
 
 Composition::NodeId Composition::add(std::unique_ptr<Node> node) {
+  for (NodeId c : node->children) node->depth = std::max(node->depth, nodes_[c]->depth + 1);
+  VFIX_THROW_UNLESS(node->depth <= kMaxDepth, "composition: node ", nodes_.size(),
+                    " would make the tree ", node->depth, " levels deep; at most ", kMaxDepth,
+                    " are allowed");
   nodes_.push_back(std::move(node));
   root_ = static_cast<NodeId>(nodes_.size() - 1);
   return root_;
@@ -113,7 +121,14 @@ uint32_t Composition::evaluate_from(NodeId root, const vfix_fixture_input& in,
 
 uint32_t Composition::eval(NodeId id, const vfix_fixture_input& in, vfix_vf_element* out,
                            uint32_t capacity, int depth) noexcept {
-  if (id >= nodes_.size() || depth > kMaxDepth || capacity == 0) return 0;
+  // Ids come from this composition's own builders (children before
+  // parents): one out of range, or a walk deeper than any tree built so,
+  // is the engine's bug. Rendering nothing for it would silently drop a
+  // fixture; the check stops the loop and says where instead.
+  if (!VFIX_DEMAND(id < nodes_.size(), "composition node ", id, " of ", nodes_.size()) ||
+      !VFIX_DEMAND(depth <= kMaxDepth, "composition deeper than ", kMaxDepth, " at node ", id))
+    return 0;
+  if (capacity == 0) return 0;
   Node& n = *nodes_[id];
   switch (n.op) {
     case Op::kLeaf: {

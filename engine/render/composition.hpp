@@ -60,7 +60,9 @@ class Composition {
   // Zero for an empty composition.
   uint32_t evaluate(const vfix_fixture_input& in, std::span<vfix_vf_element> out) noexcept;
   // [haptic-thread] The same from another node (each behaviour mode renders
-  // a subtree of its own); zero for an id that is not a node.
+  // a subtree of its own). `root` must be an id this composition returned:
+  // any other is the engine's bug, a failed VFIX_DEMAND (core/check.hpp;
+  // zero elements, and on the haptic thread the loop stops).
   uint32_t evaluate_from(NodeId root, const vfix_fixture_input& in,
                          std::span<vfix_vf_element> out) noexcept;
   NodeId root() const noexcept { return root_; }
@@ -80,6 +82,7 @@ class Composition {
     std::atomic<double> value{0};  // gate distance or scale factor
     double hysteresis = 0;
     bool engaged = false;          // gate state, haptic thread only
+    int depth = 1;                 // levels of the tree below and at this node
   };
   NodeId add(std::unique_ptr<Node> node);
   void check_child(NodeId child) const;

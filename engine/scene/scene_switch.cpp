@@ -46,4 +46,8 @@ void SceneSwitch::write(const TickContext& ctx) noexcept {
   current_.load(std::memory_order_relaxed)->write(ctx);
 }
 
+void SceneSwitch::fail_safe(const TickContext& ctx) noexcept {
+  current_.load(std::memory_order_relaxed)->fail_safe(ctx);
+}
+
 }  // namespace vfix

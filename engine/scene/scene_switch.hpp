@@ -59,6 +59,7 @@ class SceneSwitch final : public TickHandler {
   void read(const TickContext& ctx) noexcept override;
   void evaluate(const TickContext& ctx) noexcept override;
   void write(const TickContext& ctx) noexcept override;
+  void fail_safe(const TickContext& ctx) noexcept override;
 
  private:
   // Written by the haptic thread only; atomic so that the main thread may

@@ -397,6 +397,18 @@ void TeleopScene::evaluate_modes(const TickContext& ctx) noexcept {
   }
 }
 
+void TeleopScene::fail_safe(const TickContext& ctx) noexcept {
+  // Whatever evaluate computed came from state an invariant says is wrong:
+  // none of it is sent. NONE is "no force" to a master and "hold" to a
+  // slave (abi.h), the same commands a silent device gets.
+  init_command(master_cmd_);
+  init_command(slave_cmd_);
+  last_master_f_ = Vec3::Zero();
+  if (master_.write(ctx.t, master_cmd_) != VFIX_RW_OK) ++stats_.master_write_errors;
+  if (slave_ != nullptr && slave_->write(ctx.t, slave_cmd_) != VFIX_RW_OK)
+    ++stats_.slave_write_errors;
+}
+
 void TeleopScene::write(const TickContext& ctx) noexcept {
   if (master_.write(ctx.t, master_cmd_) != VFIX_RW_OK) ++stats_.master_write_errors;
   if (slave_ != nullptr && slave_->write(ctx.t, slave_cmd_) != VFIX_RW_OK)

@@ -106,6 +106,10 @@ class TeleopScene final : public TickHandler {
   void read(const TickContext& ctx) noexcept override;
   void evaluate(const TickContext& ctx) noexcept override;
   void write(const TickContext& ctx) noexcept override;
+  // After an engine invariant failed this tick (core/check.hpp): the master
+  // gets no force (VFIX_CMD_NONE) and the slave holds (VFIX_CMD_NONE), sent
+  // at once; the loop then stops.
+  void fail_safe(const TickContext& ctx) noexcept override;
 
   // [main, after the loop] What the run measured.
   const SceneStats& stats() const noexcept { return stats_; }

@@ -5,6 +5,7 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <cstdlib>
 #include <memory>
 #include <thread>
 
@@ -26,14 +27,23 @@ struct Tracked {
 
 std::unique_ptr<const Tracked> make(int v) { return std::make_unique<const Tracked>(v); }
 
+// acquire() is null only after its invariant failed on a haptic thread (a
+// reader without a slot); these readers have theirs.
+template <class Reader>
+auto* pinned(Reader& r) {
+  auto* p = r.acquire();
+  if (p == nullptr) std::abort();
+  return p;
+}
+
 TEST(SnapshotCell, ReaderSeesInitialThenPublished) {
   {
     SnapshotCell<Tracked> cell(make(1));
     auto r = cell.reader();
-    EXPECT_EQ(r.acquire()->value, 1);
+    EXPECT_EQ(pinned(r)->value, 1);
     r.release();
     cell.publish(make(2));
-    EXPECT_EQ(r.acquire()->value, 2);
+    EXPECT_EQ(pinned(r)->value, 2);
     r.release();
     EXPECT_EQ(cell.retired_count(), 0u) << "nothing held: publish reclaimed the old one";
     EXPECT_EQ(Tracked::live.load(), 1);
@@ -45,7 +55,7 @@ TEST(SnapshotCell, HeldSnapshotSurvivesSeveralPublishes) {
   {
     SnapshotCell<Tracked> cell(make(10));
     auto r = cell.reader();
-    const Tracked* held = r.acquire();
+    const Tracked* held = pinned(r);
     cell.publish(make(11));
     cell.publish(make(12));
     cell.publish(make(13));
@@ -67,7 +77,7 @@ TEST(SnapshotCell, AcquiringAgainDropsThePreviousSnapshot) {
   r.acquire();
   cell.publish(make(2));
   EXPECT_EQ(cell.retired_count(), 1u);
-  EXPECT_EQ(r.acquire()->value, 2);
+  EXPECT_EQ(pinned(r)->value, 2);
   EXPECT_EQ(cell.reclaim(), 1u) << "a reader holds one snapshot at a time";
   r.release();
 }
@@ -97,7 +107,7 @@ TEST(SnapshotCell, ReaderSlotsAreLimitedAndReusable) {
   EXPECT_TRUE(c.valid());
   auto moved = std::move(a);
   EXPECT_FALSE(a.valid());  // NOLINT(bugprone-use-after-move): checking the moved-from state
-  EXPECT_EQ(moved.acquire()->value, 1);
+  EXPECT_EQ(pinned(moved)->value, 1);
   moved.release();
 }
 
@@ -107,6 +117,22 @@ TEST(SnapshotCell, RejectsNullSnapshotsAndZeroReaders) {
   SnapshotCell<Tracked> cell(make(1));
   EXPECT_THROW(cell.publish(nullptr), std::invalid_argument);
   EXPECT_EQ(cell.writer_current()->value, 1);
+}
+
+// Using a reader that holds no slot (moved from) is the engine's bug: off
+// the haptic thread it aborts and says where (core/check.hpp), in Release
+// too; it was an assert, so a Release build dereferenced null.
+TEST(SnapshotCellDeathTest, AnUnregisteredReaderAbortsWithTheCheck) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  SnapshotCell<Tracked> cell(make(1));
+  auto a = cell.reader();
+  auto b = std::move(a);
+  EXPECT_DEATH((void)a.acquire(),  // NOLINT(bugprone-use-after-move): the bug under test
+               "invariant failed at engine/core/snapshot.hpp:[0-9]+: slot_ != nullptr \\(acquire\\(\\)");
+  EXPECT_DEATH(a.release(), "invariant failed at engine/core/snapshot.hpp:[0-9]+: slot_ != nullptr "
+                            "\\(release\\(\\)");
+  EXPECT_EQ(pinned(b)->value, 1);
+  b.release();
 }
 
 // A snapshot whose contents verify themselves: a freed, reused or torn one
@@ -154,7 +180,7 @@ TEST(SnapshotCell, StressWriterAndTwoReaders) {
     ++started;
     // do-while: at least one acquire even if the writer is already done.
     do {
-      const Model* m = r.acquire();
+      const Model* m = pinned(r);
       if (!m->intact()) ++bad[static_cast<std::size_t>(id)];
       if (m->seq < last_seq) ++went_back[static_cast<std::size_t>(id)];
       last_seq = m->seq;

@@ -66,6 +66,7 @@ class Renderer : public vfix::TickHandler {
   }
   void evaluate(const TickContext&) noexcept override {
     const Model* m = reader_.acquire();  // once per tick
+    if (m == nullptr) return;  // only after a failed invariant (core/check.hpp)
     const Eigen::Vector3d e = m->R_WC.transpose() * (p_WT_ - m->p_WC);
     const Eigen::Vector3d v = m->R_WC.transpose() * v_WT_W_;
     Eigen::Vector3d g;
