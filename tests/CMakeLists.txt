@@ -4,7 +4,10 @@ include(GoogleTest)
 # vfix_add_test(<name> SOURCES <files...> [LIBRARIES <targets...>] [LABELS <labels...>] [SERIAL])
 # One GoogleTest executable, its tests discovered into ctest.
 # Label "concurrency" marks tests that the TSan preset runs. SERIAL runs the
-# tests alone (for the few that measure a real-time run end to end).
+# tests alone (for the few that measure a real-time run end to end). Label
+# "timing" marks tests that assert a bound on wall time (tests/timing, and
+# the real-time runs that count deadline misses): SERIAL, with bounds a
+# loaded 2-core machine keeps.
 function(vfix_add_test name)
   cmake_parse_arguments(ARG "SERIAL" "" "SOURCES;LIBRARIES;LABELS" ${ARGN})
   set(_serial FALSE)
@@ -59,6 +62,7 @@ add_subdirectory(devices)
 add_subdirectory(integration)
 add_subdirectory(conform)
 add_subdirectory(dsl)
+add_subdirectory(timing)
 
 # What the TSan preset builds: only the tests labelled "concurrency".
 get_property(_vfix_concurrency GLOBAL PROPERTY VFIX_CONCURRENCY_TESTS)

@@ -3,6 +3,8 @@
 // thread, requests from another; TSan runs it, label concurrency).
 #include "rig.hpp"
 
+#include "../support/wait.hpp"
+
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -51,24 +53,40 @@ TEST(ModeSetConcurrency, RequestsFromAnotherThreadArePerformedBetweenTicks) {
   rig.behavior("position_following");
   rig.behavior("autonomous_scan", {"surface=surface"});
   rig.start(0.01);
+  // Each round the selector asks for two modes back to back (the latest
+  // wins) and waits until the haptic side runs the second, so the rounds
+  // progress with the ticks, not with a sleep; the next round's requests
+  // then land during that switch's ramp. The ticks run until 12 rounds
+  // are done, however the scheduler shares the machine (bounded by 600 s
+  // of simulated time).
   std::atomic<bool> stop{false};
-  std::atomic<uint64_t> requests{0};
+  std::atomic<uint64_t> requests{0}, rounds{0};
+  std::atomic<bool> selector_ok{true};
   std::thread selector([&] {
-    uint32_t i = 0;
-    while (!stop.load(std::memory_order_relaxed)) {
-      rig.modes().request(i++ % 3);
-      requests.fetch_add(1, std::memory_order_relaxed);
-      std::this_thread::sleep_for(std::chrono::microseconds(300));
+    for (uint32_t i = 0; !stop.load(); ++i) {
+      rig.modes().request(i % 3);
+      rig.modes().request((i + 1) % 3);
+      requests.fetch_add(2, std::memory_order_relaxed);
+      const uint32_t want = (i + 1) % 3;
+      if (!test::wait_until([&] { return stop.load() || rig.modes().active() == want; }, 120.0))
+        selector_ok = false;
+      rounds.fetch_add(1, std::memory_order_release);
     }
   });
   uint32_t changes = 0, last = ModeSet::kNone;
-  rig.run(3.0, [&](const Sample& s) {
-    ASSERT_LT(s.active_mode, 3u);
-    if (s.active_mode != last) ++changes;
-    last = s.active_mode;
-  });
+  double simulated = 0;
+  while (rounds.load(std::memory_order_acquire) < 12 && simulated < 600.0) {
+    rig.run(0.05, [&](const Sample& s) {
+      ASSERT_LT(s.active_mode, 3u);
+      if (s.active_mode != last) ++changes;
+      last = s.active_mode;
+    });
+    simulated += 0.05;
+  }
   stop.store(true);
   selector.join();
+  EXPECT_TRUE(selector_ok) << "a requested mode was not entered within 120 s";
+  EXPECT_GE(rounds.load(), 12u) << "in " << simulated << " s of ticks";
   EXPECT_GT(requests.load(), 10u);
   EXPECT_GT(changes, 3u);
   EXPECT_EQ(rig.scene().stats().mode_entries, rig.modes().switches());

@@ -14,3 +14,17 @@ add_executable(vfix_cpd_bench cpd_bench.cpp)
 target_include_directories(vfix_cpd_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/register)
 target_link_libraries(vfix_cpd_bench PRIVATE vfix_engine vfix_sim benchmark::benchmark)
 set_target_properties(vfix_cpd_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+
+# Closest point on a curve per query, coherent and global: the speed target
+# of tests/timing's curve bound.
+add_executable(vfix_curve_bench curve_bench.cpp)
+target_link_libraries(vfix_curve_bench PRIVATE vfix_engine benchmark::benchmark)
+set_target_properties(vfix_curve_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+
+# Recorder::push with room and with the ring full: the speed target of
+# tests/timing's push bound.
+add_executable(vfix_recorder_bench recorder_bench.cpp)
+target_link_libraries(vfix_recorder_bench PRIVATE vfix_engine benchmark::benchmark)
+target_compile_definitions(vfix_recorder_bench PRIVATE
+  VFIX_RECORD_TEST_DIR="${PROJECT_SOURCE_DIR}/tests/unit/record")
+set_target_properties(vfix_recorder_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)

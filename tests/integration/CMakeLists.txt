@@ -17,10 +17,11 @@ vfix_add_test(vfix_cli_script_test SOURCES cli_script_test.cpp LABELS integratio
 # The reload under a running scene: TSan runs it (the vfix it builds).
 vfix_add_test(vfix_cli_watch_test SOURCES cli_watch_test.cpp LABELS integration concurrency)
 # The live update's real-time promise: a 100k-triangle model swapped under a
-# 1 kHz loop. Alone (SERIAL): it counts deadline misses.
+# 1 kHz loop. Alone (SERIAL) and labelled timing: it counts deadline misses
+# (asserted only with SCHED_FIFO, outside the sanitizers).
 if(TARGET vfix_rtguard)
   vfix_add_test(vfix_live_swap_test SOURCES live_swap_test.cpp
-    LIBRARIES vfix_sim "$<LINK_LIBRARY:WHOLE_ARCHIVE,vfix_rtguard>" LABELS integration SERIAL)
+    LIBRARIES vfix_sim "$<LINK_LIBRARY:WHOLE_ARCHIVE,vfix_rtguard>" LABELS integration timing SERIAL)
   set_target_properties(vfix_live_swap_test PROPERTIES ENABLE_EXPORTS ON)
 endif()
 # Sections 3 and 4 end to end: explore, register, update (simulated time).

@@ -98,7 +98,7 @@ TEST(DvrkSession, TheSameScriptOnTheEmulatorsAndOnTheSimulatedDevices) {
   EXPECT_NE(emulated.out.find("\"plugin\": \"dvrk_mtm\""), std::string::npos) << emulated.out;
   EXPECT_NE(emulated.out.find("\"plugin\": \"cartesian_slave\""), std::string::npos) << emulated.out;
   const double fallbacks = json_number(emulated.out, "fallbacks");
-  EXPECT_GE(fallbacks, 0);
+  ASSERT_NE(fallbacks, -1) << "no link fallbacks in the report (json_number's -1)\n" << emulated.out;
   EXPECT_LT(fallbacks, 2000) << "most of the session should be exact servo_ci\n" << emulated.out;
 }
 

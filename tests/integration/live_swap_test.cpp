@@ -27,6 +27,7 @@
 #include "model/model.hpp"
 #include "sim/deformation.hpp"
 
+#include "../support/wait.hpp"
 #include "../unit/concurrency/sanitizer_build.hpp"
 
 namespace vfix {
@@ -65,10 +66,12 @@ class SurfaceTicker final : public TickHandler {
     }
     z_.store(sp.p_W[2], std::memory_order_relaxed);
     generation_seen_.store(g, std::memory_order_relaxed);
+    ticks_.store(ctx.index + 1, std::memory_order_release);
   }
   void write(const TickContext&) noexcept override {}
 
   std::atomic<uint64_t> switch_tick_{0}, generation_seen_{0}, failures_{0};
+  std::atomic<uint64_t> ticks_{0};  // ticks whose query ran
   std::atomic<double> z_{0};
   static constexpr std::size_t kMaxMisses = 64;
   uint64_t miss_ticks_[kMaxMisses] = {};
@@ -99,8 +102,13 @@ TEST(LiveSwap, A100kTriangleModelSwapsInWithoutAMissedTick) {
   std::thread runner([&] { report = loop.run(ticker); });
 
   // The modeler: deform every vertex (the update's T2(P_a)), build the new
-  // snapshot, then swap, while the loop runs.
-  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  // snapshot, then swap, while the loop runs (600 of its ticks in, whatever
+  // the time that takes).
+  if (!test::wait_until([&] { return ticker.ticks_.load() >= 600; }, 120.0)) {
+    loop.request_stop();
+    runner.join();
+    FAIL() << "the loop ran " << ticker.ticks_.load() << " ticks in 120 s";
+  }
   const double z_before = ticker.z_.load();
   const auto t0 = std::chrono::steady_clock::now();
   geometry::TriangleMesh deformed = apriori;
@@ -110,7 +118,11 @@ TEST(LiveSwap, A100kTriangleModelSwapsInWithoutAMissedTick) {
       model::build_surface(deformed, model::SurfaceBackend::kVfix);
   const double build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   surface.replace_surface(std::move(next));
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // The haptic thread meets the new generation, then runs 300 ticks on it.
+  EXPECT_TRUE(test::wait_until([&] { return ticker.generation_seen_.load() == 1; }, 60.0))
+      << "the haptic thread never queried the new generation";
+  const uint64_t seen_at = ticker.ticks_.load();
+  EXPECT_TRUE(test::wait_until([&] { return ticker.ticks_.load() >= seen_at + 300; }, 60.0));
   const double z_after = ticker.z_.load();
   loop.request_stop();
   runner.join();

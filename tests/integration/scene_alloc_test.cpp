@@ -4,12 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <chrono>
 #include <deque>
 #include <optional>
 #include <string>
 #include <thread>
 
+#include "core/check.hpp"
 #include "loop/haptic_loop.hpp"
 #include "model/model_library.hpp"
 #include "plugin/behavior_instance.hpp"
@@ -18,8 +18,11 @@
 #include "plugin/host.hpp"
 #include "plugin/params.hpp"
 #include "plugin/registry.hpp"
+#include "render/composition.hpp"
 #include "scene/mode_set.hpp"
 #include "scene/teleop_scene.hpp"
+
+#include "../support/wait.hpp"
 
 namespace {
 
@@ -141,24 +144,100 @@ TEST(SceneRealtime, BehavioursAndTheirSwitchesWithoutAllocationLockOrThrow) {
 
   TeleopScene scene(*master, &*slave, {&*fixture});
   scene.set_modes(&modes);
+  test::TickCounter counted(scene);
   LoopConfig c;
   c.rate_hz = 10000;
-  c.max_ticks = 20000;
+  c.max_ticks = 2'000'000;  // a bound, not the plan: the selector stops it
   HapticLoop loop(c);
-  std::atomic<bool> running{true};
+  // Round-robin through every mode: each request once the previous switch
+  // was performed and has run 1500 ticks (its ramp is 200), so that every
+  // mode's enter, ramp and steady evaluation happen whatever the machine's
+  // load; then a stop. The waits are on ticks and switches, never on time.
+  std::atomic<bool> selector_ok{true};
   std::thread selector([&] {
-    uint32_t next = 1;
-    while (running.load()) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(150));
-      modes.request(next++ % modes.size());
+    for (uint32_t i = 1; i <= modes.size() && selector_ok; ++i) {
+      const uint64_t entered = i;  // the start mode counts as the first entry
+      selector_ok = test::wait_until([&] { return modes.switches() >= entered; }, 60.0) &&
+                    test::wait_until_ticks(counted, counted.ticks() + 1500, 60.0);
+      if (i < modes.size()) modes.request(i);
     }
+    loop.request_stop();
   });
-  const LoopReport r = loop.run(scene);
-  running.store(false);
+  const LoopReport r = loop.run(counted);
   selector.join();
-  EXPECT_EQ(r.ticks, 20000u);
-  EXPECT_GE(scene.stats().mode_entries, 4u);
+  EXPECT_TRUE(selector_ok) << "the loop stopped switching or ticking for 60 s";
+  EXPECT_EQ(r.stop_reason, StopReason::requested);
+  EXPECT_EQ(scene.stats().mode_entries, modes.size());
   EXPECT_EQ(scene.stats().behavior_rejected, 0u);
+  ASSERT_TRUE(r.rt_guard.available);
+  EXPECT_EQ(r.rt_guard.allocations, 0u);
+  EXPECT_EQ(r.rt_guard.frees, 0u);
+  if (r.rt_guard.locks_counted) {
+    EXPECT_EQ(r.rt_guard.locks, 0u);
+  }
+  if (r.rt_guard.throws_counted) {
+    EXPECT_EQ(r.rt_guard.throws, 0u);
+  }
+}
+
+}  // namespace
+
+namespace {
+
+// An engine invariant failing inside a real scene's tick (planted in a
+// composition leaf, where an engine bug would sit): the master's last
+// command is no force, the slave's is hold, the loop stops after the tick
+// and says where; the haptic thread allocated, locked and threw nothing.
+struct PlantedLeaf {
+  uint64_t calls = 0;
+  uint64_t fail_at = 0;
+  int line = 0;
+  static uint32_t evaluate(void* self, const vfix_fixture_input& in, vfix_vf_element* out,
+                           uint32_t capacity) noexcept {
+    auto& p = *static_cast<PlantedLeaf*>(self);
+    const uint64_t call = p.calls++;
+    p.line = __LINE__ + 1;
+    if (!VFIX_DEMAND(call != p.fail_at, "planted at call ", call)) return 0;
+    if (capacity == 0) return 0;
+    // A spring 10 mm above the tool: a force of about 1 N on the hand.
+    vfix_vf_element e{};
+    store_identity(e.R_WC);
+    for (int a = 0; a < 3; ++a) {
+      e.p_WC[a] = in.p_WT[a];
+      e.k_pos[a] = e.k_neg[a] = 100;
+    }
+    e.p_WC[2] += 0.01;
+    out[0] = e;
+    return 1;
+  }
+};
+
+TEST(SceneInvariant, AFailureInATickZeroesTheMasterHoldsTheSlaveAndStops) {
+  Scene s;
+  s.build();
+  ASSERT_FALSE(HasFailure());
+  PlantedLeaf planted;
+  planted.fail_at = 500;
+  render::Composition composition;
+  composition.leaf(render::ElementSource{&planted, &PlantedLeaf::evaluate}, "planted");
+  TeleopScene scene(*s.master, &*s.slave, composition);
+  LoopConfig c;
+  c.rate_hz = 10000;
+  c.max_ticks = 100000;
+  HapticLoop loop(c);
+  const LoopReport r = loop.run(scene);
+
+  EXPECT_EQ(r.stop_reason, StopReason::invariant);
+  EXPECT_EQ(r.ticks, 501u);
+  EXPECT_GT(scene.stats().master_force_max, 0.5) << "the spring pushed before the failure";
+  EXPECT_EQ(scene.master_command().mode, VFIX_CMD_NONE) << "no force";
+  EXPECT_EQ(as_vec3(scene.master_command().f_T_W).norm(), 0.0);
+  EXPECT_EQ(scene.slave_command().mode, VFIX_CMD_NONE) << "hold";
+  EXPECT_EQ(scene.stats().master_write_errors + scene.stats().slave_write_errors, 0u)
+      << "the zero commands reached the devices";
+  EXPECT_EQ(r.invariant_failure,
+            "invariant failed at tests/integration/scene_alloc_test.cpp:" +
+                std::to_string(planted.line) + ": call != p.fail_at (planted at call 500)");
   ASSERT_TRUE(r.rt_guard.available);
   EXPECT_EQ(r.rt_guard.allocations, 0u);
   EXPECT_EQ(r.rt_guard.frees, 0u);

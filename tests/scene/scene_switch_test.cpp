@@ -14,7 +14,6 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <chrono>
 #include <cmath>
 #include <thread>
 #include <vector>
@@ -25,10 +24,10 @@
 #include "scene/telemetry.hpp"
 #include "specs.hpp"
 
+#include "../support/wait.hpp"
+
 namespace vfix::scenetest {
 namespace {
-
-using namespace std::chrono_literals;
 
 // Records each tick's commanded master force and generation, into memory
 // allocated before the loop starts (the recording must not allocate either).
@@ -50,6 +49,8 @@ class Recorder final : public TickHandler {
     ticks_[n] = Tick{ctx.t, as_vec3(sw_.current().master_command().f_T_W), sw_.running()};
     count_.store(n + 1, std::memory_order_release);
   }
+  // [any] Ticks recorded so far.
+  std::size_t recorded() const noexcept { return count_.load(std::memory_order_acquire); }
   // [main, after the loop]
   std::vector<Tick> ticks() const {
     return {ticks_.begin(), ticks_.begin() + static_cast<std::ptrdiff_t>(count_.load())};
@@ -99,9 +100,12 @@ SwapRun run_swap(double ramp_s) {
   SwapRun out;
   std::thread runner([&] { out.report = loop.run(recorder); });
 
-  // Let generation 1 settle into contact, then build generation 2 here
-  // while it runs, offer it, and wait for the acknowledgement.
-  std::this_thread::sleep_for(1500ms);
+  // Let generation 1 settle into contact (1.5 s of its ticks, however long
+  // the machine takes to run them), then build generation 2 here while it
+  // runs, offer it, and wait for the acknowledgement.
+  const auto ticks_of = [&](double seconds) { return static_cast<std::size_t>(seconds * rate_hz); };
+  EXPECT_TRUE(test::wait_until([&] { return recorder.recorded() >= ticks_of(1.5); }, 120.0))
+      << "generation 1 ran " << recorder.recorded() << " ticks in 120 s";
   std::shared_ptr<SceneModels> models = load_models(second, &error);
   EXPECT_TRUE(models) << error.message;
   std::unique_ptr<SceneGeneration> next =
@@ -111,15 +115,17 @@ SwapRun run_swap(double ramp_s) {
   if (next) {
     EXPECT_TRUE(sw.offer(next->scene(), 2));
     EXPECT_FALSE(sw.offer(next->scene(), 3)) << "one offer at a time";
-    const auto deadline = std::chrono::steady_clock::now() + 10s;
-    while (sw.running() != 2 && std::chrono::steady_clock::now() < deadline)
-      std::this_thread::sleep_for(100us);
+    EXPECT_TRUE(test::wait_until([&] { return sw.running() == 2; }, 60.0))
+        << "the haptic thread did not take the offer within 60 s";
     EXPECT_EQ(sw.running(), 2u);
     EXPECT_EQ(&sw.current(), &next->scene());
     // Acknowledged: the old generation goes, with the loop running.
     out.old_ticks = old_gen->scene().stats().ticks;
     old_gen.reset();
-    std::this_thread::sleep_for(std::chrono::duration<double>(ramp_s + 0.4));
+    // The ramp and 0.4 s more of generation 2's ticks.
+    const std::size_t until = recorder.recorded() + ticks_of(ramp_s + 0.4);
+    EXPECT_TRUE(test::wait_until([&] { return recorder.recorded() >= until; }, 120.0))
+        << "generation 2 ran " << recorder.recorded() << " of " << until << " ticks in 120 s";
   }
   loop.request_stop();
   runner.join();

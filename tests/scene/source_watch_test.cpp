@@ -62,11 +62,18 @@ TEST(SourceWatch, AnEditDuringTheCompileIsReported) {
   const auto before = fs::last_write_time(a);
   auto read_at = fs::file_time_type::clock::now();
   while (read_at <= before + std::chrono::milliseconds(20)) {
-    usleep(5000);
+    usleep(5000);  // time has to pass here, not a thread to finish
     read_at = fs::file_time_type::clock::now();
   }
-  usleep(20000);
-  write(b, "ramp 0.25 s\n");  // during the compile
+  // During the compile. The kernel stamps with a clock a tick coarser than
+  // read_at's: rewrite until the stamp is past read_at (what a real edit
+  // after the compile began has), instead of sleeping and hoping it is.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  do {
+    write(b, "ramp 0.25 s\n");
+  } while (fs::last_write_time(b) <= read_at && std::chrono::steady_clock::now() < deadline &&
+           usleep(1000) == 0);
+  ASSERT_GT(fs::last_write_time(b), read_at) << "the file's time never passed the compile's in 10 s";
   vfix::cli::SourceWatch watch;
   watch.reset({a, b}, read_at);
   EXPECT_FALSE(watch.poll()) << "seen once";

@@ -39,6 +39,27 @@ struct Client {
     }
     return n;
   }
+  // Whether `n` datagrams with a measured_cp arrive within `timeout`: the
+  // stream reaches this client (a count in a fixed window would be the
+  // scheduler's as much as the emulator's).
+  bool receives_cp(int n, double timeout) {
+    int got = 0;
+    const double until = steady_s() + timeout;
+    std::byte buf[2048];
+    while (got < n && steady_s() < until) {
+      std::size_t len = 0;
+      if (link.receive(buf, len) == devio::UdpLink::Received::kDatagram) {
+        devio::StreamerMessage m;
+        devio::ParseError e;
+        if (devio::parse_streamer_datagram(std::string_view(reinterpret_cast<const char*>(buf), len), m, e) &&
+            m.has_cp)
+          ++got;
+      } else {
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+      }
+    }
+    return got >= n;
+  }
 };
 
 template <class F>
@@ -59,14 +80,15 @@ TEST(MtmEmulator, StreamsThenRepliesToTheLastSenderAndFollowsStateCommands) {
   std::string error;
   ASSERT_TRUE(emu.open(error)) << error;
   emu.start();
-  EXPECT_GT(a.count_cp(0.2), 20);
+  EXPECT_TRUE(a.receives_cp(21, 10.0)) << "the stream never reached its destination";
   // b speaks: the stream moves to b.
   char buf[devio::kMaxDatagram + 1];
   std::size_t n = devio::write_state_command(devio::StateCommand::kEnable, std::span<char>(buf, sizeof buf));
   b.send(emu.local(), std::string_view(buf, n));
   ASSERT_TRUE(eventually([&] { return emu.operating_state().state == devio::OperatingState::kEnabled; }));
   a.count_cp(0.05);  // drain what was in flight
-  EXPECT_GT(b.count_cp(0.2), 20);
+  EXPECT_TRUE(b.receives_cp(21, 10.0)) << "the stream did not move to the last sender";
+  // A loaded machine can only make this count smaller.
   EXPECT_LT(a.count_cp(0.1), 3);
   // Not homed: servo_ci is ignored.
   const devio::CartesianImpedance ci = devio::constant_force(Vec3(0, 0, 1));

@@ -4,7 +4,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -193,35 +192,9 @@ TEST(CurveQuery, BadOptionsAndTooFineTolerancesAreRefused) {
   EXPECT_THROW(Curve::from_fit(nullptr), std::invalid_argument);
 }
 
-TEST(CurveQuery, QueryTimeIsSmallAndBounded) {
-  // Not a benchmark, a sanity bound: the haptic thread gets ~1 ms a tick.
-  if (kLighten > 1) GTEST_SKIP() << "timing means nothing in an unoptimised build";
-  const Curve c = trefoil();
-  Rng rng(8);
-  std::vector<Vec3> trajectory, jumps;
-  for (int i = 0; i < 20000; ++i) trajectory.push_back(c.point(c.length() * i / 20000.0) + Vec3(0.002, 0.001, 0));
-  for (int i = 0; i < 20000; ++i) jumps.push_back(rng.in_box(Vec3::Constant(-0.04), Vec3::Constant(0.04)));
-  CurveQueryState state;
-  double sink = 0;
-  auto time = [&](const std::vector<Vec3>& ps, bool coherent) {
-    const auto t0 = std::chrono::steady_clock::now();
-    for (const Vec3& p : ps) sink += (coherent ? c.closest(p, state) : c.closest(p)).distance;
-    return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() /
-           static_cast<double>(ps.size());
-  };
-  const double coherent_us = time(trajectory, true);
-  const double global_us = time(jumps, false);
-  double worst_us = 0;
-  for (int i = 0; i < 200; ++i) {  // the worst single jump
-    const auto t0 = std::chrono::steady_clock::now();
-    sink += c.closest(jumps[static_cast<std::size_t>(i)], state).distance;
-    worst_us = std::max(worst_us, std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
-  }
-  std::printf("[ measure  ] %zu segments: coherent trajectory %.2f us/query, random global %.2f us/query, worst jump %.1f us\n",
-              c.segment_count(), coherent_us, global_us, worst_us);
-  EXPECT_GT(sink, 0);
-  EXPECT_LT(coherent_us, 20.0);  // generous: a loaded 2-core machine
-}
+// How long a query takes is a timing bound: tests/timing/curve_timing_test.cpp
+// (alone on the machine), and its cost per query a benchmark
+// (vfix_curve_bench).
 
 TEST(CurveQuery, WorksOnASmoothingSplineFit) {
   Rng rng(9);

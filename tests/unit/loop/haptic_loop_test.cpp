@@ -14,6 +14,8 @@
 
 #include "core/rt_guard.hpp"
 
+#include "../../support/wait.hpp"
+
 namespace {
 
 using vfix::HapticLoop;
@@ -206,12 +208,14 @@ TEST(HapticLoop, RequestStopFromAnotherThread) {
   LoopConfig c;
   c.rate_hz = 1000;  // no tick or time limit: only request_stop ends it
   HapticLoop loop(c);
+  bool saw_ticks = false;
   std::thread stopper([&] {
-    while (counting.writes.load() < 10) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    saw_ticks = vfix::test::wait_until([&] { return counting.writes.load() >= 10; }, 60.0);
     loop.request_stop();
   });
   const LoopReport r = loop.run(counting);
   stopper.join();
+  EXPECT_TRUE(saw_ticks) << "fewer than 10 ticks in 60 s";
   EXPECT_EQ(r.stop_reason, StopReason::requested);
   EXPECT_GE(r.ticks, 10u);
   EXPECT_EQ(counting.reads.load(), r.ticks);

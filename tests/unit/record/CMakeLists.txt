@@ -12,8 +12,9 @@ add_dependencies(vfix_explore_cli_test vfix)
 vfix_add_test(vfix_recorder_concurrency_tests SOURCES recorder_test.cpp LABELS concurrency)
 target_compile_definitions(vfix_recorder_concurrency_tests PRIVATE ${_vfix_record_defs})
 
-# kill -9 of a recording child: fork() and timing, so neither under TSan
-# nor in parallel with other tests.
+# kill -9 of a recording child: fork(), so not under TSan, and alone (a
+# child at 1 kHz). What it recovers is checked here; how old the newest
+# recovered sample is, in tests/timing.
 vfix_add_test(vfix_recorder_kill_tests SOURCES recorder_kill_test.cpp LABELS unit SERIAL)
 target_compile_definitions(vfix_recorder_kill_tests PRIVATE ${_vfix_record_defs})
 

@@ -1,9 +1,10 @@
 // The haptic side of the recorder, checked: push() makes no allocation and
 // takes no lock (counted by the vfix_rtguard interposer this executable
-// carries), returns at once when the ring is full and counts the drop.
+// carries), refuses when the ring is full and counts the drop. That it also
+// returns at once is a timing bound, in tests/timing (and its cost a
+// benchmark, vfix_recorder_bench).
 #include <gtest/gtest.h>
 
-#include "core/clock.hpp"
 #include "core/rt_guard.hpp"
 #include "record/bag_reader.hpp"
 #include "record/recorder.hpp"
@@ -26,18 +27,11 @@ TEST(RecorderRealtime, PushNeitherAllocatesNorLocksAndCountsDrops) {
   constexpr uint64_t kPushes = 20000;
   std::vector<ExplorationSample> samples;
   for (uint64_t i = 0; i < kPushes; ++i) samples.push_back(sample_at(i, 1.0 + 1e-6 * static_cast<double>(i)));
-  uint64_t accepted = 0, slow = 0;
-  int64_t worst_ns = 0;
+  uint64_t accepted = 0;
   rt::reset();
   {
     rt::ScopedArm armed;
-    for (const ExplorationSample& s : samples) {
-      const int64_t t0 = monotonic_ns();
-      accepted += rec->push(s) ? 1 : 0;
-      const int64_t took = monotonic_ns() - t0;
-      worst_ns = std::max(worst_ns, took);
-      slow += took > 1'000'000 ? 1 : 0;
-    }
+    for (const ExplorationSample& s : samples) accepted += rec->push(s) ? 1 : 0;
   }
   const rt::Counts counts = rt::counts();
   EXPECT_EQ(counts.allocations, 0u);
@@ -51,19 +45,14 @@ TEST(RecorderRealtime, PushNeitherAllocatesNorLocksAndCountsDrops) {
   EXPECT_LT(accepted, kPushes) << "the burst was meant to overrun the ring";
   EXPECT_GE(accepted, 1024u);
   EXPECT_EQ(rec->dropped(), kPushes - accepted);
-  // A push that waited for room would take the recorder's poll period (ms)
-  // each time the ring is full, some 19000 times here; a wait-free one takes
-  // nanoseconds, and only a preemption of this thread (a loaded machine)
-  // makes one slow now and then.
-  EXPECT_LE(slow, 5u) << slow << " pushes took over 1 ms, the slowest " << worst_ns << " ns";
   ASSERT_TRUE(rec->stop(&error)) << error;
   const auto st = rec->status();
   EXPECT_EQ(st.pushed, accepted);
   EXPECT_EQ(st.dropped, kPushes - accepted);
   EXPECT_EQ(st.written, accepted);
-  std::printf("[ info ] %llu of %llu pushes accepted, %llu dropped, slowest push %lld ns\n",
+  std::printf("[ info ] %llu of %llu pushes accepted, %llu dropped\n",
               static_cast<unsigned long long>(accepted), static_cast<unsigned long long>(kPushes),
-              static_cast<unsigned long long>(st.dropped), static_cast<long long>(worst_ns));
+              static_cast<unsigned long long>(st.dropped));
 
   // What was accepted is recorded, in order; a drop is a gap, not a stall.
   BagReadError read_error;
