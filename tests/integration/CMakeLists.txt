@@ -30,7 +30,7 @@ vfix_add_test(vfix_explore_e2e_test SOURCES explore_e2e_test.cpp LIBRARIES vfix_
 target_compile_definitions(vfix_explore_e2e_test PRIVATE VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets")
 # scripts/dvrk_session.vfx against the two device emulators (processes,
 # the script's fixed ports 48055 and 25000: alone) and on its stand-ins.
-vfix_add_test(vfix_dvrk_session_test SOURCES dvrk_session_test.cpp LABELS integration devices SERIAL)
+vfix_add_test(vfix_dvrk_session_test SOURCES dvrk_session_test.cpp LABELS integration devices timing SERIAL)
 target_compile_definitions(vfix_dvrk_session_test PRIVATE VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets")
 foreach(t vfix_cli_script_test vfix_cli_watch_test vfix_explore_e2e_test vfix_dvrk_session_test)
   target_compile_definitions(${t} PRIVATE VFIX_SCRIPTS="${PROJECT_SOURCE_DIR}/scripts")

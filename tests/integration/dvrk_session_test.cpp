@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <regex>
 #include <string>
 
@@ -58,19 +59,30 @@ double distance(const double a[3], const double b[3]) {
 TEST(DvrkSession, TheSameScriptOnTheEmulatorsAndOnTheSimulatedDevices) {
   // The stand-ins' parameters, as the script's header tells a user to run
   // the emulators.
+  // Three processes in real time, with the devices' 30 ms watchdogs
+  // between them: on a loaded machine a descheduled emulator or haptic
+  // thread is a silence, and the sessions then differ by it. So the
+  // emulators and vfix's haptic thread run SCHED_FIFO where this process
+  // may grant it (CI runs as root); where it may not, a loaded machine can
+  // still fail this test (label timing, alone: SERIAL).
+  using Priority = EmulatorProcess::Priority;
   EmulatorProcess mtm(
-      "mtm --grasp-on-command --trajectory circle --centre 30,30,12 --radius 10 --lap 6");
+      "mtm --grasp-on-command --trajectory circle --centre 30,30,12 --radius 10 --lap 6",
+      Priority::realtime);
   ASSERT_TRUE(mtm.started()) << mtm.output();
   EmulatorProcess slave("slave --port 25000 --environment " + std::string(VFIX_ASSETS) +
-                        "/phantom-deformed.ply --initial-position 40,30,20");
+                            "/phantom-deformed.ply --initial-position 40,30,20",
+                        Priority::realtime);
   ASSERT_TRUE(slave.started()) << slave.output();
   ASSERT_EQ(slave.port(), 25000) << "is another slave emulator running? " << slave.output();
+  if (!mtm.realtime() || !slave.realtime())
+    std::printf("[ info ] SCHED_FIFO refused: the emulators run at normal priority\n");
 
-  const Result emulated = run("run " + kScript + " --json --no-rt");
+  const Result emulated = run("run " + kScript + " --json");
   ASSERT_EQ(emulated.code, 0) << emulated.out << "\nmtm:\n" << mtm.output() << "\nslave:\n" << slave.output();
   mtm.stop();
   slave.stop();
-  const Result simulated = run("run " + kScript + " --simulate --json --no-rt");
+  const Result simulated = run("run " + kScript + " --simulate --json");
   ASSERT_EQ(simulated.code, 0) << simulated.out;
   EXPECT_NE(simulated.out.find("--simulate: master: dvrk_mtm -> sim_master"), std::string::npos)
       << simulated.out;

@@ -6,6 +6,7 @@
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <poll.h>
+#include <sched.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/socket.h>
@@ -41,8 +42,14 @@ inline int free_udp_port() {
 
 class EmulatorProcess {
  public:
-  // `args` after `vfix emulate`, split at spaces (no quoting).
-  explicit EmulatorProcess(const std::string& args) {
+  enum class Priority { normal, realtime };
+  // `args` after `vfix emulate`, split at spaces (no quoting). `realtime`:
+  // the child runs SCHED_FIFO (priority 70, below vfix run's haptic thread
+  // at 80) when this process may grant it (root, CAP_SYS_NICE), so that a
+  // loaded machine's other work cannot make an emulated device go silent
+  // past its 30 ms watchdog; else normal, and realtime() says so. The
+  // emulators sleep between periods, so FIFO takes little CPU.
+  explicit EmulatorProcess(const std::string& args, Priority priority = Priority::normal) {
     std::vector<std::string> words{VFIX_BINARY, "emulate"};
     std::istringstream in(args);
     for (std::string w; in >> w;) words.push_back(w);
@@ -56,7 +63,20 @@ class EmulatorProcess {
     posix_spawn_file_actions_adddup2(&fa, fds[1], STDOUT_FILENO);
     posix_spawn_file_actions_adddup2(&fa, fds[1], STDERR_FILENO);
     posix_spawn_file_actions_addclose(&fa, fds[0]);
-    const int rc = posix_spawn(&pid_, argv[0], &fa, nullptr, argv.data(), environ);
+    int rc = -1;
+    if (priority == Priority::realtime) {
+      posix_spawnattr_t attr;
+      posix_spawnattr_init(&attr);
+      sched_param sp{};
+      sp.sched_priority = 70;
+      posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSCHEDULER);
+      posix_spawnattr_setschedpolicy(&attr, SCHED_FIFO);
+      posix_spawnattr_setschedparam(&attr, &sp);
+      rc = posix_spawn(&pid_, argv[0], &fa, &attr, argv.data(), environ);
+      posix_spawnattr_destroy(&attr);
+      realtime_ = rc == 0;
+    }
+    if (rc != 0) rc = posix_spawn(&pid_, argv[0], &fa, nullptr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&fa);
     ::close(fds[1]);
     if (rc != 0) {
@@ -91,6 +111,8 @@ class EmulatorProcess {
   EmulatorProcess& operator=(const EmulatorProcess&) = delete;
 
   bool started() const { return pid_ > 0 && !first_line_.empty(); }
+  // Whether the child got SCHED_FIFO (Priority::realtime, when permitted).
+  bool realtime() const { return realtime_; }
   const std::string& first_line() const { return first_line_; }
   // The port of the first "127.0.0.1:PORT" in the first line, or -1.
   int port() const {
@@ -125,6 +147,7 @@ class EmulatorProcess {
 
  private:
   pid_t pid_ = -1;
+  bool realtime_ = false;
   int fd_ = -1;
   int status_ = -1;
   std::thread reader_;

@@ -30,7 +30,9 @@ namespace vfix::scenetest {
 namespace {
 
 // Records each tick's commanded master force and generation, into memory
-// allocated before the loop starts (the recording must not allocate either).
+// allocated before the loop starts (the recording must not allocate
+// either): a ring, so the newest `capacity` ticks are kept however long the
+// main thread takes to build the next generation.
 class Recorder final : public TickHandler {
  public:
   struct Tick {
@@ -45,15 +47,18 @@ class Recorder final : public TickHandler {
   void write(const TickContext& ctx) noexcept override {
     sw_.write(ctx);
     const std::size_t n = count_.load(std::memory_order_relaxed);
-    if (n == ticks_.size()) return;
-    ticks_[n] = Tick{ctx.t, as_vec3(sw_.current().master_command().f_T_W), sw_.running()};
+    ticks_[n % ticks_.size()] =
+        Tick{ctx.t, as_vec3(sw_.current().master_command().f_T_W), sw_.running()};
     count_.store(n + 1, std::memory_order_release);
   }
   // [any] Ticks recorded so far.
   std::size_t recorded() const noexcept { return count_.load(std::memory_order_acquire); }
-  // [main, after the loop]
+  // [main, after the loop] The newest ticks, oldest first.
   std::vector<Tick> ticks() const {
-    return {ticks_.begin(), ticks_.begin() + static_cast<std::ptrdiff_t>(count_.load())};
+    const std::size_t n = count_.load(), cap = ticks_.size();
+    std::vector<Tick> out;
+    for (std::size_t k = n > cap ? n - cap : 0; k < n; ++k) out.push_back(ticks_[k % cap]);
+    return out;
   }
 
  private:
@@ -73,6 +78,12 @@ struct SwapRun {
 
 // Runs generation 1 (surface following at 0.3 N) for 1.5 s, long enough to
 // be in steady contact, then swaps in generation 2 (1.5 N, ramp `ramp_s`).
+// The loop runs in simulated time (ticks back to back, each one period
+// later): the haptic thread is real and concurrent with the main thread's
+// offer, acknowledgement and destruction (what TSan checks), but a loaded
+// machine cannot re-phase it. A real-time loop that misses deadlines jumps
+// several periods in one tick, and the force steps measured per tick then
+// grew with the machine's load (0.06 to 0.19 N instead of 0.02 N).
 SwapRun run_swap(double ramp_s) {
   plugin::Registry registry;
   registry.scan_directory(VFIX_BUILD_PLUGIN_DIR);
@@ -96,6 +107,7 @@ SwapRun run_swap(double ramp_s) {
   Recorder recorder(sw, 400000);
   LoopConfig config;
   config.rate_hz = rate_hz;
+  config.sim_time = true;
   HapticLoop loop(config);
   SwapRun out;
   std::thread runner([&] { out.report = loop.run(recorder); });

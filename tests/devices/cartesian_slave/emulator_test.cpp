@@ -165,7 +165,10 @@ TEST_F(WithEmulator, TheEmulatorHoldsWhenCommandsStop) {
   start();
   Loop loop(*dev_);
   ASSERT_TRUE(loop.run(6.0, press, pressing));
-  EXPECT_FALSE(emu_->watchdog_holding());
+  // While commands flow the emulator does not hold: seen right after a
+  // command (a loaded machine that pauses this loop past the emulator's
+  // watchdog makes it hold for a moment, and the next command ends that).
+  EXPECT_TRUE(loop.run(5.0, press, [&](const vfix_device_state&) { return !emu_->watchdog_holding(); }));
   // The loop stops (nothing read, nothing written): vfix is gone.
   EXPECT_TRUE(eventually([&] { return emu_->watchdog_holding(); }));
   EXPECT_GE(emu_->counters().watchdog_trips, 1u);

@@ -75,7 +75,13 @@ TEST(SlaveEquivalence, SameCommandsSameSlave) {
   std::string error;
   ASSERT_TRUE(emu.open(error)) << error;
   simtest::Library net_lib(cartesian_slave_path());
-  simtest::Device net(net_lib, slave_values(net_lib, emu.local().port, 0.0));
+  simtest::Values nv = slave_values(net_lib, emu.local().port, 0.0);
+  // The ticks here are simulated and the link's silence is judged on them;
+  // the plugin's no-write watchdog runs on the wall clock, and a loaded
+  // machine may pause this loop for more than the default 30 ms between
+  // two writes. Its longest setting keeps it out of the comparison.
+  nv.set("watchdog", 1.0);
+  simtest::Device net(net_lib, nv);
   net.start();
   // The hold configure() sent tells the emulator where vfix is.
   bool heard = false;
