@@ -14,7 +14,6 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <chrono>
 #include <cmath>
 #include <thread>
 #include <vector>
@@ -25,13 +24,15 @@
 #include "scene/telemetry.hpp"
 #include "specs.hpp"
 
+#include "../support/wait.hpp"
+
 namespace vfix::scenetest {
 namespace {
 
-using namespace std::chrono_literals;
-
 // Records each tick's commanded master force and generation, into memory
-// allocated before the loop starts (the recording must not allocate either).
+// allocated before the loop starts (the recording must not allocate
+// either): a ring, so the newest `capacity` ticks are kept however long the
+// main thread takes to build the next generation.
 class Recorder final : public TickHandler {
  public:
   struct Tick {
@@ -46,13 +47,18 @@ class Recorder final : public TickHandler {
   void write(const TickContext& ctx) noexcept override {
     sw_.write(ctx);
     const std::size_t n = count_.load(std::memory_order_relaxed);
-    if (n == ticks_.size()) return;
-    ticks_[n] = Tick{ctx.t, as_vec3(sw_.current().master_command().f_T_W), sw_.running()};
+    ticks_[n % ticks_.size()] =
+        Tick{ctx.t, as_vec3(sw_.current().master_command().f_T_W), sw_.running()};
     count_.store(n + 1, std::memory_order_release);
   }
-  // [main, after the loop]
+  // [any] Ticks recorded so far.
+  std::size_t recorded() const noexcept { return count_.load(std::memory_order_acquire); }
+  // [main, after the loop] The newest ticks, oldest first.
   std::vector<Tick> ticks() const {
-    return {ticks_.begin(), ticks_.begin() + static_cast<std::ptrdiff_t>(count_.load())};
+    const std::size_t n = count_.load(), cap = ticks_.size();
+    std::vector<Tick> out;
+    for (std::size_t k = n > cap ? n - cap : 0; k < n; ++k) out.push_back(ticks_[k % cap]);
+    return out;
   }
 
  private:
@@ -72,6 +78,12 @@ struct SwapRun {
 
 // Runs generation 1 (surface following at 0.3 N) for 1.5 s, long enough to
 // be in steady contact, then swaps in generation 2 (1.5 N, ramp `ramp_s`).
+// The loop runs in simulated time (ticks back to back, each one period
+// later): the haptic thread is real and concurrent with the main thread's
+// offer, acknowledgement and destruction (what TSan checks), but a loaded
+// machine cannot re-phase it. A real-time loop that misses deadlines jumps
+// several periods in one tick, and the force steps measured per tick then
+// grew with the machine's load (0.06 to 0.19 N instead of 0.02 N).
 SwapRun run_swap(double ramp_s) {
   plugin::Registry registry;
   registry.scan_directory(VFIX_BUILD_PLUGIN_DIR);
@@ -95,13 +107,17 @@ SwapRun run_swap(double ramp_s) {
   Recorder recorder(sw, 400000);
   LoopConfig config;
   config.rate_hz = rate_hz;
+  config.sim_time = true;
   HapticLoop loop(config);
   SwapRun out;
   std::thread runner([&] { out.report = loop.run(recorder); });
 
-  // Let generation 1 settle into contact, then build generation 2 here
-  // while it runs, offer it, and wait for the acknowledgement.
-  std::this_thread::sleep_for(1500ms);
+  // Let generation 1 settle into contact (1.5 s of its ticks, however long
+  // the machine takes to run them), then build generation 2 here while it
+  // runs, offer it, and wait for the acknowledgement.
+  const auto ticks_of = [&](double seconds) { return static_cast<std::size_t>(seconds * rate_hz); };
+  EXPECT_TRUE(test::wait_until([&] { return recorder.recorded() >= ticks_of(1.5); }, 120.0))
+      << "generation 1 ran " << recorder.recorded() << " ticks in 120 s";
   std::shared_ptr<SceneModels> models = load_models(second, &error);
   EXPECT_TRUE(models) << error.message;
   std::unique_ptr<SceneGeneration> next =
@@ -111,15 +127,17 @@ SwapRun run_swap(double ramp_s) {
   if (next) {
     EXPECT_TRUE(sw.offer(next->scene(), 2));
     EXPECT_FALSE(sw.offer(next->scene(), 3)) << "one offer at a time";
-    const auto deadline = std::chrono::steady_clock::now() + 10s;
-    while (sw.running() != 2 && std::chrono::steady_clock::now() < deadline)
-      std::this_thread::sleep_for(100us);
+    EXPECT_TRUE(test::wait_until([&] { return sw.running() == 2; }, 60.0))
+        << "the haptic thread did not take the offer within 60 s";
     EXPECT_EQ(sw.running(), 2u);
     EXPECT_EQ(&sw.current(), &next->scene());
     // Acknowledged: the old generation goes, with the loop running.
     out.old_ticks = old_gen->scene().stats().ticks;
     old_gen.reset();
-    std::this_thread::sleep_for(std::chrono::duration<double>(ramp_s + 0.4));
+    // The ramp and 0.4 s more of generation 2's ticks.
+    const std::size_t until = recorder.recorded() + ticks_of(ramp_s + 0.4);
+    EXPECT_TRUE(test::wait_until([&] { return recorder.recorded() >= until; }, 120.0))
+        << "generation 2 ran " << recorder.recorded() << " of " << until << " ticks in 120 s";
   }
   loop.request_stop();
   runner.join();
