@@ -26,15 +26,15 @@
 #   the networked devices' far ends, sits on devio and sim for `vfix
 #   emulate` and the tests.
 # - loop on core alone: the loop calls a TickHandler and knows nothing of
-#   rendering; render on the SDK alone (Algorithm 1 needs the ABI's element
-#   and Eigen).
+#   rendering; render on core alone (Algorithm 1 needs the ABI's element,
+#   Eigen, and core's invariant checks, core/check.hpp).
 set(VFIX_LAYERS
   "rtguard  :"
   "core     : rtguard(header)"
   "geometry : core"
   "model    : geometry"
   "plugin   : model"
-  "render   :"
+  "render   : core"
   "explore  : geometry"
   "register : explore model"
   "record   : core"
