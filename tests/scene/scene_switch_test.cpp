@@ -31,8 +31,13 @@ namespace {
 
 // Records each tick's commanded master force and generation, into memory
 // allocated before the loop starts (the recording must not allocate
-// either): a ring, so the newest `capacity` ticks are kept however long the
-// main thread takes to build the next generation.
+// either). The test's scaffolding, not the protocol's: at tick `swap_at`,
+// before the switch's read, it waits until the main thread has made its
+// offer, so that the swap lands on the same tick of the same trajectory
+// whatever the machine (the force steps measured depend on where the hand
+// is when it lands). The main thread builds generation 2 while generation 1
+// runs up to there; the offer, the acknowledgement and the destruction of
+// the old generation are as in a reload.
 class Recorder final : public TickHandler {
  public:
   struct Tick {
@@ -40,30 +45,36 @@ class Recorder final : public TickHandler {
     Vec3 f = Vec3::Zero();
     uint64_t generation = 0;
   };
-  explicit Recorder(SceneSwitch& sw, std::size_t capacity) : sw_(sw), ticks_(capacity) {}
+  Recorder(SceneSwitch& sw, std::size_t capacity, uint64_t swap_at)
+      : sw_(sw), ticks_(capacity), swap_at_(swap_at) {}
   void on_start() override { sw_.on_start(); }
-  void read(const TickContext& ctx) noexcept override { sw_.read(ctx); }
+  void read(const TickContext& ctx) noexcept override {
+    if (ctx.index == swap_at_)
+      while (!offered.load(std::memory_order_acquire) && !abandon.load(std::memory_order_acquire))
+        std::this_thread::yield();
+    sw_.read(ctx);
+  }
   void evaluate(const TickContext& ctx) noexcept override { sw_.evaluate(ctx); }
   void write(const TickContext& ctx) noexcept override {
     sw_.write(ctx);
     const std::size_t n = count_.load(std::memory_order_relaxed);
-    ticks_[n % ticks_.size()] =
-        Tick{ctx.t, as_vec3(sw_.current().master_command().f_T_W), sw_.running()};
+    if (n == ticks_.size()) return;
+    ticks_[n] = Tick{ctx.t, as_vec3(sw_.current().master_command().f_T_W), sw_.running()};
     count_.store(n + 1, std::memory_order_release);
   }
   // [any] Ticks recorded so far.
   std::size_t recorded() const noexcept { return count_.load(std::memory_order_acquire); }
-  // [main, after the loop] The newest ticks, oldest first.
+  // [main, after the loop]
   std::vector<Tick> ticks() const {
-    const std::size_t n = count_.load(), cap = ticks_.size();
-    std::vector<Tick> out;
-    for (std::size_t k = n > cap ? n - cap : 0; k < n; ++k) out.push_back(ticks_[k % cap]);
-    return out;
+    return {ticks_.begin(), ticks_.begin() + static_cast<std::ptrdiff_t>(count_.load())};
   }
+  // [main] The offer is made (or will not be: abandon).
+  std::atomic<bool> offered{false}, abandon{false};
 
  private:
   SceneSwitch& sw_;
   std::vector<Tick> ticks_;
+  const uint64_t swap_at_;
   std::atomic<std::size_t> count_{0};
 };
 
@@ -103,8 +114,9 @@ SwapRun run_swap(double ramp_s) {
   EXPECT_TRUE(built->devices->activate(&error)) << error.message;
   std::unique_ptr<SceneGeneration> old_gen = std::move(built->generation);
 
+  const auto ticks_of = [&](double seconds) { return static_cast<std::size_t>(seconds * rate_hz); };
   SceneSwitch sw(old_gen->scene(), 1);
-  Recorder recorder(sw, 400000);
+  Recorder recorder(sw, ticks_of(1.5 + ramp_s + 0.4) + 1000, ticks_of(1.5));
   LoopConfig config;
   config.rate_hz = rate_hz;
   config.sim_time = true;
@@ -112,12 +124,9 @@ SwapRun run_swap(double ramp_s) {
   SwapRun out;
   std::thread runner([&] { out.report = loop.run(recorder); });
 
-  // Let generation 1 settle into contact (1.5 s of its ticks, however long
-  // the machine takes to run them), then build generation 2 here while it
-  // runs, offer it, and wait for the acknowledgement.
-  const auto ticks_of = [&](double seconds) { return static_cast<std::size_t>(seconds * rate_hz); };
-  EXPECT_TRUE(test::wait_until([&] { return recorder.recorded() >= ticks_of(1.5); }, 120.0))
-      << "generation 1 ran " << recorder.recorded() << " ticks in 120 s";
+  // Build generation 2 here while generation 1 runs (it settles into
+  // contact over its first 1.5 s of ticks), offer it, and wait for the
+  // acknowledgement.
   std::shared_ptr<SceneModels> models = load_models(second, &error);
   EXPECT_TRUE(models) << error.message;
   std::unique_ptr<SceneGeneration> next =
@@ -127,6 +136,7 @@ SwapRun run_swap(double ramp_s) {
   if (next) {
     EXPECT_TRUE(sw.offer(next->scene(), 2));
     EXPECT_FALSE(sw.offer(next->scene(), 3)) << "one offer at a time";
+    recorder.offered.store(true, std::memory_order_release);
     EXPECT_TRUE(test::wait_until([&] { return sw.running() == 2; }, 60.0))
         << "the haptic thread did not take the offer within 60 s";
     EXPECT_EQ(sw.running(), 2u);
@@ -134,11 +144,13 @@ SwapRun run_swap(double ramp_s) {
     // Acknowledged: the old generation goes, with the loop running.
     out.old_ticks = old_gen->scene().stats().ticks;
     old_gen.reset();
-    // The ramp and 0.4 s more of generation 2's ticks.
-    const std::size_t until = recorder.recorded() + ticks_of(ramp_s + 0.4);
+    // The ramp and 0.4 s more of generation 2's ticks (the recording
+    // holds exactly that much past the swap tick, then stops).
+    const std::size_t until = ticks_of(1.5) + ticks_of(ramp_s + 0.4);
     EXPECT_TRUE(test::wait_until([&] { return recorder.recorded() >= until; }, 120.0))
         << "generation 2 ran " << recorder.recorded() << " of " << until << " ticks in 120 s";
   }
+  recorder.abandon.store(true, std::memory_order_release);
   loop.request_stop();
   runner.join();
   out.swaps = sw.swaps();
@@ -198,6 +210,7 @@ TEST(SceneSwitch, ANewGenerationTakesOverBetweenTwoTicksWithoutAStep) {
   // and the ramped one spreads over the ramp: no larger a step than the
   // scene's own from tick to tick, and a small fraction of the abrupt one.
   EXPECT_LT(ramped.step_at_swap, 0.05);
+  EXPECT_LT(ramped.step_at_swap, ramped.step_before);
   EXPECT_LT(ramped.step_at_swap, abrupt.step_at_swap / 10);
 }
 

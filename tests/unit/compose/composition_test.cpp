@@ -2,6 +2,7 @@
 // rendered through Algorithm 1 where the force is the point.
 #include "render/composition.hpp"
 
+#include "core/check.hpp"
 #include "core/rt_guard.hpp"
 #include "render/algorithm1.hpp"
 
@@ -163,6 +164,40 @@ TEST(Composition, RefusesBadTrees) {
   EXPECT_THROW(c.gate(l, 0.01, -1), std::invalid_argument);
   EXPECT_THROW(c.scale(l, NAN), std::invalid_argument);
   EXPECT_THROW(c.set_root(9), std::invalid_argument);
+}
+
+TEST(Composition, ATreeDeeperThanItRendersIsRefusedWhenBuilt) {
+  // A script can chain named fixtures (b = scale(a), c = scale(b), ...) as
+  // deep as it likes without nesting an expression: the builder says so,
+  // instead of the evaluation silently rendering nothing.
+  Fake a{1, 1.0};
+  Composition c;
+  Composition::NodeId top = c.leaf(a.source(), "a");  // depth 1
+  for (int level = 2; level <= 64; ++level) top = c.scale(top, 1.0);
+  std::vector<vfix_vf_element> out(2);
+  EXPECT_EQ(c.evaluate(at(0, 0, 0), out), 1u) << "64 levels render";
+  try {
+    c.scale(top, 1.0);
+    FAIL() << "65 levels were accepted";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "composition: node 64 would make the tree 65 levels deep; at most 64 "
+                           "are allowed");
+  }
+  EXPECT_EQ(c.node_count(), 64u) << "the refused node is not added";
+}
+
+TEST(CompositionDeathTest, EvaluatingFromANodeItNeverMadeIsTheEnginesBug) {
+  // ModeSet hands the scene node ids the builder made; any other is an
+  // engine invariant broken (on the haptic thread it stops the loop, see
+  // tests/unit/loop/invariant_loop_test.cpp; here it aborts).
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  Fake a{1, 1.0};
+  Composition c;
+  c.leaf(a.source(), "a");
+  std::vector<vfix_vf_element> out(2);
+  EXPECT_DEATH((void)c.evaluate_from(7, at(0, 0, 0), out),
+               "invariant failed at engine/render/composition.cpp:[0-9]+: id < nodes_.size\\(\\) "
+               "\\(composition node 7 of 1\\)");
 }
 
 TEST(Composition, EvaluateAllocatesNothing) {
