@@ -1,6 +1,7 @@
 // A generation swapped in while the haptic loop runs (scene/scene_switch.hpp),
-// as `vfix run --watch` does on a reload: the real loop on its own thread,
-// the simulated devices and the built plugins; the main thread builds the
+// as `vfix run --watch` does on a reload: the loop's own haptic thread (in
+// simulated time, see run_swap), the simulated devices and the built
+// plugins; the main thread builds the
 // next generation (a stronger surface-following force), offers it, waits
 // for the haptic thread's acknowledgement and destroys the old one while
 // the loop goes on.
