@@ -26,6 +26,7 @@
 #include "dsl/compile.hpp"
 #include "loop/haptic_loop.hpp"
 #include "loop/report.hpp"
+#include "scene/device_recovery.hpp"
 #include "scene/rules.hpp"
 #include "scene/scene_build.hpp"
 #include "scene/scene_switch.hpp"
@@ -124,6 +125,7 @@ class Session {
   SessionOptions o_;
   Telemetry telemetry_;  // one for the session: each generation's scene writes it
   std::unique_ptr<SceneDevices> devices_;
+  std::unique_ptr<DeviceRecovery> recovery_;  // the devices' error path, on this thread
   std::unique_ptr<HapticLoop> loop_;
   SceneSwitch* switch_ = nullptr;
   std::unique_ptr<Generation> current_;
@@ -380,6 +382,14 @@ int Session::run(SceneSpec spec) {
   if (!current_) return fail(error);
   current_->id = 1;
   if (!devices_->activate(&error)) return fail(error);
+  // A device fault mid-run is recovered here, on the main thread, while the
+  // haptic thread holds the force at zero (see scene/device_recovery.hpp).
+  recovery_ = std::make_unique<DeviceRecovery>(
+      std::vector<std::pair<std::string, plugin::DeviceInstance*>>{
+          {"master", &devices_->master()}, {"slave", devices_->slave()}},
+      RecoveryPolicy{}, [](const std::string& line) {
+        std::fprintf(stderr, "vfix: %s\n", line.c_str());
+      });
   if (o_.watch) {
     watch_.reset(sources, o_.compiled_at);
     std::fprintf(stderr, "vfix: watching %zu file%s of %s for changes\n", sources.size(),
@@ -410,6 +420,7 @@ int Session::run(SceneSpec spec) {
   while (!loop_done_.load(std::memory_order_acquire)) {
     drain();
     note_mode();
+    recovery_->poll(elapsed());
     // Replaced snapshots are freed here, once no query reads them.
     current_->scene->models().reclaim();
     if (o_.watch && Clock::now() >= next_poll) {

@@ -40,6 +40,12 @@ void accumulate(SceneStats& total, const SceneStats& next) {
   total.master_write_errors += next.master_write_errors;
   total.slave_read_errors += next.slave_read_errors;
   total.slave_write_errors += next.slave_write_errors;
+  total.master_faults += next.master_faults;
+  total.slave_faults += next.slave_faults;
+  total.fault_ticks += next.fault_ticks;
+  total.recoveries += next.recoveries;
+  total.recovery_ramp_ticks += next.recovery_ramp_ticks;
+  total.fault_force_max = std::max(total.fault_force_max, next.fault_force_max);
   total.master_force_max = std::max(total.master_force_max, next.master_force_max);
   total.master_force_sum += next.master_force_sum;
   total.slave_force_max = std::max(total.slave_force_max, next.slave_force_max);
@@ -87,6 +93,17 @@ std::string format_scene_text(const SceneStats& s, double force_limit_N,
                 static_cast<unsigned long long>(s.slave_read_errors),
                 static_cast<unsigned long long>(s.slave_write_errors));
   out += buf;
+  if (s.master_faults + s.slave_faults > 0) {
+    std::snprintf(buf, sizeof buf,
+                  "  device faults    master %llu, slave %llu; %llu ticks faulted (max force "
+                  "%.3f N), %llu recovered (force ramped in over %llu ticks)\n",
+                  static_cast<unsigned long long>(s.master_faults),
+                  static_cast<unsigned long long>(s.slave_faults),
+                  static_cast<unsigned long long>(s.fault_ticks), s.fault_force_max,
+                  static_cast<unsigned long long>(s.recoveries),
+                  static_cast<unsigned long long>(s.recovery_ramp_ticks));
+    out += buf;
+  }
   std::snprintf(buf, sizeof buf,
                 "  master tool      final (%.2f, %.2f, %.2f) mm, lowest z %.3f mm\n",
                 1e3 * s.master_p_final.x(), 1e3 * s.master_p_final.y(),
@@ -133,6 +150,11 @@ void write_scene_json(JsonWriter& w, const SceneStats& s, double force_limit_N,
   w.key("device_errors").begin_object();
   w.field("master_read", s.master_read_errors).field("master_write", s.master_write_errors);
   w.field("slave_read", s.slave_read_errors).field("slave_write", s.slave_write_errors);
+  w.end_object();
+  w.key("device_faults").begin_object();
+  w.field("master", s.master_faults).field("slave", s.slave_faults);
+  w.field("fault_ticks", s.fault_ticks).field("fault_force_max_N", s.fault_force_max);
+  w.field("recoveries", s.recoveries).field("recovery_ramp_ticks", s.recovery_ramp_ticks);
   w.end_object();
   w.key("master_p_final_m");
   write_vec(w, s.master_p_final);

@@ -10,7 +10,7 @@
 namespace vfix::conform {
 
 std::unique_ptr<Subject> Subject::load(const std::filesystem::path& file, const Reference& ref,
-                                       std::string* error) {
+                                       std::string* error, uint32_t which) {
   std::unique_ptr<Subject> s(new Subject());
   s->ref_ = &ref;
   s->host_.set_models(&ref.models);
@@ -19,12 +19,22 @@ std::unique_ptr<Subject> Subject::load(const std::filesystem::path& file, const 
       *error = s->registry_.refusals().empty() ? "refused" : s->registry_.refusals().back().reason;
     return nullptr;
   }
-  const auto entries = s->registry_.entries();
+  auto entries = s->registry_.entries();
   if (entries.empty()) {
     if (error != nullptr) *error = "loaded, but nothing was registered";
     return nullptr;
   }
-  s->entry_ = entries.front();
+  // In the factory's order: plugin `which` of a library of several.
+  std::sort(entries.begin(), entries.end(),
+            [](const plugin::PluginEntry* a, const plugin::PluginEntry* b) { return a->index < b->index; });
+  if (which >= entries.size()) {
+    if (error != nullptr)
+      *error = "the library registers " + std::to_string(entries.size()) + " plugins, no #" +
+               std::to_string(which);
+    return nullptr;
+  }
+  s->entry_ = entries[which];
+  s->count_ = static_cast<uint32_t>(entries.size());
   return s;
 }
 
@@ -103,13 +113,16 @@ std::string Subject::describe(const plugin::ParamSet& p) {
 std::unique_ptr<Instance> Instance::create(const Subject& s, const plugin::ParamSet& params,
                                            std::string* error) {
   plugin::ErrorBuffer why;
-  void* p = s.desc().create(s.host().c_host(), params.data(), why.data(), why.size());
+  const plugin::PluginEntry& e = s.entry();
+  void* p = e.factory->create_plugin(e.factory, e.index, s.host().c_host(), params.data(),
+                                     why.data(), why.size());
   if (p == nullptr) {
     if (error != nullptr) *error = why.reason();
     return nullptr;
   }
   std::unique_ptr<Instance> out(new Instance());
-  out->desc_ = &s.desc();
+  out->factory_ = e.factory;
+  out->index_ = e.index;
   out->instance_ = p;
   if (s.entry().kind == VFIX_KIND_FIXTURE)
     out->fixture_ = static_cast<const vfix_fixture_api*>(s.entry().api);
@@ -121,7 +134,7 @@ std::unique_ptr<Instance> Instance::create(const Subject& s, const plugin::Param
 }
 
 Instance::~Instance() {
-  if (instance_ != nullptr) desc_->destroy(instance_);
+  if (instance_ != nullptr) factory_->destroy_plugin(factory_, index_, instance_);
 }
 
 vfix_fixture_info Instance::info() const {

@@ -23,10 +23,13 @@ class Rng;
 
 class Subject {
  public:
-  // [main-thread] Loads `file` with the loader's checks. Null and the
+  // [main-thread] Loads `file` with the loader's checks; the subject is
+  // its registered plugin `which` (in the factory's order). Null and the
   // loader's reason when refused.
   static std::unique_ptr<Subject> load(const std::filesystem::path& file, const Reference& ref,
-                                       std::string* error);
+                                       std::string* error, uint32_t which = 0);
+  // How many plugins of the library were registered.
+  uint32_t plugin_count() const { return count_; }
   Subject(const Subject&) = delete;
   Subject& operator=(const Subject&) = delete;
 
@@ -52,6 +55,7 @@ class Subject {
   Subject() = default;
   plugin::Registry registry_;
   const plugin::PluginEntry* entry_ = nullptr;
+  uint32_t count_ = 0;
   plugin::Host host_;
   const Reference* ref_ = nullptr;
 };
@@ -89,7 +93,8 @@ class Instance {
 
  private:
   Instance() = default;
-  const vfix_plugin_descriptor* desc_ = nullptr;
+  const vfix_plugin_factory* factory_ = nullptr;
+  uint32_t index_ = 0;
   void* instance_ = nullptr;
   const vfix_fixture_api* fixture_ = nullptr;
   const vfix_device_api* device_ = nullptr;

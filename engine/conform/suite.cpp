@@ -13,13 +13,13 @@ bool selected(const Options& o, const Check& c) {
   return o.checks.empty() || std::find(o.checks.begin(), o.checks.end(), c.id) != o.checks.end();
 }
 
-CheckResult run_one(const Check& check, const std::filesystem::path& file, const Options& options,
-                    const Reference& ref) {
+CheckResult run_one(const Check& check, const std::filesystem::path& file, uint32_t which,
+                    const Options& options, const Reference& ref) {
   // descriptor-valid learns the kind; a behaviour version runs on behaviours.
   CheckResult r = run_in_child(
       [&]() -> CheckResult {
         std::string error;
-        std::unique_ptr<Subject> s = Subject::load(file, ref, &error);
+        std::unique_ptr<Subject> s = Subject::load(file, ref, &error, which);
         if (s == nullptr) return CheckResult::fail("refused by the loader: " + error);
         const Context ctx{options, ref, *s};
         if (s->is_behavior() && check.behavior != nullptr) return check.behavior(ctx);
@@ -62,8 +62,12 @@ Report run_suite(const std::vector<std::filesystem::path>& files, const Options&
 
   const std::span<const Check> checks = all_checks();
   for (const std::filesystem::path& file : files) {
+   // A library of several plugins: each is a subject of its own.
+   uint32_t plugins_in_file = 1;
+   for (uint32_t which = 0; which < plugins_in_file; ++which) {
     PluginReport pr;
     pr.file = file;
+    pr.index = which;
     pr.name = file.stem().string();
     auto emit = [&](const Check& c, CheckResult r, bool applies = true) {
       pr.outcomes.push_back({&c, std::move(r), applies});
@@ -71,7 +75,9 @@ Report run_suite(const std::vector<std::filesystem::path>& files, const Options&
     };
     // descriptor-valid always runs: it tells the kind.
     const Check& first = checks.front();
-    CheckResult probe = run_one(first, file, options, ref);
+    CheckResult probe = run_one(first, file, which, options, ref);
+    if (const std::string* n = probe.find_note("plugin_count"); n != nullptr && which == 0)
+      plugins_in_file = std::max<uint32_t>(1, static_cast<uint32_t>(std::stoul(*n)));
     if (const std::string* n = probe.find_note("name")) pr.name = *n;
     if (const std::string* k = probe.find_note("kind")) pr.kind = *k;
     if (const std::string* v = probe.find_note("version")) pr.version = *v;
@@ -90,10 +96,11 @@ Report run_suite(const std::vector<std::filesystem::path>& files, const Options&
       } else if ((c.kinds & kind_bit(kind)) == 0) {
         emit(c, CheckResult::skip(not_applicable(c, kind)), false);
       } else {
-        emit(c, run_one(c, file, options, ref));
+        emit(c, run_one(c, file, which, options, ref));
       }
     }
     report.plugins.push_back(std::move(pr));
+   }
   }
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;

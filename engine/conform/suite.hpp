@@ -23,6 +23,7 @@ struct CheckOutcome {
 
 struct PluginReport {
   std::filesystem::path file;
+  uint32_t index = 0;   // the plugin's in its library's factory order
   std::string name;     // from the descriptor; the file's stem when it did not load
   std::string kind;     // "fixture", "behavior", "device", or "" when unknown
   std::string version;

@@ -10,8 +10,19 @@
 namespace vfix::plugin {
 
 Instance::Instance(std::shared_ptr<const Library> library, const vfix_plugin_descriptor* desc,
-                   void* instance, ParamSet params)
-    : library_(std::move(library)), desc_(desc), instance_(instance), params_(std::move(params)) {}
+                   const vfix_plugin_factory* factory, uint32_t index, void* instance,
+                   ParamSet params)
+    : library_(std::move(library)),
+      desc_(desc),
+      factory_(factory),
+      index_(index),
+      instance_(instance),
+      params_(std::move(params)) {}
+
+void Instance::destroy() noexcept {
+  if (instance_ != nullptr) factory_->destroy_plugin(factory_, index_, instance_);
+  instance_ = nullptr;
+}
 
 std::optional<Instance> Instance::create(const PluginEntry& entry, vfix_kind kind,
                                          const ParamSet& params, const Host& host,
@@ -49,34 +60,37 @@ std::optional<Instance> Instance::create(const PluginEntry& entry, vfix_kind kin
     }
   }
   ErrorBuffer why;
-  void* instance = entry.desc->create(host.c_host(), params.data(), why.data(), why.size());
+  void* instance = entry.factory->create_plugin(entry.factory, entry.index, host.c_host(),
+                                                params.data(), why.data(), why.size());
   if (instance == nullptr) {
     set_error(error, cat(kind_name(kind), " '", name, "' could not be created: ", why.reason()));
     return std::nullopt;
   }
-  return Instance(entry.library, entry.desc, instance, params);
+  return Instance(entry.library, entry.desc, entry.factory, entry.index, instance, params);
 }
 
 Instance::Instance(Instance&& other) noexcept
     : library_(std::move(other.library_)),
       desc_(other.desc_),
+      factory_(other.factory_),
+      index_(other.index_),
       instance_(std::exchange(other.instance_, nullptr)),
       params_(std::move(other.params_)) {}
 
 Instance& Instance::operator=(Instance&& other) noexcept {
   if (this != &other) {
-    if (instance_ != nullptr) desc_->destroy(instance_);
+    destroy();
     library_ = std::move(other.library_);
     desc_ = other.desc_;
+    factory_ = other.factory_;
+    index_ = other.index_;
     instance_ = std::exchange(other.instance_, nullptr);
     params_ = std::move(other.params_);
   }
   return *this;
 }
 
-Instance::~Instance() {
-  if (instance_ != nullptr) desc_->destroy(instance_);
-}
+Instance::~Instance() { destroy(); }
 
 bool Instance::set_param(SetParamFn fn, std::string_view assignment, std::string* error) {
   const std::optional<ParamSet::Assignment> a = params_.split_assignment(assignment, error);

@@ -48,7 +48,7 @@ class Instance {
   Instance& operator=(const Instance&) = delete;
   ~Instance();  // the plugin's destroy, then the library reference goes
 
-  // [any thread] The plugin's instance pointer; null once moved from.
+  // [thread-safe] The plugin's instance pointer; null once moved from.
   void* get() const noexcept { return instance_; }
   const vfix_plugin_descriptor& descriptor() const { return *desc_; }
   std::string_view name() const { return desc_->name; }
@@ -62,11 +62,14 @@ class Instance {
 
  private:
   Instance(std::shared_ptr<const Library> library, const vfix_plugin_descriptor* desc,
-           void* instance, ParamSet params);
+           const vfix_plugin_factory* factory, uint32_t index, void* instance, ParamSet params);
+  void destroy() noexcept;
   bool commit(SetParamFn fn, std::string_view name, ParamSet candidate, std::string* error);
 
   std::shared_ptr<const Library> library_;  // declared first: released last
   const vfix_plugin_descriptor* desc_;
+  const vfix_plugin_factory* factory_;
+  uint32_t index_;
   void* instance_;
   ParamSet params_;
 };

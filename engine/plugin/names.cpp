@@ -63,20 +63,23 @@ std::string_view param_type_name(uint32_t type) {
   }
 }
 
-std::string_view interface_id(uint32_t kind) {
+std::string_view interface_id(uint32_t kind, uint32_t abi_major) {
   switch (kind) {
     case VFIX_KIND_FIXTURE: return VFIX_FIXTURE_INTERFACE;
     case VFIX_KIND_BEHAVIOR: return VFIX_BEHAVIOR_INTERFACE;
-    case VFIX_KIND_DEVICE: return VFIX_DEVICE_INTERFACE;
+    case VFIX_KIND_DEVICE: return abi_major < 2 ? "vfix.device/1" : VFIX_DEVICE_INTERFACE;
     default: return {};
   }
 }
 
-std::size_t interface_size(uint32_t kind) {
+std::size_t interface_size(uint32_t kind, uint32_t abi_major) {
   switch (kind) {
     case VFIX_KIND_FIXTURE: return sizeof(vfix_fixture_api);
     case VFIX_KIND_BEHAVIOR: return sizeof(vfix_behavior_api);
-    case VFIX_KIND_DEVICE: return sizeof(vfix_device_api);
+    // ABI 1.0's device table ended at set_param (1.4 added get_link_stats,
+    // 2.0 cleanup and on_error).
+    case VFIX_KIND_DEVICE:
+      return abi_major < 2 ? offsetof(vfix_device_api, get_link_stats) : sizeof(vfix_device_api);
     default: return 0;
   }
 }

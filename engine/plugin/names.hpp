@@ -17,12 +17,14 @@ std::string_view kind_name(uint32_t kind);
 // "real", "int", "bool", "string", "vec3", "model", "curve"; "unknown" otherwise.
 std::string_view param_type_name(uint32_t type);
 
-// The interface a plugin of `kind` must provide ("vfix.fixture/1"), or an
-// empty view when this vfix hosts no such kind yet.
-std::string_view interface_id(uint32_t kind);
+// The interface a plugin of `kind` built against ABI `abi_major` must
+// provide ("vfix.fixture/1", "vfix.device/2"; an ABI 1 device
+// "vfix.device/1"), or an empty view when this vfix hosts no such kind.
+std::string_view interface_id(uint32_t kind, uint32_t abi_major = VFIX_ABI_VERSION_MAJOR);
 
-// sizeof the ABI-1 table behind interface_id(kind); 0 when there is none.
-std::size_t interface_size(uint32_t kind);
+// The smallest table behind interface_id(kind, abi_major) this vfix reads
+// (the first version of it); 0 when there is none.
+std::size_t interface_size(uint32_t kind, uint32_t abi_major = VFIX_ABI_VERSION_MAJOR);
 
 // REAL, INT and VEC3 parameters carry a [min, max] range and may carry a unit.
 bool has_range(uint32_t type);

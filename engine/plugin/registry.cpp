@@ -37,22 +37,32 @@ void Registry::scan_directory(const std::filesystem::path& dir) {
 
 bool Registry::load_file(const std::filesystem::path& file) {
   std::string reason;
-  std::optional<LoadedPlugin> loaded = load_plugin(file, &reason);
+  std::optional<LoadedLibrary> loaded = load_library(file, &reason);
   if (!loaded) {
     refuse(file, std::move(reason));
     return false;
   }
-  const auto kind = static_cast<vfix_kind>(loaded->desc->kind);
-  if (const PluginEntry* other = find(kind, loaded->desc->name)) {
-    // Same kind and name twice is a hard error, as in MuJoCo: which one a
-    // script would get must not depend on the search path order silently.
-    refuse(file, cat("duplicate ", kind_name(kind), " '", loaded->desc->name,
-                     "': already loaded from ", other->file.string()));
-    return false;
+  bool all = loaded->refused.empty();
+  for (std::string& why : loaded->refused) refuse(file, std::move(why));
+  for (const LoadedPlugin& p : loaded->plugins) {
+    const auto kind = static_cast<vfix_kind>(p.desc->kind);
+    if (const PluginEntry* other = find(kind, p.desc->name)) {
+      // Same kind and name twice is a hard error, as in MuJoCo: which one a
+      // script would get must not depend on the search path order silently.
+      if (other->file == file && other->library == loaded->library)
+        refuse(file, cat("duplicate ", kind_name(kind), " '", p.desc->name,
+                         "': the library declares it twice (plugins #",
+                         std::to_string(other->index), " and #", std::to_string(p.index), ")"));
+      else
+        refuse(file, cat("duplicate ", kind_name(kind), " '", p.desc->name,
+                         "': already loaded from ", other->file.string()));
+      all = false;
+      continue;
+    }
+    entries_.push_back(std::make_unique<PluginEntry>(PluginEntry{
+        file, p.desc, kind, p.api, p.factory, p.index, loaded->abi, loaded->library}));
   }
-  entries_.push_back(std::make_unique<PluginEntry>(
-      PluginEntry{file, loaded->desc, kind, loaded->api, std::move(loaded->library)}));
-  return true;
+  return all;
 }
 
 const PluginEntry* Registry::find(vfix_kind kind, std::string_view name) const {

@@ -22,9 +22,12 @@ struct Refusal {
 
 struct PluginEntry {
   std::filesystem::path file;
-  const vfix_plugin_descriptor* desc;  // static in the library
+  const vfix_plugin_descriptor* desc;  // static in the library (or its ABI 1 adapter)
   vfix_kind kind;
-  const void* api;  // the kind's table: vfix_fixture_api or vfix_device_api
+  const void* api;  // the kind's table: vfix_fixture_api, vfix_device_api, vfix_behavior_api
+  const vfix_plugin_factory* factory;  // creates and destroys instances
+  uint32_t index;                      // the plugin's in the factory
+  vfix_version abi;                    // the library's; major 1: adapted
   // Keeps the code above mapped. Instances copy it; see Library.
   std::shared_ptr<const Library> library;
 };
@@ -48,8 +51,10 @@ class Registry {
   // refusal of the directory.
   void scan_directory(const std::filesystem::path& dir);
 
-  // Loads one plugin; false (and one refusal) when refused. A refusal never
-  // affects the plugins already loaded or loaded later.
+  // Loads every plugin of one library; false (and one refusal per plugin,
+  // or one for the library) when anything was refused. A refusal never
+  // affects the plugins already loaded or loaded later, nor the library's
+  // other plugins.
   bool load_file(const std::filesystem::path& file);
 
   const std::vector<Refusal>& refusals() const { return refusals_; }

@@ -36,9 +36,6 @@ void check_identity(const vfix_plugin_descriptor& d, Problems& p) {
   } else if (*d.description == '\0') {
     p.push_back("description is empty");
   }
-  if (d.create == nullptr) p.push_back("create is null");
-  if (d.destroy == nullptr) p.push_back("destroy is null");
-  if (d.get_interface == nullptr) p.push_back("get_interface is null");
 }
 
 bool has_runtime_param(const vfix_plugin_descriptor& d) {
@@ -48,15 +45,13 @@ bool has_runtime_param(const vfix_plugin_descriptor& d) {
   return false;
 }
 
-void check_interface(const vfix_plugin_descriptor& d, Problems& p) {
-  const std::string_view id = interface_id(d.kind);
+void check_interface(const vfix_plugin_descriptor& d, const void* table, uint32_t abi_major,
+                     Problems& p) {
+  const std::string_view id = interface_id(d.kind, abi_major);
   if (id.empty()) {
     p.push_back(cat("kind ", std::to_string(d.kind), " is unknown (expected 1 fixture, 2 behavior or 3 device)"));
     return;
   }
-  if (d.get_interface == nullptr) return;  // already reported
-  const std::string id_z(id);
-  const void* table = d.get_interface(id_z.c_str());
   if (table == nullptr) {
     p.push_back(cat("get_interface(\"", id, "\") returned NULL: a ", kind_name(d.kind),
               " must provide it"));
@@ -64,9 +59,9 @@ void check_interface(const vfix_plugin_descriptor& d, Problems& p) {
   }
   // Every table begins with its struct_size, like the descriptor.
   const uint32_t size = *static_cast<const uint32_t*>(table);
-  if (size < interface_size(d.kind)) {
+  if (size < interface_size(d.kind, abi_major)) {
     p.push_back(cat("interface \"", id, "\" struct_size ", std::to_string(size),
-              " is smaller than ABI 1's ", std::to_string(interface_size(d.kind))));
+              " is smaller than its first version's ", std::to_string(interface_size(d.kind, abi_major))));
     return;
   }
   auto need = [&](bool present, const char* field) {
@@ -95,6 +90,11 @@ void check_interface(const vfix_plugin_descriptor& d, Problems& p) {
     if (api->set_param == nullptr && has_runtime_param(d))
       p.push_back(cat("interface \"", id,
                 "\": set_param is null but a parameter is flagged VFIX_PARAM_FLAG_RUNTIME"));
+    // ABI 2's error path: a device must be able to leave a fault.
+    if (abi_major >= 2 && size >= sizeof(vfix_device_api)) {
+      need(api->cleanup != nullptr, "cleanup");
+      need(api->on_error != nullptr, "on_error");
+    }
   }
 }
 
@@ -211,21 +211,15 @@ void check_param(const vfix_plugin_descriptor& d, uint32_t i, Problems& p) {
 
 }  // namespace
 
-std::optional<std::string> check_abi(const vfix_plugin_descriptor& d) {
-  if (d.abi_version != VFIX_ABI_VERSION)
-    return cat("ABI version ", std::to_string(d.abi_version), " is not supported (this vfix speaks ",
-               std::to_string(VFIX_ABI_VERSION), ")");
+std::vector<std::string> validate_descriptor(const vfix_plugin_descriptor& d, const void* api,
+                                             uint32_t abi_major) {
   if (d.struct_size < sizeof(vfix_plugin_descriptor))
-    return cat("descriptor struct_size ", std::to_string(d.struct_size), " is smaller than ABI ",
-               std::to_string(VFIX_ABI_VERSION), "'s ", std::to_string(sizeof(vfix_plugin_descriptor)));
-  return std::nullopt;
-}
-
-std::vector<std::string> validate_descriptor(const vfix_plugin_descriptor& d) {
-  if (std::optional<std::string> abi = check_abi(d)) return {*abi};
+    return {cat("descriptor struct_size ", std::to_string(d.struct_size), " is smaller than ABI ",
+                std::to_string(VFIX_ABI_VERSION_MAJOR), "'s ",
+                std::to_string(sizeof(vfix_plugin_descriptor)))};
   Problems p;
   check_identity(d, p);
-  check_interface(d, p);
+  check_interface(d, api, abi_major, p);
   if (d.param_count > 0 && d.params == nullptr) {
     p.push_back(cat("params is null but param_count is ", std::to_string(d.param_count)));
   } else {

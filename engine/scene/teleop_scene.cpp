@@ -73,6 +73,8 @@ void TeleopScene::init(const SceneOptions& options) {
   }
   if (master_watchdog_ <= 0) master_watchdog_ = 0.030;  // the dVRK's PC-FPGA watchdog
   if (slave_watchdog_ <= 0) slave_watchdog_ = 0.030;
+  if (options.fault_after_s > 0) fault_after_s_ = options.fault_after_s;
+  if (options.recovery_ramp_s > 0) recovery_ramp_s_ = options.recovery_ramp_s;
   init_state(master_state_);
   init_state(slave_state_);
   init_command(master_cmd_);
@@ -94,17 +96,101 @@ bool TeleopScene::silent(const vfix_device_state& s, double t, double watchdog) 
 }
 
 void TeleopScene::read(const TickContext& ctx) noexcept {
-  if (master_.read(ctx.t, master_state_) != VFIX_RW_OK) ++stats_.master_read_errors;
-  if (slave_ != nullptr && slave_->read(ctx.t, slave_state_) != VFIX_RW_OK)
-    ++stats_.slave_read_errors;
+  const vfix_rw_status mr = master_.read(ctx.t, master_state_);
+  if (mr != VFIX_RW_OK && mr != VFIX_RW_FAULT) ++stats_.master_read_errors;
+  vfix_rw_status sr = VFIX_RW_OK;
+  if (slave_ != nullptr) {
+    sr = slave_->read(ctx.t, slave_state_);
+    if (sr != VFIX_RW_OK && sr != VFIX_RW_FAULT) ++stats_.slave_read_errors;
+  }
 
+  // A faulted device's state is stale, and its silence is the fault's, not
+  // the watchdog's.
   const bool m_silent = silent(master_state_, ctx.t, master_watchdog_);
   const bool s_silent = slave_ != nullptr && silent(slave_state_, ctx.t, slave_watchdog_);
-  if (m_silent && !master_silent_) ++stats_.watchdog_trips;
-  if (s_silent && !slave_silent_) ++stats_.watchdog_trips;
-  if (m_silent || s_silent) ++stats_.watchdog_ticks;
-  master_silent_ = m_silent;
-  slave_silent_ = s_silent;
+  watch_read(master_, mr, m_silent, ctx.t, master_watch_);
+  if (slave_ != nullptr) watch_read(*slave_, sr, s_silent, ctx.t, slave_watch_);
+  update_fault_state(ctx.t);
+  const bool m_counted = m_silent && !master_watch_.faulted;
+  const bool s_counted = s_silent && !slave_watch_.faulted;
+  if (m_counted && !master_silent_) ++stats_.watchdog_trips;
+  if (s_counted && !slave_silent_) ++stats_.watchdog_trips;
+  if (m_counted || s_counted) ++stats_.watchdog_ticks;
+  master_silent_ = m_silent || master_watch_.faulted;
+  slave_silent_ = s_silent || slave_watch_.faulted;
+}
+
+void TeleopScene::watch_read(DeviceInstance& d, vfix_rw_status r, bool is_silent, double t,
+                             FaultWatch& w) noexcept {
+  if (w.faulted) {
+    if (d.faulted()) return;
+    // Back from a recovery (the main thread opened the gate): the streaks
+    // start again now.
+    w.last_read_ok = w.last_write_ok = w.last_fresh = t;
+  }
+  if (r == VFIX_RW_FAULT) return;  // the gate is closed already
+  if (r == VFIX_RW_OK) w.last_read_ok = t;
+  if (!is_silent) w.last_fresh = t;
+  // Only atomics: DeviceInstance::fault is one compare-exchange.
+  if (t - w.last_read_ok > fault_after_s_) {
+    d.fault(plugin::DeviceFault::kErrors);
+  } else if (t - w.last_fresh > fault_after_s_) {
+    d.fault(plugin::DeviceFault::kLost);
+  }
+}
+
+void TeleopScene::watch_write(DeviceInstance& d, vfix_rw_status r, double t,
+                              FaultWatch& w) noexcept {
+  if (w.faulted || r == VFIX_RW_FAULT) return;
+  if (r == VFIX_RW_OK) w.last_write_ok = t;
+  if (t - w.last_write_ok > fault_after_s_) d.fault(plugin::DeviceFault::kErrors);
+}
+
+void TeleopScene::update_fault_state(double t) noexcept {
+  const bool mf = master_.faulted();
+  const bool sf = slave_ != nullptr && slave_->faulted();
+  if (mf && !master_watch_.faulted) ++stats_.master_faults;
+  if (sf && !slave_watch_.faulted) ++stats_.slave_faults;
+  master_watch_.faulted = mf;
+  slave_watch_.faulted = sf;
+  const bool any = mf || sf;
+  if (any) ++stats_.fault_ticks;
+  if (faulted_ && !any) {
+    // Every device is back (recovered on the main thread): the second phase
+    // of the switch, here between two ticks. The force comes back through a
+    // ramp from zero; with modes the active one is entered again, so it
+    // starts from where the devices are now.
+    ++stats_.recoveries;
+    recovery_ramp_ = true;
+    recovered_at_ = t;
+    if (modes_ != nullptr && active_ < modes_->size()) {
+      previous_ = ModeSet::kNone;
+      handed_over_ = false;
+      ramping_ = true;
+      ramp_start_ = t;
+      t_entered_ = t;
+      slave_at_switch_.p_WT = as_vec3(slave_state_.p_WT);
+      slave_at_switch_.f_applied_W = -as_vec3(slave_state_.f_T_W);
+      if (!slave_at_switch_.p_WT.allFinite()) slave_at_switch_.p_WT.setZero();
+      if (!slave_at_switch_.f_applied_W.allFinite()) slave_at_switch_.f_applied_W.setZero();
+    } else {
+      slave_at_switch_.p_WT = as_vec3(slave_state_.p_WT);
+      slave_at_switch_.f_applied_W = Vec3::Zero();
+      if (!slave_at_switch_.p_WT.allFinite()) slave_at_switch_.p_WT.setZero();
+    }
+  }
+  faulted_ = any;
+}
+
+double TeleopScene::recovery_weight(double t) noexcept {
+  if (!recovery_ramp_) return 1.0;
+  const double w = scene::ramp_weight((t - recovered_at_) / recovery_ramp_s_);
+  if (w >= 1.0) {
+    recovery_ramp_ = false;
+    return 1.0;
+  }
+  ++stats_.recovery_ramp_ticks;
+  return w;
 }
 
 void TeleopScene::set_modes(ModeSet* modes) {
@@ -202,6 +288,13 @@ void TeleopScene::hand_over_from(const TeleopScene& old) noexcept {
   // start from real samples (on_start is not called for a swapped-in scene).
   master_state_ = old.master_state_;
   slave_state_ = old.slave_state_;
+  // The error state carries over: a fault is the devices', which both
+  // scenes share.
+  master_watch_ = old.master_watch_;
+  slave_watch_ = old.slave_watch_;
+  faulted_ = old.faulted_;
+  recovery_ramp_ = old.recovery_ramp_;
+  recovered_at_ = old.recovered_at_;
 }
 
 uint32_t TeleopScene::evaluate_fixtures(uint32_t mode, vfix_vf_element* buffer) noexcept {
@@ -217,10 +310,11 @@ void TeleopScene::commit_master(const Vec3& f, bool saturated, const vfix_vf_ele
                                 uint32_t count, bool exact) noexcept {
   if (saturated) ++stats_.saturated_ticks;
   // A silent master gets zero force: its position is unknown, so is the
-  // right force.
+  // right force. So does every master while a device is faulted.
   init_command(master_cmd_);
-  const Vec3 sent = master_silent_ ? Vec3::Zero() : f;
-  if (!master_silent_) {
+  const bool zero = master_silent_ || faulted_;
+  const Vec3 sent = zero ? Vec3::Zero() : f;
+  if (!zero) {
     master_cmd_.mode = VFIX_CMD_SERVO_CF;
     store(sent, master_cmd_.f_T_W);
     if (master_takes_ci_) {
@@ -246,18 +340,29 @@ void TeleopScene::commit_master(const Vec3& f, bool saturated, const vfix_vf_ele
   have_last_master_f_ = true;
 }
 
-void TeleopScene::evaluate_fixed(const TickContext&, const render::RenderResult& r) noexcept {
-  commit_master(r.f_T_W, r.saturated, elements_.data(), element_count_, r.rejected == 0);
+void TeleopScene::evaluate_fixed(const TickContext& ctx, const render::RenderResult& r) noexcept {
+  // After a recovery the force ramps in (elements and force no longer agree
+  // meanwhile: a force, not the elements, for servo_ci).
+  const double w = recovery_weight(ctx.t);
+  commit_master(w * r.f_T_W, r.saturated, elements_.data(), element_count_,
+                r.rejected == 0 && w >= 1.0);
   if (slave_ != nullptr) {
     init_command(slave_cmd_);
-    if (!master_silent_ && !slave_silent_) {
+    if (!master_silent_ && !slave_silent_ && !faulted_) {
       // Position following: the slave goes where the master is (master,
       // slave and model frames registered to W). A silent device's slave
       // holds still rather than chase a stale target.
-      slave_cmd_.mode = VFIX_CMD_SERVO_CP;
-      std::copy_n(master_state_.p_WT, 3, slave_cmd_.p_des_WT);
-      std::copy_n(master_state_.R_WT, 9, slave_cmd_.R_des_WT);
-      std::copy_n(master_state_.v_WT_W, 3, slave_cmd_.v_des_WT_W);
+      vfix_device_command& target = w < 1.0 ? next_cmd_ : slave_cmd_;
+      init_command(target);
+      target.mode = VFIX_CMD_SERVO_CP;
+      std::copy_n(master_state_.p_WT, 3, target.p_des_WT);
+      std::copy_n(master_state_.R_WT, 9, target.R_des_WT);
+      std::copy_n(master_state_.v_WT_W, 3, target.v_des_WT_W);
+      if (w < 1.0) {
+        // From holding where it stood at the recovery to following.
+        init_command(prev_cmd_);
+        scene::blend_slave_command(prev_cmd_, next_cmd_, slave_at_switch_, w, slave_cmd_);
+      }
     }
   }
 }
@@ -393,14 +498,21 @@ void TeleopScene::evaluate_modes(const TickContext& ctx) noexcept {
   if (slave_ != nullptr) {
     if (slave_out != &slave_cmd_) slave_cmd_ = *slave_out;
     std::copy_n(master_state_.R_WT, 9, slave_cmd_.R_des_WT);
-    if (master_silent_ || slave_silent_) init_command(slave_cmd_);
+    if (master_silent_ || slave_silent_ || faulted_) init_command(slave_cmd_);
   }
 }
 
 void TeleopScene::write(const TickContext& ctx) noexcept {
-  if (master_.write(ctx.t, master_cmd_) != VFIX_RW_OK) ++stats_.master_write_errors;
-  if (slave_ != nullptr && slave_->write(ctx.t, slave_cmd_) != VFIX_RW_OK)
-    ++stats_.slave_write_errors;
+  if (faulted_)
+    stats_.fault_force_max = std::max(stats_.fault_force_max, as_vec3(master_cmd_.f_T_W).norm());
+  const vfix_rw_status mw = master_.write(ctx.t, master_cmd_);
+  if (mw != VFIX_RW_OK && mw != VFIX_RW_FAULT) ++stats_.master_write_errors;
+  watch_write(master_, mw, ctx.t, master_watch_);
+  if (slave_ != nullptr) {
+    const vfix_rw_status sw = slave_->write(ctx.t, slave_cmd_);
+    if (sw != VFIX_RW_OK && sw != VFIX_RW_FAULT) ++stats_.slave_write_errors;
+    watch_write(*slave_, sw, ctx.t, slave_watch_);
+  }
 }
 
 }  // namespace vfix

@@ -48,6 +48,14 @@ struct SceneOptions {
   // Elements a behaviour may add to the fixtures' per tick (at least; a
   // mode that declares more in its info gets what it declares).
   uint32_t max_behavior_elements = 16;
+  // A device whose read or write fails on every tick, or that sends no
+  // fresh sample (silent past its watchdog), for longer than this is
+  // faulted (DeviceFault::kErrors, kLost): the main thread then recovers
+  // it. Shorter silences only zero the force, as before.
+  double fault_after_s = 2.0;
+  // After a recovery the master's force ramps in from zero over this time
+  // (with modes: the mode set's ramp time, the active mode re-entered).
+  double recovery_ramp_s = 0.5;
 };
 
 // What a run of the scene measured. Written by the haptic thread, read after
@@ -71,6 +79,12 @@ struct SceneStats {
   uint64_t ramp_ticks = 0;            // ticks spent blending two modes
   uint64_t behavior_rejected = 0;     // outputs refused for non-finite values
   double master_force_step_max = 0;   // N, largest |f(k) - f(k-1)| commanded to the master
+  // Device faults (the error state) and recoveries from them
+  uint64_t master_faults = 0, slave_faults = 0;  // transitions into the fault state
+  uint64_t fault_ticks = 0;           // ticks with a device faulted (zero force, slave holds)
+  uint64_t recoveries = 0;            // transitions of the scene out of it
+  uint64_t recovery_ramp_ticks = 0;   // ticks of the force ramping back in
+  double fault_force_max = 0;         // N, |f| commanded to the master while faulted (0)
 };
 
 class TeleopScene final : public TickHandler {
@@ -116,9 +130,22 @@ class TeleopScene final : public TickHandler {
   const vfix_device_command& master_command() const noexcept { return master_cmd_; }
   const vfix_device_command& slave_command() const noexcept { return slave_cmd_; }
   double master_force_limit() const noexcept { return master_max_force_; }
+  // [haptic] A device is faulted: the master gets zero force, the slave holds.
+  bool faulted() const noexcept { return faulted_; }
 
  private:
   bool silent(const vfix_device_state& s, double t, double watchdog) const noexcept;
+  // The error state's bookkeeping for one device at one tick (haptic).
+  struct FaultWatch {
+    double last_read_ok = 0, last_write_ok = 0, last_fresh = 0;  // s, loop time
+    bool faulted = false;
+  };
+  void watch_read(DeviceInstance& d, vfix_rw_status r, bool silent, double t,
+                  FaultWatch& w) noexcept;
+  void watch_write(DeviceInstance& d, vfix_rw_status r, double t, FaultWatch& w) noexcept;
+  void update_fault_state(double t) noexcept;
+  // The master's force scaled by the recovery ramp (1 outside it).
+  double recovery_weight(double t) noexcept;
 
   void init(const SceneOptions& options);
   void evaluate_fixed(const TickContext& ctx, const render::RenderResult& r) noexcept;
@@ -154,6 +181,12 @@ class TeleopScene final : public TickHandler {
   bool master_takes_ci_ = false;  // the master declares VFIX_CMD_SERVO_CI
   double master_watchdog_ = 0, slave_watchdog_ = 0;
   bool master_silent_ = false, slave_silent_ = false;
+  // The error state (see DeviceInstance: the fault is its atomic gate).
+  double fault_after_s_ = 2.0, recovery_ramp_s_ = 0.5;
+  FaultWatch master_watch_, slave_watch_;
+  bool faulted_ = false;           // a device is faulted this tick
+  bool recovery_ramp_ = false;     // the force ramps back in since recovered_at_
+  double recovered_at_ = 0;
 
   vfix_device_state master_state_{};
   vfix_device_state slave_state_{};

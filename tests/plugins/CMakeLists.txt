@@ -34,8 +34,35 @@ add_custom_command(OUTPUT ${_broken}/not_a_library.so
   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/broken/not_a_library.so.txt
   COMMENT "Writing the not-a-library test plugin")
 
+# ABI 2's factory: one library of three plugins, one declaring a name twice,
+# and one counting its init and deinit (a copy named "refuse" refuses init).
+set(_multi ${VFIX_TEST_PLUGIN_DIR}/multi)
+vfix_add_plugin(multi_plugins SOURCES multi/multi.cpp OUTPUT_DIRECTORY ${_multi})
+vfix_add_plugin(multi_twins SOURCES multi/twins.cpp OUTPUT_DIRECTORY ${_multi})
+vfix_add_plugin(multi_init_probe SOURCES multi/init_probe.cpp OUTPUT_DIRECTORY ${_multi})
+vfix_add_plugin(multi_init_refuse SOURCES multi/init_probe.cpp OUTPUT_DIRECTORY ${_multi})
+
+# The error state: a master that faults on a schedule.
+vfix_add_plugin(fault_device SOURCES fault/fault_device.cpp
+  OUTPUT_DIRECTORY ${VFIX_TEST_PLUGIN_DIR}/fault)
+
+# Built against the frozen ABI 1.4 headers in abi1/include (not the engine's):
+# what a third party built for vfix 1.x. Three must load through the
+# adapter; abi1_zero (ABI version 0) must be refused, saying how to rebuild.
+set(_abi1_targets)
+foreach(case wall device hold zero)
+  add_library(abi1_${case} MODULE abi1/abi1_${case}.cpp)
+  target_include_directories(abi1_${case} BEFORE PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/abi1/include)
+  target_link_libraries(abi1_${case} PRIVATE Eigen3::Eigen)
+  target_compile_features(abi1_${case} PRIVATE cxx_std_20)
+  set_target_properties(abi1_${case} PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON LIBRARY_OUTPUT_DIRECTORY ${VFIX_TEST_PLUGIN_DIR}/abi1)
+  list(APPEND _abi1_targets abi1_${case})
+endforeach()
+
 # Tests that load these depend on this one target.
 add_custom_target(vfix_test_plugins ALL
   DEPENDS ${_broken}/not_a_library.so)
 add_dependencies(vfix_test_plugins testplugin_wall testplugin_device ${_broken_targets}
-  broken_dup_wall broken_missing_dep)
+  broken_dup_wall broken_missing_dep multi_plugins multi_twins multi_init_probe
+  multi_init_refuse fault_device ${_abi1_targets})

@@ -1,12 +1,21 @@
 /*
- * vfix plugin ABI, version 1 (minor 4).
+ * vfix plugin ABI, version 2.0.
  *
- * The contract between the vfix engine and every plugin: a shared library
- * exports one C function, `vfix_plugin_entry`, returning a static descriptor.
- * Everything else (the per-kind function tables) is reached from that
- * descriptor by a versioned string id, the way CLAP reaches its factories.
+ * The contract between the vfix engine and every plugin. A shared library
+ * exports one C function, `vfix_get_entry`, returning a static entry struct
+ * that begins with the ABI version it was built against, as CLAP's
+ * clap_plugin_entry does. The entry's init() is called once after the
+ * library is opened, deinit() once before it is closed, and get_factory()
+ * hands out the plugin factory ("vfix.plugin-factory/1"): how many plugins
+ * the library carries, each one's descriptor, and create/destroy. Everything
+ * else (the per-kind function tables) is reached from the factory by a
+ * versioned string id ("vfix.fixture/1", "vfix.device/2", ...).
  *
- * Conventions (all of them, everywhere in this file):
+ * ABI 1.x libraries (one descriptor from `vfix_plugin_entry`) still load:
+ * the engine adapts them (see docs/plugin-guide.md, "Plugins built for ABI
+ * 1"). This header describes only ABI 2.
+ *
+ * Conventions (all of them, everywhere in this file and in <vfix/sdk.hpp>):
  *  - Units are SI: m, s, kg, N, N/m, N*s/m, rad. Millimetres exist only in
  *    files and scripts, converted once by the engine before a plugin sees them.
  *  - Rotations are 3x3 matrices stored row-major in 9 doubles.
@@ -14,18 +23,23 @@
  *    the tool frame T in the world/base frame W, `R_WT` its orientation,
  *    `v_WT_W` the tool's linear velocity expressed in W, `f_T_W` a force acting
  *    on the tool expressed in W. For a device, W is the device's base frame.
- *  - Every function pointer is tagged with the thread it may be called on:
- *      [main-thread]     the thread that created the instance; may allocate.
- *      [haptic-thread]   the real-time loop: no allocation, no locks, no
- *                        blocking I/O, no exceptions, bounded time.
- *      [thread-safe]     any thread, concurrently with the others.
- *    and, where it matters, the lifecycle state it may be called in.
+ *  - Every function is tagged, as in CLAP, with the thread it may be called
+ *    on and, after `&`, the lifecycle state it may be called in:
+ *      [main-thread]    the thread that loaded the library and created the
+ *                       instance; may allocate, block and take locks.
+ *      [haptic-thread]  the real-time loop: no allocation, no locks, no
+ *                       blocking I/O, no exceptions, bounded time.
+ *      [thread-safe]    any thread, concurrently with the others, the haptic
+ *                       thread included: so it never allocates, locks or
+ *                       blocks either.
+ *    e.g. `[haptic-thread & active]`. No other tags are used.
  *  - Structs that may grow begin with `struct_size`; a reader uses only the
  *    fields that fit in the size the writer declared.
  */
 #ifndef VFIX_ABI_H
 #define VFIX_ABI_H
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -33,10 +47,18 @@
 extern "C" {
 #endif
 
-#define VFIX_ABI_VERSION 1u
-/* Minor revisions only append fields to struct_size-guarded structs. */
-#define VFIX_ABI_MINOR 4u
-#define VFIX_ENTRY_SYMBOL "vfix_plugin_entry"
+/* A major version changes the layout or the meaning of what is there; a
+ * minor one only appends fields to struct_size-guarded structs. */
+#define VFIX_ABI_VERSION_MAJOR 2u
+#define VFIX_ABI_VERSION_MINOR 0u
+#define VFIX_ABI_VERSION_REVISION 0u
+/* The major version under its ABI 1 names. */
+#define VFIX_ABI_VERSION VFIX_ABI_VERSION_MAJOR
+#define VFIX_ABI_MINOR VFIX_ABI_VERSION_MINOR
+
+#define VFIX_ENTRY_SYMBOL "vfix_get_entry"
+/* What an ABI 1.x library exports instead (returning one descriptor). */
+#define VFIX_ENTRY_SYMBOL_ABI1 "vfix_plugin_entry"
 
 #if defined(_WIN32)
 #define VFIX_EXPORT __declspec(dllexport)
@@ -109,13 +131,12 @@ typedef struct vfix_host {
   uint32_t struct_size;
   uint32_t abi_version;
   void *host_data;
-  /* [thread-safe, real-time safe] Queue one line for the engine's log; the
+  /* [thread-safe] Queue one line for the engine's log; the
    * text is copied (truncated at 255 bytes), and dropped, counted, when the
    * queue is full. Never blocks. */
   void (*log)(const struct vfix_host *host, int32_t level, const char *text);
   /* [thread-safe] Monotonic engine clock in seconds. */
   double (*now)(const struct vfix_host *host);
-  /* ABI 1.1 (present when struct_size covers them; vfix::sdk checks). */
   /* [main-thread] The scene's model bound to a MODEL or CURVE parameter,
    * by the name the parameter holds, or NULL when there is none. The
    * handle lives as long as the host. */
@@ -125,32 +146,83 @@ typedef struct vfix_host {
 } vfix_host;
 
 /* ------------------------------------------------------------------------ */
-/* The descriptor                                                            */
+/* The entry and the plugin factory                                          */
 /* ------------------------------------------------------------------------ */
 
+typedef struct vfix_version {
+  uint32_t major;    /* VFIX_ABI_VERSION_MAJOR */
+  uint32_t minor;    /* VFIX_ABI_VERSION_MINOR */
+  uint32_t revision; /* VFIX_ABI_VERSION_REVISION */
+} vfix_version;
+
+#define VFIX_VERSION_INIT \
+  { VFIX_ABI_VERSION_MAJOR, VFIX_ABI_VERSION_MINOR, VFIX_ABI_VERSION_REVISION }
+
+/* What one plugin is: static data, no functions. */
 typedef struct vfix_plugin_descriptor {
-  uint32_t abi_version; /* VFIX_ABI_VERSION the plugin was built against */
-  uint32_t struct_size; /* sizeof(vfix_plugin_descriptor) as built */
-  uint32_t kind;        /* vfix_kind */
+  uint32_t struct_size;    /* sizeof(vfix_plugin_descriptor) as built */
+  uint32_t kind;           /* vfix_kind */
   uint32_t param_count;
-  const char *name;        /* snake_case; unique per kind */
+  uint32_t reserved;       /* 0 */
+  const char *name;        /* snake_case; unique per kind, across every loaded library */
   const char *version;     /* semantic version "MAJOR.MINOR.PATCH" */
   const char *description; /* one sentence */
   const vfix_param_desc *params;
-
-  /* [main-thread] Create an instance. `values` holds `param_count` values in
-   * schema order, already checked against the schema by the host. Returns
-   * NULL and writes a NUL-terminated reason into `error` on failure. */
-  void *(*create)(const vfix_host *host, const vfix_param_value *values,
-                  char *error, size_t error_size);
-  /* [main-thread] Destroy an instance (any lifecycle state). */
-  void (*destroy)(void *instance);
-  /* [thread-safe] The function table for `id` ("vfix.fixture/1",
-   * "vfix.device/1", ...), or NULL. The table is static. */
-  const void *(*get_interface)(const char *id);
 } vfix_plugin_descriptor;
 
-typedef const vfix_plugin_descriptor *(*vfix_plugin_entry_fn)(void);
+#define VFIX_PLUGIN_FACTORY_ID "vfix.plugin-factory/1"
+
+/* The plugins one library carries, by index 0 .. get_plugin_count()-1. The
+ * count, the descriptors and the tables get_interface returns are static:
+ * the same for the life of the library (between init and deinit). */
+typedef struct vfix_plugin_factory {
+  uint32_t struct_size; /* sizeof(vfix_plugin_factory) as built */
+  uint32_t reserved;
+  /* [main-thread] How many plugins the library carries (at least 1). */
+  uint32_t (*get_plugin_count)(const struct vfix_plugin_factory *factory);
+  /* [main-thread] Plugin `index`'s descriptor (static), or NULL when index
+   * is not below the count. */
+  const vfix_plugin_descriptor *(*get_plugin_descriptor)(const struct vfix_plugin_factory *factory,
+                                                         uint32_t index);
+  /* [main-thread] Create an instance of plugin `index`. `values` holds the
+   * descriptor's `param_count` values in schema order, already checked
+   * against the schema by the host. Returns NULL and writes a
+   * NUL-terminated reason into `error` on failure. */
+  void *(*create_plugin)(const struct vfix_plugin_factory *factory, uint32_t index,
+                         const vfix_host *host, const vfix_param_value *values, char *error,
+                         size_t error_size);
+  /* [main-thread] Destroy an instance of plugin `index` (any lifecycle state). */
+  void (*destroy_plugin)(const struct vfix_plugin_factory *factory, uint32_t index,
+                         void *instance);
+  /* [thread-safe] Plugin `index`'s function table for `id` (its kind's:
+   * "vfix.fixture/1", "vfix.device/2", "vfix.behavior/1"), or NULL. Static. */
+  const void *(*get_interface)(const struct vfix_plugin_factory *factory, uint32_t index,
+                               const char *id);
+} vfix_plugin_factory;
+
+/* The library's entry, a static struct. */
+typedef struct vfix_entry {
+  /* VFIX_VERSION_INIT: the ABI the library was built against. The engine
+   * reads this first and nothing else of a major version it does not
+   * speak. */
+  vfix_version abi;
+  /* [main-thread] Called once, right after the library is opened and before
+   * any other call into it; `plugin_path` is the library's file. Keep it
+   * quick: a scan of the plugin directories opens every library. false
+   * refuses the library (nothing else is called, deinit neither). */
+  bool (*init)(const char *plugin_path);
+  /* [main-thread] Called once, after the last instance is destroyed and
+   * right before the library is closed. No call into the library follows. */
+  void (*deinit)(void);
+  /* [thread-safe] The factory for `factory_id` (VFIX_PLUGIN_FACTORY_ID), or
+   * NULL for an id the library does not provide. Static until deinit. */
+  const void *(*get_factory)(const char *factory_id);
+} vfix_entry;
+
+/* [main-thread] The one exported symbol, VFIX_ENTRY_SYMBOL:
+ *   VFIX_EXPORT const vfix_entry *vfix_get_entry(void);
+ * Called before init; returns the same static struct every time. */
+typedef const vfix_entry *(*vfix_get_entry_fn)(void);
 
 /* ------------------------------------------------------------------------ */
 /* Virtual-fixture elements (the paper's Algorithm 1)                        */
@@ -174,7 +246,7 @@ typedef struct vfix_vf_element {
 } vfix_vf_element;
 
 /* ------------------------------------------------------------------------ */
-/* Models: "vfix.model/1" (ABI 1.1), what fixtures query at each tick        */
+/* Models: "vfix.model/1", what fixtures query at each tick                  */
 /* ------------------------------------------------------------------------ */
 
 /* A model is a surface (a triangle mesh) or a curve, owned by the engine and
@@ -233,14 +305,14 @@ typedef struct vfix_curve_point {
 typedef struct vfix_model_api {
   uint32_t struct_size;
   uint32_t reserved;
-  /* [haptic-thread, one thread per cache] The exact closest point on the
-   * surface model, coherent from `cache` (which may be NULL: a search from
-   * scratch). Returns 0 and fills `out`; non-zero, leaving `out` untouched,
+  /* [haptic-thread] The exact closest point on the surface model, coherent
+   * from `cache` (which may be NULL: a search from scratch; one cache per
+   * thread that queries). Returns 0 and fills `out`; non-zero, leaving `out` untouched,
    * for a non-finite query, an empty model or a curve model. No allocation,
    * lock or exception; time bounded by the model's size. */
   int32_t (*closest_surface)(const vfix_model *model, const double p_W[3],
                              vfix_query_cache *cache, vfix_surface_point *out);
-  /* [haptic-thread, one thread per cache] Likewise on a curve model. */
+  /* [haptic-thread] Likewise on a curve model (one cache per thread). */
   int32_t (*closest_curve)(const vfix_model *model, const double p_W[3],
                            vfix_query_cache *cache, vfix_curve_point *out);
   /* [thread-safe] vfix_model_kind */
@@ -314,7 +386,10 @@ typedef struct vfix_fixture_api {
 /* Devices: "vfix.device/1" (CRTK names, ros2_control lifecycle)             */
 /* ------------------------------------------------------------------------ */
 
-#define VFIX_DEVICE_INTERFACE "vfix.device/1"
+/* ABI 2: lifecycle calls return vfix_lifecycle_status, read and write may
+ * return VFIX_RW_FAULT, and the table gains cleanup and on_error. (An ABI
+ * 1.x library answers "vfix.device/1", the same table without them.) */
+#define VFIX_DEVICE_INTERFACE "vfix.device/2"
 
 typedef enum vfix_device_role {
   VFIX_ROLE_MASTER = 1, /* impedance device under the operator's hand */
@@ -331,9 +406,26 @@ typedef enum vfix_operating_state {
 
 typedef enum vfix_rw_status {
   VFIX_RW_OK = 0,
-  VFIX_RW_ERROR = 1,     /* this call failed; the loop counts it */
-  VFIX_RW_DEACTIVATE = 2 /* the device asks to leave the active state */
+  VFIX_RW_ERROR = 1,      /* this call failed (a refused command, a dropped
+                             datagram); the loop counts it, and an error on
+                             every tick for longer than the device's watchdog
+                             faults the device */
+  VFIX_RW_DEACTIVATE = 2, /* the device asks to leave the active state */
+  VFIX_RW_FAULT = 3       /* ABI 2: the device is faulted (the arm reports
+                             FAULT, the link is gone): the host stops calling
+                             read and write, zeroes the force and recovers it
+                             through on_error (see the lifecycle below) */
 } vfix_rw_status;
+
+/* What a lifecycle call (configure, cleanup, activate, deactivate, on_error)
+ * returns; ros2_control's CallbackReturn. */
+typedef enum vfix_lifecycle_status {
+  VFIX_LIFECYCLE_SUCCESS = 0, /* done: the device is in the call's target state */
+  VFIX_LIFECYCLE_FAILURE = 1, /* refused (the peer is not there, the call is out of
+                                 order): the state is unchanged, and the same
+                                 call may be tried again */
+  VFIX_LIFECYCLE_ERROR = 2    /* the device is faulted: the host calls on_error */
+} vfix_lifecycle_status;
 
 #define VFIX_MEASURED_CP 1u /* pose valid */
 #define VFIX_MEASURED_CV 2u /* twist valid */
@@ -351,7 +443,8 @@ typedef struct vfix_device_state {
   double f_T_W[3];         /* measured_cf: force on the tool, N, spatial */
   double tau_T_W[3];       /* measured_cf: torque, N*m, spatial */
   uint32_t buttons;        /* one bit per button or pedal: VFIX_BUTTON_* */
-  uint32_t operating_state;/* vfix_operating_state */
+  uint32_t operating_state;/* vfix_operating_state; FAULT faults the device as
+                              VFIX_RW_FAULT does (the dVRK's arm in FAULT) */
   uint32_t is_homed;
   uint32_t is_busy;
 } vfix_device_state;
@@ -446,35 +539,63 @@ typedef struct vfix_device_link_stats {
                              watchdog, and to max_force always. */
 } vfix_device_link_stats;
 
-/* Lifecycle (ros2_control): unconfigured -create-> unconfigured
- *   -configure-> inactive (read allowed, no commands)
- *   -activate-> active (read and write) -deactivate-> inactive
- *   -destroy-> finalized (from any state).
- * deactivate and destroy must leave the hardware with zero force. */
+/* Lifecycle (ros2_control's hardware component, with its error path):
+ *
+ *   create -> unconfigured -configure-> inactive -activate-> active
+ *   active -deactivate-> inactive -cleanup-> unconfigured
+ *   any of those -fault-> fault -on_error-> unconfigured (SUCCESS)
+ *                                          or finalized  (FAILURE, ERROR)
+ *   any state -destroy-> gone
+ *
+ * inactive: read allowed, no commands; active: read and write. A fault is
+ * a lifecycle call returning VFIX_LIFECYCLE_ERROR, read or write returning
+ * VFIX_RW_FAULT or a state with operating_state FAULT, or the host finding
+ * the device lost (errors or silence on every tick for longer than it
+ * allows). From then on the host calls neither read nor write; it sends the
+ * other devices zero force (a slave holds), and on the main thread calls
+ * on_error, then configure and activate again, with a backoff between
+ * attempts; the force comes back through a ramp from zero. A finalized
+ * device is destroyed and created anew from its parameters. deactivate,
+ * on_error and destroy must leave the hardware with zero force, whatever
+ * they return. */
 typedef struct vfix_device_api {
   uint32_t struct_size;
   uint32_t reserved;
-  /* [main-thread & unconfigured] Open links, check the peer. */
+  /* [main-thread & unconfigured] Open links, check the peer. Returns
+   * vfix_lifecycle_status; a reason in `error` when not SUCCESS. */
   int32_t (*configure)(void *instance, char *error, size_t error_size);
-  /* [main-thread & inactive] Enable: commands follow. */
+  /* [main-thread & inactive] Enable: commands follow. vfix_lifecycle_status. */
   int32_t (*activate)(void *instance, char *error, size_t error_size);
-  /* [main-thread & active] Send zero force, stop accepting commands. */
+  /* [main-thread & active] Send zero force, stop accepting commands.
+   * vfix_lifecycle_status; the host treats the device as inactive after it
+   * whatever it returns (ERROR: faulted too). */
   int32_t (*deactivate)(void *instance);
-  /* [haptic-thread & inactive|active] Fill the latest measured state. */
+  /* [haptic-thread & inactive|active] Fill the latest measured state.
+   * Returns vfix_rw_status. */
   int32_t (*read)(void *instance, double t, vfix_device_state *state);
   /* [haptic-thread & active] Apply a command. Returns vfix_rw_status. */
   int32_t (*write)(void *instance, double t, const vfix_device_command *cmd);
-  /* [thread-safe] */
+  /* [thread-safe] Fill `out` as far as out->struct_size (set by the host)
+   * goes. */
   void (*get_info)(void *instance, vfix_device_info *out);
   /* [main-thread] As for fixtures; may be NULL when nothing is runtime. */
   int32_t (*set_param)(void *instance, uint32_t index,
                        const vfix_param_value *value, char *error,
                        size_t error_size);
-  /* ABI 1.4 (present when struct_size covers it; may be NULL). [any thread]
-   * The link's counters since create: what a networked device received,
-   * sent and rejected, by reason. Returns 0 and fills `out` as far as
-   * out->struct_size goes; non-zero for a device without a link. */
+  /* [thread-safe] May be NULL. The link's counters since create: what a
+   * networked device received, sent and rejected, by reason. Returns 0 and
+   * fills `out` as far as out->struct_size goes; non-zero for a device
+   * without a link. */
   int32_t (*get_link_stats)(void *instance, vfix_device_link_stats *out);
+  /* ABI 2. [main-thread & inactive] Undo configure: close links, free what
+   * configure took. vfix_lifecycle_status; SUCCESS -> unconfigured. */
+  int32_t (*cleanup)(void *instance, char *error, size_t error_size);
+  /* ABI 2. [main-thread & fault] The device faulted (in any state): zero
+   * the force if the hardware still listens, close what configure opened,
+   * forget the fault. SUCCESS -> unconfigured (configure may follow);
+   * FAILURE or ERROR -> finalized (the host destroys the instance and may
+   * create a new one). A reason in `error` when not SUCCESS. */
+  int32_t (*on_error)(void *instance, char *error, size_t error_size);
 } vfix_device_api;
 
 /* ------------------------------------------------------------------------ */

@@ -1,6 +1,6 @@
 // Eigen views of the ABI's plain arrays, so plugin code reads like the maths.
 // Rotations in the ABI are row-major 3x3; these helpers are the only place
-// that knows it. Thread: any (pure functions, no allocation).
+// that knows it. [thread-safe]: pure functions, no allocation.
 #pragma once
 
 #include <Eigen/Core>

@@ -167,6 +167,14 @@ class CartesianSlave final : public sdk::Device {
     throw sdk::Error(why);
   }
 
+  // Undo configure (ABI 2), and what on_error ends with: holds, then the
+  // socket closed, so the next configure binds it afresh.
+  void cleanup() override {
+    write_watchdog_.stop();
+    if (link_.is_open()) send_holds();
+    link_.close();
+  }
+
   // [main-thread] May run while the haptic thread still reads: it only
   // sends (the sequence is atomic, the socket call thread-safe).
   void deactivate() override {

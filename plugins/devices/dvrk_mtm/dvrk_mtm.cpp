@@ -172,6 +172,16 @@ class DvrkMtm final : public sdk::Device {
         [this] { return lifecycle() == sdk::Lifecycle::kActive; });
   }
 
+  // Undo configure (ABI 2): also what on_error ends with after a FAULT, so
+  // that the next configure opens the links afresh.
+  void cleanup() override {
+    write_watchdog_.stop();
+    if (configured_) send_zero_repeated();
+    configured_ = false;
+    ros_.close();
+    link_.close();
+  }
+
   void activate() override {
     const double timeout = params().number(kEnableTimeout);
     link_.take();

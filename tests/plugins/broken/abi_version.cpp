@@ -1,8 +1,8 @@
-// Refused: built against an ABI version this vfix does not speak.
+// Refused: built against an ABI this vfix does not speak (a future 3.0).
 #include "handmade.hpp"
 
 HANDMADE_ENTRY([] {
-  vfix_plugin_descriptor d = handmade::fixture("abi_seven");
-  d.abi_version = 7;
+  handmade::Plugin d = handmade::fixture("abi_three");
+  d.abi = vfix_version{3, 0, 0};
   return d;
 }())

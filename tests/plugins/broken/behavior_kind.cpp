@@ -3,7 +3,7 @@
 #include "handmade.hpp"
 
 HANDMADE_ENTRY([] {
-  vfix_plugin_descriptor d = handmade::fixture("early_behavior");
-  d.kind = VFIX_KIND_BEHAVIOR;
+  handmade::Plugin d = handmade::fixture("early_behavior");
+  d.desc.kind = VFIX_KIND_BEHAVIOR;
   return d;
 }())

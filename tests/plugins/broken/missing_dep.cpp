@@ -12,7 +12,7 @@ void* create_needing_the_helper(const vfix_host*, const vfix_param_value*, char*
 }  // namespace
 
 HANDMADE_ENTRY([] {
-  vfix_plugin_descriptor d = handmade::fixture("missing_dep");
+  handmade::Plugin d = handmade::fixture("missing_dep");
   d.create = &create_needing_the_helper;
   return d;
 }())

@@ -1,7 +1,6 @@
-// Refused: "no entry point 'vfix_plugin_entry'" (the entry is misspelt).
+// Refused: "no entry point 'vfix_get_entry' (nor ABI 1's 'vfix_plugin_entry')" (misspelt).
 #include "handmade.hpp"
 
-extern "C" VFIX_EXPORT const vfix_plugin_descriptor* vfix_plugin_entry_point(void) {
-  static const vfix_plugin_descriptor d = handmade::fixture("no_entry");
-  return &d;
+extern "C" VFIX_EXPORT const vfix_entry* vfix_get_entry_point(void) {
+  return nullptr;
 }

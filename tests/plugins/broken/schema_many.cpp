@@ -9,7 +9,7 @@ const vfix_param_desc kParams[] = {
 }
 
 HANDMADE_ENTRY([] {
-  vfix_plugin_descriptor d = handmade::fixture("Bad-Name", kParams, 2);
-  d.version = "1.0";
+  handmade::Plugin d = handmade::fixture("Bad-Name", kParams, 2);
+  d.desc.version = "1.0";
   return d;
 }())

@@ -1,8 +1,8 @@
-// Refused: declares a descriptor smaller than ABI 1's.
+// Refused: declares a descriptor smaller than ABI 2's.
 #include "handmade.hpp"
 
 HANDMADE_ENTRY([] {
-  vfix_plugin_descriptor d = handmade::fixture("small_struct");
-  d.struct_size = 16;
+  handmade::Plugin d = handmade::fixture("small_struct");
+  d.desc.struct_size = 16;
   return d;
 }())
