@@ -8,7 +8,7 @@ namespace {
 constexpr uint32_t kAll = kFixtures | kBehaviors | kDevices;
 constexpr uint32_t kModels = kFixtures | kBehaviors;  // what evaluates
 
-constexpr std::array<Check, 17> kChecks = {{
+constexpr std::array<Check, 19> kChecks = {{
     {"descriptor-valid",
      "The library loads and its descriptor and parameter schema pass the loader's validation.", 0,
      kAll, false, &check_descriptor_valid},
@@ -93,6 +93,16 @@ constexpr std::array<Check, 17> kChecks = {{
      "When the host stops writing, the device falls to zero force by itself within twice its "
      "watchdog, counts a silent trip, and takes the next command.",
      1, kDevices, false, &check_device_watchdog},
+    {"device-lifecycle-status",
+     "Out-of-order lifecycle calls return FAILURE (not ERROR) with the state unchanged, and "
+     "cleanup returns an inactive device to unconfigured, from where it configures again (ABI "
+     "2).",
+     1, kDevices, false, &check_device_lifecycle_status},
+    {"device-error-recovery",
+     "After on_error on an active device commanding a force, the force is zero and commands are "
+     "refused; on SUCCESS it configures, activates and takes a command again on the same "
+     "instance (ABI 2).",
+     1, kDevices, false, &check_device_error_recovery},
 }};
 
 }  // namespace

@@ -31,6 +31,49 @@ CheckResult run_one(const Check& check, const std::filesystem::path& file, uint3
   return r;
 }
 
+// Plugin `which` of `file` through every selected check. descriptor-valid
+// always runs first: it tells the kind, and (for plugin 0) in `count` how
+// many plugins the library registers.
+PluginReport check_plugin(const std::filesystem::path& file, uint32_t which,
+                          const Options& options, const Reference& ref, const Progress& progress,
+                          uint32_t* count) {
+  const std::span<const Check> checks = all_checks();
+  PluginReport pr;
+  pr.file = file;
+  pr.index = which;
+  pr.name = file.stem().string();
+  auto emit = [&](const Check& c, CheckResult r, bool applies = true) {
+    pr.outcomes.push_back({&c, std::move(r), applies});
+    if (progress) progress(pr, pr.outcomes.back());
+  };
+  const Check& first = checks.front();
+  CheckResult probe = run_one(first, file, which, options, ref);
+  if (const std::string* n = probe.find_note("plugin_count"); n != nullptr && which == 0)
+    *count = std::max<uint32_t>(1, static_cast<uint32_t>(std::stoul(*n)));
+  if (const std::string* n = probe.find_note("name")) pr.name = *n;
+  if (const std::string* k = probe.find_note("kind")) pr.kind = *k;
+  if (const std::string* v = probe.find_note("version")) pr.version = *v;
+  uint32_t kind = 0;
+  if (const std::string* k = probe.find_note("kind_id")) kind = static_cast<uint32_t>(std::stoul(*k));
+  const bool loaded = probe.status == Status::kPass;
+  const std::string probe_detail = probe.detail;
+  if (selected(options, first)) emit(first, std::move(probe));
+  for (const Check& c : checks.subspan(1)) {
+    if (!selected(options, c)) continue;
+    if (c.level > options.level) {
+      emit(c, CheckResult::skip("a level " + std::to_string(c.level) + " check (this run is level " +
+                                std::to_string(options.level) + ")"));
+    } else if (!loaded) {
+      emit(c, CheckResult::skip("descriptor-valid failed: " + probe_detail));
+    } else if ((c.kinds & kind_bit(kind)) == 0) {
+      emit(c, CheckResult::skip(not_applicable(c, kind)), false);
+    } else {
+      emit(c, run_one(c, file, which, options, ref));
+    }
+  }
+  return pr;
+}
+
 }  // namespace
 
 int Report::count(Status s) const {
@@ -60,47 +103,11 @@ Report run_suite(const std::vector<std::filesystem::path>& files, const Options&
   report.count_locks = f.locks;
   report.count_throws = f.throws;
 
-  const std::span<const Check> checks = all_checks();
   for (const std::filesystem::path& file : files) {
-   // A library of several plugins: each is a subject of its own.
-   uint32_t plugins_in_file = 1;
-   for (uint32_t which = 0; which < plugins_in_file; ++which) {
-    PluginReport pr;
-    pr.file = file;
-    pr.index = which;
-    pr.name = file.stem().string();
-    auto emit = [&](const Check& c, CheckResult r, bool applies = true) {
-      pr.outcomes.push_back({&c, std::move(r), applies});
-      if (progress) progress(pr, pr.outcomes.back());
-    };
-    // descriptor-valid always runs: it tells the kind.
-    const Check& first = checks.front();
-    CheckResult probe = run_one(first, file, which, options, ref);
-    if (const std::string* n = probe.find_note("plugin_count"); n != nullptr && which == 0)
-      plugins_in_file = std::max<uint32_t>(1, static_cast<uint32_t>(std::stoul(*n)));
-    if (const std::string* n = probe.find_note("name")) pr.name = *n;
-    if (const std::string* k = probe.find_note("kind")) pr.kind = *k;
-    if (const std::string* v = probe.find_note("version")) pr.version = *v;
-    uint32_t kind = 0;
-    if (const std::string* k = probe.find_note("kind_id")) kind = static_cast<uint32_t>(std::stoul(*k));
-    const bool loaded = probe.status == Status::kPass;
-    const std::string probe_detail = probe.detail;
-    if (selected(options, first)) emit(first, std::move(probe));
-    for (const Check& c : checks.subspan(1)) {
-      if (!selected(options, c)) continue;
-      if (c.level > options.level) {
-        emit(c, CheckResult::skip("a level " + std::to_string(c.level) + " check (this run is level " +
-                                  std::to_string(options.level) + ")"));
-      } else if (!loaded) {
-        emit(c, CheckResult::skip("descriptor-valid failed: " + probe_detail));
-      } else if ((c.kinds & kind_bit(kind)) == 0) {
-        emit(c, CheckResult::skip(not_applicable(c, kind)), false);
-      } else {
-        emit(c, run_one(c, file, which, options, ref));
-      }
-    }
-    report.plugins.push_back(std::move(pr));
-   }
+    // A library of several plugins (a factory): each is a subject of its own.
+    uint32_t count = 1;
+    for (uint32_t which = 0; which < count; ++which)
+      report.plugins.push_back(check_plugin(file, which, options, ref, progress, &count));
   }
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;

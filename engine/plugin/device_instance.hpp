@@ -70,8 +70,10 @@ class DeviceInstance {
     if (s != DeviceState::kInactive && s != DeviceState::kActive) return VFIX_RW_ERROR;
     state.struct_size = sizeof state;
     const int32_t r = api_->read(base_.get(), t, &state);
-    if (r == VFIX_RW_FAULT) return fault(DeviceFault::kReported);
+    // The state's word first: the SDK turns operating_state FAULT into
+    // VFIX_RW_FAULT too, and the cause is the arm's.
     if (state.operating_state == VFIX_OPSTATE_FAULT) return fault(DeviceFault::kOperatingState);
+    if (r == VFIX_RW_FAULT) return fault(DeviceFault::kReported);
     return note(r);
   }
   // [haptic-thread & active] VFIX_RW_ERROR unless active, VFIX_RW_FAULT

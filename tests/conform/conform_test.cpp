@@ -17,7 +17,7 @@
 
 namespace {
 
-constexpr std::size_t kChecks = 17;
+constexpr std::size_t kChecks = 19;
 
 using vfix::test::Result;
 using vfix::test::run;
@@ -219,6 +219,8 @@ const Fault kFaults[] = {
     {"device_timing", "device-timing", "--strict"},
     {"device_zero_force", "device-zero-force", ""},
     {"device_watchdog", "device-watchdog", ""},
+    {"device_lifecycle_status", "device-lifecycle-status", ""},
+    {"device_error_recovery", "device-error-recovery", ""},
 };
 
 INSTANTIATE_TEST_SUITE_P(Plugins, Faulty, testing::ValuesIn(kFaults),

@@ -17,6 +17,13 @@ if(TARGET vfix_rtguard)
   target_link_libraries(vfix_scene_switch_test PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,vfix_rtguard>")
   set_target_properties(vfix_scene_switch_test PROPERTIES ENABLE_EXPORTS ON)
 endif()
+# The device error state: a faulting test device, the scene's zero force,
+# the main thread's recovery (TSan runs the threaded case).
+vfix_add_test(vfix_device_fault_test SOURCES device_fault_test.cpp
+  LIBRARIES Threads::Threads LABELS scene concurrency)
+target_compile_definitions(vfix_device_fault_test PRIVATE
+  VFIX_TEST_PLUGIN_BUILD_DIR="${VFIX_TEST_PLUGIN_DIR}")
+add_dependencies(vfix_device_fault_test vfix_test_plugins)
 foreach(t vfix_scene_build_test vfix_scene_switch_test)
   target_compile_definitions(${t} PRIVATE
     VFIX_BUILD_PLUGIN_DIR="${VFIX_PLUGIN_OUTPUT_DIR}"

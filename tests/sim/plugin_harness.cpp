@@ -25,11 +25,18 @@ Library::Library(const std::string& path) {
   if (handle_ == nullptr) die("dlopen " + path + ": " + dlerror());
   void* sym = dlsym(handle_, VFIX_ENTRY_SYMBOL);
   if (sym == nullptr) die(path + ": no " VFIX_ENTRY_SYMBOL);
-  desc_ = reinterpret_cast<vfix_plugin_entry_fn>(sym)();
-  if (desc_ == nullptr || desc_->abi_version != VFIX_ABI_VERSION) die(path + ": bad descriptor");
+  const vfix_entry* entry = reinterpret_cast<vfix_get_entry_fn>(sym)();
+  if (entry == nullptr || entry->abi.major != VFIX_ABI_VERSION_MAJOR) die(path + ": bad entry");
+  if (!entry->init(path.c_str())) die(path + ": init refused");
+  entry_ = entry;
+  factory_ = static_cast<const vfix_plugin_factory*>(entry->get_factory(VFIX_PLUGIN_FACTORY_ID));
+  if (factory_ == nullptr || factory_->get_plugin_count(factory_) < 1) die(path + ": no factory");
+  desc_ = factory_->get_plugin_descriptor(factory_, 0);
+  if (desc_ == nullptr) die(path + ": bad descriptor");
 }
 
 Library::~Library() {
+  if (entry_ != nullptr) entry_->deinit();
   if (handle_ != nullptr) dlclose(handle_);
 }
 
@@ -68,14 +75,15 @@ Values& Values::set(const std::string& name, const std::string& text) {
 }
 
 Instance::Instance(const Library& lib, const Values& values, const vfix_host* host)
-    : desc_(&lib.descriptor()) {
+    : lib_(&lib), desc_(&lib.descriptor()) {
   char error[256] = {0};
-  instance_ = desc_->create(host, values.data(), error, sizeof error);
+  instance_ = lib.factory().create_plugin(&lib.factory(), 0, host, values.data(), error,
+                                          sizeof error);
   if (instance_ == nullptr) die(std::string(desc_->name) + ": create failed: " + error);
 }
 
 Instance::~Instance() {
-  if (instance_ != nullptr) desc_->destroy(instance_);
+  if (instance_ != nullptr) lib_->factory().destroy_plugin(&lib_->factory(), 0, instance_);
 }
 
 int32_t Instance::set_param(const std::string& name, const vfix_param_value& v) {
@@ -83,10 +91,10 @@ int32_t Instance::set_param(const std::string& name, const vfix_param_value& v) 
   const uint32_t i = names.index(name);
   char error[256] = {0};
   if (desc_->kind == VFIX_KIND_DEVICE) {
-    auto* api = static_cast<const vfix_device_api*>(desc_->get_interface(VFIX_DEVICE_INTERFACE));
+    auto* api = static_cast<const vfix_device_api*>(lib_->get_interface(VFIX_DEVICE_INTERFACE));
     return api->set_param(instance_, i, &v, error, sizeof error);
   }
-  auto* api = static_cast<const vfix_fixture_api*>(desc_->get_interface(VFIX_FIXTURE_INTERFACE));
+  auto* api = static_cast<const vfix_fixture_api*>(lib_->get_interface(VFIX_FIXTURE_INTERFACE));
   return api->set_param(instance_, i, &v, error, sizeof error);
 }
 
@@ -105,7 +113,7 @@ int32_t Instance::set_param(const std::string& name, double number) {
 Device::Device(const Library& lib, const Values& values, const vfix_host* host)
     : Instance(lib, values, host),
       api_(static_cast<const vfix_device_api*>(
-          lib.descriptor().get_interface(VFIX_DEVICE_INTERFACE))) {
+          lib.get_interface(VFIX_DEVICE_INTERFACE))) {
   if (api_ == nullptr) die(std::string(lib.descriptor().name) + ": no " VFIX_DEVICE_INTERFACE);
 }
 
@@ -124,7 +132,7 @@ vfix_device_info Device::info() const {
 Fixture::Fixture(const Library& lib, const Values& values)
     : Instance(lib, values),
       api_(static_cast<const vfix_fixture_api*>(
-          lib.descriptor().get_interface(VFIX_FIXTURE_INTERFACE))) {
+          lib.get_interface(VFIX_FIXTURE_INTERFACE))) {
   if (api_ == nullptr) die(std::string(lib.descriptor().name) + ": no " VFIX_FIXTURE_INTERFACE);
 }
 

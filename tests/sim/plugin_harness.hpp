@@ -20,10 +20,17 @@ class Library {
   ~Library();
   Library(const Library&) = delete;
   Library& operator=(const Library&) = delete;
+  // The library's first plugin (the bundled ones carry one each).
   const vfix_plugin_descriptor& descriptor() const { return *desc_; }
+  const vfix_plugin_factory& factory() const { return *factory_; }
+  const void* get_interface(const char* id) const {
+    return factory_->get_interface(factory_, 0, id);
+  }
 
  private:
   void* handle_ = nullptr;
+  const vfix_entry* entry_ = nullptr;
+  const vfix_plugin_factory* factory_ = nullptr;
   const vfix_plugin_descriptor* desc_ = nullptr;
 };
 
@@ -60,6 +67,7 @@ class Instance {
   int32_t set_param(const std::string& name, double number);
 
  private:
+  const Library* lib_;
   const vfix_plugin_descriptor* desc_;
   void* instance_ = nullptr;
 };

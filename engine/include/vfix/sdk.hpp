@@ -14,7 +14,7 @@
 //     uint32_t evaluate(const vfix::sdk::FixtureInput&, vfix::sdk::Elements) override;
 //     vfix_fixture_info info() const override;
 //   };
-//   VFIX_FIXTURE_PLUGIN(Wall)
+//   VFIX_FIXTURE_PLUGIN(Wall)          // or, several in one library: VFIX_PLUGINS(Wall, Groove)
 //
 // The SDK is header-only, in parts by concern (each under <vfix/sdk/>):
 //   params.hpp       schemas, sdk::Error and sdk::Fault, Params
@@ -23,12 +23,11 @@
 //   fixture.hpp, device.hpp, behavior.hpp   the three kinds
 //   glue.hpp         the C tables, the factory and the entry
 //   entry.hpp        the macros
-// and this one header includes them all.
-//
-// The SDK is header-only: a plugin links nothing of the engine. It turns the
-// C ABI of <vfix/abi.h> into virtual calls, keeps parameters in atomics so
-// that set_param is safe while the haptic thread evaluates, tracks the device
-// lifecycle, and catches every exception at the ABI boundary.
+// and this one header includes them all: a plugin links nothing of the
+// engine. It turns the C ABI of <vfix/abi.h> into virtual calls, keeps
+// parameters in atomics so that set_param is safe while the haptic thread
+// evaluates, tracks the device lifecycle and its error path, and catches
+// every exception at the ABI boundary.
 #pragma once
 
 #include <vfix/abi.h>

@@ -51,5 +51,5 @@ const void* get_interface(const char* id) {
 }
 }  // namespace
 
-VFIX_DEFINE_ENTRY_((faulty::sdk::detail::descriptor<FaultyTorn, faulty::sdk::Behavior,
-                                                    VFIX_KIND_BEHAVIOR, &get_interface>()))
+VFIX_PLUGIN_INTERFACE(FaultyTorn, get_interface)
+VFIX_PLUGINS(FaultyTorn)

@@ -24,5 +24,5 @@ const void* get_interface(const char* id) {
 }
 }  // namespace
 
-VFIX_DEFINE_ENTRY_((faulty::sdk::detail::descriptor<FaultyRange, faulty::sdk::Behavior,
-                                                    VFIX_KIND_BEHAVIOR, &get_interface>()))
+VFIX_PLUGIN_INTERFACE(FaultyRange, get_interface)
+VFIX_PLUGINS(FaultyRange)

@@ -50,5 +50,5 @@ const void* get_interface(const char* id) {
 }
 }  // namespace
 
-VFIX_DEFINE_ENTRY_((faulty::sdk::detail::descriptor<FaultyTorn, faulty::sdk::Fixture,
-                                                    VFIX_KIND_FIXTURE, &get_interface>()))
+VFIX_PLUGIN_INTERFACE(FaultyTorn, get_interface)
+VFIX_PLUGINS(FaultyTorn)

@@ -26,5 +26,5 @@ const void* get_interface(const char* id) {
 }
 }  // namespace
 
-VFIX_DEFINE_ENTRY_((faulty::sdk::detail::descriptor<FaultyRange, faulty::sdk::Fixture,
-                                                    VFIX_KIND_FIXTURE, &get_interface>()))
+VFIX_PLUGIN_INTERFACE(FaultyRange, get_interface)
+VFIX_PLUGINS(FaultyRange)

@@ -7,7 +7,7 @@
 //   mode 3  its samples stop: t_sample no longer advances (it stopped answering)
 //   mode 4  as 0, and on_error fails, so the host must create it anew
 // A fault lasts until on_error; it comes once per window
-// [fault_at + k * fault_every, + 0.05 s), k = 0, 1, ... (fault_every 0: once).
+// [fault_at + k * fault_every, + 5 ms), k = 0, 1, ... (fault_every 0: once).
 // Its link stats report the force it was last commanded (last_force) and
 // how many commands it took (sent), so a test sees what reached it.
 #include <vfix/sdk.hpp>
@@ -35,7 +35,7 @@ class FaultDevice final : public vfix::sdk::Device {
   static constexpr uint32_t kFaultAt = vfix::sdk::index_of(kParams, "fault_at");
   static constexpr uint32_t kFaultEvery = vfix::sdk::index_of(kParams, "fault_every");
   static constexpr uint32_t kZ = vfix::sdk::index_of(kParams, "z");
-  static constexpr double kWindow = 0.05;  // s
+  static constexpr double kWindow = 0.005;  // s: shorter than the recovery takes
 
   using Device::Device;
 

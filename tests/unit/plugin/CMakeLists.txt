@@ -16,7 +16,9 @@ vfix_add_test(test_plugin_loader SOURCES test_plugin_loader.cpp
 vfix_add_test(test_plugin_instances SOURCES test_plugin_instances.cpp alloc_counter.cpp
   LIBRARIES GTest::gmock LABELS plugin)
 vfix_add_test(test_plugin_report SOURCES test_plugin_report.cpp LABELS plugin)
-foreach(t test_plugin_loader test_plugin_instances test_plugin_report)
+vfix_add_test(test_plugin_abi SOURCES test_plugin_abi.cpp LIBRARIES GTest::gmock ${CMAKE_DL_LIBS}
+  LABELS plugin)
+foreach(t test_plugin_loader test_plugin_instances test_plugin_report test_plugin_abi)
   add_dependencies(${t} vfix_test_plugins)
 endforeach()
 
@@ -27,6 +29,10 @@ endforeach()
 # The log queue under several producers: the TSan preset runs this label.
 vfix_add_test(test_plugin_log_queue SOURCES test_plugin_log_queue.cpp alloc_counter.cpp
   LIBRARIES GTest::gmock LABELS concurrency)
+
+# The SDK's runtime vectors under a writer that never pauses (TSan: concurrency).
+vfix_add_test(test_sdk_params SOURCES test_sdk_params.cpp LIBRARIES Threads::Threads
+  LABELS concurrency)
 
 # It replaces the global operator new/delete: merged into a unity source,
 # GCC pairs them with the other files' calls (-Wmismatched-new-delete).

@@ -315,10 +315,25 @@ uint32_t too_many(void*, const vfix_fixture_input*, vfix_vf_element*, uint32_t c
 }
 void* no_create(const vfix_host*, const vfix_param_value*, char*, size_t) { return nullptr; }
 
+// What create_plugin calls: the tests swap it.
+void* (*g_create)(const vfix_host*, const vfix_param_value*, char*, size_t) = &handmade::create;
+void* create_plugin(const vfix_plugin_factory*, uint32_t, const vfix_host* h,
+                    const vfix_param_value* v, char* e, size_t n) {
+  return g_create(h, v, e, n);
+}
+void destroy_plugin(const vfix_plugin_factory*, uint32_t, void*) {}
+
 struct Plugin {
   vfix_fixture_api api{sizeof(vfix_fixture_api), 0, &too_many, &refuse_busy, &handmade::get_info};
-  vfix_plugin_descriptor desc = handmade::fixture("rude", kParams, 1);
-  PluginEntry entry() { return PluginEntry{"rude.so", &desc, VFIX_KIND_FIXTURE, &api, nullptr}; }
+  vfix_plugin_descriptor desc = handmade::descriptor("rude", kParams, 1);
+  // Only create and destroy are called through an entry made by hand.
+  vfix_plugin_factory factory{sizeof(vfix_plugin_factory), 0, nullptr, nullptr, &create_plugin,
+                              &destroy_plugin, nullptr};
+  Plugin() { g_create = &handmade::create; }
+  PluginEntry entry() {
+    return PluginEntry{"rude.so", &desc, VFIX_KIND_FIXTURE, &api, &factory, 0, VFIX_VERSION_INIT,
+                       nullptr};
+  }
 };
 }  // namespace rude
 
@@ -345,7 +360,7 @@ TEST(HandmadeInstance, PluginRefusalsAreReportedWithTheirReason) {
 
 TEST(HandmadeInstance, CreateRefusedWithoutAReason) {
   rude::Plugin p;
-  p.desc.create = &rude::no_create;
+  rude::g_create = &rude::no_create;
   Host host;
   std::string error;
   const PluginEntry entry = p.entry();

@@ -103,24 +103,27 @@ TEST(LoaderRefuses, AMissingFile) {
 
 TEST(LoaderRefuses, ALibraryWithoutTheEntryPoint) {
   EXPECT_EQ(refusal_of(broken("broken_no_entry.so")),
-            in(broken("broken_no_entry.so"), "no entry point 'vfix_plugin_entry'"));
+            in(broken("broken_no_entry.so"),
+               "no entry point 'vfix_get_entry' (nor ABI 1's 'vfix_plugin_entry')"));
 }
 
 TEST(LoaderRefuses, AnEntryReturningNull) {
   EXPECT_EQ(refusal_of(broken("broken_null_entry.so")),
-            in(broken("broken_null_entry.so"), "vfix_plugin_entry returned NULL"));
+            in(broken("broken_null_entry.so"), "vfix_get_entry returned NULL"));
 }
 
 TEST(LoaderRefuses, AnotherAbiVersion) {
   EXPECT_EQ(refusal_of(broken("broken_abi_version.so")),
             in(broken("broken_abi_version.so"),
-               "ABI version 7 is not supported (this vfix speaks 1)"));
+               "built against ABI 3.0.0; this vfix speaks ABI 2.0 (and adapts ABI 1.x): rebuild "
+               "the plugin against this vfix's <vfix/sdk.hpp> (an SDK plugin needs no source "
+               "change)"));
 }
 
-TEST(LoaderRefuses, ADescriptorSmallerThanAbi1) {
+TEST(LoaderRefuses, ADescriptorSmallerThanAbi2) {
   EXPECT_EQ(refusal_of(broken("broken_struct_size.so")),
             in(broken("broken_struct_size.so"),
-               "descriptor struct_size 16 is smaller than ABI 1's " +
+               "descriptor struct_size 16 is smaller than ABI 2's " +
                    std::to_string(sizeof(vfix_plugin_descriptor))));
 }
 

@@ -31,7 +31,8 @@ TEST(PluginNames, KindsTypesAndInterfaces) {
   EXPECT_EQ(param_type_name(VFIX_PARAM_VEC3), "vec3");
   EXPECT_EQ(param_type_name(0), "unknown");
   EXPECT_EQ(interface_id(VFIX_KIND_FIXTURE), "vfix.fixture/1");
-  EXPECT_EQ(interface_id(VFIX_KIND_DEVICE), "vfix.device/1");
+  EXPECT_EQ(interface_id(VFIX_KIND_DEVICE), "vfix.device/2");
+  EXPECT_EQ(interface_id(VFIX_KIND_DEVICE, 1), "vfix.device/1");  // an ABI 1 device, adapted
   EXPECT_EQ(interface_id(VFIX_KIND_BEHAVIOR), "vfix.behavior/1");
   EXPECT_TRUE(interface_id(42).empty());
   EXPECT_EQ(interface_size(VFIX_KIND_DEVICE), sizeof(vfix_device_api));

@@ -24,7 +24,7 @@ enum : uint32_t { kStiffness, kCount, kEnabled, kLabel, kOffset, kAngle };
 
 class ParamSetTest : public ::testing::Test {
  protected:
-  vfix_plugin_descriptor desc_ = handmade::fixture("wall", kParams, std::size(kParams));
+  vfix_plugin_descriptor desc_ = handmade::descriptor("wall", kParams, std::size(kParams));
   ParamSet set_{desc_};
   std::string error_;
 
@@ -102,7 +102,7 @@ TEST_F(ParamSetTest, UnknownNamesGetSuggestions) {
   EXPECT_FALSE(set_.set("zzz", 1, &error_));
   EXPECT_EQ(error_,
             "wall: no parameter 'zzz' (it has stiffness, count, enabled, label, offset, angle)");
-  vfix_plugin_descriptor bare = handmade::fixture("bare");
+  vfix_plugin_descriptor bare = handmade::descriptor("bare");
   ParamSet none(bare);
   EXPECT_FALSE(none.set("k", 1, &error_));
   EXPECT_EQ(error_, "bare: no parameter 'k' (it has none)");

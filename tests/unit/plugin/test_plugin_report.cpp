@@ -47,7 +47,7 @@ TEST_F(ReportTest, TextTableThenParametersThenRefusals) {
       << text;
 
   const std::string refused = "\nrefused (1):\n  " + broken("broken_null_entry.so").string() +
-                              ": vfix_plugin_entry returned NULL\n";
+                              ": vfix_get_entry returned NULL\n";
   ASSERT_GE(text.size(), refused.size());
   EXPECT_EQ(text.substr(text.size() - refused.size()), refused) << text;
 }
@@ -57,7 +57,7 @@ TEST(Report, EmptyRegistry) {
   EXPECT_EQ(format_plugins_text(r), "no plugins loaded\n");
   JsonWriter json(0);
   write_plugins_json(json, r);
-  EXPECT_EQ(json.str(), "{\"abi_version\":1,\"plugins\":[],\"refusals\":[]}");
+  EXPECT_EQ(json.str(), "{\"abi_version\":2,\"plugins\":[],\"refusals\":[]}");
 }
 
 TEST_F(ReportTest, Json) {
@@ -65,7 +65,7 @@ TEST_F(ReportTest, Json) {
   write_plugins_json(json, registry_);
   const std::string& s = json.str();
   const std::string wall = JsonWriter::escape(good("testplugin_wall.so").string());
-  EXPECT_EQ(s.rfind("{\"abi_version\":1,\"plugins\":[{\"kind\":\"fixture\",\"name\":\"test_wall\","
+  EXPECT_EQ(s.rfind("{\"abi_version\":2,\"plugins\":[{\"kind\":\"fixture\",\"name\":\"test_wall\","
                     "\"version\":\"1.2.3\",\"description\":\"A horizontal plane the tool cannot "
                     "enter.\",\"file\":\"" + wall + "\",\"parameters\":[",
                     0),
@@ -87,7 +87,7 @@ TEST_F(ReportTest, Json) {
   EXPECT_NE(s.find("{\"kind\":\"device\",\"name\":\"test_device\""), std::string::npos) << s;
   const std::string refusal = "\"refusals\":[{\"file\":\"" +
                               JsonWriter::escape(broken("broken_null_entry.so").string()) +
-                              "\",\"reason\":\"vfix_plugin_entry returned NULL\"}]}";
+                              "\",\"reason\":\"vfix_get_entry returned NULL\"}]}";
   ASSERT_GE(s.size(), refusal.size());
   EXPECT_EQ(s.substr(s.size() - refusal.size()), refusal) << s;
 }

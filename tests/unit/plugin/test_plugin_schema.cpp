@@ -1,3 +1,4 @@
+#include "plugin/names.hpp"
 #include "plugin/schema.hpp"
 
 #include "handmade.hpp"  // tests/plugins/broken: a valid hand-built descriptor
@@ -18,14 +19,22 @@ using Errors = std::vector<std::string>;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// What the loader checks of one plugin: its descriptor and the table its
+// get_interface gives for the kind's id.
+Errors check(const handmade::Plugin& p) {
+  const std::string id(interface_id(p.desc.kind));
+  return validate_descriptor(p.desc, id.empty() ? nullptr : p.get_interface(id.c_str()));
+}
+
 // A descriptor whose parameters the test replaces.
 struct WithParams {
   std::vector<vfix_param_desc> params;
-  vfix_plugin_descriptor desc = handmade::fixture("wall");
+  handmade::Plugin plugin = handmade::fixture("wall");
+  vfix_plugin_descriptor& desc = plugin.desc;
   Errors check() {
     desc.params = params.data();
     desc.param_count = static_cast<uint32_t>(params.size());
-    return validate_descriptor(desc);
+    return plugin::check(plugin);
   }
 };
 
@@ -34,7 +43,7 @@ vfix_param_desc real(const char* name, const char* unit, double def, double min,
 }
 
 TEST(Schema, HandmadeFixtureIsValid) {
-  EXPECT_THAT(validate_descriptor(handmade::fixture("wall")), ElementsAre());
+  EXPECT_THAT(check(handmade::fixture("wall")), ElementsAre());
 }
 
 // The SDK's schema helpers must produce descriptors the loader accepts.
@@ -67,126 +76,118 @@ class SdkDevice final : public sdk::Device {
 };
 
 TEST(Schema, SdkDescriptorsAreValid) {
-  const vfix_plugin_descriptor* f =
-      sdk::detail::descriptor<SdkFixture, sdk::Fixture, VFIX_KIND_FIXTURE,
-                              &sdk::FixtureGlue<SdkFixture>::get_interface>();
-  EXPECT_THAT(validate_descriptor(*f), ElementsAre());
-  const vfix_plugin_descriptor* d =
-      sdk::detail::descriptor<SdkDevice, sdk::Device, VFIX_KIND_DEVICE,
-                              &sdk::DeviceGlue<SdkDevice>::get_interface>();
-  EXPECT_THAT(validate_descriptor(*d), ElementsAre());
+  const vfix_plugin_descriptor* f = sdk::detail::descriptor_of<SdkFixture>();
+  EXPECT_THAT(validate_descriptor(*f, sdk::FixtureGlue<SdkFixture>::get_interface(
+                                          VFIX_FIXTURE_INTERFACE)),
+              ElementsAre());
+  const vfix_plugin_descriptor* d = sdk::detail::descriptor_of<SdkDevice>();
+  EXPECT_THAT(validate_descriptor(*d, sdk::DeviceGlue<SdkDevice>::get_interface(
+                                          VFIX_DEVICE_INTERFACE)),
+              ElementsAre());
 }
 
-TEST(Schema, AbiAndSizeComeFirstAndAlone) {
-  vfix_plugin_descriptor d = handmade::fixture("");  // also a bad name: not reported
-  d.abi_version = 7;
-  EXPECT_THAT(validate_descriptor(d),
-              ElementsAre("ABI version 7 is not supported (this vfix speaks 1)"));
-  d.abi_version = VFIX_ABI_VERSION;
-  d.struct_size = 16;
-  EXPECT_THAT(validate_descriptor(d),
-              ElementsAre("descriptor struct_size 16 is smaller than ABI 1's " +
-                          std::to_string(sizeof(vfix_plugin_descriptor))));
+TEST(Schema, SizeComesFirstAndAlone) {
+  handmade::Plugin d = handmade::fixture("");  // also a bad name: not reported
+  d.desc.struct_size = 16;
+  EXPECT_THAT(check(d), ElementsAre("descriptor struct_size 16 is smaller than ABI 2's " +
+                                    std::to_string(sizeof(vfix_plugin_descriptor))));
   d = handmade::fixture("wall");
-  d.struct_size = sizeof(vfix_plugin_descriptor) + 64;  // a newer 1.x descriptor
-  EXPECT_EQ(check_abi(d), std::nullopt);
+  d.desc.struct_size = sizeof(vfix_plugin_descriptor) + 64;  // a newer 2.x descriptor
+  EXPECT_THAT(check(d), ElementsAre());
 }
 
 TEST(Schema, PluginName) {
-  vfix_plugin_descriptor d = handmade::fixture(nullptr);
-  EXPECT_THAT(validate_descriptor(d), ElementsAre("name is null"));
-  d.name = "";
-  EXPECT_THAT(validate_descriptor(d), ElementsAre("name is empty"));
-  d.name = "Wall";
-  EXPECT_THAT(validate_descriptor(d),
+  handmade::Plugin d = handmade::fixture(nullptr);
+  EXPECT_THAT(check(d), ElementsAre("name is null"));
+  d.desc.name = "";
+  EXPECT_THAT(check(d), ElementsAre("name is empty"));
+  d.desc.name = "Wall";
+  EXPECT_THAT(check(d),
               ElementsAre("name 'Wall' is not snake_case (lowercase words joined by '_', "
                           "starting with a letter)"));
 }
 
 TEST(Schema, VersionAndDescription) {
-  vfix_plugin_descriptor d = handmade::fixture("wall");
-  d.version = "1.0";
-  d.description = nullptr;
-  EXPECT_THAT(validate_descriptor(d),
+  handmade::Plugin d = handmade::fixture("wall");
+  d.desc.version = "1.0";
+  d.desc.description = nullptr;
+  EXPECT_THAT(check(d),
               ElementsAre("version '1.0' is not a semantic version (MAJOR.MINOR.PATCH)",
                           "description is null"));
-  d.version = nullptr;
-  d.description = "";
-  EXPECT_THAT(validate_descriptor(d), ElementsAre("version is null", "description is empty"));
-}
-
-TEST(Schema, NullFunctions) {
-  vfix_plugin_descriptor d = handmade::fixture("wall");
-  d.create = nullptr;
-  d.destroy = nullptr;
-  d.get_interface = nullptr;
-  EXPECT_THAT(validate_descriptor(d),
-              ElementsAre("create is null", "destroy is null", "get_interface is null"));
+  d.desc.version = nullptr;
+  d.desc.description = "";
+  EXPECT_THAT(check(d), ElementsAre("version is null", "description is empty"));
 }
 
 TEST(Schema, Kinds) {
-  vfix_plugin_descriptor d = handmade::fixture("wall");
-  d.kind = VFIX_KIND_BEHAVIOR;
+  handmade::Plugin d = handmade::fixture("wall");
+  d.desc.kind = VFIX_KIND_BEHAVIOR;
   // handmade::fixture's get_interface offers only the fixture table.
-  EXPECT_THAT(validate_descriptor(d),
+  EXPECT_THAT(check(d),
               ElementsAre("get_interface(\"vfix.behavior/1\") returned NULL: a behavior must "
                           "provide it"));
-  d.kind = 9;
-  EXPECT_THAT(validate_descriptor(d),
+  d.desc.kind = 9;
+  EXPECT_THAT(check(d),
               ElementsAre("kind 9 is unknown (expected 1 fixture, 2 behavior or 3 device)"));
   // A fixture's table asked for as a device's is missing.
-  d.kind = VFIX_KIND_DEVICE;
-  EXPECT_THAT(validate_descriptor(d),
-              ElementsAre("get_interface(\"vfix.device/1\") returned NULL: a device must "
+  d.desc.kind = VFIX_KIND_DEVICE;
+  EXPECT_THAT(check(d),
+              ElementsAre("get_interface(\"vfix.device/2\") returned NULL: a device must "
                           "provide it"));
 }
 
 TEST(Schema, InterfaceTable) {
-  vfix_plugin_descriptor d = handmade::fixture("wall");
+  handmade::Plugin d = handmade::fixture("wall");
   d.get_interface = [](const char*) -> const void* {
     static const vfix_fixture_api small{8, 0, nullptr, nullptr, nullptr};
     return &small;
   };
-  EXPECT_THAT(validate_descriptor(d),
-              ElementsAre("interface \"vfix.fixture/1\" struct_size 8 is smaller than ABI 1's " +
+  EXPECT_THAT(check(d),
+              ElementsAre("interface \"vfix.fixture/1\" struct_size 8 is smaller than its first "
+                          "version's " +
                           std::to_string(sizeof(vfix_fixture_api))));
   d.get_interface = [](const char*) -> const void* {
     static const vfix_fixture_api holes{sizeof(vfix_fixture_api), 0, nullptr, nullptr, nullptr};
     return &holes;
   };
-  EXPECT_THAT(validate_descriptor(d),
+  EXPECT_THAT(check(d),
               ElementsAre("interface \"vfix.fixture/1\": evaluate is null",
                           "interface \"vfix.fixture/1\": set_param is null",
                           "interface \"vfix.fixture/1\": get_info is null"));
 }
 
 TEST(Schema, DeviceSetParamMayBeNullOnlyWithoutRuntimeParameters) {
-  const vfix_plugin_descriptor* sdk_device =
-      sdk::detail::descriptor<SdkDevice, sdk::Device, VFIX_KIND_DEVICE,
-                              &sdk::DeviceGlue<SdkDevice>::get_interface>();
-  vfix_plugin_descriptor d = *sdk_device;
-  d.get_interface = [](const char* id) -> const void* {
-    static vfix_device_api api = [] {
-      vfix_device_api a = *static_cast<const vfix_device_api*>(
-          sdk::DeviceGlue<SdkDevice>::get_interface(VFIX_DEVICE_INTERFACE));
-      a.set_param = nullptr;
-      return a;
-    }();
-    return std::string_view(id) == VFIX_DEVICE_INTERFACE ? &api : nullptr;
-  };
-  EXPECT_THAT(validate_descriptor(d),
-              ElementsAre("interface \"vfix.device/1\": set_param is null but a parameter is "
+  vfix_plugin_descriptor d = *sdk::detail::descriptor_of<SdkDevice>();
+  vfix_device_api api = *static_cast<const vfix_device_api*>(
+      sdk::DeviceGlue<SdkDevice>::get_interface(VFIX_DEVICE_INTERFACE));
+  api.set_param = nullptr;
+  EXPECT_THAT(validate_descriptor(d, &api),
+              ElementsAre("interface \"vfix.device/2\": set_param is null but a parameter is "
                           "flagged VFIX_PARAM_FLAG_RUNTIME"));
   vfix_param_desc fixed = SdkDevice::kParams[0];
   fixed.flags = 0;
   d.params = &fixed;
-  EXPECT_THAT(validate_descriptor(d), ElementsAre());
+  EXPECT_THAT(validate_descriptor(d, &api), ElementsAre());
+}
+
+TEST(Schema, AnAbi2DeviceNeedsItsErrorPath) {
+  vfix_plugin_descriptor d = *sdk::detail::descriptor_of<SdkDevice>();
+  vfix_device_api api = *static_cast<const vfix_device_api*>(
+      sdk::DeviceGlue<SdkDevice>::get_interface(VFIX_DEVICE_INTERFACE));
+  api.cleanup = nullptr;
+  api.on_error = nullptr;
+  EXPECT_THAT(validate_descriptor(d, &api),
+              ElementsAre("interface \"vfix.device/2\": cleanup is null",
+                          "interface \"vfix.device/2\": on_error is null"));
+  // An ABI 1 table has neither, and ends before get_link_stats at 1.0.
+  api.struct_size = static_cast<uint32_t>(offsetof(vfix_device_api, get_link_stats));
+  EXPECT_THAT(validate_descriptor(d, &api, 1), ElementsAre());
 }
 
 TEST(Schema, ParamsNullWithACount) {
-  vfix_plugin_descriptor d = handmade::fixture("wall");
-  d.param_count = 2;
-  EXPECT_THAT(validate_descriptor(d), ElementsAre("params is null but param_count is 2"));
+  handmade::Plugin d = handmade::fixture("wall");
+  d.desc.param_count = 2;
+  EXPECT_THAT(check(d), ElementsAre("params is null but param_count is 2"));
 }
 
 TEST(Schema, ParameterNames) {

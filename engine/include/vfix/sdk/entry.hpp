@@ -28,3 +28,12 @@
   static_assert(std::is_base_of_v<::vfix::sdk::Behavior, Class>,              \
                 #Class " is not a vfix::sdk::Behavior");                      \
   VFIX_PLUGINS(Class)
+
+// Before VFIX_PLUGINS: plugin Class hands out the table `GetInterface(id)`
+// returns (a function `const void* (const char* id)`) instead of its
+// kind's glue. For hand-made tables over some of the glue's functions.
+#define VFIX_PLUGIN_INTERFACE(Class, GetInterface)                            \
+  template <>                                                                 \
+  struct vfix::sdk::detail::InterfaceOf<Class> {                              \
+    static const void* get(const char* id) { return GetInterface(id); }      \
+  };

@@ -363,6 +363,15 @@ struct KindOf<T, std::enable_if_t<std::is_base_of_v<Behavior, T>>> {
   static const void* get_interface(const char* id) { return BehaviorGlue<T>::get_interface(id); }
 };
 
+// The table a class's plugin hands out: its kind's glue, unless
+// VFIX_PLUGIN_INTERFACE(Class, fn) gave it one of its own (a hand-made
+// table over some of the glue's functions: the conformance suite's faulty
+// plugins do this).
+template <class T>
+struct InterfaceOf {
+  static const void* get(const char* id) { return KindOf<T>::get_interface(id); }
+};
+
 template <class T>
 const vfix_plugin_descriptor* descriptor_of() {
   static const vfix_plugin_descriptor d{static_cast<uint32_t>(sizeof(vfix_plugin_descriptor)),
@@ -387,7 +396,7 @@ template <class T>
 constexpr Slot slot_of() {
   using K = KindOf<T>;
   return Slot{&descriptor_of<T>, &create<T, typename K::Base>, &destroy<typename K::Base>,
-              &K::get_interface};
+              &InterfaceOf<T>::get};
 }
 
 // The library's factory and entry over the classes Ts, in that order.
