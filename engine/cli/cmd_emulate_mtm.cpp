@@ -1,6 +1,6 @@
 // vfix emulate mtm [--port P] [--peer HOST:PORT] [--arm MTMR] [--period S]
 //                  [--trajectory hold|line|circle|press ...] [--loss F]
-//                  [--silent-after S] [--duration S] [--homed]
+//                  [--silent-after S] [--fault-at S [--fault-for S]] [--duration S] [--homed]
 //                  [--ros [--ros-master URI]]
 //
 // A dVRK MTM behind its sawSocketStreamer (engine/emulate/mtm_emulator.hpp)
@@ -52,6 +52,8 @@ int cmd_emulate_mtm(int argc, char** argv) {
       {"lap", true, false, "the trajectory's period, s (default 4)"},
       {"loss", true, false, "fraction of datagrams dropped each way (default 0)"},
       {"silent-after", true, false, "stop sending after S seconds (the silence fault)"},
+      {"fault-at", true, false, "the arm goes to operating_state FAULT at S seconds (amplifiers off)"},
+      {"fault-for", true, false, "with --fault-at: S seconds later the fault is cleared (DISABLED, as the console's operator does); default: never"},
       {"duration", true, false, "run S seconds, then stop (default: until Ctrl-C)"},
       {"homed", false, false, "start homed (default: the arm must be homed through state_command)"},
       {"grasp-on-command", false, false,
@@ -114,7 +116,14 @@ int cmd_emulate_mtm(int argc, char** argv) {
     if (!r) return fail_usage(error);
     o.arm_params.hand.trajectory.period = *r;
   }
-  double loss = 0, silent_after = -1, duration = -1;
+  double loss = 0, silent_after = -1, duration = -1, fault_at = -1, fault_for = -1;
+  for (auto [name, out] : {std::pair{"fault-at", &fault_at}, {"fault-for", &fault_for}}) {
+    if (!args->value(name)) continue;
+    auto r = args->number(name, 0, 1e6, &error);
+    if (!r) return fail_usage(error);
+    *out = *r;
+  }
+  if (fault_for >= 0 && fault_at < 0) return fail_usage("--fault-for needs --fault-at");
   if (args->value("loss")) {
     auto r = args->number("loss", 0, 1, &error);
     if (!r) return fail_usage(error);
@@ -160,7 +169,7 @@ int cmd_emulate_mtm(int argc, char** argv) {
   std::fflush(stdout);
   emu.start();
   const auto t0 = std::chrono::steady_clock::now();
-  bool silenced = false;
+  bool silenced = false, faulted = false, cleared = false;
   while (g_mtm_stop == 0) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -168,6 +177,20 @@ int cmd_emulate_mtm(int argc, char** argv) {
       emu.set_silent(true);
       silenced = true;
       std::printf("vfix emulate mtm: silent from t = %.3f s\n", t);
+      std::fflush(stdout);
+    }
+    if (fault_at >= 0 && !faulted && t >= fault_at) {
+      emu.set_operating_state(devio::OperatingState::kFault, emu.operating_state().is_homed);
+      faulted = true;
+      std::printf("vfix emulate mtm: operating_state FAULT from t = %.3f s\n", t);
+      std::fflush(stdout);
+    }
+    if (faulted && !cleared && fault_for >= 0 && t >= fault_at + fault_for) {
+      // What the operator does at the console: clear the fault; the arm is
+      // then DISABLED, and enabling it again is the client's business.
+      emu.set_operating_state(devio::OperatingState::kDisabled, emu.operating_state().is_homed);
+      cleared = true;
+      std::printf("vfix emulate mtm: fault cleared (DISABLED) at t = %.3f s\n", t);
       std::fflush(stdout);
     }
     if (duration >= 0 && t >= duration) break;

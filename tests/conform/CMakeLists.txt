@@ -63,5 +63,6 @@ target_compile_definitions(vfix_conform_test PRIVATE
   VFIX_BINARY="$<TARGET_FILE:vfix>"
   VFIX_CONFORM_BUNDLED="${_bundled_joined}"
   VFIX_CONFORM_FAULTY_DIR="${_faulty_dir}"
-  VFIX_CONFORM_BROKEN_DIR="${VFIX_TEST_PLUGIN_DIR}/broken")
+  VFIX_CONFORM_BROKEN_DIR="${VFIX_TEST_PLUGIN_DIR}/broken"
+  VFIX_CONFORM_PLUGIN_DIR="${VFIX_TEST_PLUGIN_DIR}")
 add_dependencies(vfix_conform_test vfix vfix_test_plugins ${_bundled} ${_faulty_targets})

@@ -333,6 +333,36 @@ TEST(Conform, ARandomisedFailureNamesTheSeedThatReplaysIt) {
   EXPECT_EQ(line(r.out).substr(0, 200), line(again.out).substr(0, 200));
 }
 
+// A library of three plugins (VFIX_PLUGINS): each is checked on its own,
+// in the factory's order.
+TEST(Conform, EveryPluginOfALibraryIsASubject) {
+  const std::string file = std::string(VFIX_CONFORM_PLUGIN_DIR) + "/multi/multi_plugins.so";
+  const Result r = run("conform " + quoted(file) + " --json --level 0");
+  std::vector<std::string> names;
+  const std::regex re("\"name\": \"(multi_[a-z]+)\"");
+  for (auto it = std::sregex_iterator(r.out.begin(), r.out.end(), re); it != std::sregex_iterator(); ++it)
+    names.push_back((*it)[1]);
+  EXPECT_EQ(names, (std::vector<std::string>{"multi_floor", "multi_ceiling", "multi_hold"})) << r.out;
+  EXPECT_EQ(r.code, 0) << r.out;
+}
+
+// An ABI 1.4 device (built against the frozen headers): loaded through the
+// adapter, and the ABI 2 checks SKIP, saying why.
+TEST(Conform, AnAbi1DeviceIsAdaptedAndSkipsTheAbi2Checks) {
+  const std::string file = std::string(VFIX_CONFORM_PLUGIN_DIR) + "/abi1/abi1_device.so";
+  const Result r = run("conform " + quoted(file) + " --json");
+  const auto res = outcomes(r.out);
+  ASSERT_EQ(res.size(), kChecks) << r.out;
+  EXPECT_EQ(res.at("descriptor-valid").result, "PASS") << r.out;
+  EXPECT_NE(res.at("descriptor-valid").detail.find("ABI 1.0.0 (adapted)"), std::string::npos)
+      << r.out;
+  for (const char* id : {"device-lifecycle-status", "device-error-recovery"}) {
+    EXPECT_EQ(res.at(id).result, "SKIP") << id << "\n" << r.out;
+    EXPECT_NE(res.at(id).detail.find("built against ABI 1"), std::string::npos) << r.out;
+  }
+  EXPECT_EQ(res.at("device-lifecycle").result, "PASS") << r.out;
+}
+
 TEST(Conform, LevelZeroRunsOnlyTheLoadChecks) {
   const Result r = run("conform " + quoted(faulty("passive")) + " --json --level 0");
   const auto res = results(r.out);

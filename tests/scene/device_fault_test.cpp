@@ -20,12 +20,14 @@
 #include <vector>
 
 #include "loop/haptic_loop.hpp"
+#include "plugin/behavior_instance.hpp"
 #include "plugin/device_instance.hpp"
 #include "plugin/fixture_instance.hpp"
 #include "plugin/host.hpp"
 #include "plugin/params.hpp"
 #include "plugin/registry.hpp"
 #include "scene/device_recovery.hpp"
+#include "scene/mode_set.hpp"
 #include "scene/teleop_scene.hpp"
 
 namespace {
@@ -167,6 +169,48 @@ std::string mode_name(const ::testing::TestParamInfo<int>& info) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Modes, DeviceFault, ::testing::Values(0, 1, 2, 3, 4), mode_name);
+
+// With behaviour modes: the active mode is entered again at the recovery
+// and ramps in from zero over the mode set's ramp time.
+TEST(DeviceFaultModes, TheActiveModeIsEnteredAgainAndRampsIn) {
+  Rig rig(0);
+  ASSERT_FALSE(HasFailure());
+  ASSERT_TRUE(rig.registry.load_file(test_plugins() / "multi" / "multi_plugins.so"));
+  const PluginEntry* hold = rig.registry.find(VFIX_KIND_BEHAVIOR, "multi_hold");
+  ASSERT_NE(hold, nullptr);
+  std::string error;
+  auto behavior = BehaviorInstance::create(*hold, ParamSet(*hold->desc), rig.host, &error);
+  ASSERT_TRUE(behavior) << error;
+  ModeSet modes(kRamp);
+  ASSERT_TRUE(modes.add("hold", *behavior, &error)) << error;
+  TeleopScene scene(*rig.master, nullptr, {&*rig.wall}, rig.options());
+  scene.set_modes(&modes);
+  DeviceRecovery recovery({{"master", &*rig.master}}, rig.policy(), nullptr);
+  scene.on_start();
+  std::vector<Tick> ticks;
+  for (uint64_t k = 0; k < 1200; ++k) {
+    const TickContext ctx{k, static_cast<double>(k) * kDt, kDt};
+    scene.read(ctx);
+    scene.evaluate(ctx);
+    scene.write(ctx);
+    ticks.push_back({ctx.t, as_vec3(scene.master_command().f_T_W).norm(),
+                     scene.master_command().mode, scene.faulted()});
+    recovery.poll(ctx.t);
+  }
+  std::size_t last = 0;
+  for (std::size_t i = 0; i < ticks.size(); ++i)
+    if (ticks[i].faulted) {
+      EXPECT_EQ(ticks[i].force, 0.0) << "t " << ticks[i].t;
+      last = i;
+    }
+  ASSERT_GT(last, 0u);
+  EXPECT_EQ(scene.stats().recoveries, 1u);
+  EXPECT_EQ(scene.stats().mode_entries, 2u);  // the start, and again at the recovery
+  EXPECT_LT(ticks[last + 1].force, 0.1 * kWallForce);
+  for (std::size_t i = last + 2; i < ticks.size(); ++i)
+    EXPECT_GE(ticks[i].force + 1e-12, ticks[i - 1].force) << "t " << ticks[i].t;
+  EXPECT_NEAR(ticks.back().force, kWallForce, 1e-9);
+}
 
 TEST(DeviceFaultCause, IsTheFirstOne) {
   Rig rig(1);

@@ -107,10 +107,11 @@ TEST(SimSlaveEnvironment, AnUnknownEnvironmentIsRefusedAtCreation) {
   Values v(lib.descriptor());
   v.set("environment", std::string("tisue"));
   char error[256] = {0};
-  void* inst = lib.descriptor().create(world.host(), v.data(), error, sizeof error);
+  void* inst = lib.factory().create_plugin(&lib.factory(), 0, world.host(), v.data(), error,
+                                           sizeof error);
   EXPECT_EQ(inst, nullptr);
   EXPECT_NE(std::string(error).find("tisue"), std::string::npos) << error;
-  if (inst != nullptr) lib.descriptor().destroy(inst);
+  if (inst != nullptr) lib.factory().destroy_plugin(&lib.factory(), 0, inst);
 }
 
 struct ForceRun {

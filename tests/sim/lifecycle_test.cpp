@@ -32,11 +32,12 @@ TEST(SimMaster, UnknownTrajectoryIsRefusedWithTheChoices) {
   Values v(lib.descriptor());
   v.set("trajectory", std::string("zigzag"));
   char error[256] = {0};
-  void* inst = lib.descriptor().create(nullptr, v.data(), error, sizeof error);
+  const vfix_plugin_factory& f = lib.factory();
+  void* inst = f.create_plugin(&f, 0, nullptr, v.data(), error, sizeof error);
   EXPECT_EQ(inst, nullptr);
   EXPECT_NE(std::string(error).find("zigzag"), std::string::npos) << error;
   EXPECT_NE(std::string(error).find("hold, line, circle, press"), std::string::npos) << error;
-  if (inst != nullptr) lib.descriptor().destroy(inst);
+  if (inst != nullptr) f.destroy_plugin(&f, 0, inst);
 }
 
 TEST(SimMaster, EveryTrajectoryNameIsAccepted) {

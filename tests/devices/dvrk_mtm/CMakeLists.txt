@@ -56,7 +56,8 @@ endif()
 
 # The engine's loop (`vfix run`) against a `vfix emulate mtm` process that
 # falls silent.
-vfix_add_test(vfix_dvrk_mtm_loop_tests SOURCES loop_silence_test.cpp LABELS devices integration)
+vfix_add_test(vfix_dvrk_mtm_loop_tests SOURCES loop_silence_test.cpp loop_fault_test.cpp
+  LABELS devices integration)
 target_include_directories(vfix_dvrk_mtm_loop_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration)
 target_compile_definitions(vfix_dvrk_mtm_loop_tests PRIVATE VFIX_BINARY="$<TARGET_FILE:vfix>")
 add_dependencies(vfix_dvrk_mtm_loop_tests vfix dvrk_mtm wall)

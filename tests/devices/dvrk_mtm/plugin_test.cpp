@@ -58,7 +58,8 @@ TEST(DvrkMtm, NetworkNeedsTheScriptToNameTheListenAddress) {
   simtest::Values v(lib.descriptor());
   v.set("host", std::string("192.168.7.20"));
   char error[512] = {0};
-  EXPECT_EQ(lib.descriptor().create(nullptr, v.data(), error, sizeof error), nullptr);
+  EXPECT_EQ(lib.factory().create_plugin(&lib.factory(), 0, nullptr, v.data(), error, sizeof error),
+            nullptr);
   EXPECT_NE(std::string(error).find("listen"), std::string::npos) << error;
 }
 

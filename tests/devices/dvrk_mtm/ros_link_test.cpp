@@ -212,7 +212,8 @@ TEST(DvrkMtmRos, AnUnknownForceLinkIsRefusedWithTheChoices) {
   simtest::Values v(lib.descriptor());
   v.set("force_link", std::string("igtl"));
   char error[512] = {0};
-  EXPECT_EQ(lib.descriptor().create(nullptr, v.data(), error, sizeof error), nullptr);
+  EXPECT_EQ(lib.factory().create_plugin(&lib.factory(), 0, nullptr, v.data(), error, sizeof error),
+            nullptr);
   EXPECT_NE(std::string(error).find("force_link"), std::string::npos) << error;
   EXPECT_NE(std::string(error).find("\"ros\""), std::string::npos) << error;
 }

@@ -9,6 +9,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstddef>
+#include <cstring>
 #include <limits>
 
 namespace vfix::plugin {
@@ -293,6 +295,56 @@ TEST(Schema, EveryProblemIsReported) {
   w.params = {real("k", "furlong", 9, 0, 1)};
   w.params[0].doc = nullptr;
   EXPECT_EQ(w.check().size(), 5u);
+}
+
+}  // namespace
+}  // namespace vfix::plugin
+
+namespace vfix::plugin {
+namespace {
+
+// DeviceGlue::get_info writes no more than the host has room for, as
+// FixtureGlue::get_info does: a host built against an older, smaller
+// vfix_device_info must not have its stack overwritten.
+class InfoDevice final : public sdk::Device {
+ public:
+  static constexpr const char* kName = "info_device";
+  static constexpr const char* kVersion = "1.0.0";
+  static constexpr const char* kDescription = "A device with info.";
+  static constexpr auto kParams = sdk::schema();
+  using Device::Device;
+  vfix_rw_status read(double, vfix_device_state&) override { return VFIX_RW_OK; }
+  vfix_rw_status write(double, const vfix_device_command&) override { return VFIX_RW_OK; }
+  vfix_device_info info() const override {
+    return vfix_device_info{sizeof(vfix_device_info), VFIX_ROLE_MASTER, VFIX_CMD_SERVO_CF, 0, 7.0,
+                            0.03};
+  }
+};
+
+TEST(SdkGlue, DeviceInfoHonoursTheHostsStructSize) {
+  vfix_host host{};
+  host.struct_size = sizeof host;
+  sdk::Context ctx{&host, InfoDevice::kParams.data(), 0, nullptr};
+  InfoDevice dev(ctx);
+  sdk::Device* self = &dev;
+  struct {
+    vfix_device_info info;
+    unsigned char guard[8];
+  } out;
+  std::memset(&out, 0xAB, sizeof out);
+  constexpr uint32_t kSmall = offsetof(vfix_device_info, max_force);  // before max_force
+  out.info.struct_size = kSmall;
+  sdk::DeviceGlue<InfoDevice>::get_info(self, &out.info);
+  EXPECT_EQ(out.info.struct_size, kSmall);
+  EXPECT_EQ(out.info.role, static_cast<uint32_t>(VFIX_ROLE_MASTER));
+  const auto* bytes = reinterpret_cast<const unsigned char*>(&out.info);
+  for (std::size_t i = kSmall; i < sizeof out; ++i) EXPECT_EQ(bytes[i], 0xAB) << "byte " << i;
+  // A host that says 0 predates the field: it gets the whole struct.
+  out.info.struct_size = 0;
+  sdk::DeviceGlue<InfoDevice>::get_info(self, &out.info);
+  EXPECT_EQ(out.info.struct_size, sizeof(vfix_device_info));
+  EXPECT_EQ(out.info.max_force, 7.0);
+  EXPECT_EQ(out.guard[0], 0xAB);
 }
 
 }  // namespace
