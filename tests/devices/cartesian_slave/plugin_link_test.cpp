@@ -80,8 +80,15 @@ TEST_F(PluginLink, TakesAValidStateAndStampsItWithTheReadsTime) {
   EXPECT_EQ(s.R_WT[0], 1.0);
   EXPECT_EQ(link_stats(*dev_).received, 1u);
 
-  s = deliver(state(11, kHome, Vec3::Zero(), wire::kStatusEnabled | wire::kStatusFault), 0.005);
+  // A state that says FAULT is reported, and (ABI 2) faults the device:
+  // read says VFIX_RW_FAULT, and goes on saying it until on_error.
+  const uint64_t before = handled(link_stats(*dev_));
+  EXPECT_TRUE(fake_.send(bytes_of(state(11, kHome, Vec3::Zero(),
+                                         wire::kStatusEnabled | wire::kStatusFault))));
+  s = simtest::blank_state();
+  EXPECT_TRUE(read_until_handled(*dev_, 0.005, before, s, VFIX_RW_FAULT));
   EXPECT_EQ(s.operating_state, static_cast<uint32_t>(VFIX_OPSTATE_FAULT));
+  EXPECT_EQ(dev_->read(0.006, s), VFIX_RW_FAULT);
 }
 
 TEST_F(PluginLink, RefusesAndCountsEveryBadDatagram) {

@@ -106,9 +106,10 @@ uint64_t handled(const vfix_device_link_stats& s) {
          s.rejected[VFIX_REJECT_SOCKET];
 }
 
-bool read_until_handled(const simtest::Device& d, double t, uint64_t before, vfix_device_state& s) {
+bool read_until_handled(const simtest::Device& d, double t, uint64_t before, vfix_device_state& s,
+                        int32_t expect) {
   for (int i = 0; i < kPolls; ++i) {
-    EXPECT_EQ(d.read(t, s), VFIX_RW_OK);
+    EXPECT_EQ(d.read(t, s), expect);
     if (handled(link_stats(d)) > before) return true;
     nap();
   }

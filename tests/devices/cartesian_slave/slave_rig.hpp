@@ -54,6 +54,9 @@ vfix_device_link_stats link_stats(const simtest::Device& d);
 uint64_t handled(const vfix_device_link_stats& s);
 // read(t) until the link has handled more than `before` datagrams (a few
 // seconds at most); false on timeout.
-bool read_until_handled(const simtest::Device& d, double t, uint64_t before, vfix_device_state& s);
+// `expect`: what each read must return (VFIX_RW_FAULT for a state that
+// says the slave is faulted: ABI 2).
+bool read_until_handled(const simtest::Device& d, double t, uint64_t before, vfix_device_state& s,
+                        int32_t expect = VFIX_RW_OK);
 
 }  // namespace vfix::slavetest

@@ -21,32 +21,38 @@ TEST(SdkParams, AVectorIsNeverTornWhileTheWriterRunsFlatOut) {
   std::atomic<bool> stop{false};
   std::atomic<uint64_t> reads{0}, torn{0};
   auto reader = [&] {
-    uint64_t n = 0, bad = 0;
+    uint64_t bad = 0;
     while (!stop.load(std::memory_order_relaxed)) {
       const vfix::Vec3 v = params.vector(0);
       // set() writes (k, -k, 2k): components of two sets never match so.
       if (v.y() != -v.x() || v.z() != 2 * v.x()) ++bad;
-      ++n;
+      reads.fetch_add(1, std::memory_order_relaxed);
     }
-    reads += n;
     torn += bad;
   };
   std::thread r1(reader), r2(reader);
   char error[128];
-  for (int k = 1; k <= 20000; ++k) {
+  // At least 20000 sets, and on until both readers have read a lot
+  // meanwhile (they may start late on a loaded machine).
+  int k = 0;
+  for (k = 1; k <= 20000 || (reads.load(std::memory_order_relaxed) < 200000 && k < 20000000); ++k) {
     vfix_param_value v{};
     v.vec[0] = k;
     v.vec[1] = -k;
     v.vec[2] = 2.0 * k;
-    ASSERT_TRUE(params.set(0, v, error, sizeof error)) << error;
+    if (!params.set(0, v, error, sizeof error)) {
+      ADD_FAILURE() << error;
+      break;
+    }
   }
   stop = true;
   r1.join();
   r2.join();
-  EXPECT_GT(reads.load(), 0u);
+  EXPECT_GE(reads.load(), 200000u) << "the readers never overlapped the writer";
   EXPECT_EQ(torn.load(), 0u);
   EXPECT_EQ(params.torn_reads(), 0u);
-  EXPECT_EQ(params.vector(0), vfix::Vec3(20000, -20000, 40000));
+  const double last = k - 1;
+  EXPECT_EQ(params.vector(0), vfix::Vec3(last, -last, 2 * last));
 }
 
 TEST(SdkParams, ASetIsSeenWholeByTheNextRead) {
