@@ -307,6 +307,11 @@ class DvrkMtm final : public sdk::Device {
   bool enable(double timeout, std::string& why) {
     const int64_t until = steady_ns() + static_cast<int64_t>(timeout * 1e9);
     int64_t next_send = 0;
+    // Whatever queued while nobody read (a recovery after a fault: the
+    // socket holds the arm's states since then) first, so that the state
+    // judged is the arm's now, not a FAULT it has since left. A socket's
+    // buffer holds far fewer datagrams than this.
+    link_.drain(4096);
     while (true) {
       link_.drain(kMaxDatagramsPerRead);
       log_rejects();
