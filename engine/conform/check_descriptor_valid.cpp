@@ -54,6 +54,8 @@ CheckResult check_descriptor_valid(const Context& c) {
   const vfix_plugin_descriptor& d = c.subject.desc();
   std::vector<std::string> problems = plugin::validate_descriptor(d, e.api, e.abi.major);
   for (std::string& p : factory_problems(e)) problems.push_back(std::move(p));
+  if (!c.subject.refused().empty())
+    problems.push_back("the loader refused part of the library: " + c.subject.refused());
   CheckResult r;
   if (!problems.empty()) {
     std::string all;

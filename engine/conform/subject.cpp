@@ -14,12 +14,17 @@ std::unique_ptr<Subject> Subject::load(const std::filesystem::path& file, const 
   std::unique_ptr<Subject> s(new Subject());
   s->ref_ = &ref;
   s->host_.set_models(&ref.models);
-  if (!s->registry_.load_file(file)) {
+  const bool whole = s->registry_.load_file(file);
+  auto entries = s->registry_.entries();
+  if (!whole && entries.empty()) {
     if (error != nullptr)
       *error = s->registry_.refusals().empty() ? "refused" : s->registry_.refusals().back().reason;
     return nullptr;
   }
-  auto entries = s->registry_.entries();
+  // A library of several with some refused: the others are subjects still,
+  // and descriptor-valid reports the refusals.
+  for (const plugin::Refusal& r : s->registry_.refusals())
+    s->refused_ += (s->refused_.empty() ? "" : "; ") + r.reason;
   if (entries.empty()) {
     if (error != nullptr) *error = "loaded, but nothing was registered";
     return nullptr;

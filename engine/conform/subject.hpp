@@ -30,6 +30,8 @@ class Subject {
                                        std::string* error, uint32_t which = 0);
   // How many plugins of the library were registered.
   uint32_t plugin_count() const { return count_; }
+  // What the loader refused of the library's other plugins ("" when none).
+  const std::string& refused() const { return refused_; }
   Subject(const Subject&) = delete;
   Subject& operator=(const Subject&) = delete;
 
@@ -56,6 +58,7 @@ class Subject {
   plugin::Registry registry_;
   const plugin::PluginEntry* entry_ = nullptr;
   uint32_t count_ = 0;
+  std::string refused_;
   plugin::Host host_;
   const Reference* ref_ = nullptr;
 };

@@ -346,6 +346,20 @@ TEST(Conform, EveryPluginOfALibraryIsASubject) {
   EXPECT_EQ(r.code, 0) << r.out;
 }
 
+// A library that declares a name twice: the first plugin is a subject,
+// and descriptor-valid fails, naming the refusal.
+TEST(Conform, ALibraryWithARefusedPluginFailsDescriptorValid) {
+  const std::string file = std::string(VFIX_CONFORM_PLUGIN_DIR) + "/multi/multi_twins.so";
+  const Result r = run("conform " + quoted(file) + " --json --level 0");
+  const auto res = outcomes(r.out);
+  ASSERT_EQ(res.count("descriptor-valid"), 1u) << r.out;
+  EXPECT_EQ(res.at("descriptor-valid").result, "FAIL") << r.out;
+  EXPECT_NE(res.at("descriptor-valid").detail.find("the library declares it twice"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.code, 1) << r.out;
+}
+
 // An ABI 1.4 device (built against the frozen headers): loaded through the
 // adapter, and the ABI 2 checks SKIP, saying why.
 TEST(Conform, AnAbi1DeviceIsAdaptedAndSkipsTheAbi2Checks) {
