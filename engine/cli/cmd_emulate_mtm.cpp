@@ -52,8 +52,10 @@ int cmd_emulate_mtm(int argc, char** argv) {
       {"lap", true, false, "the trajectory's period, s (default 4)"},
       {"loss", true, false, "fraction of datagrams dropped each way (default 0)"},
       {"silent-after", true, false, "stop sending after S seconds (the silence fault)"},
-      {"fault-at", true, false, "the arm goes to operating_state FAULT at S seconds (amplifiers off)"},
-      {"fault-for", true, false, "with --fault-at: S seconds later the fault is cleared (DISABLED, as the console's operator does); default: never"},
+      {"fault-at", true, false, "operating_state FAULT at S seconds (the amplifiers off)"},
+      {"fault-for", true, false,
+       "with --fault-at: cleared S seconds later, to DISABLED, as the console's operator does "
+       "(default: never)"},
       {"duration", true, false, "run S seconds, then stop (default: until Ctrl-C)"},
       {"homed", false, false, "start homed (default: the arm must be homed through state_command)"},
       {"grasp-on-command", false, false,

@@ -51,27 +51,31 @@ CheckResult check_device_lifecycle_status(const Context& c) {
                              ", not FAILURE (a refusal leaves the state unchanged; ERROR says "
                              "the device is faulted)");
   };
+  void* self = d->self();
+  auto activate = [&] { return api.activate(self, buf.data(), buf.size()); };
+  auto cleanup = [&] { return api.cleanup(self, buf.data(), buf.size()); };
+  auto configure = [&] { return api.configure(self, buf.data(), buf.size()); };
   // Unconfigured.
-  if (auto f = refused("activate (unconfigured)", api.activate(d->self(), buf.data(), buf.size()))) return *f;
-  if (auto f = refused("cleanup (unconfigured)", api.cleanup(d->self(), buf.data(), buf.size()))) return *f;
-  if (auto f = refused("deactivate (unconfigured)", api.deactivate(d->self()))) return *f;
+  if (auto f = refused("activate (unconfigured)", activate())) return *f;
+  if (auto f = refused("cleanup (unconfigured)", cleanup())) return *f;
+  if (auto f = refused("deactivate (unconfigured)", api.deactivate(self))) return *f;
   std::string error;
   if (!d->configure(&error))
     return CheckResult::fail("configure failed after refused calls: " + error +
                              " (a networked device needs its peer: --set)");
   // Inactive.
-  if (auto f = refused("configure (inactive)", api.configure(d->self(), buf.data(), buf.size()))) return *f;
-  if (auto f = refused("deactivate (inactive)", api.deactivate(d->self()))) return *f;
-  int32_t r = api.cleanup(d->self(), buf.data(), buf.size());
+  if (auto f = refused("configure (inactive)", configure())) return *f;
+  if (auto f = refused("deactivate (inactive)", api.deactivate(self))) return *f;
+  int32_t r = cleanup();
   if (r != VFIX_LIFECYCLE_SUCCESS)
     return CheckResult::fail(std::string("cleanup of an inactive device returned ") +
                              status_name(r) + ": " + buf.reason());
   if (!d->configure(&error)) return CheckResult::fail("configure after cleanup failed: " + error);
   if (!d->activate(&error)) return CheckResult::fail("activate failed: " + error);
   // Active.
-  if (auto f = refused("activate (active)", api.activate(d->self(), buf.data(), buf.size()))) return *f;
-  if (auto f = refused("cleanup (active)", api.cleanup(d->self(), buf.data(), buf.size()))) return *f;
-  r = api.deactivate(d->self());
+  if (auto f = refused("activate (active)", activate())) return *f;
+  if (auto f = refused("cleanup (active)", cleanup())) return *f;
+  r = api.deactivate(self);
   if (r != VFIX_LIFECYCLE_SUCCESS)
     return CheckResult::fail(std::string("deactivate returned ") + status_name(r));
   return CheckResult::pass(
@@ -118,7 +122,8 @@ CheckResult check_device_error_recovery(const Context& c) {
                              " (SUCCESS means unconfigured, ready to configure)");
   if (!d->activate(&error)) return CheckResult::fail("activate after on_error failed: " + error);
   bool read_ok = false;
-  for (int i = 0; i < 50 && !read_ok; ++i, clock.tick()) read_ok = d->read(clock.now(), s) == VFIX_RW_OK;
+  for (int i = 0; i < 50 && !read_ok; ++i, clock.tick())
+    read_ok = d->read(clock.now(), s) == VFIX_RW_OK;
   if (!read_ok) return CheckResult::fail("read fails after the recovery");
   if (d->write(clock.now(), cmds.back()) != VFIX_RW_OK)
     return CheckResult::fail("a command was refused after the recovery");

@@ -31,7 +31,9 @@ std::unique_ptr<Subject> Subject::load(const std::filesystem::path& file, const 
   }
   // In the factory's order: plugin `which` of a library of several.
   std::sort(entries.begin(), entries.end(),
-            [](const plugin::PluginEntry* a, const plugin::PluginEntry* b) { return a->index < b->index; });
+            [](const plugin::PluginEntry* a, const plugin::PluginEntry* b) {
+              return a->index < b->index;
+            });
   if (which >= entries.size()) {
     if (error != nullptr)
       *error = "the library registers " + std::to_string(entries.size()) + " plugins, no #" +
