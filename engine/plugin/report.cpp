@@ -115,6 +115,10 @@ std::string format_plugins_text(const Registry& registry) {
   for (const PluginEntry* e : entries) {
     const vfix_plugin_descriptor& d = *e->desc;
     out += cat("\n", kind_name(e->kind), " ", d.name, " ", d.version, ": ", d.description, "\n");
+    // An adapted library works, but says what it lacks (a device's error path).
+    if (e->abi.major < 2)
+      out += "  (built against ABI 1, loaded through the adapter; rebuild it against this vfix's "
+             "SDK for ABI 2)\n";
     if (d.param_count == 0) {
       out += "  (no parameters)\n";
       continue;

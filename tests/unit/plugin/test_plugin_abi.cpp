@@ -6,6 +6,7 @@
 #include "plugin/device_instance.hpp"
 #include "plugin/fixture_instance.hpp"
 #include "plugin/registry.hpp"
+#include "plugin/report.hpp"
 
 #include "support.hpp"
 
@@ -193,6 +194,19 @@ TEST(Abi1, AFixtureADeviceAndABehaviourStillLoad) {
   EXPECT_EQ(error, "device 'abi1_device': configure failed: abi1_device: fail_configure");
   EXPECT_EQ(bad->state(), DeviceState::kUnconfigured);  // FAILURE: unchanged
   EXPECT_FALSE(bad->faulted());
+}
+
+TEST(Abi1, TheListingSaysWhichPluginsAreAdapted) {
+  Registry r;
+  ASSERT_TRUE(r.load_file(abi1("abi1_wall.so")));
+  ASSERT_TRUE(r.load_file(multi("multi_plugins.so")));
+  const std::string text = format_plugins_text(r);
+  const std::size_t wall = text.find("fixture abi1_wall 1.4.0:");
+  ASSERT_NE(wall, std::string::npos) << text;
+  EXPECT_NE(text.find("(built against ABI 1, loaded through the adapter", wall), std::string::npos)
+      << text;
+  EXPECT_EQ(text.find("loaded through the adapter"), text.rfind("loaded through the adapter"))
+      << "only the ABI 1 plugin says so\n" << text;
 }
 
 TEST(Abi1, AnAbi1DeviceInFaultIsRecoveredByCreatingItAnew) {
