@@ -12,7 +12,8 @@ set(VFIX_FAULTY_PLUGINS create_destroy rejects_out_of_range realtime_alloc realt
     behavior_realtime_enter behavior_finite_output behavior_force_limit behavior_deterministic
     behavior_continuous behavior_continuous_force behavior_no_slave behavior_timing
     behavior_param_thread_safety
-    device_lifecycle device_realtime device_timing device_zero_force device_watchdog)
+    device_lifecycle device_realtime device_timing device_zero_force device_watchdog
+    device_lifecycle_status device_error_recovery)
 set(_faulty_targets)
 foreach(f ${VFIX_FAULTY_PLUGINS})
   vfix_add_plugin(faulty_${f} SOURCES faulty/${f}.cpp OUTPUT_DIRECTORY ${_faulty_dir})
@@ -62,5 +63,6 @@ vfix_test_paths(vfix_conform_test
   VFIX_BINARY="$<TARGET_FILE:vfix>"
   VFIX_CONFORM_BUNDLED="${_bundled_joined}"
   VFIX_CONFORM_FAULTY_DIR="${_faulty_dir}"
-  VFIX_CONFORM_BROKEN_DIR="${VFIX_TEST_PLUGIN_DIR}/broken")
+  VFIX_CONFORM_BROKEN_DIR="${VFIX_TEST_PLUGIN_DIR}/broken"
+  VFIX_CONFORM_PLUGIN_DIR="${VFIX_TEST_PLUGIN_DIR}")
 add_dependencies(vfix_conform_test vfix vfix_test_plugins ${_bundled} ${_faulty_targets})

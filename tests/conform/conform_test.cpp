@@ -17,7 +17,7 @@
 
 namespace {
 
-constexpr std::size_t kChecks = 17;
+constexpr std::size_t kChecks = 19;
 
 using vfix::test::Result;
 using vfix::test::run;
@@ -219,6 +219,8 @@ const Fault kFaults[] = {
     {"device_timing", "device-timing", "--strict"},
     {"device_zero_force", "device-zero-force", ""},
     {"device_watchdog", "device-watchdog", ""},
+    {"device_lifecycle_status", "device-lifecycle-status", ""},
+    {"device_error_recovery", "device-error-recovery", ""},
 };
 
 INSTANTIATE_TEST_SUITE_P(Plugins, Faulty, testing::ValuesIn(kFaults),
@@ -329,6 +331,50 @@ TEST(Conform, ARandomisedFailureNamesTheSeedThatReplaysIt) {
   const Result again = run("conform " + quoted(faulty("create_destroy")) + " --seed 4242 --check create-destroy");
   const auto line = [](const std::string& s) { return s.substr(s.find("create-destroy")); };
   EXPECT_EQ(line(r.out).substr(0, 200), line(again.out).substr(0, 200));
+}
+
+// A library of three plugins (VFIX_PLUGINS): each is checked on its own,
+// in the factory's order.
+TEST(Conform, EveryPluginOfALibraryIsASubject) {
+  const std::string file = std::string(VFIX_CONFORM_PLUGIN_DIR) + "/multi/multi_plugins.so";
+  const Result r = run("conform " + quoted(file) + " --json --level 0");
+  std::vector<std::string> names;
+  const std::regex re("\"name\": \"(multi_[a-z]+)\"");
+  for (auto it = std::sregex_iterator(r.out.begin(), r.out.end(), re); it != std::sregex_iterator(); ++it)
+    names.push_back((*it)[1]);
+  EXPECT_EQ(names, (std::vector<std::string>{"multi_floor", "multi_ceiling", "multi_hold"})) << r.out;
+  EXPECT_EQ(r.code, 0) << r.out;
+}
+
+// A library that declares a name twice: the first plugin is a subject,
+// and descriptor-valid fails, naming the refusal.
+TEST(Conform, ALibraryWithARefusedPluginFailsDescriptorValid) {
+  const std::string file = std::string(VFIX_CONFORM_PLUGIN_DIR) + "/multi/multi_twins.so";
+  const Result r = run("conform " + quoted(file) + " --json --level 0");
+  const auto res = outcomes(r.out);
+  ASSERT_EQ(res.count("descriptor-valid"), 1u) << r.out;
+  EXPECT_EQ(res.at("descriptor-valid").result, "FAIL") << r.out;
+  EXPECT_NE(res.at("descriptor-valid").detail.find("the library declares it twice"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.code, 1) << r.out;
+}
+
+// An ABI 1.4 device (built against the frozen headers): loaded through the
+// adapter, and the ABI 2 checks SKIP, saying why.
+TEST(Conform, AnAbi1DeviceIsAdaptedAndSkipsTheAbi2Checks) {
+  const std::string file = std::string(VFIX_CONFORM_PLUGIN_DIR) + "/abi1/abi1_device.so";
+  const Result r = run("conform " + quoted(file) + " --json");
+  const auto res = outcomes(r.out);
+  ASSERT_EQ(res.size(), kChecks) << r.out;
+  EXPECT_EQ(res.at("descriptor-valid").result, "PASS") << r.out;
+  EXPECT_NE(res.at("descriptor-valid").detail.find("ABI 1.0.0 (adapted)"), std::string::npos)
+      << r.out;
+  for (const char* id : {"device-lifecycle-status", "device-error-recovery"}) {
+    EXPECT_EQ(res.at(id).result, "SKIP") << id << "\n" << r.out;
+    EXPECT_NE(res.at(id).detail.find("built against ABI 1"), std::string::npos) << r.out;
+  }
+  EXPECT_EQ(res.at("device-lifecycle").result, "PASS") << r.out;
 }
 
 TEST(Conform, LevelZeroRunsOnlyTheLoadChecks) {

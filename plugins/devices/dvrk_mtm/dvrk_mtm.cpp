@@ -172,6 +172,16 @@ class DvrkMtm final : public sdk::Device {
         [this] { return lifecycle() == sdk::Lifecycle::kActive; });
   }
 
+  // Undo configure (ABI 2): also what on_error ends with after a FAULT, so
+  // that the next configure opens the links afresh.
+  void cleanup() override {
+    write_watchdog_.stop();
+    if (configured_) send_zero_repeated();
+    configured_ = false;
+    ros_.close();
+    link_.close();
+  }
+
   void activate() override {
     const double timeout = params().number(kEnableTimeout);
     link_.take();
@@ -297,6 +307,11 @@ class DvrkMtm final : public sdk::Device {
   bool enable(double timeout, std::string& why) {
     const int64_t until = steady_ns() + static_cast<int64_t>(timeout * 1e9);
     int64_t next_send = 0;
+    // Whatever queued while nobody read (a recovery after a fault: the
+    // socket holds the arm's states since then) first, so that the state
+    // judged is the arm's now, not a FAULT it has since left. A socket's
+    // buffer holds far fewer datagrams than this.
+    link_.drain(4096);
     while (true) {
       link_.drain(kMaxDatagramsPerRead);
       log_rejects();
