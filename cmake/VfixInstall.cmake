@@ -11,6 +11,7 @@ install(TARGETS vfix_engine EXPORT vfixTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 if(TARGET vfix)
   install(TARGETS vfix RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(TARGETS vfix-guardian RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 get_property(_vfix_plugins GLOBAL PROPERTY VFIX_BUNDLED_PLUGINS)
 if(_vfix_plugins)

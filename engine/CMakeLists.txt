@@ -46,6 +46,7 @@ target_link_libraries(vfix_engine PUBLIC vfix_sdk Threads::Threads)
 
 add_subdirectory(rtguard)
 add_subdirectory(core)
+add_subdirectory(guard)
 add_subdirectory(plugin)
 add_subdirectory(geometry)
 add_subdirectory(render)

@@ -25,6 +25,9 @@
 #   not link libvfix), so they may not reach into libvfix's rooms; emulate,
 #   the networked devices' far ends, sits on devio and sim for `vfix
 #   emulate` and the tests.
+# - plugin on guard: the host hands device plugins the guardian's slots
+#   (vfix_host.guard); guard stands on nothing, so that the vfix-guardian
+#   executable is its objects alone.
 # - loop on core alone: the loop calls a TickHandler and knows nothing of
 #   rendering; render on core alone (Algorithm 1 needs the ABI's element,
 #   Eigen, and core's invariant checks, core/check.hpp).
@@ -33,7 +36,8 @@ set(VFIX_LAYERS
   "core     : rtguard(header)"
   "geometry : core"
   "model    : geometry"
-  "plugin   : model"
+  "guard    :"
+  "plugin   : model guard"
   "render   : core"
   "explore  : geometry"
   "register : explore model"

@@ -53,6 +53,9 @@ int cmd_run(int argc, char** argv) {
       {"simulate", false, false,
        "with SCRIPT: run its `simulate` stand-ins in place of its devices (a dry run of a "
        "hardware script on simulated devices)"},
+      {"guardian", true, false,
+       "PATH: use the guardian service listening on PATH; off: run without one (default: start "
+       "vfix-guardian, which zeroes the networked devices if vfix dies or stalls)"},
       {"plugins", true, true, "also scan DIR for plugins"},
       {"no-rt", false, false, "do not ask for SCHED_FIFO and mlockall (asked by default)"},
       {"rt-cpu", true, false, "pin the haptic thread to this CPU"},
@@ -105,6 +108,10 @@ int cmd_run(int argc, char** argv) {
   config.rt.lock_memory = !args->flag("no-rt");
   if (auto c = args->number("rt-cpu", 0, 1023, &error)) config.rt.cpu = static_cast<int>(*c);
   if (!error.empty()) return fail_usage(error);
+  if (auto g = args->value("guardian")) {
+    if (g->empty()) return fail_usage("--guardian: expected a socket path or off");
+    session.guardian = *g;
+  }
   session.json = args->flag("json");
   session.watch = args->flag("watch");
 

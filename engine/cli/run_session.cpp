@@ -35,6 +35,8 @@
 #include "explore/exploration_log.hpp"
 #include "geometry/curve_csv.hpp"
 #include "geometry/mesh_io.hpp"
+#include "guard/guard_client.hpp"
+#include "plugin/search_path.hpp"
 #include "register/model_updater.hpp"
 #include "record/recorder.hpp"
 
@@ -124,6 +126,8 @@ class Session {
   plugin::Registry& registry_;
   SessionOptions o_;
   Telemetry telemetry_;  // one for the session: each generation's scene writes it
+  // Declared before the devices: it outlives them (their slots close first).
+  guard::GuardClient guard_;
   std::unique_ptr<SceneDevices> devices_;
   std::unique_ptr<DeviceRecovery> recovery_;  // the devices' error path, on this thread
   std::unique_ptr<HapticLoop> loop_;
@@ -366,12 +370,25 @@ int Session::run(SceneSpec spec) {
     });
   }
   BuildError error;
-  std::optional<BuiltScene> built = build_scene(spec, registry_, &telemetry_, &error);
+  if (o_.guardian.empty()) {
+    const std::filesystem::path dir = plugin::executable_dir();
+    guard_.offer_spawn((dir.empty() ? std::filesystem::path("vfix-guardian") : dir / "vfix-guardian")
+                           .string());
+  } else if (o_.guardian != "off") {
+    guard_.offer_service(o_.guardian);
+  }
+  std::optional<BuiltScene> built = build_scene(spec, registry_, &telemetry_, &error, &guard_);
   if (!built) return fail(error);
   devices_ = std::move(built->devices);
 
   LoopConfig config = o_.loop;
   config.rate_hz = spec.rate_hz;
+  // A device took a slot: the guardian runs, and the loop beats for it.
+  config.heartbeat_ns = guard_.heartbeat();
+  config.guardian_trips = guard_.trips();
+  if (guard_.running())
+    std::fprintf(stderr, "vfix: the guardian%s covers the devices if vfix dies or stalls\n",
+                 guard_.pid() > 0 ? (" (pid " + std::to_string(guard_.pid()) + ")").c_str() : "");
   try {
     loop_ = std::make_unique<HapticLoop>(config);
   } catch (const std::exception& e) {
@@ -430,6 +447,16 @@ int Session::run(SceneSpec spec) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   runner.join();
+  // The loop's last tick sent every device its zero or hold (on_stop):
+  // deactivate now, before the slower teardown below (the recorder's
+  // flush), so that no device's watchdog sees the engine fall silent.
+  if (auto why = devices_->deactivate())
+    std::fprintf(stderr, "vfix run: deactivating: %s\n", why->c_str());
+  // Nothing left to guard: the devices are inactive and at zero.
+  double guard_delay_ms = -1;
+  if (const guard::Block* b = guard_.block(); b != nullptr && b->trips.load() > 0)
+    guard_delay_ms = static_cast<double>(b->trip_ns.load() - b->trip_beat_ns.load()) * 1e-6;
+  guard_.close();
   if (explore_) explore_->stop();
   if (recorder_) {
     std::string why;
@@ -444,8 +471,6 @@ int Session::run(SceneSpec spec) {
   std::signal(SIGTERM, SIG_DFL);
   if (current_->selection) current_->selection->stop();
   note_mode();
-  if (auto why = devices_->deactivate())
-    std::fprintf(stderr, "vfix run: deactivating: %s\n", why->c_str());
   drain();
   if (!loop_error.empty()) {
     std::fprintf(stderr, "vfix run: the loop failed: %s\n", loop_error.c_str());
@@ -458,6 +483,14 @@ int Session::run(SceneSpec spec) {
     if (!o_.save_models.empty()) save_models();
   }
   print_report(loop_report);
+  if (loop_report.stop_reason == StopReason::guardian) {
+    std::fprintf(stderr,
+                 "vfix run: the haptic thread was silent past a device's guard timeout, so the "
+                 "guardian sent the devices zero (%.1f ms after the last heartbeat); the run "
+                 "stopped rather than command them again\n",
+                 guard_delay_ms);
+    return 1;
+  }
   if (loop_report.stop_reason == StopReason::invariant) {
     // The engine broke one of its own rules on the haptic thread; the
     // devices got zero force and the loop stopped (core/check.hpp).

@@ -45,6 +45,11 @@ struct SessionOptions {
   // Non-empty: the exploration data set (every tick of the slave, with the
   // estimated contact point and normal) is recorded to this rosbag.
   std::filesystem::path record;
+  // The guardian (docs/devices.md): "" starts vfix-guardian (next to the
+  // vfix executable) when a device first asks for a slot; a path uses the
+  // lab's service listening there; "off" runs without one (the devices
+  // then say that nothing covers vfix's dying).
+  std::string guardian;
 };
 
 // [main] Runs `spec` to its end (the loop's duration, a `stop` rule, SIGINT

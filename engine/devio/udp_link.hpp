@@ -83,6 +83,8 @@ class UdpLink {
   bool open(const Endpoint& local, bool allow_network, std::string& error);
   void close() noexcept;
   bool is_open() const noexcept { return fd_ >= 0; }
+  // The socket (for the guardian, which sends on a copy of it), or -1.
+  int fd() const noexcept { return fd_; }
   Endpoint local() const noexcept { return local_; }
 
   // [main, before the loop] Only datagrams from `peer` are accepted (its

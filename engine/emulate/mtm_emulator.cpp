@@ -225,6 +225,14 @@ void MtmEmulator::apply_locked(const devio::ClientMessage& m) {
     // The arm takes servo_ci only when ready, and keeps it until the next.
     if (state_.state == devio::OperatingState::kEnabled && state_.is_homed) {
       ci_ = m.servo_ci;
+      if (ci_ == devio::zero_impedance()) {
+        if (!ci_zero_) zero_since_ns_ = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                            std::chrono::steady_clock::now().time_since_epoch())
+                                            .count();
+        ci_zero_ = true;
+      } else {
+        ci_zero_ = false;
+      }
       // mtsIntuitiveResearchKitArm::servo_ci: impedance mode, and the
       // orientation flag set as a side effect.
       control_ = MtmControl::kImpedance;
@@ -312,6 +320,11 @@ void MtmEmulator::send_locked() {
   send_datagram_locked(buf, n);
   n = devio::write_operating_state(state_, tau_, std::span<char>(buf, devio::kMaxDatagram));
   send_datagram_locked(buf, n);
+}
+
+int64_t MtmEmulator::zero_since_ns() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return ci_zero_ ? zero_since_ns_ : 0;
 }
 
 devio::CartesianImpedance MtmEmulator::impedance() const {

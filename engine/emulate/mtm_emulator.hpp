@@ -112,6 +112,10 @@ class MtmEmulator {
   // gives on the arm now, and the largest force norm it gave since
   // reset_max_force (every 1.5 kHz step counted).
   devio::CartesianImpedance impedance() const;
+  // When the impedance in force became the zero one (steady_clock, ns: the
+  // period that took the first zero servo_ci after a non-zero one), or 0
+  // while the impedance in force is not zero.
+  int64_t zero_since_ns() const;
   Vec3 applied_force() const;
   double max_applied_force() const;
   void reset_max_force();
@@ -161,6 +165,8 @@ class MtmEmulator {
   std::atomic<bool> running_{false};
   // Under mutex_.
   sim::MasterArm arm_;
+  bool ci_zero_ = true;
+  int64_t zero_since_ns_ = 1;  // zero since before the first servo_ci
   sim::Rng rng_;
   bool started_ = false;
   double tau_ = 0.0;        // s of the arm's (and the hand's) clock

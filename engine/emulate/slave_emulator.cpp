@@ -183,7 +183,10 @@ bool SlaveEmulator::receive_and_command(double tau, bool require_command) noexce
   }
 
   const bool hold = !have_command_ || tau - tau_last_command_ > config_.command_watchdog;
-  if (hold && have_command_ && !holding_.load(std::memory_order_relaxed))
+  // A trip is the watchdog changing what the slave does: after a hold
+  // (vfix's last word on a normal stop) the slave was holding already.
+  if (hold && have_command_ && !holding_.load(std::memory_order_relaxed) &&
+      command_.mode != slave_wire::Mode::kHold)
     n_.watchdog_trips.fetch_add(1, std::memory_order_relaxed);
   holding_.store(hold && have_command_, std::memory_order_relaxed);
   model_.command(tau, hold ? control::SlaveSetpoint{} : setpoint_of(command_));

@@ -75,7 +75,7 @@ struct SlaveEmulatorCounters {
   uint64_t states_lost = 0;        // dropped by the injected loss
   uint64_t states_corrupted = 0;   // sent with a flipped bit
   uint64_t silent_steps = 0;       // steps without a state packet (silence)
-  uint64_t watchdog_trips = 0;     // entries into the command watchdog's hold
+  uint64_t watchdog_trips = 0;     // entries into the command watchdog's hold from a moving command
   uint64_t rejected[static_cast<std::size_t>(devio::Reject::kCount)] = {};
 };
 

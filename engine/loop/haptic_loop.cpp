@@ -60,13 +60,20 @@ class Ticker {
   // fail_safe: no evaluate or write from state already known to be wrong,
   // and the devices commanded to their safe state at once.
   int64_t tick(const TickContext& ctx, int64_t t0) noexcept {
+    last_t_ = ctx.t;
     h_.read(ctx);
     const int64_t t1 = monotonic_ns();
     if (!failed()) h_.evaluate(ctx);
     const int64_t t2 = monotonic_ns();
-    if (!failed()) h_.write(ctx);
-    if (failed()) h_.fail_safe(ctx);
+    // The guardian stepped in while this thread was silent: the devices
+    // already have zero, and this tick's command must not undo it.
+    if (!guarded_ && c_.guardian_trips != nullptr &&
+        c_.guardian_trips->load(std::memory_order_acquire) != trips_at_start_)
+      guarded_ = true;
+    if (!failed() && !guarded_) h_.write(ctx);
+    if (failed() || guarded_) h_.fail_safe(ctx);
     const int64_t t3 = monotonic_ns();
+    if (c_.heartbeat_ns != nullptr) c_.heartbeat_ns->store(t3, std::memory_order_release);
     rec_.read.record(t1 - t0);
     rec_.evaluate.record(t2 - t1);
     rec_.write.record(t3 - t2);
@@ -79,10 +86,17 @@ class Ticker {
   }
 
   bool failed() const noexcept { return rec_.latch.tripped(); }
+  // fail_safe ran (an invariant, the guardian): it was the last command.
+  bool ended_safe() const noexcept { return failed() || guarded_; }
+  double last_t() const noexcept { return last_t_; }
 
   bool stop_before_tick() noexcept {
     if (failed()) {
       rec_.stop_reason = StopReason::invariant;
+      return true;
+    }
+    if (guarded_) {
+      rec_.stop_reason = StopReason::guardian;
       return true;
     }
     if (stop_.load(std::memory_order_relaxed)) {
@@ -183,6 +197,10 @@ class Ticker {
   const std::atomic<bool>& stop_;
   TickHandler& h_;
   Recorder& rec_;
+  const uint64_t trips_at_start_ =
+      c_.guardian_trips != nullptr ? c_.guardian_trips->load(std::memory_order_acquire) : 0;
+  bool guarded_ = false;
+  double last_t_ = 0.0;
 };
 
 void haptic_thread(const LoopConfig& c, const std::atomic<bool>& stop, TickHandler& handler,
@@ -217,6 +235,14 @@ void haptic_thread(const LoopConfig& c, const std::atomic<bool>& stop, TickHandl
   if (c.free_run) ticker.run_free();
   else if (c.sim_time) ticker.run_simulated();
   else ticker.run_fixed();
+  // The final command, on this thread and at once (TickHandler::on_stop);
+  // then the heartbeat says "not ticking": the devices are safe, and the
+  // main thread's teardown is no silence for the guardian to act on.
+  if (!ticker.ended_safe()) {
+    const double period = 1.0 / c.rate_hz;
+    handler.on_stop(TickContext{rec.ticks, rec.ticks > 0 ? ticker.last_t() + period : 0.0, period});
+  }
+  if (c.heartbeat_ns != nullptr) c.heartbeat_ns->store(0, std::memory_order_release);
   rt::disarm();
   rec.counts = rt::counts();
   rec.features = rt::features();

@@ -15,6 +15,7 @@ const char* to_string(StopReason r) noexcept {
     case StopReason::duration: return "duration";
     case StopReason::requested: return "requested";
     case StopReason::invariant: return "invariant";
+    case StopReason::guardian: return "guardian";
   }
   return "unknown";
 }

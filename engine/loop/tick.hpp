@@ -33,6 +33,14 @@ class TickHandler {
   // its safe state: masters no force, slaves hold. The same rules as the
   // phases (no allocation, lock or throw). The default has no devices.
   virtual void fail_safe(const TickContext& tick) noexcept { (void)tick; }
+  // [haptic-thread] The loop ends (a stop requested, the tick limit, the
+  // duration): right after the last tick, on the same thread, so that every
+  // device has its final zero or hold before any watchdog (a device's own,
+  // the slave's, the guardian's) could see a silence, whatever the main
+  // thread does before it deactivates them. Also the safe state, so the
+  // default is fail_safe. Not called after fail_safe (an invariant, the
+  // guardian): that already was the last command.
+  virtual void on_stop(const TickContext& tick) noexcept { fail_safe(tick); }
 };
 
 }  // namespace vfix

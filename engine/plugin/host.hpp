@@ -14,6 +14,9 @@
 namespace vfix::model {
 class ModelLibrary;
 }
+namespace vfix::guard {
+class GuardClient;
+}
 
 namespace vfix::plugin {
 
@@ -43,15 +46,29 @@ class Host {
   void set_models(const model::ModelLibrary* models) noexcept { models_ = models; }
   const model::ModelLibrary* models() const noexcept { return models_; }
 
+  // [main-thread, before plugins are created] The guardian device plugins
+  // get slots from (vfix_host.guard); null: none runs, and vfix_host.guard
+  // is NULL. The client must outlive every instance created with this host.
+  void set_guard(guard::GuardClient* guard) noexcept;
+  guard::GuardClient* guard() const noexcept { return guard_; }
+
  private:
   static void log_thunk(const vfix_host* host, int32_t level, const char* text);
   static double now_thunk(const vfix_host* host);
   static const vfix_model* find_model_thunk(const vfix_host* host, const char* name);
+  static int32_t guard_open_thunk(const vfix_host* host, int32_t fd, const char* name,
+                                  double timeout_s, char* error, size_t error_size);
+  static int32_t guard_arm_thunk(const vfix_host* host, int32_t slot, uint32_t ipv4,
+                                 uint16_t port, const void* data, size_t length);
+  static void guard_disarm_thunk(const vfix_host* host, int32_t slot);
+  static void guard_close_thunk(const vfix_host* host, int32_t slot);
+  static const vfix_guard_api kGuardApi;
 
   vfix_host host_;
   LogQueue log_;
   std::chrono::steady_clock::time_point epoch_;
   const model::ModelLibrary* models_ = nullptr;
+  guard::GuardClient* guard_ = nullptr;
 };
 
 }  // namespace vfix::plugin

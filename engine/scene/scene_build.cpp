@@ -173,9 +173,11 @@ std::unique_ptr<SceneGeneration> SceneGeneration::build(const SceneSpec& spec,
 }
 
 std::optional<BuiltScene> build_scene(const SceneSpec& spec, const plugin::Registry& registry,
-                                      Telemetry* telemetry, BuildError* error) {
+                                      Telemetry* telemetry, BuildError* error,
+                                      guard::GuardClient* guard) {
   std::shared_ptr<SceneModels> models = load_models(spec, error);
   if (!models) return std::nullopt;
+  models->host.set_guard(guard);
   BuiltScene built;
   built.devices = SceneDevices::open(spec, registry, models, error);
   if (!built.devices) return std::nullopt;

@@ -28,6 +28,10 @@
 #include "scene/scene_spec.hpp"
 #include "scene/teleop_scene.hpp"
 
+namespace vfix::guard {
+class GuardClient;
+}
+
 namespace vfix {
 
 class Telemetry;
@@ -102,7 +106,10 @@ struct BuiltScene {
   std::unique_ptr<SceneGeneration> generation;  // destroyed before the devices
 };
 // [main] nullopt on error.
+// `guard` (may be null): the guardian the devices' host offers them
+// (plugin::Host::set_guard); it must outlive the devices.
 std::optional<BuiltScene> build_scene(const SceneSpec& spec, const plugin::Registry& registry,
-                                      Telemetry* telemetry, BuildError* error);
+                                      Telemetry* telemetry, BuildError* error,
+                                      guard::GuardClient* guard = nullptr);
 
 }  // namespace vfix

@@ -35,9 +35,16 @@ vfix_test_paths(vfix_dvrk_session_test VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets
 foreach(t vfix_cli_script_test vfix_cli_watch_test vfix_explore_e2e_test vfix_dvrk_session_test)
   vfix_test_paths(${t} VFIX_SCRIPTS="${PROJECT_SOURCE_DIR}/scripts")
 endforeach()
+# The guardian against kill -9, a segfault and SIGSTOP of `vfix run`
+# commanding an emulated MTM (in this process); SERIAL: real-time processes.
+vfix_add_test(vfix_guardian_test SOURCES guardian_test.cpp LIBRARIES vfix_emulate
+  LABELS integration devices SERIAL)
+target_include_directories(vfix_guardian_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+add_dependencies(vfix_guardian_test vfix-guardian)
 get_property(_bundled GLOBAL PROPERTY VFIX_BUNDLED_PLUGINS)
 foreach(t vfix_cli_test vfix_cli_rate_test vfix_cli_model_test vfix_cli_behavior_test
-          vfix_cli_script_test vfix_cli_watch_test vfix_explore_e2e_test vfix_dvrk_session_test)
+          vfix_cli_script_test vfix_cli_watch_test vfix_explore_e2e_test vfix_dvrk_session_test
+          vfix_guardian_test)
   vfix_test_paths(${t} VFIX_BINARY="$<TARGET_FILE:vfix>")
   add_dependencies(${t} vfix ${_bundled})
 endforeach()

@@ -50,7 +50,7 @@ extern "C" {
 /* A major version changes the layout or the meaning of what is there; a
  * minor one only appends fields to struct_size-guarded structs. */
 #define VFIX_ABI_VERSION_MAJOR 2u
-#define VFIX_ABI_VERSION_MINOR 0u
+#define VFIX_ABI_VERSION_MINOR 1u
 #define VFIX_ABI_VERSION_REVISION 0u
 /* The major version under its ABI 1 names. */
 #define VFIX_ABI_VERSION VFIX_ABI_VERSION_MAJOR
@@ -126,6 +126,7 @@ typedef enum vfix_log_level {
 
 struct vfix_model;
 struct vfix_model_api;
+struct vfix_guard_api;
 
 typedef struct vfix_host {
   uint32_t struct_size;
@@ -143,7 +144,43 @@ typedef struct vfix_host {
   const struct vfix_model *(*find_model)(const struct vfix_host *host, const char *name);
   /* The model queries; static, never NULL when find_model is present. */
   const struct vfix_model_api *model_api;
+  /* ABI 2.1 (present when struct_size covers it): the guardian, a process
+   * apart from the engine that sends a device's zero command when the
+   * engine dies or stops beating (docs/devices.md, "The guardian"). NULL
+   * when this host runs none. Static. */
+  const struct vfix_guard_api *guard;
 } vfix_host;
+
+/* The guardian's slots. A device whose hardware keeps its last command for
+ * ever (the dVRK has no command timeout) opens a slot for the UDP socket it
+ * commands through, and keeps in it the datagram that makes the hardware
+ * safe (zero force, hold) and where it goes. When the engine's haptic loop
+ * stops beating for the slot's timeout (a stall, SIGSTOP) or the engine's
+ * process ends without saying goodbye (kill -9, a segfault in a plugin),
+ * the guardian sends that datagram on its copy of the socket, from the
+ * engine's own address and port, within a few milliseconds. */
+typedef struct vfix_guard_api {
+  uint32_t struct_size;
+  uint32_t reserved;
+  /* [main-thread] A slot for `socket_fd` (the guardian takes a copy; close
+   * the slot before the socket). `name` names the device in the guardian's
+   * log; timeout_s (0 < t <= 60): heartbeat silence after which it sends.
+   * Returns the slot (>= 0), or -1 with a NUL-terminated reason in
+   * `error`. */
+  int32_t (*open)(const vfix_host *host, int32_t socket_fd, const char *name, double timeout_s,
+                  char *error, size_t error_size);
+  /* [thread-safe, real-time safe] The datagram (at most 1024 bytes) to send
+   * to ipv4:port (host byte order) if the engine stops, replacing the last;
+   * the slot is armed. 0 on success; -1 when another thread is writing the
+   * slot at this moment (call again; nothing waits), -2 for a bad argument. */
+  int32_t (*arm)(const vfix_host *host, int32_t slot, uint32_t ipv4, uint16_t port,
+                 const void *datagram, size_t length);
+  /* [thread-safe, real-time safe] Nothing to send: the device is safe
+   * already (deactivated, its final zero sent). */
+  void (*disarm)(const vfix_host *host, int32_t slot);
+  /* [main-thread] Give the slot back; the guardian closes its copy. */
+  void (*close)(const vfix_host *host, int32_t slot);
+} vfix_guard_api;
 
 /* ------------------------------------------------------------------------ */
 /* The entry and the plugin factory                                          */

@@ -37,6 +37,7 @@
 #include <vfix/sdk/plugin_base.hpp>
 #include <vfix/sdk/fixture.hpp>
 #include <vfix/sdk/device.hpp>
+#include <vfix/sdk/guard.hpp>
 #include <vfix/sdk/behavior.hpp>
 #include <vfix/sdk/glue.hpp>
 #include <vfix/sdk/entry.hpp>

@@ -109,6 +109,7 @@ class CartesianSlave final : public sdk::Device {
   ~CartesianSlave() override {
     write_watchdog_.stop();
     if (link_.is_open()) send_holds();
+    guard_.close();
   }
 
   void configure() override {
@@ -130,6 +131,7 @@ class CartesianSlave final : public sdk::Device {
     const int send_port = static_cast<int>(params().number(kSlaveSendPort));
     const uint16_t from_port = send_port < 0 ? command_to_.port : static_cast<uint16_t>(send_port);
     link_.set_peer(devio::Endpoint{peer_address, from_port});
+    open_guard();
 
     // Our first hold tells the slave (or its emulator) where we are; wait
     // for its answer so that a wrong address is reported here, not as a
@@ -172,6 +174,7 @@ class CartesianSlave final : public sdk::Device {
   void cleanup() override {
     write_watchdog_.stop();
     if (link_.is_open()) send_holds();
+    guard_.close();
     link_.close();
   }
 
@@ -180,10 +183,17 @@ class CartesianSlave final : public sdk::Device {
   void deactivate() override {
     write_watchdog_.stop();
     send_holds();
+    guarding_.store(false, std::memory_order_release);
+    guard_.disarm();
   }
 
   void activate() override {
-    write_watchdog_.start(params().number(kWatchdog), [this] { on_write_silence(); });
+    guarding_.store(true, std::memory_order_release);
+    // Armed while a moving command is out: after a hold (the loop's
+    // final one, on stop) the slave is safe and a silence is no fault.
+    write_watchdog_.start(
+        params().number(kWatchdog), [this] { on_write_silence(); },
+        [this] { return moving_.load(std::memory_order_acquire); });
   }
 
   vfix_rw_status read(double t, vfix_device_state& out) override {
@@ -322,9 +332,34 @@ class CartesianSlave final : public sdk::Device {
     c.sequence = tx_sequence_.fetch_add(1, std::memory_order_relaxed);
     wire::PacketBytes bytes;
     wire::encode(c, bytes);
-    if (link_.send_to(command_to_, bytes))
+    if (link_.send_to(command_to_, bytes)) {
       last_force_.store(c.mode == wire::Mode::kAdmittance ? std::fabs(c.f_des) : 0.0,
                         std::memory_order_relaxed);
+      moving_.store(c.mode != wire::Mode::kHold, std::memory_order_release);
+    }
+    // What the guardian sends if vfix dies now: a hold the slave takes,
+    // i.e. one sequence number after this packet's.
+    if (guard_.is_open() && guarding_.load(std::memory_order_acquire)) {
+      wire::CommandPacket hold = hold_packet(c.t_send);
+      hold.sequence = c.sequence + 1;
+      wire::PacketBytes h;
+      wire::encode(hold, h);
+      guard_.arm(command_to_.address, command_to_.port, h.data(), h.size());
+    }
+  }
+
+  // [main, configure] A slot with the guardian, which sends a hold on a
+  // copy of this socket if vfix dies or stalls: the slave's model should
+  // hold on its own watchdog, but one built without it would press on with
+  // the last f_des. A host that offers a guardian and gives no slot fails
+  // the configure.
+  void open_guard() {
+    if (guard_.is_open() || !sdk::GuardSlot::offered(host())) return;
+    std::string why;
+    if (!guard_.open(host(), link_.fd(), "cartesian_slave", params().number(kWatchdog), why)) {
+      link_.close();
+      throw sdk::Error("cartesian_slave: the guardian gives no slot: " + why);
+    }
   }
 
   // The no-write watchdog (devio::WriteWatchdog, a thread of its own
@@ -392,6 +427,12 @@ class CartesianSlave final : public sdk::Device {
   // link_stats reports as last_force.
   std::atomic<double> last_force_{0.0};
   devio::WriteWatchdog write_watchdog_;
+  // The last command sent moves the slave (not a hold): what the no-write
+  // watchdog guards.
+  std::atomic<bool> moving_{false};
+  // Active: each send keeps the guardian's hold one sequence ahead.
+  std::atomic<bool> guarding_{false};
+  sdk::GuardSlot guard_;
 
   // Haptic-thread state (configure() writes it before the loop runs).
   wire::StatePacket state_{};

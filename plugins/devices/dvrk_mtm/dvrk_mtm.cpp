@@ -130,6 +130,7 @@ class DvrkMtm final : public sdk::Device {
   ~DvrkMtm() override {
     write_watchdog_.stop();
     if (configured_) send_zero_repeated();
+    guard_.close();
     ros_.close();
     link_.close();
   }
@@ -166,10 +167,16 @@ class DvrkMtm final : public sdk::Device {
                ("dvrk_mtm: link 2: the force stream goes out as WrenchStamped on " + ros_.topic() +
                 " (ROS master " + ros_.master_uri() + ")").c_str());
     }
+    open_guard();
     configured_ = true;
+    // Armed while a non-zero command is out: after a zero (the loop's
+    // final one, on stop) the arm is safe and a silence is no fault.
     write_watchdog_.start(
         params().number(kWatchdog), [this] { on_write_silence(); },
-        [this] { return lifecycle() == sdk::Lifecycle::kActive; });
+        [this] {
+          return lifecycle() == sdk::Lifecycle::kActive &&
+                 commanding_.load(std::memory_order_acquire);
+        });
   }
 
   // Undo configure (ABI 2): also what on_error ends with after a FAULT, so
@@ -178,6 +185,7 @@ class DvrkMtm final : public sdk::Device {
     write_watchdog_.stop();
     if (configured_) send_zero_repeated();
     configured_ = false;
+    guard_.close();
     ros_.close();
     link_.close();
   }
@@ -194,6 +202,8 @@ class DvrkMtm final : public sdk::Device {
     epoch_.fetch_add(1, std::memory_order_acq_rel);
     write_watchdog_.forget();
     restart_cp_clock_.store(true, std::memory_order_release);
+    guard_armed_.store(0, std::memory_order_relaxed);
+    arm_guard();
   }
 
   void deactivate() override {
@@ -201,6 +211,9 @@ class DvrkMtm final : public sdk::Device {
     epoch_.fetch_add(1, std::memory_order_acq_rel);
     write_watchdog_.forget();
     send_zero_repeated();
+    // The arm is at zero and nothing follows: nothing for the guardian.
+    guard_.disarm();
+    guard_armed_.store(0, std::memory_order_relaxed);
   }
 
   vfix_rw_status read(double t, vfix_device_state& out) override {
@@ -220,6 +233,7 @@ class DvrkMtm final : public sdk::Device {
     }
     log_rejects();
     silence_watchdog(t);
+    if (lifecycle() == sdk::Lifecycle::kActive) arm_guard();
     out_state(out);
     return VFIX_RW_OK;
   }
@@ -374,6 +388,7 @@ class DvrkMtm final : public sdk::Device {
     if (!ok) return;  // counted by the link; retried next tick
     sent_ = n > 0 ? c.ci : devio::zero_impedance();
     sent_kind_ = n > 0 ? c.kind : devio::CiKind::kZero;
+    commanding_.store(sent_kind_ != devio::CiKind::kZero, std::memory_order_release);
     last_force_.store(sent_kind_ == devio::CiKind::kZero ? 0.0 : c.predicted,
                       std::memory_order_relaxed);
     sent_epoch_ = epoch;
@@ -416,7 +431,42 @@ class DvrkMtm final : public sdk::Device {
   bool zero_both() noexcept {
     const bool ros = ros_live_.exchange(false, std::memory_order_acq_rel);
     if (ros) ros_.post_zero();
-    return link_.send_zero() || ros;
+    const bool sent = link_.send_zero() || ros;
+    if (sent) commanding_.store(false, std::memory_order_release);
+    return sent;
+  }
+
+  // [main, configure] A slot with the guardian, which sends the zero
+  // impedance on a copy of this socket if vfix dies or its haptic thread
+  // stalls past the watchdog: the dVRK has no command timeout of its own,
+  // so this is what covers a kill -9 or a plugin's segfault. A host that
+  // offers a guardian and cannot give a slot fails the configure: running
+  // without the cover the lab asked for is not a choice to make silently.
+  void open_guard() {
+    if (!sdk::GuardSlot::offered(host())) {
+      sdk::log(host(), VFIX_LOG_WARN,
+               "dvrk_mtm: no guardian runs: if vfix dies the arm keeps its last servo_ci (the dVRK "
+               "has no command timeout); vfix run starts one unless --guardian off");
+      return;
+    }
+    std::string why;
+    const std::string name = "dvrk_mtm " + params().string(kArm);
+    if (!guard_.open(host(), link_.fd(), name.c_str(), params().number(kWatchdog), why)) {
+      ros_.close();
+      link_.close();
+      throw sdk::Error("dvrk_mtm: the guardian gives no slot: " + why);
+    }
+  }
+
+  // [haptic or main] The guardian's datagram is the zero impedance, to
+  // wherever commands go now; written again only when that changes.
+  void arm_guard() noexcept {
+    devio::Endpoint to;
+    if (!guard_.is_open() || !link_.destination(to)) return;
+    const uint64_t key = (static_cast<uint64_t>(to.address) << 16 | to.port) + 1;
+    if (key == guard_armed_.load(std::memory_order_relaxed)) return;
+    if (guard_.arm(to.address, to.port, link_.zero_datagram(), link_.zero_length()))
+      guard_armed_.store(key, std::memory_order_relaxed);  // busy: tried again next read
   }
 
   // [haptic] The stream on link 2. The arm leaves impedance mode with the
@@ -425,6 +475,7 @@ class DvrkMtm final : public sdk::Device {
     // constant_force: Bias+ = Bias- = the saturated f_T_W.
     ros_.post(c.ci.PositionPositive.Bias);
     ros_live_.store(true, std::memory_order_release);
+    commanding_.store(true, std::memory_order_release);
     last_force_.store(c.predicted, std::memory_order_relaxed);
     have_sent_ = false;
   }
@@ -501,6 +552,11 @@ class DvrkMtm final : public sdk::Device {
   // link_stats' last_force, which the conformance suite holds to zero.
   std::atomic<double> last_force_{0.0};
   devio::WriteWatchdog write_watchdog_;
+  // A non-zero command is out (what the no-write watchdog guards).
+  std::atomic<bool> commanding_{false};
+  sdk::GuardSlot guard_;
+  // The destination armed, packed + 1; 0 none (main at activate, haptic in read).
+  std::atomic<uint64_t> guard_armed_{0};
   // Haptic-thread state.
   dvrk_state_copy last_{};
   double t_cp_ = 0.0;

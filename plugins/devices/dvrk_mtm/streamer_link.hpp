@@ -69,6 +69,17 @@ class StreamerLink {
   bool send(const char* data, std::size_t n) noexcept;
   // [any thread] The zero impedance, prebuilt.
   bool send_zero() noexcept { return send(zero_, zero_len_); }
+  const char* zero_datagram() const noexcept { return zero_; }
+  std::size_t zero_length() const noexcept { return zero_len_; }
+  // [any thread] Where commands go (false while the streamer has not spoken).
+  bool destination(devio::Endpoint& out) const noexcept {
+    const uint64_t d = dest_.load(std::memory_order_acquire);
+    if (d == 0) return false;
+    out = devio::Endpoint{static_cast<uint32_t>((d - 1) >> 16), static_cast<uint16_t>((d - 1) & 0xffffu)};
+    return true;
+  }
+  // The socket, for the guardian's copy (-1 when closed).
+  int fd() const noexcept { return link_.fd(); }
   bool send_state_command(devio::StateCommand c) noexcept;
 
   devio::LinkCounters& counters() noexcept { return link_.counters(); }

@@ -1,0 +1,128 @@
+// The guardian end to end: a `vfix run` commanding an emulated dVRK MTM
+// (which, like the real one, keeps its last servo_ci for ever) is killed
+// (SIGKILL), crashes (SIGSEGV) or is stopped (SIGSTOP) while the arm holds
+// a non-zero impedance; the guardian, a process of its own, must put the
+// zero impedance on the wire, from vfix's own socket. Without it nothing
+// would: the plugin's no-write watchdog is a thread of the process that
+// died. The delay from the last heartbeat to the zero is a benchmark's
+// figure (vfix_guardian_bench), not this test's.
+#include "support/guarded_session.hpp"
+
+#include <gtest/gtest.h>
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+namespace {
+
+using vfix::test::GuardedOutcome;
+using vfix::test::GuardedSession;
+
+int free_udp_port() {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t len = sizeof a;
+  int port = -1;
+  if (fd >= 0 && ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 &&
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0)
+    port = ntohs(a.sin_port);
+  if (fd >= 0) ::close(fd);
+  return port;
+}
+
+void expect_zeroed(const GuardedOutcome& r, const char* what) {
+  EXPECT_TRUE(r.commanded) << what << ": the arm held no impedance before\n" << r.output;
+  EXPECT_TRUE(r.zeroed) << what << ": no zero servo_ci reached the arm\n" << r.output;
+  EXPECT_TRUE(r.reported) << what << ": the guardian did not say what it sent\n" << r.output;
+  EXPECT_GE(r.delay_ms, 0.0) << what << "\n" << r.output;
+}
+
+class Guardian : public ::testing::TestWithParam<int> {};
+
+TEST_P(Guardian, ZeroesTheArmWhenVfixStopsBeating) {
+  const int signal = GetParam();
+  for (int round = 0; round < 3; ++round) {
+    GuardedSession s(VFIX_BINARY, free_udp_port());
+    ASSERT_TRUE(s.started()) << s.error();
+    ASSERT_TRUE(s.wait_commanded(20.0)) << "vfix never commanded the arm\n" << s.output();
+    const GuardedOutcome r = s.hit(signal);
+    expect_zeroed(r, strsignal(signal));
+    std::printf("[ info ] %s: zero %.3f ms after the last heartbeat\n", strsignal(signal),
+                r.delay_ms);
+    if (signal == SIGSTOP) {
+      // Continued, vfix sees the guardian's trip and stops instead of
+      // commanding the arm again as if nothing had happened.
+      EXPECT_EQ(s.resume_and_wait(20.0), 1) << s.output();
+      EXPECT_NE(s.output().find("guardian sent the devices zero"), std::string::npos)
+          << s.output();
+      EXPECT_EQ(s.emulator().zero_since_ns() != 0, true) << "the arm was commanded again\n"
+                                                          << s.output();
+    } else {
+      EXPECT_EQ(s.wait_exit(), 128 + signal) << s.output();
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Signals, Guardian, ::testing::Values(SIGKILL, SIGSEGV, SIGSTOP),
+                         [](const ::testing::TestParamInfo<int>& i) {
+                           return std::string(sigabbrev_np(i.param));
+                         });
+
+TEST(GuardianService, ALabsServiceCoversASessionToo) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("vfix-guardian-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string socket_path = (dir / "guardian.sock").string();
+  const std::string guardian =
+      (std::filesystem::path(VFIX_BINARY).parent_path() / "vfix-guardian").string();
+  const pid_t service = ::fork();
+  if (service == 0) {
+    ::execl(guardian.c_str(), guardian.c_str(), "--listen", socket_path.c_str(),
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ASSERT_GT(service, 0);
+  struct stat st {};
+  for (int i = 0; i < 500 && ::stat(socket_path.c_str(), &st) != 0; ++i) ::usleep(10'000);
+  ASSERT_EQ(::stat(socket_path.c_str(), &st), 0) << "the service did not listen";
+  {
+    GuardedSession s(VFIX_BINARY, free_udp_port(), "--guardian " + socket_path);
+    ASSERT_TRUE(s.started()) << s.error();
+    ASSERT_TRUE(s.wait_commanded(20.0)) << s.output();
+    ::kill(s.pid(), SIGKILL);
+    s.wait_exit();
+    // The service's log is its own stderr (this test's): the arm is the witness.
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+    while (s.emulator().zero_since_ns() == 0 && std::chrono::steady_clock::now() < until)
+      ::usleep(200);
+    EXPECT_NE(s.emulator().zero_since_ns(), 0) << "the service sent no zero\n" << s.output();
+  }
+  // The service outlives its sessions, and stops on SIGTERM.
+  int status = 0;
+  EXPECT_EQ(::waitpid(service, &status, WNOHANG), 0) << "the service ended with its session";
+  ::kill(service, SIGTERM);
+  ASSERT_EQ(::waitpid(service, &status, 0), service);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(GuardianStop, ANormalEndSendsNothingAndLeavesNoGuardian) {
+  GuardedSession s(VFIX_BINARY, free_udp_port(), "", 1.5);
+  ASSERT_TRUE(s.started()) << s.error();
+  ASSERT_TRUE(s.wait_commanded(20.0)) << s.output();
+  // Ended by the run's duration: vfix's own last tick zeroes the arm, and
+  // the guardian, told goodbye, sends nothing.
+  const int code = s.wait_exit();
+  EXPECT_EQ(code, 0) << s.output();
+  EXPECT_NE(s.emulator().zero_since_ns(), 0) << "vfix left the arm commanded\n" << s.output();
+  EXPECT_EQ(s.output().find("vfix-guardian: session"), std::string::npos) << s.output();
+}
+
+}  // namespace
