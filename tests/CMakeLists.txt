@@ -71,6 +71,7 @@ set(VFIX_TEST_PLUGIN_DIR ${PROJECT_BINARY_DIR}/tests/plugins)
 
 add_subdirectory(unit/concurrency)
 add_subdirectory(unit/loop)
+add_subdirectory(unit/guard)
 add_subdirectory(unit/plugin)
 add_subdirectory(unit/render)
 add_subdirectory(unit/compose)

@@ -102,6 +102,16 @@ bool GuardClient::connect(const std::string& path, std::string& why) {
   return true;
 }
 
+bool GuardClient::adopt(int connection, std::string& why) {
+  close();
+  connection_ = connection;
+  if (!hello(why)) {
+    close();
+    return false;
+  }
+  return true;
+}
+
 bool GuardClient::hello(std::string& why) {
   memfd_ = ::memfd_create("vfix-guard", MFD_CLOEXEC);
   if (memfd_ < 0 || ::ftruncate(memfd_, sizeof(Block)) != 0) {

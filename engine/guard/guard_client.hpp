@@ -33,6 +33,9 @@ class GuardClient {
   // [main] Use a guardian already running as a service, listening on the
   // UNIX socket `path`. False with the reason.
   bool connect(const std::string& path, std::string& why);
+  // [main] Use `connection`, a SOCK_SEQPACKET socket already connected to a
+  // guardian (socket activation, a test); the client owns it from now on.
+  bool adopt(int connection, std::string& why);
   bool running() const noexcept { return connection_ >= 0; }
 
   // [main] Offer a guardian without starting it yet: the first open_slot

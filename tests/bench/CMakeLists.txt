@@ -28,3 +28,13 @@ target_link_libraries(vfix_recorder_bench PRIVATE vfix_engine benchmark::benchma
 vfix_test_paths(vfix_recorder_bench
   VFIX_RECORD_TEST_DIR="${PROJECT_SOURCE_DIR}/tests/unit/record")
 set_target_properties(vfix_recorder_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+
+# The guardian's delay from the last heartbeat to the zero on the wire,
+# over kills of `vfix run` (docs/devices.md, "The guardian").
+add_executable(vfix_guardian_bench guardian_bench.cpp)
+target_include_directories(vfix_guardian_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(vfix_guardian_bench PRIVATE vfix_engine vfix_emulate)
+vfix_test_paths(vfix_guardian_bench VFIX_BINARY="$<TARGET_FILE:vfix>")
+get_property(_bench_plugins GLOBAL PROPERTY VFIX_BUNDLED_PLUGINS)
+add_dependencies(vfix_guardian_bench vfix vfix-guardian ${_bench_plugins})
+set_target_properties(vfix_guardian_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)

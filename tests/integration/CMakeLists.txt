@@ -41,10 +41,15 @@ vfix_add_test(vfix_guardian_test SOURCES guardian_test.cpp LIBRARIES vfix_emulat
   LABELS integration devices SERIAL)
 target_include_directories(vfix_guardian_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 add_dependencies(vfix_guardian_test vfix-guardian)
+# 50 normal stops against both emulators: no watchdog trips.
+vfix_add_test(vfix_stop_watchdog_test SOURCES stop_watchdog_test.cpp LIBRARIES vfix_emulate
+  LABELS integration devices SERIAL)
+target_include_directories(vfix_stop_watchdog_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+add_dependencies(vfix_stop_watchdog_test vfix-guardian)
 get_property(_bundled GLOBAL PROPERTY VFIX_BUNDLED_PLUGINS)
 foreach(t vfix_cli_test vfix_cli_rate_test vfix_cli_model_test vfix_cli_behavior_test
           vfix_cli_script_test vfix_cli_watch_test vfix_explore_e2e_test vfix_dvrk_session_test
-          vfix_guardian_test)
+          vfix_guardian_test vfix_stop_watchdog_test)
   vfix_test_paths(${t} VFIX_BINARY="$<TARGET_FILE:vfix>")
   add_dependencies(${t} vfix ${_bundled})
 endforeach()

@@ -30,7 +30,7 @@ struct Planted : vfix::TickHandler {
   uint64_t fail_at = 0;
   int line = 0;  // of the planted VFIX_DEMAND, once it ran
 
-  uint64_t reads = 0, evaluates = 0, writes = 0, fail_safes = 0;
+  uint64_t reads = 0, evaluates = 0, writes = 0, fail_safes = 0, on_stops = 0;
   uint64_t fail_safe_tick = ~0ull;
   double computed_force = 0;  // N, what evaluate decided this tick
   double sent_force = 0;      // N, the last command the "device" got
@@ -65,6 +65,10 @@ struct Planted : vfix::TickHandler {
     ++fail_safes;
     fail_safe_tick = c.index;
     sent_force = 0;  // the master's zero-force command
+  }
+  void on_stop(const TickContext&) noexcept override {
+    ++on_stops;
+    sent_force = 0;
   }
 };
 
@@ -166,6 +170,10 @@ TEST(HapticInvariant, EachLoopHasItsOwnLatchAndTheThreadIsUnmarkedAfter) {
   EXPECT_EQ(r.ticks, 50u);
   EXPECT_TRUE(r.invariant_failure.empty());
   EXPECT_EQ(fine.fail_safes, 0u);
+  // A run that ends well ends with its final command (TickHandler::on_stop).
+  EXPECT_EQ(fine.on_stops, 1u);
+  EXPECT_EQ(fine.sent_force, 0.0);
+  EXPECT_EQ(failing.on_stops, 0u) << "after fail_safe, nothing more is sent";
   EXPECT_EQ(vfix::check::thread_latch(), nullptr);
 }
 

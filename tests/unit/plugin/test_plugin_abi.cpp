@@ -240,7 +240,7 @@ TEST(Abi1, AnAbiZeroPluginIsRefusedSayingHowToRebuild) {
   ASSERT_EQ(r.refusals().size(), 1u);
   EXPECT_EQ(r.refusals()[0].reason,
             "built against ABI version 0 (its entry is ABI 1's 'vfix_plugin_entry'); this vfix "
-            "speaks ABI 2.0 and adapts ABI 1.x: rebuild the plugin against this vfix's "
+            "speaks ABI 2.1 and adapts ABI 1.x: rebuild the plugin against this vfix's "
             "<vfix/sdk.hpp> (an SDK plugin needs no source change; a hand-written one, see "
             "docs/plugin-guide.md, \"Plugins built for ABI 1\")");
 }

@@ -1,0 +1,72 @@
+// A normal stop trips no watchdog (issue 17): over 50 `vfix run` sessions
+// that end by their duration, commanding an emulated MTM and an emulated
+// Cartesian slave (both in this process), the loop's last tick sends every
+// device its zero or hold before the main thread tears the session down,
+// so neither the slave's 30 ms command watchdog nor a plugin's own
+// no-write watchdog ever has to act, and the guardian sends nothing.
+#include "emulate/mtm_emulator.hpp"
+#include "emulate/slave_emulator.hpp"
+#include "integration/run_vfix.hpp"
+
+#include <gtest/gtest.h>
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <regex>
+#include <string>
+
+namespace {
+
+int free_udp_port() {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t len = sizeof a;
+  int port = -1;
+  if (fd >= 0 && ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 &&
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0)
+    port = ntohs(a.sin_port);
+  if (fd >= 0) ::close(fd);
+  return port;
+}
+
+TEST(NormalStop, TripsNoWatchdogOverFiftyStops) {
+  const int mtm_port = free_udp_port();
+  vfix::emulate::MtmEmulatorOptions mo;
+  mo.destination = vfix::devio::Endpoint{0x7f000001u, static_cast<uint16_t>(mtm_port)};
+  mo.start_homed = true;
+  vfix::emulate::MtmEmulator mtm(mo);
+  std::string error;
+  ASSERT_TRUE(mtm.open(error)) << error;
+  vfix::emulate::SlaveEmulatorConfig so;
+  vfix::emulate::SlaveEmulator slave(so);
+  ASSERT_TRUE(slave.open(error)) << error;
+  mtm.start();
+  slave.start();
+  const std::string args = "run --master dvrk_mtm --slave cartesian_slave --fixture wall"
+                           " --set dvrk_mtm.port=" + std::to_string(mtm_port) +
+                           " --set cartesian_slave.port=" + std::to_string(slave.local().port) +
+                           " --set wall.point=0,0,5mm --seconds 0.2 --json";
+  const std::regex tripped("\"silent_trips\": [1-9]");
+  for (int stop = 0; stop < 50; ++stop) {
+    const vfix::test::Result r = vfix::test::run(args);
+    ASSERT_EQ(r.code, 0) << "stop " << stop << "\n" << r.out;
+    EXPECT_FALSE(std::regex_search(r.out, tripped)) << "stop " << stop << "\n" << r.out;
+    EXPECT_EQ(r.out.find("vfix-guardian: session"), std::string::npos) << r.out;
+    EXPECT_EQ(slave.counters().watchdog_trips, 0u)
+        << "stop " << stop << ": the slave's command watchdog had to hold it\n" << r.out;
+    // The arm was left at zero (the dVRK would keep anything else).
+    EXPECT_NE(mtm.zero_since_ns(), 0) << "stop " << stop << "\n" << r.out;
+    if (HasFailure()) break;
+  }
+  EXPECT_GT(mtm.counters().servo_ci, 0u);
+  EXPECT_GT(slave.counters().commands_applied, 0u);
+  slave.stop();
+  mtm.stop();
+}
+
+}  // namespace
