@@ -11,6 +11,8 @@ target_link_libraries(vfix_cli PUBLIC vfix_sdk)
 target_link_libraries(vfix_cli PRIVATE PNG::PNG)
 
 add_executable(vfix ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+# vfix run starts vfix-guardian from its own directory: built with it.
+add_dependencies(vfix vfix-guardian)
 target_link_libraries(vfix PRIVATE vfix_cli vfix_engine)
 if(TARGET vfix_rtguard)
   # Whole archive: the interposed malloc must win even if nothing names it.
