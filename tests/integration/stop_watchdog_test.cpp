@@ -15,6 +15,8 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <filesystem>
+#include <fstream>
 #include <regex>
 #include <string>
 
@@ -47,10 +49,20 @@ TEST(NormalStop, TripsNoWatchdogOverFiftyStops) {
   ASSERT_TRUE(slave.open(error)) << error;
   mtm.start();
   slave.start();
-  const std::string args = "run --master dvrk_mtm --slave cartesian_slave --fixture wall"
-                           " --set dvrk_mtm.port=" + std::to_string(mtm_port) +
-                           " --set cartesian_slave.port=" + std::to_string(slave.local().port) +
-                           " --set wall.point=0,0,5mm --seconds 0.2 --json";
+  // Ended by a rule, as a session is: the behaviour-selection thread is
+  // then one more thing the main thread stops before it deactivates.
+  const std::filesystem::path script =
+      std::filesystem::temp_directory_path() /
+      ("vfix-stop-" + std::to_string(::getpid()) + ".vfx");
+  {
+    std::ofstream out(script);
+    out << "device master = dvrk_mtm(port: " << mtm_port << ")\n"
+        << "device slave = cartesian_slave(port: " << slave.local().port << ")\n"
+        << "fixture w = wall(point: (0, 0, 5) mm)\n"
+        << "mode follow = position_following(fixtures: w)\n"
+        << "on timer(0.2 s) -> stop\n";
+  }
+  const std::string args = "run " + script.string() + " --json";
   const std::regex tripped("\"silent_trips\": [1-9]");
   for (int stop = 0; stop < 50; ++stop) {
     const vfix::test::Result r = vfix::test::run(args);
@@ -67,6 +79,7 @@ TEST(NormalStop, TripsNoWatchdogOverFiftyStops) {
   EXPECT_GT(slave.counters().commands_applied, 0u);
   slave.stop();
   mtm.stop();
+  std::filesystem::remove(script);
 }
 
 }  // namespace
