@@ -64,7 +64,7 @@ std::size_t ExplorationLog::drain() {
   std::vector<uint32_t> batch_modes;
   while (ring_.try_pop(t)) {
     ++n;
-    if (t.mode != last_mode_) {
+    if (last_mode_ != t.mode) {
       // A new stream: the moving average must not mix two modes' readings.
       std::lock_guard<std::mutex> lock(mutex_);
       auto it = streams_.try_emplace(t.mode, Stream{ContactEstimator(config_), {}, 0}).first;

@@ -21,6 +21,7 @@
 #include <functional>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -85,7 +86,10 @@ class ExplorationLog {
   std::condition_variable cv_;
   std::map<uint32_t, Stream> streams_;
   std::vector<uint32_t> kept_;  // empty: all
-  uint32_t last_mode_ = ~0u;  // the drain thread's
+  // The drain thread's: the mode of the stream being drained; none before
+  // the first reading. Not a sentinel value: ~0u is a real mode, "none
+  // active" (ModeSet::kNone), and a run without modes pushes only that.
+  std::optional<uint32_t> last_mode_;
   uint64_t drained_ = 0;      // readings taken off the ring
   uint64_t rounds_ = 0;       // drain rounds done (flush waits on it)
   bool stop_ = false;

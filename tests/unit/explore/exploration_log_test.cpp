@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <thread>
+#include <vector>
 
 namespace vfix::explore {
 namespace {
@@ -45,6 +46,26 @@ TEST(ExplorationLog, AFullRingDropsAndCountsInsteadOfWaiting) {
   EXPECT_EQ(log.drops(), 84u);
   log.flush();  // drains on the caller when not started
   EXPECT_EQ(log.count(0), 16u);
+}
+
+TEST(ExplorationLog, ReadingsWithNoActiveModeAreAStreamOfTheirOwn) {
+  // ~0u is "no mode active" (a `vfix run --record` without behaviours, or
+  // before the start mode): it once matched the drain's "no stream yet"
+  // value, no stream was made, and the drain threw std::out_of_range from
+  // map::at on its thread (std::terminate).
+  constexpr uint32_t kNone = ~0u;
+  std::vector<uint32_t> sunk;
+  ExplorationLog log({}, 1024);
+  log.set_sink([&](const ExplorationSample& s) { sunk.push_back(s.mode); });
+  log.start();
+  for (int i = 0; i < 300; ++i) ASSERT_TRUE(log.tap_push(tap(i * 1e-3, i < 200 ? kNone : 0u, 0.7)));
+  log.flush();
+  log.stop();
+  EXPECT_EQ(log.count(kNone), 200u);
+  EXPECT_EQ(log.count(0), 100u);
+  ASSERT_EQ(sunk.size(), 300u);
+  EXPECT_EQ(sunk.front(), kNone);
+  EXPECT_EQ(sunk.back(), 0u);
 }
 
 }  // namespace
