@@ -6,7 +6,7 @@
 // wake-up jitter, deadline misses and the free-running rate, all in one run
 // so that the backends compare side by side.
 #include <cstdio>
-#include <fstream>
+#include <sstream>
 #include <optional>
 #include <stdexcept>
 
@@ -15,6 +15,7 @@
 #include "cli/commands.hpp"
 #include "cli/plugin_env.hpp"
 #include "core/json_writer.hpp"
+#include "core/regular_file.hpp"
 #include "loop/report.hpp"
 
 namespace vfix::cli {
@@ -118,8 +119,9 @@ std::optional<int> parse_bench_options(const Args& args, bench::HapticBenchOptio
 
 // The table for plots (scripts/plot-bench.sh); false when it cannot be
 // written.
-bool write_bench_csv(const std::string& path, const std::vector<bench::HapticBenchRow>& rows) {
-  std::ofstream csv(path);
+bool write_bench_csv(const std::string& path, const std::vector<bench::HapticBenchRow>& rows,
+                     std::string* why) {
+  std::ostringstream csv;
   csv << "triangles,backend,build_s,compute_p50_us,compute_p99_us,compute_p999_us,"
          "compute_max_us,jitter_p50_us,jitter_p99_us,jitter_max_us,deadline_misses,"
          "free_run_hz,free_compute_p99_us,engaged_fraction,allocations\n";
@@ -132,7 +134,13 @@ bool write_bench_csv(const std::string& path, const std::vector<bench::HapticBen
         << us(r.free_run.compute.p99_s) << ',' << r.engaged_fraction << ','
         << r.paced.rt_guard.allocations + r.free_run.rt_guard.allocations << '\n';
   }
-  return static_cast<bool>(csv);
+  // An existing FIFO or device is refused, not opened (it could block).
+  FileError fe;
+  const FileDescriptor out = open_output_file(path, &fe);
+  const std::string text = csv.str();
+  if (out && write_all(out.get(), text.data(), text.size(), &fe)) return true;
+  *why = fe.message;
+  return false;
 }
 
 void print_bench_json(const bench::HapticBenchOptions& opt, const std::vector<bench::HapticBenchRow>& rows) {
@@ -233,6 +241,10 @@ int cmd_bench(int argc, char** argv) {
 
   bench::HapticBenchOptions opt;
   if (const auto status = parse_bench_options(*args, opt)) return *status;
+  // Before the minutes of benchmark, not after them.
+  if (auto path = args->value("csv"))
+    if (const std::optional<FileError> bad = check_output_file(*path))
+      return bench_usage_error("--csv '" + *path + "': " + bad->message);
 
   Registry registry;
   load_plugins(registry, args->values("plugins"));
@@ -248,8 +260,9 @@ int cmd_bench(int argc, char** argv) {
     return 1;
   }
 
-  if (auto path = args->value("csv"); path && !write_bench_csv(*path, rows)) {
-    std::fprintf(stderr, "vfix bench: cannot write '%s'\n", path->c_str());
+  std::string csv_why;
+  if (auto path = args->value("csv"); path && !write_bench_csv(*path, rows, &csv_why)) {
+    std::fprintf(stderr, "vfix bench: cannot write '%s': %s\n", path->c_str(), csv_why.c_str());
     return 1;
   }
   if (args->flag("json")) {

@@ -19,6 +19,7 @@
 #include "conform/report.hpp"
 #include "conform/suite.hpp"
 #include "core/json_writer.hpp"
+#include "core/regular_file.hpp"
 #include "plugin/suggest.hpp"
 
 namespace vfix::cli {
@@ -119,6 +120,9 @@ int cmd_conform(int argc, char** argv) {
   for (const std::string& f : args->positional()) {
     std::error_code ec;
     if (!std::filesystem::exists(f, ec)) return usage_error("no such plugin file '" + f + "'");
+    // Said here, with the file's name, rather than by each check's child.
+    if (const std::optional<FileError> bad = check_regular_file(f))
+      return usage_error("plugin file '" + f + "' " + bad->message);
     files.emplace_back(f);
   }
   const auto mesh = args->value("mesh");

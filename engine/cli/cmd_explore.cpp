@@ -38,8 +38,24 @@ constexpr const char* kExploreHelp =
     "                        a scan over a surface of known shape and pose (NLopt BOBYQA;\n"
     "                        docs/exploration.md)\n"
     "\n"
-    "Exit status: 0 done; 1 the bag was refused (the message names the byte offset);\n"
-    "2 bad usage.\n";
+    "BAG must be a regular file: a FIFO, socket, device or directory is refused\n"
+    "before it is opened. A bag cut short (a recording killed mid-flush) is read\n"
+    "up to its last whole flush, with a warning on stderr saying how many samples\n"
+    "were read and where and how the rest is truncated; one cut short before its\n"
+    "first whole sample has nothing to read and is refused.\n"
+    "\n"
+    "Exit status: 0 done (a truncated tail only warns); 1 the bag was refused, or\n"
+    "has no readable sample (the message names the byte offset and what was\n"
+    "expected there); 2 bad usage.\n";
+
+// A bag read with a truncated tail: the samples before it are good, and
+// the user is told what was left out (exit 0: this is how a recording
+// killed mid-flush is recovered, docs/recording.md).
+void warn_truncated(const char* command, const std::string& file, const record::ExplorationBag& bag) {
+  if (bag.truncated_tail)
+    std::fprintf(stderr, "vfix explore %s: warning: %s\n", command,
+                 record::truncation_warning(bag, file).c_str());
+}
 
 struct Summary {
   std::size_t samples = 0;
@@ -78,6 +94,7 @@ int explore_info(const Args& args) {
     std::fprintf(stderr, "vfix explore info: %s\n", error.text().c_str());
     return 1;
   }
+  warn_truncated("info", file, *bag);
   const Summary s = summarise(*bag);
   if (args.flag("json")) {
     JsonWriter w;
@@ -85,6 +102,7 @@ int explore_info(const Args& args) {
     w.field("file", file).field("samples", static_cast<uint64_t>(s.samples));
     w.field("duration_s", s.duration).field("contact_fraction", s.contact_fraction);
     w.field("indexed", bag->indexed).field("truncated_tail", bag->truncated_tail);
+    w.field("used_bytes", bag->used_bytes).field("truncation", bag->truncation);
     w.field("chunks", static_cast<uint64_t>(bag->chunks)).field("bytes", bag->file_bytes);
     w.end_object();
     std::printf("%s\n", w.str().c_str());
@@ -120,6 +138,7 @@ int explore_export(const Args& args) {
     std::fprintf(stderr, "vfix explore export: %s\n", error.c_str());
     return 1;
   }
+  warn_truncated("export", args.positional()[1], done->bag);
   std::printf("%s: %zu samples from %s (%s)\n", csv->c_str(), done->bag.samples.size(),
               args.positional()[1].c_str(), done->bag.indexed ? "indexed" : "recovered");
   return 0;
@@ -184,6 +203,7 @@ int explore_calibrate(const Args& args) {
     std::fprintf(stderr, "vfix explore calibrate: %s\n", berr.text().c_str());
     return 1;
   }
+  warn_truncated("calibrate", args.positional()[1], *bag);
   std::vector<explore::ExplorationSample> samples;
   samples.reserve(bag->samples.size());
   for (const record::ExplorationSample& r : bag->samples) {

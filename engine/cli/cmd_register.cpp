@@ -22,6 +22,7 @@
 #include "cli/nearest_points.hpp"
 #include "cli/register_plot.hpp"
 #include "core/json_writer.hpp"
+#include "core/regular_file.hpp"
 #include "core/units.hpp"
 #include "geometry/point_io.hpp"
 #include "register/cpd.hpp"
@@ -245,6 +246,12 @@ std::optional<int> parse_request(const Args& args, Request& q) {
   q.plot_file = args.value("plot");
   if (q.plot_file && lower_extension(*q.plot_file) != "png")
     return usage_error("--plot '" + *q.plot_file + "': expected a .png file");
+  // Outputs that exist must be regular files, said before the registration
+  // runs (a FIFO would block the write; /dev/null would be replaced).
+  for (const auto& [flag, file] : {std::pair{"out", q.out_file}, {"plot", q.plot_file}})
+    if (file)
+      if (const std::optional<FileError> bad = check_output_file(*file))
+        return usage_error(std::string("--") + flag + " '" + *file + "': " + bad->message);
   return std::nullopt;
 }
 

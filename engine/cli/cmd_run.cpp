@@ -15,6 +15,7 @@
 #include "cli/plugin_env.hpp"
 #include "cli/run_session.hpp"
 #include "cli/spec_from_flags.hpp"
+#include "core/regular_file.hpp"
 #include "dsl/compile.hpp"
 
 namespace vfix::cli {
@@ -99,7 +100,12 @@ int cmd_run(int argc, char** argv) {
   if (config.free_run && config.sim_time)
     return fail_usage("--free-run and --sim-time do not mix (wall-clock or simulated time)");
   if (auto dir = args->value("save-models")) session.save_models = *dir;
-  if (auto bag = args->value("record")) session.record = *bag;
+  if (auto bag = args->value("record")) {
+    // Said now, not after the plugins and models are loaded.
+    if (const std::optional<FileError> bad = check_output_file(*bag))
+      return fail_usage("--record '" + *bag + "': " + bad->message);
+    session.record = *bag;
+  }
   // Real-time scheduling and locked memory are used when permitted and
   // reported when refused, never fatal: a haptic loop should ask for them.
   // Not in free run: a thread that never sleeps exhausts the kernel's RT

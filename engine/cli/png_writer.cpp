@@ -4,7 +4,8 @@
 
 #include <cerrno>
 #include <cstring>
-#include <fstream>
+
+#include "core/regular_file.hpp"
 
 namespace vfix::cli {
 
@@ -68,11 +69,10 @@ bool write_png(const std::filesystem::path& path, const RgbImage& image, std::st
   std::string why;
   const std::string bytes = encode_png(image, &why);
   if (bytes.empty()) return fail(why);
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) return fail(std::string("cannot create: ") + std::strerror(errno));
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  out.flush();
-  if (!out) return fail(std::string("cannot write: ") + std::strerror(errno));
+  // An existing FIFO or device is refused, not opened (it could block).
+  FileError fe;
+  const FileDescriptor out = open_output_file(path, &fe);
+  if (!out || !write_all(out.get(), bytes.data(), bytes.size(), &fe)) return fail(fe.message);
   return true;
 }
 

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
-#include <fstream>
 #include <functional>
 #include <limits>
 #include <map>
@@ -23,6 +22,7 @@
 #include "cli/source_watch.hpp"
 #include "cli/spec_text.hpp"
 #include "core/json_writer.hpp"
+#include "core/regular_file.hpp"
 #include "dsl/compile.hpp"
 #include "loop/haptic_loop.hpp"
 #include "loop/report.hpp"
@@ -607,10 +607,15 @@ void Session::save_models() {
       const model::Model* m = lib.find(c);
       if (m == nullptr || m->curve_now() == nullptr) continue;
       const std::filesystem::path p = o_.save_models / (c + ".csv");
-      std::ofstream out(p, std::ios::binary);
-      out << "# " << c << " after update(" << r.surface << "), mm\n"
-          << geometry::format_curve_csv(m->curve_now()->curve.vertices(), geometry::kMillimetres);
-      if (!out) std::fprintf(stderr, "vfix run: --save-models: cannot write %s\n", p.c_str());
+      const std::string text =
+          "# " + c + " after update(" + r.surface + "), mm\n" +
+          geometry::format_curve_csv(m->curve_now()->curve.vertices(), geometry::kMillimetres);
+      // An existing FIFO or device in DIR is refused, not opened (it could
+      // block).
+      FileError fe;
+      const FileDescriptor out = open_output_file(p, &fe);
+      if (!out || !write_all(out.get(), text.data(), text.size(), &fe))
+        std::fprintf(stderr, "vfix run: --save-models: %s: %s\n", p.c_str(), fe.message.c_str());
     }
   }
 }

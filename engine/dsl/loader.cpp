@@ -1,8 +1,10 @@
 #include "dsl/loader.hpp"
 
-#include <fstream>
+#include <cstring>
+#include <optional>
 #include <system_error>
 
+#include "core/regular_file.hpp"
 #include "dsl/lexer.hpp"
 #include "dsl/parser.hpp"
 #include "dsl/text.hpp"
@@ -21,40 +23,15 @@ std::filesystem::path relative_to(const SourceFile& file, std::string_view writt
 }
 
 bool read_script_file(const std::filesystem::path& path, std::string& out, std::string& why) {
-  if (path.native().find('\0') != std::string::npos) {
-    why = "the path contains a NUL character";
+  // Only regular files, refused before they are opened: a FIFO blocks the
+  // open and a device (/dev/zero) never ends (core/regular_file.hpp).
+  FileError fe;
+  std::optional<std::string> text = read_regular_file(path, &fe, kMaxScriptBytes);
+  if (!text) {
+    why = fe.code != 0 ? std::string(std::strerror(fe.code)) : cat("it ", fe.message);
     return false;
   }
-  std::error_code ec;
-  const std::filesystem::file_status st = std::filesystem::status(path, ec);
-  if (ec) {
-    why = ec.message();
-    return false;
-  }
-  // Only regular files: a FIFO or a device (/dev/zero) could block or
-  // never end.
-  if (!std::filesystem::is_regular_file(st)) {
-    why = std::filesystem::is_directory(st) ? "it is a directory" : "it is not a regular file";
-    return false;
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    why = "it cannot be opened";
-    return false;
-  }
-  out.clear();
-  char buf[65536];
-  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
-    out.append(buf, static_cast<std::size_t>(in.gcount()));
-    if (out.size() > kMaxScriptBytes) {
-      why = cat("it is larger than ", std::to_string(kMaxScriptBytes >> 20), " MiB");
-      return false;
-    }
-  }
-  if (in.bad()) {
-    why = "reading it failed";
-    return false;
-  }
+  out = std::move(*text);
   return true;
 }
 

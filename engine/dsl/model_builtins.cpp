@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 
+#include "core/regular_file.hpp"
 #include "dsl/builtins.hpp"
 #include "dsl/loader.hpp"
 #include "dsl/plugin_call.hpp"
@@ -75,16 +76,16 @@ std::optional<std::filesystem::path> file_path(Checker& c, const Arg* arg, const
               cat("looked for ", path.string()));
       return std::nullopt;
     }
-    if (!std::filesystem::is_regular_file(status)) {
-      c.error(arg->value->span, cat("cannot read '", v.text, "': not a regular file"),
-              cat(path.string(), " is a directory or a special file"));
-      return std::nullopt;
-    }
-    if (FILE* f = std::fopen(path.c_str(), "rb")) {
-      std::fclose(f);
-    } else {
-      c.error(arg->value->span, cat("cannot read '", v.text, "': ", std::strerror(errno)),
-              cat("looked for ", path.string()));
+    // Opened as the loader will open it: a FIFO or a device is refused
+    // before the open (core/regular_file.hpp), so that this check cannot
+    // hang either.
+    FileError fe;
+    if (!open_regular_file(path, &fe)) {
+      c.error(arg->value->span,
+              cat("cannot read '", v.text, "': ",
+                  fe.code != 0 ? std::string(std::strerror(fe.code)) : cat("it ", fe.message)),
+              cat(fe.code != 0 ? "looked for " : "a mesh or curve is read from a regular file: ",
+                  path.string()));
       return std::nullopt;
     }
   }

@@ -4,9 +4,11 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
-#include <fstream>
+#include <optional>
 #include <sstream>
 #include <system_error>
+
+#include "core/regular_file.hpp"
 
 namespace vfix::geometry {
 namespace {
@@ -170,15 +172,12 @@ CurvePoints parse_curve_csv(std::string_view text, std::string_view name,
 }
 
 CurvePoints read_curve_csv(const std::string& path, const CurveCsvOptions& options) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int e = errno;
-    throw CurveCsvError(path + ": cannot open: " + std::strerror(e));
-  }
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  if (in.bad()) throw CurveCsvError(path + ": read error");
-  return parse_curve_csv(buf.str(), path, options);
+  // Refused before it is opened unless regular: core/regular_file.hpp.
+  FileError fe;
+  const std::optional<std::string> text = read_regular_file(path, &fe);
+  if (!text)
+    throw CurveCsvError(path + ": " + fe.message + (fe.code == 0 ? " (expected a CSV file)" : ""));
+  return parse_curve_csv(*text, path, options);
 }
 
 std::string format_curve_csv(const std::vector<Vec3>& points, double metres_per_unit) {

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <system_error>
 
+#include "core/regular_file.hpp"
 #include "core/units.hpp"
 #include "geometry/mesh_clean.hpp"
 #include "geometry/mesh_io_detail.hpp"
@@ -155,18 +155,13 @@ std::optional<LoadedMesh> load_mesh(const std::filesystem::path& path, const Loa
   if (fmt.empty())
     return refuse(error, name, "", "unknown extension '" + path.extension().string() +
                                        "' (expected .stl, .obj, .ply or .off)");
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    return refuse(error, name, "", "is a directory (expected a mesh file)");
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) return refuse(error, name, "", std::string("cannot open: ") + std::strerror(errno));
-  const std::streamoff size = in.tellg();
-  if (size < 0) return refuse(error, name, "", "cannot tell the file's size");
-  std::string bytes(static_cast<std::size_t>(size), '\0');
-  in.seekg(0);
-  if (!in.read(bytes.data(), size))
-    return refuse(error, name, "", std::string("cannot read: ") + std::strerror(errno));
-  return load_mesh_from_memory(bytes, name, fmt, options, error);
+  // A FIFO or a device is refused before it is opened (opening a FIFO
+  // blocks): core/regular_file.hpp.
+  FileError fe;
+  const std::optional<std::string> bytes = read_regular_file(path, &fe);
+  if (!bytes)
+    return refuse(error, name, "", fe.message + (fe.code == 0 ? " (expected a mesh file)" : ""));
+  return load_mesh_from_memory(*bytes, name, fmt, options, error);
 }
 
 std::optional<std::string> encode_mesh(const TriangleMesh& mesh, std::string_view format,
@@ -208,17 +203,19 @@ bool write_file_replacing(const std::filesystem::path& path, std::string_view by
     if (why != nullptr) *why = m;
     return false;
   };
+  // Only a regular file is replaced: renaming over a FIFO or a device
+  // (/dev/null, as root) would put a file in its place.
+  if (const std::optional<FileError> bad = check_output_file(path)) return fail(bad->message);
   std::filesystem::path tmp = path;
   tmp += ".tmp-" + std::to_string(::getpid());
   {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return fail(std::string("cannot create: ") + std::strerror(errno));
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    if (!out) {
+    FileError fe;
+    FileDescriptor out = open_output_file(tmp, &fe);
+    if (!out) return fail(fe.message);
+    if (!write_all(out.get(), bytes.data(), bytes.size(), &fe)) {
       std::error_code ec;
       std::filesystem::remove(tmp, ec);
-      return fail(std::string("cannot write: ") + std::strerror(errno));
+      return fail(fe.message);
     }
   }
   std::error_code ec;

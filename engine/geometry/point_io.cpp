@@ -7,9 +7,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <system_error>
 
+#include "core/regular_file.hpp"
 #include "geometry/mesh_io_detail.hpp"
 
 namespace vfix::geometry {
@@ -239,18 +239,13 @@ std::optional<PointFile> load_points(const std::filesystem::path& path,
     return refuse(error, name, "",
                   "unknown extension '" + path.extension().string() +
                       "' (expected .xyz, .txt, .csv, .pts, .ply, .stl, .obj or .off)");
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    return refuse(error, name, "", "is a directory (expected a point or mesh file)");
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) return refuse(error, name, "", std::string("cannot open: ") + std::strerror(errno));
-  const std::streamoff size = in.tellg();
-  if (size < 0) return refuse(error, name, "", "cannot tell the file's size");
-  std::string bytes(static_cast<std::size_t>(size), '\0');
-  in.seekg(0);
-  if (!in.read(bytes.data(), size))
-    return refuse(error, name, "", std::string("cannot read: ") + std::strerror(errno));
-  return load_points_from_memory(bytes, name, e, options, error);
+  // Refused before it is opened unless regular: core/regular_file.hpp.
+  FileError fe;
+  const std::optional<std::string> bytes = read_regular_file(path, &fe);
+  if (!bytes)
+    return refuse(error, name, "",
+                  fe.message + (fe.code == 0 ? " (expected a point or mesh file)" : ""));
+  return load_points_from_memory(*bytes, name, e, options, error);
 }
 
 std::optional<std::string> encode_points(const PointFile& like, const std::vector<Vec3>& points,

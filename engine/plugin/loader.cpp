@@ -6,11 +6,13 @@
 #include "plugin/text.hpp"
 
 #include <dlfcn.h>
+#include <unistd.h>
 
 #include <array>
 #include <cerrno>
 #include <cstring>
-#include <fstream>
+
+#include "core/regular_file.hpp"
 
 namespace vfix::plugin {
 namespace {
@@ -77,14 +79,24 @@ void* Library::symbol(const char* name) const {
 }
 
 std::optional<std::string> check_shared_library_file(const std::filesystem::path& file) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(file, ec)) return std::string("not a shared library (a directory)");
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return cat("cannot read: ", std::strerror(errno));
+  // A FIFO, socket or device is refused before it is opened (a FIFO would
+  // block the open, here and in dlopen): core/regular_file.hpp.
+  FileError fe;
+  const FileDescriptor fd = open_regular_file(file, &fe);
+  if (!fd) {
+    if (fe.code != 0) return cat("cannot read: ", std::strerror(fe.code));
+    return cat("not a shared library (it ", fe.message, ")");
+  }
   // e_ident (16 bytes) then e_type (2 bytes, in the file's byte order).
   std::array<unsigned char, 18> head{};
-  in.read(reinterpret_cast<char*>(head.data()), head.size());
-  const auto got = static_cast<std::size_t>(in.gcount());
+  std::size_t got = 0;
+  while (got < head.size()) {
+    const ssize_t n = ::read(fd.get(), head.data() + got, head.size() - got);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) return cat("cannot read: ", std::strerror(errno));
+    if (n == 0) break;
+    got += static_cast<std::size_t>(n);
+  }
   if (got < 4 || head[0] != 0x7f || head[1] != 'E' || head[2] != 'L' || head[3] != 'F')
     return std::string("not a shared library (no ELF header)");
   if (got < head.size()) return std::string("not a shared library (truncated ELF header)");

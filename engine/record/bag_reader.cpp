@@ -1,22 +1,21 @@
 #include "record/bag_reader.hpp"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <array>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <map>
+#include <optional>
 #include <unordered_map>
 
+#include "core/regular_file.hpp"
 #include "record/bag_format.hpp"
 #include "record/ros_messages.hpp"
 
 namespace vfix::record {
 
 std::string BagReadError::text() const {
+  if (!at_offset) return file + ": " + message;
   return file + ": byte " + std::to_string(offset) + ": " + message;
 }
 
@@ -38,6 +37,26 @@ const char* op_name(uint8_t op) {
     case Op::connection: return "connection";
   }
   return "unknown";
+}
+
+// "a chunk", "an index data".
+std::string with_article(std::string_view name) {
+  const bool vowel = !name.empty() && std::string_view("aeiou").find(name[0]) != std::string_view::npos;
+  return std::string(vowel ? "an " : "a ") + std::string(name);
+}
+
+// The op of a record whose header is whole, to say what was cut short;
+// none when the header itself is cut or has no op. Sets no error.
+std::optional<uint8_t> peek_op(std::span<const uint8_t> header) {
+  std::size_t i = 0;
+  while (header.size() - i >= 4) {
+    const uint32_t len = get_le<uint32_t>(header.data() + i);
+    if (len > header.size() - i - 4) break;
+    const uint8_t* p = header.data() + i + 4;
+    if (len == 4 && std::memcmp(p, "op=", 3) == 0) return p[3];
+    i += 4 + std::size_t{len};
+  }
+  return std::nullopt;
 }
 
 struct Field {
@@ -87,6 +106,7 @@ class Parser {
     error_->file = std::string(name_);
     error_->offset = at;
     error_->message = std::move(message);
+    error_->at_offset = true;
     return false;
   }
 
@@ -394,9 +414,17 @@ bool Parser::read_unindexed(uint64_t first) {
                            std::to_string(pending_messages) + " messages indexed), got " + got);
   };
   Record r;
+  std::string cut;  // the record cut short by the end of the file, if one is
   while (at < size) {
     std::string why;
-    if (read_record(at, size, r, &why) == Status::truncated) break;
+    if (read_record(at, size, r, &why) == Status::truncated) {
+      // "the record's data (N bytes) runs past": name the record's kind.
+      constexpr std::string_view kThe = "the record's";
+      if (const std::optional<uint8_t> op = peek_op(r.header); op && why.starts_with(kThe))
+        why.replace(0, kThe.size(), std::string(with_article(op_name(*op))) + " record's");
+      cut = why + " the end of the file (byte " + std::to_string(size) + ")";
+      break;
+    }
     if (!parse_record_fields(r)) return false;
     switch (static_cast<Op>(r.op)) {
       case Op::chunk:
@@ -440,6 +468,16 @@ bool Parser::read_unindexed(uint64_t first) {
   }
   if (have_pending) --bag_.chunks;  // its flush was interrupted: left out
   bag_.truncated_tail = bag_.used_bytes < size;
+  if (have_pending) {
+    bag_.truncation = "the chunk at byte " + std::to_string(pending_at) + " has " +
+                      std::to_string(pending_indexed) + " of its " +
+                      std::to_string(pending_messages) +
+                      " messages indexed (expected index data for all: its flush was "
+                      "interrupted), then " +
+                      (cut.empty() ? "the file ends (byte " + std::to_string(size) + ")" : cut);
+  } else if (bag_.truncated_tail) {
+    bag_.truncation = cut;
+  }
   return true;
 }
 
@@ -503,33 +541,33 @@ std::optional<ExplorationBag> parse_bag(std::span<const uint8_t> bytes, std::str
 
 std::optional<ExplorationBag> read_bag(const std::filesystem::path& path, BagReadError* error) {
   const std::string name = path.string();
-  auto fail = [&](const std::string& message) -> std::optional<ExplorationBag> {
-    *error = {name, 0, message};
+  // A FIFO, socket, device or directory is refused before it is opened
+  // (opening a FIFO blocks until a writer comes).
+  FileError fe;
+  const std::optional<std::string> bytes = read_regular_file(path, &fe);
+  if (!bytes) {
+    *error = {name, 0, fe.message + (fe.code == 0 ? " (expected a bag file)" : ""), false};
     return std::nullopt;
-  };
-  const int fd = ::open(name.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return fail(std::string("cannot open: ") + std::strerror(errno));
-  struct stat st {};
-  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-    ::close(fd);
-    return fail("not a regular file");
   }
-  std::vector<uint8_t> bytes(static_cast<std::size_t>(st.st_size));
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::read(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      const int err = errno;
-      ::close(fd);
-      return fail(std::string("read: ") + std::strerror(err));
-    }
-    if (n == 0) break;  // shrank while we read: take what is there
-    done += static_cast<std::size_t>(n);
+  std::optional<ExplorationBag> bag = parse_bag(
+      std::span(reinterpret_cast<const uint8_t*>(bytes->data()), bytes->size()), name, error);
+  if (bag && bag->truncated_tail && bag->samples.empty()) {
+    *error = {name, bag->used_bytes,
+              "no readable sample (expected at least one whole flush: a chunk and its index "
+              "data): " + bag->truncation,
+              true};
+    return std::nullopt;
   }
-  ::close(fd);
-  bytes.resize(done);
-  return parse_bag(bytes, name, error);
+  return bag;
+}
+
+std::string truncation_warning(const ExplorationBag& bag, std::string_view name) {
+  if (!bag.truncated_tail) return {};
+  return std::string(name) + ": read " + std::to_string(bag.samples.size()) + " sample" +
+         (bag.samples.size() == 1 ? "" : "s") + " (" + std::to_string(bag.chunks) + " whole chunk" +
+         (bag.chunks == 1 ? "" : "s") + ", to byte " + std::to_string(bag.used_bytes) +
+         "); the rest, from byte " + std::to_string(bag.used_bytes) + " to " +
+         std::to_string(bag.file_bytes) + ", is truncated: " + bag.truncation;
 }
 
 }  // namespace vfix::record

@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cstring>
 
+#include "core/regular_file.hpp"
 #include "record/bag_format.hpp"
 
 namespace vfix::record {
@@ -24,9 +25,13 @@ bool BagWriter::open(const std::filesystem::path& path, std::string* error) {
     return false;
   }
   path_ = path.string();
-  fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  // An existing FIFO, socket, device or directory is refused, not opened
+  // (opening a FIFO to write blocks until a reader comes).
+  FileError fe;
+  fd_ = open_output_file(path, &fe).release();
   if (fd_ < 0) {
-    *error = fail("cannot create the bag", errno);
+    *error = path_ + ": cannot create the bag: " +
+             (fe.code != 0 ? std::string(std::strerror(fe.code)) : "it " + fe.message);
     return false;
   }
   // A second's worth at 1 kHz, so that the recorder thread does not grow

@@ -4,6 +4,8 @@
 #include <charconv>
 #include <cstring>
 
+#include "core/regular_file.hpp"
+
 namespace vfix::record {
 
 const char* const kCsvHeader =
@@ -54,11 +56,19 @@ std::optional<CsvExport> export_csv(const std::filesystem::path& bag_path,
     *error = read_error.text();
     return std::nullopt;
   }
-  std::FILE* out = std::fopen(csv_path.c_str(), "w");
+  // An existing FIFO or device is refused, not opened (it could block).
+  FileError fe;
+  FileDescriptor fd = open_output_file(csv_path, &fe);
+  if (!fd) {
+    *error = csv_path.string() + ": " + fe.message;
+    return std::nullopt;
+  }
+  std::FILE* out = ::fdopen(fd.get(), "w");
   if (!out) {
     *error = csv_path.string() + ": cannot create: " + std::strerror(errno);
     return std::nullopt;
   }
+  fd.release();  // fclose closes it
   const bool wrote = write_csv(out, bag->samples);
   const int write_errno = errno;
   const bool closed = std::fclose(out) == 0;

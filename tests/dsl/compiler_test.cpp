@@ -413,7 +413,7 @@ TEST(Compiler, AssetFilesMustExist) {
   const std::string out = r.render();
   EXPECT_NE(out.find("files.vfx:3:16: error: cannot read '../assets/no-such-mesh.stl': no such file"),
             std::string::npos) << out;
-  EXPECT_NE(out.find("files.vfx:4:16: error: cannot read '../assets': not a regular file"),
+  EXPECT_NE(out.find("files.vfx:4:16: error: cannot read '../assets': it is a directory, not a regular file"),
             std::string::npos) << out;
   EXPECT_NE(out.find("files.vfx:5:17: error: cannot read '../assets/no-such-path.csv': no such file"),
             std::string::npos) << out;

@@ -81,7 +81,7 @@ TEST(Include, IncludesOfDevicesAreRefused) {
   dir.write("main.vfx", std::string("include \"/dev/zero\"\n") + kScene);
   const CompileResult r = compile_file(dir.path() / "main.vfx", test::bundled_plugins());
   ASSERT_EQ(r.error_count, 1u) << r.render();
-  EXPECT_EQ(r.diagnostics[0].summary, "cannot read '/dev/zero': it is not a regular file");
+  EXPECT_EQ(r.diagnostics[0].summary, "cannot read '/dev/zero': it is a character device, not a regular file");
 }
 
 TEST(Include, CompileTextReadsIncludesFromDisk) {

@@ -12,6 +12,12 @@ vfix_test_paths(vfix_cli_register_test VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets
 add_dependencies(vfix_cli_register_test vfix)
 vfix_add_test(vfix_cli_behavior_test SOURCES cli_behavior_test.cpp LABELS integration behaviors)
 vfix_test_paths(vfix_cli_behavior_test VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets")
+# Each file-reading (and file-writing) command against a FIFO, a socket, a
+# device and a directory: refused at once, never opened (each command a
+# child killed after 10 s, so that a hang fails instead of hanging).
+vfix_add_test(vfix_cli_special_files_test SOURCES cli_special_files_test.cpp LABELS integration)
+vfix_test_paths(vfix_cli_special_files_test VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets"
+  VFIX_BUILD_PLUGIN_DIR="${VFIX_PLUGIN_OUTPUT_DIR}")
 # Scripts: vfix check, vfix run SCRIPT (each example), --watch.
 vfix_add_test(vfix_cli_script_test SOURCES cli_script_test.cpp LABELS integration)
 # The reload under a running scene: TSan runs it (the vfix it builds).
@@ -49,7 +55,7 @@ add_dependencies(vfix_stop_watchdog_test vfix-guardian)
 get_property(_bundled GLOBAL PROPERTY VFIX_BUNDLED_PLUGINS)
 foreach(t vfix_cli_test vfix_cli_rate_test vfix_cli_model_test vfix_cli_behavior_test
           vfix_cli_script_test vfix_cli_watch_test vfix_explore_e2e_test vfix_dvrk_session_test
-          vfix_guardian_test vfix_stop_watchdog_test)
+          vfix_guardian_test vfix_stop_watchdog_test vfix_cli_special_files_test)
   vfix_test_paths(${t} VFIX_BINARY="$<TARGET_FILE:vfix>")
   add_dependencies(${t} vfix ${_bundled})
 endforeach()

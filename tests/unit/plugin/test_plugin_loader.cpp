@@ -7,6 +7,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 
 namespace vfix::plugin {
@@ -93,7 +97,17 @@ TEST(LoaderRefuses, AnElfFileThatIsNotASharedLibrary) {
 }
 
 TEST(LoaderRefuses, ADirectory) {
-  EXPECT_EQ(refusal_of(good_dir()), in(good_dir(), "not a shared library (a directory)"));
+  EXPECT_EQ(refusal_of(good_dir()),
+            in(good_dir(), "not a shared library (it is a directory, not a regular file)"));
+}
+
+TEST(LoaderRefuses, AFifoWithoutOpeningIt) {
+  // Opening a FIFO blocks until a writer comes: were it opened, this test
+  // would hang (ctest's timeout), not fail.
+  TempDir dir;
+  const auto f = dir.path() / "fifo.so";
+  ASSERT_EQ(::mkfifo(f.c_str(), 0600), 0) << std::strerror(errno);
+  EXPECT_EQ(refusal_of(f), in(f, "not a shared library (it is a FIFO, not a regular file)"));
 }
 
 TEST(LoaderRefuses, AMissingFile) {

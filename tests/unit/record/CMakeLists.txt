@@ -1,12 +1,15 @@
 # tests: unit/record (the exploration bag: writer, reader, recorder, CSV)
 set(_vfix_record_defs VFIX_RECORD_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
-vfix_add_test(vfix_record_tests SOURCES bag_roundtrip_test.cpp bag_malformed_test.cpp LABELS unit)
+vfix_add_test(vfix_record_tests SOURCES bag_roundtrip_test.cpp bag_malformed_test.cpp
+  bag_truncated_test.cpp LABELS unit)
 vfix_test_paths(vfix_record_tests ${_vfix_record_defs})
 
 vfix_add_test(vfix_explore_cli_test SOURCES explore_cli_test.cpp LABELS integration)
 vfix_test_paths(vfix_explore_cli_test ${_vfix_record_defs} VFIX_BINARY="$<TARGET_FILE:vfix>")
-add_dependencies(vfix_explore_cli_test vfix)
+# `vfix run --record` runs the bundled sim_master and sim_slave.
+get_property(_bundled GLOBAL PROPERTY VFIX_BUNDLED_PLUGINS)
+add_dependencies(vfix_explore_cli_test vfix ${_bundled})
 
 # The recorder thread against a pushing thread: the TSan preset runs it.
 vfix_add_test(vfix_recorder_concurrency_tests SOURCES recorder_test.cpp LABELS concurrency)

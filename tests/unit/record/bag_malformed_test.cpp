@@ -157,9 +157,11 @@ TEST_F(BagMalformed, AMessageBeforeItsConnectionIsRefused) {
 TEST_F(BagMalformed, ReadBagNamesAMissingFile) {
   BagReadError error;
   EXPECT_FALSE(read_bag(dir_ / "none.bag", &error));
-  EXPECT_NE(error.text().find("none.bag: byte 0: cannot open"), std::string::npos) << error.text();
+  EXPECT_NE(error.text().find("none.bag: cannot open: No such file or directory"),
+            std::string::npos)
+      << error.text();
   EXPECT_FALSE(read_bag("/", &error));
-  EXPECT_NE(error.message.find("not a regular file"), std::string::npos) << error.text();
+  EXPECT_EQ(error.text(), "/: is a directory, not a regular file (expected a bag file)");
 }
 
 }  // namespace
