@@ -70,6 +70,7 @@ endfunction()
 set(VFIX_TEST_PLUGIN_DIR ${PROJECT_BINARY_DIR}/tests/plugins)
 
 add_subdirectory(unit/concurrency)
+add_subdirectory(unit/core)
 add_subdirectory(unit/loop)
 add_subdirectory(unit/guard)
 add_subdirectory(unit/plugin)
