@@ -43,18 +43,13 @@ bool Guardian::add_session(int connection) noexcept {
     reset(s.fds, s.fired, s.fired_beat);
     s.connection = connection;
     s.id = next_id_++;
+    open_.fetch_add(1, std::memory_order_release);
     return true;
   }
   ::close(connection);
   if (o_.log != nullptr)
     std::fprintf(o_.log, "vfix-guardian: refused a session: %d already guarded\n", kMaxSessions);
   return false;
-}
-
-int Guardian::sessions() const noexcept {
-  int n = 0;
-  for (const Session& s : sessions_) n += s.connection >= 0 ? 1 : 0;
-  return n;
 }
 
 void Guardian::step(int listen) noexcept {
@@ -234,7 +229,10 @@ void Guardian::end(Session& s) noexcept {
   for (uint32_t i = 0; i < kMaxSlots; ++i)
     if (s.fds[i] >= 0) ::close(s.fds[i]);
   if (s.block != nullptr) ::munmap(s.block, sizeof(Block));
-  if (s.connection >= 0) ::close(s.connection);
+  if (s.connection >= 0) {
+    ::close(s.connection);
+    open_.fetch_sub(1, std::memory_order_release);
+  }
   s = Session{};
   reset(s.fds, s.fired, s.fired_beat);
 }

@@ -12,11 +12,12 @@
 // No heap allocation after construction: sessions and slots are fixed
 // arrays; a session's block is an mmap made when it says hello.
 //
-// Thread: one (the guardian's main thread).
+// Thread: one (the guardian's main thread); sessions() from any.
 #pragma once
 
 #include "guard/guard_block.hpp"
 
+#include <atomic>
 #include <cstdint>
 #include <cstdio>
 
@@ -40,8 +41,8 @@ class Guardian {
   // Take a connected SOCK_SEQPACKET socket as a new session (it will say
   // hello). False when every session is taken (the socket is closed).
   bool add_session(int connection) noexcept;
-  // Sessions still open.
-  int sessions() const noexcept;
+  // [any thread] Sessions still open.
+  int sessions() const noexcept { return open_.load(std::memory_order_acquire); }
   // One pass: wait up to poll_ns for messages and hang-ups, then check
   // every heartbeat. `listen` (or -1): a listening socket whose
   // connections become sessions.
@@ -75,6 +76,7 @@ class Guardian {
   Session sessions_[kMaxSessions];
   uint32_t next_id_ = 1;
   uint64_t bursts_ = 0;
+  std::atomic<int> open_{0};
 };
 
 }  // namespace vfix::guard
