@@ -1,6 +1,7 @@
 #include "cli/link_report.hpp"
 
 #include <cstdio>
+#include <string>
 
 namespace vfix::cli {
 
@@ -37,10 +38,19 @@ std::string format_links_text(const std::vector<DeviceLink>& links) {
                     ull(s.rejected[i]), kRejectWords[i]);
       reasons += line;
     }
-    std::snprintf(line, sizeof line,
-                  "                    %llu rejected%s%s%s, %llu silent trips, %llu fallbacks\n",
-                  ull(rejected), reasons.empty() ? "" : " (", reasons.c_str(),
-                  reasons.empty() ? "" : ")", ull(s.silent_trips), ull(s.fallbacks));
+    // The kernel's drops beside vfix's own rejects: a flood shows in both.
+    char kernel[64];
+    if (s.kernel_dropped == VFIX_LINK_NOT_COUNTED)
+      std::snprintf(kernel, sizeof kernel, "kernel drops not counted");
+    else
+      std::snprintf(kernel, sizeof kernel, "%llu dropped by the kernel", ull(s.kernel_dropped));
+    out += "                    ";
+    out += std::to_string(rejected) + " rejected";
+    if (!reasons.empty()) out += " (" + reasons + ")";
+    out += ", ";
+    out += kernel;
+    std::snprintf(line, sizeof line, ", %llu silent trips, %llu fallbacks\n", ull(s.silent_trips),
+                  ull(s.fallbacks));
     out += line;
   }
   return out.empty() ? out : "links\n" + out;
@@ -60,6 +70,12 @@ void write_links_json(JsonWriter& w, const std::vector<DeviceLink>& links) {
     w.begin_object();
     for (int i = 0; i < VFIX_REJECT_COUNT; ++i) w.field(kRejectKeys[i], s.rejected[i]);
     w.end_object();
+    // null: the plugin does not count them (built before ABI 2.1).
+    w.key("kernel_dropped");
+    if (s.kernel_dropped == VFIX_LINK_NOT_COUNTED)
+      w.null();
+    else
+      w.value(s.kernel_dropped);
     w.field("silent_trips", s.silent_trips);
     w.field("fallbacks", s.fallbacks);
     w.end_object();

@@ -1,7 +1,8 @@
 // The links half of `vfix run`'s report: what each networked device
-// received, sent and rejected (by reason), its own watchdog's trips and
-// its fallbacks, from the plugins' link stats (ABI 1.4). A device without
-// a link is left out. [main]
+// received, sent and rejected (by reason), what the kernel dropped before
+// the device could read it (ABI 2.1), its own watchdog's trips and its
+// fallbacks, from the plugins' link stats (ABI 1.4). A device without a
+// link is left out. [main]
 #pragma once
 
 #include <vfix/abi.h>

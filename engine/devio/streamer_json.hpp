@@ -31,8 +31,10 @@ inline constexpr double kRotationTolerance = 1e-3;   // max |R^T R - I| entry
 struct PoseMessage {
   double R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};  // row-major, ReferenceFrame axes
   double p[3] = {0, 0, 0};                    // m
-  double timestamp = 0.0;                     // s, the dVRK's clock
-  bool has_timestamp = false;                 // the payload carried one
+  double timestamp = 0.0;                     // s, the dVRK's clock (finite)
+  // The payload carried one: always, once parse_streamer_datagram took it
+  // (a measured_cp without a Timestamp is kMalformed).
+  bool has_timestamp = false;
   bool valid = false;                         // the arm's Valid flag
 };
 

@@ -174,6 +174,10 @@ bool parse_pose(Reader& r, std::size_t obj, PoseMessage& out) noexcept {
   });
   if (!ok) return false;
   if (seen == 0) return r.fail(Reject::kMalformed, "a Position", "measured_cp");
+  // cisst always writes it (mtsGenericObject): the arm's clock is what
+  // orders the samples, and one without it cannot be judged fresh.
+  if (!out.has_timestamp)
+    return r.fail(Reject::kMalformed, "a Timestamp (s, the arm's clock)", "measured_cp.Timestamp");
   return true;
 }
 

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <fcntl.h>
 #include <netinet/in.h>
+#include <sys/uio.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -83,6 +84,30 @@ std::string to_string(const Endpoint& e) {
   return std::string(buf) + ":" + std::to_string(e.port);
 }
 
+std::size_t format_endpoint(const Endpoint& e, char* out, std::size_t size) noexcept {
+  if (size == 0) return 0;
+  std::size_t n = 0;
+  auto put = [&](char c) {
+    if (n + 1 < size) out[n++] = c;
+  };
+  auto number = [&](uint32_t v) {
+    char digits[10];
+    int k = 0;
+    do {
+      digits[k++] = static_cast<char>('0' + v % 10);
+      v /= 10;
+    } while (v != 0);
+    while (k > 0) put(digits[--k]);
+  };
+  for (int shift = 24; shift >= 0; shift -= 8) {
+    number((e.address >> shift) & 0xffu);
+    put(shift > 0 ? '.' : ':');
+  }
+  number(e.port);
+  out[n] = '\0';
+  return n;
+}
+
 const char* reject_name(Reject r) noexcept {
   switch (r) {
     case Reject::kForeignSender: return "foreign sender";
@@ -104,6 +129,9 @@ void LinkCounters::store(vfix_device_link_stats& out) const noexcept {
   out.send_dropped = send_dropped.load(std::memory_order_relaxed);
   for (std::size_t i = 0; i < static_cast<std::size_t>(Reject::kCount); ++i)
     out.rejected[i] = rejected[i].load(std::memory_order_relaxed);
+  out.kernel_dropped = kernel_drops_counted.load(std::memory_order_relaxed)
+                           ? kernel_dropped.load(std::memory_order_relaxed)
+                           : VFIX_LINK_NOT_COUNTED;
 }
 
 UdpLink::~UdpLink() { close(); }
@@ -133,9 +161,15 @@ bool UdpLink::open(const Endpoint& local, bool allow_network, std::string& error
     ::close(fd);
     return false;
   }
+  // The kernel's count of datagrams it dropped on this socket, with each
+  // datagram read: what the flood of issue 17 hid (Linux 2.6.33 and later).
+  const int on = 1;
+  counters_.kernel_drops_counted.store(
+      ::setsockopt(fd, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on) == 0, std::memory_order_relaxed);
   fd_ = fd;
   local_ = from_sockaddr(bound);
   has_sender_ = false;
+  kernel_drops_seen_ = 0;  // a new socket counts from zero
   return true;
 }
 
@@ -156,11 +190,34 @@ UdpLink::Received UdpLink::receive(std::span<std::byte> buffer, std::size_t& len
   length = 0;
   if (fd_ < 0) return Received::kNothing;
   sockaddr_in from{};
-  socklen_t from_len = sizeof from;
+  iovec iov{buffer.data(), buffer.size()};
+  alignas(cmsghdr) char control[CMSG_SPACE(sizeof(uint32_t))];
+  msghdr msg{};
+  msg.msg_name = &from;
+  msg.msg_namelen = sizeof from;
+  msg.msg_iov = &iov;
+  msg.msg_iovlen = 1;
+  msg.msg_control = control;
+  msg.msg_controllen = sizeof control;
   // MSG_TRUNC: Linux returns the datagram's real length even when it did
   // not fit, so an oversize datagram is told from one that fits exactly.
-  const ssize_t n = ::recvfrom(fd_, buffer.data(), buffer.size(), MSG_DONTWAIT | MSG_TRUNC,
-                               reinterpret_cast<sockaddr*>(&from), &from_len);
+  const ssize_t n = ::recvmsg(fd_, &msg, MSG_DONTWAIT | MSG_TRUNC);
+  if (n >= 0) {
+    for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+      if (c->cmsg_level != SOL_SOCKET || c->cmsg_type != SO_RXQ_OVFL ||
+          c->cmsg_len < CMSG_LEN(sizeof(uint32_t)))
+        continue;
+      // The socket's total when this datagram was queued (only sent when
+      // non-zero): the difference is what was lost since the last one.
+      uint32_t total = 0;
+      std::memcpy(&total, CMSG_DATA(c), sizeof total);
+      const uint32_t fresh = total - kernel_drops_seen_;
+      if (fresh < 0x80000000u) {  // a datagram queued earlier may carry an older total
+        kernel_drops_seen_ = total;
+        counters_.kernel_dropped.fetch_add(fresh, std::memory_order_relaxed);
+      }
+    }
+  }
   if (n < 0) {
     if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) return Received::kNothing;
     // ECONNREFUSED and friends: an ICMP error from an earlier send. Count
@@ -171,6 +228,7 @@ UdpLink::Received UdpLink::receive(std::span<std::byte> buffer, std::size_t& len
   const Endpoint sender = from_sockaddr(from);
   if (have_peer_ && (sender.address != peer_.address ||
                      (peer_.port != 0 && sender.port != peer_.port))) {
+    foreign_ = sender;
     counters_.count(Reject::kForeignSender);
     return Received::kRejected;
   }

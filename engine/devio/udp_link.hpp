@@ -1,6 +1,8 @@
 // A non-blocking UDP socket for device links: bound to loopback unless the
 // script names another address, accepting datagrams only from one
-// configured peer, with every rejection counted by reason.
+// configured peer, with every rejection counted by reason, and the
+// datagrams the kernel dropped before they could be read (SO_RXQ_OVFL)
+// counted beside them.
 //
 // Threads: open/close on the main thread; receive/send on one thread at a
 // time (the haptic thread, or an emulator's loop); counters() from any
@@ -33,6 +35,9 @@ struct Endpoint {
 // not resolved: a device link must not wait on DNS).
 bool parse_address(std::string_view text, uint32_t& address, std::string& error);
 std::string to_string(const Endpoint& e);
+// "a.b.c.d:port" into out (NUL-terminated, truncated to size): for log
+// lines written on the haptic thread. Returns the length written.
+std::size_t format_endpoint(const Endpoint& e, char* out, std::size_t size) noexcept;
 // "HOST:PORT" as parse_address takes HOST; PORT 1 to 65535, or 0 too when
 // allow_any_port (a peer whose every port is accepted). False with the
 // reason in `error`.
@@ -60,13 +65,20 @@ struct LinkCounters {
   std::atomic<uint64_t> sent{0};
   std::atomic<uint64_t> send_dropped{0};  // the socket's buffer was full: not sent
   std::atomic<uint64_t> rejected[static_cast<std::size_t>(Reject::kCount)]{};
+  // Datagrams the kernel dropped on arrival (the socket's receive buffer
+  // was full), as SO_RXQ_OVFL reports them with the next datagram read:
+  // drops after the last datagram read show with the next one.
+  std::atomic<uint64_t> kernel_dropped{0};
+  // False when the socket could not be asked to report them.
+  std::atomic<bool> kernel_drops_counted{false};
   void count(Reject r) noexcept {
     rejected[static_cast<std::size_t>(r)].fetch_add(1, std::memory_order_relaxed);
   }
   uint64_t count_of(Reject r) const noexcept {
     return rejected[static_cast<std::size_t>(r)].load(std::memory_order_relaxed);
   }
-  // Into the ABI's stats (received, sent, send_dropped, rejected[]).
+  // Into the ABI's stats (received, sent, send_dropped, rejected[],
+  // kernel_dropped: VFIX_LINK_NOT_COUNTED when not counted).
   void store(vfix_device_link_stats& out) const noexcept;
 };
 
@@ -91,15 +103,25 @@ class UdpLink {
   // sawSocketStreamer replies to whoever spoke last, so do we).
   void set_peer(const Endpoint& peer, bool reply_to_sender = false) noexcept;
   Endpoint peer() const noexcept { return peer_; }
+  // [the receiving thread] From now on only `port` of the peer's address is
+  // accepted (a peer set with port 0 learns its port from its first valid
+  // datagram, then never follows another: see the plugins).
+  void pin_port(uint16_t port) noexcept { peer_.port = port; }
   // The last accepted sender (valid once has_sender()).
   bool has_sender() const noexcept { return has_sender_; }
   Endpoint last_sender() const noexcept { return sender_; }
+  // [the receiving thread] The sender of the last datagram refused as
+  // foreign (valid once counters().count_of(kForeignSender) > 0): what a
+  // warning names.
+  Endpoint last_foreign() const noexcept { return foreign_; }
 
   enum class Received { kNothing, kDatagram, kRejected };
-  // [one thread] One datagram if any is pending. kDatagram: `length` bytes
-  // in `buffer`. kRejected: dropped and counted (foreign sender, longer
-  // than buffer.size() - keep_spare bytes, or a socket error); call again
-  // for the next. keep_spare leaves room the caller may use (a NUL).
+  // [one thread] One datagram if any is pending (one recvmsg; the kernel's
+  // drop count comes in its control message, in a buffer on the stack).
+  // kDatagram: `length` bytes in `buffer`. kRejected: dropped and counted
+  // (foreign sender, longer than buffer.size() - keep_spare bytes, or a
+  // socket error); call again for the next. keep_spare leaves room the
+  // caller may use (a NUL).
   Received receive(std::span<std::byte> buffer, std::size_t& length,
                    std::size_t keep_spare = 0) noexcept;
   // [one thread] Send one datagram to the peer (see set_peer). False when
@@ -119,6 +141,9 @@ class UdpLink {
   bool reply_to_sender_ = false;
   bool has_sender_ = false;
   Endpoint sender_{};
+  Endpoint foreign_{};
+  // The socket's drop count (32 bits, wrapping) as last reported.
+  uint32_t kernel_drops_seen_ = 0;
   LinkCounters counters_;
 };
 

@@ -225,6 +225,9 @@ vfix_device_info DeviceInstance::info() const {
 bool DeviceInstance::link_stats(vfix_device_link_stats& out) const {
   out = vfix_device_link_stats{};
   out.struct_size = sizeof out;
+  // A plugin built before ABI 2.1 fills its smaller struct only (its glue
+  // copies as far as its own size goes): what it leaves stays "not counted".
+  out.kernel_dropped = VFIX_LINK_NOT_COUNTED;
   // A plugin's table from before ABI 1.4 ends at set_param.
   if (api_->struct_size < offsetof(vfix_device_api, get_link_stats) + sizeof(api_->get_link_stats) ||
       api_->get_link_stats == nullptr)

@@ -1,5 +1,6 @@
-// The device link on loopback: binding, the peer filter, oversize
-// datagrams, replies to the last sender, and the counters.
+// The device link on loopback: binding, the peer filter and the pinned
+// port, oversize datagrams, replies to the last sender, the counters, and
+// the kernel's drops (SO_RXQ_OVFL).
 #include "devio/udp_link.hpp"
 
 #include <gtest/gtest.h>
@@ -100,6 +101,67 @@ TEST(UdpLink, CountsOversizeDatagramsAndKeepsTheSpareByte) {
   device.counters().store(s);
   EXPECT_EQ(s.rejected[VFIX_REJECT_OVERSIZE], 2u);
   EXPECT_EQ(s.received, 1u);
+}
+
+
+TEST(UdpLink, APinnedPortRefusesTheHostsOtherPortsAndNamesThem) {
+  std::string error;
+  UdpLink device, peer, other;
+  ASSERT_TRUE(device.open(Endpoint{}, false, error)) << error;
+  ASSERT_TRUE(peer.open(Endpoint{}, false, error)) << error;
+  ASSERT_TRUE(other.open(Endpoint{}, false, error)) << error;
+  device.set_peer(Endpoint{0x7f000001u, 0});  // any port: learning
+  std::array<std::byte, 64> buf{};
+  std::size_t n = 0;
+  ASSERT_TRUE(other.send_to(device.local(), bytes("before the pin")));
+  EXPECT_EQ(receive_soon(device, buf, n), UdpLink::Received::kDatagram);
+  device.pin_port(peer.local().port);
+  EXPECT_EQ(device.peer(), peer.local());
+  ASSERT_TRUE(other.send_to(device.local(), bytes("after the pin")));
+  EXPECT_EQ(receive_soon(device, buf, n), UdpLink::Received::kRejected);
+  EXPECT_EQ(device.counters().count_of(Reject::kForeignSender), 1u);
+  EXPECT_EQ(device.last_foreign(), other.local());
+  ASSERT_TRUE(peer.send_to(device.local(), bytes("the peer")));
+  EXPECT_EQ(receive_soon(device, buf, n), UdpLink::Received::kDatagram);
+  EXPECT_EQ(device.last_sender(), peer.local());
+
+  char text[24];
+  EXPECT_EQ(format_endpoint(Endpoint{0xc0a80114u, 48055}, text, sizeof text), 18u);
+  EXPECT_STREQ(text, "192.168.1.20:48055");
+  EXPECT_EQ(format_endpoint(Endpoint{0, 0}, text, 5), 4u);  // truncated, terminated
+  EXPECT_STREQ(text, "0.0.");
+}
+
+TEST(UdpLink, CountsWhatTheKernelDroppedBesideItsOwnRejects) {
+  std::string error;
+  UdpLink device, flood;
+  ASSERT_TRUE(device.open(Endpoint{}, false, error)) << error;
+  ASSERT_TRUE(flood.open(Endpoint{}, false, error)) << error;
+  device.set_peer(Endpoint{0x7f000001u, 0});
+  vfix_device_link_stats s{};
+  device.counters().store(s);
+  ASSERT_EQ(s.kernel_dropped, 0u) << "SO_RXQ_OVFL refused: the drops would not be counted";
+
+  // Far more than the socket's receive buffer holds, none read meanwhile.
+  const std::string datagram(400, 'x');
+  uint64_t sent = 0;
+  for (int i = 0; i < 5000; ++i) sent += flood.send_to(device.local(), bytes(datagram)) ? 1 : 0;
+  std::array<std::byte, 512> buf{};
+  std::size_t n = 0;
+  // Everything that was queued is there now (loopback delivers within the
+  // send); whatever the machine did meanwhile, the marker below ends it.
+  while (device.receive(buf, n) == UdpLink::Received::kDatagram) {
+  }
+  // The drops after the last queued datagram come with the next one.
+  ASSERT_TRUE(flood.send_to(device.local(), bytes("marker")));
+  ++sent;
+  while (receive_soon(device, buf, n) == UdpLink::Received::kDatagram &&
+         std::string(reinterpret_cast<const char*>(buf.data()), n) != "marker") {
+  }
+  device.counters().store(s);
+  EXPECT_GT(s.kernel_dropped, 0u);
+  EXPECT_EQ(s.received + s.kernel_dropped, sent) << s.received << " read";
+  EXPECT_EQ(s.rejected[VFIX_REJECT_FOREIGN_SENDER], 0u);
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 // libFuzzer target: the sawSocketStreamer JSON readers (engine/devio), both
 // directions, on any bytes. Whatever they accept must be usable: finite
-// numbers, rotations, bounded positions; and a servo_ci they accept must
-// write back within 1023 bytes and read back to the same text.
+// numbers, rotations, bounded positions, a measured_cp's Timestamp; and a
+// servo_ci they accept must write back within 1023 bytes and read back to
+// the same text.
 #include "devio/streamer_json.hpp"
 #include "devio/streamer_json_writer.hpp"
 
@@ -29,6 +30,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (m.has_cp) {
       for (double x : m.cp.p) check(std::isfinite(x) && std::fabs(x) <= kMaxPosition);
       for (double x : m.cp.R) check(std::isfinite(x));
+      // Taken only with the arm's clock, and a finite one.
+      check(m.cp.has_timestamp && std::isfinite(m.cp.timestamp));
     }
     if (m.has_cv)
       for (int i = 0; i < 3; ++i) check(std::isfinite(m.cv.v[i]) && std::isfinite(m.cv.w[i]));

@@ -50,7 +50,7 @@ extern "C" {
 /* A major version changes the layout or the meaning of what is there; a
  * minor one only appends fields to struct_size-guarded structs. */
 #define VFIX_ABI_VERSION_MAJOR 2u
-#define VFIX_ABI_VERSION_MINOR 0u
+#define VFIX_ABI_VERSION_MINOR 1u
 #define VFIX_ABI_VERSION_REVISION 0u
 /* The major version under its ABI 1 names. */
 #define VFIX_ABI_VERSION VFIX_ABI_VERSION_MAJOR
@@ -537,7 +537,14 @@ typedef struct vfix_device_link_stats {
                              measured pose): 0 after a zero command. What the
                              conformance suite holds to zero on stop and on
                              watchdog, and to max_force always. */
+  /* ABI 2.1. Datagrams the kernel dropped before the device could read
+   * them (its socket's receive buffer was full: a flood, or a reader too
+   * slow), beside the device's own rejects; VFIX_LINK_NOT_COUNTED when the
+   * device does not count them (a plugin built before 2.1 leaves the
+   * host's preset). */
+  uint64_t kernel_dropped;
 } vfix_device_link_stats;
+#define VFIX_LINK_NOT_COUNTED UINT64_MAX
 
 /* Lifecycle (ros2_control's hardware component, with its error path):
  *

@@ -21,12 +21,21 @@
 // Incoming datagrams are taken only from the configured peer, of exactly
 // the packet's length, with a good checksum, in sequence, finite and within
 // the declared limits (|force| within sensor_range); every other one is
-// dropped and counted by reason (link_stats).
+// dropped and counted by reason (link_stats). With slave_send_port 0 the
+// peer's port is learnt from the first valid state and then pinned: no
+// other sender is followed until the next configure (a second one heard
+// while configuring is refused as ambiguous; later ones are foreign, and
+// the first is logged with both endpoints).
 //
 // Sequence policy: a state is taken when its sequence is after the newest
 // taken (wrap-aware, RFC 1982), so stale, repeated and reordered packets
-// are dropped. After a silence longer than the watchdog, any sequence is
-// taken: the slave's model may have restarted from 0 (logged).
+// are dropped, and by no more than max_sequence_jump, so that one packet
+// far ahead cannot lock the slave's stream out. After a silence longer than
+// the watchdog, an older sequence is taken: the slave's model may have
+// restarted from 0 (logged). kRebaseAfter refused states in a row whose
+// sequences follow each other show the slave's count: the newest is taken
+// and the count followed from there (the one taken before them was the
+// outlier).
 #include "devio/slave_packet.hpp"
 #include "devio/udp_link.hpp"
 #include "devio/write_watchdog.hpp"
@@ -85,7 +94,12 @@ class CartesianSlave final : public sdk::Device {
                 "configure() waits this long for a first state packet; 0 does not wait.", kFixed),
       sdk::integer("hold_repeats", 3, 1, 20, "Hold packets sent on deactivate and destroy."),
       sdk::integer("max_datagrams_per_read", 64, 1, 1024,
-                   "Bound on the datagrams one read() drains."));
+                   "Bound on the datagrams one read() drains."),
+      // 1 s of states at the 1 kHz default, 4 s at 250 Hz: a gap longer
+      // than that (a backlog) is followed after kRebaseAfter states.
+      sdk::integer("max_sequence_jump", 1000, 1, 2147483647.0,
+                   "A state whose sequence is more than this after the newest taken is refused.",
+                   kFixed));
   static constexpr uint32_t kHost = sdk::index_of(kParams, "host");
   static constexpr uint32_t kPort = sdk::index_of(kParams, "port");
   static constexpr uint32_t kSlaveSendPort = sdk::index_of(kParams, "slave_send_port");
@@ -100,6 +114,13 @@ class CartesianSlave final : public sdk::Device {
   static constexpr uint32_t kConnectTimeout = sdk::index_of(kParams, "connect_timeout");
   static constexpr uint32_t kHoldRepeats = sdk::index_of(kParams, "hold_repeats");
   static constexpr uint32_t kMaxDatagrams = sdk::index_of(kParams, "max_datagrams_per_read");
+  static constexpr uint32_t kMaxSequenceJump = sdk::index_of(kParams, "max_sequence_jump");
+  // Refused states in a row, in sequence among themselves, after which the
+  // newest is taken.
+  static constexpr int kRebaseAfter = 3;
+  // configure listens this long past the first state for a second sender
+  // before it pins the learnt port (slave_send_port 0).
+  static constexpr double kPinSettle = 0.1;  // s
 
   // Every value of the schema is accepted: a workspace box that is empty
   // (min above max on an axis; the bounds are runtime) refuses every
@@ -130,6 +151,15 @@ class CartesianSlave final : public sdk::Device {
     const int send_port = static_cast<int>(params().number(kSlaveSendPort));
     const uint16_t from_port = send_port < 0 ? command_to_.port : static_cast<uint16_t>(send_port);
     link_.set_peer(devio::Endpoint{peer_address, from_port});
+    // A new session: the port is learnt afresh (slave_send_port 0), the
+    // sequence too.
+    learn_port_ = from_port == 0;
+    have_sequence_ = false;
+    have_state_ = false;
+    run_ = 0;
+    foreign_warned_ = false;
+    rebase_logged_ = false;
+    foreign_seen_ = link_.counters().count_of(devio::Reject::kForeignSender);
 
     // Our first hold tells the slave (or its emulator) where we are; wait
     // for its answer so that a wrong address is reported here, not as a
@@ -145,6 +175,7 @@ class CartesianSlave final : public sdk::Device {
       }
       if (drain()) {
         pending_first_ = true;
+        if (learn_port_) settle_pin();
         return;
       }
       if (timeout > 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
@@ -188,6 +219,7 @@ class CartesianSlave final : public sdk::Device {
 
   vfix_rw_status read(double t, vfix_device_state& out) override {
     if (!std::isfinite(t)) return VFIX_RW_ERROR;
+    warn_foreign();
     if (!clock_started_) {
       clock_started_ = true;
       t_last_valid_ = t;
@@ -348,6 +380,7 @@ class CartesianSlave final : public sdk::Device {
   bool drain(bool restart_ok = false) noexcept {
     const int limit = static_cast<int>(params().number(kMaxDatagrams));
     const double range = params().number(kSensorRange);
+    const uint32_t max_jump = static_cast<uint32_t>(params().number(kMaxSequenceJump));
     bool got = false;
     std::array<std::byte, wire::kPacketBytes + 1> buf;
     for (int i = 0; i < limit; ++i) {
@@ -366,22 +399,90 @@ class CartesianSlave final : public sdk::Device {
         link_.counters().count(devio::Reject::kValue);
         continue;
       }
-      if (have_sequence_ && !wire::sequence_after(s.sequence, newest_sequence_)) {
-        if (!restart_ok) {
-          link_.counters().count(devio::Reject::kSequence);
-          continue;
+      if (have_sequence_) {
+        const bool after = wire::sequence_after(s.sequence, newest_sequence_);
+        const bool jump = after && s.sequence - newest_sequence_ > max_jump;
+        if (jump || (!after && !restart_ok)) {
+          // Refused, unless the refused ones follow each other and so show
+          // the slave's count, the one taken before them the outlier.
+          if (run_ > 0 && wire::sequence_after(s.sequence, run_last_) && s.sequence - run_last_ <= max_jump)
+            ++run_;
+          else
+            run_ = 1;
+          run_last_ = s.sequence;
+          if (run_ < kRebaseAfter) {
+            link_.counters().count(devio::Reject::kSequence);
+            continue;
+          }
+          if (!rebase_logged_) {
+            rebase_logged_ = true;
+            sdk::log(host(), VFIX_LOG_WARN,
+                     "cartesian_slave: state sequences in a row disagreed with the one taken before "
+                     "them: it was an outlier (refused ones counted); following the slave's count again");
+          }
+        } else if (!after) {
+          sdk::log(host(), VFIX_LOG_WARN,
+                   "cartesian_slave: state sequence restarted after a silence (slave restarted?)");
         }
-        sdk::log(host(), VFIX_LOG_WARN,
-                 "cartesian_slave: state sequence restarted after a silence (slave restarted?)");
       }
       restart_ok = false;
+      run_ = 0;
       state_ = s;
       newest_sequence_ = s.sequence;
       have_sequence_ = true;
       have_state_ = true;
       got = true;
+      if (learn_port_) {
+        // The first valid state names the slave's port: from now on only
+        // that one is heard.
+        learn_port_ = false;
+        link_.pin_port(link_.last_sender().port);
+      }
     }
     return got;
+  }
+
+  // [main, configure] The port was learnt from the first state: listen a
+  // little longer, and refuse to guess between two senders.
+  void settle_pin() {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(kPinSettle);
+    const devio::Endpoint pinned = link_.peer();
+    while (std::chrono::steady_clock::now() < until) {
+      drain();
+      const uint64_t foreign = link_.counters().count_of(devio::Reject::kForeignSender);
+      if (foreign != foreign_seen_ && link_.last_foreign().address == pinned.address) {
+        const std::string other = devio::to_string(link_.last_foreign());
+        link_.close();
+        throw sdk::Error("cartesian_slave: two senders of state on " + devio::to_string(pinned) +
+                         "'s host: " + devio::to_string(pinned) + " and " + other +
+                         "; stop the one that is not the slave, or set slave_send_port to the "
+                         "slave's port");
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  }
+
+  // [haptic] The first foreign sender of the session, in the log once
+  // (written without allocating).
+  void warn_foreign() noexcept {
+    if (foreign_warned_) return;
+    if (link_.counters().count_of(devio::Reject::kForeignSender) == foreign_seen_) return;
+    foreign_warned_ = true;
+    char line[200];
+    std::size_t n = 0;
+    auto put = [&](const char* text) {
+      while (*text != '\0' && n + 1 < sizeof line) line[n++] = *text++;
+      line[n] = '\0';
+    };
+    char a[24], b[24];
+    devio::format_endpoint(link_.last_foreign(), a, sizeof a);
+    devio::format_endpoint(link_.peer(), b, sizeof b);
+    put("cartesian_slave: datagrams from ");
+    put(a);
+    put(", not the slave at ");
+    put(b);
+    put(" (the link is pinned to it): refused, counted as foreign sender");
+    sdk::log(host(), VFIX_LOG_WARN, line);
   }
 
   devio::UdpLink link_;
@@ -399,6 +500,12 @@ class CartesianSlave final : public sdk::Device {
   bool pending_first_ = false;  // configure() received a state before any read
   bool have_sequence_ = false;
   uint32_t newest_sequence_ = 0;
+  int run_ = 0;              // refused states in a row, in sequence among themselves
+  uint32_t run_last_ = 0;
+  bool rebase_logged_ = false;
+  bool learn_port_ = false;  // slave_send_port 0, before the first valid state
+  bool foreign_warned_ = false;
+  uint64_t foreign_seen_ = 0;  // the foreign count when the session began
   bool clock_started_ = false;
   bool silent_ = false;
   double t_sample_ = kNever;

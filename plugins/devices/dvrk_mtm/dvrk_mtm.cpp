@@ -48,6 +48,20 @@ class DvrkMtm final : public sdk::Device {
   static constexpr auto kParams = sdk::schema(
       sdk::text("arm", "MTMR", "The arm's name in the dVRK console (MTML, MTMR)."),
       sdk::text("host", "127.0.0.1", "The streamer's address: the only sender accepted."),
+      // The real streamer sends from an ephemeral port: 0 learns it, and a
+      // fixed one (an emulator's --port) makes sure which one is commanded.
+      sdk::integer("host_port", 0, 0, 65535,
+                   "The streamer's own port, if fixed; 0: the sender of the first valid measured_cp. "
+                   "The link never follows another sender."),
+      sdk::boolean("pedal_streamers", true,
+                   "Pedal events (and only those) are taken from other ports of host too: the "
+                   "console's pedal streamers.", 0),
+      // The arm's clock runs at ours: a sample leads our clock by what the
+      // first ones did, less transit. 1 s is far beyond any jitter, and a
+      // far-future Timestamp (1e9) beyond it cannot lock the streamer out.
+      sdk::real("max_timestamp_jump", "s", 1.0, 0.01, 3600,
+                "A measured_cp whose Timestamp leads this machine's clock by more than this beyond "
+                "what earlier ones did is refused.", 0),
       // The dVRK's example streamer configs send MTML to 48054, MTMR to 48055.
       sdk::integer("port", 48055, 1, 65535, "Local UDP port vfix listens on (the streamer's \"port\")."),
       sdk::text("listen", "127.0.0.1",
@@ -83,6 +97,9 @@ class DvrkMtm final : public sdk::Device {
       sdk::text("ros_node", "", "force_link ros: the node's name (\"\": vfix_dvrk_mtm, anonymous)."));
   static constexpr uint32_t kArm = sdk::index_of(kParams, "arm");
   static constexpr uint32_t kHost = sdk::index_of(kParams, "host");
+  static constexpr uint32_t kHostPort = sdk::index_of(kParams, "host_port");
+  static constexpr uint32_t kPedalStreamers = sdk::index_of(kParams, "pedal_streamers");
+  static constexpr uint32_t kMaxStampJump = sdk::index_of(kParams, "max_timestamp_jump");
   static constexpr uint32_t kPort = sdk::index_of(kParams, "port");
   static constexpr uint32_t kListen = sdk::index_of(kParams, "listen");
   static constexpr uint32_t kWatchdog = sdk::index_of(kParams, "watchdog");
@@ -106,6 +123,9 @@ class DvrkMtm final : public sdk::Device {
   // Datagrams one read() takes at most: a few periods' worth of the
   // streamer's three read-commands, so that a burst cannot stretch a tick.
   static constexpr uint32_t kMaxDatagramsPerRead = 32;
+  // configure listens this long past the first measured_cp for a second
+  // streamer (10 periods of the dVRK examples' 0.01 s) before it pins.
+  static constexpr double kPinSettle = 0.1;  // s
 
   explicit DvrkMtm(const sdk::Context& ctx) : Device(ctx) {
     std::string error;
@@ -138,13 +158,32 @@ class DvrkMtm final : public sdk::Device {
     std::string error;
     // The script named a non-loopback address: that is the permission.
     const double bit = params().number(kButtonBit);
-    const uint32_t generic_bit = bit >= 0 ? 1u << static_cast<uint32_t>(bit) : 0u;
-    if (!link_.open(listen_, !listen_.is_loopback(), streamer_address_, generic_bit, error))
-      throw sdk::Error("dvrk_mtm: " + error);
+    vfix::dvrk::StreamerLinkOptions lo;
+    lo.listen = listen_;
+    lo.allow_network = !listen_.is_loopback();
+    lo.streamer_address = streamer_address_;
+    lo.streamer_port = static_cast<uint16_t>(params().number(kHostPort));
+    lo.generic_button_bit = bit >= 0 ? 1u << static_cast<uint32_t>(bit) : 0u;
+    lo.pedal_streamers = params().flag(kPedalStreamers);
+    lo.max_timestamp_jump = params().number(kMaxStampJump);
+    if (!link_.open(lo, error)) throw sdk::Error("dvrk_mtm: " + error);
     const double timeout = params().number(kConnectTimeout);
     link_.take();
-    const bool got = wait_for([&] { return link_.state().has_cp; }, timeout);
+    bool got = wait_for([&] { return link_.state().has_cp; }, timeout);
+    // A pin learnt from the first speaker is only as good as the first
+    // speaker: two streamers of this arm (a stale emulator, a second
+    // console) are refused here rather than guessed between.
+    if (got && lo.streamer_port == 0) wait_for([&] { return link_.second_streamer_heard(); }, kPinSettle);
+    const bool two = link_.second_streamer_heard();
+    const devio::Endpoint pin = link_.pin(), second = link_.second_streamer();
     link_.give();
+    if (got && two) {
+      link_.close();
+      throw sdk::Error("dvrk_mtm: two streamers send measured_cp to " + devio::to_string(listen_) +
+                       ": " + devio::to_string(pin) + " and " + devio::to_string(second) +
+                       "; stop the one that is not the arm's, or set host_port to the arm's "
+                       "streamer's port");
+    }
     if (!got) {
       link_.close();
       throw sdk::Error("dvrk_mtm: no measured_cp from the streamer at " + params().string(kHost) +
@@ -166,6 +205,11 @@ class DvrkMtm final : public sdk::Device {
                ("dvrk_mtm: link 2: the force stream goes out as WrenchStamped on " + ros_.topic() +
                 " (ROS master " + ros_.master_uri() + ")").c_str());
     }
+    sdk::log(host(), VFIX_LOG_INFO,
+             ("dvrk_mtm: link 1 pinned to the streamer at " + devio::to_string(pin) +
+              (lo.streamer_port != 0 ? " (host_port)" : " (the first measured_cp)") +
+              ": no other sender is followed")
+                 .c_str());
     configured_ = true;
     write_watchdog_.start(
         params().number(kWatchdog), [this] { on_write_silence(); },

@@ -1,9 +1,12 @@
 # tests: unit/cli, the pieces of `vfix register` below the command: the
 # point-file reader and writer, the PNG encoder (decoded by libpng) and the
-# plot; and the point-file fuzz target's checks over its corpus.
+# plot; the run report's links section; and the point-file fuzz target's
+# checks over its corpus.
 vfix_add_test(vfix_point_io_test SOURCES point_io_test.cpp LABELS geometry)
 vfix_add_test(vfix_register_parts_test SOURCES png_writer_test.cpp nearest_points_test.cpp
   LIBRARIES vfix_cli PNG::PNG ZLIB::ZLIB LABELS cli)
+# The run report's links section (the kernel's drops beside the rejects).
+vfix_add_test(vfix_link_report_test SOURCES link_report_test.cpp LIBRARIES vfix_cli LABELS cli)
 
 # Replayed by a plain main, as the mesh corpus is: in every build, under
 # the sanitizers in debug.

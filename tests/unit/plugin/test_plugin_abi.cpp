@@ -234,13 +234,33 @@ TEST(Abi1, AnAbi1DeviceInFaultIsRecoveredByCreatingItAnew) {
   EXPECT_EQ(dev->read(1.2, s), VFIX_RW_OK);
 }
 
+TEST(Abi1, AnOlderPluginsSmallerLinkStatsLeaveKernelDropsNotCounted) {
+  // Built against 1.4: its vfix_device_link_stats ends at last_force, and
+  // its glue copies that much. The host's preset of the 2.1 field stays.
+  Registry r;
+  ASSERT_TRUE(r.load_file(abi1("abi1_device.so")));
+  const PluginEntry* d = r.find(VFIX_KIND_DEVICE, "abi1_device");
+  ASSERT_NE(d, nullptr);
+  Host host;
+  std::string error;
+  ParamSet p(*d->desc);
+  auto dev = DeviceInstance::create(*d, p, host, &error);
+  ASSERT_TRUE(dev && dev->configure(&error) && dev->activate(&error)) << error;
+  vfix_device_link_stats st{};
+  ASSERT_TRUE(dev->link_stats(st));
+  EXPECT_EQ(st.struct_size, sizeof st);
+  EXPECT_EQ(st.kernel_dropped, VFIX_LINK_NOT_COUNTED);
+  EXPECT_EQ(st.last_force, 0.0);
+  EXPECT_EQ(st.received, 0u);
+}
+
 TEST(Abi1, AnAbiZeroPluginIsRefusedSayingHowToRebuild) {
   Registry r;
   EXPECT_FALSE(r.load_file(abi1("abi1_zero.so")));
   ASSERT_EQ(r.refusals().size(), 1u);
   EXPECT_EQ(r.refusals()[0].reason,
             "built against ABI version 0 (its entry is ABI 1's 'vfix_plugin_entry'); this vfix "
-            "speaks ABI 2.0 and adapts ABI 1.x: rebuild the plugin against this vfix's "
+            "speaks ABI 2.1 and adapts ABI 1.x: rebuild the plugin against this vfix's "
             "<vfix/sdk.hpp> (an SDK plugin needs no source change; a hand-written one, see "
             "docs/plugin-guide.md, \"Plugins built for ABI 1\")");
 }

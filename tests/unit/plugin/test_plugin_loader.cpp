@@ -115,7 +115,7 @@ TEST(LoaderRefuses, AnEntryReturningNull) {
 TEST(LoaderRefuses, AnotherAbiVersion) {
   EXPECT_EQ(refusal_of(broken("broken_abi_version.so")),
             in(broken("broken_abi_version.so"),
-               "built against ABI 3.0.0; this vfix speaks ABI 2.0 (and adapts ABI 1.x): rebuild "
+               "built against ABI 3.0.0; this vfix speaks ABI 2.1 (and adapts ABI 1.x): rebuild "
                "the plugin against this vfix's <vfix/sdk.hpp> (an SDK plugin needs no source "
                "change)"));
 }

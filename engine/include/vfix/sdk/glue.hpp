@@ -261,6 +261,8 @@ struct DeviceGlue {
     try {
       vfix_device_link_stats full{};
       full.struct_size = sizeof(full);
+      // A link that cannot tell says so rather than a zero (ABI 2.1).
+      full.kernel_dropped = VFIX_LINK_NOT_COUNTED;
       if (!dev(self)->link_stats(full)) return 1;
       const std::size_t n = out->struct_size < sizeof(full) ? out->struct_size : sizeof(full);
       const uint32_t size = out->struct_size;
