@@ -2,6 +2,8 @@
 //                  [--trajectory hold|line|circle|press ...] [--loss F]
 //                  [--silent-after S] [--fault-at S [--fault-for S]] [--duration S] [--homed]
 //                  [--ros [--ros-master URI]]
+//                  [--hijack-after S [--hijack-offset X,Y,Z]] [--far-future-at S [--far-future-count N]]
+//                  [--flood RATE [--flood-after S]]
 //
 // A dVRK MTM behind its sawSocketStreamer (engine/emulate/mtm_emulator.hpp)
 // on loopback, for the dvrk_mtm plugin to talk to without hardware. --peer
@@ -9,12 +11,16 @@
 // listening address, 127.0.0.1:48055 for MTMR); --port is the streamer's
 // own port (0: ephemeral, as the real one). --ros also takes the dvrk_mtm
 // plugin's link 2 from ROS 1 (/ARM/body/servo_cf, WrenchStamped), as the
-// dVRK's ROS bridge does. Prints the counters at the end.
+// dVRK's ROS bridge does. The attacks of issue 17, to show that vfix
+// resists them: a second sender of forged measured_cp (--hijack-after), a
+// far-future Timestamp in the stream (--far-future-at), a flood from
+// another port (--flood). Prints the counters at the end.
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <string>
 #include <thread>
+#include <tuple>
 
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
@@ -64,6 +70,15 @@ int cmd_emulate_mtm(int argc, char** argv) {
       {"untyped-buttons", false, false, "button events without Type, as a stock prmEventButton"},
       {"ros", false, false, "also take /ARM/body/servo_cf (WrenchStamped) from ROS 1, as the dVRK's bridge"},
       {"ros-master", true, false, "with --ros: the master's URI (default ROS_MASTER_URI)"},
+      {"hijack-after", true, false,
+       "from S seconds, a second sender on another port sends forged measured_cp (Timestamp 1000 s "
+       "ahead) each period to --peer"},
+      {"hijack-offset", true, false, "with --hijack-after: the forged pose's offset, mm: X,Y,Z (default 0,0,-30)"},
+      {"far-future-at", true, false,
+       "at S seconds, the next periods carry one more measured_cp each, Timestamp 1e9 or 1e308"},
+      {"far-future-count", true, false, "with --far-future-at: how many (default 20)"},
+      {"flood", true, false, "datagrams per second of forged measured_cp from another port to --peer"},
+      {"flood-after", true, false, "with --flood: from S seconds (default 1)"},
       {"help", false, false, "show this help"},
   };
   std::string error;
@@ -141,6 +156,25 @@ int cmd_emulate_mtm(int argc, char** argv) {
     if (!r) return fail_usage(error);
     duration = *r;
   }
+  double hijack_after = -1, far_future_at = -1, far_future_count = 20, flood = 0, flood_after = 1;
+  Vec3 hijack_offset(0, 0, -0.030);
+  for (auto [name, out, lo, hi] :
+       {std::tuple{"hijack-after", &hijack_after, 0.0, 1e6}, {"far-future-at", &far_future_at, 0.0, 1e6},
+        {"far-future-count", &far_future_count, 1.0, 1e6}, {"flood", &flood, 1.0, 1e7},
+        {"flood-after", &flood_after, 0.0, 1e6}}) {
+    if (!args->value(name)) continue;
+    auto r = args->number(name, lo, hi, &error);
+    if (!r) return fail_usage(error);
+    *out = *r;
+  }
+  if (auto v = args->value("hijack-offset")) {
+    if (!parse_vec3(*v, hijack_offset)) return fail_usage("--hijack-offset: '" + *v + "' is not X,Y,Z in millimetres");
+    hijack_offset *= 1e-3;
+    if (hijack_after < 0) return fail_usage("--hijack-offset needs --hijack-after");
+  }
+  if (args->value("far-future-count") && far_future_at < 0)
+    return fail_usage("--far-future-count needs --far-future-at");
+  if (args->value("flood-after") && flood <= 0) return fail_usage("--flood-after needs --flood");
   o.start_homed = args->flag("homed");
   o.grasp_on_command = args->flag("grasp-on-command");
   o.button_type = !args->flag("untyped-buttons");
@@ -172,9 +206,37 @@ int cmd_emulate_mtm(int argc, char** argv) {
   emu.start();
   const auto t0 = std::chrono::steady_clock::now();
   bool silenced = false, faulted = false, cleared = false;
+  bool hijacked = false, far_futured = false, flooded = false;
   while (g_mtm_stop == 0) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (hijack_after >= 0 && !hijacked && t >= hijack_after) {
+      hijacked = true;
+      if (!emu.start_hijack(hijack_offset, error)) {
+        std::fprintf(stderr, "vfix emulate mtm: --hijack-after: %s\n", error.c_str());
+        return 1;
+      }
+      std::printf("vfix emulate mtm: hijack from %s from t = %.3f s\n",
+                  devio::to_string(emu.hijack_local()).c_str(), t);
+      std::fflush(stdout);
+    }
+    if (far_future_at >= 0 && !far_futured && t >= far_future_at) {
+      far_futured = true;
+      emu.far_future_next(static_cast<int>(far_future_count));
+      std::printf("vfix emulate mtm: %d far-future measured_cp from t = %.3f s\n",
+                  static_cast<int>(far_future_count), t);
+      std::fflush(stdout);
+    }
+    if (flood > 0 && !flooded && t >= flood_after) {
+      flooded = true;
+      if (!emu.start_flood(flood, o.destination, error)) {
+        std::fprintf(stderr, "vfix emulate mtm: --flood: %s\n", error.c_str());
+        return 1;
+      }
+      std::printf("vfix emulate mtm: flooding %s with %g datagrams/s from t = %.3f s\n",
+                  devio::to_string(o.destination).c_str(), flood, t);
+      std::fflush(stdout);
+    }
     if (silent_after >= 0 && !silenced && t >= silent_after) {
       emu.set_silent(true);
       silenced = true;
@@ -197,8 +259,16 @@ int cmd_emulate_mtm(int argc, char** argv) {
     }
     if (duration >= 0 && t >= duration) break;
   }
+  emu.stop_flood();
   emu.stop();
   const emulate::MtmEmulatorCounters c = emu.counters();
+  if (hijacked || far_futured || flooded)
+    std::printf("vfix emulate mtm: attacks: hijack %llu forged measured_cp sent, %llu datagrams got back; "
+                "far-future %llu sent; flood %llu sent\n",
+                static_cast<unsigned long long>(c.hijack_sent),
+                static_cast<unsigned long long>(c.hijack_received),
+                static_cast<unsigned long long>(c.far_future_sent),
+                static_cast<unsigned long long>(c.flood_sent));
   std::printf(
       "vfix emulate mtm: %llu periods, sent %llu, received %llu, servo_ci %llu, servo_cf %llu, state_command %llu, "
       "ignored %llu, lost %llu, refused: %llu malformed, %llu bad value, %llu oversize; max force %.3f N\n",

@@ -2,6 +2,8 @@
 //                    [--environment FILE] [--units U] [--initial-position X,Y,Z]
 //                    [--rate HZ] [--watchdog S]
 //                    [--loss F] [--corrupt F] [--silent-after S] [--duration S] [--seed N]
+//                    [--send-to host:port] [--hijack-after S [--hijack-offset X,Y,Z] [--hijack-force X,Y,Z]]
+//                    [--far-future-at S [--far-future-count N]] [--flood RATE [--flood-after S]]
 //
 // A Simulink Real-Time Cartesian slave on loopback (emulate/slave_emulator):
 // the simulator's stage, touching a mesh, behind the cartesian_slave
@@ -46,6 +48,11 @@ constexpr const char* kHelpTail =
     "assets/phantom-deformed.ply; none: free space.\n"
     "Faults: --loss drops that fraction of packets each way, --corrupt flips a\n"
     "bit in that fraction of state packets, --silent-after stops sending states.\n"
+    "--send-to streams states to a fixed address from the start, as a Simulink\n"
+    "model's UDP Send block does (a stale emulator then streams to vfix unasked).\n"
+    "Attacks (issue 17): --hijack-after starts a second sender of forged states on\n"
+    "another port; --far-future-at injects states whose sequence is 2^31-1 ahead;\n"
+    "--flood sends that many forged states per second from another port.\n"
     "\n"
     "Exit status: 0 after --duration or on SIGINT/SIGTERM; 1 the socket or the\n"
     "mesh could not be opened; 2 bad usage.\n";
@@ -71,6 +78,15 @@ int cmd_emulate_slave(int argc, char** argv) {
       {"silent-after", true, false, "stop sending state after this many s (default never)"},
       {"duration", true, false, "stop after this many s (default: until interrupted)"},
       {"seed", true, false, "seed of the sensor noise (default 1)"},
+      {"send-to", true, false, "send states to host:port from the start (default: to the last commander)"},
+      {"hijack-after", true, false,
+       "from S seconds, a second sender on another port sends forged states each step"},
+      {"hijack-offset", true, false, "the forged position's offset, x,y,z in --units (default 0,0,-30 mm)"},
+      {"hijack-force", true, false, "the forged force on the tool, x,y,z in N (default 0,0,3)"},
+      {"far-future-at", true, false, "at S seconds, the next steps send one more state each, 2^31-1 ahead"},
+      {"far-future-count", true, false, "with --far-future-at: how many (default 20)"},
+      {"flood", true, false, "forged state packets per second from another port"},
+      {"flood-after", true, false, "with --flood: from S seconds (default 1)"},
       {"help", false, false, "show this help"},
   };
   std::string error;
@@ -114,6 +130,20 @@ int cmd_emulate_slave(int argc, char** argv) {
       return fail_usage("--peer: " + error);
     cfg.has_peer = true;
   }
+  if (auto p = args->value("send-to")) {
+    if (!devio::parse_endpoint(*p, cfg.send_to, error)) return fail_usage("--send-to: " + error);
+    cfg.has_send_to = true;
+  }
+  double hijack_after = -1, far_future_at = -1, far_future_count = 20, flood = 0, flood_after = 1;
+  if (!number("hijack-after", 0, 1e9, hijack_after) || !number("far-future-at", 0, 1e9, far_future_at) ||
+      !number("far-future-count", 1, 1e6, far_future_count) || !number("flood", 1, 1e7, flood) ||
+      !number("flood-after", 0, 1e9, flood_after))
+    return fail_usage(error);
+  if ((args->value("hijack-offset") || args->value("hijack-force")) && hijack_after < 0)
+    return fail_usage("--hijack-offset and --hijack-force need --hijack-after");
+  if (args->value("far-future-count") && far_future_at < 0)
+    return fail_usage("--far-future-count needs --far-future-at");
+  if (args->value("flood-after") && flood <= 0) return fail_usage("--flood-after needs --flood");
 
   double metres_per_unit = 1e-3;
   std::string units_name = "mm";
@@ -133,6 +163,22 @@ int cmd_emulate_slave(int argc, char** argv) {
       return fail_usage("--initial-position: '" + *p + "' is not x,y,z (three numbers)");
     cfg.initial_position = x * metres_per_unit;
   }
+  auto triple = [&](const char* name, Vec3& out) {
+    const auto p = args->value(name);
+    if (!p) return true;
+    int used = 0;
+    if (std::sscanf(p->c_str(), "%lf,%lf,%lf%n", &out[0], &out[1], &out[2], &used) != 3 ||
+        used != static_cast<int>(p->size()) || !out.allFinite()) {
+      error = std::string("--") + name + ": '" + *p + "' is not x,y,z (three numbers)";
+      return false;
+    }
+    return true;
+  };
+  Vec3 hijack_offset(0, 0, -30), hijack_force(0, 0, 3);
+  if (!triple("hijack-offset", hijack_offset) || !triple("hijack-force", hijack_force))
+    return fail_usage(error);
+  hijack_offset *= metres_per_unit;
+  if (!args->value("hijack-offset")) hijack_offset = Vec3(0, 0, -0.030);
 
   // The mesh, offered to the stage's contact the way a scene offers it to sim_slave.
   model::ModelLibrary models;
@@ -170,12 +216,39 @@ int cmd_emulate_slave(int argc, char** argv) {
     std::signal(SIGTERM, on_signal);
     emu.start();
     const auto t0 = std::chrono::steady_clock::now();
+    bool hijacked = false, far_futured = false, flooded = false;
     while (!g_stop.load()) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-      if (duration >= 0 &&
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >= duration)
-        break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (hijack_after >= 0 && !hijacked && t >= hijack_after) {
+        hijacked = true;
+        if (!emu.start_hijack(hijack_offset, hijack_force, error)) {
+          std::fprintf(stderr, "vfix emulate slave: --hijack-after: %s\n", error.c_str());
+          return 1;
+        }
+        std::printf("vfix emulate slave: hijack from %s from t = %.3f s\n",
+                    devio::to_string(emu.hijack_local()).c_str(), t);
+        std::fflush(stdout);
+      }
+      if (far_future_at >= 0 && !far_futured && t >= far_future_at) {
+        far_futured = true;
+        emu.far_future_next(static_cast<int>(far_future_count));
+        std::printf("vfix emulate slave: %d far-ahead states from t = %.3f s\n",
+                    static_cast<int>(far_future_count), t);
+        std::fflush(stdout);
+      }
+      if (flood > 0 && !flooded && t >= flood_after) {
+        flooded = true;
+        if (!emu.start_flood(flood, error)) {
+          std::fprintf(stderr, "vfix emulate slave: --flood: %s\n", error.c_str());
+          return 1;
+        }
+        std::printf("vfix emulate slave: flooding with %g packets/s from t = %.3f s\n", flood, t);
+        std::fflush(stdout);
+      }
+      if (duration >= 0 && t >= duration) break;
     }
+    emu.stop_flood();
     emu.stop();
     std::signal(SIGINT, SIG_DFL);
     std::signal(SIGTERM, SIG_DFL);
@@ -191,6 +264,13 @@ int cmd_emulate_slave(int argc, char** argv) {
         std::printf(", %llu refused (%s)", static_cast<unsigned long long>(c.rejected[i]),
                     devio::reject_name(static_cast<devio::Reject>(i)));
     std::printf("\n");
+    if (hijacked || far_futured || flooded)
+      std::printf("vfix emulate slave: attacks: hijack %llu forged states sent, %llu datagrams got "
+                  "back; far-future %llu sent; flood %llu sent\n",
+                  static_cast<unsigned long long>(c.hijack_sent),
+                  static_cast<unsigned long long>(c.hijack_received),
+                  static_cast<unsigned long long>(c.far_future_sent),
+                  static_cast<unsigned long long>(c.flood_sent));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "vfix emulate slave: %s\n", e.what());
     return 1;

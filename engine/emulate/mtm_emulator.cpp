@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <memory>
 
 namespace vfix::emulate {
 
@@ -43,6 +44,7 @@ MtmEmulator::MtmEmulator(MtmEmulatorOptions options)
 }
 
 MtmEmulator::~MtmEmulator() {
+  stop_flood();
   stop();
   close_ros();
 }
@@ -188,6 +190,14 @@ void MtmEmulator::receive_locked() {
     apply_locked(m);
   }
   counters_.rejected_oversize = link_.counters().count_of(devio::Reject::kOversize);
+  // Whatever reaches the second sender: commands vfix would have sent the
+  // forger (none, when it is pinned to the streamer).
+  for (int guard = 0; hijacking_ && guard < 1000; ++guard) {
+    std::size_t n = 0;
+    const auto r = hijack_.receive(buffer, n, 1);
+    if (r == devio::UdpLink::Received::kNothing) break;
+    ++counters_.hijack_received;
+  }
 }
 
 void MtmEmulator::apply_locked(const devio::ClientMessage& m) {
@@ -305,6 +315,32 @@ void MtmEmulator::send_locked() {
     n = m;
   }
   send_datagram_locked(buf, n);
+  if (far_future_ > 0) {
+    // An extra sample, beside the genuine one: taking it would move the
+    // arm by 5 cm in vfix's view, and lock the real ones out as stale.
+    devio::PoseMessage forged = pose;
+    forged.p[2] -= 0.05;
+    forged.valid = true;
+    forged.timestamp = far_future_ % 2 == 0 ? 1e9 : 1e308;
+    --far_future_;
+    const std::size_t m =
+        devio::write_measured_cp(forged, o_.arm, reference, std::span<char>(buf, devio::kMaxDatagram));
+    if (m > 0 && link_.send_to(destination_, std::as_bytes(std::span<const char>(buf, m))))
+      ++counters_.far_future_sent;
+  }
+  if (hijacking_) {
+    // The forger: the arm's pose moved, a Timestamp ahead of the real one,
+    // every period, from its own port.
+    devio::PoseMessage forged;
+    store_identity(forged.R);
+    store(Vec3(arm_.p_WT() + hijack_offset_), forged.p);
+    forged.timestamp = t_now_ + 1000.0;
+    forged.valid = true;
+    const std::size_t m =
+        devio::write_measured_cp(forged, o_.arm, reference, std::span<char>(buf, devio::kMaxDatagram));
+    if (m > 0 && hijack_.send_to(destination_, std::as_bytes(std::span<const char>(buf, m))))
+      ++counters_.hijack_sent;
+  }
   devio::TwistMessage twist;
   store(arm_.v_WT_W(), twist.v);
   twist.valid = true;
@@ -352,7 +388,9 @@ devio::OperatingStateMessage MtmEmulator::operating_state() const {
 }
 MtmEmulatorCounters MtmEmulator::counters() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return counters_;
+  MtmEmulatorCounters c = counters_;
+  c.flood_sent = flood_sent_.load(std::memory_order_relaxed);
+  return c;
 }
 void MtmEmulator::set_operating_state(devio::OperatingState s, bool homed) {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -399,6 +437,71 @@ void MtmEmulator::press(const std::string& event_name, bool pressed) {
                           tau_, o_.button_type, std::span<char>(buf, sizeof buf));
   // A write-event goes out at once, not at the period.
   if (!silent_) send_datagram_locked(buf, n);
+}
+
+bool MtmEmulator::start_hijack(const Vec3& offset, std::string& error) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!hijacking_ && !hijack_.open(devio::Endpoint{o_.local.address, 0}, o_.allow_network, error))
+    return false;
+  hijack_offset_ = offset;
+  hijacking_ = true;
+  return true;
+}
+
+void MtmEmulator::stop_hijack() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  hijacking_ = false;
+  hijack_.close();
+}
+
+devio::Endpoint MtmEmulator::hijack_local() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return hijack_.local();
+}
+
+void MtmEmulator::far_future_next(int n) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  far_future_ = n;
+}
+
+bool MtmEmulator::start_flood(double rate, const devio::Endpoint& to, std::string& error) {
+  if (flooding_.load() || !(rate > 0.0)) return false;
+  auto link = std::make_shared<devio::UdpLink>();
+  if (!link->open(devio::Endpoint{o_.local.address, 0}, o_.allow_network, error)) return false;
+  // One forged datagram, sent again and again: a valid measured_cp, so
+  // that whoever reads it must parse it to refuse it.
+  devio::PoseMessage forged;
+  forged.p[2] = -0.05;
+  forged.timestamp = 1e6;
+  forged.valid = true;
+  auto text = std::make_shared<std::string>(devio::kMaxDatagram, '\0');
+  text->resize(devio::write_measured_cp(forged, o_.arm, o_.arm + "_base", std::span<char>(text->data(), text->size())));
+  flooding_.store(true);
+  flood_thread_ = std::thread([this, link, text, rate, to] {
+    using clock = std::chrono::steady_clock;
+    const auto t0 = clock::now();
+    auto next = t0;
+    uint64_t sent = 0;
+    const auto bytes = std::as_bytes(std::span<const char>(text->data(), text->size()));
+    while (flooding_.load(std::memory_order_relaxed)) {
+      // What is owed by now, at most a second's worth at once.
+      const double t = std::chrono::duration<double>(clock::now() - t0).count();
+      const uint64_t due = static_cast<uint64_t>(rate * t);
+      for (uint64_t k = 0; sent < due && k < static_cast<uint64_t>(rate); ++k) {
+        link->send_to(to, bytes);  // a full buffer is the point: every attempt counts
+        ++sent;
+      }
+      flood_sent_.store(sent, std::memory_order_relaxed);
+      next += std::chrono::milliseconds(1);
+      std::this_thread::sleep_until(next);
+    }
+  });
+  return true;
+}
+
+void MtmEmulator::stop_flood() {
+  if (!flooding_.exchange(false)) return;
+  if (flood_thread_.joinable()) flood_thread_.join();
 }
 
 }  // namespace vfix::emulate

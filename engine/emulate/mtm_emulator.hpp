@@ -24,9 +24,15 @@
 // while ENABLED and homed), and a servo_ci also sets the orientation flag,
 // as the dVRK's servo_ci does. The ROS callbacks run on their own thread.
 //
-// Thread: the emulator runs its own thread between start() and stop();
-// every other member is thread-safe (a mutex: the emulator is no
-// real-time code).
+// Attacks on the link (issue 17), from the emulator's own process: a
+// second sender of forged measured_cp on another port of this host (the
+// hijack; the commands it gets back are counted), far-future Timestamps in
+// the streamer's own stream, and a flood of forged datagrams from another
+// port on a thread of its own.
+//
+// Thread: the emulator runs its own thread between start() and stop() (and
+// the flood its own between start_flood() and stop_flood()); every other
+// member is thread-safe (a mutex: the emulator is no real-time code).
 #pragma once
 
 #include "devio/cartesian_impedance.hpp"
@@ -82,6 +88,10 @@ struct MtmEmulatorCounters {
   uint64_t lost = 0;           // datagrams dropped by the loss fault, both ways
   uint64_t rejected_malformed = 0, rejected_value = 0, rejected_oversize = 0;
   uint64_t sent = 0, received = 0;
+  // The attacks: forged measured_cp the second sender sent, and datagrams
+  // it got back (commands meant for the arm: 0 when vfix is pinned);
+  // far-future measured_cp injected; flood datagrams sent.
+  uint64_t hijack_sent = 0, hijack_received = 0, far_future_sent = 0, flood_sent = 0;
 };
 
 // What the arm applies: mtsIntuitiveResearchKitArm's m_cartesian_impedance
@@ -143,6 +153,21 @@ class MtmEmulator {
   // A console event (Clutch, Coag, ...) forwarded as a write-event.
   void press(const std::string& event_name, bool pressed);
 
+  // The hijack: from another port of this host, each period, a measured_cp
+  // of the arm's pose moved by `offset` (m) with a Timestamp 1000 s ahead,
+  // to the streamer's destination. False with the reason (the socket).
+  bool start_hijack(const Vec3& offset, std::string& error);
+  void stop_hijack();
+  devio::Endpoint hijack_local() const;
+  // The next n periods each carry one more measured_cp, from the streamer's
+  // own socket, 5 cm off the arm, with a Timestamp of 1e9 and 1e308 in
+  // turn: what a corrupted or forged sample from the streamer looks like.
+  void far_future_next(int n);
+  // A flood: `rate` forged measured_cp per second from another port of this
+  // host to `to`, in a burst every millisecond, on a thread of its own.
+  bool start_flood(double rate, const devio::Endpoint& to, std::string& error);
+  void stop_flood();
+
  private:
   void run();
   void step_locked(double tau_end);
@@ -181,6 +206,14 @@ class MtmEmulator {
   bool silent_ = false;
   int corrupt_ = 0, oversize_ = 0, nan_ = 0, out_of_range_ = 0, stale_ = 0, repeat_ = 0;
   double last_stamp_ = 0.0;  // the Timestamp of the last good measured_cp sent
+  devio::UdpLink hijack_;    // the second sender, while it runs
+  bool hijacking_ = false;
+  Vec3 hijack_offset_ = Vec3::Zero();
+  int far_future_ = 0;
+  // The flood's thread, socket and count (its own, no mutex).
+  std::thread flood_thread_;
+  std::atomic<bool> flooding_{false};
+  std::atomic<uint64_t> flood_sent_{0};
   // Last: its callbacks take mutex_, so it goes first.
   std::unique_ptr<MtmRosSubscriber> ros_;
 };

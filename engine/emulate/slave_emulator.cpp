@@ -50,12 +50,79 @@ SlaveEmulator::SlaveEmulator(const SlaveEmulatorConfig& config,
   corrupt_.store(config.corrupt, std::memory_order_relaxed);
 }
 
-SlaveEmulator::~SlaveEmulator() { stop(); }
+SlaveEmulator::~SlaveEmulator() {
+  stop_flood();
+  stop();
+}
 
 bool SlaveEmulator::open(std::string& error) {
   if (!link_.open(config_.local, config_.allow_network, error)) return false;
   if (config_.has_peer) link_.set_peer(config_.peer);
+  if (config_.has_send_to) {
+    reply_to_ = config_.send_to;
+    have_reply_to_ = true;
+  }
   return true;
+}
+
+namespace {
+uint64_t pack_endpoint(const devio::Endpoint& e) noexcept {
+  return ((static_cast<uint64_t>(e.address) << 16) | e.port) + 1;
+}
+devio::Endpoint unpack_endpoint(uint64_t v) noexcept {
+  --v;
+  return devio::Endpoint{static_cast<uint32_t>(v >> 16), static_cast<uint16_t>(v & 0xffffu)};
+}
+}  // namespace
+
+bool SlaveEmulator::start_hijack(const Vec3& offset, const Vec3& force, std::string& error) {
+  if (hijacking_.load()) return true;
+  if (!hijack_.open(devio::Endpoint{config_.local.address, 0}, config_.allow_network, error)) return false;
+  hijack_offset_ = offset;
+  hijack_force_ = force;
+  hijacking_.store(true, std::memory_order_release);
+  return true;
+}
+
+bool SlaveEmulator::start_flood(double rate, std::string& error) {
+  if (flooding_.load() || !(rate > 0.0)) return false;
+  if (!flood_link_.open(devio::Endpoint{config_.local.address, 0}, config_.allow_network, error))
+    return false;
+  flooding_.store(true);
+  flood_thread_ = std::thread([this, rate] {
+    using clock = std::chrono::steady_clock;
+    // A forged state, valid in every check but the sender's: whoever reads
+    // it must look at it to refuse it.
+    slave_wire::StatePacket forged;
+    forged.sequence = 0x40000000u;
+    forged.position[2] = -0.05;
+    forged.force[2] = 3.0;
+    forged.status = slave_wire::kStatusEnabled | slave_wire::kStatusHomed;
+    slave_wire::PacketBytes bytes;
+    const auto t0 = clock::now();
+    auto next = t0;
+    uint64_t sent = 0;
+    while (flooding_.load(std::memory_order_relaxed)) {
+      const double t = std::chrono::duration<double>(clock::now() - t0).count();
+      const uint64_t due = static_cast<uint64_t>(rate * t);
+      const uint64_t to = state_to_.load(std::memory_order_relaxed);
+      for (uint64_t k = 0; to != 0 && sent < due && k < static_cast<uint64_t>(rate); ++k) {
+        ++forged.sequence;
+        slave_wire::encode(forged, bytes);
+        flood_link_.send_to(unpack_endpoint(to), bytes);
+        ++sent;
+      }
+      flood_sent_.store(sent, std::memory_order_relaxed);
+      next += std::chrono::milliseconds(1);
+      std::this_thread::sleep_until(next);
+    }
+  });
+  return true;
+}
+
+void SlaveEmulator::stop_flood() {
+  if (!flooding_.exchange(false)) return;
+  if (flood_thread_.joinable()) flood_thread_.join();
 }
 
 bool SlaveEmulator::lose(double fraction) noexcept {
@@ -136,6 +203,31 @@ void SlaveEmulator::advance_and_send(double tau) noexcept {
     n_.states_corrupted.fetch_add(1, std::memory_order_relaxed);
   }
   if (link_.send_to(reply_to_, bytes)) n_.states_sent.fetch_add(1, std::memory_order_relaxed);
+  state_to_.store(pack_endpoint(reply_to_), std::memory_order_relaxed);
+  if (far_future_.load(std::memory_order_relaxed) > 0) {
+    far_future_.fetch_sub(1, std::memory_order_relaxed);
+    slave_wire::StatePacket forged = s;
+    forged.sequence = s.sequence + 0x7fffffffu;
+    forged.position[2] -= 0.05;
+    slave_wire::encode(forged, bytes);
+    if (link_.send_to(reply_to_, bytes)) far_future_sent_.fetch_add(1, std::memory_order_relaxed);
+  }
+  if (hijacking_.load(std::memory_order_acquire)) {
+    // The forger: the stage moved, a force on the tool, a sequence ahead of
+    // the real one, every step, from its own port.
+    slave_wire::StatePacket forged = s;
+    forged.sequence = s.sequence + 10;
+    for (int k = 0; k < 3; ++k) {
+      forged.position[k] += hijack_offset_[k];
+      forged.force[k] = hijack_force_[k];
+    }
+    slave_wire::encode(forged, bytes);
+    if (hijack_.send_to(reply_to_, bytes)) hijack_sent_.fetch_add(1, std::memory_order_relaxed);
+    std::array<std::byte, slave_wire::kPacketBytes + 1> buf;
+    std::size_t n = 0;
+    for (int i = 0; i < kMaxDrain && hijack_.receive(buf, n, 1) != devio::UdpLink::Received::kNothing; ++i)
+      hijack_received_.fetch_add(1, std::memory_order_relaxed);
+  }
 }
 
 bool SlaveEmulator::receive_and_command(double tau, bool require_command) noexcept {
@@ -169,8 +261,10 @@ bool SlaveEmulator::receive_and_command(double tau, bool require_command) noexce
     last_sequence_ = c.sequence;
     have_command_ = true;
     tau_last_command_ = tau;
-    reply_to_ = link_.last_sender();
-    have_reply_to_ = true;
+    if (!config_.has_send_to) {
+      reply_to_ = link_.last_sender();
+      have_reply_to_ = true;
+    }
     got = true;
     n_.commands_applied.fetch_add(1, std::memory_order_relaxed);
   }
@@ -244,6 +338,10 @@ SlaveEmulatorCounters SlaveEmulator::counters() const {
   c.watchdog_trips = n_.watchdog_trips.load(std::memory_order_relaxed);
   for (std::size_t i = 0; i < static_cast<std::size_t>(devio::Reject::kCount); ++i)
     c.rejected[i] = link_.counters().rejected[i].load(std::memory_order_relaxed);
+  c.hijack_sent = hijack_sent_.load(std::memory_order_relaxed);
+  c.hijack_received = hijack_received_.load(std::memory_order_relaxed);
+  c.far_future_sent = far_future_sent_.load(std::memory_order_relaxed);
+  c.flood_sent = flood_sent_.load(std::memory_order_relaxed);
   return c;
 }
 

@@ -23,7 +23,15 @@
 //
 // Fault injection, for tests: a fraction of the packets lost each way, state
 // packets corrupted (one bit flipped in the payload: a bad checksum), or
-// silence (no state sent) from a given time or on demand.
+// silence (no state sent) from a given time or on demand. And the attacks
+// of issue 17: a second sender of forged states on another port of this
+// host (the hijack), state packets whose sequence is far ahead in the
+// stream (far-future), and a flood from another port on a thread of its
+// own.
+//
+// States go to the sender of the last valid command, or, with send_to,
+// to a fixed address from the first step on, as a Simulink model's UDP
+// Send block does (so a stale emulator streams to vfix unasked).
 //
 // Threads: construct, open, start, stop on one [main] thread; step() on one
 // thread at a time (the emulator's own after start(), or a test's in lock
@@ -65,6 +73,9 @@ struct SlaveEmulatorConfig {
   double corrupt = 0.0;       // fraction of state packets with a bit flipped
   double silent_after = -1;   // s of emulator time after which no state is sent; < 0 never
   uint64_t fault_seed = 7;
+  // States to this address from the first step (commands do not change it).
+  bool has_send_to = false;
+  devio::Endpoint send_to{};
 };
 
 struct SlaveEmulatorCounters {
@@ -77,6 +88,9 @@ struct SlaveEmulatorCounters {
   uint64_t silent_steps = 0;       // steps without a state packet (silence)
   uint64_t watchdog_trips = 0;     // entries into the command watchdog's hold
   uint64_t rejected[static_cast<std::size_t>(devio::Reject::kCount)] = {};
+  // The attacks: forged states the second sender sent and datagrams it got
+  // back (commands meant for the stage); far-future states; flood packets.
+  uint64_t hijack_sent = 0, hijack_received = 0, far_future_sent = 0, flood_sent = 0;
 };
 
 class SlaveEmulator {
@@ -125,6 +139,21 @@ class SlaveEmulator {
   void set_corrupt(double fraction) noexcept { corrupt_.store(fraction, std::memory_order_relaxed); }
   void set_silent(bool silent) noexcept { silent_.store(silent, std::memory_order_relaxed); }
 
+  // Attacks [main]. The hijack: from another port of this host, each step,
+  // a state packet of the stage moved by `offset` (m) with `force` (N) on
+  // the tool and a sequence a little ahead of the real one, to where the
+  // states go. False with the reason (the socket).
+  bool start_hijack(const Vec3& offset, const Vec3& force, std::string& error);
+  devio::Endpoint hijack_local() const noexcept { return hijack_.local(); }
+  // The next n steps each send one more state, from the slave's own
+  // socket, 5 cm off, its sequence 2^31 - 1 ahead: the farthest ahead that
+  // serial arithmetic still calls "after". [any thread]
+  void far_future_next(int n) noexcept { far_future_.store(n, std::memory_order_relaxed); }
+  // A flood: `rate` forged state packets per second from another port of
+  // this host to where the states go, in a burst every millisecond.
+  bool start_flood(double rate, std::string& error);
+  void stop_flood();
+
  private:
   void start_model() noexcept;
   static control::SlaveSetpoint setpoint_of(const devio::slave::CommandPacket& c) noexcept;
@@ -161,6 +190,20 @@ class SlaveEmulator {
 
   std::atomic<bool> stop_{false};
   std::thread thread_;
+
+  // The attacks. hijack_ is opened before hijacking_ is set and closed only
+  // on destruction, so the step thread may use it whenever the flag is set.
+  devio::UdpLink hijack_;
+  std::atomic<bool> hijacking_{false};
+  Vec3 hijack_offset_ = Vec3::Zero(), hijack_force_ = Vec3::Zero();
+  std::atomic<int> far_future_{0};
+  std::atomic<uint64_t> hijack_sent_{0}, hijack_received_{0}, far_future_sent_{0};
+  // Where the states go, (address << 16 | port) + 1, for the flood.
+  std::atomic<uint64_t> state_to_{0};
+  devio::UdpLink flood_link_;
+  std::thread flood_thread_;
+  std::atomic<bool> flooding_{false};
+  std::atomic<uint64_t> flood_sent_{0};
 };
 
 }  // namespace vfix::emulate

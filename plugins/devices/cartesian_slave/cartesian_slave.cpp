@@ -411,7 +411,9 @@ class CartesianSlave final : public sdk::Device {
             run_ = 1;
           run_last_ = s.sequence;
           if (run_ < kRebaseAfter) {
-            link_.counters().count(devio::Reject::kSequence);
+            // Far ahead is an implausible value (as the dVRK's far-future
+            // Timestamp is); behind, a stale sequence.
+            link_.counters().count(jump ? devio::Reject::kValue : devio::Reject::kSequence);
             continue;
           }
           if (!rebase_logged_) {

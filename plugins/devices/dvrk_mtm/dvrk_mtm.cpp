@@ -499,7 +499,7 @@ class DvrkMtm final : public sdk::Device {
   }
 
   void log_rejects() noexcept {
-    char note[200];
+    char note[256];
     if (link_.take_new_reject_note(note, sizeof note)) sdk::log(host(), VFIX_LOG_WARN, note);
   }
 

@@ -220,8 +220,7 @@ bool StreamerLink::judge_stamp(double stamp, double now, devio::ParseError& e) n
   }
   if (jump)
     e.set(devio::Reject::kValue,
-          "a Timestamp that leads this machine's clock by at most max_timestamp_jump more than the "
-          "streamer's did",
+          "a Timestamp at most max_timestamp_jump ahead of the streamer's clock as seen so far",
           "measured_cp.Timestamp");
   else
     e.set(devio::Reject::kSequence, "a Timestamp after the last one taken (this one is stale)",

@@ -162,7 +162,7 @@ class StreamerLink {
   std::size_t zero_len_ = 0;
   // First occurrence of each note kind, for one log line each.
   uint32_t noted_ = 0;
-  char note_[224] = {};
+  char note_[256] = {};
   std::atomic<bool> note_ready_{false};
   uint32_t taken_cp_ = 0;
   // The newest measured_cp's Timestamp taken, the most a taken one led
