@@ -173,8 +173,9 @@ class DvrkMtm final : public sdk::Device {
     // A pin learnt from the first speaker is only as good as the first
     // speaker: two streamers of this arm (a stale emulator, a second
     // console) are refused here rather than guessed between.
-    if (got && lo.streamer_port == 0) wait_for([&] { return link_.second_streamer_heard(); }, kPinSettle);
-    const bool two = link_.second_streamer_heard();
+    const bool learnt = lo.streamer_port == 0;
+    if (got && learnt) wait_for([&] { return link_.second_streamer_heard(); }, kPinSettle);
+    const bool two = learnt && link_.second_streamer_heard();
     const devio::Endpoint pin = link_.pin(), second = link_.second_streamer();
     link_.give();
     if (got && two) {

@@ -10,6 +10,7 @@ vfix_add_test(vfix_dvrk_mtm_codec_tests SOURCES codec_test.cpp impedance_test.cp
 # The plugin has a watchdog thread of its own: the TSan preset runs these
 # (label concurrency).
 vfix_add_test(vfix_dvrk_mtm_plugin_tests SOURCES plugin_test.cpp faults_test.cpp emulator_test.cpp
+  attacks_test.cpp
   LIBRARIES vfix_emulate vfix_sim_test_harness LABELS devices concurrency)
 vfix_test_paths(vfix_dvrk_mtm_plugin_tests ${_mtm_defs})
 add_dependencies(vfix_dvrk_mtm_plugin_tests dvrk_mtm)

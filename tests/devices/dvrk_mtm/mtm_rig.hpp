@@ -14,8 +14,10 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 namespace vfix::mtmtest {
 
@@ -55,12 +57,50 @@ inline vfix_device_command servo_ci(std::initializer_list<vfix_vf_element> eleme
   return c;
 }
 
+// A host that keeps the plugin's log lines, for tests that look for a
+// warning. Its log takes a mutex: not for the rtguard tests.
+class LogCapture {
+ public:
+  LogCapture() {
+    host_.struct_size = sizeof host_;
+    host_.abi_version = VFIX_ABI_VERSION_MAJOR;
+    host_.host_data = this;
+    host_.log = [](const vfix_host* h, int32_t, const char* text) {
+      auto* self = static_cast<LogCapture*>(h->host_data);
+      std::lock_guard<std::mutex> lock(self->m_);
+      self->lines_.emplace_back(text);
+    };
+  }
+  const vfix_host* host() const { return &host_; }
+  // The lines that contain `needle`.
+  std::vector<std::string> find(const std::string& needle) const {
+    std::lock_guard<std::mutex> lock(m_);
+    std::vector<std::string> out;
+    for (const std::string& l : lines_)
+      if (l.find(needle) != std::string::npos) out.push_back(l);
+    return out;
+  }
+  std::string all() const {
+    std::lock_guard<std::mutex> lock(m_);
+    std::string out;
+    for (const std::string& l : lines_) out += l + "\n";
+    return out;
+  }
+
+ private:
+  vfix_host host_{};
+  mutable std::mutex m_;
+  std::vector<std::string> lines_;
+};
+
 class Rig {
  public:
+  // port: vfix's (0: a free one); log: where the plugin's lines go (none).
   explicit Rig(emulate::MtmEmulatorOptions o = {},
-               std::function<void(simtest::Values&)> params = nullptr)
+               std::function<void(simtest::Values&)> params = nullptr, uint16_t port = 0,
+               const LogCapture* log = nullptr)
       : lib_(dvrk_mtm_path()), values_(lib_.descriptor()) {
-    port_ = free_port();
+    port_ = port != 0 ? port : free_port();
     o.destination = devio::Endpoint{0x7f000001u, port_};
     o.start_homed = o.start_homed;
     emu_ = std::make_unique<emulate::MtmEmulator>(o);
@@ -69,7 +109,7 @@ class Rig {
     emu_->start();
     values_.set("port", static_cast<double>(port_));
     if (params) params(values_);
-    dev_ = std::make_unique<simtest::Device>(lib_, values_);
+    dev_ = std::make_unique<simtest::Device>(lib_, values_, log != nullptr ? log->host() : nullptr);
     t0_ = steady_s();
   }
   ~Rig() {
