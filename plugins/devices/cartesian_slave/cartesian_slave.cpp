@@ -175,7 +175,7 @@ class CartesianSlave final : public sdk::Device {
       }
       if (drain()) {
         pending_first_ = true;
-        if (learn_port_) settle_pin();
+        if (from_port == 0) settle_pin();
         return;
       }
       if (timeout > 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));

@@ -1,6 +1,6 @@
 # tests: the Cartesian slave (its wire codec, the plugin through its .so,
-# the emulator, every fault of issue 8, the no-allocation rule, and the
-# same behaviour as sim_slave). The plugin harness and the slab/phantom
+# the emulator, every fault of issue 8, the attacks of issue 17, the
+# no-allocation rule, and the same behaviour as sim_slave). The plugin harness and the slab/phantom
 # scene come from tests/sim.
 set(_cs_defs VFIX_CARTESIAN_SLAVE_SO="$<TARGET_FILE:cartesian_slave>")
 
@@ -10,7 +10,7 @@ vfix_test_paths(vfix_slave_packet_tests
   VFIX_SLAVE_CORPUS_DIR="${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/slave_packet")
 
 vfix_add_test(vfix_cartesian_slave_tests
-  SOURCES slave_rig.cpp plugin_link_test.cpp emulator_test.cpp equivalence_test.cpp
+  SOURCES slave_rig.cpp plugin_link_test.cpp emulator_test.cpp equivalence_test.cpp attacks_test.cpp
   LIBRARIES vfix_sim_test_harness vfix_emulate LABELS devices concurrency)
 vfix_test_paths(vfix_cartesian_slave_tests ${_cs_defs})
 add_dependencies(vfix_cartesian_slave_tests cartesian_slave sim_slave)
@@ -43,4 +43,5 @@ set_tests_properties(vfix_slave_packet_corpus_replay PROPERTIES LABELS unit TIME
 
 # Unity builds: the tests share helper names in their anonymous namespaces.
 set_source_files_properties(plugin_link_test.cpp emulator_test.cpp equivalence_test.cpp cli_test.cpp
+  attacks_test.cpp
   PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

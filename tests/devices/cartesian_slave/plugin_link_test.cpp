@@ -193,6 +193,41 @@ TEST_F(PluginLink, SequencesWrapAndASilenceAllowsARestart) {
   EXPECT_EQ(as_vec3(s.p_WT), Vec3(0, 0, 6e-3));
 }
 
+// A sequence more than max_sequence_jump (1000) ahead is refused as an
+// implausible value; the stream goes on from where it was.
+TEST_F(PluginLink, ASequenceFarAheadIsRefused) {
+  vfix_device_state s = deliver(state(10, kHome), 0.000);
+  s = deliver(state(10 + 1001, Vec3(0, 0, 0.2)), 0.001);
+  EXPECT_EQ(link_stats(*dev_).rejected[VFIX_REJECT_VALUE], 1u);
+  EXPECT_EQ(as_vec3(s.p_WT), kHome);
+  s = deliver(state(11, Vec3(0, 0, 1e-3)), 0.002);
+  EXPECT_EQ(as_vec3(s.p_WT), Vec3(0, 0, 1e-3));
+  s = deliver(state(11 + 1000, Vec3(0, 0, 2e-3)), 0.003);  // at the bound: taken
+  EXPECT_EQ(as_vec3(s.p_WT), Vec3(0, 0, 2e-3));
+}
+
+// An outlier that got in (here the session's first state, with nothing to
+// judge it by) holds the real stream back for two states: the third in
+// sequence among themselves is taken, and the count followed from there.
+TEST_F(PluginLink, AnOutlierThatGotInHoldsTheStreamBackForTwoStates) {
+  vfix_device_state s = deliver(state(0x7fff0000u, Vec3(0, 0, 0.2)), 0.000);
+  ASSERT_EQ(as_vec3(s.p_WT), Vec3(0, 0, 0.2));
+  s = deliver(state(10, Vec3(0, 0, 1e-3)), 0.001);
+  s = deliver(state(11, Vec3(0, 0, 2e-3)), 0.002);
+  EXPECT_EQ(link_stats(*dev_).rejected[VFIX_REJECT_SEQUENCE], 2u);
+  EXPECT_EQ(as_vec3(s.p_WT), Vec3(0, 0, 0.2));
+  s = deliver(state(12, Vec3(0, 0, 3e-3)), 0.003);
+  EXPECT_EQ(as_vec3(s.p_WT), Vec3(0, 0, 3e-3));
+  s = deliver(state(13, Vec3(0, 0, 4e-3)), 0.004);
+  EXPECT_EQ(as_vec3(s.p_WT), Vec3(0, 0, 4e-3));
+  EXPECT_EQ(link_stats(*dev_).rejected[VFIX_REJECT_SEQUENCE], 2u);
+  // Stale ones that repeat each other never rebase.
+  for (int i = 0; i < 5; ++i) deliver(state(5, Vec3(0, 0, 0.3)), 0.005);
+  s = deliver(state(14, Vec3(0, 0, 5e-3)), 0.006);
+  EXPECT_EQ(as_vec3(s.p_WT), Vec3(0, 0, 5e-3));
+  EXPECT_EQ(link_stats(*dev_).rejected[VFIX_REJECT_SEQUENCE], 7u);
+}
+
 TEST_F(PluginLink, SilenceSendsHoldWhateverTheCommand) {
   vfix_device_state s = deliver(state(1, kHome), 0.0);
   const vfix_device_command press = simtest::admittance(kHome, Vec3(0, 0, -1), 0.7);

@@ -7,6 +7,7 @@
 #include "devio/cartesian_impedance.hpp"
 #include "devio/udp_link.hpp"
 #include "emulate/mtm_emulator.hpp"
+#include "../log_capture.hpp"
 #include "plugin_harness.hpp"
 
 #include <gtest/gtest.h>
@@ -14,12 +15,12 @@
 #include <chrono>
 #include <functional>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <thread>
-#include <vector>
 
 namespace vfix::mtmtest {
+
+using devtest::LogCapture;
 
 inline std::string dvrk_mtm_path() { return VFIX_DVRK_MTM_SO; }
 
@@ -56,42 +57,6 @@ inline vfix_device_command servo_ci(std::initializer_list<vfix_vf_element> eleme
   store(f, c.f_T_W);
   return c;
 }
-
-// A host that keeps the plugin's log lines, for tests that look for a
-// warning. Its log takes a mutex: not for the rtguard tests.
-class LogCapture {
- public:
-  LogCapture() {
-    host_.struct_size = sizeof host_;
-    host_.abi_version = VFIX_ABI_VERSION_MAJOR;
-    host_.host_data = this;
-    host_.log = [](const vfix_host* h, int32_t, const char* text) {
-      auto* self = static_cast<LogCapture*>(h->host_data);
-      std::lock_guard<std::mutex> lock(self->m_);
-      self->lines_.emplace_back(text);
-    };
-  }
-  const vfix_host* host() const { return &host_; }
-  // The lines that contain `needle`.
-  std::vector<std::string> find(const std::string& needle) const {
-    std::lock_guard<std::mutex> lock(m_);
-    std::vector<std::string> out;
-    for (const std::string& l : lines_)
-      if (l.find(needle) != std::string::npos) out.push_back(l);
-    return out;
-  }
-  std::string all() const {
-    std::lock_guard<std::mutex> lock(m_);
-    std::string out;
-    for (const std::string& l : lines_) out += l + "\n";
-    return out;
-  }
-
- private:
-  vfix_host host_{};
-  mutable std::mutex m_;
-  std::vector<std::string> lines_;
-};
 
 class Rig {
  public:
