@@ -1,6 +1,7 @@
 // read() and write() of cartesian_slave allocate nothing, lock nothing and
-// throw nothing, for good traffic, bad traffic, silence and refused
-// commands alike (the rtguard interposer counts on the calling thread).
+// throw nothing, for good traffic, bad traffic, a foreign sender, far-ahead
+// and rebased sequences, silence and refused commands alike (the rtguard
+// interposer counts on the calling thread).
 #include "slave_rig.hpp"
 
 #include "core/rt_guard.hpp"
@@ -32,6 +33,11 @@ TEST(CartesianSlaveRealTime, ReadAndWriteDoNotAllocate) {
   };
   wire::PacketBytes bad = bytes_of(state(0, Vec3::Zero()));
   bad[50] ^= std::byte{1};
+  // Another sender on this host (foreign: refused, warned once).
+  devio::UdpLink stranger;
+  std::string error;
+  ASSERT_TRUE(stranger.open(devio::Endpoint{}, false, error)) << error;
+  const devio::Endpoint plugin = fake.link.last_sender();
   rt::Counts total;
   uint32_t seq = 1;
   for (int k = 0; k < 2000; ++k) {
@@ -42,6 +48,12 @@ TEST(CartesianSlaveRealTime, ReadAndWriteDoNotAllocate) {
       fake.send(state(seq++, Vec3(0, 0, 0.01)));
       if (k % 7 == 0) fake.send(bad);
       if (k % 11 == 0) fake.send(state(seq - 1, Vec3::Zero()));  // repeated
+      if (k % 13 == 0) stranger.send_to(plugin, bytes_of(state(seq + 1, Vec3::Zero())));
+      if (k % 17 == 0) fake.send(state(seq + 5000, Vec3::Zero()));  // far ahead
+      if (k == 1500) {
+        // Behind, in sequence among themselves: the third is taken (a rebase).
+        for (uint32_t b = 0; b < 3; ++b) fake.send(state(seq - 100 + b, Vec3::Zero()));
+      }
     }
     rt::reset();
     {
@@ -62,6 +74,8 @@ TEST(CartesianSlaveRealTime, ReadAndWriteDoNotAllocate) {
   const vfix_device_link_stats st = link_stats(dev);
   EXPECT_GE(st.silent_trips, 1u);
   EXPECT_GT(st.rejected[VFIX_REJECT_CHECKSUM], 0u);
+  EXPECT_GT(st.rejected[VFIX_REJECT_FOREIGN_SENDER], 0u);
+  EXPECT_GT(st.rejected[VFIX_REJECT_VALUE], 0u);
   EXPECT_GT(st.received, 1000u);
 }
 

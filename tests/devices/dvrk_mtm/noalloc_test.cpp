@@ -1,6 +1,6 @@
 // read() and write() of dvrk_mtm neither allocate nor lock nor throw, in
-// every path: states, faults, the exact element, the fallback stream, zero,
-// and the silence watchdog (counted by the vfix_rtguard interposer this
+// every path: states, faults, a second streamer, far-future Timestamps, the
+// exact element, the fallback stream, zero, and the silence watchdog (counted by the vfix_rtguard interposer this
 // executable carries; counts are per thread, so the emulator's own thread
 // does not count).
 #include "mtm_rig.hpp"
@@ -42,6 +42,11 @@ TEST(DvrkMtmRealtime, ReadAndWriteNeitherAllocateNorLock) {
   rig.emu().corrupt_next(20);
   rig.emu().oversize_next(20);
   rig.emu().nan_next(20);
+  // The attacks' paths too: a second streamer (refused, its note written on
+  // this thread), far-future Timestamps.
+  std::string error;
+  ASSERT_TRUE(rig.emu().start_hijack(Vec3(0, 0, -0.05), error)) << error;
+  rig.emu().far_future_next(20);
   rt::reset();
   for (int i = 0; i < 3000; ++i) {
     const double t = rig.now();
@@ -68,6 +73,7 @@ TEST(DvrkMtmRealtime, ReadAndWriteNeitherAllocateNorLock) {
   EXPECT_GT(st.rejected[VFIX_REJECT_MALFORMED], 0u);
   EXPECT_GT(st.rejected[VFIX_REJECT_OVERSIZE], 0u);
   EXPECT_GT(st.rejected[VFIX_REJECT_VALUE], 0u);
+  EXPECT_GT(st.rejected[VFIX_REJECT_FOREIGN_SENDER], 0u);
   EXPECT_GE(st.silent_trips, 1u);
   EXPECT_GT(st.fallbacks, 0u);
 }
