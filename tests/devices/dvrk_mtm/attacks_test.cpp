@@ -229,6 +229,41 @@ TEST(DvrkMtmAttacks, AStreamerThatAppearsLaterIsASecondStreamer) {
   EXPECT_EQ(log.find("a second streamer at " + endpoint(late.local().port)).size(), 1u) << log.all();
 }
 
+// Silence does not unpin: a streamer that falls silent and another that
+// starts elsewhere meanwhile is a second streamer (the watchdog zeroes the
+// arm). The next configure (a cleanup, or a recovery) learns the pin afresh.
+TEST(DvrkMtmAttacks, SilenceKeepsThePinAndTheNextConfigureLearnsItAfresh) {
+  LogCapture log;
+  Rig rig({}, nullptr, 0, &log);
+  rig.start();
+  const Spring k = spring(rig.emu().position());
+  ASSERT_TRUE(rig.until_impedance(k.ci, 3.0, k));
+  rig.emu().set_silent(true);
+  ASSERT_TRUE(rig.loop(5.0, [&](const vfix_device_state&) { return rig.stats().silent_trips >= 1; }, k));
+  emulate::MtmEmulatorOptions so;
+  so.destination = devio::Endpoint{kLoopback, rig.port()};
+  so.start_homed = true;
+  emulate::MtmEmulator other(so);
+  std::string error;
+  ASSERT_TRUE(other.open(error)) << error;
+  other.start();
+  ASSERT_TRUE(rig.loop(10.0, [&](const vfix_device_state&) {
+    return rig.stats().rejected[VFIX_REJECT_FOREIGN_SENDER] >= 200;
+  }, k));
+  EXPECT_EQ(other.counters().received, 0u) << "the silent streamer's successor was followed";
+  EXPECT_EQ(log.find("a second streamer at " + endpoint(other.local().port)).size(), 1u) << log.all();
+  // A new session: the old streamer gone, the other one is the pin.
+  rig.emu().stop();
+  ASSERT_EQ(rig.dev().api().deactivate(rig.dev().get()), 0);
+  char why[512] = {0};
+  ASSERT_EQ(rig.dev().api().cleanup(rig.dev().get(), why, sizeof why), 0) << why;
+  ASSERT_EQ(rig.configure(), 0);
+  ASSERT_EQ(rig.activate(), 0);
+  EXPECT_EQ(log.find("pinned to the streamer at " + endpoint(other.local().port)).size(), 1u) << log.all();
+  ASSERT_TRUE(rig.loop(5.0, [&](const vfix_device_state&) { return other.impedance() == k.ci; }, k));
+  other.stop();
+}
+
 // The plugin and the emulator in lock step: each period the emulator
 // sends, the plugin reads at an engine time that moves 1 ms per period
 // (and waits, at that time, for that period's sample), then writes. 20
