@@ -7,6 +7,7 @@
 #include "devio/cartesian_impedance.hpp"
 #include "devio/udp_link.hpp"
 #include "emulate/mtm_emulator.hpp"
+#include "../log_capture.hpp"
 #include "plugin_harness.hpp"
 
 #include <gtest/gtest.h>
@@ -18,6 +19,8 @@
 #include <thread>
 
 namespace vfix::mtmtest {
+
+using devtest::LogCapture;
 
 inline std::string dvrk_mtm_path() { return VFIX_DVRK_MTM_SO; }
 
@@ -57,10 +60,12 @@ inline vfix_device_command servo_ci(std::initializer_list<vfix_vf_element> eleme
 
 class Rig {
  public:
+  // port: vfix's (0: a free one); log: where the plugin's lines go (none).
   explicit Rig(emulate::MtmEmulatorOptions o = {},
-               std::function<void(simtest::Values&)> params = nullptr)
+               std::function<void(simtest::Values&)> params = nullptr, uint16_t port = 0,
+               const LogCapture* log = nullptr)
       : lib_(dvrk_mtm_path()), values_(lib_.descriptor()) {
-    port_ = free_port();
+    port_ = port != 0 ? port : free_port();
     o.destination = devio::Endpoint{0x7f000001u, port_};
     o.start_homed = o.start_homed;
     emu_ = std::make_unique<emulate::MtmEmulator>(o);
@@ -69,7 +74,7 @@ class Rig {
     emu_->start();
     values_.set("port", static_cast<double>(port_));
     if (params) params(values_);
-    dev_ = std::make_unique<simtest::Device>(lib_, values_);
+    dev_ = std::make_unique<simtest::Device>(lib_, values_, log != nullptr ? log->host() : nullptr);
     t0_ = steady_s();
   }
   ~Rig() {
