@@ -65,7 +65,10 @@ TEST_P(Guardian, ZeroesTheArmWhenVfixStopsBeating) {
       EXPECT_EQ(s.emulator().zero_since_ns() != 0, true) << "the arm was commanded again\n"
                                                           << s.output();
     } else {
-      EXPECT_EQ(s.wait_exit(), 128 + signal) << s.output();
+      // Under ASan a SIGSEGV is reported and exits 1; either way vfix is gone.
+      const int code = s.wait_exit();
+      if (signal == SIGKILL) EXPECT_EQ(code, 128 + signal) << s.output();
+      else EXPECT_NE(code, 0) << s.output();
     }
   }
 }
