@@ -6,6 +6,7 @@
 // median, p99 and largest per signal, and how many sessions got no zero.
 //
 //   vfix_guardian_bench [--kills N] [--vfix PATH]   (default 100, the built vfix)
+#include "integration/emulator_process.hpp"
 #include "support/guarded_session.hpp"
 
 #include <arpa/inet.h>
@@ -21,19 +22,6 @@
 
 namespace {
 
-int free_udp_port() {
-  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  socklen_t len = sizeof a;
-  int port = -1;
-  if (fd >= 0 && ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 &&
-      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0)
-    port = ntohs(a.sin_port);
-  if (fd >= 0) ::close(fd);
-  return port;
-}
 
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return -1;
@@ -62,7 +50,7 @@ int main(int argc, char** argv) {
     std::vector<double> delays;
     int missing = 0;
     for (int k = 0; k < kills; ++k) {
-      vfix::test::GuardedSession s(vfix, free_udp_port());
+      vfix::test::GuardedSession s(vfix, vfix::test::free_udp_port());
       if (!s.started() || !s.wait_commanded(20.0)) {
         std::fprintf(stderr, "session %d did not start:\n%s\n", k, s.output().c_str());
         ++missing;

@@ -6,6 +6,7 @@
 // would: the plugin's no-write watchdog is a thread of the process that
 // died. The delay from the last heartbeat to the zero is a benchmark's
 // figure (vfix_guardian_bench), not this test's.
+#include "integration/emulator_process.hpp"
 #include "support/guarded_session.hpp"
 
 #include <gtest/gtest.h>
@@ -23,19 +24,6 @@ namespace {
 using vfix::test::GuardedOutcome;
 using vfix::test::GuardedSession;
 
-int free_udp_port() {
-  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  socklen_t len = sizeof a;
-  int port = -1;
-  if (fd >= 0 && ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 &&
-      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0)
-    port = ntohs(a.sin_port);
-  if (fd >= 0) ::close(fd);
-  return port;
-}
 
 void expect_zeroed(const GuardedOutcome& r, const char* what) {
   EXPECT_TRUE(r.commanded) << what << ": the arm held no impedance before\n" << r.output;
@@ -49,7 +37,7 @@ class Guardian : public ::testing::TestWithParam<int> {};
 TEST_P(Guardian, ZeroesTheArmWhenVfixStopsBeating) {
   const int signal = GetParam();
   for (int round = 0; round < 3; ++round) {
-    GuardedSession s(VFIX_BINARY, free_udp_port());
+    GuardedSession s(VFIX_BINARY, vfix::test::free_udp_port());
     ASSERT_TRUE(s.started()) << s.error();
     ASSERT_TRUE(s.wait_commanded(20.0)) << "vfix never commanded the arm\n" << s.output();
     const GuardedOutcome r = s.hit(signal);
@@ -96,7 +84,7 @@ TEST(GuardianService, ALabsServiceCoversASessionToo) {
   for (int i = 0; i < 500 && ::stat(socket_path.c_str(), &st) != 0; ++i) ::usleep(10'000);
   ASSERT_EQ(::stat(socket_path.c_str(), &st), 0) << "the service did not listen";
   {
-    GuardedSession s(VFIX_BINARY, free_udp_port(), "--guardian " + socket_path);
+    GuardedSession s(VFIX_BINARY, vfix::test::free_udp_port(), "--guardian " + socket_path);
     ASSERT_TRUE(s.started()) << s.error();
     ASSERT_TRUE(s.wait_commanded(20.0)) << s.output();
     ::kill(s.pid(), SIGKILL);
@@ -117,7 +105,7 @@ TEST(GuardianService, ALabsServiceCoversASessionToo) {
 }
 
 TEST(GuardianStop, ANormalEndSendsNothingAndLeavesNoGuardian) {
-  GuardedSession s(VFIX_BINARY, free_udp_port(), "", 1.5);
+  GuardedSession s(VFIX_BINARY, vfix::test::free_udp_port(), "", 1.5);
   ASSERT_TRUE(s.started()) << s.error();
   ASSERT_TRUE(s.wait_commanded(20.0)) << s.output();
   // Ended by the run's duration: vfix's own last tick zeroes the arm, and

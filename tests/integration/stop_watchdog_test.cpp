@@ -6,6 +6,7 @@
 // no-write watchdog ever has to act, and the guardian sends nothing.
 #include "emulate/mtm_emulator.hpp"
 #include "emulate/slave_emulator.hpp"
+#include "integration/emulator_process.hpp"
 #include "integration/run_vfix.hpp"
 
 #include <gtest/gtest.h>
@@ -22,22 +23,9 @@
 
 namespace {
 
-int free_udp_port() {
-  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  socklen_t len = sizeof a;
-  int port = -1;
-  if (fd >= 0 && ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 &&
-      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0)
-    port = ntohs(a.sin_port);
-  if (fd >= 0) ::close(fd);
-  return port;
-}
 
 TEST(NormalStop, TripsNoWatchdogOverFiftyStops) {
-  const int mtm_port = free_udp_port();
+  const int mtm_port = vfix::test::free_udp_port();
   vfix::emulate::MtmEmulatorOptions mo;
   mo.destination = vfix::devio::Endpoint{0x7f000001u, static_cast<uint16_t>(mtm_port)};
   mo.start_homed = true;
