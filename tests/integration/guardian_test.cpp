@@ -116,4 +116,26 @@ TEST(GuardianStop, ANormalEndSendsNothingAndLeavesNoGuardian) {
   EXPECT_EQ(s.output().find("vfix-guardian: session"), std::string::npos) << s.output();
 }
 
+TEST(GuardianOff, TheDeviceSaysNothingCoversItAndNoGuardianRuns) {
+  GuardedSession s(VFIX_BINARY, vfix::test::free_udp_port(), "--guardian off");
+  ASSERT_TRUE(s.started()) << s.error();
+  ASSERT_TRUE(s.wait_commanded(20.0)) << s.output();
+  const std::string out = s.output();
+  EXPECT_NE(out.find("no guardian runs: if vfix dies the arm keeps its last servo_ci"),
+            std::string::npos)
+      << out;
+  EXPECT_EQ(out.find("the guardian (pid"), std::string::npos) << out;
+}
+
+TEST(GuardianOff, AServiceThatIsNotThereFailsTheDevicesConfigure) {
+  GuardedSession s(VFIX_BINARY, vfix::test::free_udp_port(),
+                   "--guardian /nonexistent/vfix-guardian.sock");
+  ASSERT_TRUE(s.started()) << s.error();
+  EXPECT_EQ(s.wait_exit(), 1) << s.output();
+  EXPECT_NE(s.output().find("the guardian gives no slot: cannot reach the guardian at "
+                            "/nonexistent/vfix-guardian.sock"),
+            std::string::npos)
+      << s.output();
+}
+
 }  // namespace
