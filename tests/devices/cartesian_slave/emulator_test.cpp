@@ -171,7 +171,11 @@ TEST_F(WithEmulator, TheEmulatorHoldsWhenCommandsStop) {
   EXPECT_TRUE(loop.run(5.0, press, [&](const vfix_device_state&) { return !emu_->watchdog_holding(); }));
   // The loop stops (nothing read, nothing written): vfix is gone.
   EXPECT_TRUE(eventually([&] { return emu_->watchdog_holding(); }));
-  EXPECT_GE(emu_->counters().watchdog_trips, 1u);
+  // A trip is the watchdog stopping a moving slave. The plugin's own
+  // no-write watchdog (still alive: only the loop stopped) may get its
+  // hold in first, within the same 30 ms; then the slave was holding when
+  // its watchdog came, and that is no trip. One of the two acted.
+  EXPECT_GE(emu_->counters().watchdog_trips + link_stats(*dev_).silent_trips, 1u);
   const wire::StatePacket s = emu_->last_state();
   EXPECT_NE(s.status & wire::kStatusWatchdog, 0u);
   EXPECT_EQ(s.mode, wire::Mode::kHold);
