@@ -388,7 +388,8 @@ class CartesianSlave final : public sdk::Device {
   void open_guard() {
     if (guard_.is_open() || !sdk::GuardSlot::offered(host())) return;
     std::string why;
-    if (!guard_.open(host(), link_.fd(), "cartesian_slave", params().number(kWatchdog), why)) {
+    const double timeout = sdk::GuardSlot::timeout_for(params().number(kWatchdog));
+    if (!guard_.open(host(), link_.fd(), "cartesian_slave", timeout, why)) {
       link_.close();
       throw sdk::Error("cartesian_slave: the guardian gives no slot: " + why);
     }

@@ -496,7 +496,8 @@ class DvrkMtm final : public sdk::Device {
     }
     std::string why;
     const std::string name = "dvrk_mtm " + params().string(kArm);
-    if (!guard_.open(host(), link_.fd(), name.c_str(), params().number(kWatchdog), why)) {
+    const double timeout = sdk::GuardSlot::timeout_for(params().number(kWatchdog));
+    if (!guard_.open(host(), link_.fd(), name.c_str(), timeout, why)) {
       ros_.close();
       link_.close();
       throw sdk::Error("dvrk_mtm: the guardian gives no slot: " + why);

@@ -19,6 +19,11 @@ class GuardSlot {
   GuardSlot(const GuardSlot&) = delete;
   GuardSlot& operator=(const GuardSlot&) = delete;
 
+  // The slot timeout for a device whose watchdog time is `watchdog_s`:
+  // 80 % of it, so that the guardian's zero (sent on its next pass, every
+  // 0.5 ms) is on the wire within the watchdog time, not just after it.
+  static constexpr double timeout_for(double watchdog_s) noexcept { return 0.8 * watchdog_s; }
+
   // [main-thread] The host runs a guardian (ABI 2.1 and one is running).
   static bool offered(const vfix_host* host) noexcept {
     return host != nullptr &&
