@@ -385,7 +385,6 @@ int Session::run(SceneSpec spec) {
   config.rate_hz = spec.rate_hz;
   // A device took a slot: the guardian runs, and the loop beats for it.
   config.heartbeat_ns = guard_.heartbeat();
-  config.guardian_trips = guard_.trips();
   if (guard_.running())
     std::fprintf(stderr, "vfix: the guardian%s covers the devices if vfix dies or stalls\n",
                  guard_.pid() > 0 ? (" (pid " + std::to_string(guard_.pid()) + ")").c_str() : "");
@@ -453,9 +452,17 @@ int Session::run(SceneSpec spec) {
   if (auto why = devices_->deactivate())
     std::fprintf(stderr, "vfix run: deactivating: %s\n", why->c_str());
   // Nothing left to guard: the devices are inactive and at zero.
-  double guard_delay_ms = -1;
+  // The guardian stepped in while this process lived (a stall, a SIGSTOP):
+  // the devices were zeroed, then took the engine's commands again under
+  // their own rules (the dVRK's after its silence watchdog), as after one
+  // of their own watchdogs. Said, not hidden.
   if (const guard::Block* b = guard_.block(); b != nullptr && b->trips.load() > 0)
-    guard_delay_ms = static_cast<double>(b->trip_ns.load() - b->trip_beat_ns.load()) * 1e-6;
+    std::fprintf(stderr,
+                 "vfix run: the haptic thread fell silent past a device's guard timeout %llu "
+                 "time(s): the guardian sent the devices zero (the last time %.1f ms after the "
+                 "heartbeat)\n",
+                 static_cast<unsigned long long>(b->trips.load()),
+                 static_cast<double>(b->trip_ns.load() - b->trip_beat_ns.load()) * 1e-6);
   guard_.close();
   if (explore_) explore_->stop();
   if (recorder_) {
@@ -483,14 +490,6 @@ int Session::run(SceneSpec spec) {
     if (!o_.save_models.empty()) save_models();
   }
   print_report(loop_report);
-  if (loop_report.stop_reason == StopReason::guardian) {
-    std::fprintf(stderr,
-                 "vfix run: the haptic thread was silent past a device's guard timeout, so the "
-                 "guardian sent the devices zero (%.1f ms after the last heartbeat); the run "
-                 "stopped rather than command them again\n",
-                 guard_delay_ms);
-    return 1;
-  }
   if (loop_report.stop_reason == StopReason::invariant) {
     // The engine broke one of its own rules on the haptic thread; the
     // devices got zero force and the loop stopped (core/check.hpp).

@@ -66,8 +66,7 @@ class GuardClient {
   // [haptic] Where the loop stores CLOCK_MONOTONIC ns after each tick; 0
   // means "not ticking". Null when no guardian runs.
   std::atomic<int64_t>* heartbeat() noexcept { return block_ ? &block_->beat_ns : nullptr; }
-  // [any] Bursts the guardian sent for this engine (a silence it acted
-  // on): the loop stops when this moves (LoopConfig::guardian_trips).
+  // [any] Bursts the guardian sent for this engine (silences it acted on).
   const std::atomic<uint64_t>* trips() const noexcept { return block_ ? &block_->trips : nullptr; }
   const Block* block() const noexcept { return block_; }
 

@@ -32,15 +32,11 @@ struct LoopConfig {
   uint64_t max_ticks = 0;  // 0 = no limit
   double spin_s = 50e-6;   // s, 0..0.01: busy-wait this long before each deadline
   RealtimeOptions rt;
-  // The guardian (guard/guard_client.hpp), or null for none. heartbeat_ns:
+  // The guardian's heartbeat (guard/guard_client.hpp), or null for none:
   // after each tick's writes the haptic thread stores CLOCK_MONOTONIC ns
   // there, and 0 once the loop has sent its final commands (nothing to
-  // guard: the devices are safe). guardian_trips: when it moves during the
-  // run, the guardian has already sent the devices zero (the haptic thread
-  // was silent too long); the loop stops at once with StopReason::guardian
-  // instead of commanding them again as if nothing had happened.
+  // guard: the devices are safe).
   std::atomic<int64_t>* heartbeat_ns = nullptr;
-  const std::atomic<uint64_t>* guardian_trips = nullptr;
 };
 
 // [any] Throws vfix::InputError (a std::invalid_argument, core/check.hpp):

@@ -65,13 +65,8 @@ class Ticker {
     const int64_t t1 = monotonic_ns();
     if (!failed()) h_.evaluate(ctx);
     const int64_t t2 = monotonic_ns();
-    // The guardian stepped in while this thread was silent: the devices
-    // already have zero, and this tick's command must not undo it.
-    if (!guarded_ && c_.guardian_trips != nullptr &&
-        c_.guardian_trips->load(std::memory_order_acquire) != trips_at_start_)
-      guarded_ = true;
-    if (!failed() && !guarded_) h_.write(ctx);
-    if (failed() || guarded_) h_.fail_safe(ctx);
+    if (!failed()) h_.write(ctx);
+    if (failed()) h_.fail_safe(ctx);
     const int64_t t3 = monotonic_ns();
     if (c_.heartbeat_ns != nullptr) c_.heartbeat_ns->store(t3, std::memory_order_release);
     rec_.read.record(t1 - t0);
@@ -86,17 +81,13 @@ class Ticker {
   }
 
   bool failed() const noexcept { return rec_.latch.tripped(); }
-  // fail_safe ran (an invariant, the guardian): it was the last command.
-  bool ended_safe() const noexcept { return failed() || guarded_; }
+  // fail_safe ran (an invariant): it was the last command.
+  bool ended_safe() const noexcept { return failed(); }
   double last_t() const noexcept { return last_t_; }
 
   bool stop_before_tick() noexcept {
     if (failed()) {
       rec_.stop_reason = StopReason::invariant;
-      return true;
-    }
-    if (guarded_) {
-      rec_.stop_reason = StopReason::guardian;
       return true;
     }
     if (stop_.load(std::memory_order_relaxed)) {
@@ -197,9 +188,6 @@ class Ticker {
   const std::atomic<bool>& stop_;
   TickHandler& h_;
   Recorder& rec_;
-  const uint64_t trips_at_start_ =
-      c_.guardian_trips != nullptr ? c_.guardian_trips->load(std::memory_order_acquire) : 0;
-  bool guarded_ = false;
   double last_t_ = 0.0;
 };
 

@@ -15,7 +15,6 @@ const char* to_string(StopReason r) noexcept {
     case StopReason::duration: return "duration";
     case StopReason::requested: return "requested";
     case StopReason::invariant: return "invariant";
-    case StopReason::guardian: return "guardian";
   }
   return "unknown";
 }

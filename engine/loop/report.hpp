@@ -14,10 +14,8 @@ class JsonWriter;
 
 // invariant: an engine invariant failed on the haptic thread (a VFIX_DEMAND,
 // core/check.hpp); the loop zeroed the devices and stopped.
-// guardian: the guardian sent the devices zero while the haptic thread was
-// silent (LoopConfig::guardian_trips), so the loop stopped.
-enum class StopReason { tick_limit, duration, requested, invariant, guardian };
-// "tick-limit", "duration", "requested", "invariant", "guardian"
+enum class StopReason { tick_limit, duration, requested, invariant };
+// "tick-limit", "duration", "requested", "invariant"
 const char* to_string(StopReason r) noexcept;
 
 // What the haptic thread did between arming (after on_start) and the end of

@@ -38,8 +38,8 @@ class TickHandler {
   // device has its final zero or hold before any watchdog (a device's own,
   // the slave's, the guardian's) could see a silence, whatever the main
   // thread does before it deactivates them. Also the safe state, so the
-  // default is fail_safe. Not called after fail_safe (an invariant, the
-  // guardian): that already was the last command.
+  // default is fail_safe. Not called after fail_safe (an invariant): that
+  // already was the last command.
   virtual void on_stop(const TickContext& tick) noexcept { fail_safe(tick); }
 };
 

@@ -45,13 +45,15 @@ TEST_P(Guardian, ZeroesTheArmWhenVfixStopsBeating) {
     std::printf("[ info ] %s: zero %.3f ms after the last heartbeat\n", strsignal(signal),
                 r.delay_ms);
     if (signal == SIGSTOP) {
-      // Continued, vfix sees the guardian's trip and stops instead of
-      // commanding the arm again as if nothing had happened.
-      EXPECT_EQ(s.resume_and_wait(20.0), 1) << s.output();
-      EXPECT_NE(s.output().find("guardian sent the devices zero"), std::string::npos)
+      // Continued, vfix takes the arm back under the devices' own rules
+      // (as after one of their watchdogs), and its report says the
+      // guardian had to step in.
+      ::kill(s.pid(), SIGCONT);
+      EXPECT_TRUE(s.wait_commanded(10.0)) << "vfix did not take the arm back\n" << s.output();
+      ::kill(s.pid(), SIGTERM);
+      EXPECT_EQ(s.wait_exit(), 0) << s.output();
+      EXPECT_NE(s.output().find("the guardian sent the devices zero"), std::string::npos)
           << s.output();
-      EXPECT_EQ(s.emulator().zero_since_ns() != 0, true) << "the arm was commanded again\n"
-                                                          << s.output();
     } else {
       // Under ASan a SIGSEGV is reported and exits 1; either way vfix is gone.
       const int code = s.wait_exit();

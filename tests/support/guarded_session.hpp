@@ -132,16 +132,6 @@ class GuardedSession {
     return r;
   }
 
-  // Continue a stopped child and wait for its exit status (-1: none in time).
-  int resume_and_wait(double seconds) {
-    ::kill(pid_, SIGCONT);
-    int status = 0;
-    const bool done = poll_until(seconds, [&] { return ::waitpid(pid_, &status, WNOHANG) == pid_; });
-    if (!done) return -1;
-    pid_ = -1;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  }
-
   // Reap a killed child.
   int wait_exit() {
     int status = 0;

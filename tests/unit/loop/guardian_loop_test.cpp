@@ -1,7 +1,5 @@
-// The loop's side of the guardian (LoopConfig::heartbeat_ns and
-// guardian_trips): it beats after every tick and says "not ticking" once
-// its final command is out; when the guardian has stepped in, it sends the
-// safe command instead of the tick's and stops.
+// The loop's side of the guardian (LoopConfig::heartbeat_ns): it beats
+// after every tick and says "not ticking" once its final command is out.
 #include "loop/haptic_loop.hpp"
 
 #include <gtest/gtest.h>
@@ -17,13 +15,10 @@ using vfix::TickContext;
 
 struct Counting : vfix::TickHandler {
   std::atomic<int64_t>* beat = nullptr;
-  std::atomic<uint64_t>* trips = nullptr;
-  uint64_t trip_at = ~0ull;    // the guardian "steps in" before this tick's write
   uint64_t writes = 0, fail_safes = 0, on_stops = 0;
   int64_t beat_seen_in_read = 0;
   void read(const TickContext& c) noexcept override {
     if (c.index == 5 && beat != nullptr) beat_seen_in_read = beat->load();
-    if (c.index == trip_at && trips != nullptr) trips->fetch_add(1);
   }
   void evaluate(const TickContext&) noexcept override {}
   void write(const TickContext&) noexcept override { ++writes; }
@@ -31,21 +26,19 @@ struct Counting : vfix::TickHandler {
   void on_stop(const TickContext&) noexcept override { ++on_stops; }
 };
 
-LoopConfig config(std::atomic<int64_t>* beat, const std::atomic<uint64_t>* trips) {
+LoopConfig config(std::atomic<int64_t>* beat) {
   LoopConfig c;
   c.sim_time = true;
   c.max_ticks = 20;
   c.heartbeat_ns = beat;
-  c.guardian_trips = trips;
   return c;
 }
 
 TEST(GuardianLoop, BeatsEveryTickAndEndsNotTicking) {
   std::atomic<int64_t> beat{0};
-  std::atomic<uint64_t> trips{0};
   Counting h;
   h.beat = &beat;
-  HapticLoop loop(config(&beat, &trips));
+  HapticLoop loop(config(&beat));
   const auto r = loop.run(h);
   EXPECT_EQ(r.stop_reason, StopReason::tick_limit);
   EXPECT_GT(h.beat_seen_in_read, 0) << "no beat after the first ticks";
@@ -53,22 +46,6 @@ TEST(GuardianLoop, BeatsEveryTickAndEndsNotTicking) {
   EXPECT_EQ(h.writes, 20u);
   EXPECT_EQ(h.on_stops, 1u);
   EXPECT_EQ(h.fail_safes, 0u);
-}
-
-TEST(GuardianLoop, AGuardianTripStopsTheLoopWithTheSafeCommand) {
-  std::atomic<int64_t> beat{0};
-  std::atomic<uint64_t> trips{3};  // earlier sessions' trips do not count
-  Counting h;
-  h.trips = &trips;
-  h.trip_at = 7;
-  HapticLoop loop(config(&beat, &trips));
-  const auto r = loop.run(h);
-  EXPECT_EQ(r.stop_reason, StopReason::guardian);
-  EXPECT_EQ(h.writes, 7u) << "tick 7's command must not undo the guardian's zero";
-  EXPECT_EQ(h.fail_safes, 1u);
-  EXPECT_EQ(h.on_stops, 0u);
-  EXPECT_EQ(r.ticks, 8u);
-  EXPECT_STREQ(vfix::to_string(r.stop_reason), "guardian");
 }
 
 }  // namespace
