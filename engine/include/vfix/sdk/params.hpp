@@ -199,8 +199,14 @@ class Params {
   // stored with release and loaded with acquire, so a reader that sees any
   // value of a write also sees that write's opening increment when it
   // re-reads seq, and a reader that sees a write's closing seq sees its data.
+  // The closing store and the reader's first load are seq_cst: set() reads
+  // `readers` right after closing a copy, a reader bumps `readers` right
+  // before opening one, and with weaker orders (x86's store buffer) the
+  // writer could see no reader while the reader still saw the copy open,
+  // then find the other copy open too (a torn read, seen once in 133k by
+  // the conformance suite's param-thread-safety). seq_cst orders the pair.
   static bool read_copy(const Copy& c, Vec3& out) noexcept {
-    const uint32_t s1 = c.seq.load(std::memory_order_acquire);
+    const uint32_t s1 = c.seq.load(std::memory_order_seq_cst);
     if ((s1 & 1u) != 0) return false;
     for (int k = 0; k < 3; ++k) out[k] = c.v[k].load(std::memory_order_acquire);
     return c.seq.load(std::memory_order_relaxed) == s1;
@@ -208,7 +214,7 @@ class Params {
   static void write_copy(Copy& c, const double* v) noexcept {
     const uint32_t s = c.seq.fetch_add(1, std::memory_order_acq_rel);  // odd: writing
     for (int k = 0; k < 3; ++k) c.v[k].store(v[k], std::memory_order_release);
-    c.seq.store(s + 2, std::memory_order_release);
+    c.seq.store(s + 2, std::memory_order_seq_cst);
   }
 
   const vfix_param_desc* desc_;
