@@ -203,7 +203,6 @@ void Guardian::burst(Session& s, uint32_t i, int64_t now, int64_t beat, const ch
                                reinterpret_cast<const sockaddr*>(&to), sizeof to);
     if (n == static_cast<ssize_t>(length) && first == 0) first = monotonic_ns();
   }
-  ++bursts_;
   slot.fired.fetch_add(1, std::memory_order_relaxed);
   slot.fired_ns.store(first, std::memory_order_relaxed);
   s.block->trip_beat_ns.store(beat, std::memory_order_relaxed);

@@ -50,7 +50,6 @@ class Guardian {
   // A last burst for every armed slot of every session, as after a death
   // (the guardian itself is asked to stop while engines still run).
   void fire_all(const char* why) noexcept;
-  uint64_t bursts() const noexcept { return bursts_; }
 
  private:
   struct Session {
@@ -75,7 +74,6 @@ class Guardian {
   GuardianOptions o_;
   Session sessions_[kMaxSessions];
   uint32_t next_id_ = 1;
-  uint64_t bursts_ = 0;
   std::atomic<int> open_{0};
 };
 

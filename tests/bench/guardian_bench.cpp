@@ -9,9 +9,6 @@
 #include "integration/emulator_process.hpp"
 #include "support/guarded_session.hpp"
 
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
 
 #include <algorithm>
 #include <cstdio>
