@@ -17,3 +17,9 @@ foreach(_asset ${VFIX_REFERENCE_ASSETS})
   configure_file(${_asset} ${PROJECT_BINARY_DIR}/share/vfix/assets/${_asset} COPYONLY)
   install(FILES ${_asset} DESTINATION ${CMAKE_INSTALL_DATADIR}/vfix/assets)
 endforeach()
+
+# The dVRK console's side of link 1 (docs/devices.md, "On the dVRK side"):
+# the component-manager file and the arms' streamer configs, installed
+# beside the other assets for a lab to copy.
+install(FILES dvrk/manager-socket-streamer-vfix.json dvrk/streamer-MTMR-vfix.json
+  dvrk/streamer-MTML-vfix.json DESTINATION ${CMAKE_INSTALL_DATADIR}/vfix/assets/dvrk)

@@ -1,6 +1,7 @@
 // vfix emulate mtm [--port P] [--peer HOST:PORT] [--arm MTMR] [--period S]
 //                  [--trajectory hold|line|circle|press ...] [--loss F]
 //                  [--silent-after S] [--fault-at S [--fault-for S]] [--duration S] [--homed]
+//                  [--console-home-at S] [--resend-rate F] [--press PEDAL@S[+HOLD] ...]
 //                  [--ros [--ros-master URI]]
 //                  [--hijack-after S [--hijack-offset X,Y,Z]] [--far-future-at S [--far-future-count N]]
 //                  [--flood RATE [--flood-after S]]
@@ -15,12 +16,19 @@
 // resists them: a second sender of forged measured_cp (--hijack-after), a
 // far-future Timestamp in the stream (--far-future-at), a flood from
 // another port (--flood). Prints the counters at the end.
+//
+// As strict as a stock streamer: a state_command over UDP is refused (the
+// arm gets ''), buttons are {"Button":null}, a few measured_cp per thousand
+// are re-sent unchanged. --homed and --console-home-at are what the
+// operator does at the dVRK console (Power On, then Home).
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <string>
 #include <thread>
 #include <tuple>
+#include <vector>
 
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
@@ -34,6 +42,43 @@ namespace {
 
 volatile std::sig_atomic_t g_mtm_stop = 0;
 void on_mtm_signal(int) { g_mtm_stop = 1; }
+
+// --press PEDAL@S[+HOLD]: pressed at S s, released HOLD s later (0.2 s).
+struct PedalPress {
+  std::string pedal;
+  double at = 0, hold = 0.2;
+  bool pressed = false, released = false;
+};
+
+bool parse_press(const std::string& text, PedalPress& out, std::string& why) {
+  // vfix's pedal names, as the DSL's pedal() takes them.
+  static constexpr const char* kPedals[] = {"clutch", "coag", "camera", "bicoag", "operator"};
+  const std::size_t at = text.find('@');
+  if (at == std::string::npos) {
+    why = "'" + text + "' is not PEDAL@S[+HOLD] (e.g. coag@2+0.3)";
+    return false;
+  }
+  out.pedal = text.substr(0, at);
+  bool known = false;
+  for (const char* p : kPedals) known = known || out.pedal == p;
+  if (!known) {
+    why = "'" + out.pedal + "' is not a pedal: clutch, coag, camera, bicoag or operator";
+    return false;
+  }
+  const std::string rest = text.substr(at + 1);
+  double s = 0, hold = 0.2;
+  char tail = 0;
+  const int n = std::sscanf(rest.c_str(), "%lf+%lf%c", &s, &hold, &tail);
+  const bool has_plus = rest.find('+') != std::string::npos;
+  if (!(n == 2 || (n == 1 && !has_plus)) || !(s >= 0) || !(hold >= 0) || !std::isfinite(s) ||
+      !std::isfinite(hold)) {
+    why = "'" + text + "' is not PEDAL@S[+HOLD] with S, HOLD >= 0 seconds (e.g. coag@2+0.3)";
+    return false;
+  }
+  out.at = s;
+  out.hold = hold;
+  return true;
+}
 
 bool parse_vec3(const std::string& text, Vec3& out) {
   double x = 0, y = 0, z = 0;
@@ -63,11 +108,21 @@ int cmd_emulate_mtm(int argc, char** argv) {
        "with --fault-at: cleared S seconds later, to DISABLED, as the console's operator does "
        "(default: never)"},
       {"duration", true, false, "run S seconds, then stop (default: until Ctrl-C)"},
-      {"homed", false, false, "start homed (default: the arm must be homed through state_command)"},
+      {"homed", false, false,
+       "start ENABLED and homed, as after the operator's Power On and Home at the dVRK console "
+       "(default: DISABLED, not homed)"},
+      {"console-home-at", true, false,
+       "at S seconds, the operator presses Power On, then Home, at the console (busy while homing)"},
+      {"resend-rate", true, false,
+       "fraction of periods whose measured_cp is the previous one again, byte for byte, as the stock "
+       "streamer does under load (default 0.003)"},
+      {"press", true, true,
+       "PEDAL@S[+HOLD]: the operator presses a pedal (clutch, coag, camera, bicoag, operator) at S "
+       "seconds and releases it HOLD s later (default 0.2); on the streamer {\"Button\":null} both "
+       "times (repeatable)"},
       {"grasp-on-command", false, false,
        "the hand grasps the handle at the first servo_ci and its trajectory starts then (as a "
        "script's sim_master stand-in starts at the first sample)"},
-      {"untyped-buttons", false, false, "button events without Type, as a stock prmEventButton"},
       {"ros", false, false, "also take /ARM/body/servo_cf (WrenchStamped) from ROS 1, as the dVRK's bridge"},
       {"ros-master", true, false, "with --ros: the master's URI (default ROS_MASTER_URI)"},
       {"hijack-after", true, false,
@@ -177,7 +232,24 @@ int cmd_emulate_mtm(int argc, char** argv) {
   if (args->value("flood-after") && flood <= 0) return fail_usage("--flood-after needs --flood");
   o.start_homed = args->flag("homed");
   o.grasp_on_command = args->flag("grasp-on-command");
-  o.button_type = !args->flag("untyped-buttons");
+  double console_home_at = -1;
+  if (args->value("console-home-at")) {
+    auto r = args->number("console-home-at", 0, 1e6, &error);
+    if (!r) return fail_usage(error);
+    console_home_at = *r;
+  }
+  if (args->value("resend-rate")) {
+    auto r = args->number("resend-rate", 0, 1, &error);
+    if (!r) return fail_usage(error);
+    o.resend_rate = *r;
+  }
+  std::vector<PedalPress> presses;
+  for (const std::string& v : args->values("press")) {
+    PedalPress p;
+    std::string why;
+    if (!parse_press(v, p, why)) return fail_usage("--press: " + why);
+    presses.push_back(p);
+  }
 
   emulate::MtmEmulator emu(o);
   if (!emu.open(error)) {
@@ -206,10 +278,30 @@ int cmd_emulate_mtm(int argc, char** argv) {
   emu.start();
   const auto t0 = std::chrono::steady_clock::now();
   bool silenced = false, faulted = false, cleared = false;
-  bool hijacked = false, far_futured = false, flooded = false;
+  bool hijacked = false, far_futured = false, flooded = false, console_homed = false;
   while (g_mtm_stop == 0) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (console_home_at >= 0 && !console_homed && t >= console_home_at) {
+      console_homed = true;
+      emu.console_home();
+      std::printf("vfix emulate mtm: the operator pressed Power On, then Home, at the console at t = %.3f s\n", t);
+      std::fflush(stdout);
+    }
+    for (PedalPress& p : presses) {
+      if (!p.pressed && t >= p.at) {
+        p.pressed = true;
+        emu.press(p.pedal, true);
+        std::printf("vfix emulate mtm: %s pressed at t = %.3f s\n", p.pedal.c_str(), t);
+        std::fflush(stdout);
+      }
+      if (p.pressed && !p.released && t >= p.at + p.hold) {
+        p.released = true;
+        emu.press(p.pedal, false);
+        std::printf("vfix emulate mtm: %s released at t = %.3f s\n", p.pedal.c_str(), t);
+        std::fflush(stdout);
+      }
+    }
     if (hijack_after >= 0 && !hijacked && t >= hijack_after) {
       hijacked = true;
       if (!emu.start_hijack(hijack_offset, error)) {
@@ -270,15 +362,25 @@ int cmd_emulate_mtm(int argc, char** argv) {
                 static_cast<unsigned long long>(c.far_future_sent),
                 static_cast<unsigned long long>(c.flood_sent));
   std::printf(
-      "vfix emulate mtm: %llu periods, sent %llu, received %llu, servo_ci %llu, servo_cf %llu, state_command %llu, "
-      "ignored %llu, lost %llu, refused: %llu malformed, %llu bad value, %llu oversize; max force %.3f N\n",
+      "vfix emulate mtm: %llu periods, sent %llu, resent %llu, received %llu, servo_ci %llu, servo_cf %llu, "
+      "state_command %llu, ignored %llu, lost %llu, refused: %llu malformed, %llu bad value, %llu oversize; "
+      "max force %.3f N\n",
       static_cast<unsigned long long>(c.periods), static_cast<unsigned long long>(c.sent),
+      static_cast<unsigned long long>(c.resent),
       static_cast<unsigned long long>(c.received), static_cast<unsigned long long>(c.servo_ci),
       static_cast<unsigned long long>(c.servo_cf),
       static_cast<unsigned long long>(c.state_commands), static_cast<unsigned long long>(c.ignored),
       static_cast<unsigned long long>(c.lost), static_cast<unsigned long long>(c.rejected_malformed),
       static_cast<unsigned long long>(c.rejected_value), static_cast<unsigned long long>(c.rejected_oversize),
       emu.max_applied_force());
+  // The dVRK arm's own warning for each (mtsIntuitiveResearchKitArm).
+  if (c.streamer_state_commands > 0)
+    std::printf("vfix emulate mtm: %llu state_command over the streamer, each refused by the arm: \"'' "
+                "doesn't seem to be a valid state_command\" (a stock streamer cannot carry one: enable and "
+                "home the arm at the console, or over ROS 1)\n",
+                static_cast<unsigned long long>(c.streamer_state_commands));
+  std::printf("vfix emulate mtm: state_commands_refused %llu\n",
+              static_cast<unsigned long long>(c.state_commands_refused));
   return 0;
 }
 

@@ -1,7 +1,8 @@
 // The sawSocketStreamer's JSON messages for a dVRK arm, both ways, as fixed
 // structs: what the streamer sends (measured_cp, measured_cv,
 // operating_state and forwarded button events) and what a client sends it
-// (servo_ci, state_command). Readers here; writers in streamer_json_writer.
+// (servo_ci; state_command and body/servo_cf only to be seen as the stock
+// streamer sees them). Readers here; writers in streamer_json_writer.
 //
 // Readers are strict: a wrong type, a missing field, a duplicated key,
 // nesting or size beyond the limits is kMalformed; a well-formed value that
@@ -54,9 +55,12 @@ struct OperatingStateMessage {
   bool is_busy = false;
 };
 
-// prmEventButton::EventType. kNoType: the payload carried none (cisst's
-// prmEventButton has no JSON serializer of its own, so a stock streamer may
-// forward only the mtsGenericObject fields, or null).
+// prmEventButton::EventType. kNoType: the payload carried none. cisst's
+// prmEventButton has no JSON serializer of its own, so a stock streamer
+// sends every press and release alike as {"Button":null} (golden file
+// button_pressed.dgram): kNoType is all a stock console ever gives. Typed
+// payloads ({"Type":"PRESSED"}) are parsed as a tolerance; no stock cisst
+// writes them.
 enum class ButtonEvent : uint8_t { kPressed, kReleased, kClicked, kDoubleClicked, kUndefined, kNoType };
 struct ButtonMessage {
   uint32_t bit = 0;      // VFIX_BUTTON_* of the key; 0 for the generic "Button"
@@ -87,15 +91,25 @@ struct StreamerMessage {
 bool parse_streamer_datagram(std::string_view datagram, StreamerMessage& out,
                              ParseError& error) noexcept;
 
-// The CRTK state commands (prmOperatingState::CommandType), sent as
-// mtsStdString: {"state_command": "enable"}.
+// The CRTK state commands (prmOperatingState::CommandType). The arm takes
+// them as a std::string (mtsStdString), which cisst cannot read from JSON:
+// over a stock streamer they arrive as "" and the arm refuses them, so
+// vfix sends them over ROS 1 only (crtk_msgs/StringStamped).
 enum class StateCommand : uint8_t { kEnable, kDisable, kHome, kUnhome, kPause, kResume };
 const char* state_command_name(StateCommand c) noexcept;
+// The command of that name; false for any other text ("" included).
+bool state_command_from_name(std::string_view name, StateCommand& out) noexcept;
 
 struct ClientMessage {
-  bool has_servo_ci = false, has_state_command = false;
+  bool has_servo_ci = false;
+  // A "state_command" key, whatever its value: mtsStdString reads nothing
+  // from JSON, so the stock streamer runs the command with "" (golden file
+  // mtsStdString.dgram). No value is parsed.
+  bool has_state_command = false;
+  // A "body/servo_cf" key, whatever its value: prmForceCartesianSet reads
+  // nothing from JSON either, so the arm gets a zero wrench.
+  bool has_servo_cf = false;
   CartesianImpedance servo_ci;
-  StateCommand state_command = StateCommand::kDisable;
   uint32_t unknown_keys = 0;  // the real streamer logs and ignores them
 };
 

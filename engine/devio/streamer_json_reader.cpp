@@ -426,6 +426,15 @@ const char* state_command_name(StateCommand c) noexcept {
   return "disable";
 }
 
+bool state_command_from_name(std::string_view name, StateCommand& out) noexcept {
+  for (int c = 0; c < 6; ++c)
+    if (name == state_command_name(static_cast<StateCommand>(c))) {
+      out = static_cast<StateCommand>(c);
+      return true;
+    }
+  return false;
+}
+
 bool parse_client_datagram(std::string_view datagram, ClientMessage& out,
                            ParseError& error) noexcept {
   out = ClientMessage{};
@@ -439,18 +448,10 @@ bool parse_client_datagram(std::string_view datagram, ClientMessage& out,
     if (key == "servo_ci")
       return first_time(r, seen, 1, key) && parse_impedance(r, v, out.servo_ci) &&
              (out.has_servo_ci = true);
-    if (key == "state_command") {
-      if (!first_time(r, seen, 2, key)) return false;
-      std::string_view name;
-      if (!r.string(v, name, key)) return false;
-      for (int c = 0; c < 6; ++c)
-        if (name == state_command_name(static_cast<StateCommand>(c))) {
-          out.state_command = static_cast<StateCommand>(c);
-          out.has_state_command = true;
-          return true;
-        }
-      return r.fail(Reject::kValue, "enable, disable, home, unhome, pause or resume", key);
-    }
+    if (key == "state_command")
+      return first_time(r, seen, 2, key) && (out.has_state_command = true);
+    if (key == "body/servo_cf")
+      return first_time(r, seen, 4, key) && (out.has_servo_cf = true);
     ++out.unknown_keys;
     return true;
   });

@@ -39,6 +39,10 @@ class Out {
     text("\"");
   }
   void number(double v) noexcept {
+    if (cisst_) {
+      cisst_number(v);
+      return;
+    }
     if (!std::isfinite(v)) {
       ok_ = false;
       return;
@@ -72,6 +76,8 @@ class Out {
     text("]");
   }
   void set_precision(int p) noexcept { precision_ = p; }
+  // cisst's format from here on (see the header).
+  void set_cisst() noexcept { cisst_ = true; }
   std::size_t finish() const noexcept { return ok_ ? n_ : 0; }
 
  private:
@@ -80,6 +86,29 @@ class Out {
   std::size_t n_ = 0;
   bool ok_ = true;
   int precision_ = 0;
+  bool cisst_ = false;
+
+  // jsoncpp 1.9.5 valueToString(double, false, 17, significantDigits).
+  void cisst_number(double v) noexcept {
+    if (std::isnan(v)) {
+      text("null");
+      return;
+    }
+    if (std::isinf(v)) {
+      text(v > 0 ? "1e+9999" : "-1e+9999");
+      return;
+    }
+    char buf[40];
+    // to_chars with a precision is printf's %.*g in the C locale.
+    const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 17);
+    if (r.ec != std::errc()) {
+      ok_ = false;
+      return;
+    }
+    const std::string_view t(buf, static_cast<std::size_t>(r.ptr - buf));
+    text(t);
+    if (t.find('.') == std::string_view::npos && t.find('e') == std::string_view::npos) text(".0");
+  }
 };
 
 void half(Out& o, const char* key, const HalfPlaneGains& g) noexcept {
@@ -115,13 +144,6 @@ std::size_t servo_ci_at(const CartesianImpedance& ci, std::span<char> out, int p
   return o.finish();
 }
 
-void generic(Out& o, double timestamp, bool valid) noexcept {
-  o.text("\"AutomaticTimestamp\":false,\"Timestamp\":");
-  o.number(timestamp);
-  o.text(",\"Valid\":");
-  o.boolean(valid);
-}
-
 }  // namespace
 
 std::size_t write_servo_ci(const CartesianImpedance& ci, std::span<char> out,
@@ -137,19 +159,14 @@ std::size_t write_servo_ci(const CartesianImpedance& ci, std::span<char> out,
   return 0;
 }
 
-std::size_t write_state_command(StateCommand command, std::span<char> out) noexcept {
-  Out o(out);
-  o.text("{\"state_command\":");
-  o.quoted(state_command_name(command));
-  o.text("}");
-  return o.finish();
-}
-
 std::size_t write_measured_cp(const PoseMessage& pose, std::string_view moving_frame,
-                              std::string_view reference_frame, std::span<char> out) noexcept {
+                              std::string_view reference_frame, std::span<char> out,
+                              bool automatic_timestamp) noexcept {
   Out o(out);
-  o.text("{\"measured_cp\":{");
-  o.text("\"AutomaticTimestamp\":false,\"MovingFrame\":");
+  o.set_cisst();
+  o.text("{\"measured_cp\":{\"AutomaticTimestamp\":");
+  o.boolean(automatic_timestamp);
+  o.text(",\"MovingFrame\":");
   o.quoted(moving_frame);
   o.text(",\"Position\":{\"Rotation\":");
   o.matrix(pose.R);
@@ -161,15 +178,18 @@ std::size_t write_measured_cp(const PoseMessage& pose, std::string_view moving_f
   o.number(pose.timestamp);
   o.text(",\"Valid\":");
   o.boolean(pose.valid);
-  o.text("}}");
+  o.text("}}\n");
   return o.finish();
 }
 
 std::size_t write_measured_cv(const TwistMessage& twist, double timestamp,
                               std::string_view moving_frame, std::string_view reference_frame,
-                              std::span<char> out) noexcept {
+                              std::span<char> out, bool automatic_timestamp) noexcept {
   Out o(out);
-  o.text("{\"measured_cv\":{\"AutomaticTimestamp\":false,\"MovingFrame\":");
+  o.set_cisst();
+  o.text("{\"measured_cv\":{\"AutomaticTimestamp\":");
+  o.boolean(automatic_timestamp);
+  o.text(",\"MovingFrame\":");
   o.quoted(moving_frame);
   o.text(",\"ReferenceFrame\":");
   o.quoted(reference_frame);
@@ -181,40 +201,37 @@ std::size_t write_measured_cv(const TwistMessage& twist, double timestamp,
   o.vector(twist.w, 3);
   o.text(",\"VelocityLinear\":");
   o.vector(twist.v, 3);
-  o.text("}}");
+  o.text("}}\n");
   return o.finish();
 }
 
-std::size_t write_operating_state(const OperatingStateMessage& state, double timestamp,
+std::size_t write_operating_state(const OperatingStateMessage& state, std::string_view sub_state,
+                                  double timestamp, bool automatic_timestamp,
                                   std::span<char> out) noexcept {
   static constexpr const char* kNames[] = {"UNDEFINED", "DISABLED", "ENABLED", "PAUSED", "FAULT"};
   Out o(out);
-  o.text("{\"operating_state\":{");
-  generic(o, timestamp, true);
+  o.set_cisst();
+  o.text("{\"operating_state\":{\"AutomaticTimestamp\":");
+  o.boolean(automatic_timestamp);
   o.text(",\"IsBusy\":");
   o.boolean(state.is_busy);
   o.text(",\"IsHomed\":");
   o.boolean(state.is_homed);
   o.text(",\"State\":");
   o.quoted(kNames[static_cast<int>(state.state)]);
-  o.text("}}");
+  o.text(",\"SubState\":");
+  o.quoted(sub_state);
+  o.text(",\"Timestamp\":");
+  o.number(timestamp);
+  o.text(",\"Valid\":true}}\n");
   return o.finish();
 }
 
-std::size_t write_button(std::string_view event_name, ButtonEvent event, double timestamp,
-                         bool with_type, std::span<char> out) noexcept {
-  static constexpr const char* kNames[] = {"PRESSED", "RELEASED", "CLICKED", "DOUBLE_CLICKED",
-                                           "UNDEFINED", "UNDEFINED"};
+std::size_t write_button(std::string_view event_name, std::span<char> out) noexcept {
   Out o(out);
   o.text("{");
   o.quoted(event_name);
-  o.text(":{");
-  generic(o, timestamp, true);
-  if (with_type) {
-    o.text(",\"Type\":");
-    o.quoted(kNames[static_cast<int>(event)]);
-  }
-  o.text("}}");
+  o.text(":null}\n");
   return o.finish();
 }
 

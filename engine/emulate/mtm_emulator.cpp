@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <memory>
 
 namespace vfix::emulate {
@@ -13,6 +14,10 @@ namespace {
 
 // The dVRK's arm loop: the law is evaluated at this rate.
 constexpr double kArmRate = 1500.0;  // Hz
+
+bool same_state(const devio::OperatingStateMessage& a, const devio::OperatingStateMessage& b) noexcept {
+  return a.state == b.state && a.is_homed == b.is_homed && a.is_busy == b.is_busy;
+}
 
 double steady_now() noexcept {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -38,9 +43,14 @@ sim::MasterArmParams MtmEmulatorOptions::default_arm_params() noexcept {
 }
 
 MtmEmulator::MtmEmulator(MtmEmulatorOptions options)
-    : o_(std::move(options)), destination_(o_.destination), arm_(o_.seed), rng_(o_.seed ^ 0x9e37u) {
-  state_.state = devio::OperatingState::kDisabled;
+    : o_(std::move(options)),
+      destination_(o_.destination),
+      arm_(o_.seed),
+      rng_(o_.seed ^ 0x9e37u),
+      resend_rng_(o_.seed ^ 0x5e5du) {
+  state_.state = o_.start_homed ? devio::OperatingState::kEnabled : devio::OperatingState::kDisabled;
   state_.is_homed = o_.start_homed;
+  queued_state_ = state_;
 }
 
 MtmEmulator::~MtmEmulator() {
@@ -107,14 +117,135 @@ void MtmEmulator::run() {
 }
 
 void MtmEmulator::step() {
-  std::lock_guard<std::mutex> lock(mutex_);
-  const double now = steady_now();
-  if (!started_) {
-    t_origin_ = now;
-    arm_.start(o_.arm_params);
-    started_ = true;
+  bool changed = false;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const double now = steady_now();
+    if (!started_) {
+      t_origin_ = now;
+      arm_.start(o_.arm_params);
+      started_ = true;
+    }
+    step_locked(now - t_origin_);
+    note_state_locked();
+    changed = !state_queue_.empty();
   }
-  step_locked(now - t_origin_);
+  if (changed) notify_state();
+}
+
+void MtmEmulator::note_state_locked() {
+  if (same_state(state_, queued_state_)) return;
+  queued_state_ = state_;
+  state_queue_.push_back(state_);
+}
+
+void MtmEmulator::notify_state() {
+  // listener_mutex_ first, so that two threads deliver in queue order.
+  std::lock_guard<std::mutex> order(listener_mutex_);
+  while (true) {
+    devio::OperatingStateMessage s;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (state_queue_.empty()) return;
+      s = state_queue_.front();
+      state_queue_.pop_front();
+    }
+    if (state_listener_) state_listener_(s);
+  }
+}
+
+void MtmEmulator::set_state_listener(std::function<void(const devio::OperatingStateMessage&)> listener) {
+  std::lock_guard<std::mutex> order(listener_mutex_);
+  state_listener_ = std::move(listener);
+}
+
+void MtmEmulator::set_press_listener(std::function<void(std::string_view, bool)> listener) {
+  std::lock_guard<std::mutex> order(listener_mutex_);
+  press_listener_ = std::move(listener);
+}
+
+bool MtmEmulator::command_state(std::string_view name) {
+  bool ok = false;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ok = command_state_locked(name);
+    note_state_locked();
+  }
+  notify_state();
+  return ok;
+}
+
+bool MtmEmulator::command_state_locked(std::string_view name) {
+  ++counters_.state_commands;
+  using devio::OperatingState;
+  using devio::StateCommand;
+  StateCommand c{};
+  const bool known = devio::state_command_from_name(name, c);
+  // prmOperatingState::ValidCommand (cisst fe84bf0).
+  bool valid = false;
+  if (known) {
+    switch (state_.state) {
+      case OperatingState::kDisabled:
+        valid = c == StateCommand::kEnable || c == StateCommand::kDisable || c == StateCommand::kUnhome;
+        break;
+      case OperatingState::kEnabled:
+        valid = c != StateCommand::kResume;
+        break;
+      case OperatingState::kPaused:
+        valid = c == StateCommand::kDisable || c == StateCommand::kPause || c == StateCommand::kResume ||
+                c == StateCommand::kUnhome;
+        break;
+      case OperatingState::kFault:
+        valid = c == StateCommand::kEnable || c == StateCommand::kDisable || c == StateCommand::kUnhome;
+        break;
+      case OperatingState::kUndefined:
+        break;
+    }
+  }
+  if (!valid) {
+    ++counters_.state_commands_refused;
+    return false;
+  }
+  switch (c) {
+    case StateCommand::kEnable:
+      state_.state = OperatingState::kEnabled;
+      break;
+    case StateCommand::kDisable:
+      state_.state = OperatingState::kDisabled;
+      state_.is_busy = false;  // homing, if any, stops with the power
+      homed_at_ = -1.0;
+      break;
+    case StateCommand::kHome:
+      // Homing moves the arm: busy for a while, then homed.
+      state_.is_busy = true;
+      state_.is_homed = false;
+      homed_at_ = t_now_ + o_.homing_time;
+      break;
+    case StateCommand::kUnhome:
+      state_.is_homed = false;
+      break;
+    case StateCommand::kPause:
+      state_.state = OperatingState::kPaused;
+      break;
+    case StateCommand::kResume:
+      state_.state = OperatingState::kEnabled;
+      break;
+  }
+  return true;
+}
+
+void MtmEmulator::console_home() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    // Power On, then Home: what the console's buttons do, whatever the
+    // arm's state (the console clears a fault on Power On).
+    state_.state = devio::OperatingState::kEnabled;
+    state_.is_busy = true;
+    state_.is_homed = false;
+    homed_at_ = t_now_ + o_.homing_time;
+    note_state_locked();
+  }
+  notify_state();
 }
 
 void MtmEmulator::step_locked(double tau_end) {
@@ -202,33 +333,21 @@ void MtmEmulator::receive_locked() {
 
 void MtmEmulator::apply_locked(const devio::ClientMessage& m) {
   if (m.has_state_command) {
-    ++counters_.state_commands;
-    using devio::OperatingState;
-    using devio::StateCommand;
-    switch (m.state_command) {
-      case StateCommand::kEnable:
-        if (state_.state != OperatingState::kFault) state_.state = OperatingState::kEnabled;
-        break;
-      case StateCommand::kDisable:
-        state_.state = OperatingState::kDisabled;
-        break;
-      case StateCommand::kHome:
-        // Homing powers the arm and moves it: busy for a while.
-        if (state_.state != OperatingState::kFault) {
-          state_.state = OperatingState::kEnabled;
-          state_.is_busy = true;
-          homed_at_ = t_now_ + o_.homing_time;
-        }
-        break;
-      case StateCommand::kUnhome:
-        state_.is_homed = false;
-        break;
-      case StateCommand::kPause:
-        if (state_.state == OperatingState::kEnabled) state_.state = OperatingState::kPaused;
-        break;
-      case StateCommand::kResume:
-        if (state_.state == OperatingState::kPaused) state_.state = OperatingState::kEnabled;
-        break;
+    // What a stock streamer does with it: mtsStdString reads nothing from
+    // JSON, so the arm's state_command runs with '' and the arm refuses it
+    // ("'' doesn't seem to be a valid state_command").
+    ++counters_.streamer_state_commands;
+    command_state_locked("");
+  }
+  if (m.has_servo_cf) {
+    // prmForceCartesianSet reads nothing either: the arm takes a zero
+    // wrench, in its user-wrench mode (only when ready, as body_servo_cf).
+    if (state_.state == devio::OperatingState::kEnabled && state_.is_homed) {
+      control_ = MtmControl::kWrench;
+      wrench_ = Vec3::Zero();
+      ++counters_.servo_cf;
+    } else {
+      ++counters_.ignored;
     }
   }
   if (m.has_servo_ci) {
@@ -274,13 +393,24 @@ void MtmEmulator::send_locked() {
   pose.valid = true;
   // One fault per datagram, so that each is counted for what it is.
   bool faulted = false;
-  if (stale_ > 0 || repeat_ > 0) {
+  const bool pending = stale_ > 0 || repeat_ > 0 || out_of_range_ > 0 || nan_ > 0 || inf_ > 0 ||
+                       corrupt_ > 0 || oversize_ > 0;
+  // The stock streamer under load: this period's measured_cp is the last
+  // one again, byte for byte (drawn every period, so that the draws do not
+  // depend on the faults asked for).
+  const bool resend = o_.resend_rate > 0.0 && resend_rng_.uniform() < o_.resend_rate;
+  if (resend && !pending && !last_cp_.empty()) {
+    ++counters_.resent;
+    send_datagram_locked(last_cp_.data(), last_cp_.size());
+    faulted = true;
+  }
+  if (!faulted && (stale_ > 0 || repeat_ > 0)) {
     // An old sample, as a network that reorders datagrams delivers one.
     pose.timestamp = stale_ > 0 ? last_stamp_ - 0.5 : last_stamp_;
     pose.p[0] += 0.1;
     --(stale_ > 0 ? stale_ : repeat_);
     faulted = true;
-  } else {
+  } else if (!faulted) {
     last_stamp_ = pose.timestamp;
   }
   if (!faulted && out_of_range_ > 0) {
@@ -288,23 +418,22 @@ void MtmEmulator::send_locked() {
     pose.p[0] = 50.0;
     faulted = true;
   }
-  std::size_t n = devio::write_measured_cp(pose, o_.arm, reference, std::span<char>(buf, devio::kMaxDatagram));
-  if (!faulted && nan_ > 0 && n > 0) {
-    faulted = true;
-    // jsoncpp writes a NaN as null: put one in place of the first coordinate.
+  if (!faulted && nan_ > 0) {
+    // cisst writes a NaN as null.
     --nan_;
-    const char* key = "\"Translation\":[";
-    char* at = std::strstr(buf, key);
-    if (at != nullptr) {
-      char* first = at + std::strlen(key);
-      char* comma = std::strchr(first, ',');
-      if (comma != nullptr) {
-        std::memmove(first + 4, comma, static_cast<std::size_t>(buf + n - comma));
-        std::memcpy(first, "null", 4);
-        n = static_cast<std::size_t>(first + 4 - buf) + static_cast<std::size_t>(buf + n - comma);
-      }
-    }
+    pose.p[0] = std::numeric_limits<double>::quiet_NaN();
+    faulted = true;
   }
+  if (!faulted && inf_ > 0) {
+    --inf_;
+    pose.p[1] = std::numeric_limits<double>::infinity();
+    faulted = true;
+  }
+  std::size_t n = 0;
+  if (!resend || pending || last_cp_.empty())
+    n = devio::write_measured_cp(pose, o_.arm, reference, std::span<char>(buf, devio::kMaxDatagram));
+  // What a re-send repeats: the last genuine one.
+  if (!faulted && n > 0) last_cp_.assign(buf, n);
   if (!faulted && corrupt_ > 0 && n > 10) {
     faulted = true;
     --corrupt_;
@@ -313,7 +442,7 @@ void MtmEmulator::send_locked() {
   if (!faulted && oversize_ > 0 && n > 0) {
     --oversize_;
     // Valid JSON, too long: {"measured_cp":{...},"pad":"xxxx..."}
-    std::size_t m = n - 1;
+    std::size_t m = n - 2;  // before "}\n"
     const char* pad = ",\"pad\":\"";
     std::memcpy(buf + m, pad, std::strlen(pad));
     m += std::strlen(pad);
@@ -354,7 +483,10 @@ void MtmEmulator::send_locked() {
   twist.valid = true;
   n = devio::write_measured_cv(twist, tau_, o_.arm, reference, std::span<char>(buf, devio::kMaxDatagram));
   send_datagram_locked(buf, n);
-  n = devio::write_operating_state(state_, tau_, std::span<char>(buf, devio::kMaxDatagram));
+  // As the dVRK's arm sends it (golden os_*.dgram): AutomaticTimestamp
+  // left true, Timestamp 0.0, SubState "HOMING" while it homes.
+  n = devio::write_operating_state(state_, homed_at_ >= 0.0 ? "HOMING" : "", 0.0, true,
+                                   std::span<char>(buf, devio::kMaxDatagram));
   send_datagram_locked(buf, n);
 }
 
@@ -406,9 +538,19 @@ MtmEmulatorCounters MtmEmulator::counters() const {
   return c;
 }
 void MtmEmulator::set_operating_state(devio::OperatingState s, bool homed) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    state_.state = s;
+    state_.is_homed = homed;
+    state_.is_busy = false;
+    homed_at_ = -1.0;
+    note_state_locked();
+  }
+  notify_state();
+}
+void MtmEmulator::inf_next(int n) {
   std::lock_guard<std::mutex> lock(mutex_);
-  state_.state = s;
-  state_.is_homed = homed;
+  inf_ = n;
 }
 void MtmEmulator::set_loss(double fraction) {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -442,14 +584,18 @@ void MtmEmulator::out_of_range_next(int n) {
   std::lock_guard<std::mutex> lock(mutex_);
   out_of_range_ = n;
 }
-void MtmEmulator::press(const std::string& event_name, bool pressed) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  char buf[256];
-  const std::size_t n =
-      devio::write_button(event_name, pressed ? devio::ButtonEvent::kPressed : devio::ButtonEvent::kReleased,
-                          tau_, o_.button_type, std::span<char>(buf, sizeof buf));
-  // A write-event goes out at once, not at the period.
-  if (!silent_) send_datagram_locked(buf, n);
+void MtmEmulator::press(std::string_view pedal, bool pressed) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    char buf[64];
+    // Every dVRK button interface names its event "Button", and
+    // prmEventButton has no JSON: press and release are the same datagram.
+    const std::size_t n = devio::write_button("Button", std::span<char>(buf, sizeof buf));
+    // A write-event goes out at once, not at the period.
+    if (!silent_) send_datagram_locked(buf, n);
+  }
+  std::lock_guard<std::mutex> order(listener_mutex_);
+  if (press_listener_) press_listener_(pedal, pressed);
 }
 
 bool MtmEmulator::start_hijack(const Vec3& offset, std::string& error) {

@@ -13,8 +13,19 @@
 // sim_master runs it), with servo_ci applied through the
 // osaCartesianImpedanceController law at the arm's 1.5 kHz, only while
 // ENABLED and homed, and the last impedance kept for ever, as the dVRK does.
-// state_command (enable, disable, home, unhome, pause, resume) drives
-// operating_state.
+//
+// As strict as a stock streamer (cisst fe84bf0, sawSocketStreamer 1.2.0;
+// the golden files in tests/devices/dvrk_mtm/golden/dvrk-wire), by default:
+// - every datagram in cisst's number format (devio/streamer_json_writer);
+// - a state_command over the streamer reaches the arm as '' (cisst reads
+//   no JSON into a std::string) and is refused, counted in
+//   state_commands_refused; a body/servo_cf sets nothing (zero wrench);
+// - every button event is {"Button":null}, press and release alike;
+// - a fraction of periods (resend_rate) re-sends the previous measured_cp
+//   byte for byte, as the streamer does under load.
+// What changes the arm's state is what the operator does at the console
+// (start_homed, console_home) or a CRTK state command from another link
+// (command_state: the lead's ROS side calls it).
 //
 // With open_ros (`vfix emulate mtm --ros`), the arm also takes
 // /<arm>/body/servo_cf (WrenchStamped) and body/set_cf_orientation_absolute
@@ -44,9 +55,12 @@
 
 #include <atomic>
 #include <cstdint>
+#include <deque>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
+#include <string_view>
 #include <thread>
 
 namespace vfix::emulate {
@@ -62,7 +76,10 @@ struct MtmEmulatorOptions {
   // The arm under the hand (sim_master's defaults).
   sim::MasterArmParams arm_params = default_arm_params();
   uint64_t seed = 1;
-  bool start_homed = false;   // a freshly powered arm must be homed
+  // The operator pressed Power On, then Home, at the dVRK console before
+  // vfix came: ENABLED and homed at start. false: a freshly powered arm,
+  // DISABLED and not homed.
+  bool start_homed = false;
   // The hand grasps the handle at the first command taken (servo_ci or a
   // ROS wrench), and its trajectory starts then (until then the arm rests
   // where the trajectory begins): as sim_master's operator starts at the
@@ -71,9 +88,10 @@ struct MtmEmulatorOptions {
   // in step. false: the hand moves from start().
   bool grasp_on_command = false;
   double homing_time = 0.05;  // s busy before is_homed
-  // Button events with a "Type" field; false: what a stock prmEventButton
-  // gives (no JSON of its own: the mtsGenericObject fields only).
-  bool button_type = true;
+  // The fraction of periods whose measured_cp is the previous one again,
+  // byte for byte (its Timestamp unmoved): what the stock streamer does
+  // under load (a few per thousand). Drawn from its own Rng (seed).
+  double resend_rate = 0.003;
 
   static sim::MasterArmParams default_arm_params() noexcept;
 };
@@ -83,7 +101,10 @@ struct MtmEmulatorCounters {
   uint64_t servo_ci = 0;       // impedances taken
   uint64_t servo_cf = 0;       // wrenches taken from ROS (body/servo_cf)
   uint64_t cf_flags = 0;       // body/set_cf_orientation_absolute messages
-  uint64_t state_commands = 0;
+  uint64_t state_commands = 0;          // received, from the streamer or command_state
+  uint64_t state_commands_refused = 0;  // of those, what the arm refused (every streamer one)
+  uint64_t streamer_state_commands = 0; // of those, the ones that came over the streamer (as '')
+  uint64_t resent = 0;                  // measured_cp re-sent unchanged (resend_rate)
   uint64_t ignored = 0;        // commands the arm's state refused (not enabled and homed)
   uint64_t lost = 0;           // datagrams dropped by the loss fault, both ways
   uint64_t rejected_malformed = 0, rejected_value = 0, rejected_oversize = 0;
@@ -137,25 +158,51 @@ class MtmEmulator {
   bool cf_orientation_absolute() const;
   devio::OperatingStateMessage operating_state() const;
   MtmEmulatorCounters counters() const;
-  // Hand-initiated state changes (a power loss, an e-stop).
+  // Hand-initiated state changes (a power loss, an e-stop, the operator
+  // clearing a fault). Busy and any homing under way are dropped.
   void set_operating_state(devio::OperatingState s, bool homed);
+  // The operator presses Power On, then Home, in the dVRK console: ENABLED
+  // at once, busy for homing_time, then homed.
+  void console_home();
+  // [thread-safe] A CRTK state command (enable, disable, home, unhome,
+  // pause, resume) from a link that can carry one (ROS 1), applied as
+  // prmOperatingState::ValidCommand allows: DISABLED takes enable, disable,
+  // unhome (not home); ENABLED enable, disable, pause, unhome, home;
+  // PAUSED disable, pause, resume, unhome; FAULT enable, disable, unhome.
+  // home keeps the arm busy for homing_time. False (and counted in
+  // state_commands_refused) for any other command or name ("" included).
+  bool command_state(std::string_view name);
+  // [thread-safe] Called with the new operating state on every change, in
+  // order, whatever made it (the emulator's thread: homing done; the
+  // caller's thread: command_state, console_home, set_operating_state, a
+  // streamer datagram). Never under the emulator's lock, so it may call
+  // the emulator's getters; it must not call set_state_listener. Empty:
+  // none.
+  void set_state_listener(std::function<void(const devio::OperatingStateMessage&)> listener);
+  // [thread-safe] Called from press(), on the caller's thread, after the
+  // datagram went out.
+  void set_press_listener(std::function<void(std::string_view pedal, bool pressed)> listener);
 
   // Faults. loss: the fraction of datagrams dropped, each way. silent: send
   // nothing (still reads). The next n measured_cp go out corrupted (cut
   // JSON), oversized (1500 bytes), or with a null (jsoncpp's NaN) in place
-  // of a coordinate, or 50 m away.
+  // of a coordinate (a NaN written as cisst does), or 50 m away;
+  // inf_next: +infinity in its place (cisst's 1e+9999).
   void set_loss(double fraction);
   void set_silent(bool silent);
   void corrupt_next(int n);
   void oversize_next(int n);
   void nan_next(int n);
   void out_of_range_next(int n);
+  void inf_next(int n);
   // The next n measured_cp carry an older Timestamp (stale: reordered on the
   // way) or the last one sent again (repeated), 10 cm off where the arm is.
   void stale_next(int n);
   void repeat_next(int n);
-  // A console event (Clutch, Coag, ...) forwarded as a write-event.
-  void press(const std::string& event_name, bool pressed);
+  // [thread-safe] The operator presses (or releases) a pedal (vfix's name:
+  // clutch, coag, ...): the stock streamer's {"Button":null}, the same
+  // for both, goes out at once; then the press listener is called.
+  void press(std::string_view pedal, bool pressed);
 
   // The hijack: from another port of this host, each period, a measured_cp
   // of the arm's pose moved by `offset` (m) with a Timestamp 1000 s ahead,
@@ -181,6 +228,11 @@ class MtmEmulator {
   void apply_locked(const devio::ClientMessage& m);
   void take_wrench(const double force[3]);
   void take_flag(bool absolute);
+  bool command_state_locked(std::string_view name);
+  // Queue the state for the listener when it changed since the last one.
+  void note_state_locked();
+  // Call the listener with what note_state_locked queued (mutex_ not held).
+  void notify_state();
 
   MtmEmulatorOptions o_;
   devio::UdpLink link_;
@@ -210,8 +262,17 @@ class MtmEmulator {
   MtmEmulatorCounters counters_;
   double loss_ = 0.0;
   bool silent_ = false;
-  int corrupt_ = 0, oversize_ = 0, nan_ = 0, out_of_range_ = 0, stale_ = 0, repeat_ = 0;
+  int corrupt_ = 0, oversize_ = 0, nan_ = 0, inf_ = 0, out_of_range_ = 0, stale_ = 0, repeat_ = 0;
   double last_stamp_ = 0.0;  // the Timestamp of the last good measured_cp sent
+  sim::Rng resend_rng_;
+  std::string last_cp_;      // the last measured_cp datagram sent, for re-sends
+  // The listeners (under listener_mutex_, taken before mutex_, never
+  // inside it) and the states queued for the state listener (mutex_).
+  std::mutex listener_mutex_;
+  std::function<void(const devio::OperatingStateMessage&)> state_listener_;
+  std::function<void(std::string_view, bool)> press_listener_;
+  std::deque<devio::OperatingStateMessage> state_queue_;
+  devio::OperatingStateMessage queued_state_;
   devio::UdpLink hijack_;    // the second sender, while it runs
   bool hijacking_ = false;
   Vec3 hijack_offset_ = Vec3::Zero();

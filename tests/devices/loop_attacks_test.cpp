@@ -57,7 +57,11 @@ TEST(LoopAttacks, AHijackOfTheMasterMovesNothingAndTripsNoWatchdog) {
   // wall would have pushed with newtons. It stayed what it was.
   EXPECT_LT(json_number(r.out, "master_force_max_N"), 0.5) << r.out;
   EXPECT_GT(json_number(r.out, "foreign_sender"), 1000) << r.out;
-  EXPECT_EQ(json_number(r.out, "sequence"), 0) << r.out;
+  // Nothing taken from the forger: the only stale ones are the stock
+  // streamer's re-sends of an unchanged measured_cp (the emulator's
+  // "resent", over its whole run).
+  ASSERT_GE(emulator_count(emu, "resent"), 0) << emu;
+  EXPECT_LE(json_number(r.out, "sequence"), emulator_count(emu, "resent")) << r.out << "\n" << emu;
   EXPECT_NE(r.out.find("dvrk_mtm: a second streamer at 127.0.0.1:"), std::string::npos) << r.out;
   EXPECT_NE(emu.find(" 0 datagrams got back"), std::string::npos) << "vfix answered the forger\n" << emu;
   std::printf("[ info ] hijack: %.0f forged refused as foreign, master force max %.3f N\n",
@@ -106,7 +110,9 @@ TEST(LoopAttacks, FarFutureTimestampsAreRefusedAndTripNoWatchdog) {
   ASSERT_EQ(r.code, 0) << r.out << "\n" << mtm.output();
   EXPECT_NE(mtm.output().find("far-future 20 sent"), std::string::npos) << mtm.output();
   EXPECT_EQ(json_number(r.out, "value"), 20) << r.out;
-  EXPECT_EQ(json_number(r.out, "sequence"), 0) << "a genuine sample refused\n" << r.out;
+  ASSERT_GE(emulator_count(mtm.output(), "resent"), 0) << mtm.output();
+  EXPECT_LE(json_number(r.out, "sequence"), emulator_count(mtm.output(), "resent"))
+      << "a genuine sample refused\n" << r.out << "\n" << mtm.output();
   EXPECT_EQ(json_number(r.out, "watchdog_trips"), 0) << r.out;
   EXPECT_EQ(json_number(r.out, "silent_trips"), 0) << r.out;
   std::printf("[ info ] far-future: %.0f refused (bad value), %.0f stale, %.0f watchdog trips\n",

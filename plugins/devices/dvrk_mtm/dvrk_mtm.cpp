@@ -1,6 +1,6 @@
 // dvrk_mtm: a dVRK master tool manipulator (MTM) over the sawSocketStreamer
 // (link 1: UDP JSON, see docs/devices.md). It reads measured_cp,
-// measured_cv, operating_state and the console's pedals, and sends the
+// measured_cv and operating_state, and sends the
 // renderer's fixture element as servo_ci, so that the dVRK renders it in
 // its own 1.5 kHz loop; what one impedance cannot express goes out as a
 // constant-force servo_ci updated every tick (the force stream over link
@@ -10,6 +10,11 @@
 // sends no command: a zero impedance on link 1, and a zero wrench on link
 // 2 when it carried the last force (on the dVRK the last command kind wins,
 // so whatever was commanded last must be zeroed).
+//
+// A stock streamer can neither enable the arm (state_command arrives as
+// '') nor tell a pedal's press from its release ({"Button":null}): link 1
+// sends no state_command, activate waits for the operator's Power On and
+// Home at the dVRK console, and a button event changes no pedal.
 #include "ros_link.hpp"
 #include "streamer_link.hpp"
 
@@ -23,6 +28,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstddef>
+#include <cstdio>
 #include <cstring>
 #include <string>
 #include <thread>
@@ -83,13 +89,9 @@ class DvrkMtm final : public sdk::Device {
       sdk::real("connect_timeout", "s", 2.0, 0.05, 60, "configure waits this long for measured_cp.", 0),
       sdk::real("enable_timeout", "s", 15.0, 0.05, 120,
                 "activate waits this long for ENABLED and homed.", 0),
-      sdk::boolean("home", true, "activate homes the arm when it is not homed.", 0),
+      sdk::boolean("home", true,
+                   "activate waits for an arm that is not homed to be homed (false: refuses it at once).", 0),
       sdk::integer("zero_repeats", 3, 1, 20, "Zero impedance is sent this many times on stop (UDP may lose one)."),
-      // Every dVRK button interface (console/clutch, ...) names its event
-      // "Button": a streamer connected to one of them forwards {"Button":
-      // ...}, and this says which pedal that is.
-      sdk::integer("button_bit", -1, -1, 31,
-                   "VFIX_BUTTON_* bit a generic \"Button\" event sets (0: clutch, 1: coag; -1: ignore it)."),
       sdk::text("force_link", "servo_ci",
                 "Where the force stream goes: \"servo_ci\" (link 1, a constant-force impedance) or \"ros\" "
                 "(link 2, WrenchStamped on /<arm>/body/servo_cf through the dVRK's ROS 1 bridge)."),
@@ -111,7 +113,6 @@ class DvrkMtm final : public sdk::Device {
   static constexpr uint32_t kEnableTimeout = sdk::index_of(kParams, "enable_timeout");
   static constexpr uint32_t kHome = sdk::index_of(kParams, "home");
   static constexpr uint32_t kZeroRepeats = sdk::index_of(kParams, "zero_repeats");
-  static constexpr uint32_t kButtonBit = sdk::index_of(kParams, "button_bit");
   static constexpr uint32_t kForceLink = sdk::index_of(kParams, "force_link");
   static constexpr uint32_t kRosMaster = sdk::index_of(kParams, "ros_master");
   static constexpr uint32_t kRosNode = sdk::index_of(kParams, "ros_node");
@@ -158,13 +159,11 @@ class DvrkMtm final : public sdk::Device {
   void configure() override {
     std::string error;
     // The script named a non-loopback address: that is the permission.
-    const double bit = params().number(kButtonBit);
     vfix::dvrk::StreamerLinkOptions lo;
     lo.listen = listen_;
     lo.allow_network = !listen_.is_loopback();
     lo.streamer_address = streamer_address_;
     lo.streamer_port = static_cast<uint16_t>(params().number(kHostPort));
-    lo.generic_button_bit = bit >= 0 ? 1u << static_cast<uint32_t>(bit) : 0u;
     lo.pedal_streamers = params().flag(kPedalStreamers);
     lo.max_timestamp_jump = params().number(kMaxStampJump);
     if (!link_.open(lo, error)) throw sdk::Error("dvrk_mtm: " + error);
@@ -191,7 +190,9 @@ class DvrkMtm final : public sdk::Device {
       throw sdk::Error("dvrk_mtm: no measured_cp from the streamer at " + params().string(kHost) +
                        " on " + devio::to_string(listen_) + " within " + std::to_string(timeout) +
                        " s: check that its config sends to this address and port (\"ip\", \"port\") "
-                       "and lists measured_cp in its read-commands");
+                       "and lists measured_cp in its read-commands, and that the component-manager file "
+                       "connects it to the arm's \"Arm\" interface (dVRK 2.0 and later; \"Robot\" "
+                       "before 2020)");
     }
     if (use_ros_) {
       vfix::dvrk::RosLinkOptions o;
@@ -361,16 +362,35 @@ class DvrkMtm final : public sdk::Device {
     }
   }
 
-  // [main, token held] state_command enable (and home), watching
-  // operating_state, resent every half second (UDP may lose one).
+  // [main, token held] The arm ENABLED, homed and not busy within the
+  // timeout, or false with the reason. Link 1 cannot enable it: a stock
+  // sawSocketStreamer delivers a state_command as '' (cisst reads no JSON
+  // into a std::string), so the operator does it at the dVRK console
+  // (wait_for_console). A link that can carry state_command (ROS 1,
+  // enable_link "ros") gets its own branch here.
   bool enable(double timeout, std::string& why) {
-    const int64_t until = steady_ns() + static_cast<int64_t>(timeout * 1e9);
-    int64_t next_send = 0;
     // Whatever queued while nobody read (a recovery after a fault: the
     // socket holds the arm's states since then) first, so that the state
     // judged is the arm's now, not a FAULT it has since left. A socket's
     // buffer holds far fewer datagrams than this.
     link_.drain(4096);
+    return wait_for_console(timeout, why);
+  }
+
+  static const char* state_name(devio::OperatingState s) noexcept {
+    static constexpr const char* kNames[] = {"UNDEFINED", "DISABLED", "ENABLED", "PAUSED", "FAULT"};
+    return kNames[static_cast<int>(s)];
+  }
+
+  // [main, token held] Watch link 1's operating_state until the operator
+  // has pressed Power On, then Home, in the dVRK console. FAULT is refused
+  // at once (clearing it is the operator's call); so is an unhomed arm
+  // when home is false.
+  bool wait_for_console(double timeout, std::string& why) {
+    const std::string& arm = params().string(kArm);
+    const std::string secs = seconds_text(timeout);
+    const int64_t until = steady_ns() + static_cast<int64_t>(timeout * 1e9);
+    bool told = false;
     while (true) {
       link_.drain(kMaxDatagramsPerRead);
       log_rejects();
@@ -386,26 +406,37 @@ class DvrkMtm final : public sdk::Device {
           why = "it is not homed (home it from the console, or set home to true)";
           return false;
         }
+        if (!told) {
+          told = true;
+          sdk::log(host(), VFIX_LOG_INFO,
+                   ("dvrk_mtm: " + arm + " is " + state_name(op.state) +
+                    (op.is_homed ? ", homed" : ", not homed") + (op.is_busy ? ", busy" : "") +
+                    ": waiting up to " + secs +
+                    " s for the operator to press Power On, then Home, in the dVRK console (vfix cannot "
+                    "enable an arm over a stock sawSocketStreamer)")
+                       .c_str());
+        }
       }
-      const int64_t now = steady_ns();
-      if (now > until) {
-        static constexpr const char* kNames[] = {"UNDEFINED", "DISABLED", "ENABLED", "PAUSED", "FAULT"};
+      if (steady_ns() > until) {
         why = s.has_operating_state
-                  ? std::string("operating_state still ") + kNames[static_cast<int>(op.state)] +
-                        (op.is_homed ? ", homed" : ", not homed") + (op.is_busy ? ", busy" : "") +
-                        " after " + std::to_string(timeout) + " s"
+                  ? std::string("still ") + state_name(op.state) + (op.is_homed ? ", homed" : ", not homed") +
+                        (op.is_busy ? ", busy" : "") + " after " + secs +
+                        " s: press Power On, then Home, in the dVRK console; a stock sawSocketStreamer "
+                        "cannot carry state_command (cisst reads no JSON into a std::string: the arm gets "
+                        "''), so vfix can enable it only over ROS 1 (enable_link: \"ros\")"
                   : "no operating_state from the streamer (add it to its read-commands)";
         return false;
       }
-      if (now >= next_send && s.has_operating_state) {
-        if (op.state != devio::OperatingState::kEnabled)
-          link_.send_state_command(op.state == devio::OperatingState::kPaused ? devio::StateCommand::kResume
-                                                                               : devio::StateCommand::kEnable);
-        if (!op.is_homed && !op.is_busy) link_.send_state_command(devio::StateCommand::kHome);
-        next_send = now + 500'000'000;
-      }
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
+  }
+
+  // "15", "0.5": the parameter as the script wrote it, not std::to_string's
+  // six decimals.
+  static std::string seconds_text(double s) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", s);
+    return buf;
   }
 
   static devio::CiChoice zero_choice() noexcept {

@@ -170,7 +170,22 @@ void StreamerLink::apply(const devio::StreamerMessage& m, bool arm_state) noexce
   }
   for (uint32_t b = 0; b < m.button_count; ++b) {
     const devio::ButtonMessage& bm = m.buttons[b];
-    const uint32_t bit = bm.generic ? o_.generic_button_bit : bm.bit;
+    if (bm.generic) {
+      // Every dVRK button interface names its event "Button" and a stock
+      // streamer sends it as null, press and release alike: which pedal,
+      // and whether it went down or up, cannot be told.
+      ++state_.generic_buttons;
+      if (begin_note(kNoteGenericButton)) {
+        std::size_t k = 0;
+        append(note_, sizeof note_, k,
+               "dvrk_mtm: note: a {\"Button\":...} event from the streamer: stock button events carry no "
+               "press or release (cisst's prmEventButton has no JSON), so no pedal changes; pedals need "
+               "pedal_link: \"ros\"");
+        end_note();
+      }
+      continue;
+    }
+    const uint32_t bit = bm.bit;
     if (bm.event == devio::ButtonEvent::kPressed) state_.buttons |= bit;
     if (bm.event == devio::ButtonEvent::kReleased) state_.buttons &= ~bit;
     // CLICKED, DOUBLE_CLICKED, UNDEFINED and no Type change no level.
@@ -295,12 +310,6 @@ bool StreamerLink::send(const char* data, std::size_t n) noexcept {
   const uint64_t d = dest_.load(std::memory_order_acquire);
   if (d == 0 || n == 0 || n > devio::kMaxDatagram) return false;
   return link_.send_to(unpack(d), std::as_bytes(std::span<const char>(data, n)));
-}
-
-bool StreamerLink::send_state_command(devio::StateCommand c) noexcept {
-  char buf[128];
-  const std::size_t n = devio::write_state_command(c, std::span<char>(buf, sizeof buf));
-  return send(buf, n);
 }
 
 }  // namespace vfix::dvrk

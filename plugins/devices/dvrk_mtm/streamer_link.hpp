@@ -1,6 +1,6 @@
 // Link 1 of the dvrk_mtm plugin: the sawSocketStreamer's UDP JSON. It owns
-// the socket and the arm's last known state, and sends servo_ci and
-// state_command to the streamer's address (the streamer sends from an
+// the socket and the arm's last known state, and sends servo_ci (only: a
+// stock streamer cannot carry state_command) to the streamer's address (the streamer sends from an
 // ephemeral port and reads on it, so vfix replies to where it heard from).
 //
 // Pinning. The link belongs to one streamer, address and port: the
@@ -59,6 +59,9 @@ struct ArmState {
   devio::OperatingStateMessage operating_state;
   uint32_t buttons = 0;
   uint64_t cp_count = 0;  // valid measured_cp taken so far
+  // {"Button":...} events received: a stock streamer's carry no press or
+  // release (cisst's prmEventButton has no JSON), so they change no bit.
+  uint64_t generic_buttons = 0;
 };
 
 struct StreamerLinkOptions {
@@ -68,8 +71,6 @@ struct StreamerLinkOptions {
   // The streamer's own port when known (a streamer, or an emulator, bound
   // to a fixed port); 0: learnt from the first valid measured_cp.
   uint16_t streamer_port = 0;
-  // The VFIX_BUTTON_* bit a generic "Button" event sets, or 0.
-  uint32_t generic_button_bit = 0;
   // Pedal events (datagrams with button events only) are taken from other
   // ports of the streamer's host too: the console's pedal streamers.
   bool pedal_streamers = true;
@@ -131,7 +132,6 @@ class StreamerLink {
   }
   // The socket, for the guardian's copy (-1 when closed).
   int fd() const noexcept { return link_.fd(); }
-  bool send_state_command(devio::StateCommand c) noexcept;
 
   devio::LinkCounters& counters() noexcept { return link_.counters(); }
   const devio::LinkCounters& counters() const noexcept { return link_.counters(); }
@@ -147,6 +147,7 @@ class StreamerLink {
   static constexpr uint32_t kNoteSecondStreamer = 1u << 20;
   static constexpr uint32_t kNoteForeignAddress = 1u << 21;
   static constexpr uint32_t kNoteRebase = 1u << 22;
+  static constexpr uint32_t kNoteGenericButton = 1u << 23;
 
   void process(const char* data, std::size_t n, const devio::Endpoint& from, double now) noexcept;
   // The measured_cp's Timestamp judged; false with the refusal in `e`.

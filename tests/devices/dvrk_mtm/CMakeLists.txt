@@ -2,15 +2,24 @@
 # impedance law alone; the plugin (the built .so, dlopen'ed as the engine
 # does) against the in-process emulator on loopback, faults included; its
 # read/write under the rtguard interposer; the fuzz corpus replayed.
-set(_mtm_defs VFIX_DVRK_MTM_SO="$<TARGET_FILE:dvrk_mtm>")
+# The dVRK's own datagrams (issue 18): golden/dvrk-wire, read by the codec
+# and the plugin tests.
+set(_wire_dir VFIX_DVRK_WIRE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden/dvrk-wire")
+set(_mtm_defs VFIX_DVRK_MTM_SO="$<TARGET_FILE:dvrk_mtm>" ${_wire_dir})
 
-vfix_add_test(vfix_dvrk_mtm_codec_tests SOURCES codec_test.cpp impedance_test.cpp
+vfix_add_test(vfix_dvrk_mtm_codec_tests SOURCES codec_test.cpp impedance_test.cpp golden_wire_test.cpp
   LIBRARIES vfix_devio LABELS devices)
+vfix_test_paths(vfix_dvrk_mtm_codec_tests ${_wire_dir})
+
+# The streamer configs shipped for the dVRK console (assets/dvrk/).
+vfix_add_test(vfix_dvrk_mtm_config_tests SOURCES streamer_config_test.cpp
+  LIBRARIES nlohmann_json::nlohmann_json LABELS devices)
+vfix_test_paths(vfix_dvrk_mtm_config_tests VFIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 
 # The plugin has a watchdog thread of its own: the TSan preset runs these
 # (label concurrency).
 vfix_add_test(vfix_dvrk_mtm_plugin_tests SOURCES plugin_test.cpp faults_test.cpp emulator_test.cpp
-  attacks_test.cpp
+  attacks_test.cpp golden_link_test.cpp
   LIBRARIES vfix_emulate vfix_sim_test_harness LABELS devices concurrency)
 vfix_test_paths(vfix_dvrk_mtm_plugin_tests ${_mtm_defs})
 add_dependencies(vfix_dvrk_mtm_plugin_tests dvrk_mtm)

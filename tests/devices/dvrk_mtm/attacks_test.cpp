@@ -81,7 +81,9 @@ TEST(DvrkMtmAttacks, ASecondSenderOfForgedPosesIsRefusedAndTheArmStaysCommanded)
   EXPECT_LE(rig.emu().max_applied_force(), 0.5) << "the force on the arm changed";
   EXPECT_GE(st.rejected[VFIX_REJECT_FOREIGN_SENDER], 1000u);
   EXPECT_LE(st.rejected[VFIX_REJECT_FOREIGN_SENDER], c.hijack_sent);
-  EXPECT_EQ(st.rejected[VFIX_REJECT_SEQUENCE], 0u) << "nothing was taken from the forger";
+  // Nothing was taken from the forger: the only stale ones are the
+  // streamer's own re-sends (read after the stats, so at least as many).
+  EXPECT_LE(st.rejected[VFIX_REJECT_SEQUENCE], c.resent) << "a sample was refused as stale";
   simtest::record("forged_sent", static_cast<double>(forged_sent));
   simtest::record("max_force_on_arm_N", rig.emu().max_applied_force());
   simtest::record("foreign_refused", static_cast<double>(st.rejected[VFIX_REJECT_FOREIGN_SENDER]));
@@ -93,21 +95,30 @@ TEST(DvrkMtmAttacks, ASecondSenderOfForgedPosesIsRefusedAndTheArmStaysCommanded)
       << lines[0];
 }
 
-// A pedal streamer (write-events only) on another port of the same host
-// still works: its events, never a reply, never the arm's state.
-TEST(DvrkMtmAttacks, APedalStreamerOnAnotherPortStillPressesThePedal) {
+// What a stock pedal streamer sends (golden button_pressed.dgram).
+std::string stock_button() {
+  char buf[64];
+  return std::string(buf, devio::write_button("Button", std::span<char>(buf, sizeof buf)));
+}
+
+// A pedal streamer (write-events only) on another port of the same host:
+// its events are taken (they change no pedal: {"Button":null} says none),
+// never replied to, and never the arm's state.
+TEST(DvrkMtmAttacks, APedalStreamerOnAnotherPortIsTakenButNeverTheArm) {
   LogCapture log;
-  Rig rig({}, [](simtest::Values& v) { v.set("button_bit", 1.0); }, 0, &log);
+  Rig rig({}, nullptr, 0, &log);
   rig.start();
   devio::UdpLink pedals;
   std::string error;
   ASSERT_TRUE(pedals.open(devio::Endpoint{kLoopback, 0}, false, error)) << error;
-  const std::string press = R"({"Button":{"Type":"PRESSED"}})";
-  ASSERT_TRUE(rig.loop(5.0, [&](const vfix_device_state& s) {
+  const std::string press = stock_button();
+  ASSERT_TRUE(rig.loop(5.0, [&](const vfix_device_state&) {
     pedals.send_to(devio::Endpoint{kLoopback, rig.port()},
                    std::as_bytes(std::span<const char>(press.data(), press.size())));
-    return (s.buttons & VFIX_BUTTON_COAG) != 0;
+    return !log.find("stock button events carry no press or release").empty();
   }));
+  EXPECT_EQ(rig.stats().rejected[VFIX_REJECT_FOREIGN_SENDER], 0u);
+  EXPECT_EQ(rig.last().buttons, 0u);
   // A datagram with the arm's state from it is a second streamer's.
   devio::PoseMessage pose;
   pose.p[0] = 0.2;
@@ -129,26 +140,26 @@ TEST(DvrkMtmAttacks, APedalStreamerOnAnotherPortStillPressesThePedal) {
 }
 
 TEST(DvrkMtmAttacks, PedalEventsFromOtherPortsAreRefusedWhenTheScriptSaysSo) {
-  Rig rig({}, [](simtest::Values& v) {
-    v.set("button_bit", 1.0);
-    v.set("pedal_streamers", 0.0);
-  });
+  LogCapture log;
+  Rig rig({}, [](simtest::Values& v) { v.set("pedal_streamers", 0.0); }, 0, &log);
   rig.start();
   devio::UdpLink pedals;
   std::string error;
   ASSERT_TRUE(pedals.open(devio::Endpoint{kLoopback, 0}, false, error)) << error;
-  const std::string press = R"({"Button":{"Type":"PRESSED"}})";
-  bool pressed = false;
-  ASSERT_TRUE(rig.loop(5.0, [&](const vfix_device_state& s) {
+  const std::string press = stock_button();
+  ASSERT_TRUE(rig.loop(5.0, [&](const vfix_device_state&) {
     pedals.send_to(devio::Endpoint{kLoopback, rig.port()},
                    std::as_bytes(std::span<const char>(press.data(), press.size())));
-    pressed = pressed || (s.buttons & VFIX_BUTTON_COAG) != 0;
     return rig.stats().rejected[VFIX_REJECT_FOREIGN_SENDER] >= 20;
   }));
-  EXPECT_FALSE(pressed);
-  // The arm's own streamer still may.
-  rig.emu().press("Button", true);
-  EXPECT_TRUE(rig.loop(5.0, [](const vfix_device_state& s) { return (s.buttons & VFIX_BUTTON_COAG) != 0; }));
+  // Refused before they were read: no button event reached the link.
+  EXPECT_TRUE(log.find("stock button events carry no press or release").empty()) << log.all();
+  // The arm's own streamer's still do.
+  rig.emu().press("coag", true);
+  EXPECT_TRUE(rig.loop(5.0, [&](const vfix_device_state&) {
+    return !log.find("stock button events carry no press or release").empty();
+  }));
+  EXPECT_EQ(rig.last().buttons, 0u);
 }
 
 // Two streamers of the arm when the session starts: a pin learnt from the
@@ -198,7 +209,6 @@ TEST(DvrkMtmAttacks, HostPortPinsTheIntendedStreamerWhateverSpeaksFirst) {
   stale.stop();
   simtest::record("stale_refused", static_cast<double>(rig.stats().rejected[VFIX_REJECT_FOREIGN_SENDER]));
   EXPECT_GT(rig.emu().counters().servo_ci, 0u);
-  EXPECT_GT(rig.emu().counters().state_commands, 0u);
   EXPECT_EQ(stale.counters().received, 0u) << "vfix commanded the stale emulator";
   EXPECT_TRUE(rig.emu().impedance() == k.ci);
   EXPECT_EQ(log.find("pinned to the streamer at " + endpoint(intended) + " (host_port)").size(), 1u)
@@ -304,14 +314,24 @@ TEST(DvrkMtmAttacks, FarFutureTimestampsAreRefusedAndTheStreamerIsNeverLockedOut
   }
   const Spring k = spring(emu.position());
   vfix_device_state s = simtest::blank_state();
+  const auto sequence = [&] {
+    vfix_device_link_stats st{};
+    st.struct_size = sizeof st;
+    dev.api().get_link_stats(dev.get(), &st);
+    return st.rejected[VFIX_REJECT_SEQUENCE];
+  };
   auto period = [&](int i) {
+    const uint64_t resent = emu.counters().resent;
     emu.step();
     const double t = 0.001 * (i + 1);
     // This period's genuine sample, at this engine time (a refused one
-    // would leave t_sample behind and the wait would fail).
+    // would leave t_sample behind and the wait would fail). A period the
+    // streamer re-sent the last sample (as a stock one does under load)
+    // has none: that one must be refused as a repeat instead.
+    const bool again = emu.counters().resent > resent;
     const bool fresh = wait_until([&] {
       EXPECT_EQ(dev.read(t, s), VFIX_RW_OK);
-      return s.t_sample == t;
+      return again ? sequence() == emu.counters().resent : s.t_sample == t;
     }, 5.0);
     dev.write(t, k(s));
     return fresh;
@@ -330,7 +350,9 @@ TEST(DvrkMtmAttacks, FarFutureTimestampsAreRefusedAndTheStreamerIsNeverLockedOut
   ASSERT_EQ(dev.api().get_link_stats(dev.get(), &st), 0);
   EXPECT_EQ(emu.counters().far_future_sent, 20u);
   EXPECT_EQ(st.rejected[VFIX_REJECT_VALUE], 20u) << "each far-future one refused, nothing else";
-  EXPECT_EQ(st.rejected[VFIX_REJECT_SEQUENCE], 0u) << "a genuine sample was refused as stale";
+  // Every stale one is a re-send of the streamer's, and every re-send one.
+  EXPECT_EQ(st.rejected[VFIX_REJECT_SEQUENCE], emu.counters().resent) << "a genuine sample was refused as stale";
+  simtest::record("resent", static_cast<double>(emu.counters().resent));
   EXPECT_EQ(st.silent_trips, 0u);
   EXPECT_FALSE(forged_seen);
   EXPECT_TRUE(emu.impedance() == k.ci);

@@ -8,39 +8,31 @@
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <limits>
+#include <sstream>
 #include <string>
 
 namespace vfix::devio {
 namespace {
 
-// As the dVRK's own README shows measured_cp (MTML, jsoncpp FastWriter).
-constexpr const char* kRealCp =
-    R"({"measured_cp":{"AutomaticTimestamp":false,"MovingFrame":"MTML","Position":{"Rotation":)"
-    R"([[3.6732051033050439e-06,0.99999999996626898,7.3464102068321324e-06],)"
-    R"([-2.6984803280782899e-11,-7.3464102068321324e-06,0.99999999997301525],)"
-    R"([0.99999999999325384,-3.6732051035270885e-06,0]],)"
-    R"("Translation":[-1.3388794904003909e-06,-0.36449897370403511,-0.12879999999811512]},)"
-    R"("ReferenceFrame":"MTML_base","Timestamp":19.699094908999999,"Valid":true}})";
-
-TEST(StreamerJson, ParsesTheDvrksMeasuredCp) {
-  StreamerMessage m;
-  ParseError e;
-  ASSERT_TRUE(parse_streamer_datagram(kRealCp, m, e)) << e.field << ": " << e.what;
-  ASSERT_TRUE(m.has_cp);
-  EXPECT_TRUE(m.cp.valid);
-  EXPECT_DOUBLE_EQ(m.cp.p[1], -0.36449897370403511);
-  EXPECT_DOUBLE_EQ(m.cp.R[1], 0.99999999996626898);  // row-major: row 0, column 1
-  EXPECT_DOUBLE_EQ(m.cp.R[6], 0.99999999999325384);
-  EXPECT_DOUBLE_EQ(m.cp.timestamp, 19.699094908999999);
+// measured_cp as cisst writes it: the golden file (golden_wire_test.cpp
+// checks every one of them).
+std::string real_cp() {
+  std::ifstream in(std::filesystem::path(VFIX_DVRK_WIRE_DIR) / "cp.dgram", std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 TEST(StreamerJson, ParsesTheOldAllInOneDatagramSkippingOtherCommands) {
   // Older streamers put every read-command in one object; measured_js has
-  // a null and a denormal, neither of which vfix reads.
+  // a null and a denormal, neither of which vfix reads. (A tolerance:
+  // sawSocketStreamer 1.2.0 sends one datagram per command.)
   const std::string d =
       std::string(R"({"gripper/measured_js":{"Effort":null,"Position":[4.6701996844274162e-310]},)") +
-      (kRealCp + 1);
+      real_cp().substr(1);
   StreamerMessage m;
   ParseError e;
   ASSERT_TRUE(parse_streamer_datagram(d, m, e)) << e.field << ": " << e.what;
@@ -48,6 +40,9 @@ TEST(StreamerJson, ParsesTheOldAllInOneDatagramSkippingOtherCommands) {
   EXPECT_EQ(m.unknown_keys, 1u);
 }
 
+// Tolerances beyond what cisst fe84bf0 writes (unverified against a real
+// console): the Eigen 6-vector Velocity, State by number, typed button
+// payloads. A stock streamer's own shapes are the golden files.
 TEST(StreamerJson, ParsesTwistBothShapesStateAndButtons) {
   StreamerMessage m;
   ParseError e;
@@ -71,15 +66,11 @@ TEST(StreamerJson, ParsesTwistBothShapesStateAndButtons) {
   ASSERT_EQ(m.button_count, 1u);
   EXPECT_EQ(m.buttons[0].bit, static_cast<uint32_t>(VFIX_BUTTON_CLUTCH));
   EXPECT_EQ(m.buttons[0].event, ButtonEvent::kPressed);
-  // A stock prmEventButton has no JSON of its own: no Type, or null.
-  ASSERT_TRUE(parse_streamer_datagram(R"({"Coag":{"AutomaticTimestamp":true,"Timestamp":3,"Valid":true}})", m, e));
-  EXPECT_EQ(m.buttons[0].event, ButtonEvent::kNoType);
+  // Without a Type (what a stock console would give under such a key):
+  // no press, no release.
   ASSERT_TRUE(parse_streamer_datagram(R"({"coag":null})", m, e));
   EXPECT_EQ(m.buttons[0].bit, static_cast<uint32_t>(VFIX_BUTTON_COAG));
-  ASSERT_TRUE(parse_streamer_datagram(R"({"Button":{"Type":"RELEASED"}})", m, e));
-  ASSERT_EQ(m.button_count, 1u);  // the dVRK's generic name: the plugin maps it
-  EXPECT_TRUE(m.buttons[0].generic);
-  EXPECT_EQ(m.buttons[0].event, ButtonEvent::kReleased);
+  EXPECT_EQ(m.buttons[0].event, ButtonEvent::kNoType);
   ASSERT_TRUE(parse_streamer_datagram(R"({"Headlights":{"Type":"RELEASED"}})", m, e));
   EXPECT_EQ(m.button_count, 0u);
   EXPECT_EQ(m.unknown_keys, 1u);
@@ -255,24 +246,18 @@ TEST(StreamerJson, ServoCiRefusesNonFiniteAndSmallBuffers) {
   EXPECT_EQ(write_servo_ci(zero_impedance(), std::span<char>(buf, 100)), 0u);
 }
 
-TEST(StreamerJson, StateCommandRoundTrip) {
-  char buf[64];
+// The names the ROS 1 link sends (crtk_msgs/StringStamped); over the
+// streamer a state_command's value is never read (golden_wire_test).
+TEST(StreamerJson, StateCommandNames) {
   for (int c = 0; c < 6; ++c) {
-    const std::size_t n = write_state_command(static_cast<StateCommand>(c), std::span<char>(buf, sizeof buf));
-    ASSERT_GT(n, 0u);
-    ClientMessage m;
-    ParseError e;
-    ASSERT_TRUE(parse_client_datagram(std::string_view(buf, n), m, e));
-    EXPECT_TRUE(m.has_state_command);
-    EXPECT_EQ(static_cast<int>(m.state_command), c);
+    StateCommand back{};
+    ASSERT_TRUE(state_command_from_name(state_command_name(static_cast<StateCommand>(c)), back));
+    EXPECT_EQ(static_cast<int>(back), c);
   }
-  EXPECT_EQ(std::string(buf, write_state_command(StateCommand::kHome, std::span<char>(buf, sizeof buf))),
-            R"({"state_command":"home"})");
-  ClientMessage m;
-  ParseError e;
-  EXPECT_FALSE(parse_client_datagram(R"({"state_command":"launch"})", m, e));
-  EXPECT_EQ(e.reason, Reject::kValue);
-  EXPECT_STREQ(e.field, "state_command");
+  StateCommand ignored{};
+  EXPECT_FALSE(state_command_from_name("", ignored));
+  EXPECT_FALSE(state_command_from_name("launch", ignored));
+  EXPECT_STREQ(state_command_name(StateCommand::kHome), "home");
 }
 
 TEST(StreamerJson, ServoCiMissingAFieldIsRefused) {
@@ -292,36 +277,6 @@ TEST(StreamerJson, ServoCiMissingAFieldIsRefused) {
   s2.replace(d, 10, "\"Deadbant\"");
   EXPECT_FALSE(parse_client_datagram(s2, m, e));
   EXPECT_EQ(std::string(e.field).rfind("servo_ci.", 0), 0u);
-}
-
-TEST(StreamerJson, EmulatorSideWritersReadBack) {
-  char buf[kMaxDatagram + 1];
-  PoseMessage pose;
-  pose.p[0] = 0.1;
-  pose.p[2] = -0.2;
-  pose.valid = true;
-  pose.timestamp = 12.5;
-  std::size_t n = write_measured_cp(pose, "MTMR", "MTMR_base", std::span<char>(buf, sizeof buf));
-  StreamerMessage m;
-  ParseError e;
-  ASSERT_TRUE(parse_streamer_datagram(std::string_view(buf, n), m, e)) << e.field;
-  EXPECT_DOUBLE_EQ(m.cp.p[2], -0.2);
-  TwistMessage tw;
-  tw.v[1] = 0.5;
-  tw.valid = true;
-  n = write_measured_cv(tw, 1.0, "MTMR", "MTMR_base", std::span<char>(buf, sizeof buf));
-  ASSERT_TRUE(parse_streamer_datagram(std::string_view(buf, n), m, e)) << e.field;
-  EXPECT_DOUBLE_EQ(m.cv.v[1], 0.5);
-  OperatingStateMessage op;
-  op.state = OperatingState::kPaused;
-  op.is_homed = true;
-  n = write_operating_state(op, 1.0, std::span<char>(buf, sizeof buf));
-  ASSERT_TRUE(parse_streamer_datagram(std::string_view(buf, n), m, e)) << e.field;
-  EXPECT_EQ(m.operating_state.state, OperatingState::kPaused);
-  n = write_button("Camera", ButtonEvent::kReleased, 2.0, true, std::span<char>(buf, sizeof buf));
-  ASSERT_TRUE(parse_streamer_datagram(std::string_view(buf, n), m, e)) << e.field;
-  EXPECT_EQ(m.buttons[0].bit, static_cast<uint32_t>(VFIX_BUTTON_CAMERA));
-  EXPECT_EQ(m.buttons[0].event, ButtonEvent::kReleased);
 }
 
 }  // namespace

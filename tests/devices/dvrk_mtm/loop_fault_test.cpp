@@ -1,9 +1,11 @@
 // The error state against `vfix emulate mtm` (a process) whose arm goes to
 // operating_state FAULT mid-session and is cleared half a second later (as
-// the console's operator would): the run, never restarted, reports the
-// master's fault, the zero force meanwhile, and its recovery (dvrk_mtm's
-// on_error and cleanup close the links, configure and activate open them and
-// enable the arm again).
+// the console's operator would, to DISABLED): the run, never restarted,
+// reports the master's fault, the zero force meanwhile, and its recovery
+// (dvrk_mtm's on_error and cleanup close the links, configure opens them,
+// and activate waits until the operator has pressed Power On, then Home,
+// at the console: a stock streamer cannot enable the arm). This is the
+// console variant; enabling over ROS 1 has its own.
 #include <gtest/gtest.h>
 
 #include <regex>
@@ -17,8 +19,8 @@ namespace {
 TEST(DvrkMtmLoop, AnArmInFaultIsRecoveredWithoutARestart) {
   const int port = vfix::test::free_udp_port();
   ASSERT_GT(port, 0);
-  vfix::test::EmulatorProcess mtm("mtm --homed --fault-at 1.0 --fault-for 0.5 --peer 127.0.0.1:" +
-                                  std::to_string(port));
+  vfix::test::EmulatorProcess mtm(
+      "mtm --homed --fault-at 1.0 --fault-for 0.5 --console-home-at 2.0 --peer 127.0.0.1:" + std::to_string(port));
   ASSERT_TRUE(mtm.started()) << mtm.output();
   const vfix::test::Result r =
       vfix::test::run("run --master dvrk_mtm --set dvrk_mtm.port=" + std::to_string(port) +
@@ -35,6 +37,17 @@ TEST(DvrkMtmLoop, AnArmInFaultIsRecoveredWithoutARestart) {
   EXPECT_NE(r.out.find("master dvrk_mtm: faulted (operating_state FAULT)"), std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("master dvrk_mtm: recovered at"), std::string::npos) << r.out;
+  // Not before the operator's Home, 1 s after the fault (the fault clears
+  // to DISABLED after 0.5 s, which alone enables nothing): the recovery
+  // waited for the console.
+  std::smatch fault, back;
+  ASSERT_TRUE(std::regex_search(r.out, fault, std::regex("master dvrk_mtm: faulted \\([^)]*\\) at ([0-9.]+)"))) << r.out;
+  ASSERT_TRUE(std::regex_search(r.out, back, std::regex("master dvrk_mtm: recovered at ([0-9.]+)"))) << r.out;
+  EXPECT_GE(std::stod(back[1]) - std::stod(fault[1]), 0.9) << r.out;
+  EXPECT_NE(r.out.find("waiting up to"), std::string::npos) << r.out;
+  mtm.stop();
+  EXPECT_EQ(mtm.output().find("state_command over the streamer"), std::string::npos)
+      << "vfix sent state_command over the streamer\n" << mtm.output();
 }
 
 }  // namespace

@@ -58,16 +58,28 @@ inline vfix_device_command servo_ci(std::initializer_list<vfix_vf_element> eleme
   return c;
 }
 
+// The rig's emulator: its options, and whether the operator enabled and
+// homed the arm at the dVRK console before the session (the default: a
+// stock streamer cannot enable it, so every test about anything else
+// starts from there). RigArm(o, false): a freshly powered arm, DISABLED
+// and not homed (overrides o.start_homed either way).
+struct RigArm {
+  RigArm(emulate::MtmEmulatorOptions options = {}, bool homed = true)  // NOLINT: implicit on purpose
+      : o(std::move(options)), console_homed(homed) {}
+  emulate::MtmEmulatorOptions o;
+  bool console_homed;
+};
+
 class Rig {
  public:
   // port: vfix's (0: a free one); log: where the plugin's lines go (none).
-  explicit Rig(emulate::MtmEmulatorOptions o = {},
-               std::function<void(simtest::Values&)> params = nullptr, uint16_t port = 0,
+  explicit Rig(RigArm arm = {}, std::function<void(simtest::Values&)> params = nullptr, uint16_t port = 0,
                const LogCapture* log = nullptr)
       : lib_(dvrk_mtm_path()), values_(lib_.descriptor()) {
+    emulate::MtmEmulatorOptions o = std::move(arm.o);
     port_ = port != 0 ? port : free_port();
     o.destination = devio::Endpoint{0x7f000001u, port_};
-    o.start_homed = o.start_homed;
+    o.start_homed = arm.console_homed;
     emu_ = std::make_unique<emulate::MtmEmulator>(o);
     std::string error;
     EXPECT_TRUE(emu_->open(error)) << error;

@@ -1,6 +1,7 @@
-// The dvrk_mtm plugin against the MTM emulator on loopback: the lifecycle
-// through state_command, the element as servo_ci, the force-stream
-// fallback, zero force on every stop, and both watchdogs.
+// The dvrk_mtm plugin against the MTM emulator on loopback (as strict as a
+// stock streamer): activation waiting for the operator at the dVRK
+// console, the element as servo_ci, the force-stream fallback, zero force
+// on every stop, and both watchdogs.
 #include "mtm_rig.hpp"
 
 #include "devio/streamer_json_writer.hpp"
@@ -14,7 +15,7 @@ using devio::CartesianImpedance;
 using devio::OperatingState;
 
 TEST(DvrkMtm, InactiveReadsTheArmAndSendsNoCommand) {
-  Rig rig;
+  Rig rig(RigArm({}, false));
   std::string why;
   ASSERT_EQ(rig.configure(&why), 0) << why;
   ASSERT_TRUE(rig.loop(3.0, [&](const vfix_device_state& s) {
@@ -51,6 +52,11 @@ TEST(DvrkMtm, ConfigureNamesTheStreamerWhenNothingArrives) {
   const std::string why = error;
   EXPECT_NE(why.find("no measured_cp"), std::string::npos) << why;
   EXPECT_NE(why.find("127.0.0.1:" + std::to_string(port)), std::string::npos) << why;
+  // The dVRK renamed the arm's interface in 2020: a config naming "Robot"
+  // connects nothing and streams nothing.
+  EXPECT_NE(why.find("connects it to the arm's \"Arm\" interface (dVRK 2.0 and later; \"Robot\" before 2020)"),
+            std::string::npos)
+      << why;
 }
 
 TEST(DvrkMtm, NetworkNeedsTheScriptToNameTheListenAddress) {
@@ -63,36 +69,75 @@ TEST(DvrkMtm, NetworkNeedsTheScriptToNameTheListenAddress) {
   EXPECT_NE(std::string(error).find("listen"), std::string::npos) << error;
 }
 
-TEST(DvrkMtm, ActivateEnablesAndHomesThroughStateCommand) {
-  Rig rig;
+// A stock streamer cannot carry state_command: activate sends none, says
+// once what it waits for, and times out naming the console step and ROS.
+TEST(DvrkMtm, ActivateWaitsForTheConsoleAndSaysSoWhenItTimesOut) {
+  LogCapture log;
+  Rig rig(RigArm({}, false), [](simtest::Values& v) { v.set("enable_timeout", 0.5); }, 0, &log);
   std::string why;
   ASSERT_EQ(rig.configure(&why), 0) << why;
-  ASSERT_EQ(rig.activate(&why), 0) << why;
+  EXPECT_NE(rig.activate(&why), 0);
+  EXPECT_EQ(why,
+            "dvrk_mtm: cannot activate MTMR: still DISABLED, not homed after 0.5 s: press Power On, then "
+            "Home, in the dVRK console; a stock sawSocketStreamer cannot carry state_command (cisst reads "
+            "no JSON into a std::string: the arm gets ''), so vfix can enable it only over ROS 1 "
+            "(enable_link: \"ros\")");
+  const auto waiting = log.find("waiting up to 0.5 s for the operator to press Power On, then Home, in the dVRK console");
+  EXPECT_EQ(waiting.size(), 1u) << log.all();
+  const emulate::MtmEmulatorCounters c = rig.emu().counters();
+  EXPECT_EQ(c.state_commands, 0u) << "vfix sent state_command over the streamer";
+  EXPECT_EQ(c.received, 0u);
+  EXPECT_EQ(rig.emu().operating_state().state, OperatingState::kDisabled);
+}
+
+TEST(DvrkMtm, ActivateSucceedsWhenTheOperatorHomesAtTheConsoleMeanwhile) {
+  emulate::MtmEmulatorOptions o;
+  o.homing_time = 0.2;
+  Rig rig(RigArm(o, false), [](simtest::Values& v) { v.set("enable_timeout", 10.0); });
+  std::string why;
+  ASSERT_EQ(rig.configure(&why), 0) << why;
+  std::thread operator_at_console([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    rig.emu().console_home();
+  });
+  const double t0 = rig.now();
+  const int32_t r = rig.activate(&why);
+  const double took = rig.now() - t0;
+  operator_at_console.join();
+  ASSERT_EQ(r, 0) << why;
+  // Not before the operator's Home and its homing time (busy) were over.
+  EXPECT_GE(took, 0.45);
   const devio::OperatingStateMessage op = rig.emu().operating_state();
   EXPECT_EQ(op.state, OperatingState::kEnabled);
   EXPECT_TRUE(op.is_homed);
-  EXPECT_GE(rig.emu().counters().state_commands, 2u);  // enable and home
+  EXPECT_FALSE(op.is_busy);
+  EXPECT_EQ(rig.emu().counters().state_commands, 0u);
   EXPECT_TRUE(rig.emu().impedance() == devio::zero_impedance());
   ASSERT_TRUE(rig.loop(3.0, [](const vfix_device_state& s) {
     return s.operating_state == VFIX_OPSTATE_ENABLED && s.is_homed == 1;
   }));
 }
 
+// At once, not after the enable_timeout: clearing it is the operator's call.
 TEST(DvrkMtm, ActivateRefusesAFaultWithTheReason) {
-  Rig rig;
+  Rig rig(RigArm({}, false));
   std::string why;
   ASSERT_EQ(rig.configure(&why), 0) << why;
   rig.emu().set_operating_state(OperatingState::kFault, true);
+  const double t0 = rig.now();
   EXPECT_NE(rig.activate(&why), 0);
+  EXPECT_LT(rig.now() - t0, 5.0);
   EXPECT_NE(why.find("FAULT"), std::string::npos) << why;
 }
 
-TEST(DvrkMtm, ActivateRefusesAnUnhomedArmWhenHomingIsOff) {
-  Rig rig({}, [](simtest::Values& v) { v.set("home", 0.0); });
+TEST(DvrkMtm, ActivateRefusesAnUnhomedArmAtOnceWhenHomingIsOff) {
+  Rig rig(RigArm({}, false), [](simtest::Values& v) { v.set("home", 0.0); });
   std::string why;
   ASSERT_EQ(rig.configure(&why), 0) << why;
+  const double t0 = rig.now();
   EXPECT_NE(rig.activate(&why), 0);
-  EXPECT_NE(why.find("not homed"), std::string::npos) << why;
+  EXPECT_LT(rig.now() - t0, 5.0) << "it waited for the enable_timeout (15 s)";
+  EXPECT_NE(why.find("not homed (home it from the console"), std::string::npos) << why;
 }
 
 TEST(DvrkMtm, OneExactElementGoesOutAsServoCiAndTheArmRendersIt) {
@@ -221,39 +266,22 @@ TEST(DvrkMtm, NoWritesPastTheWatchdogZeroTheArm) {
   holding(rig);
 }
 
-TEST(DvrkMtm, PedalsAndButtonsMapToVfixBits) {
+TEST(DvrkMtm, APedalStreamerOnTheSameHostDoesNotTakeTheCommands) {
   Rig rig;
   rig.start();
-  rig.emu().press("Clutch", true);
-  rig.emu().press("Coag", true);
-  ASSERT_TRUE(rig.loop(3.0, [](const vfix_device_state& s) {
-    return s.buttons == (VFIX_BUTTON_CLUTCH | VFIX_BUTTON_COAG);
-  }));
-  rig.emu().press("Clutch", false);
-  ASSERT_TRUE(rig.loop(3.0, [](const vfix_device_state& s) { return s.buttons == VFIX_BUTTON_COAG; }));
-}
-
-TEST(DvrkMtm, TheDvrksGenericButtonEventMapsToTheConfiguredBit) {
-  Rig rig({}, [](simtest::Values& v) { v.set("button_bit", 1.0); });
-  rig.start();
-  rig.emu().press("Button", true);
-  ASSERT_TRUE(rig.loop(3.0, [](const vfix_device_state& s) { return s.buttons == VFIX_BUTTON_COAG; }));
-  rig.emu().press("Button", false);
-  ASSERT_TRUE(rig.loop(3.0, [](const vfix_device_state& s) { return s.buttons == 0u; }));
-}
-
-TEST(DvrkMtm, APedalStreamerOnTheSameHostDoesNotTakeTheCommands) {
-  Rig rig({}, [](simtest::Values& v) { v.set("button_bit", 0.0); });
-  rig.start();
-  // A second streamer (the console's clutch) sends from its own port.
+  // A second streamer (the console's clutch) sends from its own port, what
+  // a stock one sends (golden button_pressed.dgram).
   devio::UdpLink pedals;
   std::string error;
   ASSERT_TRUE(pedals.open(devio::Endpoint{0x7f000001u, 0}, false, error)) << error;
   char buf[256];
-  const std::size_t n = devio::write_button("Button", devio::ButtonEvent::kPressed, 1.0, true,
-                                            std::span<char>(buf, sizeof buf));
+  const std::size_t n = devio::write_button("Button", std::span<char>(buf, sizeof buf));
+  const uint64_t before = rig.stats().received;
   ASSERT_TRUE(pedals.send_to(devio::Endpoint{0x7f000001u, rig.port()}, std::as_bytes(std::span<const char>(buf, n))));
-  ASSERT_TRUE(rig.loop(3.0, [](const vfix_device_state& s) { return s.buttons == VFIX_BUTTON_CLUTCH; }));
+  // Taken (not a foreign sender), but no pedal: a null event says none.
+  ASSERT_TRUE(rig.loop(3.0, [&](const vfix_device_state&) { return rig.stats().received > before; }));
+  EXPECT_EQ(rig.stats().rejected[VFIX_REJECT_FOREIGN_SENDER], 0u);
+  EXPECT_EQ(rig.last().buttons, 0u);
   // The element still reaches the arm's streamer, however often the
   // pedal streamer speaks; nothing goes to the pedal streamer.
   const vfix_vf_element el = spring_at(rig.emu().position(), 120);
@@ -270,15 +298,25 @@ TEST(DvrkMtm, APedalStreamerOnTheSameHostDoesNotTakeTheCommands) {
   EXPECT_EQ(to_pedals, 0);
 }
 
-TEST(DvrkMtm, AnUntypedButtonEventChangesNoBit) {
-  emulate::MtmEmulatorOptions o;
-  o.button_type = false;  // a stock prmEventButton: no JSON of its own
-  Rig rig(o);
+// The stock {"Button":null}, press and release alike: no bit changes,
+// nothing is refused, and the log says once what pedals need.
+TEST(DvrkMtm, TheStockButtonEventChangesNoBitAndSaysWhatPedalsNeed) {
+  LogCapture log;
+  Rig rig({}, nullptr, 0, &log);
   rig.start();
-  rig.emu().press("Clutch", true);
+  const uint64_t before = rig.stats().received;
+  rig.emu().press("clutch", true);
+  rig.emu().press("clutch", false);
+  rig.emu().press("coag", true);
+  ASSERT_TRUE(rig.loop(3.0, [&](const vfix_device_state&) {
+    return !log.find("stock button events carry no press or release").empty();
+  }));
   rig.run(0.1);
   EXPECT_EQ(rig.last().buttons, 0u);
+  EXPECT_GT(rig.stats().received, before);
   EXPECT_EQ(rig.stats().rejected[VFIX_REJECT_MALFORMED], 0u);
+  EXPECT_EQ(rig.stats().rejected[VFIX_REJECT_FOREIGN_SENDER], 0u);
+  EXPECT_EQ(log.find("pedals need pedal_link: \"ros\"").size(), 1u) << log.all();
 }
 
 }  // namespace
