@@ -14,7 +14,8 @@ vfix_test_paths(vfix_dvrk_mtm_codec_tests ${_wire_dir})
 # The streamer configs shipped for the dVRK console (assets/dvrk/).
 vfix_add_test(vfix_dvrk_mtm_config_tests SOURCES streamer_config_test.cpp
   LIBRARIES nlohmann_json::nlohmann_json LABELS devices)
-vfix_test_paths(vfix_dvrk_mtm_config_tests VFIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+vfix_test_paths(vfix_dvrk_mtm_config_tests VFIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
+  VFIX_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
 
 # The plugin has a watchdog thread of its own: the TSan preset runs these
 # (label concurrency).

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -66,6 +67,22 @@ TEST(DvrkStreamerConfigs, EachArmsStreamerReadsWhatVfixReadsAndTakesServoCiOnly)
     const std::vector<std::pair<std::string, std::string>> write = {{"servo_ci", "prmCartesianImpedance"}};
     EXPECT_EQ(commands(s.at("write-commands")), write) << file;
     EXPECT_FALSE(s.contains("write-events")) << file << ": stock button events carry no press or release";
+  }
+}
+
+// docs/devices.md shows the files as they are: a lab copying from the page
+// gets what the test checks.
+TEST(DvrkStreamerConfigs, TheDocsShowTheShippedFilesVerbatim) {
+  std::ifstream in(std::filesystem::path(VFIX_DOCS_DIR) / "devices.md");
+  ASSERT_TRUE(in.good());
+  std::ostringstream docs;
+  docs << in.rdbuf();
+  for (const char* name : {"manager-socket-streamer-vfix.json", "streamer-MTMR-vfix.json"}) {
+    std::ifstream f(kConfigDir / name);
+    std::ostringstream text;
+    text << f.rdbuf();
+    EXPECT_NE(docs.str().find("```json\n" + text.str() + "```"), std::string::npos)
+        << name << " is not shown verbatim in docs/devices.md";
   }
 }
 
