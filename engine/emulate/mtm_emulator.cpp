@@ -140,8 +140,17 @@ void MtmEmulator::note_state_locked() {
 }
 
 void MtmEmulator::notify_state() {
+  // A listener that changes the state itself (command_state from inside
+  // it): the delivery under way on this thread drains that change too.
+  thread_local bool delivering = false;
+  if (delivering) return;
   // listener_mutex_ first, so that two threads deliver in queue order.
   std::lock_guard<std::mutex> order(listener_mutex_);
+  delivering = true;
+  struct Done {
+    bool& d;
+    ~Done() { d = false; }
+  } done{delivering};
   while (true) {
     devio::OperatingStateMessage s;
     {
@@ -594,8 +603,13 @@ void MtmEmulator::press(std::string_view pedal, bool pressed) {
     // A write-event goes out at once, not at the period.
     if (!silent_) send_datagram_locked(buf, n);
   }
-  std::lock_guard<std::mutex> order(listener_mutex_);
-  if (press_listener_) press_listener_(pedal, pressed);
+  // Called unlocked (a copy), so that it may call the emulator back.
+  std::function<void(std::string_view, bool)> listener;
+  {
+    std::lock_guard<std::mutex> order(listener_mutex_);
+    listener = press_listener_;
+  }
+  if (listener) listener(pedal, pressed);
 }
 
 bool MtmEmulator::start_hijack(const Vec3& offset, std::string& error) {

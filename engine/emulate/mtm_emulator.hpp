@@ -176,11 +176,12 @@ class MtmEmulator {
   // order, whatever made it (the emulator's thread: homing done; the
   // caller's thread: command_state, console_home, set_operating_state, a
   // streamer datagram). Never under the emulator's lock, so it may call
-  // the emulator's getters; it must not call set_state_listener. Empty:
-  // none.
+  // the emulator back (a state change it makes is delivered after it
+  // returns, by the same delivery); it must not call set_state_listener.
+  // Empty: none.
   void set_state_listener(std::function<void(const devio::OperatingStateMessage&)> listener);
   // [thread-safe] Called from press(), on the caller's thread, after the
-  // datagram went out.
+  // datagram went out; it may call the emulator back.
   void set_press_listener(std::function<void(std::string_view pedal, bool pressed)> listener);
 
   // Faults. loss: the fraction of datagrams dropped, each way. silent: send

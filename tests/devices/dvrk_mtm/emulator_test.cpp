@@ -212,6 +212,23 @@ TEST(MtmEmulator, CommandStateFollowsPrmOperatingStateValidCommand) {
   }
 }
 
+// A listener may change the state itself (a ROS side answering a state it
+// sees): no deadlock, and its change is delivered after, in order.
+TEST(MtmEmulator, AStateListenerMayCommandTheArm) {
+  emulate::MtmEmulator emu(emulate::MtmEmulatorOptions{});
+  std::vector<devio::OperatingState> seen;
+  emu.set_state_listener([&](const devio::OperatingStateMessage& m) {
+    seen.push_back(m.state);
+    if (m.state == devio::OperatingState::kEnabled && seen.size() == 1) {
+      EXPECT_TRUE(emu.command_state("pause"));
+    }
+  });
+  EXPECT_TRUE(emu.command_state("enable"));
+  ASSERT_EQ(seen.size(), 2u);
+  EXPECT_EQ(seen[0], devio::OperatingState::kEnabled);
+  EXPECT_EQ(seen[1], devio::OperatingState::kPaused);
+}
+
 TEST(MtmEmulator, APressSendsTheStockNullEventAndTellsItsListener) {
   Client a;
   emulate::MtmEmulatorOptions o;
