@@ -259,6 +259,7 @@ class DvrkMtm final : public sdk::Device {
     send_zero_repeated();
     // The arm is at zero and nothing follows: nothing for the guardian.
     guard_.disarm();
+    note_repeats();
     guard_armed_.store(0, std::memory_order_relaxed);
   }
 
@@ -375,6 +376,23 @@ class DvrkMtm final : public sdk::Device {
     // buffer holds far fewer datagrams than this.
     link_.drain(4096);
     return wait_for_console(timeout, why);
+  }
+
+  // [main] At the session's end: the stale-sequence refusals, told for
+  // what they normally are, so that a lab reading the report does not
+  // take a healthy link's repeats for a fault.
+  void note_repeats() {
+    const uint64_t stale = link_.counters().count_of(devio::Reject::kSequence);
+    const uint64_t received = link_.counters().received.load(std::memory_order_relaxed);
+    if (stale == 0) return;
+    char line[320];
+    std::snprintf(line, sizeof line,
+                  "dvrk_mtm: %llu measured_cp refused as repeated or stale of %llu datagrams received "
+                  "(%.2f per thousand; normal: a few per thousand, the stock streamer re-sends an unchanged "
+                  "sample under load)",
+                  static_cast<unsigned long long>(stale), static_cast<unsigned long long>(received),
+                  received > 0 ? 1000.0 * static_cast<double>(stale) / static_cast<double>(received) : 0.0);
+    sdk::log(host(), VFIX_LOG_INFO, line);
   }
 
   static const char* state_name(devio::OperatingState s) noexcept {

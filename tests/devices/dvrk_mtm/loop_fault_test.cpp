@@ -37,15 +37,12 @@ TEST(DvrkMtmLoop, AnArmInFaultIsRecoveredWithoutARestart) {
   EXPECT_NE(r.out.find("master dvrk_mtm: faulted (operating_state FAULT)"), std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("master dvrk_mtm: recovered at"), std::string::npos) << r.out;
-  // Not before the operator's Home, 1 s after the fault (the fault clears
-  // to DISABLED after 0.5 s, which alone enables nothing): the recovery
-  // waited for the console.
-  std::smatch fault, back;
-  ASSERT_TRUE(std::regex_search(r.out, fault, std::regex("master dvrk_mtm: faulted \\([^)]*\\) at ([0-9.]+)"))) << r.out;
-  ASSERT_TRUE(std::regex_search(r.out, back, std::regex("master dvrk_mtm: recovered at ([0-9.]+)"))) << r.out;
-  EXPECT_GE(std::stod(back[1]) - std::stod(fault[1]), 0.9) << r.out;
+  // Nothing but the operator's Home at the console (2 s) enables the arm
+  // again (the fault clears to DISABLED at 1.5 s, and vfix sends no
+  // state_command): the recovery waited for it, and said so.
   EXPECT_NE(r.out.find("waiting up to"), std::string::npos) << r.out;
   mtm.stop();
+  EXPECT_NE(mtm.output().find("the operator pressed Power On, then Home"), std::string::npos) << mtm.output();
   EXPECT_EQ(mtm.output().find("state_command over the streamer"), std::string::npos)
       << "vfix sent state_command over the streamer\n" << mtm.output();
 }

@@ -319,5 +319,21 @@ TEST(DvrkMtm, TheStockButtonEventChangesNoBitAndSaysWhatPedalsNeed) {
   EXPECT_EQ(log.find("pedals need pedal_link: \"ros\"").size(), 1u) << log.all();
 }
 
+// The stock streamer's re-sends, refused as repeats and told at the end
+// for what they are, with the rate.
+TEST(DvrkMtm, DeactivateTellsTheRepeatsForWhatTheyAre) {
+  emulate::MtmEmulatorOptions o;
+  o.resend_rate = 0.2;
+  LogCapture log;
+  Rig rig(o, nullptr, 0, &log);
+  rig.start();
+  ASSERT_TRUE(rig.loop(5.0, [&](const vfix_device_state&) { return rig.stats().rejected[VFIX_REJECT_SEQUENCE] >= 20; }));
+  EXPECT_LE(rig.stats().rejected[VFIX_REJECT_SEQUENCE], rig.emu().counters().resent);
+  ASSERT_EQ(rig.dev().api().deactivate(rig.dev().get()), 0);
+  const auto lines = log.find("measured_cp refused as repeated or stale of");
+  ASSERT_EQ(lines.size(), 1u) << log.all();
+  EXPECT_NE(lines[0].find("normal: a few per thousand, the stock streamer re-sends"), std::string::npos) << lines[0];
+}
+
 }  // namespace
 }  // namespace vfix::mtmtest
