@@ -39,8 +39,9 @@ TEST(DvrkMtmLoop, AnArmInFaultIsRecoveredWithoutARestart) {
   EXPECT_NE(r.out.find("master dvrk_mtm: recovered at"), std::string::npos) << r.out;
   // Nothing but the operator's Home at the console (2 s) enables the arm
   // again (the fault clears to DISABLED at 1.5 s, and vfix sends no
-  // state_command): the recovery waited for it, and said so.
-  EXPECT_NE(r.out.find("waiting up to"), std::string::npos) << r.out;
+  // state_command): the recovery that succeeded came after it (an attempt
+  // begun before it waits, and logs that it waits; one begun after it
+  // finds the arm ready, so neither line is certain).
   mtm.stop();
   EXPECT_NE(mtm.output().find("the operator pressed Power On, then Home"), std::string::npos) << mtm.output();
   EXPECT_EQ(mtm.output().find("state_command over the streamer"), std::string::npos)
