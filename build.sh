@@ -14,7 +14,7 @@ PACKAGES=(
   zlib1g-dev libpng-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-rosbag
-  libroscpp-dev libgeometry-msgs-dev libstd-msgs-dev python3-rosmaster
+  libroscpp-dev libgeometry-msgs-dev libstd-msgs-dev libsensor-msgs-dev python3-rosmaster python3-genmsg
 )
 
 ensure_packages() {

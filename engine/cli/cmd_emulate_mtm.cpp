@@ -68,7 +68,9 @@ int cmd_emulate_mtm(int argc, char** argv) {
        "the hand grasps the handle at the first servo_ci and its trajectory starts then (as a "
        "script's sim_master stand-in starts at the first sample)"},
       {"untyped-buttons", false, false, "button events without Type, as a stock prmEventButton"},
-      {"ros", false, false, "also take /ARM/body/servo_cf (WrenchStamped) from ROS 1, as the dVRK's bridge"},
+      {"ros", false, false,
+       "also speak ROS 1 as the dVRK's bridge: take /ARM/body/servo_cf and /ARM/state_command, publish "
+       "/ARM/operating_state and the console's pedals (sensor_msgs/Joy)"},
       {"ros-master", true, false, "with --ros: the master's URI (default ROS_MASTER_URI)"},
       {"hijack-after", true, false,
        "from S seconds, a second sender on another port sends forged measured_cp (Timestamp 1000 s "
@@ -192,8 +194,11 @@ int cmd_emulate_mtm(int argc, char** argv) {
       std::fprintf(stderr, "vfix emulate mtm: --ros: %s\n", error.c_str());
       return 1;
     }
-    std::printf("vfix emulate mtm: taking /%s/body/servo_cf from ROS (master %s)\n", o.arm.c_str(),
-                ro.master_uri.empty() ? "from ROS_MASTER_URI" : ro.master_uri.c_str());
+    std::printf("vfix emulate mtm: ROS 1 (master %s): taking /%s/body/servo_cf and /%s/state_command, "
+                "publishing /%s/operating_state and the pedals on /console/{clutch,camera,operator_present}, "
+                "/footpedals/{clutch,camera,coag,bicoag}\n",
+                ro.master_uri.empty() ? "from ROS_MASTER_URI" : ro.master_uri.c_str(), o.arm.c_str(),
+                o.arm.c_str(), o.arm.c_str());
   } else if (args->value("ros-master")) {
     return fail_usage("--ros-master needs --ros");
   }
@@ -279,6 +284,12 @@ int cmd_emulate_mtm(int argc, char** argv) {
       static_cast<unsigned long long>(c.lost), static_cast<unsigned long long>(c.rejected_malformed),
       static_cast<unsigned long long>(c.rejected_value), static_cast<unsigned long long>(c.rejected_oversize),
       emu.max_applied_force());
+  if (args->flag("ros"))
+    std::printf("vfix emulate mtm: ROS: state_command %llu taken, %llu refused (not valid in the arm's state); "
+                "operating_state %llu published\n",
+                static_cast<unsigned long long>(c.ros_state_commands - c.ros_state_commands_refused),
+                static_cast<unsigned long long>(c.ros_state_commands_refused),
+                static_cast<unsigned long long>(c.ros_operating_states));
   return 0;
 }
 

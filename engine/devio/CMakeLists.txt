@@ -16,8 +16,10 @@ set_target_properties(vfix_devio PROPERTIES
   CXX_VISIBILITY_PRESET hidden
   VISIBILITY_INLINES_HIDDEN ON)
 
-# ROS 1 (Debian's roscpp, geometry_msgs, std_msgs), optional: the dvrk_mtm
-# plugin's link 2 and `vfix emulate mtm --ros`. vfix_ros1 carries
+# ROS 1 (Debian's roscpp, geometry_msgs, std_msgs, sensor_msgs), optional:
+# the dvrk_mtm plugin's link 2 (force stream, enable and home, pedals) and
+# `vfix emulate mtm --ros`. crtk_msgs is not packaged: ros1_crtk_msgs.hpp
+# carries its two types. vfix_ros1 carries
 # VFIX_HAVE_ROSCPP=1; without it both build and refuse ROS with the reason.
 find_package(PkgConfig QUIET)
 if(PkgConfig_FOUND)
@@ -26,8 +28,9 @@ endif()
 if(VFIX_ROSCPP_FOUND)
   find_path(VFIX_GEOMETRY_MSGS_INCLUDE geometry_msgs/WrenchStamped.h)
   find_path(VFIX_STD_MSGS_INCLUDE std_msgs/Bool.h)
+  find_path(VFIX_SENSOR_MSGS_INCLUDE sensor_msgs/Joy.h)
 endif()
-if(VFIX_ROSCPP_FOUND AND VFIX_GEOMETRY_MSGS_INCLUDE AND VFIX_STD_MSGS_INCLUDE)
+if(VFIX_ROSCPP_FOUND AND VFIX_GEOMETRY_MSGS_INCLUDE AND VFIX_STD_MSGS_INCLUDE AND VFIX_SENSOR_MSGS_INCLUDE)
   add_library(vfix_ros1 INTERFACE)
   target_link_libraries(vfix_ros1 INTERFACE PkgConfig::VFIX_ROSCPP)
   target_compile_definitions(vfix_ros1 INTERFACE VFIX_HAVE_ROSCPP=1)
@@ -40,6 +43,7 @@ if(VFIX_ROSCPP_FOUND AND VFIX_GEOMETRY_MSGS_INCLUDE AND VFIX_STD_MSGS_INCLUDE)
     POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
   message(STATUS "vfix: ROS 1 (roscpp ${VFIX_ROSCPP_VERSION}) found: dvrk_mtm link 2 and emulate mtm --ros")
 else()
-  message(STATUS "vfix: ROS 1 not found (libroscpp-dev, libgeometry-msgs-dev, libstd-msgs-dev): "
+  message(STATUS "vfix: ROS 1 not found (libroscpp-dev, libgeometry-msgs-dev, libstd-msgs-dev, "
+                 "libsensor-msgs-dev): "
                  "dvrk_mtm builds without link 2")
 endif()

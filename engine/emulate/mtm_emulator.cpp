@@ -2,6 +2,7 @@
 
 #include "devio/streamer_json_writer.hpp"
 
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -51,13 +52,50 @@ MtmEmulator::~MtmEmulator() {
 
 bool MtmEmulator::open_ros(const MtmRosOptions& options, std::string& error) {
   if (!ros_) ros_ = std::make_unique<MtmRosSubscriber>();
-  return ros_->open(
+  const bool ok = ros_->open(
       options, [this](const double f[3], const double*) { take_wrench(f); },
-      [this](bool absolute) { take_flag(absolute); }, error);
+      [this](bool absolute) { take_flag(absolute); },
+      [this](const std::string& name) { command_state(name); }, error);
+  if (ok) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ros_state_ever_ = false;  // the first period publishes the state
+    ros_open_.store(true, std::memory_order_release);
+  }
+  return ok;
 }
 
 void MtmEmulator::close_ros() {
+  ros_open_.store(false, std::memory_order_release);
   if (ros_) ros_->close();
+}
+
+bool MtmEmulator::command_state(const std::string& name) {
+  using devio::OperatingState;
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++counters_.ros_state_commands;
+  const OperatingState s = state_.state;
+  // prmOperatingState::ValidCommand (cisst fe84bf0).
+  bool valid = false;
+  if (name == "enable") valid = s == OperatingState::kDisabled || s == OperatingState::kEnabled || s == OperatingState::kFault;
+  else if (name == "disable" || name == "unhome") valid = s != OperatingState::kUndefined;
+  else if (name == "pause") valid = s == OperatingState::kEnabled || s == OperatingState::kPaused;
+  else if (name == "resume") valid = s == OperatingState::kPaused;
+  else if (name == "home") valid = s == OperatingState::kEnabled;
+  if (!valid) {
+    ++counters_.ros_state_commands_refused;
+    return false;
+  }
+  if (name == "enable") state_.state = OperatingState::kEnabled;
+  else if (name == "disable") state_.state = OperatingState::kDisabled;
+  else if (name == "unhome") state_.is_homed = false;
+  else if (name == "pause") state_.state = OperatingState::kPaused;
+  else if (name == "resume") state_.state = OperatingState::kEnabled;
+  else if (name == "home") {
+    // Homing moves the arm: busy for a while, then homed.
+    state_.is_busy = true;
+    homed_at_ = t_now_ + o_.homing_time;
+  }
+  return true;
 }
 
 void MtmEmulator::take_wrench(const double force[3]) {
@@ -107,14 +145,32 @@ void MtmEmulator::run() {
 }
 
 void MtmEmulator::step() {
-  std::lock_guard<std::mutex> lock(mutex_);
-  const double now = steady_now();
-  if (!started_) {
-    t_origin_ = now;
-    arm_.start(o_.arm_params);
-    started_ = true;
+  devio::OperatingStateMessage changed{};
+  bool publish = false;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const double now = steady_now();
+    if (!started_) {
+      t_origin_ = now;
+      arm_.start(o_.arm_params);
+      started_ = true;
+    }
+    step_locked(now - t_origin_);
+    // The bridge publishes operating_state on each change (an event).
+    if (ros_open_.load(std::memory_order_acquire) &&
+        (!ros_state_ever_ || state_.state != ros_state_sent_.state ||
+         state_.is_homed != ros_state_sent_.is_homed || state_.is_busy != ros_state_sent_.is_busy)) {
+      ros_state_sent_ = state_;
+      ros_state_ever_ = true;
+      changed = state_;
+      publish = true;
+      ++counters_.ros_operating_states;
+    }
   }
-  step_locked(now - t_origin_);
+  if (publish) {
+    static constexpr const char* kNames[] = {"UNDEFINED", "DISABLED", "ENABLED", "PAUSED", "FAULT"};
+    ros_->publish_operating_state(kNames[static_cast<int>(changed.state)], changed.is_homed, changed.is_busy);
+  }
 }
 
 void MtmEmulator::step_locked(double tau_end) {
@@ -450,6 +506,13 @@ void MtmEmulator::press(const std::string& event_name, bool pressed) {
                           tau_, o_.button_type, std::span<char>(buf, sizeof buf));
   // A write-event goes out at once, not at the period.
   if (!silent_) send_datagram_locked(buf, n);
+  // And on ROS as the dVRK's console bridges it (sensor_msgs/Joy).
+  if (ros_open_.load(std::memory_order_acquire)) {
+    std::string pedal;
+    for (char c : event_name) pedal += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (pedal == "operatorpresent") pedal = "operator";
+    ros_->publish_button(pedal, pressed ? 1 : 0);
+  }
 }
 
 bool MtmEmulator::start_hijack(const Vec3& offset, std::string& error) {

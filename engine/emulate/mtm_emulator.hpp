@@ -84,6 +84,9 @@ struct MtmEmulatorCounters {
   uint64_t servo_cf = 0;       // wrenches taken from ROS (body/servo_cf)
   uint64_t cf_flags = 0;       // body/set_cf_orientation_absolute messages
   uint64_t state_commands = 0;
+  uint64_t ros_state_commands = 0;          // taken from /<arm>/state_command
+  uint64_t ros_state_commands_refused = 0;  // not valid in the arm's state
+  uint64_t ros_operating_states = 0;        // operating_state messages published
   uint64_t ignored = 0;        // commands the arm's state refused (not enabled and homed)
   uint64_t lost = 0;           // datagrams dropped by the loss fault, both ways
   uint64_t rejected_malformed = 0, rejected_value = 0, rejected_oversize = 0;
@@ -115,6 +118,17 @@ class MtmEmulator {
   void close_ros();
   // Publishers connected to /<arm>/body/servo_cf (0 without open_ros).
   unsigned ros_publishers() const { return ros_ ? ros_->publishers() : 0u; }
+  // Subscribers to the pedal's Joy topics (0 without open_ros).
+  unsigned ros_button_subscribers(const std::string& pedal) const {
+    return ros_ ? ros_->button_subscribers(pedal) : 0u;
+  }
+  // [any] A CRTK state command as the arm takes it from the dVRK's ROS
+  // bridge: applied only where prmOperatingState::ValidCommand allows it
+  // (DISABLED: enable, disable, unhome; ENABLED: enable, disable, pause,
+  // unhome, home; PAUSED: disable, pause, resume, unhome; FAULT: enable,
+  // disable, unhome); homing keeps the arm busy for homing_time. False
+  // (counted) when refused.
+  bool command_state(const std::string& name);
   // One period, for a caller that drives the emulator itself (no thread).
   void step();
 
@@ -222,6 +236,9 @@ class MtmEmulator {
   std::atomic<uint64_t> flood_sent_{0};
   // Last: its callbacks take mutex_, so it goes first.
   std::unique_ptr<MtmRosSubscriber> ros_;
+  std::atomic<bool> ros_open_{false};
+  devio::OperatingStateMessage ros_state_sent_{};  // the emulator's thread
+  bool ros_state_ever_ = false;
 };
 
 }  // namespace vfix::emulate

@@ -21,6 +21,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cctype>
 #include <cmath>
 #include <cstddef>
 #include <cstring>
@@ -93,8 +94,24 @@ class DvrkMtm final : public sdk::Device {
       sdk::text("force_link", "servo_ci",
                 "Where the force stream goes: \"servo_ci\" (link 1, a constant-force impedance) or \"ros\" "
                 "(link 2, WrenchStamped on /<arm>/body/servo_cf through the dVRK's ROS 1 bridge)."),
-      sdk::text("ros_master", "", "force_link ros: the master's URI (\"\": ROS_MASTER_URI)."),
-      sdk::text("ros_node", "", "force_link ros: the node's name (\"\": vfix_dvrk_mtm, anonymous)."));
+      sdk::text("ros_master", "", "Any ROS link: the master's URI (\"\": ROS_MASTER_URI)."),
+      sdk::text("ros_node", "", "Any ROS link: the node's name (\"\": vfix_dvrk_mtm, anonymous)."),
+      // A stock sawSocketStreamer cannot carry state_command (cisst reads
+      // no JSON into a std::string: the arm gets ''): vfix can enable and
+      // home the arm only over the dVRK's ROS bridge.
+      sdk::text("enable_link", "console",
+                "Who enables and homes the arm: \"console\" (the operator, in the dVRK console; "
+                "activate waits for it) or \"ros\" (vfix, on /<arm>/state_command over ROS 1)."),
+      // cisst's prmEventButton has no JSON: the streamer sends
+      // {"Button":null} for a press and a release alike.
+      sdk::text("pedal_link", "none",
+                "Where the console's pedals and buttons come from: \"none\" (a stock streamer "
+                "carries none) or \"ros\" (the console's sensor_msgs/Joy topics over ROS 1)."),
+      sdk::text("ros_console", "console",
+                "pedal_link ros: the namespace of the console's clutch, camera and "
+                "operator_present topics (dVRK 2.2: console)."),
+      sdk::text("ros_footpedals", "footpedals",
+                "pedal_link ros: the namespace of the coag and bicoag pedal topics."));
   static constexpr uint32_t kArm = sdk::index_of(kParams, "arm");
   static constexpr uint32_t kHost = sdk::index_of(kParams, "host");
   static constexpr uint32_t kHostPort = sdk::index_of(kParams, "host_port");
@@ -115,6 +132,10 @@ class DvrkMtm final : public sdk::Device {
   static constexpr uint32_t kForceLink = sdk::index_of(kParams, "force_link");
   static constexpr uint32_t kRosMaster = sdk::index_of(kParams, "ros_master");
   static constexpr uint32_t kRosNode = sdk::index_of(kParams, "ros_node");
+  static constexpr uint32_t kEnableLink = sdk::index_of(kParams, "enable_link");
+  static constexpr uint32_t kPedalLink = sdk::index_of(kParams, "pedal_link");
+  static constexpr uint32_t kRosConsole = sdk::index_of(kParams, "ros_console");
+  static constexpr uint32_t kRosFootpedals = sdk::index_of(kParams, "ros_footpedals");
   // After link 2 stops carrying the force, a wrench already on its way may
   // land after link 1's servo_ci: the impedance goes out every
   // send_interval for this long.
@@ -142,9 +163,23 @@ class DvrkMtm final : public sdk::Device {
     if (fl != "servo_ci" && fl != "ros")
       throw sdk::Error("dvrk_mtm: force_link: '" + fl + "': expected \"servo_ci\" or \"ros\"");
     use_ros_ = fl == "ros";
-    if (use_ros_ && !vfix::dvrk::RosLink::available())
-      throw sdk::Error("dvrk_mtm: force_link \"ros\": this dvrk_mtm was built without roscpp (install "
-                       "libroscpp-dev, libgeometry-msgs-dev and libstd-msgs-dev and rebuild)");
+    const std::string& el = params().string(kEnableLink);
+    if (el != "console" && el != "ros")
+      throw sdk::Error("dvrk_mtm: enable_link: '" + el + "': expected \"console\" or \"ros\"");
+    ros_enable_ = el == "ros";
+    const std::string& pl = params().string(kPedalLink);
+    if (pl != "none" && pl != "ros")
+      throw sdk::Error("dvrk_mtm: pedal_link: '" + pl + "': expected \"none\" or \"ros\"");
+    ros_pedals_ = pl == "ros";
+    for (uint32_t k : {kRosConsole, kRosFootpedals})
+      if (!ros_name_ok(params().string(k)))
+        throw sdk::Error(std::string("dvrk_mtm: ") + (k == kRosConsole ? "ros_console" : "ros_footpedals") +
+                         ": '" + params().string(k) + "': expected a ROS name (letters, digits, _ and /)");
+    const char* which = use_ros_ ? "force_link" : ros_enable_ ? "enable_link" : "pedal_link";
+    if ((use_ros_ || ros_enable_ || ros_pedals_) && !vfix::dvrk::RosLink::available())
+      throw sdk::Error(std::string("dvrk_mtm: ") + which +
+                       " \"ros\": this dvrk_mtm was built without ROS 1 (install libroscpp-dev, "
+                       "libgeometry-msgs-dev, libstd-msgs-dev and libsensor-msgs-dev and rebuild)");
   }
 
   ~DvrkMtm() override {
@@ -193,19 +228,34 @@ class DvrkMtm final : public sdk::Device {
                        " s: check that its config sends to this address and port (\"ip\", \"port\") "
                        "and lists measured_cp in its read-commands");
     }
-    if (use_ros_) {
+    if (use_ros_ || ros_enable_ || ros_pedals_) {
       vfix::dvrk::RosLinkOptions o;
       o.arm = params().string(kArm);
       o.master_uri = params().string(kRosMaster);
       o.node_name = params().string(kRosNode);
       o.connect_timeout = timeout;
+      o.force = use_ros_;
+      o.state = ros_enable_;
+      o.pedals = ros_pedals_;
+      o.console = params().string(kRosConsole);
+      o.footpedals = params().string(kRosFootpedals);
+      // Three asks per watchdog: the loss is seen well within it.
+      o.health_interval = params().number(kWatchdog) / 3;
       if (!ros_.open(o, error)) {
         link_.close();
-        throw sdk::Error("dvrk_mtm: force_link \"ros\": " + error);
+        std::string who;
+        for (const char* n : {use_ros_ ? "force_link" : "", ros_enable_ ? "enable_link" : "",
+                              ros_pedals_ ? "pedal_link" : ""})
+          if (*n != '\0') who += std::string(who.empty() ? "" : ", ") + n + " \"ros\"";
+        throw sdk::Error("dvrk_mtm: link 2 (ROS 1, for " + who + "): " + error);
       }
+      ros_lost_seen_ = false;
+      std::string what;
+      if (use_ros_) what += "the force stream as WrenchStamped on " + ros_.topic();
+      if (ros_enable_) what += std::string(what.empty() ? "" : "; ") + "enable and home on " + ros_.state_topic();
+      if (ros_pedals_) what += std::string(what.empty() ? "" : "; ") + "pedals from " + ros_.pedal_topics();
       sdk::log(host(), VFIX_LOG_INFO,
-               ("dvrk_mtm: link 2: the force stream goes out as WrenchStamped on " + ros_.topic() +
-                " (ROS master " + ros_.master_uri() + ")").c_str());
+               ("dvrk_mtm: link 2 (ROS master " + ros_.master_uri() + "): " + what).c_str());
     }
     sdk::log(host(), VFIX_LOG_INFO,
              ("dvrk_mtm: link 1 pinned to the streamer at " + devio::to_string(pin) +
@@ -239,7 +289,7 @@ class DvrkMtm final : public sdk::Device {
     const double timeout = params().number(kEnableTimeout);
     link_.take();
     std::string why;
-    const bool ok = enable(timeout, why);
+    const bool ok = ros_enable_ ? enable_over_ros(timeout, why) : enable(timeout, why);
     link_.give();
     if (!ok) throw sdk::Error("dvrk_mtm: cannot activate " + params().string(kArm) + ": " + why);
     // The arm may hold an impedance from an earlier client: start from zero.
@@ -280,6 +330,8 @@ class DvrkMtm final : public sdk::Device {
     silence_watchdog(t);
     if (lifecycle() == sdk::Lifecycle::kActive) arm_guard();
     out_state(out);
+    if (ros_pedals_) out.buttons |= ros_.take_buttons();
+    if (ros_.is_open() && ros_.lost()) return ros_lost();
     return VFIX_RW_OK;
   }
 
@@ -408,6 +460,80 @@ class DvrkMtm final : public sdk::Device {
     }
   }
 
+  // [main, token held] enable_link "ros": state_command over the dVRK's
+  // ROS bridge, as its console's buttons do (prmOperatingState's rules:
+  // "home" only from ENABLED, so enable first), resent every half second
+  // (a message published before the connection is up is lost). The state
+  // judged is link 1's operating_state, which the streamer sends every
+  // period; ROS's is an event, published on change only, and is the
+  // fallback when the streamer does not send one.
+  bool enable_over_ros(double timeout, std::string& why) {
+    static constexpr const char* kNames[] = {"UNDEFINED", "DISABLED", "ENABLED", "PAUSED", "FAULT"};
+    const int64_t until = steady_ns() + static_cast<int64_t>(timeout * 1e9);
+    int64_t next_send = 0;
+    bool told = false;
+    link_.drain(4096);
+    while (true) {
+      link_.drain(kMaxDatagramsPerRead);
+      log_rejects();
+      const vfix::dvrk::ArmState& s = link_.state();
+      devio::OperatingStateMessage op = s.operating_state;
+      bool have = s.has_operating_state;
+      if (!have) {
+        const vfix::dvrk::RosOperatingState r = ros_.operating_state();
+        have = r.have;
+        op.state = static_cast<devio::OperatingState>(r.state <= 4 ? r.state : 0);
+        op.is_homed = r.is_homed;
+        op.is_busy = r.is_busy;
+      }
+      if (have) {
+        if (op.state == devio::OperatingState::kFault) {
+          why = "its operating_state is FAULT (clear it from the console)";
+          return false;
+        }
+        if (op.state == devio::OperatingState::kEnabled && op.is_homed && !op.is_busy) return true;
+        if (!op.is_homed && !params().flag(kHome)) {
+          why = "it is not homed (home it from the console, or set home to true)";
+          return false;
+        }
+        if (!told) {
+          told = true;
+          sdk::log(host(), VFIX_LOG_INFO,
+                   ("dvrk_mtm: " + params().string(kArm) + " is " + kNames[static_cast<int>(op.state)] +
+                    (op.is_homed ? ", homed" : ", not homed") + ": enabling" +
+                    (op.is_homed ? "" : " and homing") + " it on " + ros_.state_topic())
+                       .c_str());
+        }
+      }
+      const uint32_t subs = ros_.state_command_subscribers();
+      const int64_t now = steady_ns();
+      if (now > until) {
+        const std::string secs = std::to_string(timeout);
+        if (subs == 0)
+          why = "nothing subscribes to " + ros_.state_topic() + " after " + secs +
+                " s: start the dVRK console with its ROS bridge (rosrun dvrk_robot dvrk_console_json) "
+                "on the master " + ros_.master_uri();
+        else if (!have)
+          why = "no operating_state, from the streamer or on ROS, after " + secs +
+                " s (add operating_state to the streamer's read-commands)";
+        else
+          why = std::string("operating_state still ") + kNames[static_cast<int>(op.state)] +
+                (op.is_homed ? ", homed" : ", not homed") + (op.is_busy ? ", busy" : "") + " after " +
+                secs + " s, with state_command published on " + ros_.state_topic() + " (" +
+                std::to_string(subs) + " subscriber" + (subs == 1 ? "" : "s") + ")";
+        return false;
+      }
+      if (now >= next_send && have && subs > 0) {
+        if (op.state != devio::OperatingState::kEnabled)
+          ros_.send_state_command(op.state == devio::OperatingState::kPaused ? "resume" : "enable");
+        else if (!op.is_homed && !op.is_busy)
+          ros_.send_state_command("home");
+        next_send = now + 500'000'000;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  }
+
   static devio::CiChoice zero_choice() noexcept {
     devio::CiChoice c;
     c.ci = devio::zero_impedance();
@@ -439,6 +565,27 @@ class DvrkMtm final : public sdk::Device {
     sent_epoch_ = epoch;
     have_sent_ = true;
     t_sent_ = t;
+  }
+
+  // [haptic] Link 2 lost (its master is gone): zero both links once, say
+  // so, and fault until the engine's recovery configures afresh (which
+  // fails, naming the master, while it stays away).
+  vfix_rw_status ros_lost() noexcept {
+    if (!ros_lost_seen_) {
+      ros_lost_seen_ = true;
+      if (zero_both()) last_force_.store(0.0, std::memory_order_relaxed);
+      link_.send_zero();
+      epoch_.fetch_add(1, std::memory_order_acq_rel);
+      sdk::log(host(), VFIX_LOG_ERROR, ros_.lost_message());
+    }
+    return VFIX_RW_FAULT;
+  }
+
+  static bool ros_name_ok(const std::string& n) {
+    if (n.empty()) return false;
+    for (char c : n)
+      if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '/')) return false;
+    return true;
   }
 
   // [haptic] No valid measured_cp for the watchdog time while active: zero
@@ -585,7 +732,10 @@ class DvrkMtm final : public sdk::Device {
   devio::Endpoint listen_{};
   vfix::dvrk::StreamerLink link_;
   vfix::dvrk::RosLink ros_;
-  bool use_ros_ = false;
+  bool use_ros_ = false;     // force_link "ros"
+  bool ros_enable_ = false;  // enable_link "ros"
+  bool ros_pedals_ = false;  // pedal_link "ros"
+  bool ros_lost_seen_ = false;  // [haptic]
   // Link 2 carried the last force (its zero is owed on stop).
   std::atomic<bool> ros_live_{false};
   bool configured_ = false;

@@ -2,6 +2,8 @@
 
 #include "devio/ros1_init.hpp"
 
+#include <vfix/abi.h>
+
 #include <chrono>
 #include <thread>
 
@@ -10,7 +12,10 @@
 #include <ros/connection_manager.h>
 #include <ros/master.h>
 #include <ros/ros.h>
+#include "devio/ros1_crtk_msgs.hpp"
+
 #include <geometry_msgs/WrenchStamped.h>
+#include <sensor_msgs/Joy.h>
 #include <std_msgs/Bool.h>
 
 #include <dirent.h>
@@ -25,6 +30,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <mutex>
+#include <vector>
 #endif
 
 namespace vfix::dvrk {
@@ -90,7 +96,47 @@ struct RosLink::Impl {
   double flag_at = -1e300, published_at = -1e300;
   bool streaming = false;
   uint64_t posted_seen = 0;
+  // The receiver: subscriptions and the health check, on a queue of their
+  // own so that the sender's 100 ms wait never delays a pedal.
+  std::thread rx_thread;
+  std::atomic<bool> rx_running{false};
+  ros::CallbackQueue rx_queue;
+  std::unique_ptr<ros::NodeHandle> rx_nh;
+  ros::Publisher state_command;
+  ros::Subscriber operating_state;
+  std::vector<ros::Subscriber> buttons;
+  std::mutex state_mutex;  // main-thread publishers of state_command (one message object)
+  devio::crtk::StringStamped command;
+  double health_interval = 0.01;
 };
+
+namespace {
+
+// The console's button topics, as dvrk-ros 2.2.1 (dvrk_robot/src/
+// dvrk_console.cpp) bridges them: the console's own events under
+// /<console>/, the foot pedals' digital inputs under /<footpedals>/.
+struct ButtonTopic {
+  bool console;  // else footpedals
+  const char* name;
+  uint32_t bit;
+};
+constexpr ButtonTopic kButtonTopics[] = {
+    {true, "clutch", VFIX_BUTTON_CLUTCH},
+    {true, "camera", VFIX_BUTTON_CAMERA},
+    {true, "operator_present", VFIX_BUTTON_OPERATOR},
+    {false, "coag", VFIX_BUTTON_COAG},
+    {false, "bicoag", VFIX_BUTTON_BICOAG},
+};
+
+uint8_t state_code(const std::string& s) {
+  if (s == "DISABLED") return 1;
+  if (s == "ENABLED") return 2;
+  if (s == "PAUSED") return 3;
+  if (s == "FAULT") return 4;
+  return 0;
+}
+
+}  // namespace
 
 bool RosLink::available() noexcept { return true; }
 
@@ -119,46 +165,171 @@ bool RosLink::open(const RosLinkOptions& o, std::string& error) {
     return false;
   }
   master_uri_ = uri;
+  arm_ = o.arm;
+  console_ = o.console;
+  footpedals_ = o.footpedals;
+  force_ = o.force;
+  lost_message_ = "dvrk_mtm: link 2 (ROS 1) lost: the master at " + uri +
+                  " does not answer (the console's pedals and operator_present can no longer be "
+                  "seen): zero force sent";
+  lost_.store(false, std::memory_order_release);
+  op_state_.store(0, std::memory_order_relaxed);
+  buttons_level_.store(0, std::memory_order_relaxed);
+  buttons_latch_.store(0, std::memory_order_relaxed);
+  Impl& m = *impl_;
+  m.health_interval = o.health_interval;
   try {
-    impl_->nh = std::make_unique<ros::NodeHandle>("/" + o.arm);
-    impl_->nh->setCallbackQueue(&impl_->queue);
-    ros::SubscriberStatusCallback on_connect = [](const ros::SingleSubscriberPublisher&) {
-      nodelay_on_tcpros_sockets();
-    };
-    // Queue of one: a slow connection drops the older wrench, never the newest.
-    impl_->wrench = impl_->nh->advertise<geometry_msgs::WrenchStamped>("body/servo_cf", 1, on_connect);
-    impl_->flag = impl_->nh->advertise<std_msgs::Bool>("body/set_cf_orientation_absolute", 1, on_connect,
-                                                       ros::SubscriberStatusCallback(), ros::VoidConstPtr(),
-                                                       true);
+    m.nh = std::make_unique<ros::NodeHandle>("/" + o.arm);
+    m.nh->setCallbackQueue(&m.queue);
+    if (o.force) {
+      ros::SubscriberStatusCallback on_connect = [](const ros::SingleSubscriberPublisher&) {
+        nodelay_on_tcpros_sockets();
+      };
+      // Queue of one: a slow connection drops the older wrench, never the newest.
+      m.wrench = m.nh->advertise<geometry_msgs::WrenchStamped>("body/servo_cf", 1, on_connect);
+      m.flag = m.nh->advertise<std_msgs::Bool>("body/set_cf_orientation_absolute", 1, on_connect,
+                                               ros::SubscriberStatusCallback(), ros::VoidConstPtr(), true);
+    }
+    m.rx_nh = std::make_unique<ros::NodeHandle>();
+    m.rx_nh->setCallbackQueue(&m.rx_queue);
+    if (o.state) {
+      m.state_command = m.nh->advertise<devio::crtk::StringStamped>("state_command", 10);
+      // Every change, in order: a queue long enough for a burst of them.
+      m.operating_state = m.rx_nh->subscribe<devio::crtk::OperatingState>(
+          "/" + o.arm + "/operating_state", 20,
+          [this](const devio::crtk::OperatingState::ConstPtr& msg) {
+            const uint32_t packed = 0x80u | state_code(msg->state) | (msg->is_homed ? 0x08u : 0u) |
+                                    (msg->is_busy ? 0x10u : 0u);
+            op_state_.store(packed, std::memory_order_release);
+            counters_.operating_states.fetch_add(1, std::memory_order_relaxed);
+          },
+          ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+    }
+    m.buttons.clear();
+    if (o.pedals) {
+      for (const ButtonTopic& b : kButtonTopics) {
+        const std::string topic = "/" + (b.console ? o.console : o.footpedals) + "/" + b.name;
+        const uint32_t bit = b.bit;
+        // cisst-ros's prmEventButton -> Joy: buttons = [1] pressed, [0]
+        // released, [2] clicked (cisst_ros_bridge mtsCISSTToROS.cpp).
+        m.buttons.push_back(m.rx_nh->subscribe<sensor_msgs::Joy>(
+            topic, 20,
+            [this, bit](const sensor_msgs::Joy::ConstPtr& j) {
+              if (j->buttons.empty() || j->buttons[0] < 0 || j->buttons[0] > 2) {
+                counters_.button_malformed.fetch_add(1, std::memory_order_relaxed);
+                return;
+              }
+              counters_.button_events.fetch_add(1, std::memory_order_relaxed);
+              switch (j->buttons[0]) {
+                case 1:
+                  buttons_latch_.fetch_or(bit, std::memory_order_acq_rel);
+                  buttons_level_.fetch_or(bit, std::memory_order_acq_rel);
+                  break;
+                case 0: buttons_level_.fetch_and(~bit, std::memory_order_acq_rel); break;
+                default: buttons_latch_.fetch_or(bit, std::memory_order_acq_rel); break;
+              }
+            },
+            ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
+      }
+    }
   } catch (const std::exception& e) {
-    error = std::string("cannot advertise on ROS: ") + e.what();
-    impl_->nh.reset();
+    error = std::string("cannot advertise or subscribe on ROS: ") + e.what();
+    m.buttons.clear();
+    m.operating_state.shutdown();
+    m.state_command.shutdown();
+    m.wrench.shutdown();
+    m.flag.shutdown();
+    m.rx_nh.reset();
+    m.nh.reset();
     return false;
   }
-  topic_ = impl_->wrench.getTopic();
-  impl_->msg.header.frame_id = o.arm + "_base";
-  impl_->absolute.data = true;
-  impl_->flag.publish(impl_->absolute);
-  impl_->flag_at = wall_s();
-  impl_->streaming = false;
-  impl_->posted_seen = posted_.load(std::memory_order_acquire);
-  impl_->running.store(true, std::memory_order_release);
+  topic_ = o.force ? m.wrench.getTopic() : std::string();
+  m.command.header.frame_id = "";
+  m.msg.header.frame_id = o.arm + "_base";
+  m.absolute.data = true;
+  if (o.force) m.flag.publish(m.absolute);
+  m.flag_at = wall_s();
+  m.streaming = false;
+  m.posted_seen = posted_.load(std::memory_order_acquire);
+  m.running.store(true, std::memory_order_release);
+  m.rx_running.store(true, std::memory_order_release);
   open_.store(true, std::memory_order_release);
-  impl_->thread = std::thread([this] { run(); });
+  if (o.force) m.thread = std::thread([this] { run(); });
+  m.rx_thread = std::thread([this] { receive(); });
   return true;
 }
 
 void RosLink::close() {
   if (!open_.exchange(false, std::memory_order_acq_rel)) return;
-  impl_->running.store(false, std::memory_order_release);
-  sem_post(&impl_->sem);
-  if (impl_->thread.joinable()) impl_->thread.join();
+  Impl& m = *impl_;
+  m.running.store(false, std::memory_order_release);
+  sem_post(&m.sem);
+  if (m.thread.joinable()) m.thread.join();
+  m.rx_running.store(false, std::memory_order_release);
+  if (m.rx_thread.joinable()) m.rx_thread.join();
   // roscpp has no flush: give its poll thread time to write what the last
   // pass published before the publisher goes.
-  if (wall_s() - impl_->published_at < 0.2) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  impl_->wrench.shutdown();
-  impl_->flag.shutdown();
-  impl_->nh.reset();
+  if (wall_s() - m.published_at < 0.2) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  m.buttons.clear();
+  m.operating_state.shutdown();
+  m.state_command.shutdown();
+  m.wrench.shutdown();
+  m.flag.shutdown();
+  m.rx_nh.reset();
+  m.nh.reset();
+}
+
+bool RosLink::send_state_command(const char* name) {
+  if (!is_open() || !impl_->state_command) return false;
+  std::lock_guard<std::mutex> lock(impl_->state_mutex);
+  impl_->command.header.stamp = ros::Time::now();
+  impl_->command.string = name;
+  impl_->state_command.publish(impl_->command);
+  counters_.state_commands.fetch_add(1, std::memory_order_relaxed);
+  return true;
+}
+
+uint32_t RosLink::state_command_subscribers() const {
+  return is_open() && impl_->state_command ? impl_->state_command.getNumSubscribers() : 0u;
+}
+
+RosOperatingState RosLink::operating_state() const noexcept {
+  const uint32_t p = op_state_.load(std::memory_order_acquire);
+  RosOperatingState s;
+  s.have = (p & 0x80u) != 0;
+  s.state = static_cast<uint8_t>(p & 0x07u);
+  s.is_homed = (p & 0x08u) != 0;
+  s.is_busy = (p & 0x10u) != 0;
+  return s;
+}
+
+uint32_t RosLink::take_buttons() noexcept {
+  const uint32_t latched = buttons_latch_.exchange(0, std::memory_order_acq_rel);
+  return latched | buttons_level_.load(std::memory_order_acquire);
+}
+
+std::string RosLink::pedal_topics() const {
+  std::string out;
+  for (const ButtonTopic& b : kButtonTopics) {
+    if (!out.empty()) out += ", ";
+    out += "/" + (b.console ? console_ : footpedals_) + "/" + b.name;
+  }
+  return out;
+}
+
+// The receiver thread: the subscriptions' callbacks, and the master's
+// health. ros::master::check() does not wait for the master (no retry):
+// a master that is gone refuses the connection at once.
+void RosLink::receive() {
+  Impl& m = *impl_;
+  double next_check = wall_s() + m.health_interval;
+  while (m.rx_running.load(std::memory_order_acquire)) {
+    m.rx_queue.callAvailable(ros::WallDuration(0.002));
+    const double now = wall_s();
+    if (now < next_check || lost_.load(std::memory_order_relaxed)) continue;
+    next_check = now + m.health_interval;
+    if (!ros::master::check()) lost_.store(true, std::memory_order_release);
+  }
 }
 
 // A seqlock without fences (TSan has no model of them, and GCC refuses
@@ -214,6 +385,7 @@ void RosLink::post_zero() noexcept {
 
 bool RosLink::zero_and_wait(double timeout) noexcept {
   if (!is_open()) return false;
+  if (!force_) return true;  // no wrench was ever published
   post_zero();
   const uint64_t want = zero_ticket_.load(std::memory_order_acquire);
   const double until = wall_s() + timeout;
@@ -302,8 +474,8 @@ bool RosLink::available() noexcept { return false; }
 RosLink::RosLink() = default;
 RosLink::~RosLink() = default;
 bool RosLink::open(const RosLinkOptions&, std::string& error) {
-  error = "this dvrk_mtm was built without roscpp: install libroscpp-dev, libgeometry-msgs-dev and "
-          "libstd-msgs-dev, reconfigure and rebuild (or use force_link \"servo_ci\")";
+  error = "this dvrk_mtm was built without ROS 1: install libroscpp-dev, libgeometry-msgs-dev, "
+          "libstd-msgs-dev and libsensor-msgs-dev, reconfigure and rebuild";
   return false;
 }
 void RosLink::close() {}
@@ -314,7 +486,13 @@ void RosLink::post(const double*) noexcept {}
 void RosLink::withdraw() noexcept {}
 void RosLink::post_zero() noexcept {}
 bool RosLink::zero_and_wait(double) noexcept { return false; }
+bool RosLink::send_state_command(const char*) { return false; }
+uint32_t RosLink::state_command_subscribers() const { return 0; }
+RosOperatingState RosLink::operating_state() const noexcept { return {}; }
+uint32_t RosLink::take_buttons() noexcept { return 0; }
+std::string RosLink::pedal_topics() const { return {}; }
 void RosLink::run() { (void)wall_s; }
+void RosLink::receive() {}
 
 #endif
 

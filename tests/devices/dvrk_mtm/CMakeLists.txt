@@ -46,13 +46,25 @@ if(TARGET vfix_ros1)
   if(TARGET vfix_rtguard)
     list(APPEND _ros_libs "$<LINK_LIBRARY:WHOLE_ARCHIVE,vfix_rtguard>")
   endif()
-  vfix_add_test(vfix_dvrk_mtm_ros_tests SOURCES ros_link_test.cpp LIBRARIES ${_ros_libs} LABELS devices)
+  vfix_add_test(vfix_dvrk_mtm_ros_tests SOURCES ros_link_test.cpp ros_console_test.cpp
+    LIBRARIES ${_ros_libs} LABELS devices)
   vfix_test_paths(vfix_dvrk_mtm_ros_tests ${_mtm_defs} VFIX_EXE="$<TARGET_FILE:vfix>")
   if(TARGET vfix_rtguard)
     target_compile_definitions(vfix_dvrk_mtm_ros_tests PRIVATE VFIX_TEST_RTGUARD=1)
     set_target_properties(vfix_dvrk_mtm_ros_tests PROPERTIES ENABLE_EXPORTS ON)
   endif()
   add_dependencies(vfix_dvrk_mtm_ros_tests dvrk_mtm vfix)
+endif()
+
+# The crtk_msgs types carried by hand (engine/devio/ros1_crtk_msgs.hpp)
+# against genmsg's MD5 sums of their .msg files (skipped, 77, without
+# python3-genmsg; /usr/bin/python3: Debian's, where genmsg is installed).
+if(TARGET vfix_ros1)
+  add_test(NAME vfix_crtk_msgs_md5
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/crtk_md5_check.py
+      ${PROJECT_SOURCE_DIR}/engine/devio/ros1_msgs/crtk_msgs ${CMAKE_CURRENT_SOURCE_DIR}/ros1_msgs/std_msgs
+      ${PROJECT_SOURCE_DIR}/engine/devio/ros1_crtk_msgs.hpp ${VFIX_STD_MSGS_INCLUDE}/std_msgs/Header.h)
+  set_tests_properties(vfix_crtk_msgs_md5 PROPERTIES LABELS "devices;unit" SKIP_RETURN_CODE 77 TIMEOUT 60)
 endif()
 
 # The engine's loop (`vfix run`) against a `vfix emulate mtm` process that

@@ -24,8 +24,10 @@ namespace {
 using devio::CartesianImpedance;
 using emulate::MtmControl;
 
+// Enabled over ROS too: a stock streamer cannot (ros_console_test.cpp), so
+// every test here also enables and homes the arm on /<arm>/state_command.
 void ros_params(simtest::Values& v) {
-  v.set("force_link", std::string("ros")).set("connect_timeout", 5.0);
+  v.set("force_link", std::string("ros")).set("enable_link", std::string("ros")).set("connect_timeout", 5.0);
 }
 
 // A rig whose emulator also takes the arm's ROS topics; configured,

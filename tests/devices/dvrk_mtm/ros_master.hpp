@@ -153,6 +153,16 @@ class RosMaster {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
 
+  // SIGKILL, reaped: the master's sockets close at once (a test that
+  // times what follows the master's loss).
+  void kill_now() {
+    if (pid_ <= 0) return;
+    kill(pid_, SIGKILL);
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    pid_ = -1;
+  }
+
   bool running() const { return pid_ > 0; }
   std::string uri() const { return "http://127.0.0.1:" + std::to_string(port_); }
 
