@@ -49,6 +49,7 @@ if(TARGET vfix_ros1)
   vfix_add_test(vfix_dvrk_mtm_ros_tests SOURCES ros_link_test.cpp ros_console_test.cpp
     LIBRARIES ${_ros_libs} LABELS devices)
   vfix_test_paths(vfix_dvrk_mtm_ros_tests ${_mtm_defs} VFIX_EXE="$<TARGET_FILE:vfix>")
+  target_include_directories(vfix_dvrk_mtm_ros_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   if(TARGET vfix_rtguard)
     target_compile_definitions(vfix_dvrk_mtm_ros_tests PRIVATE VFIX_TEST_RTGUARD=1)
     set_target_properties(vfix_dvrk_mtm_ros_tests PROPERTIES ENABLE_EXPORTS ON)
@@ -68,9 +69,14 @@ if(TARGET vfix_ros1)
 endif()
 
 # The engine's loop (`vfix run`) against a `vfix emulate mtm` process that
-# falls silent.
-vfix_add_test(vfix_dvrk_mtm_loop_tests SOURCES loop_silence_test.cpp loop_fault_test.cpp
-  LABELS devices integration)
-target_include_directories(vfix_dvrk_mtm_loop_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration)
+# falls silent or faults, and (with ROS 1) over the ROS link against a
+# rosmaster of the test's own.
+set(_loop_sources loop_silence_test.cpp loop_fault_test.cpp)
+if(TARGET vfix_ros1)
+  list(APPEND _loop_sources loop_ros_test.cpp)
+endif()
+vfix_add_test(vfix_dvrk_mtm_loop_tests SOURCES ${_loop_sources} LABELS devices integration)
+target_include_directories(vfix_dvrk_mtm_loop_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration
+  ${PROJECT_SOURCE_DIR}/tests)
 vfix_test_paths(vfix_dvrk_mtm_loop_tests VFIX_BINARY="$<TARGET_FILE:vfix>")
 add_dependencies(vfix_dvrk_mtm_loop_tests vfix dvrk_mtm wall)

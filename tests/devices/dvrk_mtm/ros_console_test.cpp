@@ -7,7 +7,7 @@
 // only when rosmaster is not installed.
 #include "../log_capture.hpp"
 #include "mtm_rig.hpp"
-#include "ros_master.hpp"
+#include "support/ros_master.hpp"
 
 #if VFIX_TEST_RTGUARD
 #include "core/rt_guard.hpp"

@@ -4,7 +4,7 @@
 // does (in-process, and as a `vfix emulate mtm --ros` child for the TCP
 // wire). Skipped only when rosmaster is not installed.
 #include "mtm_rig.hpp"
-#include "ros_master.hpp"
+#include "support/ros_master.hpp"
 #include "ros_probe.hpp"
 
 #if VFIX_TEST_RTGUARD
