@@ -38,6 +38,7 @@ vfix_test_paths(vfix_explore_e2e_test VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets"
 # the script's fixed ports 48055 and 25000: alone) and on its stand-ins.
 vfix_add_test(vfix_dvrk_session_test SOURCES dvrk_session_test.cpp LABELS integration devices timing SERIAL)
 vfix_test_paths(vfix_dvrk_session_test VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets")
+target_include_directories(vfix_dvrk_session_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 foreach(t vfix_cli_script_test vfix_cli_watch_test vfix_explore_e2e_test vfix_dvrk_session_test)
   vfix_test_paths(${t} VFIX_SCRIPTS="${PROJECT_SOURCE_DIR}/scripts")
 endforeach()

@@ -1,11 +1,15 @@
 // scripts/dvrk_session.vfx, unchanged, two ways: against the two device
-// emulators (`vfix emulate mtm`, `vfix emulate slave`, each a process
-// speaking its protocol on loopback, the script's own ports) and on the
-// script's `simulate` stand-ins (--simulate, no network). The model-mediated
-// session must behave the same within tolerance: the master's and the
-// slave's forces and where both end up, with no silence and nothing
-// rejected on the links. (Measured when written: the means agree to 0.1 %,
-// the final positions to 10 um.)
+// emulators (`vfix emulate mtm --ros`, `vfix emulate slave`, each a process
+// speaking its protocol on loopback, the script's own ports, and a
+// rosmaster of the test's own) and on the script's `simulate` stand-ins
+// (--simulate, no network). The emulated arm starts disabled and unhomed,
+// as a stock console's does: vfix enables and homes it over ROS 1. The
+// model-mediated session must behave the same within tolerance: the
+// master's and the slave's forces and where both end up, with no silence
+// and no refusal on the links beyond the streamer's re-sent samples.
+// (Measured when written: the means agree to 0.1 %, the final positions to
+// 10 um.) And a coag pedal pressed the way the dVRK console publishes it
+// (sensor_msgs/Joy on /footpedals/coag) fires the script's pedal rule.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,6 +19,7 @@
 
 #include "emulator_process.hpp"
 #include "run_vfix.hpp"
+#include "support/ros_master.hpp"
 
 namespace {
 
@@ -24,6 +29,10 @@ using vfix::test::Result;
 using vfix::test::run;
 
 const std::string kScript = std::string(VFIX_SCRIPTS) + "/dvrk_session.vfx";
+const std::string kMtm = "mtm --ros --grasp-on-command --trajectory circle --centre 30,30,12 --radius 10 --lap 6";
+
+[[maybe_unused]] auto* const g_master_env =
+    ::testing::AddGlobalTestEnvironment(new vfix::mtmtest::RosMasterEnvironment);
 
 struct Session {
   double f_master_mean = 0, f_master_max = 0, f_slave_max = 0;
@@ -51,12 +60,20 @@ Session parse(const std::string& json) {
   return s;
 }
 
+// The emulator's count of re-sent measured_cp (its summary line).
+double resent(const std::string& emulator_output) {
+  std::smatch m;
+  if (!std::regex_search(emulator_output, m, std::regex("resent ([0-9]+)"))) return 0;
+  return std::stod(m[1]);
+}
+
 double distance(const double a[3], const double b[3]) {
   return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
                    (a[2] - b[2]) * (a[2] - b[2]));
 }
 
 TEST(DvrkSession, TheSameScriptOnTheEmulatorsAndOnTheSimulatedDevices) {
+  VFIX_NEED_ROS_MASTER();
   // The stand-ins' parameters, as the script's header tells a user to run
   // the emulators.
   // Three processes in real time, with the devices' 30 ms watchdogs
@@ -66,9 +83,7 @@ TEST(DvrkSession, TheSameScriptOnTheEmulatorsAndOnTheSimulatedDevices) {
   // may grant it (CI runs as root); where it may not, a loaded machine can
   // still fail this test (label timing, alone: SERIAL).
   using Priority = EmulatorProcess::Priority;
-  EmulatorProcess mtm(
-      "mtm --grasp-on-command --trajectory circle --centre 30,30,12 --radius 10 --lap 6",
-      Priority::realtime);
+  EmulatorProcess mtm(kMtm, Priority::realtime);
   ASSERT_TRUE(mtm.started()) << mtm.output();
   EmulatorProcess slave("slave --port 25000 --environment " + std::string(VFIX_ASSETS) +
                             "/phantom-deformed.ply --initial-position 40,30,20",
@@ -82,6 +97,7 @@ TEST(DvrkSession, TheSameScriptOnTheEmulatorsAndOnTheSimulatedDevices) {
   ASSERT_EQ(emulated.code, 0) << emulated.out << "\nmtm:\n" << mtm.output() << "\nslave:\n" << slave.output();
   mtm.stop();
   slave.stop();
+  const std::string emulated_emu = mtm.output();
   const Result simulated = run("run " + kScript + " --simulate --json");
   ASSERT_EQ(simulated.code, 0) << simulated.out;
   EXPECT_NE(simulated.out.find("--simulate: master: dvrk_mtm -> sim_master"), std::string::npos)
@@ -103,15 +119,55 @@ TEST(DvrkSession, TheSameScriptOnTheEmulatorsAndOnTheSimulatedDevices) {
   EXPECT_LT(distance(e.master_p, s.master_p), 2e-3) << emulated.out;
   EXPECT_LT(distance(e.slave_p, s.slave_p), 2e-3) << emulated.out;
 
-  // The links: both devices heard, nothing rejected, the fixture rendered
-  // on the dVRK as servo_ci (the fallback only during the start ramp).
-  const std::regex rejected("\"rejected\": \\{[^}]*[1-9][^}]*\\}");
-  EXPECT_FALSE(std::regex_search(emulated.out, rejected)) << emulated.out;
+  // Enabled and homed over ROS, every command valid in the arm's state.
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(emulated_emu, m, std::regex("state_command ([0-9]+) taken, ([0-9]+) refused")))
+      << emulated_emu;
+  EXPECT_GE(std::stoi(m[1]), 2) << emulated_emu;
+  EXPECT_EQ(m[2], "0") << emulated_emu;
+  // The links: both devices heard, no refusal but the streamer's re-sent
+  // samples (a repeated Timestamp: at most one per re-send), the fixture
+  // rendered on the dVRK as servo_ci (the fallback only during the start
+  // ramp).
+  const std::regex rejected("\"rejected\": \\{([^}]*)\\}");
+  for (auto it = std::sregex_iterator(emulated.out.begin(), emulated.out.end(), rejected);
+       it != std::sregex_iterator(); ++it) {
+    const std::string counts = (*it)[1];
+    std::smatch n;
+    for (std::string rest = counts; std::regex_search(rest, n, std::regex("\"([a-z_]+)\": ([0-9]+)"));
+         rest = n.suffix()) {
+      if (n[1] == "sequence")
+        EXPECT_LE(std::stod(n[2]), resent(emulated_emu)) << emulated.out << emulated_emu;
+      else
+        EXPECT_EQ(n[2], "0") << n[1] << " refusals\n" << emulated.out;
+    }
+  }
   EXPECT_NE(emulated.out.find("\"plugin\": \"dvrk_mtm\""), std::string::npos) << emulated.out;
   EXPECT_NE(emulated.out.find("\"plugin\": \"cartesian_slave\""), std::string::npos) << emulated.out;
   const double fallbacks = json_number(emulated.out, "fallbacks");
   ASSERT_NE(fallbacks, -1) << "no link fallbacks in the report (json_number's -1)\n" << emulated.out;
   EXPECT_LT(fallbacks, 2000) << "most of the session should be exact servo_ci\n" << emulated.out;
+}
+
+TEST(DvrkSession, ACoagPressPublishedAsTheConsoleDoesFiresThePedalRule) {
+  VFIX_NEED_ROS_MASTER();
+  using Priority = EmulatorProcess::Priority;
+  // At 3 s, well after activation (the arm is enabled and homed first).
+  EmulatorProcess mtm(kMtm + " --press coag@3", Priority::realtime);
+  ASSERT_TRUE(mtm.started()) << mtm.output();
+  EmulatorProcess slave("slave --port 25000 --environment " + std::string(VFIX_ASSETS) +
+                            "/phantom-deformed.ply --initial-position 40,30,20",
+                        Priority::realtime);
+  ASSERT_TRUE(slave.started()) << slave.output();
+  const Result r = run("run " + kScript + " --json");
+  mtm.stop();
+  slave.stop();
+  ASSERT_EQ(r.code, 0) << r.out << "\nmtm:\n" << mtm.output();
+  // The rule's report: fired once, and the mode switched to free.
+  const std::regex rule(R"re(pedal\(\\"coag\\"\) in follow -> free"[^}]*"fired": ([0-9]+))re");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.out, m, rule)) << r.out;
+  EXPECT_EQ(m[1], "1") << r.out;
 }
 
 }  // namespace
