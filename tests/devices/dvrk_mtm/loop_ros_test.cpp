@@ -31,13 +31,14 @@ TEST(DvrkMtmLoopRos, AnArmInFaultIsEnabledAndHomedAgainOverRosWithoutARestart) {
   VFIX_NEED_ROS_MASTER();
   const int port = vfix::test::free_udp_port();
   ASSERT_GT(port, 0);
-  // Unhomed at start: vfix enables and homes it, then again after the fault.
-  vfix::test::EmulatorProcess mtm("mtm --ros --fault-at 1.0 --fault-for 0.5 --peer 127.0.0.1:" +
+  // Unhomed at start: vfix enables and homes it, then again after the fault
+  // (at 3 s: activation over ROS takes over a second under ASan).
+  vfix::test::EmulatorProcess mtm("mtm --ros --fault-at 3.0 --fault-for 0.5 --peer 127.0.0.1:" +
                                   std::to_string(port));
   ASSERT_TRUE(mtm.started()) << mtm.output();
   const vfix::test::Result r = vfix::test::run(
       "run --master dvrk_mtm --set dvrk_mtm.port=" + std::to_string(port) +
-      " --set dvrk_mtm.enable_link=ros --slave none --fixture wall --seconds 4 --no-rt --json");
+      " --set dvrk_mtm.enable_link=ros --slave none --fixture wall --seconds 5 --no-rt --json");
   mtm.stop();
   const std::string emu = mtm.output();
   ASSERT_EQ(r.code, 0) << r.out << "\n" << emu;
