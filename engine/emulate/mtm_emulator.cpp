@@ -2,6 +2,7 @@
 
 #include "devio/streamer_json_writer.hpp"
 
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -61,12 +62,38 @@ MtmEmulator::~MtmEmulator() {
 
 bool MtmEmulator::open_ros(const MtmRosOptions& options, std::string& error) {
   if (!ros_) ros_ = std::make_unique<MtmRosSubscriber>();
-  return ros_->open(
+  const bool ok = ros_->open(
       options, [this](const double f[3], const double*) { take_wrench(f); },
-      [this](bool absolute) { take_flag(absolute); }, error);
+      [this](bool absolute) { take_flag(absolute); },
+      [this](const std::string& name) {
+        const bool taken = command_state(name);
+        std::lock_guard<std::mutex> lock(mutex_);
+        ++counters_.ros_state_commands;
+        if (!taken) ++counters_.ros_state_commands_refused;
+      },
+      error);
+  if (!ok) return false;
+  // The bridge publishes operating_state on each change (an event, not a
+  // stream), and the console its pedals as they are pressed.
+  set_state_listener([this](const devio::OperatingStateMessage& s) { publish_state(s); });
+  set_press_listener([this](std::string_view pedal, bool pressed) {
+    if (ros_open_.load(std::memory_order_acquire)) ros_->publish_button(std::string(pedal), pressed ? 1 : 0);
+  });
+  ros_open_.store(true, std::memory_order_release);
+  publish_state(operating_state());  // what a console publishes when it starts
+  return true;
+}
+
+void MtmEmulator::publish_state(const devio::OperatingStateMessage& s) {
+  if (!ros_open_.load(std::memory_order_acquire)) return;
+  static constexpr const char* kNames[] = {"UNDEFINED", "DISABLED", "ENABLED", "PAUSED", "FAULT"};
+  ros_->publish_operating_state(kNames[static_cast<int>(s.state)], s.is_homed, s.is_busy);
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++counters_.ros_operating_states;
 }
 
 void MtmEmulator::close_ros() {
+  ros_open_.store(false, std::memory_order_release);
   if (ros_) ros_->close();
 }
 

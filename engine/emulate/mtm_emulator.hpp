@@ -105,6 +105,9 @@ struct MtmEmulatorCounters {
   uint64_t state_commands_refused = 0;  // of those, what the arm refused (every streamer one)
   uint64_t streamer_state_commands = 0; // of those, the ones that came over the streamer (as '')
   uint64_t resent = 0;                  // measured_cp re-sent unchanged (resend_rate)
+  uint64_t ros_state_commands = 0;          // taken from /<arm>/state_command (open_ros)
+  uint64_t ros_state_commands_refused = 0;  // of those, not valid in the arm's state
+  uint64_t ros_operating_states = 0;        // /<arm>/operating_state messages published
   uint64_t ignored = 0;        // commands the arm's state refused (not enabled and homed)
   uint64_t lost = 0;           // datagrams dropped by the loss fault, both ways
   uint64_t rejected_malformed = 0, rejected_value = 0, rejected_oversize = 0;
@@ -131,11 +134,18 @@ class MtmEmulator {
   devio::Endpoint local() const noexcept { return link_.local(); }
   void start();
   void stop();
-  // Subscribe to the arm's ROS topics (link 2). False with the reason.
+  // Speak the arm's ROS topics (link 2): state_command goes to
+  // command_state, every change of state is published on operating_state
+  // (the current one at once), every press() on the pedal's Joy topics.
+  // It takes the state and press listeners for that. False with the reason.
   bool open_ros(const MtmRosOptions& options, std::string& error);
   void close_ros();
   // Publishers connected to /<arm>/body/servo_cf (0 without open_ros).
   unsigned ros_publishers() const { return ros_ ? ros_->publishers() : 0u; }
+  // Subscribers to the pedal's Joy topics (0 without open_ros).
+  unsigned ros_button_subscribers(const std::string& pedal) const {
+    return ros_ ? ros_->button_subscribers(pedal) : 0u;
+  }
   // One period, for a caller that drives the emulator itself (no thread).
   void step();
 
@@ -230,6 +240,7 @@ class MtmEmulator {
   void take_wrench(const double force[3]);
   void take_flag(bool absolute);
   bool command_state_locked(std::string_view name);
+  void publish_state(const devio::OperatingStateMessage& s);
   // Queue the state for the listener when it changed since the last one.
   void note_state_locked();
   // Call the listener with what note_state_locked queued (mutex_ not held).
@@ -284,6 +295,7 @@ class MtmEmulator {
   std::atomic<uint64_t> flood_sent_{0};
   // Last: its callbacks take mutex_, so it goes first.
   std::unique_ptr<MtmRosSubscriber> ros_;
+  std::atomic<bool> ros_open_{false};
 };
 
 }  // namespace vfix::emulate

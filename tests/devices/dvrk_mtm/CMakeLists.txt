@@ -56,8 +56,10 @@ if(TARGET vfix_ros1)
   if(TARGET vfix_rtguard)
     list(APPEND _ros_libs "$<LINK_LIBRARY:WHOLE_ARCHIVE,vfix_rtguard>")
   endif()
-  vfix_add_test(vfix_dvrk_mtm_ros_tests SOURCES ros_link_test.cpp LIBRARIES ${_ros_libs} LABELS devices)
+  vfix_add_test(vfix_dvrk_mtm_ros_tests SOURCES ros_link_test.cpp ros_console_test.cpp
+    LIBRARIES ${_ros_libs} LABELS devices)
   vfix_test_paths(vfix_dvrk_mtm_ros_tests ${_mtm_defs} VFIX_EXE="$<TARGET_FILE:vfix>")
+  target_include_directories(vfix_dvrk_mtm_ros_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   if(TARGET vfix_rtguard)
     target_compile_definitions(vfix_dvrk_mtm_ros_tests PRIVATE VFIX_TEST_RTGUARD=1)
     set_target_properties(vfix_dvrk_mtm_ros_tests PROPERTIES ENABLE_EXPORTS ON)
@@ -65,10 +67,26 @@ if(TARGET vfix_ros1)
   add_dependencies(vfix_dvrk_mtm_ros_tests dvrk_mtm vfix)
 endif()
 
+# The crtk_msgs types carried by hand (engine/devio/ros1_crtk_msgs.hpp)
+# against genmsg's MD5 sums of their .msg files (skipped, 77, without
+# python3-genmsg; /usr/bin/python3: Debian's, where genmsg is installed).
+if(TARGET vfix_ros1)
+  add_test(NAME vfix_crtk_msgs_md5
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/crtk_md5_check.py
+      ${PROJECT_SOURCE_DIR}/engine/devio/ros1_msgs/crtk_msgs ${CMAKE_CURRENT_SOURCE_DIR}/ros1_msgs/std_msgs
+      ${PROJECT_SOURCE_DIR}/engine/devio/ros1_crtk_msgs.hpp ${VFIX_STD_MSGS_INCLUDE}/std_msgs/Header.h)
+  set_tests_properties(vfix_crtk_msgs_md5 PROPERTIES LABELS "devices;unit" SKIP_RETURN_CODE 77 TIMEOUT 60)
+endif()
+
 # The engine's loop (`vfix run`) against a `vfix emulate mtm` process that
-# falls silent.
-vfix_add_test(vfix_dvrk_mtm_loop_tests SOURCES loop_silence_test.cpp loop_fault_test.cpp
-  LABELS devices integration)
-target_include_directories(vfix_dvrk_mtm_loop_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration)
+# falls silent or faults, and (with ROS 1) over the ROS link against a
+# rosmaster of the test's own.
+set(_loop_sources loop_silence_test.cpp loop_fault_test.cpp)
+if(TARGET vfix_ros1)
+  list(APPEND _loop_sources loop_ros_test.cpp)
+endif()
+vfix_add_test(vfix_dvrk_mtm_loop_tests SOURCES ${_loop_sources} LABELS devices integration)
+target_include_directories(vfix_dvrk_mtm_loop_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration
+  ${PROJECT_SOURCE_DIR}/tests)
 vfix_test_paths(vfix_dvrk_mtm_loop_tests VFIX_BINARY="$<TARGET_FILE:vfix>")
 add_dependencies(vfix_dvrk_mtm_loop_tests vfix dvrk_mtm wall)

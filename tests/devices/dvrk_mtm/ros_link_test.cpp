@@ -4,7 +4,7 @@
 // does (in-process, and as a `vfix emulate mtm --ros` child for the TCP
 // wire). Skipped only when rosmaster is not installed.
 #include "mtm_rig.hpp"
-#include "ros_master.hpp"
+#include "support/ros_master.hpp"
 #include "ros_probe.hpp"
 
 #if VFIX_TEST_RTGUARD
@@ -24,15 +24,18 @@ namespace {
 using devio::CartesianImpedance;
 using emulate::MtmControl;
 
+// Enabled over ROS too: a stock streamer cannot (ros_console_test.cpp), so
+// every test here also enables and homes the arm on /<arm>/state_command.
 void ros_params(simtest::Values& v) {
-  v.set("force_link", std::string("ros")).set("connect_timeout", 5.0);
+  v.set("force_link", std::string("ros")).set("enable_link", std::string("ros")).set("connect_timeout", 5.0);
 }
 
 // A rig whose emulator also takes the arm's ROS topics; configured,
 // activated, and with the emulator subscribed to the plugin's publisher.
 struct RosRig {
+  // A freshly powered arm, which activate enables and homes over ROS.
   explicit RosRig(std::function<void(simtest::Values&)> extra = nullptr)
-      : rig({}, [extra](simtest::Values& v) {
+      : rig(RigArm({}, false), [extra](simtest::Values& v) {
           ros_params(v);
           if (extra) extra(v);
         }) {}
