@@ -284,9 +284,24 @@ int cmd_emulate_mtm(int argc, char** argv) {
   const auto t0 = std::chrono::steady_clock::now();
   bool silenced = false, faulted = false, cleared = false;
   bool hijacked = false, far_futured = false, flooded = false, console_homed = false;
+  // The arm's state as a console's log shows it: each change seen by this
+  // 10 ms poll (whoever made it: vfix over ROS, the console, a fault).
+  devio::OperatingStateMessage shown{};
+  bool shown_any = false;
   while (g_mtm_stop == 0) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const devio::OperatingStateMessage now_state = emu.operating_state();
+    if (!shown_any || now_state.state != shown.state || now_state.is_homed != shown.is_homed ||
+        now_state.is_busy != shown.is_busy) {
+      static constexpr const char* kNames[] = {"UNDEFINED", "DISABLED", "ENABLED", "PAUSED", "FAULT"};
+      std::printf("vfix emulate mtm: %s %s%s%s at t = %.3f s\n", o.arm.c_str(),
+                  kNames[static_cast<int>(now_state.state)], now_state.is_homed ? ", homed" : ", not homed",
+                  now_state.is_busy ? ", busy" : "", t);
+      std::fflush(stdout);
+      shown = now_state;
+      shown_any = true;
+    }
     if (console_home_at >= 0 && !console_homed && t >= console_home_at) {
       console_homed = true;
       emu.console_home();
