@@ -5,7 +5,11 @@
 #include "dsl/plugin_call.hpp"
 #include "dsl/text.hpp"
 #include "core/names.hpp"
+#include "plugin/device_check.hpp"
+#include "plugin/params.hpp"
+#include "plugin/registry.hpp"
 #include "scene/scene_spec.hpp"
+#include "scene/spec_params.hpp"
 
 namespace vfix::dsl {
 namespace {
@@ -145,6 +149,8 @@ class ProgramCompiler {
       case Stmt::Kind::kOn: {
         RuleSpec r;
         if (!compile_rule(c_, s, r)) return false;
+        if (const auto* b = std::get_if<ButtonEvent>(&r.trigger))
+          buttons_.push_back(ButtonUse{b->device, b->bit, s.trigger->span});
         spec_.rules.push_back(std::move(r));
         return true;
       }
@@ -202,6 +208,7 @@ class ProgramCompiler {
     PluginCall how;
     how.kind = VFIX_KIND_DEVICE;
     if (!bind_plugin_call(c_, *call, how, d.plugin) || sym.poisoned) return false;
+    (d.role == "master" ? device_call_[0] : device_call_[1]) = call->span;
     (d.role == "master" ? spec_.master : spec_.slave) = std::move(d);
     return true;
   }
@@ -231,6 +238,7 @@ class ProgramCompiler {
     PluginCall how;
     how.kind = VFIX_KIND_DEVICE;
     if (!bind_plugin_call(c_, *call, how, d.plugin)) return false;
+    (role == "master" ? sim_call_[0] : sim_call_[1]) = call->span;
     (role == "master" ? spec_.master_sim : spec_.slave_sim) = std::move(d);
     return true;
   }
@@ -312,6 +320,7 @@ class ProgramCompiler {
         c_.error(*at, cat("simulate ", role, ": the scene has no `device ", role, " = ...`"),
                  "a stand-in replaces a device under --simulate: define the device too");
     }
+    check_devices();
     bool any_mode = false;
     for (const auto& s : c_.symbols()) any_mode = any_mode || s->kind == SymKind::kMode;
     if (!any_mode)
@@ -337,6 +346,60 @@ class ProgramCompiler {
     }
   }
 
+  // Each device of the scene (and each stand-in) asked whether it can run
+  // this scene: a plugin's "vfix.device-check/1" (<vfix/device_check.h>),
+  // with the button bits the rules wait for on its role. A refusal is an
+  // error at every rule the device refuses on its own (one bit at a time),
+  // or, when no single rule is refused (the values alone, or a combination
+  // of bits), at the device's call. Plugins without the table pass.
+  void check_devices() {
+    struct Role {
+      const std::optional<DeviceSpec>& spec;
+      const std::optional<Span>& call;
+      const char* what;
+    };
+    const Role roles[] = {{spec_.master, device_call_[0], "device"},
+                          {spec_.slave, device_call_[1], "device"},
+                          {spec_.master_sim, sim_call_[0], "simulate"},
+                          {spec_.slave_sim, sim_call_[1], "simulate"}};
+    for (const Role& r : roles) {
+      if (!r.spec || !r.call) continue;
+      const plugin::PluginEntry* entry =
+          c_.registry().find(VFIX_KIND_DEVICE, r.spec->plugin.plugin);
+      if (entry == nullptr || plugin::device_check_of(*entry) == nullptr) continue;
+      plugin::ParamSet values(*entry->desc);
+      // The compiler set them against this schema: a refusal here is a
+      // compiler bug, and the device's create would say so at run time.
+      if (!apply_params(values, r.spec->plugin.params, nullptr)) continue;
+      uint32_t used = 0;
+      for (const ButtonUse& b : buttons_)
+        if (b.device == r.spec->role) used |= 1u << b.bit;
+      const std::optional<std::string> why =
+          plugin::check_device_scene(*entry, values.data(), used);
+      if (!why) continue;
+      const std::string who = cat(r.what, " ", r.spec->role, " (", r.spec->plugin.plugin, ")");
+      bool placed = false;
+      for (const ButtonUse& b : buttons_) {
+        if (b.device != r.spec->role) continue;
+        const std::optional<std::string> one =
+            plugin::check_device_scene(*entry, values.data(), 1u << b.bit);
+        if (!one) continue;
+        c_.set_current_file(b.at.file);
+        c_.error(b.at, cat(who, " refuses ", c_.text(b.at)), *one);
+        placed = true;
+      }
+      if (placed) continue;
+      c_.set_current_file(r.call->file);
+      c_.error(*r.call, cat(who, " refuses this scene"), *why);
+    }
+  }
+
+  struct ButtonUse {
+    std::string device;  // the role
+    uint32_t bit;
+    Span at;             // the rule's trigger
+  };
+
   Checker& c_;
   const std::vector<Stmt>& stmts_;
   const std::string& main_file_;
@@ -344,6 +407,9 @@ class ProgramCompiler {
   std::vector<Symbol*> owner_;
   std::optional<Span> rate_at_, ramp_at_, watchdog_at_, start_at_;
   std::optional<Span> master_sim_at_, slave_sim_at_;
+  // The device calls (master, slave) and the stand-ins', for check_devices.
+  std::optional<Span> device_call_[2], sim_call_[2];
+  std::vector<ButtonUse> buttons_;
 };
 
 }  // namespace

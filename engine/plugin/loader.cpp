@@ -1,6 +1,7 @@
 #include "plugin/loader.hpp"
 
 #include "plugin/abi1.hpp"
+#include "plugin/device_check.hpp"
 #include "plugin/names.hpp"
 #include "plugin/schema.hpp"
 #include "plugin/text.hpp"
@@ -227,7 +228,13 @@ std::optional<LoadedLibrary> load_library(const std::filesystem::path& file,
       const std::string id(interface_id(desc->kind, out.abi.major));
       if (!id.empty()) api = factory->get_interface(factory, i, id.c_str());
     }
-    const std::vector<std::string> problems = validate_descriptor(*desc, api, out.abi.major);
+    std::vector<std::string> problems = validate_descriptor(*desc, api, out.abi.major);
+    // The optional scene check of a device: a table it hands out must be
+    // usable, since the compiler calls it for every scene.
+    if (problems.empty())
+      if (std::optional<std::string> bad = device_check_problem(
+              query_device_check(*factory, i, desc->kind, out.abi.major)))
+        problems.push_back(std::move(*bad));
     if (!problems.empty()) {
       out.refused.push_back(cat(who, join(problems, "; ")));
       continue;

@@ -21,7 +21,8 @@
 //   models.hpp       the scene's surfaces and curves
 //   plugin_base.hpp  what every plugin class derives from
 //   fixture.hpp, device.hpp, behavior.hpp   the three kinds
-//   glue.hpp         the C tables, the factory and the entry
+//   glue.hpp         the C tables, the factory and the entry (and a device's
+//                    optional check_scene, <vfix/device_check.h>)
 //   entry.hpp        the macros
 // and this one header includes them all: a plugin links nothing of the
 // engine. It turns the C ABI of <vfix/abi.h> into virtual calls, keeps
@@ -31,6 +32,7 @@
 #pragma once
 
 #include <vfix/abi.h>
+#include <vfix/device_check.h>
 #include <vfix/frames.hpp>
 #include <vfix/sdk/params.hpp>
 #include <vfix/sdk/models.hpp>

@@ -5,7 +5,7 @@ add_library(dvrk_mtm_ros OBJECT ros_link.cpp)
 set_target_properties(dvrk_mtm_ros PROPERTIES CXX_STANDARD 17 POSITION_INDEPENDENT_CODE ON
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON UNITY_BUILD OFF)
 target_link_libraries(dvrk_mtm_ros PRIVATE Threads::Threads)
-vfix_add_plugin(dvrk_mtm SOURCES dvrk_mtm.cpp streamer_link.cpp
+vfix_add_plugin(dvrk_mtm SOURCES dvrk_mtm.cpp dvrk_mtm_check.cpp streamer_link.cpp
   LIBRARIES vfix_devio dvrk_mtm_ros Threads::Threads)
 if(TARGET vfix_ros1)
   target_link_libraries(dvrk_mtm_ros PRIVATE vfix_ros1 vfix_ros1_init)

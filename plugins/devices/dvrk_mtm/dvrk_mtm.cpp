@@ -10,6 +10,7 @@
 // sends no command: a zero impedance on link 1, and a zero wrench on link
 // 2 when it carried the last force (on the dVRK the last command kind wins,
 // so whatever was commanded last must be zeroed).
+#include "dvrk_mtm_check.hpp"
 #include "ros_link.hpp"
 #include "streamer_link.hpp"
 
@@ -94,7 +95,8 @@ class DvrkMtm final : public sdk::Device {
                 "Where the force stream goes: \"servo_ci\" (link 1, a constant-force impedance) or \"ros\" "
                 "(link 2, WrenchStamped on /<arm>/body/servo_cf through the dVRK's ROS 1 bridge)."),
       sdk::text("ros_master", "", "force_link ros: the master's URI (\"\": ROS_MASTER_URI)."),
-      sdk::text("ros_node", "", "force_link ros: the node's name (\"\": vfix_dvrk_mtm, anonymous)."));
+      sdk::text("ros_node", "", "force_link ros: the node's name (\"\": vfix_dvrk_mtm, anonymous)."),
+      sdk::text("pedal_link", "none", "Where the console's pedals and buttons come from: \"none\" (a stock streamer carries none) or \"ros\" (the console's sensor_msgs/Joy topics over ROS 1)."));
   static constexpr uint32_t kArm = sdk::index_of(kParams, "arm");
   static constexpr uint32_t kHost = sdk::index_of(kParams, "host");
   static constexpr uint32_t kHostPort = sdk::index_of(kParams, "host_port");
@@ -115,6 +117,12 @@ class DvrkMtm final : public sdk::Device {
   static constexpr uint32_t kForceLink = sdk::index_of(kParams, "force_link");
   static constexpr uint32_t kRosMaster = sdk::index_of(kParams, "ros_master");
   static constexpr uint32_t kRosNode = sdk::index_of(kParams, "ros_node");
+  static constexpr uint32_t kPedalLink = sdk::index_of(kParams, "pedal_link");
+  // "vfix.device-check/1": a script whose pedal rules could never fire on
+  // this pedal_link is refused when it is compiled (dvrk_mtm_check.cpp).
+  static bool check_scene(const sdk::Params& p, uint32_t buttons_used, std::string& why) {
+    return vfix::dvrk::check_pedals(p.string(kPedalLink), buttons_used, why);
+  }
   // After link 2 stops carrying the force, a wrench already on its way may
   // land after link 1's servo_ci: the impedance goes out every
   // send_interval for this long.
@@ -142,6 +150,9 @@ class DvrkMtm final : public sdk::Device {
     if (fl != "servo_ci" && fl != "ros")
       throw sdk::Error("dvrk_mtm: force_link: '" + fl + "': expected \"servo_ci\" or \"ros\"");
     use_ros_ = fl == "ros";
+    const std::string& pl = params().string(kPedalLink);
+    if (pl != vfix::dvrk::kPedalLinkNone && pl != vfix::dvrk::kPedalLinkRos)
+      throw sdk::Error("dvrk_mtm: pedal_link: '" + pl + "': expected \"none\" or \"ros\"");
     if (use_ros_ && !vfix::dvrk::RosLink::available())
       throw sdk::Error("dvrk_mtm: force_link \"ros\": this dvrk_mtm was built without roscpp (install "
                        "libroscpp-dev, libgeometry-msgs-dev and libstd-msgs-dev and rebuild)");

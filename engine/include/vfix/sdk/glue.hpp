@@ -6,17 +6,20 @@
 #pragma once
 
 #include <vfix/abi.h>
+#include <vfix/device_check.h>
 #include <vfix/frames.hpp>
 #include <vfix/sdk/behavior.hpp>
 #include <vfix/sdk/device.hpp>
 #include <vfix/sdk/fixture.hpp>
 #include <vfix/sdk/plugin_base.hpp>
 
+#include <concepts>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <string>
 #include <type_traits>
 
 namespace vfix::sdk {
@@ -94,6 +97,50 @@ struct FixtureGlue {
     static const vfix_fixture_api api{sizeof(vfix_fixture_api), 0, &evaluate, &set_param,
                                       &get_info};
     return std::strcmp(id, VFIX_FIXTURE_INTERFACE) == 0 ? &api : nullptr;
+  }
+};
+
+// A device class that can tell from its creation values alone that a scene
+// cannot work with it declares
+//   static bool check_scene(const vfix::sdk::Params& values, uint32_t buttons_used,
+//                           std::string& why);
+// [main-thread, no instance]: true accepts; false refuses with `why` (see
+// <vfix/device_check.h> for what the host passes and what the reason says).
+// The glue then hands out "vfix.device-check/1"; a class without it hands
+// out nothing (every scene passes) and pays nothing.
+template <class T>
+concept HasCheckScene = requires(const Params& p, uint32_t buttons, std::string& why) {
+  { T::check_scene(p, buttons, why) } -> std::convertible_to<bool>;
+};
+
+template <class T>
+struct DeviceCheckGlue {
+  static int32_t check_scene(const vfix_param_value* values, uint32_t count, uint32_t buttons,
+                             char* error, std::size_t error_size) {
+    if (count != T::kParams.size() || (values == nullptr && count > 0)) {
+      char why[128];
+      std::snprintf(why, sizeof why, "check_scene: %u parameter values for a schema of %u",
+                    static_cast<unsigned>(count), static_cast<unsigned>(T::kParams.size()));
+      detail::write_error(error, error_size, why);
+      return 1;
+    }
+    try {
+      const Params p(T::kParams.data(), count, values);
+      std::string why;
+      if (T::check_scene(p, buttons, why)) return 0;
+      detail::write_error(error, error_size,
+                          why.empty() ? "the device refuses this scene (it gave no reason)"
+                                      : why.c_str());
+    } catch (const std::exception& e) {
+      detail::write_error(error, error_size, e.what());
+    } catch (...) {
+      detail::write_error(error, error_size, "unknown exception in check_scene");
+    }
+    return 1;
+  }
+  static const void* get_interface(const char* id) {
+    static const vfix_device_check_api api{sizeof(vfix_device_check_api), 0, &check_scene};
+    return std::strcmp(id, VFIX_DEVICE_CHECK_INTERFACE) == 0 ? &api : nullptr;
   }
 };
 
@@ -286,6 +333,9 @@ struct DeviceGlue {
                                      &get_link_stats,
                                      &cleanup,
                                      &on_error};
+    if constexpr (HasCheckScene<T>) {
+      if (const void* check = DeviceCheckGlue<T>::get_interface(id)) return check;
+    }
     return std::strcmp(id, VFIX_DEVICE_INTERFACE) == 0 ? &api : nullptr;
   }
 };
