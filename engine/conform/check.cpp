@@ -8,7 +8,7 @@ namespace {
 constexpr uint32_t kAll = kFixtures | kBehaviors | kDevices;
 constexpr uint32_t kModels = kFixtures | kBehaviors;  // what evaluates
 
-constexpr std::array<Check, 19> kChecks = {{
+constexpr std::array<Check, 20> kChecks = {{
     {"descriptor-valid",
      "The library loads and its descriptor and parameter schema pass the loader's validation.", 0,
      kAll, false, &check_descriptor_valid},
@@ -16,6 +16,11 @@ constexpr std::array<Check, 19> kChecks = {{
      "Instances are created and destroyed with the defaults, with every value at its minimum and "
      "maximum, and with random in-range parameter sets.",
      0, kAll, true, &check_create_destroy},
+    {"device-check",
+     "A device's optional scene check (vfix.device-check/1) is static, accepts the defaults with no "
+     "button rule, answers each button alike twice with a reason for a refusal, and truncates a "
+     "reason to the buffer it is given.",
+     0, kDevices, false, &check_device_check},
     {"rejects-out-of-range",
      "set_param refuses values below the minimum, above the maximum and NaN for every runtime "
      "parameter, with a message naming it, and the host refuses such creation values.",

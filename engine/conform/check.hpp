@@ -72,6 +72,7 @@ CheckResult check_device_zero_force(const Context& c);
 CheckResult check_device_watchdog(const Context& c);
 CheckResult check_device_lifecycle_status(const Context& c);
 CheckResult check_device_error_recovery(const Context& c);
+CheckResult check_device_check(const Context& c);
 
 // The behaviour versions (check_<id>_behavior.cpp) and the behaviours' own.
 CheckResult check_realtime_evaluate_behavior(const Context& c);

@@ -13,7 +13,7 @@ set(VFIX_FAULTY_PLUGINS create_destroy rejects_out_of_range realtime_alloc realt
     behavior_continuous behavior_continuous_force behavior_no_slave behavior_timing
     behavior_param_thread_safety
     device_lifecycle device_realtime device_timing device_zero_force device_watchdog
-    device_lifecycle_status device_error_recovery)
+    device_lifecycle_status device_error_recovery device_check)
 set(_faulty_targets)
 foreach(f ${VFIX_FAULTY_PLUGINS})
   vfix_add_plugin(faulty_${f} SOURCES faulty/${f}.cpp OUTPUT_DIRECTORY ${_faulty_dir})

@@ -17,7 +17,7 @@
 
 namespace {
 
-constexpr std::size_t kChecks = 19;
+constexpr std::size_t kChecks = 20;
 
 using vfix::test::Result;
 using vfix::test::run;
@@ -221,6 +221,7 @@ const Fault kFaults[] = {
     {"device_watchdog", "device-watchdog", ""},
     {"device_lifecycle_status", "device-lifecycle-status", ""},
     {"device_error_recovery", "device-error-recovery", ""},
+    {"device_check", "device-check", ""},
 };
 
 INSTANTIATE_TEST_SUITE_P(Plugins, Faulty, testing::ValuesIn(kFaults),

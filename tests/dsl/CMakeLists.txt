@@ -8,11 +8,12 @@
 # `ctest -R dsl` selects them all (and only them).
 add_executable(vfix_dsl_tests
   lexer_test.cpp parser_test.cpp units_test.cpp render_test.cpp compiler_test.cpp
-  include_test.cpp errors_test.cpp scripts_test.cpp support.cpp)
+  include_test.cpp errors_test.cpp scripts_test.cpp device_check_test.cpp support.cpp)
 target_link_libraries(vfix_dsl_tests PRIVATE vfix_engine GTest::gtest GTest::gtest_main)
 set_target_properties(vfix_dsl_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
 vfix_test_paths(vfix_dsl_tests
   VFIX_BUILD_PLUGIN_DIR="${VFIX_PLUGIN_OUTPUT_DIR}"
+  VFIX_TEST_PLUGIN_DIR="${VFIX_TEST_PLUGIN_DIR}"
   VFIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(vfix_dsl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(vfix_dsl_tests TEST_PREFIX "dsl." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dsl)
@@ -20,6 +21,7 @@ get_property(_bundled GLOBAL PROPERTY VFIX_BUNDLED_PLUGINS)
 if(_bundled)
   add_dependencies(vfix_dsl_tests ${_bundled})
 endif()
+add_dependencies(vfix_dsl_tests check_devices check_null_table)
 
 # The fuzz target's corpus (tests/fuzz/corpus/dsl: the examples, the error
 # cases and every input the fuzzer found a fault with) through the same

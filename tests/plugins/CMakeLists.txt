@@ -60,9 +60,16 @@ foreach(case wall device hold zero)
   list(APPEND _abi1_targets abi1_${case})
 endforeach()
 
+# Devices with a scene check ("vfix.device-check/1"), in a directory of
+# their own: one library that refuses some scenes and one that accepts all,
+# and one whose table the loader refuses.
+set(_check ${VFIX_TEST_PLUGIN_DIR}/check)
+vfix_add_plugin(check_devices SOURCES check/check_devices.cpp OUTPUT_DIRECTORY ${_check})
+vfix_add_plugin(check_null_table SOURCES check/check_null_table.cpp OUTPUT_DIRECTORY ${_check})
+
 # Tests that load these depend on this one target.
 add_custom_target(vfix_test_plugins ALL
   DEPENDS ${_broken}/not_a_library.so)
 add_dependencies(vfix_test_plugins testplugin_wall testplugin_device ${_broken_targets}
   broken_dup_wall broken_missing_dep multi_plugins multi_twins multi_init_probe
-  multi_init_refuse fault_device ${_abi1_targets})
+  multi_init_refuse fault_device check_devices check_null_table ${_abi1_targets})
