@@ -3,6 +3,7 @@
 // (--watch: cli_watch_test.cpp).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 
@@ -44,6 +45,40 @@ TEST(VfixCheck, ErrorsExitOneAndAreRendered) {
   EXPECT_NE(r.out.find("error"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("model_mediatd"), std::string::npos) << r.out;
   EXPECT_EQ(run("run --no-rt --seconds 0.5 " + bad.string()).code, 1);
+}
+
+// A streamer-only dvrk_mtm cannot see a pedal (a stock sawSocketStreamer
+// sends every button as {"Button":null}): a script that waits for one is
+// refused at check time, at the rule, saying what to add; with pedal_link
+// "ros" it passes. `vfix run` compiles the same way and refuses it too,
+// before it opens anything. A simulated master's pedals are unaffected.
+TEST(VfixCheck, APedalOnAStreamerOnlyDvrkMtmIsRefusedSayingWhatToAdd) {
+  const std::string rule = "on pedal(\"coag\") in follow -> free\n";
+  const fs::path s = scratch_copy("dvrk_session.vfx", "pedal_check.vfx");
+  const std::string text = read(s) + rule;
+  write(s, text);
+  const std::size_t line = static_cast<std::size_t>(
+      std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(text.find(rule)), '\n') + 1);
+  const Result r = run("check " + s.string());
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("pedal_check.vfx:" + std::to_string(line) +
+                       ":4: error: device master (dvrk_mtm) refuses pedal(\"coag\")"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("{\"Button\":null}"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("add pedal_link: \"ros\" to the device (the console's /footpedals/coag"),
+            std::string::npos)
+      << r.out;
+  const Result run_it = run("run --no-rt --seconds 0.5 " + s.string());
+  EXPECT_EQ(run_it.code, 1) << run_it.out;
+  EXPECT_NE(run_it.out.find("add pedal_link"), std::string::npos) << run_it.out;
+
+  write(s, replaced(text, "port: 48055)", "port: 48055, pedal_link: \"ros\")"));
+  const Result ros = run("check " + s.string());
+  EXPECT_EQ(ros.code, 0) << ros.out;
+
+  // demo.vfx waits for pedal("coag") on sim_master, which has no check.
+  EXPECT_EQ(run("check " + kScripts + "/demo.vfx").code, 0);
 }
 
 TEST(VfixCheck, UsageErrors) {
