@@ -87,14 +87,14 @@ CheckResult check_device_check(const Context& c) {
       return CheckResult::fail("button bit " + std::to_string(first) +
                                " was refused with room for a reason, accepted with " +
                                std::to_string(kShort) + " bytes");
-    if (std::memchr(buf.data(), '\0', kShort) == nullptr)
-      return CheckResult::fail("a reason cut to " + std::to_string(kShort) +
-                               " bytes has no NUL within them");
     for (std::size_t i = kShort; i < buf.size(); ++i)
       if (buf[i] != kUntouched)
         return CheckResult::fail("with error_size " + std::to_string(kShort) +
                                  ", check_scene wrote byte " + std::to_string(i) +
                                  " (it must truncate the reason, not overrun the buffer)");
+    if (std::memchr(buf.data(), '\0', kShort) == nullptr)
+      return CheckResult::fail("a reason cut to " + std::to_string(kShort) +
+                               " bytes has no NUL within them");
     buf.fill(kUntouched);
     api.check_scene(defaults.data(), defaults.size(), buttons, buf.data(), 0);
     for (const char ch : buf)

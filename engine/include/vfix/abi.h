@@ -232,7 +232,9 @@ typedef struct vfix_plugin_factory {
   void (*destroy_plugin)(const struct vfix_plugin_factory *factory, uint32_t index,
                          void *instance);
   /* [thread-safe] Plugin `index`'s function table for `id` (its kind's:
-   * "vfix.fixture/1", "vfix.device/2", "vfix.behavior/1"), or NULL. Static. */
+   * "vfix.fixture/1", "vfix.device/2", "vfix.behavior/1"; or an optional
+   * one, such as a device's "vfix.device-check/1" of <vfix/device_check.h>),
+   * or NULL for an id it does not provide. Static. */
   const void *(*get_interface)(const struct vfix_plugin_factory *factory, uint32_t index,
                                const char *id);
 } vfix_plugin_factory;
