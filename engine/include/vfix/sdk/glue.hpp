@@ -333,6 +333,10 @@ struct DeviceGlue {
                                      &get_link_stats,
                                      &cleanup,
                                      &on_error};
+    // A check_scene of another shape would silently give no table.
+    static_assert(HasCheckScene<T> || !requires { &T::check_scene; },
+                  "check_scene must be: static bool check_scene(const vfix::sdk::Params&, "
+                  "uint32_t buttons_used, std::string& why)");
     if constexpr (HasCheckScene<T>) {
       if (const void* check = DeviceCheckGlue<T>::get_interface(id)) return check;
     }
