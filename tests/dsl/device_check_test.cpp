@@ -170,8 +170,14 @@ TEST(DeviceCheck, DvrkMtmRefusesPedalsWithoutTheRosLink) {
   EXPECT_NE(g[0]->detail.find("gripper"), std::string::npos);
   EXPECT_NE(g[0]->detail.find("can never fire"), std::string::npos);
 
-  // No rule on its buttons: nothing to refuse, whatever pedal_link says.
+  // No rule on its buttons: nothing to refuse.
   EXPECT_TRUE(compile("device master = dvrk_mtm()", "on timer(1 s) -> b\n").ok());
+  // A pedal_link create would refuse is refused now, at the device.
+  const CompileResult typo = compile("device master = dvrk_mtm(pedal_link: \"ROS\")", "");
+  const auto t = errors(typo);
+  ASSERT_EQ(t.size(), 1u) << typo.render();
+  EXPECT_EQ(t[0]->line, 1u);
+  EXPECT_EQ(t[0]->detail, "dvrk_mtm: pedal_link: 'ROS': expected \"none\" or \"ros\"");
 }
 
 }  // namespace

@@ -62,6 +62,11 @@ std::string refuse_one(std::string_view pedal_link, uint32_t bit) {
 }  // namespace
 
 bool check_pedals(std::string_view pedal_link, uint32_t buttons_used, std::string& why) {
+  // What create would refuse, said at check time (a string has no range).
+  if (pedal_link != kPedalLinkNone && pedal_link != kPedalLinkRos) {
+    why = "dvrk_mtm: pedal_link: '" + std::string(pedal_link) + "': expected \"none\" or \"ros\"";
+    return false;
+  }
   uint32_t seen = 0;
   if (pedal_link == kPedalLinkRos)
     for (const Pedal& p : kRosPedals) seen |= p.mask;

@@ -16,6 +16,7 @@ inline constexpr std::string_view kPedalLinkRos = "ros";
 // True when every bit of `buttons_used` (VFIX_BUTTON_* and device bits) can
 // fire with this pedal_link; otherwise false, and in `why` what cannot, why,
 // and what to add to the script, for the first such bit (and how many more).
+// A pedal_link other than "none" and "ros" is refused whatever the buttons.
 bool check_pedals(std::string_view pedal_link, uint32_t buttons_used, std::string& why);
 
 }  // namespace vfix::dvrk
