@@ -7,7 +7,7 @@ set_target_properties(dvrk_mtm_ros PROPERTIES CXX_STANDARD 17 POSITION_INDEPENDE
 target_link_libraries(dvrk_mtm_ros PRIVATE Threads::Threads)
 # The VFIX_BUTTON_* bits (a C header, fine as C++17).
 target_include_directories(dvrk_mtm_ros PRIVATE ${PROJECT_SOURCE_DIR}/engine/include)
-vfix_add_plugin(dvrk_mtm SOURCES dvrk_mtm.cpp streamer_link.cpp
+vfix_add_plugin(dvrk_mtm SOURCES dvrk_mtm.cpp dvrk_mtm_check.cpp streamer_link.cpp
   LIBRARIES vfix_devio dvrk_mtm_ros Threads::Threads)
 if(TARGET vfix_ros1)
   target_link_libraries(dvrk_mtm_ros PRIVATE vfix_ros1 vfix_ros1_init)

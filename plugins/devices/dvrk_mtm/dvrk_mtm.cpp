@@ -14,7 +14,10 @@
 // A stock streamer can neither enable the arm (state_command arrives as
 // '') nor tell a pedal's press from its release ({"Button":null}): link 1
 // sends no state_command, activate waits for the operator's Power On and
-// Home at the dVRK console, and a button event changes no pedal.
+// Home at the dVRK console, and a button event changes no pedal. Both
+// come over the dVRK's ROS 1 bridge instead with enable_link and
+// pedal_link "ros" (ros_link.hpp).
+#include "dvrk_mtm_check.hpp"
 #include "ros_link.hpp"
 #include "streamer_link.hpp"
 
@@ -137,6 +140,11 @@ class DvrkMtm final : public sdk::Device {
   static constexpr uint32_t kPedalLink = sdk::index_of(kParams, "pedal_link");
   static constexpr uint32_t kRosConsole = sdk::index_of(kParams, "ros_console");
   static constexpr uint32_t kRosFootpedals = sdk::index_of(kParams, "ros_footpedals");
+  // "vfix.device-check/1": a script whose pedal rules could never fire on
+  // this pedal_link is refused when it is compiled (dvrk_mtm_check.cpp).
+  static bool check_scene(const sdk::Params& p, uint32_t buttons_used, std::string& why) {
+    return vfix::dvrk::check_pedals(p.string(kPedalLink), buttons_used, why);
+  }
   // After link 2 stops carrying the force, a wrench already on its way may
   // land after link 1's servo_ci: the impedance goes out every
   // send_interval for this long.
@@ -169,7 +177,7 @@ class DvrkMtm final : public sdk::Device {
       throw sdk::Error("dvrk_mtm: enable_link: '" + el + "': expected \"console\" or \"ros\"");
     ros_enable_ = el == "ros";
     const std::string& pl = params().string(kPedalLink);
-    if (pl != "none" && pl != "ros")
+    if (pl != vfix::dvrk::kPedalLinkNone && pl != vfix::dvrk::kPedalLinkRos)
       throw sdk::Error("dvrk_mtm: pedal_link: '" + pl + "': expected \"none\" or \"ros\"");
     ros_pedals_ = pl == "ros";
     for (uint32_t k : {kRosConsole, kRosFootpedals})
