@@ -60,14 +60,21 @@ TEST(DvrkMtmLoopRos, AMasterKilledMidSessionZeroesTheForceAndTheRunReportsTheLos
   ASSERT_GT(port, 0);
   vfix::test::EmulatorProcess mtm("mtm --ros --peer 127.0.0.1:" + std::to_string(port));
   ASSERT_TRUE(mtm.started()) << mtm.output();
-  std::thread killer([] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  // Killed a second after vfix enabled and homed the arm (the emulator
+  // prints each change of its state), so that the session is under way
+  // however slow the start (ASan).
+  std::thread killer([&mtm] {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (mtm.output().find("MTMR ENABLED, homed at") == std::string::npos &&
+           std::chrono::steady_clock::now() < until)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    std::this_thread::sleep_for(std::chrono::seconds(1));
     RosMaster::get().kill_now();
   });
   const vfix::test::Result r = vfix::test::run(
       "run --master dvrk_mtm --set dvrk_mtm.port=" + std::to_string(port) +
       " --set dvrk_mtm.enable_link=ros --set dvrk_mtm.pedal_link=ros --set dvrk_mtm.connect_timeout=0.5"
-      " --slave none --fixture wall --seconds 5 --no-rt --json");
+      " --slave none --fixture wall --seconds 6 --no-rt --json");
   killer.join();
   mtm.stop();
   ASSERT_EQ(r.code, 0) << r.out << "\n" << mtm.output();
