@@ -53,9 +53,14 @@ TEST(VfixCheck, ErrorsExitOneAndAreRendered) {
 // "ros" it passes. `vfix run` compiles the same way and refuses it too,
 // before it opens anything. A simulated master's pedals are unaffected.
 TEST(VfixCheck, APedalOnAStreamerOnlyDvrkMtmIsRefusedSayingWhatToAdd) {
+  // dvrk_session.vfx reads its coag pedal over ROS 1; on the streamer alone
+  // (pedal_link "none") its pedal rule could never fire.
   const std::string rule = "on pedal(\"coag\") in follow -> free\n";
   const fs::path s = scratch_copy("dvrk_session.vfx", "pedal_check.vfx");
-  const std::string text = read(s) + rule;
+  const std::string ros_text = read(s);
+  ASSERT_NE(ros_text.find("pedal_link: \"ros\""), std::string::npos) << ros_text;
+  ASSERT_NE(ros_text.find(rule), std::string::npos) << ros_text;
+  const std::string text = replaced(ros_text, "pedal_link: \"ros\"", "pedal_link: \"none\"");
   write(s, text);
   const std::size_t line = static_cast<std::size_t>(
       std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(text.find(rule)), '\n') + 1);
@@ -73,7 +78,7 @@ TEST(VfixCheck, APedalOnAStreamerOnlyDvrkMtmIsRefusedSayingWhatToAdd) {
   EXPECT_EQ(run_it.code, 1) << run_it.out;
   EXPECT_NE(run_it.out.find("add pedal_link"), std::string::npos) << run_it.out;
 
-  write(s, replaced(text, "port: 48055)", "port: 48055, pedal_link: \"ros\")"));
+  write(s, ros_text);
   const Result ros = run("check " + s.string());
   EXPECT_EQ(ros.code, 0) << ros.out;
 
