@@ -527,6 +527,7 @@ class DvrkMtm final : public sdk::Device {
   bool enable_over_ros(double timeout, std::string& why) {
     const int64_t until = steady_ns() + static_cast<int64_t>(timeout * 1e9);
     int64_t next_send = 0;
+    int last_step = 0;
     bool told = false;
     link_.drain(4096);
     while (true) {
@@ -579,11 +580,14 @@ class DvrkMtm final : public sdk::Device {
                 std::to_string(subs) + " subscriber" + (subs == 1 ? "" : "s") + ")";
         return false;
       }
-      if (now >= next_send && have && subs > 0) {
-        if (op.state != devio::OperatingState::kEnabled)
-          ros_.send_state_command(op.state == devio::OperatingState::kPaused ? "resume" : "enable");
-        else if (!op.is_homed && !op.is_busy)
-          ros_.send_state_command("home");
+      // The next step at once when the last one took (enabled: home now,
+      // not half a second later); the same one again every 0.5 s.
+      const int step = op.state != devio::OperatingState::kEnabled ? 1 : (!op.is_homed && !op.is_busy) ? 2 : 0;
+      if (have && subs > 0 && step != 0 && (now >= next_send || step != last_step)) {
+        ros_.send_state_command(step == 2 ? "home"
+                                : op.state == devio::OperatingState::kPaused ? "resume"
+                                                                             : "enable");
+        last_step = step;
         next_send = now + 500'000'000;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
