@@ -43,22 +43,14 @@ struct OperatingState {
   typedef boost::shared_ptr<OperatingState const> ConstPtr;
 };
 
-inline constexpr const char* kHeaderText =
-    "\n================================================================================\n"
-    "MSG: std_msgs/Header\n"
-    "# Standard metadata for higher-level stamped data types.\n"
-    "# This is generally used to communicate timestamped data \n"
-    "# in a particular coordinate frame.\n"
-    "# \n"
-    "# sequence ID: consecutively increasing ID \n"
-    "uint32 seq\n"
-    "#Two-integer timestamp that is expressed as:\n"
-    "# * stamp.sec: seconds (stamp_secs) since epoch (in Python the variable is called 'secs')\n"
-    "# * stamp.nsec: nanoseconds since stamp_secs (in Python the variable is called 'nsecs')\n"
-    "# time-handling sugar is provided by the client library\n"
-    "time stamp\n"
-    "#Frame this data is associated with\n"
-    "string frame_id\n";
+// A definition's text ends with those of the messages it uses: here
+// std_msgs/Header's, as Debian's generated header gives it.
+inline std::string with_header(const char* own) {
+  return std::string(own) +
+         "\n================================================================================\n"
+         "MSG: std_msgs/Header\n" +
+         ros::message_traits::Definition<std_msgs::Header>::value();
+}
 
 }  // namespace vfix::devio::crtk
 
@@ -81,8 +73,7 @@ template <> struct DataType<vfix::devio::crtk::StringStamped> {
 };
 template <> struct Definition<vfix::devio::crtk::StringStamped> {
   static const char* value() {
-    static const std::string text = std::string("Header     header\nstring\t   string\n") +
-                                    vfix::devio::crtk::kHeaderText;
+    static const std::string text = vfix::devio::crtk::with_header("Header     header\nstring\t   string\n");
     return text.c_str();
   }
   static const char* value(const vfix::devio::crtk::StringStamped&) { return value(); }
@@ -105,11 +96,10 @@ template <> struct DataType<vfix::devio::crtk::OperatingState> {
 };
 template <> struct Definition<vfix::devio::crtk::OperatingState> {
   static const char* value() {
-    static const std::string text =
-        std::string("#\n# See https://github.com/collaborative-robotics/documentation/wiki/Robot-API-status\n#\n"
-                    "# Standard states include DISABLED, ENABLED, PAUSED and FAULT\n#\n"
-                    "Header  header\nstring  state\nbool    is_homed\nbool    is_busy\n") +
-        vfix::devio::crtk::kHeaderText;
+    static const std::string text = vfix::devio::crtk::with_header(
+        "#\n# See https://github.com/collaborative-robotics/documentation/wiki/Robot-API-status\n#\n"
+        "# Standard states include DISABLED, ENABLED, PAUSED and FAULT\n#\n"
+        "Header  header\nstring  state\nbool    is_homed\nbool    is_busy\n");
     return text.c_str();
   }
   static const char* value(const vfix::devio::crtk::OperatingState&) { return value(); }

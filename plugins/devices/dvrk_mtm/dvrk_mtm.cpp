@@ -460,6 +460,22 @@ class DvrkMtm final : public sdk::Device {
     return kNames[static_cast<int>(s)];
   }
 
+  // What activate makes of the arm's state, by either link: 1 ready
+  // (ENABLED, homed, not busy), -1 refused with the reason (FAULT; not
+  // homed when home is false), 0 not yet.
+  int judge_arm(const devio::OperatingStateMessage& op, std::string& why) const {
+    if (op.state == devio::OperatingState::kFault) {
+      why = "its operating_state is FAULT (clear it from the console)";
+      return -1;
+    }
+    if (op.state == devio::OperatingState::kEnabled && op.is_homed && !op.is_busy) return 1;
+    if (!op.is_homed && !params().flag(kHome)) {
+      why = "it is not homed (home it from the console, or set home to true)";
+      return -1;
+    }
+    return 0;
+  }
+
   // [main, token held] Watch link 1's operating_state until the operator
   // has pressed Power On, then Home, in the dVRK console. FAULT is refused
   // at once (clearing it is the operator's call); so is an unhomed arm
@@ -475,15 +491,7 @@ class DvrkMtm final : public sdk::Device {
       const vfix::dvrk::ArmState& s = link_.state();
       const devio::OperatingStateMessage& op = s.operating_state;
       if (s.has_operating_state) {
-        if (op.state == devio::OperatingState::kFault) {
-          why = "its operating_state is FAULT (clear it from the console)";
-          return false;
-        }
-        if (op.state == devio::OperatingState::kEnabled && op.is_homed && !op.is_busy) return true;
-        if (!op.is_homed && !params().flag(kHome)) {
-          why = "it is not homed (home it from the console, or set home to true)";
-          return false;
-        }
+        if (const int j = judge_arm(op, why); j != 0) return j > 0;
         if (!told) {
           told = true;
           sdk::log(host(), VFIX_LOG_INFO,
@@ -544,15 +552,7 @@ class DvrkMtm final : public sdk::Device {
         op.is_busy = r.is_busy;
       }
       if (have) {
-        if (op.state == devio::OperatingState::kFault) {
-          why = "its operating_state is FAULT (clear it from the console)";
-          return false;
-        }
-        if (op.state == devio::OperatingState::kEnabled && op.is_homed && !op.is_busy) return true;
-        if (!op.is_homed && !params().flag(kHome)) {
-          why = "it is not homed (home it from the console, or set home to true)";
-          return false;
-        }
+        if (const int j = judge_arm(op, why); j != 0) return j > 0;
         if (!told) {
           told = true;
           sdk::log(host(), VFIX_LOG_INFO,

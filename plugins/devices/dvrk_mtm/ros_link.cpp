@@ -108,6 +108,17 @@ struct RosLink::Impl {
   std::mutex state_mutex;  // main-thread publishers of state_command (one message object)
   devio::crtk::StringStamped command;
   double health_interval = 0.01;
+
+  // [main] Every publisher and subscriber gone (the threads are stopped).
+  void shutdown() {
+    buttons.clear();
+    operating_state.shutdown();
+    state_command.shutdown();
+    wrench.shutdown();
+    flag.shutdown();
+    rx_nh.reset();
+    nh.reset();
+  }
 };
 
 namespace {
@@ -234,13 +245,7 @@ bool RosLink::open(const RosLinkOptions& o, std::string& error) {
     }
   } catch (const std::exception& e) {
     error = std::string("cannot advertise or subscribe on ROS: ") + e.what();
-    m.buttons.clear();
-    m.operating_state.shutdown();
-    m.state_command.shutdown();
-    m.wrench.shutdown();
-    m.flag.shutdown();
-    m.rx_nh.reset();
-    m.nh.reset();
+    m.shutdown();
     return false;
   }
   topic_ = o.force ? m.wrench.getTopic() : std::string();
@@ -270,13 +275,7 @@ void RosLink::close() {
   // roscpp has no flush: give its poll thread time to write what the last
   // pass published before the publisher goes.
   if (wall_s() - m.published_at < 0.2) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  m.buttons.clear();
-  m.operating_state.shutdown();
-  m.state_command.shutdown();
-  m.wrench.shutdown();
-  m.flag.shutdown();
-  m.rx_nh.reset();
-  m.nh.reset();
+  m.shutdown();
 }
 
 bool RosLink::send_state_command(const char* name) {
