@@ -14,6 +14,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <mutex>
 #include <regex>
@@ -80,6 +81,7 @@ class GuardedSession {
         std::lock_guard<std::mutex> lock(mutex_);
         out_.append(buf, static_cast<std::size_t>(n));
       }
+      reader_done_.store(true, std::memory_order_release);
     });
   }
 
@@ -133,10 +135,14 @@ class GuardedSession {
   }
 
   // Reap a killed child.
+  // The exit status, once what vfix wrote has been read (the pipe's end:
+  // the guardian it spawned holds it too, and leaves once vfix has gone;
+  // bounded, so that a lingering one cannot hang the test).
   int wait_exit() {
     int status = 0;
     if (pid_ <= 0 || ::waitpid(pid_, &status, 0) != pid_) return -1;
     pid_ = -1;
+    poll_until(5.0, [&] { return reader_done_.load(std::memory_order_acquire); });
     return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   }
 
@@ -155,6 +161,7 @@ class GuardedSession {
   pid_t pid_ = -1;
   int out_fd_ = -1;
   std::thread reader_;
+  std::atomic<bool> reader_done_{false};
   std::mutex mutex_;
   std::string out_, error_;
 };
