@@ -32,7 +32,8 @@ struct MtmRosSubscriber::Impl {
   ros::Publisher operating_state;
   // pedal -> its topics' publishers (the console's event and the raw input)
   std::map<std::string, std::vector<ros::Publisher>> buttons;
-  std::mutex publish_mutex;  // one message object per kind
+  // The publishers and the map of them, against close() and each other.
+  std::mutex publish_mutex;
   std::thread thread;
   std::atomic<bool> running{false};
   WrenchFn on_wrench;
@@ -108,6 +109,8 @@ bool MtmRosSubscriber::open(const MtmRosOptions& o, WrenchFn on_wrench, FlagFn o
 void MtmRosSubscriber::close() {
   if (!impl_->running.exchange(false)) return;
   if (impl_->thread.joinable()) impl_->thread.join();
+  // Under the publishers' lock: a listener may be publishing right now.
+  std::lock_guard<std::mutex> lock(impl_->publish_mutex);
   impl_->wrench.shutdown();
   impl_->flag.shutdown();
   impl_->state_command.shutdown();
@@ -130,8 +133,8 @@ unsigned MtmRosSubscriber::operating_state_subscribers() const {
 }
 
 void MtmRosSubscriber::publish_operating_state(const char* state, bool is_homed, bool is_busy) {
-  if (!impl_->running.load()) return;
   std::lock_guard<std::mutex> lock(impl_->publish_mutex);
+  if (!impl_->running.load()) return;
   devio::crtk::OperatingState m;
   m.header.stamp = ros::Time::now();
   m.state = state;
@@ -141,8 +144,8 @@ void MtmRosSubscriber::publish_operating_state(const char* state, bool is_homed,
 }
 
 bool MtmRosSubscriber::publish_button(const std::string& pedal, int value) {
-  if (!impl_->running.load()) return false;
   std::lock_guard<std::mutex> lock(impl_->publish_mutex);
+  if (!impl_->running.load()) return false;
   const auto it = impl_->buttons.find(pedal);
   if (it == impl_->buttons.end()) return false;
   sensor_msgs::Joy j;
@@ -153,6 +156,7 @@ bool MtmRosSubscriber::publish_button(const std::string& pedal, int value) {
 }
 
 unsigned MtmRosSubscriber::button_subscribers(const std::string& pedal) const {
+  std::lock_guard<std::mutex> lock(impl_->publish_mutex);
   if (!impl_->running.load()) return 0;
   const auto it = impl_->buttons.find(pedal);
   unsigned n = 0;

@@ -129,19 +129,22 @@ TEST(DvrkSession, TheSameScriptOnTheEmulatorsAndOnTheSimulatedDevices) {
   // samples (a repeated Timestamp: at most one per re-send), the fixture
   // rendered on the dVRK as servo_ci (the fallback only during the start
   // ramp).
-  const std::regex rejected("\"rejected\": \\{([^}]*)\\}");
-  for (auto it = std::sregex_iterator(emulated.out.begin(), emulated.out.end(), rejected);
-       it != std::sregex_iterator(); ++it) {
-    const std::string counts = (*it)[1];
+  // Each link's object: its plugin, then (after its counts) its refusals.
+  const std::regex link("\"plugin\": \"([a-z_]+)\"[^}]*\"rejected\": \\{([^}]*)\\}");
+  int links = 0;
+  for (auto it = std::sregex_iterator(emulated.out.begin(), emulated.out.end(), link);
+       it != std::sregex_iterator(); ++it, ++links) {
+    const std::string plugin = (*it)[1], counts = (*it)[2];
     std::smatch n;
     for (std::string rest = counts; std::regex_search(rest, n, std::regex("\"([a-z_]+)\": ([0-9]+)"));
          rest = n.suffix()) {
-      if (n[1] == "sequence")
+      if (plugin == "dvrk_mtm" && n[1] == "sequence")
         EXPECT_LE(std::stod(n[2]), resent(emulated_emu)) << emulated.out << emulated_emu;
       else
-        EXPECT_EQ(n[2], "0") << n[1] << " refusals\n" << emulated.out;
+        EXPECT_EQ(n[2], "0") << plugin << ": " << n[1] << " refusals\n" << emulated.out;
     }
   }
+  EXPECT_EQ(links, 2) << emulated.out;
   EXPECT_NE(emulated.out.find("\"plugin\": \"dvrk_mtm\""), std::string::npos) << emulated.out;
   EXPECT_NE(emulated.out.find("\"plugin\": \"cartesian_slave\""), std::string::npos) << emulated.out;
   const double fallbacks = json_number(emulated.out, "fallbacks");
