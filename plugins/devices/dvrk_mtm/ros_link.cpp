@@ -204,7 +204,13 @@ bool RosLink::open(const RosLinkOptions& o, std::string& error) {
     m.rx_nh = std::make_unique<ros::NodeHandle>();
     m.rx_nh->setCallbackQueue(&m.rx_queue);
     if (o.state) {
-      m.state_command = m.nh->advertise<devio::crtk::StringStamped>("state_command", 10);
+      // On the receiver's queue, which always runs: its connect callback
+      // sets TCP_NODELAY on the bridge's connection too (as the wrench's).
+      const ros::SubscriberStatusCallback on_connect = [](const ros::SingleSubscriberPublisher&) {
+        nodelay_on_tcpros_sockets();
+      };
+      m.state_command =
+          m.rx_nh->advertise<devio::crtk::StringStamped>("/" + o.arm + "/state_command", 10, on_connect);
       // Every change, in order: a queue long enough for a burst of them.
       m.operating_state = m.rx_nh->subscribe<devio::crtk::OperatingState>(
           "/" + o.arm + "/operating_state", 20,
