@@ -394,8 +394,14 @@ class DvrkMtm final : public sdk::Device {
   bool link_stats(vfix_device_link_stats& out) const override {
     link_.counters().store(out);
     const vfix::dvrk::RosLinkCounters& rc = ros_.counters();
-    out.sent += rc.sent.load(std::memory_order_relaxed);
+    // Link 2's messages count with link 1's datagrams: wrenches and state
+    // commands sent; operating states and button events received; a Joy
+    // without a valid buttons[0] refused as malformed.
+    out.sent += rc.sent.load(std::memory_order_relaxed) + rc.state_commands.load(std::memory_order_relaxed);
     out.send_dropped += rc.dropped.load(std::memory_order_relaxed);
+    out.received += rc.operating_states.load(std::memory_order_relaxed) +
+                    rc.button_events.load(std::memory_order_relaxed);
+    out.rejected[VFIX_REJECT_MALFORMED] += rc.button_malformed.load(std::memory_order_relaxed);
     out.silent_trips = silent_trips_.load(std::memory_order_relaxed);
     out.fallbacks = fallbacks_.load(std::memory_order_relaxed);
     out.last_force = last_force_.load(std::memory_order_relaxed);
@@ -634,7 +640,6 @@ class DvrkMtm final : public sdk::Device {
     if (!ros_lost_seen_) {
       ros_lost_seen_ = true;
       if (zero_both()) last_force_.store(0.0, std::memory_order_relaxed);
-      link_.send_zero();
       epoch_.fetch_add(1, std::memory_order_acq_rel);
       sdk::log(host(), VFIX_LOG_ERROR, ros_.lost_message());
     }
