@@ -20,7 +20,10 @@ vfix_engine_room(register ${_register_sources}
   ${CMAKE_CURRENT_SOURCE_DIR}/surface_field.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/digitised_curve.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/quality.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/rigid_start.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/registration.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/rigid_start.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/support.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/surface_registration.cpp)
 # NLopt: the rigid start's global search (rigid_start.cpp).
 target_link_libraries(vfix_register PRIVATE NLopt::nlopt)
 # Alone too: their file-local helpers (rotation_of, mm, pct, ...) share

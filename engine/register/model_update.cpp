@@ -221,6 +221,7 @@ ModelUpdateReport update_model(model::Model& surface, std::span<model::Model* co
     for (std::size_t i = 0; i < next_curves.size(); ++i)
       curves[i]->replace_curve(std::move(next_curves[i]));
     rep.generation = surface.generation();
+    rep.swapped = true;
     return rep;
   } catch (const std::exception& e) {
     r.ok = false;

@@ -33,6 +33,7 @@
 #include "explore/exploration_sample.hpp"
 #include "model/model.hpp"
 #include "register/cpd.hpp"
+#include "register/quality.hpp"
 #include "register/surface_field.hpp"
 
 #include <atomic>
@@ -88,6 +89,11 @@ struct ModelUpdateReport {
   double max_vertex_motion = 0;     // m, largest |T2(v) - v| over the mesh
   uint64_t generation = 0;          // the surface's generation after the swap
   std::string e_step, m_step;       // what the non-rigid step ran
+  std::string method;               // the registration method's name (core/register_method.hpp)
+  // false when the registration ran (ok) but its result was not trusted:
+  // the model stays at its old generation (quality.findings say why).
+  bool swapped = false;
+  QualityReport quality;
 };
 
 // T2 as a value that applies to any points: CPD's nonrigid o rigid, or the

@@ -162,6 +162,10 @@ struct UpdateAction {
   // N, the force sensor's constant offset, subtracted before the normal is
   // taken (vfix explore calibrate measures it too).
   double sensor_bias[3] = {0, 0, 0};
+  // The registration method's name (core/register_method.hpp, a `live`
+  // one); empty: kDefaultLiveMethod. A string because scene does not see
+  // register; the DSL checks it against core's table.
+  std::string method = {};
 };
 using Action = std::variant<SwitchAction, StopAction, UpdateAction>;
 

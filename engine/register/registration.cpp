@@ -1,0 +1,294 @@
+#include "register/registration.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <stdexcept>
+
+#include "explore/point_grid.hpp"
+#include "geometry/closest_mesh.hpp"
+#include "geometry/coherent_closest.hpp"
+#include "register/parallel.hpp"
+
+namespace vfix::reg {
+
+RegistrationTransform::RegistrationTransform(double s, const Mat3& R, const Vec3& t,
+                                             std::shared_ptr<const LocalField> local,
+                                             SupportBlend blend)
+    : s_(s), R_(R), t_(t), local_(std::move(local)), blend_(std::move(blend)) {}
+
+Vec3 RegistrationTransform::apply(const Vec3& y) const {
+  const Vec3 g = global(y);
+  if (!local_) return g;
+  const double b = blend_.weight(g);
+  // b == 0 returns g itself, bit for bit: far from the data only the
+  // global part acts (register/support.hpp).
+  if (b == 0) return g;
+  const Vec3 l = local_->apply(g);
+  return b == 1 ? l : Vec3(g + b * (l - g));
+}
+
+Points RegistrationTransform::apply(const Points& y, int threads) const {
+  Points out(y.rows(), 3);
+  parallel_for(y.rows(), threads, 256, [&](Eigen::Index begin, Eigen::Index end, int) {
+    for (Eigen::Index i = begin; i < end; ++i) out.row(i) = apply(Vec3(y.row(i).transpose())).transpose();
+  });
+  return out;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+bool all_finite(const Points& p) { return p.allFinite(); }
+
+// A CPD transform (affine or non-rigid) as a local field: the plain CPD
+// methods have no global part of their own beyond it.
+class CpdField final : public LocalField {
+ public:
+  explicit CpdField(CpdTransform t) : t_(std::move(t)) {}
+  Vec3 apply(const Vec3& g) const override { return t_.apply(g); }
+  const char* kind() const noexcept override { return "cpd"; }
+
+ private:
+  CpdTransform t_;
+};
+
+std::vector<Vec3> rows(const Points& p) {
+  std::vector<Vec3> v(static_cast<std::size_t>(p.rows()));
+  for (Eigen::Index i = 0; i < p.rows(); ++i) v[static_cast<std::size_t>(i)] = p.row(i).transpose();
+  return v;
+}
+
+Points from_rows(const std::vector<Vec3>& v) {
+  Points p(static_cast<Eigen::Index>(v.size()), 3);
+  for (std::size_t i = 0; i < v.size(); ++i) p.row(static_cast<Eigen::Index>(i)) = v[i].transpose();
+  return p;
+}
+
+// Vertex areas: a third of each incident triangle's.
+Eigen::VectorXd vertex_areas(const Points& v, const std::vector<geometry::Triangle>& tris) {
+  Eigen::VectorXd a = Eigen::VectorXd::Zero(v.rows());
+  for (const geometry::Triangle& t : tris) {
+    const Vec3 p0 = v.row(t[0]).transpose(), p1 = v.row(t[1]).transpose(), p2 = v.row(t[2]).transpose();
+    const double third = (p1 - p0).cross(p2 - p0).norm() / 6.0;
+    for (uint32_t k : t) a(k) += third;
+  }
+  return a;
+}
+
+std::string check(const RegisterInput& in) {
+  if (in.fixed.rows() < 6) return "the fixed set has " + std::to_string(in.fixed.rows()) + " points; at least 6 are needed";
+  if (in.moving.rows() < 3) return "the moving set has " + std::to_string(in.moving.rows()) + " points; at least 3 are needed";
+  if (!all_finite(in.fixed)) return "the fixed set has a non-finite coordinate";
+  if (!all_finite(in.moving)) return "the moving set has a non-finite coordinate";
+  if (in.moving_normals.rows() != 0 && in.moving_normals.rows() != in.moving.rows())
+    return "moving_normals has " + std::to_string(in.moving_normals.rows()) + " rows for " +
+           std::to_string(in.moving.rows()) + " moving points";
+  if (in.moving_area.size() != 0 && in.moving_area.size() != in.moving.rows())
+    return "moving_area has " + std::to_string(in.moving_area.size()) + " entries for " +
+           std::to_string(in.moving.rows()) + " moving points";
+  const auto m = static_cast<uint64_t>(in.moving.rows());
+  for (const geometry::Triangle& t : in.triangles)
+    if (t[0] >= m || t[1] >= m || t[2] >= m) return "a moving triangle indexes past the moving set";
+  return {};
+}
+
+}  // namespace
+
+RegisterOutcome register_sets(const RegisterInput& in, const RegisterOptions& options) {
+  RegisterOutcome out;
+  out.method = options.method;
+  const auto t0 = Clock::now();
+  const RegisterMethodInfo& mi = info(options.method);
+  try {
+    if (std::string e = check(in); !e.empty()) {
+      out.error = e;
+      return out;
+    }
+    auto progress = [&](const char* stage, int it, std::string text) {
+      if (options.on_progress) options.on_progress(RegisterProgress{stage, it, std::move(text)});
+    };
+
+    // The fixed set, thinned (the live update's contacts arrive dense).
+    Points fixed = in.fixed;
+    if (options.thin_fixed > 0) {
+      const std::vector<Vec3> f = rows(in.fixed);
+      std::vector<Vec3> kept;
+      for (uint32_t i : explore::thin_points(f, options.thin_fixed)) kept.push_back(f[i]);
+      fixed = from_rows(kept);
+      if (fixed.rows() < 6) {
+        out.error = "the fixed set has " + std::to_string(fixed.rows()) + " points after thinning to " +
+                    std::to_string(options.thin_fixed * 1e3) + " mm; at least 6 are needed";
+        return out;
+      }
+    }
+    out.fixed_used = static_cast<std::size_t>(fixed.rows());
+
+    // The moving surface: the caller's query, or one built here.
+    const bool surface = !in.triangles.empty();
+    std::shared_ptr<const geometry::ClosestMesh> mesh;
+    std::unique_ptr<geometry::CoherentClosest> built;
+    const geometry::ClosestPointQuery* query = in.query;
+    if (surface && query == nullptr) {
+      geometry::TriangleMesh tm;
+      tm.vertices = rows(in.moving);
+      tm.triangles = in.triangles;
+      mesh = geometry::ClosestMesh::build(tm);
+      built = std::make_unique<geometry::CoherentClosest>(mesh);
+      query = built.get();
+    }
+    if (mi.overlap_aware && query == nullptr) {
+      out.error = std::string("method ") + mi.name +
+                  " needs the moving set as a surface (a mesh: .obj, .stl, .ply); a point cloud registers "
+                  "with cpd_rigid, cpd_affine or cpd";
+      return out;
+    }
+    Points normals = in.moving_normals;
+    if (normals.rows() == 0 && query != nullptr) {
+      normals.resize(in.moving.rows(), 3);
+      for (Eigen::Index i = 0; i < in.moving.rows(); ++i)
+        normals.row(i) = query->closest(Vec3(in.moving.row(i).transpose())).normal.transpose();
+    }
+    Eigen::VectorXd area = in.moving_area;
+    if (area.size() == 0 && surface) area = vertex_areas(in.moving, in.triangles);
+
+    // The rigid start: the global part of every overlap-aware method, and
+    // the placement the quality report judges coverage on for all.
+    if (options.rigid_start && query != nullptr) {
+      progress("rigid start", 0, "");
+      const auto ts = Clock::now();
+      out.start = rigid_start(fixed, *query, options.start);
+      out.seconds_start = since(ts);
+    } else if (mi.overlap_aware) {
+      out.error = std::string("method ") + mi.name + " needs the rigid start (it was turned off)";
+      return out;
+    }
+    const bool started = out.start.status != StartStatus::not_run;
+    const Mat3 R0 = started ? out.start.R : Mat3::Identity();
+    const Vec3 t0g = started ? Vec3(out.start.centre + out.start.t - out.start.R * out.start.centre) : Vec3::Zero();
+
+    double s = 1;
+    Mat3 R = Mat3::Identity();
+    Vec3 t = Vec3::Zero();
+    std::shared_ptr<const LocalField> local;
+    bool blend = false;
+    std::optional<QualityRigid> placement;
+    const auto tf = Clock::now();
+
+    switch (options.method) {
+      case RegisterMethod::cpd_rigid:
+      case RegisterMethod::cpd_affine:
+      case RegisterMethod::cpd: {
+        // The paper's CPD on the whole sets, as it always ran; the start
+        // only places the quality report's judgement of coverage.
+        CpdOptions co = options.cpd;
+        co.method = options.method == RegisterMethod::cpd_rigid    ? CpdMethod::rigid
+                    : options.method == RegisterMethod::cpd_affine ? CpdMethod::affine
+                                                                   : CpdMethod::nonrigid;
+        co.threads = options.threads;
+        co.cancel = options.cancel;
+        if (!co.on_iteration && options.on_progress)
+          co.on_iteration = [&](const CpdProgress& p) { progress("cpd", p.iteration, ""); };
+        CpdResult r = cpd_register(fixed, in.moving, co);
+        out.iterations = r.iterations;
+        out.converged = r.converged;
+        out.moving_used = static_cast<std::size_t>(in.moving.rows());
+        if (r.cancelled) {
+          out.error = "cancelled";
+          return out;
+        }
+        if (co.method == CpdMethod::rigid) {
+          s = r.transform.scale();
+          R = r.transform.rotation();
+          t = r.transform.translation();
+        } else {
+          local = std::make_shared<CpdField>(r.transform);
+        }
+        if (started)
+          placement = QualityRigid{R0, t0g, 1.0};
+        else if (co.method == CpdMethod::rigid)
+          placement = QualityRigid{R, t, s};
+        out.cpd = std::move(r);
+        break;
+      }
+      case RegisterMethod::rigid:
+      case RegisterMethod::surface:
+      case RegisterMethod::partial_cpd:
+      case RegisterMethod::nicp: {
+        R = R0;
+        t = t0g;
+        if (options.method == RegisterMethod::rigid) {
+          out.moving_used = static_cast<std::size_t>(in.moving.rows());
+          out.iterations = out.start.refine_iterations;
+          out.converged = out.start.refine_converged;
+          placement = QualityRigid{R, t, 1.0};
+          break;
+        }
+        Points placed = (in.moving * R.transpose()).rowwise() + t.transpose();
+        Points placed_normals = normals * R.transpose();
+        const double spacing = median_spacing(fixed);
+        const LocalFitInput li{fixed, placed, placed_normals, area, in.triangles,
+                               support_radii(options.support, spacing), spacing, options};
+        progress(mi.name, 0, "");
+        LocalFitResult fr;
+        if (options.method == RegisterMethod::surface)
+          fr = fit_surface(li);
+        else
+          fr.error = std::string("method ") + mi.name + " is not available in this build yet";
+        if (!fr.ok) {
+          out.error = fr.error;
+          return out;
+        }
+        // Compose the fit's rigid refinement into the global part.
+        R = fr.R * R;
+        t = fr.R * t + fr.t;
+        local = fr.field;
+        blend = fr.blend && local != nullptr;
+        out.iterations = fr.iterations;
+        out.converged = fr.converged;
+        out.fixed_used = fr.fixed_used != 0 ? fr.fixed_used : out.fixed_used;
+        out.moving_used = fr.moving_used;
+        out.cpd = std::move(fr.cpd);
+        out.detail = std::move(fr.detail);
+        placement = QualityRigid{R, t, 1.0};
+        if (blend) {
+          const SupportRadii radii = li.radii;
+          out.transform = RegistrationTransform(s, R, t, local, SupportBlend(fixed, radii.inner, radii.outer));
+        }
+        break;
+      }
+    }
+    out.seconds_fit = since(tf);
+    if (!blend) out.transform = RegistrationTransform(s, R, t, local);
+    out.moved = out.transform.apply(in.moving, options.threads);
+
+    // The report, for every method alike.
+    const auto tq = Clock::now();
+    QualityInput qi;
+    qi.fixed = &fixed;
+    qi.moving_before = &in.moving;
+    qi.moving_after = &out.moved;
+    qi.areas = area.size() != 0 ? &area : nullptr;
+    qi.rigid = placement;
+    qi.start.run = started;
+    qi.start.converged = out.start.status == StartStatus::converged;
+    qi.start.status = name(out.start.status);
+    qi.start.detail = out.start.detail;
+    qi.overlap_aware = mi.overlap_aware;
+    qi.converged = out.converged;
+    out.quality = assess_quality(qi, options.quality);
+    out.seconds_quality = since(tq);
+    out.seconds = since(t0);
+    out.ok = true;
+    return out;
+  } catch (const std::exception& e) {
+    out.ok = false;
+    out.error = e.what();
+    return out;
+  }
+}
+
+}  // namespace vfix::reg
