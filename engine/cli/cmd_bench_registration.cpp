@@ -1,6 +1,7 @@
 // vfix bench registration: the benchmark of registration on partial scans
 // against the truth (engine/regbench; docs/registration.md, "Benchmark of
-// partial scans"). Seeded cases, today's methods, a markdown table on stdout.
+// partial scans"). Seeded cases, every method of reg::register_sets and the
+// a-priori model as the reference, a markdown table on stdout.
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -31,6 +32,13 @@ bool parse_int(const std::string& s, long lo, long hi, long& out) {
   }
 }
 
+std::string method_list() {
+  std::string s = "identity";
+  for (regbench::Method m : regbench::kMethods)
+    if (m != regbench::Method::identity) s += std::string(", ") + regbench::name(m);
+  return s;
+}
+
 }  // namespace
 
 int cmd_bench_registration(int argc, char** argv) {
@@ -38,7 +46,7 @@ int cmd_bench_registration(int argc, char** argv) {
       {"cases", true, false, "number of seeded cases (default 100)"},
       {"seed", true, false, "the run's seed; case i draws from seed + i (default 1)"},
       {"case", true, false, "run this case index alone (replays a case of the full run)"},
-      {"methods", true, false, "comma-separated: identity,cpd_rigid,cpd,surface (default all)"},
+      {"methods", true, false, "comma-separated: identity and the methods of `vfix register --help` (default all)"},
       {"threads", true, false, "worker threads per registration (default 2)"},
       {"points", true, false, "scan points of every case (default: 500, 1000, 2000, 5000 in turn)"},
       {"mesh-level", true, false, "icosphere level of the radial organs, 20 * 4^L triangles (default 5)"},
@@ -88,7 +96,7 @@ int cmd_bench_registration(int argc, char** argv) {
     std::string item;
     while (std::getline(ss, item, ',')) {
       const auto m = regbench::parse_method(item);
-      if (!m) return registration_usage_error("--methods: '" + item + "' is not one of identity, cpd_rigid, cpd, surface");
+      if (!m) return registration_usage_error("--methods: '" + item + "' is not one of " + method_list());
       o.methods.push_back(*m);
     }
     if (o.methods.empty()) return registration_usage_error("--methods: expected at least one method");

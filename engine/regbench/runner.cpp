@@ -7,15 +7,13 @@
 #include <exception>
 #include <map>
 
-#include "register/cpd.hpp"
-#include "register/model_update.hpp"
+#include "core/register_method.hpp"
+#include "register/registration.hpp"
 
 namespace vfix::regbench {
 
 namespace {
 namespace runner_detail {
-
-constexpr const char* kMethodNames[] = {"identity", "cpd_rigid", "cpd", "surface"};
 
 reg::Points to_points(std::span<const Vec3> v) {
   reg::Points p(static_cast<Eigen::Index>(v.size()), 3);
@@ -49,13 +47,18 @@ std::string fmt(const char* f, double a) {
 
 using namespace runner_detail;
 
-const char* name(Method m) noexcept { return kMethodNames[static_cast<int>(m)]; }
+namespace {
+// Method's order after identity is core's.
+RegisterMethod core_method(Method m) noexcept { return static_cast<RegisterMethod>(static_cast<int>(m) - 1); }
+}  // namespace
+
+const char* name(Method m) noexcept { return m == Method::identity ? "identity" : vfix::name(core_method(m)); }
 
 std::optional<Method> parse_method(std::string_view s) noexcept {
-  for (Method m : kMethods) {
-    if (s == name(m)) return m;
-  }
-  return std::nullopt;
+  if (s == "identity") return Method::identity;
+  const std::optional<RegisterMethod> m = parse_register_method(s);
+  if (!m) return std::nullopt;
+  return static_cast<Method>(static_cast<int>(*m) + 1);
 }
 
 CaseResult run_case(const Case& c, Method m, const BenchOptions& options) {
@@ -67,21 +70,25 @@ CaseResult run_case(const Case& c, Method m, const BenchOptions& options) {
   try {
     if (m == Method::identity) {
       // The a-priori model as it is.
-    } else if (m == Method::cpd_rigid || m == Method::cpd) {
-      reg::CpdOptions o;  // the CLI's defaults (cmd_register.cpp)
-      o.method = m == Method::cpd_rigid ? reg::CpdMethod::rigid : reg::CpdMethod::nonrigid;
-      o.threads = options.threads;
-      const reg::CpdResult res = reg::cpd_register(to_points(c.scan), to_points(c.model.vertices), o);
-      moved = to_vectors(res.moved);
     } else {
-      reg::ModelUpdateOptions o = reg::default_update_options();
-      o.rigid.threads = o.nonrigid.threads = options.threads;
-      const reg::RegistrationOutcome out =
-          reg::register_exploration(c.scan, c.model.vertices, vertex_normals(c.model), o);
-      if (!out.report.ok) {
-        r.error = out.report.error;
+      reg::RegisterInput in;
+      in.fixed = to_points(c.scan);
+      in.moving = to_points(c.model.vertices);
+      in.triangles = c.model.triangles;
+      reg::RegisterOptions o;
+      o.method = core_method(m);
+      o.threads = options.threads;
+      o.start.max_seconds = options.start_seconds;
+      const reg::RegisterOutcome out = reg::register_sets(in, o);
+      r.start_status = reg::name(out.start.status);
+      if (!out.ok) {
+        r.error = out.error;
+        r.trustworthy = false;
       } else {
-        moved = to_vectors(out.transform.apply(to_points(c.model.vertices)));
+        moved = to_vectors(out.moved);
+        r.trustworthy = out.quality.trustworthy;
+        for (const reg::Finding& f : out.quality.findings)
+          if (f.untrustworthy) r.findings += (r.findings.empty() ? "" : " ") + f.code;
       }
     }
   } catch (const std::exception& e) {
@@ -117,15 +124,19 @@ std::string format_report(std::span<const CaseResult> results, const BenchOption
   s += "success: e_in <= " + fmt("%.2f", options.rule.max_in * 1e3) + " mm and e_out <= e0_out + " +
        fmt("%.2f", options.rule.outside_tolerance * 1e3) + " mm.\n\n";
   s += "| method | cases | success | e_in median | e_in p90 | e_in normal | e_in tangential | e0_in median | "
-       "e_out/e0_out median | e_out/e0_out max | e_out - e0_out max | time median | time p95 | errors |\n";
-  s += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+       "e_out/e0_out median | e_out/e0_out max | e_out - e0_out max | time median | time p95 | errors | "
+       "trusted | misled | over-cautious |\n";
+  s += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (Method m : options.methods) {
     std::vector<double> e_in, e_n, e_t, e0_in, ratio, excess, t;
-    int ok = 0, n = 0, errors = 0;
+    int ok = 0, n = 0, errors = 0, trusted = 0, misled = 0, cautious = 0;
     for (const CaseResult& r : results) {
       if (r.method != m) continue;
       ++n;
       ok += r.judgement.success;
+      trusted += r.trustworthy;
+      misled += r.trustworthy && !r.judgement.success;
+      cautious += !r.trustworthy && r.judgement.success;
       errors += !r.error.empty();
       e_in.push_back(r.judgement.after.in.rms * 1e3);
       e_n.push_back(r.judgement.after.in.normal * 1e3);
@@ -142,7 +153,8 @@ std::string format_report(std::span<const CaseResult> results, const BenchOption
          fmt("%.2f mm", quantile(e0_in, 0.5)) + " | " + fmt("%.2f", quantile(ratio, 0.5)) + " | " +
          fmt("%.2f", quantile(ratio, 1.0)) + " | " + fmt("%.2f mm", quantile(excess, 1.0)) + " | " +
          fmt("%.2f s", quantile(t, 0.5)) + " | " + fmt("%.2f s", quantile(t, 0.95)) + " | " +
-         std::to_string(errors) + " |\n";
+         std::to_string(errors) + " | " + std::to_string(trusted) + " | " + std::to_string(misled) + " | " +
+         std::to_string(cautious) + " |\n";
   }
   s += "\nSuccess per family (cases):\n\n| family |";
   for (Method m : options.methods) s += std::string(" ") + name(m) + " |";
@@ -175,7 +187,7 @@ std::string format_report(std::span<const CaseResult> results, const BenchOption
 std::string format_csv(std::span<const CaseResult> results) {
   std::string s =
       "case,organ,family,inner,coverage,points,method,success,e_in_mm,e_in_normal_mm,e_in_tangential_mm,"
-      "e_out_mm,e0_in_mm,e0_out_mm,seconds,error\n";
+      "e_out_mm,e0_in_mm,e0_out_mm,seconds,trustworthy,start,findings,error\n";
   for (const CaseResult& r : results) {
     char b[512];
     std::snprintf(b, sizeof b, "%d,%s,%s,%s,%.4f,%d,%s,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.4f,", r.spec.index,
@@ -185,6 +197,8 @@ std::string format_csv(std::span<const CaseResult> results) {
                   r.judgement.after.out.rms * 1e3, r.judgement.before.in.rms * 1e3, r.judgement.before.out.rms * 1e3,
                   r.seconds);
     s += b;
+    s += std::string(r.trustworthy ? "1," : "0,") + (r.start_status.empty() ? "-" : r.start_status) + "," +
+         r.findings + ",";
     std::string e = r.error;
     std::replace(e.begin(), e.end(), ',', ';');
     std::replace(e.begin(), e.end(), '\n', ' ');
@@ -220,7 +234,9 @@ std::string format_json(std::span<const CaseResult> results, const BenchOptions&
                   r.judgement.after.in.rms * 1e3, r.judgement.after.in.normal * 1e3,
                   r.judgement.after.in.tangential * 1e3, r.judgement.after.out.rms * 1e3,
                   r.judgement.before.in.rms * 1e3, r.judgement.before.out.rms * 1e3, r.seconds);
-    s += b + quote(r.error) + (i + 1 < results.size() ? "},\n" : "}\n");
+    s += b + quote(r.error) + ", \"trustworthy\": " + (r.trustworthy ? "true" : "false") +
+         ", \"start\": " + quote(r.start_status) + ", \"findings\": " + quote(r.findings) +
+         (i + 1 < results.size() ? "},\n" : "}\n");
   }
   return s + "  ]\n}\n";
 }

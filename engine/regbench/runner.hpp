@@ -33,10 +33,13 @@
 
 namespace vfix::regbench {
 
-enum class Method : uint8_t { identity, cpd_rigid, cpd, surface };
-inline constexpr Method kMethods[] = {Method::identity, Method::cpd_rigid, Method::cpd, Method::surface};
+// The reference (identity: the a-priori model as it is) and every method of
+// core/register_method.hpp, in its order, run through reg::register_sets.
+enum class Method : uint8_t { identity, cpd_rigid, cpd_affine, cpd, rigid, surface, partial_cpd, nicp };
+inline constexpr Method kMethods[] = {Method::identity, Method::cpd_rigid, Method::cpd_affine, Method::cpd,
+                                      Method::rigid,    Method::surface,   Method::partial_cpd, Method::nicp};
 const char* name(Method m) noexcept;
-std::optional<Method> parse_method(std::string_view s) noexcept;
+std::optional<Method> parse_method(std::string_view s) noexcept;  // core's names and aliases, and "identity"
 
 struct BenchOptions {
   int cases = 100;
@@ -44,6 +47,10 @@ struct BenchOptions {
   std::vector<Method> methods{std::begin(kMethods), std::end(kMethods)};
   std::optional<int> only_case;  // run this index alone
   int threads = 2;               // per registration
+  // The rigid start's wall-clock cap (s); 0: none, the start is budgeted by
+  // its evaluations alone, so that a case replays to the same figures on a
+  // loaded machine.
+  double start_seconds = 0;
   CaseOptions case_options;
   SuccessRule rule;
 };
@@ -54,6 +61,11 @@ struct CaseResult {
   Judgement judgement;
   double seconds = 0;            // wall time of the registration
   std::string error;             // empty: the registration ran
+  // What the registration said of itself (register/quality.hpp); the
+  // identity is trustworthy by definition.
+  bool trustworthy = true;
+  std::string start_status;      // the rigid start's ("not_run" when none ran)
+  std::string findings;          // codes of the untrustworthy findings, space-separated
 };
 
 CaseResult run_case(const Case& c, Method m, const BenchOptions& options);
