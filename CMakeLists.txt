@@ -14,6 +14,7 @@ endif()
 option(VFIX_BUILD_TESTS "Build the test suite" ON)
 option(VFIX_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(VFIX_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+option(VFIX_TESTS_PER_EXECUTABLE "One ctest test per test executable, not per TEST (the sanitizer presets)" OFF)
 set(VFIX_SANITIZE "" CACHE STRING "Sanitizers: '', 'address;undefined' or 'thread'")
 
 include(GNUInstallDirs)

@@ -2,7 +2,11 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # vfix_add_test(<name> SOURCES <files...> [LIBRARIES <targets...>] [LABELS <labels...>] [SERIAL])
-# One GoogleTest executable, its tests discovered into ctest.
+# One GoogleTest executable, its tests discovered into ctest: one ctest test
+# per TEST, each its own process. With VFIX_TESTS_PER_EXECUTABLE (the
+# sanitizer presets) one ctest test per executable instead: a sanitized
+# process costs ~0.2 s of CPU to start, which over ~1 300 tests was a
+# third of the ASan suite's time (docs/architecture.md, "Build and CI time").
 # Label "concurrency" marks tests that the TSan preset runs. SERIAL runs the
 # tests alone (for the few that measure a real-time run end to end). Label
 # "timing" marks tests that assert a bound on wall time (tests/timing, and
@@ -22,6 +26,14 @@ function(vfix_add_test name)
   endif()
   set(_props ENVIRONMENT "VFIX_TEST_PLUGIN_DIR=${PROJECT_BINARY_DIR}/tests/plugins"
       RUN_SERIAL ${_serial})
+  if(VFIX_TESTS_PER_EXECUTABLE)
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES ${_props})
+    if(ARG_LABELS)
+      set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}")
+    endif()
+    return()
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${_props})
   # Labels are set after discovery, from the list of the tests it found:
   # gtest_discover_tests' PROPERTIES cannot carry a list (LABELS "sim;

@@ -29,12 +29,34 @@ Vec3 RegistrationTransform::apply(const Vec3& y) const {
   return b == 1 ? l : Vec3(g + b * (l - g));
 }
 
-Points RegistrationTransform::apply(const Points& y, int threads) const {
-  Points out(y.rows(), 3);
-  parallel_for(y.rows(), threads, 256, [&](Eigen::Index begin, Eigen::Index end, int) {
-    for (Eigen::Index i = begin; i < end; ++i) out.row(i) = apply(Vec3(y.row(i).transpose())).transpose();
+Points LocalField::apply_all(const Points& g, int threads) const {
+  Points out(g.rows(), 3);
+  parallel_for(g.rows(), threads, 256, [&](Eigen::Index begin, Eigen::Index end, int) {
+    for (Eigen::Index i = begin; i < end; ++i) out.row(i) = apply(Vec3(g.row(i).transpose())).transpose();
   });
   return out;
+}
+
+Points RegistrationTransform::apply(const Points& y, int threads) const {
+  // g row by row through global(), so that the batch equals apply(Vec3)
+  // bit for bit (a matrix product may round differently).
+  Points g(y.rows(), 3);
+  parallel_for(y.rows(), threads, 1024, [&](Eigen::Index begin, Eigen::Index end, int) {
+    for (Eigen::Index i = begin; i < end; ++i) g.row(i) = global(Vec3(y.row(i).transpose())).transpose();
+  });
+  if (!local_) return g;
+  const Points l = local_->apply_all(g, threads);
+  if (!blend_.active()) return l;
+  // Row for row what apply(Vec3) gives, bit for bit.
+  parallel_for(g.rows(), threads, 256, [&](Eigen::Index begin, Eigen::Index end, int) {
+    for (Eigen::Index i = begin; i < end; ++i) {
+      const Vec3 gi = g.row(i).transpose();
+      const double b = blend_.weight(gi);
+      if (b == 0) continue;
+      g.row(i) = b == 1 ? l.row(i) : Eigen::RowVector3d(gi.transpose() + b * (l.row(i) - gi.transpose()));
+    }
+  });
+  return g;
 }
 
 namespace {
@@ -51,6 +73,7 @@ class CpdField final : public LocalField {
   explicit CpdField(CpdTransform t) : t_(std::move(t)) {}
   Vec3 apply(const Vec3& g) const override { return t_.apply(g); }
   const char* kind() const noexcept override { return "cpd"; }
+  Points apply_all(const Points& g, int threads) const override { return t_.apply(g, threads); }
 
  private:
   CpdTransform t_;

@@ -46,6 +46,10 @@ class LocalField {
   virtual ~LocalField() = default;
   virtual Vec3 apply(const Vec3& g) const = 0;  // L(g), m
   virtual const char* kind() const noexcept = 0;  // "cpd", "surface field", "rbf"
+  // L of every row (allocates). The default calls apply() per row on
+  // `threads` threads; a field with a faster batch (CPD's kernel sums)
+  // overrides it.
+  virtual Points apply_all(const Points& g, int threads) const;
 };
 
 class RegistrationTransform {

@@ -16,7 +16,12 @@ vfix_test_paths(vfix_dsl_tests
   VFIX_TEST_PLUGIN_DIR="${VFIX_TEST_PLUGIN_DIR}"
   VFIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(vfix_dsl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-gtest_discover_tests(vfix_dsl_tests TEST_PREFIX "dsl." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dsl)
+if(VFIX_TESTS_PER_EXECUTABLE)
+  add_test(NAME vfix_dsl_tests COMMAND vfix_dsl_tests)
+  set_tests_properties(vfix_dsl_tests PROPERTIES LABELS dsl)
+else()
+  gtest_discover_tests(vfix_dsl_tests TEST_PREFIX "dsl." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dsl)
+endif()
 get_property(_bundled GLOBAL PROPERTY VFIX_BUNDLED_PLUGINS)
 if(_bundled)
   add_dependencies(vfix_dsl_tests ${_bundled})

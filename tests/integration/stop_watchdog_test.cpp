@@ -8,6 +8,7 @@
 #include "emulate/slave_emulator.hpp"
 #include "integration/emulator_process.hpp"
 #include "integration/run_vfix.hpp"
+#include "unit/concurrency/sanitizer_build.hpp"
 
 #include <gtest/gtest.h>
 
@@ -49,7 +50,10 @@ TEST(NormalStop, TripsNoWatchdogOverFiftyStops) {
   }
   const std::string args = "run " + script.string() + " --json";
   const std::regex tripped("\"silent_trips\": [1-9]");
-  for (int stop = 0; stop < 50; ++stop) {
+  // Fewer under a sanitizer (each session starts a sanitized vfix: ~0.6 s
+  // of the CI's ASan run per stop); the release suite keeps the fifty.
+  const int stops = vfix::test::kSanitized ? 20 : 50;
+  for (int stop = 0; stop < stops; ++stop) {
     const vfix::test::Result r = vfix::test::run(args);
     ASSERT_EQ(r.code, 0) << "stop " << stop << "\n" << r.out;
     EXPECT_FALSE(std::regex_search(r.out, tripped)) << "stop " << stop << "\n" << r.out;
