@@ -27,7 +27,8 @@
 #   emulate` and the tests.
 # - regbench, the registration benchmark, stands apart for the same reason
 #   the other way round: its truth is the simulator's deformation (sim), so
-#   it is a static library on register and sim, not a room of libvfix.
+#   it is a static library on register and sim, not a room of libvfix (and
+#   on study for its figures: study/raster.hpp's drawing and PNG writer).
 # - plugin on guard: the host hands device plugins the guardian's slots
 #   (vfix_host.guard); guard stands on nothing, so that the vfix-guardian
 #   executable is its objects alone.
@@ -51,7 +52,7 @@ set(VFIX_LAYERS
   "sim      : control"
   "devio    :"
   "emulate  : devio sim"
-  "regbench : register sim"
+  "regbench : register sim study"
   "scene    : explore loop plugin render record"
   "bench    : scene"
   "conform  : plugin render"

@@ -1,14 +1,18 @@
 // vfix bench registration: the benchmark of registration on partial scans
 // against the truth (engine/regbench; docs/registration.md, "Benchmark of
 // partial scans"). Seeded cases, every method of reg::register_sets and the
-// a-priori model as the reference, a markdown table on stdout.
+// a-priori model as the reference, a markdown table on stdout and the
+// issue's goals, met or not, per method.
+#include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "cli/args.hpp"
+#include "regbench/plots.hpp"
 #include "regbench/runner.hpp"
 
 namespace vfix::cli {
@@ -47,8 +51,12 @@ int cmd_bench_registration(int argc, char** argv) {
       {"seed", true, false, "the run's seed; case i draws from seed + i (default 1)"},
       {"case", true, false, "run this case index alone (replays a case of the full run)"},
       {"methods", true, false, "comma-separated: identity and the methods of `vfix register --help` (default all)"},
-      {"threads", true, false, "worker threads per registration (default 2)"},
+      {"jobs", true, false, "cases run at once, each on a thread of its own (default 2); the figures do not depend on it"},
+      {"threads", true, false, "worker threads per registration (default 1 with --jobs > 1, else 2)"},
       {"points", true, false, "scan points of every case (default: 500, 1000, 2000, 5000 in turn)"},
+      {"timing", false, false,
+       "the run-time pass of the 2 s goal: 10 cases (unless --cases), one at a time, 2 threads, 2000 points"},
+      {"plots", true, false, "also write the three figures (registration-bench-*.png) into directory DIR"},
       {"mesh-level", true, false, "icosphere level of the radial organs, 20 * 4^L triangles (default 5)"},
       {"json", false, false, "print the per-case results as JSON instead of the table"},
       {"csv", true, false, "also write a row per case and method to FILE"},
@@ -78,6 +86,22 @@ int cmd_bench_registration(int argc, char** argv) {
     if (!parse_int(*s, 0, 100000, v)) return registration_usage_error("--case: expected an index >= 0, got '" + *s + "'");
     o.only_case = static_cast<int>(v);
   }
+  const bool timing = args->flag("timing");
+  if (timing) {
+    // The goal's conditions, not to be mixed with others.
+    for (const char* fixed : {"jobs", "threads", "points"})
+      if (args->value(fixed))
+        return registration_usage_error(std::string("--timing fixes --jobs 1, --threads 2 and --points 2000; drop --") +
+                                        fixed);
+    if (!args->value("cases")) o.cases = regbench::kTimingCases;
+    o.jobs = 1;
+    o.threads = regbench::kTimingThreads;
+    o.case_options.points = regbench::kTimingPoints;
+  }
+  if (auto s = args->value("jobs")) {
+    if (!parse_int(*s, 1, 64, v)) return registration_usage_error("--jobs: expected 1..64, got '" + *s + "'");
+    o.jobs = static_cast<int>(v);
+  }
   if (auto s = args->value("threads")) {
     if (!parse_int(*s, 1, 64, v)) return registration_usage_error("--threads: expected 1..64, got '" + *s + "'");
     o.threads = static_cast<int>(v);
@@ -102,6 +126,7 @@ int cmd_bench_registration(int argc, char** argv) {
     if (o.methods.empty()) return registration_usage_error("--methods: expected at least one method");
   }
   const bool quiet = args->flag("quiet");
+  const auto t0 = std::chrono::steady_clock::now();
   const auto results = regbench::run_registration_bench(o, [&](const regbench::CaseResult& r) {
     if (quiet) return;
     std::fprintf(stderr, "case %3d %-7s %-12s %-10s cov %2.0f %% %4d pts: e_in %7.2f mm (a priori %6.2f), e_out %7.2f mm (%6.2f) %5.2f s %s%s\n",
@@ -110,6 +135,18 @@ int cmd_bench_registration(int argc, char** argv) {
                  r.judgement.before.in.rms * 1e3, r.judgement.after.out.rms * 1e3, r.judgement.before.out.rms * 1e3,
                  r.seconds, r.judgement.success ? "ok" : "FAIL", r.error.empty() ? "" : (" (" + r.error + ")").c_str());
   });
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!quiet) std::fprintf(stderr, "%zu registrations in %.1f s wall\n", results.size(), wall);
+  if (auto dir = args->value("plots")) {
+    std::string why;
+    std::vector<std::filesystem::path> written;
+    if (!regbench::write_plots(*dir, results, o, &why, &written)) {
+      std::fprintf(stderr, "vfix bench registration: %s\n", why.c_str());
+      return 1;
+    }
+    if (!quiet)
+      for (const auto& p : written) std::fprintf(stderr, "wrote %s\n", p.string().c_str());
+  }
   if (auto path = args->value("csv")) {
     std::ofstream f(*path);
     f << regbench::format_csv(results);

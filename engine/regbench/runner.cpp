@@ -1,11 +1,15 @@
 #include "regbench/runner.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <exception>
 #include <map>
+#include <mutex>
+#include <thread>
 
 #include "core/register_method.hpp"
 #include "register/registration.hpp"
@@ -37,6 +41,7 @@ double quantile(std::vector<double> v, double q) {
 }
 
 std::string fmt(const char* f, double a) {
+  if (std::isnan(a)) return "-";  // no case to give the figure
   char b[64];
   std::snprintf(b, sizeof b, f, a);
   return b;
@@ -77,7 +82,7 @@ CaseResult run_case(const Case& c, Method m, const BenchOptions& options) {
       in.triangles = c.model.triangles;
       reg::RegisterOptions o;
       o.method = core_method(m);
-      o.threads = options.threads;
+      o.threads = registration_threads(options);
       o.start.max_seconds = options.start_seconds;
       const reg::RegisterOutcome out = reg::register_sets(in, o);
       r.start_status = reg::name(out.start.status);
@@ -101,61 +106,226 @@ CaseResult run_case(const Case& c, Method m, const BenchOptions& options) {
   return r;
 }
 
+int registration_threads(const BenchOptions& options) noexcept {
+  if (options.threads > 0) return options.threads;
+  return options.jobs > 1 ? 1 : kTimingThreads;
+}
+
+bool timing_conditions(const BenchOptions& options) noexcept {
+  return options.jobs == 1 && registration_threads(options) == kTimingThreads &&
+         options.case_options.points == kTimingPoints;
+}
+
 std::vector<CaseResult> run_registration_bench(const BenchOptions& options,
                                                const std::function<void(const CaseResult&)>& on_result) {
   std::vector<CaseResult> out;
   const int first = options.only_case.value_or(0);
-  const int last = options.only_case ? first + 1 : options.cases;
-  for (int i = first; i < last; ++i) {
-    const Case c = make_case(options.seed, i, options.case_options);
-    for (Method m : options.methods) {
-      out.push_back(run_case(c, m, options));
+  const int n = options.only_case ? 1 : std::max(0, options.cases);
+  const auto run_one = [&](int k) {
+    std::vector<CaseResult> rs;
+    const Case c = make_case(options.seed, first + k, options.case_options);
+    for (Method m : options.methods) rs.push_back(run_case(c, m, options));
+    return rs;
+  };
+  const int jobs = std::clamp(options.jobs, 1, std::max(1, n));
+  if (jobs == 1) {
+    // On the calling thread, each result reported as it comes.
+    for (int k = 0; k < n; ++k) {
+      const Case c = make_case(options.seed, first + k, options.case_options);
+      for (Method m : options.methods) {
+        out.push_back(run_case(c, m, options));
+        if (on_result) on_result(out.back());
+      }
+    }
+    return out;
+  }
+
+  // Workers take the next case index; the calling thread hands the
+  // finished cases on in index order. A case is a pure function of (seed,
+  // index) and each registration owns its data, so which worker runs it
+  // does not change its figures. NLopt's generator, the one process-wide
+  // state a registration touches (the rigid start reseeds it per call), is
+  // thread-local in Debian's libnlopt 2.7.1 (its TLS segment holds the
+  // Mersenne twister's state), so concurrent starts do not share it.
+  struct Shared {
+    std::mutex mu;
+    std::condition_variable cv;
+    std::vector<std::vector<CaseResult>> slots;
+    std::vector<char> done;
+    std::exception_ptr failure;
+    std::atomic<int> next{0};
+  } sh;
+  sh.slots.resize(static_cast<size_t>(n));
+  sh.done.assign(static_cast<size_t>(n), 0);
+  const auto work = [&] {
+    for (;;) {
+      const int k = sh.next.fetch_add(1);
+      if (k >= n) return;
+      std::vector<CaseResult> rs;
+      std::exception_ptr ex;
+      try {
+        rs = run_one(k);
+      } catch (...) {
+        ex = std::current_exception();
+      }
+      {
+        const std::lock_guard<std::mutex> lock(sh.mu);
+        sh.slots[static_cast<size_t>(k)] = std::move(rs);
+        sh.done[static_cast<size_t>(k)] = 1;
+        if (ex && !sh.failure) sh.failure = ex;
+      }
+      sh.cv.notify_all();
+      if (ex) {
+        sh.next.store(n);  // hand out no more cases
+        return;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  // Joins on every way out, on_result throwing included (no more cases are
+  // handed out; the ones under way finish).
+  struct Joiner {
+    std::vector<std::thread>& pool;
+    std::atomic<int>& next;
+    int n;
+    ~Joiner() {
+      next.store(n);
+      for (std::thread& t : pool)
+        if (t.joinable()) t.join();
+    }
+  } joiner{pool, sh.next, n};
+  pool.reserve(static_cast<size_t>(jobs));
+  for (int j = 0; j < jobs; ++j) pool.emplace_back(work);
+  for (int k = 0; k < n; ++k) {
+    std::vector<CaseResult> rs;
+    {
+      std::unique_lock<std::mutex> lock(sh.mu);
+      sh.cv.wait(lock, [&] { return sh.done[static_cast<size_t>(k)] != 0 || sh.failure != nullptr; });
+      if (sh.failure) break;
+      rs = std::move(sh.slots[static_cast<size_t>(k)]);
+    }
+    for (CaseResult& r : rs) {
+      out.push_back(std::move(r));
       if (on_result) on_result(out.back());
     }
+  }
+  std::exception_ptr failure;
+  {
+    const std::lock_guard<std::mutex> lock(sh.mu);
+    failure = sh.failure;
+  }
+  if (failure) {
+    sh.next.store(n);
+    for (std::thread& t : pool) t.join();
+    std::rethrow_exception(failure);
   }
   return out;
 }
 
+MethodSummary summarise(std::span<const CaseResult> results, Method m) {
+  MethodSummary s;
+  s.method = m;
+  std::vector<double> e_in, e_n, e_t, e0_in, ratio, t;
+  s.excess_max = std::nan("");
+  s.small_excess_max = std::nan("");
+  for (const CaseResult& r : results) {
+    if (r.method != m) continue;
+    ++s.cases;
+    s.successes += r.judgement.success;
+    s.trusted += r.trustworthy;
+    s.misled += r.trustworthy && !r.judgement.success;
+    s.cautious += !r.trustworthy && r.judgement.success;
+    s.errors += !r.error.empty();
+    e_in.push_back(r.judgement.after.in.rms * 1e3);
+    e_n.push_back(r.judgement.after.in.normal * 1e3);
+    e_t.push_back(r.judgement.after.in.tangential * 1e3);
+    e0_in.push_back(r.judgement.before.in.rms * 1e3);
+    const double excess = (r.judgement.after.out.rms - r.judgement.before.out.rms) * 1e3;
+    s.excess_max = std::isnan(s.excess_max) ? excess : std::max(s.excess_max, excess);
+    if (r.judgement.before.out.rms >= kRatioFloor) {
+      ratio.push_back(r.judgement.out_ratio);
+    } else {
+      ++s.small_cases;
+      s.small_excess_max = std::isnan(s.small_excess_max) ? excess : std::max(s.small_excess_max, excess);
+    }
+    t.push_back(r.seconds);
+  }
+  s.success_rate = s.cases > 0 ? static_cast<double>(s.successes) / s.cases : std::nan("");
+  s.e_in_median = quantile(e_in, 0.5);
+  s.e_in_p90 = quantile(e_in, 0.9);
+  s.e_in_normal_median = quantile(e_n, 0.5);
+  s.e_in_tangential_median = quantile(e_t, 0.5);
+  s.e0_in_median = quantile(e0_in, 0.5);
+  s.ratio_cases = static_cast<int>(ratio.size());
+  s.ratio_median = quantile(ratio, 0.5);
+  s.ratio_max = quantile(ratio, 1.0);
+  s.time_median = quantile(t, 0.5);
+  s.time_p95 = quantile(t, 0.95);
+  s.time_max = quantile(t, 1.0);
+  return s;
+}
+
+const char* name(Verdict v) noexcept {
+  switch (v) {
+    case Verdict::met: return "met";
+    case Verdict::not_met: return "NOT met";
+    case Verdict::not_judged: break;
+  }
+  return "not judged";
+}
+
+bool GoalCheck::all_met() const noexcept {
+  return success == Verdict::met && e_in == Verdict::met && outside == Verdict::met && time == Verdict::met;
+}
+
+GoalCheck check_goals(const MethodSummary& s, const BenchOptions& options, const Goals& goals) {
+  GoalCheck g;
+  if (s.cases == 0) return g;
+  const auto verdict = [](bool ok) { return ok ? Verdict::met : Verdict::not_met; };
+  g.success = verdict(s.success_rate >= goals.success_rate);
+  g.e_in = verdict(s.e_in_median <= goals.e_in_median);
+  // NaN (no case of that kind) compares false: nothing to fail.
+  const bool ratio_bad = s.ratio_cases > 0 && !(s.ratio_max <= goals.outside_ratio);
+  const bool small_bad = s.small_cases > 0 && !(s.small_excess_max <= options.rule.outside_tolerance * 1e3);
+  g.outside = verdict(!ratio_bad && !small_bad);
+  if (timing_conditions(options)) g.time = verdict(s.time_p95 <= goals.seconds);
+  return g;
+}
+
 std::string format_report(std::span<const CaseResult> results, const BenchOptions& options) {
+  const bool timed = timing_conditions(options);
   std::string s;
   s += "Registration on partial scans: " + std::to_string(results.size()) + " registrations, seed " +
        std::to_string(options.seed) + "; vertex error against the truth, in the region (+" +
        fmt("%.0f", options.case_options.region_margin * 1e3) + " mm) and outside it.\n";
   s += "success: e_in <= " + fmt("%.2f", options.rule.max_in * 1e3) + " mm and e_out <= e0_out + " +
-       fmt("%.2f", options.rule.outside_tolerance * 1e3) + " mm.\n\n";
+       fmt("%.2f", options.rule.outside_tolerance * 1e3) + " mm.\n";
+  s += "run: " + std::to_string(std::max(1, options.jobs)) + " case(s) at a time, " +
+       std::to_string(registration_threads(options)) + " thread(s) per registration, " +
+       (options.case_options.points > 0 ? std::to_string(options.case_options.points) + " scan points"
+                                        : std::string("500-5000 scan points")) +
+       (timed ? " (the run-time goal's conditions)" : "") + ".\n\n";
   s += "| method | cases | success | e_in median | e_in p90 | e_in normal | e_in tangential | e0_in median | "
-       "e_out/e0_out median | e_out/e0_out max | e_out - e0_out max | time median | time p95 | errors | "
+       "e_out/e0_out median | e_out/e0_out max | e_out - e0_out max | time median | time p95 | time max | errors | "
        "trusted | misled | over-cautious |\n";
-  s += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  s += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::vector<MethodSummary> sums;
   for (Method m : options.methods) {
-    std::vector<double> e_in, e_n, e_t, e0_in, ratio, excess, t;
-    int ok = 0, n = 0, errors = 0, trusted = 0, misled = 0, cautious = 0;
-    for (const CaseResult& r : results) {
-      if (r.method != m) continue;
-      ++n;
-      ok += r.judgement.success;
-      trusted += r.trustworthy;
-      misled += r.trustworthy && !r.judgement.success;
-      cautious += !r.trustworthy && r.judgement.success;
-      errors += !r.error.empty();
-      e_in.push_back(r.judgement.after.in.rms * 1e3);
-      e_n.push_back(r.judgement.after.in.normal * 1e3);
-      e_t.push_back(r.judgement.after.in.tangential * 1e3);
-      e0_in.push_back(r.judgement.before.in.rms * 1e3);
-      if (r.judgement.before.out.rms >= 1e-4) ratio.push_back(r.judgement.out_ratio);
-      excess.push_back((r.judgement.after.out.rms - r.judgement.before.out.rms) * 1e3);
-      t.push_back(r.seconds);
-    }
-    if (n == 0) continue;
-    s += std::string("| ") + name(m) + " | " + std::to_string(n) + " | " + fmt("%.0f %%", 100.0 * ok / n) +
-         " | " + fmt("%.2f mm", quantile(e_in, 0.5)) + " | " + fmt("%.2f mm", quantile(e_in, 0.9)) + " | " +
-         fmt("%.2f mm", quantile(e_n, 0.5)) + " | " + fmt("%.2f mm", quantile(e_t, 0.5)) + " | " +
-         fmt("%.2f mm", quantile(e0_in, 0.5)) + " | " + fmt("%.2f", quantile(ratio, 0.5)) + " | " +
-         fmt("%.2f", quantile(ratio, 1.0)) + " | " + fmt("%.2f mm", quantile(excess, 1.0)) + " | " +
-         fmt("%.2f s", quantile(t, 0.5)) + " | " + fmt("%.2f s", quantile(t, 0.95)) + " | " +
-         std::to_string(errors) + " | " + std::to_string(trusted) + " | " + std::to_string(misled) + " | " +
-         std::to_string(cautious) + " |\n";
+    const MethodSummary x = summarise(results, m);
+    if (x.cases == 0) continue;
+    sums.push_back(x);
+    s += std::string("| ") + name(m) + " | " + std::to_string(x.cases) + " | " +
+         fmt("%.0f %%", 100.0 * x.success_rate) + " | " + fmt("%.2f mm", x.e_in_median) + " | " +
+         fmt("%.2f mm", x.e_in_p90) + " | " + fmt("%.2f mm", x.e_in_normal_median) + " | " +
+         fmt("%.2f mm", x.e_in_tangential_median) + " | " + fmt("%.2f mm", x.e0_in_median) + " | " +
+         fmt("%.2f", x.ratio_median) + " | " + fmt("%.2f", x.ratio_max) + " | " + fmt("%.2f mm", x.excess_max) +
+         " | " + fmt("%.2f s", x.time_median) + " | " + fmt("%.2f s", x.time_p95) + " | " +
+         fmt("%.2f s", x.time_max) + " | " + std::to_string(x.errors) + " | " + std::to_string(x.trusted) + " | " +
+         std::to_string(x.misled) + " | " + std::to_string(x.cautious) + " |\n";
   }
+  s += "\n(e_in normal, tangential: medians of each part; e_out/e0_out over the cases with e0_out >= " +
+       fmt("%.1f", kRatioFloor * 1e3) + " mm; misled: trustworthy by its own report but not a success; "
+       "over-cautious: untrustworthy but a success.)\n";
   s += "\nSuccess per family (cases):\n\n| family |";
   for (Method m : options.methods) s += std::string(" ") + name(m) + " |";
   s += "\n|---|";
@@ -180,6 +350,30 @@ std::string format_report(std::span<const CaseResult> results, const BenchOption
       row += cell;
     }
     if (any) s += row + "\n";
+  }
+
+  // The issue's goals, per method (as `vfix bench` prints its targets).
+  const Goals goals;
+  s += "\nThe issue's goals (success >= " + fmt("%.0f %%", goals.success_rate * 100) + ", median e_in <= " +
+       fmt("%.1f mm", goals.e_in_median) + ", outside never more than " +
+       fmt("%.0f %%", (goals.outside_ratio - 1) * 100) + " worse than a priori, p95 time <= " +
+       fmt("%.0f s", goals.seconds) + " at " + std::to_string(kTimingPoints) + " points, " +
+       std::to_string(kTimingThreads) + " threads, one case at a time):\n";
+  for (const MethodSummary& x : sums) {
+    const GoalCheck g = check_goals(x, options, goals);
+    s += std::string("goals (") + name(x.method) + "): success " + fmt("%.0f %%", 100 * x.success_rate) + ": " +
+         name(g.success) + "; median e_in " + fmt("%.2f mm", x.e_in_median) + ": " + name(g.e_in) + "; outside ";
+    if (x.ratio_cases > 0) {
+      s += "max e_out/e0_out " + fmt("%.2f", x.ratio_max) + " over " + std::to_string(x.ratio_cases) + " case(s)";
+    }
+    if (x.small_cases > 0) {
+      s += std::string(x.ratio_cases > 0 ? ", " : "") + "max e_out - e0_out " + fmt("%.2f mm", x.small_excess_max) +
+           " (tolerance " + fmt("%.2f mm", options.rule.outside_tolerance * 1e3) + ") over " +
+           std::to_string(x.small_cases) + " case(s) with e0_out < " + fmt("%.1f mm", kRatioFloor * 1e3);
+    }
+    s += std::string(": ") + name(g.outside) + "; time p95 " + fmt("%.2f s", x.time_p95) + " (max " +
+         fmt("%.2f s", x.time_max) + "): " + name(g.time) + (timed ? "" : " (run --timing)") +
+         (g.all_met() ? "; ALL MET" : "") + "\n";
   }
   return s;
 }
@@ -220,7 +414,39 @@ std::string format_json(std::span<const CaseResult> results, const BenchOptions&
     }
     return o + "\"";
   };
-  std::string s = "{\n  \"seed\": " + std::to_string(options.seed) + ",\n  \"results\": [\n";
+  // NaN (no case to give a figure) is not JSON: null.
+  const auto num = [](double v) {
+    if (!std::isfinite(v)) return std::string("null");
+    char b[40];
+    std::snprintf(b, sizeof b, "%.9g", v);
+    return std::string(b);
+  };
+  std::string s = "{\n  \"seed\": " + std::to_string(options.seed) + ",\n  \"jobs\": " +
+                  std::to_string(std::max(1, options.jobs)) + ",\n  \"threads\": " +
+                  std::to_string(registration_threads(options)) + ",\n  \"timing_conditions\": " +
+                  (timing_conditions(options) ? "true" : "false") + ",\n  \"summary\": [\n";
+  std::vector<MethodSummary> sums;
+  for (Method m : options.methods) {
+    const MethodSummary x = summarise(results, m);
+    if (x.cases > 0) sums.push_back(x);
+  }
+  for (size_t i = 0; i < sums.size(); ++i) {
+    const MethodSummary& x = sums[i];
+    const GoalCheck g = check_goals(x, options);
+    s += std::string("    {\"method\": \"") + name(x.method) + "\", \"cases\": " + std::to_string(x.cases) +
+         ", \"success_rate\": " + num(x.success_rate) + ", \"e_in_median_mm\": " + num(x.e_in_median) +
+         ", \"e_in_p90_mm\": " + num(x.e_in_p90) + ", \"out_ratio_median\": " + num(x.ratio_median) +
+         ", \"out_ratio_max\": " + num(x.ratio_max) + ", \"out_ratio_cases\": " + std::to_string(x.ratio_cases) +
+         ", \"small_excess_max_mm\": " + num(x.small_excess_max) + ", \"small_cases\": " +
+         std::to_string(x.small_cases) + ", \"time_median_s\": " + num(x.time_median) +
+         ", \"time_p95_s\": " + num(x.time_p95) + ", \"time_max_s\": " + num(x.time_max) +
+         ", \"errors\": " + std::to_string(x.errors) + ", \"trusted\": " + std::to_string(x.trusted) +
+         ", \"misled\": " + std::to_string(x.misled) + ", \"over_cautious\": " + std::to_string(x.cautious) +
+         ", \"goals\": {\"success\": \"" + name(g.success) + "\", \"e_in\": \"" + name(g.e_in) +
+         "\", \"outside\": \"" + name(g.outside) + "\", \"time\": \"" + name(g.time) + "\"}" +
+         (i + 1 < sums.size() ? "},\n" : "}\n");
+  }
+  s += "  ],\n  \"results\": [\n";
   for (size_t i = 0; i < results.size(); ++i) {
     const CaseResult& r = results[i];
     char b[640];
