@@ -80,7 +80,7 @@ RgbImage draw_scatter(std::span<const CaseResult> results, const BenchOptions& o
   const int n = std::max<int>(1, static_cast<int>(cases.size()));
 
   constexpr int kLeft = 64, kTop = kMargin + 24 + 18 + 18, kPlotH = 360, kLegendW = 250;
-  const int pw = std::clamp(n * 10, 480, 1500);
+  const int pw = std::clamp(n * std::max<int>(10, 3 * static_cast<int>(methods.size())), 480, 1500);
   const double slot = static_cast<double>(pw - 2) / n;
   const int legend_x = kLeft + pw + 20;
   const int w = legend_x + kLegendW + kMargin;
@@ -120,14 +120,14 @@ RgbImage draw_scatter(std::span<const CaseResult> results, const BenchOptions& o
   // The rule's line.
   const double ry = Y(sc.reference);
   study::draw_line(img, kLeft + 1, ry, kLeft + pw - 2, ry, kReference, 1, 6);
-  study::draw_text(img, kLeft + pw - 4 - study::text_width(sc.reference_label), static_cast<int>(ry) - 13,
+  study::draw_text(img, kLeft + pw - 4 - study::text_width(sc.reference_label), static_cast<int>(ry) + 4,
                    sc.reference_label.c_str(), kReference);
 
   // The points: each method a little offset within its case's slot, so that
   // methods with equal values stay visible side by side.
   const int m = std::max<int>(1, static_cast<int>(methods.size()));
-  const double spread = std::min(slot * 0.7, 3.0 * m);
-  const int radius = slot >= 6 ? 2 : 1;
+  const int radius = std::clamp(static_cast<int>(slot * 0.7 / (2 * m)), 1, 4);
+  const double spread = std::min(slot * 0.7, (2.0 * radius + 2) * (m - 1));
   std::vector<double> medians;
   for (int mi = 0; mi < static_cast<int>(methods.size()); ++mi) {
     const Method meth = methods[static_cast<size_t>(mi)];

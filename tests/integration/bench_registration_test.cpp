@@ -1,13 +1,20 @@
 // `vfix bench registration` (engine/regbench, engine/cli/cmd_bench_registration.cpp):
-// the table and JSON come out, a case replays to the same figures, bad
-// options are refused, and today's plain non-rigid CPD fails a partial scan
-// the way the issue reports (the organ pulled onto the patch: outside error
-// far above the a priori's).
+// the table and JSON come out, a case replays to the same figures, cases
+// run two at a time give the figures of one at a time, --plots writes its
+// three PNGs, the goals are printed per method, bad options are refused,
+// and today's plain non-rigid CPD fails a partial scan the way the issue
+// reports (the organ pulled onto the patch: outside error far above the a
+// priori's).
 #include <gtest/gtest.h>
 
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
 #include <regex>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include "run_vfix.hpp"
 
@@ -47,6 +54,46 @@ TEST(BenchRegistration, ACaseReplaysToTheSameFiguresAndPlainCpdFailsIt) {
   EXPECT_EQ(all_numbers(id.out, "e_out_mm"), all_numbers(id.out, "e0_out_mm"));
 }
 
+// A PNG's width and height from its IHDR chunk; {0, 0} if it is not one.
+std::pair<uint32_t, uint32_t> png_size(const std::filesystem::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  unsigned char h[24] = {};
+  f.read(reinterpret_cast<char*>(h), sizeof h);
+  if (!f || h[1] != 'P' || h[2] != 'N' || h[3] != 'G') return {0, 0};
+  const auto be = [&](int at) {
+    return (uint32_t{h[at]} << 24) | (uint32_t{h[at + 1]} << 16) | (uint32_t{h[at + 2]} << 8) | h[at + 3];
+  };
+  return {be(16), be(20)};
+}
+
+TEST(BenchRegistration, CasesTwoAtATimeGiveTheFiguresOfOneAtATimeAndThePlots) {
+  // Two rigid starts at once (NLopt's generator is seeded per start).
+  const std::string cmd = "bench registration --cases 2 --methods identity,rigid --threads 1 --json --quiet" + kSmall;
+  const auto dir = std::filesystem::temp_directory_path() / ("vfix-bench-reg-plots-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  const Result two = run(cmd + " --jobs 2 --plots " + dir.string());
+  ASSERT_EQ(two.code, 0) << two.out;
+  const Result one = run(cmd + " --jobs 1");
+  ASSERT_EQ(one.code, 0) << one.out;
+  const std::vector<double> e_in = all_numbers(two.out, "e_in_mm");
+  ASSERT_EQ(e_in.size(), 4u) << two.out;
+  EXPECT_EQ(e_in, all_numbers(one.out, "e_in_mm"));
+  EXPECT_EQ(all_numbers(two.out, "e_out_mm"), all_numbers(one.out, "e_out_mm"));
+  EXPECT_NE(e_in[1], e_in[0]);  // rigid moved the model (case 0: identity, rigid)
+  // In case order, whatever finished first.
+  EXPECT_EQ(all_numbers(two.out, "case"), (std::vector<double>{0, 0, 1, 1}));
+  EXPECT_NE(two.out.find("\"jobs\": 2"), std::string::npos);
+  for (const char* name : {"registration-bench-in.png", "registration-bench-out.png", "registration-bench-success.png"}) {
+    const auto p = dir / name;
+    ASSERT_TRUE(std::filesystem::exists(p)) << p;
+    EXPECT_GT(std::filesystem::file_size(p), 2000u) << p;  // drawn, not a blank canvas
+    const auto [w, h] = png_size(p);
+    EXPECT_GE(w, 500u) << p;
+    EXPECT_GE(h, 300u) << p;
+  }
+  std::filesystem::remove_all(dir);
+}
+
 TEST(BenchRegistration, PrintsTheTableAndRefusesBadOptions) {
   const Result r = run("bench registration --cases 1 --methods identity,cpd_rigid --quiet" + kSmall);
   ASSERT_EQ(r.code, 0) << r.out;
@@ -54,6 +101,11 @@ TEST(BenchRegistration, PrintsTheTableAndRefusesBadOptions) {
   // The reference: the a-priori model, whose e_in is the a priori's by definition.
   EXPECT_NE(r.out.find("| identity | 1 |"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("Success per family"), std::string::npos) << r.out;
+  // The goals, per method; time only under the goal's conditions.
+  EXPECT_NE(r.out.find("goals (cpd_rigid): success "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("not judged (run --timing)"), std::string::npos) << r.out;
+  EXPECT_EQ(run("bench registration --timing --jobs 2").code, 2);
+  EXPECT_EQ(run("bench registration --jobs 0").code, 2);
   const Result bad = run("bench registration --methods surfce");
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.out.find("'surfce' is not one of"), std::string::npos) << bad.out;
