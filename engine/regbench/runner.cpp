@@ -145,8 +145,9 @@ std::vector<CaseResult> run_registration_bench(const BenchOptions& options,
   // index) and each registration owns its data, so which worker runs it
   // does not change its figures. NLopt's generator, the one process-wide
   // state a registration touches (the rigid start reseeds it per call), is
-  // thread-local in Debian's libnlopt 2.7.1 (its TLS segment holds the
-  // Mersenne twister's state), so concurrent starts do not share it.
+  // thread-local in Debian's libnlopt 2.7.1 (nlopt_srand and
+  // nlopt_init_genrand write the Mersenne twister's state through
+  // __tls_get_addr), so concurrent starts do not share it.
   struct Shared {
     std::mutex mu;
     std::condition_variable cv;
