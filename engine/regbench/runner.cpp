@@ -11,6 +11,8 @@
 #include <mutex>
 #include <thread>
 
+#include <time.h>
+
 #include "core/register_method.hpp"
 #include "register/registration.hpp"
 
@@ -38,6 +40,12 @@ double quantile(std::vector<double> v, double q) {
   const size_t i = static_cast<size_t>(at);
   const double f = at - static_cast<double>(i);
   return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
+}
+
+double process_cpu_seconds() noexcept {
+  timespec ts{};
+  if (clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts) != 0) return std::nan("");
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 std::string fmt(const char* f, double a) {
@@ -72,6 +80,7 @@ CaseResult run_case(const Case& c, Method m, const BenchOptions& options) {
   r.method = m;
   std::vector<Vec3> moved = c.model.vertices;
   const auto start = std::chrono::steady_clock::now();
+  const double cpu0 = options.jobs > 1 ? std::nan("") : process_cpu_seconds();
   try {
     if (m == Method::identity) {
       // The a-priori model as it is.
@@ -101,6 +110,7 @@ CaseResult run_case(const Case& c, Method m, const BenchOptions& options) {
     moved = c.model.vertices;
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.cpu_seconds = process_cpu_seconds() - cpu0;
   r.judgement = judge(c, moved, options.rule);
   if (!r.error.empty()) r.judgement.success = false;
   return r;
@@ -226,7 +236,7 @@ std::vector<CaseResult> run_registration_bench(const BenchOptions& options,
 MethodSummary summarise(std::span<const CaseResult> results, Method m) {
   MethodSummary s;
   s.method = m;
-  std::vector<double> e_in, e_n, e_t, e0_in, ratio, t;
+  std::vector<double> e_in, e_n, e_t, e0_in, ratio, t, cpu;
   s.excess_max = std::nan("");
   s.small_excess_max = std::nan("");
   for (const CaseResult& r : results) {
@@ -250,6 +260,7 @@ MethodSummary summarise(std::span<const CaseResult> results, Method m) {
       s.small_excess_max = std::isnan(s.small_excess_max) ? excess : std::max(s.small_excess_max, excess);
     }
     t.push_back(r.seconds);
+    if (std::isfinite(r.cpu_seconds)) cpu.push_back(r.cpu_seconds);
   }
   s.success_rate = s.cases > 0 ? static_cast<double>(s.successes) / s.cases : std::nan("");
   s.e_in_median = quantile(e_in, 0.5);
@@ -263,6 +274,8 @@ MethodSummary summarise(std::span<const CaseResult> results, Method m) {
   s.time_median = quantile(t, 0.5);
   s.time_p95 = quantile(t, 0.95);
   s.time_max = quantile(t, 1.0);
+  s.cpu_median = quantile(cpu, 0.5);
+  s.cpu_p95 = quantile(cpu, 0.95);
   return s;
 }
 
@@ -307,9 +320,9 @@ std::string format_report(std::span<const CaseResult> results, const BenchOption
                                         : std::string("500-5000 scan points")) +
        (timed ? " (the run-time goal's conditions)" : "") + ".\n\n";
   s += "| method | cases | success | e_in median | e_in p90 | e_in normal | e_in tangential | e0_in median | "
-       "e_out/e0_out median | e_out/e0_out max | e_out - e0_out max | time median | time p95 | time max | errors | "
-       "trusted | misled | over-cautious |\n";
-  s += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+       "e_out/e0_out median | e_out/e0_out max | e_out - e0_out max | time median | time p95 | time max | cpu median | "
+       "cpu p95 | errors | trusted | misled | over-cautious |\n";
+  s += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::vector<MethodSummary> sums;
   for (Method m : options.methods) {
     const MethodSummary x = summarise(results, m);
@@ -321,11 +334,13 @@ std::string format_report(std::span<const CaseResult> results, const BenchOption
          fmt("%.2f mm", x.e_in_tangential_median) + " | " + fmt("%.2f mm", x.e0_in_median) + " | " +
          fmt("%.2f", x.ratio_median) + " | " + fmt("%.2f", x.ratio_max) + " | " + fmt("%.2f mm", x.excess_max) +
          " | " + fmt("%.2f s", x.time_median) + " | " + fmt("%.2f s", x.time_p95) + " | " +
-         fmt("%.2f s", x.time_max) + " | " + std::to_string(x.errors) + " | " + std::to_string(x.trusted) + " | " +
+         fmt("%.2f s", x.time_max) + " | " + fmt("%.2f s", x.cpu_median) + " | " + fmt("%.2f s", x.cpu_p95) +
+         " | " + std::to_string(x.errors) + " | " + std::to_string(x.trusted) + " | " +
          std::to_string(x.misled) + " | " + std::to_string(x.cautious) + " |\n";
   }
   s += "\n(e_in normal, tangential: medians of each part; e_out/e0_out over the cases with e0_out >= " +
-       fmt("%.1f", kRatioFloor * 1e3) + " mm; misled: trustworthy by its own report but not a success; "
+       fmt("%.1f", kRatioFloor * 1e3) + " mm; time: wall per registration; cpu: the process's CPU time over it, "
+       "all its threads, measured only one case at a time; misled: trustworthy by its own report but not a success; "
        "over-cautious: untrustworthy but a success.)\n";
   s += "\nSuccess per family (cases):\n\n| family |";
   for (Method m : options.methods) s += std::string(" ") + name(m) + " |";
@@ -373,7 +388,7 @@ std::string format_report(std::span<const CaseResult> results, const BenchOption
            std::to_string(x.small_cases) + " case(s) with e0_out < " + fmt("%.1f mm", kRatioFloor * 1e3);
     }
     s += std::string(": ") + name(g.outside) + "; time p95 " + fmt("%.2f s", x.time_p95) + " (max " +
-         fmt("%.2f s", x.time_max) + "): " + name(g.time) + (timed ? "" : " (run --timing)") +
+         fmt("%.2f s", x.time_max) + ", cpu p95 " + fmt("%.2f s", x.cpu_p95) + "): " + name(g.time) + (timed ? "" : " (run --timing)") +
          (g.all_met() ? "; ALL MET" : "") + "\n";
   }
   return s;
@@ -382,7 +397,7 @@ std::string format_report(std::span<const CaseResult> results, const BenchOption
 std::string format_csv(std::span<const CaseResult> results) {
   std::string s =
       "case,organ,family,inner,coverage,points,method,success,e_in_mm,e_in_normal_mm,e_in_tangential_mm,"
-      "e_out_mm,e0_in_mm,e0_out_mm,seconds,trustworthy,start,findings,error\n";
+      "e_out_mm,e0_in_mm,e0_out_mm,seconds,cpu_seconds,trustworthy,start,findings,error\n";
   for (const CaseResult& r : results) {
     char b[512];
     std::snprintf(b, sizeof b, "%d,%s,%s,%s,%.4f,%d,%s,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.4f,", r.spec.index,
@@ -392,7 +407,8 @@ std::string format_csv(std::span<const CaseResult> results) {
                   r.judgement.after.out.rms * 1e3, r.judgement.before.in.rms * 1e3, r.judgement.before.out.rms * 1e3,
                   r.seconds);
     s += b;
-    s += std::string(r.trustworthy ? "1," : "0,") + (r.start_status.empty() ? "-" : r.start_status) + "," +
+    if (std::isfinite(r.cpu_seconds)) s += fmt("%.4f", r.cpu_seconds);
+    s += std::string(r.trustworthy ? ",1," : ",0,") + (r.start_status.empty() ? "-" : r.start_status) + "," +
          r.findings + ",";
     std::string e = r.error;
     std::replace(e.begin(), e.end(), ',', ';');
@@ -441,6 +457,7 @@ std::string format_json(std::span<const CaseResult> results, const BenchOptions&
          ", \"small_excess_max_mm\": " + num(x.small_excess_max) + ", \"small_cases\": " +
          std::to_string(x.small_cases) + ", \"time_median_s\": " + num(x.time_median) +
          ", \"time_p95_s\": " + num(x.time_p95) + ", \"time_max_s\": " + num(x.time_max) +
+         ", \"cpu_median_s\": " + num(x.cpu_median) + ", \"cpu_p95_s\": " + num(x.cpu_p95) +
          ", \"errors\": " + std::to_string(x.errors) + ", \"trusted\": " + std::to_string(x.trusted) +
          ", \"misled\": " + std::to_string(x.misled) + ", \"over_cautious\": " + std::to_string(x.cautious) +
          ", \"goals\": {\"success\": \"" + name(g.success) + "\", \"e_in\": \"" + name(g.e_in) +
@@ -461,7 +478,7 @@ std::string format_json(std::span<const CaseResult> results, const BenchOptions&
                   r.judgement.after.in.rms * 1e3, r.judgement.after.in.normal * 1e3,
                   r.judgement.after.in.tangential * 1e3, r.judgement.after.out.rms * 1e3,
                   r.judgement.before.in.rms * 1e3, r.judgement.before.out.rms * 1e3, r.seconds);
-    s += b + quote(r.error) + ", \"trustworthy\": " + (r.trustworthy ? "true" : "false") +
+    s += b + quote(r.error) + ", \"cpu_seconds\": " + num(r.cpu_seconds) + ", \"trustworthy\": " + (r.trustworthy ? "true" : "false") +
          ", \"start\": " + quote(r.start_status) + ", \"findings\": " + quote(r.findings) +
          (i + 1 < results.size() ? "},\n" : "}\n");
   }

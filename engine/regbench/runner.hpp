@@ -70,6 +70,10 @@ struct CaseResult {
   Method method = Method::cpd_rigid;
   Judgement judgement;
   double seconds = 0;            // wall time of the registration
+  // The process's CPU time over the registration (all its threads), which
+  // a loaded machine does not inflate as it does the wall time; NaN with
+  // jobs > 1, where the process's CPU is the other cases' too.
+  double cpu_seconds = 0;
   std::string error;             // empty: the registration ran
   // What the registration said of itself (register/quality.hpp); the
   // identity is trustworthy by definition.
@@ -117,6 +121,7 @@ struct MethodSummary {
   double excess_max = 0, small_excess_max = 0;
   int small_cases = 0;
   double time_median = 0, time_p95 = 0, time_max = 0;  // s, wall per registration
+  double cpu_median = 0, cpu_p95 = 0;                  // s, CPU per registration; NaN if not measured
 };
 inline constexpr double kRatioFloor = 0.1e-3;  // m
 

@@ -89,7 +89,7 @@ TEST(RegbenchSummary, TheRatioLeavesOutNearZeroPriorsAndTheirExcessIsJudgedAbsol
     return t;
   }());
   EXPECT_NE(report.find("goals (nicp): success 100 %: met; median e_in 0.30 mm: met;"), std::string::npos) << report;
-  EXPECT_NE(report.find("time p95 9.00 s (max 9.00 s): NOT met"), std::string::npos) << report;
+  EXPECT_NE(report.find("time p95 9.00 s (max 9.00 s, cpu p95 0.00 s): NOT met"), std::string::npos) << report;
 }
 
 size_t count_colour(const study::RgbImage& img, uint32_t colour) {

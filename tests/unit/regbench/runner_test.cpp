@@ -7,6 +7,7 @@
 // TSan preset (label concurrency).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -24,7 +25,10 @@ BenchOptions small_run() {
   // points: the registrations are real, the sizes are CI's.
   o.case_options.mesh_level = test::kSanitized ? 2 : 3;
   o.case_options.points = test::kSanitized ? 200 : 500;
-  o.methods = {Method::identity, Method::rigid, Method::surface};
+  // The rigid start is the one that touches process-wide state (NLopt's
+  // generator); the surface fit runs after it, in plain builds only.
+  o.methods = {Method::identity, Method::rigid};
+  if (!test::kSanitized) o.methods.push_back(Method::surface);
   o.threads = 1;
   return o;
 }
@@ -48,14 +52,15 @@ TEST(RegbenchRunner, CasesOnTwoThreadsGiveTheFiguresOfOneAtATimeInCaseOrder) {
   const std::vector<CaseResult> one = run(o, &seen1);
   o.jobs = 2;
   const std::vector<CaseResult> two = run(o, &seen2);
-  ASSERT_EQ(one.size(), 6u);
+  const size_t m = o.methods.size();
+  ASSERT_EQ(one.size(), 2 * m);
   ASSERT_EQ(two.size(), one.size());
   ASSERT_EQ(seen2.size(), two.size());
   for (size_t i = 0; i < one.size(); ++i) {
     SCOPED_TRACE("result " + std::to_string(i));
     // Case-major, each case's methods in the options' order.
-    EXPECT_EQ(two[i].spec.index, static_cast<int>(i / 3));
-    EXPECT_EQ(two[i].method, o.methods[i % 3]);
+    EXPECT_EQ(two[i].spec.index, static_cast<int>(i / m));
+    EXPECT_EQ(two[i].method, o.methods[i % m]);
     EXPECT_EQ(seen2[i].index, two[i].spec.index);
     EXPECT_EQ(seen2[i].method, two[i].method);
     EXPECT_EQ(seen2[i].thread, std::this_thread::get_id());
@@ -69,6 +74,9 @@ TEST(RegbenchRunner, CasesOnTwoThreadsGiveTheFiguresOfOneAtATimeInCaseOrder) {
   // The registrations did something (else equal figures would prove nothing).
   EXPECT_NE(one[1].judgement.after.in.rms, one[1].judgement.before.in.rms);
   EXPECT_EQ(one[1].start_status, "converged");
+  // CPU time only one case at a time (else it is the other cases' too).
+  EXPECT_GT(one[1].cpu_seconds, 0);
+  EXPECT_TRUE(std::isnan(two[1].cpu_seconds));
 }
 
 TEST(RegbenchRunner, ThreadsDefaultToOneWhenCasesRunInParallel) {
