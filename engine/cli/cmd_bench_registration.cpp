@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "cli/args.hpp"
@@ -56,9 +57,9 @@ int cmd_bench_registration(int argc, char** argv) {
       {"points", true, false, "scan points of every case (default: 500, 1000, 2000, 5000 in turn)"},
       {"timing", false, false,
        "the run-time pass of the 2 s goal: 10 cases (unless --cases), one at a time, 2 threads, 2000 points"},
-      {"plots", true, false, "also write the three figures (registration-bench-*.png) into directory DIR"},
+      {"plots", true, false, "also write the three figures (registration-bench-*.png) into this directory, made if needed"},
       {"mesh-level", true, false, "icosphere level of the radial organs, 20 * 4^L triangles (default 5)"},
-      {"json", false, false, "print the per-case results as JSON instead of the table"},
+      {"json", false, false, "print the summary per method (with the goals) and the per-case results as JSON instead of the table"},
       {"csv", true, false, "also write a row per case and method to FILE"},
       {"quiet", false, false, "no progress line per case on stderr"},
       {"help", false, false, "show this help"},
@@ -126,38 +127,57 @@ int cmd_bench_registration(int argc, char** argv) {
     if (o.methods.empty()) return registration_usage_error("--methods: expected at least one method");
   }
   const bool quiet = args->flag("quiet");
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto results = regbench::run_registration_bench(o, [&](const regbench::CaseResult& r) {
-    if (quiet) return;
-    std::fprintf(stderr, "case %3d %-7s %-12s %-10s cov %2.0f %% %4d pts: e_in %7.2f mm (a priori %6.2f), e_out %7.2f mm (%6.2f) %5.2f s %s%s\n",
-                 r.spec.index, geometry::organ_info(r.spec.organ).name, regbench::name(r.spec.family),
-                 regbench::name(r.method), r.spec.coverage * 100, r.spec.points, r.judgement.after.in.rms * 1e3,
-                 r.judgement.before.in.rms * 1e3, r.judgement.after.out.rms * 1e3, r.judgement.before.out.rms * 1e3,
-                 r.seconds, r.judgement.success ? "ok" : "FAIL", r.error.empty() ? "" : (" (" + r.error + ")").c_str());
-  });
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!quiet) std::fprintf(stderr, "%zu registrations in %.1f s wall\n", results.size(), wall);
+  // The plot directory before the run, so that a bad one fails in a second,
+  // not after the run.
   if (auto dir = args->value("plots")) {
-    std::string why;
-    std::vector<std::filesystem::path> written;
-    if (!regbench::write_plots(*dir, results, o, &why, &written)) {
-      std::fprintf(stderr, "vfix bench registration: %s\n", why.c_str());
+    std::error_code ec;
+    std::filesystem::create_directories(*dir, ec);
+    if (ec) {
+      std::fprintf(stderr, "vfix bench registration: --plots: cannot create directory '%s': %s\n", dir->c_str(),
+                   ec.message().c_str());
       return 1;
     }
-    if (!quiet)
-      for (const auto& p : written) std::fprintf(stderr, "wrote %s\n", p.string().c_str());
   }
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<regbench::CaseResult> results;
+  try {
+    results = regbench::run_registration_bench(o, [&](const regbench::CaseResult& r) {
+      if (quiet) return;
+      std::fprintf(stderr, "case %3d %-7s %-12s %-10s cov %2.0f %% %4d pts: e_in %7.2f mm (a priori %6.2f), e_out %7.2f mm (%6.2f) %5.2f s %s%s\n",
+                   r.spec.index, geometry::organ_info(r.spec.organ).name, regbench::name(r.spec.family),
+                   regbench::name(r.method), r.spec.coverage * 100, r.spec.points, r.judgement.after.in.rms * 1e3,
+                   r.judgement.before.in.rms * 1e3, r.judgement.after.out.rms * 1e3, r.judgement.before.out.rms * 1e3,
+                   r.seconds, r.judgement.success ? "ok" : "FAIL", r.error.empty() ? "" : (" (" + r.error + ")").c_str());
+    });
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "vfix bench registration: %s\n", e.what());
+    return 1;
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!quiet) std::fprintf(stderr, "%zu registrations in %.1f s wall\n", results.size(), wall);
+  std::fputs((args->flag("json") ? regbench::format_json(results, o) : regbench::format_report(results, o)).c_str(),
+             stdout);
+  std::fflush(stdout);
+  int status = 0;
   if (auto path = args->value("csv")) {
     std::ofstream f(*path);
     f << regbench::format_csv(results);
     if (!f) {
       std::fprintf(stderr, "vfix bench registration: cannot write '%s'\n", path->c_str());
-      return 1;
+      status = 1;
     }
   }
-  std::fputs((args->flag("json") ? regbench::format_json(results, o) : regbench::format_report(results, o)).c_str(),
-             stdout);
-  return 0;
+  if (auto dir = args->value("plots")) {
+    std::string why;
+    std::vector<std::filesystem::path> written;
+    if (!regbench::write_plots(*dir, results, o, &why, &written)) {
+      std::fprintf(stderr, "vfix bench registration: %s\n", why.c_str());
+      status = 1;
+    } else if (!quiet) {
+      for (const auto& p : written) std::fprintf(stderr, "wrote %s\n", p.string().c_str());
+    }
+  }
+  return status;
 }
 
 }  // namespace vfix::cli

@@ -106,6 +106,10 @@ TEST(BenchRegistration, PrintsTheTableAndRefusesBadOptions) {
   EXPECT_NE(r.out.find("not judged (run --timing)"), std::string::npos) << r.out;
   EXPECT_EQ(run("bench registration --timing --jobs 2").code, 2);
   EXPECT_EQ(run("bench registration --jobs 0").code, 2);
+  // A plot directory that cannot be made fails before the run, naming it.
+  const Result plots = run("bench registration --plots /proc/no/such/dir");
+  EXPECT_EQ(plots.code, 1);
+  EXPECT_NE(plots.out.find("cannot create directory '/proc/no/such/dir'"), std::string::npos) << plots.out;
   const Result bad = run("bench registration --methods surfce");
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.out.find("'surfce' is not one of"), std::string::npos) << bad.out;
