@@ -1,10 +1,18 @@
-// vfix register --fixed A --moving B [--method rigid|affine|nonrigid] [--out C]
-//               [--json] [--plot out.png] [--units U] [CPD options]
+// vfix register --fixed A --moving B [--method M] [--out C] [--json]
+//               [--plot out.png] [--units U] [options]
 //
-// Coherent point drift (register/cpd.hpp) from the command line: moves the
-// moving set onto the fixed one, reports how far it moved and how well it
-// fits, and writes the moved set back in its own format and order (--out)
-// and a before/after picture (--plot).
+// Registration from the command line, through reg::register_sets (the
+// entry the live update and `vfix bench registration` share): moves the
+// moving set onto the fixed one by a method named in core/register_method.hpp,
+// reports how far it moved and how well it fits, judges whether the result
+// can be trusted (register/quality.hpp), and writes the moved set back in
+// its own format and order (--out, withheld when the result is not
+// trustworthy) and a before/after picture (--plot).
+//
+// Why the report is what it is: the old figure, the RMS from every moving
+// point to its nearest fixed point, falls when a method pulls a whole organ
+// onto a scan of part of it (issue 20), so it is kept under a label that
+// says what it measures, and the verdict comes from the quality report.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,7 +20,9 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <unordered_set>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -22,10 +32,15 @@
 #include "cli/nearest_points.hpp"
 #include "cli/register_plot.hpp"
 #include "core/json_writer.hpp"
+#include "core/register_method.hpp"
 #include "core/regular_file.hpp"
 #include "core/units.hpp"
+#include "geometry/mesh_clean.hpp"
 #include "geometry/point_io.hpp"
+#include "plugin/suggest.hpp"
 #include "register/cpd.hpp"
+#include "register/quality.hpp"
+#include "register/registration.hpp"
 
 namespace vfix::cli {
 
@@ -39,30 +54,82 @@ using geometry::Vec3;
 
 constexpr std::size_t kMinPoints = 3;  // fewer fixes no rigid transform
 constexpr double kProgressPeriod = 0.5;  // s between progress lines on stderr
+// Corners of a mesh file closer than this are one vertex of the surface the
+// methods query (m). Files written with rounding (float STL from another
+// tool, a fixed number of decimals) repeat a corner a few nm apart, which
+// would leave a crack and wrong pseudonormals; 1 um is far below any
+// feature of an organ mesh (the same default as `vfix mesh --weld`).
+constexpr double kWeldTolerance = 1e-6;
+constexpr double kPi = 3.14159265358979323846;
+
+bool uses_cpd(RegisterMethod m) {
+  return m == RegisterMethod::cpd_rigid || m == RegisterMethod::cpd_affine || m == RegisterMethod::cpd ||
+         m == RegisterMethod::partial_cpd;
+}
+
+bool plain_cpd(RegisterMethod m) {
+  return m == RegisterMethod::cpd_rigid || m == RegisterMethod::cpd_affine || m == RegisterMethod::cpd;
+}
+
+std::string method_list() {
+  std::string s;
+  for (const RegisterMethodInfo& i : register_methods()) s += (s.empty() ? "" : ", ") + std::string(i.name);
+  return s;
+}
+
+// The help's table of methods, from core's table (so that it cannot go
+// stale when a method is added).
+std::string method_help() {
+  std::string s = "Methods (--method; default " + std::string(name(kDefaultCliMethod)) + "):\n";
+  for (const RegisterMethodInfo& i : register_methods()) {
+    std::string left = std::string("  ") + i.name;
+    if (left.size() < 15) left.resize(15, ' ');
+    // The plain CPD methods are marked, unless their summary says it.
+    const bool say = !i.overlap_aware && std::string_view(i.summary).find("assume") == std::string_view::npos;
+    s += left + i.summary + (say ? " (assumes full overlap)\n" : "\n");
+  }
+  s += "  Also: affine = cpd_affine, nonrigid = non-rigid = cpd; '-' may stand for '_'.\n"
+       "  `rigid` is the robust rigid start (global search, no scale); the rigid CPD\n"
+       "  that `rigid` named before is cpd_rigid. The overlap-aware methods (all but\n"
+       "  cpd_*) need the moving set as a surface (a mesh); a point cloud registers\n"
+       "  with cpd_rigid, cpd_affine or cpd.\n";
+  return s;
+}
 
 constexpr const char* kHelpTail =
     "\n"
     "Files: x y z text (.xyz .txt .csv .pts: blank- or comma-separated, '#'\n"
     "comments, an optional first line of column names), PLY point clouds (a\n"
     "vertex element; ASCII or binary), meshes (.stl .obj .off, .ply with faces:\n"
-    "their vertices are the points). Files carry no unit: --units (default mm).\n"
+    "their vertices are the points; corners within 1 um are one vertex). Files\n"
+    "carry no unit: --units (default mm). Option values in mm are mm whatever\n"
+    "--units says.\n"
     "\n"
     "--out writes the moved set in the moving file's format and order: the same\n"
     "text with the numbers replaced, a PLY cloud, the mesh with its triangles.\n"
-    "RMS: the root mean square distance from each moving point to its nearest\n"
-    "fixed point, before and after, in mm.\n"
+    "It is not written when the result is not trustworthy, unless\n"
+    "--accept-untrustworthy.\n"
     "\n"
-    "Exit status: 0 registered; 1 a file was refused (the message names the\n"
-    "file and the line or byte offset) or the registration failed; 2 bad usage.\n";
-
-const char* method_name(reg::CpdMethod m) {
-  switch (m) {
-    case reg::CpdMethod::rigid: return "rigid";
-    case reg::CpdMethod::affine: return "affine";
-    case reg::CpdMethod::nonrigid: return "nonrigid";
-  }
-  return "?";
-}
+    "The quality report (docs/register-cli.md says more):\n"
+    "  coverage      share of the moving model (by vertex area) within the\n"
+    "                coverage distance of the data, judged on the rigidly placed\n"
+    "                a-priori model, not on the result;\n"
+    "  residual      data -> model and model -> data, point to plane, over the\n"
+    "                overlap only (RMS, p95, the share of the data within reach);\n"
+    "  displacement  the largest applied; beyond the rigid placement, where there\n"
+    "                are data and where there are none (farther than 10 mm);\n"
+    "  rigid start   its status (converged, ambiguous, on_bound, poor_fit,\n"
+    "                not_run), the angle and offset it found;\n"
+    "  verdict       trustworthy, or UNTRUSTWORTHY, with a `warning:` for each\n"
+    "                finding (also on stderr).\n"
+    "RMS (the old figure): from every moving point to its nearest fixed point, all\n"
+    "points, before and after. A model pulled onto a partial scan lowers it: it is\n"
+    "no measure of success.\n"
+    "\n"
+    "Exit status: 0 registered, and the result is trustworthy; 1 a file was\n"
+    "refused (the message names the file and the line or byte offset) or the\n"
+    "registration failed; 2 bad usage (also: an overlap-aware method on a point\n"
+    "cloud); 3 registered, but the result is not trustworthy.\n";
 
 const char* kind_key(geometry::PointFileKind k) {
   switch (k) {
@@ -92,7 +159,7 @@ struct KeyEq {
   bool operator()(const Vec3& a, const Vec3& b) const noexcept { return a == b; }
 };
 
-// What CPD gets of a file: its distinct points (an STL repeats each vertex
+// What the registration gets of a file: its distinct points (an STL repeats each vertex
 // for every triangle around it), at most `max` of them, evenly through the
 // file. The transform then moves all of them, repeats included.
 std::vector<Vec3> registration_points(const std::vector<Vec3>& pts, std::size_t max,
@@ -152,8 +219,12 @@ std::string lower_extension(const std::string& path) {
 struct Loaded {
   std::string file;
   PointFile pf;
-  std::vector<Vec3> used;  // what CPD registers
+  std::vector<Vec3> used;  // what the registration gets: distinct points, or the welded vertices
   std::size_t distinct = 0;
+  // The moving set registered as a surface: `used` are the welded vertices
+  // of the file's mesh and these its triangles (indices into `used`).
+  bool surface = false;
+  std::vector<geometry::Triangle> triangles;
 };
 
 void set_json(JsonWriter& w, const char* key, const Loaded& l) {
@@ -162,6 +233,8 @@ void set_json(JsonWriter& w, const char* key, const Loaded& l) {
   w.field("points", static_cast<uint64_t>(l.pf.points.size()));
   w.field("distinct", static_cast<uint64_t>(l.distinct));
   w.field("registered", static_cast<uint64_t>(l.used.size()));
+  w.field("surface", l.surface);
+  if (l.surface) w.field("triangles", static_cast<uint64_t>(l.triangles.size()));
   w.end_object();
 }
 
@@ -181,6 +254,14 @@ std::string fmt(const char* f, double x) {
   return b;
 }
 
+// A length in metres as the report prints it.
+std::string mm(double metres) {
+  const double v = metres * 1e3;
+  return fmt(std::abs(v) < 10 ? "%.2f mm" : "%.1f mm", v);
+}
+
+std::string pct(double share) { return fmt("%.0f %%", share * 100); }
+
 int usage_error(const std::string& m) {
   std::fprintf(stderr, "vfix register: %s\n", m.c_str());
   return 2;
@@ -189,13 +270,37 @@ int usage_error(const std::string& m) {
 // What the command line asks for.
 struct Request {
   std::string fixed_file, moving_file;
+  RegisterMethod method = kDefaultCliMethod;
   reg::CpdOptions cpd;
   double max_points = 0;  // 0: all
+  std::optional<double> coverage_distance;       // m
+  std::optional<std::pair<double, double>> rigid_range;  // rad, m
+  bool rigid_start = true;
+  bool accept_untrustworthy = false;
   std::string units_name = "mm";
   double metres_per_unit = 1e-3;
   bool json = false, quiet = false;
   std::optional<std::string> out_file, plot_file;
 };
+
+// --method: a name of core's table, or the exit status of a usage error
+// that lists them and suggests the nearest.
+std::optional<int> parse_method(const Args& args, Request& q) {
+  const auto m = args.value("method");
+  if (!m) return std::nullopt;
+  if (const auto r = parse_register_method(*m)) {
+    q.method = *r;
+    return std::nullopt;
+  }
+  std::vector<std::string_view> names;
+  for (const RegisterMethodInfo& i : register_methods()) names.push_back(i.name);
+  for (std::string_view alias : {"affine", "nonrigid", "non-rigid"}) names.push_back(alias);
+  const std::vector<std::string> near =
+      m->size() <= 64 ? plugin::suggest_names(*m, names) : std::vector<std::string>{};
+  return usage_error("--method '" + *m + "': unknown method" + plugin::did_you_mean(near) +
+                     "; expected one of " + method_list() +
+                     " (also affine = cpd_affine, nonrigid = cpd)");
+}
 
 // The request, or the exit status of a usage error.
 std::optional<int> parse_request(const Args& args, Request& q) {
@@ -208,18 +313,20 @@ std::optional<int> parse_request(const Args& args, Request& q) {
                        (!fixed_file ? "--fixed" : "--moving") + "); see `vfix register --help`");
   q.fixed_file = *fixed_file;
   q.moving_file = *moving_file;
+  if (const auto status = parse_method(args, q)) return *status;
+  const char* method = name(q.method);
 
+  // CPD's own options mean nothing to a method without a CPD stage: refused
+  // rather than silently ignored.
+  if (!uses_cpd(q.method))
+    for (const char* o : {"w", "beta", "lambda", "max-iterations", "tolerance"})
+      if (args.value(o))
+        return usage_error(std::string("--") + o + " is an option of CPD (cpd_rigid, cpd_affine, cpd, " +
+                           "partial_cpd); method " + method + " has no CPD stage");
   reg::CpdOptions& o = q.cpd;
-  o.method = reg::CpdMethod::rigid;
-  if (auto m = args.value("method")) {
-    if (*m == "rigid") o.method = reg::CpdMethod::rigid;
-    else if (*m == "affine") o.method = reg::CpdMethod::affine;
-    else if (*m == "nonrigid" || *m == "non-rigid") o.method = reg::CpdMethod::nonrigid;
-    else return usage_error("--method '" + *m + "': expected rigid, affine or nonrigid");
-  }
   std::string why;
-  const auto number = [&](const char* name, double lo, double hi, double& out) {
-    if (auto x = args.number(name, lo, hi, &why)) out = *x;
+  const auto number = [&](const char* opt, double lo, double hi, double& out) {
+    if (auto x = args.number(opt, lo, hi, &why)) out = *x;
     return why.empty();
   };
   double iters = o.max_iterations;
@@ -229,7 +336,35 @@ std::optional<int> parse_request(const Args& args, Request& q) {
     return usage_error(why);
   if (iters != std::floor(iters)) return usage_error("option '--max-iterations': expected a whole number");
   o.max_iterations = static_cast<int>(iters);
+
+  // Scale: only the CPD methods that fit a linear map can estimate one. On a
+  // partial scan size is not observable, and the overlap-aware methods keep
+  // the model's (an organ does not change size when it moves).
+  if (args.flag("scale") && args.flag("no-scale")) return usage_error("--scale and --no-scale contradict each other");
+  if (args.flag("scale") && q.method != RegisterMethod::cpd_rigid && q.method != RegisterMethod::cpd_affine)
+    return usage_error(std::string("--scale: only cpd_rigid and cpd_affine estimate a scale; method ") +
+                       method + " keeps the model's size");
   o.scale = !args.flag("no-scale");
+
+  q.rigid_start = !args.flag("no-rigid-start");
+  if (!q.rigid_start && info(q.method).overlap_aware)
+    return usage_error(std::string("--no-rigid-start: method ") + method +
+                       " starts from the rigid start; only cpd_rigid, cpd_affine and cpd run without it");
+  if (auto v = args.value("rigid-range")) {
+    if (!q.rigid_start) return usage_error("--rigid-range and --no-rigid-start contradict each other");
+    double deg = 0, mm_ = 0;
+    char tail = 0;
+    if (std::sscanf(v->c_str(), "%lf,%lf%c", &deg, &mm_, &tail) != 2 || !(deg > 0 && deg <= 170) ||
+        !(mm_ > 0 && mm_ <= 1e4))
+      return usage_error("--rigid-range '" + *v +
+                         "': expected DEG,MM: the largest misalignment the rigid start searches, an "
+                         "angle in (0, 170] degrees and an offset in (0, 10000] mm (default 30,20)");
+    q.rigid_range = std::pair{deg * kPi / 180, mm_ * 1e-3};
+  }
+  double dc = 0;
+  if (!number("coverage-distance", 1e-3, 1e4, dc)) return usage_error(why);
+  if (args.value("coverage-distance")) q.coverage_distance = dc * 1e-3;
+  q.accept_untrustworthy = args.flag("accept-untrustworthy");
 
   if (auto u = args.value("units")) {
     const auto unit = units::parse(*u, &why);
@@ -255,14 +390,30 @@ std::optional<int> parse_request(const Args& args, Request& q) {
   return std::nullopt;
 }
 
+// The moving mesh as the surface the methods query: the file's corners
+// welded (exactly, and within kWeldTolerance), degenerate and repeated
+// triangles dropped, oriented. False when nothing of a surface is left.
+bool weld_surface(Loaded& l) {
+  geometry::TriangleMesh mesh = l.pf.mesh;
+  geometry::MeshReport report;
+  geometry::CleanOptions co;
+  co.weld_tolerance = kWeldTolerance;
+  geometry::clean(mesh, report, co);
+  if (mesh.triangles.empty() || mesh.vertices.size() < kMinPoints) return false;
+  l.used = std::move(mesh.vertices);
+  l.triangles = std::move(mesh.triangles);
+  l.surface = true;
+  return true;
+}
+
 // Both files, read before any work so that a bad one is refused at once;
 // the exit status when one is.
 std::optional<int> load_sets(const Request& q, Loaded& fixed, Loaded& moving) {
   geometry::PointLoadOptions lo;
   lo.metres_per_unit = q.metres_per_unit;
   lo.min_points = kMinPoints;
-  fixed = Loaded{q.fixed_file, {}, {}, 0};
-  moving = Loaded{q.moving_file, {}, {}, 0};
+  fixed = Loaded{q.fixed_file, {}, {}, 0, false, {}};
+  moving = Loaded{q.moving_file, {}, {}, 0, false, {}};
   for (Loaded* l : {&fixed, &moving}) {
     geometry::MeshLoadError e;
     auto pf = geometry::load_points(l->file, lo, &e);
@@ -288,123 +439,295 @@ std::optional<int> load_sets(const Request& q, Loaded& fixed, Loaded& moving) {
       return 1;
     }
   }
+  // A moving mesh is registered as a surface, whole: the overlap-aware
+  // methods need it (and thin it themselves), and the plain CPD methods use
+  // it for the rigid start that places the quality report's judgement of
+  // coverage. Only CPD with --max-points below the vertex count registers
+  // a subsample of the vertices, as a cloud.
+  if (moving.pf.kind == geometry::PointFileKind::mesh) {
+    const auto cap = static_cast<std::size_t>(q.max_points);
+    const bool subsampled = plain_cpd(q.method) && cap != 0 && moving.used.size() < moving.distinct;
+    if (!subsampled) {
+      std::vector<Vec3> points = moving.used;
+      if (!weld_surface(moving)) moving.used = std::move(points);
+    }
+  }
   if (q.out_file && !same_format(lower_extension(*q.out_file), moving.pf))
     return usage_error("--out '" + *q.out_file + "': expected the moving set's format (." +
                        moving.pf.extension + "), in which it is written");
   return std::nullopt;
 }
 
-// Registers, with progress on stderr (stdout may be the JSON): a line at
-// most every kProgressPeriod, and none for a run shorter than that. False
-// (and the reason on stderr) when CPD fails.
-bool register_sets(const Request& q, const Loaded& fixed, const Loaded& moving, reg::CpdResult& r) {
-  reg::CpdOptions o = q.cpd;
+// Why the rigid start did not run, when it did not (register_sets runs it
+// whenever the moving set is a surface and it is not turned off).
+std::string start_not_run(const Request& q, const Loaded& moving, const reg::RigidStartResult& s) {
+  if (s.status != reg::StartStatus::not_run) return {};
+  if (!s.detail.empty()) return s.detail;
+  if (!q.rigid_start) return "turned off (--no-rigid-start)";
+  if (moving.pf.kind == geometry::PointFileKind::mesh && !moving.surface)
+    return "the moving mesh was subsampled to --max-points vertices, which are no surface";
+  return "the moving set is a point cloud (the start needs a surface)";
+}
+
+// Registers through reg::register_sets, with progress on stderr (stdout may
+// be the JSON): a line at most every kProgressPeriod, and none for a run
+// shorter than that. The exit status when it failed (the reason on stderr).
+std::optional<int> run_registration(const Request& q, const Loaded& fixed, const Loaded& moving,
+                                    reg::RegisterOutcome& out) {
+  reg::RegisterInput in;
+  in.fixed = to_matrix(fixed.used);
+  in.moving = to_matrix(moving.used);
+  if (moving.surface) in.triangles = moving.triangles;
+
+  reg::RegisterOptions o;
+  o.method = q.method;
+  o.cpd = q.cpd;
+  o.rigid_start = q.rigid_start;
+  if (q.rigid_range) {
+    o.start.max_angle = q.rigid_range->first;
+    o.start.max_offset = q.rigid_range->second;
+  }
+  if (q.coverage_distance) o.quality.coverage_distance = *q.coverage_distance;
+
   const double x_scale = rms_radius(fixed.used);
   const auto start = std::chrono::steady_clock::now();
   double next_report = kProgressPeriod;
+  const auto due = [&](double* t) {
+    *t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (*t < next_report) return false;
+    next_report = *t + kProgressPeriod;
+    return true;
+  };
   if (!q.quiet) {
-    o.on_iteration = [&](const reg::CpdProgress& p) {
-      const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      if (t < next_report) return;
-      next_report = t + kProgressPeriod;
-      std::fprintf(stderr, "vfix register: iteration %d, sigma %.4g mm, change %.3g (%.1f s)\n",
-                   p.iteration, std::sqrt(p.sigma2) * x_scale * 1e3, p.change, t);
+    // The plain CPD methods run on separately normalised sets, whose scale
+    // turns the normalised sigma into millimetres.
+    if (plain_cpd(q.method))
+      o.cpd.on_iteration = [&](const reg::CpdProgress& p) {
+        double t = 0;
+        if (due(&t))
+          std::fprintf(stderr, "vfix register: iteration %d, sigma %.4g mm, change %.3g (%.1f s)\n",
+                       p.iteration, std::sqrt(p.sigma2) * x_scale * 1e3, p.change, t);
+      };
+    o.on_progress = [&](const reg::RegisterProgress& p) {
+      double t = 0;
+      if (!due(&t)) return;
+      if (p.iteration > 0)
+        std::fprintf(stderr, "vfix register: %s, iteration %d (%.1f s)\n", p.stage, p.iteration, t);
+      else
+        std::fprintf(stderr, "vfix register: %s (%.1f s)\n", p.stage, t);
     };
   }
-  try {
-    r = reg::cpd_register(to_matrix(fixed.used), to_matrix(moving.used), o);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "vfix register: registration failed: %s\n", e.what());
-    return false;
-  }
-  return true;
+  out = reg::register_sets(in, o);
+  if (out.ok) return std::nullopt;
+  // A method that needs a surface, given a cloud: the combination is the
+  // usage error, said in register_sets' words.
+  const bool needs_surface = info(q.method).overlap_aware && !moving.surface;
+  std::fprintf(stderr, "vfix register: %s%s\n", needs_surface ? "" : "registration failed: ", out.error.c_str());
+  return needs_surface ? 2 : 1;
 }
 
 // The fit's figures, as the report gives them.
 struct Fit {
-  double rms_before_mm = 0, rms_after_mm = 0, sigma2_mm2 = 0;
+  double rms_before_mm = 0, rms_after_mm = 0;
 };
 
-void print_json(const Request& q, const Loaded& fixed, const Loaded& moving,
-                const reg::CpdResult& r, const Fit& fit) {
-  const reg::CpdTransform& T = r.transform;
-  JsonWriter w;
-  w.begin_object();
-  w.field("method", method_name(q.cpd.method)).field("units", q.units_name);
-  set_json(w, "fixed", fixed);
-  set_json(w, "moving", moving);
-  w.field("iterations", r.iterations).field("converged", r.converged);
-  w.field("seconds", r.seconds).field("sigma2_mm2", fit.sigma2_mm2);
-  w.field("rms_before_mm", fit.rms_before_mm).field("rms_after_mm", fit.rms_after_mm);
-  w.field("e_step_used", r.e_step_used).field("m_step_used", r.m_step_used);
+// What became of --out.
+struct Written {
+  bool written = false;
+  std::string not_written;  // why not, when --out was given
+};
+
+void transform_json(JsonWriter& w, const reg::RegisterOutcome& r) {
   w.key("transform").begin_object();
-  switch (T.kind()) {
-    case reg::CpdTransform::Kind::identity: w.field("kind", "identity"); break;
-    case reg::CpdTransform::Kind::rigid:
-      w.field("kind", "rigid").field("scale", T.scale());
-      matrix_json(w, "rotation", T.rotation());
-      break;
-    case reg::CpdTransform::Kind::affine:
-      w.field("kind", "affine");
-      matrix_json(w, "linear", T.linear());
-      break;
-    case reg::CpdTransform::Kind::nonrigid:
-      w.field("kind", "nonrigid").field("centres", static_cast<int64_t>(T.centre_count()));
-      break;
-  }
-  if (T.kind() == reg::CpdTransform::Kind::rigid || T.kind() == reg::CpdTransform::Kind::affine) {
+  if (r.cpd && (r.method == RegisterMethod::cpd_affine || r.method == RegisterMethod::cpd)) {
+    // The plain affine and non-rigid CPD: the transform is CPD's own.
+    const reg::CpdTransform& T = r.cpd->transform;
+    switch (T.kind()) {
+      case reg::CpdTransform::Kind::identity: w.field("kind", "identity"); break;
+      case reg::CpdTransform::Kind::rigid:
+        w.field("kind", "rigid").field("scale", T.scale());
+        matrix_json(w, "rotation", T.rotation());
+        break;
+      case reg::CpdTransform::Kind::affine:
+        w.field("kind", "affine");
+        matrix_json(w, "linear", T.linear());
+        break;
+      case reg::CpdTransform::Kind::nonrigid:
+        w.field("kind", "nonrigid").field("centres", static_cast<int64_t>(T.centre_count()));
+        break;
+    }
+    if (T.kind() == reg::CpdTransform::Kind::rigid || T.kind() == reg::CpdTransform::Kind::affine) {
+      w.key("translation_mm").begin_array();
+      for (int k = 0; k < 3; ++k) w.value(T.translation()[k] * 1e3);
+      w.end_array();
+    }
+  } else {
+    // T(y) = g + b(g) (L(g) - g), g = s R y + t: the global part, and the
+    // local field's kind and reach.
+    const reg::RegistrationTransform& T = r.transform;
+    w.field("kind", T.local() ? T.local_kind() : "rigid").field("scale", T.scale());
+    matrix_json(w, "rotation", T.rotation());
     w.key("translation_mm").begin_array();
     for (int k = 0; k < 3; ++k) w.value(T.translation()[k] * 1e3);
     w.end_array();
+    if (T.blend().active()) {
+      w.key("blend").begin_object();
+      w.field("inner_mm", T.blend().inner() * 1e3).field("outer_mm", T.blend().outer() * 1e3);
+      w.end_object();
+    }
   }
   w.end_object();
-  if (q.out_file) w.field("out", *q.out_file);
+}
+
+void start_json(JsonWriter& w, const std::string& not_run, const reg::RigidStartResult& s) {
+  w.key("rigid_start").begin_object();
+  w.field("status", reg::name(s.status));
+  if (s.status == reg::StartStatus::not_run) {
+    w.key("angle_deg").null().key("offset_mm").null().key("evaluations").null().key("seconds").null();
+    w.field("detail", not_run);
+  } else {
+    w.field("angle_deg", s.angle * 180 / kPi).field("offset_mm", s.t.norm() * 1e3);
+    w.field("evaluations", s.evaluations).field("seconds", s.seconds).field("detail", s.detail);
+  }
+  w.end_object();
+}
+
+void print_json(const Request& q, const Loaded& fixed, const Loaded& moving, const reg::RegisterOutcome& r,
+                const Fit& fit, const Written& out) {
+  JsonWriter w;
+  w.begin_object();
+  w.field("method", name(r.method)).field("units", q.units_name);
+  set_json(w, "fixed", fixed);
+  set_json(w, "moving", moving);
+  w.field("iterations", r.iterations).field("converged", r.converged);
+  w.field("seconds", r.seconds);
+  // CPD's own figures: null for a method without a CPD stage.
+  if (r.cpd) w.field("sigma2_mm2", r.cpd->sigma2 * 1e6);
+  else w.key("sigma2_mm2").null();
+  w.field("rms_before_mm", fit.rms_before_mm).field("rms_after_mm", fit.rms_after_mm);
+  if (r.cpd) w.field("e_step_used", r.cpd->e_step_used).field("m_step_used", r.cpd->m_step_used);
+  else w.key("e_step_used").null().key("m_step_used").null();
+  transform_json(w, r);
+  start_json(w, start_not_run(q, moving, r.start), r.start);
+  reg::write_quality_json(w, "quality", r.quality);
+  w.field("verdict", r.quality.trustworthy ? "trustworthy" : "untrustworthy");
+  w.key("findings").begin_array();
+  for (const reg::Finding& f : r.quality.findings) {
+    w.begin_object();
+    w.field("code", f.code).field("untrustworthy", f.untrustworthy).field("message", f.text);
+    w.end_object();
+  }
+  w.end_array();
+  if (out.written) w.field("out", *q.out_file);
   else w.key("out").null();
+  if (!out.not_written.empty()) w.field("not_written", out.not_written);
+  else w.key("not_written").null();
   if (q.plot_file) w.field("plot", *q.plot_file);
   else w.key("plot").null();
   w.end_object();
   std::printf("%s\n", w.str().c_str());
 }
 
-void print_text(const Request& q, const Loaded& fixed, const Loaded& moving,
-                const reg::CpdResult& r, const Fit& fit) {
-  const reg::CpdTransform& T = r.transform;
+std::string rotation_text(const reg::Mat3& R) {
+  const Eigen::AngleAxisd aa(R);
+  char b[128];
+  std::snprintf(b, sizeof b, "rotation %.4g deg about (%.3f, %.3f, %.3f)", aa.angle() * 180.0 / kPi,
+                aa.axis().x(), aa.axis().y(), aa.axis().z());
+  return b;
+}
+
+std::string translation_text(const Vec3& t) {
+  char b[96];
+  std::snprintf(b, sizeof b, "translation (%.4g, %.4g, %.4g) mm", t.x() * 1e3, t.y() * 1e3, t.z() * 1e3);
+  return b;
+}
+
+void print_transform(const reg::RegisterOutcome& r) {
+  if (r.cpd && (r.method == RegisterMethod::cpd_affine || r.method == RegisterMethod::cpd)) {
+    const reg::CpdTransform& T = r.cpd->transform;
+    if (T.kind() == reg::CpdTransform::Kind::affine) {
+      const reg::Mat3& B = T.linear();
+      std::printf("  transform   B = [%.5g %.5g %.5g; %.5g %.5g %.5g; %.5g %.5g %.5g], "
+                  "t = (%.4g, %.4g, %.4g) mm\n",
+                  B(0, 0), B(0, 1), B(0, 2), B(1, 0), B(1, 1), B(1, 2), B(2, 0), B(2, 1), B(2, 2),
+                  T.translation().x() * 1e3, T.translation().y() * 1e3, T.translation().z() * 1e3);
+    } else if (T.kind() == reg::CpdTransform::Kind::nonrigid) {
+      std::printf("  transform   non-rigid, %lld kernel centres\n", static_cast<long long>(T.centre_count()));
+    }
+    return;
+  }
+  const reg::RegistrationTransform& T = r.transform;
+  std::string s = "scale " + fmt("%.6g", T.scale()) + ", " + rotation_text(T.rotation()) + ", " +
+                  translation_text(T.translation());
+  if (T.local()) {
+    s += "; then the local part (" + std::string(T.local_kind()) + ")";
+    if (T.blend().active())
+      s += ", in full within " + mm(T.blend().inner()) + " of the data, none beyond " + mm(T.blend().outer());
+  }
+  std::printf("  transform   %s\n", s.c_str());
+}
+
+std::string residual_text(const reg::ResidualStats& s) {
+  if (s.count == 0) return "none (no point within reach)";
+  return mm(s.rms) + " RMS (p95 " + mm(s.p95) + ", over " + std::to_string(s.count) + " points, " +
+         pct(s.inlier_share) + " of them within reach)";
+}
+
+void print_quality(const Request& q, const Loaded& moving, const reg::RegisterOutcome& r) {
+  const reg::QualityReport& Q = r.quality;
+  std::printf("  coverage    %s of the moving %s within %s of the data (judged on the rigidly placed "
+              "model; on the result %s)\n",
+              pct(Q.coverage).c_str(), moving.surface ? "surface (by area)" : "points",
+              mm(Q.coverage_distance).c_str(), pct(Q.moved_coverage).c_str());
+  std::printf("  residual    data -> model %s; before %s\n", residual_text(Q.fixed_to_moving).c_str(),
+              Q.fixed_to_moving_before.count > 0 ? mm(Q.fixed_to_moving_before.rms).c_str() : "none");
+  std::printf("              model -> data %s\n", residual_text(Q.moving_to_fixed).c_str());
+  std::printf("  displacement max %s; beyond the rigid placement %s where there are data, %s without "
+              "data (%zu vertices farther than %s)\n",
+              mm(Q.max_displacement).c_str(), mm(Q.max_nonrigid_displacement).c_str(),
+              mm(Q.nodata_displacement_max).c_str(), Q.unsupported, mm(Q.nodata_distance).c_str());
+  const reg::RigidStartResult& s = r.start;
+  if (s.status == reg::StartStatus::not_run)
+    std::printf("  rigid start not run: %s\n", start_not_run(q, moving, s).c_str());
+  else
+    std::printf("  rigid start %s: %.3g deg, %s, %d evaluations, %.3f s%s%s\n", reg::name(s.status),
+                s.angle * 180 / kPi, mm(s.t.norm()).c_str(), s.evaluations, s.seconds,
+                s.detail.empty() ? "" : "; ", s.detail.c_str());
+  std::printf("  verdict     %s\n", Q.trustworthy ? "trustworthy" : "UNTRUSTWORTHY");
+  for (const reg::Finding& f : Q.findings) std::printf("  warning: %s: %s\n", f.code.c_str(), f.text.c_str());
+}
+
+void print_text(const Request& q, const Loaded& fixed, const Loaded& moving, const reg::RegisterOutcome& r,
+                const Fit& fit, const Written& out) {
   const auto describe = [](const Loaded& l) {
     std::string s = l.file + " (" + l.pf.format + ", " + std::to_string(l.pf.points.size()) + " " +
                     kind_name(l.pf.kind);
     if (l.distinct != l.pf.points.size()) s += ", " + std::to_string(l.distinct) + " distinct";
-    if (l.used.size() != l.distinct) s += ", " + std::to_string(l.used.size()) + " registered";
+    if (l.surface)
+      s += ", a surface of " + std::to_string(l.used.size()) + " vertices and " +
+           std::to_string(l.triangles.size()) + " triangles";
+    else if (l.used.size() != l.distinct)
+      s += ", " + std::to_string(l.used.size()) + " registered";
     return s + ")";
   };
-  std::printf("vfix register: %s, units %s\n", method_name(q.cpd.method), q.units_name.c_str());
+  std::printf("vfix register: %s, units %s\n", name(r.method), q.units_name.c_str());
   std::printf("  fixed       %s\n", describe(fixed).c_str());
   std::printf("  moving      %s\n", describe(moving).c_str());
   std::printf("  iterations  %d (%s)\n", r.iterations,
-              r.converged ? "converged" : "stopped at --max-iterations");
-  std::printf("  time        %.3f s\n", r.seconds);
-  std::printf("  sigma^2     %s mm^2\n", fmt("%.4g", fit.sigma2_mm2).c_str());
-  std::printf("  RMS         %s mm before, %s mm after (to the nearest fixed point)\n",
+              r.converged ? "converged" : "stopped at the iteration limit");
+  std::printf("  time        %.3f s (rigid start %.3f s, fit %.3f s, quality %.3f s)\n", r.seconds,
+              r.seconds_start, r.seconds_fit, r.seconds_quality);
+  if (r.cpd) std::printf("  sigma^2     %s mm^2\n", fmt("%.4g", r.cpd->sigma2 * 1e6).c_str());
+  std::printf("  RMS         %s mm before, %s mm after (moving points to nearest fixed point, all points)\n",
               fmt("%.4g", fit.rms_before_mm).c_str(), fmt("%.4g", fit.rms_after_mm).c_str());
-  std::printf("  E-step      %s\n", r.e_step_used.c_str());
-  std::printf("  M-step      %s\n", r.m_step_used.c_str());
-  if (T.kind() == reg::CpdTransform::Kind::rigid) {
-    const Eigen::AngleAxisd aa(T.rotation());
-    std::printf("  transform   scale %.6g, rotation %.4g deg about (%.3f, %.3f, %.3f), "
-                "translation (%.4g, %.4g, %.4g) mm\n",
-                T.scale(), aa.angle() * 180.0 / 3.14159265358979323846, aa.axis().x(), aa.axis().y(),
-                aa.axis().z(), T.translation().x() * 1e3, T.translation().y() * 1e3,
-                T.translation().z() * 1e3);
-  } else if (T.kind() == reg::CpdTransform::Kind::affine) {
-    const reg::Mat3& B = T.linear();
-    std::printf("  transform   B = [%.5g %.5g %.5g; %.5g %.5g %.5g; %.5g %.5g %.5g], "
-                "t = (%.4g, %.4g, %.4g) mm\n",
-                B(0, 0), B(0, 1), B(0, 2), B(1, 0), B(1, 1), B(1, 2), B(2, 0), B(2, 1), B(2, 2),
-                T.translation().x() * 1e3, T.translation().y() * 1e3, T.translation().z() * 1e3);
-  } else if (T.kind() == reg::CpdTransform::Kind::nonrigid) {
-    std::printf("  transform   non-rigid, %lld kernel centres\n",
-                static_cast<long long>(T.centre_count()));
+  if (r.cpd) {
+    std::printf("  E-step      %s\n", r.cpd->e_step_used.c_str());
+    std::printf("  M-step      %s\n", r.cpd->m_step_used.c_str());
   }
-  if (q.out_file) std::printf("  wrote       %s\n", q.out_file->c_str());
+  print_transform(r);
+  print_quality(q, moving, r);
+  if (out.written) std::printf("  wrote       %s\n", q.out_file->c_str());
+  else if (!out.not_written.empty()) std::printf("  not written: %s\n", out.not_written.c_str());
   if (q.plot_file) std::printf("  plot        %s\n", q.plot_file->c_str());
 }
 
@@ -414,8 +737,11 @@ int run(const Args& args) {
   Loaded fixed, moving;
   if (const auto status = load_sets(q, fixed, moving)) return *status;
 
-  reg::CpdResult r;
-  if (!register_sets(q, fixed, moving, r)) return 1;
+  reg::RegisterOutcome r;
+  if (const auto status = run_registration(q, fixed, moving, r)) return *status;
+  // T is defined everywhere: every point of the file is moved by it (an
+  // STL's repeated corners, a subsample's other points, vertices no
+  // triangle uses), exactly as the registered vertices were.
   const std::vector<Vec3> moved = to_vector(r.transform.apply(to_matrix(moving.pf.points)));
   for (const Vec3& p : moved)
     if (!p.allFinite()) {
@@ -426,14 +752,24 @@ int run(const Args& args) {
     }
 
   const reg::KdTree nearest(to_matrix(fixed.pf.points));
-  const Fit fit{rms_to_nearest(moving.pf.points, nearest) * 1e3, rms_to_nearest(moved, nearest) * 1e3,
-                r.sigma2 * 1e6};
+  const Fit fit{rms_to_nearest(moving.pf.points, nearest) * 1e3, rms_to_nearest(moved, nearest) * 1e3};
+  const bool trustworthy = r.quality.trustworthy;
 
   std::string why;
-  if (q.out_file && !geometry::write_points(*q.out_file, moving.pf, moved, q.metres_per_unit, &why)) {
-    std::fprintf(stderr, "vfix register: %s\n", why.c_str());
-    return 1;
+  Written out;
+  if (q.out_file) {
+    if (trustworthy || q.accept_untrustworthy) {
+      if (!geometry::write_points(*q.out_file, moving.pf, moved, q.metres_per_unit, &why)) {
+        std::fprintf(stderr, "vfix register: %s\n", why.c_str());
+        return 1;
+      }
+      out.written = true;
+    } else {
+      out.not_written = *q.out_file +
+                        " (the result is not trustworthy; --accept-untrustworthy writes it anyway)";
+    }
   }
+  // The picture is drawn whatever the verdict: it helps to see why.
   if (q.plot_file) {
     const RgbImage img = plot_registration(fixed.pf.points, moving.pf.points, moved);
     if (!write_png(*q.plot_file, img, &why)) {
@@ -441,30 +777,47 @@ int run(const Args& args) {
       return 1;
     }
   }
-  if (q.json) print_json(q, fixed, moving, r, fit);
-  else print_text(q, fixed, moving, r, fit);
-  return 0;
+  if (q.json) print_json(q, fixed, moving, r, fit, out);
+  else print_text(q, fixed, moving, r, fit, out);
+  std::fflush(stdout);
+  // The findings on stderr too, so that a script reading only the JSON, or
+  // a user piping the report away, still sees them.
+  for (const reg::Finding& f : r.quality.findings)
+    std::fprintf(stderr, "vfix register: warning: %s: %s\n", f.code.c_str(), f.text.c_str());
+  if (trustworthy) return 0;
+  std::fprintf(stderr, "vfix register: the result is not trustworthy (exit status 3)%s\n",
+               out.not_written.empty() ? "" : ("; not written: " + *q.out_file).c_str());
+  return 3;
 }
 
 }  // namespace
 }  // namespace register_cmd
 
 int cmd_register(int argc, char** argv) {
+  const std::string method_option = std::string("the registration method (default ") + name(kDefaultCliMethod) +
+                                  "): " + register_cmd::method_list() + "; below";
   const std::vector<OptionSpec> specs = {
-      {"fixed", true, false, "the fixed set (points or a mesh): the target"},
-      {"moving", true, false, "the moving set, moved onto the fixed one"},
-      {"method", true, false, "rigid (default), affine or nonrigid"},
+      {"fixed", true, false, "the fixed set (points or a mesh): the target, e.g. a scan"},
+      {"moving", true, false, "the moving set, moved onto the fixed one, e.g. the model"},
+      {"method", true, false, method_option},
       {"out", true, false, "write the moved set here, in the moving file's format and order"},
       {"json", false, false, "print the result as one JSON object"},
       {"plot", true, false, "draw the sets before and after into this PNG"},
       {"units", true, false, "the files' length unit (m, cm, mm, ...); default mm"},
-      {"w", true, false, "outlier weight in [0, 0.99]; default 0"},
-      {"beta", true, false, "nonrigid: kernel width, normalised units; default 2"},
-      {"lambda", true, false, "nonrigid: smoothness weight; default 2"},
-      {"max-iterations", true, false, "stop after this many iterations; default 150"},
-      {"tolerance", true, false, "stop when the relative change of the NLL is below; default 1e-5"},
-      {"no-scale", false, false, "rigid: keep the scale at 1"},
-      {"max-points", true, false, "register at most this many points of each set (0: all)"},
+      {"coverage-distance", true, false,
+       "mm: a moving vertex this near the data counts as covered; default max(2, 2 x scan spacing)"},
+      {"rigid-range", true, false, "DEG,MM: the largest misalignment the rigid start searches; default 30,20"},
+      {"no-rigid-start", false, false, "cpd_*: no rigid start (CPD as before; the report judges the unplaced model)"},
+      {"accept-untrustworthy", false, false, "write --out even when the result is not trustworthy (exit 3 stays)"},
+      {"w", true, false, "CPD: outlier weight in [0, 0.99]; default 0"},
+      {"beta", true, false, "cpd, partial_cpd: kernel width, normalised units; default 2"},
+      {"lambda", true, false, "cpd, partial_cpd: smoothness weight; default 2"},
+      {"max-iterations", true, false, "CPD: stop after this many iterations; default 150"},
+      {"tolerance", true, false, "CPD: stop when the relative change of the NLL is below; default 1e-5"},
+      {"scale", false, false, "cpd_rigid, cpd_affine: estimate a scale (cpd_rigid's default)"},
+      {"no-scale", false, false, "cpd_rigid: keep the scale at 1"},
+      {"max-points", true, false,
+       "register at most this many fixed points (0: all); CPD: of the moving points too"},
       {"quiet", false, false, "no progress lines on stderr"},
       {"help", false, false, "show this help"},
   };
@@ -475,10 +828,10 @@ int cmd_register(int argc, char** argv) {
     return 2;
   }
   if (args->flag("help")) {
-    std::printf("%s%s",
+    std::printf("%s\n%s%s",
                 usage("register", "--fixed FILE --moving FILE [--method M] [--out FILE] [options]", specs)
                     .c_str(),
-                register_cmd::kHelpTail);
+                register_cmd::method_help().c_str(), register_cmd::kHelpTail);
     return 0;
   }
   return register_cmd::run(*args);

@@ -1,5 +1,7 @@
 // The `vfix` subcommands. Each returns the process exit code:
-// 0 success, 1 the work failed (a check or a run), 2 bad usage.
+// 0 success, 1 the work failed (a check or a run), 2 bad usage;
+// 3 (vfix register) registered, but the result is not trustworthy
+// (register/quality.hpp's verdict; --out is then withheld).
 #pragma once
 
 namespace vfix::cli {

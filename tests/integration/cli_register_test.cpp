@@ -1,20 +1,32 @@
 // `vfix register`, as a user runs it: known transforms recovered from xyz
 // text, a PLY cloud and a mesh, the moved set written back in its format and
-// order, --json, --plot, and malformed input refused with file and line.
+// order, --json, --plot, and malformed input refused with file and line;
+// every method by name; and the partial scan of issue 20, on which the
+// paper's plain CPD must be reported untrustworthy (exit 3, --out withheld)
+// and the default method must hold.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
+#include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include <sys/wait.h>
+
+#include "core/register_method.hpp"
 #include "geometry/mesh_io.hpp"
+#include "geometry/organ_generators.hpp"
 #include "geometry/point_io.hpp"
+#include "../unit/concurrency/sanitizer_build.hpp"
 #include "run_vfix.hpp"
 
 namespace {
@@ -85,7 +97,7 @@ TEST(VfixRegister, RecoversARigidTransformOfXyzTextAndWritesItBackInTheSameLayou
   write_file(tmp("fixed.xyz"), fixed);
   write_file(tmp("moving.csv"), moving);
   const Result r = run("register --fixed " + tmp("fixed.xyz") + " --moving " + tmp("moving.csv") +
-                       " --method rigid --tolerance 1e-10 --out " + tmp("out.csv"));
+                       " --method cpd_rigid --tolerance 1e-10 --out " + tmp("out.csv"));
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("RMS"), std::string::npos) << r.out;
   const std::string out = read_file(tmp("out.csv"));
@@ -124,7 +136,7 @@ TEST(VfixRegister, RegistersPlyPointCloudsAndWritesAPly) {
   for (const auto& y : Y) ascii += fmt_point(y, " ") + "\n";
   write_file(tmp("moving.ply"), ascii);
   const Result r = run("register --fixed " + tmp("fixed.ply") + " --moving " + tmp("moving.ply") +
-                       " --tolerance 1e-10 --json --out " + tmp("out.ply"));
+                       " --method cpd_rigid --tolerance 1e-10 --json --out " + tmp("out.ply"));
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_LT(json_number(r.out, "rms_after_mm"), 0.01) << r.out;
   EXPECT_EQ(read_file(tmp("out.ply")).rfind("ply\n", 0), 0U);
@@ -171,11 +183,14 @@ TEST(VfixRegister, JsonCarriesTheReportAndThePlotIsAPng) {
   write_file(tmp("jf.xyz"), fixed);
   write_file(tmp("jm.xyz"), moving);
   const Result r = run("register --fixed " + tmp("jf.xyz") + " --moving " + tmp("jm.xyz") +
-                       " --json --quiet --plot " + tmp("plot.png"));
+                       " --method cpd_rigid --json --quiet --plot " + tmp("plot.png"));
   ASSERT_EQ(r.code, 0) << r.out;
-  for (const char* key : {"\"method\": \"rigid\"", "\"iterations\"", "\"seconds\"", "\"sigma2_mm2\"",
+  for (const char* key : {"\"method\": \"cpd_rigid\"", "\"iterations\"", "\"seconds\"", "\"sigma2_mm2\"",
                           "\"rms_before_mm\"", "\"rms_after_mm\"", "\"e_step_used\"",
-                          "\"m_step_used\"", "\"transform\"", "\"kind\": \"xyz\"", "\"translation_mm\"", "\"registered\": 80"})
+                          "\"m_step_used\"", "\"transform\"", "\"kind\": \"xyz\"", "\"translation_mm\"", "\"registered\": 80",
+                          "\"quality\"", "\"coverage\"", "\"fixed_to_moving\"", "\"moving_to_fixed\"",
+                          "\"rigid_start\"", "\"status\": \"not_run\"", "\"verdict\": \"trustworthy\"",
+                          "\"findings\"", "\"not_written\": null"})
     EXPECT_NE(r.out.find(key), std::string::npos) << key << "\n" << r.out;
   EXPECT_GT(json_number(r.out, "iterations"), 0);
   EXPECT_GT(json_number(r.out, "rms_before_mm"), json_number(r.out, "rms_after_mm"));
@@ -261,6 +276,369 @@ TEST(VfixRegister, BadUsageExitsWithTwo) {
   EXPECT_EQ(help.code, 0);
   EXPECT_NE(help.out.find("--moving"), std::string::npos);
   EXPECT_NE(run("help").out.find("register"), std::string::npos);
+}
+
+// ---- Methods by name ----
+
+// stdout and stderr apart (run() merges them): the JSON is stdout alone, and
+// the warnings must reach stderr.
+struct Split {
+  int code = -1;
+  std::string out, err;
+};
+
+Split run_split(const std::string& args, const std::string& tag) {
+  const std::string err_file = tmp("stderr_" + tag + ".txt");
+  const std::string cmd = std::string(VFIX_BINARY) + " " + args + " 2>" + err_file;
+  Split r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (p == nullptr) return r;
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), buf.size(), p) != nullptr) r.out += buf.data();
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.err = read_file(err_file);
+  return r;
+}
+
+std::string write_mesh_mm(const std::string& name, const vfix::geometry::TriangleMesh& m) {
+  std::string why;
+  const std::string path = tmp(name);
+  EXPECT_TRUE(vfix::geometry::write_mesh(path, m, 1e-3, &why)) << why;
+  return path;
+}
+
+std::string write_xyz_mm(const std::string& name, const std::vector<Vector3d>& metres) {
+  std::string text;
+  for (const auto& p : metres) text += fmt_point(p * 1e3, " ") + "\n";
+  write_file(tmp(name), text);
+  return tmp(name);
+}
+
+// A small closed surface, fully scanned: the asymmetric egg (no symmetry
+// for a rigid start to be ambiguous about), 642 vertices, moved rigidly.
+struct SmallCase {
+  std::string mesh, cloud, fixed;
+};
+
+SmallCase small_case() {
+  vfix::geometry::OrganParams op;
+  op.level = 3;
+  const vfix::geometry::TriangleMesh egg = vfix::geometry::make_organ(vfix::geometry::OrganShape::lobe, op);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(8 * M_PI / 180, Vector3d(1, -2, 0.5).normalized()).toRotationMatrix();
+  const Vector3d t(0.004, -0.003, 0.002);
+  std::vector<Vector3d> fixed;
+  for (const auto& v : egg.vertices) fixed.push_back(R * v + t);
+  SmallCase c;
+  c.mesh = write_mesh_mm("egg.obj", egg);
+  c.cloud = write_xyz_mm("egg_cloud.xyz", egg.vertices);
+  c.fixed = write_xyz_mm("egg_fixed.xyz", fixed);
+  return c;
+}
+
+TEST(VfixRegister, EveryMethodByNameRunsOnASmallMeshAndThePlainCpdOnesOnACloud) {
+  const SmallCase c = small_case();
+  for (const vfix::RegisterMethodInfo& m : vfix::register_methods()) {
+    const std::string name = m.name;
+    const Result r = run("register --fixed " + c.fixed + " --moving " + c.mesh + " --method " + name +
+                         " --json --quiet");
+    // A method whose fit another part of issue 20 has not landed yet says
+    // exactly that (register_sets' words) and exits 1; every other must
+    // register the fully scanned egg and trust the result.
+    if (r.code == 1 && r.out.find("method " + name + " is not available in this build yet") != std::string::npos) {
+      std::printf("[ not yet  ] %s: %s", name.c_str(), r.out.c_str());
+      continue;
+    }
+    EXPECT_NE(r.out.find("\"method\": \"" + name + "\""), std::string::npos) << r.out.substr(0, 300);
+    EXPECT_NE(r.out.find("\"surface\": true"), std::string::npos) << name;
+    EXPECT_NE(r.out.find("\"status\": \"converged\""), std::string::npos) << name << ": the rigid start\n" << r.out;
+    if (m.method == vfix::RegisterMethod::cpd) {
+      // Non-rigid CPD (beta 2, lambda 2) under-fits a rigid 8 deg turn: its
+      // field leaves the data 0.5 mm off and slides the surface ~8 mm beyond
+      // the exact rigid placement the start found, and the report says so.
+      // It runs; whether it is trusted is the report's call.
+      EXPECT_TRUE(r.code == 0 || r.code == 3) << name << "\n" << r.out;
+      EXPECT_NE(r.out.find("\"verdict\": "), std::string::npos) << r.out;
+      std::printf("[ figures  ] cpd on the rigidly moved egg: exit %d\n", r.code);
+    } else {
+      // A rigid motion, fully scanned: found and trusted.
+      EXPECT_EQ(r.code, 0) << name << "\n" << r.out;
+      EXPECT_NE(r.out.find("\"verdict\": \"trustworthy\""), std::string::npos) << name << "\n" << r.out;
+    }
+    const Result cloud = run("register --fixed " + c.fixed + " --moving " + c.cloud + " --method " + name +
+                             " --json --quiet");
+    if (m.overlap_aware) {
+      // Partial overlap is judged on a surface; a cloud is the wrong input.
+      EXPECT_EQ(cloud.code, 2) << name << "\n" << cloud.out;
+      EXPECT_NE(cloud.out.find("needs the moving set as a surface"), std::string::npos) << cloud.out;
+    } else {
+      EXPECT_EQ(cloud.code, 0) << name << "\n" << cloud.out;
+      EXPECT_NE(cloud.out.find("\"status\": \"not_run\""), std::string::npos) << cloud.out.substr(0, 300);
+    }
+  }
+  // The old names map on; --method is case- and dash-tolerant as core's
+  // table says ('-' for '_').
+  for (const auto& [alias, canonical] : {std::pair{"nonrigid", "cpd"}, {"non-rigid", "cpd"},
+                                         {"affine", "cpd_affine"}, {"cpd-rigid", "cpd_rigid"}}) {
+    const Result r = run("register --fixed " + c.fixed + " --moving " + c.cloud + " --method " + alias +
+                         " --json --quiet --max-iterations 40");
+    EXPECT_EQ(r.code, 0) << alias << "\n" << r.out;
+    EXPECT_NE(r.out.find(std::string("\"method\": \"") + canonical + "\""), std::string::npos) << alias;
+  }
+}
+
+TEST(VfixRegister, AnUnknownMethodExitsWithTwoAndTheList) {
+  const SmallCase c = small_case();
+  const std::string base = "register --fixed " + c.fixed + " --moving " + c.mesh;
+  const Result foo = run(base + " --method foo");
+  EXPECT_EQ(foo.code, 2) << foo.out;
+  for (const vfix::RegisterMethodInfo& m : vfix::register_methods())
+    EXPECT_NE(foo.out.find(m.name), std::string::npos) << m.name << ": " << foo.out;
+  EXPECT_NE(foo.out.find("--method 'foo': unknown method"), std::string::npos) << foo.out;
+  const Result typo = run(base + " --method surfce");
+  EXPECT_EQ(typo.code, 2) << typo.out;
+  EXPECT_NE(typo.out.find("did you mean 'surface'"), std::string::npos) << typo.out;
+  // Options that mean nothing to the method are refused, not ignored.
+  for (const std::string& bad :
+       {base + " --method surface --scale", base + " --method rigid --beta 3",
+        base + " --method surface --no-rigid-start", base + " --method cpd_rigid --scale --no-scale",
+        base + " --rigid-range 30", base + " --rigid-range 0,20", base + " --rigid-range 30,20,5",
+        base + " --coverage-distance 0", base + " --method cpd --no-rigid-start --rigid-range 30,20"}) {
+    const Result r = run(bad);
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.out;
+    EXPECT_NE(r.out.find("vfix register: "), std::string::npos) << r.out;
+  }
+}
+
+// ---- The partial scan of issue 20 ----
+
+// A liver-like organ (190 x 150 x 90 mm), deformed by a smooth field with
+// tangential parts (2.5 mm at most) and a small rigid offset, 40 % of its
+// surface scanned from above: 2 000 points with 0.2 mm noise. The truth is
+// known for every vertex.
+struct OrganCase {
+  vfix::geometry::TriangleMesh organ;  // a priori, m
+  std::vector<Vector3d> truth;         // D(v) per vertex, m
+  std::vector<char> in_region;         // vertex of a scanned triangle
+  std::vector<Vector3d> scan;          // m
+  double coverage = 0;                 // the scanned share of the area
+};
+
+OrganCase make_organ_case() {
+  OrganCase c;
+  vfix::geometry::OrganParams op;
+  // Under the sanitizers (each registration ~10x slower) a coarser organ
+  // and fewer points; the assertions stay.
+  op.level = vfix::test::kSanitized ? 3 : 4;
+  c.organ = vfix::geometry::make_organ(vfix::geometry::OrganShape::liver, op);
+  const auto& V = c.organ.vertices;
+  const auto& F = c.organ.triangles;
+  Vector3d centre = Vector3d::Zero();
+  for (const auto& v : V) centre += v;
+  centre /= static_cast<double>(V.size());
+
+  // u(x) = sum_k a_k exp(-|x - c_k|^2 / 2 s^2), vector amplitudes in random
+  // directions (tangential parts), scaled to 2.5 mm at most over the vertices.
+  std::mt19937 rng(20);
+  std::uniform_int_distribution<std::size_t> pick(0, V.size() - 1);
+  std::normal_distribution<double> gauss(0, 1);
+  struct Bump { Vector3d c, a; };
+  std::vector<Bump> bumps;
+  for (int k = 0; k < 4; ++k) bumps.push_back({V[pick(rng)], Vector3d(gauss(rng), gauss(rng), gauss(rng))});
+  const double s = 0.045;
+  const auto field = [&](const Vector3d& x) {
+    Vector3d u = Vector3d::Zero();
+    for (const Bump& b : bumps) u += b.a * std::exp(-(x - b.c).squaredNorm() / (2 * s * s));
+    return u;
+  };
+  double umax = 0;
+  for (const auto& v : V) umax = std::max(umax, field(v).norm());
+  for (Bump& b : bumps) b.a *= 0.0025 / umax;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(1 * M_PI / 180, Vector3d(0.3, 1, 0.2).normalized()).toRotationMatrix();
+  const Vector3d t(0.001, -0.0008, 0.0006);
+  const auto D = [&](const Vector3d& x) -> Vector3d { return R * (x + field(x) - centre) + centre + t; };
+  for (const auto& v : V) c.truth.push_back(D(v));
+
+  // The region: the triangles farthest along the view, 40 % of the area.
+  const Vector3d view = Vector3d(0.25, -0.15, 1).normalized();
+  std::vector<double> area(F.size());
+  std::vector<std::size_t> order(F.size());
+  double total = 0;
+  for (std::size_t i = 0; i < F.size(); ++i) {
+    const Vector3d &a = V[F[i][0]], &b = V[F[i][1]], &d = V[F[i][2]];
+    area[i] = 0.5 * (b - a).cross(d - a).norm();
+    total += area[i];
+    order[i] = i;
+  }
+  const auto height = [&](std::size_t i) { return ((V[F[i][0]] + V[F[i][1]] + V[F[i][2]]) / 3 - centre).dot(view); };
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return height(a) > height(b); });
+  std::vector<std::size_t> region;
+  double covered = 0;
+  for (std::size_t i : order) {
+    if (covered >= 0.4 * total) break;
+    region.push_back(i);
+    covered += area[i];
+  }
+  c.coverage = covered / total;
+  c.in_region.assign(V.size(), 0);
+  std::vector<double> weights;
+  for (std::size_t i : region) {
+    for (uint32_t k : F[i]) c.in_region[k] = 1;
+    weights.push_back(area[i]);
+  }
+  std::discrete_distribution<std::size_t> tri(weights.begin(), weights.end());
+  std::uniform_real_distribution<double> u01(0, 1);
+  const int points = vfix::test::kSanitized ? 500 : 2000;
+  for (int n = 0; n < points; ++n) {
+    const auto& f = F[region[tri(rng)]];
+    double r1 = u01(rng), r2 = u01(rng);
+    if (r1 + r2 > 1) {
+      r1 = 1 - r1;
+      r2 = 1 - r2;
+    }
+    const Vector3d p = V[f[0]] + r1 * (V[f[1]] - V[f[0]]) + r2 * (V[f[2]] - V[f[0]]);
+    c.scan.push_back(D(p) + 0.0002 * Vector3d(gauss(rng), gauss(rng), gauss(rng)));
+  }
+  return c;
+}
+
+// Unit normals of the true (deformed) surface per vertex, area-weighted.
+std::vector<Vector3d> true_normals(const OrganCase& c) {
+  std::vector<Vector3d> n(c.truth.size(), Vector3d::Zero());
+  for (const auto& f : c.organ.triangles) {
+    const Vector3d a = (c.truth[f[1]] - c.truth[f[0]]).cross(c.truth[f[2]] - c.truth[f[0]]);
+    for (uint32_t k : f) n[k] += a;
+  }
+  for (auto& v : n) v.normalize();
+  return n;
+}
+
+struct Errors {
+  double rms = 1e9, normal = 1e9, tangential = 1e9;  // mm
+};
+
+// The moved file's vertices against the truth, over the region's vertices
+// (or, with region false, the others): RMS, and its parts along the true
+// normal and across it (data on a smooth patch see the first; the second
+// only through curvature).
+Errors vertex_errors(const std::string& moved_obj, const OrganCase& c, bool region) {
+  vfix::geometry::LoadOptions lo;
+  lo.metres_per_unit = 1e-3;
+  lo.clean = false;
+  vfix::geometry::MeshLoadError e;
+  const auto m = vfix::geometry::load_mesh(moved_obj, lo, &e);
+  EXPECT_TRUE(m) << e.text();
+  if (!m || m->mesh.vertices.size() != c.truth.size()) return {};
+  const std::vector<Vector3d> n = true_normals(c);
+  double s2 = 0, n2 = 0;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < c.truth.size(); ++i)
+    if ((c.in_region[i] != 0) == region) {
+      const Vector3d d = m->mesh.vertices[i] - c.truth[i];
+      s2 += d.squaredNorm();
+      n2 += d.dot(n[i]) * d.dot(n[i]);
+      ++count;
+    }
+  if (count == 0) return {0, 0, 0};
+  const double k = 1e3 / std::sqrt(static_cast<double>(count));
+  return {std::sqrt(s2) * k, std::sqrt(n2) * k, std::sqrt(std::max(0.0, s2 - n2)) * k};
+}
+
+double vertex_rms_mm(const std::string& moved_obj, const OrganCase& c, bool region) {
+  return vertex_errors(moved_obj, c, region).rms;
+}
+
+double a_priori_rms_mm(const OrganCase& c, bool region) {
+  double s2 = 0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < c.truth.size(); ++i)
+    if ((c.in_region[i] != 0) == region) {
+      s2 += (c.organ.vertices[i] - c.truth[i]).squaredNorm();
+      ++n;
+    }
+  return std::sqrt(s2 / static_cast<double>(n)) * 1e3;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The Done-when test of issue 20: the issue's exact command on a partial
+// scan. The paper's non-rigid CPD drags the organ onto the patch; the CLI
+// must say so (exit 3, the verdict, a finding, a warning on stderr) and
+// withhold --out; the default method must hold.
+TEST(VfixRegister, APartialScanWithPlainCpdIsUntrustworthyAndItsOutputWithheld) {
+  const OrganCase c = make_organ_case();
+  ASSERT_NEAR(c.coverage, 0.4, 0.01);
+  const std::string organ = write_mesh_mm("organ.obj", c.organ), scan = write_xyz_mm("scan.xyz", c.scan);
+  const std::string moved = tmp("moved.obj");
+  std::filesystem::remove(moved);
+
+  auto t0 = std::chrono::steady_clock::now();
+  const Split r = run_split("register --fixed " + scan + " --moving " + organ +
+                                " --method nonrigid --out " + moved + " --json",
+                            "cpd");
+  std::printf("[ figures  ] cpd: %.2f s\n", seconds_since(t0));
+  EXPECT_EQ(r.code, 3) << r.out << r.err;
+  EXPECT_NE(r.out.find("\"verdict\": \"untrustworthy\""), std::string::npos) << r.out;
+  // Not only "the method assumes full overlap": the report sees what CPD did.
+  bool named = false;
+  for (const char* code : {"displacement-unjustified", "moved-without-data", "pulled-onto-data"})
+    if (r.out.find(std::string("\"code\": \"") + code + "\"") != std::string::npos) named = true;
+  EXPECT_TRUE(named) << r.out;
+  EXPECT_NE(r.out.find("\"code\": \"partial-overlap-unsupported\""), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(moved)) << "--out was written for an untrustworthy result";
+  EXPECT_NE(r.out.find("\"out\": null"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"not_written\": \"" + moved), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("warning: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("not trustworthy"), std::string::npos) << r.err;
+  std::printf("[ figures  ] cpd: rms_after_mm (the old figure) %.2f, coverage %.2f, moved coverage %.2f\n",
+              json_number(r.out, "rms_after_mm"), json_number(r.out, "coverage"),
+              json_number(r.out, "moved_coverage"));
+
+  // --accept-untrustworthy writes it, and the status stays 3. The result is
+  // as bad as the verdict says: far from the truth, worse than not
+  // registering at all.
+  t0 = std::chrono::steady_clock::now();
+  const Split a = run_split("register --fixed " + scan + " --moving " + organ +
+                                " --method nonrigid --out " + moved + " --accept-untrustworthy --quiet",
+                            "cpd_accept");
+  std::printf("[ figures  ] cpd --accept-untrustworthy: %.2f s\n", seconds_since(t0));
+  EXPECT_EQ(a.code, 3) << a.out << a.err;
+  EXPECT_NE(a.out.find("verdict     UNTRUSTWORTHY"), std::string::npos) << a.out;
+  EXPECT_NE(a.out.find("  warning: "), std::string::npos) << a.out;
+  EXPECT_NE(a.out.find("wrote       " + moved), std::string::npos) << a.out;
+  ASSERT_TRUE(std::filesystem::exists(moved));
+  const double prior_in = a_priori_rms_mm(c, true), prior_out = a_priori_rms_mm(c, false);
+  const double cpd_in = vertex_rms_mm(moved, c, true), cpd_out = vertex_rms_mm(moved, c, false);
+  std::printf("[ figures  ] vertex RMS to the truth, in the region / outside: a priori %.2f / %.2f mm, "
+              "cpd %.2f / %.2f mm\n", prior_in, prior_out, cpd_in, cpd_out);
+  EXPECT_GT(cpd_in, 2 * prior_in) << "the case is too easy to show anything";
+}
+
+TEST(VfixRegister, APartialScanWithTheDefaultMethodIsTrustworthyAndNearTheTruth) {
+  const OrganCase c = make_organ_case();
+  const std::string organ = write_mesh_mm("organ_d.obj", c.organ), scan = write_xyz_mm("scan_d.xyz", c.scan);
+  const std::string moved = tmp("moved_default.obj");
+  std::filesystem::remove(moved);
+  const auto t0 = std::chrono::steady_clock::now();
+  const Split r = run_split("register --fixed " + scan + " --moving " + organ + " --out " + moved + " --json",
+                            "default");
+  std::printf("[ figures  ] %s: %.2f s\n", vfix::name(vfix::kDefaultCliMethod), seconds_since(t0));
+  EXPECT_NE(r.out.find(std::string("\"method\": \"") + vfix::name(vfix::kDefaultCliMethod) + "\""),
+            std::string::npos) << r.out;
+  std::printf("[ figures  ] %s: exit %d, coverage %.2f, findings: %s\n", vfix::name(vfix::kDefaultCliMethod),
+              r.code, json_number(r.out, "coverage"), r.err.c_str());
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("\"verdict\": \"trustworthy\""), std::string::npos) << r.out;
+  ASSERT_TRUE(std::filesystem::exists(moved)) << r.out;
+  const double prior_in = a_priori_rms_mm(c, true), prior_out = a_priori_rms_mm(c, false);
+  const Errors e = vertex_errors(moved, c, true);
+  const double in = e.rms, out = vertex_rms_mm(moved, c, false);
+  std::printf("[ figures  ] vertex RMS to the truth, in the region / outside: a priori %.2f / %.2f mm, "
+              "%s %.2f / %.2f mm (in the region: %.2f mm along the normal, %.2f mm across)\n", prior_in,
+              prior_out, vfix::name(vfix::kDefaultCliMethod), in, out, e.normal, e.tangential);
+  EXPECT_LE(in, 1.0) << "mm, in the scanned region";
 }
 
 }  // namespace
