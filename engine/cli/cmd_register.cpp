@@ -741,13 +741,19 @@ int run(const Args& args) {
   if (const auto status = run_registration(q, fixed, moving, r)) return *status;
   // T is defined everywhere: every point of the file is moved by it (an
   // STL's repeated corners, a subsample's other points, vertices no
-  // triangle uses), exactly as the registered vertices were.
-  const std::vector<Vec3> moved = to_vector(r.transform.apply(to_matrix(moving.pf.points)));
+  // triangle uses), exactly as the registered vertices were. The plain
+  // affine and non-rigid CPD, whose transform is CPD's own, in one batch:
+  // its call for one point allocates (23 760 of them, an STL's corners,
+  // took 90 s under ASan).
+  const reg::Points file_points = to_matrix(moving.pf.points);
+  const bool cpd_own = r.cpd && (r.method == RegisterMethod::cpd_affine || r.method == RegisterMethod::cpd);
+  const std::vector<Vec3> moved =
+      to_vector(cpd_own ? r.cpd->transform.apply(file_points) : r.transform.apply(file_points));
   for (const Vec3& p : moved)
     if (!p.allFinite()) {
       // A diverged fit would otherwise be written out as "nan" coordinates.
       std::fprintf(stderr, "vfix register: registration failed: the transform moves points to "
-                           "non-finite coordinates (try --method rigid, or a larger --lambda)\n");
+                           "non-finite coordinates (try --method cpd_rigid or rigid, or a larger --lambda)\n");
       return 1;
     }
 
