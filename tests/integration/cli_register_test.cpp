@@ -387,6 +387,45 @@ TEST(VfixRegister, EveryMethodByNameRunsOnASmallMeshAndThePlainCpdOnesOnACloud) 
   }
 }
 
+// A mesh file that repeats each corner per triangle with rounding (a few
+// nm apart, as files from other tools do) is one surface: welded, so that
+// the rigid start and the quality report query a closed mesh, and every
+// file vertex is still moved and written in its place.
+TEST(VfixRegister, NearDuplicateCornersOfAMovingMeshAreWeldedIntoOneSurface) {
+  const SmallCase c = small_case();
+  vfix::geometry::OrganParams op;
+  op.level = 3;
+  const vfix::geometry::TriangleMesh egg = vfix::geometry::make_organ(vfix::geometry::OrganShape::lobe, op);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> jitter(-2e-6, 2e-6);  // mm: 2 nm
+  std::string obj;
+  std::size_t n = 0;
+  for (const auto& f : egg.triangles) {
+    for (uint32_t k : f) {
+      const Vector3d p = egg.vertices[k] * 1e3 + Vector3d(jitter(rng), jitter(rng), jitter(rng));
+      obj += "v " + fmt_point(p, " ") + "\n";
+    }
+    obj += "f " + std::to_string(n + 1) + " " + std::to_string(n + 2) + " " + std::to_string(n + 3) + "\n";
+    n += 3;
+  }
+  write_file(tmp("soup.obj"), obj);
+  const Result r = run("register --fixed " + c.fixed + " --moving " + tmp("soup.obj") +
+                       " --method rigid --json --quiet --out " + tmp("soup_moved.obj"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("\"registered\": " + std::to_string(egg.vertices.size())), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"triangles\": " + std::to_string(egg.triangles.size())), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"status\": \"converged\""), std::string::npos) << r.out;
+  const auto moved = read_points_mm(tmp("soup_moved.obj"));
+  ASSERT_EQ(moved.size(), n);
+  // Every corner in its place, moved by the rigid motion the test made.
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(8 * M_PI / 180, Vector3d(1, -2, 0.5).normalized()).toRotationMatrix();
+  const Vector3d t(4, -3, 2);
+  double worst = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    worst = std::max(worst, (moved[i] - (R * egg.vertices[egg.triangles[i / 3][i % 3]] * 1e3 + t)).norm());
+  EXPECT_LT(worst, 0.01) << "mm";
+}
+
 TEST(VfixRegister, AnUnknownMethodExitsWithTwoAndTheList) {
   const SmallCase c = small_case();
   const std::string base = "register --fixed " + c.fixed + " --moving " + c.mesh;
