@@ -610,12 +610,13 @@ TEST(VfixRegister, APartialScanWithPlainCpdIsUntrustworthyAndItsOutputWithheld) 
   const OrganCase c = make_organ_case();
   ASSERT_NEAR(c.coverage, 0.4, 0.01);
   const std::string organ = write_mesh_mm("organ.obj", c.organ), scan = write_xyz_mm("scan.xyz", c.scan);
-  const std::string moved = tmp("moved.obj");
+  const std::string moved = tmp("moved.obj"), plot = tmp("partial.png");
   std::filesystem::remove(moved);
+  std::filesystem::remove(plot);
 
   auto t0 = std::chrono::steady_clock::now();
   const Split r = run_split("register --fixed " + scan + " --moving " + organ +
-                                " --method nonrigid --out " + moved + " --json",
+                                " --method nonrigid --out " + moved + " --json --plot " + plot,
                             "cpd");
   std::printf("[ figures  ] cpd: %.2f s\n", seconds_since(t0));
   EXPECT_EQ(r.code, 3) << r.out << r.err;
@@ -627,6 +628,7 @@ TEST(VfixRegister, APartialScanWithPlainCpdIsUntrustworthyAndItsOutputWithheld) 
   EXPECT_TRUE(named) << r.out;
   EXPECT_NE(r.out.find("\"code\": \"partial-overlap-unsupported\""), std::string::npos) << r.out;
   EXPECT_FALSE(std::filesystem::exists(moved)) << "--out was written for an untrustworthy result";
+  EXPECT_TRUE(std::filesystem::exists(plot)) << "--plot is drawn whatever the verdict";
   EXPECT_NE(r.out.find("\"out\": null"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\"not_written\": \"" + moved), std::string::npos) << r.out;
   EXPECT_NE(r.err.find("warning: "), std::string::npos) << r.err;
