@@ -283,13 +283,14 @@ QualityReport assess_quality(const QualityInput& in, const QualityOptions& o) {
   }
 
   // Displacements.
-  double nodata2 = 0;
+  double nodata2 = 0, nodata_weight = 0;
   for (Eigen::Index m = 0; m < M; ++m) {
     const auto i = static_cast<std::size_t>(m);
     r.max_displacement = std::max(r.max_displacement, (TY.row(m) - Y.row(m)).norm());
     const double nonrigid = (TY.row(m) - PY.row(m)).norm();
     if (support[i] > r.nodata_distance) {
       ++r.unsupported;
+      nodata_weight += w[m];
       r.nodata_displacement_max = std::max(r.nodata_displacement_max, nonrigid);
       nodata2 += nonrigid * nonrigid;
     } else {
@@ -297,6 +298,7 @@ QualityReport assess_quality(const QualityInput& in, const QualityOptions& o) {
     }
   }
   if (r.unsupported > 0) r.nodata_displacement_rms = std::sqrt(nodata2 / static_cast<double>(r.unsupported));
+  r.nodata_share = nodata_weight / wsum;
 
   r.naive_rms_before = naive_rms(Y, ix.tree);
   r.naive_rms_after = naive_rms(TY, ix.tree);
@@ -306,11 +308,17 @@ QualityReport assess_quality(const QualityInput& in, const QualityOptions& o) {
     r.findings.push_back({code, bad, std::move(text)});
     if (bad) r.trustworthy = false;
   };
-  const bool partial = r.coverage < o.full_coverage;
+  // Partial overlap is a part of the model with no data near it at all
+  // (beyond the no-data distance), not the band between d_c and it: a
+  // full scan of a model deformed by a few mm leaves vertices 2-3 mm from
+  // the data at the rigid placement (the phantom's 3 mm: 86 % within 2 mm,
+  // none beyond 10 mm), and that is what a non-rigid method is for.
+  const bool partial = r.nodata_share > 1 - o.full_coverage;
   if (partial && !in.overlap_aware)
     add("partial-overlap-unsupported", true,
-        "only " + pct(r.coverage) + " of the moving model lies within " + mm(dc) +
-            " of the data, and the method assumes full overlap.");
+        pct(r.nodata_share) + " of the moving model has no data within " + mm(r.nodata_distance) +
+            " (" + pct(r.coverage) + " lies within " + mm(dc) +
+            " of it), and the method assumes full overlap.");
   const std::size_t min_supported =
       std::min<std::size_t>(static_cast<std::size_t>(std::max(0, o.min_supported)),
                             static_cast<std::size_t>(M));
@@ -389,6 +397,7 @@ void write_quality_json(JsonWriter& w, const char* key, const QualityReport& r) 
   w.field("coverage", r.coverage).field("moved_coverage", r.moved_coverage);
   w.field("supported", static_cast<uint64_t>(r.supported));
   w.field("unsupported", static_cast<uint64_t>(r.unsupported));
+  w.field("nodata_share", r.nodata_share);
   residual_json(w, "fixed_to_moving", r.fixed_to_moving);
   residual_json(w, "fixed_to_moving_before", r.fixed_to_moving_before);
   residual_json(w, "fixed_to_moving_placed", r.fixed_to_moving_placed);

@@ -65,7 +65,7 @@ struct QualityOptions {
   // neighbour spacing of X).
   double coverage_distance = 0;
   double nodata_distance = 0.010;  // m: a vertex this far from data has none
-  double full_coverage = 0.9;      // below: partial overlap
+  double full_coverage = 0.9;      // more than 1 - this beyond nodata_distance: partial overlap
   double min_coverage = 0.03;
   int min_supported = 50;          // supported vertices
   double justify_factor = 3.0;     // displacement-unjustified: > max(f p95, p95 + margin)
@@ -106,6 +106,7 @@ struct QualityReport {
   double moved_coverage = 0;      // the same, judged on the result
   std::size_t supported = 0;      // vertices within d_c (placed)
   std::size_t unsupported = 0;    // vertices beyond nodata_distance (placed)
+  double nodata_share = 0;        // their share of the model (by area, or count)
   ResidualStats fixed_to_moving;          // X -> T(Y), point to plane
   ResidualStats fixed_to_moving_before;   // X -> Y (unplaced)
   ResidualStats fixed_to_moving_placed;   // X -> P(Y)
