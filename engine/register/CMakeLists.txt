@@ -19,6 +19,7 @@ vfix_engine_room(register ${_register_sources}
   ${CMAKE_CURRENT_SOURCE_DIR}/model_updater.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/surface_field.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/digitised_curve.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/nicp.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/quality.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/registration.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/rigid_start.cpp
@@ -29,6 +30,8 @@ target_link_libraries(vfix_register PRIVATE NLopt::nlopt)
 # Alone too: their file-local helpers (rotation_of, mm, pct, ...) share
 # names with surface_field.cpp's or could with any file of a unity batch.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/rigid_start.cpp ${CMAKE_CURRENT_SOURCE_DIR}/quality.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+# nicp.cpp alone too (its file-local helpers: to_points, Pair, Weight).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/nicp.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 # Compiled alone: the numeric kernels here are edited and tuned often, and a
 # change to one should not rebuild a unity batch of the pipeline's files.
 set_source_files_properties(${_register_sources} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

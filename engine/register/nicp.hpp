@@ -1,0 +1,88 @@
+// The `nicp` method's local fit (register/registration.hpp): trimmed
+// non-rigid ICP with a compact 3-d displacement field, in the frame of the
+// rigid start (g). The field is
+//
+//   L(g) = g + d(g),   d(g) = sum_k psi(|g - c_k| / rho) v_k,   v_k in R^3,
+//
+// psi the Wendland C^2 function (1 - r)^4 (4 r + 1) on r < 1, 0 beyond: d is
+// exactly 0 (and L(g) == g bit for bit) farther than rho from every centre.
+// The centres c_k are the placed model's vertices within `centre_reach` of a
+// scan point, thinned to `spacing`: the supported part of the model plus a
+// margin, never the far side.
+//
+// Each outer iteration takes, for every scan point x_n, the closest point on
+// the moved model (the placed triangles near the data, moved by d and
+// queried exactly), keeps the material point y_n under it (the same
+// barycentric point on the placed model) and the moved normal n_n, drops the
+// worst `trim` of the pairs and solves, for all v at once (the residual is
+// linear in v once the pairs are fixed),
+//
+//   min  1/N' sum_n [ (n_n . r_n)^2 + tangential_weight |r_n|^2 ]
+//      + amplitude / K sum_k |v_k|^2
+//      + membrane / K sum_(k,l neighbours) |v_k - v_l|^2,
+//   r_n = y_n + d(y_n) - x_n,
+//
+// a sparse symmetric system (3K unknowns, Eigen::SimplicialLDLT, its pattern
+// analysed once). Point to plane is what the data determine; the small
+// point-to-point share holds the tangential motion where a patch is flat
+// and lets curvature show it where it is not; the priors keep the
+// unobserved part smooth and small. The weights are per point and per
+// centre (N', K), so they mean the same for 500 or 5 000 points.
+//
+// What limits it: a scan of a smooth patch says little about tangential
+// motion (docs/registration.md, "Benchmark of partial scans"); the priors
+// then return the smallest smooth field that fits the normal data.
+//
+// Units m. Threads: fit_nicp [modeler]/[main] (uses RegisterOptions::threads
+// for the closest-point queries); the field's apply [any].
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "register/cpd_transform.hpp"
+
+namespace vfix::reg {
+
+class KdTree;
+
+struct NicpOptions {
+  double spacing = 0.008;         // m, between centres (h)
+  double support = 0.020;         // m, rho: a centre's reach (psi = 0 beyond)
+  double centre_reach = 0.010;    // m: centres on placed vertices this near a scan point
+  double surface_reach = 0.012;   // m: the placed triangles this near the data are matched against
+  double tangential_weight = 0.05;  // the point-to-point share of the data term
+  double amplitude = 1e-3;        // prior on |v_k|^2, per centre, against the mean data term
+  double membrane = 0.05;         // prior on |v_k - v_l|^2 of centres closer than 1.5 spacing
+  double trim = 0.1;              // share of the pairs dropped (largest residuals) each iteration
+  double max_distance = 0.005;    // m: pairs farther apart never count
+  int iterations = 20;            // outer (correspondence) iterations at most
+  double tolerance = 1e-6;        // m: stop when no v_k moved more than this
+};
+
+// The field d as a value: centres, their vectors and rho. [any] const.
+class NicpField {
+ public:
+  NicpField(std::vector<Vec3> centres, std::vector<Vec3> vectors, double support);
+  Vec3 displacement(const Vec3& g) const;  // d(g), m; exactly 0 beyond support of every centre
+  std::size_t centres() const noexcept { return centres_.size(); }
+  const std::vector<Vec3>& centre_points() const noexcept { return centres_; }
+  const std::vector<Vec3>& vectors() const noexcept { return vectors_; }
+  double support() const noexcept { return support_; }
+  double max_amplitude() const noexcept;
+
+ private:
+  std::vector<Vec3> centres_, vectors_;
+  double support_;
+  std::shared_ptr<const KdTree> tree_;  // over the centres
+};
+
+// psi(r) of the field, r = distance / support. Exposed for the tests.
+inline double wendland_c2(double r) noexcept {
+  if (r >= 1) return 0;
+  const double a = 1 - r;
+  const double a2 = a * a;
+  return a2 * a2 * (4 * r + 1);
+}
+
+}  // namespace vfix::reg
