@@ -48,15 +48,6 @@ void weights_at(const KdTree& tree, const Vec3& q, double support, std::vector<N
   std::sort(out.begin(), out.end(), [](const Weight& a, const Weight& b) { return a.k < b.k; });
 }
 
-class NicpLocal final : public LocalField {
- public:
-  explicit NicpLocal(NicpField f) : f_(std::move(f)) {}
-  Vec3 apply(const Vec3& g) const override { return g + f_.displacement(g); }
-  const char* kind() const noexcept override { return "nicp field"; }
-
- private:
-  NicpField f_;
-};
 
 // One scan point's pair: the material point y on the placed model under its
 // closest point on the moved model, and the moved normal there.
@@ -405,7 +396,7 @@ LocalFitResult fit_nicp(const LocalFitInput& in) {
 
   NicpField field(std::move(centres), std::move(v), rho);
   const double amplitude = field.max_amplitude();
-  r.field = std::make_shared<NicpLocal>(std::move(field));
+  r.field = std::make_shared<NicpLocalField>(std::move(field));
   r.iterations = iteration;
   r.converged = converged;
   r.fixed_used = used;

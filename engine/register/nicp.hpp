@@ -41,6 +41,7 @@
 #include <vector>
 
 #include "register/cpd_transform.hpp"
+#include "register/registration.hpp"
 
 namespace vfix::reg {
 
@@ -75,6 +76,19 @@ class NicpField {
   std::vector<Vec3> centres_, vectors_;
   double support_;
   std::shared_ptr<const KdTree> tree_;  // over the centres
+};
+
+// The field as register_sets's local part: L(g) = g + d(g), and L(g) == g
+// bit for bit where no centre is within the support.
+class NicpLocalField final : public LocalField {
+ public:
+  explicit NicpLocalField(NicpField f) : f_(std::move(f)) {}
+  Vec3 apply(const Vec3& g) const override { return g + f_.displacement(g); }
+  const char* kind() const noexcept override { return "nicp field"; }
+  const NicpField& field() const noexcept { return f_; }
+
+ private:
+  NicpField f_;
 };
 
 // psi(r) of the field, r = distance / support. Exposed for the tests.
