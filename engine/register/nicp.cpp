@@ -1,9 +1,6 @@
 #include "register/nicp.hpp"
 
 #include <algorithm>
-#include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
@@ -84,21 +81,18 @@ double NicpField::max_amplitude() const noexcept {
   return m;
 }
 
-LocalFitResult fit_nicp(const LocalFitInput& in) {
+namespace {
+
+struct Attempt {
   LocalFitResult r;
-  NicpOptions o = in.options.nicp ? *in.options.nicp : NicpOptions{};
-  // TUNING-HACK
-  if (const char* e = std::getenv("VFIX_NICP")) {
-    std::sscanf(e, "%lf %lf %lf %lf %lf %lf %lf %d", &o.spacing, &o.support, &o.amplitude, &o.membrane,
-                &o.tangential_weight, &o.centre_reach, &o.surface_reach, &o.iterations);
-  }
-  const auto tstart = std::chrono::steady_clock::now();
-  if (!(o.spacing > 0 && o.support > 0 && o.centre_reach > 0 && o.surface_reach > 0 && o.trim >= 0 &&
-        o.trim < 1 && o.iterations >= 1 && o.max_distance > 0)) {
-    r.error = "nicp options: spacing, support, the reaches and max_distance must be > 0, trim in [0, 1), "
-              "iterations >= 1";
-    return r;
-  }
+  double cost = INFINITY;  // mean over every scan point of min(d, cost_cap)^2 after the fit, m^2
+};
+
+// One fit from one placement of the model (`placed`, row for row the moving
+// set).
+Attempt fit_once(const LocalFitInput& in, const Points& placed, const NicpOptions& o) {
+  Attempt at;
+  LocalFitResult& r = at.r;
   const double rho = o.support;
 
   std::vector<Vec3> scan(static_cast<std::size_t>(in.fixed.rows()));
@@ -106,11 +100,11 @@ LocalFitResult fit_nicp(const LocalFitInput& in) {
 
   // The placed surface near the data: what the scan can be matched to.
   const explore::PointGrid near_surface(o.surface_reach, scan);
-  const auto m = static_cast<std::size_t>(in.placed.rows());
+  const auto m = static_cast<std::size_t>(placed.rows());
   std::vector<int32_t> local(m, -1);
   std::vector<Vec3> base;
   for (std::size_t i = 0; i < m; ++i) {
-    const Vec3 p = in.placed.row(static_cast<Eigen::Index>(i)).transpose();
+    const Vec3 p = placed.row(static_cast<Eigen::Index>(i)).transpose();
     if (!near_surface.any_within(p)) continue;
     local[i] = static_cast<int32_t>(base.size());
     base.push_back(p);
@@ -124,7 +118,7 @@ LocalFitResult fit_nicp(const LocalFitInput& in) {
     r.error = "nicp: only " + std::to_string(tris.size()) + " model triangles lie within " +
               std::to_string(o.surface_reach * 1e3) +
               " mm of the data after the rigid start: is the scan of this model, in the same frame?";
-    return r;
+    return at;
   }
   // The cut's boundary: a scan point whose closest point touches it has its
   // true partner beyond the cut, so it does not count.
@@ -158,7 +152,7 @@ LocalFitResult fit_nicp(const LocalFitInput& in) {
   const auto K = static_cast<int32_t>(centres.size());
   if (K < 1) {
     r.error = "nicp: no model vertex lies within " + std::to_string(o.centre_reach * 1e3) + " mm of the data";
-    return r;
+    return at;
   }
   const KdTree centre_tree(to_points(centres));
 
@@ -229,12 +223,7 @@ LocalFitResult fit_nicp(const LocalFitInput& in) {
   double rms = 0;
   int iteration = 0;
   bool converged = false;
-  for (; iteration < o.iterations; ++iteration) {
-    if (in.options.cancel && in.options.cancel->load(std::memory_order_relaxed)) {
-      r.error = "cancelled";
-      return r;
-    }
-    auto T0 = std::chrono::steady_clock::now();
+  auto match = [&] {
     // The moved surface. Its closest points come from the triangles around
     // the nearest moved vertex: exact wherever the nearest vertex is a corner
     // of the nearest triangle, which on a mesh of even triangles near the
@@ -256,7 +245,6 @@ LocalFitResult fit_nicp(const LocalFitInput& in) {
     }
     for (Vec3& n : vertex_normals) n.normalize();
     const KdTree vertex_tree(moved_points);
-    auto T1 = std::chrono::steady_clock::now();
     parallel_for(static_cast<Eigen::Index>(scan.size()), threads, 256,
                  [&](Eigen::Index begin, Eigen::Index end, int) {
                    for (Eigen::Index i = begin; i < end; ++i) {
@@ -285,7 +273,13 @@ LocalFitResult fit_nicp(const LocalFitInput& in) {
                      p.valid = p.n.allFinite();
                    }
                  });
-    auto T2 = std::chrono::steady_clock::now();
+  };
+  for (; iteration < o.iterations; ++iteration) {
+    if (in.options.cancel && in.options.cancel->load(std::memory_order_relaxed)) {
+      r.error = "cancelled";
+      return at;
+    }
+    match();
     // Trim: the worst share of the valid pairs does not count.
     kept_distances.clear();
     for (const Pair& p : pairs)
@@ -293,7 +287,7 @@ LocalFitResult fit_nicp(const LocalFitInput& in) {
     if (kept_distances.size() < 6) {
       r.error = "nicp: only " + std::to_string(kept_distances.size()) + " scan points lie within " +
                 std::to_string(o.max_distance * 1e3) + " mm of the model after the rigid start";
-      return r;
+      return at;
     }
     const auto keep = static_cast<std::size_t>(std::ceil((1 - o.trim) * static_cast<double>(kept_distances.size())));
     std::nth_element(kept_distances.begin(), kept_distances.begin() + static_cast<std::ptrdiff_t>(keep - 1),
@@ -357,7 +351,6 @@ LocalFitResult fit_nicp(const LocalFitInput& in) {
           }
       }
     }
-    auto T3 = std::chrono::steady_clock::now();
     Eigen::SparseMatrix<double> H(3 * K, 3 * K);
     H.setFromTriplets(triplets.begin(), triplets.end());
     if (!analysed) {
@@ -367,10 +360,9 @@ LocalFitResult fit_nicp(const LocalFitInput& in) {
     ldlt.factorize(H);
     if (ldlt.info() != Eigen::Success) {
       r.error = "nicp: the normal equations are singular (amplitude prior " + std::to_string(o.amplitude) + ")";
-      return r;
+      return at;
     }
     solution = ldlt.solve(rhs);
-    auto T4 = std::chrono::steady_clock::now();
     double change = 0;
     for (int32_t k = 0; k < K; ++k) {
       const Vec3 nv = solution.segment<3>(3 * k);
@@ -379,13 +371,7 @@ LocalFitResult fit_nicp(const LocalFitInput& in) {
     }
     if (!solution.allFinite()) {
       r.error = "nicp: the solve gave a non-finite field";
-      return r;
-    }
-    if (std::getenv("VFIX_NICP_DEBUG")) {
-      auto ms = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count() * 1e3; };
-      std::fprintf(stderr, "  it %d change %.4f mm rms %.3f mm build %.1f query %.1f assemble %.1f solve %.1f ms nnz %ld\n",
-                   iteration, change * 1e3, rms * 1e3, ms(T0, T1), ms(T1, T2), ms(T2, T3), ms(T3, T4),
-                   static_cast<long>(H.nonZeros()));
+      return at;
     }
     if (change < o.tolerance) {
       converged = true;
@@ -394,6 +380,17 @@ LocalFitResult fit_nicp(const LocalFitInput& in) {
     }
   }
 
+  // The cost the placements are compared by: every scan point, the
+  // unmatched ones at the cap.
+  match();
+  {
+    double sum = 0;
+    for (const Pair& p : pairs) {
+      const double d = p.valid ? std::min(p.distance, o.cost_cap) : o.cost_cap;
+      sum += d * d;
+    }
+    at.cost = sum / static_cast<double>(std::max<std::size_t>(1, pairs.size()));
+  }
   NicpField field(std::move(centres), std::move(v), rho);
   const double amplitude = field.max_amplitude();
   r.field = std::make_shared<NicpLocalField>(std::move(field));
@@ -405,10 +402,45 @@ LocalFitResult fit_nicp(const LocalFitInput& in) {
              std::to_string(rms * 1e3) + " mm, largest centre vector " + std::to_string(amplitude * 1e3) +
              " mm, " + std::to_string(iteration) + " iterations" + (converged ? "" : " (not converged)");
   r.ok = true;
-  if (std::getenv("VFIX_NICP_DEBUG"))
-    std::fprintf(stderr, "%s %.3f s\n", r.detail.c_str(),
-                 std::chrono::duration<double>(std::chrono::steady_clock::now() - tstart).count());
-  return r;
+  return at;
+}
+
+}  // namespace
+
+LocalFitResult fit_nicp(const LocalFitInput& in) {
+  LocalFitResult r;
+  const NicpOptions o = in.options.nicp ? *in.options.nicp : NicpOptions{};
+  if (!(o.spacing > 0 && o.support > 0 && o.centre_reach > 0 && o.surface_reach > 0 && o.trim >= 0 &&
+        o.trim < 1 && o.iterations >= 1 && o.max_distance > 0)) {
+    r.error = "nicp options: spacing, support, the reaches and max_distance must be > 0, trim in [0, 1), "
+              "iterations >= 1";
+    return r;
+  }
+  const Attempt started = fit_once(in, in.placed, o);
+  Attempt chosen = started;
+  const bool moved = in.start_R != Mat3::Identity() || in.start_t != Vec3::Zero();
+  if (started.r.ok && moved && o.prefer_apriori > 0) {
+    // The a-priori placement, y = R0^T (g - t0): a rigid start fitted to a
+    // deformed patch absorbs part of the deformation as a slide the data
+    // cannot see, and the field from the a-priori pose fits the same data
+    // without it. Keep the start only when it fits clearly better (a real
+    // misplacement, which the field's prior will not stretch to).
+    const Points apriori = (in.placed.rowwise() - in.start_t.transpose()) * in.start_R;
+    Attempt prior = fit_once(in, apriori, o);
+    if (prior.r.ok && prior.cost <= o.prefer_apriori * started.cost) {
+      prior.r.R = in.start_R.transpose();
+      prior.r.t = -(in.start_R.transpose() * in.start_t);
+      prior.r.detail += "; from the a-priori placement (the rigid start undone: cost " +
+                        std::to_string(std::sqrt(prior.cost) * 1e3) + " vs " +
+                        std::to_string(std::sqrt(started.cost) * 1e3) + " mm)";
+      chosen = std::move(prior);
+    } else {
+      chosen.r.detail += "; from the rigid start (from the a-priori placement: cost " +
+                         std::to_string(std::sqrt(prior.cost) * 1e3) + " vs " +
+                         std::to_string(std::sqrt(started.cost) * 1e3) + " mm)";
+    }
+  }
+  return chosen.r;
 }
 
 }  // namespace vfix::reg

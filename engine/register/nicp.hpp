@@ -29,6 +29,18 @@
 // unobserved part smooth and small. The weights are per point and per
 // centre (N', K), so they mean the same for 500 or 5 000 points.
 //
+// Two placements. A rigid start fitted to a deformed patch (a bend) takes
+// part of the deformation as a tilt and a slide that the data cannot tell
+// from the truth, and the slide stays in every vertex of the region. So when
+// the start moved the model, the field is fitted from the a-priori
+// placement too (y = R0^T (g - t0)), and that fit is kept, the start undone
+// through LocalFitResult's R, t, unless the start's fit is clearly better:
+// cost(a priori) > prefer_apriori x cost(start), the cost the mean of
+// min(d, cost_cap)^2 over every scan point after the fit. A real
+// misplacement (degrees, many mm) the field's amplitude prior will not
+// absorb, and it keeps the start. Between the two (a small offset against a
+// bend) the scan cannot decide; the factor is the prior.
+//
 // What limits it: a scan of a smooth patch says little about tangential
 // motion (docs/registration.md, "Benchmark of partial scans"); the priors
 // then return the smallest smooth field that fits the normal data.
@@ -50,15 +62,20 @@ class KdTree;
 struct NicpOptions {
   double spacing = 0.008;         // m, between centres (h)
   double support = 0.020;         // m, rho: a centre's reach (psi = 0 beyond)
-  double centre_reach = 0.010;    // m: centres on placed vertices this near a scan point
+  double centre_reach = 0.006;    // m: centres on placed vertices this near a scan point
   double surface_reach = 0.012;   // m: the placed triangles this near the data are matched against
-  double tangential_weight = 0.05;  // the point-to-point share of the data term
-  double amplitude = 1e-3;        // prior on |v_k|^2, per centre, against the mean data term
-  double membrane = 0.05;         // prior on |v_k - v_l|^2 of centres closer than 1.5 spacing
+  double tangential_weight = 0.01;  // the point-to-point share of the data term
+  double amplitude = 1e-4;        // prior on |v_k|^2, per centre, against the mean data term
+  double membrane = 0.01;         // prior on |v_k - v_l|^2 of centres closer than 1.5 spacing
   double trim = 0.1;              // share of the pairs dropped (largest residuals) each iteration
   double max_distance = 0.005;    // m: pairs farther apart never count
-  int iterations = 20;            // outer (correspondence) iterations at most
-  double tolerance = 1e-6;        // m: stop when no v_k moved more than this
+  int iterations = 12;            // outer (correspondence) iterations at most
+  double tolerance = 1e-5;        // m: stop when no v_k moved more than this
+  // When the rigid start moved the model, the fit runs from the a-priori
+  // placement too and keeps that (undoing the start) if its cost is at most
+  // this times the start's; 0: always from the start.
+  double prefer_apriori = 1.2;
+  double cost_cap = 0.001;        // m: the comparison's residuals are capped here
 };
 
 // The field d as a value: centres, their vectors and rho. [any] const.

@@ -230,8 +230,10 @@ RegisterOutcome register_sets(const RegisterInput& in, const RegisterOptions& op
         Points placed = (in.moving * R.transpose()).rowwise() + t.transpose();
         Points placed_normals = normals * R.transpose();
         const double spacing = median_spacing(fixed);
-        const LocalFitInput li{fixed, placed, placed_normals, area, in.triangles,
-                               support_radii(options.support, spacing), spacing, options};
+        LocalFitInput li{fixed, placed, placed_normals, area, in.triangles,
+                         support_radii(options.support, spacing), spacing, options};
+        li.start_R = R;
+        li.start_t = t;
         progress(mi.name, 0, "");
         LocalFitResult fr;
         if (options.method == RegisterMethod::surface)

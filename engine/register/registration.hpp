@@ -148,6 +148,11 @@ struct LocalFitInput {
   SupportRadii radii;            // crop, blend inner/outer for this scan
   double scan_spacing = 0;       // m, median nearest-neighbour spacing of `fixed`
   const RegisterOptions& options;
+  // The global part `placed` went through (placed = start_R y + start_t, y
+  // the moving set as given): a fit may weigh the start against the
+  // a-priori placement (nicp does) and undo it through LocalFitResult's R, t.
+  Mat3 start_R = Mat3::Identity();
+  Vec3 start_t = Vec3::Zero();
 };
 
 struct LocalFitResult {

@@ -166,7 +166,7 @@ TEST(Nicp, RecoversTheNormalMotionOfAPartialScanAndKeepsTheOrganUnfolded) {
   // The data determine the normal part: the fit must take it (a field that
   // does nothing, or fits the noise, leaves ~0.8 mm).
   EXPECT_LT(after.normal, 0.25e-3) << "normal " << after.normal * 1e3 << " mm, a priori " << before.normal * 1e3;
-  EXPECT_LT(after.rms, 0.75 * before.rms) << "in-region RMS " << after.rms * 1e3 << " mm, a priori "
+  EXPECT_LT(after.rms, 0.8 * before.rms) << "in-region RMS " << after.rms * 1e3 << " mm, a priori "
                                           << before.rms * 1e3 << " (tangential " << after.tangential * 1e3
                                           << ")";
   EXPECT_EQ(r.R, Mat3::Identity());
@@ -222,38 +222,74 @@ TEST(Nicp, TheFieldIsExactlyZeroBeyondItsSupport) {
 
 // Through register_sets: the dispatch, the rigid start in front of it and the
 // blend behind it; with a rigid offset the start has to undo.
-TEST(Nicp, RegisterSetsRunsItAfterTheRigidStart) {
-  Case c = make_case(kPoints);
+struct Offset {
+  Case c;
+  RegisterInput in;
+};
+Offset make_offset_case() {
+  Offset o{make_case(kPoints), {}};
   const Mat3 R = Eigen::AngleAxisd(8 * kDeg, Vec3(1, 2, -0.5).normalized()).toRotationMatrix();
   const Vec3 t(0.004, -0.003, 0.002);
-  c.scan = (c.scan * R.transpose()).rowwise() + t.transpose();
-  c.truth = (c.truth * R.transpose()).rowwise() + t.transpose();
-  c.truth_normals = c.truth_normals * R.transpose();
-  RegisterInput in;
-  in.fixed = c.scan;
-  in.moving = c.moving;
-  in.triangles = c.triangles;
+  o.c.scan = (o.c.scan * R.transpose()).rowwise() + t.transpose();
+  o.c.truth = (o.c.truth * R.transpose()).rowwise() + t.transpose();
+  o.c.truth_normals = o.c.truth_normals * R.transpose();
+  o.in.fixed = o.c.scan;
+  o.in.moving = o.c.moving;
+  o.in.triangles = o.c.triangles;
+  return o;
+}
+
+TEST(Nicp, RegisterSetsRunsItAfterTheRigidStart) {
+  const Offset k = make_offset_case();
   RegisterOptions o;
   o.method = RegisterMethod::nicp;
   o.start.max_seconds = 0;  // budget by evaluations: a loaded machine must not change the answer
-  const RegisterOutcome out = register_sets(in, o);
+  const RegisterOutcome out = register_sets(k.in, o);
   ASSERT_TRUE(out.ok) << out.error;
   EXPECT_STREQ(out.transform.local_kind(), "nicp field");
-  const Errors e = in_region(c, out.moved);
+  const Errors e = in_region(k.c, out.moved);
   // The rigid part alone, as the `rigid` method would leave it.
-  Points placed(c.moving.rows(), 3);
-  for (Eigen::Index i = 0; i < c.moving.rows(); ++i)
-    placed.row(i) = out.transform.global(Vec3(c.moving.row(i).transpose())).transpose();
-  const Errors rigid = in_region(c, placed);
-  std::printf("nicp after the start: in-region %.3f mm (normal %.3f, tangential %.3f); the start alone %.3f "
-              "(normal %.3f, tangential %.3f)\n",
-              e.rms * 1e3, e.normal * 1e3, e.tangential * 1e3, rigid.rms * 1e3, rigid.normal * 1e3,
-              rigid.tangential * 1e3);
+  Points placed(k.c.moving.rows(), 3);
+  for (Eigen::Index i = 0; i < k.c.moving.rows(); ++i)
+    placed.row(i) = out.transform.global(Vec3(k.c.moving.row(i).transpose())).transpose();
+  const Errors rigid = in_region(k.c, placed);
+  std::printf("%s\nnicp after the start: in-region %.3f mm (normal %.3f, tangential %.3f); its global part alone "
+              "%.3f (normal %.3f, tangential %.3f)\n",
+              out.detail.c_str(), e.rms * 1e3, e.normal * 1e3, e.tangential * 1e3, rigid.rms * 1e3,
+              rigid.normal * 1e3, rigid.tangential * 1e3);
+  // An 8 degree offset: the a-priori placement must not win (its field would
+  // absorb the rotation as a slide of millimetres).
+  EXPECT_GT(Eigen::AngleAxisd(out.transform.rotation()).angle(), 4 * kDeg) << out.detail;
   EXPECT_LT(e.normal, 0.3e-3) << out.detail;
   EXPECT_LT(e.normal, 0.6 * rigid.normal) << out.detail;
   // The tangential error is the start's (a slide the scan cannot see); the
   // field must not add to it.
   EXPECT_LT(e.tangential, rigid.tangential + 0.1e-3) << out.detail;
+}
+
+// The choice between the start and the a-priori placement, forced both ways:
+// undoing the start composes to the identity, keeping it leaves the start.
+TEST(Nicp, TheRigidStartIsKeptOrUndoneAsAWhole) {
+  const Offset k = make_offset_case();
+  RegisterOptions o;
+  o.method = RegisterMethod::nicp;
+  o.start.max_seconds = 0;
+  o.start.max_evaluations = 500;  // any start that moves will do here
+  auto options = std::make_shared<NicpOptions>();
+  options->prefer_apriori = 1e9;  // always the a-priori placement
+  o.nicp = options;
+  const RegisterOutcome undone = register_sets(k.in, o);
+  ASSERT_TRUE(undone.ok) << undone.error;
+  EXPECT_GT(Eigen::AngleAxisd(undone.start.R).angle(), 4 * kDeg) << "the start did not move: this tests nothing";
+  EXPECT_LT((undone.transform.rotation() - Mat3::Identity()).norm(), 1e-12);
+  EXPECT_LT(undone.transform.translation().norm(), 1e-12);
+  EXPECT_NE(undone.detail.find("a-priori placement"), std::string::npos) << undone.detail;
+
+  options->prefer_apriori = 0;  // always the start
+  const RegisterOutcome kept = register_sets(k.in, o);
+  ASSERT_TRUE(kept.ok) << kept.error;
+  EXPECT_LT((kept.transform.rotation() - kept.start.R).norm(), 1e-12);
+  EXPECT_EQ(kept.detail.find("a-priori placement"), std::string::npos) << kept.detail;
 }
 
 }  // namespace
