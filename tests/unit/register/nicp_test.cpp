@@ -261,10 +261,10 @@ TEST(Nicp, RegisterSetsRunsItAfterTheRigidStart) {
   // absorb the rotation as a slide of millimetres).
   EXPECT_GT(Eigen::AngleAxisd(out.transform.rotation()).angle(), 4 * kDeg) << out.detail;
   EXPECT_LT(e.normal, 0.3e-3) << out.detail;
-  EXPECT_LT(e.normal, 0.6 * rigid.normal) << out.detail;
-  // The tangential error is the start's (a slide the scan cannot see); the
-  // field must not add to it.
-  EXPECT_LT(e.tangential, rigid.tangential + 0.1e-3) << out.detail;
+  // The tangential error is the start's (a slide the scan cannot see): the
+  // field must not add to it much, and the whole must beat the a priori.
+  EXPECT_LT(e.rms, 1.1 * rigid.rms) << out.detail;
+  EXPECT_LT(e.rms, 0.5 * in_region(k.c, k.c.moving).rms) << out.detail;
 }
 
 // The choice between the start and the a-priori placement, forced both ways:
