@@ -1,7 +1,8 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# vfix_add_test(<name> SOURCES <files...> [LIBRARIES <targets...>] [LABELS <labels...>] [SERIAL])
+# vfix_add_test(<name> SOURCES <files...> [LIBRARIES <targets...>] [LABELS <labels...>] [SERIAL]
+#               [SHARDS <n>])
 # One GoogleTest executable, its tests discovered into ctest: one ctest test
 # per TEST, each its own process. With VFIX_TESTS_PER_EXECUTABLE (the
 # sanitizer presets) one ctest test per executable instead: a sanitized
@@ -13,7 +14,7 @@ include(GoogleTest)
 # the real-time runs that count deadline misses): SERIAL, with bounds a
 # loaded 2-core machine keeps.
 function(vfix_add_test name)
-  cmake_parse_arguments(ARG "SERIAL" "" "SOURCES;LIBRARIES;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "SERIAL" "SHARDS" "SOURCES;LIBRARIES;LABELS" ${ARGN})
   set(_serial FALSE)
   if(ARG_SERIAL)
     set(_serial TRUE)
@@ -27,11 +28,28 @@ function(vfix_add_test name)
   set(_props ENVIRONMENT "VFIX_TEST_PLUGIN_DIR=${PROJECT_BINARY_DIR}/tests/plugins"
       RUN_SERIAL ${_serial})
   if(VFIX_TESTS_PER_EXECUTABLE)
-    add_test(NAME ${name} COMMAND ${name})
-    set_tests_properties(${name} PROPERTIES ${_props})
-    if(ARG_LABELS)
-      set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}")
+    # SHARDS n: the executable's tests split over n processes (GoogleTest's
+    # sharding), so that one long executable does not hold a core while
+    # the other idles at the end of the run.
+    if(NOT ARG_SHARDS)
+      set(ARG_SHARDS 1)
     endif()
+    math(EXPR _last "${ARG_SHARDS} - 1")
+    foreach(_shard RANGE ${_last})
+      set(_test ${name})
+      if(ARG_SHARDS GREATER 1)
+        set(_test ${name}/${_shard})
+      endif()
+      add_test(NAME ${_test} COMMAND ${name})
+      set_tests_properties(${_test} PROPERTIES ${_props})
+      if(ARG_SHARDS GREATER 1)
+        set_property(TEST ${_test} APPEND PROPERTY ENVIRONMENT
+          "GTEST_TOTAL_SHARDS=${ARG_SHARDS}" "GTEST_SHARD_INDEX=${_shard}")
+      endif()
+      if(ARG_LABELS)
+        set_tests_properties(${_test} PROPERTIES LABELS "${ARG_LABELS}")
+      endif()
+    endforeach()
     return()
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${_props})

@@ -57,7 +57,7 @@ foreach(t ${_bundled})
 endforeach()
 list(JOIN _bundled_files "|" _bundled_joined)
 
-vfix_add_test(vfix_conform_test SOURCES conform_test.cpp LABELS conformance integration)
+vfix_add_test(vfix_conform_test SOURCES conform_test.cpp LABELS conformance integration SHARDS 4)
 target_include_directories(vfix_conform_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration)
 vfix_test_paths(vfix_conform_test
   VFIX_BINARY="$<TARGET_FILE:vfix>"

@@ -15,7 +15,7 @@ vfix_test_paths(vfix_cli_behavior_test VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets
 # Each file-reading (and file-writing) command against a FIFO, a socket, a
 # device and a directory: refused at once, never opened (each command a
 # child killed after 10 s, so that a hang fails instead of hanging).
-vfix_add_test(vfix_cli_special_files_test SOURCES cli_special_files_test.cpp LABELS integration)
+vfix_add_test(vfix_cli_special_files_test SOURCES cli_special_files_test.cpp LABELS integration SHARDS 2)
 vfix_test_paths(vfix_cli_special_files_test VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets"
   VFIX_BUILD_PLUGIN_DIR="${VFIX_PLUGIN_OUTPUT_DIR}")
 # Scripts: vfix check, vfix run SCRIPT (each example), --watch.
@@ -44,7 +44,7 @@ vfix_add_test(vfix_dvrk_session_test SOURCES dvrk_session_test.cpp LABELS integr
 vfix_test_paths(vfix_dvrk_session_test VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets")
 target_include_directories(vfix_dvrk_session_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 # `vfix run --record-trial` on the exploration scene (issue 19).
-vfix_add_test(vfix_trial_record_test SOURCES trial_record_test.cpp LABELS integration)
+vfix_add_test(vfix_trial_record_test SOURCES trial_record_test.cpp LABELS integration SHARDS 2)
 foreach(t vfix_cli_script_test vfix_cli_watch_test vfix_explore_e2e_test vfix_explore_bench_e2e_test
           vfix_dvrk_session_test vfix_trial_record_test)
   vfix_test_paths(${t} VFIX_SCRIPTS="${PROJECT_SOURCE_DIR}/scripts")
@@ -62,12 +62,12 @@ target_include_directories(vfix_stop_watchdog_test PRIVATE ${PROJECT_SOURCE_DIR}
 add_dependencies(vfix_stop_watchdog_test vfix-guardian)
 # `vfix study run` on a small study (tests/integration/study/): the design,
 # the sidecars, study.json, --resume, a killed trial child.
-vfix_add_test(vfix_study_run_test SOURCES study_run_test.cpp LIBRARIES vfix_cli LABELS integration)
+vfix_add_test(vfix_study_run_test SOURCES study_run_test.cpp LIBRARIES vfix_cli LABELS integration SHARDS 3)
 vfix_test_paths(vfix_study_run_test VFIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The shipped paper study (scripts/study-paper.vfx, 45 trials) and its
 # analysis, in the release preset (skipped, saying so, under a sanitizer).
 vfix_add_test(vfix_study_paper_test SOURCES study_paper_test.cpp
-  LIBRARIES nlohmann_json::nlohmann_json LABELS integration)
+  LIBRARIES nlohmann_json::nlohmann_json LABELS integration SHARDS 2)
 target_include_directories(vfix_study_paper_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 vfix_test_paths(vfix_study_paper_test VFIX_SCRIPTS="${PROJECT_SOURCE_DIR}/scripts")
 get_property(_bundled GLOBAL PROPERTY VFIX_BUNDLED_PLUGINS)
@@ -148,11 +148,11 @@ endif()
 # `vfix study analyse` on a study directory written here (sidecars, trial
 # bags by the trial recorder's writer, one killed): issue 19.
 vfix_add_test(vfix_study_analyse_test SOURCES study_analyse_test.cpp
-  LIBRARIES nlohmann_json::nlohmann_json LABELS integration)
+  LIBRARIES nlohmann_json::nlohmann_json LABELS integration SHARDS 2)
 vfix_test_paths(vfix_study_analyse_test VFIX_BINARY="$<TARGET_FILE:vfix>")
 add_dependencies(vfix_study_analyse_test vfix)
 # `vfix bench registration`: the registration benchmark's smoke test (a case
 # or two; the full run is minutes, not for CI).
-vfix_add_test(vfix_bench_registration_test SOURCES bench_registration_test.cpp LABELS integration)
+vfix_add_test(vfix_bench_registration_test SOURCES bench_registration_test.cpp LABELS integration SHARDS 2)
 vfix_test_paths(vfix_bench_registration_test VFIX_BINARY="$<TARGET_FILE:vfix>")
 add_dependencies(vfix_bench_registration_test vfix)

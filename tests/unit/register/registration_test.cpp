@@ -10,6 +10,7 @@
 #include "core/register_method.hpp"
 #include "geometry/organ_generators.hpp"
 #include "register/registration.hpp"
+#include "../concurrency/sanitizer_build.hpp"
 
 namespace vfix::reg {
 namespace {
@@ -23,11 +24,12 @@ struct PartialCase {
   RegisterInput input;
 };
 
-// A kidney (level 4), its top 40 % (by height along `view`) scanned with
-// 0.2 mm noise after a known rigid motion (12 deg, 8 mm) and a 2 mm bump.
+// A kidney (level 4; 3 under a sanitizer), its top 40 % (by height along
+// `view`) scanned with 0.2 mm noise after a known rigid motion (12 deg,
+// 8 mm) and a 2 mm bump.
 PartialCase make_case(double bump) {
   PartialCase c;
-  c.organ = geometry::make_organ(geometry::OrganShape::kidney, {4, 1.0});
+  c.organ = geometry::make_organ(geometry::OrganShape::kidney, {test::kSanitized ? 3 : 4, 1.0});
   const auto n = static_cast<Eigen::Index>(c.organ.vertices.size());
   c.moving.resize(n, 3);
   for (Eigen::Index i = 0; i < n; ++i) c.moving.row(i) = c.organ.vertices[static_cast<size_t>(i)].transpose();
