@@ -338,11 +338,17 @@ QualityReport assess_quality(const QualityInput& in, const QualityOptions& o) {
             " beyond its rigid placement where there are data, while the data lie within " +
             mm(r.placed_p95_all) + " (p95) of that placement; at most " + mm(justified) +
             " is justified.");
-  if (r.unsupported > 0 && r.nodata_displacement_max > o.nodata_motion)
+  // Without data a field may carry on smoothly what the data asked for
+  // (the support blend fades it out over tens of mm), but not grow beyond
+  // it: a no-data motion larger than any motion where there are data was
+  // invented, not extrapolated.
+  if (r.unsupported > 0 &&
+      r.nodata_displacement_max > std::max(o.nodata_motion, r.max_nonrigid_displacement))
     add("moved-without-data", true,
         std::to_string(r.unsupported) + " vertices farther than " + mm(r.nodata_distance) +
             " from any data moved up to " + mm(r.nodata_displacement_max) + " (RMS " +
-            mm(r.nodata_displacement_rms) + ") beyond the rigid placement.");
+            mm(r.nodata_displacement_rms) + ") beyond the rigid placement, more than the " +
+            mm(r.max_nonrigid_displacement) + " the data asked for where there are data.");
   if (r.moved_coverage > o.pulled_ratio * r.coverage && r.moved_coverage > r.coverage + o.pulled_gain)
     add("pulled-onto-data", true,
         pct(r.moved_coverage) + " of the result lies within " + mm(dc) +
