@@ -3,7 +3,7 @@
 // exploration's contact points by Gauss-Newton (a non-rigid ICP).
 //
 //   T(y) = R (y + d(y)) + t,   d(y) = sum_k phi(|y - c_k|) a_k n_k,
-//   phi(r) = exp(-r^2 / (2 s^2)),
+//   phi(r) = psi(r / rho),  psi(x) = (1 - x)^4 (4 x + 1) for x < 1, else 0,
 //
 // with centres c_k on the model (its vertices near the exploration,
 // thinned to `centre_spacing`), n_k the model's outward normal there and a_k
@@ -24,7 +24,13 @@
 // non-rigid part moves only along normals. What is tangential is left to
 // the rigid part, which the surface's shape pins down.
 //
-// The rigid start is CPD's (rigid, no correspondences needed).
+// The kernel is Wendland's C^2 function (positive definite, compact): its
+// support rho = sqrt(20) s = 4.47 s gives it the curvature at its peak of
+// a Gaussian of width s (the `kernel_width`: psi''(0) = -20 / rho^2), so a field reaches exactly 0 at rho from its last centre
+// and each contact touches only the centres within rho. At organ scale (a
+// patch of 0.05 m^2) the centres are capped (`max_centres`): their spacing,
+// and the kernel width with it, grow with the patch, and the normal
+// equations, sparse by the kernel's support, are solved by a sparse LDL^T.
 //
 // Thread: [modeler]. Allocates. Units m, frame W.
 #pragma once
@@ -40,7 +46,7 @@ namespace vfix::reg {
 
 struct SurfaceFieldOptions {
   double centre_spacing = 0.004;  // m, between field centres
-  double kernel_width = 0.005;    // m, s of phi
+  double kernel_width = 0.005;    // m, s: phi curves at its peak as exp(-r^2 / 2 s^2)
   // Prior on the field's amplitude and the data's precision: the penalty
   // is sum_i r_i^2 / sigma_data^2 + sum_k a_k^2 / amplitude^2.
   double sigma_data = 1e-4;       // m
@@ -48,8 +54,25 @@ struct SurfaceFieldOptions {
   double max_pair_distance = 3e-3;  // m, a contact farther from the model is not used
   int iterations = 40;            // per phase
   bool rigid_first = true;        // a rigid point-to-plane phase before the field is fitted
-  double tolerance = 1e-8;        // m, stop when no point moves more
+  double tolerance = 1e-6;        // m, stop when no point moves more
+  // At most this many centres: above it the spacing (and the kernel width,
+  // in proportion) grow until the patch holds no more. 0: no cap.
+  int max_centres = 600;
+  bool fit_rigid = true;          // false: R, t stay at the start, only the field is fitted
+  bool fit_field = true;          // false: the rigid phase alone (no centres, the field is 0)
+  // The tests' reference: dense normal equations, factorised by a dense
+  // LDL^T (O(K^3)); the sparse solve gives the same steps to rounding.
+  bool dense_reference = false;
 };
+
+// psi(x) of the header: Wendland's C^2 kernel on the unit support.
+inline double wendland_c2(double x) noexcept {
+  if (x >= 1) return 0;
+  const double u = 1 - x, u2 = u * u;
+  return u2 * u2 * (4 * x + 1);
+}
+// rho / s: Wendland's support per Gaussian width of the same peak curvature.
+inline constexpr double kWendlandSupportPerWidth = 4.47213595499958;  // sqrt(20)
 
 class SurfaceField {
  public:
@@ -69,8 +92,9 @@ class SurfaceField {
   Vec3 t_ = Vec3::Zero();
   Points c_, n_;
   Eigen::VectorXd a_;
-  double inv2s2_ = 0;
-  double cutoff2_ = 0;  // squared distance past which phi is below 1e-12
+  double inv_rho_ = 0;   // 1 / the kernel's support
+  double rho2_ = 0;      // the support, squared
+  Vec3 lo_ = Vec3::Zero(), hi_ = Vec3::Zero();  // the centres' box grown by rho: d = 0 outside
 };
 
 struct SurfaceFieldResult {
@@ -79,12 +103,15 @@ struct SurfaceFieldResult {
   std::size_t pairs = 0;       // contact points used at the end
   double rms = 0;              // m, point-to-plane residual at the end
   double max_amplitude = 0;    // m, largest |a_k|
+  double centre_spacing = 0;   // m, as used (grown by the cap)
+  double kernel_width = 0;     // m, s as used
+  double cost_start = 0, cost = 0;  // the fit's cost at the start and at the end
 };
 
 // model: points of the model (its vertices near the exploration) with
 // their outward unit normals; contacts: the exploration's contact points;
-// R0, t0: the start (CPD rigid). Throws std::invalid_argument for empty or
-// mismatched input.
+// R0, t0: the start (CPD rigid, or the rigid start). Throws
+// std::invalid_argument for empty or mismatched input.
 SurfaceFieldResult fit_surface_field(const Points& model, const Points& model_normals,
                                      const Points& contacts, const Mat3& R0, const Vec3& t0,
                                      const SurfaceFieldOptions& options = {});
