@@ -231,7 +231,7 @@ RegisterOutcome register_sets(const RegisterInput& in, const RegisterOptions& op
         Points placed_normals = normals * R.transpose();
         const double spacing = median_spacing(fixed);
         const LocalFitInput li{fixed, placed, placed_normals, area, in.triangles,
-                               support_radii(options.support, spacing), spacing, options};
+                               support_radii(options.support, spacing), spacing, options, R, t};
         progress(mi.name, 0, "");
         LocalFitResult fr;
         if (options.method == RegisterMethod::surface)

@@ -148,6 +148,9 @@ struct LocalFitInput {
   SupportRadii radii;            // crop, blend inner/outer for this scan
   double scan_spacing = 0;       // m, median nearest-neighbour spacing of `fixed`
   const RegisterOptions& options;
+  // The global part already in `placed` (the rigid start): placed = R y + t.
+  Mat3 start_R = Mat3::Identity();
+  Vec3 start_t = Vec3::Zero();
 };
 
 struct LocalFitResult {

@@ -60,6 +60,14 @@ struct SurfaceFieldOptions {
   int max_centres = 600;
   bool fit_rigid = true;          // false: R, t stay at the start, only the field is fitted
   bool fit_field = true;          // false: the rigid phase alone (no centres, the field is 0)
+  // The `surface` method (register/surface_registration.cpp, which says
+  // why): the a-priori pose is kept, the rigid start undone, unless the
+  // start's fit costs less than 1 / prior_preference of the a-priori's;
+  // 0: the start's pose always. And whether that method refines the rigid
+  // part (the rigid phase, composed into the global part, applied to the
+  // whole organ) after an iterated crop.
+  double prior_preference = 5;
+  bool surface_refine_rigid = false;
   // The tests' reference: dense normal equations, factorised by a dense
   // LDL^T (O(K^3)); the sparse solve gives the same steps to rounding.
   bool dense_reference = false;
