@@ -172,7 +172,7 @@ LocalFitResult fit_surface(const LocalFitInput& in) {
   r.moving_used = chosen.moving_used;
   r.detail = "surface field from the " + std::string(use_prior ? "a-priori pose" : "rigid start's pose");
   if (both && start.fit && prior.fit)
-    r.detail += " (cost " + fixed3(prior.fit->cost / start.fit->cost) + " x the start's)";
+    r.detail += " (a-priori cost " + fixed3(prior.fit->cost / start.fit->cost) + " x the start's)";
   r.detail += ": " + std::to_string(sf.field.centres()) + " centres " + fixed3(sf.centre_spacing * 1e3) +
               " mm apart, " + std::to_string(sf.pairs) + " pairs, residual " + fixed3(sf.rms * 1e3) + " mm";
   r.ok = true;

@@ -4,11 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
 #include <random>
 
 #include <Eigen/Geometry>
 
+#include "geometry/organ_generators.hpp"
+#include "register/registration.hpp"
 #include "register/surface_field.hpp"
 #include "../concurrency/sanitizer_build.hpp"
 
@@ -144,6 +147,88 @@ TEST(SurfaceField, ACapOnTheCentresWidensTheirSpacingAndTheKernelWithIt) {
   // A 3 mm bump of 10 mm width on wider centres: fitted to a fraction of it.
   EXPECT_LT(r.rms, 0.3e-3);
   EXPECT_LT(vertex_rms(r.field, p), 0.3 * before(p)) << before(p);
+}
+
+// A kidney (level 4), its top 40 % along `view` scanned (0.2 mm noise)
+// after a smooth 4 mm displacement with a tangential part (Gaussian, 30 mm
+// wide, centred on the scanned top) and then a rigid motion (R, t).
+struct OrganCase {
+  RegisterInput input;
+  Points truth;
+};
+
+OrganCase organ_case(const Mat3& R, const Vec3& t) {
+  OrganCase c;
+  const geometry::TriangleMesh organ = geometry::make_organ(geometry::OrganShape::kidney, {4, 1.0});
+  const auto n = static_cast<Eigen::Index>(organ.vertices.size());
+  Points y(n, 3);
+  for (Eigen::Index i = 0; i < n; ++i) y.row(i) = organ.vertices[static_cast<size_t>(i)].transpose();
+  const Vec3 view = Vec3(0.3, 0.2, 1).normalized();
+  const Vec3 centre = y.colwise().mean().transpose();
+  std::vector<double> h(static_cast<size_t>(n));
+  Eigen::Index top = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    h[static_cast<size_t>(i)] = (y.row(i).transpose() - centre).dot(view);
+    if (h[static_cast<size_t>(i)] > h[static_cast<size_t>(top)]) top = i;
+  }
+  std::vector<double> sorted = h;
+  std::sort(sorted.begin(), sorted.end());
+  const double cut = sorted[static_cast<size_t>(0.6 * static_cast<double>(n))];
+  const Vec3 dir = (-0.8 * view + 0.6 * view.cross(Vec3::UnitX()).normalized()).normalized();
+  c.truth.resize(n, 3);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Vec3 q = y.row(i).transpose();
+    const Vec3 d = 0.004 * std::exp(-(q - Vec3(y.row(top).transpose())).squaredNorm() / (2 * 0.03 * 0.03)) * dir;
+    c.truth.row(i) = (R * (q + d) + t).transpose();
+  }
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> noise(0, 0.0002);
+  std::vector<Eigen::RowVector3d> scan;
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (h[static_cast<size_t>(i)] >= cut) scan.push_back(c.truth.row(i) + Eigen::RowVector3d(noise(rng), noise(rng), noise(rng)));
+  c.input.fixed.resize(static_cast<Eigen::Index>(scan.size()), 3);
+  for (size_t k = 0; k < scan.size(); ++k) c.input.fixed.row(static_cast<Eigen::Index>(k)) = scan[k];
+  c.input.moving = y;
+  c.input.triangles = organ.triangles;
+  return c;
+}
+
+TEST(SurfaceMethod, ADeformationIsNotReadAsAMotionOfTheWholeOrganButAMisplacementIs) {
+  RegisterOptions o;
+  o.method = RegisterMethod::surface;
+  o.start.max_seconds = 0;  // budget by evaluations: a loaded machine must not change the answer
+  o.support.blend_inner = 0.005;
+  o.support.blend_outer = 0.020;
+  // Deformed in place: the start fits the bump with a slide; the a-priori
+  // pose is kept, and beyond the blend the model stays where it was.
+  {
+    const OrganCase c = organ_case(Mat3::Identity(), Vec3::Zero());
+    const RegisterOutcome r = register_sets(c.input, o);
+    ASSERT_TRUE(r.ok) << r.error;
+    std::printf("%s\n", r.detail.c_str());
+    EXPECT_NE(r.detail.find("a-priori pose"), std::string::npos) << r.detail;
+    int far = 0;
+    double worst = 0;
+    for (Eigen::Index i = 0; i < c.input.moving.rows(); ++i) {
+      const Vec3 y = c.input.moving.row(i).transpose();
+      if (r.transform.blend().distance(r.transform.global(y)) < r.transform.blend().outer()) continue;
+      ++far;
+      worst = std::max(worst, (Vec3(r.moved.row(i).transpose()) - y).norm());
+    }
+    EXPECT_GT(far, 100);
+    EXPECT_LT(worst, 1e-12) << "m, far from the data";
+  }
+  // Misplaced by 12 deg and 8 mm: the start's pose wins by far.
+  {
+    const Mat3 R = Eigen::AngleAxisd(12 * M_PI / 180, Vec3(1, -2, 0.5).normalized()).toRotationMatrix();
+    const OrganCase c = organ_case(R, Vec3(0.008, -0.003, 0.002));
+    const RegisterOutcome r = register_sets(c.input, o);
+    ASSERT_TRUE(r.ok) << r.error;
+    std::printf("%s\n", r.detail.c_str());
+    EXPECT_NE(r.detail.find("rigid start's pose"), std::string::npos) << r.detail;
+    const double all = std::sqrt((r.moved - c.truth).rowwise().squaredNorm().mean());
+    EXPECT_LT(all, 0.003) << "vertex RMS against the truth, whole organ";
+  }
 }
 
 TEST(SurfaceField, BadOptionsAreRefused) {
