@@ -88,7 +88,7 @@ TEST(SurfaceField, TheKernelIsCompactAndTheFieldExactlyZeroBeyondItsSupport) {
 TEST(SurfaceField, TheSparseSolveTakesTheDenseReferencesSteps) {
   // A 60 x 60 mm patch, 1.5 mm samples, a 1 mm bump: ~200 centres, small
   // enough for the dense reference.
-  const Patch p = make_patch(0.008, 0.03, 0.0015, 0.001);
+  const Patch p = make_patch(0.008, 0.03, test::kSanitized ? 0.003 : 0.0015, 0.001);
   SurfaceFieldOptions o;
   SurfaceFieldOptions dense = o;
   dense.dense_reference = true;
@@ -149,7 +149,8 @@ TEST(SurfaceField, ACapOnTheCentresWidensTheirSpacingAndTheKernelWithIt) {
   EXPECT_LT(vertex_rms(r.field, p), 0.3 * before(p)) << before(p);
 }
 
-// A kidney (level 4), its top 40 % along `view` scanned (0.2 mm noise)
+// A kidney (level 4: on level 3's 8 mm facets the a-priori pose's
+// point-to-plane cost is 7 x the slid start's, see the report), its top 40 % along `view` scanned (0.2 mm noise)
 // after a smooth 4 mm displacement with a tangential part (Gaussian, 30 mm
 // wide, centred on the scanned top) and then a rigid motion (R, t).
 struct OrganCase {
