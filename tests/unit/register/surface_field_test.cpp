@@ -149,8 +149,8 @@ TEST(SurfaceField, ACapOnTheCentresWidensTheirSpacingAndTheKernelWithIt) {
   EXPECT_LT(vertex_rms(r.field, p), 0.3 * before(p)) << before(p);
 }
 
-// A kidney (level 4: on level 3's 8 mm facets the a-priori pose's
-// point-to-plane cost is 7 x the slid start's, see the report), its top 40 % along `view` scanned (0.2 mm noise)
+// A kidney (level 4: on level 3's ~7 mm facets the nearest-vertex planes
+// cost the a-priori pose 7 x the slid start's), its top 40 % along `view` scanned (0.2 mm noise)
 // after a smooth 4 mm displacement with a tangential part (Gaussian, 30 mm
 // wide, centred on the scanned top) and then a rigid motion (R, t).
 struct OrganCase {
