@@ -56,7 +56,9 @@ struct SurfaceFieldOptions {
   bool rigid_first = true;        // a rigid point-to-plane phase before the field is fitted
   double tolerance = 1e-6;        // m, stop when no point moves more
   // At most this many centres: above it the spacing (and the kernel width,
-  // in proportion) grow until the patch holds no more. 0: no cap.
+  // in proportion) grow until the patch holds no more. 0: no cap (the
+  // normal equations are accumulated in a dense scatter buffer of
+  // (6 + K)^2 doubles before the sparse factorisation: 2.9 MB at 600).
   int max_centres = 600;
   bool fit_rigid = true;          // false: R, t stay at the start, only the field is fitted
   bool fit_field = true;          // false: the rigid phase alone (no centres, the field is 0)
