@@ -24,13 +24,14 @@
 // non-rigid part moves only along normals. What is tangential is left to
 // the rigid part, which the surface's shape pins down.
 //
-// The kernel is Wendland's C^2 function (positive definite, compact): its
-// support rho = sqrt(20) s = 4.47 s gives it the curvature at its peak of
-// a Gaussian of width s (the `kernel_width`: psi''(0) = -20 / rho^2), so a field reaches exactly 0 at rho from its last centre
-// and each contact touches only the centres within rho. At organ scale (a
-// patch of 0.05 m^2) the centres are capped (`max_centres`): their spacing,
-// and the kernel width with it, grow with the patch, and the normal
-// equations, sparse by the kernel's support, are solved by a sparse LDL^T.
+// The kernel is Wendland's C^2 function (positive definite, compact). Its
+// support rho = sqrt(20) s = 4.47 s gives it the peak curvature of a
+// Gaussian of width s (the `kernel_width`: psi''(0) = -20 / rho^2). A field
+// is exactly 0 at rho from its last centre, and each contact touches only
+// the centres within rho. At organ scale (a patch of 0.05 m^2) the centres
+// are capped (`max_centres`): their spacing, and the kernel width with it,
+// grow with the patch. The normal equations are sparse by the kernel's
+// support and are solved by a sparse LDL^T.
 //
 // Thread: [modeler]. Allocates. Units m, frame W.
 #pragma once
