@@ -5,3 +5,4 @@ vfix_add_test(vfix_rigid_start_tests SOURCES rigid_start_test.cpp LABELS unit SH
 vfix_add_test(vfix_quality_tests SOURCES quality_test.cpp LABELS unit)
 vfix_add_test(vfix_registration_tests SOURCES registration_test.cpp LABELS unit SHARDS 2)
 vfix_add_test(vfix_nicp_tests SOURCES nicp_test.cpp LABELS unit)
+vfix_add_test(vfix_surface_field_tests SOURCES surface_field_test.cpp LABELS unit)
