@@ -54,6 +54,7 @@
 
 #include "register/cpd_transform.hpp"
 #include "register/registration.hpp"
+#include "register/wendland.hpp"
 
 namespace vfix::reg {
 
@@ -108,12 +109,5 @@ class NicpLocalField final : public LocalField {
   NicpField f_;
 };
 
-// psi(r) of the field, r = distance / support. Exposed for the tests.
-inline double wendland_c2(double r) noexcept {
-  if (r >= 1) return 0;
-  const double a = 1 - r;
-  const double a2 = a * a;
-  return a2 * a2 * (4 * r + 1);
-}
 
 }  // namespace vfix::reg

@@ -42,6 +42,7 @@
 #include <vector>
 
 #include "register/cpd_transform.hpp"
+#include "register/wendland.hpp"
 
 namespace vfix::reg {
 
@@ -76,12 +77,6 @@ struct SurfaceFieldOptions {
   bool dense_reference = false;
 };
 
-// psi(x) of the header: Wendland's C^2 kernel on the unit support.
-inline double wendland_c2(double x) noexcept {
-  if (x >= 1) return 0;
-  const double u = 1 - x, u2 = u * u;
-  return u2 * u2 * (4 * x + 1);
-}
 // rho / s: Wendland's support per Gaussian width of the same peak curvature.
 inline constexpr double kWendlandSupportPerWidth = 4.47213595499958;  // sqrt(20)
 
