@@ -14,6 +14,16 @@ uint64_t count_reloads(const SessionReport& r, bool applied) {
   return n;
 }
 
+enum class Update { swapped, refused, failed };
+uint64_t count_updates(const SessionReport& r, Update what) {
+  uint64_t n = 0;
+  for (const auto& u : r.updates) {
+    const Update k = !u.ok ? Update::failed : u.swapped ? Update::swapped : Update::refused;
+    n += k == what ? 1 : 0;
+  }
+  return n;
+}
+
 }  // namespace
 
 std::string format_session_text(const SessionReport& r) {
@@ -35,6 +45,15 @@ std::string format_session_text(const SessionReport& r) {
     out += buf;
   }
   for (const auto& u : r.updates) out += "  " + format_update_line(u) + "\n";
+  if (!r.updates.empty()) {
+    // Refused is not failed: the registration ran and its result was not
+    // trusted, so the loop kept the old model.
+    std::snprintf(buf, sizeof buf, "  updates          %llu swapped, %llu refused, %llu failed\n",
+                  static_cast<unsigned long long>(count_updates(r, Update::swapped)),
+                  static_cast<unsigned long long>(count_updates(r, Update::refused)),
+                  static_cast<unsigned long long>(count_updates(r, Update::failed)));
+    out += buf;
+  }
   if (!r.updates.empty() && r.exploration_drops > 0) {
     std::snprintf(buf, sizeof buf, "  exploration      %llu readings dropped (ring full)\n",
                   static_cast<unsigned long long>(r.exploration_drops));
@@ -95,9 +114,25 @@ void write_session_json(JsonWriter& w, const SessionReport& r) {
           .field("generation", u.generation)
           .field("e_step", u.e_step)
           .field("m_step", u.m_step);
+      if (u.ok) {
+        w.field("method", u.method).field("swapped", u.swapped);
+        w.field("verdict", u.quality.trustworthy ? "trustworthy" : "untrustworthy");
+        w.key("findings").begin_array();
+        for (const reg::Finding& f : u.quality.findings) {
+          w.begin_object().field("code", f.code).field("untrustworthy", f.untrustworthy);
+          w.field("message", f.text).end_object();
+        }
+        w.end_array();
+        reg::write_quality_json(w, "quality", u.quality);
+      } else {
+        w.field("method", u.method).field("swapped", false);
+      }
       w.end_object();
     }
     w.end_array();
+    w.field("updates_swapped", count_updates(r, Update::swapped))
+        .field("updates_refused", count_updates(r, Update::refused))
+        .field("updates_failed", count_updates(r, Update::failed));
     w.field("exploration_drops", r.exploration_drops);
   }
   w.key("reloads").begin_object();
@@ -119,20 +154,30 @@ void write_session_json(JsonWriter& w, const SessionReport& r) {
 std::string format_update_line(const reg::ModelUpdateReport& r) {
   std::string names = r.surface;
   for (const std::string& c : r.curves) names += ", " + c;
+  if (!r.ok) return "update(" + names + ") failed: " + r.error;
   char buf[512];
-  if (!r.ok) {
-    std::snprintf(buf, sizeof buf, "update(%s) failed: %s", names.c_str(), r.error.c_str());
-    return buf;
-  }
+  const std::string start = r.quality.start.run ? r.quality.start.status : std::string("none");
   std::snprintf(buf, sizeof buf,
-                "update(%s): %zu contact points vs %zu model points, rigid CPD %d + %s %d "
-                "iterations, %.2f s + %.2f s build; RMS to the model %.3f -> "
-                "%.3f mm; generation %llu",
-                names.c_str(), r.explore_points, r.model_points, r.rigid_iterations,
-                r.nonrigid_method.c_str(), r.nonrigid_iterations,
-                r.seconds_register, r.seconds_build, r.rms_before * 1e3, r.rms_after * 1e3,
-                static_cast<unsigned long long>(r.generation));
-  return buf;
+                "%s, start %s, %zu contact points vs %zu model points, %s %d iterations, %.2f s + "
+                "%.2f s build; RMS to the model %.3f -> %.3f mm",
+                r.method.c_str(), start.c_str(), r.explore_points, r.model_points,
+                r.nonrigid_method.c_str(), r.nonrigid_iterations, r.seconds_register, r.seconds_build,
+                r.rms_before * 1e3, r.rms_after * 1e3);
+  const std::string figures = std::string(buf) + "; " + reg::quality_line(r.quality);
+  if (!r.swapped) {
+    // Why, in the findings' own words: the operator sees this line while
+    // the loop goes on with the old model.
+    std::string why;
+    for (const reg::Finding& f : r.quality.findings) {
+      if (!f.untrustworthy) continue;
+      if (!why.empty()) why += "; ";
+      why += f.code + " (" + f.text + ")";
+    }
+    if (why.empty()) why = "no finding recorded";
+    return "update(" + names + ") refused, the model stays at generation " +
+           std::to_string(r.generation) + ": untrustworthy: " + why + " | " + figures;
+  }
+  return "update(" + names + "): " + figures + "; generation " + std::to_string(r.generation);
 }
 
 }  // namespace vfix::cli

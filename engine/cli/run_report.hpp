@@ -39,7 +39,11 @@ struct SessionReport {
   uint64_t exploration_drops = 0;               // tap readings lost to a full ring
 };
 
-// One line: "update(surface, path): 1234 contact points, ... RMS 0.41 -> 0.12 mm".
+// One line: "update(surface, path): surface, start converged, 1234 contact
+// points vs ..., RMS to the model 0.41 -> 0.12 mm; coverage ...; verdict
+// trustworthy; generation 1", or, when the gate kept the old model,
+// "update(surface, path) refused, the model stays at generation 0:
+// untrustworthy: <code> (<why>); ... | <the same figures>".
 std::string format_update_line(const reg::ModelUpdateReport& r);
 
 std::string format_session_text(const SessionReport& r);

@@ -23,6 +23,7 @@
 #include "cli/source_watch.hpp"
 #include "cli/spec_text.hpp"
 #include "core/json_writer.hpp"
+#include "core/register_method.hpp"
 #include "core/regular_file.hpp"
 #include "dsl/compile.hpp"
 #include "loop/haptic_loop.hpp"
@@ -647,11 +648,22 @@ std::function<bool(const UpdateAction&, std::string*)> Session::update_action(
       }
       curves.push_back(m);
     }
+    // The DSL checked the name against core's table; an empty one is the
+    // live default.
+    RegisterMethod method = kDefaultLiveMethod;
+    if (!u.method.empty()) {
+      const std::optional<RegisterMethod> m = parse_register_method(u.method);
+      if (!m || !info(*m).live) {
+        if (error != nullptr) *error = "update(" + u.surface + "): no live method '" + u.method + "'";
+        return false;
+      }
+      method = *m;
+    }
     const double radius = u.probe_radius;
     const Vec3 bias(u.sensor_bias[0], u.sensor_bias[1], u.sensor_bias[2]);
     const uint32_t from = *mode;
     return updater->request(
-        [log, surface, curves, from, radius, bias](const std::atomic<bool>& cancel) {
+        [log, surface, curves, from, radius, bias, method](const std::atomic<bool>& cancel) {
           // Everything the haptic thread pushed before the rule fired.
           log->flush();
           explore::ContactEstimatorConfig config = log->config();
@@ -660,6 +672,7 @@ std::function<bool(const UpdateAction&, std::string*)> Session::update_action(
           const std::vector<explore::ExplorationSample> samples =
               explore::reestimate(log->samples(from), config);
           reg::ModelUpdateOptions options = reg::default_update_options();
+          options.method = method;
           options.cancel = &cancel;
           reg::ModelUpdateReport r = reg::update_model(*surface, curves, samples, options);
           std::fprintf(stderr, "vfix: %s\n", format_update_line(r).c_str());
@@ -673,7 +686,8 @@ void Session::save_models() {
   std::error_code ec;
   std::filesystem::create_directories(o_.save_models, ec);
   for (const reg::ModelUpdateReport& r : report_.updates) {
-    if (!r.ok) continue;
+    // A refused update left the a-priori model live: nothing of it to save.
+    if (!r.ok || !r.swapped) continue;
     const model::ModelLibrary& lib = current_->scene->models();
     if (const model::Model* m = lib.find(r.surface); m && m->surface_now()) {
       const geometry::ClosestMesh& cm = *m->surface_now()->mesh;

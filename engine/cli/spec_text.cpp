@@ -83,7 +83,9 @@ std::string action_text(const Action& a) {
                         [](const UpdateAction& u) {
                           std::string out = "update(" + u.surface;
                           for (const auto& c : u.curves) out += ", " + c;
-                          return out + ", from: " + u.from_mode + ")";
+                          out += ", from: " + u.from_mode;
+                          if (!u.method.empty()) out += ", method: " + u.method;
+                          return out + ")";
                         },
                     },
                     a);

@@ -41,6 +41,13 @@ bool resolve_mode(Checker& c, const NameRef& name, const std::string& where);
 // `master` or `slave`, defined as a device.
 Symbol* resolve_device(Checker& c, const Expr& e, const std::string& where);
 
+// A bare identifier out of `choices` (`backend: embree`, `fit: spline`,
+// `method: surface`): the language's way of naming one of a fixed set.
+// Reports a quoted name, another kind of value, or an unknown name (with
+// the nearest choice) under `what`.
+std::optional<std::string> choice(Checker& c, const Expr& e, const std::string& what,
+                                  const std::vector<std::string_view>& choices);
+
 // A bare unit symbol (`units: mm`) that must be a length.
 std::optional<std::pair<double, std::string>> length_unit(Checker& c, const Expr& e,
                                                           const std::string& fn);

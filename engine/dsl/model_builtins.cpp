@@ -16,9 +16,7 @@
 #include "scene/scene_spec.hpp"
 
 namespace vfix::dsl {
-namespace {
 
-// A bare identifier out of `choices` (`backend: embree`, `fit: spline`).
 std::optional<std::string> choice(Checker& c, const Expr& e, const std::string& what,
                                   const std::vector<std::string_view>& choices) {
   std::string list;
@@ -44,6 +42,8 @@ std::optional<std::string> choice(Checker& c, const Expr& e, const std::string& 
           near.empty() ? cat(what, " is ", list) : cat("did you mean '", near[0], "'?"));
   return std::nullopt;
 }
+
+namespace {
 
 // The file argument: a string (or a constant holding one), relative to the
 // file of the statement.

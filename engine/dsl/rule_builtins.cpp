@@ -8,6 +8,7 @@
 #include <bit>
 #include <cmath>
 
+#include "core/register_method.hpp"
 #include "dsl/builtins.hpp"
 #include "dsl/plugin_call.hpp"
 #include "dsl/text.hpp"
@@ -295,6 +296,8 @@ class RuleCompiler {
         } else {
           for (std::size_t i = 0; i < 3; ++i) u.sensor_bias[i] = v.items[i].si;
         }
+      } else if (a.name == "method") {
+        ok = method(*a.value, u) && ok;
       } else if (a.name == "from") {
         if (from != nullptr) {
           c_.error(a.name_span, "'from' is given twice");
@@ -303,7 +306,8 @@ class RuleCompiler {
         from = &a;
       } else {
         c_.error(a.name_span, cat("update() has no argument '", a.name, "'"),
-                 "update(surface, curves on it..., from: mode, probe_radius: 3 mm, sensor_bias: (0, 0, 0) N)");
+                 "update(surface, curves on it..., from: mode, probe_radius: 3 mm, sensor_bias: (0, 0, 0) N, "
+                 "method: surface)");
         ok = false;
       }
     }
@@ -356,6 +360,28 @@ class RuleCompiler {
     }
     out_.actions.emplace_back(std::move(u));
     return ok;
+  }
+
+  // method: one of core's live registration methods, a bare name. A method
+  // that exists but assumes the scan covers the whole organ (cpd_rigid,
+  // cpd_affine) is named as such rather than "unknown".
+  bool method(const Expr& e, UpdateAction& u) {
+    std::vector<std::string_view> live;
+    for (const RegisterMethodInfo& m : register_methods())
+      if (m.live) live.push_back(m.name);
+    if (e.kind == Expr::Kind::kName) {
+      const std::optional<RegisterMethod> m = parse_register_method(e.text);
+      if (m && e.text == name(*m) && !info(*m).live) {
+        c_.error(e.span, cat("method ", name(*m), " is not offered to update()"),
+                 "an exploration covers part of the organ: method is one of the live methods, e.g. "
+                 "method: surface");
+        return false;
+      }
+    }
+    const std::optional<std::string> got = choice(c_, e, "method", live);
+    if (!got) return false;
+    u.method = *got;
+    return true;
   }
 
   Checker& c_;

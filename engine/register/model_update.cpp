@@ -2,6 +2,7 @@
 
 #include "explore/contact_cloud.hpp"
 #include "explore/point_grid.hpp"
+#include "geometry/closest_mesh.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -47,33 +48,31 @@ double rms_to_surface(const Points& points, const geometry::ClosestPointQuery& q
 
 ModelUpdateOptions default_update_options() {
   ModelUpdateOptions o;
-  o.rigid.method = CpdMethod::rigid;
-  o.rigid.w = 0.1;
-  o.rigid.scale = false;  // tissue does not grow; a scale would absorb the sag
-  o.rigid.normalisation = Normalisation::joint;
-  o.rigid.max_iterations = 200;
-  o.nonrigid.method = CpdMethod::nonrigid;
-  o.nonrigid.w = 0.1;
+  o.cpd.w = 0.1;
+  o.cpd.scale = false;  // tissue does not grow; a scale would absorb the sag
+  o.cpd.normalisation = Normalisation::joint;
   // Stiffer than Myronenko's 2 and 2: with X and Y sampled apart the
   // softer field can fold the phantom's top (docs/registration.md).
-  o.nonrigid.beta = 3.0;
-  o.nonrigid.lambda = 50.0;
-  o.nonrigid.normalisation = Normalisation::joint;
-  o.nonrigid.max_iterations = 150;
+  o.cpd.beta = 3.0;
+  o.cpd.lambda = 50.0;
+  o.cpd.max_iterations = 200;
   return o;
 }
 
 RegistrationOutcome register_exploration(const std::vector<Vec3>& explore_points,
                                          const std::vector<Vec3>& model_vertices,
+                                         const std::vector<geometry::Triangle>& model_triangles,
                                          const std::vector<Vec3>& model_normals,
-                                         const ModelUpdateOptions& options) {
-  const bool field = options.nonrigid_method == NonRigid::surface_field;
-  if (field && model_normals.size() != model_vertices.size())
-    throw std::invalid_argument("register: the surface field needs one normal per model vertex");
+                                         const ModelUpdateOptions& options,
+                                         const geometry::ClosestPointQuery* model_query) {
+  if (!model_normals.empty() && model_normals.size() != model_vertices.size())
+    throw std::invalid_argument("register: " + std::to_string(model_normals.size()) + " normals for " +
+                                std::to_string(model_vertices.size()) + " model vertices");
   RegistrationOutcome out;
   ModelUpdateReport& r = out.report;
-  const auto t0 = Clock::now();
-  // P_explore, thinned.
+  r.method = name(options.method);
+  // P_explore, thinned here rather than by register_sets (thin_fixed): the
+  // count decides whether to register at all.
   std::vector<Vec3> ex;
   for (uint32_t i : explore::thin_points(explore_points, options.explore_spacing))
     ex.push_back(explore_points[i]);
@@ -86,69 +85,44 @@ RegistrationOutcome register_exploration(const std::vector<Vec3>& explore_points
   }
   out.explore = to_points(ex);
 
-  // P_a: the vertices near the exploration, thinned.
-  explore::PointGrid near(options.crop);
-  for (const Vec3& p : ex) near.insert(p);
-  std::vector<Vec3> cropped, cropped_normals;
-  for (std::size_t i = 0; i < model_vertices.size(); ++i) {
-    if (!near.any_within(model_vertices[i])) continue;
-    cropped.push_back(model_vertices[i]);
-    if (field) cropped_normals.push_back(model_normals[i]);
-  }
-  std::vector<Vec3> ya, ya_normals;
-  for (uint32_t i : explore::thin_points(cropped, options.model_spacing)) {
-    ya.push_back(cropped[i]);
-    if (field) ya_normals.push_back(cropped_normals[i]);
-  }
-  r.model_points = ya.size();
-  if (ya.size() < options.min_points) {
-    r.error = "only " + std::to_string(ya.size()) + " model vertices lie within " +
-              std::to_string(options.crop * 1e3) +
-              " mm of the exploration: is it of this model, in the same frame?";
-    return out;
-  }
-  out.model = to_points(ya);
+  RegisterInput in;
+  in.fixed = out.explore;
+  in.moving = to_points(model_vertices);
+  in.triangles = model_triangles;
+  in.query = model_query;
+  if (!model_normals.empty()) in.moving_normals = to_points(model_normals);
 
-  CpdOptions rigid = options.rigid;
-  rigid.method = CpdMethod::rigid;
-  rigid.cancel = options.cancel;
-  const CpdResult rr = cpd_register(out.explore, out.model, rigid);
-  r.rigid_iterations = rr.iterations;
-  r.rigid_scale = rr.transform.scale();
-  out.transform.rigid = rr.transform;
-  if (rr.cancelled) {
-    r.error = "cancelled";
+  RegisterOptions ro;
+  ro.method = options.method;
+  ro.start = options.start;
+  ro.support = options.support;
+  ro.cpd = options.cpd;
+  ro.field = options.field;
+  ro.quality = options.quality;
+  ro.thin_fixed = 0;  // thinned above, to explore_spacing
+  ro.thin_moving = options.model_spacing;
+  ro.threads = options.threads;
+  ro.cancel = options.cancel;
+  out.registration = register_sets(in, ro);
+  const RegisterOutcome& o = out.registration;
+  r.seconds_register = o.seconds;
+  if (!o.ok) {
+    r.error = o.error;
     return out;
   }
-  out.transform.kind = options.nonrigid_method;
-  r.sigma2 = rr.sigma2;
-  if (options.nonrigid_method == NonRigid::cpd) {
-    r.nonrigid_method = "cpd";
-    CpdOptions nr = options.nonrigid;
-    nr.method = CpdMethod::nonrigid;
-    nr.cancel = options.cancel;
-    const CpdResult nrr = cpd_register(out.explore, rr.moved, nr);
-    r.nonrigid_iterations = nrr.iterations;
-    r.sigma2 = nrr.sigma2;
-    r.e_step = nrr.e_step_used;
-    r.m_step = nrr.m_step_used;
-    out.transform.nonrigid = nrr.transform;
-    if (nrr.cancelled) {
-      r.error = "cancelled";
-      return out;
-    }
-  } else if (field) {
-    r.nonrigid_method = "surface field";
-    const SurfaceFieldResult sf = fit_surface_field(
-        out.model, to_points(ya_normals), out.explore, rr.transform.rotation(),
-        rr.transform.translation(), options.field);
-    r.nonrigid_iterations = sf.iterations;
-    r.field_rms = sf.rms;
-    out.transform.field = sf.field;
-  } else {
-    r.nonrigid_method = "none";
+  out.transform = o.transform;
+  r.model_points = o.moving_used;
+  r.rigid_iterations = o.start.status != StartStatus::not_run ? o.start.refine_iterations : 0;
+  r.nonrigid_iterations = o.iterations;
+  r.nonrigid_method = o.transform.local_kind();
+  r.rigid_scale = o.transform.scale();
+  r.field_rms = o.quality.fixed_to_moving.rms;
+  if (o.cpd) {
+    r.sigma2 = o.cpd->sigma2;
+    r.e_step = o.cpd->e_step_used;
+    r.m_step = o.cpd->m_step_used;
   }
-  r.seconds_register = seconds_since(t0);
+  r.quality = o.quality;
   r.ok = true;
   return out;
 }
@@ -158,60 +132,77 @@ ModelUpdateReport update_model(model::Model& surface, std::span<model::Model* co
                                const ModelUpdateOptions& options) {
   ModelUpdateReport r;
   r.surface = surface.name();
+  r.method = name(options.method);
   try {
     const model::SurfaceSnapshot* now = surface.surface_now();
     if (now == nullptr || now->mesh == nullptr) {
-      r.error = "'" + surface.name() + "' is not a surface model";
+      r.error = "update(" + surface.name() + "): '" + surface.name() + "' is not a surface model";
       return r;
+    }
+    // The curves first: a misnamed one fails the update before any work.
+    std::vector<const model::CurveSnapshot*> curve_now;
+    for (model::Model* c : curves) {
+      const model::CurveSnapshot* cs = c != nullptr ? c->curve_now() : nullptr;
+      if (cs == nullptr) {
+        r.error = "update(" + surface.name() + "): '" + (c ? c->name() : "?") + "' is not a curve";
+        return r;
+      }
+      curve_now.push_back(cs);
+      r.curves.push_back(c->name());
     }
     for (const explore::ExplorationSample& s : samples) r.contacts += s.in_contact ? 1 : 0;
     r.samples = samples.size();
+    r.generation = surface.generation();
     const std::vector<Vec3> contacts = explore::contact_cloud(samples, options.explore_spacing);
     const geometry::ClosestMesh& mesh = *now->mesh;
+    // The outward pseudonormal at each vertex (the closest point of a vertex
+    // is the vertex itself), and the snapshot's own query: register_sets
+    // rebuilds neither.
     std::vector<Vec3> normals;
-    if (options.nonrigid_method == NonRigid::surface_field) {
-      // The outward pseudonormal at each vertex: the closest point of a
-      // vertex is the vertex itself.
-      normals.reserve(mesh.vertices().size());
-      for (const Vec3& v : mesh.vertices()) normals.push_back(now->query->closest(v).normal);
-    }
-    RegistrationOutcome reg = register_exploration(contacts, mesh.vertices(), normals, options);
-    ModelUpdateReport rep = reg.report;
+    normals.reserve(mesh.vertices().size());
+    for (const Vec3& v : mesh.vertices()) normals.push_back(now->query->closest(v).normal);
+    RegistrationOutcome reg =
+        register_exploration(contacts, mesh.vertices(), mesh.triangles(), normals, options, now->query.get());
+    ModelUpdateReport rep = std::move(reg.report);
     rep.surface = r.surface;
+    rep.curves = r.curves;
     rep.samples = r.samples;
     rep.contacts = r.contacts;
+    rep.generation = r.generation;
+    rep.vertices = mesh.vertices().size();
+    rep.triangles = mesh.triangles().size();
     if (!rep.ok) {
       rep.error = "update(" + surface.name() + "): " + rep.error;
       return rep;
     }
     rep.rms_before = rms_to_surface(reg.explore, *now->query);
+    const Points& moved = reg.registration.moved;
+    for (std::size_t i = 0; i < mesh.vertices().size(); ++i)
+      rep.max_vertex_motion = std::max(
+          rep.max_vertex_motion,
+          (Vec3(moved.row(static_cast<Eigen::Index>(i)).transpose()) - mesh.vertices()[i]).norm());
+
+    // The gate: an untrustworthy result is not swapped in. The loop keeps
+    // the old model (and its curves), and the report says why.
+    if (!rep.quality.trustworthy) {
+      rep.rms_after = rep.rms_before;
+      rep.swapped = false;
+      return rep;
+    }
 
     const auto t0 = std::chrono::steady_clock::now();
     geometry::TriangleMesh deformed;
     deformed.triangles = mesh.triangles();
-    const Points moved = reg.transform.apply(to_points(mesh.vertices()));
     deformed.vertices = to_vectors(moved);
-    for (std::size_t i = 0; i < deformed.vertices.size(); ++i)
-      rep.max_vertex_motion =
-          std::max(rep.max_vertex_motion, (deformed.vertices[i] - mesh.vertices()[i]).norm());
     deformed.triangle_stiffness = now->stiffness;
     std::unique_ptr<model::SurfaceSnapshot> next = model::build_surface(deformed, now->backend);
     rep.rms_after = rms_to_surface(reg.explore, *next->query);
-    rep.vertices = deformed.vertices.size();
-    rep.triangles = deformed.triangles.size();
 
     std::vector<std::unique_ptr<model::CurveSnapshot>> next_curves;
-    for (model::Model* c : curves) {
-      const model::CurveSnapshot* cs = c != nullptr ? c->curve_now() : nullptr;
-      if (cs == nullptr) {
-        rep.ok = false;
-        rep.error = "update(" + surface.name() + "): '" + (c ? c->name() : "?") + "' is not a curve";
-        return rep;
-      }
-      const Points moved_curve = reg.transform.apply(to_points(cs->curve.vertices()));
+    for (const model::CurveSnapshot* cs : curve_now) {
+      const Points moved_curve = reg.transform.apply(to_points(cs->curve.vertices()), options.threads);
       const std::vector<Vec3> pts = to_vectors(moved_curve);
       next_curves.push_back(model::build_curve(geometry::Curve::from_polyline(pts), next.get()));
-      rep.curves.push_back(c->name());
     }
     rep.seconds_build = seconds_since(t0);
 

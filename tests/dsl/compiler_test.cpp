@@ -1,6 +1,7 @@
 // What scripts compile to: the SceneSpec's fields.
 #include <gtest/gtest.h>
 
+#include "core/register_method.hpp"
 #include "scene/scene_spec.hpp"
 #include "support.hpp"
 
@@ -300,6 +301,43 @@ TEST(Compiler, RulesOfEveryKind) {
   EXPECT_EQ(u.from_mode, "b");
   EXPECT_EQ(std::get<SwitchAction>(rules[9].actions[1]).mode, "a");
   EXPECT_EQ(ok.spec->start_mode, "b");
+}
+
+TEST(Compiler, UpdateNamesItsRegistrationMethod) {
+  const std::string common =
+      "mode a = position_following()\n"
+      "mode b = autonomous_scan(surface)\n"
+      "start b\n";
+  const CompileResult ok = compile_with_prelude(common +
+                                                "on done(b) -> update(surface, path, from: b, method: cpd) -> a\n"
+                                                "on timer(9 s) -> update(surface, from: b)\n");
+  ASSERT_TRUE(ok.ok()) << ok.render();
+  EXPECT_EQ(std::get<UpdateAction>(ok.spec->rules[0].actions[0]).method, "cpd");
+  EXPECT_EQ(std::get<UpdateAction>(ok.spec->rules[1].actions[0]).method, "");  // the live default
+  // Every live method of core's table is a choice; the others are not.
+  for (const RegisterMethodInfo& m : register_methods()) {
+    const CompileResult r = compile_with_prelude(
+        common + "on done(b) -> update(surface, from: b, method: " + m.name + ")\n");
+    EXPECT_EQ(r.ok(), m.live) << m.name << "\n" << r.render();
+    if (!m.live) {
+      EXPECT_NE(r.render().find(std::string("method ") + m.name + " is not offered to update()"),
+                std::string::npos)
+          << r.render();
+    }
+  }
+  const auto error_of = [&](const std::string& method) {
+    const CompileResult r =
+        compile_with_prelude(common + "on done(b) -> update(surface, from: b, method: " + method + ")\n");
+    EXPECT_FALSE(r.ok()) << method;
+    return r.render();
+  };
+  EXPECT_NE(error_of("surfce").find("unknown method 'surfce'"), std::string::npos) << error_of("surfce");
+  EXPECT_NE(error_of("surfce").find("did you mean 'surface'?"), std::string::npos) << error_of("surfce");
+  EXPECT_NE(error_of("\"surface\"").find("method is written without quotes"), std::string::npos)
+      << error_of("\"surface\"");
+  EXPECT_NE(error_of("3 mm").find("method expects cpd, rigid, surface, partial_cpd or nicp"),
+            std::string::npos)
+      << error_of("3 mm");
 }
 
 TEST(Compiler, ConstantsOfEveryKind) {

@@ -110,7 +110,7 @@ TEST(DeformationBench, IsInvertibleOnThePhantomsBoxAndMovesTheTopTangentially) {
 
 // Exact samples of the deformed top (no probe, no noise) every 0.5 mm over
 // the region explore.vfx scans, registered the way update(...) registers:
-// rigid CPD, then the surface field.
+// the rigid start, then the surface field (the `surface` method).
 struct Fit {
   double field_rms = 0;     // m, the field's point-to-plane residual
   double vertex_error = 0;  // m, RMS |T(v) - D(v)| over the explored top's vertices
@@ -129,7 +129,7 @@ Fit fit_field_to(const Deformation& truth) {
     for (double y = 0.012; y <= 0.048; y += 0.0005)
       samples.push_back(truth.apply(Vec3(x, y, geometry::phantom_mesh_height(params, x, y))));
   const reg::RegistrationOutcome r =
-      reg::register_exploration(samples, mesh.vertices, normals, reg::default_update_options());
+      reg::register_exploration(samples, mesh.vertices, mesh.triangles, normals, reg::default_update_options());
   EXPECT_TRUE(r.report.ok) << r.report.error;
   Fit f;
   f.field_rms = r.report.field_rms;

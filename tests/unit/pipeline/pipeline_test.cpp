@@ -13,6 +13,7 @@
 #include "geometry/phantom_generator.hpp"
 #include "model/model.hpp"
 #include "register/digitised_curve.hpp"
+#include "cli/run_report.hpp"
 #include "register/model_update.hpp"
 #include "sim/deformation.hpp"
 
@@ -110,22 +111,36 @@ TEST(Pipeline, SurfaceFieldRecoversTheDeformationWhereCpdSlides) {
   const std::vector<Vec3> ex = ph.explored(0.0005, 0.003, 2e-5, 1);
   const std::vector<Vec3> normals = ph.normals();
   ModelUpdateOptions o = default_update_options();
-  const RegistrationOutcome field = register_exploration(ex, ph.mesh.vertices, normals, o);
+  ASSERT_EQ(o.method, RegisterMethod::surface);
+  const RegistrationOutcome field =
+      register_exploration(ex, ph.mesh.vertices, ph.mesh.triangles, normals, o, &ph.query);
   ASSERT_TRUE(field.report.ok) << field.report.error;
-  o.nonrigid_method = NonRigid::cpd;
-  const RegistrationOutcome cpd = register_exploration(ex, ph.mesh.vertices, normals, o);
+  EXPECT_TRUE(field.report.quality.trustworthy) << quality_line(field.report.quality);
+  o.method = RegisterMethod::cpd;
+  // Plain CPD runs on every vertex of the phantom (the paper's way), 200
+  // iterations take seconds; its slide shows long before.
+  o.cpd.max_iterations = 40;
+  const RegistrationOutcome cpd =
+      register_exploration(ex, ph.mesh.vertices, ph.mesh.triangles, normals, o, &ph.query);
   ASSERT_TRUE(cpd.report.ok) << cpd.report.error;
   const double e_field = ph.vertex_error([&](const Vec3& v) { return field.transform.apply(v); });
   const double e_cpd = ph.vertex_error([&](const Vec3& v) { return cpd.transform.apply(v); });
   const double e_none = ph.vertex_error([](const Vec3& v) { return v; });
   std::printf("model vertices vs the true deformation: a-priori %.3f mm, CPD non-rigid %.3f mm, "
-              "surface field %.3f mm\n", e_none * 1e3, e_cpd * 1e3, e_field * 1e3);
-  // Measured 0.65 mm (field) against 1.41 mm (CPD) and 1.96 mm (a-priori):
-  // why the field is the default (surface_field.hpp). The end-to-end test
-  // holds the issue's targets on the simulated exploration.
+              "surface field %.3f mm\n  surface (%.2f s): %s\n  cpd (%.2f s, %d iterations): %s\n", e_none * 1e3,
+              e_cpd * 1e3, e_field * 1e3, field.report.seconds_register,
+              quality_line(field.report.quality).c_str(), cpd.report.seconds_register,
+              cpd.report.nonrigid_iterations, quality_line(cpd.report.quality).c_str());
+  // Measured 0.39 mm (surface) against 4.2 mm (plain CPD on every vertex,
+  // 40 iterations; 1.9 mm after 200) and 1.96 mm (a-priori): why the
+  // surface method is the live default. The end-to-end test holds the
+  // issue's targets on the simulated exploration.
   EXPECT_LT(e_field, 0.5 * e_cpd);
   EXPECT_LT(e_field, 0.5 * e_none);
   EXPECT_LT(field.report.field_rms, 0.1e-3);
+  // Plain CPD on a patch of the organ assumes full overlap: the report says
+  // so, and the gate would refuse it.
+  EXPECT_FALSE(cpd.report.quality.trustworthy) << quality_line(cpd.report.quality);
 }
 
 TEST(Pipeline, UpdateModelSwapsTheSurfaceAndItsCurve) {
@@ -145,6 +160,11 @@ TEST(Pipeline, UpdateModelSwapsTheSurfaceAndItsCurve) {
   model::Model* curves[] = {&curve};
   const ModelUpdateReport r = update_model(surface, curves, samples, default_update_options());
   ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_TRUE(r.swapped) << cli::format_update_line(r);
+  EXPECT_EQ(r.method, "surface");
+  EXPECT_EQ(r.generation, 1u);
+  EXPECT_EQ(cli::format_update_line(r).find("refused"), std::string::npos) << cli::format_update_line(r);
+  std::printf("%s\n", cli::format_update_line(r).c_str());
   EXPECT_EQ(surface.generation(), 1u);
   EXPECT_EQ(curve.generation(), 1u);
   EXPECT_LT(r.rms_after, 0.1e-3);
@@ -162,6 +182,82 @@ TEST(Pipeline, UpdateModelSwapsTheSurfaceAndItsCurve) {
   EXPECT_FALSE(few.ok);
   EXPECT_NE(few.error.find("contact points"), std::string::npos) << few.error;
   EXPECT_EQ(surface.generation(), 1u);
+}
+
+// The samples of an exploration: in contact at each point.
+std::vector<explore::ExplorationSample> in_contact(const std::vector<Vec3>& points) {
+  std::vector<explore::ExplorationSample> samples;
+  for (const Vec3& p : points) {
+    explore::ExplorationSample s;
+    s.in_contact = true;
+    s.contact_W = p;
+    samples.push_back(s);
+  }
+  return samples;
+}
+
+// The gate (issue 20): an update whose result is not trustworthy leaves the
+// model and its curve as they were, and says so.
+void expect_refused(const std::vector<Vec3>& points, const char* what) {
+  SCOPED_TRACE(what);
+  const Phantom ph;
+  model::Model surface("surface", model::build_surface(ph.mesh, model::SurfaceBackend::kVfix));
+  model::Model curve("path", model::build_curve(
+                                 geometry::Curve::from_polyline(geometry::make_phantom_curve(ph.params)),
+                                 surface.surface_now()));
+  const model::SurfaceSnapshot* surface_before = surface.surface_now();
+  const model::CurveSnapshot* curve_before = curve.curve_now();
+  model::Model* curves[] = {&curve};
+  const std::vector<explore::ExplorationSample> samples = in_contact(points);
+  const ModelUpdateReport r = update_model(surface, curves, samples, default_update_options());
+  const std::string line = cli::format_update_line(r);
+  std::printf("%s: %s\n", what, line.c_str());
+  ASSERT_TRUE(r.ok) << r.error;  // the registration ran: refused is not failed
+  EXPECT_FALSE(r.swapped) << line;
+  EXPECT_FALSE(r.quality.trustworthy) << line;
+  EXPECT_EQ(r.generation, 0u);
+  EXPECT_EQ(surface.generation(), 0u);
+  EXPECT_EQ(curve.generation(), 0u);
+  EXPECT_EQ(surface.surface_now(), surface_before);
+  EXPECT_EQ(curve.curve_now(), curve_before);
+  EXPECT_EQ(r.rms_after, r.rms_before);  // the model live is the old one
+  EXPECT_NE(line.find("refused"), std::string::npos) << line;
+  EXPECT_NE(line.find("the model stays at generation 0"), std::string::npos) << line;
+  EXPECT_NE(line.find("untrustworthy: "), std::string::npos) << line;
+  for (const Finding& f : r.quality.findings) {
+    if (f.untrustworthy) {
+      EXPECT_NE(line.find(f.code), std::string::npos) << f.code << ": " << line;
+    }
+  }
+}
+
+TEST(Pipeline, UpdateModelRefusesAnExplorationTurnedBeyondTheStartsRange) {
+  const Phantom ph;
+  // The deformed top as the exploration saw it, then turned 45 degrees
+  // about a tilted axis through its centroid: past the rigid start's 30.
+  std::vector<Vec3> points = ph.explored(0.0005, 0.003, 2e-5, 4);
+  Vec3 c = Vec3::Zero();
+  for (const Vec3& p : points) c += p;
+  c /= static_cast<double>(points.size());
+  const Mat3 R = Eigen::AngleAxisd(M_PI / 4, Vec3(1, 0.5, 0.4).normalized()).toRotationMatrix();
+  for (Vec3& p : points) p = R * (p - c) + c;
+  expect_refused(points, "turned 45 degrees");
+}
+
+TEST(Pipeline, UpdateModelRefusesAnExplorationOfAnotherShape) {
+  const Phantom ph;
+  // A dome of 25 mm radius where the phantom's top is nearly flat: no
+  // placement of the phantom fits it, nor does a field of a few mm.
+  std::vector<Vec3> points;
+  const Vec3 centre(0.030, 0.030, geometry::phantom_mesh_height(ph.params, 0.030, 0.030) - 0.025 + 0.004);
+  for (double x = 0.008; x <= 0.052; x += 0.0008)
+    for (double y = 0.012; y <= 0.048; y += 0.003) {
+      const double dx = x - centre.x(), dy = y - centre.y();
+      const double h2 = 0.025 * 0.025 - dx * dx - dy * dy;
+      if (h2 > 0) points.emplace_back(x, y, centre.z() + std::sqrt(h2));
+    }
+  ASSERT_GT(points.size(), 200u);
+  expect_refused(points, "another shape");
 }
 
 }  // namespace
