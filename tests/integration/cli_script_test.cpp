@@ -100,7 +100,7 @@ TEST(VfixCheck, UsageErrors) {
 TEST(VfixCheck, AnUpdateRunsAfterTheScanAndReportsWhatItDid) {
   const fs::path s = scratch_copy("autonomous_scan.vfx", "update.vfx");
   write(s, replaced(read(s), "on done(scan) -> stop",
-                    "on done(scan) -> update(surface, from: scan) -> stop"));
+                    "on done(scan) -> update(surface, from: scan, method: rigid) -> stop"));
   const Result c = run("check " + s.string());
   EXPECT_EQ(c.code, 0) << c.out;
   // The script's 8 x 4 mm patch gives a few dozen contact points: too few
@@ -112,6 +112,9 @@ TEST(VfixCheck, AnUpdateRunsAfterTheScanAndReportsWhatItDid) {
             std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("a registration needs"), std::string::npos) << r.out;
+  // The rule as the report prints it names the method it was given.
+  EXPECT_NE(r.out.find("update(surface, from: scan, method: rigid) -> stop"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("updates          0 swapped, 0 refused, 1 failed"), std::string::npos) << r.out;
 }
 
 class EachScript : public ::testing::TestWithParam<const char*> {};

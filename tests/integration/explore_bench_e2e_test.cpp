@@ -97,6 +97,11 @@ TEST(ExploreBenchEndToEnd, TheChainRunsOnTheBenchLikeSimulatorAndItsNumbersAreRe
   EXPECT_GT(rms_after, 0.0);
   EXPECT_LT(rms_after, rms_before);
   EXPECT_LT(rms_after, 1e-3);
+  // The quality gate (issue 20) trusted the update and swapped it in: a
+  // refusal would leave the a-priori path in --save-models' directory.
+  EXPECT_NE(r.out.find("\"swapped\": true"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"verdict\": \"trustworthy\""), std::string::npos) << r.out;
+  EXPECT_EQ(json_number(r.out, "updates_refused"), 0) << r.out;
   EXPECT_LT(upd.rms, 5e-3);
   EXPECT_LT(upd.max, 10e-3);
   std::filesystem::remove_all(out);

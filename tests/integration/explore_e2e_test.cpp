@@ -41,6 +41,11 @@ TEST(ExploreEndToEnd, TheUpdatedPathMatchesTheTrueDeformation) {
               rms_after * 1e3);
   EXPECT_LE(rms_after, 0.25e-3) << r.out;
   EXPECT_LT(rms_after, 0.5 * rms_before) << r.out;
+  // The quality gate (issue 20) trusted the update and swapped it in: a
+  // refusal would leave the a-priori path in --save-models' directory.
+  EXPECT_NE(r.out.find("\"swapped\": true"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"verdict\": \"trustworthy\""), std::string::npos) << r.out;
+  EXPECT_EQ(json_number(r.out, "updates_refused"), 0) << r.out;
 
   // The updated path against the truth.
   vfix::geometry::CurveCsvOptions mm;
