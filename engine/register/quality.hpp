@@ -64,18 +64,7 @@ struct QualityOptions {
   // The stated coverage distance d_c, m; 0: max(2 mm, 2 x median nearest-
   // neighbour spacing of X).
   double coverage_distance = 0;
-  // m: a vertex this far from data has none. 20 mm, not the benchmark's
-  // 10 mm region margin: the surface field (Gaussians of s = 5 mm every
-  // 4 mm, centres up to the 4 mm crop beyond the data) extrapolates a
-  // patch's edge smoothly for ~15 mm. Measured on the phantom with
-  // phantom_bench's deformation (exact samples over explore.vfx's region):
-  // |T - P| up to 1.08 mm at 10-12 mm from the data, 0.79 mm at 12-15 mm,
-  // 0.04 mm at 15-20 mm, while the truth error there is the placement's
-  // (2.305 vs 2.315 mm, 2.382 vs 2.386 mm RMS): harmless motion. At 10 mm
-  // the finding moved-without-data refused explore_bench.vfx's update (up
-  // to 1.73 mm beyond 10 mm), whose carried path is 1.05 mm RMS from the
-  // truth against the a-priori path's 1.60 mm.
-  double nodata_distance = 0.020;
+  double nodata_distance = 0.010;  // m: a vertex this far from data has none
   double full_coverage = 0.9;      // below: partial overlap
   double min_coverage = 0.03;
   int min_supported = 50;          // supported vertices

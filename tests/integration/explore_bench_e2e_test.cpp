@@ -64,6 +64,11 @@ TEST(ExploreBenchEndToEnd, TheChainRunsOnTheBenchLikeSimulatorAndItsNumbersAreRe
   const double field_rms = json_number(r.out, "field_rms_m");
   const double contacts = json_number(r.out, "contacts");
   const double points = json_number(r.out, "explore_points");
+  // The quality gate (issue 20) must have trusted the update and swapped it
+  // in; a refusal saves no path (the stderr line says which finding fired).
+  const std::size_t line = r.out.find("vfix: update(");
+  ASSERT_NE(r.out.find("\"swapped\": true"), std::string::npos)
+      << (line == std::string::npos ? r.out : r.out.substr(line, r.out.find('\n', line) - line));
 
   vfix::geometry::CurveCsvOptions mm;
   const auto truth = vfix::geometry::read_curve_csv(kAssets + "/ablation-path-deformed-bench.csv", mm);
@@ -97,9 +102,6 @@ TEST(ExploreBenchEndToEnd, TheChainRunsOnTheBenchLikeSimulatorAndItsNumbersAreRe
   EXPECT_GT(rms_after, 0.0);
   EXPECT_LT(rms_after, rms_before);
   EXPECT_LT(rms_after, 1e-3);
-  // The quality gate (issue 20) trusted the update and swapped it in: a
-  // refusal would leave the a-priori path in --save-models' directory.
-  EXPECT_NE(r.out.find("\"swapped\": true"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\"verdict\": \"trustworthy\""), std::string::npos) << r.out;
   EXPECT_EQ(json_number(r.out, "updates_refused"), 0) << r.out;
   EXPECT_LT(upd.rms, 5e-3);
