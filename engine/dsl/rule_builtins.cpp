@@ -297,6 +297,10 @@ class RuleCompiler {
           for (std::size_t i = 0; i < 3; ++i) u.sensor_bias[i] = v.items[i].si;
         }
       } else if (a.name == "method") {
+        if (!u.method.empty()) {
+          c_.error(a.name_span, "'method' is given twice");
+          ok = false;
+        }
         ok = method(*a.value, u) && ok;
       } else if (a.name == "from") {
         if (from != nullptr) {

@@ -335,6 +335,8 @@ TEST(Compiler, UpdateNamesItsRegistrationMethod) {
   EXPECT_NE(error_of("surfce").find("did you mean 'surface'?"), std::string::npos) << error_of("surfce");
   EXPECT_NE(error_of("\"surface\"").find("method is written without quotes"), std::string::npos)
       << error_of("\"surface\"");
+  EXPECT_NE(error_of("cpd, method: rigid").find("'method' is given twice"), std::string::npos)
+      << error_of("cpd, method: rigid");
   EXPECT_NE(error_of("3 mm").find("method expects cpd, rigid, surface, partial_cpd or nicp"),
             std::string::npos)
       << error_of("3 mm");
