@@ -26,6 +26,15 @@ Points rows(const std::vector<Vec3>& v) {
   return p;
 }
 
+// The live update's defaults, with the rigid start budgeted by its
+// evaluations alone: its wall-clock cap would make the outcome depend on
+// the machine's load (and the sanitizers' slowness).
+ModelUpdateOptions options() {
+  ModelUpdateOptions o = default_update_options();
+  o.start.max_seconds = 0;
+  return o;
+}
+
 // The phantom and its deformed twin, as the simulator has them.
 struct Phantom {
   geometry::PhantomParams params;
@@ -110,7 +119,7 @@ TEST(Pipeline, SurfaceFieldRecoversTheDeformationWhereCpdSlides) {
   const Phantom ph;
   const std::vector<Vec3> ex = ph.explored(0.0005, 0.003, 2e-5, 1);
   const std::vector<Vec3> normals = ph.normals();
-  ModelUpdateOptions o = default_update_options();
+  ModelUpdateOptions o = options();
   ASSERT_EQ(o.method, RegisterMethod::surface);
   const RegistrationOutcome field =
       register_exploration(ex, ph.mesh.vertices, ph.mesh.triangles, normals, o, &ph.query);
@@ -158,7 +167,7 @@ TEST(Pipeline, UpdateModelSwapsTheSurfaceAndItsCurve) {
     samples.push_back(s);
   }
   model::Model* curves[] = {&curve};
-  const ModelUpdateReport r = update_model(surface, curves, samples, default_update_options());
+  const ModelUpdateReport r = update_model(surface, curves, samples, options());
   ASSERT_TRUE(r.ok) << r.error;
   EXPECT_TRUE(r.swapped) << cli::format_update_line(r);
   EXPECT_EQ(r.method, "surface");
@@ -178,7 +187,7 @@ TEST(Pipeline, UpdateModelSwapsTheSurfaceAndItsCurve) {
   EXPECT_LT(std::sqrt(sum / static_cast<double>(path.size())), 1.0e-3);
   // Too few contacts: refused, the model left alone.
   samples.resize(10);
-  const ModelUpdateReport few = update_model(surface, curves, samples, default_update_options());
+  const ModelUpdateReport few = update_model(surface, curves, samples, options());
   EXPECT_FALSE(few.ok);
   EXPECT_NE(few.error.find("contact points"), std::string::npos) << few.error;
   EXPECT_EQ(surface.generation(), 1u);
@@ -209,7 +218,7 @@ void expect_refused(const std::vector<Vec3>& points, const char* what) {
   const model::CurveSnapshot* curve_before = curve.curve_now();
   model::Model* curves[] = {&curve};
   const std::vector<explore::ExplorationSample> samples = in_contact(points);
-  const ModelUpdateReport r = update_model(surface, curves, samples, default_update_options());
+  const ModelUpdateReport r = update_model(surface, curves, samples, options());
   const std::string line = cli::format_update_line(r);
   std::printf("%s: %s\n", what, line.c_str());
   ASSERT_TRUE(r.ok) << r.error;  // the registration ran: refused is not failed
