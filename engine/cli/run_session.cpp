@@ -687,6 +687,9 @@ void Session::save_models() {
   std::filesystem::create_directories(o_.save_models, ec);
   for (const reg::ModelUpdateReport& r : report_.updates) {
     // A refused update left the a-priori model live: nothing of it to save.
+    if (r.ok && !r.swapped)
+      std::fprintf(stderr, "vfix run: --save-models: update(%s) was refused (untrustworthy); not saved\n",
+                   r.surface.c_str());
     if (!r.ok || !r.swapped) continue;
     const model::ModelLibrary& lib = current_->scene->models();
     if (const model::Model* m = lib.find(r.surface); m && m->surface_now()) {
