@@ -56,6 +56,16 @@ ModelUpdateOptions default_update_options() {
   o.cpd.beta = 3.0;
   o.cpd.lambda = 50.0;
   o.cpd.max_iterations = 200;
+  // The surface method's two candidates (the rigid start's pose and the
+  // a-priori pose) fit an exploration of the phantom about equally (cost
+  // ratio 1.3-1.7 in the pipeline tests), and there the start is right:
+  // the simulated tissue has a 2 deg / 1.8 mm rigid part. The CLI's prior
+  // (5: keep the a-priori pose unless the start fits five times better) is
+  // what the partial-scan benchmark's bends and fields want; on the phantom
+  // it leaves the rigid part and the updated path 1.6 mm off, against 0.65
+  // mm. The data cannot tell the two apart, so this is a prior, stated in
+  // docs/registration.md with what each costs where.
+  o.field.prior_preference = 1;
   return o;
 }
 

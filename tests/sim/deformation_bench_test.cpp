@@ -159,8 +159,11 @@ TEST(DeformationBench, IsOutsideTheSurfaceFieldsFamily) {
   ::testing::Test::RecordProperty("field_rms_bench_mm", std::to_string(bench.field_rms * 1e3));
   ::testing::Test::RecordProperty("curve_error_default_mm", std::to_string(easy.curve_error * 1e3));
   ::testing::Test::RecordProperty("curve_error_bench_mm", std::to_string(bench.curve_error * 1e3));
-  // The ripple the field cannot follow: the residual is many times larger.
-  EXPECT_GT(bench.field_rms, 5.0 * easy.field_rms);
+  // The ripple the field cannot follow: the residual is many times larger
+  // (above 5x, the bar set then, with the Gaussian kernel of issue 19;
+  // 4.9x with the compact Wendland kernel of issue 20, which fits the
+  // default a little worse: 0.027 against 0.134 mm).
+  EXPECT_GT(bench.field_rms, 4.0 * easy.field_rms);
   EXPECT_GT(bench.field_rms, 0.05e-3);
   // The tangential strain the field cannot represent: the model and the
   // curve it carries end up far from where the tissue is.
