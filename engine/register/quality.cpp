@@ -375,6 +375,20 @@ QualityReport assess_quality(const QualityInput& in, const QualityOptions& o) {
             mm(r.fixed_to_moving_placed.truncated_rms) + ").");
   if (!in.converged)
     add("not-converged", false, "the method stopped at its iteration limit.");
+  r.alternative_cost_ratio = in.alternative_cost_ratio;
+  r.alternative_difference = in.alternative_difference;
+  // A warning, not a refusal: the data fit both about as well, so the kept
+  // one rests on the method's prior, and the region may be off by as much.
+  if (in.alternative_cost_ratio > 0 && in.alternative_cost_ratio < o.ambiguity_ratio &&
+      in.alternative_difference > o.ambiguity_distance) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.2f", in.alternative_cost_ratio);
+    add("ambiguous-fit", false,
+        std::string("a second solution fits the data ") + b + " x as badly and lies " +
+            mm(in.alternative_difference) +
+            " (RMS) from this one near the data: the data barely tell them apart, so the result may be off by as "
+            "much there.");
+  }
   return r;
 }
 
@@ -415,6 +429,12 @@ void write_quality_json(JsonWriter& w, const char* key, const QualityReport& r) 
   w.field("nodata_displacement_rms_mm", r.nodata_displacement_rms * kMm);
   w.field("scale", r.scale).field("rigid_angle_deg", r.rigid_angle * (180 / 3.14159265358979323846));
   w.field("rigid_offset_mm", r.rigid_offset * kMm);
+  w.key("alternative").begin_object();
+  if (r.alternative_cost_ratio > 0)
+    w.field("cost_ratio", r.alternative_cost_ratio).field("difference_mm", r.alternative_difference * kMm);
+  else
+    w.key("cost_ratio").null().key("difference_mm").null();
+  w.end_object();
   w.key("rigid_start").begin_object();
   w.field("run", r.start.run);
   if (r.start.run) w.field("status", r.start.status).field("detail", r.start.detail);

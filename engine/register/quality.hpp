@@ -58,6 +58,9 @@ struct QualityInput {
   QualityStart start;
   bool overlap_aware = false;   // the method models partial overlap
   bool converged = true;        // false: the method stopped at its iteration limit
+  // A second solution the method found and did not keep: its cost over the
+  // kept one's, and the RMS distance between them near the data (m); 0: none.
+  double alternative_cost_ratio = 0, alternative_difference = 0;
 };
 
 struct QualityOptions {
@@ -76,6 +79,10 @@ struct QualityOptions {
   double min_inlier_share = 0.8;   // of X within d_c after
   double residual_worse = 1.05;    // after RMS / before RMS
   int plane_neighbours = 8;        // point-to-plane: PCA of this many nearest
+  // ambiguous-fit (a warning): an alternative within this cost factor that
+  // differs by more than this near the data.
+  double ambiguity_ratio = 3.0;
+  double ambiguity_distance = 0.001;  // m
 };
 
 // Residuals over the overlap, m: point to plane (the PCA plane of the k
@@ -123,6 +130,7 @@ struct QualityReport {
   // The old figure, kept to show what it hides: RMS over all moving points
   // of the distance to the nearest fixed point, before and after.
   double naive_rms_before = 0, naive_rms_after = 0;
+  double alternative_cost_ratio = 0, alternative_difference = 0;  // QualityInput's
   std::vector<Finding> findings;
   bool trustworthy = true;  // no untrustworthy finding
 };

@@ -280,6 +280,8 @@ RegisterOutcome register_sets(const RegisterInput& in, const RegisterOptions& op
         out.moving_used = fr.moving_used;
         out.cpd = std::move(fr.cpd);
         out.detail = std::move(fr.detail);
+        out.alternative_cost_ratio = fr.alternative_cost_ratio;
+        out.alternative_difference = fr.alternative_difference;
         placement = QualityRigid{R, t, 1.0};
         if (blend) {
           const SupportRadii radii = li.radii;
@@ -306,6 +308,8 @@ RegisterOutcome register_sets(const RegisterInput& in, const RegisterOptions& op
     qi.start.detail = out.start.detail;
     qi.overlap_aware = mi.overlap_aware;
     qi.converged = out.converged;
+    qi.alternative_cost_ratio = out.alternative_cost_ratio;
+    qi.alternative_difference = out.alternative_difference;
     out.quality = assess_quality(qi, options.quality);
     out.seconds_quality = since(tq);
     out.seconds = since(t0);

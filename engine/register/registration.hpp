@@ -132,6 +132,7 @@ struct RegisterOutcome {
   bool converged = true;
   std::size_t fixed_used = 0, moving_used = 0;  // after thinning and crop
   std::string detail;                // the method's own one-line account
+  double alternative_cost_ratio = 0, alternative_difference = 0;  // LocalFitResult's
   double seconds = 0;                // wall, the whole call
   double seconds_start = 0, seconds_fit = 0, seconds_quality = 0;
 };
@@ -174,6 +175,13 @@ struct LocalFitResult {
   std::size_t fixed_used = 0, moving_used = 0;
   std::optional<CpdResult> cpd;
   std::string detail;
+  // A second candidate the method fitted and did not keep (surface: the
+  // other of its two poses), when it fitted: its cost over the chosen one's
+  // (>= 1 when the lower cost was kept), and the RMS distance between the
+  // two results over the moving vertices near the data (m). The quality
+  // report warns when the two fit about as well and differ.
+  double alternative_cost_ratio = 0;  // 0: no alternative
+  double alternative_difference = 0;
 };
 
 LocalFitResult fit_surface(const LocalFitInput& in);      // register/surface_registration.cpp

@@ -163,6 +163,24 @@ LocalFitResult fit_surface(const LocalFitInput& in) {
     return r;
   }
   const SurfaceFieldResult& sf = *chosen.fit;
+  if (both && start.fit && prior.fit) {
+    // How far apart the two candidates put the model where there are data
+    // (the placed vertices within the crop radius): what choosing between
+    // them on a cost ratio near 1 risks.
+    const Candidate& other = use_prior ? start : prior;
+    double sum = 0;
+    std::size_t n = 0;
+    for (Eigen::Index i = 0; i < in.placed.rows(); ++i) {
+      const Vec3 p = in.placed.row(i).transpose();
+      if (!near.any_within(p)) continue;
+      sum += (sf.field.apply(p) - other.fit->field.apply(p)).squaredNorm();
+      ++n;
+    }
+    if (n > 0 && chosen.fit->cost > 0) {
+      r.alternative_cost_ratio = other.fit->cost / chosen.fit->cost;
+      r.alternative_difference = std::sqrt(sum / static_cast<double>(n));
+    }
+  }
   r.R = sf.field.rotation();
   r.t = sf.field.translation();
   r.field = std::make_shared<SurfaceLocal>(sf.field);
