@@ -59,6 +59,8 @@ void validate(const Points& X, const Points& Y, const CpdOptions& o) {
   check_option(o.cutoff > 0 && o.cutoff < 1, "cutoff must be in (0, 1)", o.cutoff);
   check_option(o.rank >= 0, "rank must be >= 0", o.rank);
   check_option(o.threads >= 1 && o.threads <= 256, "threads must be in [1, 256]", o.threads);
+  check_option(!o.adaptive_weights || (o.kappa > 0 && std::isfinite(o.kappa)),
+               "kappa must be positive and finite with adaptive_weights", o.kappa);
   if (o.method == CpdMethod::nonrigid && o.low_rank == LowRank::exact && Y.rows() > kExactMax)
     throw std::invalid_argument("cpd_register: options.low_rank = exact needs M <= " +
                                 std::to_string(kExactMax) + " (an M x M matrix), got M = " +
@@ -162,6 +164,9 @@ CpdResult cpd_register(const Points& fixed_X, const Points& moving_Y, const CpdO
   }
 
   Posterior post;
+  // The adaptive mixture weights omega_m = M pi_m (mean 1), equal at first.
+  Eigen::VectorXd omega;
+  if (o.adaptive_weights) omega = Eigen::VectorXd::Ones(Y.rows());
   double nll_old = std::numeric_limits<double>::quiet_NaN();
   int counts[4] = {0, 0, 0, 0};  // per EStep
   double truncated_from = 0;      // automatic: the sigma^2 at which truncated first won
@@ -170,7 +175,8 @@ CpdResult cpd_register(const Points& fixed_X, const Points& moving_Y, const CpdO
       result.cancelled = true;
       break;
     }
-    const GaussSumParams gp{sigma2, o.w, o.threads, o.cutoff};
+    GaussSumParams gp{sigma2, o.w, o.threads, o.cutoff};
+    if (o.adaptive_weights) gp.weights = &omega;
     // Once the tree has won it wins while sigma^2 keeps below where it did
     // (its pairs only get fewer): the choice's own cost, two trees and a
     // binning, is then saved for the long tail of small-sigma iterations.
@@ -191,6 +197,17 @@ CpdResult cpd_register(const Points& fixed_X, const Points& moving_Y, const CpdO
     nll_old = nll;
     result.iterations = it;
     if (!(post.np() > 1e-12)) break;  // the uniform term explains all of X: nothing to fit
+    if (o.adaptive_weights) {
+      // The MAP update of the mixture weights under a symmetric Dirichlet
+      // prior (BCPD's alpha_m, Hirose, "A Bayesian Formulation of Coherent
+      // Point Drift", IEEE TPAMI 43(7), 2021), its pseudo-count scaled with
+      // Np / M so that kappa means the same at any set size. The floor
+      // omega_m >= kappa / (1 + kappa) keeps every centroid alive (and the
+      // E-step's sums away from zero).
+      const auto m = static_cast<double>(Y.rows());
+      const double np = post.np(), k = o.kappa * np / m;
+      omega = ((post.p1.array() + k) * (m / (np + m * k))).matrix();
+    }
 
     switch (o.method) {
       case CpdMethod::rigid:

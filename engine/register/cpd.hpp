@@ -74,6 +74,14 @@ struct CpdOptions {
   LowRank low_rank = LowRank::automatic;
   int rank = 0;          // Nystrom landmarks k; 0: 80 (2 / beta)^2 in [40, 800]
   int threads = 2;       // worker threads, >= 1
+  // Per-centroid mixture weights (a scan that covers part of Y): after each
+  // E-step pi_m = (P1_m + kappa') / (Np + M kappa'), kappa' = kappa Np / M,
+  // and the next E-step weighs y_m's Gaussian by M pi_m. A centroid without
+  // data loses its weight instead of being dragged onto the data. BCPD's
+  // alpha_m (Hirose, TPAMI 2021) with a Dirichlet pseudo-count; false: the
+  // plain CPD of equal weights 1 / M, exactly as before.
+  bool adaptive_weights = false;
+  double kappa = 0.05;   // pseudo-count per centroid, as a share of Np / M, > 0
   // Called on the calling thread after every iteration.
   std::function<void(const CpdProgress&)> on_iteration;
   // Polled once per iteration; when set, the result so far is returned with

@@ -5,6 +5,8 @@
 #include <limits>
 #include <memory>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 #include <unordered_map>
 #include <vector>
 
@@ -47,6 +49,12 @@ double normaliser(double sum_k, double a, double c, double& log_sp, double& pt1)
   return 1.0 / sp;
 }
 
+void check_weights(const GaussSumParams& p, Eigen::Index m) {
+  if (p.weights && p.weights->size() != m)
+    throw std::invalid_argument("gauss_sum: " + std::to_string(p.weights->size()) + " weights for " +
+                                std::to_string(m) + " moving points");
+}
+
 void reduce(std::vector<Accumulator>& acc, Posterior& out) {
   const auto m = static_cast<Eigen::Index>(acc.front().p1.size());
   out.p1.setZero(m);
@@ -68,10 +76,12 @@ void reduce(std::vector<Accumulator>& acc, Posterior& out) {
 
 void posterior_direct(const Points& X, const Points& T, const GaussSumParams& p, Posterior& out) {
   const Eigen::Index m = T.rows(), n = X.rows();
+  check_weights(p, m);
   const PointsSoA t(T);
   const double inv = 1.0 / (2.0 * p.sigma2);
   const double c = outlier_constant(p, m, n);
   const int workers = parallel_workers(n, p.threads, kChunk);
+  const Eigen::VectorXd* omega = p.weights;
   std::vector<Accumulator> acc(static_cast<size_t>(workers), Accumulator(m));
   std::vector<std::vector<double>> buffers(static_cast<size_t>(workers), std::vector<double>(static_cast<size_t>(m)));
   out.pt1.resize(n);
@@ -89,6 +99,7 @@ void posterior_direct(const Points& X, const Points& T, const GaussSumParams& p,
       k = (tx - x0).square() + (ty - x1).square() + (tz - x2).square();
       const double d2min = k.minCoeff();
       k = ((d2min - k) * inv).exp();
+      if (omega) k *= omega->array();
       double log_sp = 0, pt1 = 0;
       const double s = normaliser(k.sum(), d2min * inv, c, log_sp, pt1);
       a.log_sum += log_sp;
@@ -118,7 +129,8 @@ namespace {
 // for an x_n whose nearest t_m lies beyond the block's candidates' reach.
 // Returns the scale s_n of its kernels (0: the outlier term explains it) and
 // leaves the kernels in kv, their tree positions in nb.
-double truncated_one(const KdTree& tree, const Vec3& x, const GaussSumParams& p, double c,
+// `omega`: the weights in tree order, or null.
+double truncated_one(const KdTree& tree, const Vec3& x, const GaussSumParams& p, double c, const double* omega,
                      std::vector<Neighbour>& nb, std::vector<double>& kv, double& log_sp, double& pt1) {
   const double inv = 1.0 / (2.0 * p.sigma2);
   nb.clear();
@@ -128,6 +140,8 @@ double truncated_one(const KdTree& tree, const Vec3& x, const GaussSumParams& p,
   for (size_t j = 0; j < nb.size(); ++j) kv[j] = nb[j].d2;
   Eigen::Map<Eigen::ArrayXd> k(kv.data(), static_cast<Eigen::Index>(kv.size()));
   k = ((d2min - k) * inv).exp();
+  if (omega)
+    for (size_t j = 0; j < nb.size(); ++j) kv[j] *= omega[nb[j].index];
   return normaliser(k.sum(), d2min * inv, c, log_sp, pt1);
 }
 
@@ -135,6 +149,7 @@ double truncated_one(const KdTree& tree, const Vec3& x, const GaussSumParams& p,
 
 void posterior_truncated(const Points& X, const Points& T, const GaussSumParams& p, Posterior& out) {
   const Eigen::Index m = T.rows(), n = X.rows();
+  check_weights(p, m);
   const KdTree tree(T);
   const double inv = 1.0 / (2.0 * p.sigma2);
   const double c = outlier_constant(p, m, n);
@@ -151,7 +166,7 @@ void posterior_truncated(const Points& X, const Points& T, const GaussSumParams&
     std::vector<double> p1, px, py, pz;  // tree order
     double log_sum = 0;
     std::vector<std::pair<int32_t, int32_t>> ranges;
-    std::vector<double> cx, cy, cz, k, a1, ax, ay, az;
+    std::vector<double> cx, cy, cz, k, a1, ax, ay, az, cw;
     std::vector<Neighbour> nb;
     std::vector<double> kv;
   };
@@ -163,6 +178,13 @@ void posterior_truncated(const Points& X, const Points& T, const GaussSumParams&
     w.pz.assign(static_cast<size_t>(m), 0.0);
   }
   const double* txyz = tree.tree_xyz();
+  // The weights in the tree's order, gathered with the coordinates.
+  std::vector<double> omega_tree;
+  if (p.weights) {
+    omega_tree.resize(static_cast<size_t>(m));
+    for (int32_t pos = 0; pos < tree.size(); ++pos) omega_tree[static_cast<size_t>(pos)] = (*p.weights)[tree.row_of(pos)];
+  }
+  const double* omega = p.weights ? omega_tree.data() : nullptr;
   out.pt1.resize(n);
   parallel_for(n, p.threads, kChunk, [&](Eigen::Index begin, Eigen::Index end, int worker) {
     Work& w = work[static_cast<size_t>(worker)];
@@ -182,12 +204,14 @@ void posterior_truncated(const Points& X, const Points& T, const GaussSumParams&
       const auto sc = static_cast<size_t>(count);
       for (auto* v : {&w.cx, &w.cy, &w.cz, &w.k}) v->resize(sc);
       for (auto* v : {&w.a1, &w.ax, &w.ay, &w.az}) v->assign(sc, 0.0);
+      if (omega) w.cw.resize(sc);
       size_t q = 0;
       for (const auto& r : w.ranges)
         for (int32_t pos = r.first; pos < r.second; ++pos, ++q) {
           w.cx[q] = txyz[3 * static_cast<size_t>(pos)];
           w.cy[q] = txyz[3 * static_cast<size_t>(pos) + 1];
           w.cz[q] = txyz[3 * static_cast<size_t>(pos) + 2];
+          if (omega) w.cw[q] = omega[pos];
         }
       const Arr cx(w.cx.data(), count), cy(w.cy.data(), count), cz(w.cz.data(), count);
       Arr k(w.k.data(), count), a1(w.a1.data(), count), ax(w.ax.data(), count), ay(w.ay.data(), count),
@@ -204,7 +228,7 @@ void posterior_truncated(const Points& X, const Points& T, const GaussSumParams&
         // within r0 / sqrt(8) the pairs beyond r0 weigh below cutoff^(7/8)
         // of it. Otherwise x_n goes through the tree on its own.
         if (!(d2min <= 0.125 * r0_2)) {
-          s = truncated_one(tree, X.row(i).transpose(), p, c, w.nb, w.kv, log_sp, pt1);
+          s = truncated_one(tree, X.row(i).transpose(), p, c, omega, w.nb, w.kv, log_sp, pt1);
           w.log_sum += log_sp;
           out.pt1[i] = pt1;
           if (s == 0) continue;
@@ -219,6 +243,7 @@ void posterior_truncated(const Points& X, const Points& T, const GaussSumParams&
           continue;
         }
         k = ((d2min - k) * inv).exp();
+        if (omega) k *= Eigen::Map<const Eigen::ArrayXd>(w.cw.data(), count);
         s = normaliser(k.sum(), d2min * inv, c, log_sp, pt1);
         w.log_sum += log_sp;
         out.pt1[i] = pt1;
@@ -384,12 +409,14 @@ struct CellSums {
 
 void posterior_binned(const Points& X, const Points& T, const GaussSumParams& p, Posterior& out) {
   const Eigen::Index m = T.rows(), n = X.rows();
+  check_weights(p, m);
   const double inv = 1.0 / (2.0 * p.sigma2);
   const double c = outlier_constant(p, m, n);
   const double h = p.bin_size * std::sqrt(p.sigma2);
 
-  // Denominators: each x_n against the cells of T (weight = point count).
-  const Cells ct = bin(T, Eigen::VectorXd::Ones(m), h);
+  // Denominators: each x_n against the cells of T (weight = point count,
+  // or the sum of the points' mixture weights).
+  const Cells ct = bin(T, p.weights ? Eigen::VectorXd(*p.weights) : Eigen::VectorXd(Eigen::VectorXd::Ones(m)), h);
   const CellSums t_cells(ct);
   // 1 / (sum_m k_mn + c) for every x_n, as a log: it weighs the second
   // pass's kernels, which are not relative to x_n's nearest.
@@ -448,7 +475,8 @@ void posterior_binned(const Points& X, const Points& T, const GaussSumParams& p,
       }
       // Back from relative to the nearest cell and to the largest weight;
       // the exponent is bounded (a far t_m underflows to zero, as it should).
-      const double scale = std::exp(std::min(700.0, log_w_max - d2min * inv));
+      double scale = std::exp(std::min(700.0, log_w_max - d2min * inv));
+      if (p.weights) scale *= (*p.weights)[j];
       out.p1[j] = p1 * scale;
       out.px.row(j) = px * scale;
     }

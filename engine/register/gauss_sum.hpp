@@ -2,6 +2,10 @@
 //   P(m | x_n) = k_mn / (sum_j k_jn + c),  k_mn = exp(-|x_n - t_m|^2 / (2 sigma^2)),
 //   c = (2 pi sigma^2)^(D/2) w / (1 - w) M / N,
 // reduced to what the M-steps need (P is never stored): P1 = P 1, Pt1 = P^T 1,
+// With per-centroid weights omega_m (GaussSumParams::weights, mean 1) the
+// mixture is BCPD's (Hirose, TPAMI 43(7), 2021, alpha_m = omega_m / M):
+//   P(m | x_n) = omega_m k_mn / (sum_j omega_j k_jn + c),
+// c unchanged because the weights average 1.
 // PX = P X and sum_n log(sum_j k_jn + c) for the likelihood.
 // Every x_n's sum is taken relative to its nearest t_m (log-sum-exp), so a
 // small sigma or w = 0 never divides by an underflowed zero.
@@ -28,6 +32,10 @@ struct GaussSumParams {
   int threads = 1;
   double cutoff = 1e-10;  // truncated: relative to the nearest pair's Gaussian
   double bin_size = 0.8;  // binned: cell side in units of sigma (measured: P1 0.07 % off on average, 0.5 % at worst)
+  // Per moving point t_m, > 0 and finite, mean 1 (cpd.cpp's adaptive
+  // weights); must outlive the call. nullptr: equal weights, the plain
+  // CPD path (bit for bit the code without weights).
+  const Eigen::VectorXd* weights = nullptr;
 };
 
 // Every pair. O(M N).
