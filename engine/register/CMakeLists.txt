@@ -20,6 +20,7 @@ vfix_engine_room(register ${_register_sources}
   ${CMAKE_CURRENT_SOURCE_DIR}/surface_field.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/digitised_curve.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/quality.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/partial_cpd.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/registration.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/rigid_start.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/support.cpp

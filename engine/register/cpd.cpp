@@ -56,6 +56,10 @@ void validate(const Points& X, const Points& Y, const CpdOptions& o) {
                o.tolerance);
   check_option(o.sigma2_floor >= 0 && std::isfinite(o.sigma2_floor),
                "sigma2_floor must be >= 0 and finite", o.sigma2_floor);
+  check_option(o.sigma2_min >= 0 && std::isfinite(o.sigma2_min), "sigma2_min must be >= 0 and finite",
+               o.sigma2_min);
+  check_option(o.sigma2_init >= 0 && std::isfinite(o.sigma2_init), "sigma2_init must be >= 0 and finite",
+               o.sigma2_init);
   check_option(o.cutoff > 0 && o.cutoff < 1, "cutoff must be in (0, 1)", o.cutoff);
   check_option(o.rank >= 0, "rank must be >= 0", o.rank);
   check_option(o.threads >= 1 && o.threads <= 256, "threads must be in [1, 256]", o.threads);
@@ -147,7 +151,7 @@ CpdResult cpd_register(const Points& fixed_X, const Points& moving_Y, const CpdO
   const Points Y = frames.y.to_normalised(moving_Y);
 
   CpdResult result;
-  double sigma2 = initial_sigma2(X, Y);
+  double sigma2 = o.sigma2_init > 0 ? o.sigma2_init : initial_sigma2(X, Y);
   if (!(sigma2 > 0)) sigma2 = 1.0;  // X and Y coincide point for point: any scale will do
   Points T = Y;
   RigidStep rigid;
@@ -224,6 +228,7 @@ CpdResult cpd_register(const Points& fixed_X, const Points& moving_Y, const CpdO
         sigma2 = nonrigid->step(X, post, sigma2, T);
         break;
     }
+    if (o.sigma2_min > 0 && sigma2 < o.sigma2_min) sigma2 = o.sigma2_min;
     bool floor = false;
     if (!(sigma2 > o.sigma2_floor)) {  // also a rounding-negative sigma^2 of an exact fit
       sigma2 = std::max(o.sigma2_floor, std::numeric_limits<double>::min());

@@ -66,6 +66,18 @@ struct CpdOptions {
   int max_iterations = 150;
   double tolerance = 1e-5;       // on the relative change of the negative log-likelihood
   double sigma2_floor = 1e-12;   // normalised units: stop when sigma^2 falls below it
+  // Normalised units: the first iteration's sigma^2. 0: Myronenko's, the
+  // mean squared distance over all pairs (a start from anywhere). A caller
+  // whose sets are already close (after a rigid start) gives a small one, so
+  // that the first iterations do not pull every centroid to the data's
+  // centroid.
+  double sigma2_init = 0;
+  // Normalised units: sigma^2 is held at least this, and the iterations go
+  // on (unlike sigma2_floor, which stops them). 0: none. Where the moving
+  // points are sparser than the noise, a sigma shrinking below their
+  // spacing turns the fit into interpolation (the regulariser weighs by
+  // lambda sigma^2) and slides the centroids onto the data along the surface.
+  double sigma2_min = 0;
   Normalisation normalisation = Normalisation::separate;
   EStep e_step = EStep::automatic;
   // Truncation: pairs whose Gaussian is below `cutoff` times the nearest

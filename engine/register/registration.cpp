@@ -236,6 +236,8 @@ RegisterOutcome register_sets(const RegisterInput& in, const RegisterOptions& op
         LocalFitResult fr;
         if (options.method == RegisterMethod::surface)
           fr = fit_surface(li);
+        else if (options.method == RegisterMethod::partial_cpd)
+          fr = fit_partial_cpd(li);
         else
           fr.error = std::string("method ") + mi.name + " is not available in this build yet";
         if (!fr.ok) {

@@ -4,3 +4,4 @@ vfix_add_test(vfix_register_concurrency_tests SOURCES cpd_concurrency_test.cpp L
 vfix_add_test(vfix_rigid_start_tests SOURCES rigid_start_test.cpp LABELS unit)
 vfix_add_test(vfix_quality_tests SOURCES quality_test.cpp LABELS unit)
 vfix_add_test(vfix_registration_tests SOURCES registration_test.cpp LABELS unit)
+vfix_add_test(vfix_partial_cpd_tests SOURCES partial_cpd_test.cpp LABELS unit)
