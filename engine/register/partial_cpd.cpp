@@ -24,8 +24,9 @@ class PartialCpdField final : public LocalField {
   CpdTransform t_;
 };
 
-// Indices of an even thinning of `points` to at most `cap`: thin_points at a
-// spacing grown until the count fits.
+// Indices of an even thinning of `points` to at most `cap` (and not far
+// below it): thin_points at a spacing adjusted by the square root of the
+// count's ratio to the cap, a few passes, the largest count within the cap.
 std::vector<uint32_t> thin_to(const std::vector<Vec3>& points, int cap, double spacing, double area) {
   std::vector<uint32_t> keep;
   if (spacing <= 0 && static_cast<int>(points.size()) <= cap) {
@@ -33,14 +34,22 @@ std::vector<uint32_t> thin_to(const std::vector<Vec3>& points, int cap, double s
     for (std::size_t i = 0; i < points.size(); ++i) keep.push_back(static_cast<uint32_t>(i));
     return keep;
   }
-  // A first guess from the cropped area (a square lattice of `cap` points).
-  if (spacing <= 0) spacing = area > 0 ? std::sqrt(area / cap) : 1e-3;
+  // The caller's spacing when it gives one and it fits; else a first guess
+  // from the cropped area (a square lattice of `cap` points).
+  const bool given = spacing > 0;
+  if (!given) spacing = area > 0 ? std::sqrt(area / cap) : 1e-3;
+  std::vector<uint32_t> best;
   for (int pass = 0; pass < 8; ++pass) {
     keep = explore::thin_points(points, spacing);
-    if (static_cast<int>(keep.size()) <= cap) break;
-    spacing *= 1.05 * std::sqrt(static_cast<double>(keep.size()) / cap);
+    const auto n = static_cast<double>(keep.size());
+    if (n <= cap && keep.size() > best.size()) best = keep;
+    if (n <= cap && (given || n >= 0.9 * cap)) break;
+    spacing *= std::sqrt(n / cap) * (n > cap ? 1.03 : 0.99);
   }
-  return keep;
+  if (best.empty()) {  // still above the cap after every pass: a stride of the last
+    for (int k = 0; k < cap; ++k) best.push_back(keep[static_cast<std::size_t>(k) * keep.size() / static_cast<std::size_t>(cap)]);
+  }
+  return best;
 }
 
 }  // namespace

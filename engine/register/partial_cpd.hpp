@@ -29,7 +29,7 @@ struct PartialCpdOptions {
   // crop away the vertices that moved most, and the adaptive weights leave
   // the extra vertices without data harmless.
   double crop = 0;
-  int max_points = 1500;   // the cropped vertices are thinned evenly to at most this many
+  int max_points = 3000;   // the cropped vertices are thinned evenly to at most this many
   int max_fixed = 3000;    // scan points beyond this are subsampled evenly (E-step cost)
   // The field's stiffness, chosen on `vfix bench registration` (20 cases,
   // docs/registration.md, "Partial CPD"): softer fields (lambda 2-500) slide

@@ -89,7 +89,6 @@ TEST(PartialCpd, FitsTheRegionAndFarFromTheDataOnlyTheGlobalPartActs) {
   o.support.blend_inner = 0.005;
   o.support.blend_outer = 0.020;
   auto po = std::make_shared<PartialCpdOptions>();
-  if (test::kSanitized) po->max_points = 400;
   o.partial = po;
   const RegisterOutcome r = register_sets(c.input, o);
   ASSERT_TRUE(r.ok) << r.error;
