@@ -34,7 +34,9 @@ struct GaussSumParams {
   double bin_size = 0.8;  // binned: cell side in units of sigma (measured: P1 0.07 % off on average, 0.5 % at worst)
   // Per moving point t_m, > 0 and finite, mean 1 (cpd.cpp's adaptive
   // weights); must outlive the call. nullptr: equal weights, the plain
-  // CPD path (bit for bit the code without weights).
+  // CPD path (bit for bit the code without weights). The truncated sum's
+  // cutoff stays on the unweighted kernels, so the share it drops can grow
+  // by up to max w / min w (a few tens with cpd.cpp's floor kappa / (1 + kappa)).
   const Eigen::VectorXd* weights = nullptr;
 };
 
