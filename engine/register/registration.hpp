@@ -46,6 +46,10 @@ class LocalField {
   virtual ~LocalField() = default;
   virtual Vec3 apply(const Vec3& g) const = 0;  // L(g), m
   virtual const char* kind() const noexcept = 0;  // "cpd", "surface field", "rbf"
+  // L of every row (allocates). The default calls apply() per row on
+  // `threads` threads; a field with a faster batch (CPD's kernel sums)
+  // overrides it.
+  virtual Points apply_all(const Points& g, int threads) const;
 };
 
 class RegistrationTransform {
@@ -148,6 +152,11 @@ struct LocalFitInput {
   SupportRadii radii;            // crop, blend inner/outer for this scan
   double scan_spacing = 0;       // m, median nearest-neighbour spacing of `fixed`
   const RegisterOptions& options;
+  // The global part `placed` went through (placed = start_R y + start_t, y
+  // the moving set as given): a fit may weigh the start against the
+  // a-priori placement (nicp does) and undo it through LocalFitResult's R, t.
+  Mat3 start_R = Mat3::Identity();
+  Vec3 start_t = Vec3::Zero();
 };
 
 struct LocalFitResult {
