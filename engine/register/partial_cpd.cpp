@@ -19,6 +19,8 @@ class PartialCpdField final : public LocalField {
   explicit PartialCpdField(CpdTransform t) : t_(std::move(t)) {}
   Vec3 apply(const Vec3& g) const override { return t_.apply(g); }
   const char* kind() const noexcept override { return "cpd"; }
+  // CPD's vectorised kernel sums (register_sets then blends row by row).
+  Points apply_all(const Points& g, int threads) const override { return t_.apply(g, threads); }
 
  private:
   CpdTransform t_;
