@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <exception>
+#include <optional>
+#include <thread>
 #include <string>
 #include <vector>
 
@@ -56,38 +60,34 @@ std::vector<uint32_t> thin_to(const std::vector<Vec3>& points, int cap, double s
 
 }  // namespace
 
-LocalFitResult fit_partial_cpd(const LocalFitInput& in) {
-  static const PartialCpdOptions kDefaults;
-  const PartialCpdOptions& po = in.options.partial ? *in.options.partial : kDefaults;
-  LocalFitResult r;
-  if (po.max_points < 6 || po.max_fixed < 6 || !(po.beta > 0) || !(po.lambda > 0) || !(po.w >= 0 && po.w < 1) ||
-      !(po.kappa > 0) || po.max_iterations < 1 || !(po.sigma_scale > 0) || !(po.sigma_min_scale >= 0) ||
-      po.rank < 0) {
-    r.error = "partial_cpd: options out of range (max_points and max_fixed >= 6, beta, lambda, kappa and "
-              "sigma_scale > 0, sigma_min_scale and rank >= 0, w in [0, 1), max_iterations >= 1)";
-    return r;
-  }
+namespace {
 
-  // The crop, on the placed vertices.
-  const double crop = po.crop > 0 ? po.crop : std::max(in.radii.crop, 0.010);
-  std::vector<Vec3> scan(static_cast<std::size_t>(in.fixed.rows()));
-  for (Eigen::Index i = 0; i < in.fixed.rows(); ++i) scan[static_cast<std::size_t>(i)] = in.fixed.row(i).transpose();
-  const explore::PointGrid near(crop, scan);
+// One CPD fit from one placement of the moving vertices.
+struct Attempt {
+  std::string error;
+  std::optional<CpdResult> cpd;
+  std::size_t cropped = 0, used = 0, fixed_used = 0;
+  double cost = INFINITY;  // mean over the scan of min(d, cap)^2 to the moved model, m^2
+};
+
+Attempt fit_from(const LocalFitInput& in, const PartialCpdOptions& po, const Points& placed, double crop,
+                 const explore::PointGrid& near, int threads) {
+  Attempt a;
   std::vector<Vec3> cropped;
   double area = 0;
-  for (Eigen::Index i = 0; i < in.placed.rows(); ++i) {
-    const Vec3 p = in.placed.row(i).transpose();
+  for (Eigen::Index i = 0; i < placed.rows(); ++i) {
+    const Vec3 p = placed.row(i).transpose();
     if (!near.any_within(p)) continue;
     cropped.push_back(p);
-    if (in.area.size() == in.placed.rows()) area += in.area[i];
+    if (in.area.size() == placed.rows()) area += in.area[i];
   }
+  a.cropped = cropped.size();
   const std::vector<uint32_t> keep = thin_to(cropped, po.max_points, in.options.thin_moving, area);
-  r.moving_used = keep.size();
+  a.used = keep.size();
   if (keep.size() < 6) {
-    r.error = "only " + std::to_string(keep.size()) + " moving vertices lie within " +
-              std::to_string(crop * 1e3) +
+    a.error = "only " + std::to_string(keep.size()) + " moving vertices lie within " + std::to_string(crop * 1e3) +
               " mm of the data after the rigid start: is the scan of this model, in the same frame?";
-    return r;
+    return a;
   }
   Points model(static_cast<Eigen::Index>(keep.size()), 3);
   for (std::size_t k = 0; k < keep.size(); ++k) model.row(static_cast<Eigen::Index>(k)) = cropped[keep[k]].transpose();
@@ -101,7 +101,7 @@ LocalFitResult fit_partial_cpd(const LocalFitInput& in) {
   } else {
     fixed = in.fixed;
   }
-  r.fixed_used = static_cast<std::size_t>(fixed.rows());
+  a.fixed_used = static_cast<std::size_t>(fixed.rows());
 
   CpdOptions co = in.options.cpd;
   co.method = CpdMethod::nonrigid;
@@ -112,8 +112,9 @@ LocalFitResult fit_partial_cpd(const LocalFitInput& in) {
   co.kappa = po.kappa;
   co.max_iterations = po.max_iterations;
   co.tolerance = po.tolerance;
-  co.threads = in.options.threads;
+  co.threads = threads;
   co.cancel = in.options.cancel;
+  co.on_iteration = nullptr;  // not from a second thread
   // beta in metres, into the joint frame's units (the cropped model's RMS
   // radius about its mean, normalisation.cpp).
   const double radius = std::sqrt((model.rowwise() - model.colwise().mean()).squaredNorm() /
@@ -126,11 +127,11 @@ LocalFitResult fit_partial_cpd(const LocalFitInput& in) {
   // model's spacing, which the Gaussians must bridge), not at Myronenko's
   // all-pairs mean, which would first pull every centroid to the scan's
   // centroid and shrink the model onto the patch.
+  const double spacing = median_spacing(model);
   {
     const KdTree tree(model);
     double sum = 0;
     for (Eigen::Index i = 0; i < fixed.rows(); ++i) sum += tree.nearest(fixed.row(i).transpose()).d2;
-    const double spacing = median_spacing(model);
     const double s2 = sum / static_cast<double>(fixed.rows()) + spacing * spacing;
     co.sigma2_init = po.sigma_scale * po.sigma_scale * s2 / (radius * radius);
     // Sigma is held above a share of the sets' spacing (the sparser of the
@@ -141,15 +142,101 @@ LocalFitResult fit_partial_cpd(const LocalFitInput& in) {
   }
   CpdResult cr = cpd_register(fixed, model, co);
   if (cr.cancelled) {
-    r.error = "cancelled";
+    a.error = "cancelled";
+    return a;
+  }
+  // The cost the placements are compared by: every scan point's distance
+  // to the moved model, capped (a scan point of an uncropped part costs the
+  // cap, whichever placement).
+  {
+    const KdTree tree(cr.moved);
+    const double cap = crop;
+    double sum = 0;
+    for (Eigen::Index i = 0; i < in.fixed.rows(); ++i)
+      sum += std::min(tree.nearest(in.fixed.row(i).transpose()).d2, cap * cap);
+    a.cost = sum / static_cast<double>(in.fixed.rows());
+  }
+  a.cpd = std::move(cr);
+  return a;
+}
+
+std::string mm(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3f", v * 1e3);
+  return b;
+}
+
+}  // namespace
+
+LocalFitResult fit_partial_cpd(const LocalFitInput& in) {
+  static const PartialCpdOptions kDefaults;
+  const PartialCpdOptions& po = in.options.partial ? *in.options.partial : kDefaults;
+  LocalFitResult r;
+  if (po.max_points < 6 || po.max_fixed < 6 || !(po.beta > 0) || !(po.lambda > 0) || !(po.w >= 0 && po.w < 1) ||
+      !(po.kappa > 0) || po.max_iterations < 1 || !(po.sigma_scale > 0) || !(po.sigma_min_scale >= 0) ||
+      po.rank < 0 || !(po.prefer_apriori >= 0)) {
+    r.error = "partial_cpd: options out of range (max_points and max_fixed >= 6, beta, lambda, kappa and "
+              "sigma_scale > 0, sigma_min_scale, prefer_apriori and rank >= 0, w in [0, 1), max_iterations >= 1)";
     return r;
   }
+  const double crop = po.crop > 0 ? po.crop : std::max(in.radii.crop, 0.010);
+  std::vector<Vec3> scan(static_cast<std::size_t>(in.fixed.rows()));
+  for (Eigen::Index i = 0; i < in.fixed.rows(); ++i) scan[static_cast<std::size_t>(i)] = in.fixed.row(i).transpose();
+  const explore::PointGrid near(crop, scan);
+
+  // Two placements, as the surface and nicp fits do: the start's, and the
+  // a-priori one (y = R0^T (g - t0), the start undone). A start fitted to a
+  // bent patch reads part of the bend as a tilt and a slide, which moves
+  // the whole organ by the lever arm and which the field cannot take back;
+  // a real misplacement leaves the a-priori fit with much of the scan at
+  // the cap. The a-priori one is kept unless the start's costs less than
+  // 1 / prefer_apriori of it.
+  const bool moved = in.start_R != Mat3::Identity() || in.start_t != Vec3::Zero();
+  const bool both = po.prefer_apriori > 0 && moved;
+  Points apriori;
+  if (both) apriori = (in.placed.rowwise() - in.start_t.transpose()) * in.start_R;
+  Attempt start, prior;
+  if (both && in.options.threads > 1) {
+    const int half = std::max(1, in.options.threads / 2);
+    std::thread worker([&] {
+      try {
+        prior = fit_from(in, po, apriori, crop, near, half);
+      } catch (const std::exception& e) {
+        prior.error = e.what();
+      }
+    });
+    try {
+      start = fit_from(in, po, in.placed, crop, near, std::max(1, in.options.threads - half));
+    } catch (const std::exception& e) {
+      start.error = e.what();
+    }
+    worker.join();
+  } else {
+    start = fit_from(in, po, in.placed, crop, near, in.options.threads);
+    if (both) prior = fit_from(in, po, apriori, crop, near, in.options.threads);
+  }
+  const bool use_prior = prior.cpd && (!start.cpd || prior.cost <= po.prefer_apriori * start.cost);
+  Attempt& chosen = use_prior ? prior : start;
+  if (!chosen.cpd) {
+    r.error = chosen.error;
+    return r;
+  }
+  if (use_prior) {
+    r.R = in.start_R.transpose();
+    r.t = -(in.start_R.transpose() * in.start_t);
+  }
+  CpdResult& cr = *chosen.cpd;
   r.field = std::make_shared<PartialCpdField>(cr.transform);
   r.iterations = cr.iterations;
   r.converged = cr.converged;
-  r.detail = "partial cpd: " + std::to_string(model.rows()) + " of " + std::to_string(cropped.size()) +
-             " cropped vertices (" + std::to_string(crop * 1e3) + " mm), " + std::to_string(fixed.rows()) +
-             " scan points, " + std::to_string(cr.iterations) + " iterations, " + cr.m_step_used;
+  r.moving_used = chosen.used;
+  r.fixed_used = chosen.fixed_used;
+  r.detail = "partial cpd from the " + std::string(use_prior ? "a-priori placement" : "rigid start's placement");
+  if (start.cpd && prior.cpd)
+    r.detail += " (cost " + mm(std::sqrt(prior.cost)) + " against the start's " + mm(std::sqrt(start.cost)) + " mm)";
+  r.detail += ": " + std::to_string(chosen.used) + " of " + std::to_string(chosen.cropped) + " cropped vertices (" +
+              mm(crop) + " mm), " + std::to_string(chosen.fixed_used) + " scan points, " +
+              std::to_string(cr.iterations) + " iterations, " + cr.m_step_used;
   r.cpd = std::move(cr);
   r.ok = true;
   return r;

@@ -12,6 +12,8 @@
 //  - adaptive mixture weights (CpdOptions::adaptive_weights, BCPD's alpha_m):
 //    a cropped vertex without data loses its weight instead of being dragged
 //    onto the data.
+// CPD runs from the start's placement and from the a-priori one and keeps
+// the a-priori fit unless the start's is clearly better (prefer_apriori).
 // The CPD transform is the local field L in the placed frame; beyond the
 // data its displacement decays over beta (a Gaussian kernel sum), and the
 // support blend of register_sets makes T = g exactly beyond blend_outer.
@@ -47,6 +49,12 @@ struct PartialCpdOptions {
   // Sigma is held at least this multiple of the spacing of the sparser set
   // (cropped model or scan): CpdOptions::sigma2_min.
   double sigma_min_scale = 0.5;
+  // When the rigid start moved the model, CPD runs from the a-priori
+  // placement too, and that fit is kept (the start undone) unless the
+  // start's cost (the scan's capped mean squared distance to the moved
+  // model) is below 1 / prefer_apriori of it. 0: the start's alone. As
+  // fit_surface's prior_preference and nicp's prefer_apriori.
+  double prefer_apriori = 1.2;
   int rank = 0;            // Nystrom landmarks; 0: CPD's automatic rank, capped at 300
 };
 
