@@ -68,6 +68,7 @@ struct Attempt {
   std::optional<CpdResult> cpd;
   std::size_t cropped = 0, used = 0, fixed_used = 0;
   double cost = INFINITY;  // mean over the scan of min(d, cap)^2 to the moved model, m^2
+  double cost_placed = INFINITY;  // the same to the model as placed (no field)
 };
 
 Attempt fit_from(const LocalFitInput& in, const PartialCpdOptions& po, const Points& placed, double crop,
@@ -148,14 +149,15 @@ Attempt fit_from(const LocalFitInput& in, const PartialCpdOptions& po, const Poi
   // The cost the placements are compared by: every scan point's distance
   // to the moved model, capped (a scan point of an uncropped part costs the
   // cap, whichever placement).
-  {
-    const KdTree tree(cr.moved);
-    const double cap = crop;
+  auto cost = [&](const Points& m) {
+    const KdTree tree(m);
     double sum = 0;
     for (Eigen::Index i = 0; i < in.fixed.rows(); ++i)
-      sum += std::min(tree.nearest(in.fixed.row(i).transpose()).d2, cap * cap);
-    a.cost = sum / static_cast<double>(in.fixed.rows());
-  }
+      sum += std::min(tree.nearest(in.fixed.row(i).transpose()).d2, crop * crop);
+    return sum / static_cast<double>(in.fixed.rows());
+  };
+  a.cost = cost(cr.moved);
+  a.cost_placed = cost(model);
   a.cpd = std::move(cr);
   return a;
 }
@@ -226,7 +228,11 @@ LocalFitResult fit_partial_cpd(const LocalFitInput& in) {
     r.t = -(in.start_R.transpose() * in.start_t);
   }
   CpdResult& cr = *chosen.cpd;
-  r.field = std::make_shared<PartialCpdField>(cr.transform);
+  // A field that does not bring the data nearer than the placement alone
+  // is left out (a rigidly moved, fully scanned model: at the sigma floor
+  // CPD's Gaussians round a curved surface off by a few hundredths of a mm).
+  const bool field = chosen.cost < chosen.cost_placed;
+  if (field) r.field = std::make_shared<PartialCpdField>(cr.transform);
   r.iterations = cr.iterations;
   r.converged = cr.converged;
   r.moving_used = chosen.used;
@@ -237,6 +243,9 @@ LocalFitResult fit_partial_cpd(const LocalFitInput& in) {
   r.detail += ": " + std::to_string(chosen.used) + " of " + std::to_string(chosen.cropped) + " cropped vertices (" +
               mm(crop) + " mm), " + std::to_string(chosen.fixed_used) + " scan points, " +
               std::to_string(cr.iterations) + " iterations, " + cr.m_step_used;
+  if (!field)
+    r.detail += "; the field left out (it fit the data no better than the placement: " + mm(std::sqrt(chosen.cost)) +
+                " against " + mm(std::sqrt(chosen.cost_placed)) + " mm)";
   r.cpd = std::move(cr);
   r.ok = true;
   return r;
