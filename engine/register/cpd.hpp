@@ -66,6 +66,18 @@ struct CpdOptions {
   int max_iterations = 150;
   double tolerance = 1e-5;       // on the relative change of the negative log-likelihood
   double sigma2_floor = 1e-12;   // normalised units: stop when sigma^2 falls below it
+  // Normalised units: the first iteration's sigma^2. 0: Myronenko's, the
+  // mean squared distance over all pairs (a start from anywhere). A caller
+  // whose sets are already close (after a rigid start) gives a small one, so
+  // that the first iterations do not pull every centroid to the data's
+  // centroid.
+  double sigma2_init = 0;
+  // Normalised units: sigma^2 is held at least this, and the iterations go
+  // on (unlike sigma2_floor, which stops them). 0: none. Where the moving
+  // points are sparser than the noise, a sigma shrinking below their
+  // spacing turns the fit into interpolation (the regulariser weighs by
+  // lambda sigma^2) and slides the centroids onto the data along the surface.
+  double sigma2_min = 0;
   Normalisation normalisation = Normalisation::separate;
   EStep e_step = EStep::automatic;
   // Truncation: pairs whose Gaussian is below `cutoff` times the nearest
@@ -74,6 +86,14 @@ struct CpdOptions {
   LowRank low_rank = LowRank::automatic;
   int rank = 0;          // Nystrom landmarks k; 0: 80 (2 / beta)^2 in [40, 800]
   int threads = 2;       // worker threads, >= 1
+  // Per-centroid mixture weights (a scan that covers part of Y): after each
+  // E-step pi_m = (P1_m + kappa') / (Np + M kappa'), kappa' = kappa Np / M,
+  // and the next E-step weighs y_m's Gaussian by M pi_m. A centroid without
+  // data loses its weight instead of being dragged onto the data. BCPD's
+  // alpha_m (Hirose, TPAMI 2021) with a Dirichlet pseudo-count; false: the
+  // plain CPD of equal weights 1 / M, exactly as before.
+  bool adaptive_weights = false;
+  double kappa = 0.05;   // pseudo-count per centroid, as a share of Np / M, > 0
   // Called on the calling thread after every iteration.
   std::function<void(const CpdProgress&)> on_iteration;
   // Polled once per iteration; when set, the result so far is returned with
