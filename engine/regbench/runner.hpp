@@ -1,19 +1,13 @@
 // The registration benchmark's runner: registers every case (cases.hpp)
-// with each of today's methods and judges the result against the truth
-// (metrics.hpp). The "before" baseline the overlap-aware methods of issue 20
-// must beat.
+// with each method and judges the result against the truth (metrics.hpp).
 //
-// Today's methods, as the code runs them at 82f24c7, and the reference:
-//  - identity:  no registration, the a-priori model (a method must beat it;
-//    it succeeds wherever the deformation is below 1 mm RMS in the region);
-//  - cpd_rigid: `vfix register`'s default, reg::cpd_register with CpdMethod::rigid
-//    and the CLI's defaults (scale on, w = 0, separate normalisation), the
-//    scan as X and the model's vertices as Y;
-//  - cpd:       `vfix register --method nonrigid`, the same with CpdMethod::nonrigid
-//    (beta 2, lambda 2);
-//  - surface:   the live update's path, reg::register_exploration with
-//    reg::default_update_options() (contacts thinned to 1 mm, model cropped to
-//    4 mm of the data on the a-priori vertices, rigid CPD, surface field).
+// The methods: the identity (no registration, the a-priori model: a method
+// must beat it; it succeeds wherever the deformation is below 1 mm RMS in
+// the region) and every method of core/register_method.hpp, each through
+// reg::register_sets with its defaults (RegisterOptions{}), the scan as the
+// fixed set and the model's mesh as the moving surface. The rigid start is
+// budgeted by evaluations only (BenchOptions::start_seconds = 0), so a case
+// replays to the same figures on a loaded machine.
 // A registration that throws or reports an error counts as a failure (its
 // moved vertices are the a-priori ones and `error` says why).
 //
