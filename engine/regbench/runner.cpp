@@ -102,7 +102,7 @@ CaseResult run_case(const Case& c, Method m, const BenchOptions& options) {
         moved = to_vectors(out.moved);
         r.trustworthy = out.quality.trustworthy;
         for (const reg::Finding& f : out.quality.findings)
-          if (f.untrustworthy) r.findings += (r.findings.empty() ? "" : " ") + f.code;
+          r.findings += (r.findings.empty() ? "" : " ") + (f.untrustworthy ? f.code : "~" + f.code);
       }
     }
   } catch (const std::exception& e) {

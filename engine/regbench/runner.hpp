@@ -73,7 +73,7 @@ struct CaseResult {
   // identity is trustworthy by definition.
   bool trustworthy = true;
   std::string start_status;      // the rigid start's ("not_run" when none ran)
-  std::string findings;          // codes of the untrustworthy findings, space-separated
+  std::string findings;          // the findings' codes, space-separated; a warning's with a leading '~'
 };
 
 // The registration's threads as options gives them (threads, or its default by jobs).
