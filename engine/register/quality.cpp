@@ -384,7 +384,7 @@ QualityReport assess_quality(const QualityInput& in, const QualityOptions& o) {
     char b[32];
     std::snprintf(b, sizeof b, "%.2f", in.alternative_cost_ratio);
     add("ambiguous-fit", false,
-        std::string("a second solution fits the data ") + b + " x as badly and lies " +
+        std::string("a second solution fits the data at ") + b + " x this one's cost and lies " +
             mm(in.alternative_difference) +
             " (RMS) from this one near the data: the data barely tell them apart, so the result may be off by as "
             "much there.");

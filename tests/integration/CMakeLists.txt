@@ -5,7 +5,7 @@ vfix_add_test(vfix_cli_rate_test SOURCES cli_rate_test.cpp LABELS integration SE
 vfix_add_test(vfix_cli_model_test SOURCES cli_model_test.cpp LABELS integration)
 vfix_test_paths(vfix_cli_model_test VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets")
 # `vfix register`: point files and meshes registered, written back, plotted.
-vfix_add_test(vfix_cli_register_test SOURCES cli_register_test.cpp LABELS integration)
+vfix_add_test(vfix_cli_register_test SOURCES cli_register_test.cpp LABELS integration SHARDS 2)
 # No plugins: registration loads none, so it waits for vfix only.
 vfix_test_paths(vfix_cli_register_test VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets"
   VFIX_BINARY="$<TARGET_FILE:vfix>")

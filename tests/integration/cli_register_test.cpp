@@ -463,12 +463,16 @@ struct OrganCase {
   double coverage = 0;                 // the scanned share of the area
 };
 
-OrganCase make_organ_case() {
+// full_size: the same case under the sanitizers too (for a fast method whose
+// assertion depends on the mesh resolving the deformation: on the level-3
+// liver, 15 mm facets, the normal error a priori is already 0.5 mm).
+OrganCase make_organ_case(bool full_size = false) {
   OrganCase c;
   vfix::geometry::OrganParams op;
   // Under the sanitizers (each registration ~10x slower) a coarser organ
   // and fewer points; the assertions stay.
-  op.level = vfix::test::kSanitized ? 3 : 4;
+  const bool small = vfix::test::kSanitized && !full_size;
+  op.level = small ? 3 : 4;
   c.organ = vfix::geometry::make_organ(vfix::geometry::OrganShape::liver, op);
   const auto& V = c.organ.vertices;
   const auto& F = c.organ.triangles;
@@ -527,7 +531,7 @@ OrganCase make_organ_case() {
   }
   std::discrete_distribution<std::size_t> tri(weights.begin(), weights.end());
   std::uniform_real_distribution<double> u01(0, 1);
-  const int points = vfix::test::kSanitized ? 500 : 2000;
+  const int points = small ? 500 : 2000;
   for (int n = 0; n < points; ++n) {
     const auto& f = F[region[tri(rng)]];
     double r1 = u01(rng), r2 = u01(rng);
@@ -658,7 +662,7 @@ TEST(VfixRegister, APartialScanWithPlainCpdIsUntrustworthyAndItsOutputWithheld) 
 }
 
 TEST(VfixRegister, APartialScanWithTheDefaultMethodIsTrustworthyAndFitsWhatTheDataSee) {
-  const OrganCase c = make_organ_case();
+  const OrganCase c = make_organ_case(/*full_size=*/true);
   const std::string organ = write_mesh_mm("organ_d.obj", c.organ), scan = write_xyz_mm("scan_d.xyz", c.scan);
   const std::string moved = tmp("moved_default.obj");
   std::filesystem::remove(moved);
@@ -685,7 +689,11 @@ TEST(VfixRegister, APartialScanWithTheDefaultMethodIsTrustworthyAndFitsWhatTheDa
   // tangential, which point-to-surface data on a smooth patch barely see
   // (docs/registration.md, "What limits the error in the region"). So the
   // test asserts the part a method can reach, and that nothing got worse.
-  EXPECT_LE(e.normal, 0.3) << "mm, in the scanned region, along the normal";
+  // The a-priori model's own errors, the same way (its file is the organ's).
+  const Errors prior = vertex_errors(organ, c, true);
+  std::printf("[ figures  ] a priori in the region: %.2f mm along the normal, %.2f mm across\n", prior.normal,
+              prior.tangential);
+  EXPECT_LE(e.normal, 0.5 * prior.normal) << "mm, in the scanned region, along the normal";
   EXPECT_LE(in, prior_in + 0.05) << "mm, in the scanned region";
   EXPECT_LE(out, prior_out + 0.05) << "mm, outside the scanned region";
 }
