@@ -9,7 +9,6 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -19,8 +18,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <sys/wait.h>
 
 #include "core/register_method.hpp"
 #include "geometry/mesh_io.hpp"
@@ -35,6 +32,7 @@ using Eigen::Vector3d;
 using vfix::test::json_number;
 using vfix::test::Result;
 using vfix::test::run;
+using vfix::test::run_shell;
 
 const std::string kAssets = VFIX_ASSETS;
 
@@ -289,16 +287,8 @@ struct Split {
 
 Split run_split(const std::string& args, const std::string& tag) {
   const std::string err_file = tmp("stderr_" + tag + ".txt");
-  const std::string cmd = std::string(VFIX_BINARY) + " " + args + " 2>" + err_file;
-  Split r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), p) != nullptr) r.out += buf.data();
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.err = read_file(err_file);
-  return r;
+  Result o = run_shell(std::string(VFIX_BINARY) + " " + args + " 2>" + err_file);
+  return Split{o.code, std::move(o.out), read_file(err_file)};
 }
 
 std::string write_mesh_mm(const std::string& name, const vfix::geometry::TriangleMesh& m) {

@@ -14,8 +14,8 @@ struct Result {
   std::string out;  // stdout and stderr together
 };
 
-inline Result run(const std::string& args) {
-  const std::string cmd = std::string(VFIX_BINARY) + " " + args + " 2>&1";
+// A shell command line as given; stdout only, unless the line redirects.
+inline Result run_shell(const std::string& cmd) {
   Result r{-1, {}};
   FILE* p = popen(cmd.c_str(), "r");
   if (p == nullptr) return r;
@@ -25,6 +25,8 @@ inline Result run(const std::string& args) {
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
 }
+
+inline Result run(const std::string& args) { return run_shell(std::string(VFIX_BINARY) + " " + args + " 2>&1"); }
 
 inline double json_number(const std::string& json, const std::string& key) {
   const std::regex re("\"" + key + "\": (-?[0-9.eE+-]+)");
