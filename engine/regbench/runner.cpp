@@ -6,6 +6,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <map>
 #include <mutex>
@@ -101,6 +102,9 @@ CaseResult run_case(const Case& c, Method m, const BenchOptions& options) {
       } else {
         moved = to_vectors(out.moved);
         r.trustworthy = out.quality.trustworthy;
+        r.placement_cost_ratio = out.quality.placement_cost_ratio;
+        r.placement_nodata_max = out.quality.placement_nodata_max;
+        r.placement_nodata_rms = out.quality.placement_nodata_rms;
         for (const reg::Finding& f : out.quality.findings)
           r.findings += (r.findings.empty() ? "" : " ") + (f.untrustworthy ? f.code : "~" + f.code);
       }
@@ -397,7 +401,8 @@ std::string format_report(std::span<const CaseResult> results, const BenchOption
 std::string format_csv(std::span<const CaseResult> results) {
   std::string s =
       "case,organ,family,inner,coverage,points,method,success,e_in_mm,e_in_normal_mm,e_in_tangential_mm,"
-      "e_out_mm,e0_in_mm,e0_out_mm,seconds,cpu_seconds,trustworthy,start,findings,error\n";
+      "e_out_mm,e0_in_mm,e0_out_mm,seconds,cpu_seconds,trustworthy,start,findings,error,placement_cost_ratio,"
+      "placement_nodata_max_mm,placement_nodata_rms_mm\n";
   for (const CaseResult& r : results) {
     char b[512];
     std::snprintf(b, sizeof b, "%d,%s,%s,%s,%.4f,%d,%s,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.4f,", r.spec.index,
@@ -413,7 +418,8 @@ std::string format_csv(std::span<const CaseResult> results) {
     std::string e = r.error;
     std::replace(e.begin(), e.end(), ',', ';');
     std::replace(e.begin(), e.end(), '\n', ' ');
-    s += e + "\n";
+    s += e + fmt(",%.4f", r.placement_cost_ratio) + fmt(",%.4f", r.placement_nodata_max * 1e3) +
+         fmt(",%.4f", r.placement_nodata_rms * 1e3) + "\n";
   }
   return s;
 }

@@ -74,6 +74,11 @@ struct CaseResult {
   bool trustworthy = true;
   std::string start_status;      // the rigid start's ("not_run" when none ran)
   std::string findings;          // the findings' codes, space-separated; a warning's with a leading '~'
+  // The placement's justification (QualityReport): the a-priori candidate's
+  // cost over the kept one's (0: none compared), and the placement's motion
+  // of the vertices without data, max and RMS, m.
+  double placement_cost_ratio = 0;
+  double placement_nodata_max = 0, placement_nodata_rms = 0;
 };
 
 // The registration's threads as options gives them (threads, or its default by jobs).

@@ -416,31 +416,9 @@ LocalFitResult fit_nicp(const LocalFitInput& in) {
               "iterations >= 1";
     return r;
   }
-  const Attempt started = fit_once(in, in.placed, o);
-  Attempt chosen = started;
-  const bool moved = in.start_R != Mat3::Identity() || in.start_t != Vec3::Zero();
-  if (started.r.ok && moved && o.prefer_apriori > 0) {
-    // The a-priori placement, y = R0^T (g - t0): a rigid start fitted to a
-    // deformed patch absorbs part of the deformation as a slide the data
-    // cannot see, and the field from the a-priori pose fits the same data
-    // without it. Keep the start only when it fits clearly better (a real
-    // misplacement, which the field's prior will not stretch to).
-    const Points apriori = (in.placed.rowwise() - in.start_t.transpose()) * in.start_R;
-    Attempt prior = fit_once(in, apriori, o);
-    if (prior.r.ok && prior.cost <= o.prefer_apriori * started.cost) {
-      prior.r.R = in.start_R.transpose();
-      prior.r.t = -(in.start_R.transpose() * in.start_t);
-      prior.r.detail += "; from the a-priori placement (the rigid start undone: cost " +
-                        std::to_string(std::sqrt(prior.cost) * 1e3) + " vs " +
-                        std::to_string(std::sqrt(started.cost) * 1e3) + " mm)";
-      chosen = std::move(prior);
-    } else {
-      chosen.r.detail += "; from the rigid start (from the a-priori placement: cost " +
-                         std::to_string(std::sqrt(prior.cost) * 1e3) + " vs " +
-                         std::to_string(std::sqrt(started.cost) * 1e3) + " mm)";
-    }
-  }
-  return chosen.r;
+  Attempt at = fit_once(in, in.placed, o);
+  at.r.cost = at.cost;
+  return at.r;
 }
 
 }  // namespace vfix::reg

@@ -32,11 +32,11 @@
 // Two placements. A rigid start fitted to a deformed patch (a bend) takes
 // part of the deformation as a tilt and a slide that the data cannot tell
 // from the truth, and the slide stays in every vertex of the region. So when
-// the start moved the model, the field is fitted from the a-priori
-// placement too (y = R0^T (g - t0)), and that fit is kept, the start undone
-// through LocalFitResult's R, t, unless the start's fit is clearly better:
-// cost(a priori) > prefer_apriori x cost(start), the cost the mean of
-// min(d, cost_cap)^2 over every scan point after the fit. A real
+// the start moved the model, register_sets fits the field from the a-priori
+// placement too, and keeps that fit, the start undone, unless the start's
+// fit is clearly better: cost(a priori) > prefer_apriori x cost(start), the
+// cost (LocalFitResult::cost) the mean of min(d, cost_cap)^2 over every scan
+// point after the fit. A real
 // misplacement (degrees, many mm) the field's amplitude prior will not
 // absorb, and it keeps the start. Between the two (a small offset against a
 // bend) the scan cannot decide; the factor is the prior.

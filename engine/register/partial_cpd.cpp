@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <exception>
 #include <optional>
-#include <thread>
 #include <string>
 #include <vector>
 
@@ -186,46 +185,15 @@ LocalFitResult fit_partial_cpd(const LocalFitInput& in) {
   for (Eigen::Index i = 0; i < in.fixed.rows(); ++i) scan[static_cast<std::size_t>(i)] = in.fixed.row(i).transpose();
   const explore::PointGrid near(crop, scan);
 
-  // Two placements, as the surface and nicp fits do: the start's, and the
-  // a-priori one (y = R0^T (g - t0), the start undone). A start fitted to a
-  // bent patch reads part of the bend as a tilt and a slide, which moves
-  // the whole organ by the lever arm and which the field cannot take back;
-  // a real misplacement leaves the a-priori fit with much of the scan at
-  // the cap. The a-priori one is kept unless the start's costs less than
-  // 1 / prefer_apriori of it.
-  const bool moved = in.start_R != Mat3::Identity() || in.start_t != Vec3::Zero();
-  const bool both = po.prefer_apriori > 0 && moved;
-  Points apriori;
-  if (both) apriori = (in.placed.rowwise() - in.start_t.transpose()) * in.start_R;
-  Attempt start, prior;
-  if (both && in.options.threads > 1) {
-    const int half = std::max(1, in.options.threads / 2);
-    std::thread worker([&] {
-      try {
-        prior = fit_from(in, po, apriori, crop, near, half);
-      } catch (const std::exception& e) {
-        prior.error = e.what();
-      }
-    });
-    try {
-      start = fit_from(in, po, in.placed, crop, near, std::max(1, in.options.threads - half));
-    } catch (const std::exception& e) {
-      start.error = e.what();
-    }
-    worker.join();
-  } else {
-    start = fit_from(in, po, in.placed, crop, near, in.options.threads);
-    if (both) prior = fit_from(in, po, apriori, crop, near, in.options.threads);
+  Attempt chosen;
+  try {
+    chosen = fit_from(in, po, in.placed, crop, near, in.options.threads);
+  } catch (const std::exception& e) {
+    chosen.error = e.what();
   }
-  const bool use_prior = prior.cpd && (!start.cpd || prior.cost <= po.prefer_apriori * start.cost);
-  Attempt& chosen = use_prior ? prior : start;
   if (!chosen.cpd) {
     r.error = chosen.error;
     return r;
-  }
-  if (use_prior) {
-    r.R = in.start_R.transpose();
-    r.t = -(in.start_R.transpose() * in.start_t);
   }
   CpdResult& cr = *chosen.cpd;
   // A field that does not bring the data nearer than the placement alone
@@ -233,16 +201,16 @@ LocalFitResult fit_partial_cpd(const LocalFitInput& in) {
   // CPD's Gaussians round a curved surface off by a few hundredths of a mm).
   const bool field = chosen.cost < chosen.cost_placed;
   if (field) r.field = std::make_shared<PartialCpdField>(cr.transform);
+  // CPD's fit, field or not, as the choice between placements has always compared.
+  r.cost = chosen.cost;
   r.iterations = cr.iterations;
   r.converged = cr.converged;
   r.moving_used = chosen.used;
   r.fixed_used = chosen.fixed_used;
-  r.detail = "partial cpd from the " + std::string(use_prior ? "a-priori placement" : "rigid start's placement");
-  if (start.cpd && prior.cpd)
-    r.detail += " (cost " + mm(std::sqrt(prior.cost)) + " against the start's " + mm(std::sqrt(start.cost)) + " mm)";
-  r.detail += ": " + std::to_string(chosen.used) + " of " + std::to_string(chosen.cropped) + " cropped vertices (" +
-              mm(crop) + " mm), " + std::to_string(chosen.fixed_used) + " scan points, " +
-              std::to_string(cr.iterations) + " iterations, " + cr.m_step_used;
+  r.detail = "partial cpd: " + std::to_string(chosen.used) + " of " + std::to_string(chosen.cropped) +
+             " cropped vertices (" + mm(crop) + " mm), " + std::to_string(chosen.fixed_used) + " scan points, " +
+             std::to_string(cr.iterations) + " iterations, " + cr.m_step_used + ", cost " +
+             mm(std::sqrt(r.cost)) + " mm";
   if (!field)
     r.detail += "; the field left out (it fit the data no better than the placement: " + mm(std::sqrt(chosen.cost)) +
                 " against " + mm(std::sqrt(chosen.cost_placed)) + " mm)";

@@ -12,8 +12,10 @@
 //  - adaptive mixture weights (CpdOptions::adaptive_weights, BCPD's alpha_m):
 //    a cropped vertex without data loses its weight instead of being dragged
 //    onto the data.
-// CPD runs from the start's placement and from the a-priori one and keeps
-// the a-priori fit unless the start's is clearly better (prefer_apriori).
+// register_sets runs it from the start's placement and from the a-priori
+// one and keeps the a-priori fit unless the start's is clearly better
+// (prefer_apriori; LocalFitResult::cost the scan's capped mean squared
+// distance to the moved model).
 // The CPD transform is the local field L in the placed frame; beyond the
 // data its displacement decays over beta (a Gaussian kernel sum), and the
 // support blend of register_sets makes T = g exactly beyond blend_outer.

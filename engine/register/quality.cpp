@@ -166,6 +166,12 @@ std::string mm(double metres) {
   return b;
 }
 
+std::string ratio2(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2f", v);
+  return b;
+}
+
 std::string pct(double share) {
   char b[32];
   std::snprintf(b, sizeof b, "%.0f %%", share * 100);
@@ -283,7 +289,7 @@ QualityReport assess_quality(const QualityInput& in, const QualityOptions& o) {
   }
 
   // Displacements.
-  double nodata2 = 0, nodata_weight = 0;
+  double nodata2 = 0, nodata_weight = 0, placement2 = 0;
   for (Eigen::Index m = 0; m < M; ++m) {
     const auto i = static_cast<std::size_t>(m);
     r.max_displacement = std::max(r.max_displacement, (TY.row(m) - Y.row(m)).norm());
@@ -293,11 +299,18 @@ QualityReport assess_quality(const QualityInput& in, const QualityOptions& o) {
       nodata_weight += w[m];
       r.nodata_displacement_max = std::max(r.nodata_displacement_max, nonrigid);
       nodata2 += nonrigid * nonrigid;
+      const double placed = (PY.row(m) - Y.row(m)).norm();
+      r.placement_nodata_max = std::max(r.placement_nodata_max, placed);
+      placement2 += placed * placed;
     } else {
       r.max_nonrigid_displacement = std::max(r.max_nonrigid_displacement, nonrigid);
     }
   }
-  if (r.unsupported > 0) r.nodata_displacement_rms = std::sqrt(nodata2 / static_cast<double>(r.unsupported));
+  if (r.unsupported > 0) {
+    r.nodata_displacement_rms = std::sqrt(nodata2 / static_cast<double>(r.unsupported));
+    r.placement_nodata_rms = std::sqrt(placement2 / static_cast<double>(r.unsupported));
+  }
+  r.placement_cost_ratio = in.placement_cost_ratio;
   r.nodata_share = nodata_weight / wsum;
 
   r.naive_rms_before = naive_rms(Y, ix.tree);
@@ -373,6 +386,24 @@ QualityReport assess_quality(const QualityInput& in, const QualityOptions& o) {
         "the data fit the result worse than the rigid placement (truncated RMS " +
             mm(r.fixed_to_moving.truncated_rms) + " against " +
             mm(r.fixed_to_moving_placed.truncated_rms) + ").");
+  // A placement is motion of the whole organ, carried by the lever arm to
+  // where there are no data. A rigid fit to a deformed patch slides and
+  // tilts to absorb the deformation, and fits the patch about as well as the
+  // a-priori pose does with a field; a real misplacement leaves the a-priori
+  // pose far worse. Motion of the unscanned part that the data do not
+  // clearly ask for is a guess, not a measurement.
+  if (in.placement_cost_ratio > 0 && in.placement_cost_ratio < o.placement_ratio &&
+      r.placement_nodata_max > o.placement_motion) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.2f", in.placement_cost_ratio);
+    char lim[32];
+    std::snprintf(lim, sizeof lim, "%.2f", o.placement_ratio);
+    add("placement-unjustified", true,
+        "the placement moves the " + std::to_string(r.unsupported) + " vertices without data up to " +
+            mm(r.placement_nodata_max) + " (RMS " + mm(r.placement_nodata_rms) +
+            "), while the a-priori pose fits the data at only " + b + " x its cost (at least " + lim +
+            " would justify it).");
+  }
   if (!in.converged)
     add("not-converged", false, "the method stopped at its iteration limit.");
   r.alternative_cost_ratio = in.alternative_cost_ratio;
@@ -435,6 +466,11 @@ void write_quality_json(JsonWriter& w, const char* key, const QualityReport& r) 
   else
     w.key("cost_ratio").null().key("difference_mm").null();
   w.end_object();
+  w.key("placement").begin_object();
+  if (r.placement_cost_ratio > 0) w.field("cost_ratio", r.placement_cost_ratio);
+  else w.key("cost_ratio").null();
+  w.field("nodata_max_mm", r.placement_nodata_max * kMm).field("nodata_rms_mm", r.placement_nodata_rms * kMm);
+  w.end_object();
   w.key("rigid_start").begin_object();
   w.field("run", r.start.run);
   if (r.start.run) w.field("status", r.start.status).field("detail", r.start.detail);
@@ -461,7 +497,9 @@ std::string quality_line(const QualityReport& r) {
                   "; residual " + res(r.fixed_to_moving) + " (data->model, p95 " + p95 + "), " +
                   res(r.moving_to_fixed) + " (model->data); displacement max " + mm(r.max_displacement) + ", non-rigid " +
                   mm(r.max_nonrigid_displacement) + ", without data " +
-                  mm(r.nodata_displacement_max) + "; verdict " +
+                  mm(r.nodata_displacement_max) + "; placement without data " + mm(r.placement_nodata_max) +
+                  (r.placement_cost_ratio > 0 ? " (a-priori cost " + ratio2(r.placement_cost_ratio) + " x)" : std::string()) +
+                  "; verdict " +
                   (r.trustworthy ? "trustworthy" : "UNTRUSTWORTHY");
   if (!r.findings.empty()) {
     s += " [";

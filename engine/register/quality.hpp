@@ -61,6 +61,10 @@ struct QualityInput {
   // A second solution the method found and did not keep: its cost over the
   // kept one's, and the RMS distance between them near the data (m); 0: none.
   double alternative_cost_ratio = 0, alternative_difference = 0;
+  // The placement's justification: the a-priori candidate's cost over the
+  // kept one's, by the method's own measure (1: the a-priori pose was kept;
+  // 0: no a-priori candidate was compared, no finding).
+  double placement_cost_ratio = 0;
 };
 
 struct QualityOptions {
@@ -83,6 +87,13 @@ struct QualityOptions {
   // differs by more than this near the data.
   double ambiguity_ratio = 3.0;
   double ambiguity_distance = 0.001;  // m
+  // placement-unjustified: the placement moves the vertices without data
+  // (beyond nodata_distance) by more than placement_motion while the data
+  // prefer it over the a-priori pose by less than placement_ratio (the
+  // a-priori candidate's cost over the kept one's). Chosen on the
+  // registration benchmark's tuning seeds (docs/registration.md).
+  double placement_ratio = 0;
+  double placement_motion = 0.001;  // m
 };
 
 // Residuals over the overlap, m: point to plane (the PCA plane of the k
@@ -131,6 +142,11 @@ struct QualityReport {
   // of the distance to the nearest fixed point, before and after.
   double naive_rms_before = 0, naive_rms_after = 0;
   double alternative_cost_ratio = 0, alternative_difference = 0;  // QualityInput's
+  // The placement's justification: QualityInput's cost ratio, and how far
+  // the placement P moves the vertices without data, max and RMS of
+  // |P(y) - y| over the vertices beyond nodata_distance (m).
+  double placement_cost_ratio = 0;
+  double placement_nodata_max = 0, placement_nodata_rms = 0;
   std::vector<Finding> findings;
   bool trustworthy = true;  // no untrustworthy finding
 };

@@ -4,12 +4,16 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <cstdio>
 #include <stdexcept>
+#include <thread>
 
 #include "explore/point_grid.hpp"
 #include "geometry/closest_mesh.hpp"
 #include "geometry/coherent_closest.hpp"
+#include "register/nicp.hpp"
 #include "register/parallel.hpp"
+#include "register/partial_cpd.hpp"
 
 namespace vfix::reg {
 
@@ -100,6 +104,40 @@ Eigen::VectorXd vertex_areas(const Points& v, const std::vector<geometry::Triang
     for (uint32_t k : t) a(k) += third;
   }
   return a;
+}
+
+std::string fixed2(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2f", v);
+  return b;
+}
+
+// The RMS distance between two results over the moving vertices near the
+// data (placed by the start within `reach` of a scan point): what choosing
+// between them on a cost ratio near 1 risks.
+double result_difference(const Points& moving, const Points& placed, const Points& fixed, double reach,
+                         const RegistrationTransform& a, const RegistrationTransform& b) {
+  std::vector<Vec3> scan = rows(fixed);
+  const explore::PointGrid near(reach, scan);
+  double sum = 0;
+  std::size_t n = 0;
+  for (Eigen::Index i = 0; i < moving.rows(); ++i) {
+    if (!near.any_within(Vec3(placed.row(i).transpose()))) continue;
+    const Vec3 y = moving.row(i).transpose();
+    sum += (a.apply(y) - b.apply(y)).squaredNorm();
+    ++n;
+  }
+  return n > 0 ? std::sqrt(sum / static_cast<double>(n)) : 0.0;
+}
+
+// The rigid method's two poses apart near the data (the start's placement
+// within the support's crop radius of a scan point), RMS.
+double placement_difference(const Points& moving, const Points& fixed, const Mat3& R, const Vec3& t,
+                            const RegisterOptions& options) {
+  const Points placed = (moving * R.transpose()).rowwise() + t.transpose();
+  const double reach = support_radii(options.support, median_spacing(fixed)).crop;
+  const RegistrationTransform a(1, R, t), b;
+  return result_difference(moving, placed, fixed, reach, a, b);
 }
 
 std::string check(const RegisterInput& in) {
@@ -237,58 +275,133 @@ RegisterOutcome register_sets(const RegisterInput& in, const RegisterOptions& op
         out.cpd = std::move(r);
         break;
       }
-      case RegisterMethod::rigid:
+      case RegisterMethod::rigid: {
+        // Two candidates, as the fits below: the start's pose and the
+        // a-priori pose (the identity), by the start's own trimmed,
+        // truncated cost on all scan points.
+        out.moving_used = static_cast<std::size_t>(in.moving.rows());
+        out.iterations = out.start.refine_iterations;
+        out.converged = out.start.refine_converged;
+        R = R0;
+        t = t0g;
+        const bool moved = R0 != Mat3::Identity() || t0g != Vec3::Zero();
+        if (started && moved && out.start.apriori_cost > 0 && out.start.cost > 0) {
+          const double ratio = out.start.apriori_cost / out.start.cost;
+          const bool keep_prior = options.rigid_prior_preference > 0 && ratio <= options.rigid_prior_preference;
+          out.apriori_kept = keep_prior;
+          out.placement_cost_ratio = keep_prior ? 1.0 : ratio;
+          out.alternative_cost_ratio = keep_prior ? 1 / ratio : ratio;
+          if (keep_prior) R = Mat3::Identity(), t = Vec3::Zero();
+          out.alternative_difference = placement_difference(in.moving, fixed, R0, t0g, options);
+          out.detail = std::string("rigid: ") + (keep_prior ? "the a-priori pose kept" : "the rigid start's pose") +
+                       " (the a-priori pose's cost " + fixed2(ratio) + " x the start's" +
+                       (options.rigid_prior_preference > 0
+                            ? std::string(", preference ") + fixed2(options.rigid_prior_preference)
+                            : std::string()) +
+                       ")";
+        }
+        placement = QualityRigid{R, t, 1.0};
+        break;
+      }
       case RegisterMethod::surface:
       case RegisterMethod::partial_cpd:
       case RegisterMethod::nicp: {
-        R = R0;
-        t = t0g;
-        if (options.method == RegisterMethod::rigid) {
-          out.moving_used = static_cast<std::size_t>(in.moving.rows());
-          out.iterations = out.start.refine_iterations;
-          out.converged = out.start.refine_converged;
-          placement = QualityRigid{R, t, 1.0};
-          break;
-        }
-        Points placed = (in.moving * R.transpose()).rowwise() + t.transpose();
-        Points placed_normals = normals * R.transpose();
         const double spacing = median_spacing(fixed);
-        LocalFitInput li{fixed, placed, placed_normals, area, in.triangles,
-                         support_radii(options.support, spacing), spacing, options};
-        li.start_R = R;
-        li.start_t = t;
+        const SupportRadii radii = support_radii(options.support, spacing);
+        const double preference = options.method == RegisterMethod::surface ? options.field.prior_preference
+                                  : options.method == RegisterMethod::nicp
+                                      ? (options.nicp ? options.nicp->prefer_apriori : NicpOptions{}.prefer_apriori)
+                                      : (options.partial ? options.partial->prefer_apriori
+                                                         : PartialCpdOptions{}.prefer_apriori);
+        const bool moved = R0 != Mat3::Identity() || t0g != Vec3::Zero();
+        const bool both = preference > 0 && moved;
+        // Each candidate's inputs: the start's placement, and the a-priori
+        // one (the moving set as given).
+        const Points placed = (in.moving * R0.transpose()).rowwise() + t0g.transpose();
+        const Points placed_normals = normals * R0.transpose();
+        const auto fit = [&](const Points& p, const Points& n, const Mat3& Rs, const Vec3& ts,
+                             const RegisterOptions& o) {
+          LocalFitInput li{fixed, p, n, area, in.triangles, radii, spacing, o};
+          li.start_R = Rs;
+          li.start_t = ts;
+          LocalFitResult fr;
+          try {
+            if (options.method == RegisterMethod::surface)
+              fr = fit_surface(li);
+            else if (options.method == RegisterMethod::partial_cpd)
+              fr = fit_partial_cpd(li);
+            else
+              fr = fit_nicp(li);
+          } catch (const std::exception& e) {
+            fr = LocalFitResult{};
+            fr.error = e.what();
+          }
+          return fr;
+        };
         progress(mi.name, 0, "");
-        LocalFitResult fr;
-        if (options.method == RegisterMethod::surface)
-          fr = fit_surface(li);
-        else if (options.method == RegisterMethod::partial_cpd)
-          fr = fit_partial_cpd(li);
-        else if (options.method == RegisterMethod::nicp)
-          fr = fit_nicp(li);
-        else
-          fr.error = std::string("method ") + mi.name + " is not available in this build yet";
+        LocalFitResult start_fit, prior_fit;
+        if (both && options.threads > 1) {
+          // The two fits are independent: one on a second thread, each with
+          // half of the threads; no progress callback from the worker.
+          RegisterOptions half = options;
+          half.threads = std::max(1, options.threads / 2);
+          half.on_progress = nullptr;
+          std::thread worker([&] { prior_fit = fit(in.moving, normals, Mat3::Identity(), Vec3::Zero(), half); });
+          start_fit = fit(placed, placed_normals, R0, t0g, half);
+          worker.join();
+        } else {
+          start_fit = fit(placed, placed_normals, R0, t0g, options);
+          if (both) prior_fit = fit(in.moving, normals, Mat3::Identity(), Vec3::Zero(), options);
+        }
+        const bool use_prior = prior_fit.ok && (!start_fit.ok || prior_fit.cost <= preference * start_fit.cost);
+        LocalFitResult& fr = use_prior ? prior_fit : start_fit;
         if (!fr.ok) {
           out.error = fr.error;
           return out;
         }
-        // Compose the fit's rigid refinement into the global part.
-        R = fr.R * R;
-        t = fr.R * t + fr.t;
+        // The kept fit's global part: its own rigid refinement composed
+        // onto the placement it started from.
+        const Mat3 Rb = use_prior ? Mat3::Identity() : R0;
+        const Vec3 tb = use_prior ? Vec3::Zero() : t0g;
+        R = fr.R * Rb;
+        t = fr.R * tb + fr.t;
         local = fr.field;
         blend = fr.blend && local != nullptr;
-        out.iterations = fr.iterations;
+        out.iterations = start_fit.iterations + prior_fit.iterations;
         out.converged = fr.converged;
         out.fixed_used = fr.fixed_used != 0 ? fr.fixed_used : out.fixed_used;
         out.moving_used = fr.moving_used;
         out.cpd = std::move(fr.cpd);
-        out.detail = std::move(fr.detail);
-        out.alternative_cost_ratio = fr.alternative_cost_ratio;
-        out.alternative_difference = fr.alternative_difference;
-        placement = QualityRigid{R, t, 1.0};
-        if (blend) {
-          const SupportRadii radii = li.radii;
-          out.transform = RegistrationTransform(s, R, t, local, SupportBlend(fixed, radii.inner, radii.outer));
+        out.apriori_kept = use_prior;
+        std::string choice = use_prior ? "from the a-priori pose (the rigid start undone" : "from the rigid start's pose";
+        if (start_fit.ok && prior_fit.ok && fr.cost > 0) {
+          const LocalFitResult& other = use_prior ? start_fit : prior_fit;
+          const Mat3 Ro = other.R * (use_prior ? R0 : Mat3::Identity());
+          const Vec3 to = other.R * (use_prior ? t0g : Vec3::Zero()) + other.t;
+          out.alternative_cost_ratio = other.cost / fr.cost;
+          const RegistrationTransform mine(s, R, t, local, SupportBlend(fixed, radii.inner, radii.outer));
+          const RegistrationTransform theirs(1, Ro, to, other.field,
+                                             SupportBlend(fixed, radii.inner, radii.outer));
+          out.alternative_difference = result_difference(in.moving, placed, fixed, radii.crop, mine, theirs);
+          const double ratio = start_fit.cost > 0 ? prior_fit.cost / start_fit.cost : 0;
+          choice += std::string(use_prior ? "; the a-priori placement's" : " (the a-priori pose's") + " cost " +
+                    fixed2(ratio) + " x the start's, preference " + fixed2(preference) + ")";
+        } else if (use_prior) {
+          choice += ")";
         }
+        if (!prior_fit.ok && both) choice += " (the a-priori pose's fit failed: " + prior_fit.error + ")";
+        out.detail = fr.detail + "; " + choice;
+        // The placement's justification, by the start's own measure for
+        // every method (the fits' costs differ in kind: nicp's is capped at
+        // 1 mm, which squeezes a real misplacement's ratio into 2-20).
+        if (use_prior)
+          out.placement_cost_ratio = 1;
+        else if (started && moved && out.start.apriori_cost > 0)
+          out.placement_cost_ratio =
+              out.start.apriori_cost /
+              std::max(R == R0 && t == t0g ? out.start.cost : pose_cost(fixed, *query, R, t, options.start), 1e-30);
+        placement = QualityRigid{R, t, 1.0};
+        if (blend) out.transform = RegistrationTransform(s, R, t, local, SupportBlend(fixed, radii.inner, radii.outer));
         break;
       }
     }
@@ -312,6 +425,7 @@ RegisterOutcome register_sets(const RegisterInput& in, const RegisterOptions& op
     qi.converged = out.converged;
     qi.alternative_cost_ratio = out.alternative_cost_ratio;
     qi.alternative_difference = out.alternative_difference;
+    qi.placement_cost_ratio = out.placement_cost_ratio;
     out.quality = assess_quality(qi, options.quality);
     out.seconds_quality = since(tq);
     out.seconds = since(t0);

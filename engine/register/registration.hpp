@@ -112,6 +112,14 @@ struct RegisterOptions {
   std::shared_ptr<const PartialCpdOptions> partial;  // null: its defaults
   std::shared_ptr<const NicpOptions> nicp;           // null: its defaults
   QualityOptions quality;
+  // The `rigid` method's choice between the rigid start's pose and the
+  // a-priori pose (the identity), by the start's own trimmed, truncated
+  // scan -> model cost (register/rigid_start.hpp): the a-priori pose is kept
+  // unless the start's costs less than 1 / rigid_prior_preference of it; 0:
+  // the start's pose always (the report then judges it, placement-unjustified).
+  // The overlap-aware fits' own factors: field.prior_preference (surface),
+  // PartialCpdOptions and NicpOptions::prefer_apriori.
+  double rigid_prior_preference = 0;
   double thin_fixed = 0;            // m: fixed points thinned to this spacing first; 0: none
   double thin_moving = 0;           // m: moving points a local fit uses, thinned; 0: none
   int threads = 2;
@@ -132,7 +140,15 @@ struct RegisterOutcome {
   bool converged = true;
   std::size_t fixed_used = 0, moving_used = 0;  // after thinning and crop
   std::string detail;                // the method's own one-line account
-  double alternative_cost_ratio = 0, alternative_difference = 0;  // LocalFitResult's
+  // The candidate not kept (the other of the two poses the fits and rigid
+  // compare), when there was one: its cost over the kept one's, and the RMS
+  // distance between the two results near the data (m); 0: none.
+  double alternative_cost_ratio = 0, alternative_difference = 0;
+  // The a-priori candidate's cost over the kept one's (1 when the a-priori
+  // pose was kept; 0: no a-priori candidate was compared, e.g. the start did
+  // not move the model, or a cpd_* method).
+  double placement_cost_ratio = 0;
+  bool apriori_kept = false;         // the a-priori pose was kept (the start undone)
   double seconds = 0;                // wall, the whole call
   double seconds_start = 0, seconds_fit = 0, seconds_quality = 0;
 };
@@ -154,8 +170,7 @@ struct LocalFitInput {
   double scan_spacing = 0;       // m, median nearest-neighbour spacing of `fixed`
   const RegisterOptions& options;
   // The global part `placed` went through (placed = start_R y + start_t, y
-  // the moving set as given): a fit may weigh the start against the
-  // a-priori placement (nicp does) and undo it through LocalFitResult's R, t.
+  // the moving set as given): the identity for the a-priori candidate.
   Mat3 start_R = Mat3::Identity();
   Vec3 start_t = Vec3::Zero();
 };
@@ -175,15 +190,18 @@ struct LocalFitResult {
   std::size_t fixed_used = 0, moving_used = 0;
   std::optional<CpdResult> cpd;
   std::string detail;
-  // A second candidate the method fitted and did not keep (surface: the
-  // other of its two poses), when it fitted: its cost over the chosen one's
-  // (>= 1 when the lower cost was kept), and the RMS distance between the
-  // two results over the moving vertices near the data (m). The quality
-  // report warns when the two fit about as well and differ.
-  double alternative_cost_ratio = 0;  // 0: no alternative
-  double alternative_difference = 0;
+  // How well this fit explains the data, by the method's own measure (lower
+  // is better; comparable only between two fits of the same method on the
+  // same scan): register_sets keeps one of two candidates by it.
+  double cost = 0;
 };
 
+// Each fits once, from the placement it is given. register_sets calls it
+// twice when the rigid start moved the model: from the start's placement and
+// from the a-priori one (the start undone), and keeps the a-priori fit
+// unless the start's costs less than 1 / the method's preference of it
+// (docs/registration.md, "Methods by name"). On two threads when
+// options.threads > 1, each fit then with half of them.
 LocalFitResult fit_surface(const LocalFitInput& in);      // register/surface_registration.cpp
 LocalFitResult fit_partial_cpd(const LocalFitInput& in);  // register/partial_cpd.cpp
 LocalFitResult fit_nicp(const LocalFitInput& in);         // register/nicp.cpp

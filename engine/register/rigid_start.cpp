@@ -187,6 +187,19 @@ struct Refined {
   bool converged = false;
 };
 
+// A refined pose into the list of distinct minima: a pose at the same
+// minimum as one listed replaces every such entry it beats; otherwise it is
+// added.
+void merge_minimum(std::vector<Refined>& minima, const Refined& r, const RigidStartOptions& o) {
+  bool dup = false;
+  for (Refined& q : minima)
+    if (same_minimum(r.pose, q.pose, o)) {
+      dup = true;
+      if (r.cost < q.cost) q = r;
+    }
+  if (!dup) minima.push_back(r);
+}
+
 // Trimmed point-to-plane Gauss-Newton ICP. The step moves the scan points in
 // the model frame, q' = q + w x (q - c) + v, and composes onto the inverse
 // map; the inlier distance shrinks with the fit (2.5 x the trimmed RMS, not
@@ -392,16 +405,7 @@ RigidStartResult rigid_start(const Points& fixed, const geometry::ClosestPointQu
     if (!dup) cand.push_back(p);
   }
   std::vector<Refined> coarse;
-  for (const Pose& p : cand) {
-    Refined r = refine(p, sub, ctx, 12);
-    bool dup = false;
-    for (Refined& q : coarse)
-      if (same_minimum(r.pose, q.pose, o)) {
-        dup = true;
-        if (r.cost < q.cost) q = r;
-      }
-    if (!dup) coarse.push_back(r);
-  }
+  for (const Pose& p : cand) merge_minimum(coarse, refine(p, sub, ctx, 12), o);
   res.local_searches = static_cast<int>(cand.size());
   std::sort(coarse.begin(), coarse.end(), [](const Refined& a, const Refined& b) { return a.cost < b.cost; });
 
@@ -415,25 +419,11 @@ RigidStartResult rigid_start(const Points& fixed, const geometry::ClosestPointQu
     // within the ambiguity ratio on all points (the sets sample one patch).
     const bool contender = k == 0 || coarse[k].cost < 3 * o.ambiguity_ratio * coarse[0].cost;
     if (!contender || (k >= 3 && !(o.prefer_identity && is_identity))) continue;
-    Refined r = refine(coarse[k].pose, full, ctx, o.max_refine_iterations);
-    bool dup = false;
-    for (Refined& q : fine)
-      if (same_minimum(r.pose, q.pose, o)) {
-        dup = true;
-        if (r.cost < q.cost) q = r;
-      }
-    if (!dup) fine.push_back(r);
+    merge_minimum(fine, refine(coarse[k].pose, full, ctx, o.max_refine_iterations), o);
   }
-  if (o.prefer_identity) {  // the a-priori orientation's minimum, translation only
-    const Refined r = refine(refine(Pose{}, sub, ctx, 12, false).pose, full, ctx, o.max_refine_iterations, false);
-    bool dup = false;
-    for (Refined& q : fine)
-      if (same_minimum(r.pose, q.pose, o)) {
-        dup = true;
-        if (r.cost < q.cost) q = r;
-      }
-    if (!dup) fine.push_back(r);
-  }
+  if (o.prefer_identity)  // the a-priori orientation's minimum, translation only
+    merge_minimum(fine, refine(refine(Pose{}, sub, ctx, 12, false).pose, full, ctx, o.max_refine_iterations, false),
+                  o);
   std::sort(fine.begin(), fine.end(), [](const Refined& a, const Refined& b) { return a.cost < b.cost; });
   res.distinct_minima = static_cast<int>(fine.size());
   if (fine.empty()) {
@@ -483,6 +473,13 @@ RigidStartResult rigid_start(const Points& fixed, const geometry::ClosestPointQu
     }
     res.inlier_share = static_cast<double>(in) / static_cast<double>(full.x.size());
   }
+  {
+    // The a-priori pose itself, unrefined, by the same cost on all points
+    // (after the verdict's own queries, which it must not change):
+    // what a caller weighs the start's pose against.
+    std::vector<double> d2;
+    res.apriori_cost = cost_at(Pose{}, full, ctx, d2, o.truncate);
+  }
   const double edge = 1.0 - o.bound_margin;
   const bool at_bound = w.cwiseAbs().maxCoeff() >= edge * ctx.box_angle ||
                         win.pose.t.cwiseAbs().maxCoeff() >= edge * ctx.box_offset;
@@ -511,6 +508,22 @@ RigidStartResult rigid_start(const Points& fixed, const geometry::ClosestPointQu
                  (win.converged ? "" : "; the refinement stopped at its iteration limit");
   }
   return done(res);
+}
+
+double pose_cost(const Points& fixed, const geometry::ClosestPointQuery& moving, const Mat3& R, const Vec3& t,
+                 const RigidStartOptions& o) {
+  std::vector<double> d2;
+  d2.reserve(static_cast<size_t>(fixed.rows()));
+  geometry::QueryState state;
+  const Mat3 Ri = R.transpose();
+  for (Eigen::Index i = 0; i < fixed.rows(); ++i) {
+    const Vec3 x = fixed.row(i).transpose();
+    if (!x.allFinite()) continue;
+    const geometry::ClosestPoint cp = moving.closest(Vec3(Ri * (x - t)), state);
+    d2.push_back(cp.valid() ? cp.distance * cp.distance : o.truncate * o.truncate);
+  }
+  if (d2.size() < 6) return 0;
+  return trimmed_cost(d2, o.trim, o.truncate);
 }
 
 }  // namespace vfix::reg

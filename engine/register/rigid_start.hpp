@@ -84,6 +84,8 @@ struct RigidStartResult {
   Vec3 t = Vec3::Zero();             // m
   Vec3 centre = Vec3::Zero();        // m: the scan's centroid
   double cost = 0;                   // m^2: trimmed, truncated mean squared distance, all points, best
+  // m^2: the same cost at the a-priori pose (the identity, not refined).
+  double apriori_cost = 0;
   double second_cost = 0;            // m^2: the same for the best distinct other minimum (0: none found;
                                      // on the subsample when it was no contender for the refinement on all points)
   double inlier_share = 0;           // share of all scan points within inlier_distance of the model
@@ -106,5 +108,13 @@ struct RigidStartResult {
 // not_run with a detail naming the problem.
 RigidStartResult rigid_start(const Points& fixed, const geometry::ClosestPointQuery& moving,
                              const RigidStartOptions& options = {});
+
+// [modeler] The start's own cost of any pose y -> R y + t of `moving` on
+// `fixed`: the mean of the (1 - trim) smallest min(d_i^2, truncate^2) over
+// the finite scan points (RigidStartResult::cost's measure, all points), m^2.
+// What the placement of a result is judged by against the a-priori pose
+// (register_sets' placement_cost_ratio). 0 for fewer than 6 points.
+double pose_cost(const Points& fixed, const geometry::ClosestPointQuery& moving, const Mat3& R, const Vec3& t,
+                 const RigidStartOptions& options = {});
 
 }  // namespace vfix::reg

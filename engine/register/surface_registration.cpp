@@ -11,12 +11,13 @@
 // normal part of a deformation and barely its tangential part, so a rigid
 // start (or the field's own rigid phase) fitted to a bent or swollen patch
 // slides and tilts to absorb it; composed into the global part it moves the
-// far side by the lever arm. So two candidates are fitted, each with the
-// field: from the start's pose and from the a-priori pose (the start
-// undone). The a-priori pose is kept unless the start's fit costs less than
-// 1 / prior_preference of it: a real misplacement (the 30 deg / 20 mm
-// offsets) leaves the a-priori candidate with most contacts unpaired and
-// costs it 10-200 times more; a deformation read as a motion, 1-3 times.
+// far side by the lever arm. So register_sets fits two candidates, each with
+// the field: from the start's pose and from the a-priori pose (the start
+// undone). The a-priori pose is kept unless the start's fit costs (the
+// field's own cost, SurfaceFieldResult::cost) less than 1 / prior_preference
+// of it: a real misplacement (the 30 deg / 20 mm offsets) leaves the
+// a-priori candidate with most contacts unpaired and costs it 10-200 times
+// more; a deformation read as a motion, 1-3 times.
 // The rigid refinement (the field's rigid phase, composed into the global
 // part) is off by default for the same reason; with it on, the crop is
 // iterated: the rigid phase alone, a new crop at the refined pose, then
@@ -27,7 +28,6 @@
 #include <exception>
 #include <optional>
 #include <stdexcept>
-#include <thread>
 #include <vector>
 
 #include "explore/point_grid.hpp"
@@ -138,61 +138,22 @@ LocalFitResult fit_surface(const LocalFitInput& in) {
   for (Eigen::Index i = 0; i < in.fixed.rows(); ++i) scan[static_cast<std::size_t>(i)] = in.fixed.row(i).transpose();
   const explore::PointGrid near(in.radii.crop, scan);
   const SurfaceFieldOptions& fo = in.options.field;
-
-  // The a-priori candidate, when the start moved the model: placed = R0 y +
-  // t0, so the pose R0^T, -R0^T t0 of the placed frame is y. On a second
-  // thread: the two fits are independent.
-  const bool moved = in.start_R != Mat3::Identity() || in.start_t != Vec3::Zero();
-  const bool both = fo.prior_preference > 0 && moved;
-  const Mat3 Rp = in.start_R.transpose();
-  const Vec3 tp = -(Rp * in.start_t);
-  Candidate start, prior;
-  if (both && in.options.threads > 1) {
-    std::thread worker([&] { prior = fit_from(in, near, Rp, tp); });
-    start = fit_from(in, near, Mat3::Identity(), Vec3::Zero());
-    worker.join();
-  } else {
-    start = fit_from(in, near, Mat3::Identity(), Vec3::Zero());
-    if (both) prior = fit_from(in, near, Rp, tp);
-  }
-  const bool use_prior =
-      prior.fit && (!start.fit || prior.fit->cost <= fo.prior_preference * start.fit->cost);
-  Candidate& chosen = use_prior ? prior : start;
-  if (!chosen.fit) {
-    r.error = chosen.error;
+  Candidate c = fit_from(in, near, Mat3::Identity(), Vec3::Zero());
+  if (!c.fit) {
+    r.error = c.error;
     return r;
   }
-  const SurfaceFieldResult& sf = *chosen.fit;
-  if (both && start.fit && prior.fit) {
-    // How far apart the two candidates put the model where there are data
-    // (the placed vertices within the crop radius): what choosing between
-    // them on a cost ratio near 1 risks.
-    const Candidate& other = use_prior ? start : prior;
-    double sum = 0;
-    std::size_t n = 0;
-    for (Eigen::Index i = 0; i < in.placed.rows(); ++i) {
-      const Vec3 p = in.placed.row(i).transpose();
-      if (!near.any_within(p)) continue;
-      sum += (sf.field.apply(p) - other.fit->field.apply(p)).squaredNorm();
-      ++n;
-    }
-    if (n > 0 && chosen.fit->cost > 0) {
-      r.alternative_cost_ratio = other.fit->cost / chosen.fit->cost;
-      r.alternative_difference = std::sqrt(sum / static_cast<double>(n));
-    }
-  }
+  const SurfaceFieldResult& sf = *c.fit;
   r.R = sf.field.rotation();
   r.t = sf.field.translation();
   r.field = std::make_shared<SurfaceLocal>(sf.field);
-  r.iterations = start.iterations + prior.iterations;
+  r.iterations = c.iterations;
   r.converged = sf.iterations < (fo.surface_refine_rigid ? 2 : 1) * fo.iterations;
   r.fixed_used = sf.pairs;
-  r.moving_used = chosen.moving_used;
-  r.detail = "surface field from the " + std::string(use_prior ? "a-priori pose" : "rigid start's pose");
-  if (both && start.fit && prior.fit)
-    r.detail += " (a-priori cost " + fixed3(prior.fit->cost / start.fit->cost) + " x the start's)";
-  r.detail += ": " + std::to_string(sf.field.centres()) + " centres " + fixed3(sf.centre_spacing * 1e3) +
-              " mm apart, " + std::to_string(sf.pairs) + " pairs, residual " + fixed3(sf.rms * 1e3) + " mm";
+  r.moving_used = c.moving_used;
+  r.cost = sf.cost;
+  r.detail = "surface field: " + std::to_string(sf.field.centres()) + " centres " + fixed3(sf.centre_spacing * 1e3) +
+             " mm apart, " + std::to_string(sf.pairs) + " pairs, residual " + fixed3(sf.rms * 1e3) + " mm";
   r.ok = true;
   return r;
 }

@@ -206,6 +206,47 @@ TEST_F(QualityTest, CorrectPartialRegistrationReportsItsCoverage) {
   EXPECT_TRUE(has(plain, "partial-overlap-unsupported")) << codes(plain);
 }
 
+// The placement (10 deg, 8 mm) carries the unscanned 70 % of the model by
+// its lever arm. Whether that is trusted depends on how much better the data
+// fit it than the a-priori pose: by little (a deformed patch read as a
+// motion), placement-unjustified; by far (a real misplacement), nothing.
+TEST_F(QualityTest, APlacementTheDataDoNotClearlyPreferIsUnjustified) {
+  const Vec3 view = Vec3(0.2, 0.3, 1).normalized();
+  const std::vector<bool> mask = cap(organ_now, vertex_areas(organ_now, mesh), view, 0.30);
+  const Points X = scan(organ_now, mesh, mask, 2000, 0.0002, 2);
+  QualityInput in = input(X, organ_now);
+  in.overlap_aware = true;
+  const QualityOptions o;  // the defaults: the benchmark's thresholds
+  ASSERT_GT(o.placement_ratio, 1.5);
+  in.placement_cost_ratio = 1.5;
+  const QualityReport weak = assess_quality(in, o);
+  show("placement at 1.5 x", weak);
+  // The no-data vertices moved by the placement alone: at least the 8 mm offset's share.
+  EXPECT_GT(weak.placement_nodata_max, 0.008);
+  EXPECT_GT(weak.placement_nodata_rms, 0.004);
+  EXPECT_LE(weak.placement_nodata_rms, weak.placement_nodata_max);
+  EXPECT_NEAR(weak.nodata_displacement_max, 0, 1e-12) << "the field did nothing: all of it is the placement's";
+  EXPECT_FALSE(weak.trustworthy);
+  EXPECT_TRUE(has(weak, "placement-unjustified")) << codes(weak);
+
+  in.placement_cost_ratio = 4 * o.placement_ratio;  // the data ask for it
+  const QualityReport strong = assess_quality(in, o);
+  EXPECT_TRUE(strong.trustworthy) << codes(strong);
+  EXPECT_DOUBLE_EQ(strong.placement_nodata_max, weak.placement_nodata_max);
+  in.placement_cost_ratio = 0;  // no a-priori candidate was compared: nothing to judge
+  EXPECT_TRUE(assess_quality(in, o).trustworthy);
+
+  // The a-priori pose kept: the placement is the identity and moves nothing.
+  in.rigid.reset();
+  in.moving_after = &model;
+  in.placement_cost_ratio = 1;
+  const Points Xa = scan(model, mesh, cap(model, area, view, 0.30), 2000, 0.0002, 3);
+  in.fixed = &Xa;
+  const QualityReport kept = assess_quality(in, o);
+  EXPECT_EQ(kept.placement_nodata_max, 0);
+  EXPECT_FALSE(has(kept, "placement-unjustified")) << codes(kept);
+}
+
 TEST_F(QualityTest, ModelPulledOntoThePatchIsUntrustworthyThoughNaiveRmsFalls) {
   const Vec3 view = Vec3(0.2, 0.3, 1).normalized();
   const std::vector<bool> mask = cap(organ_now, vertex_areas(organ_now, mesh), view, 0.30);
@@ -339,6 +380,7 @@ TEST_F(QualityTest, JsonAndLineCarryEveryQuantity) {
                         "moving_to_fixed", "p95_mm", "inlier_share", "max_displacement_mm",
                         "max_nonrigid_displacement_mm", "nodata_displacement_max_mm",
                         "nodata_displacement_rms_mm", "naive_rms_after_mm", "\"verdict\": \"trustworthy\"",
+                        "\"placement\"", "nodata_max_mm", "nodata_rms_mm",
                         "\"code\": \"not-converged\"", "rigid_start"})
     EXPECT_NE(j.find(k), std::string::npos) << k << "\n" << j;
   const std::string line = quality_line(r);

@@ -2,7 +2,9 @@
 // transform's form T = g + b (L - g), and the plain CPD path unchanged.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include <Eigen/Geometry>
@@ -104,6 +106,154 @@ TEST(RegisterSets, TheCpdPathWithoutAStartIsCpdRegisterItself) {
   const CpdResult ref = cpd_register(c.input.fixed, c.input.moving, co);
   EXPECT_EQ(r.start.status, StartStatus::not_run);
   EXPECT_LT((r.moved - ref.moved).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+// A bend of the scanned patch, as the benchmark's `bend` family: the kidney's
+// upper half (120 mm long) sags along the view by up to `depth` x ((x - x0) /
+// 60 mm)^2, x along its long axis, x0 off the patch's middle, so the patch
+// both shifts and tilts;
+// its top 40 % is scanned (the vertices, 0.2 mm noise). Then a rigid motion
+// (angle about a fixed axis, offset) about the patch's centroid: the truth.
+// A rigid fit to the patch alone reads the bend as a tilt and a slide.
+struct BendCase {
+  PartialCase c;
+  std::vector<bool> scanned;
+};
+
+BendCase bend_case(double depth, double angle, const Vec3& offset) {
+  BendCase b;
+  PartialCase& c = b.c;
+  const geometry::TriangleMesh organ =
+      geometry::make_organ(geometry::OrganShape::kidney, {test::kSanitized ? 3 : 4, 1.0});
+  c.organ = organ;
+  const auto n = static_cast<Eigen::Index>(organ.vertices.size());
+  c.moving.resize(n, 3);
+  for (Eigen::Index i = 0; i < n; ++i) c.moving.row(i) = organ.vertices[static_cast<size_t>(i)].transpose();
+  const Vec3 view = Vec3(0.3, 0.2, 1).normalized();
+  const Vec3 centre = c.moving.colwise().mean().transpose();
+  std::vector<double> h(static_cast<size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) h[static_cast<size_t>(i)] = (c.moving.row(i).transpose() - centre).dot(view);
+  std::vector<double> sorted = h;
+  std::sort(sorted.begin(), sorted.end());
+  const double cut = sorted[static_cast<size_t>(0.6 * static_cast<double>(n))];
+  const double median = sorted[static_cast<size_t>(n / 2)];
+  b.scanned.assign(static_cast<size_t>(n), false);
+  Vec3 patch = Vec3::Zero();
+  int count = 0;
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (h[static_cast<size_t>(i)] >= cut) b.scanned[static_cast<size_t>(i)] = true, patch += c.moving.row(i).transpose(), ++count;
+  patch /= count;
+  const Mat3 R = Eigen::AngleAxisd(angle, Vec3(1, -2, 0.5).normalized()).toRotationMatrix();
+  c.truth.resize(n, 3);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Vec3 y = c.moving.row(i).transpose();
+    const double u = (y.x() - centre.x() - 0.02) / 0.06;
+    // Only the upper half bends (weight 0 below the median height, 1 at the
+    // top): the unscanned side stays where the a-priori model has it.
+    const double w = std::clamp((h[static_cast<size_t>(i)] - median) / (sorted.back() - median), 0.0, 1.0);
+    const Vec3 bent = y - depth * u * u * w * view;
+    c.truth.row(i) = (R * (bent - patch) + patch + offset).transpose();
+  }
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0, 0.0002);
+  c.input.fixed.resize(count, 3);
+  for (Eigen::Index i = 0, k = 0; i < n; ++i)
+    if (b.scanned[static_cast<size_t>(i)])
+      c.input.fixed.row(k++) = c.truth.row(i) + Eigen::RowVector3d(noise(rng), noise(rng), noise(rng));
+  c.input.moving = c.moving;
+  c.input.triangles = organ.triangles;
+  return b;
+}
+
+bool has_finding(const QualityReport& q, const char* code) {
+  for (const Finding& f : q.findings)
+    if (f.code == code) return true;
+  return false;
+}
+
+// RMS of |T(y) - truth| over the vertices farther than 10 mm from the data.
+double outside_rms(const PartialCase& c, const Points& moved) {
+  double sum = 0;
+  int count = 0;
+  for (Eigen::Index i = 0; i < moved.rows(); ++i) {
+    const double d = (c.input.fixed.rowwise() - c.truth.row(i)).rowwise().norm().minCoeff();
+    if (d <= 0.010) continue;
+    sum += (moved.row(i) - c.truth.row(i)).squaredNorm();
+    ++count;
+  }
+  return std::sqrt(sum / std::max(count, 1));
+}
+
+// The lever arm (issue 20's last blind spot): the rigid start fits the bent
+// patch with a tilt and a slide that carry the unscanned side millimetres
+// off. The data do not clearly prefer that pose over the a-priori one, so
+// `rigid` must not hand it over as trustworthy.
+TEST(RegisterSets, ARigidSlideOnABentPatchIsNotTrusted) {
+  const BendCase b = bend_case(0.008, 0, Vec3::Zero());
+  RegisterOptions o;
+  o.method = RegisterMethod::rigid;
+  o.start.max_seconds = 0;
+  const RegisterOutcome r = register_sets(b.c.input, o);
+  ASSERT_TRUE(r.ok) << r.error;
+  std::printf("%s\n%s\nstart %.2f deg, %.2f mm; outside: a priori %.2f mm, result %.2f mm\n", r.detail.c_str(),
+              quality_line(r.quality).c_str(), r.start.angle * 180 / M_PI, r.start.t.norm() * 1e3,
+              outside_rms(b.c, b.c.moving) * 1e3, outside_rms(b.c, r.moved) * 1e3);
+  // The start did slide: what a rigid fit of this patch gives.
+  Points slid(b.c.moving.rows(), 3);
+  for (Eigen::Index i = 0; i < slid.rows(); ++i) slid.row(i) = r.start.apply(Vec3(b.c.moving.row(i).transpose())).transpose();
+  ASSERT_GT(outside_rms(b.c, slid), outside_rms(b.c, b.c.moving) + 0.001) << "the start did not slide: this tests nothing";
+  ASSERT_GT(r.placement_cost_ratio, 0);
+  EXPECT_FALSE(r.quality.trustworthy) << quality_line(r.quality);
+  EXPECT_TRUE(has_finding(r.quality, "placement-unjustified")) << quality_line(r.quality);
+}
+
+// The same organ really misplaced (25 deg, 20 mm) and bent a little: the
+// data prefer the start by far, and it is kept and trusted.
+TEST(RegisterSets, ARealMisplacementIsKeptAndTrusted) {
+  const BendCase b = bend_case(0.001, 25 * M_PI / 180, Vec3(0.012, -0.012, 0.010));
+  RegisterOptions o;
+  o.method = RegisterMethod::rigid;
+  o.start.max_seconds = 0;
+  const RegisterOutcome r = register_sets(b.c.input, o);
+  ASSERT_TRUE(r.ok) << r.error;
+  std::printf("%s\n%s\n", r.detail.c_str(), quality_line(r.quality).c_str());
+  EXPECT_EQ(r.start.status, StartStatus::converged) << r.start.detail;
+  EXPECT_FALSE(r.apriori_kept);
+  EXPECT_GT(r.placement_cost_ratio, 4 * o.quality.placement_ratio);
+  EXPECT_FALSE(has_finding(r.quality, "placement-unjustified")) << quality_line(r.quality);
+  EXPECT_TRUE(r.quality.trustworthy) << quality_line(r.quality);
+  EXPECT_LT(outside_rms(b.c, r.moved), 0.002) << "mm-scale: the start's slide of the small bend remains";
+  EXPECT_LT(in_region_rms(b.c, r.moved), 0.002);
+}
+
+// nicp and partial_cpd on the bend: both fit from the start's pose and from
+// the a-priori pose (register_sets), and keep the a-priori one, with the
+// other reported as the alternative.
+TEST(RegisterSets, TheFitsKeepTheAprioriPoseOnABendTheStartSlidesOn) {
+  const BendCase b = bend_case(0.008, 0, Vec3::Zero());
+  for (const RegisterMethod m : {RegisterMethod::nicp, RegisterMethod::partial_cpd}) {
+    RegisterOptions o;
+    o.method = m;
+    o.start.max_seconds = 0;
+    const RegisterOutcome r = register_sets(b.c.input, o);
+    ASSERT_TRUE(r.ok) << name(m) << ": " << r.error;
+    std::printf("%s: %s\n%s\n", name(m), r.detail.c_str(), quality_line(r.quality).c_str());
+    EXPECT_GT(r.start.angle * 180 / M_PI + r.start.t.norm() * 1e3, 1.0) << name(m) << ": the start did not move";
+    EXPECT_TRUE(r.apriori_kept) << name(m) << ": " << r.detail;
+    EXPECT_LT((r.transform.rotation() - Mat3::Identity()).norm(), 1e-12) << name(m);
+    EXPECT_LT(r.transform.translation().norm(), 1e-12) << name(m);
+    EXPECT_DOUBLE_EQ(r.placement_cost_ratio, 1.0) << name(m);
+    EXPECT_GT(r.alternative_cost_ratio, 0) << name(m) << ": no alternative reported";
+    EXPECT_GT(r.alternative_difference, 0) << name(m);
+    if (m == RegisterMethod::nicp) {
+      // Its compact field leaves the unscanned side where the a-priori
+      // model has it.
+      EXPECT_LT(outside_rms(b.c, r.moved), outside_rms(b.c, b.c.moving) + 0.0001) << name(m);
+      EXPECT_TRUE(r.quality.trustworthy) << name(m) << ": " << quality_line(r.quality);
+    }
+    // (partial_cpd's Gaussian field, beta 60 mm, carries ~0.5 mm of the bend
+    // beyond the data, and its report says so: moved-without-data.)
+  }
 }
 
 TEST(RegisterSets, BadInputIsAnErrorNamingIt) {
