@@ -96,6 +96,7 @@ CaseResult run_case(const Case& c, Method m, const BenchOptions& options) {
       o.start.max_seconds = options.start_seconds;
       const reg::RegisterOutcome out = reg::register_sets(in, o);
       r.start_status = reg::name(out.start.status);
+      r.start_cost = out.start.cost;
       if (!out.ok) {
         r.error = out.error;
         r.trustworthy = false;

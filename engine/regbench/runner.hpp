@@ -79,6 +79,7 @@ struct CaseResult {
   // of the vertices without data, max and RMS, m.
   double placement_cost_ratio = 0;
   double placement_nodata_max = 0, placement_nodata_rms = 0;
+  double start_cost = 0;         // m^2, the rigid start's cost at its pose (0: none ran)
 };
 
 // The registration's threads as options gives them (threads, or its default by jobs).

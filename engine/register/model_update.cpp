@@ -66,6 +66,11 @@ ModelUpdateOptions default_update_options() {
   // mm. The data cannot tell the two apart, so this is a prior, stated in
   // docs/registration.md with what each costs where.
   o.field.prior_preference = 1;
+  // By the same prior the live update trusts the start's placement where the
+  // data prefer it at all: the phantom's 2 deg / 1.8 mm costs the a-priori
+  // pose only 15-16 x the start's (placement-unjustified's 30 is the CLI's,
+  // from the benchmark, where deformations read as motions reach 45 x).
+  o.quality.placement_ratio = 0;
   return o;
 }
 

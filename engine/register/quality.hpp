@@ -90,9 +90,12 @@ struct QualityOptions {
   // placement-unjustified: the placement moves the vertices without data
   // (beyond nodata_distance) by more than placement_motion while the data
   // prefer it over the a-priori pose by less than placement_ratio (the
-  // a-priori candidate's cost over the kept one's). Chosen on the
-  // registration benchmark's tuning seeds (docs/registration.md).
-  double placement_ratio = 0;
+  // a-priori pose's cost over the kept placement's, by the rigid start's
+  // trimmed, truncated cost). Chosen on the registration benchmark's tuning
+  // seeds (1, 101, 2027; docs/registration.md, "Quality report"): a real
+  // misplacement (up to 30 deg / 20 mm) gave 33-760, a deformed patch read
+  // as a motion 1-45, mostly below 25.
+  double placement_ratio = 30;
   double placement_motion = 0.001;  // m
 };
 

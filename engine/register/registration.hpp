@@ -117,9 +117,13 @@ struct RegisterOptions {
   // scan -> model cost (register/rigid_start.hpp): the a-priori pose is kept
   // unless the start's costs less than 1 / rigid_prior_preference of it; 0:
   // the start's pose always (the report then judges it, placement-unjustified).
+  // 30, as the report's placement_ratio, by the same measurement
+  // (docs/registration.md, "Quality report"): a deformed patch read as a
+  // motion costs the a-priori pose 1-45 x the start's, a real misplacement
+  // 33-760 x.
   // The overlap-aware fits' own factors: field.prior_preference (surface),
   // PartialCpdOptions and NicpOptions::prefer_apriori.
-  double rigid_prior_preference = 0;
+  double rigid_prior_preference = 30;
   double thin_fixed = 0;            // m: fixed points thinned to this spacing first; 0: none
   double thin_moving = 0;           // m: moving points a local fit uses, thinned; 0: none
   int threads = 2;

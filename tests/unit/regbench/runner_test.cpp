@@ -70,10 +70,21 @@ TEST(RegbenchRunner, CasesOnTwoThreadsGiveTheFiguresOfOneAtATimeInCaseOrder) {
     EXPECT_EQ(two[i].judgement.after.out.rms, one[i].judgement.after.out.rms);
     EXPECT_EQ(two[i].start_status, one[i].start_status);
     EXPECT_EQ(two[i].trustworthy, one[i].trustworthy);
+    EXPECT_EQ(two[i].start_cost, one[i].start_cost);
+    EXPECT_EQ(two[i].placement_cost_ratio, one[i].placement_cost_ratio);
   }
-  // The registrations did something (else equal figures would prove nothing).
-  EXPECT_NE(one[1].judgement.after.in.rms, one[1].judgement.before.in.rms);
+  // The registrations did something (else equal figures would prove
+  // nothing): the starts moved the model and were weighed against the
+  // a-priori pose (rigid keeps the a-priori pose on case 0's bend, so its
+  // figures there are the a priori's; the start's cost is what must agree).
   EXPECT_EQ(one[1].start_status, "converged");
+  EXPECT_GT(one[1].start_cost, 0);
+  EXPECT_GT(one[1].placement_cost_ratio, 0);
+  EXPECT_GT(one[1 + m].start_cost, 0);
+  // The surface fit (plain builds) moves the region whichever pose it keeps.
+  if (m > 2) {
+    EXPECT_NE(one[2].judgement.after.in.rms, one[2].judgement.before.in.rms);
+  }
   // CPU time only one case at a time (else it is the other cases' too).
   EXPECT_GT(one[1].cpu_seconds, 0);
   EXPECT_TRUE(std::isnan(two[1].cpu_seconds));

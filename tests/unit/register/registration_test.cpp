@@ -187,7 +187,8 @@ double outside_rms(const PartialCase& c, const Points& moved) {
 // The lever arm (issue 20's last blind spot): the rigid start fits the bent
 // patch with a tilt and a slide that carry the unscanned side millimetres
 // off. The data do not clearly prefer that pose over the a-priori one, so
-// `rigid` must not hand it over as trustworthy.
+// `rigid` keeps the a-priori pose, and when made to take the start's, its
+// report refuses it (placement-unjustified).
 TEST(RegisterSets, ARigidSlideOnABentPatchIsNotTrusted) {
   const BendCase b = bend_case(0.008, 0, Vec3::Zero());
   RegisterOptions o;
@@ -202,9 +203,26 @@ TEST(RegisterSets, ARigidSlideOnABentPatchIsNotTrusted) {
   Points slid(b.c.moving.rows(), 3);
   for (Eigen::Index i = 0; i < slid.rows(); ++i) slid.row(i) = r.start.apply(Vec3(b.c.moving.row(i).transpose())).transpose();
   ASSERT_GT(outside_rms(b.c, slid), outside_rms(b.c, b.c.moving) + 0.001) << "the start did not slide: this tests nothing";
-  ASSERT_GT(r.placement_cost_ratio, 0);
-  EXPECT_FALSE(r.quality.trustworthy) << quality_line(r.quality);
-  EXPECT_TRUE(has_finding(r.quality, "placement-unjustified")) << quality_line(r.quality);
+  // By default the a-priori pose is kept (the data prefer the start by
+  // less than rigid_prior_preference), exactly, and the start is reported
+  // as the alternative.
+  EXPECT_TRUE(r.apriori_kept) << r.detail;
+  EXPECT_EQ(r.moved, b.c.moving);
+  EXPECT_DOUBLE_EQ(r.placement_cost_ratio, 1.0);
+  EXPECT_GT(r.alternative_difference, 0.001) << "the start's pose lies mm away near the data";
+  EXPECT_FALSE(has_finding(r.quality, "placement-unjustified")) << quality_line(r.quality);
+
+  // The start's pose forced: the report refuses it, naming why.
+  o.rigid_prior_preference = 0;
+  const RegisterOutcome slide = register_sets(b.c.input, o);
+  ASSERT_TRUE(slide.ok) << slide.error;
+  std::printf("%s\n", quality_line(slide.quality).c_str());
+  EXPECT_FALSE(slide.apriori_kept);
+  EXPECT_GT(slide.placement_cost_ratio, 1);
+  EXPECT_LT(slide.placement_cost_ratio, o.quality.placement_ratio);
+  EXPECT_GT(slide.quality.placement_nodata_max, o.quality.placement_motion);
+  EXPECT_FALSE(slide.quality.trustworthy) << quality_line(slide.quality);
+  EXPECT_TRUE(has_finding(slide.quality, "placement-unjustified")) << quality_line(slide.quality);
 }
 
 // The same organ really misplaced (25 deg, 20 mm) and bent a little: the
