@@ -486,8 +486,10 @@ std::string format_json(std::span<const CaseResult> results, const BenchOptions&
                   r.judgement.after.in.tangential * 1e3, r.judgement.after.out.rms * 1e3,
                   r.judgement.before.in.rms * 1e3, r.judgement.before.out.rms * 1e3, r.seconds);
     s += b + quote(r.error) + ", \"cpu_seconds\": " + num(r.cpu_seconds) + ", \"trustworthy\": " + (r.trustworthy ? "true" : "false") +
-         ", \"start\": " + quote(r.start_status) + ", \"findings\": " + quote(r.findings) +
-         (i + 1 < results.size() ? "},\n" : "}\n");
+         ", \"start\": " + quote(r.start_status) + fmt(", \"start_cost_mm2\": %.9g", r.start_cost * 1e6) +
+         fmt(", \"placement_cost_ratio\": %.9g", r.placement_cost_ratio) +
+         fmt(", \"placement_nodata_max_mm\": %.9g", r.placement_nodata_max * 1e3) +
+         ", \"findings\": " + quote(r.findings) + (i + 1 < results.size() ? "},\n" : "}\n");
   }
   return s + "  ]\n}\n";
 }

@@ -79,7 +79,15 @@ TEST(BenchRegistration, CasesTwoAtATimeGiveTheFiguresOfOneAtATimeAndThePlots) {
   ASSERT_EQ(e_in.size(), 4u) << two.out;
   EXPECT_EQ(e_in, all_numbers(one.out, "e_in_mm"));
   EXPECT_EQ(all_numbers(two.out, "e_out_mm"), all_numbers(one.out, "e_out_mm"));
-  EXPECT_NE(e_in[1], e_in[0]);  // rigid moved the model (case 0: identity, rigid)
+  // The starts agree bit for bit, and they moved the model: rigid weighed
+  // its start against the a-priori pose (case 0 is a bend, on which it keeps
+  // the a-priori pose, so its e_in is the a priori's).
+  const std::vector<double> start_cost = all_numbers(two.out, "start_cost_mm2");
+  ASSERT_EQ(start_cost.size(), 4u) << two.out;
+  EXPECT_EQ(start_cost, all_numbers(one.out, "start_cost_mm2"));
+  EXPECT_GT(start_cost[1], 0);  // case 0: identity, rigid
+  EXPECT_GT(start_cost[3], 0);
+  EXPECT_GT(all_numbers(two.out, "placement_cost_ratio")[1], 0);
   // In case order, whatever finished first.
   EXPECT_EQ(all_numbers(two.out, "case"), (std::vector<double>{0, 0, 1, 1}));
   EXPECT_NE(two.out.find("\"jobs\": 2"), std::string::npos);
