@@ -354,6 +354,7 @@ RegisterOutcome register_sets(const RegisterInput& in, const RegisterOptions& op
           if (both) prior_fit = fit(in.moving, normals, Mat3::Identity(), Vec3::Zero(), options);
         }
         const bool use_prior = prior_fit.ok && (!start_fit.ok || prior_fit.cost <= preference * start_fit.cost);
+        const SupportBlend support_blend(fixed, radii.inner, radii.outer);  // its tree shared by copies
         LocalFitResult& fr = use_prior ? prior_fit : start_fit;
         if (!fr.ok) {
           out.error = fr.error;
@@ -379,9 +380,8 @@ RegisterOutcome register_sets(const RegisterInput& in, const RegisterOptions& op
           const Mat3 Ro = other.R * (use_prior ? R0 : Mat3::Identity());
           const Vec3 to = other.R * (use_prior ? t0g : Vec3::Zero()) + other.t;
           out.alternative_cost_ratio = other.cost / fr.cost;
-          const RegistrationTransform mine(s, R, t, local, SupportBlend(fixed, radii.inner, radii.outer));
-          const RegistrationTransform theirs(1, Ro, to, other.field,
-                                             SupportBlend(fixed, radii.inner, radii.outer));
+          const RegistrationTransform mine(s, R, t, local, support_blend);
+          const RegistrationTransform theirs(1, Ro, to, other.field, support_blend);
           out.alternative_difference = result_difference(in.moving, placed, fixed, radii.crop, mine, theirs);
           const double ratio = start_fit.cost > 0 ? prior_fit.cost / start_fit.cost : 0;
           choice += std::string(use_prior ? "; the a-priori placement's" : " (the a-priori pose's") + " cost " +
@@ -401,7 +401,7 @@ RegisterOutcome register_sets(const RegisterInput& in, const RegisterOptions& op
               out.start.apriori_cost /
               std::max(R == R0 && t == t0g ? out.start.cost : pose_cost(fixed, *query, R, t, options.start), 1e-30);
         placement = QualityRigid{R, t, 1.0};
-        if (blend) out.transform = RegistrationTransform(s, R, t, local, SupportBlend(fixed, radii.inner, radii.outer));
+        if (blend) out.transform = RegistrationTransform(s, R, t, local, support_blend);
         break;
       }
     }
