@@ -6,6 +6,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <map>
 #include <mutex>
@@ -95,12 +96,16 @@ CaseResult run_case(const Case& c, Method m, const BenchOptions& options) {
       o.start.max_seconds = options.start_seconds;
       const reg::RegisterOutcome out = reg::register_sets(in, o);
       r.start_status = reg::name(out.start.status);
+      r.start_cost = out.start.cost;
       if (!out.ok) {
         r.error = out.error;
         r.trustworthy = false;
       } else {
         moved = to_vectors(out.moved);
         r.trustworthy = out.quality.trustworthy;
+        r.placement_cost_ratio = out.quality.placement_cost_ratio;
+        r.placement_nodata_max = out.quality.placement_nodata_max;
+        r.placement_nodata_rms = out.quality.placement_nodata_rms;
         for (const reg::Finding& f : out.quality.findings)
           r.findings += (r.findings.empty() ? "" : " ") + (f.untrustworthy ? f.code : "~" + f.code);
       }
@@ -397,7 +402,8 @@ std::string format_report(std::span<const CaseResult> results, const BenchOption
 std::string format_csv(std::span<const CaseResult> results) {
   std::string s =
       "case,organ,family,inner,coverage,points,method,success,e_in_mm,e_in_normal_mm,e_in_tangential_mm,"
-      "e_out_mm,e0_in_mm,e0_out_mm,seconds,cpu_seconds,trustworthy,start,findings,error\n";
+      "e_out_mm,e0_in_mm,e0_out_mm,seconds,cpu_seconds,trustworthy,start,findings,error,placement_cost_ratio,"
+      "placement_nodata_max_mm,placement_nodata_rms_mm\n";
   for (const CaseResult& r : results) {
     char b[512];
     std::snprintf(b, sizeof b, "%d,%s,%s,%s,%.4f,%d,%s,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.4f,", r.spec.index,
@@ -413,7 +419,8 @@ std::string format_csv(std::span<const CaseResult> results) {
     std::string e = r.error;
     std::replace(e.begin(), e.end(), ',', ';');
     std::replace(e.begin(), e.end(), '\n', ' ');
-    s += e + "\n";
+    s += e + fmt(",%.4f", r.placement_cost_ratio) + fmt(",%.4f", r.placement_nodata_max * 1e3) +
+         fmt(",%.4f", r.placement_nodata_rms * 1e3) + "\n";
   }
   return s;
 }
@@ -479,8 +486,10 @@ std::string format_json(std::span<const CaseResult> results, const BenchOptions&
                   r.judgement.after.in.tangential * 1e3, r.judgement.after.out.rms * 1e3,
                   r.judgement.before.in.rms * 1e3, r.judgement.before.out.rms * 1e3, r.seconds);
     s += b + quote(r.error) + ", \"cpu_seconds\": " + num(r.cpu_seconds) + ", \"trustworthy\": " + (r.trustworthy ? "true" : "false") +
-         ", \"start\": " + quote(r.start_status) + ", \"findings\": " + quote(r.findings) +
-         (i + 1 < results.size() ? "},\n" : "}\n");
+         ", \"start\": " + quote(r.start_status) + fmt(", \"start_cost_mm2\": %.9g", r.start_cost * 1e6) +
+         fmt(", \"placement_cost_ratio\": %.9g", r.placement_cost_ratio) +
+         fmt(", \"placement_nodata_max_mm\": %.9g", r.placement_nodata_max * 1e3) +
+         ", \"findings\": " + quote(r.findings) + (i + 1 < results.size() ? "},\n" : "}\n");
   }
   return s + "  ]\n}\n";
 }
