@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # vfix_add_test(<name> SOURCES <files...> [LIBRARIES <targets...>] [LABELS <labels...>] [SERIAL]
-#               [SHARDS <n>])
+#               [WAITS] [SHARDS <n>])
 # One GoogleTest executable, its tests discovered into ctest: one ctest test
 # per TEST, each its own process. With VFIX_TESTS_PER_EXECUTABLE (the
 # sanitizer presets) one ctest test per executable instead: a sanitized
@@ -13,8 +13,18 @@ include(GoogleTest)
 # "timing" marks tests that assert a bound on wall time (tests/timing, and
 # the real-time runs that count deadline misses): SERIAL, with bounds a
 # loaded 2-core machine keeps.
+# WAITS marks an executable whose wall time is real time, not CPU (1 kHz
+# sessions against emulators, watchdog timeouts, a child paced at 1 kHz):
+# the same seconds in release as under ASan. ctest's slots are half-cores:
+# the presets run 4 jobs, a test takes 2 (PROCESSORS), a WAITS test 1, so
+# that two of them share a core's slot beside a test that computes instead
+# of holding a whole one while they sleep (docs/architecture.md, "Build and
+# CI time"). By hand, run ctest with -j 4 (with -j 2 the tests run one at a
+# time). A plain add_test() takes ctest's default of 1: the corpus replays
+# and layer checks last a fraction of a second; the two long ones (the
+# out-of-tree builds) set 2 themselves.
 function(vfix_add_test name)
-  cmake_parse_arguments(ARG "SERIAL" "SHARDS" "SOURCES;LIBRARIES;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "SERIAL;WAITS" "SHARDS" "SOURCES;LIBRARIES;LABELS" ${ARGN})
   set(_serial FALSE)
   if(ARG_SERIAL)
     set(_serial TRUE)
@@ -25,8 +35,13 @@ function(vfix_add_test name)
   if("concurrency" IN_LIST ARG_LABELS)
     set_property(GLOBAL APPEND PROPERTY VFIX_CONCURRENCY_TESTS ${name})
   endif()
+  # Not under TSan, whose 5-15x slower code makes a waiting test compute.
+  set(_slots 2)
+  if(ARG_WAITS AND NOT "thread" IN_LIST VFIX_SANITIZE)
+    set(_slots 1)
+  endif()
   set(_props ENVIRONMENT "VFIX_TEST_PLUGIN_DIR=${PROJECT_BINARY_DIR}/tests/plugins"
-      RUN_SERIAL ${_serial})
+      RUN_SERIAL ${_serial} PROCESSORS ${_slots})
   if(VFIX_TESTS_PER_EXECUTABLE)
     # SHARDS n: the executable's tests split over n processes (GoogleTest's
     # sharding), so that one long executable does not hold a core while

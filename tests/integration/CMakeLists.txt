@@ -1,7 +1,10 @@
 # End-to-end: the `vfix` command, the scene with the bundled plugins, and an
 # out-of-tree plugin built against the installed SDK.
 vfix_add_test(vfix_cli_test SOURCES cli_test.cpp LABELS integration)
-vfix_add_test(vfix_cli_rate_test SOURCES cli_rate_test.cpp LABELS integration SERIAL)
+# The 10 s acceptance run asserts its accounting (every deadline a tick or
+# counted skipped), which holds on a loaded machine: not SERIAL. It sleeps
+# most of its 10 s, so beside another test it costs the suite ~1 s of CPU.
+vfix_add_test(vfix_cli_rate_test SOURCES cli_rate_test.cpp LABELS integration WAITS)
 vfix_add_test(vfix_cli_model_test SOURCES cli_model_test.cpp LABELS integration)
 vfix_test_paths(vfix_cli_model_test VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets")
 # `vfix register`: point files and meshes registered, written back, plotted.
@@ -10,7 +13,7 @@ vfix_add_test(vfix_cli_register_test SOURCES cli_register_test.cpp LABELS integr
 vfix_test_paths(vfix_cli_register_test VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets"
   VFIX_BINARY="$<TARGET_FILE:vfix>")
 add_dependencies(vfix_cli_register_test vfix)
-vfix_add_test(vfix_cli_behavior_test SOURCES cli_behavior_test.cpp LABELS integration behaviors)
+vfix_add_test(vfix_cli_behavior_test SOURCES cli_behavior_test.cpp LABELS integration behaviors WAITS)
 vfix_test_paths(vfix_cli_behavior_test VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets")
 # Each file-reading (and file-writing) command against a FIFO, a socket, a
 # device and a directory: refused at once, never opened (each command a
@@ -19,9 +22,9 @@ vfix_add_test(vfix_cli_special_files_test SOURCES cli_special_files_test.cpp LAB
 vfix_test_paths(vfix_cli_special_files_test VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets"
   VFIX_BUILD_PLUGIN_DIR="${VFIX_PLUGIN_OUTPUT_DIR}")
 # Scripts: vfix check, vfix run SCRIPT (each example), --watch.
-vfix_add_test(vfix_cli_script_test SOURCES cli_script_test.cpp LABELS integration)
+vfix_add_test(vfix_cli_script_test SOURCES cli_script_test.cpp LABELS integration WAITS)
 # The reload under a running scene: TSan runs it (the vfix it builds).
-vfix_add_test(vfix_cli_watch_test SOURCES cli_watch_test.cpp LABELS integration concurrency)
+vfix_add_test(vfix_cli_watch_test SOURCES cli_watch_test.cpp LABELS integration concurrency WAITS)
 # The live update's real-time promise: a 100k-triangle model swapped under a
 # 1 kHz loop. Alone (SERIAL) and labelled timing: it counts deadline misses
 # (asserted only with SCHED_FIFO, outside the sanitizers).
@@ -109,7 +112,7 @@ if(NOT VFIX_SANITIZE)
   # CMake build), started first so that ctest's two jobs end together (on a
   # clean checkout ctest has no timings of its own to order by).
   set_tests_properties(vfix_out_of_tree_plugin PROPERTIES LABELS integration TIMEOUT 300
-    COST 15)
+    COST 15 PROCESSORS 2)
 endif()
 
 # The plugin guide's example (docs/plugin-guide.md, docs/examples/standoff):
@@ -142,7 +145,7 @@ if(NOT VFIX_SANITIZE)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/guide_example_test.sh ${PROJECT_BINARY_DIR}
             ${_guide_example})
   set_tests_properties(vfix_out_of_tree_guide_example PROPERTIES LABELS integration TIMEOUT 300
-    COST 18)
+    COST 18 PROCESSORS 2)
 endif()
 
 # `vfix study analyse` on a study directory written here (sidecars, trial

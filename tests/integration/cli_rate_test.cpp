@@ -1,5 +1,6 @@
-// `vfix run` for 10 s at 1 kHz, the foundation's acceptance run. Alone
-// (RUN_SERIAL) so that other tests do not take its CPU from the numbers.
+// `vfix run` for 10 s at 1 kHz, the foundation's acceptance run. Not
+// RUN_SERIAL: it asserts the accounting only, which a loaded machine keeps;
+// the rate a machine achieves is measured by `vfix bench`, alone.
 #include <gtest/gtest.h>
 
 #include <string>

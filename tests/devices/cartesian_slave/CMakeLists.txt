@@ -11,7 +11,7 @@ vfix_test_paths(vfix_slave_packet_tests
 
 vfix_add_test(vfix_cartesian_slave_tests
   SOURCES slave_rig.cpp plugin_link_test.cpp emulator_test.cpp equivalence_test.cpp attacks_test.cpp
-  LIBRARIES vfix_sim_test_harness vfix_emulate LABELS devices concurrency)
+  LIBRARIES vfix_sim_test_harness vfix_emulate LABELS devices concurrency WAITS)
 vfix_test_paths(vfix_cartesian_slave_tests ${_cs_defs})
 add_dependencies(vfix_cartesian_slave_tests cartesian_slave sim_slave)
 
@@ -25,7 +25,7 @@ if(TARGET vfix_rtguard)
 endif()
 
 vfix_add_test(vfix_emulate_slave_cli_tests SOURCES slave_rig.cpp cli_test.cpp
-  LIBRARIES vfix_sim_test_harness vfix_devio LABELS integration)
+  LIBRARIES vfix_sim_test_harness vfix_devio LABELS integration WAITS)
 vfix_test_paths(vfix_emulate_slave_cli_tests ${_cs_defs}
   VFIX_BINARY="$<TARGET_FILE:vfix>" VFIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 add_dependencies(vfix_emulate_slave_cli_tests cartesian_slave sim_master vfix)

@@ -21,7 +21,7 @@ vfix_test_paths(vfix_dvrk_mtm_config_tests VFIX_ASSETS_DIR="${PROJECT_SOURCE_DIR
 # (label concurrency).
 vfix_add_test(vfix_dvrk_mtm_plugin_tests SOURCES plugin_test.cpp faults_test.cpp emulator_test.cpp
   attacks_test.cpp golden_link_test.cpp
-  LIBRARIES vfix_emulate vfix_sim_test_harness LABELS devices concurrency)
+  LIBRARIES vfix_emulate vfix_sim_test_harness LABELS devices concurrency WAITS)
 vfix_test_paths(vfix_dvrk_mtm_plugin_tests ${_mtm_defs})
 add_dependencies(vfix_dvrk_mtm_plugin_tests dvrk_mtm)
 
@@ -57,7 +57,7 @@ if(TARGET vfix_ros1)
     list(APPEND _ros_libs "$<LINK_LIBRARY:WHOLE_ARCHIVE,vfix_rtguard>")
   endif()
   vfix_add_test(vfix_dvrk_mtm_ros_tests SOURCES ros_link_test.cpp ros_console_test.cpp
-    LIBRARIES ${_ros_libs} LABELS devices)
+    LIBRARIES ${_ros_libs} LABELS devices WAITS)
   vfix_test_paths(vfix_dvrk_mtm_ros_tests ${_mtm_defs} VFIX_EXE="$<TARGET_FILE:vfix>")
   target_include_directories(vfix_dvrk_mtm_ros_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   if(TARGET vfix_rtguard)
@@ -85,7 +85,7 @@ set(_loop_sources loop_silence_test.cpp loop_fault_test.cpp)
 if(TARGET vfix_ros1)
   list(APPEND _loop_sources loop_ros_test.cpp)
 endif()
-vfix_add_test(vfix_dvrk_mtm_loop_tests SOURCES ${_loop_sources} LABELS devices integration)
+vfix_add_test(vfix_dvrk_mtm_loop_tests SOURCES ${_loop_sources} LABELS devices integration WAITS)
 target_include_directories(vfix_dvrk_mtm_loop_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration
   ${PROJECT_SOURCE_DIR}/tests)
 vfix_test_paths(vfix_dvrk_mtm_loop_tests VFIX_BINARY="$<TARGET_FILE:vfix>")

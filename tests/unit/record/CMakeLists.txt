@@ -18,10 +18,11 @@ add_dependencies(vfix_explore_cli_test vfix ${_bundled})
 vfix_add_test(vfix_recorder_concurrency_tests SOURCES recorder_test.cpp LABELS concurrency)
 vfix_test_paths(vfix_recorder_concurrency_tests ${_vfix_record_defs})
 
-# kill -9 of a recording child: fork(), so not under TSan, and alone (a
-# child at 1 kHz). What it recovers is checked here; how old the newest
-# recovered sample is, in tests/timing.
-vfix_add_test(vfix_recorder_kill_tests SOURCES recorder_kill_test.cpp LABELS unit SERIAL)
+# kill -9 of a recording child: fork(), so not under TSan. What it recovers
+# is checked here; how old the newest recovered sample is, in tests/timing.
+# Not SERIAL: the kill waits for a count of pushes and a flush on disk (60 s
+# deadlines), so a loaded machine delays it without changing what it checks.
+vfix_add_test(vfix_recorder_kill_tests SOURCES recorder_kill_test.cpp LABELS unit WAITS)
 vfix_test_paths(vfix_recorder_kill_tests ${_vfix_record_defs})
 
 if(TARGET vfix_rtguard)
