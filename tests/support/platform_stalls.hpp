@@ -2,8 +2,8 @@
 //
 // Why: the CI machine is a 2-vCPU virtual machine whose kernel runs with
 // preemption "none"; a SCHED_FIFO 95 thread there that only sleeps 1 ms at a
-// time has been measured waking 5-14 ms late under a compile load and, once
-// in 4 minutes, 100 ms late on both CPUs at once (the host paused the VM).
+// time has been measured waking 5-20 ms late under a compile load and, twice
+// in 4 minutes, 100 ms late (once on both CPUs at once: the host paused the VM).
 // A test that asserts that no 24 ms watchdog acts over fifty real-time runs
 // cannot tell such a freeze from a stall of the engine by looking at the
 // engine alone. This monitor can: one thread per CPU, pinned, SCHED_FIFO
