@@ -42,8 +42,11 @@ std::optional<RegisterMethod> parse_register_method(std::string_view name) noexc
 const RegisterMethodInfo& info(RegisterMethod m) noexcept;
 inline const char* name(RegisterMethod m) noexcept { return info(m).name; }
 
-// The defaults, set from the benchmark of partial scans (docs/registration.md).
-inline constexpr RegisterMethod kDefaultCliMethod = RegisterMethod::surface;
-inline constexpr RegisterMethod kDefaultLiveMethod = RegisterMethod::surface;
+// The defaults, set from the benchmark of partial scans (docs/registration.md,
+// "Defaults, and how they were chosen"): nicp had the most successes on the
+// tuning seed 2027 (44 % against surface's 34 %), and live it carries the
+// bench-like exploration's path to 0.64 mm where surface leaves 1.50 mm.
+inline constexpr RegisterMethod kDefaultCliMethod = RegisterMethod::nicp;
+inline constexpr RegisterMethod kDefaultLiveMethod = RegisterMethod::nicp;
 
 }  // namespace vfix

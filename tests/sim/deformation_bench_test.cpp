@@ -128,8 +128,9 @@ Fit fit_field_to(const Deformation& truth) {
   for (double x = 0.005; x <= 0.055; x += 0.0005)
     for (double y = 0.012; y <= 0.048; y += 0.0005)
       samples.push_back(truth.apply(Vec3(x, y, geometry::phantom_mesh_height(params, x, y))));
-  const reg::RegistrationOutcome r =
-      reg::register_exploration(samples, mesh.vertices, mesh.triangles, normals, reg::default_update_options());
+  reg::ModelUpdateOptions o = reg::default_update_options();
+  o.method = RegisterMethod::surface;  // the family of the surface field, whatever the live default
+  const reg::RegistrationOutcome r = reg::register_exploration(samples, mesh.vertices, mesh.triangles, normals, o);
   EXPECT_TRUE(r.report.ok) << r.report.error;
   Fit f;
   f.field_rms = r.report.field_rms;

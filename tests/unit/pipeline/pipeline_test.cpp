@@ -32,6 +32,7 @@ Points rows(const std::vector<Vec3>& v) {
 ModelUpdateOptions options() {
   ModelUpdateOptions o = default_update_options();
   o.start.max_seconds = 0;
+  o.method = RegisterMethod::surface;  // these tests are about the surface field (the live default is nicp)
   return o;
 }
 
