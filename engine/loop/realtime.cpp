@@ -6,7 +6,9 @@
 #include <sys/prctl.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
 
 namespace vfix {
 namespace {
@@ -18,6 +20,14 @@ std::string refused(const std::string& what, int err, const char* hint) {
 }
 
 }  // namespace
+
+long locked_kib() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line))
+    if (line.rfind("VmLck:", 0) == 0) return std::strtol(line.c_str() + 6, nullptr, 10);
+  return -1;
+}
 
 RealtimeApplied apply_realtime(const RealtimeOptions& o) {
   RealtimeApplied out;
@@ -33,8 +43,17 @@ RealtimeApplied apply_realtime(const RealtimeOptions& o) {
   if (o.lock_memory) {
     const std::string what = "mlockall(MCL_CURRENT|MCL_FUTURE)";
     if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
-      out.memory_locked = true;
-      out.notes.push_back(what + ": applied for the run");
+      // Success is not proof: the sanitizers' runtimes intercept mlockall
+      // and return 0 without locking anything. The kernel's count says.
+      const long kib = locked_kib();
+      if (kib == 0) {
+        out.notes.push_back(what + ": refused: it returned success but locked nothing (VmLck 0 kB; "
+                                   "a sanitizer build ignores mlockall)");
+      } else {
+        out.memory_locked = true;
+        out.notes.push_back(what + ": applied for the run" +
+                            (kib > 0 ? " (" + std::to_string(kib) + " kB locked)" : std::string()));
+      }
     } else {
       const int err = errno;
       out.notes.push_back(refused(what, err, "raise RLIMIT_MEMLOCK or grant CAP_IPC_LOCK"));

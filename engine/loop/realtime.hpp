@@ -17,4 +17,8 @@ struct RealtimeApplied {
 // for a refusal. Allocates (the notes).
 RealtimeApplied apply_realtime(const RealtimeOptions& options);
 
+// [any] The process's locked memory (VmLck of /proc/self/status), KiB; -1
+// if it cannot be read. Allocates.
+long locked_kib();
+
 }  // namespace vfix

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -373,6 +374,15 @@ TEST(HapticLoop, RealtimeRefusalsAreNotesNotErrors) {
   };
   EXPECT_TRUE(has("SCHED_FIFO priority 80"));
   EXPECT_TRUE(has("mlockall"));
+  // "applied" is a claim about the kernel's state, not the call's return
+  // (a sanitizer's mlockall returns 0 and locks nothing): while it held,
+  // memory was locked. After the run the loop has unlocked it again.
+  for (const auto& n : r.realtime_notes) {
+    std::printf("[ realtime ] %s\n", n.c_str());
+    if (n.find("mlockall") != std::string::npos && n.find(": applied") != std::string::npos) {
+      EXPECT_NE(n.find(" kB locked)"), std::string::npos) << n;
+    }
+  }
   EXPECT_TRUE(has("CPU affinity 0"));
   EXPECT_TRUE(has("timer slack 1 ns"));
 }
