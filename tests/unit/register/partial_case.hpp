@@ -23,21 +23,45 @@ struct PartialCase {
   RegisterInput input;
 };
 
-// `level`: the icosphere level of the kidney (4: 2 562 vertices).
+// The kidney seen along a view: its vertices as rows, each one's height
+// along the view about the centroid, sorted, and the height above which the
+// top 40 % lies (what the cases scan). `level`: the icosphere level (4:
+// 2 562 vertices).
+struct ViewedKidney {
+  geometry::TriangleMesh organ;
+  Points moving;
+  Vec3 view = Vec3(0.3, 0.2, 1).normalized();
+  Vec3 centre = Vec3::Zero();
+  std::vector<double> h, sorted;
+  double cut = 0;
+};
+
+inline ViewedKidney viewed_kidney(int level) {
+  ViewedKidney k;
+  k.organ = geometry::make_organ(geometry::OrganShape::kidney, {level, 1.0});
+  const auto n = static_cast<Eigen::Index>(k.organ.vertices.size());
+  k.moving.resize(n, 3);
+  for (Eigen::Index i = 0; i < n; ++i) k.moving.row(i) = k.organ.vertices[static_cast<size_t>(i)].transpose();
+  k.centre = k.moving.colwise().mean().transpose();
+  k.h.resize(static_cast<size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) k.h[static_cast<size_t>(i)] = (k.moving.row(i).transpose() - k.centre).dot(k.view);
+  k.sorted = k.h;
+  std::sort(k.sorted.begin(), k.sorted.end());
+  k.cut = k.sorted[static_cast<size_t>(0.6 * static_cast<double>(n))];
+  return k;
+}
+
 inline PartialCase make_case(double bump, int level) {
   constexpr double kDeg = M_PI / 180;
   PartialCase c;
-  c.organ = geometry::make_organ(geometry::OrganShape::kidney, {level, 1.0});
+  const ViewedKidney kid = viewed_kidney(level);
+  c.organ = kid.organ;
+  c.moving = kid.moving;
   const auto n = static_cast<Eigen::Index>(c.organ.vertices.size());
-  c.moving.resize(n, 3);
-  for (Eigen::Index i = 0; i < n; ++i) c.moving.row(i) = c.organ.vertices[static_cast<size_t>(i)].transpose();
-  const Vec3 view = Vec3(0.3, 0.2, 1).normalized();
-  const Vec3 centre = c.moving.colwise().mean().transpose();
-  std::vector<double> h(static_cast<size_t>(n));
-  for (Eigen::Index i = 0; i < n; ++i) h[static_cast<size_t>(i)] = (c.moving.row(i).transpose() - centre).dot(view);
-  std::vector<double> sorted = h;
-  std::sort(sorted.begin(), sorted.end());
-  const double cut = sorted[static_cast<size_t>(0.6 * static_cast<double>(n))];
+  const Vec3& view = kid.view;
+  const Vec3& centre = kid.centre;
+  const std::vector<double>& h = kid.h;
+  const double cut = kid.cut;
   const Mat3 R = Eigen::AngleAxisd(12 * kDeg, Vec3(1, -2, 0.5).normalized()).toRotationMatrix();
   const Vec3 t(0.008, -0.003, 0.002);
   Vec3 top = centre;

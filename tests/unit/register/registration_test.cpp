@@ -123,19 +123,15 @@ struct BendCase {
 BendCase bend_case(double depth, double angle, const Vec3& offset) {
   BendCase b;
   PartialCase& c = b.c;
-  const geometry::TriangleMesh organ =
-      geometry::make_organ(geometry::OrganShape::kidney, {test::kSanitized ? 3 : 4, 1.0});
-  c.organ = organ;
-  const auto n = static_cast<Eigen::Index>(organ.vertices.size());
-  c.moving.resize(n, 3);
-  for (Eigen::Index i = 0; i < n; ++i) c.moving.row(i) = organ.vertices[static_cast<size_t>(i)].transpose();
-  const Vec3 view = Vec3(0.3, 0.2, 1).normalized();
-  const Vec3 centre = c.moving.colwise().mean().transpose();
-  std::vector<double> h(static_cast<size_t>(n));
-  for (Eigen::Index i = 0; i < n; ++i) h[static_cast<size_t>(i)] = (c.moving.row(i).transpose() - centre).dot(view);
-  std::vector<double> sorted = h;
-  std::sort(sorted.begin(), sorted.end());
-  const double cut = sorted[static_cast<size_t>(0.6 * static_cast<double>(n))];
+  const test_case::ViewedKidney kid = test_case::viewed_kidney(test::kSanitized ? 3 : 4);
+  c.organ = kid.organ;
+  c.moving = kid.moving;
+  const auto n = static_cast<Eigen::Index>(c.organ.vertices.size());
+  const Vec3& view = kid.view;
+  const Vec3& centre = kid.centre;
+  const std::vector<double>& h = kid.h;
+  const std::vector<double>& sorted = kid.sorted;
+  const double cut = kid.cut;
   const double median = sorted[static_cast<size_t>(n / 2)];
   b.scanned.assign(static_cast<size_t>(n), false);
   Vec3 patch = Vec3::Zero();
@@ -161,7 +157,7 @@ BendCase bend_case(double depth, double angle, const Vec3& offset) {
     if (b.scanned[static_cast<size_t>(i)])
       c.input.fixed.row(k++) = c.truth.row(i) + Eigen::RowVector3d(noise(rng), noise(rng), noise(rng));
   c.input.moving = c.moving;
-  c.input.triangles = organ.triangles;
+  c.input.triangles = c.organ.triangles;
   return b;
 }
 
