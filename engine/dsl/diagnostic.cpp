@@ -18,22 +18,43 @@ std::string_view severity_name(Severity s) {
   return "error";
 }
 
-// The first `columns - 1` code points of `line` as padding: tabs kept, the
-// rest spaces (one per code point, however many bytes it takes).
-std::string caret_padding(std::string_view line, uint32_t column) {
-  std::string pad;
-  uint32_t seen = 0;
-  for (std::size_t i = 0; i < line.size() && seen + 1 < column; ++i) {
-    const auto c = static_cast<unsigned char>(line[i]);
-    if ((c & 0xC0) == 0x80) continue;
-    pad += c == '\t' ? '\t' : ' ';
-    ++seen;
+// The source line as echoed (printable(): a CR shows as \r, a NUL as \0)
+// and the caret line under it. Columns count code points as
+// count_code_points does, a lead byte and the continuation bytes after it
+// being one; padding is a space per column of the echo, tabs kept, so the
+// caret and its tildes sit under the span's echo however wide its escapes.
+struct Echo {
+  std::string line;
+  std::string caret;
+};
+Echo echo(std::string_view line, uint32_t column, uint32_t length) {
+  Echo e;
+  const uint32_t first = column > 0 ? column - 1 : 0;  // 0-based unit of the caret
+  const uint32_t last = first + (length > 0 ? length : 1);
+  uint32_t unit = 0;
+  uint32_t marked = 0;
+  for (std::size_t i = 0; i < line.size();) {
+    std::size_t j = i + 1;
+    while (j < line.size() && (static_cast<unsigned char>(line[j]) & 0xC0) == 0x80) ++j;
+    const std::string_view raw = line.substr(i, j - i);
+    const std::string shown = printable(raw);
+    e.line += shown;
+    const uint32_t width = shown == raw ? 1 : count_code_points(shown);
+    // Continuation bytes that open the line follow no lead: no column.
+    const bool counts = (static_cast<unsigned char>(line[i]) & 0xC0) != 0x80;
+    if (!counts || unit < first) {
+      e.caret += raw == "\t" ? std::string("\t") : std::string(width, ' ');
+    } else if (unit < last) {
+      e.caret += marked == 0 ? cat("^", std::string(width - 1, '~')) : std::string(width, '~');
+      marked += width;
+    }
+    unit += counts ? 1 : 0;
+    i = j;
   }
-  while (seen + 1 < column) {
-    pad += ' ';
-    ++seen;
-  }
-  return pad;
+  // A span past the line's end (a missing ')' at the end of the line).
+  for (; unit < first; ++unit) e.caret += ' ';
+  for (; unit < last; ++unit) e.caret += marked++ == 0 ? '^' : '~';
+  return e;
 }
 
 void append_count(std::string& out, uint32_t n, std::string_view what) {
@@ -46,7 +67,7 @@ void append_count(std::string& out, uint32_t n, std::string_view what) {
 }  // namespace
 
 std::string Diagnostic::render() const {
-  std::string out = file;
+  std::string out = printable(file);
   if (line > 0) {
     out += cat(":", std::to_string(line));
     if (column > 0) out += cat(":", std::to_string(column));
@@ -54,17 +75,16 @@ std::string Diagnostic::render() const {
   if (!out.empty()) out += ": ";
   out += severity_name(severity);
   out += ": ";
-  out += summary;
+  out += printable(summary, true);
   out += '\n';
   if (line > 0) {
     const std::string number = std::to_string(line);
     const std::string gutter(4 + number.size(), ' ');
-    out += cat("    ", number, " | ", source_line, "\n");
-    out += cat(gutter, " | ", caret_padding(source_line, column), "^");
-    out += std::string(length > 1 ? length - 1 : 0, '~');
-    out += '\n';
+    const Echo e = echo(source_line, column, length);
+    out += cat("    ", number, " | ", e.line, "\n");
+    out += cat(gutter, " | ", e.caret, "\n");
   }
-  if (!detail.empty()) out += cat("  ", detail, "\n");
+  if (!detail.empty()) out += cat("  ", printable(detail, true), "\n");
   return out;
 }
 

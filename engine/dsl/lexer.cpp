@@ -12,36 +12,7 @@ bool is_digit(char c) { return c >= '0' && c <= '9'; }
 bool is_ident_start(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; }
 bool is_ident_char(char c) { return is_ident_start(c) || is_digit(c); }
 
-// One code point at `i`: its value and byte length, or -1 and length 1 for
-// a byte that does not begin a well-formed UTF-8 sequence.
-struct Decoded {
-  int32_t cp;
-  uint32_t len;
-};
-Decoded decode(std::string_view s, std::size_t i) {
-  const auto b0 = static_cast<unsigned char>(s[i]);
-  if (b0 < 0x80) return {b0, 1};
-  uint32_t len = 0;
-  int32_t cp = 0;
-  int32_t min = 0;
-  if ((b0 & 0xE0) == 0xC0) {
-    len = 2, cp = b0 & 0x1F, min = 0x80;
-  } else if ((b0 & 0xF0) == 0xE0) {
-    len = 3, cp = b0 & 0x0F, min = 0x800;
-  } else if ((b0 & 0xF8) == 0xF0) {
-    len = 4, cp = b0 & 0x07, min = 0x10000;
-  } else {
-    return {-1, 1};
-  }
-  if (i + len > s.size()) return {-1, 1};
-  for (uint32_t k = 1; k < len; ++k) {
-    const auto b = static_cast<unsigned char>(s[i + k]);
-    if ((b & 0xC0) != 0x80) return {-1, 1};
-    cp = (cp << 6) | (b & 0x3F);
-  }
-  if (cp < min || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return {-1, 1};
-  return {cp, len};
-}
+Decoded decode(std::string_view s, std::size_t i) { return decode_utf8(s, i); }
 
 // The two-byte sequences that begin a unit symbol: µ (micro sign), μ (Greek
 // mu), ° (degree).
@@ -84,13 +55,27 @@ class Lexer {
     while (i_ < s_.size()) {
       const char c = s_[i_];
       if (c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v') {
+        if (c == '\r') bare_cr(i_);
         ++i_;
       } else if (c == '#' || (c == '/' && i_ + 1 < s_.size() && s_[i_ + 1] == '/')) {
-        while (i_ < s_.size() && s_[i_] != '\n') ++i_;
+        for (; i_ < s_.size() && s_[i_] != '\n'; ++i_)
+          if (s_[i_] == '\r') bare_cr(i_);
       } else {
         return;
       }
     }
+  }
+
+  // A CR not before a LF is blank space, not a line break: said once a file,
+  // since a file saved with CR line ends is one line to the lexer (and a
+  // '#' comment in it runs to the end of the file).
+  void bare_cr(std::size_t at) {
+    if (warned_cr_ || (at + 1 < s_.size() && s_[at + 1] == '\n')) return;
+    warned_cr_ = true;
+    if (reporter_ != nullptr)
+      reporter_->warning(Span{file_, static_cast<uint32_t>(at), static_cast<uint32_t>(at + 1)},
+                         "a carriage return (\\r) without a line feed is not a line break",
+                         "lines end with \\n or \\r\\n; save the file with those line ends");
   }
 
   Token& push(Tok kind, std::size_t begin, std::size_t end) {
@@ -185,11 +170,14 @@ class Lexer {
     } else if (first.cp >= 0x20 && first.cp != 0x7F) {
       what = cat("'", s_.substr(start, first.len), "'");
       if (first.cp >= 0x80) what += cat(" (", hex_cp(first.cp), ")");
+    } else if (first.cp == 0) {
+      what = "U+0000 (a NUL byte)";
     } else {
       what = hex_cp(first.cp);
     }
     error(start, j, cat("unexpected character ", what),
-          "names are ASCII letters, digits and '_'; text goes in quotes");
+          first.cp == 0 ? "a script is text: a NUL byte comes from a binary file or a broken save"
+                        : "names are ASCII letters, digits and '_'; text goes in quotes");
     push(Tok::kError, start, j);
   }
 
@@ -274,6 +262,20 @@ class Lexer {
         i_ += 2;
         continue;
       }
+      if (c == '\r' && i_ + 1 < s_.size() && s_[i_ + 1] == '\n') {
+        ++i_;  // a CRLF line end: reported as unterminated above
+        continue;
+      }
+      const auto u = static_cast<unsigned char>(c);
+      if ((u < 0x20 && c != '\t') || u == 0x7F) {
+        // A raw control byte would travel in the value into messages and
+        // paths; a CR here is a line break the string does not end at.
+        error(i_, i_ + 1, cat("control character ", hex_cp(u), " in a string"),
+              "a string holds printable text and tabs; write a line break as \\n");
+        bad = true;
+        ++i_;
+        continue;
+      }
       value += c;
       ++i_;
     }
@@ -285,6 +287,7 @@ class Lexer {
   uint32_t file_;
   Reporter* reporter_;
   std::size_t i_ = 0;
+  bool warned_cr_ = false;
   std::vector<Token> out_;
 };
 

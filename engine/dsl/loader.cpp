@@ -68,6 +68,10 @@ class Loader {
         return {};
       }
     }
+    if (const std::string bad = prepare_script_text(text); !bad.empty()) {
+      if (reporter_ != nullptr) reporter_->error_in_file(main.display, bad);
+      return {};
+    }
     const uint32_t file = sources_.add(main.display, abs, std::move(text));
     seen_.push_back(file_identity(abs));
     stack_.push_back(Frame{seen_.back(), main.display});
@@ -126,6 +130,10 @@ class Loader {
     if (!read_script_file(abs, text, why)) {
       error(s.text_span, cat("cannot read '", display, "': ", why),
             "an include's path is relative to the file that includes it");
+      return;
+    }
+    if (const std::string bad = prepare_script_text(text); !bad.empty()) {
+      error(s.text_span, cat(display, ": ", bad));
       return;
     }
     const uint32_t file = sources_.add(display, abs, std::move(text));

@@ -193,6 +193,9 @@ class Parser {
     s.kind = kind;
     advance();
     if (!name(s.name, "a name")) return false;
+    if (spells_non_finite(s.name.name))
+      error(s.name.span, cat("'", s.name.name, "' cannot be a name: it reads as a number"),
+            "nan, inf and infinity (in any case) are not finite values; choose another name");
     if (!accept(Tok::kAssign)) {
       expected(cat("'=' after '", s.name.name, "'"));
       return false;
@@ -343,6 +346,7 @@ class Parser {
         break;
       case Tok::kIdent:
         if (peek(1).kind == Tok::kLParen && !t.unit_symbol) return call();
+        if (!t.unit_symbol && spells_non_finite(t.text)) return non_finite();
         // A unit symbol stands alone only as `units: µm`; eval() refuses it
         // anywhere else.
         e->kind = Expr::Kind::kName;
@@ -353,6 +357,36 @@ class Parser {
       default: break;
     }
     expected("a value");
+    return nullptr;
+  }
+
+  // nan, inf, infinity in any case: what a C library prints for a value
+  // that is not a number, and so what gets pasted into a script. They name
+  // nothing (a definition of one is refused), so reading
+  // them as a name would say "unknown identifier" and, before a unit,
+  // "expected ')'". For the same reason no definition may take one as its
+  // name.
+  static bool spells_non_finite(std::string_view w) {
+    auto is = [&](std::string_view word) {
+      if (w.size() != word.size()) return false;
+      for (std::size_t i = 0; i < w.size(); ++i)
+        if ((w[i] | 0x20) != word[i]) return false;
+      return true;
+    };
+    return is("nan") || is("inf") || is("infinity");
+  }
+
+  // The word and a unit after it, as a number would have them, refused.
+  ExprPtr non_finite() {
+    const Token& t = advance();
+    Span where = t.span;
+    UnitText u;
+    if (at(Tok::kIdent)) {
+      if (!unit(u)) return nullptr;
+      if (u.present()) where = join(where, u.span);
+    }
+    error(where, cat("a number must be finite; ", t.text, " is not a value"),
+          "write a finite number, with its unit where the value has one");
     return nullptr;
   }
 

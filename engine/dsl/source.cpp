@@ -2,6 +2,7 @@
 #include "dsl/text.hpp"
 
 #include <algorithm>
+#include <cstdio>
 
 namespace vfix::dsl {
 
@@ -10,6 +11,114 @@ uint32_t count_code_points(std::string_view s) {
   for (const char c : s)
     if ((static_cast<unsigned char>(c) & 0xC0) != 0x80) ++n;
   return n;
+}
+
+Decoded decode_utf8(std::string_view s, std::size_t i) {
+  const auto b0 = static_cast<unsigned char>(s[i]);
+  if (b0 < 0x80) return {b0, 1};
+  uint32_t len = 0;
+  int32_t cp = 0;
+  int32_t min = 0;
+  if ((b0 & 0xE0) == 0xC0) {
+    len = 2, cp = b0 & 0x1F, min = 0x80;
+  } else if ((b0 & 0xF0) == 0xE0) {
+    len = 3, cp = b0 & 0x0F, min = 0x800;
+  } else if ((b0 & 0xF8) == 0xF0) {
+    len = 4, cp = b0 & 0x07, min = 0x10000;
+  } else {
+    return {-1, 1};
+  }
+  if (i + len > s.size()) return {-1, 1};
+  for (uint32_t k = 1; k < len; ++k) {
+    const auto b = static_cast<unsigned char>(s[i + k]);
+    if ((b & 0xC0) != 0x80) return {-1, 1};
+    cp = (cp << 6) | (b & 0x3F);
+  }
+  if (cp < min || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return {-1, 1};
+  return {cp, len};
+}
+
+namespace {
+
+// Which of the first bytes (at most 512) are NUL, at even and at odd offsets.
+struct NulParity {
+  std::size_t pairs = 0, even = 0, odd = 0;
+};
+NulParity nul_parity(std::string_view s) {
+  NulParity n;
+  const std::size_t size = std::min<std::size_t>(s.size(), 512) & ~std::size_t{1};
+  for (std::size_t i = 0; i < size; i += 2) {
+    ++n.pairs;
+    n.even += s[i] == '\0';
+    n.odd += s[i + 1] == '\0';
+  }
+  return n;
+}
+
+}  // namespace
+
+std::string prepare_script_text(std::string& text) {
+  const std::string_view s = text;
+  if (s.starts_with("\xEF\xBB\xBF")) {
+    text.erase(0, 3);
+    return {};
+  }
+  constexpr std::string_view kSave = "; save it as UTF-8";
+  if (s.starts_with(std::string_view("\xFF\xFE\0\0", 4)))
+    return cat("the file is UTF-32 (little-endian)", kSave);
+  if (s.starts_with(std::string_view("\0\0\xFE\xFF", 4)))
+    return cat("the file is UTF-32 (big-endian)", kSave);
+  if (s.starts_with("\xFF\xFE")) return cat("the file is UTF-16 (little-endian)", kSave);
+  if (s.starts_with("\xFE\xFF")) return cat("the file is UTF-16 (big-endian)", kSave);
+  // Without a mark: most high bytes NUL and few low ones (or the reverse).
+  // A UTF-8 script has no NUL at all, so a stray one or two do not count.
+  const NulParity n = nul_parity(s);
+  if (n.pairs > 0 && n.odd * 4 >= n.pairs * 3 && n.even * 4 < n.pairs)
+    return cat("the file is UTF-16 (little-endian)", kSave);
+  if (n.pairs > 0 && n.even * 4 >= n.pairs * 3 && n.odd * 4 < n.pairs)
+    return cat("the file is UTF-16 (big-endian)", kSave);
+  return {};
+}
+
+namespace {
+
+// Code points a terminal would not show as themselves: C0 and C1 controls
+// and DEL, and the invisible and bidirectional format characters (which
+// reorder or hide what follows on the line).
+bool hidden(int32_t cp) {
+  return cp < 0x20 || (cp >= 0x7F && cp <= 0x9F) || (cp >= 0x200B && cp <= 0x200F) ||
+         (cp >= 0x2028 && cp <= 0x202E) || (cp >= 0x2060 && cp <= 0x2069) || cp == 0xFEFF;
+}
+
+}  // namespace
+
+std::string printable(std::string_view s, bool keep_newlines) {
+  std::string out;
+  out.reserve(s.size());
+  char buf[16];
+  for (std::size_t i = 0; i < s.size();) {
+    const Decoded d = decode_utf8(s, i);
+    if (d.cp < 0) {
+      std::snprintf(buf, sizeof buf, "\\x%02X", static_cast<unsigned>(static_cast<unsigned char>(s[i])));
+      out += buf;
+    } else if (!hidden(d.cp) || d.cp == '\t' || (d.cp == '\n' && keep_newlines)) {
+      out.append(s.substr(i, d.len));
+    } else if (d.cp == 0) {
+      out += "\\0";
+    } else if (d.cp == '\r') {
+      out += "\\r";
+    } else if (d.cp == '\n') {
+      out += "\\n";
+    } else if (d.cp < 0x80) {
+      std::snprintf(buf, sizeof buf, "\\x%02X", static_cast<unsigned>(d.cp));
+      out += buf;
+    } else {
+      std::snprintf(buf, sizeof buf, "\\u{%04X}", static_cast<unsigned>(d.cp));
+      out += buf;
+    }
+    i += d.len;
+  }
+  return out;
 }
 
 SourceFile::SourceFile(std::string display_name, std::filesystem::path abs, std::string contents)

@@ -66,4 +66,27 @@ class SourceSet {
 // counts one per stray byte).
 uint32_t count_code_points(std::string_view s);
 
+// One code point at `s[i]`: its value and byte length, or -1 and length 1
+// for a byte that does not begin a well-formed UTF-8 sequence.
+struct Decoded {
+  int32_t cp;
+  uint32_t len;
+};
+Decoded decode_utf8(std::string_view s, std::size_t i);
+
+// Readies a script's bytes (the main script's and each include's, in the
+// loader): drops a UTF-8 byte order mark, so that columns count from the
+// first visible character. Returns why the bytes are not a UTF-8 script
+// ("the file is UTF-16 (little-endian); save it as UTF-8"), or "".
+// UTF-16 and UTF-32 are named from their byte order mark or, without one,
+// from a NUL in every other byte (what ASCII text saved as UTF-16 looks like).
+std::string prepare_script_text(std::string& text);
+
+// `s` as it may be echoed to a terminal: control characters, invisible and
+// bidirectional format characters and bytes that are not UTF-8 escaped
+// (`\0`, `\r`, `\x1B`, `\u{202E}`, `\xFF`); tabs kept, and line breaks when
+// `keep_newlines` (a message's detail may have several lines). A NUL thus
+// never reaches a C string (a report printed with "%s" would stop there).
+std::string printable(std::string_view s, bool keep_newlines = false);
+
 }  // namespace vfix::dsl
