@@ -8,7 +8,8 @@
 # `ctest -R dsl` selects them all (and only them).
 add_executable(vfix_dsl_tests
   lexer_test.cpp parser_test.cpp units_test.cpp render_test.cpp compiler_test.cpp
-  include_test.cpp errors_test.cpp scripts_test.cpp device_check_test.cpp study_test.cpp support.cpp)
+  include_test.cpp errors_test.cpp scripts_test.cpp device_check_test.cpp study_test.cpp
+  odd_bytes_test.cpp support.cpp)
 target_link_libraries(vfix_dsl_tests PRIVATE vfix_engine GTest::gtest GTest::gtest_main)
 set_target_properties(vfix_dsl_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
 vfix_test_paths(vfix_dsl_tests
