@@ -3,9 +3,10 @@
 // a file in scripts/ so that its includes of common/ resolve. Whatever the
 // input, the compiler must return (no crash, leak, UB or hang), and what it
 // returns must hold together: a spec exactly when there is no error, every
-// message with a summary and a sane position, and a spec whose indices and
-// names all resolve. Built with clang under VFIX_BUILD_FUZZERS; replay_main.cpp
-// drives it over the corpus in ordinary builds (the dsl.corpus_replay test).
+// message with a summary and a sane position and printable once rendered,
+// and a spec whose indices and names all resolve. Built with clang under
+// VFIX_BUILD_FUZZERS; replay_main.cpp drives it over the corpus in ordinary
+// builds (the dsl.corpus_replay test).
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -72,7 +73,12 @@ void check(const vfix::dsl::CompileResult& r, uint32_t max_errors) {
     if (d.summary.empty()) fail("a message without a summary");
     if (d.line > 0 && (d.column == 0 || d.length == 0)) fail("a position without a column");
     if (d.severity == vfix::dsl::Severity::kError) ++errors;
-    (void)d.render();
+    // What a report echoes is printable: a NUL would cut it short where it
+    // is printed with "%s", a CR or an escape sequence would move the
+    // terminal's cursor.
+    for (const char c : d.render())
+      if ((static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t') || c == 0x7F)
+        fail("a control character in a rendered message", d.summary);
   }
   if (errors > r.error_count) fail("more error messages than errors");
   if (r.ok() != (r.error_count == 0)) fail("a spec and errors, or neither");

@@ -97,6 +97,37 @@ TEST(VfixCheck, UsageErrors) {
   EXPECT_NE(help.out.find("check"), std::string::npos) << help.out;
 }
 
+// Odd bytes (docs/dsl.md, "Encoding"): check and run report a NUL and go on
+// to the errors after it (the report was once printed with "%s" and ended at
+// the NUL's echo), show a bare CR as \r, skip a UTF-8 byte order mark and
+// name a UTF-16 file.
+TEST(VfixCheck, OddBytesAreNamedAndTheReportIsWhole) {
+  const fs::path nul = scratch_copy("position_following.vfx", "odd-nul.vfx");
+  write(nul, std::string("let a = 1 \0 mm\rlet b = 2 mm\n", 28) + read(nul) +
+                 "fixture f = no_such_plugin()\n");
+  for (const char* cmd : {"check ", "run --no-rt --seconds 0.5 "}) {
+    const Result r = run(cmd + nul.string());
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_NE(r.out.find("odd-nul.vfx:1:11: error: unexpected character U+0000 (a NUL byte)\n"
+                         "    1 | let a = 1 \\0 mm\\rlet b = 2 mm\n"),
+              std::string::npos)
+        << cmd << r.out;
+    EXPECT_NE(r.out.find("error: unknown fixture plugin 'no_such_plugin'"), std::string::npos)
+        << cmd << r.out;
+    EXPECT_NE(r.out.find("2 errors, 1 warning"), std::string::npos) << cmd << r.out;
+  }
+  const fs::path bom = scratch_copy("position_following.vfx", "odd-bom.vfx");
+  write(bom, "\xEF\xBB\xBF" + read(bom));
+  EXPECT_EQ(run("check " + bom.string()).code, 0);
+  const fs::path wide = bom.parent_path() / "odd-utf16.vfx";
+  write(wide, std::string("\xFF\xFEr\0a\0t\0e\0", 10));
+  const Result w = run("check " + wide.string());
+  EXPECT_EQ(w.code, 1) << w.out;
+  EXPECT_NE(w.out.find("odd-utf16.vfx: error: the file is UTF-16 (little-endian); save it as UTF-8"),
+            std::string::npos)
+      << w.out;
+}
+
 TEST(VfixCheck, AnUpdateRunsAfterTheScanAndReportsWhatItDid) {
   const fs::path s = scratch_copy("autonomous_scan.vfx", "update.vfx");
   write(s, replaced(read(s), "on done(scan) -> stop",
