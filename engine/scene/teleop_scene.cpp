@@ -369,12 +369,15 @@ void TeleopScene::evaluate(const TickContext& ctx) noexcept {
 }
 
 void TeleopScene::publish_telemetry(const TickContext& ctx) noexcept {
-  TelemetrySample s;
+  // Filled in place: the slot is the one copy of the tick (and it holds an
+  // older tick's values, so every field is set).
+  TelemetrySample& s = telemetry_->begin_publish();
   s.tick = ctx.index;
   s.t = ctx.t;
   s.master_p_W = as_vec3(master_state_.p_WT);
   s.master_v_W = as_vec3(master_state_.v_WT_W);
   s.master_f_W = last_master_f_;
+  std::copy_n(master_state_.R_WT, 9, s.master_R_WT);
   s.master_buttons = master_state_.buttons;
   s.master_silent = master_silent_;
   s.has_slave = slave_ != nullptr;
@@ -382,12 +385,28 @@ void TeleopScene::publish_telemetry(const TickContext& ctx) noexcept {
     s.slave_p_W = as_vec3(slave_state_.p_WT);
     s.slave_v_W = as_vec3(slave_state_.v_WT_W);
     s.slave_f_W = as_vec3(slave_state_.f_T_W);
+    std::copy_n(slave_state_.R_WT, 9, s.slave_R_WT);
     s.slave_buttons = slave_state_.buttons;
     s.slave_silent = slave_silent_;
+  } else {
+    s.slave_p_W.setZero();
+    s.slave_v_W.setZero();
+    s.slave_f_W.setZero();
+    s.slave_buttons = 0;
+    s.slave_silent = false;
   }
   s.mode = active_;
   s.t_mode_entered = t_entered_;
-  telemetry_->publish(s);
+  s.ramping = ramping_;
+  // The composed elements, up to the cap; a fixture's stamp where the
+  // composition stamped them (elements past fixture_count_ are a behaviour's).
+  s.element_total = element_count_;
+  s.element_count = std::min<uint32_t>(element_count_, kMaxTelemetryElements);
+  std::copy_n(elements_.data(), s.element_count, s.elements);
+  for (uint32_t i = 0; i < s.element_count; ++i)
+    s.element_leaf[i] = i < fixture_count_ && i < leaf_of_.size() ? leaf_of_[i] : kTelemetryNoLeaf;
+  s.fixture_count = 0;
+  telemetry_->commit_publish();
 }
 
 void TeleopScene::hand_over_from(const TeleopScene& old) noexcept {

@@ -1,7 +1,7 @@
 # tests: unit/concurrency
 # Label "concurrency": the TSan preset runs these.
 vfix_add_test(vfix_concurrency_tests
-  SOURCES spsc_ring_test.cpp snapshot_cell_test.cpp rt_guard_absent_test.cpp
+  SOURCES spsc_ring_test.cpp snapshot_cell_test.cpp rt_guard_absent_test.cpp telemetry_test.cpp
   LABELS concurrency)
 
 if(TARGET vfix_rtguard)
