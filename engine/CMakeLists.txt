@@ -65,6 +65,7 @@ add_subdirectory(loop)
 add_subdirectory(scene)
 add_subdirectory(dsl)
 add_subdirectory(conform)
+add_subdirectory(view)
 add_subdirectory(cli)
 
 # The rooms' links, from the table. A room of libvfix that stands on another

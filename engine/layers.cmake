@@ -57,7 +57,8 @@ set(VFIX_LAYERS
   "bench    : scene"
   "conform  : plugin render"
   "dsl      : scene"
-  "cli      : bench conform dsl emulate record regbench register study"
+  "view     : scene"
+  "cli      : bench conform dsl emulate record regbench register study view"
 )
 
 # Plugins (plugins/**, and the guide's examples in docs/examples/**) include

@@ -7,8 +7,10 @@
 // either way a SceneSpec, built and run by one session (run_session.hpp),
 // which prints the rate, scene and session report.
 #include <cstdio>
+#include <unistd.h>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
@@ -64,9 +66,34 @@ int cmd_run(int argc, char** argv) {
       {"no-rt", false, false, "do not ask for SCHED_FIFO and mlockall (asked by default)"},
       {"rt-cpu", true, false, "pin the haptic thread to this CPU"},
       {"json", false, false, "print the report as JSON"},
+      {"view", true, false,
+       "[HOST:PORT] serve a live view of the run in the browser (default 127.0.0.1:8765; a "
+       "non-loopback HOST needs the token printed at start)"},
+      {"view-rate", true, false, "the live view's frames per second (default 30)"},
+      {"view-allow-changes", false, false,
+       "let the page ask for parameter changes (refused for now: see docs/view.md)"},
       {"help", false, false, "show this help"},
   };
   std::string error;
+  // --view's address is optional: `--view` alone, before another option, a
+  // script or the end, is the default address.
+  std::vector<std::string> words(argv, argv + argc);
+  for (std::size_t i = 2; i < words.size(); ++i) {
+    if (words[i] != "--view") continue;
+    const bool address = i + 1 < words.size() && words[i + 1].rfind("--", 0) != 0 &&
+                         (words[i + 1].find(':') != std::string::npos ||
+                          words[i + 1].find_first_not_of("0123456789") == std::string::npos);
+    if (address) {
+      words[i] += "=" + words[i + 1];
+      words.erase(words.begin() + static_cast<std::ptrdiff_t>(i) + 1);
+    } else {
+      words[i] += "=";
+    }
+  }
+  std::vector<char*> view_argv;
+  for (std::string& w : words) view_argv.push_back(w.data());
+  argc = static_cast<int>(view_argv.size());
+  argv = view_argv.data();
   auto args = Args::parse(argc, argv, 2, specs, &error);
   auto fail_usage = [&](const std::string& why) {
     std::fprintf(stderr, "vfix run: %s\n", why.c_str());
@@ -130,6 +157,13 @@ int cmd_run(int argc, char** argv) {
   }
   session.json = args->flag("json");
   session.watch = args->flag("watch");
+  if (args->flag("view")) session.view = args->value("view").value_or("");
+  if (auto r = args->number("view-rate", 1, 240, &error)) session.view_rate_hz = *r;
+  if (!error.empty()) return fail_usage(error);
+  if (!args->flag("view") && (args->flag("view-rate") || args->flag("view-allow-changes")))
+    return fail_usage("--view-rate and --view-allow-changes need --view");
+  session.view_allow_changes = args->flag("view-allow-changes");
+  session.status_line = !session.json && isatty(STDERR_FILENO) != 0;
 
   Registry registry;
   if (!script_mode) {

@@ -43,6 +43,7 @@
 #include "register/model_updater.hpp"
 #include "record/recorder.hpp"
 #include "record/trial_recorder.hpp"
+#include "view/live_view.hpp"
 
 #include <Eigen/Geometry>
 
@@ -126,10 +127,14 @@ class Session {
   void refuse_reload(const std::string& why);
   bool wait_for_swap(uint64_t id);
   void print_report(const LoopReport& loop_report);
+  bool start_view();
+  void status_line(bool last);
 
   plugin::Registry& registry_;
   SessionOptions o_;
   Telemetry telemetry_;  // one for the session: each generation's scene writes it
+  // The status line's copy (a sample is some kB: not on the stack each time).
+  std::unique_ptr<TelemetrySample> status_sample_ = std::make_unique<TelemetrySample>();
   // Declared before the devices: it outlives them (their slots close first).
   guard::GuardClient guard_;
   std::unique_ptr<SceneDevices> devices_;
@@ -147,6 +152,8 @@ class Session {
   std::unique_ptr<reg::ModelUpdater> updater_;
   std::unique_ptr<record::Recorder> recorder_;  // --record
   std::unique_ptr<record::TrialRecorder> trial_;  // --record-trial
+  std::unique_ptr<view::LiveView> view_;          // --view
+  view::LiveViewCounters view_counters_;          // its figures, once stopped
   record::TrialLayout trial_layout_;              // its topics, fixed by the first scene
 
 
@@ -475,6 +482,7 @@ int Session::run(SceneSpec spec) {
   g_running_loop.store(loop_.get());
   std::signal(SIGINT, on_interrupt);
   std::signal(SIGTERM, on_interrupt);
+  if (o_.view && !start_view()) return 1;
   LoopReport loop_report;
   std::string loop_error;
   started_ = Clock::now();
@@ -491,9 +499,15 @@ int Session::run(SceneSpec spec) {
   if (explore_) explore_->start();
   if (current_->selection) current_->selection->start();
   auto next_poll = Clock::now();
+  auto next_status = Clock::now();
   while (!loop_done_.load(std::memory_order_acquire)) {
     drain();
     note_mode();
+    if (view_) view_->poll_scene(*current_->scene);
+    if (o_.status_line && Clock::now() >= next_status) {
+      next_status = Clock::now() + std::chrono::milliseconds(250);
+      status_line(false);
+    }
     recovery_->poll(elapsed());
     // Replaced snapshots are freed here, once no query reads them; a model
     // that the modeler thread is replacing now is skipped, never waited for
@@ -506,6 +520,11 @@ int Session::run(SceneSpec spec) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   runner.join();
+  if (o_.status_line) status_line(true);
+  if (view_) {
+    view_->stop(loop_report.stop_reason == StopReason::duration ? "timer" : "stopped");
+    view_counters_ = view_->counters();
+  }
   if (monitor && o_.trial->out != nullptr) {
     TrialOutcome& out = *o_.trial->out;
     out.ran = true;
@@ -612,6 +631,15 @@ void Session::print_report(const LoopReport& loop_report) {
     write_scene_json(w, totals_, scene.master_force_limit(), plugins, modes);
     w.key("links");
     write_links_json(w, links);
+    if (view_) {
+      const view::ViewServerStats& v = view_counters_.server;
+      w.key("view").begin_object();
+      w.field("clients", v.clients).field("frames", view_counters_.frames);
+      w.field("frames_sent", v.frames_sent).field("frames_dropped", v.frames_dropped);
+      w.field("max_client_dropped", v.max_client_dropped).field("refused", v.refused);
+      w.field("disconnected", v.disconnected);
+      w.end_object();
+    }
     write_session_json(w, report_);
     w.end_object();
     std::printf("%s\n", w.str().c_str());
@@ -620,10 +648,75 @@ void Session::print_report(const LoopReport& loop_report) {
     std::printf("%s",
                 format_scene_text(totals_, scene.master_force_limit(), plugins, modes).c_str());
     std::printf("%s", format_links_text(links).c_str());
+    if (view_) {
+      const view::ViewServerStats& v = view_counters_.server;
+      std::printf("view: %llu client%s, %llu frames made, %llu sent, %llu dropped (at most %llu "
+                  "for one client), %llu request%s refused\n",
+                  static_cast<unsigned long long>(v.clients), v.clients == 1 ? "" : "s",
+                  static_cast<unsigned long long>(view_counters_.frames),
+                  static_cast<unsigned long long>(v.frames_sent),
+                  static_cast<unsigned long long>(v.frames_dropped),
+                  static_cast<unsigned long long>(v.max_client_dropped),
+                  static_cast<unsigned long long>(v.refused), v.refused == 1 ? "" : "s");
+    }
     // A flags run without modes or rules has no session to speak of.
     if (!report_.script.empty() || !report_.modes_entered.empty() || !report_.rules.empty())
       std::printf("%s", format_session_text(report_).c_str());
   }
+}
+
+bool Session::start_view() {
+  view::LiveViewOptions vo;
+  std::string error;
+  if (!view::parse_view_address(*o_.view, &vo.server.host, &vo.server.port, &error)) {
+    std::fprintf(stderr, "vfix run: %s\n", error.c_str());
+    return false;
+  }
+  vo.server.web_dir = view::default_web_dir();
+  vo.rate_hz = o_.view_rate_hz;
+  vo.allow_changes = o_.view_allow_changes;
+  vo.hello.rate_hz = o_.loop.rate_hz;
+  vo.hello.script = o_.script.string();
+  view_ = view::LiveView::start(std::move(vo), telemetry_, &error);
+  if (!view_) {
+    std::fprintf(stderr, "vfix run: --view: %s\n", error.c_str());
+    return false;
+  }
+  view_->set_scene(*current_->scene);
+  std::fprintf(stderr, "vfix: live view at %s\n", view_->url().c_str());
+  if (o_.view_allow_changes)
+    std::fprintf(stderr, "vfix: --view-allow-changes: parameter changes from the page are not "
+                         "taken yet (the page is told so); edit the script with --watch\n");
+  return true;
+}
+
+void Session::status_line(bool last) {
+  // One line, rewritten in place; the last call clears it, so the report
+  // starts on a clean line.
+  if (last) {
+    std::fprintf(stderr, "\r\033[K");
+    return;
+  }
+  TelemetrySample& s = *status_sample_;
+  if (!telemetry_.latest(s, Telemetry::kStatus)) return;
+  std::string mode = "-";
+  if (const ModeSet* m = current_->scene->modes(); m != nullptr && s.mode < m->size())
+    mode = m->name(s.mode);
+  std::string link;
+  auto add = [&](const char* role, const plugin::DeviceInstance* d) {
+    if (d == nullptr) return;
+    vfix_device_link_stats st{};
+    st.struct_size = sizeof st;
+    if (d->faulted()) link += std::string("  ") + role + " FAULT";
+    else if (d->link_stats(st))
+      link += std::string("  ") + role + " rx " + std::to_string(st.received) + " tx " +
+              std::to_string(st.sent) + (st.silent_trips > 0 ? " trips " + std::to_string(st.silent_trips) : "");
+  };
+  add("master", &devices_->master());
+  add("slave", devices_->slave());
+  std::fprintf(stderr, "\r\033[Kt %.1f s  mode %s  |F| %.3f N  misses %llu%s", s.t, mode.c_str(),
+               s.master_f_W.norm(), static_cast<unsigned long long>(loop_->misses_now()),
+               link.c_str());
 }
 
 std::function<bool(const UpdateAction&, std::string*)> Session::update_action(

@@ -83,6 +83,13 @@ struct SessionOptions {
   std::string guardian;
   // A study's trial: judged, and ended, by a TrialMonitor.
   std::optional<SessionTrial> trial;
+  // --view [HOST:PORT]: serve the live view (docs/view.md); "" is the
+  // default address. --view-rate, --view-allow-changes.
+  std::optional<std::string> view;
+  double view_rate_hz = 30;
+  bool view_allow_changes = false;
+  // A status line on stderr a few times a second (a TTY, without --json).
+  bool status_line = false;
 };
 
 // [main] Runs `spec` to its end (the loop's duration, a `stop` rule, SIGINT

@@ -40,6 +40,7 @@ struct Recorder {
   int64_t first_tick_ns = 0;   // start of tick 0
   int64_t last_tick_ns = 0;    // start of the last tick
   uint64_t deadline_misses = 0;
+  std::atomic<uint64_t>* misses_now = nullptr;  // the loop's live copy of deadline_misses
   uint64_t skipped_deadlines = 0;
   StopReason stop_reason = StopReason::tick_limit;
   RealtimeApplied realtime;
@@ -131,6 +132,9 @@ class Ticker {
       const int64_t end = tick(ctx, t0);
       if (end > deadline_of(slot + 1)) {
         ++rec_.deadline_misses;
+        // One writer: a plain store, no read-modify-write.
+        if (rec_.misses_now != nullptr)
+          rec_.misses_now->store(rec_.deadline_misses, std::memory_order_relaxed);
         // First grid deadline strictly after `end`.
         uint64_t next = static_cast<uint64_t>(static_cast<double>(end - start) / ns_per_slot) + 1;
         while (deadline_of(next) <= end) ++next;
@@ -281,6 +285,8 @@ LoopReport HapticLoop::run(TickHandler& handler) {
 
   // Allocated (and zero-filled, so faulted in) here, before the thread exists.
   auto rec = std::make_unique<Recorder>();
+  misses_now_.store(0, std::memory_order_relaxed);
+  rec->misses_now = &misses_now_;
   std::thread haptic([&] { haptic_thread(config_, stop_, handler, *rec); });
   haptic.join();
   if (rec->error) std::rethrow_exception(rec->error);

@@ -52,8 +52,13 @@ class HapticLoop {
 
   const LoopConfig& config() const noexcept { return config_; }
 
+  // [thread-safe] Deadline misses so far in the running (or last) run: the
+  // live figure the terminal's status line shows (the report has the final).
+  uint64_t misses_now() const noexcept { return misses_now_.load(std::memory_order_relaxed); }
+
  private:
   LoopConfig config_;
+  std::atomic<uint64_t> misses_now_{0};  // written by the haptic thread only (a plain store)
   std::atomic<bool> stop_{false};
   std::atomic<bool> running_{false};
 };

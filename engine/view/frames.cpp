@@ -1,0 +1,183 @@
+#include "view/frames.hpp"
+
+#include <algorithm>
+#include <cstring>
+
+#include <nlohmann/json.hpp>
+
+#include "core/version.hpp"
+#include "model/model.hpp"
+#include "render/algorithm1.hpp"
+#include "scene/mode_set.hpp"
+#include "scene/scene_build.hpp"
+
+namespace vfix::view {
+
+using nlohmann::json;
+
+namespace {
+
+json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
+json arr(const double* a, int n) {
+  json j = json::array();
+  for (int i = 0; i < n; ++i) j.push_back(a[i]);
+  return j;
+}
+
+// Non-finite numbers become null in nlohmann's dump: the page sees "no value".
+std::string dump(const json& j) { return j.dump(-1, ' ', false, json::error_handler_t::replace); }
+
+void put_u32(std::string& out, uint32_t v) {
+  const unsigned char b[4] = {static_cast<unsigned char>(v), static_cast<unsigned char>(v >> 8),
+                              static_cast<unsigned char>(v >> 16),
+                              static_cast<unsigned char>(v >> 24)};
+  out.append(reinterpret_cast<const char*>(b), 4);
+}
+
+}  // namespace
+
+std::string encode_hello(const HelloInfo& h) {
+  json j = {{"type", "hello"},   {"protocol", 1},          {"source", h.source},
+            {"read_only", h.read_only}, {"rate_hz", h.rate_hz}, {"vfix_version", version()},
+            {"script", h.script}};
+  return dump(j);
+}
+
+std::string encode_mesh(uint32_t id, uint32_t generation, const float* xyz, uint32_t vertices,
+                        const uint32_t* indices, uint32_t triangles) {
+  std::string out;
+  out.reserve(20 + 12 * static_cast<std::size_t>(vertices) + 12 * static_cast<std::size_t>(triangles));
+  out.append("VFXM", 4);
+  put_u32(out, id);
+  put_u32(out, generation);
+  put_u32(out, vertices);
+  put_u32(out, triangles);
+  // x86 and ARM Linux are little-endian: the arrays go as they are in memory.
+  static_assert(std::endian::native == std::endian::little);
+  out.append(reinterpret_cast<const char*>(xyz), 12 * static_cast<std::size_t>(vertices));
+  out.append(reinterpret_cast<const char*>(indices), 12 * static_cast<std::size_t>(triangles));
+  return out;
+}
+
+std::string encode_scene(const SceneGeneration& g, uint64_t generation,
+                         std::vector<std::string>* meshes, SceneNames* names,
+                         uint32_t max_triangles) {
+  json models = json::array();
+  uint32_t id = 0;
+  for (const model::Model* m : g.models().models()) {
+    json e = {{"id", id}, {"name", m->name()}};
+    if (m->model_kind() == VFIX_MODEL_SURFACE && m->surface_now() != nullptr &&
+        m->surface_now()->mesh) {
+      const geometry::ClosestMesh& mesh = *m->surface_now()->mesh;
+      const auto& v = mesh.vertices();
+      const auto& t = mesh.triangles();
+      const uint32_t shown = static_cast<uint32_t>(std::min<std::size_t>(t.size(), max_triangles));
+      std::vector<float> xyz(v.size() * 3);
+      for (std::size_t i = 0; i < v.size(); ++i)
+        for (int a = 0; a < 3; ++a) xyz[3 * i + a] = static_cast<float>(v[i][a]);
+      std::vector<uint32_t> idx(static_cast<std::size_t>(shown) * 3);
+      for (uint32_t i = 0; i < shown; ++i)
+        for (int a = 0; a < 3; ++a) idx[3 * i + a] = t[i][a];
+      e["kind"] = "mesh";
+      e["triangles"] = t.size();
+      e["displayed_triangles"] = shown;
+      e["binary"] = true;
+      if (meshes != nullptr)
+        meshes->push_back(encode_mesh(id, static_cast<uint32_t>(generation), xyz.data(),
+                                      static_cast<uint32_t>(v.size()), idx.data(), shown));
+    } else if (m->model_kind() == VFIX_MODEL_CURVE && m->curve_now() != nullptr) {
+      json pts = json::array();
+      for (const Vec3& p : m->curve_now()->curve.vertices()) pts.push_back(vec(p));
+      e["kind"] = "curve";
+      e["points"] = std::move(pts);
+    } else {
+      e["kind"] = "unknown";
+    }
+    models.push_back(std::move(e));
+    ++id;
+  }
+  SceneNames n;
+  json fixtures = json::array();
+  const std::vector<std::string>& labels = g.scene().trial_fixture_labels();
+  for (std::size_t k = 0; k < labels.size(); ++k) {
+    n.fixtures.push_back(labels[k]);
+    json f = {{"index", k}, {"name", labels[k]}};
+    for (const BuiltPlugin& p : g.plugins())
+      if (p.role == "fixture" && (p.instance == labels[k] || p.plugin == labels[k]))
+        f["plugin"] = p.plugin;
+    fixtures.push_back(std::move(f));
+  }
+  json modes = json::array();
+  if (const ModeSet* ms = g.modes())
+    for (uint32_t i = 0; i < ms->size(); ++i) {
+      n.modes.push_back(ms->name(i));
+      modes.push_back(ms->name(i));
+    }
+  if (names != nullptr) *names = std::move(n);
+  bool has_slave = false;
+  for (const BuiltPlugin& p : g.plugins()) has_slave = has_slave || p.role == "slave";
+  json j = {{"type", "scene"},        {"generation", generation}, {"models", std::move(models)},
+            {"scan_plan", nullptr},   {"fixtures", std::move(fixtures)},
+            {"modes", std::move(modes)}, {"has_slave", has_slave}};
+  return dump(j);
+}
+
+std::string encode_frame(const TelemetrySample& s, const FrameStats& stats,
+                         const SceneNames& names) {
+  auto element = [](const vfix_vf_element& e) {
+    return json{{"p", arr(e.p_WC, 3)},     {"R", arr(e.R_WC, 9)},     {"k_pos", arr(e.k_pos, 3)},
+                {"k_neg", arr(e.k_neg, 3)}, {"b_pos", arr(e.b_pos, 3)}, {"b_neg", arr(e.b_neg, 3)},
+                {"a_pos", arr(e.a_pos, 3)}, {"a_neg", arr(e.a_neg, 3)}};
+  };
+  json fixtures = json::array();
+  json others = json::array();
+  const std::size_t nf = std::max<std::size_t>(names.fixtures.size(), s.fixture_count);
+  std::vector<json> per(nf, json::array());
+  std::vector<Vec3> f(nf, Vec3::Zero());
+  for (uint32_t i = 0; i < s.element_count; ++i) {
+    const uint16_t leaf = s.element_leaf[i];
+    if (leaf < nf) {
+      per[leaf].push_back(element(s.elements[i]));
+      f[leaf] += render::element_force(s.elements[i], s.master_p_W, s.master_v_W);
+    } else {
+      others.push_back(element(s.elements[i]));
+    }
+  }
+  for (std::size_t k = 0; k < nf; ++k) {
+    const bool attributed = k < s.fixture_count;
+    const bool active = attributed ? s.fixtures[k].active : !per[k].empty();
+    json fx = {{"index", k},
+               {"active", active},
+               {"f", vec(attributed ? s.fixtures[k].f_W : f[k])},
+               {"elements", std::move(per[k])}};
+    if (attributed) fx["chosen"] = s.fixtures[k].chosen;
+    else fx["chosen"] = active;
+    fixtures.push_back(std::move(fx));
+  }
+  json master = {{"p", vec(s.master_p_W)}, {"R", arr(s.master_R_WT, 9)}, {"v", vec(s.master_v_W)},
+                 {"f", vec(s.master_f_W)}, {"silent", s.master_silent}};
+  json slave = nullptr;
+  if (s.has_slave)
+    slave = {{"p", vec(s.slave_p_W)}, {"R", arr(s.slave_R_WT, 9)}, {"f", vec(s.slave_f_W)},
+             {"silent", s.slave_silent}};
+  const std::string mode = s.mode < names.modes.size() ? names.modes[s.mode] : std::string();
+  json j = {{"type", "frame"},
+            {"t", s.t},
+            {"tick", s.tick},
+            {"mode", mode.empty() ? json(nullptr) : json(mode)},
+            {"ramping", s.ramping},
+            {"master", std::move(master)},
+            {"slave", std::move(slave)},
+            {"fixtures", std::move(fixtures)},
+            {"other_elements", std::move(others)},
+            {"elements_total", s.element_total},
+            {"distance", {{"surface", nullptr}, {"path", nullptr}}},
+            {"stats", {{"f_max", stats.f_max}, {"f_min", stats.f_min}, {"samples", stats.samples}}}};
+  return dump(j);
+}
+
+std::string encode_event(double t, const std::string& kind, const std::string& text) {
+  return dump(json{{"type", "event"}, {"t", t}, {"kind", kind}, {"text", text}});
+}
+
+}  // namespace vfix::view

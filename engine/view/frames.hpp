@@ -1,0 +1,62 @@
+// The live view's messages (docs/view.md): JSON text for hello, scene,
+// frame and event, and the binary mesh message. Built off the haptic
+// thread (they allocate): frames on the decimator thread, scenes on the
+// main thread.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "scene/telemetry.hpp"
+
+namespace vfix {
+class SceneGeneration;
+}
+
+namespace vfix::view {
+
+struct HelloInfo {
+  std::string source = "live";  // or "replay"
+  bool read_only = true;
+  double rate_hz = 1000;         // the haptic loop's
+  std::string script;
+};
+
+// The names a frame is encoded with, taken from the scene.
+struct SceneNames {
+  std::vector<std::string> fixtures;  // the fixture index of element_leaf
+  std::vector<std::string> modes;     // by mode index
+};
+
+// What the decimator gathered over the ticks a frame covers.
+struct FrameStats {
+  double f_max = 0, f_min = 0;  // N, |master force|
+  uint64_t samples = 0;         // distinct ticks seen
+};
+
+std::string encode_hello(const HelloInfo& hello);
+
+// [main] The scene message for `g` and one binary mesh message per surface
+// model (in `meshes`); `generation` numbers the scene (the page redraws on a
+// new one). Meshes above `max_triangles` are sent as their first
+// max_triangles triangles (the message says "displayed_triangles").
+std::string encode_scene(const SceneGeneration& g, uint64_t generation,
+                         std::vector<std::string>* meshes, SceneNames* names,
+                         uint32_t max_triangles = 500000);
+
+// The binary mesh message: "VFXM", u32 id, u32 generation, u32 V, u32 T,
+// V*3 float32 (m), T*3 uint32, little-endian.
+std::string encode_mesh(uint32_t id, uint32_t generation, const float* xyz, uint32_t vertices,
+                        const uint32_t* indices, uint32_t triangles);
+
+// A frame without its "dropped" field (the server adds each client's). The
+// per-fixture force is the sample's when the scene attributed it
+// (fixture_count > 0), else computed here from the fixture's elements at
+// the master's pose (unsaturated).
+std::string encode_frame(const TelemetrySample& s, const FrameStats& stats,
+                         const SceneNames& names);
+
+std::string encode_event(double t, const std::string& kind, const std::string& text);
+
+}  // namespace vfix::view

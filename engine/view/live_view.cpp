@@ -1,0 +1,225 @@
+#include "view/live_view.hpp"
+
+#include <chrono>
+#include <cstdlib>
+
+#include <nlohmann/json.hpp>
+
+#include "model/model.hpp"
+#include "plugin/search_path.hpp"
+#include "scene/scene_build.hpp"
+#include "scene/telemetry.hpp"
+#include "view/access.hpp"
+
+namespace vfix::view {
+
+bool parse_view_address(const std::string& text, std::string* host, uint16_t* port,
+                        std::string* error) {
+  *host = "127.0.0.1";
+  *port = 8765;
+  if (text.empty()) return true;
+  std::string h = text, p;
+  if (text.front() == '[') {  // [::1]:8765
+    const std::size_t close = text.find(']');
+    if (close == std::string::npos) {
+      *error = "--view '" + text + "': expected HOST:PORT ([::1]:8765 for IPv6)";
+      return false;
+    }
+    h = text.substr(1, close - 1);
+    if (close + 1 < text.size()) {
+      if (text[close + 1] != ':') {
+        *error = "--view '" + text + "': expected ':' after ']'";
+        return false;
+      }
+      p = text.substr(close + 2);
+    }
+  } else if (const std::size_t colon = text.rfind(':'); colon != std::string::npos) {
+    h = text.substr(0, colon);
+    p = text.substr(colon + 1);
+  } else if (text.find_first_not_of("0123456789") == std::string::npos) {
+    h.clear();
+    p = text;
+  }
+  if (!h.empty()) *host = h;
+  if (!p.empty()) {
+    char* end = nullptr;
+    const long v = std::strtol(p.c_str(), &end, 10);
+    if (end == p.c_str() || *end != '\0' || v < 0 || v > 65535) {
+      *error = "--view '" + text + "': the port must be a number 0 to 65535 (0: any free one)";
+      return false;
+    }
+    *port = static_cast<uint16_t>(v);
+  }
+  return true;
+}
+
+std::filesystem::path default_web_dir() {
+  if (const char* env = std::getenv("VFIX_WEB_DIR"); env != nullptr && *env != '\0') return env;
+  const std::filesystem::path bin = plugin::executable_dir();
+  if (bin.empty()) return {};
+  return bin.parent_path() / "share" / "vfix" / "web";
+}
+
+std::string answer(const std::string& text);
+
+std::unique_ptr<LiveView> LiveView::start(LiveViewOptions options, Telemetry& telemetry,
+                                          std::string* error) {
+  if (!is_loopback_host(options.server.host) && options.server.token.empty())
+    options.server.token = random_token();
+  options.hello.read_only = !options.allow_changes;
+  if (!(options.rate_hz > 0)) options.rate_hz = 30;
+  std::unique_ptr<ViewServer> server = ViewServer::start(options.server, error);
+  if (!server) return nullptr;
+  server->set_hello(encode_hello(options.hello));
+  server->set_handler([](const std::string& text) { return answer(text); });
+  return std::unique_ptr<LiveView>(new LiveView(std::move(options), telemetry, std::move(server)));
+}
+
+std::string answer(const std::string& text) {
+  // Page -> server. Parameter changes are not taken yet, with or without
+  // --view-allow-changes (docs/view.md says so); replay controls mean
+  // nothing to a live run; anything else is answered with what was wrong.
+  nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  if (j.is_discarded() || !j.is_object() || !j.contains("type") || !j["type"].is_string())
+    return encode_event(0, "warning", "vfix view: a message that is not a JSON object with a type");
+  const std::string type = j["type"].get<std::string>();
+  if (type == "set") {
+    nlohmann::json r = {{"type", "set_result"},
+                        {"ok", false},
+                        {"message",
+                         "parameter changes from the page are not taken yet: edit the script "
+                         "and run with --watch"}};
+    if (j.contains("id")) r["id"] = j["id"];
+    return r.dump();
+  }
+  if (type == "seek" || type == "play" || type == "pause" || type == "speed") return {};
+  return encode_event(0, "warning", "vfix view: unknown message type '" + type + "'");
+}
+
+LiveView::LiveView(LiveViewOptions options, Telemetry& telemetry,
+                   std::unique_ptr<ViewServer> server)
+    : o_(std::move(options)), telemetry_(telemetry), server_(std::move(server)) {
+  thread_ = std::thread([this] { run(); });
+}
+
+LiveView::~LiveView() { stop("stopped"); }
+
+std::string LiveView::url() const {
+  // A wildcard bind (0.0.0.0) is printed as given: the user knows which of
+  // the machine's addresses the browser reaches it by.
+  std::string host = o_.server.host;
+  if (host.find(':') != std::string::npos) host = "[" + host + "]";
+  std::string u = "http://" + host + ":" + std::to_string(server_->port()) + "/";
+  if (!o_.server.token.empty()) u += "?token=" + o_.server.token;
+  return u;
+}
+
+uint64_t LiveView::model_stamp(const SceneGeneration& g) const {
+  uint64_t stamp = 0;
+  for (const model::Model* m : g.models().models()) stamp += m->generation();
+  return stamp;
+}
+
+void LiveView::set_scene(const SceneGeneration& g) {
+  scene_ = &g;
+  stamp_ = model_stamp(g);
+  ++scene_generation_;
+  std::vector<std::string> meshes;
+  SceneNames names;
+  std::string scene = encode_scene(g, scene_generation_, &meshes, &names);
+  {
+    std::lock_guard<std::mutex> lock(names_mutex_);
+    names_ = std::move(names);
+    ++names_version_;
+  }
+  server_->set_scene(std::move(scene), std::move(meshes));
+}
+
+void LiveView::poll_scene(const SceneGeneration& g) {
+  if (&g != scene_ || model_stamp(g) != stamp_) set_scene(g);
+}
+
+void LiveView::event(double t, const std::string& kind, const std::string& text) {
+  server_->broadcast(encode_event(t, kind, text));
+}
+
+void LiveView::run() {
+  using Clock = std::chrono::steady_clock;
+  // Sampled at several times the frame rate (at most the loop's), so that a
+  // frame's min and max see more than its last tick.
+  const double sample_hz = std::min(std::max(o_.rate_hz * 8, o_.rate_hz), 1000.0);
+  const auto sample_period = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(1.0 / sample_hz));
+  const auto frame_period = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(1.0 / o_.rate_hz));
+  auto sample = std::make_unique<TelemetrySample>();
+  SceneNames names;
+  uint64_t names_version = 0;
+  FrameStats stats;
+  uint64_t last_tick = ~0ull;
+  uint32_t last_mode = ~0u;
+  bool have = false;
+  auto next_frame = Clock::now() + frame_period;
+  auto next_sample = Clock::now();
+  while (!stop_.load(std::memory_order_acquire)) {
+    if (telemetry_.latest(*sample, Telemetry::kView) && sample->tick != last_tick) {
+      last_tick = sample->tick;
+      const double f = sample->master_f_W.norm();
+      if (stats.samples == 0) stats.f_min = stats.f_max = f;
+      stats.f_min = std::min(stats.f_min, f);
+      stats.f_max = std::max(stats.f_max, f);
+      ++stats.samples;
+      have = true;
+    }
+    if (Clock::now() >= next_frame) {
+      next_frame += frame_period;
+      if (Clock::now() > next_frame) next_frame = Clock::now() + frame_period;  // fell behind
+      {
+        std::lock_guard<std::mutex> lock(names_mutex_);
+        if (names_version_ != names_version) {
+          names = names_;
+          names_version = names_version_;
+        }
+      }
+      if (have) {
+        if (sample->mode != last_mode) {
+          if (last_mode != ~0u || sample->mode < names.modes.size()) {
+            auto name = [&](uint32_t m) {
+              return m < names.modes.size() ? names.modes[m] : std::string("none");
+            };
+            server_->broadcast(encode_event(sample->t, "mode",
+                                            last_mode == ~0u ? name(sample->mode)
+                                                             : name(last_mode) + " -> " +
+                                                                   name(sample->mode)));
+          }
+          last_mode = sample->mode;
+        }
+        server_->broadcast_frame(encode_frame(*sample, stats, names));
+        frames_.fetch_add(1, std::memory_order_relaxed);
+        stats = FrameStats{};
+      }
+    }
+    next_sample += sample_period;
+    const auto now = Clock::now();
+    if (next_sample < now) next_sample = now;
+    std::this_thread::sleep_until(std::min(next_sample, next_frame));
+  }
+}
+
+void LiveView::stop(const std::string& reason) {
+  if (thread_.joinable()) {
+    stop_.store(true, std::memory_order_release);
+    thread_.join();
+    nlohmann::json end = {{"type", "end"}, {"reason", reason}};
+    server_->stop(end.dump());
+  }
+}
+
+LiveViewCounters LiveView::counters() const {
+  LiveViewCounters c;
+  c.server = server_->stats();
+  c.frames = frames_.load(std::memory_order_relaxed);
+  return c;
+}
+
+}  // namespace vfix::view

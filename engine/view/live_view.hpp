@@ -1,0 +1,93 @@
+// `vfix run --view`: the live view of a run (docs/view.md). The server
+// (view_server.hpp) and the decimator thread: it reads the haptic thread's
+// telemetry (its own reader slot, Telemetry::kView) at several times the
+// display rate, keeps the force's min and max over the ticks a frame
+// covers, and sends a frame at the display rate; mode changes become
+// events. Nothing of it runs on the haptic thread, and nothing in it waits
+// for the haptic thread or for a browser.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "view/frames.hpp"
+#include "view/view_server.hpp"
+
+namespace vfix {
+class SceneGeneration;
+class Telemetry;
+}
+
+namespace vfix::view {
+
+struct LiveViewOptions {
+  ViewServerOptions server;
+  double rate_hz = 30;          // frames per second to the page
+  bool allow_changes = false;   // --view-allow-changes (not yet taken: refused)
+  HelloInfo hello;
+};
+
+struct LiveViewCounters {
+  ViewServerStats server;
+  uint64_t frames = 0;          // frames the decimator made (each sent to every client)
+};
+
+// "HOST:PORT", "HOST", ":PORT", "PORT" or "" (the defaults) -> host and
+// port; false with `error` for anything else.
+bool parse_view_address(const std::string& text, std::string* host, uint16_t* port,
+                        std::string* error);
+
+// The page's directory: VFIX_WEB_DIR if set, else share/vfix/web beside the
+// executable's bin/ (the build tree's and the install tree's layout).
+std::filesystem::path default_web_dir();
+
+class LiveView {
+ public:
+  // [main] Binds, and starts the server and the decimator; null with
+  // `error` when the address cannot be bound. A non-loopback host gets a
+  // token (in url()).
+  static std::unique_ptr<LiveView> start(LiveViewOptions options, Telemetry& telemetry,
+                                         std::string* error);
+  ~LiveView();
+
+  // The page's address (with ?token= when one is needed).
+  std::string url() const;
+  uint16_t port() const { return server_->port(); }
+
+  // [main] Describe `g` to the page now (at start and after a swap), and
+  // again whenever one of its models' generation changes (call
+  // poll_scene every few ms: it compares generations and is cheap).
+  void set_scene(const SceneGeneration& g);
+  void poll_scene(const SceneGeneration& g);
+
+  // [any] An event for the page ("mode", "rule", "update", "warning").
+  void event(double t, const std::string& kind, const std::string& text);
+
+  // [main] Stops the decimator, says `reason` to the page, closes.
+  void stop(const std::string& reason);
+  LiveViewCounters counters() const;
+
+ private:
+  LiveView(LiveViewOptions options, Telemetry& telemetry, std::unique_ptr<ViewServer> server);
+  void run();
+  uint64_t model_stamp(const SceneGeneration& g) const;
+
+  LiveViewOptions o_;
+  Telemetry& telemetry_;
+  std::unique_ptr<ViewServer> server_;
+  std::thread thread_;
+  std::atomic<bool> stop_{false};
+  std::atomic<uint64_t> frames_{0};
+  mutable std::mutex names_mutex_;  // the decimator's names, replaced by set_scene (main)
+  SceneNames names_;
+  uint64_t names_version_ = 0;
+  const SceneGeneration* scene_ = nullptr;  // main only
+  uint64_t stamp_ = 0;                      // main only: the models' generations, summed
+  uint64_t scene_generation_ = 0;           // main only
+};
+
+}  // namespace vfix::view

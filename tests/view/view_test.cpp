@@ -1,0 +1,355 @@
+// The live view's server against a Beast client, on an ephemeral loopback
+// port, with the real loop ticking the test scene (the phantom, surface
+// following, the simulated devices) at 1 kHz: hello, the scene, the binary
+// mesh with the model's triangle count, frames whose master force is the
+// telemetry's; a client that never reads loses frames (counted) and slows
+// nobody; the access checks (Host, Origin, token).
+#include <gtest/gtest.h>
+
+#include <ifaddrs.h>
+#include <netinet/in.h>
+#include <arpa/inet.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstring>
+#include <thread>
+
+#include <boost/asio/connect.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
+#include <boost/beast/websocket.hpp>
+#include <nlohmann/json.hpp>
+
+#include "loop/haptic_loop.hpp"
+#include "model/model.hpp"
+#include "scene/scene_build.hpp"
+#include "scene/scene_switch.hpp"
+#include "scene/telemetry.hpp"
+#include "specs.hpp"
+#include "view/access.hpp"
+#include "view/live_view.hpp"
+
+namespace {
+
+namespace asio = boost::asio;
+namespace beast = boost::beast;
+namespace http = beast::http;
+namespace websocket = beast::websocket;
+using tcp = asio::ip::tcp;
+using nlohmann::json;
+using namespace vfix;
+
+struct Client {
+  asio::io_context ioc;
+  websocket::stream<tcp::socket> ws{ioc};
+  beast::flat_buffer buf;
+
+  void connect(uint16_t port, const std::string& host_header, const std::string& target = "/ws") {
+    tcp::resolver resolver(ioc);
+    asio::connect(ws.next_layer(), resolver.resolve("127.0.0.1", std::to_string(port)));
+    ws.handshake(host_header, target);
+  }
+  // The next message: text as JSON (binary: `binary` filled, JSON null).
+  json next(std::string* binary = nullptr) {
+    buf.consume(buf.size());
+    ws.read(buf);
+    std::string data = beast::buffers_to_string(buf.data());
+    if (!ws.got_text()) {
+      if (binary != nullptr) *binary = std::move(data);
+      return nullptr;
+    }
+    return json::parse(data);
+  }
+};
+
+// One HTTP request; the status.
+int http_status(uint16_t port, const std::string& target, const std::string& host,
+                const std::string& origin = "", bool upgrade = false) {
+  asio::io_context ioc;
+  tcp::socket s(ioc);
+  tcp::resolver resolver(ioc);
+  asio::connect(s, resolver.resolve("127.0.0.1", std::to_string(port)));
+  http::request<http::empty_body> req{http::verb::get, target, 11};
+  req.set(http::field::host, host);
+  if (!origin.empty()) req.set(http::field::origin, origin);
+  if (upgrade) {
+    req.set(http::field::connection, "Upgrade");
+    req.set(http::field::upgrade, "websocket");
+    req.set(http::field::sec_websocket_version, "13");
+    req.set(http::field::sec_websocket_key, "dGhlIHNhbXBsZSBub25jZQ==");
+  }
+  http::write(s, req);
+  beast::flat_buffer b;
+  http::response<http::string_body> res;
+  http::read(s, b, res);
+  return static_cast<int>(res.result_int());
+}
+
+uint32_t u32(const std::string& b, std::size_t at) {
+  uint32_t v = 0;
+  std::memcpy(&v, b.data() + at, 4);
+  return v;
+}
+
+struct Running {
+  plugin::Registry registry;
+  Telemetry telemetry;
+  std::optional<BuiltScene> built;
+  std::unique_ptr<SceneSwitch> sw;
+  std::unique_ptr<HapticLoop> loop;
+  LoopReport report;
+  std::thread runner;
+
+  explicit Running(double seconds) {
+    registry.scan_directory(VFIX_BUILD_PLUGIN_DIR);
+    BuildError error;
+    built = build_scene(scenetest::base_spec(0.7), registry, &telemetry, &error);
+    if (!built) throw std::runtime_error(error.message);
+    if (!built->devices->activate(&error)) throw std::runtime_error(error.message);
+    sw = std::make_unique<SceneSwitch>(built->generation->scene(), 1);
+    LoopConfig c;
+    c.rate_hz = 1000;
+    c.seconds = seconds;
+    c.rt.fifo = false;
+    c.rt.lock_memory = false;
+    loop = std::make_unique<HapticLoop>(c);
+  }
+  void start() {
+    runner = std::thread([this] { report = loop->run(*sw); });
+  }
+  void join() {
+    if (runner.joinable()) runner.join();
+  }
+  ~Running() {
+    if (loop) loop->request_stop();
+    join();
+  }
+};
+
+view::LiveViewOptions options(double rate_hz = 60) {
+  view::LiveViewOptions o;
+  o.server.host = "127.0.0.1";
+  o.server.port = 0;
+  o.rate_hz = rate_hz;
+  return o;
+}
+
+TEST(LiveView, HelloSceneMeshAndFramesOfTheTelemetry) {
+  Running run(0.4);
+  std::string error;
+  auto view = view::LiveView::start(options(), run.telemetry, &error);
+  ASSERT_TRUE(view) << error;
+  view->set_scene(*run.built->generation);
+  run.start();
+
+  Client c;
+  const std::string host = "127.0.0.1:" + std::to_string(view->port());
+  c.connect(view->port(), host);
+  const json hello = c.next();
+  EXPECT_EQ(hello["type"], "hello");
+  EXPECT_EQ(hello["protocol"], 1);
+  EXPECT_EQ(hello["read_only"], true);
+  const json scene = c.next();
+  ASSERT_EQ(scene["type"], "scene");
+  ASSERT_TRUE(scene["models"].is_array());
+  const model::ModelLibrary& lib = run.built->generation->models();
+  std::size_t meshes = 0;
+  for (const json& m : scene["models"])
+    if (m["kind"] == "mesh") ++meshes;
+  ASSERT_EQ(meshes, 2u) << scene.dump();  // surface, tissue
+  for (std::size_t k = 0; k < meshes; ++k) {
+    std::string bin;
+    ASSERT_TRUE(c.next(&bin).is_null()) << "a binary mesh after the scene";
+    ASSERT_GE(bin.size(), 20u);
+    EXPECT_EQ(bin.substr(0, 4), "VFXM");
+    const uint32_t id = u32(bin, 4), v = u32(bin, 12), t = u32(bin, 16);
+    const json& m = scene["models"][id];
+    const model::Model* model = lib.find(m["name"].get<std::string>());
+    ASSERT_NE(model, nullptr);
+    EXPECT_EQ(t, model->surface_now()->mesh->triangles().size()) << m["name"];
+    EXPECT_EQ(v, model->surface_now()->mesh->vertices().size());
+    EXPECT_EQ(bin.size(), 20u + 12u * v + 12u * t);
+    EXPECT_EQ(m["triangles"], t);
+  }
+  // Frames while the loop runs, then after it ended the last tick's again:
+  // its master force is the telemetry's, to the bit (JSON round-trips).
+  uint64_t frames = 0, last_tick = 0;
+  json frame;
+  while (true) {
+    json msg = c.next();
+    if (msg.is_null() || msg["type"] != "frame") continue;
+    ++frames;
+    EXPECT_GE(msg["tick"].get<uint64_t>(), last_tick);
+    last_tick = msg["tick"];
+    EXPECT_TRUE(msg.contains("dropped"));
+    EXPECT_EQ(msg["fixtures"].size(), 1u);
+    EXPECT_EQ(msg["fixtures"][0]["index"], 0);
+    if (run.loop->stop_requested() || run.report.ticks > 0) {
+      frame = msg;
+      if (msg["tick"].get<uint64_t>() + 1 >= run.report.ticks) break;
+    }
+    if (frames > 400) break;
+  }
+  run.join();
+  // After the join: the next frame carries the last tick.
+  while (true) {
+    frame = c.next();
+    if (!frame.is_null() && frame["type"] == "frame" &&
+        frame["tick"].get<uint64_t>() + 1 >= run.report.ticks)
+      break;
+  }
+  TelemetrySample last;
+  ASSERT_TRUE(run.telemetry.latest(last, Telemetry::kSpare));
+  EXPECT_EQ(frame["tick"], last.tick);
+  for (int a = 0; a < 3; ++a) EXPECT_EQ(frame["master"]["f"][a].get<double>(), last.master_f_W[a]);
+  EXPECT_GT(last.master_f_W.norm(), 0.1) << "surface following pushes: a real force";
+  EXPECT_GT(frames, 5u);
+  EXPECT_GE(frame["stats"]["f_max"].get<double>(), frame["stats"]["f_min"].get<double>());
+  // Parameter changes are refused, with the id.
+  c.ws.write(asio::buffer(std::string(R"({"type":"set","param":"a.b","value":"1 N/m","id":7})")));
+  for (int i = 0; i < 50; ++i) {
+    const json r = c.next();
+    if (!r.is_null() && r["type"] == "set_result") {
+      EXPECT_EQ(r["id"], 7);
+      EXPECT_EQ(r["ok"], false);
+      break;
+    }
+  }
+  view->stop("stopped");
+  const view::LiveViewCounters n = view->counters();
+  EXPECT_EQ(n.server.clients, 1u);
+  EXPECT_GT(n.server.frames_sent, 5u);
+}
+
+TEST(LiveView, AStalledClientLosesFramesAndSlowsNobody) {
+  Running run(0.5);
+  std::string error;
+  view::LiveViewOptions o = options(240);
+  o.server.send_buffer = 4096;  // so that a stall shows at once, not after MBs of kernel buffer
+  auto view = view::LiveView::start(o, run.telemetry, &error);
+  ASSERT_TRUE(view) << error;
+  view->set_scene(*run.built->generation);
+  // The stalled one: a handshake, then never a read, on a tiny buffer.
+  asio::io_context ioc;
+  websocket::stream<tcp::socket> stalled(ioc);
+  stalled.next_layer().open(tcp::v4());
+  stalled.next_layer().set_option(asio::socket_base::receive_buffer_size(2048));
+  stalled.next_layer().connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), view->port()));
+  stalled.handshake("127.0.0.1:" + std::to_string(view->port()), "/ws");
+  Client good;
+  good.connect(view->port(), "127.0.0.1:" + std::to_string(view->port()));
+  const auto t0 = std::chrono::steady_clock::now();
+  run.start();
+  uint64_t frames = 0, dropped_seen = 0;
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::milliseconds(450)) {
+    const json m = good.next();
+    if (m.is_null() || m["type"] != "frame") continue;
+    ++frames;
+    dropped_seen = std::max<uint64_t>(dropped_seen, m["dropped"].get<uint64_t>());
+  }
+  run.join();
+  view->stop("stopped");
+  const view::LiveViewCounters n = view->counters();
+  EXPECT_EQ(n.server.clients, 2u);
+  EXPECT_GT(n.server.frames_dropped, 10u) << "the stalled client's frames are dropped";
+  EXPECT_GE(n.server.max_client_dropped, n.server.frames_dropped - dropped_seen);
+  EXPECT_GT(frames, 20u) << "the reading client got its frames meanwhile";
+  // The loop ran its ticks: the stalled client held nothing up (the writer
+  // never waits; every tick was published).
+  EXPECT_EQ(run.telemetry.published(), run.report.ticks);
+  EXPECT_GE(run.report.ticks, 490u);
+}
+
+TEST(ViewAccess, HostOriginAndToken) {
+  using view::check_access;
+  const view::AccessPolicy loop{"127.0.0.1", 8765, ""};
+  EXPECT_EQ(check_access(loop, "/", "127.0.0.1:8765", "", false).status, 0);
+  EXPECT_EQ(check_access(loop, "/", "localhost:8765", "", false).status, 0);
+  EXPECT_EQ(check_access(loop, "/", "[::1]:8765", "", false).status, 0);
+  EXPECT_EQ(check_access(loop, "/", "evil.example:8765", "", false).status, 403) << "DNS rebinding";
+  EXPECT_EQ(check_access(loop, "/", "127.0.0.1:9999", "", false).status, 403);
+  EXPECT_EQ(check_access(loop, "/", "", "", false).status, 400);
+  EXPECT_EQ(check_access(loop, "/ws", "127.0.0.1:8765", "http://127.0.0.1:8765", true).status, 0);
+  EXPECT_EQ(check_access(loop, "/ws", "127.0.0.1:8765", "http://evil.example", true).status, 403);
+  const view::AccessPolicy open{"0.0.0.0", 8765, "abc123"};
+  EXPECT_EQ(check_access(open, "/", "10.1.2.3:8765", "", false).status, 403) << "no token";
+  EXPECT_EQ(check_access(open, "/?token=abc12", "10.1.2.3:8765", "", false).status, 403);
+  EXPECT_EQ(check_access(open, "/?token=abc1234", "10.1.2.3:8765", "", false).status, 403);
+  EXPECT_EQ(check_access(open, "/?token=abc123", "10.1.2.3:8765", "", false).status, 0);
+  EXPECT_EQ(check_access(open, "/ws?x=1&token=abc123", "10.1.2.3:8765", "http://10.1.2.3:8765", true)
+                .status, 0);
+  EXPECT_EQ(view::random_token().size(), 32u);
+  EXPECT_NE(view::random_token(), view::random_token());
+  std::string h, e;
+  uint16_t p = 0;
+  ASSERT_TRUE(view::parse_view_address("", &h, &p, &e));
+  EXPECT_EQ(h, "127.0.0.1");
+  EXPECT_EQ(p, 8765);
+  ASSERT_TRUE(view::parse_view_address("0.0.0.0:9000", &h, &p, &e));
+  EXPECT_EQ(h, "0.0.0.0");
+  EXPECT_EQ(p, 9000);
+  ASSERT_TRUE(view::parse_view_address("[::1]:0", &h, &p, &e));
+  EXPECT_EQ(h, "::1");
+  EXPECT_FALSE(view::parse_view_address("host:99999", &h, &p, &e));
+}
+
+TEST(ViewAccess, TheServerRefusesAForeignHostOrOrigin) {
+  Telemetry telemetry;
+  std::string error;
+  auto view = view::LiveView::start(options(), telemetry, &error);
+  ASSERT_TRUE(view) << error;
+  const uint16_t port = view->port();
+  const std::string host = "127.0.0.1:" + std::to_string(port);
+  EXPECT_EQ(http_status(port, "/no-such-file", host), 404);
+  EXPECT_EQ(http_status(port, "/", "rebound.example:" + std::to_string(port)), 403);
+  EXPECT_EQ(http_status(port, "/ws", host, "http://evil.example", true), 403);
+  EXPECT_EQ(http_status(port, "/ws", host, "http://" + host, true), 101);
+  EXPECT_GE(view->counters().server.refused, 2u);
+}
+
+// A non-loopback bind needs the token: on the machine's first non-loopback
+// IPv4 address, when it has one (the check itself is tested above).
+TEST(ViewAccess, NonLoopbackNeedsTheToken) {
+  std::string addr;
+  ifaddrs* list = nullptr;
+  if (getifaddrs(&list) == 0) {
+    for (ifaddrs* i = list; i != nullptr && addr.empty(); i = i->ifa_next) {
+      if (i->ifa_addr == nullptr || i->ifa_addr->sa_family != AF_INET) continue;
+      char text[INET_ADDRSTRLEN] = {};
+      inet_ntop(AF_INET, &reinterpret_cast<sockaddr_in*>(i->ifa_addr)->sin_addr, text, sizeof text);
+      if (!view::is_loopback_host(text)) addr = text;
+    }
+    freeifaddrs(list);
+  }
+  if (addr.empty()) GTEST_SKIP() << "no non-loopback IPv4 address on this machine";
+  Telemetry telemetry;
+  std::string error;
+  view::LiveViewOptions o = options();
+  o.server.host = addr;
+  auto view = view::LiveView::start(o, telemetry, &error);
+  ASSERT_TRUE(view) << error;
+  const std::string url = view->url();
+  const std::size_t at = url.find("?token=");
+  ASSERT_NE(at, std::string::npos) << url;
+  const std::string token = url.substr(at + 7);
+  const std::string host = addr + ":" + std::to_string(view->port());
+  asio::io_context ioc;
+  auto status = [&](const std::string& target) {
+    tcp::socket s(ioc);
+    s.connect(tcp::endpoint(asio::ip::make_address(addr), view->port()));
+    http::request<http::empty_body> req{http::verb::get, target, 11};
+    req.set(http::field::host, host);
+    http::write(s, req);
+    beast::flat_buffer b;
+    http::response<http::string_body> res;
+    http::read(s, b, res);
+    return static_cast<int>(res.result_int());
+  };
+  EXPECT_EQ(status("/"), 403);
+  EXPECT_EQ(status("/?token=" + token + "x"), 403);
+  EXPECT_NE(status("/?token=" + token), 403);
+}
+
+}  // namespace
