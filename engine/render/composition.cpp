@@ -20,6 +20,14 @@ bool factor_ok(double f) { return std::isfinite(f) && f >= 0 && f <= 10; }
 
 }  // namespace
 
+bool element_inert(const vfix_vf_element& e) noexcept {
+  for (int a = 0; a < 3; ++a)
+    if (e.k_pos[a] != 0 || e.k_neg[a] != 0 || e.b_pos[a] != 0 || e.b_neg[a] != 0 ||
+        e.a_pos[a] != 0 || e.a_neg[a] != 0)
+      return false;
+  return true;
+}
+
 Composition::NodeId Composition::add(std::unique_ptr<Node> node) {
   for (NodeId c : node->children) node->depth = std::max(node->depth, nodes_[c]->depth + 1);
   VFIX_THROW_UNLESS(node->depth <= kMaxDepth, "composition: node ", nodes_.size(),
@@ -64,7 +72,12 @@ Composition::NodeId Composition::priority(std::vector<NodeId> children) {
   auto n = std::make_unique<Node>();
   n->op = Op::kPriority;
   n->children = std::move(children);
-  return add(std::move(n));
+  n->chosen.assign(n->children.size(), 0);
+  n->chosen_inert.assign(n->children.size(), 0);
+  priorities_.reserve(priorities_.size() + 1);  // add() then cannot fail after the push
+  const NodeId id = add(std::move(n));
+  priorities_.push_back(id);
+  return id;
 }
 
 Composition::NodeId Composition::gate(NodeId child, double distance_m, double hysteresis_m) {
@@ -121,6 +134,73 @@ Composition::NodeId Composition::leaf_node(uint32_t leaf_index) const noexcept {
   return leaf_index < leaves_.size() ? leaves_[leaf_index] : ~NodeId{0};
 }
 
+uint32_t Composition::leaf_returned(uint32_t leaf_index) const noexcept {
+  return leaf_index < leaves_.size() ? nodes_[leaves_[leaf_index]]->returned : 0;
+}
+
+Composition::NodeId Composition::priority_node(uint32_t i) const noexcept {
+  return i < priorities_.size() ? priorities_[i] : ~NodeId{0};
+}
+
+uint32_t Composition::priority_choice(NodeId id) const noexcept {
+  return id < nodes_.size() && nodes_[id]->op == Op::kPriority ? nodes_[id]->choice : kNoChoice;
+}
+
+uint64_t Composition::priority_evaluations(NodeId id) const noexcept {
+  return id < nodes_.size() && nodes_[id]->op == Op::kPriority ? nodes_[id]->evaluations : 0;
+}
+
+std::span<const uint64_t> Composition::priority_chosen(NodeId id) const noexcept {
+  if (id >= nodes_.size() || nodes_[id]->op != Op::kPriority) return {};
+  return nodes_[id]->chosen;
+}
+
+std::span<const uint64_t> Composition::priority_chosen_inert(NodeId id) const noexcept {
+  if (id >= nodes_.size() || nodes_[id]->op != Op::kPriority) return {};
+  return nodes_[id]->chosen_inert;
+}
+
+std::span<const Composition::NodeId> Composition::children(NodeId id) const noexcept {
+  if (id >= nodes_.size()) return {};
+  return nodes_[id]->children;
+}
+
+bool Composition::is_leaf(NodeId id) const noexcept {
+  return id < nodes_.size() && nodes_[id]->op == Op::kLeaf;
+}
+
+uint32_t Composition::leaf_index_of(NodeId id) const noexcept {
+  return is_leaf(id) ? nodes_[id]->leaf_index : ~0u;
+}
+
+std::string Composition::describe(NodeId id) const {
+  if (id >= nodes_.size()) return "?";
+  const Node& n = *nodes_[id];
+  if (n.op == Op::kLeaf) {
+    if (!n.label.empty()) return n.label;
+    std::string s("leaf ");
+    s.append(std::to_string(n.leaf_index));
+    return s;
+  }
+  if (n.op == Op::kSum && n.children.size() == 1) return describe(n.children[0]);
+  // Appended piece by piece: GCC 12's -Wrestrict misfires on "(" + string.
+  std::string s;
+  const char* sep = ", ";
+  switch (n.op) {
+    case Op::kSum: s.append("("); sep = " + "; break;
+    case Op::kPriority: s.append("priority("); break;
+    case Op::kGate: s.append("gate("); break;
+    case Op::kScale: s.append("scale("); break;
+    case Op::kLeaf: break;
+  }
+  for (std::size_t i = 0; i < n.children.size(); ++i) {
+    if (i > 0) s.append(sep);
+    s.append(describe(n.children[i]));
+  }
+  s.append(")");
+  return s;
+}
+
 uint32_t Composition::evaluate(const vfix_fixture_input& in, std::span<vfix_vf_element> out,
                                std::span<uint16_t> leaf_of) noexcept {
   if (nodes_.empty()) return 0;
@@ -130,14 +210,33 @@ uint32_t Composition::evaluate(const vfix_fixture_input& in, std::span<vfix_vf_e
 uint32_t Composition::evaluate_from(NodeId root, const vfix_fixture_input& in,
                                     std::span<vfix_vf_element> out,
                                     std::span<uint16_t> leaf_of) noexcept {
+  return evaluate_impl(root, in, out, leaf_of, false);
+}
+
+uint32_t Composition::evaluate_observed(NodeId root, const vfix_fixture_input& in,
+                                        std::span<vfix_vf_element> out,
+                                        std::span<uint16_t> leaf_of) noexcept {
+  clear_observation();
+  if (nodes_.empty()) return 0;
+  return evaluate_impl(root, in, out, leaf_of, true);
+}
+
+void Composition::clear_observation() noexcept {
+  for (NodeId l : leaves_) nodes_[l]->returned = 0;
+  for (NodeId p : priorities_) nodes_[p]->choice = kNoChoice;
+}
+
+uint32_t Composition::evaluate_impl(NodeId root, const vfix_fixture_input& in,
+                                    std::span<vfix_vf_element> out, std::span<uint16_t> leaf_of,
+                                    bool observe) noexcept {
   if (out.empty()) return 0;
   const uint32_t cap = out.size() > UINT32_MAX ? UINT32_MAX : static_cast<uint32_t>(out.size());
   uint16_t* stamps = leaf_of.size() >= out.size() ? leaf_of.data() : nullptr;
-  return eval(root, in, out.data(), stamps, cap, 0);
+  return eval(root, in, out.data(), stamps, cap, 0, observe);
 }
 
 uint32_t Composition::eval(NodeId id, const vfix_fixture_input& in, vfix_vf_element* out,
-                           uint16_t* stamps, uint32_t capacity, int depth) noexcept {
+                           uint16_t* stamps, uint32_t capacity, int depth, bool observe) noexcept {
   // Ids come from this composition's own builders (children before
   // parents): one out of range, or a walk deeper than any tree built so,
   // is the engine's bug. Rendering nothing for it would silently drop a
@@ -152,24 +251,34 @@ uint32_t Composition::eval(NodeId id, const vfix_fixture_input& in, vfix_vf_elem
       uint32_t k = n.source.evaluate(n.source.self, in, out, capacity);
       if (k > capacity) k = capacity;
       if (stamps != nullptr) std::fill_n(stamps, k, n.leaf_index);
+      if (observe) n.returned = k;
       return k;
     }
     case Op::kSum: {
       uint32_t used = 0;
       for (NodeId c : n.children)
         used += eval(c, in, out + used, stamps != nullptr ? stamps + used : nullptr,
-                     capacity - used, depth + 1);
+                     capacity - used, depth + 1, observe);
       return used;
     }
     case Op::kPriority: {
-      for (NodeId c : n.children) {
-        const uint32_t k = eval(c, in, out, stamps, capacity, depth + 1);
-        if (k > 0) return k;
+      if (observe) ++n.evaluations;
+      for (uint32_t c = 0; c < n.children.size(); ++c) {
+        const uint32_t k = eval(n.children[c], in, out, stamps, capacity, depth + 1, observe);
+        if (k == 0) continue;
+        if (observe) {
+          n.choice = c;
+          ++n.chosen[c];
+          bool inert = true;
+          for (uint32_t i = 0; i < k && inert; ++i) inert = element_inert(out[i]);
+          if (inert) ++n.chosen_inert[c];
+        }
+        return k;
       }
       return 0;
     }
     case Op::kGate: {
-      const uint32_t k = eval(n.children[0], in, out, stamps, capacity, depth + 1);
+      const uint32_t k = eval(n.children[0], in, out, stamps, capacity, depth + 1, observe);
       // The nearest frame origin: a surface fixture's is the surface point,
       // so this is the tool's distance to what the child renders.
       double nearest = std::numeric_limits<double>::infinity();
@@ -186,7 +295,7 @@ uint32_t Composition::eval(NodeId id, const vfix_fixture_input& in, vfix_vf_elem
       return n.engaged ? k : 0;
     }
     case Op::kScale: {
-      const uint32_t k = eval(n.children[0], in, out, stamps, capacity, depth + 1);
+      const uint32_t k = eval(n.children[0], in, out, stamps, capacity, depth + 1, observe);
       const double f = n.value.load(std::memory_order_relaxed);
       for (uint32_t i = 0; i < k; ++i) {
         vfix_vf_element& e = out[i];

@@ -15,6 +15,12 @@
 // dropped with the elements, so they stay aligned through gates, priorities
 // and scales. A recorder uses them to attribute force to fixtures.
 //
+// An observed evaluation (the scene's one per tick) also records what each
+// leaf returned and which child each priority chose, and counts the choices
+// per child (preallocated when the node is made): what a report needs to say
+// that a priority's first child starved the others. Other evaluations (the
+// fading mode's in a ramp, a check's probe) leave the record alone.
+//
 // Threads: building is [main-thread] (allocates); evaluate() is
 // [haptic-thread]: no allocation, lock or exception, one pass over the tree.
 // set_factor() and set_distance() are [thread-safe] (atomics): a mode switch
@@ -40,6 +46,11 @@ struct ElementSource {
   uint32_t (*evaluate)(void* self, const vfix_fixture_input& in, vfix_vf_element* out,
                        uint32_t capacity) noexcept = nullptr;
 };
+
+// [any] Every gain and bias of `e` is zero (k, b and a, both sides of
+// every axis): it renders no force wherever the tool is. A fixture that
+// does not apply returns no element; an inert one still wins a priority.
+bool element_inert(const vfix_vf_element& e) noexcept;
 
 class Composition {
  public:
@@ -73,7 +84,48 @@ class Composition {
   uint32_t evaluate_from(NodeId root, const vfix_fixture_input& in,
                          std::span<vfix_vf_element> out,
                          std::span<uint16_t> leaf_of = {}) noexcept;
+  // [haptic-thread] The same, observed: first clears the last tick's record
+  // (every leaf returned nothing, no priority chose), then records this
+  // evaluation's and adds its priority choices to the counters. Zero for an
+  // empty composition (any root).
+  uint32_t evaluate_observed(NodeId root, const vfix_fixture_input& in,
+                             std::span<vfix_vf_element> out,
+                             std::span<uint16_t> leaf_of = {}) noexcept;
+  // [haptic-thread] A tick that evaluates nothing (a mode without fixtures):
+  // the record says so. Counters are unchanged.
+  void clear_observation() noexcept;
   NodeId root() const noexcept { return root_; }
+
+  // Of the last observed evaluation [haptic-thread, or main once the loop
+  // has joined]: how many elements leaf `leaf_index` returned (0: not
+  // evaluated, or returned none), before a gate or priority above dropped
+  // them.
+  uint32_t leaf_returned(uint32_t leaf_index) const noexcept;
+  static constexpr uint32_t kNoChoice = ~0u;
+  // The priorities, in the order they were made.
+  uint32_t priority_count() const noexcept { return static_cast<uint32_t>(priorities_.size()); }
+  NodeId priority_node(uint32_t i) const noexcept;
+  // Which child (its index among the node's children) the last observed
+  // evaluation chose; kNoChoice when none gave elements, the node was not
+  // evaluated, or `node` is no priority.
+  uint32_t priority_choice(NodeId node) const noexcept;
+  // [main, after the loop] Over all observed evaluations of priority `node`:
+  // how often it was evaluated, how often each child was chosen, and how
+  // often the chosen child's elements were all inert (every k, b and a zero:
+  // no force at all, and still the children after it were not asked).
+  // Empty spans / 0 for a node that is no priority.
+  uint64_t priority_evaluations(NodeId node) const noexcept;
+  std::span<const uint64_t> priority_chosen(NodeId node) const noexcept;
+  std::span<const uint64_t> priority_chosen_inert(NodeId node) const noexcept;
+
+  // [main] A node's children (empty for a leaf) and a short text for it
+  // made of its leaves' labels: "priority(on_path, on_surface)",
+  // "a + gate(b)", "scale(c)".
+  std::span<const NodeId> children(NodeId node) const noexcept;
+  std::string describe(NodeId node) const;
+  bool is_leaf(NodeId node) const noexcept;
+  // kLeaf nodes: their index among the leaves (leaf_label); else ~0u.
+  uint32_t leaf_index_of(NodeId node) const noexcept;
 
   std::size_t node_count() const noexcept { return nodes_.size(); }
   bool empty() const noexcept { return nodes_.empty(); }
@@ -101,15 +153,25 @@ class Composition {
     bool engaged = false;          // gate state, haptic thread only
     int depth = 1;                 // levels of the tree below and at this node
     uint16_t leaf_index = 0;       // kLeaf: its place in leaves_
+    // Observation (evaluate_observed), haptic thread only.
+    uint32_t returned = 0;         // kLeaf: elements returned this tick
+    uint32_t choice = kNoChoice;   // kPriority: the child chosen this tick
+    uint64_t evaluations = 0;      // kPriority: observed evaluations
+    std::vector<uint64_t> chosen;        // kPriority: per child, sized when made
+    std::vector<uint64_t> chosen_inert;  // kPriority: per child, sized when made
   };
   NodeId add(std::unique_ptr<Node> node);
   void check_child(NodeId child) const;
   // `stamps`: null, or aligned with `out` (capacity entries).
   uint32_t eval(NodeId id, const vfix_fixture_input& in, vfix_vf_element* out, uint16_t* stamps,
-                uint32_t capacity, int depth) noexcept;
+                uint32_t capacity, int depth, bool observe) noexcept;
+  uint32_t evaluate_impl(NodeId root, const vfix_fixture_input& in,
+                         std::span<vfix_vf_element> out, std::span<uint16_t> leaf_of,
+                         bool observe) noexcept;
 
   std::vector<std::unique_ptr<Node>> nodes_;
   std::vector<NodeId> leaves_;
+  std::vector<NodeId> priorities_;
   NodeId root_ = 0;
 };
 

@@ -98,11 +98,12 @@ void TeleopScene::init(const SceneOptions& options) {
       if (!seen) ++trial_labels_over_;
     }
   }
-}
-
-void TeleopScene::set_trial_tap(record::TrialTap* tap) {
-  trial_tap_ = tap;
-  leaf_of_.assign(tap != nullptr ? fixture_capacity_ : 0, 0);
+  // Attribution runs every tick (the report's per-fixture activity, the
+  // view's forces): its buffers are made here, never on the haptic thread.
+  leaf_of_.assign(fixture_capacity_, 0);
+  fixture_tick_.assign(fixtures_->leaf_count(), FixtureTick{});
+  fixture_stats_.assign(fixtures_->leaf_count(), FixtureStats{});
+  leaf_live_.assign(fixtures_->leaf_count(), 0);
 }
 
 void TeleopScene::set_trial_event(TrialEvent event) noexcept {
@@ -121,27 +122,59 @@ void TeleopScene::set_trial_perceived(const Vec3& p_W) noexcept {
 }
 
 void TeleopScene::attribute_fixtures(const vfix_vf_element* elements, uint32_t count) noexcept {
-  std::array<Vec3, record::kMaxTrialFixtures> f;
-  for (Vec3& v : f) v.setZero();
+  const std::size_t leaves = fixture_tick_.size();
+  for (std::size_t l = 0; l < leaves; ++l) {
+    FixtureTick& t = fixture_tick_[l];
+    t.f_W.setZero();
+    t.active = fixtures_->leaf_returned(static_cast<uint32_t>(l)) > 0;
+    t.chosen = false;
+    leaf_live_[l] = 0;
+  }
   const Vec3 p = as_vec3(master_state_.p_WT);
   const Vec3 v = as_vec3(master_state_.v_WT_W);
   for (uint32_t i = 0; i < count; ++i) {
     const uint16_t leaf = leaf_of_[i];
-    const uint8_t slot = leaf < leaf_slot_.size() ? leaf_slot_[leaf] : kNoSlot;
-    if (slot == kNoSlot) continue;
-    f[slot] += render::element_force(elements[i], p, v);
+    if (leaf >= leaves) continue;
+    FixtureTick& t = fixture_tick_[leaf];
+    t.chosen = true;
+    t.f_W += render::element_force(elements[i], p, v);
+    if (!render::element_inert(elements[i])) leaf_live_[leaf] = 1;
   }
-  const std::size_t n = trial_labels_.size();
-  trial_.fixture_count = static_cast<uint8_t>(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    // As render() would saturate this fixture's elements alone.
-    const double fn = f[k].norm();
+  // As render() would saturate these elements alone.
+  auto saturate = [this](Vec3& f) {
+    const double fn = f.norm();
     if (!(master_max_force_ > 0)) {
-      f[k].setZero();
+      f.setZero();
     } else if (fn > master_max_force_) {
-      f[k] *= master_max_force_ / fn;
+      f *= master_max_force_ / fn;
     }
-    for (int a = 0; a < 3; ++a) trial_.fixture_f[k][a] = f[k][a];
+  };
+  if (trial_tap_ != nullptr) {
+    // A trial fixture is a label: its leaves' forces summed, then saturated.
+    std::array<Vec3, record::kMaxTrialFixtures> f;
+    for (Vec3& x : f) x.setZero();
+    for (std::size_t l = 0; l < leaves && l < leaf_slot_.size(); ++l)
+      if (leaf_slot_[l] != kNoSlot) f[leaf_slot_[l]] += fixture_tick_[l].f_W;
+    const std::size_t n = trial_labels_.size();
+    trial_.fixture_count = static_cast<uint8_t>(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      saturate(f[k]);
+      for (int a = 0; a < 3; ++a) trial_.fixture_f[k][a] = f[k][a];
+    }
+  }
+  for (std::size_t l = 0; l < leaves; ++l) {
+    FixtureTick& t = fixture_tick_[l];
+    saturate(t.f_W);
+    if (!t.active) continue;
+    FixtureStats& st = fixture_stats_[l];
+    ++st.active_ticks;
+    const double fn = t.f_W.norm();
+    st.force_sum += fn;
+    st.force_max = std::max(st.force_max, fn);
+    if (t.chosen) {
+      ++st.chosen_ticks;
+      if (leaf_live_[l] == 0) ++st.inert_ticks;
+    }
   }
 }
 
@@ -337,9 +370,9 @@ void TeleopScene::evaluate(const TickContext& ctx) noexcept {
     evaluate_modes(ctx);
   } else {
     const std::span<vfix_vf_element> fixture_room(elements_.data(), fixture_capacity_);
-    element_count_ = fixtures_->evaluate(in, fixture_room, leaf_of_);
+    element_count_ = fixtures_->evaluate_observed(fixtures_->root(), in, fixture_room, leaf_of_);
     fixture_count_ = element_count_;
-    if (trial_tap_ != nullptr) attribute_fixtures(elements_.data(), element_count_);
+    attribute_fixtures(elements_.data(), element_count_);
     if (element_count_ > 0) ++stats_.active_element_ticks;
     const render::RenderResult r = render::render(
         std::span<const vfix_vf_element>(elements_.data(), element_count_), p_WT,
@@ -410,15 +443,19 @@ void TeleopScene::hand_over_from(const TeleopScene& old) noexcept {
 }
 
 uint32_t TeleopScene::evaluate_fixtures(uint32_t mode, vfix_vf_element* buffer,
-                                        uint16_t* stamps) noexcept {
-  if (mode == ModeSet::kNone) return 0;
-  const uint32_t which = modes_->fixtures(mode);
-  if (which == ModeSet::kNoFixtures) return 0;
+                                        uint16_t* stamps, bool observe) noexcept {
+  const uint32_t which = mode == ModeSet::kNone ? ModeSet::kNoFixtures : modes_->fixtures(mode);
+  if (which == ModeSet::kNoFixtures) {
+    if (observe) fixtures_->clear_observation();
+    return 0;
+  }
   const std::span<vfix_vf_element> room(buffer, fixture_capacity_);
   const std::span<uint16_t> leaf_of(stamps, stamps != nullptr ? fixture_capacity_ : 0);
-  return which == ModeSet::kSceneFixtures
-             ? fixtures_->evaluate(fixture_in_, room, leaf_of)
-             : fixtures_->evaluate_from(which, fixture_in_, room, leaf_of);
+  const render::Composition::NodeId root =
+      which == ModeSet::kSceneFixtures ? fixtures_->root() : which;
+  if (observe) return fixtures_->evaluate_observed(root, fixture_in_, room, leaf_of);
+  return which == ModeSet::kSceneFixtures ? fixtures_->evaluate(fixture_in_, room, leaf_of)
+                                          : fixtures_->evaluate_from(which, fixture_in_, room, leaf_of);
 }
 
 void TeleopScene::commit_master(const Vec3& f, bool saturated, const vfix_vf_element* elements,
@@ -552,12 +589,11 @@ void TeleopScene::evaluate_modes(const TickContext& ctx) noexcept {
   // Each mode's fixtures into its own buffer; the fading mode's are a copy
   // when both render the same ones (taken before the active behaviour may
   // overwrite them in place).
-  fixture_count_ = evaluate_fixtures(active_, elements_.data(),
-                                     trial_tap_ != nullptr ? leaf_of_.data() : nullptr);
+  fixture_count_ = evaluate_fixtures(active_, elements_.data(), leaf_of_.data(), true);
   element_count_ = fixture_count_;
   // The fixtures' own forces, before the behaviour may change the elements
-  // in place; the fading mode's, in a ramp, are not the recorded ones.
-  if (trial_tap_ != nullptr) attribute_fixtures(elements_.data(), fixture_count_);
+  // in place; the fading mode's, in a ramp, are not the attributed ones.
+  attribute_fixtures(elements_.data(), fixture_count_);
   if (fixture_count_ > 0) ++stats_.active_element_ticks;
   uint32_t prev_count = 0;
   if (ramping_ && previous_ != ModeSet::kNone) {

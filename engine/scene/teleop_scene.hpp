@@ -16,6 +16,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -94,6 +95,25 @@ struct SceneStats {
   uint64_t trial_events_dropped = 0;  // set_trial_event found its queue full
 };
 
+// One fixture leaf's part in one tick (TeleopScene::fixture_tick()).
+struct FixtureTick {
+  // N, W: the force its elements in the composed output render alone
+  // (Algorithm 1 at this tick's tool, saturated at the master's limit as if
+  // alone), before a behaviour adds to them; zero when not chosen.
+  Vec3 f_W = Vec3::Zero();
+  bool active = false;  // it returned any element this tick
+  bool chosen = false;  // its elements are in the composed output
+};
+
+// A fixture leaf's totals over a scene's run (TeleopScene::fixture_stats()).
+struct FixtureStats {
+  uint64_t active_ticks = 0;  // ticks it returned any element (engaged)
+  uint64_t chosen_ticks = 0;  // ticks its elements were in the composed output
+  uint64_t inert_ticks = 0;   // chosen, and every element of it inert (no gain, no bias)
+  double force_sum = 0;       // N, |FixtureTick::f_W| summed over the active ticks
+  double force_max = 0;       // N, the largest of them
+};
+
 class TeleopScene final : public TickHandler {
  public:
   // [main] The instances must outlive the scene; devices must be active.
@@ -123,9 +143,9 @@ class TeleopScene final : public TickHandler {
   // with a tap the fixtures' elements are stamped with their leaf
   // (Composition::evaluate's leaf_of) and each fixture's elements are
   // rendered alone (Algorithm 1, saturated at the master's limit as if
-  // alone), before a behaviour adds to them. Fixture k of the sample is
-  // trial_fixture_labels()[k]. Allocates (the stamp buffer).
-  void set_trial_tap(record::TrialTap* tap);
+  // alone), before a behaviour adds to them (fixture_tick(), summed per
+  // label). Fixture k of the sample is trial_fixture_labels()[k].
+  void set_trial_tap(record::TrialTap* tap) noexcept { trial_tap_ = tap; }
   // [any, after construction] The fixtures a trial sample carries: the
   // composition's distinct leaf labels, in leaf order, the first
   // record::kMaxTrialFixtures of them (an unlabelled leaf has none).
@@ -164,6 +184,14 @@ class TeleopScene final : public TickHandler {
 
   // [main, after the loop] What the run measured.
   const SceneStats& stats() const noexcept { return stats_; }
+  // [haptic, or main after the loop] This tick's part of each fixture leaf,
+  // by leaf index (composition().leaf_label(i)): computed every tick, sized
+  // at construction.
+  std::span<const FixtureTick> fixture_tick() const noexcept { return fixture_tick_; }
+  // [main, after the loop] Each fixture leaf's totals, by leaf index.
+  std::span<const FixtureStats> fixture_stats() const noexcept { return fixture_stats_; }
+  // [any] The fixtures' composition (its leaves, its priorities' counters).
+  const render::Composition& composition() const noexcept { return *fixtures_; }
   // [haptic, or main after the loop] This tick's device states (after read)
   // and commands (after evaluate): what a closed-loop test records.
   const vfix_device_state& master_state() const noexcept { return master_state_; }
@@ -201,12 +229,14 @@ class TeleopScene final : public TickHandler {
                     uint32_t fixture_count, vfix_device_command& slave_cmd, uint32_t* flags,
                     Rendered* rendered = nullptr) noexcept;
   // The fixtures `mode` renders into `buffer`; how many elements. `stamps`:
-  // null, or the leaf of each (fixture_capacity_ entries).
+  // null, or the leaf of each (fixture_capacity_ entries). `observe`: this
+  // is the tick's evaluation (Composition::evaluate_observed).
   uint32_t evaluate_fixtures(uint32_t mode, vfix_vf_element* buffer,
-                             uint16_t* stamps = nullptr) noexcept;
+                             uint16_t* stamps = nullptr, bool observe = false) noexcept;
   void publish_telemetry(const TickContext& ctx) noexcept;
-  // With a trial tap: each fixture's force from this tick's stamped
-  // elements (before a behaviour changes them), into trial_.fixture_f.
+  // Every tick: each fixture's part from this tick's stamped elements
+  // (before a behaviour changes them) into fixture_tick_ and fixture_stats_;
+  // with a trial tap also into trial_.fixture_f.
   void attribute_fixtures(const vfix_vf_element* elements, uint32_t count) noexcept;
   void push_trial_sample(const TickContext& ctx) noexcept;
   // The master's command: servo_cf, or for a master that renders
@@ -269,6 +299,10 @@ class TeleopScene final : public TickHandler {
   std::vector<uint8_t> leaf_slot_;      // leaf index -> fixture slot, kNoSlot: none
   static constexpr uint8_t kNoSlot = 0xff;
   std::vector<uint16_t> leaf_of_;       // stamps, aligned with elements_[0, fixture_capacity_)
+  // Per fixture leaf, sized in init (attribute_fixtures).
+  std::vector<FixtureTick> fixture_tick_;
+  std::vector<FixtureStats> fixture_stats_;
+  std::vector<uint8_t> leaf_live_;      // this tick: a non-inert element of the leaf was chosen
   record::TrialSample trial_{};         // this tick's, filled as the tick goes
   std::array<TrialEvent, kTrialEventQueue> trial_events_{};
   uint32_t trial_event_head_ = 0, trial_event_count_ = 0;

@@ -4,6 +4,7 @@
 // allocates, locks and throws nothing for it.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <optional>
 #include <string>
@@ -178,7 +179,7 @@ TEST(TrialTap, EveryTickRecordedWithEachFixturesForceAndTheEvents) {
   EXPECT_EQ(events, want);
 }
 
-TEST(TrialTap, WithoutATapEventsAreDroppedAndNothingIsStamped) {
+TEST(TrialTap, WithoutATapEventsAreDropped) {
   Registry registry;
   registry.scan_directory(VFIX_BUILD_PLUGIN_DIR);
   Host host;
@@ -225,6 +226,116 @@ TEST(TrialTap, AtMostEightFixturesGetTopicsAndTheRestAreCounted) {
   EXPECT_EQ(scene.trial_fixture_labels(),
             (std::vector<std::string>{"shared", "f0", "f1", "f2", "f3", "f4", "f5", "f6"}));
   EXPECT_EQ(scene.trial_fixtures_unrecorded(), 3u) << "f7, f8, f9 (f9 twice, counted once)";
+}
+
+// Every tick, with or without a trial tap (issue 21): each fixture leaf's
+// force, whether it returned an element and whether its elements were
+// rendered, and the totals; nothing allocated for them on the haptic thread.
+class TickCapture final : public TickHandler {
+ public:
+  TickCapture(TeleopScene& s, std::size_t n) : scene_(s) { ticks.reserve(n); }
+  void on_start() override { scene_.on_start(); }
+  void read(const TickContext& c) noexcept override { scene_.read(c); }
+  void evaluate(const TickContext& c) noexcept override {
+    scene_.evaluate(c);
+    if (ticks.size() == ticks.capacity()) return;
+    const auto t = scene_.fixture_tick();
+    Row r;
+    for (std::size_t i = 0; i < t.size() && i < r.leaf.size(); ++i) r.leaf[i] = t[i];
+    r.p = as_vec3(scene_.master_state().p_WT);
+    r.f = as_vec3(scene_.master_command().f_T_W);
+    ticks.push_back(r);
+  }
+  void write(const TickContext& c) noexcept override { scene_.write(c); }
+  void fail_safe(const TickContext& c) noexcept override { scene_.fail_safe(c); }
+  struct Row {
+    std::array<FixtureTick, 2> leaf{};
+    Vec3 p = Vec3::Zero(), f = Vec3::Zero();
+  };
+  std::vector<Row> ticks;
+
+ private:
+  TeleopScene& scene_;
+};
+
+TEST(FixtureTick, EachLeafsForceAndChoiceEveryTickWithoutATap) {
+  Registry registry;
+  registry.scan_directory(VFIX_BUILD_PLUGIN_DIR);
+  Host host;
+  std::string error;
+  const PluginEntry* e = registry.find(VFIX_KIND_DEVICE, "sim_master");
+  ASSERT_NE(e, nullptr);
+  ParamSet ps(*e->desc);
+  for (const char* a : {"trajectory=line", "point_a=(0,0,10)mm", "point_b=(60,0,10)mm",
+                        "period=0.2s", "delay=0s"})
+    ASSERT_TRUE(ps.parse_assignment(a, &error)) << error;
+  auto master = DeviceInstance::create(*e, ps, host, &error);
+  ASSERT_TRUE(master && master->configure(&error) && master->activate(&error)) << error;
+
+  // priority(gate(near), far): near wins within 25 mm of its point, far
+  // renders elsewhere; near returns an element everywhere (active), the
+  // gate drops it beyond (not chosen).
+  Spring a{{0.010, 0, 0.010}, 30}, b{{0.030, 0.005, 0.0}, 15};
+  render::Composition c;
+  const auto g = c.gate(c.leaf({&a, &Spring::eval}, "near"), 0.025, 0.0);
+  const auto p = c.priority({g, c.leaf({&b, &Spring::eval}, "far")});
+  constexpr uint64_t kTicks = 2000;
+  TeleopScene scene(*master, nullptr, c);
+  ASSERT_EQ(scene.fixture_tick().size(), 2u);
+  TickCapture capture(scene, kTicks);
+  LoopConfig lc;
+  lc.rate_hz = 20000;
+  lc.max_ticks = kTicks;
+  HapticLoop loop(lc);
+  const LoopReport r = loop.run(capture);
+  ASSERT_EQ(r.ticks, kTicks);
+  ASSERT_TRUE(r.rt_guard.available);
+  EXPECT_EQ(r.rt_guard.allocations, 0u);
+  ASSERT_EQ(capture.ticks.size(), kTicks);
+
+  const double limit = scene.master_force_limit();
+  uint64_t near_ticks = 0, far_ticks = 0;
+  for (uint64_t i = 0; i < kTicks; ++i) {
+    SCOPED_TRACE("tick " + std::to_string(i));
+    const TickCapture::Row& row = capture.ticks[i];
+    const FixtureTick& n = row.leaf[0];
+    const FixtureTick& f = row.leaf[1];
+    EXPECT_TRUE(n.active) << "near returns an element everywhere";
+    EXPECT_NE(n.chosen, f.chosen) << "priority: exactly one renders";
+    EXPECT_EQ(f.active, f.chosen) << "far is asked only when near's gate is shut";
+    const Vec3 near_f = 30 * (Vec3(a.at[0], a.at[1], a.at[2]) - row.p);
+    const Vec3 far_f = 15 * (Vec3(b.at[0], b.at[1], b.at[2]) - row.p);
+    if (n.chosen) {
+      ++near_ticks;
+      if (near_f.norm() < limit) {
+        EXPECT_NEAR((n.f_W - near_f).norm(), 0, 1e-9);
+      }
+      EXPECT_EQ(f.f_W.norm(), 0.0);
+    } else {
+      ++far_ticks;
+      EXPECT_EQ(n.f_W.norm(), 0.0) << "gated out: rendered nothing";
+      if (far_f.norm() < limit) {
+        EXPECT_NEAR((f.f_W - far_f).norm(), 0, 1e-9);
+      }
+    }
+    // One fixture renders at a time: its force is the master's.
+    if (row.f.norm() < 0.99 * limit) {
+      EXPECT_NEAR((n.f_W + f.f_W - row.f).norm(), 0, 1e-9);
+    }
+  }
+  EXPECT_GT(near_ticks, 100u);
+  EXPECT_GT(far_ticks, 100u);
+  const auto stats = scene.fixture_stats();
+  ASSERT_EQ(stats.size(), 2u);
+  EXPECT_EQ(stats[0].active_ticks, kTicks);
+  EXPECT_EQ(stats[0].chosen_ticks, near_ticks);
+  EXPECT_EQ(stats[1].active_ticks, far_ticks);
+  EXPECT_EQ(stats[1].chosen_ticks, far_ticks);
+  EXPECT_EQ(stats[0].inert_ticks + stats[1].inert_ticks, 0u);
+  EXPECT_GT(stats[1].force_max, 0.0);
+  EXPECT_EQ(c.priority_evaluations(p), kTicks);
+  EXPECT_EQ(c.priority_chosen(p)[0], near_ticks);
+  EXPECT_EQ(c.priority_chosen(p)[1], far_ticks);
 }
 
 }  // namespace

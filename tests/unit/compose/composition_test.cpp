@@ -338,5 +338,114 @@ TEST(CompositionLeaves, StampingAllocatesNothing) {
   EXPECT_EQ(rt::counts().allocations, 0u);
 }
 
+// Observed evaluations (issue 21): what each leaf returned, which child
+// each priority chose, and the per-child counters the report warns from.
+TEST(CompositionObserved, RecordsLeavesAndCountsPriorityChoices) {
+  Fake a{0, 1.0}, b{2, 2.0}, d{1, 3.0};
+  Composition c;
+  const auto p =
+      c.priority({c.leaf(a.source(), "a"), c.leaf(b.source(), "b"), c.leaf(d.source(), "d")});
+  ASSERT_EQ(c.priority_count(), 1u);
+  EXPECT_EQ(c.priority_node(0), p);
+  EXPECT_EQ(c.describe(p), "priority(a, b, d)");
+  std::vector<vfix_vf_element> out(4);
+  std::vector<uint16_t> leaf(4);
+  ASSERT_EQ(c.evaluate_observed(p, at(0, 0, 0), out, leaf), 2u);
+  EXPECT_EQ(c.priority_choice(p), 1u);
+  EXPECT_EQ(c.leaf_returned(0), 0u) << "asked, returned nothing";
+  EXPECT_EQ(c.leaf_returned(1), 2u);
+  EXPECT_EQ(c.leaf_returned(2), 0u) << "never asked: b won";
+  EXPECT_EQ(d.calls, 0);
+  a.count = 1;
+  ASSERT_EQ(c.evaluate_observed(p, at(0, 0, 0), out, leaf), 1u);
+  EXPECT_EQ(c.priority_choice(p), 0u);
+  EXPECT_EQ(c.leaf_returned(1), 0u) << "last tick's record is cleared";
+  a.count = b.count = d.count = 0;
+  ASSERT_EQ(c.evaluate_observed(p, at(0, 0, 0), out, leaf), 0u);
+  EXPECT_EQ(c.priority_choice(p), Composition::kNoChoice);
+  // An unobserved evaluation (a fading mode's, a probe's) changes nothing.
+  a.count = 1;
+  (void)c.evaluate(at(0, 0, 0), out, leaf);
+  EXPECT_EQ(c.priority_evaluations(p), 3u);
+  const auto chosen = c.priority_chosen(p);
+  ASSERT_EQ(chosen.size(), 3u);
+  EXPECT_EQ(chosen[0], 1u);
+  EXPECT_EQ(chosen[1], 1u);
+  EXPECT_EQ(chosen[2], 0u);
+  EXPECT_EQ(c.priority_choice(p), Composition::kNoChoice);
+  c.clear_observation();
+  EXPECT_EQ(c.leaf_returned(0), 0u);
+  EXPECT_TRUE(c.priority_chosen(c.leaf_node(0)).empty()) << "a leaf is no priority";
+}
+
+TEST(CompositionObserved, CountsAChosenChildWhoseElementsAreInert) {
+  // The issue's failure: a fixture returning an element with every gain
+  // zero wins the priority and renders nothing.
+  Fake inert{1, 1.0, 0}, surface{1, 2.0};
+  Composition c;
+  const auto p = c.priority({c.leaf(inert.source(), "new"), c.leaf(surface.source(), "surf")});
+  std::vector<vfix_vf_element> out(4);
+  // Fake's element has a bias and a damper: make it inert entirely.
+  struct Zero {
+    static uint32_t eval(void*, const vfix_fixture_input&, vfix_vf_element* o,
+                         uint32_t cap) noexcept {
+      if (cap == 0) return 0;
+      o[0] = vfix_vf_element{};
+      for (int i = 0; i < 9; i += 4) o[0].R_WC[i] = 1;
+      return 1;
+    }
+  };
+  Composition z;
+  const auto zp = z.priority({z.leaf(ElementSource{nullptr, &Zero::eval}, "new"),
+                              z.leaf(surface.source(), "surf")});
+  for (int i = 0; i < 5; ++i) ASSERT_EQ(z.evaluate_observed(zp, at(0, 0, 0), out), 1u);
+  EXPECT_EQ(z.priority_chosen(zp)[0], 5u);
+  EXPECT_EQ(z.priority_chosen_inert(zp)[0], 5u);
+  EXPECT_EQ(z.priority_chosen(zp)[1], 0u);
+  EXPECT_EQ(surface.calls, 0) << "starved";
+  // A live element (a spring) is not inert, even with k = 0 and a bias.
+  for (int i = 0; i < 3; ++i) ASSERT_EQ(c.evaluate_observed(p, at(0, 0, 0), out), 1u);
+  EXPECT_EQ(c.priority_chosen(p)[0], 3u);
+  EXPECT_EQ(c.priority_chosen_inert(p)[0], 0u);
+  vfix_vf_element e{};
+  EXPECT_TRUE(element_inert(e));
+  e.deadband_pos[0] = 1;  // a deadband alone renders nothing either
+  EXPECT_TRUE(element_inert(e));
+  e.a_neg[2] = -0.1;
+  EXPECT_FALSE(element_inert(e));
+}
+
+TEST(CompositionObserved, DescribesNestedNodes) {
+  Fake a, b, d;
+  Composition c;
+  const auto s = c.sum({c.leaf(a.source(), "a"), c.gate(c.leaf(b.source(), "b"), 0.01, 0)});
+  const auto p = c.priority({s, c.scale(c.leaf(d.source(), "d"), 0.5)});
+  EXPECT_EQ(c.describe(p), "priority((a + gate(b)), scale(d))");
+  EXPECT_EQ(c.leaf_index_of(c.leaf_node(2)), 2u);
+  EXPECT_EQ(c.leaf_index_of(p), ~0u);
+  ASSERT_EQ(c.children(p).size(), 2u);
+  EXPECT_EQ(c.children(p)[0], s);
+}
+
+TEST(CompositionObserved, ObservingAllocatesNothing) {
+  Fake a{2, 0.0}, b{1, 1.0};
+  Composition c;
+  const auto g = c.gate(c.leaf(a.source(), "a"), 0.01, 0.001);
+  const auto root = c.scale(c.priority({g, c.sum({c.leaf(b.source(), "b")})}), 0.7);
+  std::vector<vfix_vf_element> out(8);
+  std::vector<uint16_t> leaf(8);
+  ASSERT_TRUE(rt::available());
+  rt::reset();
+  uint32_t total = 0;
+  {
+    rt::ScopedArm arm;
+    for (int i = 0; i < 1000; ++i)
+      total += c.evaluate_observed(root, at(0.0001 * i, 0, 0), out, leaf);
+  }
+  EXPECT_GT(total, 0u);
+  EXPECT_EQ(rt::counts().allocations, 0u);
+  EXPECT_EQ(c.priority_evaluations(c.priority_node(0)), 1000u);
+}
+
 }  // namespace
 }  // namespace vfix::render
