@@ -151,6 +151,7 @@ class Session {
 
 
   SceneStats totals_;                        // retired generations' statistics
+  FixtureActivity activity_;                 // retired generations' fixture activity
   std::map<std::string, uint64_t> fired_;    // retired generations' firings, by rule key
   SessionReport report_;
 };
@@ -250,6 +251,7 @@ void Session::retire(Generation& g) {
   // A running update writes into this generation's models.
   if (updater_) updater_->wait_idle();
   accumulate(totals_, g.scene->scene().stats());
+  accumulate(activity_, fixture_activity(g.scene->scene()));
   if (g.rules) {
     const auto& counts = g.rules->fire_counts();
     for (std::size_t k = 0; k < counts.size(); ++k) fired_[g.keys[g.rule_index[k]]] += counts[k];
@@ -609,7 +611,7 @@ void Session::print_report(const LoopReport& loop_report) {
     w.key("loop");
     write_report_json(w, loop_report);
     w.key("scene");
-    write_scene_json(w, totals_, scene.master_force_limit(), plugins, modes);
+    write_scene_json(w, totals_, scene.master_force_limit(), plugins, modes, &activity_);
     w.key("links");
     write_links_json(w, links);
     write_session_json(w, report_);
@@ -618,7 +620,8 @@ void Session::print_report(const LoopReport& loop_report) {
   } else {
     std::printf("%s", format_report_text(loop_report).c_str());
     std::printf("%s",
-                format_scene_text(totals_, scene.master_force_limit(), plugins, modes).c_str());
+                format_scene_text(totals_, scene.master_force_limit(), plugins, modes, &activity_)
+                    .c_str());
     std::printf("%s", format_links_text(links).c_str());
     // A flags run without modes or rules has no session to speak of.
     if (!report_.script.empty() || !report_.modes_entered.empty() || !report_.rules.empty())

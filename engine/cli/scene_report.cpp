@@ -22,12 +22,85 @@ void write_vec(JsonWriter& w, const Vec3& v) {
 
 std::string format_scene_text(const TeleopScene& scene, const std::vector<RunPlugin>& plugins,
                               const ModeSet* modes) {
-  return format_scene_text(scene.stats(), scene.master_force_limit(), plugins, modes);
+  const FixtureActivity a = fixture_activity(scene);
+  return format_scene_text(scene.stats(), scene.master_force_limit(), plugins, modes, &a);
 }
 
 void write_scene_json(JsonWriter& w, const TeleopScene& scene,
                       const std::vector<RunPlugin>& plugins, const ModeSet* modes) {
-  write_scene_json(w, scene.stats(), scene.master_force_limit(), plugins, modes);
+  const FixtureActivity a = fixture_activity(scene);
+  write_scene_json(w, scene.stats(), scene.master_force_limit(), plugins, modes, &a);
+}
+
+std::string format_fixture_text(const FixtureActivity& a) {
+  std::string out;
+  char buf[512];
+  if (!a.fixtures.empty())
+    out += "  fixtures         engaged = returned an element; force over its engaged ticks\n";
+  std::size_t width = 12;
+  for (const auto& f : a.fixtures) width = std::max(width, f.name.size());
+  for (const auto& f : a.fixtures) {
+    const FixtureStats& s = f.stats;
+    const double mean =
+        s.active_ticks > 0 ? s.force_sum / static_cast<double>(s.active_ticks) : 0.0;
+    std::snprintf(buf, sizeof buf,
+                  "    %-*s engaged %llu of %llu ticks (%s), rendered %llu, force mean %.3f N, "
+                  "max %.3f N",
+                  static_cast<int>(width), f.name.c_str(),
+                  static_cast<unsigned long long>(s.active_ticks),
+                  static_cast<unsigned long long>(a.ticks),
+                  percent_text(s.active_ticks, a.ticks).c_str(),
+                  static_cast<unsigned long long>(s.chosen_ticks), mean, s.force_max);
+    out += buf;
+    if (s.inert_ticks > 0)
+      out += ", inert " + std::to_string(s.inert_ticks) + " ticks";
+    out += "\n";
+  }
+  for (const auto& p : a.priorities) {
+    out += "  " + p.text + "\n                   chose ";
+    uint64_t any = 0;
+    for (std::size_t c = 0; c < p.children.size(); ++c) {
+      if (c > 0) out += ", ";
+      out += p.children[c] + " " + percent_text(p.chosen[c], p.evaluations);
+      any += p.chosen[c];
+    }
+    out += ", none " + percent_text(p.evaluations - std::min(any, p.evaluations), p.evaluations) +
+           " of " + std::to_string(p.evaluations) + " ticks\n";
+  }
+  for (const std::string& line : fixture_warnings(a)) out += "  warning: " + line + "\n";
+  return out;
+}
+
+void write_fixture_json(JsonWriter& w, const FixtureActivity& a) {
+  w.key("fixtures").begin_array();
+  for (const auto& f : a.fixtures) {
+    const FixtureStats& s = f.stats;
+    w.begin_object().field("name", f.name);
+    w.field("engaged_ticks", s.active_ticks).field("rendered_ticks", s.chosen_ticks);
+    w.field("inert_ticks", s.inert_ticks);
+    // Over the engaged ticks (the fixture returned an element).
+    w.field("force_mean_N",
+            s.active_ticks > 0 ? s.force_sum / static_cast<double>(s.active_ticks) : 0.0);
+    w.field("force_max_N", s.force_max);
+    w.end_object();
+  }
+  w.end_array();
+  w.key("priorities").begin_array();
+  for (const auto& p : a.priorities) {
+    w.begin_object().field("text", p.text).field("evaluated_ticks", p.evaluations);
+    w.key("children").begin_array();
+    for (std::size_t c = 0; c < p.children.size(); ++c) {
+      w.begin_object().field("name", p.children[c]).field("chosen_ticks", p.chosen[c]);
+      w.field("chosen_inert_ticks", p.chosen_inert[c]);
+      w.end_object();
+    }
+    w.end_array();
+    w.end_object();
+  }
+  w.end_array();
+  w.key("warnings").begin_array();
+  for (const std::string& line : fixture_warnings(a)) w.value(line);
+  w.end_array();
 }
 
 void accumulate(SceneStats& total, const SceneStats& next) {
@@ -61,7 +134,8 @@ void accumulate(SceneStats& total, const SceneStats& next) {
 }
 
 std::string format_scene_text(const SceneStats& s, double force_limit_N,
-                              const std::vector<RunPlugin>& plugins, const ModeSet* modes) {
+                              const std::vector<RunPlugin>& plugins, const ModeSet* modes,
+                              const FixtureActivity* activity) {
   std::string out = "scene\n";
   char buf[256];
   for (const auto& p : plugins) {
@@ -125,11 +199,13 @@ std::string format_scene_text(const SceneStats& s, double force_limit_N,
       out += "  mode done        " + modes->name(i) + "\n";
     }
   }
+  if (activity != nullptr) out += format_fixture_text(*activity);
   return out;
 }
 
 void write_scene_json(JsonWriter& w, const SceneStats& s, double force_limit_N,
-                      const std::vector<RunPlugin>& plugins, const ModeSet* modes) {
+                      const std::vector<RunPlugin>& plugins, const ModeSet* modes,
+                      const FixtureActivity* activity) {
   w.begin_object();
   w.key("plugins").begin_array();
   for (const auto& p : plugins) {
@@ -176,6 +252,7 @@ void write_scene_json(JsonWriter& w, const SceneStats& s, double force_limit_N,
     w.end_array();
     w.end_object();
   }
+  if (activity != nullptr) write_fixture_json(w, *activity);
   w.end_object();
 }
 

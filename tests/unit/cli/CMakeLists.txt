@@ -16,3 +16,6 @@ target_link_libraries(vfix_points_corpus_replay PRIVATE vfix_engine)
 set_target_properties(vfix_points_corpus_replay PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
 add_test(NAME vfix_points_corpus_replay COMMAND vfix_points_corpus_replay ${_fuzz}/corpus/points)
 set_tests_properties(vfix_points_corpus_replay PROPERTIES LABELS geometry TIMEOUT 120)
+# The run report's per-fixture activity and the priority warnings (issue 21).
+vfix_add_test(vfix_fixture_report_test SOURCES fixture_report_test.cpp
+  LIBRARIES vfix_cli nlohmann_json::nlohmann_json LABELS cli)
