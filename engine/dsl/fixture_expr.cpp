@@ -4,6 +4,7 @@
 // appended to spec.nodes before their parent.
 #include <array>
 #include <map>
+#include <set>
 
 #include "dsl/builtins.hpp"
 #include "dsl/plugin_call.hpp"
@@ -33,6 +34,7 @@ class FixtureBuilder {
           ok = ok && child.has_value();
         }
         if (!ok) return std::nullopt;
+        warn_summed_twice(e, n.children);
         return add(std::move(n), e.span);
       }
       case Expr::Kind::kCall:
@@ -58,6 +60,45 @@ class FixtureBuilder {
     return static_cast<uint32_t>(spec_.nodes.size() - 1);
   }
 
+  // The fixtures a node may render (a priority's children are alternatives,
+  // so each may be among them).
+  void leaves_of(uint32_t node, std::set<uint32_t>& out) const {
+    const CompositionNode& n = spec_.nodes[node];
+    if (n.op == Op::kFixture) {
+      out.insert(n.fixture);
+      return;
+    }
+    for (uint32_t c : n.children) leaves_of(c, out);
+  }
+
+  // A fixture in two terms of one sum renders twice: its force counts
+  // double (`f + f`, `f + (g + f)`, or through a name: `g = f + x`, `g + f`).
+  void warn_summed_twice(const Expr& sum, const std::vector<uint32_t>& terms) {
+    std::map<uint32_t, std::size_t> first;  // fixture -> the term it was first seen in
+    std::set<uint32_t> warned;
+    for (std::size_t k = 0; k < terms.size() && k < sum.items.size(); ++k) {
+      std::set<uint32_t> leaves;
+      leaves_of(terms[k], leaves);
+      for (uint32_t f : leaves) {
+        const auto [it, fresh] = first.emplace(f, k);
+        if (fresh || !warned.insert(f).second) continue;
+        const std::string& who = spec_.fixtures[f].name;
+        const Expr& was = *sum.items[it->second];
+        const Expr& now = *sum.items[k];
+        auto term = [&](const Expr& t) {
+          return t.kind == Expr::Kind::kName ? cat("'", t.text, "'") : std::string("a term");
+        };
+        const bool plain = was.kind == Expr::Kind::kName && was.text == who &&
+                           now.kind == Expr::Kind::kName && now.text == who;
+        c_.warning(now.span,
+                   cat("fixture '", who, "' is summed twice",
+                       plain ? std::string() : cat(" (in ", term(was), " and ", term(now), ")"),
+                       ": its force counts double"),
+                   cat("each term of a sum adds its force; name a fixture once in a sum, or "
+                       "write scale(", who, ", 2) if double the force is meant"));
+      }
+    }
+  }
   std::optional<uint32_t> name(const Expr& e) {
     Symbol* s = c_.resolve(NameRef{e.text, e.span}, SymKind::kFixture);
     if (s == nullptr) return std::nullopt;
