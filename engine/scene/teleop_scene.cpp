@@ -164,6 +164,11 @@ void TeleopScene::attribute_fixtures(const vfix_vf_element* elements, uint32_t c
   }
   for (std::size_t l = 0; l < leaves; ++l) {
     FixtureTick& t = fixture_tick_[l];
+    if (!t.chosen) {
+      // Nothing rendered: zero force, nothing to saturate.
+      if (t.active) ++fixture_stats_[l].active_ticks;
+      continue;
+    }
     saturate(t.f_W);
     if (!t.active) continue;
     FixtureStats& st = fixture_stats_[l];

@@ -102,6 +102,14 @@ if(TARGET vfix_rtguard)
   endif()
 endif()
 
+# Issue 21's starved priority: the report's warning on a real plugin run
+# by `vfix run --sim-time` (the two runs at once), and the check's probe.
+vfix_add_test(vfix_priority_starve_test SOURCES priority_starve_test.cpp
+  LIBRARIES nlohmann_json::nlohmann_json LABELS integration)
+vfix_test_paths(vfix_priority_starve_test VFIX_BINARY="$<TARGET_FILE:vfix>"
+  VFIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}" VFIX_TEST_PLUGIN_DIR="${VFIX_TEST_PLUGIN_DIR}")
+add_dependencies(vfix_priority_starve_test vfix press_zone_inert press_zone_fixed ${_bundled})
+
 # Installs into a temporary prefix: not under sanitizers, whose runtimes the
 # out-of-tree build would not link.
 if(NOT VFIX_SANITIZE)

@@ -73,3 +73,16 @@ add_custom_target(vfix_test_plugins ALL
 add_dependencies(vfix_test_plugins testplugin_wall testplugin_device ${_broken_targets}
   broken_dup_wall broken_missing_dep multi_plugins multi_twins multi_init_probe
   multi_init_refuse fault_device check_devices check_null_table ${_abi1_targets})
+
+# Issue 21's starved priority: one fixture built twice, each in a directory
+# of its own (the same name): returning an inert element outside its region
+# (starve/inert) or no element (starve/fixed).
+vfix_add_plugin(press_zone_inert SOURCES starve/press_zone.cpp
+  OUTPUT_DIRECTORY ${VFIX_TEST_PLUGIN_DIR}/starve/inert)
+target_compile_definitions(press_zone_inert PRIVATE VFIX_TEST_INERT_OUTSIDE)
+vfix_add_plugin(press_zone_fixed SOURCES starve/press_zone.cpp
+  OUTPUT_DIRECTORY ${VFIX_TEST_PLUGIN_DIR}/starve/fixed)
+foreach(t press_zone_inert press_zone_fixed)
+  set_target_properties(${t} PROPERTIES OUTPUT_NAME press_zone)
+endforeach()
+add_dependencies(vfix_test_plugins press_zone_inert press_zone_fixed)
