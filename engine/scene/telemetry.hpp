@@ -32,16 +32,17 @@ namespace vfix {
 // doubles): a tick that composed more copies the first ones and says how
 // many there were (element_total).
 inline constexpr uint32_t kMaxTelemetryElements = 16;
-// The most fixtures (leaves of the composition) a sample attributes force to.
-inline constexpr uint32_t kMaxTelemetryFixtures = 8;
-// element_leaf of an element no fixture is known to have produced (a
-// behaviour's, or attribution is off).
+// The most fixtures (leaves of the composition, by leaf index) a sample
+// attributes force to.
+inline constexpr uint32_t kMaxTelemetryFixtures = 16;
+// element_leaf of an element no fixture produced (a behaviour's).
 inline constexpr uint16_t kTelemetryNoLeaf = 0xFFFF;
 
+// A fixture leaf's part of the tick (TeleopScene's FixtureTick).
 struct TelemetryFixture {
-  Vec3 f_W = Vec3::Zero();  // N, this fixture's elements' force on the master
-  bool active = false;      // it gave an element this tick
-  bool chosen = false;      // its elements were rendered (a priority picks one child)
+  Vec3 f_W = Vec3::Zero();  // N, its rendered elements' force alone (saturated as if alone); 0 unchosen
+  bool active = false;      // it returned an element this tick
+  bool chosen = false;      // its elements are in the composed output (a priority picks one child)
 };
 
 struct TelemetrySample {
@@ -67,9 +68,10 @@ struct TelemetrySample {
   uint32_t element_total = 0;       // composed this tick (may exceed the cap)
   uint32_t element_count = 0;       // copied: min(element_total, kMaxTelemetryElements)
   vfix_vf_element elements[kMaxTelemetryElements];
-  uint16_t element_leaf[kMaxTelemetryElements];  // the fixture of each, or kTelemetryNoLeaf
+  uint16_t element_leaf[kMaxTelemetryElements];  // the fixture leaf of each, or kTelemetryNoLeaf
 
-  // Each fixture's share: fixtures[0, fixture_count) are valid.
+  // Each fixture leaf's part, by leaf index (the composition's
+  // leaf_label(k)): fixtures[0, fixture_count) are valid.
   uint32_t fixture_count = 0;
   TelemetryFixture fixtures[kMaxTelemetryFixtures];
 };

@@ -436,14 +436,21 @@ void TeleopScene::publish_telemetry(const TickContext& ctx) noexcept {
   s.mode = active_;
   s.t_mode_entered = t_entered_;
   s.ramping = ramping_;
-  // The composed elements, up to the cap; a fixture's stamp where the
-  // composition stamped them (elements past fixture_count_ are a behaviour's).
+  // The composed elements, up to the cap, each with its fixture leaf
+  // (elements past fixture_count_ are a behaviour's); each leaf's part of
+  // this tick (fixture_tick_, computed in evaluate).
   s.element_total = element_count_;
   s.element_count = std::min<uint32_t>(element_count_, kMaxTelemetryElements);
   std::copy_n(elements_.data(), s.element_count, s.elements);
   for (uint32_t i = 0; i < s.element_count; ++i)
     s.element_leaf[i] = i < fixture_count_ && i < leaf_of_.size() ? leaf_of_[i] : kTelemetryNoLeaf;
-  s.fixture_count = 0;
+  s.fixture_count =
+      std::min<uint32_t>(static_cast<uint32_t>(fixture_tick_.size()), kMaxTelemetryFixtures);
+  for (uint32_t k = 0; k < s.fixture_count; ++k) {
+    s.fixtures[k].f_W = fixture_tick_[k].f_W;
+    s.fixtures[k].active = fixture_tick_[k].active;
+    s.fixtures[k].chosen = fixture_tick_[k].chosen;
+  }
   telemetry_->commit_publish();
 }
 

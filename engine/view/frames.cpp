@@ -8,6 +8,7 @@
 #include "core/version.hpp"
 #include "model/model.hpp"
 #include "render/algorithm1.hpp"
+#include "render/composition.hpp"
 #include "scene/mode_set.hpp"
 #include "scene/scene_build.hpp"
 
@@ -96,15 +97,16 @@ std::string encode_scene(const SceneGeneration& g, uint64_t generation,
     models.push_back(std::move(e));
     ++id;
   }
+  // Fixtures by leaf index, as the telemetry's element_leaf and fixtures[].
   SceneNames n;
   json fixtures = json::array();
-  const std::vector<std::string>& labels = g.scene().trial_fixture_labels();
-  for (std::size_t k = 0; k < labels.size(); ++k) {
-    n.fixtures.push_back(labels[k]);
-    json f = {{"index", k}, {"name", labels[k]}};
+  const render::Composition& comp = g.scene().composition();
+  for (uint32_t k = 0; k < comp.leaf_count(); ++k) {
+    const std::string& label = comp.leaf_label(k);
+    n.fixtures.push_back(label);
+    json f = {{"index", k}, {"name", label}};
     for (const BuiltPlugin& p : g.plugins())
-      if (p.role == "fixture" && (p.instance == labels[k] || p.plugin == labels[k]))
-        f["plugin"] = p.plugin;
+      if (p.role == "fixture" && p.instance == label) f["plugin"] = p.plugin;
     fixtures.push_back(std::move(f));
   }
   json modes = json::array();
