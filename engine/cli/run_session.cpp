@@ -128,6 +128,7 @@ class Session {
   bool wait_for_swap(uint64_t id);
   void print_report(const LoopReport& loop_report);
   bool start_view();
+  void hook_view(Generation& g);
   void status_line(bool last);
 
   plugin::Registry& registry_;
@@ -250,6 +251,7 @@ std::unique_ptr<Generation> Session::make_generation(SceneSpec spec,
     build_failed(error, BuildError::Kind::kInvalid, e.what());
     return nullptr;
   }
+  if (view_) hook_view(*g);
   return g;
 }
 
@@ -686,11 +688,26 @@ bool Session::start_view() {
     return false;
   }
   view_->set_scene(*current_->scene);
+  hook_view(*current_);
   std::fprintf(stderr, "vfix: live view at %s\n", view_->url().c_str());
   if (o_.view_allow_changes)
     std::fprintf(stderr, "vfix: --view-allow-changes: parameter changes from the page are not "
                          "taken yet (the page is told so); edit the script with --watch\n");
   return true;
+}
+
+void Session::hook_view(Generation& g) {
+  // The rules' firings become the page's events, from the selection thread
+  // (the view posts them to its server's thread).
+  if (!g.selection) return;
+  std::vector<std::string> texts;
+  for (uint32_t i : g.rule_index)
+    texts.push_back(g.spec.rules[i].origin.text() + ": " + rule_text(g.spec.rules[i]));
+  view::LiveView* v = view_.get();
+  g.selection->set_on_fired([v, texts = std::move(texts)](const std::vector<RuleFiring>& fired) {
+    for (const RuleFiring& f : fired)
+      if (f.rule < texts.size()) v->event(f.t, "rule", texts[f.rule]);
+  });
 }
 
 void Session::status_line(bool last) {

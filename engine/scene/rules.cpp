@@ -221,6 +221,7 @@ struct BehaviorSelection::Impl {
   std::thread thread;
   std::atomic<bool> stop{false};
   std::atomic<uint64_t> periods{0};
+  std::function<void(const std::vector<RuleFiring>&)> on_fired;
 
   void run() {
     using clock = std::chrono::steady_clock;
@@ -228,7 +229,8 @@ struct BehaviorSelection::Impl {
         std::chrono::duration<double>(period_s));
     auto next = clock::now();
     while (!stop.load(std::memory_order_acquire)) {
-      runner.step(telemetry);
+      const std::vector<RuleFiring>& fired = runner.step(telemetry);
+      if (on_fired && !fired.empty()) on_fired(fired);
       periods.fetch_add(1, std::memory_order_acq_rel);
       // Absolute deadlines: the period does not stretch by the rules' time.
       next += period;
@@ -257,6 +259,10 @@ void BehaviorSelection::stop() {
   if (!impl_->thread.joinable()) return;
   impl_->stop.store(true, std::memory_order_release);
   impl_->thread.join();
+}
+
+void BehaviorSelection::set_on_fired(std::function<void(const std::vector<RuleFiring>&)> on_fired) {
+  impl_->on_fired = std::move(on_fired);
 }
 
 uint64_t BehaviorSelection::periods() const noexcept {

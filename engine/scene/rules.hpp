@@ -94,6 +94,9 @@ class BehaviorSelection {
   void start();  // [main] idempotent
   void stop();   // [main] joins; idempotent
   uint64_t periods() const noexcept;  // [any] evaluation periods run
+  // [main, while stopped] Called on the selection thread after a period in
+  // which rules fired, with those firings (the live view's events).
+  void set_on_fired(std::function<void(const std::vector<RuleFiring>&)> on_fired);
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

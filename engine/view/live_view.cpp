@@ -211,7 +211,7 @@ void LiveView::stop(const std::string& reason) {
     stop_.store(true, std::memory_order_release);
     thread_.join();
     nlohmann::json end = {{"type", "end"}, {"reason", reason}};
-    server_->stop(end.dump());
+    server_->stop(end.dump(), o_.stop_grace_ms);
   }
 }
 

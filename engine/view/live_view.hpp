@@ -29,6 +29,7 @@ struct LiveViewOptions {
   double rate_hz = 30;          // frames per second to the page
   bool allow_changes = false;   // --view-allow-changes (not yet taken: refused)
   HelloInfo hello;
+  int stop_grace_ms = 300;      // at stop, how long clients get to take their queues
 };
 
 struct LiveViewCounters {

@@ -60,7 +60,7 @@ struct ViewServer::Impl : std::enable_shared_from_this<ViewServer::Impl> {
   tcp::acceptor acceptor{ioc};
   std::thread thread;
   uint16_t port = 0;
-  bool stopped = false;  // main thread
+  std::atomic<bool> stopped{false};  // set by stop(): later posts are not made
 
   // I/O thread only.
   std::set<std::shared_ptr<WsClient>> clients;
@@ -369,11 +369,13 @@ ViewServer::~ViewServer() {
 uint16_t ViewServer::port() const noexcept { return impl_->port; }
 
 void ViewServer::set_hello(std::string hello_json) {
+  if (impl_->stopped.load()) return;
   auto msg = std::make_shared<const std::string>(std::move(hello_json));
   asio::post(impl_->ioc, [i = impl_, msg] { i->hello = msg; });
 }
 
 void ViewServer::set_scene(std::string scene_json, std::vector<std::string> meshes) {
+  if (impl_->stopped.load()) return;
   auto scene = std::make_shared<const std::string>(std::move(scene_json));
   auto blobs = std::make_shared<std::vector<std::shared_ptr<const std::string>>>();
   for (std::string& m : meshes) blobs->push_back(std::make_shared<const std::string>(std::move(m)));
@@ -388,6 +390,7 @@ void ViewServer::set_scene(std::string scene_json, std::vector<std::string> mesh
 }
 
 void ViewServer::broadcast_frame(std::string frame_json) {
+  if (impl_->stopped.load()) return;
   auto msg = std::make_shared<const std::string>(std::move(frame_json));
   asio::post(impl_->ioc, [i = impl_, msg] {
     for (const auto& c : std::vector<std::shared_ptr<WsClient>>(i->clients.begin(), i->clients.end()))
@@ -396,6 +399,7 @@ void ViewServer::broadcast_frame(std::string frame_json) {
 }
 
 void ViewServer::broadcast(std::string json) {
+  if (impl_->stopped.load()) return;
   auto msg = std::make_shared<const std::string>(std::move(json));
   asio::post(impl_->ioc, [i = impl_, msg] {
     for (const auto& c : std::vector<std::shared_ptr<WsClient>>(i->clients.begin(), i->clients.end()))
@@ -408,8 +412,7 @@ void ViewServer::set_handler(std::function<std::string(const std::string&)> hand
 }
 
 void ViewServer::stop(const std::string& end_json, int grace_ms) {
-  if (impl_->stopped) return;
-  impl_->stopped = true;
+  if (impl_->stopped.exchange(true)) return;
   auto msg = std::make_shared<const std::string>(end_json);
   asio::post(impl_->ioc, [i = impl_, msg] {
     beast::error_code ec;

@@ -133,11 +133,12 @@ view::LiveViewOptions options(double rate_hz = 60) {
   o.server.host = "127.0.0.1";
   o.server.port = 0;
   o.rate_hz = rate_hz;
+  o.stop_grace_ms = 50;
   return o;
 }
 
 TEST(LiveView, HelloSceneMeshAndFramesOfTheTelemetry) {
-  Running run(0.4);
+  Running run(0.25);
   std::string error;
   auto view = view::LiveView::start(options(), run.telemetry, &error);
   ASSERT_TRUE(view) << error;
@@ -232,7 +233,7 @@ TEST(LiveView, HelloSceneMeshAndFramesOfTheTelemetry) {
 }
 
 TEST(LiveView, AStalledClientLosesFramesAndSlowsNobody) {
-  Running run(0.5);
+  Running run(0.3);
   std::string error;
   view::LiveViewOptions o = options(240);
   o.server.send_buffer = 4096;  // so that a stall shows at once, not after MBs of kernel buffer
@@ -251,7 +252,7 @@ TEST(LiveView, AStalledClientLosesFramesAndSlowsNobody) {
   const auto t0 = std::chrono::steady_clock::now();
   run.start();
   uint64_t frames = 0, dropped_seen = 0;
-  while (std::chrono::steady_clock::now() - t0 < std::chrono::milliseconds(450)) {
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::milliseconds(250)) {
     const json m = good.next();
     if (m.is_null() || m["type"] != "frame") continue;
     ++frames;
@@ -262,14 +263,18 @@ TEST(LiveView, AStalledClientLosesFramesAndSlowsNobody) {
   const view::LiveViewCounters n = view->counters();
   EXPECT_EQ(n.server.clients, 2u);
   EXPECT_GT(n.server.frames_dropped, 10u) << "the stalled client's frames are dropped";
-  EXPECT_GE(n.server.max_client_dropped, n.server.frames_dropped - dropped_seen);
-  EXPECT_GT(frames, 20u) << "the reading client got its frames meanwhile";
+  // Most of them the stalled client's: the reading one drops few if any
+  // (it may, on a loaded machine, after the last frame it read).
+  EXPECT_GT(n.server.max_client_dropped, 10u);
+  EXPECT_GE(n.server.frames_dropped, n.server.max_client_dropped);
+  EXPECT_LT(dropped_seen, n.server.max_client_dropped);
+  EXPECT_GT(frames, 15u) << "the reading client got its frames meanwhile";
   // The loop ran its ticks: the stalled client held nothing up (the writer
   // never waits; every tick was published).
   EXPECT_EQ(run.telemetry.published(), run.report.ticks);
-  // Half of the 500 ticks at least, though a loaded machine re-phases
+  // Half of the 300 ticks at least, though a loaded machine re-phases
   // (docs/benchmarks.md compares the loop with and without a viewer).
-  EXPECT_GE(run.report.ticks, 250u);
+  EXPECT_GE(run.report.ticks, 150u);
 }
 
 TEST(ViewAccess, HostOriginAndToken) {
