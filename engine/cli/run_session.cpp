@@ -680,7 +680,7 @@ bool Session::start_view() {
   vo.server.web_dir = view::default_web_dir();
   vo.rate_hz = o_.view_rate_hz;
   vo.allow_changes = o_.view_allow_changes;
-  vo.hello.rate_hz = o_.loop.rate_hz;
+  vo.hello.rate_hz = current_->spec.rate_hz;
   vo.hello.script = o_.script.string();
   view_ = view::LiveView::start(std::move(vo), telemetry_, &error);
   if (!view_) {

@@ -136,7 +136,15 @@ void LiveView::set_scene(const SceneGeneration& g) {
 }
 
 void LiveView::poll_scene(const SceneGeneration& g) {
-  if (&g != scene_ || model_stamp(g) != stamp_) set_scene(g);
+  if (&g != scene_) {
+    set_scene(g);
+    event(last_t_.load(std::memory_order_relaxed), "update", "the script was reloaded: a new scene");
+  } else if (model_stamp(g) != stamp_) {
+    set_scene(g);
+    event(last_t_.load(std::memory_order_relaxed), "update",
+          "a model was updated: the scene is sent again (generation " +
+              std::to_string(scene_generation_) + ")");
+  }
 }
 
 void LiveView::event(double t, const std::string& kind, const std::string& text) {
@@ -195,6 +203,7 @@ void LiveView::run() {
           last_mode = sample->mode;
         }
         server_->broadcast_frame(encode_frame(*sample, stats, names));
+        last_t_.store(sample->t, std::memory_order_relaxed);
         frames_.fetch_add(1, std::memory_order_relaxed);
         stats = FrameStats{};
       }

@@ -83,6 +83,7 @@ class LiveView {
   std::thread thread_;
   std::atomic<bool> stop_{false};
   std::atomic<uint64_t> frames_{0};
+  std::atomic<double> last_t_{0};   // s, the last frame's time (for the main thread's events)
   mutable std::mutex names_mutex_;  // the decimator's names, replaced by set_scene (main)
   SceneNames names_;
   uint64_t names_version_ = 0;
