@@ -10,8 +10,11 @@ target_link_libraries(vfix_view PUBLIC vfix_sdk Threads::Threads
 # Alone in a unity build: Beast's headers are the cost to keep in one place.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/view_server.cpp
   PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
-# GCC 12 at -O3 flags Asio's scheduler (scheduler.ipp:325, a thread_info
-# cast it knows is non-null) through inlining into this file: Asio's code,
-# not ours, so the one warning is off for the one file.
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/view_server.cpp
-  PROPERTIES COMPILE_OPTIONS "-Wno-null-dereference")
+# GCC 12's flow-based -Wnull-dereference flags code of Asio's scheduler
+# (scheduler.ipp:325, a thread_info cast it knows is non-null) and of
+# libstdc++'s construct_at as inlined into this room at -O3 and under the
+# sanitizers; and under -fsanitize=thread, -Wtsan flags Asio's
+# atomic_thread_fence (TSan does not model fences). Library code, not
+# ours: both warnings are off for this room.
+target_compile_options(vfix_view PRIVATE -Wno-null-dereference
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-tsan>)

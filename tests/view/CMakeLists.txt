@@ -7,5 +7,6 @@ vfix_test_paths(vfix_view_test
   VFIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 target_include_directories(vfix_view_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/scene)
 add_dependencies(vfix_view_test sim_master sim_slave surface_following)
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/view_test.cpp
-  PROPERTIES COMPILE_OPTIONS "-Wno-null-dereference")
+# As engine/view/CMakeLists.txt says: Asio's and libstdc++'s inlined code.
+target_compile_options(vfix_view_test PRIVATE -Wno-null-dereference
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-tsan>)

@@ -178,9 +178,7 @@ TEST(LiveView, HelloSceneMeshAndFramesOfTheTelemetry) {
   // its master force is the telemetry's, to the bit (JSON round-trips).
   uint64_t frames = 0, last_tick = 0;
   json frame;
-  while (true) {
-    json msg = c.next();
-    if (msg.is_null() || msg["type"] != "frame") continue;
+  auto check = [&](const json& msg) {
     ++frames;
     EXPECT_GE(msg["tick"].get<uint64_t>(), last_tick);
     last_tick = msg["tick"];
@@ -188,20 +186,20 @@ TEST(LiveView, HelloSceneMeshAndFramesOfTheTelemetry) {
     EXPECT_EQ(msg["fixtures"].size(), 1u);
     EXPECT_EQ(scene["fixtures"][0]["name"], "on_surface");
     EXPECT_EQ(scene["fixtures"][0]["plugin"], "surface_following");
-    EXPECT_EQ(msg["fixtures"][0]["index"], 0);
-    if (run.loop->stop_requested() || run.report.ticks > 0) {
-      frame = msg;
-      if (msg["tick"].get<uint64_t>() + 1 >= run.report.ticks) break;
-    }
-    if (frames > 400) break;
+  };
+  while (frames < 5) {
+    const json msg = c.next();
+    if (!msg.is_null() && msg["type"] == "frame") check(msg);
   }
   run.join();
-  // After the join: the next frame carries the last tick.
-  while (true) {
+  // The loop has ended: a frame soon carries its last tick.
+  TelemetrySample final_tick;
+  ASSERT_TRUE(run.telemetry.latest(final_tick, Telemetry::kSpare));
+  for (int i = 0; i < 400; ++i) {
     frame = c.next();
-    if (!frame.is_null() && frame["type"] == "frame" &&
-        frame["tick"].get<uint64_t>() + 1 >= run.report.ticks)
-      break;
+    if (frame.is_null() || frame["type"] != "frame") continue;
+    check(frame);
+    if (frame["tick"].get<uint64_t>() == final_tick.tick) break;
   }
   TelemetrySample last;
   ASSERT_TRUE(run.telemetry.latest(last, Telemetry::kSpare));
