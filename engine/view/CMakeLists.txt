@@ -8,8 +8,11 @@ target_include_directories(vfix_view PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_D
 target_link_libraries(vfix_view PUBLIC vfix_sdk Threads::Threads
   PRIVATE Boost::headers nlohmann_json::nlohmann_json)
 # Alone in a unity build: Beast's headers are the cost to keep in one place.
+# At -O1: a socket server at display rate needs no more, and the TU costs
+# 25 s of CPU and 810 MB at -O3, 16.7 s at -O1, 13.5 s at -O0 (GCC 12,
+# measured 2026-12-25; most of it is Beast's and Asio's templates).
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/view_server.cpp
-  PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+  PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON COMPILE_OPTIONS "-O1")
 # GCC 12's flow-based -Wnull-dereference flags code of Asio's scheduler
 # (scheduler.ipp:325, a thread_info cast it knows is non-null) and of
 # libstdc++'s construct_at as inlined into this room at -O3 and under the

@@ -53,7 +53,11 @@ const char* content_type(const std::filesystem::path& p) {
 class WsClient;
 class HttpSession;
 
-struct ViewServer::Impl : std::enable_shared_from_this<ViewServer::Impl> {
+// The clients' and sessions' handlers point at this state by a plain
+// pointer: it outlives every handler that runs (stop() joins the thread and
+// runs the cancelled handlers out before ~ViewServer), and the handlers
+// never run after, so no ownership cycle keeps it (and the meshes) alive.
+struct ViewServer::Impl {
   ViewServerOptions options;
   AccessPolicy policy;
   asio::io_context ioc{1};
@@ -80,7 +84,7 @@ struct ViewServer::Impl : std::enable_shared_from_this<ViewServer::Impl> {
 
 class WsClient : public std::enable_shared_from_this<WsClient> {
  public:
-  WsClient(tcp::socket socket, std::shared_ptr<ViewServer::Impl> server)
+  WsClient(tcp::socket socket, ViewServer::Impl* server)
       : ws_(std::move(socket)), server_(std::move(server)) {}
 
   void start(http::request<http::string_body> req) {
@@ -199,7 +203,7 @@ class WsClient : public std::enable_shared_from_this<WsClient> {
   }
 
   websocket::stream<beast::tcp_stream> ws_;
-  std::shared_ptr<ViewServer::Impl> server_;
+  ViewServer::Impl* server_;
   beast::flat_buffer rbuf_;
   std::deque<Out> queue_;
   uint32_t frames_queued_ = 0;
@@ -209,7 +213,7 @@ class WsClient : public std::enable_shared_from_this<WsClient> {
 
 class HttpSession : public std::enable_shared_from_this<HttpSession> {
  public:
-  HttpSession(tcp::socket socket, std::shared_ptr<ViewServer::Impl> server)
+  HttpSession(tcp::socket socket, ViewServer::Impl* server)
       : stream_(std::move(socket)), server_(std::move(server)) {}
 
   void cancel() {
@@ -298,13 +302,13 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   }
 
   beast::tcp_stream stream_;
-  std::shared_ptr<ViewServer::Impl> server_;
+  ViewServer::Impl* server_;
   beast::flat_buffer buf_;
   http::request<http::string_body> req_;
 };
 
 void ViewServer::Impl::accept() {
-  acceptor.async_accept([self = shared_from_this()](beast::error_code ec, tcp::socket socket) {
+  acceptor.async_accept([self = this](beast::error_code ec, tcp::socket socket) {
     if (ec) return;  // the acceptor closed (stop)
     auto h = std::make_shared<HttpSession>(std::move(socket), self);
     // Forget the ended ones now and then: the list stays short.
@@ -371,7 +375,7 @@ uint16_t ViewServer::port() const noexcept { return impl_->port; }
 void ViewServer::set_hello(std::string hello_json) {
   if (impl_->stopped.load()) return;
   auto msg = std::make_shared<const std::string>(std::move(hello_json));
-  asio::post(impl_->ioc, [i = impl_, msg] { i->hello = msg; });
+  asio::post(impl_->ioc, [i = impl_.get(), msg] { i->hello = msg; });
 }
 
 void ViewServer::set_scene(std::string scene_json, std::vector<std::string> meshes) {
@@ -379,7 +383,7 @@ void ViewServer::set_scene(std::string scene_json, std::vector<std::string> mesh
   auto scene = std::make_shared<const std::string>(std::move(scene_json));
   auto blobs = std::make_shared<std::vector<std::shared_ptr<const std::string>>>();
   for (std::string& m : meshes) blobs->push_back(std::make_shared<const std::string>(std::move(m)));
-  asio::post(impl_->ioc, [i = impl_, scene, blobs] {
+  asio::post(impl_->ioc, [i = impl_.get(), scene, blobs] {
     i->scene = scene;
     i->meshes = *blobs;
     for (const auto& c : std::vector<std::shared_ptr<WsClient>>(i->clients.begin(), i->clients.end())) {
@@ -392,7 +396,7 @@ void ViewServer::set_scene(std::string scene_json, std::vector<std::string> mesh
 void ViewServer::broadcast_frame(std::string frame_json) {
   if (impl_->stopped.load()) return;
   auto msg = std::make_shared<const std::string>(std::move(frame_json));
-  asio::post(impl_->ioc, [i = impl_, msg] {
+  asio::post(impl_->ioc, [i = impl_.get(), msg] {
     for (const auto& c : std::vector<std::shared_ptr<WsClient>>(i->clients.begin(), i->clients.end()))
       c->send_frame(*msg);
   });
@@ -401,20 +405,20 @@ void ViewServer::broadcast_frame(std::string frame_json) {
 void ViewServer::broadcast(std::string json) {
   if (impl_->stopped.load()) return;
   auto msg = std::make_shared<const std::string>(std::move(json));
-  asio::post(impl_->ioc, [i = impl_, msg] {
+  asio::post(impl_->ioc, [i = impl_.get(), msg] {
     for (const auto& c : std::vector<std::shared_ptr<WsClient>>(i->clients.begin(), i->clients.end()))
       c->send(Out{msg, false, false, false});
   });
 }
 
 void ViewServer::set_handler(std::function<std::string(const std::string&)> handler) {
-  asio::post(impl_->ioc, [i = impl_, h = std::move(handler)]() mutable { i->handler = std::move(h); });
+  asio::post(impl_->ioc, [i = impl_.get(), h = std::move(handler)]() mutable { i->handler = std::move(h); });
 }
 
 void ViewServer::stop(const std::string& end_json, int grace_ms) {
   if (impl_->stopped.exchange(true)) return;
   auto msg = std::make_shared<const std::string>(end_json);
-  asio::post(impl_->ioc, [i = impl_, msg] {
+  asio::post(impl_->ioc, [i = impl_.get(), msg] {
     beast::error_code ec;
     i->acceptor.close(ec);
     for (const auto& c : i->clients) c->send(Out{msg, false, false, true});
@@ -423,7 +427,7 @@ void ViewServer::stop(const std::string& end_json, int grace_ms) {
   const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(grace_ms);
   while (std::chrono::steady_clock::now() < until) {
     auto idle = std::make_shared<std::atomic<bool>>(false);
-    asio::post(impl_->ioc, [i = impl_, idle] {
+    asio::post(impl_->ioc, [i = impl_.get(), idle] {
       bool all = true;
       for (const auto& c : i->clients) all = all && c->idle();
       idle->store(all);
@@ -431,7 +435,7 @@ void ViewServer::stop(const std::string& end_json, int grace_ms) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     if (idle->load()) break;
   }
-  asio::post(impl_->ioc, [i = impl_] {
+  asio::post(impl_->ioc, [i = impl_.get()] {
     for (const auto& c : i->clients) c->close();
     i->clients.clear();
     i->n_now.store(0);

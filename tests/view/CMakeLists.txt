@@ -8,5 +8,6 @@ vfix_test_paths(vfix_view_test
 target_include_directories(vfix_view_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/scene)
 add_dependencies(vfix_view_test sim_master sim_slave surface_following)
 # As engine/view/CMakeLists.txt says: Asio's and libstdc++'s inlined code.
-target_compile_options(vfix_view_test PRIVATE -Wno-null-dereference
+# -O1: the Beast client's templates are the test's compile time (see there).
+target_compile_options(vfix_view_test PRIVATE -Wno-null-dereference -O1
   $<$<CXX_COMPILER_ID:GNU>:-Wno-tsan>)
