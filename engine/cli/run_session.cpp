@@ -699,6 +699,14 @@ bool Session::start_view() {
   }
   view_->set_scene(*current_->scene);
   hook_view(*current_);
+  // Contacts as the exploration log estimates them (with an update(...) or
+  // --record: otherwise nothing estimates them).
+  if (explore_) {
+    view::LiveView* v = view_.get();
+    explore_->set_view_sink([v](const explore::ExplorationSample& s) {
+      if (s.in_contact) v->contact(s.t, s.contact_W, s.normal_W, s.force_W.norm());
+    });
+  }
   std::fprintf(stderr, "vfix: live view at %s\n", view_->url().c_str());
   if (o_.view_allow_changes)
     std::fprintf(stderr, "vfix: --view-allow-changes: parameter changes from the page are not "

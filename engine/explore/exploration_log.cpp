@@ -20,6 +20,10 @@ void ExplorationLog::set_sink(std::function<void(const ExplorationSample&)> sink
   sink_ = std::move(sink);
 }
 
+void ExplorationLog::set_view_sink(std::function<void(const ExplorationSample&)> sink) {
+  view_sink_ = std::move(sink);
+}
+
 void ExplorationLog::keep_mode(uint32_t mode) {
   std::lock_guard<std::mutex> lock(mutex_);
   kept_.push_back(mode);
@@ -92,6 +96,7 @@ std::size_t ExplorationLog::drain() {
       ++drained_;
     }
     if (sink_) sink_(s);
+    if (view_sink_) view_sink_(s);
   }
   return n;
 }

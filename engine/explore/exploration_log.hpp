@@ -40,6 +40,9 @@ class ExplorationLog {
   // [main, before start] Called with every estimated sample, on the log's
   // thread (the recorder's push).
   void set_sink(std::function<void(const ExplorationSample&)> sink);
+  // [main, before start] A second sink, called after the first (the live
+  // view's contacts beside --record's bag).
+  void set_view_sink(std::function<void(const ExplorationSample&)> sink);
   // [main] Keep the samples of `mode` for samples(): an
   // hour at 1 kHz is 600 MB, so only the modes an update(...) registers
   // from are kept (every mode's go to the sink). None named: all are kept.
@@ -81,6 +84,7 @@ class ExplorationLog {
   SpscRing<TapSample> ring_;
   std::atomic<uint64_t> drops_{0};
   std::function<void(const ExplorationSample&)> sink_;
+  std::function<void(const ExplorationSample&)> view_sink_;
 
   mutable std::mutex mutex_;  // streams_, drained_, rounds_, stop_
   std::condition_variable cv_;

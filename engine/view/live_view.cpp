@@ -147,6 +147,14 @@ void LiveView::poll_scene(const SceneGeneration& g) {
   }
 }
 
+void LiveView::contact(double t, const Vec3& p_W, const Vec3& n_W, double f_N) {
+  std::lock_guard<std::mutex> lock(names_mutex_);
+  if (t < last_contact_t_ + 0.005 && t >= last_contact_t_) return;
+  if (contacts_.size() >= 64) return;
+  last_contact_t_ = t;
+  contacts_.push_back({p_W, n_W, f_N});
+}
+
 void LiveView::event(double t, const std::string& kind, const std::string& text) {
   server_->broadcast(encode_event(t, kind, text));
 }
@@ -197,12 +205,23 @@ void LiveView::run() {
     if (Clock::now() >= next_frame) {
       next_frame += frame_period;
       if (Clock::now() > next_frame) next_frame = Clock::now() + frame_period;  // fell behind
+      std::vector<Contact> contacts;
       {
         std::lock_guard<std::mutex> lock(names_mutex_);
         if (names_version_ != names_version) {
           names = names_;
           names_version = names_version_;
         }
+        contacts.swap(contacts_);
+      }
+      if (!contacts.empty()) {
+        nlohmann::json pts = nlohmann::json::array();
+        for (const Contact& c : contacts)
+          pts.push_back({{"p", {c.p.x(), c.p.y(), c.p.z()}},
+                         {"n", {c.n.x(), c.n.y(), c.n.z()}},
+                         {"f", c.f}});
+        server_->broadcast(nlohmann::json{{"type", "contacts"}, {"points", std::move(pts)}}.dump(
+            -1, ' ', false, nlohmann::json::error_handler_t::replace));
       }
       if (have) {
         if (sample->mode != last_mode) {

@@ -14,6 +14,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "view/frames.hpp"
 #include "view/view_server.hpp"
@@ -71,6 +72,11 @@ class LiveView {
   void set_scene(const SceneGeneration& g);
   void poll_scene(const SceneGeneration& g);
 
+  // [any] An exploration sample in contact (the exploration log's thread):
+  // sent with the next frame as a "contacts" message, at most one per 5 ms
+  // of loop time and 64 per message (the rest are skipped, not queued).
+  void contact(double t, const Vec3& p_W, const Vec3& n_W, double f_N);
+
   // [any] An event for the page ("mode", "rule", "update", "warning").
   void event(double t, const std::string& kind, const std::string& text);
 
@@ -100,6 +106,9 @@ class LiveView {
   std::atomic<double> last_t_{0}, last_master_f_{0};
   mutable std::mutex names_mutex_;  // the decimator's names, replaced by set_scene (main)
   SceneNames names_;
+  struct Contact { Vec3 p, n; double f; };
+  std::vector<Contact> contacts_;     // under names_mutex_, taken by the decimator
+  double last_contact_t_ = -1;        // under names_mutex_
   uint64_t names_version_ = 0;
   const SceneGeneration* scene_ = nullptr;  // main only
   uint64_t stamp_ = 0;                      // main only: the models' generations, summed

@@ -275,6 +275,32 @@ TEST(LiveView, AStalledClientLosesFramesAndSlowsNobody) {
   EXPECT_GE(run.report.ticks, 150u);
 }
 
+TEST(LiveView, ContactsGoOutWithTheFrames) {
+  Telemetry telemetry;
+  TelemetrySample s;
+  s.tick = 1;
+  telemetry.publish(s);
+  std::string error;
+  auto view = view::LiveView::start(options(), telemetry, &error);
+  ASSERT_TRUE(view) << error;
+  Client c;
+  c.connect(view->port(), "127.0.0.1:" + std::to_string(view->port()));
+  EXPECT_EQ(c.next()["type"], "hello");
+  view->contact(1.000, Vec3(0.01, 0.02, 0.03), Vec3(0, 0, 1), 0.5);
+  view->contact(1.001, Vec3(9, 9, 9), Vec3(0, 0, 1), 9);  // 1 ms later: skipped
+  view->contact(1.010, Vec3(0.04, 0.05, 0.06), Vec3(0, 1, 0), 0.7);
+  json contacts;
+  for (int i = 0; i < 100 && contacts.is_null(); ++i) {
+    const json m = c.next();
+    if (!m.is_null() && m["type"] == "contacts") contacts = m;
+  }
+  ASSERT_FALSE(contacts.is_null());
+  ASSERT_EQ(contacts["points"].size(), 2u) << contacts.dump();
+  EXPECT_EQ(contacts["points"][0]["p"][1].get<double>(), 0.02);
+  EXPECT_EQ(contacts["points"][1]["n"][1].get<double>(), 1.0);
+  EXPECT_EQ(contacts["points"][1]["f"].get<double>(), 0.7);
+}
+
 TEST(ViewAccess, HostOriginAndToken) {
   using view::check_access;
   const view::AccessPolicy loop{"127.0.0.1", 8765, ""};
