@@ -1,11 +1,17 @@
 // vfix check SCRIPT [--json] [--plugins DIR]
 //
-// Compiles a script against the plugins it would run with and says what it
-// describes: errors (rendered, every one of them) on stderr and exit 1;
-// otherwise the compiled scene on stdout (text, or JSON with --json) and
-// exit 0, warnings on stderr. Nothing is built: no mesh is loaded, no device
-// opened (a script whose rules update a model passes here; `vfix run`
-// refuses it until the registration pipeline exists).
+// Compiles a script against the plugins it would run with, then prepares
+// its scene as `vfix run` does and destroys it (cli/scene_check.hpp): the
+// models loaded (meshes read and repaired, curves fitted, scan plans
+// planned), every device, fixture and behaviour instance created with its
+// parameters, the composition, modes and rules resolved. Only opening the
+// devices is left out: no socket, link or guardian, nothing switched on.
+// So a script check passes starts; what it may still meet is a device that
+// does not answer. Errors (rendered, every compiler error, then the first
+// that preparing the scene found) on stderr and exit 1; otherwise the
+// compiled scene on stdout (text, or JSON with --json) and exit 0, warnings
+// on stderr. The cost is run's start-up: a mesh of a million triangles
+// takes seconds to load and repair.
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -13,6 +19,7 @@
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
 #include "cli/plugin_env.hpp"
+#include "cli/scene_check.hpp"
 #include "cli/spec_text.hpp"
 #include "cli/study_text.hpp"
 #include "core/json_writer.hpp"
@@ -31,9 +38,9 @@ const char* severity_name(dsl::Severity s) {
   return "note";
 }
 
-void write_diagnostics_json(JsonWriter& w, const dsl::CompileResult& r) {
+void write_diagnostics_json(JsonWriter& w, const std::vector<dsl::Diagnostic>& diagnostics) {
   w.key("diagnostics").begin_array();
-  for (const dsl::Diagnostic& d : r.diagnostics) {
+  for (const dsl::Diagnostic& d : diagnostics) {
     w.begin_object().field("severity", severity_name(d.severity)).field("file", d.file);
     w.field("line", static_cast<uint64_t>(d.line)).field("column", static_cast<uint64_t>(d.column));
     w.field("summary", d.summary).field("detail", d.detail).end_object();
@@ -57,7 +64,19 @@ int cmd_check(int argc, char** argv) {
   };
   if (!args) return fail_usage(error);
   if (args->flag("help")) {
-    std::printf("%s", usage("check", "SCRIPT.vfx [options]", specs).c_str());
+    std::printf(
+        "%s",
+        (usage("check", "SCRIPT.vfx [options]", specs) +
+         "\n"
+         "Compiles the script, then builds its scene as `vfix run` does and destroys it:\n"
+         "loads the models (reads and repairs each mesh, fits each curve, plans each scan),\n"
+         "reads every file the script names, and creates every device, fixture and\n"
+         "behaviour with its parameters, so that every value a plugin checks is checked.\n"
+         "Only the devices are not opened (no socket, no link, nothing switched on): a\n"
+         "script check passes starts, unless a device does not answer. The cost is run's\n"
+         "start-up: a mesh of a million triangles takes seconds to load.\n"
+         "Exit status: 0 ok, 1 errors (shown on stderr), 2 usage.\n")
+            .c_str());
     return 0;
   }
   if (args->positional().empty()) return fail_usage("which script? (vfix check SCRIPT.vfx)");
@@ -71,18 +90,34 @@ int cmd_check(int argc, char** argv) {
   const dsl::CompileResult compiled = dsl::compile_file(script, registry);
   if (!compiled.diagnostics.empty()) std::fprintf(stderr, "%s", compiled.render().c_str());
 
+  // The scene as run would build it, short of opening the devices. A study
+  // script's trial scene is the one its trials run.
+  std::vector<dsl::Diagnostic> diagnostics = compiled.diagnostics;
+  uint32_t errors = compiled.error_count;
+  if (compiled.ok()) {
+    BuildError refused;
+    if (!prepare_for_check(*compiled.spec, registry, &refused)) {
+      std::fprintf(stderr, "%s", render_build_error(refused, "check").c_str());
+      ++errors;
+      dsl::Diagnostic d = build_diagnostic(refused).value_or(dsl::Diagnostic{});
+      if (d.summary.empty()) d.summary = refused.message;
+      diagnostics.push_back(std::move(d));
+    }
+  }
+  const bool ok = errors == 0;
+
   if (args->flag("json")) {
     JsonWriter w;
-    w.begin_object().field("script", script.string()).field("ok", compiled.ok());
-    w.field("errors", static_cast<uint64_t>(compiled.error_count));
-    write_diagnostics_json(w, compiled);
-    if (compiled.ok()) {
+    w.begin_object().field("script", script.string()).field("ok", ok);
+    w.field("errors", static_cast<uint64_t>(errors));
+    write_diagnostics_json(w, diagnostics);
+    if (ok) {
       w.key("scene");
       write_spec_json(w, *compiled.spec, &registry);
     }
     w.end_object();
     std::printf("%s\n", w.str().c_str());
-  } else if (compiled.ok()) {
+  } else if (ok) {
     std::printf("%s: ok\n%s", script.string().c_str(),
                 format_spec_text(*compiled.spec, &registry).c_str());
     // A study script: its design too (docs/study.md), for the study's seed.
@@ -92,7 +127,7 @@ int cmd_check(int argc, char** argv) {
                                           *compiled.spec, &registry)
                             .c_str());
   }
-  return compiled.ok() ? 0 : 1;
+  return ok ? 0 : 1;
 }
 
 }  // namespace vfix::cli

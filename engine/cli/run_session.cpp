@@ -18,6 +18,7 @@
 
 #include "cli/plugin_env.hpp"
 #include "cli/run_report.hpp"
+#include "cli/scene_check.hpp"
 #include "cli/link_report.hpp"
 #include "cli/scene_report.hpp"
 #include "cli/source_watch.hpp"
@@ -110,7 +111,8 @@ class Session {
 
  private:
   int fail(const BuildError& e) {
-    std::fprintf(stderr, "vfix run: %s\n", e.message.c_str());
+    // A script's place as check shows it (the source line, a caret).
+    std::fprintf(stderr, "%s", render_build_error(e, "run").c_str());
     return e.kind == BuildError::Kind::kInvalid && o_.script.empty() ? 2 : 1;
   }
   double elapsed() const { return std::chrono::duration<double>(Clock::now() - started_).count(); }

@@ -41,6 +41,15 @@ struct Diagnostic {
   std::string render() const;
 };
 
+// [main] A message about a place of a script that a step after the
+// compiler found (building the scene: a mesh that does not parse, a
+// parameter value a plugin refuses), in the DSL's format: `origin` as the
+// compiler recorded it, the source line read again from origin.file (when
+// it can no longer be read, the message has no echo), the caret under
+// origin.length characters.
+Diagnostic diagnostic_at(const SpecOrigin& origin, Severity severity, std::string summary,
+                         std::string detail = {});
+
 struct CompileOptions {
   // How many errors to collect before giving up (the rest are counted).
   uint32_t max_errors = 50;

@@ -2,6 +2,8 @@
 // DSL's messages (docs/dsl.md, "Messages"). The caret line repeats the
 // source line's tabs so that the caret sits under the span in any terminal.
 #include "dsl/compile.hpp"
+#include "dsl/loader.hpp"
+#include "dsl/source.hpp"
 #include "dsl/text.hpp"
 
 #include <string_view>
@@ -86,6 +88,34 @@ std::string Diagnostic::render() const {
   }
   if (!detail.empty()) out += cat("  ", printable(detail, true), "\n");
   return out;
+}
+
+Diagnostic diagnostic_at(const SpecOrigin& origin, Severity severity, std::string summary,
+                         std::string detail) {
+  Diagnostic d;
+  d.severity = severity;
+  d.file = origin.file;
+  d.summary = std::move(summary);
+  d.detail = std::move(detail);
+  std::string text, why;
+  // Read as the loader read it (a byte order mark dropped), so that the
+  // column counts as the compiler counted it.
+  // A file gone since (or never on disk: a script compiled from memory)
+  // keeps its place in the name, without an echo.
+  auto unechoed = [&] {
+    d.file = origin.text();
+    return d;
+  };
+  if (origin.line == 0) return d;
+  if (!read_script_file(origin.file, text, why) || !prepare_script_text(text).empty())
+    return unechoed();
+  const SourceFile f(origin.file, origin.file, std::move(text));
+  if (origin.line > f.line_starts.size()) return unechoed();
+  d.line = origin.line;
+  d.column = origin.column;
+  d.length = origin.length > 0 ? origin.length : 1;
+  d.source_line = std::string(f.line_text(origin.line));
+  return d;
 }
 
 std::string CompileResult::render() const {

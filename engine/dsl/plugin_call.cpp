@@ -321,7 +321,7 @@ bool bind_positional(Checker& c, const vfix_plugin_descriptor& desc, const plugi
 SpecOrigin origin_of(const SourceSet& sources, Span at) {
   const SourceFile& f = sources[at.file];
   const Position p = f.position(at.begin);
-  return SpecOrigin{f.display, p.line, p.column};
+  return SpecOrigin{f.display, p.line, p.column, f.span_length(at.begin, at.end)};
 }
 
 std::string kind_word(vfix_kind kind) {

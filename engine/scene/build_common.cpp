@@ -14,6 +14,15 @@ bool build_failed(BuildError* error, BuildError::Kind kind, std::string message)
   return false;
 }
 
+bool build_failed(BuildError* error, BuildError::Kind kind, const SpecOrigin& origin,
+                  std::string what) {
+  if (error != nullptr) {
+    *error = BuildError{kind, at_origin(origin, what), origin, {}};
+    error->what = std::move(what);
+  }
+  return false;
+}
+
 const char* kind_name(vfix_kind kind) noexcept {
   switch (kind) {
     case VFIX_KIND_FIXTURE: return "fixture";
@@ -31,7 +40,7 @@ std::optional<ResolvedPlugin> resolve_plugin(const plugin::Registry& registry, v
     std::string why = std::string("no ") + kind_name(kind) + " plugin named '" + spec.plugin + "'";
     const auto near = registry.suggest(kind, spec.plugin);
     if (!near.empty()) why += " (did you mean '" + near.front() + "'?)";
-    build_failed(error, BuildError::Kind::kInvalid, at_origin(spec.origin, who + ": " + why));
+    build_failed(error, BuildError::Kind::kInvalid, spec.origin, who + ": " + why);
     return std::nullopt;
   }
   ResolvedPlugin r{entry, plugin::ParamSet(*entry->desc)};
@@ -40,7 +49,7 @@ std::optional<ResolvedPlugin> resolve_plugin(const plugin::Registry& registry, v
     if (apply_param(r.params, v, &why)) continue;
     // The value's own origin is the more precise place when it has one.
     const SpecOrigin& where = v.origin.file.empty() ? spec.origin : v.origin;
-    build_failed(error, BuildError::Kind::kInvalid, at_origin(where, who + ": " + why));
+    build_failed(error, BuildError::Kind::kInvalid, where, who + ": " + why);
     return std::nullopt;
   }
   return r;

@@ -21,10 +21,16 @@ namespace vfix {
 // the scene refuse (kInvalid: the command line's usage error), or a file or
 // a device that could not be opened (kResource). The message names the
 // spec's origin and the plugin: "demo.vfx:12:3: mode scan: ...".
+// `origin` and `what` are the two halves of `message` when the error is
+// about a place of a script (origin.file not empty), so that `vfix check`
+// and `vfix run` can show it as the DSL shows its errors, with the source
+// line and a caret.
 struct BuildError {
   enum class Kind : uint8_t { kInvalid, kResource };
   Kind kind = Kind::kInvalid;
   std::string message;
+  SpecOrigin origin{};
+  std::string what{};
 };
 
 // "ORIGIN: what", or `what` alone for the command line (empty origin).
@@ -32,6 +38,9 @@ std::string at_origin(const SpecOrigin& origin, const std::string& what);
 
 // Sets `error` (when given) and returns false.
 bool build_failed(BuildError* error, BuildError::Kind kind, std::string message);
+// The same about a spec element: message = at_origin(origin, what).
+bool build_failed(BuildError* error, BuildError::Kind kind, const SpecOrigin& origin,
+                  std::string what);
 
 // One plugin instance of a built scene, for reports.
 struct BuiltPlugin {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "scene/rules.hpp"
 #include "scene/telemetry.hpp"
 
 namespace vfix {
@@ -41,7 +42,7 @@ bool SceneGeneration::build_fixtures(const SceneSpec& spec, const plugin::Regist
                                                 models_->host, &why);
     if (!inst)
       return build_failed(error, BuildError::Kind::kInvalid,
-                          at_origin(f.plugin.origin, who + ": " + why));
+                          f.plugin.origin, who + ": " + why);
     fixtures_.push_back(std::move(*inst));
     plugins_.push_back(BuiltPlugin{"fixture", f.name, f.plugin.plugin,
                                    resolved->entry->desc->version, f.plugin.origin});
@@ -59,8 +60,8 @@ bool SceneGeneration::build_composition(const SceneSpec& spec, BuildError* error
     const CompositionNode& n = spec.nodes[i];
     auto refuse = [&](const std::string& why) {
       return build_failed(error, BuildError::Kind::kInvalid,
-                          at_origin(n.origin, op_name(n.op) + " node " + std::to_string(i) +
-                                                  ": " + why));
+                          n.origin, op_name(n.op) + " node " + std::to_string(i) +
+                                                  ": " + why);
     };
     std::vector<render::Composition::NodeId> children;
     for (uint32_t c : n.children) {
@@ -118,7 +119,7 @@ bool SceneGeneration::build_modes(const SceneSpec& spec, const plugin::Registry&
     const std::string who = "mode " + m.name;
     auto refuse = [&](const std::string& why) {
       return build_failed(error, BuildError::Kind::kInvalid,
-                          at_origin(m.plugin.origin, who + ": " + why));
+                          m.plugin.origin, who + ": " + why);
     };
     auto resolved = resolve_plugin(registry, VFIX_KIND_BEHAVIOR, m.plugin, who, error);
     if (!resolved) return false;
@@ -172,18 +173,51 @@ std::unique_ptr<SceneGeneration> SceneGeneration::build(const SceneSpec& spec,
   return g;
 }
 
-std::optional<BuiltScene> build_scene(const SceneSpec& spec, const plugin::Registry& registry,
-                                      Telemetry* telemetry, BuildError* error,
-                                      guard::GuardClient* guard) {
+namespace {
+
+// The rules as the run resolves them (RuleRunner's constructor): a rule
+// without modes to switch, or a name that does not resolve, is refused
+// here, at prepare time, with the rule's origin.
+bool check_rules(const SceneSpec& spec, SceneGeneration& g, BuildError* error) {
+  if (spec.rules.empty()) return true;
+  if (g.modes() == nullptr)
+    return build_failed(error, BuildError::Kind::kInvalid, spec.rules.front().origin,
+                        "a rule needs modes, and the scene has none");
+  try {
+    RuleRunner resolved(spec.rules, *g.modes(), g.models(), RuleRunner::Actions{});
+  } catch (const std::invalid_argument& e) {
+    return build_failed(error, BuildError::Kind::kInvalid, e.what());
+  }
+  return true;
+}
+
+}  // namespace
+
+std::optional<PreparedScene> prepare_scene(const SceneSpec& spec, const plugin::Registry& registry,
+                                           Telemetry* telemetry, BuildError* error,
+                                           guard::GuardClient* guard) {
   std::shared_ptr<SceneModels> models = load_models(spec, error);
   if (!models) return std::nullopt;
   models->host.set_guard(guard);
-  BuiltScene built;
-  built.devices = SceneDevices::open(spec, registry, models, error);
-  if (!built.devices) return std::nullopt;
-  built.generation =
-      SceneGeneration::build(spec, registry, *built.devices, std::move(models), telemetry, error);
-  if (!built.generation) return std::nullopt;
+  PreparedScene prepared;
+  prepared.devices = SceneDevices::create(spec, registry, models, error);
+  if (!prepared.devices) return std::nullopt;
+  prepared.generation = SceneGeneration::build(spec, registry, *prepared.devices,
+                                               std::move(models), telemetry, error);
+  if (!prepared.generation || !check_rules(spec, *prepared.generation, error))
+    return std::nullopt;
+  return prepared;
+}
+
+bool open_scene(PreparedScene& scene, BuildError* error) {
+  return scene.devices->configure(error);
+}
+
+std::optional<BuiltScene> build_scene(const SceneSpec& spec, const plugin::Registry& registry,
+                                      Telemetry* telemetry, BuildError* error,
+                                      guard::GuardClient* guard) {
+  std::optional<PreparedScene> built = prepare_scene(spec, registry, telemetry, error, guard);
+  if (!built || !open_scene(*built, error)) return std::nullopt;
   return built;
 }
 

@@ -98,16 +98,36 @@ class SceneGeneration {
   uint32_t max_elements_ = 0;
 };
 
-// A whole scene from `spec`: its models, its devices opened on them (not
-// active: SceneDevices::activate before the loop), and its first generation
-// on the same models.
+// A whole scene from `spec`: its models, its devices created on them, and
+// its first generation on the same models. Built in two steps, so that
+// `vfix check` and `vfix run` refuse a script by the same code:
+// - prepare_scene: everything short of opening a device. The models loaded
+//   (meshes read and repaired, curves fitted, scan plans planned), every
+//   device instance created unconfigured (its parameters checked, the
+//   models it binds found), every fixture and behaviour instance created,
+//   the composition, the modes and the rules resolved on them. No socket,
+//   link or guardian slot is opened, nothing is switched on. `vfix check`
+//   stops here and destroys it.
+// - open_scene: the devices configured (their links open, their peers
+//   answer), not active yet: SceneDevices::activate just before the loop.
 struct BuiltScene {
   std::unique_ptr<SceneDevices> devices;
   std::unique_ptr<SceneGeneration> generation;  // destroyed before the devices
 };
-// [main] nullopt on error.
-// `guard` (may be null): the guardian the devices' host offers them
-// (plugin::Host::set_guard); it must outlive the devices.
+using PreparedScene = BuiltScene;  // a BuiltScene whose devices are not configured yet
+
+// [main] nullopt on error; the error names the spec element's origin
+// (BuildError::origin) when it has one. `telemetry` (may be null) as for
+// SceneGeneration::build. `guard` (may be null): the guardian the devices'
+// host offers them (plugin::Host::set_guard), taken when they configure;
+// it must outlive the devices.
+std::optional<PreparedScene> prepare_scene(const SceneSpec& spec, const plugin::Registry& registry,
+                                           Telemetry* telemetry, BuildError* error,
+                                           guard::GuardClient* guard = nullptr);
+// [main] Configures a prepared scene's devices; false (kResource) when one
+// cannot open its link or its peer does not answer.
+bool open_scene(PreparedScene& scene, BuildError* error);
+// [main] prepare_scene, then open_scene.
 std::optional<BuiltScene> build_scene(const SceneSpec& spec, const plugin::Registry& registry,
                                       Telemetry* telemetry, BuildError* error,
                                       guard::GuardClient* guard = nullptr);

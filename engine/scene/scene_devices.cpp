@@ -75,10 +75,10 @@ std::optional<std::string> bound_model_changed(const std::optional<DeviceSpec>& 
 
 }  // namespace
 
-std::unique_ptr<SceneDevices> SceneDevices::open(const SceneSpec& spec,
-                                                 const plugin::Registry& registry,
-                                                 std::shared_ptr<SceneModels> models,
-                                                 BuildError* error) {
+std::unique_ptr<SceneDevices> SceneDevices::create(const SceneSpec& spec,
+                                                   const plugin::Registry& registry,
+                                                   std::shared_ptr<SceneModels> models,
+                                                   BuildError* error) {
   if (!spec.master) {
     build_failed(error, BuildError::Kind::kInvalid, "the scene has no master device");
     return nullptr;
@@ -97,13 +97,7 @@ std::unique_ptr<SceneDevices> SceneDevices::open(const SceneSpec& spec,
     auto inst = plugin::DeviceInstance::create(*resolved->entry, resolved->params,
                                                d->models_->host, &why);
     if (!inst) {
-      build_failed(error, BuildError::Kind::kInvalid,
-                   at_origin(ds.plugin.origin, who + ": " + why));
-      return nullptr;
-    }
-    if (!inst->configure(&why)) {
-      build_failed(error, BuildError::Kind::kResource,
-                   at_origin(ds.plugin.origin, who + ": " + why));
+      build_failed(error, BuildError::Kind::kInvalid, ds.plugin.origin, who + ": " + why);
       return nullptr;
     }
     (s == &spec.master ? d->master_ : d->slave_) = std::move(inst);
@@ -113,18 +107,39 @@ std::unique_ptr<SceneDevices> SceneDevices::open(const SceneSpec& spec,
   return d;
 }
 
+bool SceneDevices::configure(BuildError* error) {
+  std::string why;
+  for (std::optional<plugin::DeviceInstance>* d : {&master_, &slave_}) {
+    if (!d->has_value() || (*d)->state() != plugin::DeviceState::kUnconfigured) continue;
+    const DeviceSpec& ds = d == &master_ ? *master_spec_ : *slave_spec_;
+    if (!(*d)->configure(&why))
+      return build_failed(error, BuildError::Kind::kResource, ds.plugin.origin,
+                          ds.role + " " + ds.plugin.plugin + ": " + why);
+  }
+  return true;
+}
+
+std::unique_ptr<SceneDevices> SceneDevices::open(const SceneSpec& spec,
+                                                 const plugin::Registry& registry,
+                                                 std::shared_ptr<SceneModels> models,
+                                                 BuildError* error) {
+  std::unique_ptr<SceneDevices> d = create(spec, registry, std::move(models), error);
+  if (!d || !d->configure(error)) return nullptr;
+  return d;
+}
+
 SceneDevices::~SceneDevices() { deactivate(); }
 
 bool SceneDevices::activate(BuildError* error) {
   std::string why;
   if (!master_->activate(&why))
     return build_failed(error, BuildError::Kind::kResource,
-                        at_origin(master_spec_->plugin.origin,
-                                  "master " + master_spec_->plugin.plugin + ": " + why));
+                        master_spec_->plugin.origin,
+                                  "master " + master_spec_->plugin.plugin + ": " + why);
   if (slave_ && !slave_->activate(&why))
     return build_failed(error, BuildError::Kind::kResource,
-                        at_origin(slave_spec_->plugin.origin,
-                                  "slave " + slave_spec_->plugin.plugin + ": " + why));
+                        slave_spec_->plugin.origin,
+                                  "slave " + slave_spec_->plugin.plugin + ": " + why);
   return true;
 }
 

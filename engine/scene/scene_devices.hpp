@@ -27,11 +27,21 @@ namespace vfix {
 
 class SceneDevices {
  public:
-  // [main] Creates and configures spec.master (required) and spec.slave
-  // (optional) with `models`' host; not active yet (activate() just before
-  // the loop starts, so that a scene that fails to build never switches a
-  // device on). Errors name the origin, the role and the plugin: a refused
-  // parameter is kInvalid, a failed configure kResource.
+  // [main] Creates spec.master (required) and spec.slave (optional) with
+  // `models`' host, unconfigured: the plugins have checked their
+  // parameters (and bound their models) but opened nothing, no socket, no
+  // link, no guardian slot. What `vfix check` builds. Errors name the
+  // origin, the role and the plugin; a refused parameter is kInvalid.
+  static std::unique_ptr<SceneDevices> create(const SceneSpec& spec,
+                                              const plugin::Registry& registry,
+                                              std::shared_ptr<SceneModels> models,
+                                              BuildError* error);
+  // [main] Configures the devices create() left unconfigured: their links
+  // open and their peers answer. Not active yet (activate() just before the
+  // loop starts, so that a scene that fails to build never switches a
+  // device on). A failed configure is kResource.
+  bool configure(BuildError* error);
+  // [main] create() and configure().
   static std::unique_ptr<SceneDevices> open(const SceneSpec& spec,
                                             const plugin::Registry& registry,
                                             std::shared_ptr<SceneModels> models,

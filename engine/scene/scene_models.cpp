@@ -40,7 +40,7 @@ std::shared_ptr<SceneModels> load_models(const SceneSpec& spec, BuildError* erro
   std::string why;
   for (const SurfaceSpec& s : spec.surfaces) {
     if (models->library.load_surface(s.name, s.source, &why) == nullptr) {
-      build_failed(error, BuildError::Kind::kResource, at_origin(s.origin, why));
+      build_failed(error, BuildError::Kind::kResource, s.origin, why);
       return nullptr;
     }
   }
@@ -48,7 +48,7 @@ std::shared_ptr<SceneModels> load_models(const SceneSpec& spec, BuildError* erro
     const model::Model* m = c.plan.spacing > 0 ? load_scan_plan(models->library, c, &why)
                                                : models->library.load_curve(c.name, c.source, &why);
     if (m == nullptr) {
-      build_failed(error, BuildError::Kind::kResource, at_origin(c.origin, why));
+      build_failed(error, BuildError::Kind::kResource, c.origin, why);
       return nullptr;
     }
   }

@@ -26,6 +26,9 @@ struct SpecOrigin {
   std::string file;
   uint32_t line = 0;
   uint32_t column = 0;
+  // Characters of the span on its line (the name of a call, a value), for a
+  // caret under it when a later step refuses it (0: not known).
+  uint32_t length = 0;
   std::string text() const;  // "demo.vfx:12:3" or "" for the command line
   // Without it the defaulted == of the specs that carry an origin is
   // deleted (clang: -Wdefaulted-function-deleted).
