@@ -3,7 +3,7 @@
 # phantom), the command line's flags as a spec, and a generation swapped in
 # while the real loop runs (TSan runs that one: label concurrency).
 set(_vfix_scene_plugins sim_master sim_slave surface_following curve_following wall
-    position_following model_mediated autonomous_scan)
+    position_following model_mediated autonomous_scan dvrk_mtm cartesian_slave)
 
 vfix_add_test(vfix_scene_build_test SOURCES scene_build_test.cpp flags_spec_test.cpp
   switch_protocol_test.cpp source_watch_test.cpp servo_ci_command_test.cpp

@@ -4,7 +4,13 @@
 // and plugin.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <string>
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include "loop/tick.hpp"
 #include "scene/scene_build.hpp"
@@ -89,6 +95,90 @@ TEST_F(SceneBuild, TheSpecsInstancesModesAndSubtrees) {
   EXPECT_EQ(sample.mode, 1u);
 }
 
+// prepare_scene is everything but opening the devices (what `vfix check`
+// builds): the instances exist, the devices unconfigured; open_scene
+// configures them.
+TEST_F(SceneBuild, PrepareCreatesTheDevicesUnconfiguredAndOpenConfiguresThem) {
+  const SceneSpec spec = demo_spec("scan");
+  BuildError error;
+  std::optional<PreparedScene> prepared = prepare_scene(spec, registry_, nullptr, &error);
+  ASSERT_TRUE(prepared) << error.message;
+  EXPECT_EQ(prepared->devices->master().state(), plugin::DeviceState::kUnconfigured);
+  ASSERT_NE(prepared->devices->slave(), nullptr);
+  EXPECT_EQ(prepared->devices->slave()->state(), plugin::DeviceState::kUnconfigured);
+  EXPECT_EQ(prepared->generation->fixtures().size(), 2u);
+  ASSERT_NE(prepared->generation->modes(), nullptr);
+  EXPECT_EQ(prepared->generation->modes()->size(), 3u);
+  ASSERT_TRUE(open_scene(*prepared, &error)) << error.message;
+  EXPECT_EQ(prepared->devices->master().state(), plugin::DeviceState::kInactive);
+  EXPECT_EQ(prepared->devices->slave()->state(), plugin::DeviceState::kInactive);
+  ASSERT_TRUE(prepared->devices->activate(&error)) << error.message;
+}
+
+// A free UDP port on loopback, or 0.
+uint16_t free_udp_port() {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t len = sizeof a;
+  uint16_t port = 0;
+  if (fd >= 0 && ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 &&
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0)
+    port = ntohs(a.sin_port);
+  if (fd >= 0) ::close(fd);
+  return port;
+}
+
+// Whether this process can bind 127.0.0.1:port now (nobody holds it).
+bool can_bind(uint16_t port) {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  a.sin_port = htons(port);
+  const bool ok = fd >= 0 && ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
+  if (fd >= 0) ::close(fd);
+  return ok;
+}
+
+// The networked devices open their sockets in configure, never in create:
+// a prepared scene (what `vfix check` builds) with a dvrk_mtm and a
+// cartesian_slave whose peers do not exist is built at once, holds neither
+// port, and waits for no peer; only open_scene meets the silence.
+TEST_F(SceneBuild, PreparingNetworkedDevicesOpensNoSocketAndWaitsForNoPeer) {
+  const uint16_t listen = free_udp_port(), local = free_udp_port();
+  ASSERT_NE(listen, 0);
+  ASSERT_NE(local, 0);
+  SceneSpec spec = base_spec();
+  spec.master = DeviceSpec{"master",
+                           plugin("dvrk_mtm",
+                                  {integer("port", listen), integer("host_port", 1),
+                                   real("connect_timeout", 0.05)},
+                                  at(3))};
+  spec.slave = DeviceSpec{"slave",
+                          plugin("cartesian_slave",
+                                 {integer("local_port", local), integer("port", 1),
+                                  real("connect_timeout", 10)},
+                                 at(4))};
+  const auto t0 = std::chrono::steady_clock::now();
+  BuildError error;
+  std::optional<PreparedScene> prepared = prepare_scene(spec, registry_, nullptr, &error);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(prepared) << error.message;
+  // Far below the slave's 10 s connect_timeout: no peer was waited for.
+  EXPECT_LT(took, 2.0);
+  EXPECT_TRUE(can_bind(listen)) << "dvrk_mtm's listen port is held by a created instance";
+  EXPECT_TRUE(can_bind(local)) << "cartesian_slave's local port is held by a created instance";
+  EXPECT_EQ(prepared->devices->master().state(), plugin::DeviceState::kUnconfigured);
+  EXPECT_EQ(prepared->devices->slave()->state(), plugin::DeviceState::kUnconfigured);
+  // Opening is where the link meets the silence (the master first, 0.05 s).
+  EXPECT_FALSE(open_scene(*prepared, &error));
+  EXPECT_EQ(error.kind, BuildError::Kind::kResource);
+  EXPECT_EQ(error.origin.line, 3u);
+  EXPECT_NE(error.message.find("no measured_cp"), std::string::npos) << error.message;
+}
+
 TEST_F(SceneBuild, AFixturesRootWithoutModesRunsTheFixedBehaviour) {
   SceneSpec spec = base_spec();
   BuildError error;
@@ -150,6 +240,9 @@ TEST_F(SceneBuild, AMissingMeshIsAResourceErrorAtItsOrigin) {
   EXPECT_EQ(e.kind, BuildError::Kind::kResource);
   EXPECT_EQ(e.message.rfind("test.vfx:2:1: model 'tissue'", 0), 0u) << e.message;
   EXPECT_NE(e.message.find("/nonexistent/tissue.ply"), std::string::npos) << e.message;
+  // The two halves a diagnostic is made of: the place and what is wrong there.
+  EXPECT_EQ(e.origin, at(2));
+  EXPECT_EQ(e.message, "test.vfx:2:1: " + e.what);
 }
 
 TEST_F(SceneBuild, APluginsOwnRefusalNamesTheElement) {
