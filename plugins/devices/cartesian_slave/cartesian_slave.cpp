@@ -125,7 +125,13 @@ class CartesianSlave final : public sdk::Device {
   // Every value of the schema is accepted: a workspace box that is empty
   // (min above max on an axis; the bounds are runtime) refuses every
   // servo_cp and admittance command, which is safe.
-  explicit CartesianSlave(const sdk::Context& ctx) : Device(ctx) {}
+  // The addresses are checked here, not first in configure: a script
+  // `vfix check` passes (it creates the device, it does not configure it)
+  // names addresses the link can open.
+  explicit CartesianSlave(const sdk::Context& ctx) : Device(ctx) {
+    uint32_t peer = 0, local = 0;
+    addresses(peer, local);
+  }
 
   ~CartesianSlave() override {
     write_watchdog_.stop();
@@ -136,16 +142,9 @@ class CartesianSlave final : public sdk::Device {
   void configure() override {
     std::string error;
     uint32_t peer_address = 0, local_address = 0;
-    if (!devio::parse_address(params().string(kHost), peer_address, error))
-      throw sdk::Error("cartesian_slave: parameter 'host': " + error);
-    if (!devio::parse_address(params().string(kLocalHost), local_address, error))
-      throw sdk::Error("cartesian_slave: parameter 'local_host': " + error);
+    addresses(peer_address, local_address);
     const devio::Endpoint local{local_address, port_param(kLocalPort)};
     command_to_ = devio::Endpoint{peer_address, port_param(kPort)};
-    if (!command_to_.is_loopback() && local.is_loopback())
-      throw sdk::Error("cartesian_slave: host " + params().string(kHost) +
-                       " is not on loopback but local_host is: set local_host to this "
-                       "machine's address on the slave's network (or 0.0.0.0)");
     // The script named a network address to bind: only then listen beyond loopback.
     if (!link_.open(local, /*allow_network=*/!local.is_loopback(), error))
       throw sdk::Error("cartesian_slave: local_host/local_port: " + error);
@@ -310,6 +309,20 @@ class CartesianSlave final : public sdk::Device {
   static constexpr double kNever = -1e9;  // s: the t_sample of no sample
 
   uint16_t port_param(uint32_t i) const { return static_cast<uint16_t>(params().number(i)); }
+  // [main] host and local_host as addresses; throws sdk::Error naming the
+  // parameter for one that is not an IPv4 address, or for a peer on the
+  // network with a loopback local_host (whose socket could not reach it).
+  void addresses(uint32_t& peer, uint32_t& local) const {
+    std::string error;
+    if (!devio::parse_address(params().string(kHost), peer, error))
+      throw sdk::Error("cartesian_slave: parameter 'host': " + error);
+    if (!devio::parse_address(params().string(kLocalHost), local, error))
+      throw sdk::Error("cartesian_slave: parameter 'local_host': " + error);
+    if (!devio::Endpoint{peer, 0}.is_loopback() && devio::Endpoint{local, 0}.is_loopback())
+      throw sdk::Error("cartesian_slave: host " + params().string(kHost) +
+                       " is not on loopback but local_host is: set local_host to this "
+                       "machine's address on the slave's network (or 0.0.0.0)");
+  }
 
   static wire::CommandPacket hold_packet(double t) noexcept {
     wire::CommandPacket c;

@@ -347,15 +347,30 @@ TEST(PluginConfigure, ReportsASilentSlaveByAddress) {
   EXPECT_EQ(c.mode, wire::Mode::kHold);
 }
 
-TEST(PluginConfigure, NamesTheBadAddressParameter) {
+// Refused when created, not first when configured: `vfix check` creates
+// the devices (it opens none), so a script it passes names addresses the
+// link can open.
+TEST(PluginCreate, NamesTheBadAddressParameter) {
   simtest::Library lib(cartesian_slave_path());
-  char error[512] = {0};
+  auto refusal = [&](const simtest::Values& v) {
+    char error[512] = {0};
+    void* inst = lib.factory().create_plugin(&lib.factory(), 0, nullptr, v.data(), error,
+                                             sizeof error);
+    EXPECT_EQ(inst, nullptr) << "created";
+    if (inst != nullptr) lib.factory().destroy_plugin(&lib.factory(), 0, inst);
+    return std::string(error);
+  };
   {
     simtest::Values v = slave_values(lib, 25000, 0.0);
     v.set("host", std::string("slave.lab"));
-    simtest::Device dev(lib, v);
-    ASSERT_NE(dev.api().configure(dev.get(), error, sizeof error), 0);
-    EXPECT_NE(std::string(error).find("parameter 'host'"), std::string::npos) << error;
+    const std::string why = refusal(v);
+    EXPECT_NE(why.find("parameter 'host'"), std::string::npos) << why;
+  }
+  {
+    simtest::Values v = slave_values(lib, 25000, 0.0);
+    v.set("local_host", std::string("this-pc"));
+    const std::string why = refusal(v);
+    EXPECT_NE(why.find("parameter 'local_host'"), std::string::npos) << why;
   }
   {
     // A slave on the lab network needs a local address on it: loopback
@@ -363,9 +378,8 @@ TEST(PluginConfigure, NamesTheBadAddressParameter) {
     // the script names the address.
     simtest::Values v = slave_values(lib, 25000, 0.0);
     v.set("host", std::string("192.168.1.20"));
-    simtest::Device dev(lib, v);
-    ASSERT_NE(dev.api().configure(dev.get(), error, sizeof error), 0);
-    EXPECT_NE(std::string(error).find("local_host"), std::string::npos) << error;
+    const std::string why = refusal(v);
+    EXPECT_NE(why.find("local_host"), std::string::npos) << why;
   }
 }
 
