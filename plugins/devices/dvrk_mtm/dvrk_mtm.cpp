@@ -184,6 +184,17 @@ class DvrkMtm final : public sdk::Device {
       if (!ros_name_ok(params().string(k)))
         throw sdk::Error(std::string("dvrk_mtm: ") + (k == kRosConsole ? "ros_console" : "ros_footpedals") +
                          ": '" + params().string(k) + "': expected a ROS name (letters, digits, _ and /)");
+    // The arm names its ROS namespace (/MTMR/...) and its guardian slot.
+    if (!ros_name_ok(params().string(kArm)))
+      throw sdk::Error("dvrk_mtm: arm: '" + params().string(kArm) +
+                       "': expected the arm's name in the console (MTML, MTMR: letters, digits, _)");
+    if (const std::string& node = params().string(kRosNode); !node.empty() && !ros_name_ok(node))
+      throw sdk::Error("dvrk_mtm: ros_node: '" + node +
+                       "': expected a ROS name (letters, digits, _ and /), or \"\" for the default");
+    if (const std::string& uri = params().string(kRosMaster);
+        !uri.empty() && uri.rfind("http://", 0) != 0)
+      throw sdk::Error("dvrk_mtm: ros_master: '" + uri +
+                       "': expected a ROS master URI (http://HOST:PORT), or \"\" for ROS_MASTER_URI");
     const char* which = use_ros_ ? "force_link" : ros_enable_ ? "enable_link" : "pedal_link";
     if ((use_ros_ || ros_enable_ || ros_pedals_) && !vfix::dvrk::RosLink::available())
       throw sdk::Error(std::string("dvrk_mtm: ") + which +

@@ -69,6 +69,31 @@ TEST(DvrkMtm, NetworkNeedsTheScriptToNameTheListenAddress) {
   EXPECT_NE(std::string(error).find("listen"), std::string::npos) << error;
 }
 
+// Every text choice is refused when the device is created, which is what
+// `vfix check` does (it configures nothing): a script check passes names
+// values the links can use.
+TEST(DvrkMtm, EveryTextChoiceIsCheckedWhenCreated) {
+  simtest::Library lib(dvrk_mtm_path());
+  const std::pair<const char*, const char*> bad[] = {
+      {"host", "mtm.lab"},          {"listen", "here"},          {"force_link", "udp"},
+      {"enable_link", "pedal"},     {"pedal_link", "console"},   {"ros_console", "my console"},
+      {"ros_footpedals", "pedals!"}, {"arm", "MTM R"},            {"arm", ""},
+      {"ros_node", "vfix node"},    {"ros_master", "127.0.0.1:11311"}};
+  for (const auto& [name, value] : bad) {
+    simtest::Values v(lib.descriptor());
+    v.set(name, std::string(value));
+    char error[512] = {0};
+    void* inst = lib.factory().create_plugin(&lib.factory(), 0, nullptr, v.data(), error, sizeof error);
+    EXPECT_EQ(inst, nullptr) << name << " = '" << value << "' was taken";
+    if (inst != nullptr) lib.factory().destroy_plugin(&lib.factory(), 0, inst);
+    const std::string why = error;
+    EXPECT_NE(why.find(std::string("dvrk_mtm: ") + name + ":"), std::string::npos) << why;
+    if (*value != '\0') {
+      EXPECT_NE(why.find(value), std::string::npos) << why;
+    }
+  }
+}
+
 // A stock streamer cannot carry state_command: activate sends none, says
 // once what it waits for, and times out naming the console step and ROS.
 TEST(DvrkMtm, ActivateWaitsForTheConsoleAndSaysSoWhenItTimesOut) {
