@@ -85,7 +85,8 @@ int cmd_check(int argc, char** argv) {
   const std::filesystem::path script = args->positional().front();
 
   Registry registry;
-  load_plugins(registry, args->values("plugins"), dsl::needed_plugin_dirs(script));
+  std::vector<std::filesystem::path> scanned =
+      load_plugins(registry, args->values("plugins"), dsl::needed_plugin_dirs(script));
   print_refusals(registry);
   const dsl::CompileResult compiled = dsl::compile_file(script, registry);
   if (!compiled.diagnostics.empty()) std::fprintf(stderr, "%s", compiled.render().c_str());
@@ -97,12 +98,11 @@ int cmd_check(int argc, char** argv) {
   if (compiled.ok()) {
     BuildError refused;
     if (!prepare_for_check(*compiled.spec, registry, &refused)) {
-      std::fprintf(stderr, "%s", render_build_error(refused, "check").c_str());
+      report_build_error(refused, diagnostics);
       ++errors;
-      dsl::Diagnostic d = build_diagnostic(refused).value_or(dsl::Diagnostic{});
-      if (d.summary.empty()) d.summary = refused.message;
-      diagnostics.push_back(std::move(d));
     }
+    if (compiled.study)
+      errors += check_study_inputs(*compiled.study, *compiled.spec, registry, scanned, diagnostics);
   }
   const bool ok = errors == 0;
 

@@ -41,6 +41,7 @@
 #include "cli/commands.hpp"
 #include "cli/plugin_env.hpp"
 #include "cli/run_session.hpp"
+#include "cli/scene_check.hpp"
 #include "cli/sha256.hpp"
 #include "cli/study_text.hpp"
 #include "core/json_writer.hpp"
@@ -168,30 +169,6 @@ std::string fixture_curve_file(const Loaded& L, const ConditionSpec& c, const fs
   for (const CurveSpec& cs : L.scene.curves)
     if (cs.name == curve) return cs.source.path.string();
   return curve;
-}
-
-// The explored models replace the scene's models of the same names.
-// Saved by --save-models (run_session.cpp): surfaces NAME.ply, curves
-// NAME.csv, in millimetres.
-std::vector<std::string> use_explored(SceneSpec& scene, const fs::path& dir) {
-  std::vector<std::string> used;
-  std::error_code ec;
-  for (SurfaceSpec& s : scene.surfaces) {
-    const fs::path p = dir / (s.name + ".ply");
-    if (!fs::exists(p, ec)) continue;
-    s.source.path = fs::absolute(p, ec);
-    s.source.metres_per_unit = 1e-3;
-    s.source.units_name = "mm";
-    used.push_back(s.name + ".ply");
-  }
-  for (CurveSpec& c : scene.curves) {
-    const fs::path p = dir / (c.name + ".csv");
-    if (!fs::exists(p, ec)) continue;
-    c.source.path = fs::absolute(p, ec);
-    c.source.metres_per_unit = 1e-3;
-    used.push_back(c.name + ".csv");
-  }
-  return used;
 }
 
 // --------------------------------------------------------------- manifest

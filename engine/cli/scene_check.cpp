@@ -1,5 +1,10 @@
 #include "cli/scene_check.hpp"
 
+#include <cstdio>
+#include <system_error>
+
+#include "cli/plugin_env.hpp"
+
 namespace vfix::cli {
 
 std::optional<PreparedScene> prepare_for_check(const SceneSpec& spec,
@@ -14,6 +19,75 @@ std::optional<PreparedScene> prepare_for_check(const SceneSpec& spec,
       return std::nullopt;
   }
   return prepared;
+}
+
+namespace fs = std::filesystem;
+
+void report_build_error(const BuildError& error, std::vector<dsl::Diagnostic>& diagnostics) {
+  std::fprintf(stderr, "%s", render_build_error(error, "check").c_str());
+  dsl::Diagnostic d = build_diagnostic(error).value_or(dsl::Diagnostic{});
+  if (d.summary.empty()) d.summary = error.message;
+  diagnostics.push_back(std::move(d));
+}
+
+uint32_t check_study_inputs(const StudySpec& study, const SceneSpec& scene,
+                            plugin::Registry& registry, std::vector<fs::path>& scanned,
+                            std::vector<dsl::Diagnostic>& diagnostics) {
+  uint32_t errors = 0;
+  if (!study.explore.empty()) {
+    const std::size_t refusals = registry.refusals().size();
+    scan_new_dirs(registry, scanned, dsl::needed_plugin_dirs(study.explore));
+    print_refusals(registry, refusals);
+    const dsl::CompileResult explore = dsl::compile_file(study.explore, registry);
+    if (!explore.diagnostics.empty()) std::fprintf(stderr, "%s", explore.render().c_str());
+    diagnostics.insert(diagnostics.end(), explore.diagnostics.begin(), explore.diagnostics.end());
+    errors += explore.error_count;
+    BuildError error;
+    if (explore.ok() && !prepare_for_check(*explore.spec, registry, &error)) {
+      report_build_error(error, diagnostics);
+      ++errors;
+    }
+  }
+  bool explored = false;
+  for (const ConditionSpec& c : study.conditions) explored = explored || c.explored;
+  if (!study.models_from.empty() && explored) {
+    SceneSpec trial = scene;
+    BuildError error;
+    if (use_explored(trial, study.models_from).empty()) {
+      // As `vfix study trial` refuses it, at the study statement.
+      build_failed(&error, BuildError::Kind::kResource, study.origin,
+                   "models_from: " + study.models_from.string() +
+                       " holds none of the scene's models (NAME.ply for a surface, NAME.csv "
+                       "for a curve, as --save-models writes them)");
+      report_build_error(error, diagnostics);
+      ++errors;
+    } else if (!prepare_for_check(trial, registry, &error)) {
+      report_build_error(error, diagnostics);
+      ++errors;
+    }
+  }
+  return errors;
+}
+
+std::vector<std::string> use_explored(SceneSpec& scene, const fs::path& dir) {
+  std::vector<std::string> used;
+  std::error_code ec;
+  for (SurfaceSpec& s : scene.surfaces) {
+    const fs::path p = dir / (s.name + ".ply");
+    if (!fs::exists(p, ec)) continue;
+    s.source.path = fs::absolute(p, ec);
+    s.source.metres_per_unit = 1e-3;
+    s.source.units_name = "mm";
+    used.push_back(s.name + ".ply");
+  }
+  for (CurveSpec& c : scene.curves) {
+    const fs::path p = dir / (c.name + ".csv");
+    if (!fs::exists(p, ec)) continue;
+    c.source.path = fs::absolute(p, ec);
+    c.source.metres_per_unit = 1e-3;
+    used.push_back(c.name + ".csv");
+  }
+  return used;
 }
 
 std::optional<dsl::Diagnostic> build_diagnostic(const BuildError& error) {

@@ -10,15 +10,19 @@
 // [main] Everything here allocates and reads files.
 #pragma once
 
+#include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "dsl/compile.hpp"
 #include "plugin/registry.hpp"
 #include "scene/build_common.hpp"
 #include "scene/scene_build.hpp"
 #include "scene/scene_spec.hpp"
+#include "scene/study_spec.hpp"
 
 namespace vfix::cli {
 
@@ -30,6 +34,28 @@ namespace vfix::cli {
 std::optional<PreparedScene> prepare_for_check(const SceneSpec& spec,
                                                const plugin::Registry& registry,
                                                BuildError* error);
+
+// [main] check's report of a build error: rendered to stderr
+// (render_build_error) and added to `diagnostics` (for --json).
+void report_build_error(const BuildError& error, std::vector<dsl::Diagnostic>& diagnostics);
+
+// A study's other inputs, as `vfix study run` meets them: the exploration
+// script (explore:) compiled and prepared as check does any script, and
+// the models a previous run saved (models_from:) put in place of the
+// scene's and prepared, as a trial of a `models: explored` condition runs
+// them. Each error is printed to stderr (rendered) and added to
+// `diagnostics`; returns how many. `scanned`: the plugin directories
+// already in `registry` (load_plugins), which an exploration script's
+// `plugins` statements add to.
+uint32_t check_study_inputs(const StudySpec& study, const SceneSpec& scene,
+                            plugin::Registry& registry,
+                            std::vector<std::filesystem::path>& scanned,
+                            std::vector<dsl::Diagnostic>& diagnostics);
+
+// The explored models replace the scene's models of the same names: those
+// of `dir` that --save-models wrote (run_session.cpp), surfaces NAME.ply
+// and curves NAME.csv, in millimetres. Returns the files used.
+std::vector<std::string> use_explored(SceneSpec& scene, const std::filesystem::path& dir);
 
 // A build error about a place of a script as a DSL diagnostic (source line
 // and caret); nullopt for one without a place (the command line's flags).
