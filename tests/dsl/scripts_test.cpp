@@ -1,9 +1,12 @@
-// Every example script in scripts/ compiles without errors, one ctest each.
+// Every example script in scripts/ compiles without errors and its scene
+// prepares (what `vfix check` builds: the models loaded, every instance
+// created, no device opened), one ctest each.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cctype>
 
+#include "scene/scene_build.hpp"
 #include "support.hpp"
 
 namespace vfix::dsl {
@@ -19,11 +22,13 @@ std::vector<std::string> scripts() {
 
 class Scripts : public testing::TestWithParam<std::string> {};
 
-TEST_P(Scripts, CompileWithoutErrors) {
+TEST_P(Scripts, CompileAndPrepareWithoutErrors) {
   test::ScopedCwd cwd(test::source_dir());
   const CompileResult r = compile_file("scripts/" + GetParam() + ".vfx", test::bundled_plugins());
-  EXPECT_TRUE(r.ok()) << r.render();
+  ASSERT_TRUE(r.ok()) << r.render();
   EXPECT_EQ(r.error_count, 0u) << r.render();
+  BuildError error;
+  EXPECT_TRUE(prepare_scene(*r.spec, test::bundled_plugins(), nullptr, &error)) << error.message;
 }
 
 // A test's name is letters, digits and '_': "study-paper" runs as study_paper.

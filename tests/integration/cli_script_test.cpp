@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
+#include <ostream>
 #include <string>
 
 #include "run_vfix.hpp"
@@ -146,6 +148,101 @@ TEST(VfixCheck, AnUpdateRunsAfterTheScanAndReportsWhatItDid) {
   // The rule as the report prints it names the method it was given.
   EXPECT_NE(r.out.find("update(surface, from: scan, method: rigid) -> stop"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("updates          0 swapped, 0 refused, 1 failed"), std::string::npos) << r.out;
+}
+
+// check's "ok" is a promise (issue 21): it builds the scene as run does,
+// short of opening the devices, so what run refuses at once check refuses,
+// with the same message (the DSL's, with the source line and a caret).
+struct Refusal {
+  const char* name;
+  const char* from;  // replaced in position_following.vfx by `to`
+  const char* to;
+  const char* says;  // in the message, after "error: "
+};
+
+void PrintTo(const Refusal& r, std::ostream* os) { *os << r.name; }
+
+class CheckRefusesWhatRunRefuses : public ::testing::TestWithParam<Refusal> {};
+
+TEST_P(CheckRefusesWhatRunRefuses, WithRunsMessage) {
+  const Refusal& c = GetParam();
+  const fs::path s = scratch_copy("position_following.vfx", std::string("promise-") + c.name + ".vfx");
+  write(s.parent_path() / "garbage.stl", "solid x\n garbage here\nendsolid\n");
+  write(s.parent_path() / "two-columns.csv", "x,y,z\n1,2\nfoo,bar,baz\n");
+  write(s, replaced(read(s), c.from, c.to));
+  const Result check = run("check " + s.string());
+  EXPECT_EQ(check.code, 1) << check.out;
+  EXPECT_NE(check.out.find(std::string("error: ") + c.says), std::string::npos) << check.out;
+  EXPECT_NE(check.out.find("\n1 error\n"), std::string::npos) << check.out;
+  EXPECT_EQ(check.out.find(": ok"), std::string::npos) << check.out;
+  const Result started = run("run --no-rt --guardian off --seconds 0.5 " + s.string());
+  EXPECT_EQ(started.code, 1) << started.out;
+  EXPECT_EQ(started.out, check.out);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Promise, CheckRefusesWhatRunRefuses,
+    ::testing::Values(
+        Refusal{"mesh", "device slave", "model bad = mesh(\"garbage.stl\", units: mm)\ndevice slave",
+                "model 'bad': "},
+        Refusal{"curve", "device slave",
+                "curve bad = curve(\"two-columns.csv\", units: mm)\ndevice slave",
+                "curve 'bad': "},
+        Refusal{"trajectory", "trajectory: \"circle\"", "trajectory: \"zigzag\"",
+                "master sim_master: device 'sim_master' could not be created: sim_master: "
+                "trajectory 'zigzag' is not one of hold, line, circle, press, follow"},
+        Refusal{"choice", "sim_slave(", "sim_slave(contact_model: \"soft\", ",
+                "slave sim_slave: device 'sim_slave' could not be created: sim_slave: "
+                "contact_model is 'soft'; expected \"linear\" or \"hertz\""}),
+    [](const ::testing::TestParamInfo<Refusal>& i) { return std::string(i.param.name); });
+
+// The refusal's place is the DSL's: the line, the caret under the call,
+// and --json carries it as a diagnostic.
+TEST(VfixCheck, ARefusedMeshIsADiagnosticAtTheCall) {
+  const fs::path s = scratch_copy("position_following.vfx", "promise-place.vfx");
+  write(s.parent_path() / "garbage.stl", "solid x\n garbage here\nendsolid\n");
+  const std::string text = read(s);
+  write(s, text + "model bad = mesh(\"garbage.stl\", units: mm)\n");
+  const std::string line = std::to_string(std::count(text.begin(), text.end(), '\n') + 1);
+  const Result r = run("check " + s.string());
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("promise-place.vfx:" + line + ":13: error: model 'bad': " +
+                       (s.parent_path() / "garbage.stl").string() +
+                       ":line 2: expected 'facet' or 'endsolid', found 'garbage'\n"
+                       "    " + line + " | model bad = mesh(\"garbage.stl\", units: mm)\n"
+                       "    " + std::string(line.size(), ' ') + " |             ^~~~\n"),
+            std::string::npos)
+      << r.out;
+  const Result j = run("check --json " + s.string());
+  EXPECT_EQ(j.code, 1) << j.out;
+  EXPECT_NE(j.out.find("\"ok\": false"), std::string::npos) << j.out;
+  EXPECT_NE(j.out.find("\"summary\": \"model 'bad': "), std::string::npos) << j.out;
+  EXPECT_EQ(json_number(j.out, "errors"), 1) << j.out;
+}
+
+// A script check passes starts: the demo, checked, then run briefly.
+TEST(VfixCheck, TheDemoCheckPassesStarts) {
+  const Result c = run("check " + kScripts + "/demo.vfx");
+  ASSERT_EQ(c.code, 0) << c.out;
+  const Result r = run("run --no-rt --guardian off --json --seconds 0.3 " + kScripts + "/demo.vfx");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_GT(json_number(r.out, "ticks"), 0) << r.out;
+}
+
+// check opens no device: the dVRK session, whose MTM and slave do not
+// exist here, passes at once, though configuring would wait for each peer
+// for its connect_timeout (20 s here) and then fail.
+TEST(VfixCheck, NetworkedDevicesAreCreatedNotOpened) {
+  const fs::path s = scratch_copy("dvrk_session.vfx", "promise-dvrk.vfx");
+  std::string text = read(s);
+  text = replaced(text, "dvrk_mtm(", "dvrk_mtm(connect_timeout: 20 s, ");
+  text = replaced(text, "cartesian_slave(", "cartesian_slave(connect_timeout: 10 s, ");
+  write(s, text);
+  const auto t0 = std::chrono::steady_clock::now();
+  const Result r = run("check " + s.string());
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_LT(took, 8.0) << r.out;
 }
 
 class EachScript : public ::testing::TestWithParam<const char*> {};
