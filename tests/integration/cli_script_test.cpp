@@ -220,6 +220,20 @@ TEST(VfixCheck, ARefusedMeshIsADiagnosticAtTheCall) {
   EXPECT_EQ(json_number(j.out, "errors"), 1) << j.out;
 }
 
+// The `simulate` stand-ins are what `run --simulate` creates: check
+// creates them too, and refuses what run would.
+TEST(VfixCheck, TheStandInsAreCreatedToo) {
+  const fs::path s = scratch_copy("dvrk_session.vfx", "promise-standin.vfx");
+  write(s, replaced(read(s), "simulate master = sim_master(trajectory: \"circle\"",
+                    "simulate master = sim_master(trajectory: \"zigzag\""));
+  const Result check = run("check " + s.string());
+  EXPECT_EQ(check.code, 1) << check.out;
+  EXPECT_NE(check.out.find("trajectory 'zigzag' is not one of"), std::string::npos) << check.out;
+  const Result started = run("run --no-rt --guardian off --seconds 0.5 --simulate " + s.string());
+  EXPECT_EQ(started.code, 1) << started.out;
+  EXPECT_NE(started.out.find(check.out), std::string::npos) << started.out;
+}
+
 // A script check passes starts: the demo, checked, then run briefly.
 TEST(VfixCheck, TheDemoCheckPassesStarts) {
   const Result c = run("check " + kScripts + "/demo.vfx");
