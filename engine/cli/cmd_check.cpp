@@ -14,7 +14,9 @@
 // takes seconds to load and repair.
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
@@ -96,10 +98,18 @@ int cmd_check(int argc, char** argv) {
   std::vector<dsl::Diagnostic> diagnostics = compiled.diagnostics;
   uint32_t errors = compiled.error_count;
   if (compiled.ok()) {
-    BuildError refused;
-    if (!prepare_for_check(*compiled.spec, registry, &refused)) {
-      report_build_error(refused, diagnostics);
-      ++errors;
+    {
+      BuildError refused;
+      const std::optional<PreparedScene> prepared =
+          prepare_for_check(*compiled.spec, registry, &refused);
+      if (!prepared) {
+        report_build_error(refused, diagnostics);
+        ++errors;
+      }
+      // `prepared` is the scene run would start (its fixtures, composition
+      // and modes live, its devices unconfigured): what a check of the
+      // scene's behaviour would probe, here. It is destroyed at the end of
+      // this block, before a study's other inputs are built.
     }
     if (compiled.study)
       errors += check_study_inputs(*compiled.study, *compiled.spec, registry, scanned, diagnostics);

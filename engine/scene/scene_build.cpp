@@ -41,8 +41,7 @@ bool SceneGeneration::build_fixtures(const SceneSpec& spec, const plugin::Regist
     auto inst = plugin::FixtureInstance::create(*resolved->entry, resolved->params,
                                                 models_->host, &why);
     if (!inst)
-      return build_failed(error, BuildError::Kind::kInvalid,
-                          f.plugin.origin, who + ": " + why);
+      return build_failed(error, BuildError::Kind::kInvalid, f.plugin.origin, who + ": " + why);
     fixtures_.push_back(std::move(*inst));
     plugins_.push_back(BuiltPlugin{"fixture", f.name, f.plugin.plugin,
                                    resolved->entry->desc->version, f.plugin.origin});
@@ -59,9 +58,8 @@ bool SceneGeneration::build_composition(const SceneSpec& spec, BuildError* error
   for (uint32_t i = 0; i < spec.nodes.size(); ++i) {
     const CompositionNode& n = spec.nodes[i];
     auto refuse = [&](const std::string& why) {
-      return build_failed(error, BuildError::Kind::kInvalid,
-                          n.origin, op_name(n.op) + " node " + std::to_string(i) +
-                                                  ": " + why);
+      return build_failed(error, BuildError::Kind::kInvalid, n.origin,
+                          op_name(n.op) + " node " + std::to_string(i) + ": " + why);
     };
     std::vector<render::Composition::NodeId> children;
     for (uint32_t c : n.children) {
@@ -118,8 +116,7 @@ bool SceneGeneration::build_modes(const SceneSpec& spec, const plugin::Registry&
   for (const ModeSpec& m : spec.modes) {
     const std::string who = "mode " + m.name;
     auto refuse = [&](const std::string& why) {
-      return build_failed(error, BuildError::Kind::kInvalid,
-                          m.plugin.origin, who + ": " + why);
+      return build_failed(error, BuildError::Kind::kInvalid, m.plugin.origin, who + ": " + why);
     };
     auto resolved = resolve_plugin(registry, VFIX_KIND_BEHAVIOR, m.plugin, who, error);
     if (!resolved) return false;

@@ -133,13 +133,11 @@ SceneDevices::~SceneDevices() { deactivate(); }
 bool SceneDevices::activate(BuildError* error) {
   std::string why;
   if (!master_->activate(&why))
-    return build_failed(error, BuildError::Kind::kResource,
-                        master_spec_->plugin.origin,
-                                  "master " + master_spec_->plugin.plugin + ": " + why);
+    return build_failed(error, BuildError::Kind::kResource, master_spec_->plugin.origin,
+                        "master " + master_spec_->plugin.plugin + ": " + why);
   if (slave_ && !slave_->activate(&why))
-    return build_failed(error, BuildError::Kind::kResource,
-                        slave_spec_->plugin.origin,
-                                  "slave " + slave_spec_->plugin.plugin + ": " + why);
+    return build_failed(error, BuildError::Kind::kResource, slave_spec_->plugin.origin,
+                        "slave " + slave_spec_->plugin.plugin + ": " + why);
   return true;
 }
 

@@ -166,7 +166,8 @@ class CheckRefusesWhatRunRefuses : public ::testing::TestWithParam<Refusal> {};
 
 TEST_P(CheckRefusesWhatRunRefuses, WithRunsMessage) {
   const Refusal& c = GetParam();
-  const fs::path s = scratch_copy("position_following.vfx", std::string("promise-") + c.name + ".vfx");
+  const fs::path s =
+      scratch_copy("position_following.vfx", std::string("promise-") + c.name + ".vfx");
   write(s.parent_path() / "garbage.stl", "solid x\n garbage here\nendsolid\n");
   write(s.parent_path() / "two-columns.csv", "x,y,z\n1,2\nfoo,bar,baz\n");
   write(s, replaced(read(s), c.from, c.to));
@@ -183,8 +184,8 @@ TEST_P(CheckRefusesWhatRunRefuses, WithRunsMessage) {
 INSTANTIATE_TEST_SUITE_P(
     Promise, CheckRefusesWhatRunRefuses,
     ::testing::Values(
-        Refusal{"mesh", "device slave", "model bad = mesh(\"garbage.stl\", units: mm)\ndevice slave",
-                "model 'bad': "},
+        Refusal{"mesh", "device slave",
+                "model bad = mesh(\"garbage.stl\", units: mm)\ndevice slave", "model 'bad': "},
         Refusal{"curve", "device slave",
                 "curve bad = curve(\"two-columns.csv\", units: mm)\ndevice slave",
                 "curve 'bad': "},

@@ -83,7 +83,8 @@ TEST(DvrkMtm, EveryTextChoiceIsCheckedWhenCreated) {
     simtest::Values v(lib.descriptor());
     v.set(name, std::string(value));
     char error[512] = {0};
-    void* inst = lib.factory().create_plugin(&lib.factory(), 0, nullptr, v.data(), error, sizeof error);
+    void* inst =
+        lib.factory().create_plugin(&lib.factory(), 0, nullptr, v.data(), error, sizeof error);
     EXPECT_EQ(inst, nullptr) << name << " = '" << value << "' was taken";
     if (inst != nullptr) lib.factory().destroy_plugin(&lib.factory(), 0, inst);
     const std::string why = error;
