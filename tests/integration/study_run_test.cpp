@@ -116,6 +116,33 @@ TEST(StudyRun, CheckPrintsTheDesign) {
     EXPECT_NE(r.out.find(want), std::string::npos) << want << "\n" << r.out;
 }
 
+// check builds what the study run would: the exploration script
+// (explore:) as check builds any script, and the trial scene on the models
+// of models_from: (issue 21, check's promise).
+TEST(StudyRun, CheckBuildsTheStudysOtherInputs) {
+  TempDir t;
+  const fs::path explore = t.path() / "explore.vfx";
+  std::ofstream(explore) << "device master = sim_master(trajectory: \"zigzag\")\n"
+                            "mode free = position_following()\n";
+  const test::Result e = test::run(
+      "check " + q(variant(t, "explore.study.vfx",
+                           {{"seed: 7,", "seed: 7, explore: \"" + explore.string() + "\","}})));
+  EXPECT_EQ(e.code, 1) << e.out;
+  EXPECT_NE(e.out.find("explore.vfx:1:17: error: master sim_master: device 'sim_master' could "
+                       "not be created: sim_master: trajectory 'zigzag' is not one of"),
+            std::string::npos)
+      << e.out;
+
+  fs::create_directories(t.path() / "saved");
+  const test::Result m = test::run(
+      "check " + q(variant(t, "models.study.vfx",
+                           {{"condition(mode: guided)", "condition(mode: guided, models: explored)"},
+                            {"seed: 7,", "seed: 7, models_from: \"" + (t.path() / "saved").string() +
+                                             "\","}})));
+  EXPECT_EQ(m.code, 1) << m.out;
+  EXPECT_NE(m.out.find("holds none of the scene's models"), std::string::npos) << m.out;
+}
+
 TEST(StudyRun, RunsTheDesignAndRecordsEachTrial) {
   TempDir t;
   const fs::path out = t.path() / "run";
