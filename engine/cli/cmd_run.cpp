@@ -46,10 +46,12 @@ int cmd_run(int argc, char** argv) {
        "simulated time: ticks back to back, each one period later (simulated devices only)"},
       {"save-models", true, false, "write the models update(...) changed to DIR at the end"},
       {"record", true, false,
-       "record the exploration data set (slave pose, force, contact, normal) to a rosbag"},
+       "record both sides to a rosbag: the exploration data set (slave pose, force, contact, "
+       "normal) and every tick's master pose and force, each fixture's force, the mode and "
+       "events (vfix plot draws it)"},
       {"record-trial", true, false,
-       "record every tick as a study trial (master, slave, setpoint, each fixture's force, "
-       "mode, events) to a rosbag"},
+       "record only a study trial's topics (the --record bag without the exploration's; "
+       "vfix study's trials) to a rosbag"},
       {"set", true, true, "plugin.param=value, with a unit where the parameter has one"},
       {"watchdog", true, false, "device silence in s after which force is zeroed"},
       {"watch", false, false,
@@ -113,8 +115,9 @@ int cmd_run(int argc, char** argv) {
     if (const std::optional<FileError> bad = check_output_file(*bag))
       return fail_usage("--record-trial '" + *bag + "': " + bad->message);
     session.record_trial = *bag;
-    if (session.record_trial == session.record)
-      return fail_usage("--record-trial and --record name the same file '" + *bag + "'");
+    if (!session.record.empty())
+      return fail_usage("--record already records the trial topics; --record-trial is for a bag "
+                        "of the trial topics alone: give one of them");
   }
   // Real-time scheduling and locked memory are used when permitted and
   // reported when refused, never fatal: a haptic loop should ask for them.

@@ -42,6 +42,7 @@
 #include "plugin/search_path.hpp"
 #include "register/model_updater.hpp"
 #include "record/recorder.hpp"
+#include "record/session_recorder.hpp"
 #include "record/trial_recorder.hpp"
 
 #include <Eigen/Geometry>
@@ -145,7 +146,7 @@ class Session {
   // With an update(...) rule: the exploration data set and the modeler.
   std::unique_ptr<explore::ExplorationLog> explore_;
   std::unique_ptr<reg::ModelUpdater> updater_;
-  std::unique_ptr<record::Recorder> recorder_;  // --record
+  std::unique_ptr<record::SessionRecorder> recorder_;  // --record: exploration + trial topics
   std::unique_ptr<record::TrialRecorder> trial_;  // --record-trial
   record::TrialLayout trial_layout_;              // its topics, fixed by the first scene
 
@@ -179,7 +180,9 @@ std::unique_ptr<Generation> Session::make_generation(SceneSpec spec,
     // no scene has.
     if (!any) explore_->keep_mode(ModeSet::kNone - 1);
   }
-  if (!o_.record_trial.empty()) {
+  if (!o_.record_trial.empty() || !o_.record.empty()) {
+    // --record's bag carries the trial topics too (record/session_recorder.hpp).
+    const char* flag = o_.record.empty() ? "--record-trial" : "--record";
     record::TrialLayout layout;
     layout.fixtures = g->scene->scene().trial_fixture_labels();
     if (const ModeSet* modes = g->scene->modes())
@@ -187,31 +190,37 @@ std::unique_ptr<Generation> Session::make_generation(SceneSpec spec,
     layout.event_text = [](uint16_t code, uint16_t arg) {
       return trial_event_text(TrialEvent{static_cast<TrialEventCode>(code), arg});
     };
-    if (!trial_) {
+    std::error_code ec;
+    if (!o_.script.empty()) layout.script = std::filesystem::absolute(o_.script, ec).string();
+    if (!trial_ && !recorder_) {
       if (const uint32_t over = g->scene->scene().trial_fixtures_unrecorded(); over > 0)
         std::fprintf(stderr,
-                     "vfix run: --record-trial: %u fixture(s) past the first %zu are not "
+                     "vfix run: %s: %u fixture(s) past the first %zu are not "
                      "recorded (a trial bag has at most %zu fixture topics)\n",
-                     over, record::kMaxTrialFixtures, record::kMaxTrialFixtures);
+                     flag, over, record::kMaxTrialFixtures, record::kMaxTrialFixtures);
       std::string why;
       trial_layout_ = layout;
       // Simulated time outruns the writer: there the tick waits for it
       // rather than lose ticks (RecorderOptions::wait_when_full).
       record::RecorderOptions ro;
       ro.wait_when_full = o_.loop.sim_time;
-      trial_ = record::TrialRecorder::start(o_.record_trial, std::move(layout), ro, &why);
-      if (!trial_) {
-        build_failed(error, BuildError::Kind::kInvalid, "--record-trial: " + why);
+      if (!o_.record.empty())
+        recorder_ = record::SessionRecorder::start(o_.record, std::move(layout), ro, &why);
+      else
+        trial_ = record::TrialRecorder::start(o_.record_trial, std::move(layout), ro, &why);
+      if (!trial_ && !recorder_) {
+        build_failed(error, BuildError::Kind::kInvalid, flag + (": " + why));
         return nullptr;
       }
     } else if (layout.fixtures != trial_layout_.fixtures || layout.modes != trial_layout_.modes) {
       // The bag's topics were fixed when it started.
       build_failed(error, BuildError::Kind::kInvalid,
-                   "--record-trial: the scene's fixtures or modes differ from those the "
-                   "recording started with (its topics are fixed then)");
+                   flag + std::string(": the scene's fixtures or modes differ from those the "
+                                      "recording started with (its topics are fixed then)"));
       return nullptr;
     }
-    g->scene->scene().set_trial_tap(trial_.get());
+    g->scene->scene().set_trial_tap(recorder_ ? static_cast<record::TrialTap*>(recorder_.get())
+                                              : trial_.get());
   }
   g->keys = rule_keys(g->spec.rules);
   std::vector<RuleSpec> rules;
@@ -385,16 +394,18 @@ int Session::run(SceneSpec spec) {
     explore_ = std::make_unique<explore::ExplorationLog>();
     if (has_update(spec)) updater_ = std::make_unique<reg::ModelUpdater>();
   }
+  if (!o_.record.empty() && !o_.record_trial.empty()) {
+    std::fprintf(stderr, "vfix run: --record records the trial topics too; --record-trial is for "
+                         "a bag of the trial topics alone: give one of them\n");
+    return 2;
+  }
   if (!o_.record.empty()) {
-    std::string why;
-    recorder_ = record::Recorder::start(o_.record, {}, &why);
-    if (!recorder_) {
-      std::fprintf(stderr, "vfix run: --record: %s\n", why.c_str());
-      return 1;
-    }
-    record::Recorder* rec = recorder_.get();
-    // On the log's thread, its only producer.
-    explore_->set_sink([rec](const explore::ExplorationSample& s) {
+    // On the log's thread, its only producer. The recorder starts with the
+    // first scene (make_generation: its trial topics are the scene's
+    // fixtures and modes), before the log's thread does.
+    explore_->set_sink([this](const explore::ExplorationSample& s) {
+      record::SessionRecorder* rec = recorder_.get();
+      if (rec == nullptr) return;
       record::ExplorationSample r;
       r.t = s.t;
       r.tool_position_W = record::to_array(s.tool_W);
@@ -538,10 +549,19 @@ int Session::run(SceneSpec spec) {
   if (recorder_) {
     std::string why;
     if (!recorder_->stop(&why)) std::fprintf(stderr, "vfix run: --record: %s\n", why.c_str());
-    const record::RecorderStatus st = recorder_->status();
-    std::fprintf(stderr, "vfix: recorded %llu samples to %s (%llu dropped)\n",
-                 static_cast<unsigned long long>(st.written), o_.record.c_str(),
-                 static_cast<unsigned long long>(st.dropped + (explore_ ? explore_->drops() : 0)));
+    std::fprintf(stderr,
+                 "vfix: recorded %llu ticks and %llu exploration samples to %s (%llu and %llu "
+                 "dropped%s)\n",
+                 static_cast<unsigned long long>(recorder_->ticks_written()),
+                 static_cast<unsigned long long>(recorder_->exploration_written()),
+                 o_.record.c_str(), static_cast<unsigned long long>(recorder_->ticks_dropped()),
+                 static_cast<unsigned long long>(recorder_->exploration_dropped() +
+                                                 (explore_ ? explore_->drops() : 0)),
+                 recorder_->waits() > 0
+                     ? ("; the simulation waited for the writer " +
+                        std::to_string(recorder_->waits()) + " times")
+                           .c_str()
+                     : "");
   }
   if (trial_) {
     std::string why;

@@ -9,6 +9,7 @@
 #include <pthread.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -18,6 +19,8 @@
 #include <string>
 #include <system_error>
 #include <thread>
+#include <tuple>
+#include <type_traits>
 #include <utility>
 
 #include "core/clock.hpp"
@@ -68,10 +71,24 @@ struct RecorderStatus {
   std::string error;      // when failed, or when stop() failed
 };
 
-// Writer: open(path, open_args..., error), add(const Sample&, error),
-// flush(error), close(error, sync), flushed_samples() (BagWriter's shape).
-template <class Sample, class Writer>
+// Writer: open(path, open_args..., error), add(const Sample&, error) (and
+// add(const M&, error) for each of More), flush(error), close(error, sync),
+// flushed_samples() (BagWriter's shape).
+// More: further sample types, each with a ring of its own (and so a
+// producer of its own: a session's trial ticks come from the haptic thread,
+// its exploration samples from the exploration log's thread), drained by
+// the one recorder thread into the one writer.
+template <class Sample, class Writer, class... More>
 class BasicRecorder {
+  static constexpr std::size_t kRings = 1 + sizeof...(More);
+  template <class S>
+  static constexpr std::size_t ring_of() {
+    constexpr bool match[] = {std::is_same_v<S, Sample>, std::is_same_v<S, More>...};
+    for (std::size_t k = 0; k < kRings; ++k)
+      if (match[k]) return k;
+    return kRings;
+  }
+
  public:
   // [main] Creates (truncates) `path`, writes the bag header (the writer's
   // open(path, open_args..., error)) and starts the recorder thread. Null,
@@ -90,26 +107,39 @@ class BasicRecorder {
   // [haptic] Queues a copy of the sample: a few loads and stores, no
   // allocation, no lock, no system call. False (and counted as dropped) when
   // the ring is full; the sample is then not recorded. One pushing thread
-  // only: the ring is single-producer.
+  // per sample type only: each ring is single-producer.
   // With RecorderOptions::wait_when_full a full ring is waited on instead.
-  bool push(const Sample& sample) noexcept {
-    if (ring_.try_push(sample) || (options_.wait_when_full && push_waiting(sample))) {
+  template <class S>
+  bool push(const S& sample) noexcept {
+    constexpr std::size_t k = ring_of<S>();
+    static_assert(k < kRings, "the recorder has no ring for this sample type");
+    if (std::get<k>(rings_).try_push(sample) ||
+        (options_.wait_when_full && push_waiting(std::get<k>(rings_), sample, waits_[k]))) {
       // One writer (this thread): load and store, no read-modify-write.
-      pushed_.store(pushed_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+      bump(pushed_[k]);
       return true;
     }
-    dropped_.store(dropped_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+    bump(dropped_[k]);
     return false;
   }
-  // [any] Pushes that found the ring full and waited (wait_when_full).
-  uint64_t waits() const noexcept { return waits_.load(std::memory_order_relaxed); }
+  // [any] Pushes that found the ring full and waited (wait_when_full): all
+  // rings', or those of sample type S.
+  uint64_t waits() const noexcept { return sum(waits_); }
+  template <class S>
+  uint64_t waits_of() const noexcept { return waits_[ring_of<S>()].load(std::memory_order_relaxed); }
 
   // [any] Counts so far; cheap, no allocation.
-  uint64_t dropped() const noexcept { return dropped_.load(std::memory_order_relaxed); }
+  uint64_t dropped() const noexcept { return sum(dropped_); }
+  template <class S>
+  uint64_t dropped_of() const noexcept { return dropped_[ring_of<S>()].load(std::memory_order_relaxed); }
   RecorderState state() const noexcept { return state_.load(std::memory_order_acquire); }
 
-  // [main] Counts and the error, if any (copies the message: allocates).
+  // [main] Counts and the error, if any (copies the message: allocates);
+  // the counts are all rings' together.
   RecorderStatus status() const;
+
+  // [main, after stop()] The writer, for counts of its own (per sample type).
+  const Writer& writer() const noexcept { return writer_; }
 
   // [main] Drains what was pushed before the call, flushes, writes the index
   // and joins the thread. False, with `error`, when the recording failed or
@@ -120,17 +150,33 @@ class BasicRecorder {
   const std::filesystem::path& path() const noexcept { return path_; }
 
  private:
+  using Counter = std::atomic<uint64_t>;
   BasicRecorder(const std::filesystem::path& path, const RecorderOptions& options)
-      : path_(path), options_(options), ring_(options.ring_capacity) {}
+      : path_(path),
+        options_(options),
+        rings_(options.ring_capacity, capacity_for<More>(options.ring_capacity)...) {}
+  template <class>
+  static std::size_t capacity_for(std::size_t n) noexcept { return n; }
+  static void bump(Counter& c) noexcept {
+    c.store(c.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+  }
+  static uint64_t sum(const std::array<Counter, kRings>& cs) noexcept {
+    uint64_t n = 0;
+    for (const Counter& c : cs) n += c.load(std::memory_order_relaxed);
+    return n;
+  }
   void run() noexcept;         // [recorder]
   void loop();                 // [recorder]
   void drain();               // [recorder]; throws only bad_alloc
+  template <class S>
+  void drain(SpscRing<S>& ring, bool failed);  // [recorder]
   void fail(std::string message) noexcept;  // [recorder]
-  bool push_waiting(const Sample& sample) noexcept;  // [haptic], sim time only
+  template <class S>  // [the ring's producer], sim time only
+  bool push_waiting(SpscRing<S>& ring, const S& sample, Counter& waits) noexcept;
 
   const std::filesystem::path path_;
   const RecorderOptions options_;
-  SpscRing<Sample> ring_;
+  std::tuple<SpscRing<Sample>, SpscRing<More>...> rings_;
   Writer writer_;  // only the recorder thread touches it while it runs
   std::thread thread_;
 
@@ -141,18 +187,18 @@ class BasicRecorder {
   bool stop_ok_ = true;   // [main]
   std::string stop_error_;  // [main]
 
-  std::atomic<uint64_t> pushed_{0};
-  std::atomic<uint64_t> dropped_{0};
-  std::atomic<uint64_t> written_{0};
-  std::atomic<uint64_t> rejected_{0};
-  std::atomic<uint64_t> lost_{0};
-  std::atomic<uint64_t> flushes_{0};
-  std::atomic<uint64_t> waits_{0};
+  std::array<Counter, kRings> pushed_{};
+  std::array<Counter, kRings> dropped_{};
+  std::array<Counter, kRings> waits_{};
+  Counter written_{0};
+  Counter rejected_{0};
+  Counter lost_{0};
+  Counter flushes_{0};
 };
 
-template <class Sample, class Writer>
+template <class Sample, class Writer, class... More>
 template <class... OpenArgs>
-std::unique_ptr<BasicRecorder<Sample, Writer>> BasicRecorder<Sample, Writer>::start(
+std::unique_ptr<BasicRecorder<Sample, Writer, More...>> BasicRecorder<Sample, Writer, More...>::start(
     const std::filesystem::path& path, const RecorderOptions& options, std::string* error,
     OpenArgs&&... open_args) {
   if (!(options.flush_period > 0) || options.flush_period > kMaxFlushPeriod) {
@@ -175,30 +221,38 @@ std::unique_ptr<BasicRecorder<Sample, Writer>> BasicRecorder<Sample, Writer>::st
   return r;
 }
 
-template <class Sample, class Writer>
-bool BasicRecorder<Sample, Writer>::push_waiting(const Sample& sample) noexcept {
-  waits_.store(waits_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+template <class Sample, class Writer, class... More>
+template <class S>
+bool BasicRecorder<Sample, Writer, More...>::push_waiting(SpscRing<S>& ring, const S& sample,
+                                                          Counter& waits) noexcept {
+  bump(waits);
   const int64_t give_up = monotonic_ns() + static_cast<int64_t>(kMaxPushWait * 1e9);
   // The recorder thread drains every few ms, a failed one too (its samples
   // then count as lost): the ring empties unless the thread is stuck.
   do {
     std::this_thread::yield();
-    if (ring_.try_push(sample)) return true;
+    if (ring.try_push(sample)) return true;
   } while (monotonic_ns() < give_up);
   return false;
 }
 
-template <class Sample, class Writer>
-void BasicRecorder<Sample, Writer>::fail(std::string message) noexcept {
+template <class Sample, class Writer, class... More>
+void BasicRecorder<Sample, Writer, More...>::fail(std::string message) noexcept {
   error_ = std::move(message);
   state_.store(RecorderState::failed, std::memory_order_release);
 }
 
-template <class Sample, class Writer>
-void BasicRecorder<Sample, Writer>::drain() {
-  Sample s;
+template <class Sample, class Writer, class... More>
+void BasicRecorder<Sample, Writer, More...>::drain() {
   const bool failed = state_.load(std::memory_order_relaxed) == RecorderState::failed;
-  while (ring_.try_pop(s)) {
+  std::apply([&](auto&... ring) { (drain(ring, failed), ...); }, rings_);
+}
+
+template <class Sample, class Writer, class... More>
+template <class S>
+void BasicRecorder<Sample, Writer, More...>::drain(SpscRing<S>& ring, bool failed) {
+  S s;
+  while (ring.try_pop(s)) {
     if (failed) {
       lost_.fetch_add(1, std::memory_order_relaxed);
       continue;
@@ -208,8 +262,8 @@ void BasicRecorder<Sample, Writer>::drain() {
   }
 }
 
-template <class Sample, class Writer>
-void BasicRecorder<Sample, Writer>::run() noexcept {
+template <class Sample, class Writer, class... More>
+void BasicRecorder<Sample, Writer, More...>::run() noexcept {
   // The writer's buffers can only fail to grow (bad_alloc): a status like a
   // failed write, not the end of the process.
   try {
@@ -225,8 +279,8 @@ void BasicRecorder<Sample, Writer>::run() noexcept {
   }
 }
 
-template <class Sample, class Writer>
-void BasicRecorder<Sample, Writer>::loop() {
+template <class Sample, class Writer, class... More>
+void BasicRecorder<Sample, Writer, More...>::loop() {
   using namespace std::chrono;
   // Named, so that top -H and a debugger show which thread is writing.
   pthread_setname_np(pthread_self(), "vfix-recorder");
@@ -259,8 +313,8 @@ void BasicRecorder<Sample, Writer>::loop() {
   drain();
 }
 
-template <class Sample, class Writer>
-bool BasicRecorder<Sample, Writer>::stop(std::string* error) {
+template <class Sample, class Writer, class... More>
+bool BasicRecorder<Sample, Writer, More...>::stop(std::string* error) {
   if (!stopped_) {
     stopped_ = true;
     stop_requested_.store(true, std::memory_order_release);
@@ -286,12 +340,12 @@ bool BasicRecorder<Sample, Writer>::stop(std::string* error) {
   return stop_ok_;
 }
 
-template <class Sample, class Writer>
-RecorderStatus BasicRecorder<Sample, Writer>::status() const {
+template <class Sample, class Writer, class... More>
+RecorderStatus BasicRecorder<Sample, Writer, More...>::status() const {
   RecorderStatus s;
   s.state = state_.load(std::memory_order_acquire);
-  s.pushed = pushed_.load(std::memory_order_relaxed);
-  s.dropped = dropped_.load(std::memory_order_relaxed);
+  s.pushed = sum(pushed_);
+  s.dropped = sum(dropped_);
   s.written = written_.load(std::memory_order_relaxed);
   s.rejected = rejected_.load(std::memory_order_relaxed);
   s.lost = lost_.load(std::memory_order_relaxed);

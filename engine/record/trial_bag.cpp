@@ -17,12 +17,21 @@ const std::vector<TrialBag::V3>* TrialBag::fixture(std::string_view label) const
   return nullptr;
 }
 
+std::string_view TrialBag::mode_at(double time) const noexcept {
+  std::string_view m;
+  for (const auto& [tm, name] : modes) {
+    if (tm > time) break;
+    m = name;
+  }
+  return m;
+}
+
 namespace {
 
 // What a connection carries.
 enum class Role : uint8_t {
   master_pose, master_force, slave_pose, slave_force, setpoint, perceived,  // stamped, per tick
-  mode, event,                                                              // strings
+  mode, event, script,                                                      // strings
   fixture,
   other,
 };
@@ -44,6 +53,7 @@ const MessageType& type_of(Role r) {
     case Role::perceived: return point_stamped_type();
     case Role::mode:
     case Role::event:
+    case Role::script:
     case Role::other: break;
   }
   return string_type();
@@ -66,6 +76,7 @@ const char* role_name(Role r) {
     case Role::perceived: return "perceived point";
     case Role::mode: return "mode";
     case Role::event: return "event";
+    case Role::script: return "script";
     case Role::fixture: return "fixture wrench";
     case Role::other: break;
   }
@@ -81,6 +92,7 @@ std::optional<Conn> classify(std::string_view topic, std::vector<std::string>& l
   };
   for (const auto& [name, role] : kFixed)
     if (topic == name) return Conn{role, 0};
+  if (topic == kSessionScript) return Conn{Role::script, 0};
   constexpr std::string_view kPre = "/vfix/fixture/", kPost = "/wrench";
   if (topic.size() > kPre.size() + kPost.size() && topic.starts_with(kPre) &&
       topic.ends_with(kPost)) {
@@ -123,7 +135,7 @@ class TrialSink final : public BagSink {
     m.conn = c;
     m.at = record_at;
     std::size_t at = 0;
-    if (c.role == Role::mode || c.role == Role::event) {
+    if (c.role == Role::mode || c.role == Role::event || c.role == Role::script) {
       auto text = decode_string(data, why, &at);
       if (!text) {
         *where = data_at + at;
@@ -148,6 +160,10 @@ class TrialSink final : public BagSink {
   bool commit(std::string* why, uint64_t* where) override {
     for (Message& msg : pending_) {
       *where = msg.at;
+      if (msg.conn.role == Role::script) {
+        script = std::move(msg.text);
+        continue;
+      }
       if (msg.conn.role == Role::mode || msg.conn.role == Role::event) {
         (msg.conn.role == Role::mode ? modes : events).emplace_back(msg.t, std::move(msg.text));
         continue;
@@ -265,11 +281,13 @@ class TrialSink final : public BagSink {
     }
     bag.modes = std::move(modes);
     bag.events = std::move(events);
+    bag.script = std::move(script);
     return true;
   }
 
   uint64_t other_messages = 0;
   std::vector<std::pair<double, std::string>> modes, events;
+  std::string script;
 
  private:
   struct Message {

@@ -42,6 +42,9 @@ struct TrialBag {
   // /vfix/mode (on change) and /vfix/trial/event: (t in s, text).
   std::vector<std::pair<double, std::string>> modes;
   std::vector<std::pair<double, std::string>> events;
+  // /vfix/session/script: the script the session ran (an absolute path), or
+  // empty when the bag does not say (TrialLayout::script).
+  std::string script;
 
   bool indexed = false;         // false: recovered by scanning (not closed)
   uint32_t chunks = 0;
@@ -54,6 +57,9 @@ struct TrialBag {
   std::size_t ticks() const noexcept { return t.size(); }
   // The series of fixture `label`, or null.
   const std::vector<V3>* fixture(std::string_view label) const noexcept;
+  // The mode active at time t (s): the last /vfix/mode at or before t, or
+  // "" before the first (or in a bag without modes).
+  std::string_view mode_at(double t) const noexcept;
 };
 
 // [any] Reads a whole trial bag. A tick must carry the master's pose and

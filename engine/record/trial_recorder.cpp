@@ -42,14 +42,18 @@ std::string check_trial_layout(const TrialLayout& layout) {
   return {};
 }
 
-bool TrialBagWriter::open(const std::filesystem::path& path, TrialLayout layout,
-                          std::string* error) {
-  if (std::string why = check_trial_layout(layout); !why.empty()) {
-    *error = path.string() + ": " + why;
-    return false;
-  }
+std::string TrialTopics::reset(TrialLayout layout) {
+  if (std::string why = check_trial_layout(layout); !why.empty()) return why;
   layout_ = std::move(layout);
   if (layout_.event_text == nullptr) layout_.event_text = &default_event_text;
+  message_.reserve(256);
+  last_mode_ = kNoTrialMode;
+  mode_published_ = false;
+  script_published_ = false;
+  return {};
+}
+
+std::vector<BagConnection> TrialTopics::connections() const {
   std::vector<BagConnection> table = {
       {std::string(kTrialMasterPose), pose_stamped_type()},
       {std::string(kTrialMasterForce), wrench_stamped_type()},
@@ -62,17 +66,24 @@ bool TrialBagWriter::open(const std::filesystem::path& path, TrialLayout layout,
   };
   for (const std::string& f : layout_.fixtures)
     table.push_back({trial_fixture_topic(f), wrench_stamped_type()});
-  message_.reserve(256);
-  last_mode_ = kNoTrialMode;
-  mode_published_ = false;
-  return bag_.open(path, std::move(table), error);
+  if (!layout_.script.empty()) table.push_back({std::string(kSessionScript), string_type()});
+  return table;
 }
 
-bool TrialBagWriter::add(const TrialSample& s, std::string* error) {
-  const auto h = bag_.begin_sample(s.t, error);
+bool TrialBagWriter::open(const std::filesystem::path& path, TrialLayout layout,
+                          std::string* error) {
+  if (std::string why = topics_.reset(std::move(layout)); !why.empty()) {
+    *error = path.string() + ": " + why;
+    return false;
+  }
+  return bag_.open(path, topics_.connections(), error);
+}
+
+bool TrialTopics::add(BagWriter& bag, uint32_t base, const TrialSample& s, std::string* error) {
+  const auto h = bag.begin_sample(s.t, error);
   if (!h) return false;
   const RosTime t = h->stamp;
-  auto put = [&](uint32_t conn) { bag_.add_message(conn, t, message_); };
+  auto put = [&](uint32_t conn) { bag.add_message(base + conn, t, message_); };
   message_.clear();
   encode_pose_stamped(message_, *h, s.master_p.data(), s.master_q.data());
   put(0);
@@ -115,6 +126,12 @@ bool TrialBagWriter::add(const TrialSample& s, std::string* error) {
     const std::array<double, 3> zero{};
     encode_wrench_stamped(message_, *h, k < s.fixture_count ? s.fixture_f[k].data() : zero.data());
     put(kTrialFixedTopics + k);
+  }
+  if (!script_published_ && !layout_.script.empty()) {
+    message_.clear();
+    encode_string(message_, layout_.script);
+    put(kTrialFixedTopics + static_cast<uint32_t>(layout_.fixtures.size()));
+    script_published_ = true;
   }
   return true;
 }

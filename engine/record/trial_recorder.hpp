@@ -31,6 +31,9 @@ inline constexpr std::string_view kTrialPerceived = "/vfix/operator/perceived";
 inline constexpr uint32_t kTrialFixedTopics = 8;
 // "/vfix/fixture/<label>/wrench".
 std::string trial_fixture_topic(std::string_view label);
+// The script the session ran (TrialLayout::script), once, on the first tick:
+// connection kTrialFixedTopics + the fixtures' count, when there is one.
+inline constexpr std::string_view kSessionScript = "/vfix/session/script";
 
 // What the samples' indices mean: fixed when the recording starts.
 struct TrialLayout {
@@ -42,20 +45,44 @@ struct TrialLayout {
   // The text of an event code and argument (scene/trial_event.hpp's
   // trial_event_text, which this room cannot include); null: "event C A".
   std::string (*event_text)(uint16_t code, uint16_t arg) = nullptr;
+  // The script the session ran, an absolute path (`vfix plot` loads its
+  // models from it); empty: the bag has no /vfix/session/script.
+  std::string script;
 };
 
 // [main] Why `layout` cannot be recorded ("" when it can).
 std::string check_trial_layout(const TrialLayout& layout);
 
+// The trial topics' messages, written into a bag whose connection table
+// holds them from connection `base` on (a trial bag: 0; a session's bag,
+// session_recorder.hpp: after the exploration topics).
+class TrialTopics {
+ public:
+  // [main] Fixes the layout; "" or why it cannot be recorded.
+  std::string reset(TrialLayout layout);
+  // The topics in connection order.
+  std::vector<BagConnection> connections() const;
+  // [recorder] One tick: the master's pose and force; with a slave its pose,
+  // force and setpoint; each fixture's force; the mode when it changed; the
+  // event when there is one; the perceived point when it is finite; the
+  // script on the first tick. All share header.seq. False, nothing added,
+  // when t is not a ROS time.
+  bool add(BagWriter& bag, uint32_t base, const TrialSample& sample, std::string* error);
+
+ private:
+  TrialLayout layout_;
+  std::vector<uint8_t> message_;
+  uint32_t last_mode_ = kNoTrialMode;
+  bool mode_published_ = false;
+  bool script_published_ = false;
+};
+
 class TrialBagWriter {
  public:
   // [main] Creates or truncates `path` with the trial topics of `layout`.
   bool open(const std::filesystem::path& path, TrialLayout layout, std::string* error);
-  // [recorder] One tick: the master's pose and force; with a slave its pose,
-  // force and setpoint; each fixture's force; the mode when it changed; the
-  // event when there is one; the perceived point when it is finite. All
-  // share header.seq. False, nothing added, when t is not a ROS time.
-  bool add(const TrialSample& sample, std::string* error);
+  // [recorder] One tick (TrialTopics::add).
+  bool add(const TrialSample& sample, std::string* error) { return topics_.add(bag_, 0, sample, error); }
   bool flush(std::string* error) { return bag_.flush(error); }
   bool close(std::string* error, bool sync = true) { return bag_.close(error, sync); }
   uint64_t samples() const noexcept { return bag_.samples(); }
@@ -63,10 +90,7 @@ class TrialBagWriter {
 
  private:
   BagWriter bag_;
-  TrialLayout layout_;
-  std::vector<uint8_t> message_;
-  uint32_t last_mode_ = kNoTrialMode;
-  bool mode_published_ = false;
+  TrialTopics topics_;
 };
 
 class TrialRecorder final : public TrialTap {
