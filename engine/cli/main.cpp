@@ -26,6 +26,8 @@ void print_help() {
       "  explore   explore info|export|calibrate BAG: a bag's summary, CSV, probe calibration\n"
       "  register  register a moving point set or mesh onto a fixed one (coherent point\n"
       "            drift: rigid, affine, nonrigid); report the fit, --out the moved set\n"
+      "  plot      plot BAG --out FILE.png: a recorded session (run --record): force and\n"
+      "            distance over time, the traced path against the target curve\n"
       "  emulate   emulate mtm|slave: the far end of a networked device on loopback (the\n"
       "            dVRK's sawSocketStreamer and arm, the Simulink Cartesian slave)\n"
       "  study     study run STUDY.vfx: a study's trials, each in its own process, recorded\n"
@@ -54,6 +56,7 @@ int main(int argc, char** argv) {
   if (cmd == "conform") return vfix::cli::cmd_conform(argc, argv);
   if (cmd == "explore") return vfix::cli::cmd_explore(argc, argv);
   if (cmd == "register") return vfix::cli::cmd_register(argc, argv);
+  if (cmd == "plot") return vfix::cli::cmd_plot(argc, argv);
   if (cmd == "emulate") return vfix::cli::cmd_emulate(argc, argv);
   if (cmd == "study") return vfix::cli::cmd_study(argc, argv);
   if (cmd == "version" || cmd == "--version") {

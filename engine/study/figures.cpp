@@ -13,24 +13,9 @@ namespace {
 
 using C = FigureColours;
 
-std::string fmt(double v, int decimals) {
-  if (std::fabs(v) < 0.5 * std::pow(10.0, -decimals)) v = 0;  // no "-0" tick
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
-
-// A "nice" tick step (1, 2 or 5 times a power of ten) giving about `want` ticks.
-double nice_step(double span, int want) {
-  if (!(span > 0)) return 1;
-  const double raw = span / want;
-  const double p = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (m * p >= raw) return m * p;
-  return 10 * p;
-}
-
-int decimals_for(double step) { return step >= 1 ? 0 : static_cast<int>(std::ceil(-std::log10(step) - 1e-9)); }
+std::string fmt(double v, int decimals) { return tick_text(v, decimals); }
+double nice_step(double span, int want) { return tick_step(span, want); }
+int decimals_for(double step) { return tick_decimals(step); }
 
 }  // namespace
 

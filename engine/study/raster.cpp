@@ -6,6 +6,7 @@
 #include <array>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include "core/regular_file.hpp"
@@ -188,6 +189,26 @@ void draw_error_bar(RgbImage& img, double x, double y_lo, double y_hi, uint32_t 
   draw_line(img, x, y_lo, x, y_hi, c, thickness);
   draw_line(img, x - cap / 2.0, y_lo, x + cap / 2.0, y_lo, c, 1);
   draw_line(img, x - cap / 2.0, y_hi, x + cap / 2.0, y_hi, c, 1);
+}
+
+std::string tick_text(double v, int decimals) {
+  if (std::fabs(v) < 0.5 * std::pow(10.0, -decimals)) v = 0;  // no "-0" tick
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+double tick_step(double span, int want) {
+  if (!(span > 0) || want < 1) return 1;
+  const double raw = span / want;
+  const double p = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0, 10.0})
+    if (m * p >= raw) return m * p;
+  return 10 * p;
+}
+
+int tick_decimals(double step) {
+  return step >= 1 ? 0 : static_cast<int>(std::ceil(-std::log10(step) - 1e-9));
 }
 
 }  // namespace vfix::study

@@ -58,4 +58,10 @@ void draw_marker(RgbImage& img, double x, double y, Marker marker, int radius, u
 void draw_error_bar(RgbImage& img, double x, double y_lo, double y_hi, uint32_t colour, int thickness = 1,
                     int cap = 6);
 
+// Axis ticks: a "nice" step (1, 2 or 5 times a power of ten) giving about
+// `want` ticks over `span`; the decimals a step's labels need; a label.
+double tick_step(double span, int want);
+int tick_decimals(double step);
+std::string tick_text(double v, int decimals);
+
 }  // namespace vfix::study
