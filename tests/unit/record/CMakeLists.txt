@@ -3,8 +3,10 @@ set(_vfix_record_defs VFIX_RECORD_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 vfix_add_test(vfix_record_tests SOURCES bag_roundtrip_test.cpp bag_malformed_test.cpp
   bag_truncated_test.cpp LABELS unit)
-# The trial bag (docs/study.md): writer, reader, recorder thread, rosbag.
-vfix_add_test(vfix_trial_bag_tests SOURCES trial_bag_test.cpp LABELS "unit;concurrency")
+# The trial bag (docs/study.md) and the session bag (vfix run --record, both
+# topic sets): writer, readers, recorder thread, rosbag.
+vfix_add_test(vfix_trial_bag_tests SOURCES trial_bag_test.cpp session_bag_test.cpp
+  LABELS "unit;concurrency")
 vfix_test_paths(vfix_trial_bag_tests ${_vfix_record_defs})
 vfix_test_paths(vfix_record_tests ${_vfix_record_defs})
 
