@@ -202,7 +202,9 @@ int cmd_plot(int argc, char** argv) {
   const std::size_t n = bag->ticks();
   fig.t = bag->t;
   const auto norm = [](const record::TrialBag::V3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); };
-  study::PlotSeries master_f{"master", 0x000000, {}, 0};
+  // Drawn first and thick: a mode whose master force is its fixtures' sum
+  // shows them on top of it, the master's black around them.
+  study::PlotSeries master_f{"master", 0x000000, {}, 0, 3};
   master_f.v.reserve(n);
   for (const auto& f : bag->master_f) master_f.v.push_back(norm(f));
   fig.force.push_back(std::move(master_f));

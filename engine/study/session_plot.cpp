@@ -126,9 +126,9 @@ void time_panel(RgbImage& img, const FigureBox& b, const std::string& title, con
       if (have_prev) {
         const int ya = clamp_px(Y(prev_last), top, bottom), yb = clamp_px(Y(first), top, bottom);
         run += std::hypot(col - prev_col, yb - ya);
-        if (on) draw_line(img, prev_col, ya, col, yb, s.colour);
+        if (on) draw_line(img, prev_col, ya, col, yb, s.colour, s.thickness);
       }
-      if (on) draw_line(img, col, y_hi, col, y_lo, s.colour);
+      if (on) draw_line(img, col, y_hi, col, y_lo, s.colour, s.thickness);
       have_prev = true;
       prev_col = col;
       prev_last = last;

@@ -27,6 +27,7 @@ struct PlotSeries {
   uint32_t colour = 0;     // 0xRRGGBB
   std::vector<double> v;   // one per SessionFigure::t; NaN: a gap
   int dash = 0;            // pixels on and off; 0: solid
+  int thickness = 1;       // pixels; a thick series drawn first shows around the thin ones on it
 };
 
 struct SessionFigure {

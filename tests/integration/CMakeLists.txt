@@ -81,6 +81,12 @@ foreach(t vfix_cli_test vfix_cli_rate_test vfix_cli_model_test vfix_cli_behavior
   vfix_test_paths(${t} VFIX_BINARY="$<TARGET_FILE:vfix>")
   add_dependencies(${t} vfix ${_bundled})
 endforeach()
+# `vfix run --record` (both sides in one bag) and `vfix plot` (issue 21):
+# two seconds of the demo, the PNG decoded by libpng.
+vfix_add_test(vfix_plot_cli_test SOURCES plot_cli_test.cpp LIBRARIES PNG::PNG LABELS integration)
+vfix_test_paths(vfix_plot_cli_test VFIX_SCRIPTS="${PROJECT_SOURCE_DIR}/scripts"
+  VFIX_BINARY="$<TARGET_FILE:vfix>")
+add_dependencies(vfix_plot_cli_test vfix ${_bundled})
 
 if(TARGET vfix_rtguard)
   vfix_add_test(vfix_scene_alloc_test SOURCES scene_alloc_test.cpp
