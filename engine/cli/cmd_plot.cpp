@@ -18,6 +18,7 @@
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
 #include "cli/plugin_env.hpp"
+#include "core/regular_file.hpp"
 #include "dsl/compile.hpp"
 #include "model/model.hpp"
 #include "model/model_library.hpp"
@@ -119,6 +120,9 @@ int cmd_plot(int argc, char** argv) {
     return fail_usage("unexpected argument '" + args->positional()[1] + "' (one bag at a time)");
   const auto out = args->value("out");
   if (!out) return fail_usage("--out FILE.png is required (where to write the picture)");
+  // Said now, not after the bag is read and the models are loaded.
+  if (const std::optional<FileError> bad = check_output_file(*out))
+    return fail_usage("--out '" + *out + "': " + bad->message);
   int size[2] = {1200, 800};
   const char* dims[2] = {"width", "height"};
   for (int i = 0; i < 2; ++i)

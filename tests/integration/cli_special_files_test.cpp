@@ -213,6 +213,7 @@ class SpecialFiles : public ::testing::TestWithParam<Kind> {
         {"explore info", {"explore", "info", "@bag"}},
         {"explore export", {"explore", "export", "@bag", "--csv", good("out.csv")}},
         {"explore calibrate BAG", {"explore", "calibrate", "@bag", "--surface", phantom}},
+        {"plot BAG", {"plot", "@bag", "--out", good("plot.png")}},
         {"explore calibrate --surface",
          {"explore", "calibrate", good("good.bag"), "--surface", "@stl"}},
         {"check SCRIPT", {"check", "@vfx"}},
@@ -231,6 +232,7 @@ class SpecialFiles : public ::testing::TestWithParam<Kind> {
         // Outputs.
         {"run --record", {"run", "--no-rt", "--sim-time", "--seconds", "0.1", "--record", "@bag"}},
         {"explore export --csv", {"explore", "export", good("good.bag"), "--csv", "@csv"}},
+        {"plot --out", {"plot", good("good.bag"), "--out", "@png"}},
         {"register --out",
          {"register", "--fixed", good("good.xyz"), "--moving", good("good.xyz"), "--out", "@xyz"}},
         {"register --plot",
