@@ -209,7 +209,11 @@ std::unique_ptr<Generation> Session::make_generation(SceneSpec spec,
       else
         trial_ = record::TrialRecorder::start(o_.record_trial, std::move(layout), ro, &why);
       if (!trial_ && !recorder_) {
-        build_failed(error, BuildError::Kind::kInvalid, flag + (": " + why));
+        // --record's layout is the scene's own (at most 8 fixtures, DSL
+        // names): what fails there is the file.
+        build_failed(error,
+                     o_.record.empty() ? BuildError::Kind::kInvalid : BuildError::Kind::kResource,
+                     flag + (": " + why));
         return nullptr;
       }
     } else if (layout.fixtures != trial_layout_.fixtures || layout.modes != trial_layout_.modes) {
