@@ -1,7 +1,7 @@
 // `vfix run --record` records both sides in one bag, and `vfix plot` draws
 // it: two seconds of the demo (scripts/demo.vfx) under simulated time, its
 // bag read by both readers, then plotted; and the refusals (a bag without
-// the master side, a missing bag, a script that is gone, no --out).
+// the master side, a script that is gone) and a bag without models.
 #include <gtest/gtest.h>
 
 #include <png.h>
@@ -151,13 +151,8 @@ TEST(PlotCli, RefusesWhatItCannotPlotSayingWhy) {
   EXPECT_NE(r.out.find("explore.bag: no /vfix/master/measured_cp messages"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(dir / "x.png"));
 
-  r = vfix::test::run("plot " + (dir / "missing.bag").string() + " --out " + (dir / "x.png").string());
-  EXPECT_EQ(r.code, 1) << r.out;
-  EXPECT_NE(r.out.find("missing.bag"), std::string::npos) << r.out;
-
-  r = vfix::test::run("plot " + (dir / "explore.bag").string());
-  EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("--out FILE.png is required"), std::string::npos) << r.out;
+  // (A bag that is not a regular file, and --out a FIFO or a directory:
+  // cli_special_files_test. Each vfix here is ~0.8 s under ASan.)
 
   // A session bag whose script is gone, then one that names none.
   for (const char* script : {"/nonexistent/gone.vfx", ""}) {
