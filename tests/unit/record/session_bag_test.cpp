@@ -12,6 +12,7 @@
 #include "record/session_recorder.hpp"
 #include "record/trial_bag.hpp"
 #include "record_support.hpp"
+#include "study/trial_bag_series.hpp"
 #include "trial_support.hpp"
 
 namespace vfix::record::test {
@@ -92,6 +93,18 @@ TEST(SessionBag, EachReaderReadsItsOwnTopicsExactly) {
   ScratchDir dir;
   write_session(dir / "closed.bag", 240, true);
   expect_both(dir / "closed.bag", 240, true);
+}
+
+TEST(SessionBag, TheStudysTrialSeriesReadsIt) {
+  // What `vfix study analyse` reads a trial's bag with takes a session's.
+  ScratchDir dir;
+  write_session(dir / "s.bag", 120, true);
+  study::TrialData td;
+  study::read_trial_series(dir / "s.bag", &td);
+  EXPECT_TRUE(td.problems.empty()) << td.problems.front();
+  ASSERT_EQ(td.series.t.size(), 120u);
+  ASSERT_EQ(td.series.fixtures.size(), 2u);
+  EXPECT_EQ(td.series.master_p_W[7].x(), trial_sample_at(7, session_t(7)).master_p[0]);
 }
 
 TEST(SessionBag, AKilledSessionsBagIsRecoveredByBothReaders) {
