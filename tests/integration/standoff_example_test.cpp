@@ -19,6 +19,8 @@
 #include "plugin/params.hpp"
 #include "plugin/registry.hpp"
 #include "render/algorithm1.hpp"
+#include "render/composition.hpp"
+#include "scene/priority_check.hpp"
 
 #include <vfix/frames.hpp>
 
@@ -197,6 +199,29 @@ TEST(StandoffExample, EvaluateNeitherAllocatesNorLocksNorThrows) {
   EXPECT_EQ(c.locks, 0u);
   EXPECT_EQ(c.throws, 0u);
   EXPECT_EQ(active, 600u);  // all but the far point and the NaN
+}
+
+// The guide's example is the well-behaved kind (issue 21): where it does
+// not apply (farther than `engage` above the held height) it returns no
+// element, so first in a priority it starves nothing: the check's probe
+// finds no point set where it answers everywhere.
+uint32_t evaluate_instance(void* self, const vfix_fixture_input& in, vfix_vf_element* out,
+                           uint32_t capacity) noexcept {
+  return static_cast<FixtureInstance*>(self)->evaluate(in, out, capacity);
+}
+
+TEST(StandoffExample, FirstInAPriorityItStarvesNothing) {
+  Rig rig;
+  std::string error;
+  auto f = rig.make(ParamSet(*rig.entry->desc), &error);
+  ASSERT_TRUE(f) << error;
+  render::Composition c;
+  auto last = [](void*, const vfix_fixture_input&, vfix_vf_element*, uint32_t) noexcept {
+    return uint32_t{0};
+  };
+  c.priority({c.leaf({&*f, &evaluate_instance}, "standoff"), c.leaf({nullptr, last}, "after")});
+  const auto found = probe_scene_priorities(c, rig.models, 2);
+  EXPECT_TRUE(found.empty()) << found.front().message;
 }
 
 }  // namespace
