@@ -120,7 +120,7 @@ class Composition {
 
   // [main] A node's children (empty for a leaf) and a short text for it
   // made of its leaves' labels: "priority(on_path, on_surface)",
-  // "a + gate(b)", "scale(c)".
+  // "(a + gate(b))", "scale(c)" (a one-child sum is its child's text).
   std::span<const NodeId> children(NodeId node) const noexcept;
   std::string describe(NodeId node) const;
   bool is_leaf(NodeId node) const noexcept;
