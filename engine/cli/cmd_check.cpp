@@ -107,9 +107,11 @@ int cmd_check(int argc, char** argv) {
         ++errors;
       }
       // `prepared` is the scene run would start (its fixtures, composition
-      // and modes live, its devices unconfigured): what a check of the
-      // scene's behaviour would probe, here. It is destroyed at the end of
-      // this block, before a study's other inputs are built.
+      // and modes live, its devices unconfigured). Its priorities are probed
+      // here, where check can see a starving child before any tick; it is
+      // destroyed at the end of this block, before a study's other inputs
+      // are built.
+      if (prepared) warn_starving_priorities(*compiled.spec, *prepared->generation, diagnostics);
     }
     if (compiled.study)
       errors += check_study_inputs(*compiled.study, *compiled.spec, registry, scanned, diagnostics);

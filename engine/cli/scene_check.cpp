@@ -4,6 +4,7 @@
 #include <system_error>
 
 #include "cli/plugin_env.hpp"
+#include "scene/priority_check.hpp"
 
 namespace vfix::cli {
 
@@ -22,6 +23,23 @@ std::optional<PreparedScene> prepare_for_check(const SceneSpec& spec,
 }
 
 namespace fs = std::filesystem;
+
+void warn_starving_priorities(const SceneSpec& spec, SceneGeneration& generation,
+                              std::vector<dsl::Diagnostic>& diagnostics) {
+  for (const render::PriorityProbeFinding& f :
+       probe_scene_priorities(generation.composition(), generation.models(), generation.max_elements())) {
+    SpecOrigin origin;
+    for (uint32_t i = 0; i < spec.nodes.size(); ++i)
+      if (generation.node(i) == f.priority) {
+        origin = spec.nodes[i].origin;
+        break;
+      }
+    dsl::Diagnostic d = dsl::diagnostic_at(origin, dsl::Severity::kWarning, f.message);
+    if (d.file.empty()) d.file = "check";
+    std::fprintf(stderr, "%s", d.render().c_str());
+    diagnostics.push_back(std::move(d));
+  }
+}
 
 void report_build_error(const BuildError& error, std::vector<dsl::Diagnostic>& diagnostics) {
   std::fprintf(stderr, "%s", render_build_error(error, "check").c_str());

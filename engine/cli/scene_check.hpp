@@ -35,6 +35,15 @@ std::optional<PreparedScene> prepare_for_check(const SceneSpec& spec,
                                                const plugin::Registry& registry,
                                                BuildError* error);
 
+// [main] check's look at the prepared scene's priorities (issue 21): each
+// child (but the last) of a priority that returns elements at every probed
+// point (scene/priority_check.hpp) starves the children after it. A warning
+// at the priority's place in the script, printed to stderr and added to
+// `diagnostics`; check still says ok. It evaluates the fixtures, so only on
+// a scene whose loop never ran.
+void warn_starving_priorities(const SceneSpec& spec, SceneGeneration& generation,
+                              std::vector<dsl::Diagnostic>& diagnostics);
+
 // [main] check's report of a build error: rendered to stderr
 // (render_build_error) and added to `diagnostics` (for --json).
 void report_build_error(const BuildError& error, std::vector<dsl::Diagnostic>& diagnostics);

@@ -71,6 +71,9 @@ class SceneGeneration {
   plugin::Host& host() noexcept { return models_->host; }
   const std::vector<BuiltPlugin>& plugins() const noexcept { return plugins_; }
   const render::Composition& composition() const noexcept { return composition_; }
+  // [main] Before the generation's loop runs (vfix check's priority probe
+  // evaluates it); never while a haptic thread ticks it.
+  render::Composition& composition() noexcept { return composition_; }
   // The composition node built for spec node `i`.
   render::Composition::NodeId node(uint32_t i) const { return node_ids_.at(i); }
   const std::deque<plugin::FixtureInstance>& fixtures() const noexcept { return fixtures_; }

@@ -86,6 +86,24 @@ TEST(PriorityStarvation, TheReportWarnsAndNamesTheFixtureAndTheFixedPluginDoesNo
   EXPECT_GT(scene["master_force_mean_N"].get<double>(), 0.05);
 }
 
+// `vfix check` probes the scene it prepared: the inert plugin draws a
+// warning at the priority's place in the script, the check still passes
+// (a warning, not an error); the fixed plugin draws none.
+TEST(PriorityStarvation, CheckWarnsAtThePriorityWhereItCanSeeIt) {
+  VfixRun inert(std::string("check ") + script() + " --plugins " + plugin_dir("inert"));
+  VfixRun fixed(std::string("check ") + script() + " --plugins " + plugin_dir("fixed"));
+  inert.finish();
+  fixed.finish();
+  ASSERT_EQ(inert.code, 0) << inert.out;
+  EXPECT_NE(inert.out.find("starve.vfx:"), std::string::npos) << inert.out;
+  EXPECT_NE(inert.out.find(": warning: "), std::string::npos) << inert.out;
+  EXPECT_NE(inert.out.find("new_fixture"), std::string::npos) << inert.out;
+  EXPECT_NE(inert.out.find("priority("), std::string::npos) << inert.out;
+  EXPECT_NE(inert.out.find(": ok"), std::string::npos) << inert.out;
+  ASSERT_EQ(fixed.code, 0) << fixed.out;
+  EXPECT_EQ(fixed.out.find("warning"), std::string::npos) << fixed.out;
+}
+
 // A closed box [0, s]^3 (a model for the probe's bounds).
 geometry::TriangleMesh box(double s) {
   geometry::TriangleMesh m;
