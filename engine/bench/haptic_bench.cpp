@@ -33,7 +33,8 @@ const plugin::PluginEntry& need(const plugin::Registry& reg, vfix_kind kind,
 
 void set(ParamSet& p, const std::string& assignment) {
   std::string error;
-  if (!p.parse_assignment(assignment, &error))
+  // Written with units, as a user's --set must be.
+  if (!p.parse_assignment(assignment, &error, plugin::BareNumber::kRefuse))
     throw std::runtime_error("vfix bench: " + error);
 }
 

@@ -48,7 +48,8 @@ int cmd_conform(int argc, char** argv) {
       {"budget-us", true, false, "timing: p99 budget of one evaluate in microseconds (default 20)"},
       {"timeout", true, false, "seconds one check may take before it is killed (default 30)"},
       {"set", true, true,
-       "device checks: name=value over the defaults (repeatable), e.g. the peer's port"},
+       "device checks: name=value over the defaults (repeatable), e.g. the peer's port; with "
+       "its unit where the parameter has one (connect_timeout=0.5s), as vfix run --set"},
       {"device-budget-us", true, false,
        "device-timing: p99 budget of one read plus write in microseconds (default 100)"},
       {"mesh", true, false, "reference surface instead of the phantom (STL/OBJ/PLY/OFF, mm)"},

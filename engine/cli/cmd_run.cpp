@@ -50,7 +50,10 @@ int cmd_run(int argc, char** argv) {
       {"record-trial", true, false,
        "record every tick as a study trial (master, slave, setpoint, each fixture's force, "
        "mode, events) to a rosbag"},
-      {"set", true, true, "plugin.param=value, with a unit where the parameter has one"},
+      {"set", true, true,
+       "plugin.param=value (repeatable), with its unit where the parameter has one, as in a "
+       "script: wall.stiffness=800N/m; a bare number there is refused. A vector: "
+       "\"sim_master.centre=(30, 30, 13.5) mm\""},
       {"watchdog", true, false, "device silence in s after which force is zeroed"},
       {"watch", false, false,
        "with SCRIPT: reload it when its files change (devices and rate need a restart)"},

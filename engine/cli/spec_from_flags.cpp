@@ -39,7 +39,7 @@ bool apply_set(std::vector<Named>& named, const std::string& text, std::string* 
   const auto dot = text.find('.');
   const auto eq = text.find('=');
   if (dot == std::string::npos || eq == std::string::npos || dot > eq) {
-    *error = "--set '" + text + "': expected plugin.param=value (e.g. wall.stiffness=800)";
+    *error = "--set '" + text + "': expected plugin.param=value (e.g. wall.stiffness=800N/m)";
     return false;
   }
   const std::string target = text.substr(0, dot);
@@ -47,7 +47,9 @@ bool apply_set(std::vector<Named>& named, const std::string& text, std::string* 
   bool applied = false;
   for (Named& n : named) {
     if (n.role != target && n.entry->desc->name != target) continue;
-    if (!n.params->parse_assignment(assignment, error)) return false;
+    // A person typed it: a bare number for a parameter with a unit is
+    // refused, as a script refuses it.
+    if (!n.params->parse_assignment(assignment, error, plugin::BareNumber::kRefuse)) return false;
     // parse_assignment accepted it, so the split and the name are good.
     const auto a = n.params->split_assignment(assignment, nullptr);
     const uint32_t i = *n.params->index_of(a->name);

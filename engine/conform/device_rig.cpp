@@ -12,7 +12,8 @@ bool device_params(const Context& c, plugin::ParamSet& out, std::string* error) 
   out = c.subject.defaults();
   for (const std::string& a : c.options.sets) {
     std::string why;
-    if (!out.parse_assignment(a, &why)) {
+    // As `vfix run --set`: a bare number for a parameter with a unit is refused.
+    if (!out.parse_assignment(a, &why, plugin::BareNumber::kRefuse)) {
       if (error != nullptr) *error = "--set " + a + ": " + why;
       return false;
     }

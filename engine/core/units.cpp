@@ -338,4 +338,41 @@ std::string format_quantity(double value, std::string_view unit) {
   return s;
 }
 
+std::string needs_unit_message(std::string_view number, Dimension want,
+                               std::string_view want_unit) {
+  std::string s(number);
+  s += " needs a unit: ";
+  s += describe(want);
+  s += ", e.g. ";
+  s += number;
+  s += ' ';
+  s += want_unit;
+  return s;
+}
+
+std::string wrong_dimension_message(Dimension want, std::string_view want_unit, Dimension got,
+                                    std::string_view got_unit) {
+  std::string s = "expected " + describe(want) + " (";
+  s += want_unit;
+  s += "), got " + describe(got) + " (";
+  s += got_unit;
+  s += ')';
+  return s;
+}
+
+std::string plain_number_message(std::string_view what, Dimension got, std::string_view got_unit) {
+  std::string s(what);
+  s += " is a plain number, got " + describe(got) + " (";
+  s += got_unit;
+  s += ')';
+  return s;
+}
+
+std::string non_finite_message(std::string_view written) {
+  std::string s = "a number must be finite; ";
+  s += written;
+  s += " is not a value";
+  return s;
+}
+
 }  // namespace vfix::units

@@ -66,4 +66,20 @@ std::string format_number(double x);
 // "9000 N/m"; a dimensionless "" or "1" unit gives just the number.
 std::string format_quantity(double value, std::string_view unit);
 
+// The messages a value of the wrong dimension gets, worded once so that a
+// script (the DSL's checker) and the command line (`--set`, ParamSet) say
+// the same words. `number` is the value as written ("800", "(1, 2, 3)"),
+// `want_unit` the coherent SI spelling of `want` ("N/m").
+// "800 needs a unit: a stiffness, e.g. 800 N/m"
+std::string needs_unit_message(std::string_view number, Dimension want,
+                               std::string_view want_unit);
+// "expected a stiffness (N/m), got a length (mm)"
+std::string wrong_dimension_message(Dimension want, std::string_view want_unit, Dimension got,
+                                    std::string_view got_unit);
+// "<what> is a plain number, got a length (mm)"
+std::string plain_number_message(std::string_view what, Dimension got, std::string_view got_unit);
+// "a number must be finite; nan is not a value", for nan, inf and infinity
+// as written.
+std::string non_finite_message(std::string_view written);
+
 }  // namespace vfix::units

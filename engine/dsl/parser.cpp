@@ -1,4 +1,5 @@
 #include "dsl/parser.hpp"
+#include "core/units.hpp"
 #include "dsl/text.hpp"
 
 namespace vfix::dsl {
@@ -385,7 +386,7 @@ class Parser {
       if (!unit(u)) return nullptr;
       if (u.present()) where = join(where, u.span);
     }
-    error(where, cat("a number must be finite; ", t.text, " is not a value"),
+    error(where, units::non_finite_message(t.text),
           "write a finite number, with its unit where the value has one");
     return nullptr;
   }

@@ -205,22 +205,17 @@ bool Checker::check_dimension(const Amount& q, units::Dimension want, std::strin
                               const std::string& what, const std::string& detail) {
   if (want.dimensionless()) {
     if (!q.has_unit || q.dim.dimensionless()) return true;
-    error(q.span, cat(what, " is a plain number, got ", units::describe(q.dim), " (", q.unit, ")"),
+    error(q.span, units::plain_number_message(what, q.dim, q.unit),
           detail.empty() ? "write it without a unit" : detail);
     return false;
   }
   const std::string number = q.number();
   if (!q.has_unit) {
-    error(q.span,
-          cat(number, " needs a unit: ", units::describe(want), ", e.g. ", number, " ", want_unit),
-          detail);
+    error(q.span, units::needs_unit_message(number, want, want_unit), detail);
     return false;
   }
   if (q.dim != want) {
-    error(q.span,
-          cat("expected ", units::describe(want), " (", want_unit, "), got ",
-              units::describe(q.dim), " (", q.unit, ")"),
-          detail);
+    error(q.span, units::wrong_dimension_message(want, want_unit, q.dim, q.unit), detail);
     return false;
   }
   return true;

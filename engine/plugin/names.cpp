@@ -56,4 +56,10 @@ std::string range_text(const vfix_param_desc& q) {
   return cat("[", units::format_number(q.min), ", ", units::format_number(q.max), "]");
 }
 
+std::string with_unit(std::string_view text, const vfix_param_desc& q) {
+  // The loader reports a null unit (schema.cpp) rather than reading it.
+  if (q.unit == nullptr || *q.unit == '\0') return std::string(text);
+  return cat(text, " ", q.unit);
+}
+
 }  // namespace vfix::plugin

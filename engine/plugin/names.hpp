@@ -35,5 +35,7 @@ bool has_range(uint32_t type);
 
 // "[0, 5000]", without the unit.
 std::string range_text(const vfix_param_desc& q);
+// "9000 N/m", "[0, 5000] N/m": `text` followed by q's unit, if it has one.
+std::string with_unit(std::string_view text, const vfix_param_desc& q);
 
 }  // namespace vfix::plugin

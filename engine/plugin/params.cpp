@@ -38,10 +38,6 @@ bool is_number_type(uint32_t type) {
   return type == VFIX_PARAM_REAL || type == VFIX_PARAM_INT || type == VFIX_PARAM_BOOL;
 }
 
-std::string with_unit(std::string_view text, std::string_view unit) {
-  return unit.empty() ? std::string(text) : cat(text, " ", unit);
-}
-
 std::string expectation(const vfix_param_desc& q) {
   const std::string_view unit = q.unit != nullptr ? q.unit : "";
   const std::string in_unit = unit.empty() ? std::string() : cat(" in ", unit);
@@ -57,7 +53,7 @@ std::string expectation(const vfix_param_desc& q) {
   }
 }
 
-std::string range_with_unit(const vfix_param_desc& q) { return with_unit(range_text(q), q.unit); }
+std::string range_with_unit(const vfix_param_desc& q) { return with_unit(range_text(q), q); }
 
 // "(1, 2, 3) mm", "[1,2,3]mm", "1, 2, 3 mm": three numbers, then the unit.
 std::optional<std::array<double, 3>> take_vec3(std::string_view& s) {
@@ -177,7 +173,7 @@ bool ParamSet::check_number(uint32_t i, double value, std::string* error) const 
   if (q.type == VFIX_PARAM_INT && std::floor(value) != value)
     return set_error(error, cat(who(i), ": ", format_number(value), " is not an integer"));
   if (value < q.min || value > q.max)
-    return set_error(error, cat(who(i), ": ", with_unit(format_number(value), q.unit),
+    return set_error(error, cat(who(i), ": ", with_unit(format_number(value), q),
                                 " is outside ", range_with_unit(q)));
   return true;
 }
@@ -221,7 +217,7 @@ bool ParamSet::set_vec3(std::string_view name, const std::array<double, 3>& valu
                                   " is not a finite number"));
     if (x < q.min || x > q.max)
       return set_error(error, cat(who(*i), ": component ", kAxis[c], " = ",
-                                  with_unit(format_number(x), q.unit), " is outside ",
+                                  with_unit(format_number(x), q), " is outside ",
                                   range_with_unit(q)));
   }
   for (std::size_t c = 0; c < 3; ++c) values_[*i].vec[c] = value[c];
@@ -262,18 +258,21 @@ std::optional<ParamSet::Assignment> ParamSet::split_assignment(std::string_view 
   return Assignment{name, trim(assignment.substr(eq + 1))};
 }
 
-bool ParamSet::parse_assignment(std::string_view assignment, std::string* error) {
+bool ParamSet::parse_assignment(std::string_view assignment, std::string* error,
+                                BareNumber bare) {
   const std::optional<Assignment> a = split_assignment(assignment, error);
-  return a && assign(a->name, a->value, error);
+  return a && assign(a->name, a->value, error, bare);
 }
 
-bool ParamSet::assign(std::string_view name, std::string_view value_text, std::string* error) {
+bool ParamSet::assign(std::string_view name, std::string_view value_text, std::string* error,
+                      BareNumber bare) {
   const std::optional<uint32_t> i = lookup(name, error);
   if (!i) return false;
-  return assign_at(*i, trim(value_text), error);
+  return assign_at(*i, trim(value_text), error, bare);
 }
 
-bool ParamSet::assign_at(uint32_t i, std::string_view text, std::string* error) {
+bool ParamSet::assign_at(uint32_t i, std::string_view text, std::string* error,
+                         BareNumber bare) {
   const vfix_param_desc& q = schema(i);
   const std::string_view name = q.name;
   if (text.empty())
@@ -314,7 +313,23 @@ bool ParamSet::assign_at(uint32_t i, std::string_view text, std::string* error) 
     v[0] = *x;
   }
 
+  // What a script would have written before the unit, for the messages.
+  const std::string number =
+      q.type == VFIX_PARAM_VEC3
+          ? cat("(", format_number(v[0]), ", ", format_number(v[1]), ", ", format_number(v[2]), ")")
+          : std::string(trim(text.substr(0, text.size() - rest.size())));
+  for (double x : v)
+    if (!std::isfinite(x))
+      return set_error(error, cat(who(i), ": ",
+                                  units::non_finite_message(q.type == VFIX_PARAM_VEC3
+                                                                ? format_number(x)
+                                                                : number)));
   rest = trim(rest);
+  // The schema's unit is coherent SI (validate_descriptor), so its scale is 1.
+  const units::Unit declared = units::parse(q.unit, nullptr).value_or(units::Unit{});
+  if (rest.empty() && bare == BareNumber::kRefuse && !declared.dim.dimensionless())
+    return set_error(error,
+                     cat(who(i), ": ", units::needs_unit_message(number, declared.dim, q.unit)));
   if (!rest.empty()) {
     units::ParseError e;
     const std::optional<units::Unit> given = units::parse(rest, e);
@@ -323,12 +338,12 @@ bool ParamSet::assign_at(uint32_t i, std::string_view text, std::string* error) 
         return set_error(error, cat(who(i), ": unit '", rest, "' is unknown"));
       return set_error(error, cat(who(i), ": bad unit '", rest, "': ", e.message));
     }
-    // The schema's unit is coherent SI (validate_descriptor), so its scale is 1.
-    const units::Unit declared = units::parse(q.unit, nullptr).value_or(units::Unit{});
     if (given->dim != declared.dim) {
-      const std::string expected = *q.unit != '\0' ? std::string(q.unit) : "a plain number";
-      return set_error(error, cat(who(i), ": expected ", expected, ", got ",
-                                  units::describe(given->dim), " (", rest, ")"));
+      if (declared.dim.dimensionless())
+        return set_error(error, units::plain_number_message(who(i), given->dim, rest));
+      return set_error(error, cat(who(i), ": ",
+                                  units::wrong_dimension_message(declared.dim, q.unit,
+                                                                 given->dim, rest)));
     }
     for (double& x : v) x *= given->scale / declared.scale;
   }

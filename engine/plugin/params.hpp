@@ -18,6 +18,14 @@ constexpr bool is_text(uint32_t type) noexcept {
   return type == VFIX_PARAM_STRING || type == VFIX_PARAM_MODEL || type == VFIX_PARAM_CURVE;
 }
 
+// How assign() takes a number written without a unit for a parameter that
+// has one.
+enum class BareNumber : uint8_t {
+  kSi,      // in the schema's unit: the C++ callers', whose values are SI by contract
+  kRefuse,  // refused as a script refuses it ("800 needs a unit: a stiffness, e.g.
+            // 800 N/m"): what a person types (`vfix run --set`, `vfix conform --set`)
+};
+
 class ParamSet {
  public:
   // The schema's defaults. `desc` must have passed validate_descriptor() and
@@ -51,14 +59,19 @@ class ParamSet {
   bool set_string(std::string_view name, std::string_view value, std::string* error);
 
   // "name=value[unit]", as a CLI `--set` or a script gives it, with an
-  // optional "<plugin>." prefix: "stiffness=800", "wall.stiffness=0.8 N/mm",
-  // "offset=(0, 0, 5) mm", "enabled=true", "label=\"left\"". A unit is
-  // converted to the schema's; a dimension mismatch is refused
-  // ("wall.stiffness: expected N/m, got a length (mm)").
-  bool parse_assignment(std::string_view assignment, std::string* error);
+  // optional "<plugin>." prefix: "stiffness=800 N/m", "wall.stiffness=0.8 N/mm",
+  // "offset=(0, 0, 5) mm" (also "[0, 0, 5] mm", "0, 0, 5 mm": three numbers,
+  // then one unit), "enabled=true", "label=\"left\"". A unit is converted to
+  // the schema's; a dimension mismatch is refused in the DSL's words
+  // (units::wrong_dimension_message: "wall.stiffness: expected a stiffness
+  // (N/m), got a length (mm)"), and so is nan or inf. A bare number for a
+  // parameter with a unit is taken in that unit (kSi) or refused (kRefuse).
+  bool parse_assignment(std::string_view assignment, std::string* error,
+                        BareNumber bare = BareNumber::kSi);
 
   // The value part alone, for a parameter known by name.
-  bool assign(std::string_view name, std::string_view value_text, std::string* error);
+  bool assign(std::string_view name, std::string_view value_text, std::string* error,
+              BareNumber bare = BareNumber::kSi);
 
   // Splits "[plugin.]name=value" into name and value (both trimmed); the
   // plugin prefix, if any, must be this set's plugin.
@@ -73,7 +86,7 @@ class ParamSet {
   std::optional<uint32_t> lookup(std::string_view name, std::string* error) const;
   std::string who(uint32_t i) const;
   bool check_number(uint32_t i, double value, std::string* error) const;
-  bool assign_at(uint32_t i, std::string_view text, std::string* error);
+  bool assign_at(uint32_t i, std::string_view text, std::string* error, BareNumber bare);
   void relink();
 
   const vfix_plugin_descriptor* desc_;

@@ -98,6 +98,30 @@ void write_param(JsonWriter& json, const vfix_param_desc& q) {
   json.end_object();
 }
 
+// One plugin's block: "KIND NAME VERSION: description" and its parameters.
+void append_block(std::string& out, const PluginEntry& e) {
+  const vfix_plugin_descriptor& d = *e.desc;
+  out += cat(kind_name(e.kind), " ", d.name, " ", d.version, ": ", d.description, "\n");
+  // An adapted library works, but says what it lacks (a device's error path).
+  if (e.abi.major < 2)
+    out += "  (built against ABI 1, loaded through the adapter; rebuild it against this vfix's "
+           "SDK for ABI 2)\n";
+  if (d.param_count == 0) {
+    out += "  (no parameters)\n";
+    return;
+  }
+  Table params;
+  params.row({"PARAMETER", "TYPE", "UNIT", "DEFAULT", "RANGE", "DOC"});
+  for (uint32_t i = 0; i < d.param_count; ++i) {
+    const vfix_param_desc& q = d.params[i];
+    std::string doc = q.doc;
+    if ((q.flags & VFIX_PARAM_FLAG_RUNTIME) != 0) doc += " [runtime]";
+    params.row({q.name, std::string(param_type_name(q.type)), *q.unit != '\0' ? q.unit : "-",
+                default_text(q), has_range(q.type) ? range_text(q) : "-", std::move(doc)});
+  }
+  params.render(out, "  ");
+}
+
 }  // namespace
 
 std::string format_plugins_text(const Registry& registry) {
@@ -113,26 +137,8 @@ std::string format_plugins_text(const Registry& registry) {
     summary.render(out, "");
   }
   for (const PluginEntry* e : entries) {
-    const vfix_plugin_descriptor& d = *e->desc;
-    out += cat("\n", kind_name(e->kind), " ", d.name, " ", d.version, ": ", d.description, "\n");
-    // An adapted library works, but says what it lacks (a device's error path).
-    if (e->abi.major < 2)
-      out += "  (built against ABI 1, loaded through the adapter; rebuild it against this vfix's "
-             "SDK for ABI 2)\n";
-    if (d.param_count == 0) {
-      out += "  (no parameters)\n";
-      continue;
-    }
-    Table params;
-    params.row({"PARAMETER", "TYPE", "UNIT", "DEFAULT", "RANGE", "DOC"});
-    for (uint32_t i = 0; i < d.param_count; ++i) {
-      const vfix_param_desc& q = d.params[i];
-      std::string doc = q.doc;
-      if ((q.flags & VFIX_PARAM_FLAG_RUNTIME) != 0) doc += " [runtime]";
-      params.row({q.name, std::string(param_type_name(q.type)), *q.unit != '\0' ? q.unit : "-",
-                  default_text(q), has_range(q.type) ? range_text(q) : "-", std::move(doc)});
-    }
-    params.render(out, "  ");
+    out += "\n";
+    append_block(out, *e);
   }
   const std::vector<Refusal>& refused = registry.refusals();
   if (!refused.empty()) {
@@ -142,11 +148,25 @@ std::string format_plugins_text(const Registry& registry) {
   return out;
 }
 
+std::string format_plugins_text(const std::vector<const PluginEntry*>& only) {
+  std::string out;
+  for (std::size_t i = 0; i < only.size(); ++i) {
+    if (i > 0) out += "\n";
+    append_block(out, *only[i]);
+  }
+  return out;
+}
+
 void write_plugins_json(JsonWriter& json, const Registry& registry) {
+  write_plugins_json(json, registry, registry.entries());
+}
+
+void write_plugins_json(JsonWriter& json, const Registry& registry,
+                        const std::vector<const PluginEntry*>& only) {
   json.begin_object();
   json.field("abi_version", static_cast<unsigned>(VFIX_ABI_VERSION));
   json.key("plugins").begin_array();
-  for (const PluginEntry* e : registry.entries()) {
+  for (const PluginEntry* e : only) {
     const vfix_plugin_descriptor& d = *e->desc;
     json.begin_object();
     json.field("kind", kind_name(e->kind));

@@ -144,7 +144,8 @@ void check_values(const vfix_param_desc& q, const std::string& who, Problems& p)
       if (!std::isfinite(x)) {
         p.push_back(cat(who, ": ", field, " is not finite"));
       } else if (range_ok && (x < q.min || x > q.max)) {
-        p.push_back(cat(who, ": ", field, " ", format_number(x), " is outside ", range_text(q)));
+        p.push_back(cat(who, ": ", field, " ", with_unit(format_number(x), q), " is outside ",
+                        with_unit(range_text(q), q)));
       }
     };
     if (q.type == VFIX_PARAM_VEC3) {

@@ -61,10 +61,49 @@ TEST(VfixCli, RateOutsideTheLoopRangeIsRefused) {
   EXPECT_NE(r.out.find("'--rate'"), std::string::npos) << r.out;
 }
 
+TEST(VfixCli, PluginsNameShowsOnlyThatPlugin) {
+  const Result r = run("plugins wall");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(r.out.rfind("fixture wall ", 0), 0u) << r.out;
+  EXPECT_NE(r.out.find("stiffness  real"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("sim_master"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("KIND"), std::string::npos) << "no summary table:\n" << r.out;
+  const Result j = run("plugins wall sim_master --json");
+  ASSERT_EQ(j.code, 0) << j.out;
+  EXPECT_NE(j.out.find("\"sim_master\""), std::string::npos) << j.out;
+  EXPECT_EQ(j.out.find("\"sim_slave\""), std::string::npos) << j.out;
+  const Result u = run("plugins wal");
+  EXPECT_EQ(u.code, 1) << u.out;
+  EXPECT_NE(u.out.find("vfix plugins: no plugin named 'wal' (did you mean 'wall'?)"),
+            std::string::npos)
+      << u.out;
+}
+
 TEST(VfixCli, SetRejectsAValueOutsideItsRange) {
-  const Result r = run("run --fixture wall --seconds 0.1 --set wall.stiffness=1e9");
+  const Result r = run("run --fixture wall --seconds 0.1 --set wall.stiffness=1e9N/m");
   EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("stiffness"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("wall.stiffness: 1000000000 N/m is outside [0, 5000] N/m"),
+            std::string::npos)
+      << r.out;
+}
+
+// The command line says what a script says (docs/dsl.md: "800 needs a unit").
+TEST(VfixCli, SetRefusesABareNumberWhereTheParameterHasAUnit) {
+  const Result r = run("run --fixture wall --seconds 0.1 --set wall.stiffness=800");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("vfix run: wall.stiffness: 800 needs a unit: a stiffness, e.g. 800 N/m"),
+            std::string::npos)
+      << r.out;
+  const Result v = run("run --fixture wall --seconds 0.1 --set wall.point=0,0,5");
+  EXPECT_EQ(v.code, 2) << v.out;
+  EXPECT_NE(v.out.find("wall.point: (0, 0, 5) needs a unit: a length, e.g. (0, 0, 5) m"),
+            std::string::npos)
+      << v.out;
+  const Result n = run("run --fixture wall --seconds 0.1 --set wall.stiffness=nan");
+  EXPECT_EQ(n.code, 2) << n.out;
+  EXPECT_NE(n.out.find("wall.stiffness: a number must be finite; nan is not a value"),
+            std::string::npos)
+      << n.out;
 }
 
 TEST(VfixCli, SetAppliesAParameterWithAUnit) {

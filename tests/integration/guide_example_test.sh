@@ -40,6 +40,17 @@ done
 # listing's own text may say "refused" in a parameter's description.
 if grep -q "^vfix: refused" "$work/plugins.err"; then cat "$work/plugins.err" >&2; fail "a plugin was refused"; fi
 say "vfix plugins lists standoff"
+# The guide's command shows standoff's block alone, as the guide prints it.
+"$vfix" plugins standoff --plugins "$plugin_dir" > "$work/one.txt"
+head -1 "$work/one.txt" | grep -q "^fixture standoff 1.0.0: Holds the tool" ||
+  { cat "$work/one.txt" >&2; fail "vfix plugins standoff does not start with its block"; }
+grep -q "^  height     real   m      0.002      \[0, 0.05\]" "$work/one.txt" ||
+  { cat "$work/one.txt" >&2; fail "vfix plugins standoff: the height row"; }
+if grep -q "KIND\|wall" "$work/one.txt"; then cat "$work/one.txt" >&2; fail "vfix plugins standoff shows more than standoff"; fi
+if "$vfix" plugins standof --plugins "$plugin_dir" > /dev/null 2> "$work/none.err"; then fail "vfix plugins standof"; fi
+grep -q "no plugin named 'standof' (did you mean 'standoff'?)" "$work/none.err" ||
+  { cat "$work/none.err" >&2; fail "vfix plugins standof: no suggestion"; }
+say "vfix plugins standoff shows standoff alone"
 
 # 4. Run it on the reference phantom.
 "$vfix" run --plugins "$plugin_dir" --fixture standoff --seconds 0.2 --json --no-rt \
@@ -54,6 +65,16 @@ if "$vfix" run --plugins "$plugin_dir" --fixture standoff --seconds 0.2 --no-rt 
 fi
 grep -q "surface" "$work/run.err" || { cat "$work/run.err" >&2; fail "the refusal does not name the model"; }
 say "without a model: $(head -1 "$work/run.err")"
+# The guide's two --set mistakes, refused before the run with its words.
+for set in "height=2:standoff.height: 2 needs a unit: a length, e.g. 2 m" \
+           "height=1m:standoff.height: 1 m is outside \[0, 0.05\] m"; do
+  if "$vfix" run --plugins "$plugin_dir" --fixture standoff --seconds 0.2 --no-rt \
+      --model "surface=$phantom,units=mm" --set "standoff.${set%%:*}" 2> "$work/set.err" >/dev/null; then
+    fail "--set standoff.${set%%:*} ran"
+  fi
+  grep -q "vfix run: ${set#*:}" "$work/set.err" || { cat "$work/set.err" >&2; fail "--set standoff.${set%%:*}"; }
+done
+say "--set refuses a bare number and a value outside the range"
 
 # 4b. Run it from the guide's script (its paths made this prefix's).
 cat > "$work/standoff.vfx" <<EOF

@@ -19,6 +19,6 @@ vfix="$work/prefix/bin/vfix"
 # And an author's plugin with --plugins.
 "$vfix" plugins --plugins "$work/plugin-build" --json | grep '"point_spring"' >/dev/null
 "$vfix" run --plugins "$work/plugin-build" --fixture point_spring --seconds 0.2 --json \
-  --set point_spring.stiffness=200 > "$work/run.json"
+  --set point_spring.stiffness=200N/m > "$work/run.json"
 grep '"ticks"' "$work/run.json" >/dev/null
 echo "out-of-tree plugin built against the installed vfix and ran"

@@ -122,9 +122,9 @@ TEST_F(FlagsSpec, MistakesAreTheOldUsageErrors) {
   EXPECT_FALSE(spec({"--behavior", "position_following", "--switch", "1=force_bias"}, &error));
   EXPECT_NE(error.find("'force_bias' is not one of this run's --behavior modes"),
             std::string::npos);
-  EXPECT_FALSE(spec({"--fixture", "wall", "--set", "wall.stiffness=1e9"}, &error));
+  EXPECT_FALSE(spec({"--fixture", "wall", "--set", "wall.stiffness=1e9N/m"}, &error));
   EXPECT_NE(error.find("wall.stiffness"), std::string::npos) << error;
-  EXPECT_FALSE(spec({"--fixture", "wall", "--set", "floor.stiffness=1"}, &error));
+  EXPECT_FALSE(spec({"--fixture", "wall", "--set", "floor.stiffness=1N/m"}, &error));
   EXPECT_NE(error.find("no plugin or role named 'floor'"), std::string::npos) << error;
   EXPECT_FALSE(spec({"--combine", "max"}, &error));
   EXPECT_NE(error.find("expected sum or priority"), std::string::npos) << error;

@@ -73,7 +73,7 @@ TEST(DvrkMtmLoopRos, AMasterKilledMidSessionZeroesTheForceAndTheRunReportsTheLos
   });
   const vfix::test::Result r = vfix::test::run(
       "run --master dvrk_mtm --set dvrk_mtm.port=" + std::to_string(port) +
-      " --set dvrk_mtm.enable_link=ros --set dvrk_mtm.pedal_link=ros --set dvrk_mtm.connect_timeout=0.5"
+      " --set dvrk_mtm.enable_link=ros --set dvrk_mtm.pedal_link=ros --set dvrk_mtm.connect_timeout=0.5s"
       " --slave none --fixture wall --seconds 6 --no-rt --json");
   killer.join();
   mtm.stop();

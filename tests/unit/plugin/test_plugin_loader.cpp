@@ -150,7 +150,7 @@ TEST(LoaderRefuses, ABehaviorWithoutItsInterface) {
 TEST(LoaderRefuses, ADefaultOutsideItsRange) {
   EXPECT_EQ(refusal_of(broken("broken_schema_range.so")),
             in(broken("broken_schema_range.so"),
-               "parameter 'stiffness': default 9000 is outside [0, 5000]"));
+               "parameter 'stiffness': default 9000 N/m is outside [0, 5000] N/m"));
 }
 
 TEST(LoaderRefuses, AnUnknownUnit) {

@@ -139,21 +139,21 @@ TEST_F(ParamSetTest, AssignmentsConvertUnits) {
 }
 
 TEST_F(ParamSetTest, AssignmentErrors) {
-  EXPECT_EQ(refused("stiffness=5mm"), "wall.stiffness: expected N/m, got a length (mm)");
-  EXPECT_EQ(refused("stiffness=5 N"), "wall.stiffness: expected N/m, got a force (N)");
+  EXPECT_EQ(refused("stiffness=5mm"), "wall.stiffness: expected a stiffness (N/m), got a length (mm)");
+  EXPECT_EQ(refused("stiffness=5 N"), "wall.stiffness: expected a stiffness (N/m), got a force (N)");
   EXPECT_EQ(refused("stiffness=9 N/mm"), "wall.stiffness: 9000 N/m is outside [0, 5000] N/m");
   EXPECT_EQ(refused("stiffness=abc"), "wall.stiffness: expected a number in N/m, got 'abc'");
   EXPECT_EQ(refused("stiffness=5 furlong"), "wall.stiffness: unit 'furlong' is unknown");
   EXPECT_EQ(refused("stiffness=5 N//m"),
             "wall.stiffness: bad unit 'N//m': expected a unit symbol, got '/'");
-  EXPECT_EQ(refused("stiffness=inf"), "wall.stiffness: inf is not a finite number");
+  EXPECT_EQ(refused("stiffness=inf"), "wall.stiffness: a number must be finite; inf is not a value");
   EXPECT_EQ(refused("stiffness="), "wall.stiffness: no value (expected a number in N/m)");
   EXPECT_EQ(refused("stiffness"), "expected name=value, got 'stiffness'");
   EXPECT_EQ(refused("=5"), "expected a parameter name before '=' in '=5'");
   EXPECT_EQ(refused("dev.stiffness=1"), "'dev.stiffness' names plugin 'dev', not 'wall'");
   EXPECT_EQ(refused("stifness=1"), "wall: no parameter 'stifness' (did you mean 'stiffness'?)");
-  EXPECT_EQ(refused("angle=90 mm"), "wall.angle: expected rad, got a length (mm)");
-  EXPECT_EQ(refused("count=4 mm"), "wall.count: expected a plain number, got a length (mm)");
+  EXPECT_EQ(refused("angle=90 mm"), "wall.angle: expected an angle (rad), got a length (mm)");
+  EXPECT_EQ(refused("count=4 mm"), "wall.count is a plain number, got a length (mm)");
   EXPECT_EQ(refused("count=2.5"), "wall.count: 2.5 is not an integer");
   EXPECT_EQ(refused("enabled=maybe"), "wall.enabled: expected true or false, got 'maybe'");
   EXPECT_EQ(refused("offset=1,2"), "wall.offset: expected three numbers 'x, y, z' in m, got '1,2'");
@@ -161,7 +161,39 @@ TEST_F(ParamSetTest, AssignmentErrors) {
             "wall.offset: expected three numbers 'x, y, z' in m, got '(1,2,3'");
   EXPECT_EQ(refused("offset=[1,2,3]mm m"), "wall.offset: bad unit 'mm m': write a product with '*', as in 'N*m'");
   EXPECT_EQ(refused("offset=(0, 2, 0)"), "wall.offset: component y = 2 m is outside [-1, 1] m");
-  EXPECT_EQ(refused("offset=(0, 0, 1) N"), "wall.offset: expected m, got a force (N)");
+  EXPECT_EQ(refused("offset=(0, 0, 1) N"), "wall.offset: expected a length (m), got a force (N)");
+}
+
+// What a person types (vfix run --set) is held to the script's rule: a
+// parameter with a unit needs one, in the DSL's words (units.hpp).
+TEST_F(ParamSetTest, BareNumbersAreRefusedWhereAUnitIsNeeded) {
+  auto refused_bare = [&](std::string_view assignment) {
+    error_.clear();
+    EXPECT_FALSE(set_.parse_assignment(assignment, &error_, BareNumber::kRefuse)) << assignment;
+    return error_;
+  };
+  EXPECT_EQ(refused_bare("stiffness=800"),
+            "wall.stiffness: 800 needs a unit: a stiffness, e.g. 800 N/m");
+  EXPECT_EQ(refused_bare("stiffness=0"), "wall.stiffness: 0 needs a unit: a stiffness, e.g. 0 N/m");
+  EXPECT_EQ(refused_bare("angle=1.5"), "wall.angle: 1.5 needs a unit: an angle, e.g. 1.5 rad");
+  EXPECT_EQ(refused_bare("offset=[1,0,0.5]"),
+            "wall.offset: (1, 0, 0.5) needs a unit: a length, e.g. (1, 0, 0.5) m");
+  EXPECT_EQ(refused_bare("stiffness=nan"), "wall.stiffness: a number must be finite; nan is not a value");
+  EXPECT_EQ(refused_bare("offset=(0, inf, 0) mm"),
+            "wall.offset: a number must be finite; inf is not a value");
+  EXPECT_EQ(set_.value(kStiffness).number, 500);
+  EXPECT_EQ(set_.value(kOffset).vec[2], 0.5);
+  // With the unit, and where the parameter has none, as before.
+  EXPECT_TRUE(set_.parse_assignment("stiffness=800N/m", &error_, BareNumber::kRefuse)) << error_;
+  EXPECT_EQ(set_.value(kStiffness).number, 800);
+  EXPECT_TRUE(set_.parse_assignment("offset=(1, 0, 5) mm", &error_, BareNumber::kRefuse)) << error_;
+  EXPECT_DOUBLE_EQ(set_.value(kOffset).vec[2], 0.005);
+  EXPECT_TRUE(set_.parse_assignment("count=4", &error_, BareNumber::kRefuse)) << error_;
+  EXPECT_TRUE(set_.parse_assignment("enabled=off", &error_, BareNumber::kRefuse)) << error_;
+  EXPECT_TRUE(set_.parse_assignment("label=x", &error_, BareNumber::kRefuse)) << error_;
+  // The C++ callers' default: SI.
+  EXPECT_TRUE(set_.parse_assignment("stiffness=900", &error_)) << error_;
+  EXPECT_EQ(set_.value(kStiffness).number, 900);
 }
 
 TEST_F(ParamSetTest, CopiesOwnTheirStrings) {

@@ -259,7 +259,8 @@ TEST(Schema, RangesAndDefaults) {
   w.params = {real("stiffness", "N/m", 9000, 0, 5000), real("lo", "m", 0, 5, 1),
               real("inf", "m", 0, -kInf, 1), real("nan_default", "m", std::nan(""), 0, 1),
               real("edge", "m", 1, 0, 1)};
-  EXPECT_THAT(w.check(), ElementsAre("parameter 'stiffness': default 9000 is outside [0, 5000]",
+  EXPECT_THAT(w.check(), ElementsAre("parameter 'stiffness': default 9000 N/m is outside "
+                                     "[0, 5000] N/m",
                                      "parameter 'lo': min 5 is greater than max 1",
                                      "parameter 'inf': min is not finite",
                                      "parameter 'nan_default': default is not finite"));
@@ -277,7 +278,7 @@ TEST(Schema, IntegerBoolStringAndVectorValues) {
                                      "parameter 'count': default 2.5 is not an integer",
                                      "parameter 'on': default 2 of a bool is neither 0 nor 1",
                                      "parameter 'label': default_string is null",
-                                     "parameter 'offset': default[1] 3 is outside [-1, 1]"));
+                                     "parameter 'offset': default[1] 3 m is outside [-1, 1] m"));
 }
 
 TEST(Schema, Docs) {
