@@ -66,6 +66,9 @@ int cmd_run(int argc, char** argv) {
       {"plugins", true, true, "also scan DIR for plugins"},
       {"no-rt", false, false, "do not ask for SCHED_FIFO and mlockall (asked by default)"},
       {"rt-cpu", true, false, "pin the haptic thread to this CPU"},
+      {"allow-rt-violations", false, false,
+       "a plugin that allocates, locks or throws on the haptic thread only warns (without "
+       "it the run exits with status 4, naming the plugin)"},
       {"json", false, false, "print the report as JSON"},
       {"help", false, false, "show this help"},
   };
@@ -78,6 +81,11 @@ int cmd_run(int argc, char** argv) {
   if (!args) return fail_usage(error);
   if (args->flag("help")) {
     std::printf("%s", usage("run", "[SCRIPT.vfx] [options]", specs).c_str());
+    std::printf(
+        "\nExit status: 0 ran; 1 the scene could not be built or run (a file, a device, an "
+        "engine invariant); 2 usage, or a command-line scene the plugins refuse; 4 ran, but a "
+        "plugin allocated, locked or threw on the haptic thread (named on stderr; "
+        "--allow-rt-violations keeps 0).\n");
     return 0;
   }
   if (args->positional().size() > 1)
@@ -132,6 +140,7 @@ int cmd_run(int argc, char** argv) {
     session.guardian = *g;
   }
   session.json = args->flag("json");
+  session.allow_rt_violations = args->flag("allow-rt-violations");
   session.watch = args->flag("watch");
 
   Registry registry;

@@ -19,6 +19,7 @@
 #include "cli/plugin_env.hpp"
 #include "cli/run_report.hpp"
 #include "cli/link_report.hpp"
+#include "cli/rt_report.hpp"
 #include "cli/scene_report.hpp"
 #include "cli/source_watch.hpp"
 #include "cli/spec_text.hpp"
@@ -152,6 +153,10 @@ class Session {
 
   SceneStats totals_;                        // retired generations' statistics
   std::map<std::string, uint64_t> fired_;    // retired generations' firings, by rule key
+  // Retired generations' fixtures and behaviours with their rt guard
+  // counts, one entry per role, name and plugin, in first-built order.
+  std::vector<PluginRt> rt_instances_;
+  RtAttribution rt_;                         // the run's, by print_report
   SessionReport report_;
 };
 
@@ -250,6 +255,17 @@ void Session::retire(Generation& g) {
   // A running update writes into this generation's models.
   if (updater_) updater_->wait_idle();
   accumulate(totals_, g.scene->scene().stats());
+  for (const SceneGeneration::InstanceRt& r : g.scene->rt_counts()) {
+    auto same = [&](const PluginRt& p) {
+      return p.role == r.plugin->role && p.instance == r.plugin->instance &&
+             p.plugin == r.plugin->plugin;
+    };
+    auto it = std::find_if(rt_instances_.begin(), rt_instances_.end(), same);
+    if (it == rt_instances_.end())
+      it = rt_instances_.insert(rt_instances_.end(),
+                                PluginRt{r.plugin->role, r.plugin->instance, r.plugin->plugin, {}});
+    it->counts += r.counts;
+  }
   if (g.rules) {
     const auto& counts = g.rules->fire_counts();
     for (std::size_t k = 0; k < counts.size(); ++k) fired_[g.keys[g.rule_index[k]]] += counts[k];
@@ -579,6 +595,11 @@ int Session::run(SceneSpec spec) {
     std::fprintf(stderr, "vfix run: %s\n", loop_report.invariant_failure.c_str());
     return 1;
   }
+  // A plugin broke the real-time rules: said by name, and the run fails
+  // unless the user said to allow it (docs/plugin-guide.md, section 8).
+  for (const std::string& line : rt_violation_lines(rt_, o_.allow_rt_violations))
+    std::fprintf(stderr, "vfix run: %s\n", line.c_str());
+  if (plugin_violated(rt_) && !o_.allow_rt_violations) return kExitRtViolation;
   return 0;
 }
 
@@ -603,6 +624,13 @@ void Session::print_report(const LoopReport& loop_report) {
   };
   link_of("master", &devices_->master());
   link_of("slave", devices_->slave());
+  std::vector<PluginRt> rt_plugins;
+  for (const BuiltPlugin& p : devices_->plugins()) {
+    const plugin::DeviceInstance* d = p.role == "master" ? &devices_->master() : devices_->slave();
+    if (d != nullptr) rt_plugins.push_back({p.role, p.instance, p.plugin, d->rt_counts()});
+  }
+  rt_plugins.insert(rt_plugins.end(), rt_instances_.begin(), rt_instances_.end());
+  rt_ = attribute_rt(loop_report.rt_guard, std::move(rt_plugins));
   if (o_.json) {
     JsonWriter w;
     w.begin_object();
@@ -612,6 +640,8 @@ void Session::print_report(const LoopReport& loop_report) {
     write_scene_json(w, totals_, scene.master_force_limit(), plugins, modes);
     w.key("links");
     write_links_json(w, links);
+    w.key("rt_guard_by_plugin");
+    write_rt_json(w, rt_);
     write_session_json(w, report_);
     w.end_object();
     std::printf("%s\n", w.str().c_str());
@@ -620,6 +650,7 @@ void Session::print_report(const LoopReport& loop_report) {
     std::printf("%s",
                 format_scene_text(totals_, scene.master_force_limit(), plugins, modes).c_str());
     std::printf("%s", format_links_text(links).c_str());
+    std::printf("%s", format_rt_text(rt_).c_str());
     // A flags run without modes or rules has no session to speak of.
     if (!report_.script.empty() || !report_.modes_entered.empty() || !report_.rules.empty())
       std::printf("%s", format_session_text(report_).c_str());

@@ -83,12 +83,18 @@ struct SessionOptions {
   std::string guardian;
   // A study's trial: judged, and ended, by a TrialMonitor.
   std::optional<SessionTrial> trial;
+  // --allow-rt-violations: a plugin that allocated, locked or threw on the
+  // haptic thread is warned about, and the exit status stays as it was.
+  bool allow_rt_violations = false;
 };
 
 // [main] Runs `spec` to its end (the loop's duration, a `stop` rule, SIGINT
 // or SIGTERM) and prints the report on stdout; the exit code: 0 after a
 // run, 1 when the scene could not be built or run, 2 for a command-line
-// scene the plugins refuse (a usage error, as before scripts existed).
+// scene the plugins refuse (a usage error, as before scripts existed),
+// kExitRtViolation (4, cli/rt_report.hpp) after a run in which a plugin
+// allocated, locked or threw on the haptic thread (one line per plugin on
+// stderr), unless allow_rt_violations.
 int run_session(plugin::Registry& registry, SceneSpec spec, SessionOptions options);
 
 // Whether a rule of `spec` updates a model (the session then gathers the

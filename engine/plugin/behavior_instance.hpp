@@ -3,6 +3,7 @@
 #pragma once
 
 #include "plugin/instance.hpp"
+#include "plugin/rt_tally.hpp"
 
 #include <vfix/abi.h>
 
@@ -16,15 +17,24 @@ class BehaviorInstance {
                                                 const Host& host, std::string* error);
 
   // [haptic-thread] The behaviour becomes the active one at this tick.
-  void enter(const vfix_behavior_input& in) noexcept { api_->enter(base_.get(), &in); }
+  void enter(const vfix_behavior_input& in) noexcept {
+    const rt::Counts before = RtTally::before();
+    api_->enter(base_.get(), &in);
+    rt_.after(before);
+  }
 
   // [haptic-thread] One tick. `out` arrives preset (fixture elements
   // preloaded, slave command NONE); a plugin that reports more elements than
   // the buffer holds is clamped.
   void evaluate(const vfix_behavior_input& in, vfix_behavior_output& out) noexcept {
+    const rt::Counts before = RtTally::before();
     api_->evaluate(base_.get(), &in, &out);
+    rt_.after(before);
     if (out.master_count > out.master_capacity) out.master_count = out.master_capacity;
   }
+  // [main-thread, after the loop] What enter's and evaluate's calls made the
+  // rt guard count on an armed thread (plugin/rt_tally.hpp).
+  const rt::Counts& rt_counts() const noexcept { return rt_.counts(); }
 
   // [main-thread] A runtime parameter, safe while evaluate runs.
   bool set_param(std::string_view assignment, std::string* error) {
@@ -45,6 +55,7 @@ class BehaviorInstance {
       : base_(std::move(base)), api_(api) {}
   Instance base_;
   const vfix_behavior_api* api_;
+  RtTally rt_;
 };
 
 }  // namespace vfix::plugin

@@ -53,6 +53,7 @@ DeviceInstance& DeviceInstance::operator=(DeviceInstance&& other) noexcept {
     host_ = other.host_;
     legacy_ = other.legacy_;
     shared_ = std::move(other.shared_);
+    rt_ = other.rt_;
   }
   return *this;
 }

@@ -15,6 +15,7 @@
 #pragma once
 
 #include "plugin/instance.hpp"
+#include "plugin/rt_tally.hpp"
 
 #include <vfix/abi.h>
 
@@ -69,7 +70,9 @@ class DeviceInstance {
     const DeviceState s = shared_->state.load(std::memory_order_acquire);
     if (s != DeviceState::kInactive && s != DeviceState::kActive) return VFIX_RW_ERROR;
     state.struct_size = sizeof state;
+    const rt::Counts before = RtTally::before();
     const int32_t r = api_->read(base_.get(), t, &state);
+    rt_.after(before);
     // The state's word first: the SDK turns operating_state FAULT into
     // VFIX_RW_FAULT too, and the cause is the arm's.
     if (state.operating_state == VFIX_OPSTATE_FAULT) return fault(DeviceFault::kOperatingState);
@@ -81,7 +84,9 @@ class DeviceInstance {
   vfix_rw_status write(double t, const vfix_device_command& cmd) noexcept {
     if (shared_->fault.load(std::memory_order_acquire) != 0) return VFIX_RW_FAULT;
     if (shared_->state.load(std::memory_order_acquire) != DeviceState::kActive) return VFIX_RW_ERROR;
+    const rt::Counts before = RtTally::before();
     const int32_t r = api_->write(base_.get(), t, &cmd);
+    rt_.after(before);
     if (r == VFIX_RW_FAULT) return fault(DeviceFault::kReported);
     return note(r);
   }
@@ -143,6 +148,11 @@ class DeviceInstance {
   std::string_view name() const { return base_.name(); }
   const ParamSet& params() const { return base_.params(); }
 
+  // [main-thread, after the loop] What read's and write's calls made the rt
+  // guard count on an armed thread (plugin/rt_tally.hpp); a recovery that
+  // creates the plugin anew keeps the sum.
+  const rt::Counts& rt_counts() const noexcept { return rt_.counts(); }
+
  private:
   // Behind a pointer so that a DeviceInstance can move while the atomics,
   // which cannot, stay where the haptic thread reads them.
@@ -184,6 +194,7 @@ class DeviceInstance {
   const Host* host_;
   bool legacy_ = false;
   std::unique_ptr<Shared> shared_;
+  RtTally rt_;  // [haptic] written by read and write
 };
 
 }  // namespace vfix::plugin

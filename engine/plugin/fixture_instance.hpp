@@ -2,6 +2,7 @@
 #pragma once
 
 #include "plugin/instance.hpp"
+#include "plugin/rt_tally.hpp"
 
 #include <vfix/abi.h>
 
@@ -19,9 +20,14 @@ class FixtureInstance {
   // `capacity` is clamped.
   uint32_t evaluate(const vfix_fixture_input& in, vfix_vf_element* out,
                     uint32_t capacity) noexcept {
+    const rt::Counts before = RtTally::before();
     const uint32_t n = api_->evaluate(base_.get(), &in, out, capacity);
+    rt_.after(before);
     return n < capacity ? n : capacity;
   }
+  // [main-thread, after the loop] What evaluate's calls made the rt guard
+  // count on an armed thread (plugin/rt_tally.hpp).
+  const rt::Counts& rt_counts() const noexcept { return rt_.counts(); }
 
   // [main-thread] A runtime parameter, safe while evaluate runs:
   // "stiffness=0.8 N/mm", or a value in the schema's unit.
@@ -42,6 +48,7 @@ class FixtureInstance {
   FixtureInstance(Instance base, const vfix_fixture_api* api) : base_(std::move(base)), api_(api) {}
   Instance base_;
   const vfix_fixture_api* api_;
+  RtTally rt_;
 };
 
 }  // namespace vfix::plugin

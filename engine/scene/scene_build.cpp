@@ -30,6 +30,20 @@ std::string op_name(CompositionNode::Op op) {
 
 SceneGeneration::~SceneGeneration() = default;
 
+std::vector<SceneGeneration::InstanceRt> SceneGeneration::rt_counts() const {
+  // plugins_ lists the fixtures and then the behaviours in the order the
+  // instances were made (build_fixtures, build_modes).
+  std::vector<InstanceRt> out;
+  std::size_t f = 0, b = 0;
+  for (const BuiltPlugin& p : plugins_) {
+    if (p.role == "fixture" && f < fixtures_.size())
+      out.push_back({&p, fixtures_[f++].rt_counts()});
+    else if (p.role == "behavior" && b < behaviors_.size())
+      out.push_back({&p, behaviors_[b++].rt_counts()});
+  }
+  return out;
+}
+
 bool SceneGeneration::build_fixtures(const SceneSpec& spec, const plugin::Registry& registry,
                                      BuildError* error) {
   for (const FixtureSpec& f : spec.fixtures) {

@@ -78,6 +78,16 @@ class SceneGeneration {
   // The element room the scene was sized with (SceneOptions::max_elements).
   uint32_t max_elements() const noexcept { return max_elements_; }
 
+  // [main, once the haptic thread has left this generation] What each
+  // fixture and behaviour instance's calls made the rt guard count
+  // (plugin/rt_tally.hpp), with its entry of plugins(), in that order. The
+  // devices are the session's (SceneDevices), not listed here.
+  struct InstanceRt {
+    const BuiltPlugin* plugin;
+    rt::Counts counts;
+  };
+  std::vector<InstanceRt> rt_counts() const;
+
  private:
   SceneGeneration() = default;
   bool build_fixtures(const SceneSpec& spec, const plugin::Registry& registry, BuildError* error);

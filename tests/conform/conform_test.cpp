@@ -416,3 +416,42 @@ TEST(Conform, UsageErrors) {
 }
 
 }  // namespace
+
+// The faulty plugins in a run: one that allocates in evaluate makes
+// `vfix run` say so by name and exit 4; --allow-rt-violations makes it a
+// warning with status 0 (docs/plugin-guide.md, section 8). Under ASan and
+// TSan the rt guard counts allocations through the sanitizer's hooks, so
+// this holds in every preset.
+TEST(RunRtViolations, APluginThatAllocatesIsNamedAndFailsTheRun) {
+  const std::string run_args = std::string("run --plugins ") + VFIX_CONFORM_FAULTY_DIR +
+                               " --fixture faulty_realtime_alloc --sim-time --seconds 0.2 "
+                               "--no-rt --guardian off";
+  const Result allowed = run(run_args + " --allow-rt-violations --json");
+  ASSERT_EQ(allowed.code, 0) << allowed.out;
+  if (allowed.out.find("\"available\": false") != std::string::npos)
+    GTEST_SKIP() << "the rt guard is not in this vfix";
+  const std::string who = "plugin 'faulty_realtime_alloc' \\(fixture faulty_realtime_alloc\\) ";
+  EXPECT_TRUE(std::regex_search(
+      allowed.out, std::regex("vfix run: warning: " + who +
+                              "allocated [0-9]+ times, freed [0-9]+ times on the haptic thread; "
+                              "allowed by --allow-rt-violations")))
+      << allowed.out;
+  // The report's table: the fixture has the counts, the engine none.
+  EXPECT_TRUE(std::regex_search(
+      allowed.out,
+      std::regex("\"role\": \"fixture\",\\s*\"name\": \"faulty_realtime_alloc\",\\s*"
+                 "\"plugin\": \"faulty_realtime_alloc\",\\s*\"allocations\": [1-9]")))
+      << allowed.out;
+  EXPECT_TRUE(std::regex_search(allowed.out,
+                                std::regex("\"engine\": \\{\\s*\"allocations\": 0,\\s*\"frees\": 0")))
+      << allowed.out;
+
+  const Result failed = run(run_args);
+  EXPECT_EQ(failed.code, 4) << failed.out;
+  EXPECT_TRUE(std::regex_search(
+      failed.out, std::regex("vfix run: " + who +
+                             "allocated [0-9]+ times, freed [0-9]+ times on the haptic thread; "
+                             "fix it or pass --allow-rt-violations")))
+      << failed.out;
+  EXPECT_NE(failed.out.find("rt guard by plugin"), std::string::npos) << failed.out;
+}
