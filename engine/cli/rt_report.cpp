@@ -56,7 +56,7 @@ std::string format_rt_text(const RtAttribution& a) {
   std::vector<std::size_t> width(rows.front().size(), 0);
   for (const auto& r : rows)
     for (std::size_t k = 0; k < r.size(); ++k) width[k] = std::max(width[k], r[k].size());
-  std::string out = "\nrt guard by plugin (haptic thread, after on_start):\n";
+  std::string out = "rt guard by plugin (haptic thread, after on_start)\n";
   for (const auto& r : rows) {
     std::string line = " ";
     for (std::size_t k = 0; k < r.size(); ++k) {

@@ -37,7 +37,7 @@ struct RtAttribution {
 // haptic one, as none is in vfix run, would otherwise go negative).
 RtAttribution attribute_rt(const RtGuardReport& thread, std::vector<PluginRt> plugins);
 
-// "rt guard by plugin:" and a table of role, name, plugin and the four
+// "rt guard by plugin (...)" and a table of role, name, plugin and the four
 // counts (a count this build cannot make is "-"), the engine's last.
 std::string format_rt_text(const RtAttribution& a);
 // {"available", "locks_counted", "throws_counted", "plugins": [{role, name,
