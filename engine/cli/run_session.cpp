@@ -599,6 +599,17 @@ int Session::run(SceneSpec spec) {
   // unless the user said to allow it (docs/plugin-guide.md, section 8).
   for (const std::string& line : rt_violation_lines(rt_, o_.allow_rt_violations))
     std::fprintf(stderr, "vfix run: %s\n", line.c_str());
+  // A plugin's calls into the models count as its own; the reference
+  // backend allocates on every query, so say who is to blame then.
+  if (plugin_violated(rt_))
+    for (const model::Model* m : current_->scene->models().models())
+      if (const model::SurfaceSnapshot* s = m->surface_now();
+          s != nullptr && s->backend == model::SurfaceBackend::kCgal)
+        std::fprintf(stderr,
+                     "vfix run: note: surface '%s' uses backend=cgal, which allocates on every "
+                     "closest-point query, counted for the plugin that queries it (use "
+                     "backend=vfix or embree on the haptic thread)\n",
+                     m->name().c_str());
   if (plugin_violated(rt_) && !o_.allow_rt_violations) return kExitRtViolation;
   return 0;
 }
