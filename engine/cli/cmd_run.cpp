@@ -52,7 +52,10 @@ int cmd_run(int argc, char** argv) {
       {"record-trial", true, false,
        "record only a study trial's topics (the --record bag without the exploration's; "
        "vfix study's trials) to a rosbag"},
-      {"set", true, true, "plugin.param=value, with a unit where the parameter has one"},
+      {"set", true, true,
+       "plugin.param=value (repeatable), with its unit where the parameter has one, as in a "
+       "script: wall.stiffness=800N/m; a bare number there is refused. A vector: "
+       "\"sim_master.centre=(30, 30, 13.5) mm\""},
       {"watchdog", true, false, "device silence in s after which force is zeroed"},
       {"watch", false, false,
        "with SCRIPT: reload it when its files change (devices and rate need a restart)"},
@@ -65,6 +68,9 @@ int cmd_run(int argc, char** argv) {
       {"plugins", true, true, "also scan DIR for plugins"},
       {"no-rt", false, false, "do not ask for SCHED_FIFO and mlockall (asked by default)"},
       {"rt-cpu", true, false, "pin the haptic thread to this CPU"},
+      {"allow-rt-violations", false, false,
+       "a plugin that allocates, locks or throws on the haptic thread only warns (without "
+       "it the run exits with status 4, naming the plugin)"},
       {"json", false, false, "print the report as JSON"},
       {"help", false, false, "show this help"},
   };
@@ -77,6 +83,11 @@ int cmd_run(int argc, char** argv) {
   if (!args) return fail_usage(error);
   if (args->flag("help")) {
     std::printf("%s", usage("run", "[SCRIPT.vfx] [options]", specs).c_str());
+    std::printf(
+        "\nExit status: 0 ran; 1 the scene could not be built or run (a file, a device, an "
+        "engine invariant); 2 usage, or a command-line scene the plugins refuse; 4 ran, but a "
+        "plugin allocated, locked or threw on the haptic thread (named on stderr; "
+        "--allow-rt-violations keeps 0).\n");
     return 0;
   }
   if (args->positional().size() > 1)
@@ -132,6 +143,7 @@ int cmd_run(int argc, char** argv) {
     session.guardian = *g;
   }
   session.json = args->flag("json");
+  session.allow_rt_violations = args->flag("allow-rt-violations");
   session.watch = args->flag("watch");
 
   Registry registry;

@@ -20,6 +20,7 @@
 #include "cli/run_report.hpp"
 #include "cli/scene_check.hpp"
 #include "cli/link_report.hpp"
+#include "cli/rt_report.hpp"
 #include "cli/scene_report.hpp"
 #include "cli/source_watch.hpp"
 #include "cli/spec_text.hpp"
@@ -156,6 +157,10 @@ class Session {
   SceneStats totals_;                        // retired generations' statistics
   FixtureActivity activity_;                 // retired generations' fixture activity
   std::map<std::string, uint64_t> fired_;    // retired generations' firings, by rule key
+  // Retired generations' fixtures and behaviours with their rt guard
+  // counts, one entry per role, name and plugin, in first-built order.
+  std::vector<PluginRt> rt_instances_;
+  RtAttribution rt_;                         // the run's, by print_report
   SessionReport report_;
 };
 
@@ -267,6 +272,17 @@ void Session::retire(Generation& g) {
   if (updater_) updater_->wait_idle();
   accumulate(totals_, g.scene->scene().stats());
   accumulate(activity_, fixture_activity(g.scene->scene()));
+  for (const SceneGeneration::InstanceRt& r : g.scene->rt_counts()) {
+    auto same = [&](const PluginRt& p) {
+      return p.role == r.plugin->role && p.instance == r.plugin->instance &&
+             p.plugin == r.plugin->plugin;
+    };
+    auto it = std::find_if(rt_instances_.begin(), rt_instances_.end(), same);
+    if (it == rt_instances_.end())
+      it = rt_instances_.insert(rt_instances_.end(),
+                                PluginRt{r.plugin->role, r.plugin->instance, r.plugin->plugin, {}});
+    it->counts += r.counts;
+  }
   if (g.rules) {
     const auto& counts = g.rules->fire_counts();
     for (std::size_t k = 0; k < counts.size(); ++k) fired_[g.keys[g.rule_index[k]]] += counts[k];
@@ -607,6 +623,22 @@ int Session::run(SceneSpec spec) {
     std::fprintf(stderr, "vfix run: %s\n", loop_report.invariant_failure.c_str());
     return 1;
   }
+  // A plugin broke the real-time rules: said by name, and the run fails
+  // unless the user said to allow it (docs/plugin-guide.md, section 8).
+  for (const std::string& line : rt_violation_lines(rt_, o_.allow_rt_violations))
+    std::fprintf(stderr, "vfix run: %s\n", line.c_str());
+  // A plugin's calls into the models count as its own; the reference
+  // backend allocates on every query, so say who is to blame then.
+  if (plugin_violated(rt_))
+    for (const model::Model* m : current_->scene->models().models())
+      if (const model::SurfaceSnapshot* s = m->surface_now();
+          s != nullptr && s->backend == model::SurfaceBackend::kCgal)
+        std::fprintf(stderr,
+                     "vfix run: note: surface '%s' uses backend=cgal, which allocates on every "
+                     "closest-point query, counted for the plugin that queries it (use "
+                     "backend=vfix or embree on the haptic thread)\n",
+                     m->name().c_str());
+  if (plugin_violated(rt_) && !o_.allow_rt_violations) return kExitRtViolation;
   return 0;
 }
 
@@ -631,6 +663,13 @@ void Session::print_report(const LoopReport& loop_report) {
   };
   link_of("master", &devices_->master());
   link_of("slave", devices_->slave());
+  std::vector<PluginRt> rt_plugins;
+  for (const BuiltPlugin& p : devices_->plugins()) {
+    const plugin::DeviceInstance* d = p.role == "master" ? &devices_->master() : devices_->slave();
+    if (d != nullptr) rt_plugins.push_back({p.role, p.instance, p.plugin, d->rt_counts()});
+  }
+  rt_plugins.insert(rt_plugins.end(), rt_instances_.begin(), rt_instances_.end());
+  rt_ = attribute_rt(loop_report.rt_guard, std::move(rt_plugins));
   if (o_.json) {
     JsonWriter w;
     w.begin_object();
@@ -640,6 +679,8 @@ void Session::print_report(const LoopReport& loop_report) {
     write_scene_json(w, totals_, scene.master_force_limit(), plugins, modes, &activity_);
     w.key("links");
     write_links_json(w, links);
+    w.key("rt_guard_by_plugin");
+    write_rt_json(w, rt_);
     write_session_json(w, report_);
     w.end_object();
     std::printf("%s\n", w.str().c_str());
@@ -649,6 +690,7 @@ void Session::print_report(const LoopReport& loop_report) {
                 format_scene_text(totals_, scene.master_force_limit(), plugins, modes, &activity_)
                     .c_str());
     std::printf("%s", format_links_text(links).c_str());
+    std::printf("%s", format_rt_text(rt_).c_str());
     // A flags run without modes or rules has no session to speak of.
     if (!report_.script.empty() || !report_.modes_entered.empty() || !report_.rules.empty())
       std::printf("%s", format_session_text(report_).c_str());
