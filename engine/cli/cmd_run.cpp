@@ -48,11 +48,16 @@ int cmd_run(int argc, char** argv) {
        "simulated time: ticks back to back, each one period later (simulated devices only)"},
       {"save-models", true, false, "write the models update(...) changed to DIR at the end"},
       {"record", true, false,
-       "record the exploration data set (slave pose, force, contact, normal) to a rosbag"},
+       "record both sides to a rosbag: the exploration data set (slave pose, force, contact, "
+       "normal) and every tick's master pose and force, each fixture's force, the mode and "
+       "events (vfix plot draws it)"},
       {"record-trial", true, false,
-       "record every tick as a study trial (master, slave, setpoint, each fixture's force, "
-       "mode, events) to a rosbag"},
-      {"set", true, true, "plugin.param=value, with a unit where the parameter has one"},
+       "record only a study trial's topics (the --record bag without the exploration's; "
+       "vfix study's trials) to a rosbag"},
+      {"set", true, true,
+       "plugin.param=value (repeatable), with its unit where the parameter has one, as in a "
+       "script: wall.stiffness=800N/m; a bare number there is refused. A vector: "
+       "\"sim_master.centre=(30, 30, 13.5) mm\""},
       {"watchdog", true, false, "device silence in s after which force is zeroed"},
       {"watch", false, false,
        "with SCRIPT: reload it when its files change (devices and rate need a restart)"},
@@ -65,6 +70,9 @@ int cmd_run(int argc, char** argv) {
       {"plugins", true, true, "also scan DIR for plugins"},
       {"no-rt", false, false, "do not ask for SCHED_FIFO and mlockall (asked by default)"},
       {"rt-cpu", true, false, "pin the haptic thread to this CPU"},
+      {"allow-rt-violations", false, false,
+       "a plugin that allocates, locks or throws on the haptic thread only warns (without "
+       "it the run exits with status 4, naming the plugin)"},
       {"json", false, false, "print the report as JSON"},
       {"view", true, false,
        "[HOST:PORT] serve a live view of the run in the browser (default 127.0.0.1:8765; a "
@@ -104,6 +112,11 @@ int cmd_run(int argc, char** argv) {
   if (!args) return fail_usage(error);
   if (args->flag("help")) {
     std::printf("%s", usage("run", "[SCRIPT.vfx] [options]", specs).c_str());
+    std::printf(
+        "\nExit status: 0 ran; 1 the scene could not be built or run (a file, a device, an "
+        "engine invariant); 2 usage, or a command-line scene the plugins refuse; 4 ran, but a "
+        "plugin allocated, locked or threw on the haptic thread (named on stderr; "
+        "--allow-rt-violations keeps 0).\n");
     return 0;
   }
   if (args->positional().size() > 1)
@@ -142,8 +155,9 @@ int cmd_run(int argc, char** argv) {
     if (const std::optional<FileError> bad = check_output_file(*bag))
       return fail_usage("--record-trial '" + *bag + "': " + bad->message);
     session.record_trial = *bag;
-    if (session.record_trial == session.record)
-      return fail_usage("--record-trial and --record name the same file '" + *bag + "'");
+    if (!session.record.empty())
+      return fail_usage("--record already records the trial topics; --record-trial is for a bag "
+                        "of the trial topics alone: give one of them");
   }
   // Real-time scheduling and locked memory are used when permitted and
   // reported when refused, never fatal: a haptic loop should ask for them.
@@ -158,6 +172,7 @@ int cmd_run(int argc, char** argv) {
     session.guardian = *g;
   }
   session.json = args->flag("json");
+  session.allow_rt_violations = args->flag("allow-rt-violations");
   session.watch = args->flag("watch");
   if (args->flag("view")) session.view = args->value("view").value_or("");
   if (auto r = args->number("view-rate", 1, 240, &error)) session.view_rate_hz = *r;

@@ -17,8 +17,10 @@ void print_help() {
       "commands:\n"
       "  run       run a scene (a script, or flags): devices, fixtures, modes, rules and the\n"
       "            haptic loop, then print the rate report; --watch reloads a changed script\n"
-      "  check     compile a script (SCRIPT.vfx) and summarise the scene, or show its errors\n"
-      "  plugins   list the plugins found on the plugin path, with their parameters\n"
+      "  check     compile a script (SCRIPT.vfx) and build its scene as run would, short of\n"
+      "            opening the devices; summarise the scene, or show its errors\n"
+      "  plugins   list the plugins found on the plugin path, with their parameters;\n"
+      "            plugins NAME...: only those\n"
       "  mesh      mesh info FILE: load a mesh (STL, OBJ, PLY, OFF) and report or refuse it\n"
       "  bench     measure the haptic loop: latency, jitter, free-running rate per mesh size\n"
       "            (bench registration: registration on partial scans against the truth)\n"
@@ -26,6 +28,8 @@ void print_help() {
       "  explore   explore info|export|calibrate BAG: a bag's summary, CSV, probe calibration\n"
       "  register  register a moving point set or mesh onto a fixed one (coherent point\n"
       "            drift: rigid, affine, nonrigid); report the fit, --out the moved set\n"
+      "  plot      plot BAG --out FILE.png: a recorded session (run --record): force and\n"
+      "            distance over time, the traced path against the target curve\n"
       "  emulate   emulate mtm|slave: the far end of a networked device on loopback (the\n"
       "            dVRK's sawSocketStreamer and arm, the Simulink Cartesian slave)\n"
       "  study     study run STUDY.vfx: a study's trials, each in its own process, recorded\n"
@@ -54,6 +58,7 @@ int main(int argc, char** argv) {
   if (cmd == "conform") return vfix::cli::cmd_conform(argc, argv);
   if (cmd == "explore") return vfix::cli::cmd_explore(argc, argv);
   if (cmd == "register") return vfix::cli::cmd_register(argc, argv);
+  if (cmd == "plot") return vfix::cli::cmd_plot(argc, argv);
   if (cmd == "emulate") return vfix::cli::cmd_emulate(argc, argv);
   if (cmd == "study") return vfix::cli::cmd_study(argc, argv);
   if (cmd == "version" || cmd == "--version") {

@@ -18,7 +18,9 @@
 
 #include "cli/plugin_env.hpp"
 #include "cli/run_report.hpp"
+#include "cli/scene_check.hpp"
 #include "cli/link_report.hpp"
+#include "cli/rt_report.hpp"
 #include "cli/scene_report.hpp"
 #include "cli/source_watch.hpp"
 #include "cli/spec_text.hpp"
@@ -42,6 +44,7 @@
 #include "plugin/search_path.hpp"
 #include "register/model_updater.hpp"
 #include "record/recorder.hpp"
+#include "record/session_recorder.hpp"
 #include "record/trial_recorder.hpp"
 #include "view/live_view.hpp"
 
@@ -111,7 +114,8 @@ class Session {
 
  private:
   int fail(const BuildError& e) {
-    std::fprintf(stderr, "vfix run: %s\n", e.message.c_str());
+    // A script's place as check shows it (the source line, a caret).
+    std::fprintf(stderr, "%s", render_build_error(e, "run").c_str());
     return e.kind == BuildError::Kind::kInvalid && o_.script.empty() ? 2 : 1;
   }
   double elapsed() const { return std::chrono::duration<double>(Clock::now() - started_).count(); }
@@ -151,7 +155,7 @@ class Session {
   // With an update(...) rule: the exploration data set and the modeler.
   std::unique_ptr<explore::ExplorationLog> explore_;
   std::unique_ptr<reg::ModelUpdater> updater_;
-  std::unique_ptr<record::Recorder> recorder_;  // --record
+  std::unique_ptr<record::SessionRecorder> recorder_;  // --record: exploration + trial topics
   std::unique_ptr<record::TrialRecorder> trial_;  // --record-trial
   std::unique_ptr<view::LiveView> view_;          // --view
   view::LiveViewCounters view_counters_;          // its figures, once stopped
@@ -161,6 +165,10 @@ class Session {
   SceneStats totals_;                        // retired generations' statistics
   FixtureActivity activity_;                 // retired generations' fixture activity
   std::map<std::string, uint64_t> fired_;    // retired generations' firings, by rule key
+  // Retired generations' fixtures and behaviours with their rt guard
+  // counts, one entry per role, name and plugin, in first-built order.
+  std::vector<PluginRt> rt_instances_;
+  RtAttribution rt_;                         // the run's, by print_report
   SessionReport report_;
 };
 
@@ -188,7 +196,9 @@ std::unique_ptr<Generation> Session::make_generation(SceneSpec spec,
     // no scene has.
     if (!any) explore_->keep_mode(ModeSet::kNone - 1);
   }
-  if (!o_.record_trial.empty()) {
+  if (!o_.record_trial.empty() || !o_.record.empty()) {
+    // --record's bag carries the trial topics too (record/session_recorder.hpp).
+    const char* flag = o_.record.empty() ? "--record-trial" : "--record";
     record::TrialLayout layout;
     layout.fixtures = g->scene->scene().trial_fixture_labels();
     if (const ModeSet* modes = g->scene->modes())
@@ -196,31 +206,41 @@ std::unique_ptr<Generation> Session::make_generation(SceneSpec spec,
     layout.event_text = [](uint16_t code, uint16_t arg) {
       return trial_event_text(TrialEvent{static_cast<TrialEventCode>(code), arg});
     };
-    if (!trial_) {
+    std::error_code ec;
+    if (!o_.script.empty()) layout.script = std::filesystem::absolute(o_.script, ec).string();
+    if (!trial_ && !recorder_) {
       if (const uint32_t over = g->scene->scene().trial_fixtures_unrecorded(); over > 0)
         std::fprintf(stderr,
-                     "vfix run: --record-trial: %u fixture(s) past the first %zu are not "
+                     "vfix run: %s: %u fixture(s) past the first %zu are not "
                      "recorded (a trial bag has at most %zu fixture topics)\n",
-                     over, record::kMaxTrialFixtures, record::kMaxTrialFixtures);
+                     flag, over, record::kMaxTrialFixtures, record::kMaxTrialFixtures);
       std::string why;
       trial_layout_ = layout;
       // Simulated time outruns the writer: there the tick waits for it
       // rather than lose ticks (RecorderOptions::wait_when_full).
       record::RecorderOptions ro;
       ro.wait_when_full = o_.loop.sim_time;
-      trial_ = record::TrialRecorder::start(o_.record_trial, std::move(layout), ro, &why);
-      if (!trial_) {
-        build_failed(error, BuildError::Kind::kInvalid, "--record-trial: " + why);
+      if (!o_.record.empty())
+        recorder_ = record::SessionRecorder::start(o_.record, std::move(layout), ro, &why);
+      else
+        trial_ = record::TrialRecorder::start(o_.record_trial, std::move(layout), ro, &why);
+      if (!trial_ && !recorder_) {
+        // --record's layout is the scene's own (at most 8 fixtures, DSL
+        // names): what fails there is the file.
+        build_failed(error,
+                     o_.record.empty() ? BuildError::Kind::kInvalid : BuildError::Kind::kResource,
+                     flag + (": " + why));
         return nullptr;
       }
     } else if (layout.fixtures != trial_layout_.fixtures || layout.modes != trial_layout_.modes) {
       // The bag's topics were fixed when it started.
       build_failed(error, BuildError::Kind::kInvalid,
-                   "--record-trial: the scene's fixtures or modes differ from those the "
-                   "recording started with (its topics are fixed then)");
+                   flag + std::string(": the scene's fixtures or modes differ from those the "
+                                      "recording started with (its topics are fixed then)"));
       return nullptr;
     }
-    g->scene->scene().set_trial_tap(trial_.get());
+    g->scene->scene().set_trial_tap(recorder_ ? static_cast<record::TrialTap*>(recorder_.get())
+                                              : trial_.get());
   }
   g->keys = rule_keys(g->spec.rules);
   std::vector<RuleSpec> rules;
@@ -261,6 +281,17 @@ void Session::retire(Generation& g) {
   if (updater_) updater_->wait_idle();
   accumulate(totals_, g.scene->scene().stats());
   accumulate(activity_, fixture_activity(g.scene->scene()));
+  for (const SceneGeneration::InstanceRt& r : g.scene->rt_counts()) {
+    auto same = [&](const PluginRt& p) {
+      return p.role == r.plugin->role && p.instance == r.plugin->instance &&
+             p.plugin == r.plugin->plugin;
+    };
+    auto it = std::find_if(rt_instances_.begin(), rt_instances_.end(), same);
+    if (it == rt_instances_.end())
+      it = rt_instances_.insert(rt_instances_.end(),
+                                PluginRt{r.plugin->role, r.plugin->instance, r.plugin->plugin, {}});
+    it->counts += r.counts;
+  }
   if (g.rules) {
     const auto& counts = g.rules->fire_counts();
     for (std::size_t k = 0; k < counts.size(); ++k) fired_[g.keys[g.rule_index[k]]] += counts[k];
@@ -396,16 +427,18 @@ int Session::run(SceneSpec spec) {
     explore_ = std::make_unique<explore::ExplorationLog>();
     if (has_update(spec)) updater_ = std::make_unique<reg::ModelUpdater>();
   }
+  if (!o_.record.empty() && !o_.record_trial.empty()) {
+    std::fprintf(stderr, "vfix run: --record records the trial topics too; --record-trial is for "
+                         "a bag of the trial topics alone: give one of them\n");
+    return 2;
+  }
   if (!o_.record.empty()) {
-    std::string why;
-    recorder_ = record::Recorder::start(o_.record, {}, &why);
-    if (!recorder_) {
-      std::fprintf(stderr, "vfix run: --record: %s\n", why.c_str());
-      return 1;
-    }
-    record::Recorder* rec = recorder_.get();
-    // On the log's thread, its only producer.
-    explore_->set_sink([rec](const explore::ExplorationSample& s) {
+    // On the log's thread, its only producer. The recorder starts with the
+    // first scene (make_generation: its trial topics are the scene's
+    // fixtures and modes), before the log's thread does.
+    explore_->set_sink([this](const explore::ExplorationSample& s) {
+      record::SessionRecorder* rec = recorder_.get();
+      if (rec == nullptr) return;
       record::ExplorationSample r;
       r.t = s.t;
       r.tool_position_W = record::to_array(s.tool_W);
@@ -565,10 +598,19 @@ int Session::run(SceneSpec spec) {
   if (recorder_) {
     std::string why;
     if (!recorder_->stop(&why)) std::fprintf(stderr, "vfix run: --record: %s\n", why.c_str());
-    const record::RecorderStatus st = recorder_->status();
-    std::fprintf(stderr, "vfix: recorded %llu samples to %s (%llu dropped)\n",
-                 static_cast<unsigned long long>(st.written), o_.record.c_str(),
-                 static_cast<unsigned long long>(st.dropped + (explore_ ? explore_->drops() : 0)));
+    std::fprintf(stderr,
+                 "vfix: recorded %llu ticks and %llu exploration samples to %s (%llu and %llu "
+                 "dropped%s)\n",
+                 static_cast<unsigned long long>(recorder_->ticks_written()),
+                 static_cast<unsigned long long>(recorder_->exploration_written()),
+                 o_.record.c_str(), static_cast<unsigned long long>(recorder_->ticks_dropped()),
+                 static_cast<unsigned long long>(recorder_->exploration_dropped() +
+                                                 (explore_ ? explore_->drops() : 0)),
+                 recorder_->waits() > 0
+                     ? ("; the simulation waited for the writer " +
+                        std::to_string(recorder_->waits()) + " times")
+                           .c_str()
+                     : "");
   }
   if (trial_) {
     std::string why;
@@ -606,6 +648,22 @@ int Session::run(SceneSpec spec) {
     std::fprintf(stderr, "vfix run: %s\n", loop_report.invariant_failure.c_str());
     return 1;
   }
+  // A plugin broke the real-time rules: said by name, and the run fails
+  // unless the user said to allow it (docs/plugin-guide.md, section 8).
+  for (const std::string& line : rt_violation_lines(rt_, o_.allow_rt_violations))
+    std::fprintf(stderr, "vfix run: %s\n", line.c_str());
+  // A plugin's calls into the models count as its own; the reference
+  // backend allocates on every query, so say who is to blame then.
+  if (plugin_violated(rt_))
+    for (const model::Model* m : current_->scene->models().models())
+      if (const model::SurfaceSnapshot* s = m->surface_now();
+          s != nullptr && s->backend == model::SurfaceBackend::kCgal)
+        std::fprintf(stderr,
+                     "vfix run: note: surface '%s' uses backend=cgal, which allocates on every "
+                     "closest-point query, counted for the plugin that queries it (use "
+                     "backend=vfix or embree on the haptic thread)\n",
+                     m->name().c_str());
+  if (plugin_violated(rt_) && !o_.allow_rt_violations) return kExitRtViolation;
   return 0;
 }
 
@@ -630,6 +688,13 @@ void Session::print_report(const LoopReport& loop_report) {
   };
   link_of("master", &devices_->master());
   link_of("slave", devices_->slave());
+  std::vector<PluginRt> rt_plugins;
+  for (const BuiltPlugin& p : devices_->plugins()) {
+    const plugin::DeviceInstance* d = p.role == "master" ? &devices_->master() : devices_->slave();
+    if (d != nullptr) rt_plugins.push_back({p.role, p.instance, p.plugin, d->rt_counts()});
+  }
+  rt_plugins.insert(rt_plugins.end(), rt_instances_.begin(), rt_instances_.end());
+  rt_ = attribute_rt(loop_report.rt_guard, std::move(rt_plugins));
   if (o_.json) {
     JsonWriter w;
     w.begin_object();
@@ -654,6 +719,8 @@ void Session::print_report(const LoopReport& loop_report) {
       }
       w.end_object();
     }
+    w.key("rt_guard_by_plugin");
+    write_rt_json(w, rt_);
     write_session_json(w, report_);
     w.end_object();
     std::printf("%s\n", w.str().c_str());
@@ -674,6 +741,7 @@ void Session::print_report(const LoopReport& loop_report) {
                   static_cast<unsigned long long>(v.max_client_dropped),
                   static_cast<unsigned long long>(v.refused), v.refused == 1 ? "" : "s");
     }
+    std::printf("%s", format_rt_text(rt_).c_str());
     // A flags run without modes or rules has no session to speak of.
     if (!report_.script.empty() || !report_.modes_entered.empty() || !report_.rules.empty())
       std::printf("%s", format_session_text(report_).c_str());

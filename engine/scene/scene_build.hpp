@@ -71,12 +71,25 @@ class SceneGeneration {
   plugin::Host& host() noexcept { return models_->host; }
   const std::vector<BuiltPlugin>& plugins() const noexcept { return plugins_; }
   const render::Composition& composition() const noexcept { return composition_; }
+  // [main] Before the generation's loop runs (vfix check's priority probe
+  // evaluates it); never while a haptic thread ticks it.
+  render::Composition& composition() noexcept { return composition_; }
   // The composition node built for spec node `i`.
   render::Composition::NodeId node(uint32_t i) const { return node_ids_.at(i); }
   const std::deque<plugin::FixtureInstance>& fixtures() const noexcept { return fixtures_; }
   const std::deque<plugin::BehaviorInstance>& behaviors() const noexcept { return behaviors_; }
   // The element room the scene was sized with (SceneOptions::max_elements).
   uint32_t max_elements() const noexcept { return max_elements_; }
+
+  // [main, once the haptic thread has left this generation] What each
+  // fixture and behaviour instance's calls made the rt guard count
+  // (plugin/rt_tally.hpp), with its entry of plugins(), in that order. The
+  // devices are the session's (SceneDevices), not listed here.
+  struct InstanceRt {
+    const BuiltPlugin* plugin;
+    rt::Counts counts;
+  };
+  std::vector<InstanceRt> rt_counts() const;
 
  private:
   SceneGeneration() = default;
@@ -98,16 +111,36 @@ class SceneGeneration {
   uint32_t max_elements_ = 0;
 };
 
-// A whole scene from `spec`: its models, its devices opened on them (not
-// active: SceneDevices::activate before the loop), and its first generation
-// on the same models.
+// A whole scene from `spec`: its models, its devices created on them, and
+// its first generation on the same models. Built in two steps, so that
+// `vfix check` and `vfix run` refuse a script by the same code:
+// - prepare_scene: everything short of opening a device. The models loaded
+//   (meshes read and repaired, curves fitted, scan plans planned), every
+//   device instance created unconfigured (its parameters checked, the
+//   models it binds found), every fixture and behaviour instance created,
+//   the composition, the modes and the rules resolved on them. No socket,
+//   link or guardian slot is opened, nothing is switched on. `vfix check`
+//   stops here and destroys it.
+// - open_scene: the devices configured (their links open, their peers
+//   answer), not active yet: SceneDevices::activate just before the loop.
 struct BuiltScene {
   std::unique_ptr<SceneDevices> devices;
   std::unique_ptr<SceneGeneration> generation;  // destroyed before the devices
 };
-// [main] nullopt on error.
-// `guard` (may be null): the guardian the devices' host offers them
-// (plugin::Host::set_guard); it must outlive the devices.
+using PreparedScene = BuiltScene;  // a BuiltScene whose devices are not configured yet
+
+// [main] nullopt on error; the error names the spec element's origin
+// (BuildError::origin) when it has one. `telemetry` (may be null) as for
+// SceneGeneration::build. `guard` (may be null): the guardian the devices'
+// host offers them (plugin::Host::set_guard), taken when they configure;
+// it must outlive the devices.
+std::optional<PreparedScene> prepare_scene(const SceneSpec& spec, const plugin::Registry& registry,
+                                           Telemetry* telemetry, BuildError* error,
+                                           guard::GuardClient* guard = nullptr);
+// [main] Configures a prepared scene's devices; false (kResource) when one
+// cannot open its link or its peer does not answer.
+bool open_scene(PreparedScene& scene, BuildError* error);
+// [main] prepare_scene, then open_scene.
 std::optional<BuiltScene> build_scene(const SceneSpec& spec, const plugin::Registry& registry,
                                       Telemetry* telemetry, BuildError* error,
                                       guard::GuardClient* guard = nullptr);
