@@ -83,6 +83,14 @@ struct SessionOptions {
   std::string guardian;
   // A study's trial: judged, and ended, by a TrialMonitor.
   std::optional<SessionTrial> trial;
+  // --view [HOST:PORT]: serve the live view (docs/view.md); "" is the
+  // default address. --view-rate, --view-allow-changes.
+  std::optional<std::string> view;
+  double view_rate_hz = 30;
+  bool view_allow_changes = false;
+  bool view_wait = false;  // --view-wait: the loop starts once a page has connected
+  // A status line on stderr a few times a second (a TTY, without --json).
+  bool status_line = false;
   // --allow-rt-violations: a plugin that allocated, locked or threw on the
   // haptic thread is warned about, and the exit status stays as it was.
   bool allow_rt_violations = false;
