@@ -62,6 +62,8 @@ include(cmake/VfixPlugin.cmake)
 add_subdirectory(engine)
 add_subdirectory(plugins)
 add_subdirectory(assets)
+# The live view's page (engine/view/web): copied into share/vfix/web.
+add_subdirectory(engine/view/web)
 
 if(VFIX_BUILD_TESTS)
   enable_testing()

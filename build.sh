@@ -17,10 +17,25 @@ PACKAGES=(
   libroscpp-dev libgeometry-msgs-dev libstd-msgs-dev libsensor-msgs-dev python3-rosmaster python3-genmsg
 )
 
+# Packages wanted for a command, installed only when no package on the
+# machine provides that command: NodeSource's nodejs bundles npm and
+# conflicts with Debian's npm package, so the test is the command, not the
+# package name. The browser is for the view page's test (tests/view).
+COMMAND_PACKAGES=(
+  "npm:nodejs npm"
+  "chromium-headless-shell|chromium:chromium-headless-shell"
+)
+
 ensure_packages() {
   local missing=()
   for p in "${PACKAGES[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  local entry cmds found c _pkgs
+  for entry in "${COMMAND_PACKAGES[@]}"; do
+    cmds=${entry%%:*}; found=0
+    for c in ${cmds//|/ }; do command -v "$c" >/dev/null && found=1; done
+    if [ $found -eq 0 ]; then read -r -a _pkgs <<<"${entry#*:}"; missing+=("${_pkgs[@]}"); fi
   done
   if [ ${#missing[@]} -eq 0 ]; then return 0; fi
   echo "build.sh: installing missing Debian packages: ${missing[*]}"
@@ -28,6 +43,20 @@ ensure_packages() {
   if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
   $sudo apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
+
+# The view page's JavaScript libraries (three.js, uPlot) from the npm
+# registry, pinned by engine/view/web/package-lock.json; only when
+# node_modules is missing or older than the lockfile, so that repeated
+# builds do not touch the network.
+WEB_DIR=engine/view/web
+ensure_web() {
+  if [ -f "$WEB_DIR/node_modules/.package-lock.json" ] &&
+     [ ! "$WEB_DIR/package-lock.json" -nt "$WEB_DIR/node_modules/.package-lock.json" ]; then
+    return 0
+  fi
+  echo "build.sh: installing the view page's libraries (npm ci in $WEB_DIR)"
+  (cd "$WEB_DIR" && npm ci --no-audit --no-fund --ignore-scripts)
 }
 
 build() {  # build <preset> [targets...]
@@ -55,9 +84,11 @@ cmd=${1:-demo}
 case "$cmd" in
   deps)
     ensure_packages
+    ensure_web
     ;;
   demo)
     ensure_packages
+    ensure_web
     build release
     # The default scene, scripts/demo.vfx: the paper's model-mediated
     # telemanipulation on simulated devices (curve following on the ablation
@@ -68,6 +99,7 @@ case "$cmd" in
     ;;
   test)
     ensure_packages
+    ensure_web
     start=$(date +%s)
     phase "release build" build release
     phase "release tests" ctest --preset release

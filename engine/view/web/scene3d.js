@@ -1,0 +1,444 @@
+// The 3D view: models (meshes, curves, the scan plan), the master tool and
+// the slave probe, each fixture's compliance frames and force, the composed
+// master force and the slave's measured force, exploration contacts.
+// Everything is placed in metres (the protocol's unit) inside `world`, which
+// is scaled by 1000: the camera, the grid and the glyph sizes are in mm.
+import * as THREE from 'three';
+import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+
+export const BACKGROUND = 0x14171c;
+const MM = 0.001;  // one millimetre in the world's unit (m)
+const MAX_ELEMENTS = 64;
+const MAX_CONTACTS = 20000;
+const TRAIL = 3000;
+const AXIS_COLOURS = [new THREE.Color(0xff5050), new THREE.Color(0x50e070), new THREE.Color(0x5090ff)];
+export const FIXTURE_COLOURS = ['#4fc3f7', '#aed581', '#ffb74d', '#f06292', '#ba68c8', '#4db6ac',
+  '#fff176', '#90a4ae'];
+
+// Length of a compliance axis glyph in mm for a stiffness k (N/m): log, so
+// 10 N/m and 10 kN/m both stay readable; a zero stiffness is a stub.
+export function axisLengthMm(k) {
+  return k > 0 ? 3 + 4 * Math.log10(1 + k / 10) : 1.5;
+}
+
+function rotationMatrix(R) {  // the protocol's row-major R_WC, columns = axes
+  const m = new THREE.Matrix4();
+  m.set(R[0], R[1], R[2], 0, R[3], R[4], R[5], 0, R[6], R[7], R[8], 0, 0, 0, 0, 1);
+  return m;
+}
+
+function disposeObject(obj) {
+  obj.traverse((o) => {
+    if (o.geometry) o.geometry.dispose();
+    if (o.material) (Array.isArray(o.material) ? o.material : [o.material]).forEach((m) => m.dispose());
+  });
+}
+
+export class Scene3D {
+  constructor(canvas, tooltip) {
+    this.canvas = canvas;
+    this.tooltip = tooltip;
+    // preserveDrawingBuffer: the browser test reads the canvas' pixels.
+    this.renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
+    this.renderer.setPixelRatio(window.devicePixelRatio || 1);
+    this.renderer.setClearColor(BACKGROUND, 1);
+    this.scene = new THREE.Scene();
+    this.camera = new THREE.PerspectiveCamera(45, 1, 0.5, 20000);
+    this.camera.up.set(0, 0, 1);  // the world frame is z-up
+    this.camera.position.set(120, -160, 140);
+    this.controls = new OrbitControls(this.camera, canvas);
+    this.controls.enableDamping = false;
+
+    this.scene.add(new THREE.HemisphereLight(0xddeeff, 0x303030, 1.6));
+    const sun = new THREE.DirectionalLight(0xffffff, 1.8);
+    sun.position.set(0.3, -0.5, 1);
+    this.scene.add(sun);
+    this.world = new THREE.Group();
+    this.world.scale.setScalar(1000);
+    this.scene.add(this.world);
+    const grid = new THREE.GridHelper(200, 20, 0x3a414d, 0x262b33);
+    grid.rotation.x = Math.PI / 2;  // in the xy plane
+    this.scene.add(grid);
+    const axes = new THREE.AxesHelper(20);  // the world frame W at its origin, 20 mm
+    this.scene.add(axes);
+
+    this.models = new Map();  // id -> {name, kind, generation, obj, ghost, triangles}
+    this.scanPlan = null;
+    this.arrowScale = 20 * MM;  // m per N (20 mm/N)
+    this.show = { elements: true, fixtureForces: true, contacts: true, ghost: true };
+    this.meshesDrawn = 0;
+
+    this.master = this.makeTool(0xff9c2a, 'sphere');
+    this.slave = this.makeTool(0xe04fd0, 'cone');
+    this.masterArrow = this.makeArrow(0xff9c2a);
+    this.slaveArrow = this.makeArrow(0xe04fd0);
+    this.fixtureArrows = FIXTURE_COLOURS.map((c) => this.makeArrow(new THREE.Color(c).getHex(), 0.6));
+
+    // One LineSegments for every element's six half axes (k_pos along +axis,
+    // k_neg along -axis), and a small sphere at each frame origin for hover.
+    const eg = new THREE.BufferGeometry();
+    eg.setAttribute('position', new THREE.BufferAttribute(new Float32Array(MAX_ELEMENTS * 12 * 3), 3));
+    eg.setAttribute('color', new THREE.BufferAttribute(new Float32Array(MAX_ELEMENTS * 12 * 3), 3));
+    eg.setDrawRange(0, 0);
+    this.elementLines = new THREE.LineSegments(eg, new THREE.LineBasicMaterial({ vertexColors: true }));
+    this.elementLines.frustumCulled = false;
+    this.world.add(this.elementLines);
+    const dotGeom = new THREE.SphereGeometry(0.9 * MM, 10, 8);
+    this.elementDots = [];
+    for (let i = 0; i < MAX_ELEMENTS; ++i) {
+      const dot = new THREE.Mesh(dotGeom, new THREE.MeshBasicMaterial({ color: 0xffffff }));
+      dot.visible = false;
+      this.world.add(dot);
+      this.elementDots.push(dot);
+    }
+    this.elementInfo = [];  // per visible dot: {fixture, element, name}
+
+    const trailGeom = new THREE.BufferGeometry();
+    trailGeom.setAttribute('position', new THREE.BufferAttribute(new Float32Array(TRAIL * 3), 3));
+    trailGeom.setDrawRange(0, 0);
+    this.trail = new THREE.Line(trailGeom, new THREE.LineBasicMaterial({ color: 0xff9c2a, transparent: true, opacity: 0.45 }));
+    this.trail.frustumCulled = false;
+    this.trailCount = 0;
+    this.world.add(this.trail);
+
+    const cg = new THREE.BufferGeometry();
+    cg.setAttribute('position', new THREE.BufferAttribute(new Float32Array(MAX_CONTACTS * 3), 3));
+    cg.setDrawRange(0, 0);
+    this.contactPoints = new THREE.Points(cg, new THREE.PointsMaterial({ color: 0xffe066, size: 4, sizeAttenuation: false }));
+    this.contactPoints.frustumCulled = false;
+    const ng = new THREE.BufferGeometry();
+    ng.setAttribute('position', new THREE.BufferAttribute(new Float32Array(MAX_CONTACTS * 6), 3));
+    ng.setDrawRange(0, 0);
+    this.contactNormals = new THREE.LineSegments(ng, new THREE.LineBasicMaterial({ color: 0xffe066, transparent: true, opacity: 0.6 }));
+    this.contactNormals.frustumCulled = false;
+    this.contactCount = 0;
+    this.world.add(this.contactPoints, this.contactNormals);
+
+    this.raycaster = new THREE.Raycaster();
+    this.hoverElement = null;
+    this.onHover = null;
+    canvas.addEventListener('pointermove', (e) => this.pointerMove(e));
+    canvas.addEventListener('pointerleave', () => { this.tooltip.hidden = true; this.setHover(null); });
+  }
+
+  makeTool(colour, shape) {
+    const g = new THREE.Group();
+    const geom = shape === 'cone' ? new THREE.ConeGeometry(1.2 * MM, 4 * MM, 16) : new THREE.SphereGeometry(1.5 * MM, 20, 14);
+    const body = new THREE.Mesh(geom, new THREE.MeshStandardMaterial({ color: colour, emissive: colour, emissiveIntensity: 0.35 }));
+    if (shape === 'cone') { body.rotation.x = -Math.PI / 2; body.position.z = 2 * MM; }  // tip at the origin, along +z of the tool
+    g.add(body);
+    const triad = new THREE.AxesHelper(8 * MM);
+    g.add(triad);
+    g.matrixAutoUpdate = false;
+    g.visible = false;
+    this.world.add(g);
+    return g;
+  }
+
+  makeArrow(colour, opacity = 1) {
+    const a = new THREE.ArrowHelper(new THREE.Vector3(0, 0, 1), new THREE.Vector3(), 1 * MM, colour, 2 * MM, 1.2 * MM);
+    if (opacity < 1) {
+      a.line.material.transparent = a.cone.material.transparent = true;
+      a.line.material.opacity = a.cone.material.opacity = opacity;
+    }
+    a.visible = false;
+    this.world.add(a);
+    return a;
+  }
+
+  resize() {
+    const w = this.canvas.clientWidth, h = this.canvas.clientHeight;
+    if (w === 0 || h === 0) return;
+    if (this.canvas.width !== Math.floor(w * this.renderer.getPixelRatio()) ||
+        this.canvas.height !== Math.floor(h * this.renderer.getPixelRatio())) {
+      this.renderer.setSize(w, h, false);
+      this.camera.aspect = w / h;
+      this.camera.updateProjectionMatrix();
+    }
+  }
+
+  render() {
+    this.resize();
+    this.controls.update();
+    this.renderer.render(this.scene, this.camera);
+  }
+
+  // A new connection: a new run, nothing of the old one stays.
+  clear() {
+    for (const m of this.models.values()) {
+      if (m.obj) { this.world.remove(m.obj); disposeObject(m.obj); }
+      if (m.ghost) { this.world.remove(m.ghost); disposeObject(m.ghost); }
+    }
+    this.models.clear();
+    if (this.scanPlan) { this.world.remove(this.scanPlan); disposeObject(this.scanPlan); this.scanPlan = null; }
+    this.master.visible = this.slave.visible = false;
+    this.masterArrow.visible = this.slaveArrow.visible = false;
+    this.fixtureArrows.forEach((a) => { a.visible = false; });
+    this.elementLines.geometry.setDrawRange(0, 0);
+    this.elementDots.forEach((d) => { d.visible = false; });
+    this.clearTrail();
+    this.contactCount = 0;
+    this.contactPoints.geometry.setDrawRange(0, 0);
+    this.contactNormals.geometry.setDrawRange(0, 0);
+    this.fitted = false;
+  }
+
+  clearTrail() {
+    this.trailCount = 0;
+    this.trail.geometry.setDrawRange(0, 0);
+  }
+
+  // The old model of a live update stays as a faint ghost (one per model).
+  retire(entry) {
+    if (entry.ghost) { this.world.remove(entry.ghost); disposeObject(entry.ghost); entry.ghost = null; }
+    if (!entry.obj) return;
+    entry.obj.traverse((o) => {
+      if (!o.material) return;
+      const old = o.material;
+      o.material = new THREE.MeshBasicMaterial({ color: 0x8080ff, transparent: true, opacity: 0.12,
+        depthWrite: false, wireframe: entry.kind === 'mesh', side: THREE.DoubleSide });
+      old.dispose();
+    });
+    entry.ghost = entry.obj;
+    entry.ghost.visible = this.show.ghost;
+    entry.obj = null;
+  }
+
+  // The scene message: curves come inline, meshes follow as binary messages.
+  setScene(msg) {
+    for (const m of msg.models || []) {
+      let entry = this.models.get(m.id);
+      if (entry && entry.generation !== msg.generation && entry.kind === m.kind) {
+        if (m.kind === 'curve') this.retire(entry);
+        // a mesh is retired when its new vertices arrive
+      }
+      if (!entry) { entry = { id: m.id, obj: null, ghost: null }; this.models.set(m.id, entry); }
+      entry.name = m.name;
+      entry.kind = m.kind;
+      entry.triangles = m.triangles;
+      entry.displayedTriangles = m.displayed_triangles;
+      if (m.kind === 'curve' && Array.isArray(m.points)) {
+        if (entry.obj && entry.generation === msg.generation) continue;
+        if (entry.obj) { this.world.remove(entry.obj); disposeObject(entry.obj); }
+        const geom = new THREE.BufferGeometry().setFromPoints(m.points.map((p) => new THREE.Vector3(p[0], p[1], p[2])));
+        entry.obj = new THREE.Line(geom, new THREE.LineBasicMaterial({ color: 0x4fc3f7 }));
+        entry.obj.name = m.name;
+        entry.points = m.points.length;
+        this.world.add(entry.obj);
+      }
+      entry.generation = msg.generation;
+    }
+    if (this.scanPlan) { this.world.remove(this.scanPlan); disposeObject(this.scanPlan); this.scanPlan = null; }
+    if (Array.isArray(msg.scan_plan) && msg.scan_plan.length > 1) {
+      const pts = msg.scan_plan.map((p) => new THREE.Vector3(p[0], p[1], p[2]));
+      const geom = new THREE.BufferGeometry().setFromPoints(pts);
+      const line = new THREE.Line(geom, new THREE.LineDashedMaterial({ color: 0x9ccc65, dashSize: 1.5 * MM, gapSize: 1 * MM }));
+      line.computeLineDistances();
+      const dots = new THREE.Points(geom.clone(), new THREE.PointsMaterial({ color: 0x9ccc65, size: 3, sizeAttenuation: false }));
+      this.scanPlan = new THREE.Group();
+      this.scanPlan.add(line, dots);
+      this.world.add(this.scanPlan);
+    }
+    if (!this.fitted) this.fit();
+  }
+
+  // A binary mesh message (docs/view.md): "VFXM", u32 id, u32 generation,
+  // u32 V, u32 T, V*3 float32 (m), T*3 uint32.
+  addMesh(buffer) {
+    const dv = new DataView(buffer);
+    if (buffer.byteLength < 20) throw new Error(`mesh message of ${buffer.byteLength} bytes: shorter than its 20-byte header`);
+    const magic = String.fromCharCode(dv.getUint8(0), dv.getUint8(1), dv.getUint8(2), dv.getUint8(3));
+    if (magic !== 'VFXM') throw new Error(`binary message starts with '${magic}', expected 'VFXM'`);
+    const id = dv.getUint32(4, true), generation = dv.getUint32(8, true);
+    const V = dv.getUint32(12, true), T = dv.getUint32(16, true);
+    const need = 20 + V * 12 + T * 12;
+    if (buffer.byteLength !== need) throw new Error(`mesh ${id}: ${buffer.byteLength} bytes, expected ${need} for ${V} vertices and ${T} triangles`);
+    const positions = new Float32Array(buffer, 20, V * 3);
+    const indices = new Uint32Array(buffer, 20 + V * 12, T * 3);
+    for (let i = 0; i < indices.length; ++i) {
+      if (indices[i] >= V) throw new Error(`mesh ${id}: triangle ${Math.floor(i / 3)} names vertex ${indices[i]} of ${V}`);
+    }
+    let entry = this.models.get(id);
+    if (!entry) { entry = { id, name: `model ${id}`, kind: 'mesh', obj: null, ghost: null }; this.models.set(id, entry); }
+    if (entry.obj && entry.meshGeneration !== undefined && entry.meshGeneration !== generation) this.retire(entry);
+    else if (entry.obj) { this.world.remove(entry.obj); disposeObject(entry.obj); entry.obj = null; }
+    const geom = new THREE.BufferGeometry();
+    geom.setAttribute('position', new THREE.BufferAttribute(positions, 3));
+    geom.setIndex(new THREE.BufferAttribute(indices, 1));
+    geom.computeVertexNormals();
+    geom.computeBoundingBox();
+    const mesh = new THREE.Mesh(geom, new THREE.MeshStandardMaterial({ color: 0x9fb4c8, roughness: 0.75,
+      metalness: 0.0, side: THREE.DoubleSide }));
+    mesh.name = entry.name;
+    entry.obj = mesh;
+    entry.meshGeneration = generation;
+    entry.generation = generation;
+    entry.vertices = V;
+    entry.drawnTriangles = T;
+    this.world.add(mesh);
+    this.meshesDrawn += 1;
+    this.fit();
+    return entry;
+  }
+
+  fit() {
+    const box = new THREE.Box3();
+    for (const m of this.models.values()) if (m.obj) box.expandByObject(m.obj);
+    if (box.isEmpty()) return;
+    this.fitted = true;
+    const c = box.getCenter(new THREE.Vector3());
+    const r = Math.max(box.getSize(new THREE.Vector3()).length() / 2, 5);
+    const dir = new THREE.Vector3(0.45, -0.75, 0.6).normalize();
+    const dist = r / Math.sin((this.camera.fov * Math.PI) / 360) * 1.05;
+    this.controls.target.copy(c);
+    this.camera.position.copy(c).addScaledVector(dir, dist);
+    this.camera.near = Math.max(dist / 100, 0.1);
+    this.camera.far = dist * 20;
+    this.camera.updateProjectionMatrix();
+    this.controls.update();
+  }
+
+  placeTool(tool, state) {
+    if (!state || !state.p) { tool.visible = false; return; }
+    const m = state.R && state.R.length === 9 ? rotationMatrix(state.R) : new THREE.Matrix4();
+    m.setPosition(state.p[0], state.p[1], state.p[2]);
+    tool.matrix.copy(m);
+    tool.matrixWorldNeedsUpdate = true;
+    tool.visible = true;
+  }
+
+  placeArrow(arrow, origin, f, visible = true) {
+    const n = f ? Math.hypot(f[0], f[1], f[2]) : 0;
+    if (!visible || !origin || n < 1e-6) { arrow.visible = false; return; }
+    arrow.position.set(origin[0], origin[1], origin[2]);
+    arrow.setDirection(new THREE.Vector3(f[0] / n, f[1] / n, f[2] / n));
+    const len = n * this.arrowScale;
+    const head = Math.min(2 * MM, len * 0.5);
+    arrow.setLength(len, head, head * 0.6);
+    arrow.visible = true;
+  }
+
+  setFrame(frame, fixtureNames) {
+    this.placeTool(this.master, frame.master);
+    this.placeTool(this.slave, frame.slave);
+    this.placeArrow(this.masterArrow, frame.master && frame.master.p, frame.master && frame.master.f);
+    this.placeArrow(this.slaveArrow, frame.slave && frame.slave.p, frame.slave && frame.slave.f);
+    const fixtures = frame.fixtures || [];
+    this.fixtureArrows.forEach((a, i) => {
+      const fx = fixtures[i];
+      this.placeArrow(a, frame.master && frame.master.p, fx && fx.f, this.show.fixtureForces && fx && fx.active);
+    });
+    if (frame.master && frame.master.p) this.pushTrail(frame.master.p);
+    this.setElements(fixtures, fixtureNames);
+  }
+
+  pushTrail(p) {
+    const arr = this.trail.geometry.attributes.position.array;
+    if (this.trailCount === TRAIL) { arr.copyWithin(0, 3); this.trailCount -= 1; }
+    arr.set(p, this.trailCount * 3);
+    this.trailCount += 1;
+    this.trail.geometry.attributes.position.needsUpdate = true;
+    this.trail.geometry.setDrawRange(0, this.trailCount);
+  }
+
+  setElements(fixtures, fixtureNames) {
+    const pos = this.elementLines.geometry.attributes.position.array;
+    const col = this.elementLines.geometry.attributes.color.array;
+    let n = 0;
+    this.elementInfo = [];
+    if (this.show.elements) {
+      for (const fx of fixtures) {
+        for (const [ei, el] of (fx.elements || []).entries()) {
+          if (n >= MAX_ELEMENTS) break;
+          const R = el.R, p = el.p;
+          for (let axis = 0; axis < 3; ++axis) {
+            const ax = [R[axis], R[3 + axis], R[6 + axis]];  // column = the axis in W
+            for (const [sign, k] of [[1, el.k_pos[axis]], [-1, el.k_neg[axis]]]) {
+              const len = axisLengthMm(k) * MM * sign;
+              const o = (n * 12 + axis * 4 + (sign > 0 ? 0 : 2)) * 3;
+              pos[o] = p[0]; pos[o + 1] = p[1]; pos[o + 2] = p[2];
+              pos[o + 3] = p[0] + ax[0] * len; pos[o + 4] = p[1] + ax[1] * len; pos[o + 5] = p[2] + ax[2] * len;
+              // brighter for stiffer, grey where the axis is free (k = 0)
+              const c = k > 0 ? AXIS_COLOURS[axis] : new THREE.Color(0x555555);
+              const s = k > 0 ? 0.55 + 0.45 * Math.min(1, Math.log10(1 + k / 10) / 3) : 1;
+              for (const v of [0, 3]) { col[o + v] = c.r * s; col[o + v + 1] = c.g * s; col[o + v + 2] = c.b * s; }
+            }
+          }
+          const dot = this.elementDots[n];
+          dot.position.set(p[0], p[1], p[2]);
+          dot.material.color.set(FIXTURE_COLOURS[fx.index % FIXTURE_COLOURS.length]);
+          dot.visible = true;
+          this.elementInfo.push({ fixture: fx.index, element: ei, name: fixtureNames[fx.index] || `fixture ${fx.index}`, el });
+          n += 1;
+        }
+      }
+    }
+    for (let i = n; i < MAX_ELEMENTS; ++i) this.elementDots[i].visible = false;
+    this.elementLines.geometry.attributes.position.needsUpdate = true;
+    this.elementLines.geometry.attributes.color.needsUpdate = true;
+    this.elementLines.geometry.setDrawRange(0, n * 12);
+  }
+
+  addContacts(points) {
+    const pa = this.contactPoints.geometry.attributes.position.array;
+    const na = this.contactNormals.geometry.attributes.position.array;
+    for (const c of points) {
+      if (this.contactCount >= MAX_CONTACTS) break;
+      const i = this.contactCount++;
+      pa.set(c.p, i * 3);
+      const n = c.n || [0, 0, 0];
+      na.set(c.p, i * 6);
+      na[i * 6 + 3] = c.p[0] + n[0] * 3 * MM; na[i * 6 + 4] = c.p[1] + n[1] * 3 * MM; na[i * 6 + 5] = c.p[2] + n[2] * 3 * MM;
+    }
+    this.contactPoints.geometry.attributes.position.needsUpdate = true;
+    this.contactNormals.geometry.attributes.position.needsUpdate = true;
+    this.contactPoints.geometry.setDrawRange(0, this.contactCount);
+    this.contactNormals.geometry.setDrawRange(0, this.contactCount * 2);
+  }
+
+  setShow(key, on) {
+    this.show[key] = on;
+    if (key === 'contacts') this.contactPoints.visible = this.contactNormals.visible = on;
+    if (key === 'ghost') for (const m of this.models.values()) if (m.ghost) m.ghost.visible = on;
+    if (key === 'elements') { this.elementLines.visible = on; if (!on) this.elementDots.forEach((d) => { d.visible = false; }); }
+  }
+
+  setHover(info) {
+    const key = info ? `${info.fixture}:${info.element}` : null;
+    if (key === this.hoverKey) return;
+    this.hoverKey = key;
+    if (this.onHover) this.onHover(info);
+  }
+
+  pointerMove(e) {
+    const rect = this.canvas.getBoundingClientRect();
+    const ndc = new THREE.Vector2(((e.clientX - rect.left) / rect.width) * 2 - 1, -((e.clientY - rect.top) / rect.height) * 2 + 1);
+    this.raycaster.setFromCamera(ndc, this.camera);
+    const visible = this.elementDots.filter((d) => d.visible);
+    const hit = this.raycaster.intersectObjects(visible, false)[0];
+    if (!hit) { this.tooltip.hidden = true; this.setHover(null); return; }
+    const info = this.elementInfo[this.elementDots.indexOf(hit.object)];
+    if (!info) return;
+    this.tooltip.textContent = elementText(info);
+    this.tooltip.style.left = `${e.clientX - rect.left + 14}px`;
+    this.tooltip.style.top = `${e.clientY - rect.top + 14}px`;
+    this.tooltip.hidden = false;
+    this.setHover(info);
+  }
+}
+
+const fmt = (x, d = 0) => (Number.isFinite(x) ? x.toFixed(d) : '-');
+
+// The gains of one element, in the units a script writes them in.
+export function elementText(info) {
+  const el = info.el;
+  const row = (label, a, d = 0) => `${label.padEnd(9)}${a.map((x) => fmt(x, d).padStart(8)).join('')}`;
+  return [
+    `${info.name}, element ${info.element}`,
+    `origin   (${el.p.map((x) => fmt(x * 1000, 2)).join(', ')}) mm`,
+    `                x       y       z`,
+    row('k+ N/m', el.k_pos), row('k- N/m', el.k_neg),
+    row('b+ Ns/m', el.b_pos, 1), row('b- Ns/m', el.b_neg, 1),
+    row('a+ N', el.a_pos, 3), row('a- N', el.a_neg, 3),
+  ].join('\n');
+}
