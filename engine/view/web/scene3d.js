@@ -208,18 +208,18 @@ export class Scene3D {
   setScene(msg) {
     for (const m of msg.models || []) {
       let entry = this.models.get(m.id);
-      if (entry && entry.generation !== msg.generation && entry.kind === m.kind) {
-        if (m.kind === 'curve') this.retire(entry);
-        // a mesh is retired when its new vertices arrive
-      }
       if (!entry) { entry = { id: m.id, obj: null, ghost: null }; this.models.set(m.id, entry); }
       entry.name = m.name;
       entry.kind = m.kind;
       entry.triangles = m.triangles;
       entry.displayedTriangles = m.displayed_triangles;
       if (m.kind === 'curve' && Array.isArray(m.points)) {
-        if (entry.obj && entry.generation === msg.generation) continue;
-        if (entry.obj) { this.world.remove(entry.obj); disposeObject(entry.obj); }
+        // A new scene generation resends every curve; only a changed one
+        // becomes a ghost (a mesh is retired when its new vertices arrive).
+        const key = JSON.stringify(m.points);
+        if (entry.obj && entry.pointsKey === key) { entry.generation = msg.generation; continue; }
+        if (entry.obj) this.retire(entry);
+        entry.pointsKey = key;
         const geom = new THREE.BufferGeometry().setFromPoints(m.points.map((p) => new THREE.Vector3(p[0], p[1], p[2])));
         entry.obj = new THREE.Line(geom, new THREE.LineBasicMaterial({ color: 0x4fc3f7 }));
         entry.obj.name = m.name;
@@ -277,7 +277,7 @@ export class Scene3D {
     entry.drawnTriangles = T;
     this.world.add(mesh);
     this.meshesDrawn += 1;
-    this.fit();
+    if (!this.fitted) this.fit();  // a live update keeps the user's camera
     return entry;
   }
 
@@ -285,7 +285,9 @@ export class Scene3D {
     const box = new THREE.Box3();
     for (const m of this.models.values()) if (m.obj) box.expandByObject(m.obj);
     if (box.isEmpty()) return;
-    this.fitted = true;
+    // fitted for good once a mesh is in view: curves alone are refitted
+    // when the meshes arrive
+    this.fitted = [...this.models.values()].some((m) => m.obj && m.kind === 'mesh');
     const c = box.getCenter(new THREE.Vector3());
     const r = Math.max(box.getSize(new THREE.Vector3()).length() / 2, 5);
     const dir = new THREE.Vector3(0.45, -0.75, 0.6).normalize();
