@@ -142,6 +142,7 @@ add_subdirectory(conform)
 add_subdirectory(dsl)
 add_subdirectory(layers)
 add_subdirectory(timing)
+add_subdirectory(view)
 
 # What the TSan preset builds: only the tests labelled "concurrency".
 get_property(_vfix_concurrency GLOBAL PROPERTY VFIX_CONCURRENCY_TESTS)

@@ -1,0 +1,17 @@
+# The live view's page in a real browser (view_browser_test.py): Debian's
+# headless Chromium over the DevTools protocol, against `vfix run
+# scripts/demo.vfx --view`. Release preset only: the checks are the page's
+# and the server's behaviour, not memory or races (the server's own tests
+# run under the sanitizers), and a sanitized vfix would stretch the browser's
+# waits. Skipped (77) only where no Chromium binary exists; needs the view
+# server (room engine/view) and the built page (vfix_web).
+if(TARGET vfix_view AND TARGET vfix AND TARGET vfix_web AND NOT VFIX_SANITIZE)
+  add_test(NAME view_browser
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/view_browser_test.py
+      --vfix $<TARGET_FILE:vfix> --web ${PROJECT_BINARY_DIR}/share/vfix/web
+      --script ${PROJECT_SOURCE_DIR}/scripts/demo.vfx
+      --workdir ${CMAKE_CURRENT_BINARY_DIR}/work)
+  # The browser's GPU process and renderer beside vfix: two slots (a core).
+  set_tests_properties(view_browser PROPERTIES LABELS "browser" SKIP_RETURN_CODE 77
+    TIMEOUT 60 PROCESSORS 2)
+endif()
