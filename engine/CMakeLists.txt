@@ -77,15 +77,7 @@ file(GLOB _room_dirs LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
 foreach(_dir IN LISTS _room_dirs)
   if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${_dir} AND NOT _dir STREQUAL "include"
      AND NOT _dir IN_LIST VFIX_LAYER_ROOMS)
-    # A directory without C or C++ sources (engine/view/web's page alone)
-    # is not a room of libvfix.
-    file(GLOB_RECURSE _room_sources ${CMAKE_CURRENT_SOURCE_DIR}/${_dir}/*.h
-      ${CMAKE_CURRENT_SOURCE_DIR}/${_dir}/*.hpp ${CMAKE_CURRENT_SOURCE_DIR}/${_dir}/*.c
-      ${CMAKE_CURRENT_SOURCE_DIR}/${_dir}/*.cpp)
-    list(FILTER _room_sources EXCLUDE REGEX "/node_modules/")
-    if(_room_sources)
-      message(FATAL_ERROR "engine/${_dir}: a room without a row in engine/layers.cmake")
-    endif()
+    message(FATAL_ERROR "engine/${_dir}: a room without a row in engine/layers.cmake")
   endif()
 endforeach()
 foreach(_room IN LISTS VFIX_LAYER_ROOMS)
