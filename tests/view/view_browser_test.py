@@ -34,8 +34,11 @@ SKIP = 77
 failures = []
 
 
+T0 = time.monotonic()
+
+
 def check(ok, what):
-    print(("ok    " if ok else "FAIL  ") + what, flush=True)
+    print(f"{time.monotonic() - T0:5.2f} " + ("ok    " if ok else "FAIL  ") + what, flush=True)
     if not ok:
         failures.append(what)
     return ok
@@ -184,6 +187,8 @@ def main():
     ap.add_argument("--view-args", nargs="*", default=["--view-wait"],
                     help="more vfix run arguments (the run waits for the page)")
     args = ap.parse_args()
+    for name in ("vfix", "web", "script", "workdir"):
+        setattr(args, name, os.path.abspath(getattr(args, name)))
 
     browser_path = cdp.find_browser()
     if not browser_path:
@@ -200,8 +205,9 @@ def main():
     t0 = time.monotonic()
     port = free_port()
     browser = cdp.Browser(browser_path)  # starts while vfix starts
-    run = Run(args, port, "first")
+    run = run2 = None
     try:
+        run = Run(args, port, "first")
         browser.open_page()
         browser.call("Emulation.setDeviceMetricsOverride",
                      {"width": 1280, "height": 800, "deviceScaleFactor": 1, "mobile": False})
@@ -285,7 +291,7 @@ def main():
             print("      replay: not checked, this vfix has no `vfix view BAG`")
     finally:
         browser.close()
-        for r in (run, locals().get("run2")):
+        for r in (run, run2):
             if r is not None and r.proc.poll() is None:
                 r.proc.kill()
                 r.proc.wait()

@@ -12,6 +12,7 @@ const MAX_ELEMENTS = 64;
 const MAX_CONTACTS = 20000;
 const TRAIL = 3000;
 const AXIS_COLOURS = [new THREE.Color(0xff5050), new THREE.Color(0x50e070), new THREE.Color(0x5090ff)];
+const MESH_COLOURS = [0x9fb4c8, 0xd8a0a0, 0xa0d8a8, 0xd8d0a0];
 export const FIXTURE_COLOURS = ['#4fc3f7', '#aed581', '#ffb74d', '#f06292', '#ba68c8', '#4db6ac',
   '#fff176', '#90a4ae'];
 
@@ -267,8 +268,15 @@ export class Scene3D {
     geom.setIndex(new THREE.BufferAttribute(indices, 1));
     geom.computeVertexNormals();
     geom.computeBoundingBox();
-    const mesh = new THREE.Mesh(geom, new THREE.MeshStandardMaterial({ color: 0x9fb4c8, roughness: 0.75,
-      metalness: 0.0, side: THREE.DoubleSide }));
+    // The first mesh opaque grey-blue; further ones (the deformed tissue the
+    // slave touches, beside the a-priori surface) tinted and see-through, so
+    // that both show where they overlap.
+    const order = [...this.models.values()].filter((m) => m.kind === 'mesh').indexOf(entry);
+    const tint = MESH_COLOURS[Math.max(order, 0) % MESH_COLOURS.length];
+    const mesh = new THREE.Mesh(geom, new THREE.MeshStandardMaterial({ color: tint, roughness: 0.75,
+      metalness: 0.0, side: THREE.DoubleSide, transparent: order > 0, opacity: order > 0 ? 0.45 : 1,
+      depthWrite: order <= 0 }));
+    mesh.renderOrder = order > 0 ? 1 : 0;
     mesh.name = entry.name;
     entry.obj = mesh;
     entry.meshGeneration = generation;
@@ -331,7 +339,7 @@ export class Scene3D {
       this.placeArrow(a, frame.master && frame.master.p, fx && fx.f, this.show.fixtureForces && fx && fx.active);
     });
     if (frame.master && frame.master.p) this.pushTrail(frame.master.p);
-    this.setElements(fixtures, fixtureNames);
+    this.setElements(fixtures, fixtureNames, frame.other_elements || []);
   }
 
   pushTrail(p) {
@@ -343,13 +351,16 @@ export class Scene3D {
     this.trail.geometry.setDrawRange(0, this.trailCount);
   }
 
-  setElements(fixtures, fixtureNames) {
+  // `other` (the frame's other_elements): elements no fixture is known for,
+  // a behaviour's; drawn the same way with a grey dot.
+  setElements(fixtures, fixtureNames, other = []) {
     const pos = this.elementLines.geometry.attributes.position.array;
     const col = this.elementLines.geometry.attributes.color.array;
     let n = 0;
     this.elementInfo = [];
     if (this.show.elements) {
-      for (const fx of fixtures) {
+      const groups = other.length ? [...fixtures, { index: -1, elements: other }] : fixtures;
+      for (const fx of groups) {
         for (const [ei, el] of (fx.elements || []).entries()) {
           if (n >= MAX_ELEMENTS) break;
           const R = el.R, p = el.p;
@@ -368,9 +379,10 @@ export class Scene3D {
           }
           const dot = this.elementDots[n];
           dot.position.set(p[0], p[1], p[2]);
-          dot.material.color.set(FIXTURE_COLOURS[fx.index % FIXTURE_COLOURS.length]);
+          dot.material.color.set(fx.index < 0 ? '#9e9e9e' : FIXTURE_COLOURS[fx.index % FIXTURE_COLOURS.length]);
           dot.visible = true;
-          this.elementInfo.push({ fixture: fx.index, element: ei, name: fixtureNames[fx.index] || `fixture ${fx.index}`, el });
+          const name = fx.index < 0 ? 'not a fixture\'s (a behaviour\'s)' : fixtureNames[fx.index] || `fixture ${fx.index}`;
+          this.elementInfo.push({ fixture: fx.index, element: ei, name, el });
           n += 1;
         }
       }
