@@ -70,6 +70,8 @@ int cmd_run(int argc, char** argv) {
        "[HOST:PORT] serve a live view of the run in the browser (default 127.0.0.1:8765; a "
        "non-loopback HOST needs the token printed at start)"},
       {"view-rate", true, false, "the live view's frames per second (default 30)"},
+      {"view-wait", false, false,
+       "with --view: start the run once a page has connected (it then sees the first tick)"},
       {"view-allow-changes", false, false,
        "let the page ask for parameter changes (refused for now: see docs/view.md)"},
       {"help", false, false, "show this help"},
@@ -160,8 +162,10 @@ int cmd_run(int argc, char** argv) {
   if (args->flag("view")) session.view = args->value("view").value_or("");
   if (auto r = args->number("view-rate", 1, 240, &error)) session.view_rate_hz = *r;
   if (!error.empty()) return fail_usage(error);
-  if (!args->flag("view") && (args->flag("view-rate") || args->flag("view-allow-changes")))
-    return fail_usage("--view-rate and --view-allow-changes need --view");
+  if (!args->flag("view") && (args->flag("view-rate") || args->flag("view-allow-changes") ||
+                              args->flag("view-wait")))
+    return fail_usage("--view-rate, --view-wait and --view-allow-changes need --view");
+  session.view_wait = args->flag("view-wait");
   session.view_allow_changes = args->flag("view-allow-changes");
   session.status_line = !session.json && isatty(STDERR_FILENO) != 0;
 

@@ -485,6 +485,10 @@ int Session::run(SceneSpec spec) {
   std::signal(SIGINT, on_interrupt);
   std::signal(SIGTERM, on_interrupt);
   if (o_.view && !start_view()) return 1;
+  if (view_ && o_.view_wait) {
+    std::fprintf(stderr, "vfix: waiting for a page to connect (--view-wait)\n");
+    view_->wait_for_client([this] { return loop_->stop_requested(); });
+  }
   LoopReport loop_report;
   std::string loop_error;
   started_ = Clock::now();
@@ -640,6 +644,12 @@ void Session::print_report(const LoopReport& loop_report) {
       w.field("frames_sent", v.frames_sent).field("frames_dropped", v.frames_dropped);
       w.field("max_client_dropped", v.max_client_dropped).field("refused", v.refused);
       w.field("disconnected", v.disconnected);
+      if (view_counters_.frames > 0) {
+        w.key("last_frame").begin_object();
+        w.field("tick", view_counters_.last_tick).field("t", view_counters_.last_t);
+        w.field("master_f_N", view_counters_.last_master_f);
+        w.end_object();
+      }
       w.end_object();
     }
     write_session_json(w, report_);

@@ -88,6 +88,7 @@ struct SessionOptions {
   std::optional<std::string> view;
   double view_rate_hz = 30;
   bool view_allow_changes = false;
+  bool view_wait = false;  // --view-wait: the loop starts once a page has connected
   // A status line on stderr a few times a second (a TTY, without --json).
   bool status_line = false;
 };

@@ -159,6 +159,21 @@ void LiveView::run() {
   uint64_t last_tick = ~0ull;
   uint32_t last_mode = ~0u;
   bool have = false;
+  uint64_t sent_tick = ~0ull;
+  // `keep`: the final frame goes as a kept message, never dropped for a
+  // full queue (it carries no "dropped" count then).
+  auto send_frame = [&](bool keep) {
+    if (keep)
+      server_->broadcast(encode_frame(*sample, stats, names));
+    else
+      server_->broadcast_frame(encode_frame(*sample, stats, names));
+    frames_.fetch_add(1, std::memory_order_relaxed);
+    sent_tick = sample->tick;
+    last_tick_.store(sample->tick, std::memory_order_relaxed);
+    last_t_.store(sample->t, std::memory_order_relaxed);
+    last_master_f_.store(sample->master_f_W.norm(), std::memory_order_relaxed);
+    stats = FrameStats{};
+  };
   auto next_frame = Clock::now() + frame_period;
   auto next_sample = Clock::now();
   while (!stop_.load(std::memory_order_acquire)) {
@@ -194,9 +209,7 @@ void LiveView::run() {
           }
           last_mode = sample->mode;
         }
-        server_->broadcast_frame(encode_frame(*sample, stats, names));
-        frames_.fetch_add(1, std::memory_order_relaxed);
-        stats = FrameStats{};
+        send_frame(false);
       }
     }
     next_sample += sample_period;
@@ -204,6 +217,26 @@ void LiveView::run() {
     if (next_sample < now) next_sample = now;
     std::this_thread::sleep_until(std::min(next_sample, next_frame));
   }
+  // The final tick (stop() comes after the loop ended), so that the page
+  // ends on the run's final state, the report's view.last_frame.
+  if (telemetry_.latest(*sample, Telemetry::kView) && sample->tick != sent_tick) {
+    if (sample->tick != last_tick) {
+      const double f = sample->master_f_W.norm();
+      if (stats.samples == 0) stats.f_min = stats.f_max = f;
+      stats.f_min = std::min(stats.f_min, f);
+      stats.f_max = std::max(stats.f_max, f);
+      ++stats.samples;
+    }
+    send_frame(true);
+  }
+}
+
+bool LiveView::wait_for_client(const std::function<bool()>& give_up) {
+  while (server_->stats().clients == 0) {
+    if (give_up()) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return true;
 }
 
 void LiveView::stop(const std::string& reason) {
@@ -219,6 +252,9 @@ LiveViewCounters LiveView::counters() const {
   LiveViewCounters c;
   c.server = server_->stats();
   c.frames = frames_.load(std::memory_order_relaxed);
+  c.last_tick = last_tick_.load(std::memory_order_relaxed);
+  c.last_t = last_t_.load(std::memory_order_relaxed);
+  c.last_master_f = last_master_f_.load(std::memory_order_relaxed);
   return c;
 }
 

@@ -9,6 +9,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -34,6 +35,11 @@ struct LiveViewOptions {
 struct LiveViewCounters {
   ViewServerStats server;
   uint64_t frames = 0;          // frames the decimator made (each sent to every client)
+  // The last frame made: the run's final tick once stop() has run (the
+  // report's view.last_frame; the browser test compares the page with it).
+  uint64_t last_tick = 0;
+  double last_t = 0;            // s
+  double last_master_f = 0;     // N, |composed master force|
 };
 
 // "HOST:PORT", "HOST", ":PORT", "PORT" or "" (the defaults) -> host and
@@ -67,7 +73,13 @@ class LiveView {
   // [any] An event for the page ("mode", "rule", "update", "warning").
   void event(double t, const std::string& kind, const std::string& text);
 
-  // [main] Stops the decimator, says `reason` to the page, closes.
+  // [main] Blocks until a page has connected (it is sent hello, the scene
+  // and its meshes first) or `give_up` returns true (polled every 10 ms):
+  // `vfix run --view-wait`, so that a page sees a run from its first tick.
+  // True when a page connected.
+  bool wait_for_client(const std::function<bool()>& give_up);
+  // [main] Stops the decimator (which first sends a frame of the final
+  // tick, if it has not yet), says `reason` to the page, closes.
   void stop(const std::string& reason);
   LiveViewCounters counters() const;
 
@@ -82,6 +94,9 @@ class LiveView {
   std::thread thread_;
   std::atomic<bool> stop_{false};
   std::atomic<uint64_t> frames_{0};
+  // The decimator's last frame (written by it, read by counters()).
+  std::atomic<uint64_t> last_tick_{0};
+  std::atomic<double> last_t_{0}, last_master_f_{0};
   mutable std::mutex names_mutex_;  // the decimator's names, replaced by set_scene (main)
   SceneNames names_;
   uint64_t names_version_ = 0;
