@@ -265,6 +265,7 @@ function send(m) {
 // ---- controls ------------------------------------------------------------------------
 $('arrow-scale').addEventListener('input', (e) => {
   scene3d.arrowScale = Number(e.target.value) / 1000;
+  if (view.lastFrame) scene3d.setFrame(view.lastFrame, fixtureNames);
   $('arrow-scale-text').textContent = e.target.value;
 });
 $('show-elements').addEventListener('change', (e) => scene3d.setShow('elements', e.target.checked));

@@ -22,6 +22,16 @@ export function axisLengthMm(k) {
   return k > 0 ? 3 + 4 * Math.log10(1 + k / 10) : 1.5;
 }
 
+function softwareRenderer() {
+  const gl = document.createElement('canvas').getContext('webgl2');
+  if (!gl) return false;
+  const info = gl.getExtension('WEBGL_debug_renderer_info');
+  const name = String(gl.getParameter(info ? info.UNMASKED_RENDERER_WEBGL : gl.RENDERER));
+  const lose = gl.getExtension('WEBGL_lose_context');
+  if (lose) lose.loseContext();
+  return /swiftshader|llvmpipe|software/i.test(name);
+}
+
 function rotationMatrix(R) {  // the protocol's row-major R_WC, columns = axes
   const m = new THREE.Matrix4();
   m.set(R[0], R[1], R[2], 0, R[3], R[4], R[5], 0, R[6], R[7], R[8], 0, 0, 0, 0, 1);
@@ -40,7 +50,10 @@ export class Scene3D {
     this.canvas = canvas;
     this.tooltip = tooltip;
     // preserveDrawingBuffer: the browser test reads the canvas' pixels.
-    this.renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
+    // Multisampling only on a GPU: on a software renderer (SwiftShader,
+    // llvmpipe) it makes each drawing some 4x dearer, on the engine's CPU.
+    this.software = softwareRenderer();
+    this.renderer = new THREE.WebGLRenderer({ canvas, antialias: !this.software, preserveDrawingBuffer: true });
     this.renderer.setPixelRatio(window.devicePixelRatio || 1);
     this.renderer.setClearColor(BACKGROUND, 1);
     this.scene = new THREE.Scene();
@@ -49,6 +62,11 @@ export class Scene3D {
     this.camera.position.set(120, -160, 140);
     this.controls = new OrbitControls(this.camera, canvas);
     this.controls.enableDamping = false;
+    // Drawn only when something changed (a frame, a message, the camera):
+    // without a GPU (SwiftShader) every frame drawn is CPU taken from the
+    // engine on the same machine.
+    this.dirty = true;
+    this.controls.addEventListener('change', () => { this.dirty = true; });
 
     this.scene.add(new THREE.HemisphereLight(0xddeeff, 0x303030, 1.6));
     const sun = new THREE.DirectionalLight(0xffffff, 1.8);
@@ -155,17 +173,20 @@ export class Scene3D {
       this.renderer.setSize(w, h, false);
       this.camera.aspect = w / h;
       this.camera.updateProjectionMatrix();
+      this.dirty = true;
     }
   }
 
   render() {
     this.resize();
-    this.controls.update();
+    if (!this.dirty) return;
+    this.dirty = false;
     this.renderer.render(this.scene, this.camera);
   }
 
   // A new connection: a new run, nothing of the old one stays.
   clear() {
+    this.dirty = true;
     for (const m of this.models.values()) {
       if (m.obj) { this.world.remove(m.obj); disposeObject(m.obj); }
       if (m.ghost) { this.world.remove(m.ghost); disposeObject(m.ghost); }
@@ -185,12 +206,14 @@ export class Scene3D {
   }
 
   clearTrail() {
+    this.dirty = true;
     this.trailCount = 0;
     this.trail.geometry.setDrawRange(0, 0);
   }
 
   // The old model of a live update stays as a faint ghost (one per model).
   retire(entry) {
+    this.dirty = true;
     if (entry.ghost) { this.world.remove(entry.ghost); disposeObject(entry.ghost); entry.ghost = null; }
     if (!entry.obj) return;
     entry.obj.traverse((o) => {
@@ -207,6 +230,7 @@ export class Scene3D {
 
   // The scene message: curves come inline, meshes follow as binary messages.
   setScene(msg) {
+    this.dirty = true;
     for (const m of msg.models || []) {
       let entry = this.models.get(m.id);
       if (!entry) { entry = { id: m.id, obj: null, ghost: null }; this.models.set(m.id, entry); }
@@ -246,6 +270,7 @@ export class Scene3D {
   // A binary mesh message (docs/view.md): "VFXM", u32 id, u32 generation,
   // u32 V, u32 T, V*3 float32 (m), T*3 uint32.
   addMesh(buffer) {
+    this.dirty = true;
     const dv = new DataView(buffer);
     if (buffer.byteLength < 20) throw new Error(`mesh message of ${buffer.byteLength} bytes: shorter than its 20-byte header`);
     const magic = String.fromCharCode(dv.getUint8(0), dv.getUint8(1), dv.getUint8(2), dv.getUint8(3));
@@ -290,6 +315,7 @@ export class Scene3D {
   }
 
   fit() {
+    this.dirty = true;
     const box = new THREE.Box3();
     for (const m of this.models.values()) if (m.obj) box.expandByObject(m.obj);
     if (box.isEmpty()) return;
@@ -329,6 +355,7 @@ export class Scene3D {
   }
 
   setFrame(frame, fixtureNames) {
+    this.dirty = true;
     this.placeTool(this.master, frame.master);
     this.placeTool(this.slave, frame.slave);
     this.placeArrow(this.masterArrow, frame.master && frame.master.p, frame.master && frame.master.f);
@@ -338,7 +365,8 @@ export class Scene3D {
       const fx = fixtures[i];
       this.placeArrow(a, frame.master && frame.master.p, fx && fx.f, this.show.fixtureForces && fx && fx.active);
     });
-    if (frame.master && frame.master.p) this.pushTrail(frame.master.p);
+    if (frame.master && frame.master.p && frame.tick !== this.trailTick) this.pushTrail(frame.master.p);
+    this.trailTick = frame.tick;
     this.setElements(fixtures, fixtureNames, frame.other_elements || []);
   }
 
@@ -394,6 +422,7 @@ export class Scene3D {
   }
 
   addContacts(points) {
+    this.dirty = true;
     const pa = this.contactPoints.geometry.attributes.position.array;
     const na = this.contactNormals.geometry.attributes.position.array;
     for (const c of points) {
@@ -411,6 +440,7 @@ export class Scene3D {
   }
 
   setShow(key, on) {
+    this.dirty = true;
     this.show[key] = on;
     if (key === 'contacts') this.contactPoints.visible = this.contactNormals.visible = on;
     if (key === 'ghost') for (const m of this.models.values()) if (m.ghost) m.ghost.visible = on;
