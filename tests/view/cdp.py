@@ -49,6 +49,11 @@ class Browser:
                 "--no-sandbox",
                 # WebGL without a GPU: Chromium's bundled SwiftShader
                 "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
+                # ...for WebGL alone: compositing the page and its 2D canvases
+                # (the plots) in SwiftShader too backs the GPU process up by
+                # seconds on a loaded machine (a readPixels waited 4.2 s, 39 ms
+                # with these two)
+                "--disable-gpu-compositing", "--disable-accelerated-2d-canvas",
                 "--no-first-run", "--no-default-browser-check", "--disable-extensions",
                 "--disable-background-networking", "--disable-component-update",
                 "--disable-features=Translate,MediaRouter",

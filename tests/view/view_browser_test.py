@@ -55,7 +55,9 @@ class Run:
 
     def __init__(self, args, port, tag):
         self.log = open(os.path.join(args.workdir, f"vfix-{tag}.stderr"), "w+")
-        self.cmd = [args.vfix, "run", args.script, "--sim-time", "--json", "--no-rt",
+        # 5 s of the demo's simulated time (about a second here): through
+        # the coag pedal's switch to the scan at 4 s.
+        self.cmd = [args.vfix, "run", args.script, "--sim-time", "--seconds", "5", "--json", "--no-rt",
                     "--guardian", "off", "--view", f"127.0.0.1:{port}", *args.view_args]
         self.proc = subprocess.Popen(self.cmd, cwd=args.workdir, stdout=subprocess.PIPE,
                                      stderr=self.log, text=True)
@@ -158,7 +160,7 @@ def page_state(b):
       force: document.getElementById('master-force').textContent,
       mode: document.getElementById('mode').textContent,
       time: document.getElementById('time').textContent,
-      forceTexts: window.__forceTexts || []})""")
+      forceTexts: window.__forceTexts || [], events: vfixView.events})""")
 
 
 def report_force(report):
@@ -210,7 +212,7 @@ def main():
         run = Run(args, port, "first")
         browser.open_page()
         browser.call("Emulation.setDeviceMetricsOverride",
-                     {"width": 1280, "height": 800, "deviceScaleFactor": 1, "mobile": False})
+                     {"width": 960, "height": 600, "deviceScaleFactor": 1, "mobile": False})
         browser.call("Page.addScriptToEvaluateOnNewDocument", {"source": RECORD_FORCE})
         if not check(run.wait_serving(10), f"vfix serves the page on 127.0.0.1:{port}"):
             print(run.stderr())
@@ -232,6 +234,8 @@ def main():
               + (f": {problems + state['errors']}" if problems or state["errors"] else ""))
         check(state["frames"] >= 5, f"frames arrived ({state['frames']})")
         check(state["meshes"] >= 1, f"the mesh arrived and was drawn ({state['meshes']})")
+        modes = [e["text"] for e in state["events"] if e.get("kind") == "mode"]
+        check(any("->" in m for m in modes), f"the event list shows the mode switch ({modes})")
         distinct = sorted(set(t for t in state["forceTexts"] if t not in ("", "-")))
         check(len(distinct) >= 3, f"the displayed force updates ({len(distinct)} distinct values)")
 

@@ -66,6 +66,7 @@ export class Scene3D {
     // without a GPU (SwiftShader) every frame drawn is CPU taken from the
     // engine on the same machine.
     this.dirty = true;
+    this.lastRender = -Infinity;
     this.controls.addEventListener('change', () => { this.dirty = true; });
 
     this.scene.add(new THREE.HemisphereLight(0xddeeff, 0x303030, 1.6));
@@ -177,9 +178,13 @@ export class Scene3D {
     }
   }
 
-  render() {
+  render(now = performance.now()) {
     this.resize();
     if (!this.dirty) return;
+    // A software renderer draws on the CPU the engine runs on: at most 10
+    // drawings a second there (a GPU takes every change, up to the display's rate).
+    if (this.software && now - this.lastRender < 100) return;
+    this.lastRender = now;
     this.dirty = false;
     this.renderer.render(this.scene, this.camera);
   }
