@@ -53,7 +53,8 @@ function showFrame(f) {
   const d = f.distance || {};
   $('d-surface').textContent = mmText(d.surface);
   $('d-path').textContent = mmText(d.path);
-  $('dropped').textContent = String(f.dropped ?? 0);
+  // the run's final frame comes as a kept message, without a count
+  if (f.dropped !== undefined) $('dropped').textContent = String(f.dropped);
   if (!scrubbing && view.source === 'replay') {
     $('scrub').value = String(f.t);
     $('scrub-text').textContent = `${f.t.toFixed(3)} s`;

@@ -102,7 +102,9 @@ export class Plots {
       const f = fx.find((x) => x.index === i);
       perFixture.push(f && f.f ? norm(f.f) : null);
     }
-    const fmax = frame.stats && Number.isFinite(frame.stats.f_max) ? frame.stats.f_max : null;
+    // a frame that covers no new tick has no maximum of its own
+    const st = frame.stats;
+    const fmax = st && st.samples > 0 && Number.isFinite(st.f_max) ? st.f_max : null;
     this.force.push(t, [norm(frame.master && frame.master.f), fmax, ...perFixture]);
     const d = frame.distance || {};
     const mm = (x) => (x === null || x === undefined ? null : x * 1000);

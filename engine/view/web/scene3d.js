@@ -22,14 +22,20 @@ export function axisLengthMm(k) {
   return k > 0 ? 3 + 4 * Math.log10(1 + k / 10) : 1.5;
 }
 
-function softwareRenderer() {
-  const gl = document.createElement('canvas').getContext('webgl2');
-  if (!gl) return false;
+function softwareRenderer(gl) {
   const info = gl.getExtension('WEBGL_debug_renderer_info');
   const name = String(gl.getParameter(info ? info.UNMASKED_RENDERER_WEBGL : gl.RENDERER));
-  const lose = gl.getExtension('WEBGL_lose_context');
-  if (lose) lose.loseContext();
   return /swiftshader|llvmpipe|software/i.test(name);
+}
+
+// A canvas keeps the context type and attributes it was first given: a
+// new context with other attributes needs a new canvas in its place.
+function replaceCanvas(old) {
+  const c = document.createElement('canvas');
+  c.id = old.id;
+  c.className = old.className;
+  old.replaceWith(c);
+  return c;
 }
 
 function rotationMatrix(R) {  // the protocol's row-major R_WC, columns = axes
@@ -52,8 +58,17 @@ export class Scene3D {
     // preserveDrawingBuffer: the browser test reads the canvas' pixels.
     // Multisampling only on a GPU: on a software renderer (SwiftShader,
     // llvmpipe) it makes each drawing some 4x dearer, on the engine's CPU.
-    this.software = softwareRenderer();
-    this.renderer = new THREE.WebGLRenderer({ canvas, antialias: !this.software, preserveDrawingBuffer: true });
+    // The renderer's name is known only once a context exists: the first
+    // is made without multisampling and remade with it on a GPU (cheap
+    // there; a software context costs a second to make).
+    this.renderer = new THREE.WebGLRenderer({ canvas, antialias: false, preserveDrawingBuffer: true });
+    this.software = softwareRenderer(this.renderer.getContext());
+    if (!this.software) {
+      this.renderer.dispose();
+      this.renderer.forceContextLoss();
+      this.canvas = canvas = replaceCanvas(canvas);
+      this.renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
+    }
     this.renderer.setPixelRatio(window.devicePixelRatio || 1);
     this.renderer.setClearColor(BACKGROUND, 1);
     this.scene = new THREE.Scene();
@@ -144,7 +159,7 @@ export class Scene3D {
   makeTool(colour, shape) {
     const g = new THREE.Group();
     const geom = shape === 'cone' ? new THREE.ConeGeometry(1.2 * MM, 4 * MM, 16) : new THREE.SphereGeometry(1.5 * MM, 20, 14);
-    const body = new THREE.Mesh(geom, new THREE.MeshStandardMaterial({ color: colour, emissive: colour, emissiveIntensity: 0.35 }));
+    const body = new THREE.Mesh(geom, new THREE.MeshLambertMaterial({ color: colour, emissive: colour, emissiveIntensity: 0.35 }));
     if (shape === 'cone') { body.rotation.x = -Math.PI / 2; body.position.z = 2 * MM; }  // tip at the origin, along +z of the tool
     g.add(body);
     const triad = new THREE.AxesHelper(8 * MM);
@@ -303,8 +318,7 @@ export class Scene3D {
     // that both show where they overlap.
     const order = [...this.models.values()].filter((m) => m.kind === 'mesh').indexOf(entry);
     const tint = MESH_COLOURS[Math.max(order, 0) % MESH_COLOURS.length];
-    const mesh = new THREE.Mesh(geom, new THREE.MeshStandardMaterial({ color: tint, roughness: 0.75,
-      metalness: 0.0, side: THREE.DoubleSide, transparent: order > 0, opacity: order > 0 ? 0.45 : 1,
+    const mesh = new THREE.Mesh(geom, new THREE.MeshLambertMaterial({ color: tint, side: THREE.DoubleSide, transparent: order > 0, opacity: order > 0 ? 0.45 : 1,
       depthWrite: order <= 0 }));
     mesh.renderOrder = order > 0 ? 1 : 0;
     mesh.name = entry.name;
