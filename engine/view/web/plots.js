@@ -24,7 +24,7 @@ class Series {
     this.plot = new uPlot({
       title: this.title, width, height,
       scales: { x: { time: false } },
-      legend: { live: false },
+      legend: { live: true },  // the values under the cursor
       cursor: { drag: { x: false, y: false } },
       axes: [
         { stroke: '#8a93a1', grid: { stroke: '#262b33' }, label: 't (s)', labelSize: 14, size: 30 },
