@@ -53,11 +53,9 @@ def free_port():
 class Run:
     """One `vfix run ... --view 127.0.0.1:PORT` with its JSON report."""
 
-    def __init__(self, args, port, tag):
+    def __init__(self, args, port, tag, seconds):
         self.log = open(os.path.join(args.workdir, f"vfix-{tag}.stderr"), "w+")
-        # 5 s of the demo's simulated time (about a second here): through
-        # the coag pedal's switch to the scan at 4 s.
-        self.cmd = [args.vfix, "run", args.script, "--sim-time", "--seconds", "5", "--json", "--no-rt",
+        self.cmd = [args.vfix, "run", args.script, "--sim-time", "--seconds", seconds, "--json", "--no-rt",
                     "--guardian", "off", "--view", f"127.0.0.1:{port}", *args.view_args]
         self.proc = subprocess.Popen(self.cmd, cwd=args.workdir, stdout=subprocess.PIPE,
                                      stderr=self.log, text=True)
@@ -209,7 +207,9 @@ def main():
     browser = cdp.Browser(browser_path)  # starts while vfix starts
     run = run2 = None
     try:
-        run = Run(args, port, "first")
+        # 5 s of the demo's simulated time (about a second here): through
+        # the coag pedal's switch to the scan at 4 s.
+        run = Run(args, port, "first", "5")
         browser.open_page()
         browser.call("Emulation.setDeviceMetricsOverride",
                      {"width": 960, "height": 600, "deviceScaleFactor": 1, "mobile": False})
@@ -265,7 +265,7 @@ def main():
         # 4: the engine restarts on the same address; the page reconnects by itself.
         mark = len(browser.events)
         t_restart = time.monotonic()
-        run2 = Run(args, port, "second")
+        run2 = Run(args, port, "second", "2")
         check(run2.wait_serving(10), "the second run serves the same address")
         back = browser.wait_for("vfixView.reconnects >= 1 && vfixView.connected", 5)
         check(back is not None, f"the page reconnected ({time.monotonic() - t_restart:.2f} s after "
