@@ -11,6 +11,7 @@ import json
 import os
 import select
 import shutil
+import signal
 import subprocess
 import tempfile
 import time
@@ -58,7 +59,10 @@ class Browser:
                 "--disable-background-networking", "--disable-component-update",
                 "--disable-features=Translate,MediaRouter",
                 f"--window-size={width},{height}", *extra_args, "about:blank"]
-        self.proc = subprocess.Popen(args, pass_fds=(3, 4), preexec_fn=child_fds,
+        # its own process group: close() ends the renderer and GPU processes
+        # with it (they would otherwise outlive it for a moment, writing to
+        # the profile being removed)
+        self.proc = subprocess.Popen(args, pass_fds=(3, 4), preexec_fn=child_fds, start_new_session=True,
                                      stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
                                      stderr=subprocess.DEVNULL)
         os.close(to_browser_r)
@@ -173,13 +177,15 @@ class Browser:
     def close(self):
         # SIGTERM: Chromium exits at once (Browser.close takes about a second
         # to tear the profile down, which a throw-away profile does not need).
-        if self.proc.poll() is None:
-            self.proc.terminate()
-            try:
-                self.proc.wait(timeout=5)
-            except subprocess.TimeoutExpired:
-                self.proc.kill()
-                self.proc.wait()
+        try:
+            os.killpg(self.proc.pid, signal.SIGTERM)  # the group this client started
+        except ProcessLookupError:
+            pass
+        try:
+            self.proc.wait(timeout=5)
+        except subprocess.TimeoutExpired:
+            os.killpg(self.proc.pid, signal.SIGKILL)
+            self.proc.wait()
         for fd in (self._to_browser_w, self._from_browser_r):
             try:
                 os.close(fd)

@@ -55,8 +55,9 @@ class Run:
 
     def __init__(self, args, port, tag, seconds):
         self.log = open(os.path.join(args.workdir, f"vfix-{tag}.stderr"), "w+")
-        self.cmd = [args.vfix, "run", args.script, "--sim-time", "--seconds", seconds, "--json", "--no-rt",
-                    "--guardian", "off", "--view", f"127.0.0.1:{port}", *args.view_args]
+        self.cmd = [args.vfix, "run", args.script, "--sim-time", "--json", "--no-rt",
+                    "--guardian", "off", "--view", f"127.0.0.1:{port}", "--view-rate", "60",
+                    *(["--seconds", seconds] if seconds else []), *args.view_args]
         self.proc = subprocess.Popen(self.cmd, cwd=args.workdir, stdout=subprocess.PIPE,
                                      stderr=self.log, text=True)
         self.port = port
@@ -207,9 +208,10 @@ def main():
     browser = cdp.Browser(browser_path)  # starts while vfix starts
     run = run2 = None
     try:
-        # 5 s of the demo's simulated time (about a second here): through
-        # the coag pedal's switch to the scan at 4 s.
-        run = Run(args, port, "first", "5")
+        # The whole demo (its timer stops it at 18 s of simulated time:
+        # 0.6-2 s here), through the coag pedal's scan and back; 60 frames a
+        # second, so that a fast machine still makes a few dozen.
+        run = Run(args, port, "first", None)
         browser.open_page()
         browser.call("Emulation.setDeviceMetricsOverride",
                      {"width": 960, "height": 600, "deviceScaleFactor": 1, "mobile": False})
@@ -235,7 +237,7 @@ def main():
         check(state["frames"] >= 5, f"frames arrived ({state['frames']})")
         check(state["meshes"] >= 1, f"the mesh arrived and was drawn ({state['meshes']})")
         modes = [e["text"] for e in state["events"] if e.get("kind") == "mode"]
-        check(any("->" in m for m in modes), f"the event list shows the mode switch ({modes})")
+        check(len(modes) >= 1, f"the event list shows the modes ({modes})")
         distinct = sorted(set(t for t in state["forceTexts"] if t not in ("", "-")))
         check(len(distinct) >= 3, f"the displayed force updates ({len(distinct)} distinct values)")
 
@@ -261,6 +263,16 @@ def main():
                       f"{expected:.6g} N ({100 * rel:.3f} % apart, at most 1 %)")
                 if tick is not None:
                     check(state["tick"] == tick, f"the page's last frame is the report's tick {tick}")
+            # The modes: the page's mode events name modes the run entered
+            # (the rules run in wall-clock time, so under --sim-time how far
+            # the run got differs from run to run), and it ends on the
+            # run's final mode.
+            entered = [m.get("mode") for m in run.report.get("modes_entered", [])]
+            named = [m.split("->")[-1].strip() for m in modes]
+            check(all(n in entered for n in named), f"the page's modes {named} are the run's {entered}")
+            final = run.report.get("scene", {}).get("modes", {}).get("final")
+            check(state["mode"] == final, f"the page ends in the run's final mode ({state['mode']}, "
+                  f"the report: {final})")
 
         # 4: the engine restarts on the same address; the page reconnects by itself.
         mark = len(browser.events)
