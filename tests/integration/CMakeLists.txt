@@ -22,7 +22,9 @@ vfix_add_test(vfix_cli_special_files_test SOURCES cli_special_files_test.cpp LAB
 vfix_test_paths(vfix_cli_special_files_test VFIX_ASSETS="${PROJECT_SOURCE_DIR}/assets"
   VFIX_BUILD_PLUGIN_DIR="${VFIX_PLUGIN_OUTPUT_DIR}")
 # Scripts: vfix check, vfix run SCRIPT (each example), --watch.
-vfix_add_test(vfix_cli_script_test SOURCES cli_script_test.cpp LABELS integration WAITS)
+# Two shards: check now builds each scene, and under ASan the one process
+# took 52 s, the longest single test of the preset (its tail).
+vfix_add_test(vfix_cli_script_test SOURCES cli_script_test.cpp LABELS integration WAITS SHARDS 2)
 # The reload under a running scene: TSan runs it (the vfix it builds).
 vfix_add_test(vfix_cli_watch_test SOURCES cli_watch_test.cpp LABELS integration concurrency WAITS)
 # The live update's real-time promise: a 100k-triangle model swapped under a
