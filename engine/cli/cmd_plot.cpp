@@ -18,6 +18,7 @@
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
 #include "cli/plugin_env.hpp"
+#include "cli/script_models.hpp"
 #include "core/regular_file.hpp"
 #include "dsl/compile.hpp"
 #include "model/model.hpp"
@@ -49,31 +50,14 @@ bool names_a_curve(const SceneSpec& spec, const std::string& name) {
   return false;
 }
 
-// The script's models, compiled as `vfix check` compiles it; false with a
-// message naming the script.
+// The script's models (script_models.hpp), into `m`.
 bool load_script_models(const fs::path& script, const std::vector<std::string>& plugin_dirs,
                         PlotModels& m, std::optional<SceneSpec>& spec, std::string* why) {
-  std::error_code ec;
-  if (!fs::is_regular_file(script, ec)) {
-    *why = script.string() + ": cannot read the script (" +
-           (fs::exists(script, ec) ? "not a regular file" : "no such file") + ")";
-    return false;
-  }
-  Registry registry;
-  load_plugins(registry, plugin_dirs, dsl::needed_plugin_dirs(script));
-  const dsl::CompileResult compiled = dsl::compile_file(script, registry);
-  if (!compiled.ok()) {
-    *why = script.string() + ": the script does not compile:\n" + compiled.render();
-    return false;
-  }
-  BuildError error;
-  m.scene = load_models(*compiled.spec, &error);
-  if (!m.scene) {
-    *why = error.message;
-    return false;
-  }
-  spec = compiled.spec;
-  m.script = script.string();
+  ScriptModels sm;
+  if (!cli::load_script_models(script, plugin_dirs, sm, why)) return false;
+  m.scene = std::move(sm.scene);
+  m.script = std::move(sm.script);
+  spec = std::move(sm.spec);
   return true;
 }
 
@@ -137,15 +121,7 @@ int cmd_plot(int argc, char** argv) {
   record::BagReadError read_error;
   const std::optional<record::TrialBag> bag = record::read_trial_bag(bag_path, &read_error);
   if (!bag) return fail(read_error.text());
-  if (bag->t.empty())
-    return fail(bag_path.string() + ": no " + std::string(record::kTrialMasterPose) +
-                " messages: the bag has no master side to plot (" +
-                (bag->other_messages > 0
-                     ? std::to_string(bag->other_messages) +
-                           " messages on other topics: an exploration bag recorded before "
-                           "--record recorded the master side?"
-                     : std::string("it holds no messages")) +
-                "; record with `vfix run ... --record BAG`)");
+  if (const std::string why = no_master_side(bag_path, *bag, "plot"); !why.empty()) return fail(why);
 
   // The models: --script, else the script the bag names.
   PlotModels m;

@@ -16,6 +16,8 @@ int cmd_explore(int argc, char** argv);
 int cmd_register(int argc, char** argv);
 // vfix plot BAG --out FILE.png (cmd_plot.cpp).
 int cmd_plot(int argc, char** argv);
+// vfix view BAG: a recording replayed in the view's page (cmd_view.cpp).
+int cmd_view(int argc, char** argv);
 // vfix emulate mtm|slave: cmd_emulate dispatches on argv[2].
 int cmd_emulate(int argc, char** argv);
 int cmd_emulate_mtm(int argc, char** argv);

@@ -30,6 +30,8 @@ void print_help() {
       "            drift: rigid, affine, nonrigid); report the fit, --out the moved set\n"
       "  plot      plot BAG --out FILE.png: a recorded session (run --record): force and\n"
       "            distance over time, the traced path against the target curve\n"
+      "  view      view BAG: replay a recorded session (run --record) in the live view's\n"
+      "            page, with a timeline to scrub (docs/view.md)\n"
       "  emulate   emulate mtm|slave: the far end of a networked device on loopback (the\n"
       "            dVRK's sawSocketStreamer and arm, the Simulink Cartesian slave)\n"
       "  study     study run STUDY.vfx: a study's trials, each in its own process, recorded\n"
@@ -59,6 +61,7 @@ int main(int argc, char** argv) {
   if (cmd == "explore") return vfix::cli::cmd_explore(argc, argv);
   if (cmd == "register") return vfix::cli::cmd_register(argc, argv);
   if (cmd == "plot") return vfix::cli::cmd_plot(argc, argv);
+  if (cmd == "view") return vfix::cli::cmd_view(argc, argv);
   if (cmd == "emulate") return vfix::cli::cmd_emulate(argc, argv);
   if (cmd == "study") return vfix::cli::cmd_study(argc, argv);
   if (cmd == "version" || cmd == "--version") {

@@ -1,12 +1,14 @@
 #include "view/frames.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include <nlohmann/json.hpp>
 
 #include "core/version.hpp"
 #include "model/model.hpp"
+#include "model/model_library.hpp"
 #include "render/algorithm1.hpp"
 #include "render/composition.hpp"
 #include "scene/mode_set.hpp"
@@ -60,12 +62,14 @@ std::string encode_mesh(uint32_t id, uint32_t generation, const float* xyz, uint
   return out;
 }
 
-std::string encode_scene(const SceneGeneration& g, uint64_t generation,
-                         std::vector<std::string>* meshes, SceneNames* names,
-                         uint32_t max_triangles) {
+namespace {
+
+// The models part of a scene message, and their binary meshes.
+json models_json(const model::ModelLibrary& library, uint64_t generation,
+                 std::vector<std::string>* meshes, uint32_t max_triangles) {
   json models = json::array();
   uint32_t id = 0;
-  for (const model::Model* m : g.models().models()) {
+  for (const model::Model* m : library.models()) {
     json e = {{"id", id}, {"name", m->name()}};
     if (m->model_kind() == VFIX_MODEL_SURFACE && m->surface_now() != nullptr &&
         m->surface_now()->mesh) {
@@ -97,6 +101,36 @@ std::string encode_scene(const SceneGeneration& g, uint64_t generation,
     models.push_back(std::move(e));
     ++id;
   }
+  return models;
+}
+
+}  // namespace
+
+std::string encode_models_scene(const model::ModelLibrary* library, uint64_t generation,
+                                const std::vector<SceneFixture>& fixture_list,
+                                const std::vector<std::string>& mode_names, bool has_slave,
+                                std::vector<std::string>* meshes, uint32_t max_triangles) {
+  json fixtures = json::array();
+  for (std::size_t k = 0; k < fixture_list.size(); ++k) {
+    json f = {{"index", k}, {"name", fixture_list[k].name}};
+    if (!fixture_list[k].plugin.empty()) f["plugin"] = fixture_list[k].plugin;
+    fixtures.push_back(std::move(f));
+  }
+  json j = {{"type", "scene"},
+            {"generation", generation},
+            {"models", library != nullptr ? models_json(*library, generation, meshes, max_triangles)
+                                          : json::array()},
+            {"scan_plan", nullptr},
+            {"fixtures", std::move(fixtures)},
+            {"modes", mode_names},
+            {"has_slave", has_slave}};
+  return dump(j);
+}
+
+std::string encode_scene(const SceneGeneration& g, uint64_t generation,
+                         std::vector<std::string>* meshes, SceneNames* names,
+                         uint32_t max_triangles) {
+  json models = models_json(g.models(), generation, meshes, max_triangles);
   // Fixtures by leaf index, as the telemetry's element_leaf and fixtures[].
   SceneNames n;
   json fixtures = json::array();
@@ -173,7 +207,8 @@ std::string encode_frame(const TelemetrySample& s, const FrameStats& stats,
             {"fixtures", std::move(fixtures)},
             {"other_elements", std::move(others)},
             {"elements_total", s.element_total},
-            {"distance", {{"surface", nullptr}, {"path", nullptr}}},
+            {"distance", {{"surface", std::isfinite(stats.surface) ? json(stats.surface) : json(nullptr)},
+                          {"path", std::isfinite(stats.path) ? json(stats.path) : json(nullptr)}}},
             {"stats", {{"f_max", stats.f_max}, {"f_min", stats.f_min}, {"samples", stats.samples}}}};
   return dump(j);
 }

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,9 @@
 
 namespace vfix {
 class SceneGeneration;
+namespace model {
+class ModelLibrary;
+}
 }
 
 namespace vfix::view {
@@ -33,6 +37,11 @@ struct SceneNames {
 struct FrameStats {
   double f_max = 0, f_min = 0;  // N, |master force|
   uint64_t samples = 0;         // distinct ticks seen
+  // m, at the frame's tick: the master tool's signed distance to the
+  // surface and its distance to the path (the frame's "distance"); NaN:
+  // not known (sent as null).
+  double surface = std::numeric_limits<double>::quiet_NaN();
+  double path = std::numeric_limits<double>::quiet_NaN();
 };
 
 std::string encode_hello(const HelloInfo& hello);
@@ -44,6 +53,22 @@ std::string encode_hello(const HelloInfo& hello);
 std::string encode_scene(const SceneGeneration& g, uint64_t generation,
                          std::vector<std::string>* meshes, SceneNames* names,
                          uint32_t max_triangles = 500000);
+
+// A fixture of a scene message that is not a live scene's (a replay's:
+// the bag's fixture labels, with the script's plugin where it is known).
+struct SceneFixture {
+  std::string name;
+  std::string plugin;  // empty: not known
+};
+
+// [main] A scene message from models alone (`vfix view BAG`): the models of
+// `library` (null: none) and their binary meshes as encode_scene sends
+// them, the fixtures and modes as given.
+std::string encode_models_scene(const model::ModelLibrary* library, uint64_t generation,
+                                const std::vector<SceneFixture>& fixtures,
+                                const std::vector<std::string>& modes, bool has_slave,
+                                std::vector<std::string>* meshes,
+                                uint32_t max_triangles = 500000);
 
 // The binary mesh message: "VFXM", u32 id, u32 generation, u32 V, u32 T,
 // V*3 float32 (m), T*3 uint32, little-endian.

@@ -70,6 +70,7 @@ struct ViewServer::Impl {
   std::set<std::shared_ptr<WsClient>> clients;
   std::vector<std::weak_ptr<HttpSession>> https;  // closed at stop
   std::shared_ptr<const std::string> hello;
+  std::vector<std::shared_ptr<const std::string>> intro;
   std::shared_ptr<const std::string> scene;
   std::vector<std::shared_ptr<const std::string>> meshes;
   std::function<std::string(const std::string&)> handler;
@@ -322,6 +323,7 @@ void ViewServer::Impl::accept() {
 
 void ViewServer::Impl::greet(WsClient& c) {
   if (hello) c.send(Out{hello, false, false, false});
+  for (const auto& m : intro) c.send(Out{m, false, false, false});
   if (scene) {
     c.send(Out{scene, false, false, false});
     for (const auto& m : meshes) c.send(Out{m, true, false, false});
@@ -376,6 +378,13 @@ void ViewServer::set_hello(std::string hello_json) {
   if (impl_->stopped.load()) return;
   auto msg = std::make_shared<const std::string>(std::move(hello_json));
   asio::post(impl_->ioc, [i = impl_.get(), msg] { i->hello = msg; });
+}
+
+void ViewServer::set_intro(std::vector<std::string> messages) {
+  if (impl_->stopped.load()) return;
+  auto list = std::make_shared<std::vector<std::shared_ptr<const std::string>>>();
+  for (std::string& m : messages) list->push_back(std::make_shared<const std::string>(std::move(m)));
+  asio::post(impl_->ioc, [i = impl_.get(), list] { i->intro = *list; });
 }
 
 void ViewServer::set_scene(std::string scene_json, std::vector<std::string> meshes) {

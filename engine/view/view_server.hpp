@@ -60,6 +60,10 @@ class ViewServer {
   // scene message and its binary meshes. set_scene also sends the new scene
   // and meshes to every connected client.
   void set_hello(std::string hello_json);
+  // [any] Messages every new client gets after hello and before the scene
+  // (a replay's timeline, a note on what it lacks); replaces the previous.
+  // Sent only to clients that connect after the call.
+  void set_intro(std::vector<std::string> messages);
   void set_scene(std::string scene_json, std::vector<std::string> meshes);
   // [any] A frame for every client, droppable. `frame_json` is an object;
   // the server adds each client's "dropped" count to it.

@@ -13,7 +13,11 @@ SCRIPT --view` serves and checks, with one browser process:
      its final value matches the run's JSON report within 1 %;
   4. the page reconnects, without a reload, when the engine is started again
      on the same address, and shows the new run;
-  5. a bag replays (`vfix view BAG`), when the vfix binary has that command.
+  5. a bag replays: the first run is recorded (--record), and `vfix view
+     BAG` on the same address is picked up by the page (it reconnects):
+     source "replay", the timeline, the mesh on the canvas, and a seek
+     from the page's timeline moves the displayed time; SIGTERM ends it
+     cleanly and the page sees the end.
 Skipped (exit 77) only where no Chromium binary exists; ./build.sh installs
 chromium-headless-shell.
 """
@@ -53,11 +57,12 @@ def free_port():
 class Run:
     """One `vfix run ... --view 127.0.0.1:PORT` with its JSON report."""
 
-    def __init__(self, args, port, tag, seconds):
+    def __init__(self, args, port, tag, seconds, record=None, cmd=None):
         self.log = open(os.path.join(args.workdir, f"vfix-{tag}.stderr"), "w+")
-        self.cmd = [args.vfix, "run", args.script, "--sim-time", "--json", "--no-rt",
-                    "--guardian", "off", "--view", f"127.0.0.1:{port}", "--view-rate", "60",
-                    *(["--seconds", seconds] if seconds else []), *args.view_args]
+        self.cmd = cmd or [args.vfix, "run", args.script, "--sim-time", "--json", "--no-rt",
+                           "--guardian", "off", "--view", f"127.0.0.1:{port}", "--view-rate", "60",
+                           *(["--seconds", seconds] if seconds else []),
+                           *(["--record", record] if record else []), *args.view_args]
         self.proc = subprocess.Popen(self.cmd, cwd=args.workdir, stdout=subprocess.PIPE,
                                      stderr=self.log, text=True)
         self.port = port
@@ -89,7 +94,7 @@ class Run:
             self.report = json.loads(self.stdout)
         except ValueError:
             self.report = None
-        return self.proc.returncode == 0 and self.report is not None
+        return self.proc.returncode == 0 and (self.report is not None or self.cmd[1] == "view")
 
     def stderr(self):
         self.log.seek(0)
@@ -206,12 +211,15 @@ def main():
     t0 = time.monotonic()
     port = free_port()
     browser = cdp.Browser(browser_path)  # starts while vfix starts
-    run = run2 = None
+    run = run2 = replay = None
     try:
         # The whole demo (its timer stops it at 18 s of simulated time:
         # 0.6-2 s here), through the coag pedal's scan and back; 60 frames a
         # second, so that a fast machine still makes a few dozen.
-        run = Run(args, port, "first", None)
+        bag = os.path.join(args.workdir, "demo.bag")
+        if os.path.exists(bag):
+            os.remove(bag)
+        run = Run(args, port, "first", None, record=bag)
         browser.open_page()
         browser.call("Emulation.setDeviceMetricsOverride",
                      {"width": 960, "height": 600, "deviceScaleFactor": 1, "mobile": False})
@@ -300,14 +308,58 @@ def main():
                 check(rel <= 0.01, f"second run: the page shows {state2['force']} N, the report "
                       f"{expected:.6g} N")
 
-        # 5: replay.
-        if has_view_command(args.vfix):
-            print("      (vfix view BAG exists: the replay check is not written yet)")
-        else:
-            print("      replay: not checked, this vfix has no `vfix view BAG`")
+        # 5: replay, on the same address: the page reconnects to it.
+        if not has_view_command(args.vfix):
+            check(False, "this vfix has `vfix view BAG`")
+        elif check(os.path.isfile(bag), f"the first run recorded {bag}"):
+            mark = len(browser.events)
+            t_replay = time.monotonic()
+            replay = Run(args, port, "replay", None, cmd=[
+                args.vfix, "view", bag, "--view", f"127.0.0.1:{port}", "--view-rate", "60"])
+            check(replay.wait_serving(10), "vfix view serves the same address")
+            up = browser.wait_for("vfixView.connected && vfixView.source === 'replay' && "
+                                  "vfixView.meshesDrawn >= 1 && vfixView.lastFrame && "
+                                  "vfixView.lastFrame.replay", 8)
+            check(up is not None, f"the page shows the replay ({time.monotonic() - t_replay:.2f} s "
+                  "after it started)")
+            tl = browser.evaluate("""JSON.stringify({hidden: document.getElementById('timeline').hidden,
+              min: Number(document.getElementById('scrub').min),
+              max: Number(document.getElementById('scrub').max),
+              t: vfixView.lastFrame && vfixView.lastFrame.t})""")
+            tl = json.loads(tl)
+            check(not tl["hidden"] and tl["max"] > tl["min"] + 1,
+                  f"the timeline is shown ({tl['min']:.3f} to {tl['max']:.3f} s)")
+            px = browser.evaluate(MESH_PIXELS)
+            check("error" not in px and px["points"] >= 20
+                  and px["notBackground"] >= 0.8 * px["points"]
+                  and px["changed"] >= 0.8 * px["points"],
+                  f"the replay's canvas shows the mesh ({px})")
+            # A seek from the page: the timeline's slider let go near the end.
+            target = tl["min"] + 0.8 * (tl["max"] - tl["min"])
+            browser.evaluate(f"""(() => {{ const s = document.getElementById('scrub');
+              s.value = String({target}); s.dispatchEvent(new Event('change')); }})()""")
+            moved = browser.wait_for(
+                # at 1x the playhead moves on from the target: up to 2 s later is near
+                f"(() => {{ const t = Number(document.getElementById('time').textContent);"
+                f" return t >= {target} - 0.05 && t < {target} + 2; }})()", 5)
+            shown = json.loads(page_state(browser))
+            check(moved is not None, f"a seek to {target:.3f} s from the page moves the displayed "
+                  f"time (it shows {shown['time']} s; it was {tl['t']:.3f} s)")
+            replay.proc.send_signal(15)
+            ok_replay = replay.finish(5)
+            check(ok_replay, "vfix view ends cleanly on SIGTERM (exit 0)"
+                  + ("" if ok_replay else f": {replay.proc.returncode} {replay.stderr()}"))
+            check(browser.wait_for("vfixView.ended === 'stopped'", 3) is not None,
+                  "the page saw the replay end")
+            later = [p for p in browser.problems(mark)
+                     if not ("WebSocket connection to" in p and "failed" in p)]
+            errors = shown["errors"][len(state2["errors"]):]
+            check(not later and not errors, "no console error during the replay"
+                  + (f": {later + errors}" if later or errors else ""))
+            print(f"      replay: {time.monotonic() - t_replay:.2f} s; {replay.stdout.strip()}")
     finally:
         browser.close()
-        for r in (run, run2):
+        for r in (run, run2, replay):
             if r is not None and r.proc.poll() is None:
                 r.proc.kill()
                 r.proc.wait()

@@ -7,10 +7,12 @@
 #include <gtest/gtest.h>
 
 #include <ifaddrs.h>
+#include <unistd.h>
 #include <netinet/in.h>
 #include <arpa/inet.h>
 
 #include <atomic>
+#include <cmath>
 #include <chrono>
 #include <cstring>
 #include <thread>
@@ -22,14 +24,20 @@
 #include <boost/beast/websocket.hpp>
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
+
 #include "loop/haptic_loop.hpp"
 #include "model/model.hpp"
+#include "record/trial_bag.hpp"
+#include "record/trial_recorder.hpp"
 #include "scene/scene_build.hpp"
+#include "scene/scene_models.hpp"
 #include "scene/scene_switch.hpp"
 #include "scene/telemetry.hpp"
 #include "specs.hpp"
 #include "view/access.hpp"
 #include "view/live_view.hpp"
+#include "view/replay_view.hpp"
 
 namespace {
 
@@ -299,6 +307,247 @@ TEST(LiveView, ContactsGoOutWithTheFrames) {
   EXPECT_EQ(contacts["points"][0]["p"][1].get<double>(), 0.02);
   EXPECT_EQ(contacts["points"][1]["n"][1].get<double>(), 1.0);
   EXPECT_EQ(contacts["points"][1]["f"].get<double>(), 0.7);
+}
+
+
+// A small session bag: 0.5 s at 1 kHz from t = 2 s, two fixtures, a slave,
+// the mode "follow" then "scan" from 2.2 s; forces that differ every tick.
+std::filesystem::path write_test_bag(const std::string& name) {
+  const std::filesystem::path path = std::filesystem::temp_directory_path() /
+                                     ("vfix-view-test-" + std::to_string(::getpid()) + "-" + name);
+  record::TrialBagWriter w;
+  record::TrialLayout layout;
+  layout.fixtures = {"on_path", "on_surface"};
+  layout.modes = {"follow", "scan"};
+  std::string error;
+  if (!w.open(path, layout, &error)) throw std::runtime_error(error);
+  for (int i = 0; i < 500; ++i) {
+    record::TrialSample s;
+    s.t = 2.0 + 0.001 * i;
+    s.master_p = {0.02 + 0.00004 * i, 0.03, 0.013};
+    s.master_q = {0, 0, std::sin(0.001 * i), std::cos(0.001 * i)};
+    s.master_f = {0.001 * i, -0.5, 0.25 + 0.0001 * i};
+    s.has_slave = true;
+    s.slave_p = {0.03, 0.03, 0.016 - 0.00001 * i};
+    s.slave_f = {0, 0, 0.002 * i};
+    s.setpoint_p = s.slave_p;
+    s.mode = s.t < 2.2 ? 0 : 1;
+    s.fixture_count = 2;
+    s.fixture_f[0] = {0.001 * i, 0, 0};
+    s.fixture_f[1] = {0, -0.5, 0.25 + 0.0001 * i};
+    if (!w.add(s, &error)) throw std::runtime_error(error);
+  }
+  if (!w.close(&error)) throw std::runtime_error(error);
+  return path;
+}
+
+view::ReplayOptions replay_options() {
+  view::ReplayOptions o;
+  o.server.host = "127.0.0.1";
+  o.server.port = 0;
+  o.rate_hz = 100;
+  o.stop_grace_ms = 50;
+  return o;
+}
+
+// The next text message of `type` within `max` messages (null if none).
+json next_of(Client& c, const std::string& type, int max = 200) {
+  for (int i = 0; i < max; ++i) {
+    const json m = c.next();
+    if (!m.is_null() && m["type"] == type) return m;
+  }
+  return nullptr;
+}
+
+TEST(ReplayView, TheBagsTicksWithSeekPauseAndPlay) {
+  const std::filesystem::path path = write_test_bag("replay.bag");
+  record::BagReadError read_error;
+  std::optional<record::TrialBag> bag = record::read_trial_bag(path, &read_error);
+  std::filesystem::remove(path);
+  ASSERT_TRUE(bag) << read_error.text();
+  ASSERT_EQ(bag->ticks(), 500u);
+  const record::TrialBag copy = *bag;
+  BuildError berror;
+  std::shared_ptr<SceneModels> models = load_models(scenetest::demo_spec(), &berror);
+  ASSERT_TRUE(models) << berror.message;
+  view::ReplayScene scene;
+  scene.library = &models->library;
+  scene.surface = models->library.find("surface");
+  scene.curve = models->library.find("path");
+  scene.fixture_plugins = {"curve_following", ""};
+  std::string error;
+  auto replay = view::ReplayView::start(replay_options(), std::move(*bag), scene, &error);
+  ASSERT_TRUE(replay) << error;
+  // Nobody connected: the playhead waits at t0.
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  EXPECT_FALSE(replay->playhead().started);
+  EXPECT_EQ(replay->playhead().t, 2.0);
+
+  Client c;
+  c.connect(replay->port(), "127.0.0.1:" + std::to_string(replay->port()));
+  const json hello = c.next();
+  EXPECT_EQ(hello["type"], "hello");
+  EXPECT_EQ(hello["source"], "replay");
+  EXPECT_EQ(hello["read_only"], true);
+  EXPECT_NEAR(hello["rate_hz"].get<double>(), 1000, 1);
+  const json timeline = c.next();
+  ASSERT_EQ(timeline["type"], "timeline");
+  EXPECT_EQ(timeline["t0"].get<double>(), copy.t.front());
+  EXPECT_EQ(timeline["t1"].get<double>(), copy.t.back());
+  const json sc = c.next();
+  ASSERT_EQ(sc["type"], "scene");
+  ASSERT_EQ(sc["fixtures"].size(), 2u);
+  EXPECT_EQ(sc["fixtures"][0]["name"], "on_path");
+  EXPECT_EQ(sc["fixtures"][0]["plugin"], "curve_following");
+  EXPECT_FALSE(sc["fixtures"][1].contains("plugin"));
+  EXPECT_EQ(sc["modes"], json::array({"follow", "scan"}));
+  EXPECT_EQ(sc["has_slave"], true);
+  std::size_t meshes = 0, curves = 0;
+  for (const json& m : sc["models"]) {
+    meshes += m["kind"] == "mesh";
+    curves += m["kind"] == "curve";
+  }
+  EXPECT_EQ(meshes, 2u);
+  EXPECT_EQ(curves, 1u);
+  for (std::size_t k = 0; k < meshes; ++k) {
+    std::string bin;
+    ASSERT_TRUE(c.next(&bin).is_null()) << "a binary mesh after the scene";
+    EXPECT_EQ(bin.substr(0, 4), "VFXM");
+  }
+
+  // Frames are the bag's ticks, to the bit.
+  vfix_query_cache cache{};
+  auto check_frame = [&](const json& f) {
+    const std::size_t i = f["tick"].get<std::size_t>();
+    ASSERT_LT(i, copy.ticks());
+    EXPECT_EQ(f["t"].get<double>(), copy.t[i]);
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_EQ(f["master"]["f"][a].get<double>(), copy.master_f[i][a]);
+      EXPECT_EQ(f["master"]["p"][a].get<double>(), copy.master_p[i][a]);
+      EXPECT_EQ(f["slave"]["f"][a].get<double>(), copy.slave_f[i][a]);
+      EXPECT_EQ(f["fixtures"][1]["f"][a].get<double>(), copy.fixture_f[1][i][a]);
+    }
+    EXPECT_EQ(f["mode"], std::string(copy.mode_at(copy.t[i])));
+    EXPECT_LE(f["t"].get<double>(), f["replay"]["t"].get<double>());
+    vfix_surface_point sp{};
+    sp.struct_size = sizeof sp;
+    ASSERT_EQ(scene.surface->closest_surface(copy.master_p[i].data(), &cache, &sp), 0);
+    EXPECT_NEAR(f["distance"]["surface"].get<double>(), sp.signed_distance, 1e-12);
+    EXPECT_TRUE(f["distance"]["path"].is_number());
+  };
+  for (int k = 0; k < 3; ++k) {
+    const json f = next_of(c, "frame");
+    ASSERT_FALSE(f.is_null());
+    check_frame(f);
+  }
+  EXPECT_TRUE(replay->playhead().started);
+  EXPECT_TRUE(replay->playhead().playing);
+
+  // Pause, then seek: the frames come to rest at the last tick at or
+  // before the target.
+  c.ws.write(asio::buffer(std::string(R"({"type":"pause"})")));
+  c.ws.write(asio::buffer(std::string(R"({"type":"seek","t":2.1005})")));
+  json at;
+  for (int k = 0; k < 50; ++k) {
+    at = next_of(c, "frame");
+    ASSERT_FALSE(at.is_null());
+    if (at["tick"] == 100) break;
+  }
+  ASSERT_EQ(at["tick"], 100) << at.dump();
+  check_frame(at);
+  EXPECT_FALSE(at["replay"]["playing"].get<bool>());
+  EXPECT_EQ(replay->playhead().t, 2.1005);
+  EXPECT_EQ(replay->counters().seeks, 1u);
+  // Paused: it stays there.
+  const json still = next_of(c, "frame");
+  EXPECT_EQ(still["tick"], 100);
+
+  // A bad message is answered; a change is refused.
+  c.ws.write(asio::buffer(std::string(R"({"type":"seek","t":"x"})")));
+  EXPECT_EQ(next_of(c, "event")["kind"], "warning");
+  c.ws.write(asio::buffer(std::string(R"({"type":"set","param":"a.b","value":"1 N/m","id":3})")));
+  const json refused = next_of(c, "set_result");
+  EXPECT_EQ(refused["ok"], false);
+  EXPECT_EQ(refused["id"], 3);
+
+  // Play at 20x: the mode switch at 2.2 s comes as an event, and the
+  // playhead stops at the end on the bag's last tick.
+  c.ws.write(asio::buffer(std::string(R"({"type":"speed","x":20})")));
+  c.ws.write(asio::buffer(std::string(R"({"type":"play"})")));
+  json mode_event, last;
+  for (int k = 0; k < 400; ++k) {
+    const json m = c.next();
+    if (m.is_null()) continue;
+    if (m["type"] == "event" && m["kind"] == "mode") mode_event = m;
+    if (m["type"] == "frame") {
+      EXPECT_GE(m["tick"].get<uint64_t>(), 100u);
+      last = m;
+      if (m["tick"] == 499 && !m["replay"]["playing"].get<bool>()) break;
+    }
+  }
+  ASSERT_FALSE(last.is_null());
+  EXPECT_EQ(last["tick"], 499);
+  check_frame(last);
+  ASSERT_FALSE(mode_event.is_null());
+  EXPECT_EQ(mode_event["text"], "follow -> scan");
+  EXPECT_DOUBLE_EQ(mode_event["t"].get<double>(), copy.modes[1].first);
+  EXPECT_EQ(replay->playhead().t, copy.t.back());
+  EXPECT_FALSE(replay->finished()) << "without once, the replay waits at the end";
+  replay->stop("stopped");
+  EXPECT_EQ(next_of(c, "end")["reason"], "stopped");
+}
+
+TEST(ReplayView, OnceEndsAfterOnePlayThroughAndWithoutModelsSaysSo) {
+  const std::filesystem::path path = write_test_bag("once.bag");
+  record::BagReadError read_error;
+  std::optional<record::TrialBag> bag = record::read_trial_bag(path, &read_error);
+  std::filesystem::remove(path);
+  ASSERT_TRUE(bag) << read_error.text();
+  view::ReplayOptions o = replay_options();
+  o.once = true;
+  o.speed = 10;
+  view::ReplayScene scene;
+  scene.note = "no models: the bag names no script";
+  std::string error;
+  auto replay = view::ReplayView::start(o, std::move(*bag), scene, &error);
+  ASSERT_TRUE(replay) << error;
+  Client c;
+  c.connect(replay->port(), "127.0.0.1:" + std::to_string(replay->port()));
+  EXPECT_EQ(c.next()["type"], "hello");
+  EXPECT_EQ(c.next()["type"], "timeline");
+  const json note = c.next();
+  EXPECT_EQ(note["type"], "event");
+  EXPECT_EQ(note["kind"], "warning");
+  EXPECT_EQ(note["text"], scene.note);
+  const json sc = c.next();
+  ASSERT_EQ(sc["type"], "scene");
+  EXPECT_TRUE(sc["models"].empty());
+  const json f = next_of(c, "frame");
+  ASSERT_FALSE(f.is_null());
+  EXPECT_TRUE(f["distance"]["surface"].is_null());
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!replay->finished() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(3))
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  EXPECT_TRUE(replay->finished()) << "0.5 s at 10x";
+  replay->stop("replayed");
+  json last;
+  for (int k = 0; k < 200; ++k) {
+    const json m = c.next();
+    if (m.is_null()) continue;
+    if (m["type"] == "frame") last = m;
+    if (m["type"] == "end") {
+      EXPECT_EQ(m["reason"], "replayed");
+      break;
+    }
+  }
+  EXPECT_EQ(last["tick"], 499) << "the play-through's last frame is kept";
+}
+
+TEST(ReplayView, ABagWithoutTicksIsRefused) {
+  std::string error;
+  auto replay = view::ReplayView::start(replay_options(), record::TrialBag{}, {}, &error);
+  EXPECT_FALSE(replay);
+  EXPECT_NE(error.find("no ticks"), std::string::npos) << error;
 }
 
 TEST(ViewAccess, HostOriginAndToken) {

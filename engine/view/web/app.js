@@ -59,6 +59,17 @@ function showFrame(f) {
     $('scrub').value = String(f.t);
     $('scrub-text').textContent = `${f.t.toFixed(3)} s`;
   }
+  // A replay's playhead is shared by every page (docs/view.md): show its
+  // state, whoever changed it (or the end of the bag, where it stops).
+  if (f.replay) {
+    playing = !!f.replay.playing;
+    $('play').textContent = playing ? 'pause' : 'play';
+    if (Number.isFinite(f.replay.speed)) {
+      const sel = $('speed');
+      const opt = [...sel.options].find((o) => Number(o.value) === f.replay.speed);
+      if (opt && sel.value !== opt.value && document.activeElement !== sel) sel.value = opt.value;
+    }
+  }
   if (lastMode !== f.mode) lastMode = f.mode;
 }
 
@@ -164,6 +175,7 @@ function onHello(m) {
   $('script').textContent = m.script ? `${m.script}${m.vfix_version ? `, vfix ${m.vfix_version}` : ''}` : '';
   $('changes').hidden = m.read_only !== false;
   $('timeline').hidden = m.source !== 'replay';
+  if (m.source === 'replay') setLink(true, 'replay');
   $('banner').hidden = true;
 }
 
@@ -262,6 +274,8 @@ function connect() {
 function send(m) {
   if (ws && ws.readyState === WebSocket.OPEN) ws.send(JSON.stringify(m));
 }
+// A replay's seek, as the timeline sends it when let go (for tests and the console).
+view.seek = (t) => send({ type: 'seek', t: Number(t) });
 
 // ---- controls ------------------------------------------------------------------------
 $('arrow-scale').addEventListener('input', (e) => {
