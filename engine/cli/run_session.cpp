@@ -22,6 +22,7 @@
 #include "cli/link_report.hpp"
 #include "cli/rt_report.hpp"
 #include "cli/scene_report.hpp"
+#include "cli/script_models.hpp"
 #include "cli/source_watch.hpp"
 #include "cli/spec_text.hpp"
 #include "core/json_writer.hpp"
@@ -414,6 +415,8 @@ void Session::reload() {
   // Acknowledged: the haptic thread runs the new generation and never
   // touches the old one again. Its statistics and firings go to the
   // totals; then it is destroyed, here on the main thread.
+  // The view measures its distances to the new models before the old go.
+  if (view_) view_->poll_scene(*gen->scene);
   retire(*current_);
   current_ = std::move(gen);
   if (current_->selection) current_->selection->start();
@@ -760,6 +763,8 @@ bool Session::start_view() {
   vo.allow_changes = o_.view_allow_changes;
   vo.hello.rate_hz = current_->spec.rate_hz;
   vo.hello.script = o_.script.string();
+  // The frames' distances: to the models `vfix plot` measures them to.
+  default_distance_targets(current_->spec, &vo.distance_surface, &vo.distance_curve);
   view_ = view::LiveView::start(std::move(vo), telemetry_, &error);
   if (!view_) {
     std::fprintf(stderr, "vfix run: --view: %s\n", error.c_str());

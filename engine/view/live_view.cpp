@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "model/model.hpp"
+#include "model/model_library.hpp"
 #include "plugin/search_path.hpp"
 #include "scene/scene_build.hpp"
 #include "scene/telemetry.hpp"
@@ -127,9 +128,19 @@ void LiveView::set_scene(const SceneGeneration& g) {
   std::vector<std::string> meshes;
   SceneNames names;
   std::string scene = encode_scene(g, scene_generation_, &meshes, &names);
+  auto find = [&](const std::string& name, int kind) -> const model::Model* {
+    const model::Model* m = name.empty() ? nullptr : g.models().find(name);
+    return m != nullptr && m->model_kind() == kind ? m : nullptr;
+  };
+  const model::Model* surface = find(o_.distance_surface, VFIX_MODEL_SURFACE);
+  const model::Model* curve = find(o_.distance_curve, VFIX_MODEL_CURVE);
   {
     std::lock_guard<std::mutex> lock(names_mutex_);
     names_ = std::move(names);
+    distance_surface_ = surface;
+    distance_curve_ = curve;
+    surface_cache_ = {};
+    curve_cache_ = {};
     ++names_version_;
   }
   server_->set_scene(std::move(scene), std::move(meshes));
@@ -179,6 +190,24 @@ void LiveView::run() {
   // `keep`: the final frame goes as a kept message, never dropped for a
   // full queue (it carries no "dropped" count then).
   auto send_frame = [&](bool keep) {
+    // The distances at the frame's tick: two closest-point queries per
+    // frame on this thread (never the haptic thread's), under the lock
+    // that set_scene takes to change the models.
+    const double p[3] = {sample->master_p_W.x(), sample->master_p_W.y(), sample->master_p_W.z()};
+    {
+      std::lock_guard<std::mutex> lock(names_mutex_);
+      if (distance_surface_ != nullptr) {
+        vfix_surface_point sp{};
+        sp.struct_size = sizeof sp;
+        if (distance_surface_->closest_surface(p, &surface_cache_, &sp) == 0)
+          stats.surface = sp.signed_distance;
+      }
+      if (distance_curve_ != nullptr) {
+        vfix_curve_point cp{};
+        cp.struct_size = sizeof cp;
+        if (distance_curve_->closest_curve(p, &curve_cache_, &cp) == 0) stats.path = cp.distance;
+      }
+    }
     if (keep)
       server_->broadcast(encode_frame(*sample, stats, names));
     else

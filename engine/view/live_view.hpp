@@ -16,12 +16,17 @@
 #include <thread>
 #include <vector>
 
+#include <vfix/abi.h>
+
 #include "view/frames.hpp"
 #include "view/view_server.hpp"
 
 namespace vfix {
 class SceneGeneration;
 class Telemetry;
+namespace model {
+class Model;
+}
 }
 
 namespace vfix::view {
@@ -32,6 +37,9 @@ struct LiveViewOptions {
   bool allow_changes = false;   // --view-allow-changes (not yet taken: refused)
   HelloInfo hello;
   int stop_grace_ms = 300;      // at stop, how long clients get to take their queues
+  // The models the frames' distance is measured to, by name in each scene
+  // (set_scene): "" or a name the scene lacks, none (null in the frames).
+  std::string distance_surface, distance_curve;
 };
 
 struct LiveViewCounters {
@@ -68,7 +76,9 @@ class LiveView {
 
   // [main] Describe `g` to the page now (at start and after a swap), and
   // again whenever one of its models' generation changes (call
-  // poll_scene every few ms: it compares generations and is cheap).
+  // poll_scene every few ms: it compares generations and is cheap). The
+  // frames' distances are to g's models from then on: call it with a new
+  // generation before the old one is destroyed.
   void set_scene(const SceneGeneration& g);
   void poll_scene(const SceneGeneration& g);
 
@@ -106,6 +116,13 @@ class LiveView {
   std::atomic<double> last_t_{0}, last_master_f_{0};
   mutable std::mutex names_mutex_;  // the decimator's names, replaced by set_scene (main)
   SceneNames names_;
+  // The frames' distances (the decimator's, per frame): the models of the
+  // current scene and the decimator's query caches. Under names_mutex_, and
+  // queried under it: once set_scene returns, the decimator no longer
+  // touches the previous scene's models (the caller may destroy them).
+  const model::Model* distance_surface_ = nullptr;
+  const model::Model* distance_curve_ = nullptr;
+  vfix_query_cache surface_cache_{}, curve_cache_{};
   struct Contact { Vec3 p, n; double f; };
   std::vector<Contact> contacts_;     // under names_mutex_, taken by the decimator
   double last_contact_t_ = -1;        // under names_mutex_

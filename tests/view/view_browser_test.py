@@ -329,6 +329,10 @@ def main():
             tl = json.loads(tl)
             check(not tl["hidden"] and tl["max"] > tl["min"] + 1,
                   f"the timeline is shown ({tl['min']:.3f} to {tl['max']:.3f} s)")
+            # What the page draws once the replay's scene is in (a software
+            # renderer draws at most every 100 ms): a drawing after now.
+            since = browser.evaluate("performance.now()")
+            browser.wait_for(f"vfixView.three.lastRender > {since}", 2)
             px = browser.evaluate(MESH_PIXELS)
             check("error" not in px and px["points"] >= 20
                   and px["notBackground"] >= 0.8 * px["points"]

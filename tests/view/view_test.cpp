@@ -148,7 +148,10 @@ view::LiveViewOptions options(double rate_hz = 60) {
 TEST(LiveView, HelloSceneMeshAndFramesOfTheTelemetry) {
   Running run(0.25);
   std::string error;
-  auto view = view::LiveView::start(options(), run.telemetry, &error);
+  view::LiveViewOptions o = options();
+  o.distance_surface = "surface";
+  o.distance_curve = "no_such_curve";  // none: the frames' path distance is null
+  auto view = view::LiveView::start(o, run.telemetry, &error);
   ASSERT_TRUE(view) << error;
   view->set_scene(*run.built->generation);
   run.start();
@@ -222,6 +225,16 @@ TEST(LiveView, HelloSceneMeshAndFramesOfTheTelemetry) {
   EXPECT_EQ(frame["fixtures"][0]["elements"].size(), last.element_count);
   EXPECT_GT(frames, 5u);
   EXPECT_GE(frame["stats"]["f_max"].get<double>(), frame["stats"]["f_min"].get<double>());
+  // The distance to the surface at the final tick, as the model answers it.
+  {
+    vfix_query_cache cache{};
+    vfix_surface_point sp{};
+    sp.struct_size = sizeof sp;
+    ASSERT_EQ(lib.find("surface")->closest_surface(last.master_p_W.data(), &cache, &sp), 0);
+    ASSERT_TRUE(frame["distance"]["surface"].is_number()) << frame["distance"].dump();
+    EXPECT_NEAR(frame["distance"]["surface"].get<double>(), sp.signed_distance, 1e-12);
+    EXPECT_TRUE(frame["distance"]["path"].is_null());
+  }
   // Parameter changes are refused, with the id.
   c.ws.write(asio::buffer(std::string(R"({"type":"set","param":"a.b","value":"1 N/m","id":7})")));
   for (int i = 0; i < 50; ++i) {

@@ -181,24 +181,29 @@ export class Scene3D {
     return a;
   }
 
+  // True when the canvas was resized (which clears its drawing buffer).
   resize() {
     const w = this.canvas.clientWidth, h = this.canvas.clientHeight;
-    if (w === 0 || h === 0) return;
+    if (w === 0 || h === 0) return false;
     if (this.canvas.width !== Math.floor(w * this.renderer.getPixelRatio()) ||
         this.canvas.height !== Math.floor(h * this.renderer.getPixelRatio())) {
       this.renderer.setSize(w, h, false);
       this.camera.aspect = w / h;
       this.camera.updateProjectionMatrix();
       this.dirty = true;
+      return true;
     }
+    return false;
   }
 
   render(now = performance.now()) {
-    this.resize();
+    const resized = this.resize();
     if (!this.dirty) return;
     // A software renderer draws on the CPU the engine runs on: at most 10
-    // drawings a second there (a GPU takes every change, up to the display's rate).
-    if (this.software && now - this.lastRender < 100) return;
+    // drawings a second there (a GPU takes every change, up to the display's
+    // rate). A resize is drawn at once: it cleared the canvas (a replay's
+    // timeline appearing shrinks it), which would otherwise show blank.
+    if (this.software && !resized && now - this.lastRender < 100) return;
     this.lastRender = now;
     this.dirty = false;
     this.renderer.render(this.scene, this.camera);
