@@ -43,6 +43,9 @@ class Series {
   push(t, values) {
     const last = this.data[0].length ? this.data[0][this.data[0].length - 1] : -Infinity;
     if (t < last) this.clear();  // a replay seek back, or a new run
+    // The same time again (a paused replay, a run's final tick repeated):
+    // nothing new, and the window would never cut it.
+    else if (t === last) return;
     this.data[0].push(t);
     values.forEach((v, i) => this.data[i + 1].push(v === undefined ? null : v));
     let cut = 0;
