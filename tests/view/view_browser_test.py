@@ -164,6 +164,8 @@ def page_state(b):
       force: document.getElementById('master-force').textContent,
       mode: document.getElementById('mode').textContent,
       time: document.getElementById('time').textContent,
+      dSurface: document.getElementById('d-surface').textContent,
+      dPath: document.getElementById('d-path').textContent,
       forceTexts: window.__forceTexts || [], events: vfixView.events})""")
 
 
@@ -246,6 +248,9 @@ def main():
         check(state["meshes"] >= 1, f"the mesh arrived and was drawn ({state['meshes']})")
         modes = [e["text"] for e in state["events"] if e.get("kind") == "mode"]
         check(len(modes) >= 1, f"the event list shows the modes ({modes})")
+        check(state["dSurface"] != "-" and state["dPath"] != "-",
+              f"the page shows the distances to surface and path ({state['dSurface']} mm, "
+              f"{state['dPath']} mm)")
         distinct = sorted(set(t for t in state["forceTexts"] if t not in ("", "-")))
         check(len(distinct) >= 3, f"the displayed force updates ({len(distinct)} distinct values)")
 
@@ -349,6 +354,8 @@ def main():
             shown = json.loads(page_state(browser))
             check(moved is not None, f"a seek to {target:.3f} s from the page moves the displayed "
                   f"time (it shows {shown['time']} s; it was {tl['t']:.3f} s)")
+            check(shown["dSurface"] != "-" and shown["dPath"] != "-",
+                  f"the replay shows the distances ({shown['dSurface']} mm, {shown['dPath']} mm)")
             replay.proc.send_signal(15)
             ok_replay = replay.finish(5)
             check(ok_replay, "vfix view ends cleanly on SIGTERM (exit 0)"
