@@ -214,6 +214,7 @@ class SpecialFiles : public ::testing::TestWithParam<Kind> {
         {"explore export", {"explore", "export", "@bag", "--csv", good("out.csv")}},
         {"explore calibrate BAG", {"explore", "calibrate", "@bag", "--surface", phantom}},
         {"plot BAG", {"plot", "@bag", "--out", good("plot.png")}},
+        {"view BAG", {"view", "@bag", "--view", "127.0.0.1:0", "--once"}},
         {"explore calibrate --surface",
          {"explore", "calibrate", good("good.bag"), "--surface", "@stl"}},
         {"check SCRIPT", {"check", "@vfx"}},
