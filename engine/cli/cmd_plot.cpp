@@ -204,27 +204,28 @@ int cmd_plot(int argc, char** argv) {
   for (const auto& p : bag->master_p) fig.master.push_back(vec(p));
   for (const auto& p : bag->slave_p) fig.slave.push_back(vec(p));
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  if (m.surface != nullptr) {
-    study::PlotSeries s{"to " + m.surface_name + " (signed)", 0x1F77B4, {}, 0};
+  // One distance series per model: `query` gives the distance in metres or NaN.
+  const auto distance_series = [&](std::string label, uint32_t colour, auto query) {
+    study::PlotSeries s{std::move(label), colour, {}, 0};
     s.v.reserve(n);
+    for (const Vec3& p : fig.master) s.v.push_back(query(p) * 1e3);
+    fig.distance.push_back(std::move(s));
+  };
+  if (m.surface != nullptr) {
     vfix_query_cache cache{};
-    for (const Vec3& p : fig.master) {
+    distance_series("to " + m.surface_name + " (signed)", 0x1F77B4, [&](const Vec3& p) {
       vfix_surface_point sp{};
       sp.struct_size = sizeof sp;
-      s.v.push_back(m.surface->closest_surface(p.data(), &cache, &sp) == 0 ? sp.signed_distance * 1e3 : nan);
-    }
-    fig.distance.push_back(std::move(s));
+      return m.surface->closest_surface(p.data(), &cache, &sp) == 0 ? sp.signed_distance : nan;
+    });
   }
   if (m.curve != nullptr) {
-    study::PlotSeries s{"to " + m.curve_name, 0xD62728, {}, 0};
-    s.v.reserve(n);
     vfix_query_cache cache{};
-    for (const Vec3& p : fig.master) {
+    distance_series("to " + m.curve_name, 0xD62728, [&](const Vec3& p) {
       vfix_curve_point cp{};
       cp.struct_size = sizeof cp;
-      s.v.push_back(m.curve->closest_curve(p.data(), &cache, &cp) == 0 ? cp.distance * 1e3 : nan);
-    }
-    fig.distance.push_back(std::move(s));
+      return m.curve->closest_curve(p.data(), &cache, &cp) == 0 ? cp.distance : nan;
+    });
     if (const model::CurveSnapshot* c = m.curve->curve_now()) fig.target = c->curve.vertices();
     fig.target_label = "target: " + m.curve_name;
   }

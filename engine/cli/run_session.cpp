@@ -485,6 +485,26 @@ int Session::run(SceneSpec spec) {
   current_ = make_generation(std::move(spec), std::move(built->generation), -1, &error);
   if (!current_) return fail(error);
   current_->id = 1;
+  g_running_loop.store(loop_.get());
+  std::signal(SIGINT, on_interrupt);
+  std::signal(SIGTERM, on_interrupt);
+  // Every return from here on leaves no handler pointing at this loop (a
+  // study runs many sessions in one process).
+  struct InterruptScope {
+    ~InterruptScope() {
+      g_running_loop.store(nullptr);
+      std::signal(SIGINT, SIG_DFL);
+      std::signal(SIGTERM, SIG_DFL);
+    }
+  } interrupt_scope;
+  // The page connects before the devices are activated: an active
+  // networked device expects commands at once, and waiting here for a
+  // browser would trip its watchdog.
+  if (o_.view && !start_view()) return 1;
+  if (view_ && o_.view_wait) {
+    std::fprintf(stderr, "vfix: waiting for a page to connect (--view-wait)\n");
+    view_->wait_for_client([this] { return loop_->stop_requested(); });
+  }
   if (!devices_->activate(&error)) return fail(error);
   // A device fault mid-run is recovered here, on the main thread, while the
   // haptic thread holds the force at zero (see scene/device_recovery.hpp).
@@ -519,14 +539,6 @@ int Session::run(SceneSpec spec) {
         [](void*, TeleopScene& scene, TrialEvent e) noexcept { scene.set_trial_event(e); }, nullptr);
   }
   TickHandler& handler = monitor ? static_cast<TickHandler&>(*monitor) : sw;
-  g_running_loop.store(loop_.get());
-  std::signal(SIGINT, on_interrupt);
-  std::signal(SIGTERM, on_interrupt);
-  if (o_.view && !start_view()) return 1;
-  if (view_ && o_.view_wait) {
-    std::fprintf(stderr, "vfix: waiting for a page to connect (--view-wait)\n");
-    view_->wait_for_client([this] { return loop_->stop_requested(); });
-  }
   LoopReport loop_report;
   std::string loop_error;
   started_ = Clock::now();
@@ -628,9 +640,6 @@ int Session::run(SceneSpec spec) {
                            .c_str()
                      : "");
   }
-  g_running_loop.store(nullptr);
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
   if (current_->selection) current_->selection->stop();
   note_mode();
   drain();

@@ -176,10 +176,8 @@ void TeleopScene::attribute_fixtures(const vfix_vf_element* elements, uint32_t c
     const double fn = t.f_W.norm();
     st.force_sum += fn;
     st.force_max = std::max(st.force_max, fn);
-    if (t.chosen) {
-      ++st.chosen_ticks;
-      if (leaf_live_[l] == 0) ++st.inert_ticks;
-    }
+    ++st.chosen_ticks;
+    if (leaf_live_[l] == 0) ++st.inert_ticks;
   }
 }
 

@@ -292,13 +292,15 @@ def main():
         t_restart = time.monotonic()
         run2 = Run(args, port, "second", "2")
         check(run2.wait_serving(10), "the second run serves the same address")
+        t_serving = time.monotonic()
         # The behaviour asked for is that the page comes back by itself, with
         # no reload; how soon depends on the machine. In a fresh-clone CI run
         # at load (release tests, 4 slots) it took 5.12 s once, so the wait
         # is 15 s and the time is printed for the record.
         back = browser.wait_for("vfixView.reconnects >= 1 && vfixView.connected", 15)
-        check(back is not None, f"the page reconnected ({time.monotonic() - t_restart:.2f} s after "
-              "the restart)")
+        t_back = time.monotonic()
+        check(back is not None, f"the page reconnected ({t_back - t_restart:.2f} s after the restart, "
+              f"{t_back - t_serving:.2f} s after the second run served the page)")
         again = browser.wait_for("vfixView.ended && vfixView.framesReceived > %d" % state["frames"], 15)
         ok2 = run2.finish(15)
         state2 = json.loads(page_state(browser))
