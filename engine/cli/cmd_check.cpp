@@ -91,7 +91,9 @@ int cmd_check(int argc, char** argv) {
       load_plugins(registry, args->values("plugins"), dsl::needed_plugin_dirs(script));
   print_refusals(registry);
   const dsl::CompileResult compiled = dsl::compile_file(script, registry);
-  if (!compiled.diagnostics.empty()) std::fprintf(stderr, "%s", compiled.render().c_str());
+  // Each diagnostic as it is found; one summary line at the end, for the
+  // compiler's and the scene build's together.
+  for (const dsl::Diagnostic& d : compiled.diagnostics) std::fprintf(stderr, "%s", d.render().c_str());
 
   // The scene as run would build it, short of opening the devices. A study
   // script's trial scene is the one its trials run.
@@ -117,6 +119,9 @@ int cmd_check(int argc, char** argv) {
       errors += check_study_inputs(*compiled.study, *compiled.spec, registry, scanned, diagnostics);
   }
   const bool ok = errors == 0;
+  uint32_t warnings = 0;
+  for (const dsl::Diagnostic& d : diagnostics) warnings += d.severity == dsl::Severity::kWarning;
+  std::fprintf(stderr, "%s", dsl::summary_line(errors, warnings).c_str());
 
   if (args->flag("json")) {
     JsonWriter w;

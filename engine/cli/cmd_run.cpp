@@ -200,9 +200,17 @@ int cmd_run(int argc, char** argv) {
   print_refusals(registry);
   session.compiled_at = std::filesystem::file_time_type::clock::now();
   dsl::CompileResult compiled = dsl::compile_file(script, registry);
-  // Warnings too go to stderr, and the run goes on.
-  if (!compiled.diagnostics.empty()) std::fprintf(stderr, "%s", compiled.render().c_str());
-  if (!compiled.ok()) return 1;
+  // Warnings too go to stderr, and the run goes on. Their summary waits
+  // for the scene's build, so that a build error and the warnings end in
+  // one summary line, as `vfix check` prints them.
+  if (!compiled.ok()) {
+    std::fprintf(stderr, "%s", compiled.render().c_str());
+    return 1;
+  }
+  for (const dsl::Diagnostic& d : compiled.diagnostics) {
+    std::fprintf(stderr, "%s", d.render().c_str());
+    session.compile_warnings += d.severity == dsl::Severity::kWarning;
+  }
   if (args->flag("simulate")) {
     session.simulate = true;
     const std::vector<std::string> swapped = use_simulated_devices(*compiled.spec);

@@ -116,7 +116,8 @@ class Session {
  private:
   int fail(const BuildError& e) {
     // A script's place as check shows it (the source line, a caret).
-    std::fprintf(stderr, "%s", render_build_error(e, "run").c_str());
+    std::fprintf(stderr, "%s", render_build_error(e, "run", o_.compile_warnings).c_str());
+    o_.compile_warnings = 0;
     return e.kind == BuildError::Kind::kInvalid && o_.script.empty() ? 2 : 1;
   }
   double elapsed() const { return std::chrono::duration<double>(Clock::now() - started_).count(); }
@@ -485,6 +486,10 @@ int Session::run(SceneSpec spec) {
   current_ = make_generation(std::move(spec), std::move(built->generation), -1, &error);
   if (!current_) return fail(error);
   current_->id = 1;
+  if (o_.compile_warnings > 0) {
+    std::fprintf(stderr, "%s", dsl::summary_line(0, o_.compile_warnings).c_str());
+    o_.compile_warnings = 0;
+  }
   g_running_loop.store(loop_.get());
   std::signal(SIGINT, on_interrupt);
   std::signal(SIGTERM, on_interrupt);

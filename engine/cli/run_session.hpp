@@ -57,6 +57,9 @@ struct SessionOptions {
   bool json = false;               // the report as JSON
   // When the script's compile began: files written since are reloaded.
   std::optional<std::filesystem::file_time_type> compiled_at;
+  // The compiler's warnings, printed without their summary line: the
+  // session prints it once the scene is built, or with a build error.
+  uint32_t compile_warnings = 0;
   // The plugin directories already scanned into the registry, so that a
   // reloaded script's new `plugins` statements are scanned once.
   std::vector<std::filesystem::path> scanned_dirs;

@@ -42,8 +42,10 @@ void warn_starving_priorities(const SceneSpec& spec, SceneGeneration& generation
 }
 
 void report_build_error(const BuildError& error, std::vector<dsl::Diagnostic>& diagnostics) {
-  std::fprintf(stderr, "%s", render_build_error(error, "check").c_str());
-  dsl::Diagnostic d = build_diagnostic(error).value_or(dsl::Diagnostic{});
+  // Without its "1 error": check ends with one summary of everything.
+  const std::optional<dsl::Diagnostic> at = build_diagnostic(error);
+  std::fprintf(stderr, "%s", at ? at->render().c_str() : ("vfix check: " + error.message + "\n").c_str());
+  dsl::Diagnostic d = at.value_or(dsl::Diagnostic{});
   if (d.summary.empty()) d.summary = error.message;
   diagnostics.push_back(std::move(d));
 }
@@ -57,7 +59,7 @@ uint32_t check_study_inputs(const StudySpec& study, const SceneSpec& scene,
     scan_new_dirs(registry, scanned, dsl::needed_plugin_dirs(study.explore));
     print_refusals(registry, refusals);
     const dsl::CompileResult explore = dsl::compile_file(study.explore, registry);
-    if (!explore.diagnostics.empty()) std::fprintf(stderr, "%s", explore.render().c_str());
+    for (const dsl::Diagnostic& d : explore.diagnostics) std::fprintf(stderr, "%s", d.render().c_str());
     diagnostics.insert(diagnostics.end(), explore.diagnostics.begin(), explore.diagnostics.end());
     errors += explore.error_count;
     BuildError error;
@@ -113,10 +115,12 @@ std::optional<dsl::Diagnostic> build_diagnostic(const BuildError& error) {
   return dsl::diagnostic_at(error.origin, dsl::Severity::kError, error.what);
 }
 
-std::string render_build_error(const BuildError& error, std::string_view command) {
+std::string render_build_error(const BuildError& error, std::string_view command,
+                               uint32_t warnings) {
   if (const std::optional<dsl::Diagnostic> d = build_diagnostic(error))
-    return d->render() + "1 error\n";
-  return "vfix " + std::string(command) + ": " + error.message + "\n";
+    return d->render() + dsl::summary_line(1, warnings);
+  return "vfix " + std::string(command) + ": " + error.message + "\n" +
+         (warnings > 0 ? dsl::summary_line(1, warnings) : std::string());
 }
 
 }  // namespace vfix::cli

@@ -70,9 +70,12 @@ std::vector<std::string> use_explored(SceneSpec& scene, const std::filesystem::p
 // and caret); nullopt for one without a place (the command line's flags).
 std::optional<dsl::Diagnostic> build_diagnostic(const BuildError& error);
 
-// The text check and run print for a build error: the diagnostic and
-// "1 error" for a script's place, else "vfix COMMAND: message". Ends with
+// The text run prints for a build error: the diagnostic and one summary
+// ("1 error", or "1 error, N warnings" with the compiler's `warnings`,
+// whose own summary was held back) for a script's place, else "vfix
+// COMMAND: message" (and the summary when there were warnings). Ends with
 // a newline.
-std::string render_build_error(const BuildError& error, std::string_view command);
+std::string render_build_error(const BuildError& error, std::string_view command,
+                               uint32_t warnings = 0);
 
 }  // namespace vfix::cli

@@ -71,6 +71,11 @@ struct CompileResult {
   std::string render() const;
 };
 
+// [any] The summary line render() ends with ("2 errors, 1 warning\n"), for
+// a caller that adds diagnostics of its own after the compiler's (`vfix
+// check`, building the scene): one summary for all. Empty when both are 0.
+std::string summary_line(uint32_t errors, uint32_t warnings);
+
 // `registry` must already hold the plugins the script names: the compiler
 // loads nothing. A caller that honours the script's `plugins "dir"`
 // statements scans needed_plugin_dirs(script) into the registry first.

@@ -118,6 +118,16 @@ Diagnostic diagnostic_at(const SpecOrigin& origin, Severity severity, std::strin
   return d;
 }
 
+std::string summary_line(uint32_t errors, uint32_t warnings) {
+  std::string summary;
+  if (errors > 0) append_count(summary, errors, "error");
+  if (warnings > 0) {
+    if (!summary.empty()) summary += ", ";
+    append_count(summary, warnings, "warning");
+  }
+  return summary.empty() ? summary : cat(summary, "\n");
+}
+
 std::string CompileResult::render() const {
   std::string out;
   uint32_t warnings = 0;
@@ -125,16 +135,7 @@ std::string CompileResult::render() const {
     out += d.render();
     if (d.severity == Severity::kWarning) ++warnings;
   }
-  if (error_count > 0 || warnings > 0) {
-    std::string summary;
-    if (error_count > 0) append_count(summary, error_count, "error");
-    if (warnings > 0) {
-      if (!summary.empty()) summary += ", ";
-      append_count(summary, warnings, "warning");
-    }
-    out += cat(summary, "\n");
-  }
-  return out;
+  return out + summary_line(error_count, warnings);
 }
 
 }  // namespace vfix::dsl

@@ -174,7 +174,11 @@ TEST_P(CheckRefusesWhatRunRefuses, WithRunsMessage) {
   const Result check = run("check " + s.string());
   EXPECT_EQ(check.code, 1) << check.out;
   EXPECT_NE(check.out.find(std::string("error: ") + c.says), std::string::npos) << check.out;
-  EXPECT_NE(check.out.find("\n1 error\n"), std::string::npos) << check.out;
+  // One summary line, the last, for the compiler's warnings (an unused
+  // model) and the build's error together.
+  const std::string last = check.out.substr(check.out.rfind('\n', check.out.size() - 2) + 1);
+  EXPECT_TRUE(last == "1 error\n" || last == "1 error, 1 warning\n") << check.out;
+  EXPECT_EQ(check.out.find(" warning\n"), check.out.rfind(" warning\n")) << check.out;
   EXPECT_EQ(check.out.find(": ok"), std::string::npos) << check.out;
   const Result started = run("run --no-rt --guardian off --seconds 0.5 " + s.string());
   EXPECT_EQ(started.code, 1) << started.out;
