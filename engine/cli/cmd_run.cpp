@@ -81,7 +81,8 @@ int cmd_run(int argc, char** argv) {
       {"view-wait", false, false,
        "with --view: start the run once a page has connected (it then sees the first tick)"},
       {"view-allow-changes", false, false,
-       "let the page ask for parameter changes (refused for now: see docs/view.md)"},
+       "let the page change fixtures' and behaviours' parameters: each change is checked as "
+       "a script's value is and swapped in, ramped, as a --watch reload is (docs/view.md)"},
       {"help", false, false, "show this help"},
   };
   std::string error;

@@ -66,12 +66,15 @@ std::string format_session_text(const SessionReport& r) {
     out += buf;
     for (const auto& x : r.reloads) {
       if (x.applied) {
-        std::snprintf(buf, sizeof buf, "    at %.2f s applied: generation %llu\n", x.t_s,
+        std::snprintf(buf, sizeof buf, "    at %.2f s applied: generation %llu", x.t_s,
                       static_cast<unsigned long long>(x.generation));
       } else {
-        std::snprintf(buf, sizeof buf, "    at %.2f s refused: %s\n", x.t_s, x.reason.c_str());
+        std::snprintf(buf, sizeof buf, "    at %.2f s refused: ", x.t_s);
       }
       out += buf;
+      if (!x.applied) out += x.reason;
+      if (!x.source.empty()) out += " (" + x.source + (x.change.empty() ? "" : ": " + x.change) + ")";
+      out += "\n";
     }
   }
   return out;
@@ -145,6 +148,7 @@ void write_session_json(JsonWriter& w, const SessionReport& r) {
     } else {
       w.field("reason", x.reason);
     }
+    if (!x.source.empty()) w.field("source", x.source).field("change", x.change);
     w.end_object();
   }
   w.end_array();

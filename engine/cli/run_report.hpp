@@ -29,6 +29,11 @@ struct SessionReport {
     bool applied = false;
     uint64_t generation = 0;  // applied: the generation now running
     std::string reason;       // refused: why (the first error, or what needs a restart)
+    // "" for the script (--watch); "page" for a live view's parameter change
+    // (--view-allow-changes), with `change` saying which
+    // ("fixture on_surface: stiffness = 800 N/m (was 1000 N/m)").
+    std::string source;
+    std::string change;
   };
   std::string script;  // empty: the command line
   std::vector<ModeEntry> modes_entered;

@@ -35,6 +35,7 @@
 #include "scene/rules.hpp"
 #include "scene/scene_build.hpp"
 #include "scene/scene_switch.hpp"
+#include "scene/spec_params.hpp"
 #include "scene/telemetry.hpp"
 #include "scene/trial_event.hpp"
 #include "explore/contact_cloud.hpp"
@@ -130,6 +131,9 @@ class Session {
   void note_mode();
   void reload();
   void refuse_reload(const std::string& why);
+  bool swap_in(SceneSpec next, const std::string& view_text, std::string* why);
+  void apply_change(const view::ParamChange& change);
+  void send_params(const SceneSpec& spec);
   bool wait_for_swap(uint64_t id);
   void print_report(const LoopReport& loop_report);
   bool start_view();
@@ -161,6 +165,9 @@ class Session {
   std::unique_ptr<view::LiveView> view_;          // --view
   view::LiveViewCounters view_counters_;          // its figures, once stopped
   record::TrialLayout trial_layout_;              // its topics, fixed by the first scene
+  // The page's changes since the script was last read (--view-allow-
+  // changes): a script reload replaces them with the script's values.
+  std::vector<std::string> page_changes_;
 
 
   SceneStats totals_;                        // retired generations' statistics
@@ -320,7 +327,7 @@ void Session::note_mode() {
 void Session::refuse_reload(const std::string& why) {
   std::fprintf(stderr, "vfix: %s changed; not reloaded, the running scene continues: %s\n",
                o_.script.string().c_str(), why.c_str());
-  report_.reloads.push_back({elapsed(), false, 0, why});
+  report_.reloads.push_back({elapsed(), false, 0, why, {}, {}});
 }
 
 bool Session::wait_for_swap(uint64_t id) {
@@ -365,14 +372,33 @@ void Session::reload() {
   SceneSpec next = std::move(*compiled.spec);
   if (o_.simulate) use_simulated_devices(next);
   watch_.reset(next.sources, read_at);
-  if (auto why = restart_reason(current_->spec, next)) {
-    refuse_reload(*why + "; restart vfix to apply it");
+  // The script is the source of truth: its values replace the page's changes.
+  std::string replaced;
+  for (const std::string& c : page_changes_) replaced += (replaced.empty() ? "" : ", ") + c;
+  std::string text = "the script was reloaded: a new scene";
+  if (!replaced.empty()) text += "; its values replace the page's changes (" + replaced + ")";
+  std::string why;
+  if (!swap_in(std::move(next), text, &why)) {
+    refuse_reload(why);
     return;
   }
+  std::fprintf(stderr, "vfix: %s changed; reloaded (generation %llu)%s\n",
+               o_.script.string().c_str(), static_cast<unsigned long long>(current_->id),
+               replaced.empty() ? "" : ("; the page's changes (" + replaced + ") are replaced by "
+                                        "the script's values").c_str());
+  page_changes_.clear();
+  report_.reloads.push_back({elapsed(), true, current_->id, {}, {}, {}});
+}
+
+bool Session::swap_in(SceneSpec next, const std::string& view_text, std::string* why) {
+  if (auto r = restart_reason(current_->spec, next)) {
+    *why = *r + "; restart vfix to apply it";
+    return false;
+  }
   if (has_update(next) && !updater_) {
-    refuse_reload("the new script updates a model and the running one gathers no exploration "
-                  "data; restart vfix to apply it");
-    return;
+    *why = "the new script updates a model and the running one gathers no exploration "
+           "data; restart vfix to apply it";
+    return false;
   }
 
   // Built here, off the haptic thread, while the old generation runs.
@@ -383,8 +409,8 @@ void Session::reload() {
     scene = SceneGeneration::build(next, registry_, *devices_, std::move(models), &telemetry_,
                                    &error);
   if (!scene) {
-    refuse_reload(error.message);
-    return;
+    *why = error.message;
+    return false;
   }
   scene->host().drain(print_log);
 
@@ -404,26 +430,63 @@ void Session::reload() {
                                                     &error);
   if (!gen) {
     if (current_->selection) current_->selection->start();
-    refuse_reload(error.message);
-    return;
+    *why = error.message;
+    return false;
   }
   gen->id = next_id_++;
   if (!switch_->offer(gen->scene->scene(), gen->id) || !wait_for_swap(gen->id)) {
-    refuse_reload("the run ended before the new scene could take over");
-    return;
+    *why = "the run ended before the new scene could take over";
+    return false;
   }
   // Acknowledged: the haptic thread runs the new generation and never
   // touches the old one again. Its statistics and firings go to the
   // totals; then it is destroyed, here on the main thread.
   // The view measures its distances to the new models before the old go.
-  if (view_) view_->poll_scene(*gen->scene);
+  if (view_) {
+    send_params(gen->spec);
+    view_->swapped(*gen->scene, view_text);
+  }
   retire(*current_);
   current_ = std::move(gen);
   if (current_->selection) current_->selection->start();
-  std::fprintf(stderr, "vfix: %s changed; reloaded (generation %llu)\n",
-               o_.script.string().c_str(), static_cast<unsigned long long>(current_->id));
-  report_.reloads.push_back({elapsed(), true, current_->id, {}});
+  return true;
 }
+
+void Session::apply_change(const view::ParamChange& change) {
+  // A page's change: the running spec with one parameter changed, checked
+  // as a script's value is, then built and swapped in as a reload is.
+  SceneSpec next = current_->spec;
+  std::string error, what;
+  bool changed = false;
+  if (!change_spec_param(next, registry_, change.param, change.value, &error, &what, &changed)) {
+    std::fprintf(stderr, "vfix: the page's change %s = %s refused: %s\n", change.param.c_str(),
+                 change.value.c_str(), error.c_str());
+    report_.reloads.push_back({elapsed(), false, 0, error, "page", change.param + " = " + change.value});
+    view_->answer_change(change, false, error);
+    return;
+  }
+  if (!changed) {
+    view_->answer_change(change, true, what + ": nothing to apply");
+    return;
+  }
+  std::string why;
+  if (!swap_in(std::move(next), what + " from the page: a new scene", &why)) {
+    std::fprintf(stderr, "vfix: the page's change %s refused, the running scene continues: %s\n",
+                 what.c_str(), why.c_str());
+    report_.reloads.push_back({elapsed(), false, 0, why, "page", what});
+    view_->answer_change(change, false, why);
+    return;
+  }
+  std::fprintf(stderr, "vfix: the page changed %s; applied (generation %llu)\n", what.c_str(),
+               static_cast<unsigned long long>(current_->id));
+  page_changes_.push_back(change.param);
+  report_.reloads.push_back({elapsed(), true, current_->id, {}, "page", what});
+  view_->answer_change(change, true,
+                       what + "; applied (generation " + std::to_string(current_->id) +
+                           ", ramped from the old forces)");
+}
+
+void Session::send_params(const SceneSpec& spec) { view_->set_params(instance_params(spec, registry_)); }
 
 int Session::run(SceneSpec spec) {
   if (has_update(spec) || !o_.record.empty()) {
@@ -561,6 +624,10 @@ int Session::run(SceneSpec spec) {
       next_poll = Clock::now() + std::chrono::milliseconds(250);
       if (watch_.poll()) reload();
     }
+    // A page's parameter change, from the view server's thread through the
+    // view's queue of one: applied here, as a reload is.
+    if (view_ && o_.view_allow_changes)
+      if (std::optional<view::ParamChange> c = view_->take_change()) apply_change(*c);
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   runner.join();
@@ -770,6 +837,7 @@ bool Session::start_view() {
     std::fprintf(stderr, "vfix run: --view: %s\n", error.c_str());
     return false;
   }
+  send_params(current_->spec);
   view_->set_scene(*current_->scene);
   hook_view(*current_);
   // Contacts as the exploration log estimates them (with an update(...) or
@@ -782,8 +850,8 @@ bool Session::start_view() {
   }
   std::fprintf(stderr, "vfix: live view at %s\n", view_->url().c_str());
   if (o_.view_allow_changes)
-    std::fprintf(stderr, "vfix: --view-allow-changes: parameter changes from the page are not "
-                         "taken yet (the page is told so); edit the script with --watch\n");
+    std::fprintf(stderr, "vfix: --view-allow-changes: the page may change fixtures' and "
+                         "behaviours' parameters (checked and ramped as a --watch reload)\n");
   return true;
 }
 

@@ -9,6 +9,7 @@
 #include "core/version.hpp"
 #include "model/model.hpp"
 #include "model/model_library.hpp"
+#include "plugin/names.hpp"
 #include "render/algorithm1.hpp"
 #include "render/composition.hpp"
 #include "scene/mode_set.hpp"
@@ -127,9 +128,52 @@ std::string encode_models_scene(const model::ModelLibrary* library, uint64_t gen
   return dump(j);
 }
 
+namespace {
+
+json instances_json(const std::vector<InstanceParams>& instances, bool changes_allowed) {
+  json out = json::array();
+  for (const InstanceParams& in : instances) {
+    // A device's parameters need a restart (restart_reason): shown, not edited.
+    const bool device = in.role == "master" || in.role == "slave";
+    json params = json::array();
+    for (const ShownParam& p : in.params) {
+      const ParamValue& v = p.value;
+      json value;
+      switch (v.type) {
+        case VFIX_PARAM_BOOL: value = v.number != 0; break;
+        case VFIX_PARAM_VEC3: value = json::array({v.vec[0], v.vec[1], v.vec[2]}); break;
+        case VFIX_PARAM_REAL:
+        case VFIX_PARAM_INT: value = v.number; break;
+        default: value = v.text; break;
+      }
+      const bool model = v.type == VFIX_PARAM_MODEL || v.type == VFIX_PARAM_CURVE;
+      json e = {{"name", v.name},
+                {"type", plugin::param_type_name(v.type)},
+                {"value", std::move(value)},
+                {"unit", p.unit},
+                {"text", p.text},
+                {"editable", changes_allowed && !device && !model},
+                {"doc", p.doc}};
+      if (p.ranged) {
+        e["min"] = p.min;
+        e["max"] = p.max;
+        e["range"] = p.range;
+      }
+      params.push_back(std::move(e));
+    }
+    json i = {{"name", in.name}, {"role", in.role}, {"plugin", in.plugin}, {"params", std::move(params)}};
+    if (device) i["restart"] = true;
+    out.push_back(std::move(i));
+  }
+  return out;
+}
+
+}  // namespace
+
 std::string encode_scene(const SceneGeneration& g, uint64_t generation,
                          std::vector<std::string>* meshes, SceneNames* names,
-                         uint32_t max_triangles) {
+                         uint32_t max_triangles, const std::vector<InstanceParams>* instances,
+                         bool changes_allowed) {
   json models = models_json(g.models(), generation, meshes, max_triangles);
   // Fixtures by leaf index, as the telemetry's element_leaf and fixtures[].
   SceneNames n;
@@ -155,6 +199,7 @@ std::string encode_scene(const SceneGeneration& g, uint64_t generation,
   json j = {{"type", "scene"},        {"generation", generation}, {"models", std::move(models)},
             {"scan_plan", nullptr},   {"fixtures", std::move(fixtures)},
             {"modes", std::move(modes)}, {"has_slave", has_slave}};
+  if (instances != nullptr) j["instances"] = instances_json(*instances, changes_allowed);
   return dump(j);
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "scene/spec_params.hpp"
 #include "scene/telemetry.hpp"
 
 namespace vfix {
@@ -50,9 +51,15 @@ std::string encode_hello(const HelloInfo& hello);
 // model (in `meshes`); `generation` numbers the scene (the page redraws on a
 // new one). Meshes above `max_triangles` are sent as their first
 // max_triangles triangles (the message says "displayed_triangles").
+// `instances`, if given, become the message's "instances" (each plugin
+// instance with its parameters' values, units and ranges); a fixture's or
+// behaviour's number, vector, flag or string is "editable" when
+// `changes_allowed` (--view-allow-changes).
 std::string encode_scene(const SceneGeneration& g, uint64_t generation,
                          std::vector<std::string>* meshes, SceneNames* names,
-                         uint32_t max_triangles = 500000);
+                         uint32_t max_triangles = 500000,
+                         const std::vector<InstanceParams>* instances = nullptr,
+                         bool changes_allowed = false);
 
 // A fixture of a scene message that is not a live scene's (a replay's:
 // the bag's fixture labels, with the script's plugin where it is known).

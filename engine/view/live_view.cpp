@@ -61,8 +61,6 @@ std::filesystem::path default_web_dir() {
   return bin.parent_path() / "share" / "vfix" / "web";
 }
 
-std::string answer(const std::string& text);
-
 std::unique_ptr<LiveView> LiveView::start(LiveViewOptions options, Telemetry& telemetry,
                                           std::string* error) {
   if (!is_loopback_host(options.server.host) && options.server.token.empty())
@@ -72,34 +70,93 @@ std::unique_ptr<LiveView> LiveView::start(LiveViewOptions options, Telemetry& te
   std::unique_ptr<ViewServer> server = ViewServer::start(options.server, error);
   if (!server) return nullptr;
   server->set_hello(encode_hello(options.hello));
-  server->set_handler([](const std::string& text) { return answer(text); });
   return std::unique_ptr<LiveView>(new LiveView(std::move(options), telemetry, std::move(server)));
 }
 
-std::string answer(const std::string& text) {
-  // Page -> server. Parameter changes are not taken yet, with or without
-  // --view-allow-changes (docs/view.md says so); replay controls mean
-  // nothing to a live run; anything else is answered with what was wrong.
+namespace {
+
+std::string set_result(const nlohmann::json& id, const std::string& param, bool ok,
+                       const std::string& message, bool busy = false) {
+  nlohmann::json r = {{"type", "set_result"}, {"ok", ok}, {"message", message}};
+  if (!id.is_null()) r["id"] = id;
+  if (!param.empty()) r["param"] = param;
+  if (busy) r["busy"] = true;
+  return r.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+}  // namespace
+
+std::string LiveView::on_message(uint64_t client, const std::string& text) {
+  // Page -> server. A parameter change goes to the session's main loop
+  // (one at a time) when --view-allow-changes allows it; replay controls
+  // mean nothing to a live run; anything else is answered with what was
+  // wrong.
   nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
   if (j.is_discarded() || !j.is_object() || !j.contains("type") || !j["type"].is_string())
     return encode_event(0, "warning", "vfix view: a message that is not a JSON object with a type");
   const std::string type = j["type"].get<std::string>();
   if (type == "set") {
-    nlohmann::json r = {{"type", "set_result"},
-                        {"ok", false},
-                        {"message",
-                         "parameter changes from the page are not taken yet: edit the script "
-                         "and run with --watch"}};
-    if (j.contains("id")) r["id"] = j["id"];
-    return r.dump();
+    const nlohmann::json id = j.contains("id") ? j["id"] : nlohmann::json();
+    const std::string param =
+        j.contains("param") && j["param"].is_string() ? j["param"].get<std::string>() : "";
+    if (!o_.allow_changes)
+      return set_result(id, param, false,
+                        "this view is read-only: start vfix run with --view-allow-changes to "
+                        "change parameters from the page");
+    if (param.empty() || !j.contains("value") || !j["value"].is_string())
+      return set_result(id, param, false,
+                        "a set needs \"param\" (INSTANCE.PARAMETER, e.g. on_surface.stiffness) "
+                        "and \"value\" (text with its unit, e.g. \"800 N/m\")");
+    std::lock_guard<std::mutex> lock(change_mutex_);
+    if (change_pending_)
+      return set_result(id, param, false,
+                        "busy: the change of " + pending_param_ +
+                            " is being applied; send this one once it is answered",
+                        true);
+    change_pending_ = true;
+    pending_param_ = param;
+    queued_ = ParamChange{client, id.is_null() ? std::string() : id.dump(), param,
+                          j["value"].get<std::string>()};
+    return {};  // answered by answer_change, after the swap
   }
   if (type == "seek" || type == "play" || type == "pause" || type == "speed") return {};
   return encode_event(0, "warning", "vfix view: unknown message type '" + type + "'");
 }
 
+std::optional<ParamChange> LiveView::take_change() {
+  std::lock_guard<std::mutex> lock(change_mutex_);
+  std::optional<ParamChange> c = std::move(queued_);
+  queued_.reset();
+  return c;
+}
+
+void LiveView::answer_change(const ParamChange& change, bool ok, const std::string& message) {
+  const nlohmann::json id =
+      change.id_json.empty() ? nlohmann::json() : nlohmann::json::parse(change.id_json, nullptr, false);
+  {
+    // Free before the answer goes: a page that sends its next change on
+    // reading the answer finds the queue empty.
+    std::lock_guard<std::mutex> lock(change_mutex_);
+    change_pending_ = false;
+    pending_param_.clear();
+  }
+  server_->send_to(change.client, set_result(id.is_discarded() ? nlohmann::json() : id,
+                                             change.param, ok, message));
+}
+
+void LiveView::set_params(std::vector<InstanceParams> instances) { instances_ = std::move(instances); }
+
+void LiveView::swapped(const SceneGeneration& g, const std::string& text) {
+  set_scene(g);
+  event(last_t_.load(std::memory_order_relaxed), "update", text);
+}
+
 LiveView::LiveView(LiveViewOptions options, Telemetry& telemetry,
                    std::unique_ptr<ViewServer> server)
     : o_(std::move(options)), telemetry_(telemetry), server_(std::move(server)) {
+  // `this` outlives the handler: stop() stops the server's thread first.
+  server_->set_client_handler(
+      [this](uint64_t client, const std::string& text) { return on_message(client, text); });
   thread_ = std::thread([this] { run(); });
 }
 
@@ -127,7 +184,8 @@ void LiveView::set_scene(const SceneGeneration& g) {
   ++scene_generation_;
   std::vector<std::string> meshes;
   SceneNames names;
-  std::string scene = encode_scene(g, scene_generation_, &meshes, &names);
+  std::string scene = encode_scene(g, scene_generation_, &meshes, &names, 500000, &instances_,
+                                   o_.allow_changes);
   auto find = [&](const std::string& name, int kind) -> const model::Model* {
     const model::Model* m = name.empty() ? nullptr : g.models().find(name);
     return m != nullptr && m->model_kind() == kind ? m : nullptr;
@@ -299,6 +357,9 @@ void LiveView::stop(const std::string& reason) {
   if (thread_.joinable()) {
     stop_.store(true, std::memory_order_release);
     thread_.join();
+    // A change still queued never reached the main loop: the run is over.
+    if (std::optional<ParamChange> c = take_change())
+      answer_change(*c, false, "the run ended before the change could be applied");
     nlohmann::json end = {{"type", "end"}, {"reason", reason}};
     server_->stop(end.dump(), o_.stop_grace_ms);
   }

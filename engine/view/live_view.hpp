@@ -12,6 +12,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -34,12 +35,20 @@ namespace vfix::view {
 struct LiveViewOptions {
   ViewServerOptions server;
   double rate_hz = 30;          // frames per second to the page
-  bool allow_changes = false;   // --view-allow-changes (not yet taken: refused)
+  bool allow_changes = false;   // --view-allow-changes: the page's `set` reaches take_change()
   HelloInfo hello;
   int stop_grace_ms = 300;      // at stop, how long clients get to take their queues
   // The models the frames' distance is measured to, by name in each scene
   // (set_scene): "" or a name the scene lacks, none (null in the frames).
   std::string distance_surface, distance_curve;
+};
+
+// A page's `set` (docs/view.md), on its way to the session's main loop.
+struct ParamChange {
+  uint64_t client = 0;   // the server's id of the page that asked
+  std::string id_json;   // the message's "id", as JSON text ("" without one)
+  std::string param;     // "on_surface.stiffness"
+  std::string value;     // "800 N/m", as typed
 };
 
 struct LiveViewCounters {
@@ -90,6 +99,25 @@ class LiveView {
   // [any] An event for the page ("mode", "rule", "update", "warning").
   void event(double t, const std::string& kind, const std::string& text);
 
+  // [main] The scene's plugin instances and their parameters, sent in the
+  // scene message from the next set_scene on (docs/view.md, "instances").
+  void set_params(std::vector<InstanceParams> instances);
+  // [main] A new generation runs (a reload, a page's change): the page gets
+  // its scene (set_scene) and an "update" event with `text`.
+  void swapped(const SceneGeneration& g, const std::string& text);
+
+  // Parameter changes (allow_changes): a page's `set` waits in a queue of
+  // one between the server's thread and the session's main loop. While
+  // one is queued or being applied, another is answered busy at once
+  // (set_result ok:false, "busy":true); without allow_changes every `set`
+  // is refused at once (read-only). Nothing of it touches the haptic thread.
+  // [main] The queued change, taken out (it stays "pending" for other
+  // pages' sets until answered).
+  std::optional<ParamChange> take_change();
+  // [main] The answer to a taken change: set_result to the page that asked
+  // (ok, message); the next change may come.
+  void answer_change(const ParamChange& change, bool ok, const std::string& message);
+
   // [main] Blocks until a page has connected (it is sent hello, the scene
   // and its meshes first) or `give_up` returns true (polled every 10 ms):
   // `vfix run --view-wait`, so that a page sees a run from its first tick.
@@ -104,6 +132,7 @@ class LiveView {
   LiveView(LiveViewOptions options, Telemetry& telemetry, std::unique_ptr<ViewServer> server);
   void run();
   uint64_t model_stamp(const SceneGeneration& g) const;
+  std::string on_message(uint64_t client, const std::string& text);  // the server's thread
 
   LiveViewOptions o_;
   Telemetry& telemetry_;
@@ -130,6 +159,11 @@ class LiveView {
   const SceneGeneration* scene_ = nullptr;  // main only
   uint64_t stamp_ = 0;                      // main only: the models' generations, summed
   uint64_t scene_generation_ = 0;           // main only
+  std::vector<InstanceParams> instances_;   // main only
+  std::mutex change_mutex_;                 // the queue of one: the server's thread and main
+  std::optional<ParamChange> queued_;       // under change_mutex_
+  bool change_pending_ = false;             // under change_mutex_: queued or being applied
+  std::string pending_param_;               // under change_mutex_: for the busy answer
 };
 
 }  // namespace vfix::view

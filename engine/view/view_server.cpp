@@ -74,6 +74,8 @@ struct ViewServer::Impl {
   std::shared_ptr<const std::string> scene;
   std::vector<std::shared_ptr<const std::string>> meshes;
   std::function<std::string(const std::string&)> handler;
+  std::function<std::string(uint64_t, const std::string&)> client_handler;
+  uint64_t next_client = 1;
 
   std::atomic<uint64_t> n_clients{0}, n_now{0}, frames_sent{0}, frames_dropped{0},
       max_dropped{0}, refused{0}, disconnected{0};
@@ -86,9 +88,18 @@ struct ViewServer::Impl {
 class WsClient : public std::enable_shared_from_this<WsClient> {
  public:
   WsClient(tcp::socket socket, ViewServer::Impl* server)
-      : ws_(std::move(socket)), server_(std::move(server)) {}
+      : ws_(std::move(socket)), server_(std::move(server)), id_(server_->next_client++) {}
+
+  uint64_t id() const { return id_; }
 
   void start(http::request<http::string_body> req) {
+    {
+      // Small messages go at once: with Nagle a set_result or frame written
+      // while an earlier one is unacknowledged waits for the page's delayed
+      // ACK (40 ms on Linux).
+      beast::error_code ec;
+      beast::get_lowest_layer(ws_).socket().set_option(tcp::no_delay(true), ec);
+    }
     if (server_->options.send_buffer > 0) {
       beast::error_code ec;
       beast::get_lowest_layer(ws_).socket().set_option(
@@ -193,8 +204,10 @@ class WsClient : public std::enable_shared_from_this<WsClient> {
       }
       std::string msg = beast::buffers_to_string(self->rbuf_.data());
       self->rbuf_.consume(self->rbuf_.size());
-      if (self->server_->handler) {
-        std::string reply = self->server_->handler(msg);
+      if (self->server_->client_handler || self->server_->handler) {
+        std::string reply = self->server_->client_handler
+                                ? self->server_->client_handler(self->id_, msg)
+                                : self->server_->handler(msg);
         if (!reply.empty())
           self->send(Out{std::make_shared<const std::string>(std::move(reply)), false, false,
                          false});
@@ -205,6 +218,7 @@ class WsClient : public std::enable_shared_from_this<WsClient> {
 
   websocket::stream<beast::tcp_stream> ws_;
   ViewServer::Impl* server_;
+  uint64_t id_;
   beast::flat_buffer rbuf_;
   std::deque<Out> queue_;
   uint32_t frames_queued_ = 0;
@@ -422,6 +436,24 @@ void ViewServer::broadcast(std::string json) {
 
 void ViewServer::set_handler(std::function<std::string(const std::string&)> handler) {
   asio::post(impl_->ioc, [i = impl_.get(), h = std::move(handler)]() mutable { i->handler = std::move(h); });
+}
+
+void ViewServer::set_client_handler(
+    std::function<std::string(uint64_t, const std::string&)> handler) {
+  asio::post(impl_->ioc,
+             [i = impl_.get(), h = std::move(handler)]() mutable { i->client_handler = std::move(h); });
+}
+
+void ViewServer::send_to(uint64_t client, std::string json) {
+  if (impl_->stopped.load()) return;
+  auto msg = std::make_shared<const std::string>(std::move(json));
+  asio::post(impl_->ioc, [i = impl_.get(), client, msg] {
+    for (const auto& c : i->clients)
+      if (c->id() == client) {
+        c->send(Out{msg, false, false, false});
+        return;
+      }
+  });
 }
 
 void ViewServer::stop(const std::string& end_json, int grace_ms) {

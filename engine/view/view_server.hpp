@@ -73,6 +73,12 @@ class ViewServer {
   // [any] Page -> server text messages: the handler's return (if not
   // empty) is sent back to that client. Called on the I/O thread.
   void set_handler(std::function<std::string(const std::string&)> handler);
+  // [any] The same with the sending client's id (unique over the server's
+  // life), for an answer that comes later through send_to; replaces
+  // set_handler's handler. Called on the I/O thread.
+  void set_client_handler(std::function<std::string(uint64_t client, const std::string&)> handler);
+  // [any] A kept message for one client; nothing if it has gone.
+  void send_to(uint64_t client, std::string json);
 
   // [main] Sends `end_json` to every client, closes them (waiting at most
   // `grace_ms` for their queues), and stops the thread.

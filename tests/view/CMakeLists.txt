@@ -4,9 +4,13 @@ vfix_add_test(vfix_view_test SOURCES view_test.cpp
   LIBRARIES vfix_view Boost::headers nlohmann_json::nlohmann_json Threads::Threads LABELS view)
 vfix_test_paths(vfix_view_test
   VFIX_BUILD_PLUGIN_DIR="${VFIX_PLUGIN_OUTPUT_DIR}"
-  VFIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+  VFIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
+  VFIX_BINARY="$<TARGET_FILE:vfix>"
+  VFIX_SCRIPTS="${PROJECT_SOURCE_DIR}/scripts")
 target_include_directories(vfix_view_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/scene)
-add_dependencies(vfix_view_test sim_master sim_slave surface_following)
+# vfix itself and its plugins: a page's change through `vfix run --view-allow-changes`.
+get_property(_bundled GLOBAL PROPERTY VFIX_BUNDLED_PLUGINS)
+add_dependencies(vfix_view_test sim_master sim_slave surface_following vfix ${_bundled})
 # As engine/view/CMakeLists.txt says: Asio's and libstdc++'s inlined code.
 # -O1: the Beast client's templates are the test's compile time (see there).
 target_compile_options(vfix_view_test PRIVATE -Wno-null-dereference -O1

@@ -11,10 +11,16 @@
 #include <netinet/in.h>
 #include <arpa/inet.h>
 
+#include <sys/wait.h>
+
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <chrono>
+#include <condition_variable>
+#include <csignal>
 #include <cstring>
+#include <mutex>
 #include <thread>
 
 #include <boost/asio/connect.hpp>
@@ -25,6 +31,7 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <fstream>
 
 #include "loop/haptic_loop.hpp"
 #include "model/model.hpp"
@@ -235,16 +242,17 @@ TEST(LiveView, HelloSceneMeshAndFramesOfTheTelemetry) {
     EXPECT_NEAR(frame["distance"]["surface"].get<double>(), sp.signed_distance, 1e-12);
     EXPECT_TRUE(frame["distance"]["path"].is_null());
   }
-  // Parameter changes are refused, with the id.
+  // Without allow_changes (--view-allow-changes) a change is refused at
+  // once, read-only, with the id; none reaches the session.
   c.ws.write(asio::buffer(std::string(R"({"type":"set","param":"a.b","value":"1 N/m","id":7})")));
-  for (int i = 0; i < 50; ++i) {
-    const json r = c.next();
-    if (!r.is_null() && r["type"] == "set_result") {
-      EXPECT_EQ(r["id"], 7);
-      EXPECT_EQ(r["ok"], false);
-      break;
-    }
-  }
+  json r;
+  for (int i = 0; i < 50 && (r.is_null() || r["type"] != "set_result"); ++i) r = c.next();
+  ASSERT_EQ(r["type"], "set_result") << r.dump();
+  EXPECT_EQ(r["id"], 7);
+  EXPECT_EQ(r["ok"], false);
+  EXPECT_EQ(r["message"], "this view is read-only: start vfix run with --view-allow-changes to "
+                          "change parameters from the page");
+  EXPECT_FALSE(view->take_change());
   view->stop("stopped");
   const view::LiveViewCounters n = view->counters();
   EXPECT_EQ(n.server.clients, 1u);
@@ -561,6 +569,242 @@ TEST(ReplayView, ABagWithoutTicksIsRefused) {
   auto replay = view::ReplayView::start(replay_options(), record::TrialBag{}, {}, &error);
   EXPECT_FALSE(replay);
   EXPECT_NE(error.find("no ticks"), std::string::npos) << error;
+}
+
+// `vfix run --view --view-allow-changes`: a page's change goes to the
+// session's main loop, is checked as a script's value is, and is built and
+// swapped in as a --watch reload is (ramped from the old forces); a bad one
+// is refused with the check's own words and leaves the scene running.
+// The real command (model_mediated.vfx, real time, ended by SIGTERM once
+// the page is done), so that the flag, the queue and the report are the
+// user's.
+struct VfixProcess {
+  pid_t pid = -1;
+  int out_fd = -1, err_fd = -1;
+  std::string out, err;
+  std::thread out_reader, err_reader;
+  std::mutex m;
+  std::condition_variable cv;
+  bool err_done = false;
+
+  explicit VfixProcess(const std::vector<std::string>& args) {
+    int out_pipe[2], err_pipe[2];
+    if (pipe(out_pipe) != 0 || pipe(err_pipe) != 0) throw std::runtime_error("pipe");
+    pid = fork();
+    if (pid == 0) {
+      dup2(out_pipe[1], 1);
+      dup2(err_pipe[1], 2);
+      close(out_pipe[0]);
+      close(err_pipe[0]);
+      std::vector<char*> argv;
+      for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+      argv.push_back(nullptr);
+      execv(argv[0], argv.data());
+      _exit(127);
+    }
+    close(out_pipe[1]);
+    close(err_pipe[1]);
+    out_fd = out_pipe[0];
+    err_fd = err_pipe[0];
+    out_reader = std::thread([this] { drain(out_fd, out, nullptr); });
+    err_reader = std::thread([this] { drain(err_fd, err, &err_done); });
+  }
+  void drain(int fd, std::string& into, bool* done) {
+    char buf[4096];
+    for (ssize_t n; (n = read(fd, buf, sizeof buf)) > 0;) {
+      std::lock_guard<std::mutex> lock(m);
+      into.append(buf, static_cast<std::size_t>(n));
+      cv.notify_all();
+    }
+    std::lock_guard<std::mutex> lock(m);
+    if (done != nullptr) *done = true;
+    cv.notify_all();
+  }
+  // The port of "vfix: live view at http://127.0.0.1:PORT/" on stderr, or 0.
+  uint16_t wait_port() {
+    std::unique_lock<std::mutex> lock(m);
+    const std::string mark = "live view at http://127.0.0.1:";
+    cv.wait_for(lock, std::chrono::seconds(30),
+                [&] { return err_done || err.find(mark) != std::string::npos; });
+    const std::size_t at = err.find(mark);
+    return at == std::string::npos ? 0 : static_cast<uint16_t>(std::stoi(err.substr(at + mark.size())));
+  }
+  int finish() {  // SIGTERM, then the exit status
+    kill(pid, SIGTERM);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    out_reader.join();
+    err_reader.join();
+    close(out_fd);
+    close(err_fd);
+    pid = -1;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  ~VfixProcess() {
+    if (pid > 0) finish();
+  }
+};
+
+TEST(LiveView, APagesChangeIsCheckedBuiltAndRampedAsAReload) {
+  const auto t0 = std::chrono::steady_clock::now();
+  // The script's scene with a 0.1 s ramp: the start's own is soon over, so
+  // that a ramp after the answer is the hand-over's.
+  const std::string script = testing::TempDir() + "view_changes.vfx";
+  {
+    std::ofstream f(script);
+    f << "ramp 0.1 s\ninclude \"" << VFIX_SCRIPTS << "/model_mediated.vfx\"\n";
+  }
+  VfixProcess vfix({VFIX_BINARY, "run", script, "--no-rt",
+                    "--guardian", "off", "--json", "--seconds", "60", "--view", "127.0.0.1:0",
+                    "--view-rate", "60", "--view-allow-changes"});
+  const uint16_t port = vfix.wait_port();
+  ASSERT_NE(port, 0) << vfix.err;
+  Client c;
+  c.connect(port, "127.0.0.1:" + std::to_string(port));
+  // Each answer at once (the server's side sets it too).
+  c.ws.next_layer().set_option(tcp::no_delay(true));
+  const json hello = c.next();
+  EXPECT_EQ(hello["read_only"], false);
+  json scene = c.next();
+  ASSERT_EQ(scene["type"], "scene");
+  // The scene's instances: each parameter's value in SI with its unit and range.
+  auto param_of = [](const json& sc, const std::string& inst, const std::string& name) {
+    for (const json& i : sc["instances"])
+      if (i["name"] == inst)
+        for (const json& p : i["params"])
+          if (p["name"] == name) return p;
+    return json();
+  };
+  json k = param_of(scene, "on_surface", "stiffness");
+  ASSERT_FALSE(k.is_null()) << scene["instances"].dump();
+  EXPECT_EQ(k["value"], 1000.0);  // the script's 1 N/mm
+  EXPECT_EQ(k["unit"], "N/m");
+  EXPECT_EQ(k["text"], "1000 N/m");
+  EXPECT_EQ(k["range"], "[0, 5000] N/m");
+  EXPECT_EQ(k["editable"], true);
+  EXPECT_EQ(param_of(scene, "on_surface", "surface")["editable"], false) << "a model: the script's";
+  EXPECT_EQ(param_of(scene, "master", "period")["editable"], false) << "a device: restart";
+  EXPECT_EQ(param_of(scene, "follow", "force")["text"], "0.7 N") << "a mode's behaviour";
+
+  int id = 0;
+  // Sends a set and reads on to its answer; the messages before it are kept.
+  std::vector<json> before;
+  auto set = [&](const std::string& param, const std::string& value) {
+    const int my = ++id;
+    c.ws.write(asio::buffer(json{{"type", "set"}, {"param", param}, {"value", value}, {"id", my}}.dump()));
+    before.clear();
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (std::chrono::steady_clock::now() < until) {
+      std::string bin;
+      json m = c.next(&bin);
+      if (!m.is_null() && m["type"] == "set_result" && m["id"] == my) return m;
+      if (!m.is_null()) before.push_back(std::move(m));
+    }
+    return json();
+  };
+  const std::string k_who = "fixture on_surface: surface_following.stiffness: ";
+  const std::vector<std::pair<std::array<std::string, 2>, std::string>> bad = {
+      {{"on_surface.stiffness", "800"}, k_who + "800 needs a unit: a stiffness, e.g. 800 N/m"},
+      {{"on_surface.stiffness", "800 mm"}, k_who + "expected a stiffness (N/m), got a length (mm)"},
+      {{"on_surface.stiffness", "9000 N/m"}, k_who + "9000 N/m is outside [0, 5000] N/m"},
+      {{"on_surface.stiffness", "nan N/m"}, k_who + "a number must be finite; nan is not a value"},
+      {{"on_surfac.stiffness", "800 N/m"},
+       "no fixture, mode or device named 'on_surfac' in the running scene (did you mean "
+       "'on_surface'?)"},
+      {{"on_surface.stifness", "800 N/m"},
+       "fixture on_surface: surface_following: no parameter 'stifness' (did you mean "
+       "'stiffness'?)"},
+      {{"master.period", "4 s"}, "the master device changed; restart vfix to apply it"},
+  };
+  for (const auto& [what, message] : bad) {
+    const json r = set(what[0], what[1]);
+    ASSERT_FALSE(r.is_null()) << what[0] << " = " << what[1];
+    EXPECT_EQ(r["ok"], false);
+    EXPECT_EQ(r["message"], message) << what[0] << " = " << what[1];
+    for (const json& m : before) EXPECT_NE(m["type"], "scene") << "a refused change sends no scene";
+  }
+
+  // Past the start's own ramp.
+  {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    for (json m; std::chrono::steady_clock::now() < until;) {
+      m = c.next();
+      if (!m.is_null() && m["type"] == "frame" && m["t"].get<double>() > 0.15 && !m["ramping"].get<bool>())
+        break;
+    }
+  }
+  // A good one, and a second while it is being applied: busy.
+  const int good = ++id;
+  c.ws.write(asio::buffer(json{{"type", "set"}, {"param", "on_surface.stiffness"},
+                               {"value", "0.8 N/mm"}, {"id", good}}.dump()));
+  c.ws.write(asio::buffer(json{{"type", "set"}, {"param", "on_surface.damping"},
+                               {"value", "3 N*s/m"}, {"id", ++id}}.dump()));
+  json ok, busy, new_scene, update;
+  bool ramping = false, gain = false;
+  // Bounded in time, not messages (frames come at 60 Hz): 20 s for a
+  // sanitized build on a loaded machine.
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (std::chrono::steady_clock::now() < until &&
+         (ok.is_null() || busy.is_null() || !ramping || !gain)) {
+    std::string bin;
+    json m = c.next(&bin);
+    if (m.is_null()) continue;
+    if (m["type"] == "set_result" && m["id"] == good) ok = m;
+    else if (m["type"] == "set_result") busy = m;
+    else if (m["type"] == "scene") new_scene = m;
+    else if (m["type"] == "event" && m["kind"] == "update") update = m;
+    else if (m["type"] == "frame" && !ok.is_null()) {
+      // The new generation's first mode ramps in from the old forces, and
+      // its fixture renders the new gain (k- along the normal, +z).
+      ramping = ramping || m["ramping"].get<bool>();
+      for (const json& e : m["fixtures"][0]["elements"]) gain = gain || e["k_neg"][2] == 800.0;
+    }
+  }
+  ASSERT_FALSE(ok.is_null()) << vfix.err;
+  EXPECT_EQ(ok["ok"], true) << ok.dump();
+  EXPECT_EQ(ok["message"], "fixture on_surface: stiffness = 800 N/m (was 1000 N/m); applied "
+                           "(generation 2, ramped from the old forces)");
+  ASSERT_FALSE(busy.is_null());
+  EXPECT_EQ(busy["ok"], false);
+  EXPECT_EQ(busy["busy"], true);
+  EXPECT_EQ(busy["message"], "busy: the change of on_surface.stiffness is being applied; send "
+                             "this one once it is answered");
+  ASSERT_FALSE(new_scene.is_null()) << "the new scene came before the answer";
+  EXPECT_GT(new_scene["generation"].get<int>(), scene["generation"].get<int>());
+  EXPECT_EQ(param_of(new_scene, "on_surface", "stiffness")["value"], 800.0);
+  EXPECT_EQ(update["text"], "fixture on_surface: stiffness = 800 N/m (was 1000 N/m) from the "
+                            "page: a new scene");
+  EXPECT_TRUE(ramping) << "a frame of the hand-over's ramp";
+  EXPECT_TRUE(gain) << "a frame with the new gain, k- = 800 N/m";
+  // The same value again: nothing to build.
+  const json same = set("on_surface.stiffness", "800 N/m");
+  EXPECT_EQ(same["ok"], true);
+  EXPECT_EQ(same["message"], "fixture on_surface: stiffness = 800 N/m (unchanged): nothing to apply");
+
+  // Gone before the run stops: its end would wait for a page that no
+  // longer reads.
+  c.ws.next_layer().close();
+  ASSERT_EQ(vfix.finish(), 0) << vfix.err;
+  const json report = json::parse(vfix.out, nullptr, false);
+  ASSERT_FALSE(report.is_discarded()) << vfix.out;
+  const json& reloads = report["reloads"];
+  EXPECT_EQ(reloads["applied"], 1) << reloads.dump();
+  EXPECT_EQ(reloads["refused"], bad.size()) << reloads.dump();
+  bool counted = false;
+  for (const json& e : reloads["events"])
+    if (e["applied"] == true) {
+      counted = true;
+      EXPECT_EQ(e["source"], "page");
+      EXPECT_EQ(e["generation"], 2);
+      EXPECT_EQ(e["change"], "fixture on_surface: stiffness = 800 N/m (was 1000 N/m)");
+    }
+  EXPECT_TRUE(counted) << reloads.dump();
+  EXPECT_NE(vfix.err.find("vfix: the page changed fixture on_surface: stiffness = 800 N/m (was "
+                          "1000 N/m); applied (generation 2)"),
+            std::string::npos)
+      << vfix.err;
+  std::printf("      the session with the page's changes: %.2f s\n",
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
 }
 
 TEST(ViewAccess, HostOriginAndToken) {
