@@ -656,7 +656,7 @@ TEST(LiveView, APagesChangeIsCheckedBuiltAndRampedAsAReload) {
   }
   VfixProcess vfix({VFIX_BINARY, "run", script, "--no-rt",
                     "--guardian", "off", "--json", "--seconds", "60", "--view", "127.0.0.1:0",
-                    "--view-rate", "60", "--view-allow-changes"});
+                    "--view-rate", "60", "--view-allow-changes", "--watch"});
   const uint16_t port = vfix.wait_port();
   ASSERT_NE(port, 0) << vfix.err;
   Client c;
@@ -781,6 +781,26 @@ TEST(LiveView, APagesChangeIsCheckedBuiltAndRampedAsAReload) {
   EXPECT_EQ(same["ok"], true);
   EXPECT_EQ(same["message"], "fixture on_surface: stiffness = 800 N/m (unchanged): nothing to apply");
 
+  // --watch: the script edited after the page's change is the source of
+  // truth: its values replace the page's, and the page is told which.
+  {
+    std::ofstream f(script, std::ios::app);
+    f << "# edited\n";
+  }
+  json edited, replaced;
+  const auto until_edit = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (std::chrono::steady_clock::now() < until_edit && (edited.is_null() || replaced.is_null())) {
+    std::string bin;
+    json m = c.next(&bin);
+    if (m.is_null()) continue;
+    if (m["type"] == "scene") edited = m;
+    if (m["type"] == "event" && m["kind"] == "update") replaced = m;
+  }
+  ASSERT_FALSE(replaced.is_null()) << vfix.err;
+  EXPECT_EQ(replaced["text"], "the script was reloaded: a new scene; its values replace the "
+                              "page's changes (on_surface.stiffness)");
+  EXPECT_EQ(param_of(edited, "on_surface", "stiffness")["value"], 1000.0);
+
   // Gone before the run stops: its end would wait for a page that no
   // longer reads.
   c.ws.next_layer().close();
@@ -788,11 +808,13 @@ TEST(LiveView, APagesChangeIsCheckedBuiltAndRampedAsAReload) {
   const json report = json::parse(vfix.out, nullptr, false);
   ASSERT_FALSE(report.is_discarded()) << vfix.out;
   const json& reloads = report["reloads"];
-  EXPECT_EQ(reloads["applied"], 1) << reloads.dump();
+  EXPECT_EQ(reloads["applied"], 2) << reloads.dump();
   EXPECT_EQ(reloads["refused"], bad.size()) << reloads.dump();
   bool counted = false;
   for (const json& e : reloads["events"])
-    if (e["applied"] == true) {
+    if (e["applied"] == true && e["generation"] == 3) {
+      EXPECT_FALSE(e.contains("source")) << "the script's";
+    } else if (e["applied"] == true) {
       counted = true;
       EXPECT_EQ(e["source"], "page");
       EXPECT_EQ(e["generation"], 2);
@@ -801,6 +823,10 @@ TEST(LiveView, APagesChangeIsCheckedBuiltAndRampedAsAReload) {
   EXPECT_TRUE(counted) << reloads.dump();
   EXPECT_NE(vfix.err.find("vfix: the page changed fixture on_surface: stiffness = 800 N/m (was "
                           "1000 N/m); applied (generation 2)"),
+            std::string::npos)
+      << vfix.err;
+  EXPECT_NE(vfix.err.find("reloaded (generation 3); the page's changes (on_surface.stiffness) are "
+                          "replaced by the script's values"),
             std::string::npos)
       << vfix.err;
   std::printf("      the session with the page's changes: %.2f s\n",
