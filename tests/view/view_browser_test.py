@@ -57,12 +57,13 @@ def free_port():
 class Run:
     """One `vfix run ... --view 127.0.0.1:PORT` with its JSON report."""
 
-    def __init__(self, args, port, tag, seconds, record=None, cmd=None):
+    def __init__(self, args, port, tag, seconds, record=None, cmd=None, sim_time=True, extra=()):
         self.log = open(os.path.join(args.workdir, f"vfix-{tag}.stderr"), "w+")
-        self.cmd = cmd or [args.vfix, "run", args.script, "--sim-time", "--json", "--no-rt",
+        self.cmd = cmd or [args.vfix, "run", args.script, *(["--sim-time"] if sim_time else []),
+                           "--json", "--no-rt",
                            "--guardian", "off", "--view", f"127.0.0.1:{port}", "--view-rate", "60",
                            *(["--seconds", seconds] if seconds else []),
-                           *(["--record", record] if record else []), *args.view_args]
+                           *(["--record", record] if record else []), *extra, *args.view_args]
         self.proc = subprocess.Popen(self.cmd, cwd=args.workdir, stdout=subprocess.PIPE,
                                      stderr=self.log, text=True)
         self.port = port
@@ -251,6 +252,15 @@ def main():
         check(state["dSurface"] != "-" and state["dPath"] != "-",
               f"the page shows the distances to surface and path ({state['dSurface']} mm, "
               f"{state['dPath']} mm)")
+        # The parameters, read-only: values, no fields (no --view-allow-changes).
+        ro = json.loads(browser.evaluate("""JSON.stringify({
+          rows: document.querySelectorAll('#params .param').length,
+          inputs: document.querySelectorAll('#params input').length,
+          k: (document.querySelector('#params .param[data-param="on_surface.stiffness"] .value')
+              || {}).textContent})"""))
+        check(ro["rows"] > 0 and ro["inputs"] == 0 and ro["k"] == "1000 N/m",
+              f"read-only: the parameters are shown without fields ({ro['rows']} rows, "
+              f"{ro['inputs']} fields, on_surface.stiffness {ro['k']})")
         distinct = sorted(set(t for t in state["forceTexts"] if t not in ("", "-")))
         check(len(distinct) >= 3, f"the displayed force updates ({len(distinct)} distinct values)")
 
@@ -288,9 +298,11 @@ def main():
                   f"the report: {final})")
 
         # 4: the engine restarts on the same address; the page reconnects by itself.
+        # In real time, with --view-allow-changes: the page changes a gain
+        # (checked, built and swapped in by the engine), then SIGTERM ends it.
         mark = len(browser.events)
         t_restart = time.monotonic()
-        run2 = Run(args, port, "second", "2")
+        run2 = Run(args, port, "second", None, sim_time=False, extra=["--view-allow-changes"])
         check(run2.wait_serving(10), "the second run serves the same address")
         # The behaviour asked for is that the page comes back by itself, with
         # no reload; how soon depends on the machine. In a fresh-clone CI run
@@ -299,6 +311,33 @@ def main():
         back = browser.wait_for("vfixView.reconnects >= 1 && vfixView.connected", 15)
         check(back is not None, f"the page reconnected ({time.monotonic() - t_restart:.2f} s after "
               "the restart)")
+        t_change = time.monotonic()
+        field = "#params form[data-param=\"on_surface.stiffness\"]"
+        have = browser.wait_for(f"!!document.querySelector('{field} input')", 5)
+        if check(have is not None, "with --view-allow-changes the page has an edit field for "
+                 "on_surface.stiffness"):
+            submit = (f"(v) => {{ const f = document.querySelector('{field}');"
+                      " f.querySelector('input').value = v; f.requestSubmit(); }")
+            browser.evaluate(f"({submit})('900')")
+            bad = browser.wait_for("vfixView.setResults.length >= 1", 5)
+            shown = browser.evaluate(f"document.querySelector('{field} .set-result').textContent")
+            want = ("fixture on_surface: surface_following.stiffness: 900 needs a unit: a "
+                    "stiffness, e.g. 900 N/m")
+            check(bad is not None and shown == want, f"a bare number is refused in place ({shown!r})")
+            browser.evaluate(f"({submit})('900 N/m')")
+            done = browser.wait_for("vfixView.setResults.length >= 2", 5)
+            after = json.loads(browser.evaluate(f"""JSON.stringify({{
+              result: vfixView.setResults[1] || null,
+              text: (document.querySelector('{field} .set-result') || {{}}).textContent,
+              field: (document.querySelector('{field} input') || {{}}).value,
+              k: ((vfixView.scene.instances || []).find((i) => i.name === 'on_surface')
+                  || {{params: []}}).params.find((p) => p.name === 'stiffness')}})"""))
+            check(done is not None and after["result"] and after["result"]["ok"]
+                  and after["text"].startswith("ok: fixture on_surface: stiffness = 900 N/m")
+                  and after["k"] and after["k"]["value"] == 900 and after["field"] == "900 N/m",
+                  f"a change from the page goes through ({time.monotonic() - t_change:.2f} s): "
+                  f"{after['text']!r}, the new scene's stiffness {after['k'] and after['k']['value']}")
+        run2.proc.send_signal(15)
         again = browser.wait_for("vfixView.ended && vfixView.framesReceived > %d" % state["frames"], 15)
         ok2 = run2.finish(15)
         state2 = json.loads(page_state(browser))
@@ -311,6 +350,10 @@ def main():
         check(not later and not state2["errors"][len(state["errors"]):],
               "no console error after the restart" + (f": {later}" if later else ""))
         if run2.report is not None:
+            reloads = run2.report.get("reloads", {})
+            check(reloads.get("applied") == 1 and any(e.get("source") == "page" and e.get("applied")
+                                                     for e in reloads.get("events", [])),
+                  f"the report counts the page's change as a reload ({reloads})")
             expected, field, _ = report_force(run2.report)
             if expected is not None:
                 rel = abs(float(state2["force"]) - expected) / max(abs(expected), 1e-9)

@@ -1,7 +1,8 @@
 // vfix view: the page's connection to the engine's view server
 // (docs/view.md) and its panels. Read-only unless the server's hello says
-// changes are allowed. Reconnects every second after the connection drops,
-// so a restarted engine is picked up without a reload.
+// changes are allowed (then the parameters are fields that send `set`).
+// Reconnects every second after the connection drops, so a restarted
+// engine is picked up without a reload.
 import { Scene3D, FIXTURE_COLOURS, elementText } from './scene3d.js';
 import { Plots } from './plots.js';
 
@@ -13,6 +14,7 @@ const MAX_EVENTS = 500;
 const view = {
   connected: false, framesReceived: 0, lastFrame: null, meshesDrawn: 0, errors: [],
   reconnects: 0, source: null, hello: null, scene: null, events: [], contacts: 0, ended: null,
+  setResults: [],
 };
 window.vfixView = view;
 window.addEventListener('error', (e) => view.errors.push(`uncaught: ${e.message}`));
@@ -145,6 +147,104 @@ function showModels() {
   if (!box.children.length) box.innerHTML = '<p class="muted">no models</p>';
 }
 
+// ---- parameters (docs/view.md, the scene's "instances") ----------------------
+// Each plugin instance's parameters with their values; an editable one
+// (read_only false, a fixture's or behaviour's number, vector, flag or
+// string) is a field whose submit sends `set`. The answer is shown under
+// the field it came from, found by its parameter (a change's new scene
+// rebuilds the panel before its answer arrives).
+let shownInstances = null;
+let setId = 0;
+const pendingSets = new Map();  // id -> "instance.parameter"
+
+function paramResult(param) {
+  return document.querySelector(`#params .param[data-param="${CSS.escape(param)}"] .set-result`);
+}
+
+function showParams(instances, fixtures) {
+  if (!Array.isArray(instances)) return;
+  // A model update sends the same instances again: keep what is being typed.
+  const key = JSON.stringify(instances);
+  if (key === shownInstances) return;
+  const kept = new Map();
+  for (const el of document.querySelectorAll('#params .param')) {
+    const r = el.querySelector('.set-result');
+    if (r && r.textContent) kept.set(el.dataset.param, [r.textContent, r.className]);
+  }
+  shownInstances = key;
+  const box = $('params');
+  box.replaceChildren();
+  const editable = view.hello && view.hello.read_only === false;
+  $('params-note').textContent = editable
+    ? 'changes are checked as a script\'s values and swapped in, ramped, as a --watch reload'
+    : 'read-only (vfix run --view-allow-changes lets the page change them)';
+  for (const inst of instances) {
+    const div = document.createElement('div');
+    div.className = 'instance';
+    const leaf = fixtures.find((f) => f.name === inst.name);
+    if (inst.role === 'fixture' && leaf) div.style.setProperty('--c', FIXTURE_COLOURS[leaf.index % FIXTURE_COLOURS.length]);
+    const head = document.createElement('div');
+    head.innerHTML = '<span class="name"></span> <span class="muted"></span>';
+    head.querySelector('.name').textContent = inst.name;
+    const what = inst.role === 'behavior' ? 'mode' : inst.role;
+    head.querySelector('.muted').textContent = `${what}, ${inst.plugin}${inst.restart ? ' (a restart changes it)' : ''}`;
+    div.appendChild(head);
+    for (const p of inst.params || []) {
+      const param = `${inst.name}.${p.name}`;
+      const row = document.createElement(p.editable ? 'form' : 'div');
+      row.className = 'param';
+      row.dataset.param = param;
+      row.title = [p.doc, p.range ? `range ${p.range}` : '', p.unit ? `unit ${p.unit}` : ''].filter(Boolean).join('\n');
+      const label = document.createElement('label');
+      label.textContent = p.name;
+      row.appendChild(label);
+      if (p.editable) {
+        const input = document.createElement('input');
+        input.name = 'value';
+        input.value = p.text;
+        input.spellcheck = false;
+        row.append(input);
+        const button = document.createElement('button');
+        button.type = 'submit';
+        button.textContent = 'set';
+        row.append(button);
+        row.addEventListener('submit', (e) => {
+          e.preventDefault();
+          const id = ++setId;
+          pendingSets.set(id, param);
+          send({ type: 'set', param, value: input.value.trim(), id });
+          const r = row.querySelector('.set-result');
+          r.textContent = 'sent';
+          r.className = 'set-result muted';
+        });
+      } else {
+        const v = document.createElement('span');
+        v.className = 'value';
+        v.textContent = p.text;
+        row.append(v, document.createElement('span'));
+      }
+      const result = document.createElement('div');
+      result.className = 'set-result';
+      const before = kept.get(param);
+      if (before) [result.textContent, result.className] = before;
+      row.appendChild(result);
+      div.appendChild(row);
+    }
+    box.appendChild(div);
+  }
+  $('params-section').hidden = instances.length === 0;
+}
+
+function onSetResult(m) {
+  view.setResults.push(m);
+  const param = m.param ?? pendingSets.get(m.id);
+  pendingSets.delete(m.id);
+  const r = param ? paramResult(param) : null;
+  if (!r) return;
+  r.textContent = m.ok ? `ok: ${m.message ?? ''}` : (m.message ?? 'refused');
+  r.className = `set-result ${m.ok ? 'ok' : 'error'}`;
+}
+
 function addEvent(e) {
   view.events.push(e);
   if (view.events.length > MAX_EVENTS) view.events.shift();
@@ -173,7 +273,10 @@ function onHello(m) {
   $('contacts-count').textContent = 'contacts: 0';
   $('source').textContent = m.source ?? '-';
   $('script').textContent = m.script ? `${m.script}${m.vfix_version ? `, vfix ${m.vfix_version}` : ''}` : '';
-  $('changes').hidden = m.read_only !== false;
+  view.setResults = [];
+  shownInstances = null;
+  $('params').replaceChildren();
+  $('params-section').hidden = true;
   $('timeline').hidden = m.source !== 'replay';
   if (m.source === 'replay') setLink(true, 'replay');
   $('banner').hidden = true;
@@ -186,6 +289,7 @@ function onScene(m) {
   plots.setFixtures(fixtureNames);
   scene3d.setScene(m);
   showModels();
+  showParams(m.instances, m.fixtures || []);
 }
 
 function onFrame(m) {
@@ -223,9 +327,7 @@ function onText(data) {
       $('banner').hidden = false;
       addEvent({ t: lastT ?? 0, kind: 'end', text: `run ended: ${view.ended}` });
       break;
-    case 'set_result':
-      $('set-result').textContent = `${m.ok ? 'ok' : 'refused'}${m.message ? `: ${m.message}` : ''}`;
-      break;
+    case 'set_result': onSetResult(m); break;
     default: break;  // newer servers may send more; an unknown type is not an error
   }
 }
@@ -300,13 +402,6 @@ $('play').addEventListener('click', () => {
 });
 $('speed').addEventListener('change', (e) => send({ type: 'speed', x: Number(e.target.value) }));
 
-let setId = 0;
-$('set-form').addEventListener('submit', (e) => {
-  e.preventDefault();
-  if (!view.hello || view.hello.read_only !== false) return;
-  send({ type: 'set', param: $('set-param').value.trim(), value: $('set-value').value.trim(), id: ++setId });
-  $('set-result').textContent = 'sent';
-});
 
 window.addEventListener('resize', () => plots.resize());
 
