@@ -300,6 +300,10 @@ def main():
         # 4: the engine restarts on the same address; the page reconnects by itself.
         # In real time, with --view-allow-changes: the page changes a gain
         # (checked, built and swapped in by the engine), then SIGTERM ends it.
+        # The engine answers in ms (a refusal) and ~120 ms (a change: the
+        # models loaded, the scene built and swapped); the page, just
+        # reconnected and software-rendered, takes 0.5-1.5 s per answer
+        # on a loaded machine (its first draws of the new scene).
         mark = len(browser.events)
         t_restart = time.monotonic()
         run2 = Run(args, port, "second", None, sim_time=False, extra=["--view-allow-changes"])
@@ -316,27 +320,39 @@ def main():
         have = browser.wait_for(f"!!document.querySelector('{field} input')", 5)
         if check(have is not None, "with --view-allow-changes the page has an edit field for "
                  "on_surface.stiffness"):
-            submit = (f"(v) => {{ const f = document.querySelector('{field}');"
-                      " f.querySelector('input').value = v; f.requestSubmit(); }")
-            browser.evaluate(f"({submit})('900')")
-            bad = browser.wait_for("vfixView.setResults.length >= 1", 5)
-            shown = browser.evaluate(f"document.querySelector('{field} .set-result').textContent")
+            # Both changes in one evaluation, each awaited in the page (a
+            # round trip of the DevTools protocol waits for the page's busy
+            # main thread: 0.2-1 s each on a loaded machine).
+            after = json.loads(browser.evaluate(f"""(async () => {{
+              const form = () => document.querySelector('{field}');
+              const answered = (n) => new Promise((done) => {{
+                const t0 = performance.now();
+                const poll = () => (vfixView.setResults.length >= n || performance.now() - t0 > 8000
+                                    ? done() : setTimeout(poll, 5));
+                poll(); }});
+              const submit = async (v) => {{
+                const n = vfixView.setResults.length + 1;
+                form().querySelector('input').value = v; form().requestSubmit();
+                await answered(n);
+                return {{result: vfixView.setResults[n - 1] || null,
+                         text: (form().querySelector('.set-result') || {{}}).textContent}};
+              }};
+              const bad = await submit('900');
+              const good = await submit('900 N/m');
+              const k = ((vfixView.scene.instances || []).find((i) => i.name === 'on_surface')
+                         || {{params: []}}).params.find((p) => p.name === 'stiffness');
+              return JSON.stringify({{bad, good, k, field: form().querySelector('input').value}});
+            }})()""", timeout=20))
             want = ("fixture on_surface: surface_following.stiffness: 900 needs a unit: a "
                     "stiffness, e.g. 900 N/m")
-            check(bad is not None and shown == want, f"a bare number is refused in place ({shown!r})")
-            browser.evaluate(f"({submit})('900 N/m')")
-            done = browser.wait_for("vfixView.setResults.length >= 2", 5)
-            after = json.loads(browser.evaluate(f"""JSON.stringify({{
-              result: vfixView.setResults[1] || null,
-              text: (document.querySelector('{field} .set-result') || {{}}).textContent,
-              field: (document.querySelector('{field} input') || {{}}).value,
-              k: ((vfixView.scene.instances || []).find((i) => i.name === 'on_surface')
-                  || {{params: []}}).params.find((p) => p.name === 'stiffness')}})"""))
-            check(done is not None and after["result"] and after["result"]["ok"]
-                  and after["text"].startswith("ok: fixture on_surface: stiffness = 900 N/m")
+            check(after["bad"]["result"] and after["bad"]["text"] == want,
+                  f"a bare number is refused in place ({after['bad']['text']!r})")
+            good = after["good"]
+            check(good["result"] and good["result"]["ok"]
+                  and good["text"].startswith("ok: fixture on_surface: stiffness = 900 N/m")
                   and after["k"] and after["k"]["value"] == 900 and after["field"] == "900 N/m",
                   f"a change from the page goes through ({time.monotonic() - t_change:.2f} s): "
-                  f"{after['text']!r}, the new scene's stiffness {after['k'] and after['k']['value']}")
+                  f"{good['text']!r}, the new scene's stiffness {after['k'] and after['k']['value']}")
         run2.proc.send_signal(15)
         again = browser.wait_for("vfixView.ended && vfixView.framesReceived > %d" % state["frames"], 15)
         ok2 = run2.finish(15)
