@@ -6,7 +6,7 @@ set(_vfix_scene_plugins sim_master sim_slave surface_following curve_following w
     position_following model_mediated autonomous_scan dvrk_mtm cartesian_slave)
 
 vfix_add_test(vfix_scene_build_test SOURCES scene_build_test.cpp flags_spec_test.cpp
-  switch_protocol_test.cpp source_watch_test.cpp servo_ci_command_test.cpp
+  switch_protocol_test.cpp source_watch_test.cpp servo_ci_command_test.cpp spec_change_test.cpp
   LIBRARIES vfix_cli LABELS scene)
 vfix_test_paths(vfix_scene_build_test
   VFIX_TEST_PLUGIN_BUILD_DIR="${VFIX_TEST_PLUGIN_DIR}")
