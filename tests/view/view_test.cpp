@@ -753,9 +753,12 @@ TEST(LiveView, APagesChangeIsCheckedBuiltAndRampedAsAReload) {
     else if (m["type"] == "set_result") busy = m;
     else if (m["type"] == "scene") new_scene = m;
     else if (m["type"] == "event" && m["kind"] == "update") update = m;
-    else if (m["type"] == "frame" && !ok.is_null()) {
-      // The new generation's first mode ramps in from the old forces, and
-      // its fixture renders the new gain (k- along the normal, +z).
+    else if (m["type"] == "frame") {
+      // The new generation's first mode ramps in from the old forces (the
+      // script has one mode and no rules, and the start's ramp is over:
+      // a ramp now is the hand-over's, whose frames may come before the
+      // answer), and its fixture renders the new gain (k- along the
+      // normal, +z).
       ramping = ramping || m["ramping"].get<bool>();
       for (const json& e : m["fixtures"][0]["elements"]) gain = gain || e["k_neg"][2] == 800.0;
     }
