@@ -57,12 +57,13 @@ def free_port():
 class Run:
     """One `vfix run ... --view 127.0.0.1:PORT` with its JSON report."""
 
-    def __init__(self, args, port, tag, seconds, record=None, cmd=None):
+    def __init__(self, args, port, tag, seconds, record=None, cmd=None, sim_time=True, extra=()):
         self.log = open(os.path.join(args.workdir, f"vfix-{tag}.stderr"), "w+")
-        self.cmd = cmd or [args.vfix, "run", args.script, "--sim-time", "--json", "--no-rt",
+        self.cmd = cmd or [args.vfix, "run", args.script, *(["--sim-time"] if sim_time else []),
+                           "--json", "--no-rt",
                            "--guardian", "off", "--view", f"127.0.0.1:{port}", "--view-rate", "60",
                            *(["--seconds", seconds] if seconds else []),
-                           *(["--record", record] if record else []), *args.view_args]
+                           *(["--record", record] if record else []), *extra, *args.view_args]
         self.proc = subprocess.Popen(self.cmd, cwd=args.workdir, stdout=subprocess.PIPE,
                                      stderr=self.log, text=True)
         self.port = port
@@ -251,6 +252,15 @@ def main():
         check(state["dSurface"] != "-" and state["dPath"] != "-",
               f"the page shows the distances to surface and path ({state['dSurface']} mm, "
               f"{state['dPath']} mm)")
+        # The parameters, read-only: values, no fields (no --view-allow-changes).
+        ro = json.loads(browser.evaluate("""JSON.stringify({
+          rows: document.querySelectorAll('#params .param').length,
+          inputs: document.querySelectorAll('#params input').length,
+          k: (document.querySelector('#params .param[data-param="on_surface.stiffness"] .value')
+              || {}).textContent})"""))
+        check(ro["rows"] > 0 and ro["inputs"] == 0 and ro["k"] == "1000 N/m",
+              f"read-only: the parameters are shown without fields ({ro['rows']} rows, "
+              f"{ro['inputs']} fields, on_surface.stiffness {ro['k']})")
         distinct = sorted(set(t for t in state["forceTexts"] if t not in ("", "-")))
         check(len(distinct) >= 3, f"the displayed force updates ({len(distinct)} distinct values)")
 
@@ -288,9 +298,15 @@ def main():
                   f"the report: {final})")
 
         # 4: the engine restarts on the same address; the page reconnects by itself.
+        # In real time, with --view-allow-changes: the page changes a gain
+        # (checked, built and swapped in by the engine), then SIGTERM ends it.
+        # The engine answers in ms (a refusal) and ~120 ms (a change: the
+        # models loaded, the scene built and swapped); the page, just
+        # reconnected and software-rendered, takes 0.5-1.5 s per answer
+        # on a loaded machine (its first draws of the new scene).
         mark = len(browser.events)
         t_restart = time.monotonic()
-        run2 = Run(args, port, "second", "2")
+        run2 = Run(args, port, "second", None, sim_time=False, extra=["--view-allow-changes"])
         check(run2.wait_serving(10), "the second run serves the same address")
         t_serving = time.monotonic()
         # The behaviour asked for is that the page comes back by itself, with
@@ -301,6 +317,45 @@ def main():
         t_back = time.monotonic()
         check(back is not None, f"the page reconnected ({t_back - t_restart:.2f} s after the restart, "
               f"{t_back - t_serving:.2f} s after the second run served the page)")
+        t_change = time.monotonic()
+        field = "#params form[data-param=\"on_surface.stiffness\"]"
+        have = browser.wait_for(f"!!document.querySelector('{field} input')", 5)
+        if check(have is not None, "with --view-allow-changes the page has an edit field for "
+                 "on_surface.stiffness"):
+            # Both changes in one evaluation, each awaited in the page (a
+            # round trip of the DevTools protocol waits for the page's busy
+            # main thread: 0.2-1 s each on a loaded machine).
+            after = json.loads(browser.evaluate(f"""(async () => {{
+              const form = () => document.querySelector('{field}');
+              const answered = (n) => new Promise((done) => {{
+                const t0 = performance.now();
+                const poll = () => (vfixView.setResults.length >= n || performance.now() - t0 > 8000
+                                    ? done() : setTimeout(poll, 5));
+                poll(); }});
+              const submit = async (v) => {{
+                const n = vfixView.setResults.length + 1;
+                form().querySelector('input').value = v; form().requestSubmit();
+                await answered(n);
+                return {{result: vfixView.setResults[n - 1] || null,
+                         text: (form().querySelector('.set-result') || {{}}).textContent}};
+              }};
+              const bad = await submit('900');
+              const good = await submit('900 N/m');
+              const k = ((vfixView.scene.instances || []).find((i) => i.name === 'on_surface')
+                         || {{params: []}}).params.find((p) => p.name === 'stiffness');
+              return JSON.stringify({{bad, good, k, field: form().querySelector('input').value}});
+            }})()""", timeout=20))
+            want = ("fixture on_surface: surface_following.stiffness: 900 needs a unit: a "
+                    "stiffness, e.g. 900 N/m")
+            check(after["bad"]["result"] and after["bad"]["text"] == want,
+                  f"a bare number is refused in place ({after['bad']['text']!r})")
+            good = after["good"]
+            check(good["result"] and good["result"]["ok"]
+                  and good["text"].startswith("ok: fixture on_surface: stiffness = 900 N/m")
+                  and after["k"] and after["k"]["value"] == 900 and after["field"] == "900 N/m",
+                  f"a change from the page goes through ({time.monotonic() - t_change:.2f} s): "
+                  f"{good['text']!r}, the new scene's stiffness {after['k'] and after['k']['value']}")
+        run2.proc.send_signal(15)
         again = browser.wait_for("vfixView.ended && vfixView.framesReceived > %d" % state["frames"], 15)
         ok2 = run2.finish(15)
         state2 = json.loads(page_state(browser))
@@ -313,6 +368,10 @@ def main():
         check(not later and not state2["errors"][len(state["errors"]):],
               "no console error after the restart" + (f": {later}" if later else ""))
         if run2.report is not None:
+            reloads = run2.report.get("reloads", {})
+            check(reloads.get("applied") == 1 and any(e.get("source") == "page" and e.get("applied")
+                                                     for e in reloads.get("events", [])),
+                  f"the report counts the page's change as a reload ({reloads})")
             expected, field, _ = report_force(run2.report)
             if expected is not None:
                 rel = abs(float(state2["force"]) - expected) / max(abs(expected), 1e-9)
