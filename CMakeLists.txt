@@ -56,6 +56,10 @@ vfix_require_package(PNG libpng-dev)
 vfix_require_package(Boost libboost-dev 1.74)
 # nlohmann::json: the JSON reports (engine/core/json_writer).
 vfix_require_package(nlohmann_json nlohmann-json3-dev 3.11 CONFIG)
+# meshoptimizer: the live view decimates meshes over its triangle budget
+# for the page (engine/view/display_mesh.cpp; docs/architecture.md says why
+# this and not CGAL's edge collapse).
+vfix_require_package(meshoptimizer libmeshoptimizer-dev 0.18 CONFIG)
 
 include(cmake/VfixPlugin.cmake)
 

@@ -11,7 +11,7 @@ cd "$(dirname "$0")"
 PACKAGES=(
   cmake ninja-build g++ clang pkg-config ccache
   libeigen3-dev libcgal-dev libembree-dev libnlopt-cxx-dev
-  zlib1g-dev libpng-dev nlohmann-json3-dev libboost-dev
+  zlib1g-dev libpng-dev nlohmann-json3-dev libboost-dev libmeshoptimizer-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-rosbag
   libroscpp-dev libgeometry-msgs-dev libstd-msgs-dev libsensor-msgs-dev python3-rosmaster python3-genmsg

@@ -6,7 +6,7 @@ file(GLOB _view_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(vfix_view STATIC ${_view_sources})
 target_include_directories(vfix_view PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/engine>)
 target_link_libraries(vfix_view PUBLIC vfix_sdk Threads::Threads
-  PRIVATE Boost::headers nlohmann_json::nlohmann_json)
+  PRIVATE Boost::headers nlohmann_json::nlohmann_json meshoptimizer::meshoptimizer)
 # Alone in a unity build: Beast's headers are the cost to keep in one place.
 # At -O1: a socket server at display rate needs no more, and the TU costs
 # 25 s of CPU and 810 MB at -O3, 16.7 s at -O1, 13.5 s at -O0 (GCC 12,

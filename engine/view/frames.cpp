@@ -13,6 +13,7 @@
 #include "render/composition.hpp"
 #include "scene/mode_set.hpp"
 #include "scene/scene_build.hpp"
+#include "view/display_mesh.hpp"
 
 namespace vfix::view {
 
@@ -66,30 +67,50 @@ namespace {
 
 // The models part of a scene message, and their binary meshes.
 json models_json(const model::ModelLibrary& library, uint64_t generation,
-                 std::vector<std::string>* meshes, uint32_t max_triangles) {
+                 std::vector<std::string>* meshes, MeshDecimator* decimator, bool* pending) {
   json models = json::array();
   uint32_t id = 0;
   for (const model::Model* m : library.models()) {
     json e = {{"id", id}, {"name", m->name()}};
     if (m->model_kind() == VFIX_MODEL_SURFACE && m->surface_now() != nullptr &&
         m->surface_now()->mesh) {
-      const geometry::ClosestMesh& mesh = *m->surface_now()->mesh;
-      const auto& v = mesh.vertices();
-      const auto& t = mesh.triangles();
-      const uint32_t shown = static_cast<uint32_t>(std::min<std::size_t>(t.size(), max_triangles));
-      std::vector<float> xyz(v.size() * 3);
-      for (std::size_t i = 0; i < v.size(); ++i)
-        for (int a = 0; a < 3; ++a) xyz[3 * i + a] = static_cast<float>(v[i][a]);
-      std::vector<uint32_t> idx(static_cast<std::size_t>(shown) * 3);
-      for (uint32_t i = 0; i < shown; ++i)
-        for (int a = 0; a < 3; ++a) idx[3 * i + a] = t[i][a];
+      const std::shared_ptr<const geometry::ClosestMesh> mesh = m->surface_now()->mesh;
+      const uint32_t limit = decimator != nullptr ? decimator->options().max_triangles
+                                                  : kMaxDisplayTriangles;
       e["kind"] = "mesh";
-      e["triangles"] = t.size();
-      e["displayed_triangles"] = shown;
+      e["triangles"] = mesh->triangle_count();
       e["binary"] = true;
-      if (meshes != nullptr)
-        meshes->push_back(encode_mesh(id, static_cast<uint32_t>(generation), xyz.data(),
-                                      static_cast<uint32_t>(v.size()), idx.data(), shown));
+      std::shared_ptr<const DisplayMesh> shown;
+      if (mesh->triangle_count() <= limit) {
+        // Under the budget: as it is, and no worker involved.
+        shown = std::make_shared<const DisplayMesh>(make_display_mesh(mesh, {limit, 0}));
+      } else if (decimator != nullptr) {
+        shown = decimator->find(mesh);
+      } else {
+        shown = std::make_shared<const DisplayMesh>(make_display_mesh(mesh, {limit}));
+      }
+      e["decimated"] = shown != nullptr && shown->decimated;
+      if (!shown) {
+        // Decimation under way (or failed): no binary message for it in
+        // this scene; the page keeps what it drew and says "decimating".
+        e["pending"] = true;
+        e["displayed_triangles"] = 0;
+        e["binary"] = false;
+        if (pending != nullptr) *pending = true;
+      } else {
+        e["displayed_triangles"] = shown->triangles();
+        if (shown->decimated)
+          e["decimation"] = {{"method", shown->method},
+                             {"max_error", shown->max_error},
+                             {"mean_error", shown->mean_error},
+                             {"error_samples", shown->error_samples},
+                             {"seconds", shown->seconds},
+                             {"limit", limit}};
+        if (meshes != nullptr)
+          meshes->push_back(encode_mesh(id, static_cast<uint32_t>(generation), shown->xyz.data(),
+                                        shown->vertices(), shown->indices.data(),
+                                        shown->triangles()));
+      }
     } else if (m->model_kind() == VFIX_MODEL_CURVE && m->curve_now() != nullptr) {
       json pts = json::array();
       for (const Vec3& p : m->curve_now()->curve.vertices()) pts.push_back(vec(p));
@@ -109,7 +130,9 @@ json models_json(const model::ModelLibrary& library, uint64_t generation,
 std::string encode_models_scene(const model::ModelLibrary* library, uint64_t generation,
                                 const std::vector<SceneFixture>& fixture_list,
                                 const std::vector<std::string>& mode_names, bool has_slave,
-                                std::vector<std::string>* meshes, uint32_t max_triangles) {
+                                std::vector<std::string>* meshes, MeshDecimator* decimator,
+                                bool* pending) {
+  if (pending != nullptr) *pending = false;
   json fixtures = json::array();
   for (std::size_t k = 0; k < fixture_list.size(); ++k) {
     json f = {{"index", k}, {"name", fixture_list[k].name}};
@@ -118,7 +141,7 @@ std::string encode_models_scene(const model::ModelLibrary* library, uint64_t gen
   }
   json j = {{"type", "scene"},
             {"generation", generation},
-            {"models", library != nullptr ? models_json(*library, generation, meshes, max_triangles)
+            {"models", library != nullptr ? models_json(*library, generation, meshes, decimator, pending)
                                           : json::array()},
             {"scan_plan", nullptr},
             {"fixtures", std::move(fixtures)},
@@ -129,8 +152,9 @@ std::string encode_models_scene(const model::ModelLibrary* library, uint64_t gen
 
 std::string encode_scene(const SceneGeneration& g, uint64_t generation,
                          std::vector<std::string>* meshes, SceneNames* names,
-                         uint32_t max_triangles) {
-  json models = models_json(g.models(), generation, meshes, max_triangles);
+                         MeshDecimator* decimator, bool* pending) {
+  if (pending != nullptr) *pending = false;
+  json models = models_json(g.models(), generation, meshes, decimator, pending);
   // Fixtures by leaf index, as the telemetry's element_leaf and fixtures[].
   SceneNames n;
   json fixtures = json::array();

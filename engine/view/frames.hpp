@@ -19,6 +19,10 @@ class ModelLibrary;
 }
 
 namespace vfix::view {
+class MeshDecimator;
+}
+
+namespace vfix::view {
 
 struct HelloInfo {
   std::string source = "live";  // or "replay"
@@ -48,11 +52,15 @@ std::string encode_hello(const HelloInfo& hello);
 
 // [main] The scene message for `g` and one binary mesh message per surface
 // model (in `meshes`); `generation` numbers the scene (the page redraws on a
-// new one). Meshes above `max_triangles` are sent as their first
-// max_triangles triangles (the message says "displayed_triangles").
+// new one). A mesh above the decimator's budget (kMaxDisplayTriangles) is
+// sent decimated (display_mesh.hpp) when `decimator` has made it, else it
+// is queued there and the model goes "pending" without a binary message
+// (`*pending` set): encode the scene again, with the same generation, once
+// the decimator's ready_count() moved. Null `decimator`: decimated here, at
+// once (tests; it takes seconds for millions of triangles).
 std::string encode_scene(const SceneGeneration& g, uint64_t generation,
                          std::vector<std::string>* meshes, SceneNames* names,
-                         uint32_t max_triangles = 500000);
+                         MeshDecimator* decimator = nullptr, bool* pending = nullptr);
 
 // A fixture of a scene message that is not a live scene's (a replay's:
 // the bag's fixture labels, with the script's plugin where it is known).
@@ -63,12 +71,12 @@ struct SceneFixture {
 
 // [main] A scene message from models alone (`vfix view BAG`): the models of
 // `library` (null: none) and their binary meshes as encode_scene sends
-// them, the fixtures and modes as given.
+// them (decimated as there), the fixtures and modes as given.
 std::string encode_models_scene(const model::ModelLibrary* library, uint64_t generation,
                                 const std::vector<SceneFixture>& fixtures,
                                 const std::vector<std::string>& modes, bool has_slave,
                                 std::vector<std::string>* meshes,
-                                uint32_t max_triangles = 500000);
+                                MeshDecimator* decimator = nullptr, bool* pending = nullptr);
 
 // The binary mesh message: "VFXM", u32 id, u32 generation, u32 V, u32 T,
 // V*3 float32 (m), T*3 uint32, little-endian.

@@ -99,7 +99,8 @@ std::string answer(const std::string& text) {
 
 LiveView::LiveView(LiveViewOptions options, Telemetry& telemetry,
                    std::unique_ptr<ViewServer> server)
-    : o_(std::move(options)), telemetry_(telemetry), server_(std::move(server)) {
+    : o_(std::move(options)), telemetry_(telemetry), server_(std::move(server)),
+      decimator_(std::make_unique<MeshDecimator>(o_.decimate)) {
   thread_ = std::thread([this] { run(); });
 }
 
@@ -121,13 +122,25 @@ uint64_t LiveView::model_stamp(const SceneGeneration& g) const {
   return stamp;
 }
 
+void LiveView::send_scene(const SceneGeneration& g) {
+  // The ready count before the encoding: a mesh made while it runs moves
+  // it past this, and the next poll encodes again.
+  decimated_seen_ = decimator_->ready_count();
+  std::vector<std::string> meshes;
+  std::string scene = encode_scene(g, scene_generation_, &meshes, nullptr, decimator_.get(),
+                                   &pending_);
+  server_->set_scene(std::move(scene), std::move(meshes));
+}
+
 void LiveView::set_scene(const SceneGeneration& g) {
   scene_ = &g;
   stamp_ = model_stamp(g);
   ++scene_generation_;
+  decimated_seen_ = decimator_->ready_count();
   std::vector<std::string> meshes;
   SceneNames names;
-  std::string scene = encode_scene(g, scene_generation_, &meshes, &names);
+  std::string scene = encode_scene(g, scene_generation_, &meshes, &names, decimator_.get(),
+                                   &pending_);
   auto find = [&](const std::string& name, int kind) -> const model::Model* {
     const model::Model* m = name.empty() ? nullptr : g.models().find(name);
     return m != nullptr && m->model_kind() == kind ? m : nullptr;
@@ -155,6 +168,11 @@ void LiveView::poll_scene(const SceneGeneration& g) {
     event(last_t_.load(std::memory_order_relaxed), "update",
           "a model was updated: the scene is sent again (generation " +
               std::to_string(scene_generation_) + ")");
+  } else if (pending_ && decimator_->ready_count() != decimated_seen_) {
+    // A decimated mesh is ready: the same scene generation again, now
+    // with its binary message (the page replaces, not ghosts, a mesh of
+    // the same generation).
+    send_scene(g);
   }
 }
 

@@ -18,6 +18,7 @@
 
 #include <vfix/abi.h>
 
+#include "view/display_mesh.hpp"
 #include "view/frames.hpp"
 #include "view/view_server.hpp"
 
@@ -40,6 +41,9 @@ struct LiveViewOptions {
   // The models the frames' distance is measured to, by name in each scene
   // (set_scene): "" or a name the scene lacks, none (null in the frames).
   std::string distance_surface, distance_curve;
+  // Meshes above max_triangles are decimated for the page on the view's
+  // decimation thread (display_mesh.hpp), never on the main or haptic one.
+  DecimateOptions decimate;
 };
 
 struct LiveViewCounters {
@@ -76,7 +80,10 @@ class LiveView {
 
   // [main] Describe `g` to the page now (at start and after a swap), and
   // again whenever one of its models' generation changes (call
-  // poll_scene every few ms: it compares generations and is cheap). The
+  // poll_scene every few ms: it compares generations and is cheap). A mesh
+  // over the triangle budget goes "pending" until the decimation thread
+  // has made its display mesh; poll_scene then sends the scene again (the
+  // same generation) with it. The
   // frames' distances are to g's models from then on: call it with a new
   // generation before the old one is destroyed.
   void set_scene(const SceneGeneration& g);
@@ -99,15 +106,19 @@ class LiveView {
   // tick, if it has not yet), says `reason` to the page, closes.
   void stop(const std::string& reason);
   LiveViewCounters counters() const;
+  // [any] The decimation thread's (tests; the replay's twin in replay_view).
+  MeshDecimator& decimator() { return *decimator_; }
 
  private:
   LiveView(LiveViewOptions options, Telemetry& telemetry, std::unique_ptr<ViewServer> server);
   void run();
   uint64_t model_stamp(const SceneGeneration& g) const;
+  void send_scene(const SceneGeneration& g);
 
   LiveViewOptions o_;
   Telemetry& telemetry_;
   std::unique_ptr<ViewServer> server_;
+  std::unique_ptr<MeshDecimator> decimator_;
   std::thread thread_;
   std::atomic<bool> stop_{false};
   std::atomic<uint64_t> frames_{0};
@@ -130,6 +141,8 @@ class LiveView {
   const SceneGeneration* scene_ = nullptr;  // main only
   uint64_t stamp_ = 0;                      // main only: the models' generations, summed
   uint64_t scene_generation_ = 0;           // main only
+  bool pending_ = false;                    // main only: the scene sent lacks a decimated mesh
+  uint64_t decimated_seen_ = 0;             // main only: the decimator's ready_count() then
 };
 
 }  // namespace vfix::view

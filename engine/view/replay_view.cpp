@@ -74,14 +74,10 @@ ReplayView::ReplayView(ReplayOptions options, record::TrialBag bag, ReplayScene 
       replay_dump(json{{"type", "timeline"}, {"t0", bag_.t.front()}, {"t1", bag_.t.back()}})};
   if (!scene_.note.empty()) intro.push_back(encode_event(bag_.t.front(), "warning", scene_.note));
   server_->set_intro(std::move(intro));
-  std::vector<SceneFixture> fixtures;
   for (std::size_t k = 0; k < bag_.fixture_labels.size(); ++k)
-    fixtures.push_back({bag_.fixture_labels[k],
-                        k < scene_.fixture_plugins.size() ? scene_.fixture_plugins[k] : ""});
-  std::vector<std::string> meshes;
-  std::string scene_json = encode_models_scene(scene_.library, 1, fixtures, mode_names_,
-                                               !bag_.slave_p.empty(), &meshes);
-  server_->set_scene(std::move(scene_json), std::move(meshes));
+    fixtures_.push_back({bag_.fixture_labels[k],
+                         k < scene_.fixture_plugins.size() ? scene_.fixture_plugins[k] : ""});
+  send_scene();
   server_->set_handler([this](const std::string& text) { return handle(text); });
   head_.t = bag_.t.front();
   head_.speed = o_.speed;
@@ -90,6 +86,19 @@ ReplayView::ReplayView(ReplayOptions options, record::TrialBag bag, ReplayScene 
 }
 
 ReplayView::~ReplayView() { stop("stopped"); }
+
+void ReplayView::send_scene() {
+  // As the live view's: a mesh over the budget is "pending" until the
+  // decimation thread has made it, then the scene goes again (the replay
+  // thread sees the decimator's ready count move). The bag's models never
+  // change, so the generation stays 1.
+  decimated_seen_ = decimator_->ready_count();
+  std::vector<std::string> meshes;
+  std::string scene_json = encode_models_scene(scene_.library, 1, fixtures_, mode_names_,
+                                               !bag_.slave_p.empty(), &meshes, decimator_.get(),
+                                               &pending_);
+  server_->set_scene(std::move(scene_json), std::move(meshes));
+}
 
 std::string ReplayView::url() const {
   std::string host = o_.server.host;
@@ -221,6 +230,7 @@ void ReplayView::run() {
   while (!stop_.load(std::memory_order_acquire)) {
     std::this_thread::sleep_until(next);
     next += period;
+    if (pending_ && decimator_->ready_count() != decimated_seen_) send_scene();
     const auto now = Clock::now();
     if (now > next) next = now + period;  // fell behind: no burst to catch up
     const double dt = std::chrono::duration<double>(now - wall).count();

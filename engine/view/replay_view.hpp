@@ -26,6 +26,7 @@
 #include <vfix/abi.h>
 
 #include "record/trial_bag.hpp"
+#include "view/display_mesh.hpp"
 #include "view/frames.hpp"
 #include "view/view_server.hpp"
 
@@ -96,11 +97,14 @@ class ReplayView {
   // [main] Stops the replay thread, says `reason` to the pages, closes.
   void stop(const std::string& reason);
   ReplayCounters counters() const;
+  // [any] The decimation thread of the bag's large meshes (tests).
+  MeshDecimator& decimator() { return *decimator_; }
 
  private:
   ReplayView(ReplayOptions options, record::TrialBag bag, ReplayScene scene,
              std::unique_ptr<ViewServer> server);
   void run();
+  void send_scene();  // the constructor's, then the replay thread's
   std::string frame(std::size_t i, std::size_t from, const Playhead& p);
 
   ReplayOptions o_;
@@ -108,6 +112,10 @@ class ReplayView {
   ReplayScene scene_;
   std::vector<std::string> mode_names_;
   std::unique_ptr<ViewServer> server_;
+  std::vector<SceneFixture> fixtures_;
+  std::unique_ptr<MeshDecimator> decimator_ = std::make_unique<MeshDecimator>();
+  bool pending_ = false;         // the scene sent lacks a decimated mesh
+  uint64_t decimated_seen_ = 0;  // the decimator's ready_count() then
   mutable std::mutex mutex_;  // the playhead, set by the page (I/O thread) and the replay thread
   Playhead head_;
   bool seeked_ = false;       // under mutex_: the next frame starts afresh

@@ -38,3 +38,11 @@ vfix_test_paths(vfix_guardian_bench VFIX_BINARY="$<TARGET_FILE:vfix>")
 get_property(_bench_plugins GLOBAL PROPERTY VFIX_BUNDLED_PLUGINS)
 add_dependencies(vfix_guardian_bench vfix vfix-guardian ${_bench_plugins})
 set_target_properties(vfix_guardian_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+
+# The live view's decimation, meshoptimizer against CGAL's edge collapse
+# (docs/benchmarks.md, "Decimation for the live view"). Built on request
+# only: CGAL's simplification is a heavy translation unit.
+add_executable(vfix_decimate_bench EXCLUDE_FROM_ALL decimate_bench.cpp)
+target_link_libraries(vfix_decimate_bench PRIVATE vfix_view vfix_engine CGAL::CGAL)
+set_target_properties(vfix_decimate_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+target_compile_options(vfix_decimate_bench PRIVATE -Wno-maybe-uninitialized)  # Eigen inside CGAL's quadrics

@@ -12,6 +12,11 @@ add_dependencies(vfix_view_test sim_master sim_slave surface_following)
 target_compile_options(vfix_view_test PRIVATE -Wno-null-dereference -O1
   $<$<CXX_COMPILER_ID:GNU>:-Wno-tsan>)
 
+# The view's display meshes: decimation for the page, its thread and cache
+# (no Beast here: a quick build).
+vfix_add_test(vfix_display_mesh_test SOURCES display_mesh_test.cpp
+  LIBRARIES vfix_view nlohmann_json::nlohmann_json LABELS view)
+
 # The live view's page in a real browser (view_browser_test.py): Debian's
 # headless Chromium over the DevTools protocol, against `vfix run
 # scripts/demo.vfx --view`. Release preset only: the checks are the page's
