@@ -4,11 +4,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include <meshoptimizer.h>
 
 #include "geometry/closest_mesh.hpp"
-#include "geometry/coherent_closest.hpp"
+#include "geometry/embree_coherent_closest.hpp"
+#include "geometry/embree_scene.hpp"
 
 namespace vfix::view {
 
@@ -61,10 +63,14 @@ void measure_display_error(const geometry::ClosestMesh& source, DisplayMesh& d,
   d.max_error = d.mean_error = 0;
   d.error_samples = 0;
   if (d.indices.empty() || source.empty()) return;
-  // Both surfaces get vfix's own closest-point query (the haptic thread's
-  // backend): the decimated one built here, the source's built here too,
-  // over the shared source mesh (the model's own query may be freed by a
-  // live update while this runs).
+  // Both surfaces get one of vfix's exact closest-point backends, built
+  // here (the model's own query may be freed by a live update while this
+  // runs): Embree's BVH at low build quality over the meshes' ClosestMesh,
+  // the same exact point-triangle answer as the haptic thread's OBB tree
+  // (geometry/closest_point.hpp), at a fraction of the build time (0.1 s
+  // against 4 s for 1M triangles, measured; 1-core build within 20 % of
+  // the 2-core one, so it takes no more CPU from the loop than a
+  // one-thread build would).
   geometry::TriangleMesh shown;
   shown.vertices.resize(d.vertices());
   for (std::size_t i = 0; i < shown.vertices.size(); ++i)
@@ -73,10 +79,12 @@ void measure_display_error(const geometry::ClosestMesh& source, DisplayMesh& d,
   for (std::size_t t = 0; t < shown.triangles.size(); ++t)
     shown.triangles[t] = {d.indices[3 * t], d.indices[3 * t + 1], d.indices[3 * t + 2]};
   const auto shown_mesh = geometry::ClosestMesh::build(shown);
-  const geometry::CoherentClosest to_shown(shown_mesh);
+  const geometry::EmbreeCoherentClosest to_shown(
+      std::make_shared<const geometry::EmbreeScene>(shown_mesh, geometry::EmbreeQuality::kLow));
   // A non-owning alias: `source` outlives this call.
-  const geometry::CoherentClosest to_source(
-      std::shared_ptr<const geometry::ClosestMesh>(std::shared_ptr<void>(), &source));
+  const geometry::EmbreeCoherentClosest to_source(std::make_shared<const geometry::EmbreeScene>(
+      std::shared_ptr<const geometry::ClosestMesh>(std::shared_ptr<void>(), &source),
+      geometry::EmbreeQuality::kLow));
   double sum = 0;
   uint64_t n = 0;
   auto take = [&](const geometry::ClosestPoint& c) {
@@ -124,8 +132,10 @@ void measure_display_error(const geometry::ClosestMesh& source, DisplayMesh& d,
   d.error_seconds = seconds_since(t0);
 }
 
-DisplayMesh make_display_mesh(const std::shared_ptr<const geometry::ClosestMesh>& mesh,
-                              const DecimateOptions& o) {
+namespace {
+
+DisplayMesh decimate(const std::shared_ptr<const geometry::ClosestMesh>& mesh,
+                     const DecimateOptions& o, bool first_pass) {
   const auto t0 = Clock::now();
   DisplayMesh d;
   const auto& tris = mesh->triangles();
@@ -148,9 +158,18 @@ DisplayMesh make_display_mesh(const std::shared_ptr<const geometry::ClosestMesh>
   // it. Edge collapses by quadric error keep the vertices where they were,
   // so the page's surface passes through the model's own vertices.
   float relative = 0;
-  std::size_t n = meshopt_simplify(out.data(), in, in_count, xyz.data(), xyz.size() / 3,
-                                   3 * sizeof(float), target, 1.0f, 0, &relative);
-  d.method = "meshoptimizer simplify";
+  std::size_t n = in_count;
+  if (first_pass) {
+    // The quick look: vertex clustering on a grid, ~20x faster than the
+    // edge collapses, coarser (a cluster's triangles vanish or fan).
+    std::copy(in, in + in_count, out.begin());
+    d.method = "meshoptimizer sloppy (first pass)";
+    d.provisional = true;
+  } else {
+    n = meshopt_simplify(out.data(), in, in_count, xyz.data(), xyz.size() / 3, 3 * sizeof(float),
+                         target, 1.0f, 0, &relative);
+    d.method = "meshoptimizer simplify";
+  }
   // The simplifier stops where every collapse left would break the
   // topology (many borders, non-manifold edges); the sloppy one clusters
   // vertices on a grid and always reaches a count, coarser where it acts.
@@ -160,7 +179,7 @@ DisplayMesh make_display_mesh(const std::shared_ptr<const geometry::ClosestMesh>
     n = meshopt_simplifySloppy(again.data(), out.data(), n, xyz.data(), xyz.size() / 3,
                                3 * sizeof(float), want - want % 3, 1.0f, &relative);
     std::copy(again.begin(), again.begin() + static_cast<std::ptrdiff_t>(n), out.begin());
-    d.method = "meshoptimizer simplify+sloppy";
+    if (!first_pass) d.method = "meshoptimizer simplify+sloppy";
   }
   out.resize(std::min(n, target) - std::min(n, target) % 3);
   // Only the vertices the triangles use, renumbered in first-use order.
@@ -180,8 +199,23 @@ DisplayMesh make_display_mesh(const std::shared_ptr<const geometry::ClosestMesh>
                 3 * sizeof(float));
   d.decimated = true;
   d.seconds = seconds_since(t0);
-  measure_display_error(*mesh, d, o.max_error_samples);
+  if (first_pass)
+    d.max_error = d.mean_error = std::numeric_limits<double>::quiet_NaN();  // not measured
+  else
+    measure_display_error(*mesh, d, o.max_error_samples);
   return d;
+}
+
+}  // namespace
+
+DisplayMesh make_display_mesh(const std::shared_ptr<const geometry::ClosestMesh>& mesh,
+                              const DecimateOptions& o) {
+  return decimate(mesh, o, false);
+}
+
+DisplayMesh make_first_pass_display_mesh(const std::shared_ptr<const geometry::ClosestMesh>& mesh,
+                                         const DecimateOptions& o) {
+  return decimate(mesh, o, true);
 }
 
 DisplayMesh regather_display_mesh(const DisplayMesh& topology,
@@ -289,7 +323,20 @@ void MeshDecimator::run() {
               regather_display_mesh(*same_topology->display, mesh, o_));
           how = 1;
         } else {
-          display = std::make_shared<const DisplayMesh>(make_display_mesh(mesh, o_));
+          if (o_.first_pass_over > 0 && nt > o_.first_pass_over) {
+            auto quick = std::make_shared<const DisplayMesh>(make_first_pass_display_mesh(mesh, o_));
+            std::lock_guard<std::mutex> first(mutex_);
+            std::erase_if(made_, [](const Made& m) { return m.alive.expired(); });
+            made_.push_back({mesh.get(), mesh, std::move(quick)});
+            ++stats_.first_passes;
+            ready_.fetch_add(1, std::memory_order_acq_rel);
+          }
+          bool stopping;
+          {
+            std::lock_guard<std::mutex> check(mutex_);
+            stopping = stop_;
+          }
+          if (!stopping) display = std::make_shared<const DisplayMesh>(make_display_mesh(mesh, o_));
         }
       } catch (const std::exception&) {
         display = nullptr;
@@ -305,7 +352,7 @@ void MeshDecimator::run() {
     lock.lock();
     working_ = nullptr;
     // Forget the meshes that are gone (a replaced model's old geometry).
-    std::erase_if(made_, [](const Made& m) { return m.alive.expired(); });
+    std::erase_if(made_, [&](const Made& m) { return m.alive.expired() || m.key == key; });
     // A failed one is kept too (null): find() says "not made" without
     // queueing it again and again.
     if (!alive.expired()) made_.push_back({key, alive, display});

@@ -50,6 +50,9 @@ struct DisplayMesh {
   // of the two sides' maxima; mean is over all samples.
   double max_error = 0, mean_error = 0;
   uint64_t error_samples = 0;
+  // A quick first pass (make_first_pass_display_mesh): the decimation
+  // thread is making the proper one. Its error is not measured (NaN).
+  bool provisional = false;
   double seconds = 0;        // s, the decimation (or the regather)
   double error_seconds = 0;  // s, the error measurement
   uint32_t triangles() const noexcept { return static_cast<uint32_t>(indices.size() / 3); }
@@ -62,6 +65,11 @@ struct DecimateOptions {
   // source vertices and the decimated triangles): the measurement of a 4M
   // mesh stays under a second.
   uint32_t max_error_samples = 250000;
+  // Sources above this many triangles get a quick first pass (sloppy, in
+  // a fraction of a second) sent before the edge-collapse one, which takes
+  // ~1.5 s per million triangles: the page shows the model at once.
+  // 0: never.
+  uint64_t first_pass_over = 4ull * kMaxDisplayTriangles;
 };
 
 // [any thread but the haptic one] `mesh` as the page gets it: as it is (not
@@ -69,6 +77,12 @@ struct DecimateOptions {
 // max_triangles triangles with its error measured.
 DisplayMesh make_display_mesh(const std::shared_ptr<const geometry::ClosestMesh>& mesh,
                               const DecimateOptions& options = {});
+
+// [any thread but the haptic one] The quick look of a mesh over the budget:
+// meshopt_simplifySloppy straight to max_triangles, provisional, its error
+// not measured.
+DisplayMesh make_first_pass_display_mesh(const std::shared_ptr<const geometry::ClosestMesh>& mesh,
+                                         const DecimateOptions& options = {});
 
 // [any thread but the haptic one] `topology`'s triangles over `mesh`'s
 // vertices (same vertex count and triangles as topology's source: a live
@@ -91,6 +105,7 @@ struct MeshDecimatorStats {
   uint64_t decimated = 0;   // meshes decimated from scratch
   uint64_t regathered = 0;  // live updates: the kept topology over moved vertices
   uint64_t reused = 0;      // geometry already decimated (a reload of an unchanged model)
+  uint64_t first_passes = 0;  // quick first passes sent before the proper one
 };
 
 // The view's decimation worker and its cache. find() is cheap and never
@@ -105,11 +120,13 @@ class MeshDecimator {
   MeshDecimator& operator=(const MeshDecimator&) = delete;
 
   const DecimateOptions& options() const noexcept { return o_; }
-  // [any] The display mesh of `mesh` when it is made, else null (and it is
-  // queued, once). Meshes at or under the budget are the caller's to send
+  // [any] The display mesh of `mesh` when it is made (a provisional one
+  // while the first pass is all there is), else null (and it is queued,
+  // once). Meshes at or under the budget are the caller's to send
   // as they are: asking for one queues it all the same (a copy).
   std::shared_ptr<const DisplayMesh> find(const std::shared_ptr<const geometry::ClosestMesh>& mesh);
-  // [any] Goes up by one each time a queued mesh is made.
+  // [any] Goes up by one each time a queued mesh is made, and once more
+  // before for its first pass (DecimateOptions::first_pass_over).
   uint64_t ready_count() const noexcept { return ready_.load(std::memory_order_acquire); }
   // [any] Blocks until the queue is empty and nothing is under way (tests,
   // and the replay's tests).

@@ -99,6 +99,12 @@ json models_json(const model::ModelLibrary& library, uint64_t generation,
         if (pending != nullptr) *pending = true;
       } else {
         e["displayed_triangles"] = shown->triangles();
+        if (shown->provisional) {
+          // A first pass: the proper decimation follows in a scene of the
+          // same generation.
+          e["refining"] = true;
+          if (pending != nullptr) *pending = true;
+        }
         if (shown->decimated)
           e["decimation"] = {{"method", shown->method},
                              {"max_error", shown->max_error},

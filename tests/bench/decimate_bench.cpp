@@ -8,6 +8,7 @@
 // (Lindstrom-Turk, CGAL's default). One method per process, so that the
 // peak memory (VmHWM) is that method's. docs/benchmarks.md has the numbers.
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -24,6 +25,12 @@
 #include "view/display_mesh.hpp"
 
 namespace {
+
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 long status_kb(const char* field) {
   std::ifstream in("/proc/self/status");
@@ -84,21 +91,28 @@ int main(int argc, char** argv) {
   const long rss0 = status_kb("VmRSS:");
   const vfix::view::DecimateOptions o;
   const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = cpu_seconds();
   vfix::view::DisplayMesh d;
+  double cpu_decimation = 0;
   if (method == "meshopt") {
     d = vfix::view::make_display_mesh(mesh, o);
+    cpu_decimation = cpu_seconds() - cpu0;  // includes the error's, subtracted below
   } else if (method == "cgal-gh" || method == "cgal-lt") {
     d = cgal_decimate(*mesh, o.max_triangles, method == "cgal-gh");
     d.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double cpu1 = cpu_seconds();
     vfix::view::measure_display_error(*mesh, d, o.max_error_samples);
+    cpu_decimation = cpu1 - cpu0 + (cpu_seconds() - cpu1);
   } else {
     std::fprintf(stderr, "vfix_decimate_bench: unknown method '%s'\n", method.c_str());
     return 2;
   }
   const long hwm = status_kb("VmHWM:");
-  std::printf("%s: %zu -> %u triangles (%u vertices), %.2f s decimation, +%.0f MB peak over the "
+  std::printf("%s: %zu -> %u triangles (%u vertices), %.2f s decimation (wall), %.2f s CPU "
+              "decimation + error, +%.0f MB peak over the "
               "mesh's %.0f MB, error max %.4f mm mean %.4f mm on %llu samples (%.2f s)\n",
               d.method.c_str(), mesh->triangle_count(), d.triangles(), d.vertices(), d.seconds,
+              cpu_decimation,
               (hwm - rss0) / 1024.0, rss0 / 1024.0, d.max_error * 1e3, d.mean_error * 1e3,
               static_cast<unsigned long long>(d.error_samples), d.error_seconds);
   return 0;

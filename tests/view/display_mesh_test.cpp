@@ -132,8 +132,32 @@ TEST(DisplayMesh, TheErrorMeasureSeesASurfaceMovedAway) {
   EXPECT_GT(d.mean_error, 0.8e-3);
 }
 
+TEST(DisplayMesh, AFirstPassIsQuickCoarserAndValid) {
+  const auto mesh = bumpy_mesh(kSource / 2);
+  DisplayMesh quick = make_first_pass_display_mesh(mesh, {kBudget / 2});
+  ASSERT_TRUE(quick.decimated);
+  EXPECT_TRUE(quick.provisional);
+  EXPECT_EQ(quick.method, "meshoptimizer sloppy (first pass)");
+  EXPECT_TRUE(std::isnan(quick.max_error));  // not measured: that is what makes it quick
+  EXPECT_LE(quick.triangles(), kBudget / 2);
+  EXPECT_GE(quick.triangles(), kBudget / 8);
+  expect_valid(quick);
+  measure_display_error(*mesh, quick, 100000);
+  const DisplayMesh proper = make_display_mesh(mesh, {kBudget / 2});
+  std::printf("first pass %u triangles in %.3f s, error max %.4f mm; proper %u in %.3f s, %.4f mm\n",
+              quick.triangles(), quick.seconds, quick.max_error * 1e3, proper.triangles(),
+              proper.seconds, proper.max_error * 1e3);
+  // Clustering on a grid: a cluster's vertices merge into one of them, so
+  // the surface moves by at most a cell's diagonal. For ~7k kept vertices
+  // over the sphere's 11300 mm^2 the cells are ~1.2 mm (a 2 mm diagonal),
+  // and across the surface it moves far less than along it: 1 mm, a
+  // quarter of the bumps' 4 mm peak to peak.
+  EXPECT_LE(quick.max_error, 1.0e-3);
+  EXPECT_LE(proper.max_error, quick.max_error);
+}
+
 TEST(MeshDecimator, OnItsThreadCachedPerGeometryAndRegatheredForALiveUpdate) {
-  MeshDecimator decimator({kBudget / 2});
+  MeshDecimator decimator({kBudget / 2, 250000, 0});
   geometry::TriangleMesh source = geometry::make_large_mesh(bumpy(kSource / 2));
   const auto first = ClosestMesh::build(source);
   // Not made yet: queued, and find() does not wait for it.
@@ -175,6 +199,21 @@ TEST(MeshDecimator, OnItsThreadCachedPerGeometryAndRegatheredForALiveUpdate) {
   // A uniform scale keeps the decimation as good as it was.
   EXPECT_LE(moved->max_error, made->max_error * 1.02 + 1e-9);
   EXPECT_EQ(decimator.ready_count(), 3u);
+  EXPECT_EQ(decimator.stats().first_passes, 0u);
+}
+
+TEST(MeshDecimator, ALargeSourceGetsAFirstPassThenTheProperOne) {
+  MeshDecimator decimator({kBudget / 2, 250000, 2 * kBudget});
+  const auto mesh = bumpy_mesh(kSource / 2);
+  ASSERT_GT(mesh->triangle_count(), 2 * kBudget);
+  EXPECT_EQ(decimator.find(mesh), nullptr);
+  decimator.wait_idle();
+  EXPECT_EQ(decimator.stats().first_passes, 1u);
+  EXPECT_EQ(decimator.ready_count(), 2u);  // the first pass, then the proper one
+  const auto made = decimator.find(mesh);
+  ASSERT_NE(made, nullptr);
+  EXPECT_FALSE(made->provisional);
+  EXPECT_EQ(made->method, "meshoptimizer simplify");
 }
 
 TEST(MeshDecimator, TheSceneSaysPendingThenDecimatedWithMethodAndError) {
@@ -188,7 +227,7 @@ TEST(MeshDecimator, TheSceneSaysPendingThenDecimatedWithMethodAndError) {
                                 model::SurfaceBackend::kVfix, &error),
             nullptr)
       << error;
-  MeshDecimator decimator({kBudget / 2});
+  MeshDecimator decimator({kBudget / 2, 250000, 0});
   std::vector<std::string> meshes;
   bool pending = false;
   const auto scene = [&] {

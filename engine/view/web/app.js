@@ -135,8 +135,15 @@ function showModels() {
     p.className = 'muted';
     let what = m.kind;
     if (m.kind === 'mesh') {
-      what += m.drawnTriangles !== undefined ? `, ${m.drawnTriangles} triangles` : ', waiting for its vertices';
-      if (m.triangles !== undefined && m.drawnTriangles !== undefined && m.triangles !== m.drawnTriangles) what += ` of ${m.triangles}`;
+      if (m.pending) what += `, decimating its ${m.triangles} triangles for display`;
+      else if (m.decimated && m.drawnTriangles !== undefined) {
+        what += `, decimated to ${m.drawnTriangles} of ${m.triangles} triangles`;
+        if (m.refining) what += ' (a quick first pass; refining)';
+        else if (m.decimation && Number.isFinite(m.decimation.max_error)) what += ` (max error ${(m.decimation.max_error * 1e3).toFixed(3)} mm)`;
+      } else {
+        what += m.drawnTriangles !== undefined ? `, ${m.drawnTriangles} triangles` : ', waiting for its vertices';
+        if (m.triangles !== undefined && m.drawnTriangles !== undefined && m.triangles !== m.drawnTriangles) what += ` of ${m.triangles}`;
+      }
     } else if (m.points !== undefined) what += `, ${m.points} points`;
     if (m.ghost) what += ', previous generation shown faint';
     p.textContent = `${m.name}: ${what}, generation ${m.generation ?? '-'}`;

@@ -263,6 +263,13 @@ export class Scene3D {
       entry.kind = m.kind;
       entry.triangles = m.triangles;
       entry.displayedTriangles = m.displayed_triangles;
+      // Over the server's budget: decimated (method, measured error), or
+      // still being decimated (no vertices in this scene: what was drawn
+      // stays until they come).
+      entry.decimated = m.decimated === true;
+      entry.decimation = m.decimation || null;
+      entry.pending = m.pending === true;
+      entry.refining = m.refining === true;
       if (m.kind === 'curve' && Array.isArray(m.points)) {
         // A new scene generation resends every curve; only a changed one
         // becomes a ghost (a mesh is retired when its new vertices arrive).
