@@ -62,6 +62,10 @@ void measure_display_error(const geometry::ClosestMesh& source, DisplayMesh& d,
   const auto t0 = Clock::now();
   d.max_error = d.mean_error = 0;
   d.error_samples = 0;
+  if (max_samples == 0) {  // not to be measured
+    d.max_error = d.mean_error = std::numeric_limits<double>::quiet_NaN();
+    return;
+  }
   if (d.indices.empty() || source.empty()) return;
   // Both surfaces get one of vfix's exact closest-point backends, built
   // here (the model's own query may be freed by a live update while this

@@ -63,7 +63,7 @@ struct DecimateOptions {
   uint32_t max_triangles = kMaxDisplayTriangles;
   // Upper bound on the error's sample points per side (a stride over the
   // source vertices and the decimated triangles): the measurement of a 4M
-  // mesh stays under a second.
+  // mesh stays under a second. 0: not measured (NaN).
   uint32_t max_error_samples = 250000;
   // Sources above this many triangles get a quick first pass (sloppy, in
   // a fraction of a second) sent before the edge-collapse one, which takes
@@ -92,7 +92,8 @@ DisplayMesh regather_display_mesh(const DisplayMesh& topology,
                                   const DecimateOptions& options = {});
 
 // [any thread but the haptic one] Measures `d`'s error against `source`
-// (fills max_error, mean_error, error_samples, error_seconds).
+// (fills max_error, mean_error, error_samples, error_seconds), on at most
+// max_samples points a side; 0: not measured (NaN).
 void measure_display_error(const geometry::ClosestMesh& source, DisplayMesh& d,
                            uint32_t max_samples);
 

@@ -57,7 +57,7 @@ std::unique_ptr<ReplayView> ReplayView::start(ReplayOptions options, record::Tri
 ReplayView::ReplayView(ReplayOptions options, record::TrialBag bag, ReplayScene scene,
                        std::unique_ptr<ViewServer> server)
     : o_(std::move(options)), bag_(std::move(bag)), scene_(std::move(scene)),
-      server_(std::move(server)) {
+      server_(std::move(server)), decimator_(std::make_unique<MeshDecimator>(o_.decimate)) {
   for (const auto& [t, name] : bag_.modes)
     if (std::find(mode_names_.begin(), mode_names_.end(), name) == mode_names_.end())
       mode_names_.push_back(name);

@@ -53,6 +53,7 @@ struct ReplayOptions {
   bool once = false;             // end after one play-through (finished())
   std::string script;            // hello's
   int stop_grace_ms = 300;
+  DecimateOptions decimate;      // the bag's large meshes, as the live view's
 };
 
 struct ReplayCounters {
@@ -113,7 +114,7 @@ class ReplayView {
   std::vector<std::string> mode_names_;
   std::unique_ptr<ViewServer> server_;
   std::vector<SceneFixture> fixtures_;
-  std::unique_ptr<MeshDecimator> decimator_ = std::make_unique<MeshDecimator>();
+  std::unique_ptr<MeshDecimator> decimator_;
   bool pending_ = false;         // the scene sent lacks a decimated mesh
   uint64_t decimated_seen_ = 0;  // the decimator's ready_count() then
   mutable std::mutex mutex_;  // the playhead, set by the page (I/O thread) and the replay thread

@@ -4,7 +4,7 @@
 // Not built by default (CGAL's simplification is a heavy translation
 // unit): cmake --build --preset release --target vfix_decimate_bench, then
 //   build/release/bench/vfix_decimate_bench METHOD TRIANGLES
-// METHOD: meshopt | cgal-gh (Garland-Heckbert plane quadrics) | cgal-lt
+// METHOD: meshopt | meshopt-first (the quick sloppy first pass) | cgal-gh (Garland-Heckbert plane quadrics) | cgal-lt
 // (Lindstrom-Turk, CGAL's default). One method per process, so that the
 // peak memory (VmHWM) is that method's. docs/benchmarks.md has the numbers.
 #include <chrono>
@@ -80,7 +80,7 @@ vfix::view::DisplayMesh cgal_decimate(const vfix::geometry::ClosestMesh& mesh, u
 
 int main(int argc, char** argv) {
   if (argc != 3) {
-    std::fprintf(stderr, "usage: vfix_decimate_bench meshopt|cgal-gh|cgal-lt TRIANGLES\n");
+    std::fprintf(stderr, "usage: vfix_decimate_bench meshopt|meshopt-first|cgal-gh|cgal-lt TRIANGLES\n");
     return 2;
   }
   const std::string method = argv[1];
@@ -95,25 +95,34 @@ int main(int argc, char** argv) {
   vfix::view::DisplayMesh d;
   double cpu_decimation = 0;
   if (method == "meshopt") {
-    d = vfix::view::make_display_mesh(mesh, o);
-    cpu_decimation = cpu_seconds() - cpu0;  // includes the error's, subtracted below
+    vfix::view::DecimateOptions unmeasured = o;
+    unmeasured.max_error_samples = 0;
+    d = vfix::view::make_display_mesh(mesh, unmeasured);
+    cpu_decimation = cpu_seconds() - cpu0;
+  } else if (method == "meshopt-first") {
+    vfix::view::DecimateOptions unmeasured = o;
+    unmeasured.max_error_samples = 0;
+    d = vfix::view::make_first_pass_display_mesh(mesh, unmeasured);
+    cpu_decimation = cpu_seconds() - cpu0;
   } else if (method == "cgal-gh" || method == "cgal-lt") {
     d = cgal_decimate(*mesh, o.max_triangles, method == "cgal-gh");
     d.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const double cpu1 = cpu_seconds();
-    vfix::view::measure_display_error(*mesh, d, o.max_error_samples);
-    cpu_decimation = cpu1 - cpu0 + (cpu_seconds() - cpu1);
+    cpu_decimation = cpu_seconds() - cpu0;
   } else {
     std::fprintf(stderr, "vfix_decimate_bench: unknown method '%s'\n", method.c_str());
     return 2;
   }
+  const long hwm_decimation = status_kb("VmHWM:");
+  const double cpu1 = cpu_seconds();
+  vfix::view::measure_display_error(*mesh, d, o.max_error_samples);
+  const double cpu_error = cpu_seconds() - cpu1;
   const long hwm = status_kb("VmHWM:");
-  std::printf("%s: %zu -> %u triangles (%u vertices), %.2f s decimation (wall), %.2f s CPU "
-              "decimation + error, +%.0f MB peak over the "
-              "mesh's %.0f MB, error max %.4f mm mean %.4f mm on %llu samples (%.2f s)\n",
+  std::printf("%s: %zu -> %u triangles (%u vertices), decimation %.2f s wall %.2f s CPU, "
+              "peak +%.0f MB over the mesh's %.0f MB (+%.0f MB with the error's), error max %.4f mm mean %.4f mm on %llu "
+              "samples (%.2f s wall %.2f s CPU)\n",
               d.method.c_str(), mesh->triangle_count(), d.triangles(), d.vertices(), d.seconds,
               cpu_decimation,
-              (hwm - rss0) / 1024.0, rss0 / 1024.0, d.max_error * 1e3, d.mean_error * 1e3,
-              static_cast<unsigned long long>(d.error_samples), d.error_seconds);
+              (hwm_decimation - rss0) / 1024.0, rss0 / 1024.0, (hwm - rss0) / 1024.0, d.max_error * 1e3, d.mean_error * 1e3,
+              static_cast<unsigned long long>(d.error_samples), d.error_seconds, cpu_error);
   return 0;
 }

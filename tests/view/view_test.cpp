@@ -556,6 +556,105 @@ TEST(ReplayView, OnceEndsAfterOnePlayThroughAndWithoutModelsSaysSo) {
   EXPECT_EQ(last["tick"], 499) << "the play-through's last frame is kept";
 }
 
+// The scene messages until one whose model `name` is decimated, and the
+// binary mesh that follows it (the decimated mesh's T in `*triangles`).
+json decimated_scene(Client& c, const std::string& name, uint32_t* triangles, bool* saw_pending) {
+  for (int i = 0; i < 2000; ++i) {
+    const json m = c.next();
+    if (m.is_null() || m["type"] != "scene") continue;
+    for (const json& model : m["models"]) {
+      if (model["name"] != name) continue;
+      if (model.value("pending", false)) *saw_pending = true;
+      if (!model["decimated"].get<bool>()) break;
+      // Its binary message is among the ones that follow (one per mesh
+      // sent whole or decimated, in the models' order).
+      std::size_t binaries = 0;
+      for (const json& other : m["models"])
+        if (other["kind"] == "mesh" && other["binary"] == true) ++binaries;
+      for (std::size_t k = 0; k < binaries; ++k) {
+        std::string bin;
+        if (!c.next(&bin).is_null()) return nullptr;
+        if (u32(bin, 4) == model["id"].get<uint32_t>()) *triangles = u32(bin, 16);
+      }
+      return model;
+    }
+  }
+  return nullptr;
+}
+
+TEST(LiveView, AMeshOverTheBudgetGoesPendingThenDecimated) {
+  // The loop need not run: the scene is the main thread's and the
+  // decimation its own thread's. The budget is an option: half the
+  // phantom's triangles.
+  Running run(0.25);
+  const model::Model* surface = run.built->generation->models().find("surface");
+  ASSERT_NE(surface, nullptr);
+  const uint32_t source = static_cast<uint32_t>(surface->surface_now()->mesh->triangle_count());
+  view::LiveViewOptions o = options();
+  o.decimate.max_triangles = source / 2;
+  std::string error;
+  auto view = view::LiveView::start(o, run.telemetry, &error);
+  ASSERT_TRUE(view) << error;
+  view->set_scene(*run.built->generation);
+  Client c;
+  c.connect(view->port(), "127.0.0.1:" + std::to_string(view->port()));
+  EXPECT_EQ(c.next()["type"], "hello");
+  // The main thread's poll, as run_session's loop does it.
+  std::atomic<bool> polling{true};
+  std::thread poll([&] {
+    while (polling.load()) {
+      view->poll_scene(*run.built->generation);
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  });
+  uint32_t shown = 0;
+  bool saw_pending = false;
+  const json m = decimated_scene(c, "surface", &shown, &saw_pending);
+  polling = false;
+  poll.join();
+  ASSERT_FALSE(m.is_null());
+  EXPECT_TRUE(saw_pending) << "the first scene cannot have waited for the decimation";
+  EXPECT_EQ(m["triangles"], source);
+  EXPECT_LE(m["displayed_triangles"].get<uint32_t>(), source / 2);
+  EXPECT_EQ(shown, m["displayed_triangles"].get<uint32_t>());
+  EXPECT_EQ(m["decimation"]["method"], "meshoptimizer simplify");
+  EXPECT_GE(m["decimation"]["max_error"].get<double>(), 0);
+  EXPECT_LT(m["decimation"]["max_error"].get<double>(), 1e-3);
+  EXPECT_GE(view->decimator().stats().decimated, 1u);
+}
+
+TEST(ReplayView, ABagsLargeMeshIsDecimatedTheSameWay) {
+  const std::filesystem::path path = write_test_bag("decimate.bag");
+  record::BagReadError read_error;
+  std::optional<record::TrialBag> bag = record::read_trial_bag(path, &read_error);
+  std::filesystem::remove(path);
+  ASSERT_TRUE(bag) << read_error.text();
+  BuildError berror;
+  std::shared_ptr<SceneModels> models = load_models(scenetest::demo_spec(), &berror);
+  ASSERT_TRUE(models) << berror.message;
+  const model::Model* surface = models->library.find("surface");
+  ASSERT_NE(surface, nullptr);
+  const uint32_t source = static_cast<uint32_t>(surface->surface_now()->mesh->triangle_count());
+  view::ReplayScene scene;
+  scene.library = &models->library;
+  view::ReplayOptions o = replay_options();
+  o.decimate.max_triangles = source / 2;
+  std::string error;
+  auto replay = view::ReplayView::start(o, std::move(*bag), scene, &error);
+  ASSERT_TRUE(replay) << error;
+  Client c;
+  c.connect(replay->port(), "127.0.0.1:" + std::to_string(replay->port()));
+  uint32_t shown = 0;
+  bool saw_pending = false;
+  const json m = decimated_scene(c, "surface", &shown, &saw_pending);
+  ASSERT_FALSE(m.is_null());
+  EXPECT_EQ(m["triangles"], source);
+  EXPECT_LE(shown, source / 2);
+  EXPECT_GT(shown, 0u);
+  EXPECT_EQ(m["decimation"]["method"], "meshoptimizer simplify");
+  replay->stop("done");
+}
+
 TEST(ReplayView, ABagWithoutTicksIsRefused) {
   std::string error;
   auto replay = view::ReplayView::start(replay_options(), record::TrialBag{}, {}, &error);
