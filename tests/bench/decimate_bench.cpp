@@ -4,6 +4,7 @@
 // Not built by default (CGAL's simplification is a heavy translation
 // unit): cmake --build --preset release --target vfix_decimate_bench, then
 //   build/release/bench/vfix_decimate_bench METHOD TRIANGLES
+//   build/release/bench/vfix_decimate_bench write TRIANGLES FILE.ply (the mesh, in m)
 // METHOD: meshopt | meshopt-first (the quick sloppy first pass) | cgal-gh (Garland-Heckbert plane quadrics) | cgal-lt
 // (Lindstrom-Turk, CGAL's default). One method per process, so that the
 // peak memory (VmHWM) is that method's. docs/benchmarks.md has the numbers.
@@ -22,6 +23,7 @@
 
 #include "geometry/closest_mesh.hpp"
 #include "geometry/large_mesh_generator.hpp"
+#include "geometry/mesh_io.hpp"
 #include "view/display_mesh.hpp"
 
 namespace {
@@ -79,6 +81,18 @@ vfix::view::DisplayMesh cgal_decimate(const vfix::geometry::ClosestMesh& mesh, u
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc == 4 && std::string(argv[1]) == "write") {
+    // The benchmark mesh as a file, for `vfix run --model` by hand.
+    vfix::geometry::LargeMeshSpec spec;
+    spec.target_triangles = std::strtoull(argv[2], nullptr, 10);
+    spec.kind = vfix::geometry::SurfaceKind::kBumpy;
+    std::string error;
+    if (!vfix::geometry::write_mesh(argv[3], vfix::geometry::make_large_mesh(spec), 1.0, &error)) {
+      std::fprintf(stderr, "vfix_decimate_bench: %s\n", error.c_str());
+      return 1;
+    }
+    return 0;
+  }
   if (argc != 3) {
     std::fprintf(stderr, "usage: vfix_decimate_bench meshopt|meshopt-first|cgal-gh|cgal-lt TRIANGLES\n");
     return 2;
@@ -87,7 +101,19 @@ int main(int argc, char** argv) {
   vfix::geometry::LargeMeshSpec spec;
   spec.target_triangles = std::strtoull(argv[2], nullptr, 10);
   spec.kind = vfix::geometry::SurfaceKind::kBumpy;
-  const auto mesh = vfix::geometry::ClosestMesh::build(vfix::geometry::make_large_mesh(spec));
+  // A file instead of a count: that mesh (in m), as `vfix run --model` loads it.
+  std::shared_ptr<const vfix::geometry::ClosestMesh> mesh;
+  if (std::string(argv[2]).find('.') != std::string::npos) {
+    vfix::geometry::MeshLoadError error;
+    auto loaded = vfix::geometry::load_mesh(argv[2], {}, &error);
+    if (!loaded) {
+      std::fprintf(stderr, "vfix_decimate_bench: %s: %s\n", argv[2], error.message.c_str());
+      return 1;
+    }
+    mesh = vfix::geometry::ClosestMesh::build(loaded->mesh);
+  } else {
+    mesh = vfix::geometry::ClosestMesh::build(vfix::geometry::make_large_mesh(spec));
+  }
   const long rss0 = status_kb("VmRSS:");
   const vfix::view::DecimateOptions o;
   const auto t0 = std::chrono::steady_clock::now();
@@ -117,6 +143,22 @@ int main(int argc, char** argv) {
   vfix::view::measure_display_error(*mesh, d, o.max_error_samples);
   const double cpu_error = cpu_seconds() - cpu1;
   const long hwm = status_kb("VmHWM:");
+  // Triangles facing inwards (the spheres are star-shaped about 0: the
+  // outward normal has a positive radial part): flips the decimation made.
+  std::size_t flipped = 0, reversed = 0, flat = 0;
+  for (uint32_t t = 0; t < d.triangles(); ++t) {
+    auto p = [&](uint32_t k) {
+      const uint32_t v = d.indices[3 * t + k];
+      return vfix::geometry::Vec3(d.xyz[3 * v], d.xyz[3 * v + 1], d.xyz[3 * v + 2]);
+    };
+    const vfix::geometry::Vec3 n = (p(1) - p(0)).cross(p(2) - p(0));
+    const double c = n.normalized().dot((p(0) + p(1) + p(2)).normalized());
+    if (c <= 0) ++flipped;
+    if (c <= -0.5) ++reversed;
+    if (!(n.norm() > 1e-14)) ++flat;
+  }
+  std::printf("triangles facing inwards: %zu (%zu by more than 120 degrees), zero-area %zu\n",
+              flipped, reversed, flat);
   std::printf("%s: %zu -> %u triangles (%u vertices), decimation %.2f s wall %.2f s CPU, "
               "peak +%.0f MB over the mesh's %.0f MB (+%.0f MB with the error's), error max %.4f mm mean %.4f mm on %llu "
               "samples (%.2f s wall %.2f s CPU)\n",

@@ -65,6 +65,19 @@ void expect_valid(const DisplayMesh& d) {
   for (uint32_t v = 0; v < d.vertices(); ++v) ASSERT_TRUE(used[v]) << "vertex " << v << " unused";
 }
 
+// Triangles of a mesh of the bumpy sphere (centred at 0) that face inwards.
+size_t inward_facing(const DisplayMesh& d) {
+  size_t n = 0;
+  for (uint32_t t = 0; t < d.triangles(); ++t) {
+    auto p = [&](int k) {
+      const uint32_t v = d.indices[3 * t + k];
+      return Vec3(d.xyz[3 * v], d.xyz[3 * v + 1], d.xyz[3 * v + 2]);
+    };
+    if ((p(1) - p(0)).cross(p(2) - p(0)).dot(p(0) + p(1) + p(2)) <= 0) ++n;
+  }
+  return n;
+}
+
 TEST(DisplayMesh, AMeshUnderTheBudgetIsSentUntouched) {
   const auto mesh = bumpy_mesh(12000);
   const DisplayMesh d = make_display_mesh(mesh, {static_cast<uint32_t>(mesh->triangle_count() + 1)});
@@ -97,6 +110,14 @@ TEST(DisplayMesh, DecimatedToTheBudgetOnTheSurfaceWithAValidTopology) {
     for (int a = 0; a < 3; ++a)
       ASSERT_EQ(d.xyz[3 * v + a], static_cast<float>(mesh->vertices()[d.source_vertex[v]][a]));
   }
+  // Turned-over triangles: the bumpy sphere is star-shaped about its
+  // centre, so every outward normal has a positive radial part. meshoptimizer
+  // 0.18 refuses a collapse that turns a triangle over by more than 90
+  // degrees, but a triangle changed by several collapses can turn over in
+  // steps: folds, 0.5 % of the triangles here and 1.6 % of the 1M sphere's
+  // (docs/benchmarks.md; CGAL's edge collapse leaves none). A known
+  // weakness held to what it is, not a promise of none.
+  EXPECT_LE(inward_facing(d), d.triangles() / 100);
   // The bound: a chord of length h across a surface of curvature radius R
   // sags h^2 / (8 R). The bumps (+-2 mm at 9 per radian on a 30 mm sphere)
   // curve at radius ~ 1 / (A k^2) = 1 / (2 mm * (9 / 30 mm)^2) = 5.6 mm;
@@ -120,6 +141,7 @@ TEST(DisplayMesh, TheErrorMeasureSeesASurfaceMovedAway) {
   const auto mesh = bumpy_mesh(kSource / 4);
   DisplayMesh d = make_display_mesh(mesh, {kBudget / 4});
   ASSERT_TRUE(d.decimated);
+  const double e0 = d.max_error;  // the decimation's own, added to or taken from the 1 mm
   for (uint32_t v = 0; v < d.vertices(); ++v) {
     Vec3 p(d.xyz[3 * v], d.xyz[3 * v + 1], d.xyz[3 * v + 2]);
     p += 1e-3 * p.normalized();
@@ -127,8 +149,8 @@ TEST(DisplayMesh, TheErrorMeasureSeesASurfaceMovedAway) {
   }
   d.source_vertex.clear();  // moved: no longer source vertices
   measure_display_error(*mesh, d, 100000);
-  EXPECT_GT(d.max_error, 0.9e-3);
-  EXPECT_LT(d.max_error, 1.3e-3);
+  EXPECT_GE(d.max_error, 1e-3 - e0);
+  EXPECT_LE(d.max_error, 1e-3 + e0 + 1e-5);  // + float rounding of the moved vertices
   EXPECT_GT(d.mean_error, 0.8e-3);
 }
 
@@ -203,9 +225,9 @@ TEST(MeshDecimator, OnItsThreadCachedPerGeometryAndRegatheredForALiveUpdate) {
 }
 
 TEST(MeshDecimator, ALargeSourceGetsAFirstPassThenTheProperOne) {
-  MeshDecimator decimator({kBudget / 2, 250000, 2 * kBudget});
+  MeshDecimator decimator({kBudget / 2, 250000, kBudget});
   const auto mesh = bumpy_mesh(kSource / 2);
-  ASSERT_GT(mesh->triangle_count(), 2 * kBudget);
+  ASSERT_GT(mesh->triangle_count(), kBudget);
   EXPECT_EQ(decimator.find(mesh), nullptr);
   decimator.wait_idle();
   EXPECT_EQ(decimator.stats().first_passes, 1u);
