@@ -6,7 +6,9 @@
 // thread: a MeshDecimator does it on its own thread, after the loop has
 // started, and keeps what it made per model geometry so that a reload of an
 // unchanged model, or a live update (the registration moves the vertices
-// and keeps the triangles), does not decimate again.
+// and keeps the triangles), does not decimate again. Known weakness of
+// meshoptimizer 0.18's collapse: fold-overs, 1-3 % of the triangles facing
+// inwards (docs/benchmarks.md, "Decimation for the live view").
 #pragma once
 
 #include <atomic>
@@ -67,7 +69,7 @@ struct DecimateOptions {
   uint32_t max_error_samples = 250000;
   // Sources above this many triangles get a quick first pass (sloppy, in
   // a fraction of a second) sent before the edge-collapse one, which takes
-  // ~1.5 s per million triangles: the page shows the model at once.
+  // ~1 s of CPU per million triangles: the page shows the model at once.
   // 0: never.
   uint64_t first_pass_over = 4ull * kMaxDisplayTriangles;
 };
