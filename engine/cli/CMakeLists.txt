@@ -22,4 +22,5 @@ set_target_properties(vfix PROPERTIES
 # Alone, so that adding it left the other subcommands' unity batches as they were.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/cmd_explore.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/scene_check.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cmd_view.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/script_models.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+  ${CMAKE_CURRENT_SOURCE_DIR}/script_models.cpp ${CMAKE_CURRENT_SOURCE_DIR}/live_warnings.cpp
+  PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -123,6 +123,7 @@ int cmd_view(int argc, char** argv) {
         if (f.name == label) plugin = f.plugin.plugin;
       scene.fixture_plugins.push_back(plugin);
     }
+    scene.scan_plans = view::scan_plans_of(*models.spec);
     if (scene.library->models().empty()) scene.note = models.script + " has no models";
   }
   o.script = models.script.empty() ? bag->script : models.script;

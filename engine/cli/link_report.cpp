@@ -19,6 +19,26 @@ unsigned long long ull(uint64_t x) { return static_cast<unsigned long long>(x); 
 
 }  // namespace
 
+uint64_t link_rejects(const vfix_device_link_stats& s) {
+  uint64_t n = 0;
+  for (int i = 0; i < VFIX_REJECT_COUNT; ++i) n += s.rejected[i];
+  return n;
+}
+
+std::string link_rejects_text(const vfix_device_link_stats& s) {
+  std::string reasons;
+  char part[96];
+  for (int i = 0; i < VFIX_REJECT_COUNT; ++i) {
+    if (s.rejected[i] == 0) continue;
+    std::snprintf(part, sizeof part, "%s%llu %s", reasons.empty() ? "" : ", ",
+                  ull(s.rejected[i]), kRejectWords[i]);
+    reasons += part;
+  }
+  std::string out = std::to_string(link_rejects(s)) + " rejected";
+  if (!reasons.empty()) out += " (" + reasons + ")";
+  return out;
+}
+
 std::string format_links_text(const std::vector<DeviceLink>& links) {
   std::string out;
   for (const DeviceLink& l : links) {
@@ -29,15 +49,6 @@ std::string format_links_text(const std::vector<DeviceLink>& links) {
                   l.role.c_str(), l.plugin.c_str(), ull(s.received), ull(s.sent),
                   ull(s.send_dropped));
     out += line;
-    uint64_t rejected = 0;
-    std::string reasons;
-    for (int i = 0; i < VFIX_REJECT_COUNT; ++i) {
-      rejected += s.rejected[i];
-      if (s.rejected[i] == 0) continue;
-      std::snprintf(line, sizeof line, "%s%llu %s", reasons.empty() ? "" : ", ",
-                    ull(s.rejected[i]), kRejectWords[i]);
-      reasons += line;
-    }
     // The kernel's drops beside vfix's own rejects: a flood shows in both.
     char kernel[64];
     if (s.kernel_dropped == VFIX_LINK_NOT_COUNTED)
@@ -45,8 +56,7 @@ std::string format_links_text(const std::vector<DeviceLink>& links) {
     else
       std::snprintf(kernel, sizeof kernel, "%llu dropped by the kernel", ull(s.kernel_dropped));
     out += "                    ";
-    out += std::to_string(rejected) + " rejected";
-    if (!reasons.empty()) out += " (" + reasons + ")";
+    out += link_rejects_text(s);
     out += ", ";
     out += kernel;
     std::snprintf(line, sizeof line, ", %llu silent trips, %llu fallbacks\n", ull(s.silent_trips),

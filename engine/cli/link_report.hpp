@@ -20,6 +20,11 @@ struct DeviceLink {
   vfix_device_link_stats stats{};
 };
 
+// What a link rejected, as the report says it: "12 rejected (10 bad
+// checksum, 2 stale/repeated sequence)"; and the sum alone.
+std::string link_rejects_text(const vfix_device_link_stats& s);
+uint64_t link_rejects(const vfix_device_link_stats& s);
+
 // "" when `links` is empty.
 std::string format_links_text(const std::vector<DeviceLink>& links);
 // A "links" array (empty when no device has a link).

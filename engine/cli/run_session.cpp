@@ -20,6 +20,7 @@
 #include "cli/run_report.hpp"
 #include "cli/scene_check.hpp"
 #include "cli/link_report.hpp"
+#include "cli/live_warnings.hpp"
 #include "cli/rt_report.hpp"
 #include "cli/scene_report.hpp"
 #include "cli/script_models.hpp"
@@ -135,6 +136,7 @@ class Session {
   bool start_view();
   void hook_view(Generation& g);
   void status_line(bool last);
+  void poll_warnings(bool ended);
 
   plugin::Registry& registry_;
   SessionOptions o_;
@@ -160,6 +162,7 @@ class Session {
   std::unique_ptr<record::TrialRecorder> trial_;  // --record-trial
   std::unique_ptr<view::LiveView> view_;          // --view
   view::LiveViewCounters view_counters_;          // its figures, once stopped
+  std::unique_ptr<LiveWarnings> warnings_;        // --view: the page's warnings
   record::TrialLayout trial_layout_;              // its topics, fixed by the first scene
 
 
@@ -491,8 +494,10 @@ int Session::run(SceneSpec spec) {
   recovery_ = std::make_unique<DeviceRecovery>(
       std::vector<std::pair<std::string, plugin::DeviceInstance*>>{
           {"master", &devices_->master()}, {"slave", devices_->slave()}},
-      RecoveryPolicy{}, [](const std::string& line) {
+      RecoveryPolicy{}, [this](const std::string& line) {
         std::fprintf(stderr, "vfix: %s\n", line.c_str());
+        // A device's fault and recovery, to the page in the same words.
+        if (view_) view_->event(view_->counters().last_t, "warning", line);
       });
   if (o_.watch) {
     watch_.reset(sources, o_.compiled_at);
@@ -544,6 +549,7 @@ int Session::run(SceneSpec spec) {
   if (current_->selection) current_->selection->start();
   auto next_poll = Clock::now();
   auto next_status = Clock::now();
+  auto next_warn = Clock::now();
   while (!loop_done_.load(std::memory_order_acquire)) {
     drain();
     note_mode();
@@ -551,6 +557,10 @@ int Session::run(SceneSpec spec) {
     if (o_.status_line && Clock::now() >= next_status) {
       next_status = Clock::now() + std::chrono::milliseconds(250);
       status_line(false);
+    }
+    if (warnings_ && Clock::now() >= next_warn) {
+      next_warn = Clock::now() + std::chrono::milliseconds(250);
+      poll_warnings(false);
     }
     recovery_->poll(elapsed());
     // Replaced snapshots are freed here, once no query reads them; a model
@@ -566,6 +576,9 @@ int Session::run(SceneSpec spec) {
   runner.join();
   if (o_.status_line) status_line(true);
   if (view_) {
+    // What the run's last ticks showed, before the page's end (a short run
+    // ends between two looks).
+    if (warnings_) poll_warnings(true);
     view_->stop(loop_report.stop_reason == StopReason::duration ? "timer" : "stopped");
     view_counters_ = view_->counters();
   }
@@ -765,6 +778,7 @@ bool Session::start_view() {
   vo.hello.script = o_.script.string();
   // The frames' distances: to the models `vfix plot` measures them to.
   default_distance_targets(current_->spec, &vo.distance_surface, &vo.distance_curve);
+  vo.scan_plans = view::scan_plans_of(current_->spec);
   view_ = view::LiveView::start(std::move(vo), telemetry_, &error);
   if (!view_) {
     std::fprintf(stderr, "vfix run: --view: %s\n", error.c_str());
@@ -772,6 +786,11 @@ bool Session::start_view() {
   }
   view_->set_scene(*current_->scene);
   hook_view(*current_);
+  LiveWarningOptions wo;
+  wo.rate_hz = current_->spec.rate_hz;
+  wo.allow_rt_violations = o_.allow_rt_violations;
+  wo.free_run = o_.loop.sim_time;
+  warnings_ = std::make_unique<LiveWarnings>(wo);
   // Contacts as the exploration log estimates them (with an update(...) or
   // --record: otherwise nothing estimates them).
   if (explore_) {
@@ -799,6 +818,40 @@ void Session::hook_view(Generation& g) {
     for (const RuleFiring& f : fired)
       if (f.rule < texts.size()) v->event(f.t, "rule", texts[f.rule]);
   });
+}
+
+void Session::poll_warnings(bool ended) {
+  // The counters as the report reads them at the end, read now: the
+  // retired generations' rt counts with the running one's (as retire()
+  // sums them), the devices', their links, the running scene's priorities.
+  LiveReadings r;
+  r.misses = loop_->misses_now();
+  for (const BuiltPlugin& p : devices_->plugins()) {
+    const plugin::DeviceInstance* d = p.role == "master" ? &devices_->master() : devices_->slave();
+    if (d != nullptr) r.rt.push_back({p.role, p.instance, p.plugin, d->rt_counts_now()});
+  }
+  std::vector<PluginRt> scene_rt = rt_instances_;
+  for (const SceneGeneration::InstanceRt& i : current_->scene->rt_counts_now()) {
+    auto it = std::find_if(scene_rt.begin(), scene_rt.end(), [&](const PluginRt& p) {
+      return p.role == i.plugin->role && p.instance == i.plugin->instance &&
+             p.plugin == i.plugin->plugin;
+    });
+    if (it == scene_rt.end())
+      it = scene_rt.insert(scene_rt.end(),
+                           PluginRt{i.plugin->role, i.plugin->instance, i.plugin->plugin, {}});
+    it->counts += i.counts;
+  }
+  r.rt.insert(r.rt.end(), scene_rt.begin(), scene_rt.end());
+  auto link_of = [&](const char* role, const plugin::DeviceInstance* d) {
+    DeviceLink l{role, d != nullptr ? std::string(d->name()) : std::string(), {}};
+    if (d != nullptr && d->link_stats(l.stats)) r.links.push_back(std::move(l));
+  };
+  link_of("master", &devices_->master());
+  link_of("slave", devices_->slave());
+  r.priorities = priority_activity_now(current_->scene->scene());
+  const double t = view_->counters().last_t;
+  for (const std::string& text : warnings_->poll(elapsed(), r, ended))
+    view_->event(t, "warning", text);
 }
 
 void Session::status_line(bool last) {

@@ -35,6 +35,8 @@ class BehaviorInstance {
   // [main-thread, after the loop] What enter's and evaluate's calls made the
   // rt guard count on an armed thread (plugin/rt_tally.hpp).
   const rt::Counts& rt_counts() const noexcept { return rt_.counts(); }
+  // [any thread, while the loop runs] The same so far (RtTally::counts_now).
+  rt::Counts rt_counts_now() const noexcept { return rt_.counts_now(); }
 
   // [main-thread] A runtime parameter, safe while evaluate runs.
   bool set_param(std::string_view assignment, std::string* error) {

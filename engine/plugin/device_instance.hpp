@@ -152,6 +152,8 @@ class DeviceInstance {
   // guard count on an armed thread (plugin/rt_tally.hpp); a recovery that
   // creates the plugin anew keeps the sum.
   const rt::Counts& rt_counts() const noexcept { return rt_.counts(); }
+  // [any thread, while the loop runs] The same so far (RtTally::counts_now).
+  rt::Counts rt_counts_now() const noexcept { return rt_.counts_now(); }
 
  private:
   // Behind a pointer so that a DeviceInstance can move while the atomics,

@@ -28,6 +28,8 @@ class FixtureInstance {
   // [main-thread, after the loop] What evaluate's calls made the rt guard
   // count on an armed thread (plugin/rt_tally.hpp).
   const rt::Counts& rt_counts() const noexcept { return rt_.counts(); }
+  // [any thread, while the loop runs] The same so far (RtTally::counts_now).
+  rt::Counts rt_counts_now() const noexcept { return rt_.counts_now(); }
 
   // [main-thread] A runtime parameter, safe while evaluate runs:
   // "stiffness=0.8 N/mm", or a value in the schema's unit.

@@ -160,6 +160,17 @@ std::span<const uint64_t> Composition::priority_chosen_inert(NodeId id) const no
   return nodes_[id]->chosen_inert;
 }
 
+uint64_t Composition::priority_evaluations_now(NodeId id) const noexcept {
+  if (id >= nodes_.size() || nodes_[id]->op != Op::kPriority) return 0;
+  return read(nodes_[id]->evaluations);
+}
+
+uint64_t Composition::priority_chosen_now(NodeId id, uint32_t child, bool inert) const noexcept {
+  if (id >= nodes_.size() || nodes_[id]->op != Op::kPriority) return 0;
+  const std::vector<uint64_t>& v = inert ? nodes_[id]->chosen_inert : nodes_[id]->chosen;
+  return child < v.size() ? read(v[child]) : 0;
+}
+
 std::span<const Composition::NodeId> Composition::children(NodeId id) const noexcept {
   if (id >= nodes_.size()) return {};
   return nodes_[id]->children;
@@ -262,16 +273,16 @@ uint32_t Composition::eval(NodeId id, const vfix_fixture_input& in, vfix_vf_elem
       return used;
     }
     case Op::kPriority: {
-      if (observe) ++n.evaluations;
+      if (observe) bump(n.evaluations);
       for (uint32_t c = 0; c < n.children.size(); ++c) {
         const uint32_t k = eval(n.children[c], in, out, stamps, capacity, depth + 1, observe);
         if (k == 0) continue;
         if (observe) {
           n.choice = c;
-          ++n.chosen[c];
+          bump(n.chosen[c]);
           bool inert = true;
           for (uint32_t i = 0; i < k && inert; ++i) inert = element_inert(out[i]);
-          if (inert) ++n.chosen_inert[c];
+          if (inert) bump(n.chosen_inert[c]);
         }
         return k;
       }

@@ -117,6 +117,11 @@ class Composition {
   uint64_t priority_evaluations(NodeId node) const noexcept;
   std::span<const uint64_t> priority_chosen(NodeId node) const noexcept;
   std::span<const uint64_t> priority_chosen_inert(NodeId node) const noexcept;
+  // [any thread, while the loop evaluates] The same counts so far, each
+  // read on its own (relaxed: a chosen count read after the evaluations
+  // may be a tick ahead of them): the live view's starvation warning.
+  uint64_t priority_evaluations_now(NodeId node) const noexcept;
+  uint64_t priority_chosen_now(NodeId node, uint32_t child, bool inert = false) const noexcept;
 
   // [main] A node's children (empty for a leaf) and a short text for it
   // made of its leaves' labels: "priority(on_path, on_surface)",
@@ -160,6 +165,16 @@ class Composition {
     std::vector<uint64_t> chosen;        // kPriority: per child, sized when made
     std::vector<uint64_t> chosen_inert;  // kPriority: per child, sized when made
   };
+  // The observation counters have one writer (the evaluating thread):
+  // a relaxed load and store, the instructions of `++`, so that the *_now
+  // readers may read them while it runs.
+  static void bump(uint64_t& c) noexcept {
+    std::atomic_ref<uint64_t> a(c);
+    a.store(a.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+  }
+  static uint64_t read(const uint64_t& c) noexcept {
+    return std::atomic_ref<uint64_t>(const_cast<uint64_t&>(c)).load(std::memory_order_relaxed);
+  }
   NodeId add(std::unique_ptr<Node> node);
   void check_child(NodeId child) const;
   // `stamps`: null, or aligned with `out` (capacity entries).

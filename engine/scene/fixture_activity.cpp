@@ -59,6 +59,30 @@ FixtureActivity fixture_activity(const TeleopScene& scene) {
   return a;
 }
 
+FixtureActivity priority_activity_now(const TeleopScene& scene) {
+  FixtureActivity a;
+  const render::Composition& c = scene.composition();
+  for (uint32_t i = 0; i < c.priority_count(); ++i) {
+    const render::Composition::NodeId id = c.priority_node(i);
+    FixtureActivity::Priority p;
+    p.text = c.describe(id);
+    for (const render::Composition::NodeId child : c.children(id))
+      p.children.push_back(c.describe(child));
+    // The choices first, then the evaluations they belong to: each choice
+    // follows its evaluation, so no share comes out above 100 %.
+    for (uint32_t k = 0; k < p.children.size(); ++k) {
+      p.chosen.push_back(c.priority_chosen_now(id, k));
+      p.chosen_inert.push_back(c.priority_chosen_now(id, k, true));
+    }
+    p.evaluations = c.priority_evaluations_now(id);
+    uint64_t sum = 0;
+    for (const uint64_t n : p.chosen) sum += n;
+    p.evaluations = std::max(p.evaluations, sum);
+    a.priorities.push_back(std::move(p));
+  }
+  return a;
+}
+
 void accumulate(FixtureActivity& total, const FixtureActivity& next) {
   total.ticks += next.ticks;
   for (const FixtureActivity::Fixture& f : next.fixtures) {
@@ -92,7 +116,8 @@ void accumulate(FixtureActivity& total, const FixtureActivity& next) {
   }
 }
 
-std::vector<std::string> fixture_warnings(const FixtureActivity& activity) {
+std::vector<std::string> fixture_warnings(const FixtureActivity& activity,
+                                          std::vector<std::string>* keys) {
   std::vector<std::string> out;
   for (const FixtureActivity::Priority& p : activity.priorities) {
     if (p.evaluations == 0) continue;
@@ -111,6 +136,7 @@ std::vector<std::string> fixture_warnings(const FixtureActivity& activity) {
                       " rendered. Is '" + who +
                       "' returning an element outside its region? A fixture that does not "
                       "apply returns no element.");
+        if (keys != nullptr) keys->push_back(p.text + "|" + who + "|starves");
       }
       if (p.chosen_inert[i] > 0) {
         out.push_back(p.text + ": '" + who + "' was chosen with inert elements (every gain " +
@@ -122,6 +148,7 @@ std::vector<std::string> fixture_warnings(const FixtureActivity& activity) {
                                                            p.children.end())) +
                       " from rendering. Where it does not apply, a fixture returns no element, "
                       "not an inert one.");
+        if (keys != nullptr) keys->push_back(p.text + "|" + who + "|inert");
       }
     }
   }

@@ -36,6 +36,11 @@ struct FixtureActivity {
 // [main, after the scene's loop] The scene's fixture leaves and priorities.
 FixtureActivity fixture_activity(const TeleopScene& scene);
 
+// [main, while the scene's loop runs] Its priorities as fixture_activity
+// gives them, from the counters so far (Composition's *_now readers; ticks
+// and fixtures are left empty): the live view's starvation warning.
+FixtureActivity priority_activity_now(const TeleopScene& scene);
+
 // [main] Adds a generation's activity to a session's: a fixture or a
 // priority seen before (same name, same text) adds up, a new one is appended.
 void accumulate(FixtureActivity& total, const FixtureActivity& next);
@@ -49,7 +54,11 @@ constexpr double kStarvingShare = 0.99;
 //    never chosen;
 //  - a priority child (not the last) chosen with inert elements (every gain
 //    and bias zero): it rendered no force and still kept the later ones out.
-std::vector<std::string> fixture_warnings(const FixtureActivity& activity);
+// `keys`, if given, gets one key per line that stays the same while the
+// line's figures change ("priority(a, b)|a|starves", "...|inert"): the
+// live view warns once per key.
+std::vector<std::string> fixture_warnings(const FixtureActivity& activity,
+                                          std::vector<std::string>* keys = nullptr);
 
 // "100 %", "99.9 %", "0 %": a share of ticks as the report prints it.
 std::string percent_text(uint64_t part, uint64_t whole);

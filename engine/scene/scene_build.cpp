@@ -32,15 +32,26 @@ std::string op_name(CompositionNode::Op op) {
 SceneGeneration::~SceneGeneration() = default;
 
 std::vector<SceneGeneration::InstanceRt> SceneGeneration::rt_counts() const {
+  return instance_rt(false);
+}
+
+std::vector<SceneGeneration::InstanceRt> SceneGeneration::rt_counts_now() const {
+  return instance_rt(true);
+}
+
+std::vector<SceneGeneration::InstanceRt> SceneGeneration::instance_rt(bool now) const {
   // plugins_ lists the fixtures and then the behaviours in the order the
   // instances were made (build_fixtures, build_modes).
   std::vector<InstanceRt> out;
   std::size_t f = 0, b = 0;
   for (const BuiltPlugin& p : plugins_) {
-    if (p.role == "fixture" && f < fixtures_.size())
-      out.push_back({&p, fixtures_[f++].rt_counts()});
-    else if (p.role == "behavior" && b < behaviors_.size())
-      out.push_back({&p, behaviors_[b++].rt_counts()});
+    if (p.role == "fixture" && f < fixtures_.size()) {
+      const plugin::FixtureInstance& i = fixtures_[f++];
+      out.push_back({&p, now ? i.rt_counts_now() : i.rt_counts()});
+    } else if (p.role == "behavior" && b < behaviors_.size()) {
+      const plugin::BehaviorInstance& i = behaviors_[b++];
+      out.push_back({&p, now ? i.rt_counts_now() : i.rt_counts()});
+    }
   }
   return out;
 }

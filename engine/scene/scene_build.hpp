@@ -90,9 +90,12 @@ class SceneGeneration {
     rt::Counts counts;
   };
   std::vector<InstanceRt> rt_counts() const;
+  // [main, while the loop runs] The same so far (the live view's warnings).
+  std::vector<InstanceRt> rt_counts_now() const;
 
  private:
   SceneGeneration() = default;
+  std::vector<InstanceRt> instance_rt(bool now) const;
   bool build_fixtures(const SceneSpec& spec, const plugin::Registry& registry, BuildError* error);
   bool build_composition(const SceneSpec& spec, BuildError* error);
   bool build_modes(const SceneSpec& spec, const plugin::Registry& registry, bool has_slave,

@@ -13,6 +13,7 @@
 #include "render/composition.hpp"
 #include "scene/mode_set.hpp"
 #include "scene/scene_build.hpp"
+#include "scene/scene_spec.hpp"
 
 namespace vfix::view {
 
@@ -64,13 +65,21 @@ std::string encode_mesh(uint32_t id, uint32_t generation, const float* xyz, uint
 
 namespace {
 
+bool is_plan(const std::vector<ScanPlanRef>* plans, const std::string& name) {
+  if (plans == nullptr) return false;
+  return std::any_of(plans->begin(), plans->end(),
+                     [&](const ScanPlanRef& p) { return p.curve == name; });
+}
+
 // The models part of a scene message, and their binary meshes.
 json models_json(const model::ModelLibrary& library, uint64_t generation,
-                 std::vector<std::string>* meshes, uint32_t max_triangles) {
+                 std::vector<std::string>* meshes, uint32_t max_triangles,
+                 const std::vector<ScanPlanRef>* plans) {
   json models = json::array();
   uint32_t id = 0;
   for (const model::Model* m : library.models()) {
     json e = {{"id", id}, {"name", m->name()}};
+    if (is_plan(plans, m->name())) e["scan_plan"] = true;
     if (m->model_kind() == VFIX_MODEL_SURFACE && m->surface_now() != nullptr &&
         m->surface_now()->mesh) {
       const geometry::ClosestMesh& mesh = *m->surface_now()->mesh;
@@ -104,12 +113,57 @@ json models_json(const model::ModelLibrary& library, uint64_t generation,
   return models;
 }
 
+// The scene message's "scan_plan": the shown plan's points (m, W, z = 0 as
+// planned), its model, length and the modes that follow it; null when the
+// scene has none or its model is not a curve.
+json scan_plan_json(const model::ModelLibrary* library, const std::vector<ScanPlanRef>* plans) {
+  if (library == nullptr || plans == nullptr) return nullptr;
+  const int shown = shown_scan_plan(*plans);
+  if (shown < 0) return nullptr;
+  const ScanPlanRef& ref = (*plans)[static_cast<std::size_t>(shown)];
+  uint32_t id = 0;
+  for (const model::Model* m : library->models()) {
+    if (m->name() == ref.curve) {
+      if (m->model_kind() != VFIX_MODEL_CURVE || m->curve_now() == nullptr) return nullptr;
+      const geometry::Curve& c = m->curve_now()->curve;
+      json pts = json::array();
+      for (const Vec3& p : c.vertices()) pts.push_back(vec(p));
+      return {{"name", ref.curve}, {"model", id},       {"points", std::move(pts)},
+              {"length", c.length()}, {"modes", ref.modes}};
+    }
+    ++id;
+  }
+  return nullptr;
+}
+
 }  // namespace
+
+std::vector<ScanPlanRef> scan_plans_of(const SceneSpec& spec) {
+  std::vector<ScanPlanRef> plans;
+  for (const CurveSpec& c : spec.curves) {
+    if (!(c.plan.spacing > 0)) continue;
+    ScanPlanRef ref{c.name, {}};
+    for (const ModeSpec& m : spec.modes)
+      for (const ParamValue& p : m.plugin.params)
+        if (p.type == VFIX_PARAM_CURVE && p.text == c.name &&
+            std::find(ref.modes.begin(), ref.modes.end(), m.name) == ref.modes.end())
+          ref.modes.push_back(m.name);
+    plans.push_back(std::move(ref));
+  }
+  return plans;
+}
+
+int shown_scan_plan(const std::vector<ScanPlanRef>& plans) {
+  for (std::size_t i = 0; i < plans.size(); ++i)
+    if (!plans[i].modes.empty()) return static_cast<int>(i);
+  return plans.empty() ? -1 : 0;
+}
 
 std::string encode_models_scene(const model::ModelLibrary* library, uint64_t generation,
                                 const std::vector<SceneFixture>& fixture_list,
                                 const std::vector<std::string>& mode_names, bool has_slave,
-                                std::vector<std::string>* meshes, uint32_t max_triangles) {
+                                std::vector<std::string>* meshes, uint32_t max_triangles,
+                                const std::vector<ScanPlanRef>* plans) {
   json fixtures = json::array();
   for (std::size_t k = 0; k < fixture_list.size(); ++k) {
     json f = {{"index", k}, {"name", fixture_list[k].name}};
@@ -118,9 +172,10 @@ std::string encode_models_scene(const model::ModelLibrary* library, uint64_t gen
   }
   json j = {{"type", "scene"},
             {"generation", generation},
-            {"models", library != nullptr ? models_json(*library, generation, meshes, max_triangles)
-                                          : json::array()},
-            {"scan_plan", nullptr},
+            {"models", library != nullptr
+                           ? models_json(*library, generation, meshes, max_triangles, plans)
+                           : json::array()},
+            {"scan_plan", scan_plan_json(library, plans)},
             {"fixtures", std::move(fixtures)},
             {"modes", mode_names},
             {"has_slave", has_slave}};
@@ -129,8 +184,8 @@ std::string encode_models_scene(const model::ModelLibrary* library, uint64_t gen
 
 std::string encode_scene(const SceneGeneration& g, uint64_t generation,
                          std::vector<std::string>* meshes, SceneNames* names,
-                         uint32_t max_triangles) {
-  json models = models_json(g.models(), generation, meshes, max_triangles);
+                         uint32_t max_triangles, const std::vector<ScanPlanRef>* plans) {
+  json models = models_json(g.models(), generation, meshes, max_triangles, plans);
   // Fixtures by leaf index, as the telemetry's element_leaf and fixtures[].
   SceneNames n;
   json fixtures = json::array();
@@ -153,9 +208,32 @@ std::string encode_scene(const SceneGeneration& g, uint64_t generation,
   bool has_slave = false;
   for (const BuiltPlugin& p : g.plugins()) has_slave = has_slave || p.role == "slave";
   json j = {{"type", "scene"},        {"generation", generation}, {"models", std::move(models)},
-            {"scan_plan", nullptr},   {"fixtures", std::move(fixtures)},
+            {"scan_plan", scan_plan_json(&g.models(), plans)},
+            {"fixtures", std::move(fixtures)},
             {"modes", std::move(modes)}, {"has_slave", has_slave}};
   return dump(j);
+}
+
+void put_scan(json& frame, const FrameStats& stats) {
+  if (!std::isfinite(stats.scan_s)) return;
+  frame["scan"] = {{"s", stats.scan_s},
+                   {"length", stats.scan_length},
+                   {"progress", stats.scan_length > 0
+                                    ? std::clamp(stats.scan_s / stats.scan_length, 0.0, 1.0)
+                                    : 0.0},
+                   {"segment", stats.scan_segment}};
+}
+
+bool scan_progress(const model::Model& plan, const Vec3& slave_p_W, vfix_query_cache* cache,
+                   FrameStats* stats) {
+  vfix_curve_point cp{};
+  cp.struct_size = sizeof cp;
+  const double q[3] = {slave_p_W.x(), slave_p_W.y(), slave_p_W.z()};
+  if (plan.closest_curve(q, cache, &cp) != 0) return false;
+  stats->scan_s = cp.s;
+  stats->scan_length = cp.length;
+  stats->scan_segment = cp.segment;
+  return true;
 }
 
 std::string encode_frame(const TelemetrySample& s, const FrameStats& stats,
@@ -210,6 +288,7 @@ std::string encode_frame(const TelemetrySample& s, const FrameStats& stats,
             {"distance", {{"surface", std::isfinite(stats.surface) ? json(stats.surface) : json(nullptr)},
                           {"path", std::isfinite(stats.path) ? json(stats.path) : json(nullptr)}}},
             {"stats", {{"f_max", stats.f_max}, {"f_min", stats.f_min}, {"samples", stats.samples}}}};
+  put_scan(j, stats);
   return dump(j);
 }
 

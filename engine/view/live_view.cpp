@@ -1,13 +1,16 @@
 #include "view/live_view.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
 #include "model/model.hpp"
 #include "model/model_library.hpp"
 #include "plugin/search_path.hpp"
+#include "scene/mode_set.hpp"
 #include "scene/scene_build.hpp"
 #include "scene/telemetry.hpp"
 #include "view/access.hpp"
@@ -127,13 +130,23 @@ void LiveView::set_scene(const SceneGeneration& g) {
   ++scene_generation_;
   std::vector<std::string> meshes;
   SceneNames names;
-  std::string scene = encode_scene(g, scene_generation_, &meshes, &names);
+  std::string scene =
+      encode_scene(g, scene_generation_, &meshes, &names, 500000, &o_.scan_plans);
   auto find = [&](const std::string& name, int kind) -> const model::Model* {
     const model::Model* m = name.empty() ? nullptr : g.models().find(name);
     return m != nullptr && m->model_kind() == kind ? m : nullptr;
   };
   const model::Model* surface = find(o_.distance_surface, VFIX_MODEL_SURFACE);
   const model::Model* curve = find(o_.distance_curve, VFIX_MODEL_CURVE);
+  const model::Model* plan = nullptr;
+  std::vector<uint32_t> plan_modes;
+  if (const int shown = shown_scan_plan(o_.scan_plans); shown >= 0) {
+    const ScanPlanRef& ref = o_.scan_plans[static_cast<std::size_t>(shown)];
+    plan = find(ref.curve, VFIX_MODEL_CURVE);
+    if (const ModeSet* modes = g.modes())
+      for (const std::string& name : ref.modes)
+        if (const std::optional<uint32_t> m = modes->find(name)) plan_modes.push_back(*m);
+  }
   {
     std::lock_guard<std::mutex> lock(names_mutex_);
     names_ = std::move(names);
@@ -141,6 +154,9 @@ void LiveView::set_scene(const SceneGeneration& g) {
     distance_curve_ = curve;
     surface_cache_ = {};
     curve_cache_ = {};
+    scan_plan_ = plan;
+    scan_modes_ = std::move(plan_modes);
+    scan_cache_ = {};
     ++names_version_;
   }
   server_->set_scene(std::move(scene), std::move(meshes));
@@ -207,6 +223,9 @@ void LiveView::run() {
         cp.struct_size = sizeof cp;
         if (distance_curve_->closest_curve(p, &curve_cache_, &cp) == 0) stats.path = cp.distance;
       }
+      if (scan_plan_ != nullptr && sample->has_slave &&
+          std::find(scan_modes_.begin(), scan_modes_.end(), sample->mode) != scan_modes_.end())
+        scan_progress(*scan_plan_, sample->slave_p_W, &scan_cache_, &stats);
     }
     if (keep)
       server_->broadcast(encode_frame(*sample, stats, names));
@@ -221,6 +240,28 @@ void LiveView::run() {
   };
   auto next_frame = Clock::now() + frame_period;
   auto next_sample = Clock::now();
+  // Frames dropped for a page: a warning once per episode (a rise after
+  // 5 s without one), in the report's words, looked at 4 times a second.
+  auto next_drop_look = Clock::now();
+  uint64_t dropped_before = 0;
+  Clock::time_point last_drop{};
+  bool dropping = false;
+  auto look_at_drops = [&] {
+    const ViewServerStats st = server_->stats();
+    if (st.frames_dropped <= dropped_before) return;
+    dropped_before = st.frames_dropped;
+    const auto now = Clock::now();
+    const bool fresh = !dropping || now - last_drop > std::chrono::seconds(5);
+    dropping = true;
+    last_drop = now;
+    if (fresh)
+      server_->broadcast(encode_event(
+          sample->t, "warning",
+          "view: " + std::to_string(st.frames_dropped) + " frames dropped (at most " +
+              std::to_string(st.max_client_dropped) +
+              " for one client): a page is slower than the frame rate (a hidden tab, a "
+              "loaded machine; --view-rate sets it)"));
+  };
   while (!stop_.load(std::memory_order_acquire)) {
     if (telemetry_.latest(*sample, Telemetry::kView) && sample->tick != last_tick) {
       last_tick = sample->tick;
@@ -266,6 +307,10 @@ void LiveView::run() {
           last_mode = sample->mode;
         }
         send_frame(false);
+      }
+      if (Clock::now() >= next_drop_look) {
+        next_drop_look = Clock::now() + std::chrono::milliseconds(250);
+        look_at_drops();
       }
     }
     next_sample += sample_period;

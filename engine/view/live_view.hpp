@@ -40,6 +40,10 @@ struct LiveViewOptions {
   // The models the frames' distance is measured to, by name in each scene
   // (set_scene): "" or a name the scene lacks, none (null in the frames).
   std::string distance_surface, distance_curve;
+  // The scene's scan plans (scan_plans_of the script's spec), by name in
+  // each scene: the scene message's scan_plan, and the frames' scan
+  // progress while a mode that follows the shown one is active.
+  std::vector<ScanPlanRef> scan_plans;
 };
 
 struct LiveViewCounters {
@@ -123,6 +127,11 @@ class LiveView {
   const model::Model* distance_surface_ = nullptr;
   const model::Model* distance_curve_ = nullptr;
   vfix_query_cache surface_cache_{}, curve_cache_{};
+  // The shown scan plan's model and the modes (by index) that follow it;
+  // under names_mutex_ as the distances' models.
+  const model::Model* scan_plan_ = nullptr;
+  std::vector<uint32_t> scan_modes_;
+  vfix_query_cache scan_cache_{};
   struct Contact { Vec3 p, n; double f; };
   std::vector<Contact> contacts_;     // under names_mutex_, taken by the decimator
   double last_contact_t_ = -1;        // under names_mutex_

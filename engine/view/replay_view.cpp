@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "model/model.hpp"
+#include "model/model_library.hpp"
 #include "view/access.hpp"
 
 namespace vfix::view {
@@ -80,7 +81,16 @@ ReplayView::ReplayView(ReplayOptions options, record::TrialBag bag, ReplayScene 
                         k < scene_.fixture_plugins.size() ? scene_.fixture_plugins[k] : ""});
   std::vector<std::string> meshes;
   std::string scene_json = encode_models_scene(scene_.library, 1, fixtures, mode_names_,
-                                               !bag_.slave_p.empty(), &meshes);
+                                               !bag_.slave_p.empty(), &meshes, 500000,
+                                               &scene_.scan_plans);
+  if (const int shown = shown_scan_plan(scene_.scan_plans); shown >= 0 && scene_.library) {
+    const ScanPlanRef& ref = scene_.scan_plans[static_cast<std::size_t>(shown)];
+    const model::Model* m = scene_.library->find(ref.curve);
+    if (m != nullptr && m->model_kind() == VFIX_MODEL_CURVE) {
+      scan_plan_ = m;
+      scan_modes_ = ref.modes;
+    }
+  }
   server_->set_scene(std::move(scene_json), std::move(meshes));
   server_->set_handler([this](const std::string& text) { return handle(text); });
   head_.t = bag_.t.front();
@@ -193,6 +203,10 @@ std::string ReplayView::frame(std::size_t i, std::size_t from, const Playhead& p
     if (scene_.curve->closest_curve(q, &curve_cache_, &cp) == 0) path = cp.distance;
   }
   const std::string_view mode = b.mode_at(b.t[i]);
+  if (scan_plan_ != nullptr && !b.slave_p.empty() &&
+      std::find(scan_modes_.begin(), scan_modes_.end(), mode) != scan_modes_.end())
+    scan_progress(*scan_plan_, Vec3(b.slave_p[i][0], b.slave_p[i][1], b.slave_p[i][2]),
+                  &scan_cache_, &stats);
   json j = {{"type", "frame"},
             {"t", b.t[i]},
             {"tick", i},
@@ -206,6 +220,7 @@ std::string ReplayView::frame(std::size_t i, std::size_t from, const Playhead& p
             {"distance", {{"surface", surface}, {"path", path}}},
             {"stats", {{"f_max", stats.f_max}, {"f_min", stats.f_min}, {"samples", stats.samples}}},
             {"replay", {{"t", p.t}, {"playing", p.playing}, {"speed", p.speed}}}};
+  put_scan(j, stats);
   return replay_dump(j);
 }
 

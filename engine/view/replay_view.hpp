@@ -42,6 +42,10 @@ struct ReplayScene {
   const model::Model* surface = nullptr;         // the frames' distance.surface (signed), or null
   const model::Model* curve = nullptr;           // the frames' distance.path, or null
   std::vector<std::string> fixture_plugins;      // by the bag's fixture index; "" unknown
+  // The script's scan plans (scan_plans_of its spec): the scene message's
+  // scan_plan, and the frames' scan progress from the bag's slave while
+  // the bag's mode follows the shown one.
+  std::vector<ScanPlanRef> scan_plans;
   std::string note;  // a "warning" event each page gets after the timeline (empty: none)
 };
 
@@ -114,6 +118,9 @@ class ReplayView {
   std::atomic<bool> stop_{false}, finished_{false};
   std::atomic<uint64_t> frames_{0}, seeks_{0};
   vfix_query_cache surface_cache_{}, curve_cache_{};  // the replay thread's
+  const model::Model* scan_plan_ = nullptr;  // the shown scan plan's model, or null
+  std::vector<std::string> scan_modes_;      // the modes that follow it
+  vfix_query_cache scan_cache_{};             // the replay thread's
   std::thread thread_;
 };
 

@@ -13,6 +13,7 @@ const MAX_EVENTS = 500;
 const view = {
   connected: false, framesReceived: 0, lastFrame: null, meshesDrawn: 0, errors: [],
   reconnects: 0, source: null, hello: null, scene: null, events: [], contacts: 0, ended: null,
+  warnings: 0,
 };
 window.vfixView = view;
 window.addEventListener('error', (e) => view.errors.push(`uncaught: ${e.message}`));
@@ -55,6 +56,12 @@ function showFrame(f) {
   $('d-path').textContent = mmText(d.path);
   // the run's final frame comes as a kept message, without a count
   if (f.dropped !== undefined) $('dropped').textContent = String(f.dropped);
+  // The scan's progress while a mode follows the scan plan (docs/view.md);
+  // the last value stays once the scan is over.
+  if (f.scan && Number.isFinite(f.scan.progress)) {
+    $('scan-field').hidden = false;
+    $('scan-progress').textContent = (100 * f.scan.progress).toFixed(1);
+  }
   if (!scrubbing && view.source === 'replay') {
     $('scrub').value = String(f.t);
     $('scrub-text').textContent = `${f.t.toFixed(3)} s`;
@@ -156,7 +163,23 @@ function addEvent(e) {
   const list = $('events');
   list.prepend(li);
   while (list.children.length > MAX_EVENTS) list.lastChild.remove();
+  if (e.kind === 'warning') showWarning(e);
 }
+
+// Warnings (docs/view.md: once per episode, the report's words): counted
+// in the top bar, the latest shown in a banner until clicked away.
+let lastWarning = null;
+function showWarning(e) {
+  view.warnings += 1;
+  lastWarning = e;
+  const b = $('warnings');
+  b.hidden = false;
+  b.textContent = `${view.warnings} warning${view.warnings === 1 ? '' : 's'}`;
+  $('warning-banner').textContent = `warning: ${e.text ?? ''}`;
+  $('warning-banner').hidden = false;
+}
+$('warning-banner').addEventListener('click', () => { $('warning-banner').hidden = true; });
+$('warnings').addEventListener('click', () => { if (lastWarning) $('warning-banner').hidden = false; });
 
 // ---- messages ------------------------------------------------------------------
 function onHello(m) {
@@ -170,6 +193,11 @@ function onHello(m) {
   $('events').replaceChildren();
   view.events = [];
   view.contacts = 0;
+  view.warnings = 0;
+  lastWarning = null;
+  $('warnings').hidden = true;
+  $('warning-banner').hidden = true;
+  $('scan-field').hidden = true;
   $('contacts-count').textContent = 'contacts: 0';
   $('source').textContent = m.source ?? '-';
   $('script').textContent = m.script ? `${m.script}${m.vfix_version ? `, vfix ${m.vfix_version}` : ''}` : '';

@@ -51,6 +51,19 @@ function disposeObject(obj) {
   });
 }
 
+// The scan plan: dashed green, drawn over the models (depthTest off): the
+// plan is x and y (z = 0 as planned; the force control finds the height),
+// so it would lie under the surface it scans.
+const PLAN_COLOUR = 0x9ccc65;
+const PLAN_DONE = 0xe6ff9c;
+function planLine(geom) {
+  const line = new THREE.Line(geom, new THREE.LineDashedMaterial({ color: PLAN_COLOUR, dashSize: 1.5 * MM, gapSize: 1 * MM,
+    depthTest: false, transparent: true, opacity: 0.9 }));
+  line.computeLineDistances();
+  line.renderOrder = 2;
+  return line;
+}
+
 export class Scene3D {
   constructor(canvas, tooltip) {
     this.canvas = canvas;
@@ -99,6 +112,7 @@ export class Scene3D {
 
     this.models = new Map();  // id -> {name, kind, generation, obj, ghost, triangles}
     this.scanPlan = null;
+    this.plan = null;  // the shown scan plan: points, arc lengths, progress objects
     this.arrowScale = 20 * MM;  // m per N (20 mm/N)
     this.show = { elements: true, fixtureForces: true, contacts: true, ghost: true };
     this.meshesDrawn = 0;
@@ -218,6 +232,7 @@ export class Scene3D {
     }
     this.models.clear();
     if (this.scanPlan) { this.world.remove(this.scanPlan); disposeObject(this.scanPlan); this.scanPlan = null; }
+    this.plan = null;
     this.master.visible = this.slave.visible = false;
     this.masterArrow.visible = this.slaveArrow.visible = false;
     this.fixtureArrows.forEach((a) => { a.visible = false; });
@@ -271,7 +286,8 @@ export class Scene3D {
         if (entry.obj) this.retire(entry);
         entry.pointsKey = key;
         const geom = new THREE.BufferGeometry().setFromPoints(m.points.map((p) => new THREE.Vector3(p[0], p[1], p[2])));
-        entry.obj = new THREE.Line(geom, new THREE.LineBasicMaterial({ color: 0x4fc3f7 }));
+        entry.scanPlan = m.scan_plan === true;
+        entry.obj = entry.scanPlan ? planLine(geom) : new THREE.Line(geom, new THREE.LineBasicMaterial({ color: 0x4fc3f7 }));
         entry.obj.name = m.name;
         entry.points = m.points.length;
         this.world.add(entry.obj);
@@ -279,15 +295,32 @@ export class Scene3D {
       entry.generation = msg.generation;
     }
     if (this.scanPlan) { this.world.remove(this.scanPlan); disposeObject(this.scanPlan); this.scanPlan = null; }
-    if (Array.isArray(msg.scan_plan) && msg.scan_plan.length > 1) {
-      const pts = msg.scan_plan.map((p) => new THREE.Vector3(p[0], p[1], p[2]));
-      const geom = new THREE.BufferGeometry().setFromPoints(pts);
-      const line = new THREE.Line(geom, new THREE.LineDashedMaterial({ color: 0x9ccc65, dashSize: 1.5 * MM, gapSize: 1 * MM }));
-      line.computeLineDistances();
-      const dots = new THREE.Points(geom.clone(), new THREE.PointsMaterial({ color: 0x9ccc65, size: 3, sizeAttenuation: false }));
+    this.plan = null;
+    // The shown scan plan (docs/view.md): its model is drawn dashed above;
+    // here the part scanned so far (solid, brighter) and the probe's place
+    // on it, from the frames' "scan". Without a model of its own (an older
+    // server sent the points alone) the points are drawn dashed here too.
+    const sp = Array.isArray(msg.scan_plan) ? { points: msg.scan_plan } : msg.scan_plan;
+    if (sp && Array.isArray(sp.points) && sp.points.length > 1) {
+      const pts = sp.points.map((p) => new THREE.Vector3(p[0], p[1], p[2]));
+      const cum = [0];
+      for (let i = 1; i < pts.length; ++i) cum.push(cum[i - 1] + pts[i].distanceTo(pts[i - 1]));
       this.scanPlan = new THREE.Group();
-      this.scanPlan.add(line, dots);
+      const own = sp.model !== undefined && this.models.has(sp.model) && this.models.get(sp.model).scanPlan;
+      if (!own) this.scanPlan.add(planLine(new THREE.BufferGeometry().setFromPoints(pts)));
+      const dg = new THREE.BufferGeometry();
+      dg.setAttribute('position', new THREE.BufferAttribute(new Float32Array((pts.length + 1) * 3), 3));
+      dg.setDrawRange(0, 0);
+      const done = new THREE.Line(dg, new THREE.LineBasicMaterial({ color: PLAN_DONE, depthTest: false, transparent: true }));
+      done.renderOrder = 3;
+      done.frustumCulled = false;
+      const marker = new THREE.Mesh(new THREE.RingGeometry(1.2 * MM, 2 * MM, 24),
+        new THREE.MeshBasicMaterial({ color: PLAN_DONE, depthTest: false, transparent: true, side: THREE.DoubleSide }));
+      marker.renderOrder = 3;
+      marker.visible = false;
+      this.scanPlan.add(done, marker);
       this.world.add(this.scanPlan);
+      this.plan = { name: sp.name, points: pts, cum, done, marker, progress: null };
     }
     if (!this.fitted) this.fit();
   }
@@ -392,6 +425,30 @@ export class Scene3D {
     if (frame.master && frame.master.p && frame.tick !== this.trailTick) this.pushTrail(frame.master.p);
     this.trailTick = frame.tick;
     this.setElements(fixtures, fixtureNames, frame.other_elements || []);
+    this.setScanProgress(frame.scan);
+  }
+
+  // The frames' "scan" (s along the plan, its segment): the scanned part up
+  // to s and a ring there. A frame without it (another mode) keeps the part
+  // scanned so far and hides the ring.
+  setScanProgress(scan) {
+    const plan = this.plan;
+    if (!plan) return;
+    if (!scan || !Number.isFinite(scan.s)) { plan.marker.visible = false; return; }
+    const n = plan.points.length;
+    const seg = Math.min(Math.max(scan.segment | 0, 0), n - 2);
+    const a = plan.points[seg], b = plan.points[seg + 1];
+    const len = plan.cum[seg + 1] - plan.cum[seg];
+    const u = len > 0 ? Math.min(Math.max((scan.s - plan.cum[seg]) / len, 0), 1) : 0;
+    const at = new THREE.Vector3().lerpVectors(a, b, u);
+    const arr = plan.done.geometry.attributes.position.array;
+    for (let i = 0; i <= seg; ++i) arr.set([plan.points[i].x, plan.points[i].y, plan.points[i].z], i * 3);
+    arr.set([at.x, at.y, at.z], (seg + 1) * 3);
+    plan.done.geometry.attributes.position.needsUpdate = true;
+    plan.done.geometry.setDrawRange(0, seg + 2);
+    plan.marker.position.copy(at);
+    plan.marker.visible = true;
+    plan.progress = scan.progress;
   }
 
   pushTrail(p) {
