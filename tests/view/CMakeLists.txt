@@ -4,9 +4,14 @@ vfix_add_test(vfix_view_test SOURCES view_test.cpp
   LIBRARIES vfix_view Boost::headers nlohmann_json::nlohmann_json Threads::Threads LABELS view)
 vfix_test_paths(vfix_view_test
   VFIX_BUILD_PLUGIN_DIR="${VFIX_PLUGIN_OUTPUT_DIR}"
-  VFIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+  VFIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
+  VFIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}" VFIX_BINARY="$<TARGET_FILE:vfix>"
+  VFIX_TEST_PLUGIN_DIR="${VFIX_TEST_PLUGIN_DIR}")
 target_include_directories(vfix_view_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/scene)
-add_dependencies(vfix_view_test sim_master sim_slave surface_following)
+# The scan plan's scene (the demo's modes), and the warnings' runs of vfix
+# with the starved priority's and an allocating plugin.
+add_dependencies(vfix_view_test sim_master sim_slave surface_following curve_following
+  model_mediated autonomous_scan position_following vfix press_zone_inert faulty_realtime_alloc)
 # As engine/view/CMakeLists.txt says: Asio's and libstdc++'s inlined code.
 # -O1: the Beast client's templates are the test's compile time (see there).
 target_compile_options(vfix_view_test PRIVATE -Wno-null-dereference -O1

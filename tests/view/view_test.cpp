@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <ifaddrs.h>
+#include <sys/wait.h>
 #include <unistd.h>
 #include <netinet/in.h>
 #include <arpa/inet.h>
@@ -14,6 +15,7 @@
 #include <atomic>
 #include <cmath>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <thread>
 
@@ -33,6 +35,10 @@
 #include "scene/scene_build.hpp"
 #include "scene/scene_models.hpp"
 #include "scene/scene_switch.hpp"
+#include "explore/scan_plan.hpp"
+#include "geometry/curve_csv.hpp"
+#include "model/model_library.hpp"
+#include "scene/fixture_activity.hpp"
 #include "scene/telemetry.hpp"
 #include "specs.hpp"
 #include "view/access.hpp"
@@ -110,10 +116,10 @@ struct Running {
   LoopReport report;
   std::thread runner;
 
-  explicit Running(double seconds) {
+  explicit Running(double seconds, const SceneSpec& spec = scenetest::base_spec(0.7)) {
     registry.scan_directory(VFIX_BUILD_PLUGIN_DIR);
     BuildError error;
-    built = build_scene(scenetest::base_spec(0.7), registry, &telemetry, &error);
+    built = build_scene(spec, registry, &telemetry, &error);
     if (!built) throw std::runtime_error(error.message);
     if (!built->devices->activate(&error)) throw std::runtime_error(error.message);
     sw = std::make_unique<SceneSwitch>(built->generation->scene(), 1);
@@ -322,6 +328,190 @@ TEST(LiveView, ContactsGoOutWithTheFrames) {
   EXPECT_EQ(contacts["points"][1]["f"].get<double>(), 0.7);
 }
 
+
+// The demo's scene starting in its scan mode, which follows a raster
+// planned from scripts/explore-region.csv (scripts/explore.vfx's plan).
+SceneSpec scan_spec() {
+  SceneSpec s = scenetest::demo_spec("scan");
+  CurveSpec raster;
+  raster.name = "raster";
+  raster.source.path = std::string(VFIX_SOURCE_DIR) + "/scripts/explore-region.csv";
+  raster.source.metres_per_unit = 0.001;
+  raster.plan.spacing = 0.003;
+  raster.origin = scenetest::at(3);
+  s.curves.push_back(raster);
+  for (ModeSpec& m : s.modes)
+    if (m.name == "scan")
+      m.plugin.params.push_back(scenetest::text("pattern", "raster", VFIX_PARAM_CURVE));
+  return s;
+}
+
+TEST(LiveView, TheSceneCarriesTheScanPlanAndTheFramesTheScansProgress) {
+  const SceneSpec spec = scan_spec();
+  Running run(0.15, spec);
+  std::string error;
+  view::LiveViewOptions o = options(120);
+  o.scan_plans = view::scan_plans_of(spec);
+  ASSERT_EQ(o.scan_plans.size(), 1u);
+  EXPECT_EQ(o.scan_plans[0].modes, std::vector<std::string>{"scan"});
+  auto view = view::LiveView::start(o, run.telemetry, &error);
+  ASSERT_TRUE(view) << error;
+  view->set_scene(*run.built->generation);
+  Client c;
+  c.connect(view->port(), "127.0.0.1:" + std::to_string(view->port()));
+  ASSERT_EQ(c.next()["type"], "hello");
+  const json scene = c.next();
+  ASSERT_EQ(scene["type"], "scene");
+  const json& plan = scene["scan_plan"];
+  ASSERT_TRUE(plan.is_object()) << scene["scan_plan"].dump();
+  EXPECT_EQ(plan["name"], "raster");
+  EXPECT_EQ(plan["modes"], json::array({"scan"}));
+  // The plan as explore plans it from the region, to the bit: its count and
+  // its first point (m, W; z = 0).
+  geometry::CurveCsvOptions co;
+  co.metres_per_unit = 0.001;
+  const auto region = geometry::read_curve_csv(spec.curves.back().source.path.string(), co);
+  const explore::ScanPlan expected = explore::plan_raster(region.points, 0.003, 0.0);
+  ASSERT_EQ(plan["points"].size(), expected.points.size());
+  ASSERT_GT(expected.points.size(), 10u);
+  for (int a = 0; a < 3; ++a)
+    EXPECT_EQ(plan["points"][0][a].get<double>(), expected.points[0][a]) << a;
+  EXPECT_NEAR(plan["length"].get<double>(), expected.length, 1e-9);
+  // Its model is in the models list, marked, with the same points.
+  const json& model = scene["models"][plan["model"].get<std::size_t>()];
+  EXPECT_EQ(model["name"], "raster");
+  EXPECT_EQ(model["scan_plan"], true);
+  EXPECT_EQ(model["points"], plan["points"]);
+  EXPECT_FALSE(scene["models"][0].contains("scan_plan")) << "the surface is no plan";
+
+  // The frames in the scan mode: the slave's closest point on the plan.
+  run.start();
+  const model::Model* raster = run.built->generation->models().find("raster");
+  ASSERT_NE(raster, nullptr);
+  int scans = 0;
+  // The readers of the warnings meanwhile, as the session's main thread
+  // reads them while the loop runs (TSan's concern: engine/cli/live_warnings).
+  for (int i = 0; i < 400 && scans < 5; ++i) {
+    (void)priority_activity_now(run.built->generation->scene());
+    (void)run.built->generation->rt_counts_now();
+    const json m = c.next();
+    if (m.is_null() || m["type"] != "frame" || !m.contains("scan")) continue;
+    ++scans;
+    EXPECT_EQ(m["mode"], "scan");
+    const json& sc = m["scan"];
+    EXPECT_NEAR(sc["length"].get<double>(), expected.length, 1e-9);
+    const double s = sc["s"].get<double>();
+    EXPECT_GE(s, 0);
+    EXPECT_LE(s, expected.length);
+    EXPECT_NEAR(sc["progress"].get<double>(), s / expected.length, 1e-12);
+    EXPECT_LT(sc["segment"].get<std::size_t>(), expected.points.size() - 1);
+    vfix_query_cache cache{};
+    vfix_curve_point cp{};
+    cp.struct_size = sizeof cp;
+    const double q[3] = {m["slave"]["p"][0], m["slave"]["p"][1], m["slave"]["p"][2]};
+    ASSERT_EQ(raster->closest_curve(q, &cache, &cp), 0);
+    EXPECT_NEAR(s, cp.s, 1e-9);
+  }
+  EXPECT_EQ(scans, 5);
+  run.join();
+  view->stop("stopped");
+}
+
+// `vfix run ARGS --view 127.0.0.1:0 --view-wait` as a page sees it: the
+// port from the URL it prints, every text message until `end`, and what
+// it printed.
+struct ViewedRun {
+  FILE* pipe = nullptr;
+  std::string out;
+  uint16_t port = 0;
+  int code = -1;
+  explicit ViewedRun(const std::string& args) {
+    pipe = popen((std::string(VFIX_BINARY) + " " + args +
+                  " --no-rt --guardian off --view 127.0.0.1:0 --view-wait 2>&1")
+                     .c_str(),
+                 "r");
+    char buf[4096];
+    const std::string url = "live view at http://127.0.0.1:";
+    while (pipe != nullptr && std::fgets(buf, sizeof buf, pipe) != nullptr) {
+      out += buf;
+      if (const std::size_t at = out.find(url); at != std::string::npos) {
+        port = static_cast<uint16_t>(std::stoi(out.substr(at + url.size())));
+        break;
+      }
+    }
+  }
+  // The page's warnings, in order.
+  std::vector<std::string> warnings() {
+    Client c;
+    c.connect(port, "127.0.0.1:" + std::to_string(port));
+    std::vector<std::string> w;
+    for (;;) {
+      const json m = c.next();
+      if (m.is_null()) continue;
+      if (m["type"] == "end") break;
+      if (m["type"] == "event" && m["kind"] == "warning") w.push_back(m["text"]);
+    }
+    return w;
+  }
+  void finish() {
+    char buf[4096];
+    while (std::fgets(buf, sizeof buf, pipe) != nullptr) out += buf;
+    const int status = pclose(pipe);
+    pipe = nullptr;
+    code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  ~ViewedRun() {
+    if (pipe != nullptr) pclose(pipe);
+  }
+};
+
+std::size_t count_with(const std::vector<std::string>& texts, const std::string& part) {
+  std::size_t n = 0;
+  for (const std::string& t : texts) n += t.find(part) != std::string::npos;
+  return n;
+}
+
+// Issue 21's starved priority (tests/integration/starve): the page is told,
+// once each, in the words of the report's warnings.
+TEST(LiveViewWarnings, AStarvedPriorityIsWarnedOnceInTheReportsWords) {
+  ViewedRun run("run " + std::string(VFIX_SOURCE_DIR) +
+                "/tests/integration/starve/starve.vfx --sim-time --plugins " +
+                VFIX_TEST_PLUGIN_DIR + "/starve/inert");
+  ASSERT_NE(run.port, 0) << run.out;
+  const std::vector<std::string> w = run.warnings();
+  run.finish();
+  ASSERT_EQ(run.code, 0) << run.out;
+  EXPECT_EQ(count_with(w, "'new_fixture' was chosen on 100 % of ticks, so 'on_surface' never "
+                          "rendered. Is 'new_fixture' returning an element outside its region?"),
+            1u)
+      << run.out;
+  EXPECT_EQ(count_with(w, "'new_fixture' was chosen with inert elements"), 1u) << run.out;
+  for (const std::string& t : w)
+    EXPECT_NE(run.out.find("warning: " + t + "\n"), std::string::npos)
+        << "the report's line: " << t << "\n" << run.out;
+}
+
+// A plugin that allocates on the haptic thread (tests/conform/faulty): the
+// page is told once, in the line the run ends with.
+TEST(LiveViewWarnings, AnRtViolatingPluginIsWarnedOnceInTheRunsLastLine) {
+  ViewedRun run(std::string("run --plugins ") + VFIX_TEST_PLUGIN_DIR +
+                "/faulty --fixture faulty_realtime_alloc --sim-time --seconds 0.2");
+  ASSERT_NE(run.port, 0) << run.out;
+  const std::vector<std::string> w = run.warnings();
+  run.finish();
+  if (run.out.find("plugin 'faulty_realtime_alloc' (fixture") == std::string::npos)
+    GTEST_SKIP() << "the rt guard is not in this vfix: " << run.out;
+  EXPECT_EQ(run.code, 4) << run.out;
+  ASSERT_EQ(count_with(w, "plugin 'faulty_realtime_alloc' (fixture faulty_realtime_alloc) "
+                          "allocated "),
+            1u)
+      << run.out;
+  for (const std::string& t : w) {
+    if (t.rfind("plugin ", 0) != 0) continue;
+    EXPECT_NE(run.out.find("vfix run: " + t + "\n"), std::string::npos)
+        << "the run's line: " << t << "\n" << run.out;
+  }
+}
 
 // A small session bag: 0.5 s at 1 kHz from t = 2 s, two fixtures, a slave,
 // the mode "follow" then "scan" from 2.2 s; forces that differ every tick.

@@ -19,3 +19,5 @@ set_tests_properties(vfix_points_corpus_replay PROPERTIES LABELS geometry TIMEOU
 # The run report's per-fixture activity and the priority warnings (issue 21).
 vfix_add_test(vfix_fixture_report_test SOURCES fixture_report_test.cpp
   LIBRARIES vfix_cli nlohmann_json::nlohmann_json LABELS cli)
+# The live view's warnings: once per episode, the report's words (issue 21).
+vfix_add_test(vfix_live_warnings_test SOURCES live_warnings_test.cpp LIBRARIES vfix_cli LABELS cli)
