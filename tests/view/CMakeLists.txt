@@ -29,6 +29,8 @@ if(TARGET vfix_view AND TARGET vfix AND TARGET vfix_web AND NOT VFIX_SANITIZE)
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/view_browser_test.py
       --vfix $<TARGET_FILE:vfix> --web ${PROJECT_BINARY_DIR}/share/vfix/web
       --script ${PROJECT_SOURCE_DIR}/scripts/demo.vfx
+      --warn-script ${PROJECT_SOURCE_DIR}/tests/integration/starve/starve.vfx
+      --warn-plugins ${VFIX_TEST_PLUGIN_DIR}/starve/inert
       --workdir ${CMAKE_CURRENT_BINARY_DIR}/work)
   # The browser's GPU process and renderer beside vfix: two slots (a core).
   set_tests_properties(view_browser PROPERTIES LABELS "browser" SKIP_RETURN_CODE 77

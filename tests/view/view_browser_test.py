@@ -192,11 +192,15 @@ def main():
     ap.add_argument("--web", required=True, help="the built page (share/vfix/web)")
     ap.add_argument("--script", required=True)
     ap.add_argument("--workdir", required=True)
+    ap.add_argument("--warn-script", help="the second run's script: one whose run warns "
+                    "(a starved priority), so the page's log shows a warning")
+    ap.add_argument("--warn-plugins", help="the plugin directory --warn-script needs")
     ap.add_argument("--view-args", nargs="*", default=["--view-wait"],
                     help="more vfix run arguments (the run waits for the page)")
     args = ap.parse_args()
-    for name in ("vfix", "web", "script", "workdir"):
-        setattr(args, name, os.path.abspath(getattr(args, name)))
+    for name in ("vfix", "web", "script", "workdir", "warn_script", "warn_plugins"):
+        if getattr(args, name):
+            setattr(args, name, os.path.abspath(getattr(args, name)))
 
     browser_path = cdp.find_browser()
     if not browser_path:
@@ -290,7 +294,15 @@ def main():
         # 4: the engine restarts on the same address; the page reconnects by itself.
         mark = len(browser.events)
         t_restart = time.monotonic()
-        run2 = Run(args, port, "second", "2")
+        # The second run warns when --warn-script is given (issue 21's
+        # starved priority): the page's log shows it, set apart.
+        warn_cmd = None
+        if args.warn_script:
+            warn_cmd = [args.vfix, "run", args.warn_script, "--sim-time", "--json", "--no-rt",
+                        "--guardian", "off", "--view", f"127.0.0.1:{port}", "--view-rate", "60",
+                        *(["--plugins", args.warn_plugins] if args.warn_plugins else []),
+                        *args.view_args]
+        run2 = Run(args, port, "second", "2", cmd=warn_cmd)
         check(run2.wait_serving(10), "the second run serves the same address")
         # The behaviour asked for is that the page comes back by itself, with
         # no reload; how soon depends on the machine. In a fresh-clone CI run
@@ -310,6 +322,23 @@ def main():
                  if not ("WebSocket connection to" in p and "failed" in p)]
         check(not later and not state2["errors"][len(state["errors"]):],
               "no console error after the restart" + (f": {later}" if later else ""))
+        if warn_cmd:
+            shown = json.loads(browser.evaluate("""JSON.stringify({
+              count: vfixView.warnings,
+              texts: vfixView.events.filter((e) => e.kind === 'warning').map((e) => e.text),
+              rows: document.querySelectorAll('#events li.k-warning').length,
+              badge: !document.getElementById('warnings').hidden
+                && document.getElementById('warnings').textContent,
+              banner: !document.getElementById('warning-banner').hidden
+                && document.getElementById('warning-banner').textContent})"""))
+            report_lines = (run2.report or {}).get("scene", {}).get("warnings", [])
+            check(any("was chosen on 100 % of ticks" in t for t in shown["texts"])
+                  and all(t in report_lines for t in shown["texts"] if t.startswith("priority(")),
+                  f"the page's log shows the run's warning in the report's words ({shown['texts']})")
+            check(shown["rows"] == len(shown["texts"]) >= 1 and shown["count"] == shown["rows"]
+                  and shown["badge"] and shown["banner"],
+                  f"warnings are set apart in the log ({shown['rows']} rows), counted "
+                  f"({shown['badge']}) and shown in a banner")
         if run2.report is not None:
             expected, field, _ = report_force(run2.report)
             if expected is not None:
