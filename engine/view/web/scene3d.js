@@ -53,7 +53,7 @@ function disposeObject(obj) {
 
 // The scan plan: dashed green, drawn over the models (depthTest off): the
 // plan is x and y (z = 0 as planned; the force control finds the height),
-// so it would lie under the surface it scans.
+// so it is drawn at the slave probe's height once there is one (setFrame).
 const PLAN_COLOUR = 0x9ccc65;
 const PLAN_DONE = 0xe6ff9c;
 function planLine(geom) {
@@ -426,6 +426,13 @@ export class Scene3D {
     this.trailTick = frame.tick;
     this.setElements(fixtures, fixtureNames, frame.other_elements || []);
     this.setScanProgress(frame.scan);
+    // The plan is x and y; its height is the force control's: drawn at the
+    // slave probe's, so that the scanned part and the ring lie under its tip.
+    if (frame.slave && frame.slave.p) {
+      const z = frame.slave.p[2];
+      if (this.scanPlan) this.scanPlan.position.z = z;
+      for (const m of this.models.values()) if (m.scanPlan && m.obj) m.obj.position.z = z;
+    }
   }
 
   // The frames' "scan" (s along the plan, its segment): the scanned part up
