@@ -277,13 +277,28 @@ TEST(LiveView, AStalledClientLosesFramesAndSlowsNobody) {
   const auto t0 = std::chrono::steady_clock::now();
   run.start();
   uint64_t frames = 0, dropped_seen = 0;
+  std::vector<std::string> warned;  // the page's warnings, meanwhile and after
   while (std::chrono::steady_clock::now() - t0 < std::chrono::milliseconds(250)) {
     const json m = good.next();
+    if (!m.is_null() && m["type"] == "event" && m["kind"] == "warning") warned.push_back(m["text"]);
     if (m.is_null() || m["type"] != "frame") continue;
     ++frames;
     dropped_seen = std::max<uint64_t>(dropped_seen, m["dropped"].get<uint64_t>());
   }
   run.join();
+  // The page is warned of the drops, once for the episode (the stalled
+  // client drops on, a frame per frame period, after the loop ended).
+  auto until = std::chrono::steady_clock::now() +
+               (warned.empty() ? std::chrono::milliseconds(2000) : std::chrono::milliseconds(300));
+  while (std::chrono::steady_clock::now() < until) {
+    const json m = good.next();
+    if (m.is_null() || m["type"] != "event" || m["kind"] != "warning") continue;
+    warned.push_back(m["text"]);
+    until = std::min(until, std::chrono::steady_clock::now() + std::chrono::milliseconds(300));
+  }
+  ASSERT_EQ(warned.size(), 1u);
+  EXPECT_EQ(warned[0].rfind("view: ", 0), 0u) << warned[0];
+  EXPECT_NE(warned[0].find(" frames dropped (at most "), std::string::npos) << warned[0];
   view->stop("stopped");
   const view::LiveViewCounters n = view->counters();
   EXPECT_EQ(n.server.clients, 2u);
@@ -744,6 +759,65 @@ TEST(ReplayView, OnceEndsAfterOnePlayThroughAndWithoutModelsSaysSo) {
     }
   }
   EXPECT_EQ(last["tick"], 499) << "the play-through's last frame is kept";
+}
+
+// The script's scan plan in a replay: in the scene, and the scan's
+// progress from the bag's slave while the bag's mode follows it ("scan"
+// from 2.2 s), none before.
+TEST(ReplayView, TheScriptsScanPlanAndTheScansProgressFromTheBagsSlave) {
+  const std::filesystem::path path = write_test_bag("plan.bag");
+  record::BagReadError read_error;
+  std::optional<record::TrialBag> bag = record::read_trial_bag(path, &read_error);
+  std::filesystem::remove(path);
+  ASSERT_TRUE(bag) << read_error.text();
+  const explore::ScanPlan planned = explore::plan_raster(
+      {Vec3(0.02, 0.02, 0), Vec3(0.04, 0.02, 0), Vec3(0.04, 0.04, 0), Vec3(0.02, 0.04, 0)}, 0.004);
+  model::ModelLibrary library;
+  std::string error;
+  const model::Model* raster = library.add_curve(
+      "raster", geometry::Curve::from_polyline(planned.points), "", &error);
+  ASSERT_NE(raster, nullptr) << error;
+  view::ReplayOptions o = replay_options();
+  o.once = true;
+  o.speed = 5;
+  view::ReplayScene scene;
+  scene.library = &library;
+  scene.scan_plans = {{"raster", {"scan"}}};
+  auto replay = view::ReplayView::start(o, std::move(*bag), scene, &error);
+  ASSERT_TRUE(replay) << error;
+  Client c;
+  c.connect(replay->port(), "127.0.0.1:" + std::to_string(replay->port()));
+  const json sc = next_of(c, "scene");
+  ASSERT_TRUE(sc["scan_plan"].is_object()) << sc.dump();
+  EXPECT_EQ(sc["scan_plan"]["name"], "raster");
+  ASSERT_EQ(sc["scan_plan"]["points"].size(), planned.points.size());
+  for (int a = 0; a < 3; ++a)
+    EXPECT_EQ(sc["scan_plan"]["points"][0][a].get<double>(), planned.points[0][a]);
+  EXPECT_EQ(sc["models"][0]["scan_plan"], true);
+  int with = 0, without = 0;
+  for (int k = 0; k < 400; ++k) {
+    const json m = c.next();
+    if (m.is_null()) continue;
+    if (m["type"] == "end" || (m["type"] == "frame" && m["tick"] == 499)) break;
+    if (m["type"] != "frame") continue;
+    if (!m.contains("scan")) {
+      ++without;
+      EXPECT_EQ(m["mode"], "follow");
+      continue;
+    }
+    ++with;
+    EXPECT_EQ(m["mode"], "scan");
+    vfix_query_cache cache{};
+    vfix_curve_point cp{};
+    cp.struct_size = sizeof cp;
+    const double q[3] = {m["slave"]["p"][0], m["slave"]["p"][1], m["slave"]["p"][2]};
+    ASSERT_EQ(raster->closest_curve(q, &cache, &cp), 0);
+    EXPECT_NEAR(m["scan"]["s"].get<double>(), cp.s, 1e-9);
+    EXPECT_NEAR(m["scan"]["length"].get<double>(), planned.length, 1e-9);
+  }
+  EXPECT_GT(with, 0);
+  EXPECT_GT(without, 0);
+  replay->stop("replayed");
 }
 
 TEST(ReplayView, ABagWithoutTicksIsRefused) {

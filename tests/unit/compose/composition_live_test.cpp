@@ -36,8 +36,10 @@ TEST(CompositionLive, CountsReadWhileAnotherThreadEvaluates) {
   Composition c;
   const Composition::NodeId p = c.priority({c.leaf(first.source(), "a"), c.leaf(second.source(), "b")});
   constexpr int kTicks = 20000;
-  std::atomic<bool> done{false};
+  std::atomic<bool> done{false}, reading{false};
   std::thread haptic([&] {
+    // Starts once the reader reads, so that the two overlap.
+    while (!reading.load(std::memory_order_acquire)) std::this_thread::yield();
     vfix_fixture_input in{};
     in.struct_size = sizeof in;
     for (int i = 0; i < 9; i += 4) in.R_WT[i] = 1;
@@ -49,7 +51,8 @@ TEST(CompositionLive, CountsReadWhileAnotherThreadEvaluates) {
     done.store(true, std::memory_order_release);
   });
   uint64_t last_a = 0, looks = 0;
-  while (!done.load(std::memory_order_acquire)) {
+  reading.store(true, std::memory_order_release);
+  do {
     const uint64_t a = c.priority_chosen_now(p, 0);
     const uint64_t b = c.priority_chosen_now(p, 1);
     const uint64_t n = c.priority_evaluations_now(p);
@@ -57,7 +60,7 @@ TEST(CompositionLive, CountsReadWhileAnotherThreadEvaluates) {
     EXPECT_LE(a + b, n + 1) << "a choice read after its evaluation is at most a tick ahead";
     last_a = a;
     ++looks;
-  }
+  } while (!done.load(std::memory_order_acquire));
   haptic.join();
   EXPECT_GT(looks, 0u);
   EXPECT_EQ(c.priority_evaluations_now(p), static_cast<uint64_t>(kTicks));
@@ -69,13 +72,17 @@ TEST(CompositionLive, CountsReadWhileAnotherThreadEvaluates) {
 
 TEST(CompositionLive, AnRtTallyReadWhileItsThreadCalls) {
   plugin::RtTally tally;
-  std::atomic<bool> done{false};
+  std::atomic<bool> done{false}, reading{false};
   std::thread haptic([&] {
+    while (!reading.load(std::memory_order_acquire)) std::this_thread::yield();
     // Unarmed, so every call adds zero: what is tested is the sharing.
     for (int i = 0; i < 20000; ++i) tally.after(plugin::RtTally::before());
     done.store(true, std::memory_order_release);
   });
-  while (!done.load(std::memory_order_acquire)) EXPECT_FALSE(rt::any(tally.counts_now()));
+  reading.store(true, std::memory_order_release);
+  do {
+    EXPECT_FALSE(rt::any(tally.counts_now()));
+  } while (!done.load(std::memory_order_acquire));
   haptic.join();
   EXPECT_TRUE(tally.counts_now() == tally.counts());
 }
