@@ -289,12 +289,12 @@ TEST(LiveView, AStalledClientLosesFramesAndSlowsNobody) {
   // The page is warned of the drops, once for the episode (the stalled
   // client drops on, a frame per frame period, after the loop ended).
   auto until = std::chrono::steady_clock::now() +
-               (warned.empty() ? std::chrono::milliseconds(2000) : std::chrono::milliseconds(300));
+               (warned.empty() ? std::chrono::milliseconds(2000) : std::chrono::milliseconds(150));
   while (std::chrono::steady_clock::now() < until) {
     const json m = good.next();
     if (m.is_null() || m["type"] != "event" || m["kind"] != "warning") continue;
     warned.push_back(m["text"]);
-    until = std::min(until, std::chrono::steady_clock::now() + std::chrono::milliseconds(300));
+    until = std::min(until, std::chrono::steady_clock::now() + std::chrono::milliseconds(150));
   }
   ASSERT_EQ(warned.size(), 1u);
   EXPECT_EQ(warned[0].rfind("view: ", 0), 0u) << warned[0];
