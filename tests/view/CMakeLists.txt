@@ -5,12 +5,16 @@ vfix_add_test(vfix_view_test SOURCES view_test.cpp
 vfix_test_paths(vfix_view_test
   VFIX_BUILD_PLUGIN_DIR="${VFIX_PLUGIN_OUTPUT_DIR}"
   VFIX_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
-  VFIX_BINARY="$<TARGET_FILE:vfix>"
-  VFIX_SCRIPTS="${PROJECT_SOURCE_DIR}/scripts")
+  VFIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}" VFIX_BINARY="$<TARGET_FILE:vfix>"
+  VFIX_SCRIPTS="${PROJECT_SOURCE_DIR}/scripts" VFIX_TEST_PLUGIN_DIR="${VFIX_TEST_PLUGIN_DIR}")
 target_include_directories(vfix_view_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/scene)
-# vfix itself and its plugins: a page's change through `vfix run --view-allow-changes`.
+# vfix itself and its plugins: a page's change through `vfix run
+# --view-allow-changes`, the scan plan's scene (the demo's modes), and the
+# warnings' runs with the starved priority's and an allocating plugin.
 get_property(_bundled GLOBAL PROPERTY VFIX_BUNDLED_PLUGINS)
-add_dependencies(vfix_view_test sim_master sim_slave surface_following vfix ${_bundled})
+add_dependencies(vfix_view_test sim_master sim_slave surface_following curve_following
+  model_mediated autonomous_scan position_following vfix press_zone_inert faulty_realtime_alloc
+  ${_bundled})
 # As engine/view/CMakeLists.txt says: Asio's and libstdc++'s inlined code.
 # -O1: the Beast client's templates are the test's compile time (see there).
 target_compile_options(vfix_view_test PRIVATE -Wno-null-dereference -O1
@@ -33,6 +37,8 @@ if(TARGET vfix_view AND TARGET vfix AND TARGET vfix_web AND NOT VFIX_SANITIZE)
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/view_browser_test.py
       --vfix $<TARGET_FILE:vfix> --web ${PROJECT_BINARY_DIR}/share/vfix/web
       --script ${PROJECT_SOURCE_DIR}/scripts/demo.vfx
+      --warn-script ${CMAKE_CURRENT_SOURCE_DIR}/starve_live.vfx
+      --warn-plugins ${VFIX_TEST_PLUGIN_DIR}/starve/inert
       --workdir ${CMAKE_CURRENT_BINARY_DIR}/work)
   # The browser's GPU process and renderer beside vfix: two slots (a core).
   set_tests_properties(view_browser PROPERTIES LABELS "browser" SKIP_RETURN_CODE 77

@@ -12,7 +12,10 @@ SCRIPT --view` serves and checks, with one browser process:
   3. the displayed master force (#master-force) updates during the run and
      its final value matches the run's JSON report within 1 %;
   4. the page reconnects, without a reload, when the engine is started again
-     on the same address, and shows the new run;
+     on the same address, and shows the new run: with --view-allow-changes
+     a gain changed from the page is refused without a unit and goes
+     through with one (the engine's reload); with --warn-script the run's
+     warnings show in the page's log in the report's words;
   5. a bag replays: the first run is recorded (--record), and `vfix view
      BAG` on the same address is picked up by the page (it reconnects):
      source "replay", the timeline, the mesh on the canvas, and a seek
@@ -25,6 +28,7 @@ chromium-headless-shell.
 import argparse
 import json
 import os
+import re
 import socket
 import subprocess
 import sys
@@ -193,11 +197,15 @@ def main():
     ap.add_argument("--web", required=True, help="the built page (share/vfix/web)")
     ap.add_argument("--script", required=True)
     ap.add_argument("--workdir", required=True)
+    ap.add_argument("--warn-script", help="the second run's script: one whose run warns "
+                    "(a starved priority), so the page's log shows a warning")
+    ap.add_argument("--warn-plugins", help="the plugin directory --warn-script needs")
     ap.add_argument("--view-args", nargs="*", default=["--view-wait"],
                     help="more vfix run arguments (the run waits for the page)")
     args = ap.parse_args()
-    for name in ("vfix", "web", "script", "workdir"):
-        setattr(args, name, os.path.abspath(getattr(args, name)))
+    for name in ("vfix", "web", "script", "workdir", "warn_script", "warn_plugins"):
+        if getattr(args, name):
+            setattr(args, name, os.path.abspath(getattr(args, name)))
 
     browser_path = cdp.find_browser()
     if not browser_path:
@@ -306,7 +314,17 @@ def main():
         # on a loaded machine (its first draws of the new scene).
         mark = len(browser.events)
         t_restart = time.monotonic()
-        run2 = Run(args, port, "second", None, sim_time=False, extra=["--view-allow-changes"])
+        # With --warn-script (issue 21's starved priority, without its stop
+        # rule) the second run also warns: the page's log shows it, set apart.
+        warn_cmd = None
+        if args.warn_script:
+            warn_cmd = [args.vfix, "run", args.warn_script, "--json", "--no-rt",
+                        "--guardian", "off", "--view", f"127.0.0.1:{port}", "--view-rate", "60",
+                        "--view-allow-changes",
+                        *(["--plugins", args.warn_plugins] if args.warn_plugins else []),
+                        *args.view_args]
+        run2 = Run(args, port, "second", None, sim_time=False, extra=["--view-allow-changes"],
+                   cmd=warn_cmd)
         check(run2.wait_serving(10), "the second run serves the same address")
         t_serving = time.monotonic()
         # The behaviour asked for is that the page comes back by itself, with
@@ -355,6 +373,9 @@ def main():
                   and after["k"] and after["k"]["value"] == 900 and after["field"] == "900 N/m",
                   f"a change from the page goes through ({time.monotonic() - t_change:.2f} s): "
                   f"{good['text']!r}, the new scene's stiffness {after['k'] and after['k']['value']}")
+        if warn_cmd:
+            # The starvation is warned after 1 s of the priority's ticks.
+            browser.wait_for("vfixView.warnings >= 1", 10)
         run2.proc.send_signal(15)
         again = browser.wait_for("vfixView.ended && vfixView.framesReceived > %d" % state["frames"], 15)
         ok2 = run2.finish(15)
@@ -367,6 +388,27 @@ def main():
                  if not ("WebSocket connection to" in p and "failed" in p)]
         check(not later and not state2["errors"][len(state["errors"]):],
               "no console error after the restart" + (f": {later}" if later else ""))
+        if warn_cmd:
+            shown = json.loads(browser.evaluate("""JSON.stringify({
+              count: vfixView.warnings,
+              texts: vfixView.events.filter((e) => e.kind === 'warning').map((e) => e.text),
+              rows: document.querySelectorAll('#events li.k-warning').length,
+              badge: !document.getElementById('warnings').hidden
+                && document.getElementById('warnings').textContent,
+              banner: !document.getElementById('warning-banner').hidden
+                && document.getElementById('warning-banner').textContent})"""))
+            report_lines = (run2.report or {}).get("scene", {}).get("warnings", [])
+            # In the report's words; the counts are the live ones (a real-
+            # time run goes on after its warning), so digits are masked.
+            words = lambda t: re.sub(r"\d+(\.\d+)?", "#", t)
+            check(any("was chosen on 100 % of ticks" in t for t in shown["texts"])
+                  and all(words(t) in map(words, report_lines)
+                          for t in shown["texts"] if t.startswith("priority(")),
+                  f"the page's log shows the run's warning in the report's words ({shown['texts']})")
+            check(shown["rows"] == len(shown["texts"]) >= 1 and shown["count"] == shown["rows"]
+                  and shown["badge"] and shown["banner"],
+                  f"warnings are set apart in the log ({shown['rows']} rows), counted "
+                  f"({shown['badge']}) and shown in a banner")
         if run2.report is not None:
             reloads = run2.report.get("reloads", {})
             check(reloads.get("applied") == 1 and any(e.get("source") == "page" and e.get("applied")
