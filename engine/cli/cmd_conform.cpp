@@ -1,6 +1,6 @@
 // vfix conform PLUGIN.so... [--json] [--strict] [--level N] [--seed S] [--check ID]...
 //              [--budget-us X] [--timeout S] [--mesh FILE --curve FILE] [--list]
-//              [--set NAME=VALUE]... [--device-budget-us X]
+//              [--set NAME=VALUE]... [--device-budget-us X] [--device-ticks N]
 //
 // The conformance suite: every check of engine/conform/ on each plugin
 // file, each in a child process. Exit 0 when everything passes (WARN allowed
@@ -52,6 +52,9 @@ int cmd_conform(int argc, char** argv) {
        "its unit where the parameter has one (connect_timeout=0.5s), as vfix run --set"},
       {"device-budget-us", true, false,
        "device-timing: p99 budget of one read plus write in microseconds (default 100)"},
+      {"device-ticks", true, false,
+       "device-realtime: ticks of read and write at 1 kHz (default 2000, at least 100); "
+       "device-timing times half as many"},
       {"mesh", true, false, "reference surface instead of the phantom (STL/OBJ/PLY/OFF, mm)"},
       {"curve", true, false, "reference curve CSV (mm) on --mesh instead of the ablation path"},
       {"list", false, false, "list the checks and exit"},
@@ -101,6 +104,12 @@ int cmd_conform(int argc, char** argv) {
     const auto b = args->number("device-budget-us", 0.01, 1e6, &error);
     if (!b) return usage_error(error);
     o.device_budget_us = *b;
+  }
+  if (args->value("device-ticks")) {
+    const auto n = args->number("device-ticks", conform::Options::kMinDeviceTicks, 1e7, &error);
+    if (!n) return usage_error(error);
+    if (*n != static_cast<int>(*n)) return usage_error("option '--device-ticks': expected a whole number");
+    o.device_ticks = static_cast<int>(*n);
   }
   if (args->value("timeout")) {
     const auto t = args->number("timeout", 0.1, 3600, &error);

@@ -2,7 +2,9 @@
 // rt guard counts allocations, locks and throws in each call over two
 // seconds of ticks at 1 kHz (real time: a networked device's datagrams
 // arrive and are parsed in these calls), cycling through every command
-// mode the device declares.
+// mode the device declares. --device-ticks changes the count (the
+// suite's own tests under a sanitizer); a twentieth of it goes to each
+// command in turn, so that every declared mode is still driven.
 #include "conform/check.hpp"
 #include "conform/device_clock.hpp"
 #include "conform/device_rig.hpp"
@@ -10,10 +12,6 @@
 #include "core/rt_guard.hpp"
 
 namespace vfix::conform {
-
-namespace {
-constexpr int kRealtimeTicks = 2000;
-}  // namespace
 
 CheckResult check_device_realtime(const Context& c) {
   const rt::Features feats = rt::features();
@@ -27,10 +25,12 @@ CheckResult check_device_realtime(const Context& c) {
   d->read(clock.now(), s);
   const std::vector<vfix_device_command> cmds = d->commands(0.1 * d->info().max_force, s.p_WT);
 
+  const int ticks = c.options.device_ticks;
+  const int per_command = ticks / 20;
   rt::Counts total;
   int first_bad = -1;
   const char* where = "";
-  for (int k = 0; k < kRealtimeTicks; ++k) {
+  for (int k = 0; k < ticks; ++k) {
     const double t = clock.now();
     s = vfix_device_state{};
     s.struct_size = sizeof s;
@@ -41,7 +41,7 @@ CheckResult check_device_realtime(const Context& c) {
     rt::Counts rc = rt::counts();
     rt::reset();
     rt::arm();
-    d->write(t, cmds[static_cast<std::size_t>(k / 100) % cmds.size()]);
+    d->write(t, cmds[static_cast<std::size_t>(k / per_command) % cmds.size()]);
     rt::disarm();
     const rt::Counts wc = rt::counts();
     total += rc;
@@ -53,7 +53,7 @@ CheckResult check_device_realtime(const Context& c) {
     clock.tick();
   }
   d->deactivate();
-  const std::string n = std::to_string(kRealtimeTicks);
+  const std::string n = std::to_string(ticks);
   if (first_bad >= 0)
     return CheckResult::fail(describe(total) + " in " + n + " ticks of read and write; the first in " +
                              where + " at tick #" + std::to_string(first_bad + 1))
@@ -65,7 +65,7 @@ CheckResult check_device_realtime(const Context& c) {
                              " ticks of read and write; locks and throws are not counted in this "
                              "build (sanitizers own those hooks)");
   return CheckResult::pass("no allocation, lock or throw in " + n + " ticks of read and write")
-      .metric("ticks", kRealtimeTicks);
+      .metric("ticks", ticks);
 }
 
 }  // namespace vfix::conform

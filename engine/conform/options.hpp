@@ -25,6 +25,13 @@ struct Options {
   // address of a networked device's peer (its emulator or the hardware).
   std::vector<std::string> sets;
   double device_budget_us = 100.0;  // device-timing: p99 of one read or write
+  // device-realtime's ticks of read and write at 1 kHz (real time); device-
+  // timing times half as many. Fewer only where the time matters more than
+  // the count (the suite's own tests under a sanitizer): every declared
+  // command still gets its share, a twentieth of the ticks at a time.
+  int device_ticks = kDefaultDeviceTicks;
+  static constexpr int kDefaultDeviceTicks = 2000;
+  static constexpr int kMinDeviceTicks = 100;
 };
 
 }  // namespace vfix::conform

@@ -60,6 +60,7 @@ void write_json(JsonWriter& w, const Report& r) {
   w.begin_object();
   w.field("level", o.level).field("strict", o.strict()).field("seed", o.seed);
   w.field("budget_us", o.budget_us).field("timeout_s", o.timeout_s);
+  w.field("device_budget_us", o.device_budget_us).field("device_ticks", o.device_ticks);
   w.key("reference").begin_object();
   w.field("mesh", r.mesh_file.string()).field("curve", r.curve_file.string());
   w.field("sharp_edges", static_cast<uint64_t>(r.sharp_edges));

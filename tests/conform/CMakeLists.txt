@@ -57,7 +57,10 @@ foreach(t ${_bundled})
 endforeach()
 list(JOIN _bundled_files "|" _bundled_joined)
 
-vfix_add_test(vfix_conform_test SOURCES conform_test.cpp LABELS conformance integration SHARDS 4)
+# WAITS: most of its wall time is the device checks' 1 kHz ticks in real
+# time (device-realtime and device-timing, some 3 s of sleep per device);
+# in the release preset its tests took 17.5 s of CPU over 77 s.
+vfix_add_test(vfix_conform_test SOURCES conform_test.cpp LABELS conformance integration WAITS SHARDS 4)
 target_include_directories(vfix_conform_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration)
 vfix_test_paths(vfix_conform_test
   VFIX_BINARY="$<TARGET_FILE:vfix>"

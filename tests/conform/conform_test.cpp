@@ -14,6 +14,7 @@
 
 #include "emulator_process.hpp"
 #include "run_vfix.hpp"
+#include "../unit/concurrency/sanitizer_build.hpp"
 
 namespace {
 
@@ -21,6 +22,16 @@ constexpr std::size_t kChecks = 20;
 
 using vfix::test::Result;
 using vfix::test::run;
+
+// `vfix conform ARGS`. Under a sanitizer the two device checks that run
+// seconds of 1 kHz ticks in real time (device-realtime 2000, device-timing
+// 1000) run a tenth of them: the same assertions over 200 and 100 ticks,
+// every declared command still driven, and some 2.7 s less of sleep per
+// device (14 devices in this suite). The release preset keeps the full
+// count.
+Result conform(const std::string& args) {
+  return run("conform " + args + (vfix::test::kSanitized ? " --device-ticks 200" : ""));
+}
 
 std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> out;
@@ -127,7 +138,7 @@ TEST_P(Bundled, PassesLevelOne) {
   if (emulator != nullptr) {
     ASSERT_TRUE(emulator->started()) << emulator->output();
   }
-  const Result r = run("conform " + quoted(GetParam()) + " --json" + sets);
+  const Result r = conform(quoted(GetParam()) + " --json" + sets);
   const auto res = results(r.out);
   ASSERT_EQ(res.size(), kChecks) << r.out;
   for (const auto& [id, status] : res)
@@ -169,7 +180,7 @@ class Faulty : public testing::TestWithParam<Fault> {};
 
 TEST_P(Faulty, FailsExactlyItsCheck) {
   const Fault& f = GetParam();
-  const Result r = run("conform " + quoted(faulty(f.plugin)) + " --json " + f.extra);
+  const Result r = conform(quoted(faulty(f.plugin)) + " --json " + f.extra);
   const auto res = results(r.out);
   ASSERT_EQ(res.size(), kChecks) << r.out;
   // Under sanitizers the rt guard counts allocations only: a lock is then
@@ -233,7 +244,7 @@ class Good : public testing::TestWithParam<std::string> {};
 
 TEST_P(Good, PassesEveryCheckThatApplies) {
   const std::string file = std::string(VFIX_CONFORM_FAULTY_DIR) + "/" + GetParam() + ".so";
-  const Result r = run("conform " + quoted(file) + " --json");
+  const Result r = conform(quoted(file) + " --json");
   EXPECT_EQ(plugin_kind(r.out), "behavior") << r.out;
   expect_passes_what_applies(r.out, GetParam());
   const auto res = outcomes(r.out);
@@ -249,7 +260,7 @@ INSTANTIATE_TEST_SUITE_P(Behaviors, Good,
 // commands), and gets none of the fixtures' and behaviours'.
 TEST(Conform, AGoodDevicePassesEveryDeviceCheck) {
   const std::string file = std::string(VFIX_CONFORM_FAULTY_DIR) + "/good_device.so";
-  const Result r = run("conform " + quoted(file) + " --json");
+  const Result r = conform(quoted(file) + " --json");
   EXPECT_EQ(plugin_kind(r.out), "device") << r.out;
   const auto res = outcomes(r.out);
   ASSERT_EQ(res.size(), kChecks) << r.out;
@@ -266,25 +277,30 @@ TEST(Conform, AGoodDevicePassesEveryDeviceCheck) {
       EXPECT_EQ(o.result, "PASS") << id << ": " << o.detail << "\n" << r.out;
     }
   }
+  // The count it ran: the full 2000 ticks in the release preset, 200 under a sanitizer.
+  const std::string ticks = vfix::test::kSanitized ? "200" : "2000";
+  EXPECT_NE(r.out.find("\"device_ticks\": " + ticks), std::string::npos) << r.out;
+  ASSERT_EQ(res.count("device-realtime"), 1u) << r.out;
+  EXPECT_NE(res.at("device-realtime").detail.find(" in " + ticks + " ticks"), std::string::npos) << r.out;
   EXPECT_EQ(r.code, 0) << r.out;
 }
 
 TEST(Conform, NoSlaveSkipsABehaviourThatNeedsOne) {
   const std::string file = std::string(VFIX_CONFORM_FAULTY_DIR) + "/good_behavior_needs_slave.so";
-  const auto res = outcomes(run("conform " + quoted(file) + " --json --check no-slave").out);
+  const auto res = outcomes(conform(quoted(file) + " --json --check no-slave").out);
   ASSERT_EQ(res.count("no-slave"), 1u);
   EXPECT_EQ(res.at("no-slave").result, "SKIP");
   EXPECT_TRUE(res.at("no-slave").applies);
 }
 
 TEST(Conform, AFixtureSkipsTheBehaviourChecksAndABehaviourThePassiveOne) {
-  const auto fixture = outcomes(run("conform " + quoted(faulty("passive")) + " --json --check no-slave").out);
+  const auto fixture = outcomes(conform(quoted(faulty("passive")) + " --json --check no-slave").out);
   ASSERT_EQ(fixture.count("no-slave"), 1u);
   EXPECT_EQ(fixture.at("no-slave").result, "SKIP");
   EXPECT_FALSE(fixture.at("no-slave").applies);
   EXPECT_NE(fixture.at("no-slave").detail.find("a check for behaviours"), std::string::npos);
   const std::string good = std::string(VFIX_CONFORM_FAULTY_DIR) + "/good_behavior.so";
-  const auto behavior = outcomes(run("conform " + quoted(good) + " --json --check passive").out);
+  const auto behavior = outcomes(conform(quoted(good) + " --json --check passive").out);
   ASSERT_EQ(behavior.count("passive"), 1u);
   EXPECT_EQ(behavior.at("passive").result, "SKIP");
   EXPECT_NE(behavior.at("passive").detail.find("closed-loop"), std::string::npos);
@@ -293,7 +309,7 @@ TEST(Conform, AFixtureSkipsTheBehaviourChecksAndABehaviourThePassiveOne) {
 // ---------------------------------------------------------------------------
 
 TEST(Conform, TimingOverBudgetOnlyWarnsBelowStrict) {
-  const Result r = run("conform " + quoted(faulty("timing")) + " --json --check timing");
+  const Result r = conform(quoted(faulty("timing")) + " --json --check timing");
   const auto res = results(r.out);
   ASSERT_EQ(res.size(), 1u) << r.out;
   EXPECT_EQ(res.at("timing"), "WARN") << r.out;
@@ -301,17 +317,17 @@ TEST(Conform, TimingOverBudgetOnlyWarnsBelowStrict) {
 }
 
 TEST(Conform, CrashAndHangAreNamed) {
-  const Result crash = run("conform " + quoted(faulty("crash")) + " --check finite-output");
+  const Result crash = conform(quoted(faulty("crash")) + " --check finite-output");
   EXPECT_EQ(crash.code, 1) << crash.out;
   EXPECT_NE(crash.out.find("crashed"), std::string::npos) << crash.out;
-  const Result hang = run("conform " + quoted(faulty("hang")) + " --check finite-output --timeout 1");
+  const Result hang = conform(quoted(faulty("hang")) + " --check finite-output --timeout 1");
   EXPECT_EQ(hang.code, 1) << hang.out;
   EXPECT_NE(hang.out.find("timed out after 1 s"), std::string::npos) << hang.out;
 }
 
 TEST(Conform, LoaderRefusalIsADescriptorFailureAndTheRestSkip) {
   const std::string broken = std::string(VFIX_CONFORM_BROKEN_DIR) + "/broken_schema_range.so";
-  const Result r = run("conform " + quoted(broken) + " --json");
+  const Result r = conform(quoted(broken) + " --json");
   const auto res = results(r.out);
   ASSERT_EQ(res.size(), kChecks) << r.out;
   EXPECT_EQ(res.at("descriptor-valid"), "FAIL") << r.out;
@@ -325,11 +341,11 @@ TEST(Conform, LoaderRefusalIsADescriptorFailureAndTheRestSkip) {
 }
 
 TEST(Conform, ARandomisedFailureNamesTheSeedThatReplaysIt) {
-  const Result r = run("conform " + quoted(faulty("create_destroy")) + " --seed 4242 --check create-destroy");
+  const Result r = conform(quoted(faulty("create_destroy")) + " --seed 4242 --check create-destroy");
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("--seed 4242"), std::string::npos) << r.out;
   // The same seed gives the same report.
-  const Result again = run("conform " + quoted(faulty("create_destroy")) + " --seed 4242 --check create-destroy");
+  const Result again = conform(quoted(faulty("create_destroy")) + " --seed 4242 --check create-destroy");
   const auto line = [](const std::string& s) { return s.substr(s.find("create-destroy")); };
   EXPECT_EQ(line(r.out).substr(0, 200), line(again.out).substr(0, 200));
 }
@@ -338,7 +354,7 @@ TEST(Conform, ARandomisedFailureNamesTheSeedThatReplaysIt) {
 // in the factory's order.
 TEST(Conform, EveryPluginOfALibraryIsASubject) {
   const std::string file = std::string(VFIX_CONFORM_PLUGIN_DIR) + "/multi/multi_plugins.so";
-  const Result r = run("conform " + quoted(file) + " --json --level 0");
+  const Result r = conform(quoted(file) + " --json --level 0");
   std::vector<std::string> names;
   const std::regex re("\"name\": \"(multi_[a-z]+)\"");
   for (auto it = std::sregex_iterator(r.out.begin(), r.out.end(), re); it != std::sregex_iterator(); ++it)
@@ -351,7 +367,7 @@ TEST(Conform, EveryPluginOfALibraryIsASubject) {
 // and descriptor-valid fails, naming the refusal.
 TEST(Conform, ALibraryWithARefusedPluginFailsDescriptorValid) {
   const std::string file = std::string(VFIX_CONFORM_PLUGIN_DIR) + "/multi/multi_twins.so";
-  const Result r = run("conform " + quoted(file) + " --json --level 0");
+  const Result r = conform(quoted(file) + " --json --level 0");
   const auto res = outcomes(r.out);
   ASSERT_EQ(res.count("descriptor-valid"), 1u) << r.out;
   EXPECT_EQ(res.at("descriptor-valid").result, "FAIL") << r.out;
@@ -365,7 +381,7 @@ TEST(Conform, ALibraryWithARefusedPluginFailsDescriptorValid) {
 // adapter, and the ABI 2 checks SKIP, saying why.
 TEST(Conform, AnAbi1DeviceIsAdaptedAndSkipsTheAbi2Checks) {
   const std::string file = std::string(VFIX_CONFORM_PLUGIN_DIR) + "/abi1/abi1_device.so";
-  const Result r = run("conform " + quoted(file) + " --json");
+  const Result r = conform(quoted(file) + " --json");
   const auto res = outcomes(r.out);
   ASSERT_EQ(res.size(), kChecks) << r.out;
   EXPECT_EQ(res.at("descriptor-valid").result, "PASS") << r.out;
@@ -379,7 +395,7 @@ TEST(Conform, AnAbi1DeviceIsAdaptedAndSkipsTheAbi2Checks) {
 }
 
 TEST(Conform, LevelZeroRunsOnlyTheLoadChecks) {
-  const Result r = run("conform " + quoted(faulty("passive")) + " --json --level 0");
+  const Result r = conform(quoted(faulty("passive")) + " --json --level 0");
   const auto res = results(r.out);
   ASSERT_EQ(res.size(), kChecks) << r.out;
   EXPECT_EQ(res.at("descriptor-valid"), "PASS");
@@ -389,7 +405,7 @@ TEST(Conform, LevelZeroRunsOnlyTheLoadChecks) {
 }
 
 TEST(Conform, TextReportIsATable) {
-  const Result r = run("conform " + quoted(faulty("continuous")) + " --check continuous --check force-limit");
+  const Result r = conform(quoted(faulty("continuous")) + " --check continuous --check force-limit");
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("plugin"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("faulty_continuous  continuous"), std::string::npos) << r.out;
@@ -399,12 +415,14 @@ TEST(Conform, TextReportIsATable) {
 
 TEST(Conform, UsageErrors) {
   EXPECT_EQ(run("conform").code, 2);
-  const Result unknown = run("conform " + quoted(faulty("passive")) + " --check pasive");
+  const Result unknown = conform(quoted(faulty("passive")) + " --check pasive");
   EXPECT_EQ(unknown.code, 2);
   EXPECT_NE(unknown.out.find("did you mean 'passive'"), std::string::npos) << unknown.out;
   EXPECT_EQ(run("conform /nonexistent/plugin.so").code, 2);
-  EXPECT_EQ(run("conform " + quoted(faulty("passive")) + " --level 7").code, 2);
-  EXPECT_EQ(run("conform " + quoted(faulty("passive")) + " --mesh x.stl").code, 2);
+  EXPECT_EQ(conform(quoted(faulty("passive")) + " --level 7").code, 2);
+  EXPECT_EQ(conform(quoted(faulty("passive")) + " --mesh x.stl").code, 2);
+  EXPECT_EQ(run("conform " + quoted(faulty("passive")) + " --device-ticks 50").code, 2);
+  EXPECT_EQ(run("conform " + quoted(faulty("passive")) + " --device-ticks 150.5").code, 2);
   const Result list = run("conform --list");
   EXPECT_EQ(list.code, 0);
   EXPECT_NE(list.out.find("param-thread-safety"), std::string::npos) << list.out;
