@@ -57,10 +57,17 @@ foreach(t ${_bundled})
 endforeach()
 list(JOIN _bundled_files "|" _bundled_joined)
 
-# WAITS: most of its wall time is the device checks' 1 kHz ticks in real
-# time (device-realtime and device-timing, some 3 s of sleep per device);
-# in the release preset its tests took 17.5 s of CPU over 77 s.
-vfix_add_test(vfix_conform_test SOURCES conform_test.cpp LABELS conformance integration WAITS SHARDS 4)
+# WAITS in release only: there most of its wall time is the device checks'
+# 1 kHz ticks in real time (device-realtime and device-timing, some 3 s of
+# sleep per device; its tests took 17.5 s of CPU over 77 s). Under the
+# sanitizers it runs a tenth of those ticks (conform_test.cpp) and then
+# computes most of the time (each `vfix conform` a sanitized process).
+set(_conform_waits "")
+if(NOT VFIX_SANITIZE)
+  set(_conform_waits WAITS)
+endif()
+vfix_add_test(vfix_conform_test SOURCES conform_test.cpp LABELS conformance integration ${_conform_waits}
+  SHARDS 4)
 target_include_directories(vfix_conform_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration)
 vfix_test_paths(vfix_conform_test
   VFIX_BINARY="$<TARGET_FILE:vfix>"
