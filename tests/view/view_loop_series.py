@@ -10,6 +10,10 @@ them alike:
   browser       --view and Debian's headless Chromium showing the page
                 (three.js drawing the scene, uPlot the plots, 30 frames a
                 second), connected before the first tick (--view-wait)
+  beside        --view, no client; the same browser beside it showing the
+                same scene from another process (`vfix view` replaying a
+                recording of the script): the browser's load on the machine
+                without its connection to the engine measured
 
 With --pin CPU the haptic thread is pinned there (--rt-cpu) and the browser
 to the other CPUs (taskset), as a lab would run it; without, everything
@@ -30,6 +34,7 @@ import os
 import socket
 import subprocess
 import sys
+import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -46,6 +51,25 @@ def other_cpus(pinned):
     return ",".join(str(c) for c in sorted(os.sched_getaffinity(0)) if c != pinned)
 
 
+def start_browser(args, browser_path, url):
+    browser = cdp.Browser(browser_path)
+    if args.pin is not None:
+        # The browser's processes to the other cores, as a lab would.
+        subprocess.run(["taskset", "-a", "-p", "-c", other_cpus(args.pin),
+                        str(browser.proc.pid)], stdout=subprocess.DEVNULL, check=False)
+    browser.open_page()
+    deadline = time.monotonic() + 20
+    while True:
+        try:
+            browser.navigate(url)
+            return browser
+        except cdp.CdpError:
+            if time.monotonic() > deadline:
+                browser.close()
+                raise
+            time.sleep(0.1)
+
+
 def run_once(args, config, browser_path):
     port = free_port()
     cmd = [args.vfix, "run", args.script, "--seconds", str(args.seconds), "--json",
@@ -56,32 +80,32 @@ def run_once(args, config, browser_path):
         cmd += ["--view", f"127.0.0.1:{port}"]
     if config == "browser":
         cmd += ["--view-wait"]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     browser = None
+    replay = None
     page = None
+    if config == "beside":
+        # The page drawing the same scene, served by another process, up
+        # and drawing before the measured run starts.
+        rport = free_port()
+        replay = subprocess.Popen([args.vfix, "view", args.bag, "--view", f"127.0.0.1:{rport}"],
+                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        browser = start_browser(args, browser_path, f"http://127.0.0.1:{rport}/")
+        browser.wait_for("typeof vfixView !== 'undefined' && vfixView.framesReceived > 10", 20)
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         if config == "browser":
-            browser = cdp.Browser(browser_path)
-            if args.pin is not None:
-                # The browser's processes to the other cores, as a lab would.
-                subprocess.run(["taskset", "-a", "-p", "-c", other_cpus(args.pin),
-                                str(browser.proc.pid)], stdout=subprocess.DEVNULL, check=False)
-            browser.open_page()
-            deadline = time.monotonic() + 20
-            while True:
-                try:
-                    browser.navigate(f"http://127.0.0.1:{port}/")
-                    break
-                except cdp.CdpError:
-                    if time.monotonic() > deadline:
-                        raise
-                    time.sleep(0.1)
+            browser = start_browser(args, browser_path, f"http://127.0.0.1:{port}/")
             page = browser.wait_for("typeof vfixView !== 'undefined' && vfixView.ended",
                                     args.seconds + 30, poll=0.25)
+        elif config == "beside":
+            browser.pump(args.seconds)
         out, err = proc.communicate(timeout=args.seconds + 60)
     finally:
         if browser is not None:
             browser.close()
+        if replay is not None:
+            replay.terminate()
+            replay.wait()
         if proc.poll() is None:
             proc.kill()
             proc.communicate()
@@ -112,12 +136,18 @@ def main():
     ap.add_argument("--rounds", type=int, default=4)
     ap.add_argument("--seconds", type=float, default=5)
     ap.add_argument("--pin", type=int, default=None, help="pin the haptic thread to this CPU")
-    ap.add_argument("--configs", default="none,view,browser")
+    ap.add_argument("--configs", default="none,view,browser,beside")
+    ap.add_argument("--bag", help="the recording `beside` replays (default: one recorded first)")
     args = ap.parse_args()
     browser_path = cdp.find_browser()
     configs = args.configs.split(",")
-    if "browser" in configs and browser_path is None:
+    if ("browser" in configs or "beside" in configs) and browser_path is None:
         sys.exit("no Chromium found (./build.sh installs chromium-headless-shell)")
+    if "beside" in configs and not args.bag:
+        args.bag = os.path.join(tempfile.mkdtemp(prefix="vfix-view-series-"), "series.bag")
+        subprocess.run([args.vfix, "run", args.script, "--sim-time", "--seconds",
+                        str(args.seconds + 5), "--no-rt", "--guardian", "off", "--record", args.bag],
+                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True)
     print(f"# {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, load average "
           f"{os.getloadavg()[0]:.1f}, {args.script}, {args.seconds} s per run"
           + (f", haptic thread on CPU {args.pin}, browser on {other_cpus(args.pin)}"
