@@ -16,6 +16,16 @@ std::string quoted_list(const std::vector<std::string>& names) {
   return s;
 }
 
+// A priority as the report names it: its text and its children's.
+FixtureActivity::Priority described_priority(const render::Composition& c,
+                                             render::Composition::NodeId id) {
+  FixtureActivity::Priority p;
+  p.text = c.describe(id);
+  for (const render::Composition::NodeId child : c.children(id))
+    p.children.push_back(c.describe(child));
+  return p;
+}
+
 }  // namespace
 
 std::string percent_text(uint64_t part, uint64_t whole) {
@@ -45,10 +55,7 @@ FixtureActivity fixture_activity(const TeleopScene& scene) {
   }
   for (uint32_t i = 0; i < c.priority_count(); ++i) {
     const render::Composition::NodeId id = c.priority_node(i);
-    FixtureActivity::Priority p;
-    p.text = c.describe(id);
-    for (const render::Composition::NodeId child : c.children(id))
-      p.children.push_back(c.describe(child));
+    FixtureActivity::Priority p = described_priority(c, id);
     p.evaluations = c.priority_evaluations(id);
     const auto chosen = c.priority_chosen(id);
     const auto inert = c.priority_chosen_inert(id);
@@ -64,10 +71,7 @@ FixtureActivity priority_activity_now(const TeleopScene& scene) {
   const render::Composition& c = scene.composition();
   for (uint32_t i = 0; i < c.priority_count(); ++i) {
     const render::Composition::NodeId id = c.priority_node(i);
-    FixtureActivity::Priority p;
-    p.text = c.describe(id);
-    for (const render::Composition::NodeId child : c.children(id))
-      p.children.push_back(c.describe(child));
+    FixtureActivity::Priority p = described_priority(c, id);
     // The choices first, then the evaluations they belong to: each choice
     // follows its evaluation, so no share comes out above 100 %.
     for (uint32_t k = 0; k < p.children.size(); ++k) {
